@@ -230,6 +230,41 @@ class UdpBus final : public FdBus {
     return SendResult::kDropped;
   }
 
+  // Up to kBatch frames per datagram (13 bytes each at most: well inside one UDP packet).
+  std::size_t SendBatch(std::span<const CanFrame> frames) override {
+    constexpr std::size_t kBatch = 64;
+    std::size_t sent = 0;
+    while (!frames.empty()) {
+      std::size_t n = 0;
+      while (n < frames.size() && n < kBatch && !frames[n].error && frames[n].dlc <= 8) ++n;
+      if (n == 0) {  // an unsendable frame: count it like Send does, skip it
+        Send(frames[0]);
+        frames = frames.subspan(1);
+        continue;
+      }
+      std::uint8_t buf[kCannelloniHeaderSize + kBatch * 13];
+      const std::size_t len = PackCannelloni(frames.first(n), seq_++, buf, sizeof buf);
+      bool ok = false;
+      for (int attempt = 0; attempt < 3 && len > 0; ++attempt) {
+        const ssize_t r = ::sendto(fd_, buf, len, 0, reinterpret_cast<const sockaddr*>(&remote_), remote_len_);
+        if (r == static_cast<ssize_t>(len)) {
+          ok = true;
+          break;
+        }
+        if (r < 0 && (errno == ENOBUFS || errno == EAGAIN || errno == EINTR || errno == ECONNREFUSED)) continue;
+        break;
+      }
+      if (ok) {
+        sent_ += n;
+        sent += n;
+      } else {
+        dropped_ += n;
+      }
+      frames = frames.subspan(n);
+    }
+    return sent;
+  }
+
   bool SetFilters(std::span<const CanFilter> filters) override {
     filters_.assign(filters.begin(), filters.end());
     return true;

@@ -48,6 +48,14 @@ class CanBus {
 
   /// Sends one frame (error frames cannot be sent).
   virtual SendResult Send(const CanFrame& frame) = 0;
+  /// Sends frames in order; returns how many were sent. A transport that can carry several
+  /// frames in one packet (UDP: one cannelloni datagram) does so; others send them one by one.
+  virtual std::size_t SendBatch(std::span<const CanFrame> frames) {
+    std::size_t n = 0;
+    for (const CanFrame& f : frames)
+      if (Send(f) == SendResult::kOk) ++n;
+    return n;
+  }
   /// Waits up to `timeout` for a frame; true and fills `out` if one arrived. stamp_ns is the
   /// receive time (kernel time for socketcan, CLOCK_REALTIME ns at arrival otherwise).
   virtual bool Receive(CanFrame& out, std::chrono::nanoseconds timeout) = 0;

@@ -274,9 +274,16 @@ void Master::OnFrame(const CanFrame& frame, std::int64_t now_ns, FrameOut& out) 
 }
 
 void Master::SendValveCommands(const std::array<double, kNumDrives>& valve_v, FrameOut& out) {
+  SendValveCommands(valve_v, 0xFF, out);
+}
+
+void Master::SendValveCommands(const std::array<double, kNumDrives>& valve_v, std::uint8_t enable_mask,
+                               FrameOut& out) {
   for (int i = 0; i < kNumDrives; ++i) {
     CanFrame f;
-    Rpdo1 r{static_cast<std::uint8_t>(i + 1), valve_v[i], kControlEnable};
+    const bool enable = (enable_mask >> i) & 1u;
+    Rpdo1 r{static_cast<std::uint8_t>(i + 1), enable ? valve_v[i] : 0.0,
+            static_cast<std::uint16_t>(enable ? kControlEnable : 0)};
     if (Encode(r, f) != Status::kOk) {
       ++counters_.encode_errors;
       r.valve_v = 0.0;

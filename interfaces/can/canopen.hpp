@@ -162,6 +162,10 @@ class Master {
   /// Queues the RPDO1 of every drive with the commanded valve voltages (V). A command that the
   /// codec rejects (NaN, out of range) is sent as 0 V with the enable bit clear, and counted.
   void SendValveCommands(const std::array<double, kNumDrives>& valve_v, FrameOut& out);
+  /// The same with drive i+1 enabled only if bit i of enable_mask is set; a disabled drive gets
+  /// 0 V with the enable bit clear (it closes its valve and applies its brake).
+  void SendValveCommands(const std::array<double, kNumDrives>& valve_v, std::uint8_t enable_mask,
+                         FrameOut& out);
   /// Sends an NMT command.
   void SendNmt(NmtCommandSpecifier cs, std::uint8_t node_id, FrameOut& out);
 

@@ -119,8 +119,11 @@ bool WaitForCount(dds_entity_t participant, dds_entity_t entity, std::uint32_t s
 template <HilTopic T>
 class Writer {
  public:
-  /// The topic kind's QoS (qos.hpp).
-  Writer(const Participant& p, const Topic<T>& t) : Writer(p, t, Qos(TopicTraits<T>::kKind)) {}
+  /// The topic kind's QoS (qos.hpp); a stream writer is reliable (kStreamReliable), so that
+  /// best-effort readers (real time) and reliable ones (lockstep) both match it.
+  Writer(const Participant& p, const Topic<T>& t)
+      : Writer(p, t, Qos(TopicTraits<T>::kKind == TopicKind::kStream ? TopicKind::kStreamReliable
+                                                                      : TopicTraits<T>::kKind)) {}
   Writer(const Participant& p, const Topic<T>& t, const Qos& qos) : participant_(p.get()) {
     writer_ = Entity(Check(dds_create_writer(p.get(), t.get(), qos.get(), nullptr), "dds_create_writer"));
   }

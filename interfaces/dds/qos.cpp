@@ -10,10 +10,30 @@ Qos::Qos(TopicKind kind) : q_(dds_create_qos()) {
       dds_qset_durability(q_, DDS_DURABILITY_VOLATILE);
       dds_qset_deadline(q_, ToDuration(kStreamDeadline));
       break;
+    case TopicKind::kStreamReliable:
+      // Transient local: a reader that matches late (discovery is asynchronous) still gets the
+      // last sample, so that lockstep never waits for one that went out before the match.
+      dds_qset_reliability(q_, DDS_RELIABILITY_RELIABLE, ToDuration(kReliableBlocking));
+      dds_qset_history(q_, DDS_HISTORY_KEEP_LAST, 1);
+      dds_qset_durability(q_, DDS_DURABILITY_TRANSIENT_LOCAL);
+      dds_qset_durability_service(q_, 0, DDS_HISTORY_KEEP_LAST, 1, DDS_LENGTH_UNLIMITED,
+                                  DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+      dds_qset_deadline(q_, ToDuration(kStreamDeadline));
+      break;
+    case TopicKind::kLockstep:
+      dds_qset_reliability(q_, DDS_RELIABILITY_RELIABLE, ToDuration(kReliableBlocking));
+      dds_qset_history(q_, DDS_HISTORY_KEEP_LAST, 1);
+      dds_qset_durability(q_, DDS_DURABILITY_TRANSIENT_LOCAL);
+      dds_qset_durability_service(q_, 0, DDS_HISTORY_KEEP_LAST, 1, DDS_LENGTH_UNLIMITED,
+                                  DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+      dds_qset_liveliness(q_, DDS_LIVELINESS_AUTOMATIC, ToDuration(kLockstepLease));
+      break;
     case TopicKind::kInstruction:
       dds_qset_reliability(q_, DDS_RELIABILITY_RELIABLE, ToDuration(kReliableBlocking));
       dds_qset_history(q_, DDS_HISTORY_KEEP_LAST, 1);
-      dds_qset_durability(q_, DDS_DURABILITY_VOLATILE);
+      dds_qset_durability(q_, DDS_DURABILITY_TRANSIENT_LOCAL);
+      dds_qset_durability_service(q_, 0, DDS_HISTORY_KEEP_LAST, 1, DDS_LENGTH_UNLIMITED,
+                                  DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
       dds_qset_deadline(q_, ToDuration(kInstructionDeadline));
       break;
     case TopicKind::kCommand:

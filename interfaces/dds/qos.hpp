@@ -10,17 +10,22 @@ namespace hil::dds {
 enum class TopicKind {
   kStream,       ///< sensor readings, winch states, ground truth: best effort, keep last 1,
                  ///< deadline kStreamDeadline, volatile
-  kInstruction,  ///< winch speed instructions: reliable, keep last 1, deadline, volatile
+  kInstruction,  ///< winch speed instructions: reliable, keep last 1, deadline, transient local
   kCommand,      ///< mission command and ack: reliable, keep last kCommandDepth, volatile
   kStatus,       ///< mission status, node health: reliable, keep last 1 per instance,
                  ///< transient local, automatic liveliness with kLease
   kEvent,        ///< alarms: reliable, keep last kEventDepth, transient local, liveliness
+  kStreamReliable,  ///< a stream writer (any reader matches), or a stream reader in lockstep
+                    ///< (no sample may be lost): as kStream but reliable and transient local
+  kLockstep,     ///< lockstep tick and done: reliable, keep last 1 per instance, transient
+                 ///< local, liveliness with kLockstepLease, no deadline
 };
 
 inline constexpr std::chrono::milliseconds kStreamDeadline{100};       // 20 periods at 200 Hz
 inline constexpr std::chrono::milliseconds kInstructionDeadline{100};
 inline constexpr std::chrono::milliseconds kReliableBlocking{100};     // max_blocking_time
 inline constexpr std::chrono::milliseconds kLease{3000};               // 3 health periods
+inline constexpr std::chrono::milliseconds kLockstepLease{1000};  // a participant lost
 inline constexpr int kCommandDepth = 32;
 inline constexpr int kEventDepth = 64;
 

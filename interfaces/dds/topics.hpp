@@ -27,6 +27,9 @@ HIL_DDS_TOPIC(hil_MissionAck, "hil/mission_ack", TopicKind::kCommand)
 HIL_DDS_TOPIC(hil_MissionStatus, "hil/mission_status", TopicKind::kStatus)
 HIL_DDS_TOPIC(hil_Alarm, "hil/alarm", TopicKind::kEvent)
 HIL_DDS_TOPIC(hil_NodeHealth, "hil/node_health", TopicKind::kStatus)
+HIL_DDS_TOPIC(hil_LockstepTick, "hil/lockstep_tick", TopicKind::kLockstep)
+HIL_DDS_TOPIC(hil_LockstepDone, "hil/lockstep_done", TopicKind::kLockstep)
+HIL_DDS_TOPIC(hil_Verdict, "hil/verdict", TopicKind::kStatus)
 
 #undef HIL_DDS_TOPIC
 

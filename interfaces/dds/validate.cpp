@@ -185,7 +185,8 @@ Validation Validate(const hil_MissionStatus& s) noexcept {
              kPlatformDepth)
       .Range("target_depth_m", s.target_depth_m, -kPlatformDepthMax_m, kPlatformDepthMax_m,
              kPlatformDepth)
-      .Range("speed_m_per_min", s.speed_m_per_min, 0.0, kMissionSpeedMax_m_per_min, kMissionSpeed);
+      .Range("speed_m_per_min", s.speed_m_per_min, 0.0, kMissionSpeedMax_m_per_min, kMissionSpeed)
+      .Enum("phase", Raw(s.phase), hil_DIVE_PHASE_ARRIVED, "a DivePhase (0..4)");
   return c.result();
 }
 
@@ -207,6 +208,40 @@ Validation Validate(const hil_NodeHealth& s) noexcept {
       .Int("loop_period_ns", static_cast<double>(s.loop_period_ns), s.loop_period_ns >= 0, kCount)
       .Int("jitter_max_ns", static_cast<double>(s.jitter_max_ns),
            s.jitter_min_ns <= s.jitter_max_ns, ">= jitter_min_ns");
+  return c.result();
+}
+
+Validation Validate(const hil_LockstepTick& s) noexcept {
+  Checker c;
+  c.Stamp(s.sample_time_ns, s.publish_time_ns)
+      .Int("step", static_cast<double>(s.step), s.step >= 0, kCount)
+      .Int("step_period_ns", static_cast<double>(s.step_period_ns), s.step_period_ns > 0, "> 0")
+      .Int("sample_time_ns", static_cast<double>(s.sample_time_ns),
+           s.step_period_ns > 0 && s.sample_time_ns == s.step * s.step_period_ns,
+           "step * step_period_ns");
+  return c.result();
+}
+
+Validation Validate(const hil_LockstepDone& s) noexcept {
+  Checker c;
+  c.Stamp(s.sample_time_ns, s.publish_time_ns)
+      .Text("node_name", s.node_name, true)
+      .Int("step", static_cast<double>(s.step), s.step >= -1, ">= -1")
+      .Int("next_step", static_cast<double>(s.next_step), s.next_step > s.step, "> step");
+  return c.result();
+}
+
+Validation Validate(const hil_Verdict& s) noexcept {
+  Checker c;
+  c.Stamp(s.sample_time_ns, s.publish_time_ns)
+      .Text("scenario", s.scenario, false)
+      .Int("criteria_count", static_cast<double>(s.criteria_count), s.criteria_count <= 8, "0..8");
+  for (unsigned i = 0; i < s.criteria_count && i < 8; ++i) {
+    c.Text("criteria.name", s.criteria[i].name, true);
+    if (s.criteria[i].evaluated)
+      c.Range("criteria.value", s.criteria[i].value, -1e12, 1e12, "finite", static_cast<int>(i));
+    c.Range("criteria.limit", s.criteria[i].limit, -1e12, 1e12, "finite", static_cast<int>(i));
+  }
   return c.result();
 }
 

@@ -46,5 +46,8 @@ Validation Validate(const hil_MissionAck& s) noexcept;
 Validation Validate(const hil_MissionStatus& s) noexcept;
 Validation Validate(const hil_Alarm& s) noexcept;
 Validation Validate(const hil_NodeHealth& s) noexcept;
+Validation Validate(const hil_LockstepTick& s) noexcept;
+Validation Validate(const hil_LockstepDone& s) noexcept;
+Validation Validate(const hil_Verdict& s) noexcept;
 
 }  // namespace hil::dds
