@@ -1,0 +1,96 @@
+// The lockstep protocol of docs/icd.md ("Lockstep"): hil-simulator is the time master and
+// publishes hil/lockstep_tick for step k when the plant is at t_k; each participant answers
+// hil/lockstep_done for step k when it has finished everything that step k asks of it, saying
+// at which step it must be waited for again and how many CAN frames it has sent so far. The
+// simulator steps the plant from t_k to t_k+1 only when every due participant is done and every
+// one of those frames has reached the simulated drives. Nothing here reads a clock: publish
+// times are passed in, and the watchdog is the caller's.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "interfaces/dds/dds.hpp"
+#include "interfaces/time/clock.hpp"
+
+namespace hil::node {
+
+/// The participant's side: reads ticks, publishes its done reports.
+class LockstepParticipant {
+ public:
+  /// Attaches the tick reader to `ws` with `token`.
+  LockstepParticipant(const dds::Participant& p, dds::WaitSet& ws, dds_attach_t token, std::string name);
+  /// A participant that reads no ticks: it acts on data samples (their sample times say which
+  /// step they belong to) and reports with DoneAt. hil-monitor and hil-rig are such.
+  LockstepParticipant(const dds::Participant& p, std::string name);
+
+  /// Announces the node: done with step -1, next needed at `first_step`.
+  void Join(time::Nanoseconds publish_time, std::int64_t first_step = 0);
+  /// Takes the newest tick if it is one this node must act on (step >= the next step it asked
+  /// for); true then, with the tick in `out`.
+  bool PollTick(hil_LockstepTick& out);
+  /// Reports `tick`'s step done; the simulator waits for this node again at `next_step`.
+  void Done(const hil_LockstepTick& tick, std::int64_t next_step, std::uint64_t can_frames_sent,
+            time::Nanoseconds publish_time);
+  /// Reports step `step` (time `sample_time_ns`) done without a tick.
+  void DoneAt(std::int64_t step, std::int64_t sample_time_ns, std::int64_t next_step,
+              std::uint64_t can_frames_sent, time::Nanoseconds publish_time);
+  /// The step the node asked to be woken at.
+  std::int64_t next_step() const { return next_step_; }
+  /// Samples rejected by validation (ticks).
+  std::uint64_t rejected() const { return tick_reader_ ? tick_reader_->rejected() : 0; }
+
+ private:
+  dds::Topic<hil_LockstepTick> tick_topic_;
+  dds::Topic<hil_LockstepDone> done_topic_;
+  std::optional<dds::Reader<hil_LockstepTick>> tick_reader_;
+  dds::Writer<hil_LockstepDone> done_writer_;
+  hil_LockstepDone done_{};
+  std::int64_t next_step_ = 0;
+};
+
+/// The time master's side: publishes ticks, collects done reports.
+class LockstepCoordinator {
+ public:
+  /// `participants`: the node names that take part (from the simulator's configuration).
+  LockstepCoordinator(const dds::Participant& p, dds::WaitSet& ws, dds_attach_t token,
+                      std::vector<std::string> participants, time::Nanoseconds step_period);
+
+  /// Takes pending done reports; true once every participant has joined.
+  bool AllJoined();
+  /// Publishes the tick of step k (time k * period).
+  void PublishTick(std::int64_t step, time::Nanoseconds publish_time);
+  /// Takes pending done reports; true when every participant due at `step` has finished it and
+  /// `frames_received` (CAN frames the drives have received) covers what they sent.
+  bool StepComplete(std::int64_t step, std::uint64_t frames_received);
+  /// Participants (comma-separated) that step k still waits for, or "CAN frames (n of m)" if
+  /// only frames are missing: for the watchdog's message.
+  std::string Waiting(std::int64_t step, std::uint64_t frames_received) const;
+  /// The participants' names.
+  const std::vector<std::string>& participants() const { return names_; }
+  time::Nanoseconds step_period() const { return period_; }
+
+ private:
+  struct State {
+    bool joined = false;
+    std::int64_t step = -1, next_step = 0;
+    std::uint64_t frames = 0;
+  };
+  void Drain();
+  std::uint64_t FramesSent() const;
+
+  std::vector<std::string> names_;
+  std::vector<State> states_;
+  time::Nanoseconds period_;
+  dds::Topic<hil_LockstepTick> tick_topic_;
+  dds::Topic<hil_LockstepDone> done_topic_;
+  dds::Writer<hil_LockstepTick> tick_writer_;
+  dds::Reader<hil_LockstepDone> done_reader_;
+  std::array<hil_LockstepDone, 16> batch_{};
+  hil_LockstepTick tick_{};
+};
+
+}  // namespace hil::node

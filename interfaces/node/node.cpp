@@ -1,0 +1,118 @@
+#include "interfaces/node/node.hpp"
+
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+
+#include "config/params_loader.hpp"
+
+namespace hil::node {
+namespace {
+std::atomic<bool> g_stop{false};
+extern "C" void OnStopSignal(int) { g_stop.store(true); }
+}  // namespace
+
+const char* ModeName(Mode m) { return m == Mode::kLockstep ? "lockstep" : "realtime"; }
+
+void AddCommonOptions(CLI::App& app, NodeOptions& o, const std::string& default_name, bool uses_can) {
+  o.name = default_name;
+  app.set_config("--config", "", "TOML file of these options (long names as keys); flags win");
+  app.add_option("--name", o.name, "node name (health key, lockstep participant)")
+      ->capture_default_str();
+  app.add_option("--mode", o.mode, "realtime or lockstep")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, Mode>{{"realtime", Mode::kRealTime},
+                                                                      {"lockstep", Mode::kLockstep}},
+                                          CLI::ignore_case))
+      ->default_str("realtime");
+  app.add_option("--domain", o.dds.domain_id, "DDS domain id")
+      ->check(CLI::Range(0, dds::kMaxDomainId))
+      ->capture_default_str();
+  app.add_option("--dds-profile", o.dds.profile,
+                 "Cyclone configuration: loopback, multihost or an XML file")
+      ->capture_default_str();
+  if (uses_can)
+    app.add_option("--can", o.can_uri, "CAN transport URI (virtual://, udp://, socketcan://)")
+        ->required();
+  app.add_option("--params", o.params_path, "parameter file (default: the built-in params.yaml)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--log-level", o.log_level, "trace, debug, info, warn or error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
+      ->capture_default_str();
+  app.add_option("--rt-priority", o.rt_priority,
+                 "real-time mode: SCHED_FIFO priority and mlockall (0: ask for neither)")
+      ->check(CLI::Range(0, 99))
+      ->capture_default_str();
+  app.add_option("--watchdog", o.watchdog_s, "lockstep: seconds a wait may take before the stuck node is reported")
+      ->check(CLI::Range(0.1, 3600.0))
+      ->capture_default_str();
+  app.add_option("--health-period", o.health_period_s, "seconds between NodeHealth samples")
+      ->check(CLI::Range(0.01, 60.0))
+      ->capture_default_str();
+}
+
+void ValidateCommonOptions(const NodeOptions& o) {
+  try {
+    dds::ValidateDdsConfig(o.dds);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigurationError(e.what());
+  }
+}
+
+void SetUpLogging(const NodeOptions& o) {
+  auto logger = spdlog::stderr_color_mt(o.name);
+  logger->set_pattern("%H:%M:%S.%e [%n] [%l] %v");
+  logger->set_level(spdlog::level::from_str(o.log_level));
+  logger->flush_on(spdlog::level::info);
+  spdlog::set_default_logger(logger);
+}
+
+void InstallStopHandlers() {
+  struct sigaction sa {};
+  sa.sa_handler = OnStopSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);
+}
+
+bool StopRequested() { return g_stop.load(std::memory_order_relaxed); }
+void RequestStop() { g_stop.store(true); }
+
+std::uint64_t ResidentBytes() {
+  std::ifstream f("/proc/self/statm");
+  std::uint64_t size = 0, resident = 0;
+  if (!(f >> size >> resident)) return 0;
+  return resident * static_cast<std::uint64_t>(sysconf(_SC_PAGESIZE));
+}
+
+int RunMain(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "%s: %s\n", app.get_name().c_str(), e.what());
+    return 2;
+  }
+  try {
+    return body();
+  } catch (const ConfigurationError& e) {
+    std::fprintf(stderr, "%s: %s\n", app.get_name().c_str(), e.what());
+    return 2;
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "%s: %s\n", app.get_name().c_str(), e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: fatal: %s\n", app.get_name().c_str(), e.what());
+    return 1;
+  }
+}
+
+}  // namespace hil::node

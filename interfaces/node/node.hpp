@@ -1,0 +1,75 @@
+// What every node shell shares: the common command line (`--config`, `--name`, `--mode`, DDS and
+// CAN selection, `--params`, logging), SIGINT/SIGTERM handling, the exit-code convention and the
+// process's resident memory. Nothing here knows the platform.
+//
+// Exit codes of every node: 0 clean stop, 1 runtime failure, 2 bad configuration or command
+// line (one line naming the file or flag, the value and what was expected), 3 lockstep watchdog
+// (a participant stuck: the message names it).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "interfaces/dds/config.hpp"
+
+namespace CLI {
+class App;
+}  // namespace CLI
+
+namespace hil::node {
+
+/// How a node keeps time (docs/operating.md).
+enum class Mode : std::uint8_t {
+  kRealTime,  ///< CLOCK_MONOTONIC, absolute-deadline loops
+  kLockstep,  ///< simulated time, advanced by hil-simulator's ticks
+};
+
+/// "realtime" / "lockstep".
+const char* ModeName(Mode m);
+
+/// The options every node takes.
+struct NodeOptions {
+  std::string name;                 ///< node name (NodeHealth key, lockstep participant name)
+  Mode mode = Mode::kRealTime;
+  dds::DdsConfig dds;               ///< --domain, --dds-profile
+  std::string can_uri;              ///< --can (roles that use CAN)
+  std::string params_path;          ///< --params: a params.yaml; empty = the built-in defaults
+  std::string log_level = "info";   ///< trace, debug, info, warn, error
+  int rt_priority = 0;              ///< --rt-priority: SCHED_FIFO priority, 0 = none asked
+  double watchdog_s = 10.0;         ///< lockstep: wall-clock seconds before a stuck wait is reported
+  double health_period_s = 1.0;     ///< NodeHealth period (wall clock in real time, simulated in lockstep)
+};
+
+/// Adds the common options to `app` (with `default_name` as --name's default), including
+/// `--config FILE`: a TOML file whose keys are these long option names (the command line wins).
+void AddCommonOptions(CLI::App& app, NodeOptions& o, const std::string& default_name, bool uses_can);
+
+/// Validates what CLI11 cannot (DDS domain and profile); throws std::invalid_argument naming
+/// the flag, the value and the expected form.
+void ValidateCommonOptions(const NodeOptions& o);
+
+/// Sets up spdlog: "<time> [<name>] [<level>] message" on stderr.
+void SetUpLogging(const NodeOptions& o);
+
+/// Installs SIGINT/SIGTERM handlers that set StopRequested(); SIGPIPE is ignored.
+void InstallStopHandlers();
+/// True once SIGINT or SIGTERM has arrived.
+bool StopRequested();
+/// Requests a stop from code (tests, fatal conditions).
+void RequestStop();
+
+/// Resident set size of this process, bytes (from /proc/self/statm); 0 if unknown.
+std::uint64_t ResidentBytes();
+
+/// Runs a node's main: parses `argv` with `app`, turns configuration errors into exit code 2
+/// with one line on stderr, other exceptions into exit code 1, and returns `body()`'s code.
+int RunMain(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
+
+/// An error in the node's configuration: exit code 2.
+struct ConfigurationError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+}  // namespace hil::node
