@@ -10,3 +10,9 @@ target_link_libraries(hil_sync_control PUBLIC hil_params)
 
 add_library(hil_dive_planner dive/dive_planner.cpp)
 target_link_libraries(hil_dive_planner PUBLIC hil_kinematics)
+
+add_library(hil_mission mission/mission_manager.cpp)
+target_link_libraries(hil_mission PUBLIC hil_dive_planner)
+
+# The node shells (hil-master, hil-speed-controller) wire the laws to DDS, CAN and a clock.
+add_subdirectory(node)

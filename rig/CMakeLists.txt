@@ -15,3 +15,23 @@ target_link_libraries(hil_rig_commands PUBLIC hil_benches hil_params_loader hil_
 
 add_executable(hil-rig cli/main.cpp)
 target_link_libraries(hil-rig PRIVATE hil_rig_commands CLI11::CLI11)
+
+# hil-monitor: the monitoring center; its requirements evaluation is a pure library.
+add_library(hil_requirements monitor/requirements.cpp)
+target_include_directories(hil_requirements PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hil_requirements PUBLIC hil_scenario hil_mission)
+
+add_executable(hil-monitor monitor/monitor_main.cpp)
+target_link_libraries(hil-monitor PRIVATE hil_node hil_requirements hil_idl)
+
+# hil-rig run / test: the launcher (rig/rig.yaml compiled in).
+set(HIL_RIG_YAML_CPP ${CMAKE_CURRENT_BINARY_DIR}/rig_yaml_embedded.cpp)
+hil_embed_yaml(${CMAKE_CURRENT_SOURCE_DIR}/rig.yaml DefaultRigYaml ${HIL_RIG_YAML_CPP})
+add_library(hil_launch launch/rig_config.cpp launch/process.cpp launch/junit.cpp launch/run.cpp
+            launch/test_folder.cpp ${HIL_RIG_YAML_CPP})
+target_include_directories(hil_launch PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hil_launch PUBLIC hil_node hil_scenario hil_idl nlohmann_json::nlohmann_json)
+target_link_libraries(hil-rig PRIVATE hil_launch)
+
+# Every node next to the others, where hil-rig looks for them (build/bin).
+set_target_properties(hil-monitor PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

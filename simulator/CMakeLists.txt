@@ -15,3 +15,5 @@ target_link_libraries(hil_sensors PUBLIC hil_plant)
 
 add_library(hil_winch_test_stand model/winch_test_stand.cpp)
 target_link_libraries(hil_winch_test_stand PUBLIC hil_winch)
+
+add_subdirectory(node)

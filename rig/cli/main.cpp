@@ -1,5 +1,5 @@
 // hil-rig: the rig's command line. `dive` and `reproduce` run the libraries in one process on
-// simulated time; later subcommands launch the distributed nodes.
+// simulated time; `run` and `test` launch the distributed nodes (rig/launch/).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
@@ -7,6 +7,7 @@
 
 #include "config/params_loader.hpp"
 #include "rig/cli/commands.hpp"
+#include "rig/launch/run.hpp"
 
 namespace {
 
@@ -94,6 +95,39 @@ int main(int argc, char** argv) {
   r->add_option("--jobs", rep.jobs, "simulations run in parallel (default: one per core)")
       ->check(CLI::Range(1u, 64u));
 
+  hil::rig::RunArgs run;
+  bool no_progress = false;
+  auto* rn = app.add_subcommand("run", "Run a scenario on the full rig, every node its own process over DDS and "
+                                       "CAN; prints the verdict, writes JUnit XML and a JSON summary; exit 0 on pass, 1 on fail");
+  rn->add_option("scenario", run.scenario_file, "scenario file (default: the built-in rig/scenarios/default.yaml)")
+      ->check(ReadableFile());
+  rn->add_option("--rig", run.rig_file, "rig configuration (default: the built-in rig/rig.yaml)")->check(ReadableFile());
+  rn->add_option("--out", run.out_dir, "output folder (logs, summary.json, junit.xml)")->capture_default_str();
+  rn->add_option("--mode", run.mode, "override the scenario's mode")->check(CLI::IsMember({"lockstep", "realtime"}));
+  rn->add_option("--domain", run.domain, "DDS domain (default: one derived from the process id)")
+      ->check(CLI::Range(0, 232));
+  rn->add_option("--can", run.can_uri, "CAN transport both sides use, e.g. socketcan://vcan0 (default: the rig file's)");
+  rn->add_option("--udp-port-base", run.udp_port_base, "first of the two UDP ports of the CAN link (default: from the domain)")
+      ->check(CLI::Range(1024, 65000));
+  rn->add_option("--params", run.params_file, "parameter file for every node (default: the built-in params.yaml)")
+      ->check(ReadableFile());
+  rn->add_option("--drain", run.drain_s, "after a node dies, let the others run this long before stopping them, s")
+      ->check(CLI::Range(0.0, 60.0))
+      ->capture_default_str();
+  rn->add_flag("--no-progress", no_progress, "no progress line");
+
+  hil::rig::TestArgs test;
+  auto* ts = app.add_subcommand("test", "Run every scenario of a folder, several at once, each in its own DDS domain "
+                                        "and CAN channel; one aggregate JUnit report; exit 0 when all pass");
+  ts->add_option("dir", test.dir, "folder of scenario files (*.yaml)")->required()->check(CLI::ExistingDirectory);
+  ts->add_option("--rig", test.rig_file, "rig configuration (default: the built-in rig/rig.yaml)")->check(ReadableFile());
+  ts->add_option("--out", test.out_dir, "output folder")->capture_default_str();
+  ts->add_option("--jobs", test.jobs, "scenarios at once (default: one per two cores)")->check(CLI::Range(1u, 64u));
+  ts->add_option("--domain-base", test.domain_base, "DDS domain of the first scenario (the others follow)")
+      ->check(CLI::Range(0, 200))
+      ->capture_default_str();
+  ts->add_option("--mode", test.mode, "override every scenario's mode")->check(CLI::IsMember({"lockstep", "realtime"}));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -103,7 +137,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ExtrasError& e) {
-    const CLI::App* sub = d->parsed() ? d : (r->parsed() ? r : &app);
+    const CLI::App* sub = d->parsed() ? d : r->parsed() ? r : rn->parsed() ? rn : ts->parsed() ? ts : &app;
     std::fprintf(stderr, "hil-rig: %s; expected one of: %s (see hil-rig %s --help)\n", e.what(),
                  OptionNames(*sub).c_str(), sub == &app ? "" : sub->get_name().c_str());
     return kUsageError;
@@ -118,6 +152,11 @@ int main(int argc, char** argv) {
       dive.dive.sync = sync == "on";
       return hil::rig::RunDiveCommand(dive);
     }
+    if (rn->parsed()) {
+      run.progress = !no_progress;
+      return hil::rig::RunScenarioCommand(run);
+    }
+    if (ts->parsed()) return hil::rig::RunTestCommand(test);
     return hil::rig::RunReproduceCommand(rep);
   } catch (const hil::config::ConfigError& e) {
     std::fprintf(stderr, "hil-rig: %s\n", e.what());

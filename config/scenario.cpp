@@ -1,0 +1,221 @@
+#include "config/scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <set>
+
+#include "config/params_loader.hpp"
+
+namespace hil::config {
+namespace {
+
+constexpr double kDeg = 180.0 / 3.14159265358979323846;
+
+// A strict view of one YAML mapping: every key must be consumed, each value is checked.
+class Map {
+ public:
+  Map(const YAML::Node& n, std::string path, const std::string& file) : n_(n), path_(std::move(path)), file_(file) {
+    if (n_ && !n_.IsNull() && !n_.IsMap())
+      throw ConfigError(file_, path_, Text(n_), "is not a mapping", "a mapping of keys to values");
+  }
+  ~Map() = default;
+
+  bool Has(const std::string& k) const { return n_ && n_.IsMap() && n_[k]; }
+  std::string Key(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
+
+  double Number(const std::string& k, double lo, double hi, const std::string& expected,
+                std::optional<double> def = std::nullopt) {
+    used_.insert(k);
+    if (!Has(k)) {
+      if (def) return *def;
+      throw ConfigError(file_, Key(k), std::string(kMissingValue), "is missing", expected);
+    }
+    const YAML::Node v = n_[k];
+    if (!v.IsScalar() || v.Tag() == "!")
+      throw ConfigError(file_, Key(k), Text(v), "is not a number", expected);
+    double d;
+    try {
+      d = v.as<double>();
+    } catch (const YAML::Exception&) {
+      throw ConfigError(file_, Key(k), Text(v), "is not a number", expected);
+    }
+    if (!std::isfinite(d) || d < lo || d > hi)
+      throw ConfigError(file_, Key(k), Text(v), "is out of range", expected);
+    return d;
+  }
+  std::string String(const std::string& k, std::optional<std::string> def = std::nullopt) {
+    used_.insert(k);
+    if (!Has(k)) {
+      if (def) return *def;
+      throw ConfigError(file_, Key(k), std::string(kMissingValue), "is missing", "a string");
+    }
+    const YAML::Node v = n_[k];
+    if (!v.IsScalar()) throw ConfigError(file_, Key(k), Text(v), "is not a string", "a string");
+    return v.Scalar();
+  }
+  bool Bool(const std::string& k, bool def) {
+    used_.insert(k);
+    if (!Has(k)) return def;
+    const YAML::Node v = n_[k];
+    bool b;
+    if (!v.IsScalar() || !YAML::convert<bool>::decode(v, b))
+      throw ConfigError(file_, Key(k), Text(v), "is not a boolean", "true or false");
+    return b;
+  }
+  YAML::Node Child(const std::string& k) {
+    used_.insert(k);
+    return Has(k) ? n_[k] : YAML::Node();
+  }
+  /// Rejects keys that were not asked for.
+  void Finish() const {
+    if (!n_ || !n_.IsMap()) return;
+    for (const auto& kv : n_) {
+      const std::string k = kv.first.Scalar();
+      if (!used_.count(k))
+        throw ConfigError(file_, Key(k), Text(kv.second), "is an unknown key", "one of the keys in docs/scenarios.md");
+    }
+  }
+  static std::string Text(const YAML::Node& v) {
+    if (!v) return std::string(kMissingValue);
+    if (v.IsScalar()) return v.Scalar();
+    YAML::Emitter e;
+    e << YAML::Flow << v;
+    return e.c_str();
+  }
+
+ private:
+  YAML::Node n_;
+  std::string path_;
+  const std::string& file_;
+  std::set<std::string> used_;
+};
+
+int WinchIndex(const YAML::Node& v, const std::string& key, const std::string& file) {
+  static const char* names[] = {"T1", "T2", "T3", "T4", "M1", "M2", "M3", "M4"};
+  if (v && v.IsScalar())
+    for (int i = 0; i < 8; ++i)
+      if (v.Scalar() == names[i]) return i;
+  throw ConfigError(file, key, Map::Text(v), "is not a winch", "one of T1, T2, T3, T4, M1, M2, M3, M4");
+}
+
+}  // namespace
+
+Criteria DefaultCriteria(const Params& p) {
+  Criteria c;
+  c.final_depth_error_m = p.planner.limit_depth_error_m;
+  c.speed_error_avg_pct = p.planner.limit_speed_error_pct;
+  c.heel_max_deg = p.planner.limit_heel_rad * kDeg;
+  c.trim_max_deg = p.planner.limit_trim_rad * kDeg;
+  return c;
+}
+
+const char* MissionStepName(MissionStep::Kind k) {
+  switch (k) {
+    case MissionStep::Kind::kStart: return "start";
+    case MissionStep::Kind::kHold: return "hold";
+    case MissionStep::Kind::kResume: return "resume";
+    case MissionStep::Kind::kAbort: return "abort";
+    case MissionStep::Kind::kEmergencyStop: return "emergency_stop";
+  }
+  return "?";
+}
+
+Scenario ParseScenario(const std::string& yaml_text, const std::string& file, const Criteria& defaults) {
+  const YAML::Node root = ParseYamlDocument(yaml_text, file);
+  if (!root || !root.IsMap()) throw ConfigError(file, "", Map::Text(root), "is not a mapping", "a scenario (docs/scenarios.md)");
+  Scenario s;
+  s.source = file;
+  Map top(root, "", file);
+  s.name = top.String("name");
+  if (s.name.empty() || s.name.size() > 63)
+    throw ConfigError(file, "name", s.name, "has the wrong length", "1..63 characters");
+  s.description = top.String("description", std::string());
+  const std::string mode = top.String("mode", std::string("lockstep"));
+  if (mode == "lockstep") s.mode = ScenarioMode::kLockstep;
+  else if (mode == "realtime") s.mode = ScenarioMode::kRealTime;
+  else throw ConfigError(file, "mode", mode, "is not a mode", "lockstep or realtime");
+  s.seed = static_cast<std::uint64_t>(top.Number("seed", 0, 4294967295.0, "an integer 0..4294967295", 1.0));
+  s.duration_s = top.Number("duration_s", 1.0, 86400.0, "a duration in [1, 86400] s");
+  {
+    Map in(top.Child("initial"), "initial", file);
+    s.initial_depth_m = in.Number("depth_m", 1.0, 100.0, "a depth in [1, 100] m");
+    s.initial_heel_deg = in.Number("heel_deg", -5.0, 5.0, "an angle in [-5, 5] deg", 0.0);
+    s.initial_trim_deg = in.Number("trim_deg", -5.0, 5.0, "an angle in [-5, 5] deg", 0.0);
+    in.Finish();
+  }
+  const YAML::Node mission = top.Child("mission");
+  if (!mission || !mission.IsSequence() || mission.size() == 0)
+    throw ConfigError(file, "mission", Map::Text(mission), "is not a list of steps", "at least one step (docs/scenarios.md)");
+  double last = -1.0;
+  for (std::size_t i = 0; i < mission.size(); ++i) {
+    const std::string key = "mission[" + std::to_string(i) + "]";
+    Map m(mission[i], key, file);
+    MissionStep st;
+    st.at_s = m.Number("at_s", 0.0, s.duration_s, "a time in [0, duration_s] s");
+    if (st.at_s < last) throw ConfigError(file, key + ".at_s", FormatNumber(st.at_s), "goes back in time", "steps in time order");
+    last = st.at_s;
+    const std::string c = m.String("command");
+    if (c == "start") {
+      st.kind = MissionStep::Kind::kStart;
+      st.target_depth_m = m.Number("target_depth_m", 1.0, 100.0, "a depth in [1, 100] m");
+      st.speed_m_per_min = m.Number("speed_m_per_min", 0.1, 3.5, "a speed in [0.1, 3.5] m/min");
+    } else if (c == "hold") st.kind = MissionStep::Kind::kHold;
+    else if (c == "resume") st.kind = MissionStep::Kind::kResume;
+    else if (c == "abort") st.kind = MissionStep::Kind::kAbort;
+    else if (c == "emergency_stop") st.kind = MissionStep::Kind::kEmergencyStop;
+    else throw ConfigError(file, key + ".command", c, "is not a command", "start, hold, resume, abort or emergency_stop");
+    m.Finish();
+    s.mission.push_back(st);
+  }
+  const YAML::Node un = top.Child("uncertainties");
+  if (un && !un.IsNull()) {
+    if (!un.IsSequence()) throw ConfigError(file, "uncertainties", Map::Text(un), "is not a list", "a list of per-winch uncertainties");
+    for (std::size_t i = 0; i < un.size(); ++i) {
+      const std::string key = "uncertainties[" + std::to_string(i) + "]";
+      Map m(un[i], key, file);
+      WinchUncertainty w;
+      w.winch = WinchIndex(m.Child("winch"), key + ".winch", file);
+      const auto spec = [&](const char* name, double max) {
+        UncertaintySpec u;
+        Map l(m.Child(name), key + "." + name, file);
+        const std::string e = "a number in [-" + FormatNumber(max) + ", " + FormatNumber(max) + "]";
+        u.regular = l.Number("regular", -max, max, e, 0.0);
+        u.sudden = l.Number("sudden", -max, max, e, 0.0);
+        u.offset = l.Number("offset", -max, max, e, 0.0);
+        l.Finish();
+        return u;
+      };
+      w.lambda1 = spec("lambda1", 1e3);
+      w.lambda2 = spec("lambda2", 1e6);
+      w.sudden_start_s = m.Number("sudden_start_s", 0.0, 86400.0, "a time in [0, 86400] s", 1e30);
+      w.sudden_duration_s = m.Number("sudden_duration_s", 0.0, 86400.0, "a duration in [0, 86400] s", 0.0);
+      w.offset_start_s = m.Number("offset_start_s", 0.0, 86400.0, "a time in [0, 86400] s", 1e30);
+      m.Finish();
+      s.uncertainties.push_back(w);
+    }
+  }
+  {
+    Map c(top.Child("criteria"), "criteria", file);
+    Criteria& k = s.criteria;
+    k = defaults;
+    k.final_depth_error_m = c.Number("final_depth_error_m", 0.0, 100.0, "a length in [0, 100] m", defaults.final_depth_error_m);
+    k.speed_error_avg_pct = c.Number("speed_error_avg_pct", 0.0, 100.0, "a percentage in [0, 100]", defaults.speed_error_avg_pct);
+    k.heel_max_deg = c.Number("heel_max_deg", 0.0, 90.0, "an angle in [0, 90] deg", defaults.heel_max_deg);
+    k.trim_max_deg = c.Number("trim_max_deg", 0.0, 90.0, "an angle in [0, 90] deg", defaults.trim_max_deg);
+    k.require_cruise = c.Bool("require_cruise", defaults.require_cruise);
+    k.no_critical_alarms = c.Bool("no_critical_alarms", defaults.no_critical_alarms);
+    c.Finish();
+  }
+  const YAML::Node faults = top.Child("faults");
+  if (faults && !faults.IsNull() && !(faults.IsSequence() && faults.size() == 0))
+    throw ConfigError(file, "faults", Map::Text(faults), "is not supported yet", "an empty list (fault injection comes in a later issue)");
+  top.Finish();
+  return s;
+}
+
+Scenario LoadScenario(const std::string& path, const Criteria& defaults) {
+  return ParseScenario(ReadTextFile(path), path, defaults);
+}
+
+}  // namespace hil::config

@@ -1,0 +1,77 @@
+// A scenario file (docs/scenarios.md): what one rig run does and how it is judged. YAML, read
+// strictly: unknown keys are rejected, every value is range-checked, and every error is a
+// ConfigError naming the file, the key, the value and what was expected.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "config/params.hpp"
+
+namespace hil::config {
+
+/// One mission step, issued at a simulated time.
+struct MissionStep {
+  enum class Kind : std::uint8_t { kStart, kHold, kResume, kAbort, kEmergencyStop };
+  double at_s = 0.0;
+  Kind kind = Kind::kStart;
+  double target_depth_m = 0.0;   ///< start only
+  double speed_m_per_min = 0.0;  ///< start only
+};
+
+/// lambda_1 or lambda_2 of Section IV: regular c cos(x^2), a sudden amplitude in a window, and
+/// a long-term offset from a start time.
+struct UncertaintySpec {
+  double regular = 0.0, sudden = 0.0, offset = 0.0;
+};
+
+/// The compound uncertainty of one winch (index 0..7: T1..T4, M1..M4).
+struct WinchUncertainty {
+  int winch = 0;
+  UncertaintySpec lambda1, lambda2;
+  double sudden_start_s = 1e30, sudden_duration_s = 0.0, offset_start_s = 1e30;
+};
+
+/// Pass criteria; Section II.E's by default (from params.yaml's planner limits).
+struct Criteria {
+  double final_depth_error_m = 0.5;  ///< |d_0 - target| at the end <= this
+  double speed_error_avg_pct = 5.0;  ///< mean |speed error| in the cruise phase <= this
+  double heel_max_deg = 3.0;         ///< max |alpha| over the run <= this
+  double trim_max_deg = 2.0;         ///< max |beta| over the run <= this
+  bool require_cruise = true;        ///< the speed criterion needs a cruise phase to pass
+  bool no_critical_alarms = true;    ///< no CRITICAL alarm during the run
+};
+
+enum class ScenarioMode : std::uint8_t { kLockstep, kRealTime };
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  ScenarioMode mode = ScenarioMode::kLockstep;
+  std::uint64_t seed = 1;
+  double duration_s = 1380.0;
+  double initial_depth_m = 10.0, initial_heel_deg = 0.0, initial_trim_deg = 0.0;
+  std::vector<MissionStep> mission;
+  std::vector<WinchUncertainty> uncertainties;
+  Criteria criteria;
+  std::string source;  ///< the file it came from
+};
+
+/// Section II.E's criteria from the parameters (planner.limit_*).
+Criteria DefaultCriteria(const Params& p);
+
+/// Parses a scenario text; `source_name` names it in errors. Criteria not given take `defaults`.
+Scenario ParseScenario(const std::string& yaml_text, const std::string& source_name, const Criteria& defaults);
+/// Reads and parses a scenario file.
+Scenario LoadScenario(const std::string& path, const Criteria& defaults);
+
+/// The built-in default scenario (rig/scenarios/default.yaml as it was built).
+std::string_view DefaultScenarioYaml();
+
+/// "start", "hold", ...
+const char* MissionStepName(MissionStep::Kind k);
+
+}  // namespace hil::config

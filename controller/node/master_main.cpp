@@ -1,0 +1,386 @@
+// hil-master: the master and diving controller. Mission management, layer 1 (DivePlanner) and
+// layer 2 (two RelativeCoupling synchronizers), wired to DDS and a clock:
+//   in:  hil/sensor_readings, hil/winch_states, hil/mission_command (and lockstep ticks)
+//   out: hil/winch_speed_instructions (every layer-2 period), hil/mission_status, hil/mission_ack,
+//        hil/alarm, hil/node_health (and lockstep done reports)
+// docs/operating.md describes its options; docs/icd.md the topics.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <cstring>
+#include <deque>
+#include <optional>
+
+#include "config/params_loader.hpp"
+#include "controller/dive/dive_planner.hpp"
+#include "controller/mission/mission_manager.hpp"
+#include "controller/sync/relative_coupling.hpp"
+#include "interfaces/dds/dds.hpp"
+#include "interfaces/node/health.hpp"
+#include "interfaces/node/lockstep.hpp"
+#include "interfaces/node/node.hpp"
+#include "interfaces/time/loop_stats.hpp"
+
+namespace {
+
+using namespace hil;
+using std::chrono::nanoseconds;
+constexpr double kDeg = 180.0 / 3.14159265358979323846;
+
+enum Token : dds_attach_t { kTick = 1, kSensors, kStates, kCommands };
+
+struct Alarms {
+  std::uint32_t code = 0;
+  bool active = false;
+};
+
+class MasterNode {
+ public:
+  MasterNode(const node::NodeOptions& o, const config::Params& p)
+      : o_(o),
+        p_(p),
+        part_(o.dds),
+        ws_(part_),
+        planner_(p.planner, p.geometry),
+        mission_(planner_, {1.0, 100.0, 0.1, p.planner.max_speed_m_per_min}),
+        sync_tension_(p.sync.tension_gain, p.sync.min_speed_m_per_min),
+        sync_mooring_(p.sync.mooring_gain, p.sync.min_speed_m_per_min),
+        t_sensors_(part_), t_states_(part_), t_cmd_(part_), t_instr_(part_), t_status_(part_), t_ack_(part_),
+        t_alarm_(part_),
+        r_sensors_(part_, t_sensors_, dds::Qos(Lockstep() ? dds::TopicKind::kStreamReliable : dds::TopicKind::kStream)),
+        r_states_(part_, t_states_, dds::Qos(Lockstep() ? dds::TopicKind::kStreamReliable : dds::TopicKind::kStream)),
+        r_cmd_(part_, t_cmd_),
+        w_instr_(part_, t_instr_),
+        w_status_(part_, t_status_),
+        w_ack_(part_, t_ack_),
+        w_alarm_(part_, t_alarm_),
+        health_(part_, o.name, hil_ROLE_MASTER, ToNs(p.rates.sync_period_s)),
+        period_(ToNs(p.rates.sync_period_s)),
+        planner_every_(std::llround(p.rates.planner_period_s / p.rates.sync_period_s)),
+        status_every_(std::llround(0.1 / p.rates.sync_period_s)) {
+    ws_.Attach(r_sensors_, kSensors);
+    ws_.Attach(r_states_, kStates);
+    ws_.Attach(r_cmd_, kCommands);
+    if (Lockstep()) lockstep_.emplace(part_, ws_, kTick, o.name);
+  }
+
+  int Run() {
+    if (Lockstep()) return RunLockstep();
+    return RunRealTime();
+  }
+
+ private:
+  static nanoseconds ToNs(double s) { return nanoseconds(std::llround(s * 1e9)); }
+  bool Lockstep() const { return o_.mode == node::Mode::kLockstep; }
+
+  // --- inputs -----------------------------------------------------------------------------
+  void TakeSensors() {
+    hil_SensorReadings s;
+    while (r_sensors_.TakeOne(s)) {
+      sensors_ = s;
+      have_sensors_ = true;
+      ++counters_.messages_received;
+      if (s.out_of_range_flags != 0) Raise(hil_SEVERITY_WARNING, 20, "a sensor reads out of its range (flags %u)", s.out_of_range_flags);
+    }
+  }
+  void TakeStates() {
+    hil_WinchStates s;
+    while (r_states_.TakeOne(s)) {
+      states_ = s;
+      have_states_ = true;
+      ++counters_.messages_received;
+    }
+  }
+  // Commands are queued and applied at a step boundary: in lockstep exactly after the step
+  // whose time they carry (docs/icd.md, "Lockstep"), in real time at the next cycle.
+  void TakeCommands() {
+    hil_MissionCommand c;
+    while (r_cmd_.TakeOne(c)) {
+      ++counters_.messages_received;
+      if (pending_.size() < 64) pending_.push_back(c);
+      else Refuse(c, "too many commands pending");
+    }
+  }
+  void ApplyCommands(nanoseconds now) {
+    while (!pending_.empty() && (!Lockstep() || pending_.front().sample_time_ns <= now.count())) {
+      const hil_MissionCommand c = pending_.front();
+      pending_.pop_front();
+      control::MissionRequest r;
+      r.kind = static_cast<control::MissionCommandKind>(c.kind);
+      r.target_depth_m = c.target_depth_m;
+      r.speed_m_per_min = c.speed_m_per_min;
+      const double d0 = have_sensors_ ? Depth() : NAN;
+      const control::MissionDecision d = mission_.Apply(r, d0, time::ToSeconds(now));
+      if (d.accepted) active_command_ = c.command_id;
+      Ack(c, d.accepted, d.reason, now);
+      spdlog::info("command {} from '{}' (kind {}, target {:.2f} m, speed {:.2f} m/min): {} ({}); state {}",
+                   c.command_id, c.issuer, static_cast<int>(c.kind), c.target_depth_m, c.speed_m_per_min,
+                   d.accepted ? "accepted" : "refused", d.reason, control::MissionStateName(mission_.state()));
+      if (r.kind == control::MissionCommandKind::kEmergencyStop && d.accepted)
+        Raise(hil_SEVERITY_CRITICAL, 1, "emergency stop by '%s'", c.issuer);
+      // On change in real time; in lockstep only at the status period, so that there is exactly
+      // one status per sample time.
+      if (!Lockstep()) PublishStatus(now);
+    }
+  }
+  void Refuse(const hil_MissionCommand& c, const char* why) { Ack(c, false, why, nanoseconds(c.sample_time_ns)); }
+  void Ack(const hil_MissionCommand& c, bool ok, const char* reason, nanoseconds now) {
+    hil_MissionAck a{};
+    a.sample_time_ns = now.count();
+    a.command_id = c.command_id;
+    std::strncpy(a.issuer, c.issuer, sizeof(a.issuer) - 1);
+    a.accepted = ok;
+    std::strncpy(a.reason, reason, sizeof(a.reason) - 1);
+    w_ack_.Publish(a, mono_.Now());
+    ++counters_.messages_sent;
+  }
+
+  double Depth() const {
+    return 0.25 * (sensors_.depth_m[0] + sensors_.depth_m[1] + sensors_.depth_m[2] + sensors_.depth_m[3]);
+  }
+
+  template <typename... A>
+  void Raise(hil_Severity sev, std::uint32_t code, const char* fmt, A... a) {
+    hil_Alarm al{};
+    al.sample_time_ns = now_.count();
+    al.severity = sev;
+    std::strncpy(al.source, o_.name.c_str(), sizeof(al.source) - 1);
+    al.code = code;
+    std::snprintf(al.text, sizeof(al.text), fmt, a...);
+    w_alarm_.Publish(al, mono_.Now());
+    ++counters_.messages_sent;
+    if (sev >= hil_SEVERITY_ERROR) spdlog::warn("alarm {}: {}", code, al.text);
+    else spdlog::info("alarm {}: {}", code, al.text);
+  }
+
+  // Section II.E's watch: entering the unsafe range and passing the hard limits raise alarms
+  // once per excursion.
+  void WatchAttitude() {
+    const double a = std::abs(sensors_.heel_rad), b = std::abs(sensors_.trim_rad);
+    const bool unsafe = a > p_.planner.safe_heel_rad || b > p_.planner.safe_trim_rad;
+    const bool beyond = a > p_.planner.limit_heel_rad || b > p_.planner.limit_trim_rad;
+    if (unsafe && !unsafe_)
+      Raise(hil_SEVERITY_WARNING, 10, "attitude outside the safety range: heel %.2f deg, trim %.2f deg",
+            sensors_.heel_rad * kDeg, sensors_.trim_rad * kDeg);
+    if (beyond && !beyond_)
+      Raise(hil_SEVERITY_CRITICAL, 11, "attitude beyond the limits of Section II.E: heel %.2f deg, trim %.2f deg",
+            sensors_.heel_rad * kDeg, sensors_.trim_rad * kDeg);
+    unsafe_ = unsafe;
+    beyond_ = beyond;
+  }
+
+  // --- one control cycle (k: cycle number, now: its time) ----------------------------------
+  void Cycle(std::int64_t k, nanoseconds now) {
+    now_ = now;
+    // Ready once the plant's sensors are seen (layer 2 takes unmeasured winch speeds as 0).
+    mission_.SetPlantSeen(have_sensors_);
+    if (k % planner_every_ == 0 && have_sensors_) {
+      WatchAttitude();
+      control::PlannerInput in;
+      for (int i = 0; i < 4; ++i) in.depth_m[static_cast<std::size_t>(i)] = sensors_.depth_m[i];
+      in.heel_rad = sensors_.heel_rad;
+      in.trim_rad = sensors_.trim_rad;
+      plan_ = planner_.Step(in, mission_.planner_state(), time::ToSeconds(now));
+      mission_.Update(plan_);
+    }
+    hil_WinchSpeedInstructions out{};
+    out.sample_time_ns = now.count();
+    if (!mission_.outputs_zero() && have_sensors_) {
+      control::SyncInput ti, mi;
+      for (std::size_t i = 0; i < 4; ++i) {
+        ti.instruction_m_per_min[i] = plan_.tension_m_per_min[i];
+        mi.instruction_m_per_min[i] = plan_.mooring_m_per_min[i];
+        ti.measured_m_per_min[i] = have_states_ ? states_.speed_m_per_min[i] : 0.0;
+        mi.measured_m_per_min[i] = have_states_ ? states_.speed_m_per_min[4 + i] : 0.0;
+      }
+      ti.criterion_m_per_min = plan_.ideal_speed_m_per_min;
+      mi.criterion_m_per_min = plan_.mooring_ideal_m_per_min;
+      const control::SyncOutput to = sync_tension_.Step(ti), mo = sync_mooring_.Step(mi);
+      for (std::size_t i = 0; i < 4; ++i) {
+        out.speed_m_per_min[i] = to.instruction_m_per_min[i];
+        out.speed_m_per_min[4 + i] = mo.instruction_m_per_min[i];
+      }
+      out.ideal_speed_m_per_min = plan_.ideal_speed_m_per_min;
+      out.mooring_ideal_speed_m_per_min = plan_.mooring_ideal_m_per_min;
+      out.adjusting_attitude = plan_.adjusting_attitude;
+    }
+    out.planned_depth_m = std::isfinite(plan_.planned_depth_m) ? plan_.planned_depth_m : 0.0;
+    out.phase = static_cast<hil_DivePhase>(plan_.phase);
+    for (double& v : out.speed_m_per_min)
+      if (!std::isfinite(v)) v = 0.0;  // never pass on a NaN: the safe instruction is 0
+    w_instr_.Publish(out, mono_.Now());
+    ++counters_.messages_sent;
+    if (k % status_every_ == 0) PublishStatus(now);
+  }
+
+  void PublishStatus(nanoseconds now) {
+    hil_MissionStatus s{};
+    s.sample_time_ns = now.count();
+    s.state = static_cast<hil_MissionState>(mission_.state());
+    s.depth_m = have_sensors_ ? Depth() : 0.0;
+    s.planned_depth_m = std::isfinite(plan_.planned_depth_m) ? plan_.planned_depth_m : 0.0;
+    s.target_depth_m = mission_.target_depth_m();
+    s.speed_m_per_min = mission_.speed_m_per_min();
+    s.active_command_id = active_command_;
+    s.phase = static_cast<hil_DivePhase>(plan_.phase);
+    w_status_.Publish(s, mono_.Now());
+    ++counters_.messages_sent;
+  }
+
+  void PublishHealth(nanoseconds sample_time, hil_NodeState st) {
+    counters_.rejected_samples = r_sensors_.rejected() + r_states_.rejected() + r_cmd_.rejected();
+    health_.Publish(st, stats_, overruns_, counters_, sample_time, mono_.Now());
+  }
+
+  // --- real time --------------------------------------------------------------------------
+  int RunRealTime() {
+    if (o_.rt_priority > 0) ReportRealTime(time::EnableRealTime(o_.rt_priority));
+    time::PeriodicSchedule sched(mono_, period_);
+    const nanoseconds health_every = ToNs(o_.health_period_s);
+    nanoseconds next_health = mono_.Now();
+    spdlog::info("running in real time: layer 2 every {} ms, layer 1 every {} cycles", period_.count() / 1e6, planner_every_);
+    for (std::int64_t k = 0; !node::StopRequested(); ++k) {
+      const nanoseconds late = sched.WaitNext();
+      stats_.Record(late);
+      overruns_ = sched.Overruns();
+      const nanoseconds now = mono_.Now();
+      TakeSensors();
+      TakeStates();
+      TakeCommands();
+      ApplyCommands(now);
+      Cycle(k, now);
+      if (now >= next_health) {
+        PublishHealth(now, hil_NODE_RUNNING);
+        next_health = now + health_every;
+      }
+    }
+    health_.Leave();
+    spdlog::info("stopped");
+    return 0;
+  }
+
+  // --- lockstep ---------------------------------------------------------------------------
+  // Waits for a condition with the watchdog; returns false on stop, exits 3 on a stuck wait.
+  // Takes whatever every attached reader holds (a read condition stays triggered while its
+  // reader has samples, so a wait must leave none behind, or it would spin).
+  void PollAll() {
+    TakeSensors();
+    TakeStates();
+    TakeCommands();
+  }
+
+  template <typename Ready>
+  bool WaitFor(Ready ready, const char* what, std::int64_t step) {
+    const nanoseconds start = mono_.Now();
+    for (;;) {
+      PollAll();
+      if (ready()) break;
+      if (node::StopRequested()) return false;
+      if (mono_.Now() - start > ToNs(o_.watchdog_s)) {
+        spdlog::error("lockstep watchdog: step {} waited {} s for {}", step, o_.watchdog_s, what);
+        Raise(hil_SEVERITY_CRITICAL, 90, "lockstep: step %lld stuck waiting for %s", static_cast<long long>(step), what);
+        std::exit(3);
+      }
+      ws_.Wait(std::chrono::milliseconds(50));
+    }
+    return true;
+  }
+
+  int RunLockstep() {
+    lockstep_->Join(mono_.Now());
+    spdlog::info("joined lockstep: layer 2 every {} ms of simulated time", period_.count() / 1e6);
+    PublishHealth(nanoseconds(0), hil_NODE_RUNNING);
+    const std::int64_t health_every = std::max<std::int64_t>(1, std::llround(o_.health_period_s * 1e9 / period_.count()));
+    hil_LockstepTick tick{};
+    nanoseconds done_time(-1);  // time of the last step finished
+    for (;;) {
+      // Between steps: commands carrying a time up to the last finished step take effect now
+      // (later ones wait for their step), so a command's effect does not depend on when it
+      // arrived.
+      if (!WaitFor([&] {
+            ApplyCommands(done_time);
+            return lockstep_->PollTick(tick);
+          }, "the next tick from hil-simulator", lockstep_->next_step()))
+        break;
+      const nanoseconds now(tick.sample_time_ns);
+      const std::int64_t k = tick.step;
+      // Data of this step: the sensor readings of t_k when layer 1 runs, the winch states of
+      // the previous step (layer 3 publishes them before it reports that step done).
+      if (k % planner_every_ == 0 &&
+          !WaitFor([&] { return have_sensors_ && sensors_.sample_time_ns >= now.count(); },
+                   "hil/sensor_readings from hil-simulator", k))
+        break;
+      if (k > 0 &&
+          !WaitFor([&] { return have_states_ && states_.sample_time_ns >= now.count() - period_.count(); },
+                   "hil/winch_states from the speed controller", k))
+        break;
+      Cycle(k, now);
+      if (k % health_every == 0) PublishHealth(now, hil_NODE_RUNNING);
+      lockstep_->Done(tick, k + 1, 0, mono_.Now());
+      done_time = now;
+    }
+    health_.Leave();
+    spdlog::info("stopped");
+    return 0;
+  }
+
+  void ReportRealTime(const time::RealTimeResult& r) {
+    if (!r.fifo) spdlog::warn("SCHED_FIFO priority {} refused ({}): running without a real-time priority", o_.rt_priority, std::strerror(r.fifo_errno));
+    if (!r.locked) spdlog::warn("mlockall refused ({}): memory may page", std::strerror(r.lock_errno));
+  }
+
+  node::NodeOptions o_;
+  config::Params p_;
+  time::MonotonicClock mono_;
+  dds::Participant part_;
+  dds::WaitSet ws_;
+  control::DivePlanner planner_;
+  control::MissionManager mission_;
+  control::RelativeCoupling sync_tension_, sync_mooring_;
+  dds::Topic<hil_SensorReadings> t_sensors_;
+  dds::Topic<hil_WinchStates> t_states_;
+  dds::Topic<hil_MissionCommand> t_cmd_;
+  dds::Topic<hil_WinchSpeedInstructions> t_instr_;
+  dds::Topic<hil_MissionStatus> t_status_;
+  dds::Topic<hil_MissionAck> t_ack_;
+  dds::Topic<hil_Alarm> t_alarm_;
+  dds::Reader<hil_SensorReadings> r_sensors_;
+  dds::Reader<hil_WinchStates> r_states_;
+  dds::Reader<hil_MissionCommand> r_cmd_;
+  dds::Writer<hil_WinchSpeedInstructions> w_instr_;
+  dds::Writer<hil_MissionStatus> w_status_;
+  dds::Writer<hil_MissionAck> w_ack_;
+  dds::Writer<hil_Alarm> w_alarm_;
+  node::HealthPublisher health_;
+  std::optional<node::LockstepParticipant> lockstep_;
+  nanoseconds period_;
+  std::int64_t planner_every_, status_every_;
+  hil_SensorReadings sensors_{};
+  hil_WinchStates states_{};
+  bool have_sensors_ = false, have_states_ = false;
+  bool unsafe_ = false, beyond_ = false;
+  control::PlannerOutput plan_{};
+  std::deque<hil_MissionCommand> pending_;
+  std::uint64_t active_command_ = 0;
+  nanoseconds now_{0};
+  time::LoopStats stats_;
+  std::uint64_t overruns_ = 0;
+  node::HealthCounters counters_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hil-master: the master and diving controller (mission management, layers 1 and 2)", "hil-master"};
+  node::NodeOptions o;
+  node::AddCommonOptions(app, o, "hil-master", false);
+  return node::RunMain(app, argc, argv, [&] {
+    node::ValidateCommonOptions(o);
+    node::SetUpLogging(o);
+    node::InstallStopHandlers();
+    const config::Params p = o.params_path.empty() ? config::DefaultParams() : config::LoadParams(o.params_path);
+    MasterNode n(o, p);
+    return n.Run();
+  });
+}

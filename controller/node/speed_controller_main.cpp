@@ -1,0 +1,347 @@
+// hil-speed-controller: layer 3 (ARBFNN-BSMC, or the PID baseline) for all eight winches, and the
+// CANopen master of the drive network:
+//   in:  hil/winch_speed_instructions (DDS); TPDO1 speed and pressure, heartbeats, EMCY (CAN)
+//   out: NMT, SYNC, heartbeat, RPDO1 valve commands (CAN); hil/winch_states, hil/alarm,
+//        hil/node_health (DDS)
+// Each SYNC period: send SYNC, collect the eight TPDO1s it triggers, step the law of each winch,
+// send the eight RPDO1s (applied by the drives at the next SYNC), publish the winch states.
+// Lost instructions or a lost drive: that valve gets 0 V with the enable bit clear (the drive
+// closes its valve and brakes) and an alarm is raised.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <cstring>
+#include <optional>
+
+#include "config/params_loader.hpp"
+#include "controller/speed/arbfnn_bsmc.hpp"
+#include "controller/speed/pid_speed.hpp"
+#include "controller/speed/reference_filter.hpp"
+#include "interfaces/can/bus.hpp"
+#include "interfaces/can/canopen.hpp"
+#include "interfaces/dds/dds.hpp"
+#include "interfaces/node/can_thread.hpp"
+#include "interfaces/node/health.hpp"
+#include "interfaces/node/lockstep.hpp"
+#include "interfaces/node/node.hpp"
+#include "interfaces/time/loop_stats.hpp"
+#include "simulator/model/hydraulic_winch.hpp"
+
+namespace {
+
+using namespace hil;
+using std::chrono::nanoseconds;
+
+enum Token : dds_attach_t { kTick = 1, kInstructions };
+
+struct Options : node::NodeOptions {
+  std::string law = "arbfnn";
+  double instruction_timeout_s = 0.1;
+};
+
+class SpeedControllerNode {
+ public:
+  SpeedControllerNode(const Options& o, const config::Params& p, std::unique_ptr<can::CanBus> bus)
+      : o_(o),
+        p_(p),
+        bus_(std::move(bus)),
+        part_(o.dds),
+        ws_(part_),
+        arbfnn_(p.arbfnn, p.winch),
+        pid_(p.pid, p.winch.valve_limit_v),
+        filter_(p.speed_loop),
+        master_(can::Master::Config{}),
+        t_instr_(part_), t_states_(part_), t_alarm_(part_),
+        r_instr_(part_, t_instr_),
+        w_states_(part_, t_states_),
+        w_alarm_(part_, t_alarm_),
+        health_(part_, o.name, hil_ROLE_SPEED_CONTROLLER, ToNs(p.rates.speed_period_s)),
+        period_(ToNs(p.rates.speed_period_s)) {
+    if (period_.count() != can::kSyncPeriodNs)
+      throw node::ConfigurationError("rates.speed_period_s must equal the DBC's SYNC period (0.005 s), not " +
+                                     config::FormatNumber(p.rates.speed_period_s));
+    for (auto& s : arbfnn_state_) s = arbfnn_.InitialState();
+    ws_.Attach(r_instr_, kInstructions);
+    if (o.mode == node::Mode::kLockstep) lockstep_.emplace(part_, ws_, kTick, o.name);
+    rx_.emplace(*bus_, [this](const can::CanFrame& f) {
+      queue_.Push(f);
+      ws_.Wake();
+    });
+  }
+
+  int Run() { return o_.mode == node::Mode::kLockstep ? RunLockstep() : RunRealTime(); }
+
+ private:
+  static nanoseconds ToNs(double s) { return nanoseconds(std::llround(s * 1e9)); }
+
+  void Send(const can::FrameOut& out) {
+    if (out.size() == 0) return;
+    const std::size_t n = bus_->SendBatch(std::span<const can::CanFrame>(out.begin(), out.end()));
+    frames_sent_ += n;
+    counters_.errors += static_cast<std::uint64_t>(out.size()) - n;
+  }
+  void PumpCan(nanoseconds now) {
+    const int n = queue_.PopAll(rx_batch_);
+    out_.Clear();
+    for (int i = 0; i < n; ++i) master_.OnFrame(rx_batch_[static_cast<std::size_t>(i)], now.count(), out_);
+    Send(out_);
+  }
+  bool AllTpdosAt(nanoseconds t) const {
+    for (int id = 1; id <= can::kNumDrives; ++id) {
+      const can::DriveView& d = master_.drive(id);
+      if (!d.tpdo_seen || d.tpdo_ns < t.count()) return false;
+    }
+    return true;
+  }
+  /// Takes every new instruction sample; true if there was one.
+  bool TakeInstructions() {
+    hil_WinchSpeedInstructions s;
+    bool any = false;
+    while (r_instr_.TakeOne(s)) {
+      instr_ = s;
+      have_instr_ = any = true;
+      ++counters_.messages_received;
+    }
+    return any;
+  }
+
+  template <typename... A>
+  void Raise(hil_Severity sev, std::uint32_t code, nanoseconds t, const char* fmt, A... a) {
+    hil_Alarm al{};
+    al.sample_time_ns = t.count();
+    al.severity = sev;
+    std::strncpy(al.source, o_.name.c_str(), sizeof(al.source) - 1);
+    al.code = code;
+    std::snprintf(al.text, sizeof(al.text), fmt, a...);
+    w_alarm_.Publish(al, mono_.Now());
+    spdlog::warn("alarm {}: {}", code, al.text);
+  }
+
+  // One layer-3 cycle at time `now` with the instruction `in` (nullptr: instructions lost).
+  void Control(nanoseconds now, bool instructions_ok) {
+    const double h = time::ToSeconds(period_), t = time::ToSeconds(now);
+    std::array<double, can::kNumDrives> valve{};
+    std::uint8_t enable = 0;
+    const std::uint8_t lost = master_.lost_drives();
+    hil_WinchStates st{};
+    st.sample_time_ns = now.count();
+    for (std::size_t i = 0; i < can::kNumDrives; ++i) {
+      bool stale = true;
+      const can::Tpdo1 m = master_.Measurement(static_cast<int>(i) + 1, now.count(), stale);
+      const bool drive_ok = !stale && !((lost >> i) & 1u) && (m.status_word & can::kStatusFault) == 0;
+      st.speed_rad_per_s[i] = stale ? 0.0 : m.speed_rad_s;
+      st.speed_m_per_min[i] = model::RadPerSecToMPerMin(st.speed_rad_per_s[i], p_.winch);
+      st.load_pressure_pa[i] = stale ? 0.0 : m.pressure_pa;
+      st.drive_state[i] = (lost >> i) & 1u ? hil_DRIVE_STATE_FAULT
+                          : stale            ? hil_DRIVE_STATE_OFF
+                          : (m.status_word & can::kStatusEnabled) ? hil_DRIVE_STATE_RUNNING
+                                                                 : hil_DRIVE_STATE_READY;
+      if (stale || ((lost >> i) & 1u)) st.fault_flags[i] |= hil_WINCH_FAULT_COMM_TIMEOUT;
+      if (!instructions_ok || !drive_ok) {
+        // The safe output: valve closed and drive disabled; the law's state is reset so that it
+        // starts clean when the inputs come back.
+        filter_state_[i] = {};
+        arbfnn_state_[i] = arbfnn_.InitialState();
+        pid_state_[i] = {};
+        continue;
+      }
+      const double r = model::MPerMinToRadPerSec(instr_.speed_m_per_min[i], p_.winch);
+      const control::SpeedReference ref = filter_.Step(r, filter_state_[i], h);
+      const control::WinchFeedback fb{m.speed_rad_s, m.pressure_pa};
+      const control::ValveCommand cmd = o_.law == "pid" ? pid_.Step(ref, fb, pid_state_[i], h)
+                                                        : arbfnn_.Step(ref, fb, arbfnn_state_[i], t, h);
+      if (!std::isfinite(cmd.valve_v)) continue;  // never pass on NaN: 0 V, disabled
+      valve[i] = cmd.valve_v;
+      enable |= static_cast<std::uint8_t>(1u << i);
+      if (std::abs(cmd.valve_v) >= p_.winch.valve_limit_v) st.fault_flags[i] |= hil_WINCH_FAULT_VALVE_SATURATED;
+    }
+    for (std::size_t i = 0; i < can::kNumDrives; ++i) st.valve_v[i] = valve[i];
+    out_.Clear();
+    master_.SendValveCommands(valve, enable, out_);
+    Send(out_);
+    w_states_.Publish(st, mono_.Now());
+    ++counters_.messages_sent;
+    // Alarms on a change of the lost-drive set or of the instructions' presence.
+    if (lost != reported_lost_) {
+      for (int i = 0; i < can::kNumDrives; ++i)
+        if (((lost >> i) & 1u) && !((reported_lost_ >> i) & 1u))
+          Raise(hil_SEVERITY_CRITICAL, 30 + static_cast<std::uint32_t>(i), now,
+                "drive %d lost (no heartbeat for 250 ms): valve 0 V, disabled", i + 1);
+      reported_lost_ = lost;
+    }
+    if (instructions_ok != instructions_reported_ok_) {
+      if (!instructions_ok)
+        Raise(hil_SEVERITY_CRITICAL, 40, now, "speed instructions lost: every valve 0 V, drives disabled");
+      else
+        Raise(hil_SEVERITY_INFO, 41, now, "speed instructions back");
+      instructions_reported_ok_ = instructions_ok;
+    }
+  }
+
+  void PublishHealth(nanoseconds t) {
+    counters_.rejected_samples = r_instr_.rejected();
+    counters_.errors += 0;
+    health_.Publish(hil_NODE_RUNNING, stats_, overruns_, counters_, t, mono_.Now());
+  }
+
+  int RunRealTime() {
+    if (o_.rt_priority > 0) {
+      const time::RealTimeResult r = time::EnableRealTime(o_.rt_priority);
+      if (!r.fifo) spdlog::warn("SCHED_FIFO refused ({}): running without a real-time priority", std::strerror(r.fifo_errno));
+    }
+    out_.Clear();
+    master_.Start(mono_.Now().count(), out_);
+    Send(out_);
+    time::PeriodicSchedule sched(mono_, period_);
+    nanoseconds last_instr = mono_.Now();
+    nanoseconds next_health = mono_.Now();
+    spdlog::info("running in real time: SYNC and layer 3 every {} ms, law {}", period_.count() / 1e6, o_.law);
+    while (!node::StopRequested()) {
+      stats_.Record(sched.WaitNext());
+      overruns_ = sched.Overruns();
+      const nanoseconds now = mono_.Now();
+      PumpCan(now);
+      out_.Clear();
+      master_.Tick(now.count(), out_);
+      Send(out_);
+      // The drives answer the SYNC at once: wait up to half a period for their TPDO1s.
+      const nanoseconds until = now + period_ / 2;
+      while (!AllTpdosAt(now) && mono_.Now() < until && !node::StopRequested()) {
+        if (TakeInstructions()) last_instr = now;  // leave the reader empty, or the wait spins
+        ws_.Wait(until - mono_.Now());
+        PumpCan(mono_.Now());
+      }
+      PumpCan(mono_.Now());
+      if (TakeInstructions()) last_instr = now;
+      const bool instr_ok = have_instr_ && now - last_instr <= ToNs(o_.instruction_timeout_s);
+      Control(mono_.Now(), instr_ok);
+      if (now >= next_health) {
+        PublishHealth(now);
+        next_health = now + ToNs(o_.health_period_s);
+      }
+    }
+    health_.Leave();
+    spdlog::info("stopped");
+    return 0;
+  }
+
+  template <typename Ready>
+  bool WaitFor(Ready ready, const char* what, std::int64_t step, nanoseconds now) {
+    const nanoseconds start = mono_.Now();
+    for (;;) {
+      // Leave no sample behind in an attached reader (its condition would keep the wait from
+      // blocking): instructions are kept as the latest one.
+      PumpCan(now);
+      TakeInstructions();
+      if (ready()) break;
+      if (node::StopRequested()) return false;
+      if (mono_.Now() - start > ToNs(o_.watchdog_s)) {
+        spdlog::error("lockstep watchdog: step {} waited {} s for {}", step, o_.watchdog_s, what);
+        Raise(hil_SEVERITY_CRITICAL, 90, nanoseconds(0), "lockstep: step %lld stuck waiting for %s",
+              static_cast<long long>(step), what);
+        std::exit(3);
+      }
+      ws_.Wait(std::chrono::milliseconds(50));
+    }
+    return true;
+  }
+
+  int RunLockstep() {
+    lockstep_->Join(mono_.Now());
+    PublishHealth(nanoseconds(0));
+    spdlog::info("joined lockstep: SYNC and layer 3 every {} ms of simulated time, law {}", period_.count() / 1e6, o_.law);
+    const std::int64_t health_every = std::max<std::int64_t>(1, std::llround(o_.health_period_s * 1e9 / period_.count()));
+    hil_LockstepTick tick{};
+    bool started = false;
+    for (;;) {
+      if (!WaitFor([&] { return lockstep_->PollTick(tick); }, "the next tick from hil-simulator", lockstep_->next_step(),
+                   last_))
+        break;
+      const nanoseconds now(tick.sample_time_ns);
+      last_ = now;
+      PumpCan(now);
+      out_.Clear();
+      if (!started) {
+        master_.Start(now.count(), out_);
+        started = true;
+      }
+      master_.Tick(now.count(), out_);
+      Send(out_);
+      // The drives' answers to this SYNC, and layer 2's instruction of this step.
+      if (!WaitFor([&] { return AllTpdosAt(now); }, "TPDO1 of every drive (CAN, from hil-simulator)", tick.step, now))
+        break;
+      if (!WaitFor([&] { return have_instr_ && instr_.sample_time_ns >= now.count(); },
+                   "hil/winch_speed_instructions from hil-master", tick.step, now))
+        break;
+      Control(now, true);
+      if (tick.step % health_every == 0) PublishHealth(now);
+      lockstep_->Done(tick, tick.step + 1, frames_sent_, mono_.Now());
+    }
+    health_.Leave();
+    spdlog::info("stopped");
+    return 0;
+  }
+
+  Options o_;
+  config::Params p_;
+  std::unique_ptr<can::CanBus> bus_;
+  time::MonotonicClock mono_;
+  dds::Participant part_;
+  dds::WaitSet ws_;
+  control::ArbfnnBsmc arbfnn_;
+  control::PidSpeed pid_;
+  control::ReferenceFilter filter_;
+  std::array<control::ArbfnnState, 8> arbfnn_state_{};
+  std::array<control::PidState, 8> pid_state_{};
+  std::array<control::ReferenceFilterState, 8> filter_state_{};
+  can::Master master_;
+  dds::Topic<hil_WinchSpeedInstructions> t_instr_;
+  dds::Topic<hil_WinchStates> t_states_;
+  dds::Topic<hil_Alarm> t_alarm_;
+  dds::Reader<hil_WinchSpeedInstructions> r_instr_;
+  dds::Writer<hil_WinchStates> w_states_;
+  dds::Writer<hil_Alarm> w_alarm_;
+  node::HealthPublisher health_;
+  std::optional<node::LockstepParticipant> lockstep_;
+  node::FrameQueue queue_;
+  std::array<can::CanFrame, node::FrameQueue::kCapacity> rx_batch_{};
+  can::FrameOut out_;
+  std::optional<node::CanReceiveThread> rx_;  // last: stopped first
+  nanoseconds period_;
+  hil_WinchSpeedInstructions instr_{};
+  bool have_instr_ = false;
+  nanoseconds last_{0};  ///< lockstep: time of the step being processed
+  std::uint8_t reported_lost_ = 0;
+  bool instructions_reported_ok_ = true;
+  std::uint64_t frames_sent_ = 0;
+  time::LoopStats stats_;
+  std::uint64_t overruns_ = 0;
+  node::HealthCounters counters_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hil-speed-controller: layer 3 (ARBFNN-BSMC) for the eight winches, master of the CAN drive network",
+               "hil-speed-controller"};
+  Options o;
+  node::AddCommonOptions(app, o, "hil-speed-controller", true);
+  app.add_option("--law", o.law, "speed law: arbfnn (ARBFNN-BSMC, the paper's) or pid (the baseline)")
+      ->check(CLI::IsMember({"arbfnn", "pid"}))
+      ->capture_default_str();
+  app.add_option("--instruction-timeout", o.instruction_timeout_s,
+                 "real time: instructions older than this are lost (valves 0 V), s")
+      ->check(CLI::Range(0.01, 10.0))
+      ->capture_default_str();
+  return node::RunMain(app, argc, argv, [&] {
+    node::ValidateCommonOptions(o);
+    node::SetUpLogging(o);
+    node::InstallStopHandlers();
+    const config::Params p = o.params_path.empty() ? config::DefaultParams() : config::LoadParams(o.params_path);
+    can::OpenResult bus = can::OpenBus(o.can_uri);
+    if (!bus.bus) throw node::ConfigurationError("--can: " + bus.error);
+    SpeedControllerNode n(o, p, std::move(bus.bus));
+    return n.Run();
+  });
+}

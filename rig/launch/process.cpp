@@ -1,0 +1,166 @@
+#include "rig/launch/process.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+#include <utility>
+
+namespace hil::rig {
+
+std::string ExitStatus::ToString() const {
+  if (exited) return "exit code " + std::to_string(code);
+  if (signaled) return "killed by signal " + std::to_string(signal) + " (" + strsignal(signal) + ")";
+  return "still running";
+}
+
+namespace {
+ExitStatus Decode(int st) {
+  ExitStatus e;
+  if (WIFEXITED(st)) {
+    e.exited = true;
+    e.code = WEXITSTATUS(st);
+  } else if (WIFSIGNALED(st)) {
+    e.signaled = true;
+    e.signal = WTERMSIG(st);
+  }
+  return e;
+}
+
+bool IsExecutable(const std::string& p) {
+  struct stat s {};
+  return ::stat(p.c_str(), &s) == 0 && S_ISREG(s.st_mode) && ::access(p.c_str(), X_OK) == 0;
+}
+}  // namespace
+
+ChildProcess::ChildProcess(std::vector<std::string> argv, const std::string& log_path) : argv_(std::move(argv)) {
+  if (argv_.empty()) throw std::runtime_error("no program to start");
+  const int log = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (log < 0) throw std::runtime_error("cannot open " + log_path + ": " + std::strerror(errno));
+  std::vector<char*> args;
+  for (std::string& a : argv_) args.push_back(a.data());
+  args.push_back(nullptr);
+  int err_pipe[2];
+  if (::pipe2(err_pipe, O_CLOEXEC) != 0) {
+    ::close(log);
+    throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  }
+  const pid_t parent = ::getpid();
+  pid_ = ::fork();
+  if (pid_ < 0) {
+    ::close(log);
+    throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  }
+  if (pid_ == 0) {
+    // Child: its own process group, killed when hil-rig goes, output to the log.
+    ::setpgid(0, 0);
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);
+    ::dup2(log, STDOUT_FILENO);
+    ::dup2(log, STDERR_FILENO);
+    const int devnull = ::open("/dev/null", O_RDONLY);
+    if (devnull >= 0) ::dup2(devnull, STDIN_FILENO);
+    sigset_t none;
+    sigemptyset(&none);
+    ::sigprocmask(SIG_SETMASK, &none, nullptr);
+    ::signal(SIGPIPE, SIG_DFL);
+    ::execv(args[0], args.data());
+    const int e = errno;
+    (void)!::write(err_pipe[1], &e, sizeof e);
+    ::_exit(127);
+  }
+  ::setpgid(pid_, pid_);
+  ::close(log);
+  ::close(err_pipe[1]);
+  int e = 0;
+  const ssize_t r = ::read(err_pipe[0], &e, sizeof e);
+  ::close(err_pipe[0]);
+  if (r == sizeof e) {
+    ::waitpid(pid_, nullptr, 0);
+    pid_ = -1;
+    throw std::runtime_error("cannot start " + argv_[0] + ": " + std::strerror(e));
+  }
+}
+
+ChildProcess::ChildProcess(ChildProcess&& o) noexcept
+    : argv_(std::move(o.argv_)), pid_(std::exchange(o.pid_, -1)), status_(o.status_) {}
+
+ChildProcess::~ChildProcess() {
+  if (running()) Stop(std::chrono::milliseconds(2000));
+}
+
+std::optional<ExitStatus> ChildProcess::Poll() {
+  if (status_ || pid_ <= 0) return status_;
+  int st = 0;
+  const pid_t r = ::waitpid(pid_, &st, WNOHANG);
+  if (r == pid_) status_ = Decode(st);
+  return status_;
+}
+
+void ChildProcess::Signal(int sig) {
+  if (running()) ::kill(-pid_, sig);
+}
+
+ExitStatus ChildProcess::Stop(std::chrono::milliseconds grace) {
+  if (Poll()) return *status_;
+  if (pid_ <= 0) return ExitStatus{};
+  ::kill(-pid_, SIGTERM);
+  const auto deadline = std::chrono::steady_clock::now() + grace;
+  while (!Poll() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));  // polling a child's exit: no event to wait on
+  if (!status_) {
+    ::kill(-pid_, SIGKILL);
+    int st = 0;
+    ::waitpid(pid_, &st, 0);
+    status_ = Decode(st);
+  }
+  return *status_;
+}
+
+std::uint64_t ChildProcess::PeakResidentBytes() const {
+  if (pid_ <= 0) return 0;
+  std::ifstream f("/proc/" + std::to_string(pid_) + "/status");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("VmHWM:", 0) == 0) {
+      std::istringstream in(line.substr(6));
+      std::uint64_t kb = 0;
+      in >> kb;
+      return kb * 1024;
+    }
+  return 0;
+}
+
+std::string ExecutableDir() {
+  char buf[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return ".";
+  std::string p(buf, static_cast<std::size_t>(n));
+  return p.substr(0, p.rfind('/'));
+}
+
+std::string FindProgram(const std::string& name) {
+  if (name.find('/') != std::string::npos) return IsExecutable(name) ? name : std::string();
+  const std::string dir = ExecutableDir();
+  for (const std::string& c : {dir + "/" + name, dir + "/../bin/" + name})
+    if (IsExecutable(c)) return c;
+  if (const char* path = std::getenv("PATH")) {
+    std::istringstream in(path);
+    std::string d;
+    while (std::getline(in, d, ':'))
+      if (!d.empty() && IsExecutable(d + "/" + name)) return d + "/" + name;
+  }
+  return {};
+}
+
+}  // namespace hil::rig

@@ -1,0 +1,153 @@
+#include "rig/launch/rig_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <set>
+
+#include "config/params_loader.hpp"
+
+namespace hil::config {
+std::string_view DefaultRigYaml();
+}
+
+namespace hil::rig {
+namespace {
+
+using config::ConfigError;
+
+std::string Text(const YAML::Node& v) {
+  if (!v) return std::string(config::kMissingValue);
+  if (v.IsScalar()) return v.Scalar();
+  YAML::Emitter e;
+  e << YAML::Flow << v;
+  return e.c_str();
+}
+
+void OnlyKeys(const YAML::Node& n, const std::string& path, const std::set<std::string>& keys,
+              const std::string& file) {
+  for (const auto& kv : n) {
+    const std::string k = kv.first.Scalar();
+    if (!keys.count(k)) {
+      std::string list;
+      for (const auto& x : keys) list += (list.empty() ? "" : ", ") + x;
+      throw ConfigError(file, path.empty() ? k : path + "." + k, Text(kv.second), "is an unknown key", "one of " + list);
+    }
+  }
+}
+
+std::string Scalar(const YAML::Node& n, const std::string& key, const std::string& file) {
+  if (!n || !n.IsScalar() || n.Scalar().empty())
+    throw ConfigError(file, key, Text(n), n ? "is not a non-empty string" : "is missing", "a non-empty string");
+  return n.Scalar();
+}
+
+std::vector<std::string> StringList(const YAML::Node& n, const std::string& key, const std::string& file) {
+  std::vector<std::string> out;
+  if (!n || n.IsNull()) return out;
+  if (!n.IsSequence()) throw ConfigError(file, key, Text(n), "is not a list", "a list of strings");
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    if (!n[i].IsScalar())
+      throw ConfigError(file, key + "[" + std::to_string(i) + "]", Text(n[i]), "is not a string", "a string");
+    out.push_back(n[i].Scalar());
+  }
+  return out;
+}
+
+bool Bool(const YAML::Node& n, const std::string& key, const std::string& file, bool def) {
+  if (!n) return def;
+  bool b;
+  if (!n.IsScalar() || !YAML::convert<bool>::decode(n, b))
+    throw ConfigError(file, key, Text(n), "is not a boolean", "true or false");
+  return b;
+}
+
+double Seconds(const YAML::Node& n, const std::string& key, const std::string& file, double def) {
+  if (!n) return def;
+  double d;
+  try {
+    d = n.as<double>();
+  } catch (const YAML::Exception&) {
+    throw ConfigError(file, key, Text(n), "is not a number", "seconds in [0.1, 3600]");
+  }
+  if (!(d >= 0.1 && d <= 3600.0)) throw ConfigError(file, key, Text(n), "is out of range", "seconds in [0.1, 3600]");
+  return d;
+}
+
+}  // namespace
+
+RigConfig ParseRigConfig(const std::string& yaml_text, const std::string& file) {
+  const YAML::Node root = config::ParseYamlDocument(yaml_text, file);
+  if (!root || !root.IsMap()) throw ConfigError(file, "", Text(root), "is not a mapping", "a rig configuration (docs/operating.md)");
+  OnlyKeys(root, "", {"dds", "can", "truth_period_s", "ready_timeout_s", "stop_timeout_s", "roles"}, file);
+  RigConfig c;
+  c.source = file;
+  if (const YAML::Node d = root["dds"]) {
+    if (!d.IsMap()) throw ConfigError(file, "dds", Text(d), "is not a mapping", "dds: {profile: ...}");
+    OnlyKeys(d, "dds", {"profile"}, file);
+    c.dds_profile = Scalar(d["profile"], "dds.profile", file);
+  }
+  if (const YAML::Node n = root["can"]) {
+    if (n.IsScalar() && n.Scalar() == "udp") {
+      c.can.kind = "udp";
+    } else if (n.IsScalar()) {
+      c.can.kind = "uri";
+      c.can.simulator_uri = c.can.controllers_uri = n.Scalar();
+    } else if (n.IsMap()) {
+      OnlyKeys(n, "can", {"simulator", "controllers"}, file);
+      c.can.kind = "uri";
+      c.can.simulator_uri = Scalar(n["simulator"], "can.simulator", file);
+      c.can.controllers_uri = Scalar(n["controllers"], "can.controllers", file);
+    } else {
+      throw ConfigError(file, "can", Text(n), "is not a CAN wiring", "udp, a URI, or {simulator: URI, controllers: URI}");
+    }
+  }
+  c.ready_timeout_s = Seconds(root["ready_timeout_s"], "ready_timeout_s", file, c.ready_timeout_s);
+  if (const YAML::Node t = root["truth_period_s"]) {
+    double d = 0;
+    try {
+      d = t.as<double>();
+    } catch (const YAML::Exception&) {
+      throw ConfigError(file, "truth_period_s", Text(t), "is not a number", "seconds in [0.005, 1], a multiple of the SYNC period");
+    }
+    if (!(d >= 0.005 && d <= 1.0))
+      throw ConfigError(file, "truth_period_s", Text(t), "is out of range", "seconds in [0.005, 1], a multiple of the SYNC period");
+    c.truth_period_s = d;
+  }
+  c.stop_timeout_s = Seconds(root["stop_timeout_s"], "stop_timeout_s", file, c.stop_timeout_s);
+  const YAML::Node roles = root["roles"];
+  if (!roles || !roles.IsMap()) throw ConfigError(file, "roles", Text(roles), roles ? "is not a mapping" : "is missing", "the four roles");
+  static const std::vector<std::string> kRoles{"simulator", "master", "speed_controller", "monitor"};
+  OnlyKeys(roles, "roles", {kRoles.begin(), kRoles.end()}, file);
+  for (const std::string& r : kRoles) {
+    const std::string key = "roles." + r;
+    const YAML::Node n = roles[r];
+    if (!n) throw ConfigError(file, key, std::string(config::kMissingValue), "is missing", "every role: simulator, master, speed_controller, monitor");
+    if (!n.IsMap()) throw ConfigError(file, key, Text(n), "is not a mapping", "{exec: ..., args: [...]}");
+    OnlyKeys(n, key, {"name", "exec", "args", "wrap", "external", "lockstep"}, file);
+    RoleConfig rc;
+    rc.role = r;
+    rc.name = n["name"] ? Scalar(n["name"], key + ".name", file) : "hil-" + (r == "speed_controller" ? std::string("speed-controller") : r);
+    rc.external = Bool(n["external"], key + ".external", file, false);
+    if (!rc.external) rc.exec = Scalar(n["exec"], key + ".exec", file);
+    rc.args = StringList(n["args"], key + ".args", file);
+    rc.wrap = StringList(n["wrap"], key + ".wrap", file);
+    rc.lockstep = Bool(n["lockstep"], key + ".lockstep", file, !rc.external);
+    if (rc.name.size() > 63) throw ConfigError(file, key + ".name", rc.name, "is too long", "at most 63 characters");
+    c.roles.push_back(rc);
+  }
+  if (!FindRole(c, "simulator")->lockstep)
+    throw ConfigError(file, "roles.simulator.lockstep", "false", "is not allowed", "true: the simulator is the lockstep time master");
+  return c;
+}
+
+RigConfig LoadRigConfig(const std::string& path) { return ParseRigConfig(config::ReadTextFile(path), path); }
+
+RigConfig DefaultRigConfig() { return ParseRigConfig(std::string(config::DefaultRigYaml()), "built-in rig.yaml"); }
+
+const RoleConfig* FindRole(const RigConfig& c, const std::string& role) {
+  for (const RoleConfig& r : c.roles)
+    if (r.role == role) return &r;
+  return nullptr;
+}
+
+}  // namespace hil::rig

@@ -1,0 +1,49 @@
+// The rig configuration file (rig/rig.yaml is the built-in one; docs/operating.md): for each role
+// the executable and its arguments, whether it is external or takes part in lockstep, and how
+// the nodes meet (DDS profile, CAN transport).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace hil::rig {
+
+/// One role of the rig (simulator, master, speed_controller, monitor).
+struct RoleConfig {
+  std::string role;                ///< the key under `roles`
+  std::string name;                ///< node name (its NodeHealth key); default "hil-<role>"
+  std::string exec;                ///< executable: a path, or a name looked up next to hil-rig, then in PATH
+  std::vector<std::string> args;   ///< with {placeholders}
+  std::vector<std::string> wrap;   ///< prefix command (e.g. [ip, netns, exec, hostA])
+  bool external = false;           ///< already running elsewhere: not started, waited for
+  bool lockstep = true;            ///< takes part in lockstep
+};
+
+/// How the CAN side is wired.
+struct CanConfig {
+  std::string kind = "udp";        ///< "udp" (the rig allocates a loopback UDP pair) or "uri"
+  std::string simulator_uri;       ///< kind "uri": the simulator's side
+  std::string controllers_uri;     ///< kind "uri": the speed controller's side
+};
+
+struct RigConfig {
+  std::string dds_profile = "loopback";
+  CanConfig can;
+  double truth_period_s = 0.1;     ///< the simulator's ground-truth period (lockstep cadence of rig and monitor)
+  double ready_timeout_s = 30.0;
+  double stop_timeout_s = 5.0;
+  std::vector<RoleConfig> roles;   ///< in start order: simulator first
+  std::string source;
+};
+
+/// Parses a rig configuration (strict: unknown keys and roles are errors, naming file and key).
+RigConfig ParseRigConfig(const std::string& yaml_text, const std::string& source_name);
+/// Reads one.
+RigConfig LoadRigConfig(const std::string& path);
+/// The built-in rig/rig.yaml.
+RigConfig DefaultRigConfig();
+
+/// The role of that key, or nullptr.
+const RoleConfig* FindRole(const RigConfig& c, const std::string& role);
+
+}  // namespace hil::rig

@@ -1,0 +1,611 @@
+#include "rig/launch/run.hpp"
+
+#include <nlohmann/json.hpp>
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include "config/params_loader.hpp"
+#include "config/scenario.hpp"
+#include "interfaces/dds/dds.hpp"
+#include "interfaces/node/lockstep.hpp"
+#include "interfaces/time/clock.hpp"
+#include "rig/launch/junit.hpp"
+#include "rig/launch/process.hpp"
+#include "rig/launch/rig_config.hpp"
+
+namespace hil::rig {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+using std::chrono::nanoseconds;
+constexpr double kDeg = 180.0 / 3.14159265358979323846;
+constexpr const char* kRigNodeName = "hil-rig";
+
+std::atomic<int> g_signal{0};
+extern "C" void OnRigSignal(int s) { g_signal.store(s); }
+
+/// A fatal condition of a run (bad configuration: 2; anything else: 1).
+struct RunError : std::runtime_error {
+  RunError(const std::string& m, int code) : std::runtime_error(m), exit_code(code) {}
+  int exit_code;
+};
+
+nanoseconds Ns(double s) { return nanoseconds(std::llround(s * 1e9)); }
+
+std::string Expand(std::string s, const std::map<std::string, std::string>& vars) {
+  for (const auto& [k, v] : vars) {
+    const std::string key = "{" + k + "}";
+    for (std::size_t at = s.find(key); at != std::string::npos; at = s.find(key, at + v.size()))
+      s.replace(at, key.size(), v);
+  }
+  return s;
+}
+
+std::string FormatG(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+/// One role as the run sees it.
+struct Node {
+  RoleConfig cfg;
+  std::vector<std::string> argv;
+  std::optional<ChildProcess> proc;
+  bool ready = false;
+  std::optional<ExitStatus> exit;
+  std::uint64_t peak_rss = 0;
+};
+
+enum Token : dds_attach_t { kHealth = 1, kStatus, kAck, kVerdict, kAlarm, kTruth };
+
+class Run {
+ public:
+  Run(const RunArgs& a) : a_(a) {}
+
+  int Execute() {
+    const auto wall_start = std::chrono::steady_clock::now();
+    Prepare();
+    try {
+      StartNodes();
+      WaitReady();
+      if (lockstep_mode_) PlayLockstep();
+      else PlayRealTime();
+    } catch (const RunError& e) {
+      Fail(e.what());
+      if (e.exit_code == 2) config_error_ = true;
+    }
+    if (g_signal.load()) Fail(std::string("interrupted by signal ") + std::to_string(g_signal.load()));
+    if (death_seen_) Drain();
+    StopNodes();
+    wall_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    return Report();
+  }
+
+ private:
+  // --- set-up ---------------------------------------------------------------------------------
+  void Prepare() {
+    params_ = a_.params_file.empty() ? config::DefaultParams() : config::LoadParams(a_.params_file);
+    const config::Criteria crit = config::DefaultCriteria(params_);
+    std::string scenario_text;
+    if (a_.scenario_file.empty()) {
+      scenario_text = std::string(config::DefaultScenarioYaml());
+      scenario_ = config::ParseScenario(scenario_text, "built-in default.yaml", crit);
+    } else {
+      scenario_text = config::ReadTextFile(a_.scenario_file);
+      scenario_ = config::ParseScenario(scenario_text, a_.scenario_file, crit);
+    }
+    rig_ = a_.rig_file.empty() ? DefaultRigConfig() : LoadRigConfig(a_.rig_file);
+    if (a_.mode.empty()) lockstep_mode_ = scenario_.mode == config::ScenarioMode::kLockstep;
+    else lockstep_mode_ = a_.mode == "lockstep";
+    for (const RoleConfig& r : rig_.roles)
+      if (lockstep_mode_ && !r.lockstep)
+        throw RunError("role " + r.role + " (" + r.name +
+                           ") does not take part in lockstep; run the scenario with --mode realtime", 2);
+    step_period_ = Ns(params_.rates.speed_period_s);
+    truth_every_ = std::llround(rig_.truth_period_s / params_.rates.speed_period_s);
+    if (truth_every_ < 1 || std::abs(truth_every_ * params_.rates.speed_period_s - rig_.truth_period_s) > 1e-9)
+      throw RunError(rig_.source + ": key 'truth_period_s': value '" + FormatG(rig_.truth_period_s) +
+                         "' is not a multiple of rates.speed_period_s; expected a multiple of " +
+                         FormatG(params_.rates.speed_period_s) + " s", 2);
+    domain_ = a_.domain >= 0 ? a_.domain : static_cast<int>(::getpid() % 200) + 1;
+    out_ = a_.out_dir;
+    fs::create_directories(fs::path(out_) / "logs");
+    scenario_path_ = fs::absolute(fs::path(out_) / "scenario.yaml").string();
+    std::ofstream(scenario_path_) << scenario_text;
+    // CAN wiring.
+    if (!a_.can_uri.empty()) {
+      can_sim_ = can_ctrl_ = a_.can_uri;
+    } else if (rig_.can.kind == "udp") {
+      const int base = a_.udp_port_base > 0 ? a_.udp_port_base : 20000 + 4 * domain_;
+      can_sim_ = "udp://" + std::to_string(base) + "@127.0.0.1:" + std::to_string(base + 1);
+      can_ctrl_ = "udp://" + std::to_string(base + 1) + "@127.0.0.1:" + std::to_string(base);
+    } else {
+      can_sim_ = rig_.can.simulator_uri;
+      can_ctrl_ = rig_.can.controllers_uri;
+    }
+    std::string participants;
+    for (const RoleConfig& r : rig_.roles)
+      if (r.role != "simulator" && r.lockstep) participants += r.name + ",";
+    participants += kRigNodeName;
+    for (const RoleConfig& r : rig_.roles) {
+      Node n;
+      n.cfg = r;
+      const std::map<std::string, std::string> vars{
+          {"name", r.name}, {"mode", lockstep_mode_ ? "lockstep" : "realtime"}, {"domain", std::to_string(domain_)},
+          {"dds_profile", rig_.dds_profile}, {"can", r.role == "simulator" ? can_sim_ : can_ctrl_},
+          {"scenario", scenario_path_}, {"participants", participants}, {"out", fs::absolute(out_).string()},
+          {"truth_period", FormatG(rig_.truth_period_s)}};
+      if (!r.external) {
+        const std::string exe = FindProgram(r.exec);
+        if (exe.empty())
+          throw RunError(rig_.source + ": key 'roles." + r.role + ".exec': value '" + r.exec +
+                             "' is not an executable; expected a path, or a program next to hil-rig or in PATH", 2);
+        for (const std::string& w : r.wrap) n.argv.push_back(Expand(w, vars));
+        if (!n.argv.empty()) {
+          const std::string w0 = FindProgram(n.argv[0]);
+          if (w0.empty())
+            throw RunError(rig_.source + ": key 'roles." + r.role + ".wrap': value '" + n.argv[0] +
+                               "' is not an executable; expected a program in PATH", 2);
+          n.argv[0] = w0;
+        }
+        n.argv.push_back(exe);
+        for (const std::string& x : r.args) n.argv.push_back(Expand(x, vars));
+        if (!a_.params_file.empty()) {
+          n.argv.push_back("--params");
+          n.argv.push_back(fs::absolute(a_.params_file).string());
+        }
+      }
+      nodes_.push_back(std::move(n));
+    }
+    part_.emplace(dds::DdsConfig{domain_, rig_.dds_profile});
+    ws_.emplace(*part_);
+    t_health_.emplace(*part_);
+    t_status_.emplace(*part_);
+    t_ack_.emplace(*part_);
+    t_verdict_.emplace(*part_);
+    t_alarm_.emplace(*part_);
+    t_truth_.emplace(*part_);
+    t_cmd_.emplace(*part_);
+    r_health_.emplace(*part_, *t_health_);
+    r_status_.emplace(*part_, *t_status_);
+    r_ack_.emplace(*part_, *t_ack_);
+    r_verdict_.emplace(*part_, *t_verdict_);
+    r_alarm_.emplace(*part_, *t_alarm_);
+    r_truth_.emplace(*part_, *t_truth_,
+                     dds::Qos(lockstep_mode_ ? dds::TopicKind::kStreamReliable : dds::TopicKind::kStream));
+    w_cmd_.emplace(*part_, *t_cmd_);
+    ws_->Attach(*r_health_, kHealth);
+    ws_->Attach(*r_status_, kStatus);
+    ws_->Attach(*r_ack_, kAck);
+    ws_->Attach(*r_verdict_, kVerdict);
+    ws_->Attach(*r_alarm_, kAlarm);
+    ws_->Attach(*r_truth_, kTruth);
+    if (lockstep_mode_) lockstep_.emplace(*part_, kRigNodeName);
+    std::printf("scenario '%s' (%s), %s mode, DDS domain %d (%s), CAN %s | %s; output in %s\n", scenario_.name.c_str(),
+                scenario_.source.c_str(), lockstep_mode_ ? "lockstep" : "real-time", domain_, rig_.dds_profile.c_str(),
+                can_sim_.c_str(), can_ctrl_.c_str(), out_.c_str());
+  }
+
+  void StartNodes() {
+    std::ofstream cmds(fs::path(out_) / "commands.txt");
+    for (Node& n : nodes_) {
+      if (n.cfg.external) {
+        std::printf("  %-16s %s: external, waiting for it\n", n.cfg.role.c_str(), n.cfg.name.c_str());
+        continue;
+      }
+      for (const std::string& x : n.argv) cmds << x << ' ';
+      cmds << '\n';
+      const std::string log = (fs::path(out_) / "logs" / (n.cfg.name + ".log")).string();
+      std::ofstream(log, std::ios::trunc);
+      try {
+        n.proc.emplace(n.argv, log);
+      } catch (const std::exception& e) {
+        throw RunError("role " + n.cfg.role + ": " + e.what(), 1);
+      }
+      std::printf("  %-16s %s: pid %d, log %s\n", n.cfg.role.c_str(), n.cfg.name.c_str(), n.proc->pid(), log.c_str());
+    }
+    std::fflush(stdout);
+  }
+
+  // --- watching ------------------------------------------------------------------------------
+  /// Polls the children; a node that ended is a failure (named with its exit status).
+  void CheckChildren() {
+    for (Node& n : nodes_) {
+      if (!n.proc || n.exit) continue;
+      n.peak_rss = std::max(n.peak_rss, n.proc->PeakResidentBytes());
+      if (auto st = n.proc->Poll()) {
+        n.exit = st;
+        death_seen_ = true;
+        Fail("node " + n.cfg.name + " (role " + n.cfg.role + ") died: " + st->ToString() + " at t = " +
+             FormatG(sim_time_s_) + " s; its log: " + (fs::path(out_) / "logs" / (n.cfg.name + ".log")).string());
+      }
+    }
+    if (g_signal.load()) throw RunError("interrupted", 1);
+    if (death_seen_) throw RunError("a node died", 1);
+  }
+
+  void Fail(const std::string& why) {
+    for (const std::string& f : failures_)
+      if (f == why) return;
+    if (why == "a node died" || why == "interrupted") return;  // already said, with the detail
+    failures_.push_back(why);
+    std::fprintf(stderr, "\nhil-rig: %s\n", why.c_str());
+  }
+
+  /// Takes every reader's samples (a wait must leave none behind).
+  void PollAll() {
+    hil_NodeHealth h;
+    while (r_health_->TakeOne(h))
+      for (Node& n : nodes_)
+        if (n.cfg.name == h.node_name && h.state == hil_NODE_RUNNING) n.ready = true;
+    hil_MissionStatus st;
+    while (r_status_->TakeOne(st)) status_ = st;
+    hil_MissionAck ack;
+    while (r_ack_->TakeOne(ack))
+      if (std::strcmp(ack.issuer, kRigNodeName) == 0) acks_[ack.command_id] = ack;
+    hil_Verdict v;
+    while (r_verdict_->TakeOne(v)) {
+      verdict_ = v;
+      have_verdict_ = true;
+    }
+    hil_Alarm al;
+    while (r_alarm_->TakeOne(al)) {
+      alarms_.push_back(al);
+      if (al.severity >= hil_SEVERITY_ERROR)
+        std::fprintf(stderr, "\nalarm [%s] %s: %s\n", al.severity == hil_SEVERITY_CRITICAL ? "critical" : "error",
+                     al.source, al.text);
+    }
+    hil_GroundTruth g;
+    while (r_truth_->TakeOne(g)) {
+      truth_ = g;
+      have_truth_ = true;
+      if (lockstep_mode_) sim_time_s_ = g.sample_time_ns * 1e-9;
+    }
+  }
+
+  /// Waits for a condition; the watchdog fires after `timeout_s` of wall time without the
+  /// simulated time moving on (a long lockstep run is not a stuck one).
+  template <typename Ready>
+  void WaitFor(Ready ready, const std::string& what, double timeout_s) {
+    auto start = std::chrono::steady_clock::now();
+    double seen = sim_time_s_;
+    for (;;) {
+      PollAll();
+      if (ready()) return;
+      CheckChildren();
+      if (sim_time_s_ != seen) {
+        seen = sim_time_s_;
+        start = std::chrono::steady_clock::now();
+      }
+      if (std::chrono::steady_clock::now() - start > Ns(timeout_s))
+        throw RunError("waited " + FormatG(timeout_s) + " s (simulated time standing at " + FormatG(sim_time_s_) +
+                           " s) for " + what, 1);
+      ws_->Wait(std::chrono::milliseconds(50));
+      Progress(false);
+    }
+  }
+
+  void WaitReady() {
+    std::string missing;
+    const auto all = [&] {
+      missing.clear();
+      for (const Node& n : nodes_)
+        if (!n.ready) missing += (missing.empty() ? "" : ", ") + n.cfg.name + " (" + n.cfg.role + ")";
+      return missing.empty();
+    };
+    const auto start = std::chrono::steady_clock::now();
+    for (;;) {
+      PollAll();
+      if (all()) break;
+      CheckChildren();
+      if (std::chrono::steady_clock::now() - start > Ns(rig_.ready_timeout_s))
+        throw RunError("not ready after " + FormatG(rig_.ready_timeout_s) + " s: " + missing +
+                           " never reported its health on hil/node_health", 1);
+      ws_->Wait(std::chrono::milliseconds(50));
+    }
+    if (!w_cmd_->WaitForReaders(1, Ns(rig_.ready_timeout_s)))
+      throw RunError("no reader of hil/mission_command (is the master running?)", 1);
+    std::printf("every node is ready\n");
+    std::fflush(stdout);
+  }
+
+  // --- the mission ---------------------------------------------------------------------------
+  void Command(const config::MissionStep& m, nanoseconds sample_time) {
+    hil_MissionCommand c{};
+    c.sample_time_ns = sample_time.count();
+    c.command_id = ++command_id_;
+    std::strncpy(c.issuer, kRigNodeName, sizeof(c.issuer) - 1);
+    c.kind = static_cast<hil_CommandKind>(m.kind);
+    c.target_depth_m = m.target_depth_m;
+    c.speed_m_per_min = m.speed_m_per_min;
+    w_cmd_->Publish(c, mono_.Now());
+    const std::uint64_t id = c.command_id;
+    WaitFor([&] { return acks_.count(id) > 0; }, "hil-master's answer to command " + std::to_string(id), 30.0);
+    const hil_MissionAck& a = acks_[id];
+    std::string line = std::string(config::MissionStepName(m.kind)) + " at t = " + FormatG(sample_time.count() * 1e-9) +
+                       " s: " + (a.accepted ? "accepted" : std::string("REFUSED (") + a.reason + ")");
+    if (progress_tty_) std::printf("\r\033[K");
+    std::printf("%s\n", line.c_str());
+    std::fflush(stdout);
+    commands_log_.push_back({{"command", config::MissionStepName(m.kind)},
+                             {"t_s", sample_time.count() * 1e-9},
+                             {"accepted", static_cast<bool>(a.accepted)},
+                             {"reason", a.reason}});
+    if (!a.accepted) Fail(std::string("hil-master refused '") + config::MissionStepName(m.kind) + "': " + a.reason);
+  }
+
+  std::int64_t EventStep(const config::MissionStep& m) const {
+    const double periods = std::ceil(m.at_s / rig_.truth_period_s - 1e-9);
+    return static_cast<std::int64_t>(periods) * truth_every_;
+  }
+
+  void PlayLockstep() {
+    const std::int64_t final_step =
+        static_cast<std::int64_t>(std::ceil(scenario_.duration_s / rig_.truth_period_s - 1e-9)) * truth_every_;
+    final_time_ = nanoseconds(final_step * step_period_.count());
+    std::size_t next_event = 0;
+    const auto next_wanted = [&] {
+      return next_event < scenario_.mission.size() ? std::min(EventStep(scenario_.mission[next_event]), final_step)
+                                                   : final_step;
+    };
+    lockstep_->Join(mono_.Now(), next_wanted());
+    for (;;) {
+      const std::int64_t want = next_wanted();
+      const nanoseconds t(want * step_period_.count());
+      WaitFor([&] { return have_truth_ && truth_.sample_time_ns >= t.count(); },
+              "hil/ground_truth of step " + std::to_string(want) + " (t = " + FormatG(t.count() * 1e-9) + " s)", 60.0);
+      while (next_event < scenario_.mission.size() && EventStep(scenario_.mission[next_event]) <= want) {
+        Command(scenario_.mission[next_event], t);
+        ++next_event;
+      }
+      if (want >= final_step) break;
+      lockstep_->DoneAt(want, t.count(), next_wanted(), 0, mono_.Now());
+    }
+    WaitFor([&] { return have_verdict_ && verdict_.sample_time_ns >= final_time_.count(); },
+            "hil-monitor's verdict at the end (t = " + FormatG(final_time_.count() * 1e-9) + " s)", 60.0);
+    sim_time_s_ = final_time_.count() * 1e-9;
+    Progress(true);
+  }
+
+  void PlayRealTime() {
+    const nanoseconds t0 = mono_.Now();
+    std::size_t next_event = 0;
+    final_time_ = Ns(scenario_.duration_s);
+    for (;;) {
+      PollAll();
+      CheckChildren();
+      const nanoseconds now = mono_.Now();
+      sim_time_s_ = (now - t0).count() * 1e-9;
+      while (next_event < scenario_.mission.size() && now - t0 >= Ns(scenario_.mission[next_event].at_s)) {
+        Command(scenario_.mission[next_event], now);
+        ++next_event;
+      }
+      if (now - t0 >= final_time_) break;
+      ws_->Wait(std::chrono::milliseconds(50));
+      Progress(false);
+    }
+    // The verdict of the last ground-truth sample.
+    const std::int64_t end = mono_.Now().count();
+    WaitFor([&] { return have_verdict_ && verdict_.sample_time_ns >= end - Ns(1.0).count(); },
+            "hil-monitor's verdict at the end", 10.0);
+    sim_time_s_ = scenario_.duration_s;
+    Progress(true);
+  }
+
+  void Progress(bool final) {
+    const bool tty = a_.progress && ::isatty(STDOUT_FILENO);
+    progress_tty_ = tty;
+    const auto now = std::chrono::steady_clock::now();
+    if (!final && now - last_progress_ < (tty ? std::chrono::milliseconds(250) : std::chrono::milliseconds(10000))) return;
+    if (!final && !tty && !a_.progress) return;
+    last_progress_ = now;
+    const double total = scenario_.duration_s;
+    const double elapsed = std::chrono::duration<double>(now - progress_start_).count();
+    const double left = sim_time_s_ > 1.0 ? elapsed * (total - sim_time_s_) / sim_time_s_ : 0.0;
+    char line[256];
+    std::snprintf(line, sizeof line, "t = %7.1f / %.0f s | depth %6.2f m | %s | %5.1fx real time | %4.0f s left",
+                  sim_time_s_, total, have_truth_ ? truth_.depth_m : 0.0,
+                  control_state_name(), elapsed > 0 ? sim_time_s_ / elapsed : 0.0, final ? 0.0 : left);
+    if (tty) std::printf("\r\033[K%s%s", line, final ? "\n" : "");
+    else std::printf("%s\n", line);
+    std::fflush(stdout);
+  }
+  const char* control_state_name() const {
+    static const char* names[] = {"idle", "ready", "diving", "holding", "surfacing", "aborted", "emergency stop"};
+    const int s = static_cast<int>(status_.state);
+    return s >= 0 && s < 7 ? names[s] : "?";
+  }
+
+  // --- the end -------------------------------------------------------------------------------
+  void Drain() {
+    // Let the surviving nodes run a little (a drive's heartbeat timeout, the simulator's report).
+    const auto until = std::chrono::steady_clock::now() + Ns(a_.drain_s);
+    while (std::chrono::steady_clock::now() < until) {
+      PollAll();
+      ws_->Wait(std::chrono::milliseconds(50));
+    }
+  }
+
+  void StopNodes() {
+    // The controllers first, the simulator last.
+    for (auto it = nodes_.rbegin(); it != nodes_.rend(); ++it) {
+      Node& n = *it;
+      if (!n.proc) continue;
+      n.peak_rss = std::max(n.peak_rss, n.proc->PeakResidentBytes());
+      if (!n.exit) {
+        n.exit = n.proc->Stop(std::chrono::milliseconds(static_cast<int>(rig_.stop_timeout_s * 1000)));
+        if (!(n.exit->exited && n.exit->code == 0) && !death_seen_)
+          Fail("node " + n.cfg.name + " did not stop cleanly: " + n.exit->ToString());
+      }
+    }
+  }
+
+  static Json Stats(const hil_AbsStats& s, double scale = 1.0) {
+    return Json{{"avg", s.avg * scale}, {"max", s.max * scale}, {"min", s.min * scale}};
+  }
+
+  int Report() {
+    const bool have = have_verdict_;
+    std::vector<std::string> failing;
+    Json criteria = Json::array();
+    if (have) {
+      std::printf("\nverdict of '%s' at t = %.1f s (hil-monitor, %llu samples):\n", scenario_.name.c_str(),
+                  verdict_.sample_time_ns * 1e-9, static_cast<unsigned long long>(verdict_.samples));
+      std::printf("  %-22s %14s %12s  %s\n", "criterion", "value", "limit", "result");
+      for (std::uint32_t i = 0; i < verdict_.criteria_count && i < 8; ++i) {
+        const hil_Criterion& c = verdict_.criteria[i];
+        const char* res = !c.evaluated ? "not evaluated" : c.passed ? "pass" : "FAIL";
+        std::printf("  %-22s %14.6g %12.6g  %s\n", c.name, c.value, c.limit, res);
+        criteria.push_back({{"name", c.name}, {"value", c.value}, {"limit", c.limit},
+                            {"evaluated", static_cast<bool>(c.evaluated)}, {"passed", static_cast<bool>(c.passed)}});
+        if (!c.evaluated || !c.passed) failing.push_back(c.name);
+      }
+    } else {
+      failing.push_back("verdict");
+      Fail("no verdict from hil-monitor");
+    }
+    for (std::size_t i = 0; i < failures_.size(); ++i) failing.push_back("run: " + failures_[i]);
+    const bool passed = have && verdict_.passed && failures_.empty();
+    std::printf("%s: %s\n", scenario_.name.c_str(), passed ? "PASSED" : "FAILED");
+
+    double target = scenario_.initial_depth_m, speed = 0.0;
+    for (const config::MissionStep& m : scenario_.mission)
+      if (m.kind == config::MissionStep::Kind::kStart) {
+        target = m.target_depth_m;
+        speed = m.speed_m_per_min;
+      }
+    Json j;
+    j["scenario"] = scenario_.name;
+    j["mode"] = lockstep_mode_ ? "lockstep" : "realtime";
+    j["passed"] = passed;
+    j["failing"] = failing;
+    j["from_m"] = scenario_.initial_depth_m;
+    j["to_m"] = target;
+    j["speed_m_per_min"] = speed;
+    j["depth_error_m"] = Stats(verdict_.depth_error_m);
+    j["velocity_error_m_per_min"] = Stats(verdict_.speed_error_m_per_min);
+    j["velocity_error_pct"] = Stats(verdict_.speed_error_pct);
+    j["alpha_deg"] = Stats(verdict_.heel_rad, kDeg);
+    j["beta_deg"] = Stats(verdict_.trim_rad, kDeg);
+    j["final_depth_error_m"] = verdict_.final_depth_error_m;
+    const auto crit = [&](const char* name) {
+      for (std::uint32_t i = 0; i < verdict_.criteria_count && i < 8; ++i)
+        if (std::strcmp(verdict_.criteria[i].name, name) == 0)
+          return verdict_.criteria[i].evaluated && verdict_.criteria[i].passed;
+      return false;
+    };
+    j["requirements"] = {{"depth", crit("final_depth_error_m")},
+                         {"speed", crit("speed_error_avg_pct")},
+                         {"attitude", crit("heel_max_deg") && crit("trim_max_deg")}};
+    j["criteria"] = criteria;
+    j["samples"] = verdict_.samples;
+    j["critical_alarms"] = verdict_.critical_alarms;
+    j["commands"] = commands_log_;
+    j["sim_time_s"] = sim_time_s_;
+    j["wall_time_s"] = wall_s_;
+    Json nodes = Json::object();
+    for (const Node& n : nodes_)
+      nodes[n.cfg.name] = {{"role", n.cfg.role},
+                           {"external", n.cfg.external},
+                           {"exit", n.exit ? n.exit->ToString() : std::string("external")},
+                           {"peak_rss_bytes", n.peak_rss}};
+    j["wall"] = {{"real_time_factor", wall_s_ > 0 ? sim_time_s_ / wall_s_ : 0.0}, {"nodes", nodes}};
+    std::ofstream(fs::path(out_) / "summary.json") << j.dump(2) << "\n";
+
+    JUnitSuite suite;
+    suite.name = scenario_.name;
+    suite.time_s = wall_s_;
+    for (const Json& c : criteria) {
+      JUnitCase tc{c["name"].get<std::string>(), "", 0.0};
+      if (!c["evaluated"].get<bool>()) tc.failure = "not evaluated (not enough data)";
+      else if (!c["passed"].get<bool>())
+        tc.failure = "value " + FormatG(c["value"].get<double>()) + " against limit " + FormatG(c["limit"].get<double>());
+      suite.cases.push_back(tc);
+    }
+    JUnitCase run_case{"run", "", wall_s_};
+    for (const std::string& f : failures_) run_case.failure += (run_case.failure.empty() ? "" : "; ") + f;
+    suite.cases.push_back(run_case);
+    WriteJUnit(fs::path(out_) / "junit.xml", {suite});
+    std::printf("summary: %s/summary.json, JUnit: %s/junit.xml\n", out_.c_str(), out_.c_str());
+    if (config_error_) return 2;
+    return passed ? 0 : 1;
+  }
+
+  RunArgs a_;
+  config::Params params_;
+  config::Scenario scenario_;
+  RigConfig rig_;
+  bool lockstep_mode_ = true;
+  nanoseconds step_period_{0}, final_time_{0};
+  std::int64_t truth_every_ = 20;
+  int domain_ = 0;
+  std::string out_, scenario_path_, can_sim_, can_ctrl_;
+  std::vector<Node> nodes_;
+  time::MonotonicClock mono_;
+  std::optional<dds::Participant> part_;
+  std::optional<dds::WaitSet> ws_;
+  std::optional<dds::Topic<hil_NodeHealth>> t_health_;
+  std::optional<dds::Topic<hil_MissionStatus>> t_status_;
+  std::optional<dds::Topic<hil_MissionAck>> t_ack_;
+  std::optional<dds::Topic<hil_Verdict>> t_verdict_;
+  std::optional<dds::Topic<hil_Alarm>> t_alarm_;
+  std::optional<dds::Topic<hil_GroundTruth>> t_truth_;
+  std::optional<dds::Topic<hil_MissionCommand>> t_cmd_;
+  std::optional<dds::Reader<hil_NodeHealth>> r_health_;
+  std::optional<dds::Reader<hil_MissionStatus>> r_status_;
+  std::optional<dds::Reader<hil_MissionAck>> r_ack_;
+  std::optional<dds::Reader<hil_Verdict>> r_verdict_;
+  std::optional<dds::Reader<hil_Alarm>> r_alarm_;
+  std::optional<dds::Reader<hil_GroundTruth>> r_truth_;
+  std::optional<dds::Writer<hil_MissionCommand>> w_cmd_;
+  std::optional<node::LockstepParticipant> lockstep_;
+  hil_MissionStatus status_{};
+  hil_Verdict verdict_{};
+  hil_GroundTruth truth_{};
+  bool have_verdict_ = false, have_truth_ = false;
+  std::map<std::uint64_t, hil_MissionAck> acks_;
+  std::vector<hil_Alarm> alarms_;
+  Json commands_log_ = Json::array();
+  std::uint64_t command_id_ = 0;
+  std::vector<std::string> failures_;
+  bool death_seen_ = false, config_error_ = false, progress_tty_ = false;
+  double sim_time_s_ = 0.0, wall_s_ = 0.0;
+  std::chrono::steady_clock::time_point last_progress_{}, progress_start_ = std::chrono::steady_clock::now();
+};
+
+void InstallRigSignals() {
+  struct sigaction sa {};
+  sa.sa_handler = OnRigSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGHUP, &sa, nullptr);
+}
+
+}  // namespace
+
+int RunScenarioCommand(const RunArgs& a) {
+  InstallRigSignals();
+  try {
+    Run r(a);
+    return r.Execute();
+  } catch (const RunError& e) {
+    std::fprintf(stderr, "hil-rig: %s\n", e.what());
+    return e.exit_code;
+  }
+}
+
+}  // namespace hil::rig

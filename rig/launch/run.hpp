@@ -1,0 +1,39 @@
+// `hil-rig run` and `hil-rig test`: start the nodes of a rig configuration, wait until each
+// reports ready, play a scenario's mission on them (in lockstep or in real time), watch for a
+// node that dies, print the verdict, write JUnit XML and a JSON summary, and stop every node.
+#pragma once
+
+#include <string>
+
+namespace hil::rig {
+
+struct RunArgs {
+  std::string scenario_file;   ///< empty: the built-in default scenario
+  std::string rig_file;        ///< empty: the built-in rig/rig.yaml
+  std::string out_dir = "out/run";
+  std::string mode;            ///< "", "lockstep" or "realtime": overrides the scenario's
+  int domain = -1;             ///< DDS domain; -1: derived from the process id
+  std::string can_uri;         ///< overrides the rig file's CAN wiring (both sides)
+  int udp_port_base = 0;       ///< 0: derived from the domain
+  std::string params_file;     ///< passed to every node as --params
+  bool progress = true;        ///< progress line on a terminal
+  double drain_s = 1.0;        ///< after a node dies, let the others run this long (wall)
+};
+
+/// Runs one scenario; returns 0 on pass, 1 on fail, 2 on bad configuration.
+int RunScenarioCommand(const RunArgs& a);
+
+struct TestArgs {
+  std::string dir;             ///< folder of scenario files (*.yaml)
+  std::string rig_file;
+  std::string out_dir = "out/test";
+  unsigned jobs = 0;           ///< 0: one run per two cores
+  int domain_base = 100;
+  std::string mode;
+};
+
+/// Runs every scenario of a folder (several at once), writes one aggregate JUnit report and an
+/// index; returns 0 when every scenario passed.
+int RunTestCommand(const TestArgs& a);
+
+}  // namespace hil::rig

@@ -1,0 +1,125 @@
+// `hil-rig test DIR`: every scenario of a folder, each as its own `hil-rig run` (its own DDS
+// domain and CAN channel), several at once, and one aggregate report.
+#include <nlohmann/json.hpp>
+#include <signal.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <list>
+#include <optional>
+#include <thread>
+
+#include "rig/launch/junit.hpp"
+#include "rig/launch/process.hpp"
+#include "rig/launch/run.hpp"
+
+namespace hil::rig {
+namespace {
+namespace fs = std::filesystem;
+}
+
+int RunTestCommand(const TestArgs& a) {
+  std::vector<fs::path> files;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(a.dir, ec))
+    if (e.is_regular_file() && (e.path().extension() == ".yaml" || e.path().extension() == ".yml"))
+      files.push_back(e.path());
+  if (ec) {
+    std::fprintf(stderr, "hil-rig test: %s: %s; expected a folder of scenario files\n", a.dir.c_str(), ec.message().c_str());
+    return 2;
+  }
+  if (files.empty()) {
+    std::fprintf(stderr, "hil-rig test: %s: no *.yaml scenario files; expected at least one\n", a.dir.c_str());
+    return 2;
+  }
+  std::sort(files.begin(), files.end());
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const unsigned jobs = a.jobs > 0 ? a.jobs : std::max(1u, cores / 2);
+  const std::string self = ExecutableDir() + "/hil-rig";
+  fs::create_directories(a.out_dir);
+  std::printf("%zu scenarios from %s, %u at a time; output in %s\n", files.size(), a.dir.c_str(), jobs, a.out_dir.c_str());
+
+  struct Slot {
+    std::size_t index;
+    std::optional<ChildProcess> proc;
+  };
+  std::list<Slot> running;  // erased from the middle; ChildProcess does not move-assign
+  std::vector<std::optional<ExitStatus>> results(files.size());
+  std::size_t next = 0;
+  const auto start = std::chrono::steady_clock::now();
+  while (next < files.size() || !running.empty()) {
+    while (next < files.size() && running.size() < jobs) {
+      const std::string name = files[next].stem().string();
+      const fs::path out = fs::path(a.out_dir) / name;
+      fs::create_directories(out);
+      std::vector<std::string> argv{self, "run", files[next].string(), "--out", out.string(), "--domain",
+                                    std::to_string(a.domain_base + static_cast<int>(next)), "--no-progress"};
+      if (!a.rig_file.empty()) argv.insert(argv.end(), {"--rig", a.rig_file});
+      if (!a.mode.empty()) argv.insert(argv.end(), {"--mode", a.mode});
+      Slot s{next, std::nullopt};
+      s.proc.emplace(argv, (out / "hil-rig.log").string());
+      std::printf("  started %-32s (domain %d)\n", name.c_str(), a.domain_base + static_cast<int>(next));
+      std::fflush(stdout);
+      running.push_back(std::move(s));
+      ++next;
+    }
+    for (auto it = running.begin(); it != running.end();) {
+      if (auto st = it->proc->Poll()) {
+        results[it->index] = st;
+        const bool ok = st->exited && st->code == 0;
+        std::printf("  %-8s %-32s %s\n", ok ? "PASSED" : "FAILED", files[it->index].stem().c_str(),
+                    ok ? "" : st->ToString().c_str());
+        std::fflush(stdout);
+        it = running.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));  // polling children's exit
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  std::vector<JUnitSuite> suites;
+  nlohmann::ordered_json agg = nlohmann::ordered_json::array();
+  std::size_t passed = 0;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const std::string name = files[i].stem().string();
+    const fs::path sum = fs::path(a.out_dir) / name / "summary.json";
+    JUnitSuite s;
+    s.name = name;
+    nlohmann::ordered_json j;
+    std::ifstream in(sum);
+    const bool ok = results[i] && results[i]->exited && results[i]->code == 0;
+    if (ok) ++passed;
+    if (in) {
+      try {
+        in >> j;
+      } catch (const std::exception&) {
+        j = nullptr;
+      }
+    }
+    if (j.is_object()) {
+      s.time_s = j.value("wall_time_s", 0.0);
+      for (const auto& c : j["criteria"]) {
+        JUnitCase tc{c["name"].get<std::string>(), "", 0.0};
+        if (!c["passed"].get<bool>() || !c["evaluated"].get<bool>()) tc.failure = "value " + c["value"].dump() + " against limit " + c["limit"].dump();
+        s.cases.push_back(tc);
+      }
+    }
+    JUnitCase run{"run", ok ? "" : "hil-rig run: " + (results[i] ? results[i]->ToString() : std::string("not run")) +
+                                         " (see " + (fs::path(a.out_dir) / name / "hil-rig.log").string() + ")", s.time_s};
+    s.cases.push_back(run);
+    suites.push_back(s);
+    agg.push_back({{"scenario", name}, {"file", files[i].string()}, {"passed", ok},
+                   {"summary", (fs::path(name) / "summary.json").string()}});
+  }
+  WriteJUnit(fs::path(a.out_dir) / "junit.xml", suites);
+  std::ofstream(fs::path(a.out_dir) / "summary.json")
+      << nlohmann::ordered_json{{"passed", passed == files.size()}, {"scenarios", agg}, {"wall_time_s", wall}}.dump(2) << "\n";
+  std::printf("%zu of %zu scenarios passed in %.0f s; JUnit: %s/junit.xml\n", passed, files.size(), wall, a.out_dir.c_str());
+  return passed == files.size() ? 0 : 1;
+}
+
+}  // namespace hil::rig

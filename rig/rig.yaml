@@ -1,0 +1,30 @@
+# The rig: which executable plays each role and how the nodes meet (docs/operating.md).
+# Swapping in another binary for a role is a change of its `exec` line; `external: true` marks
+# a role that is already running elsewhere (the rig waits for its health to appear).
+# In `args`, {name} {mode} {domain} {dds_profile} {can} {scenario} {participants} {out} and
+# {truth_period} are replaced by the run's values; `hil-rig run --params FILE` appends
+# `--params FILE` to every role it starts.
+dds:
+  profile: loopback          # loopback, multihost or a Cyclone XML file
+can: udp                     # udp: a loopback UDP pair per run; or a URI both sides use
+                             # (socketcan://vcan0); or {simulator: URI, controllers: URI}
+truth_period_s: 0.1          # hil/ground_truth period: the rig and the monitor act on its samples, s
+ready_timeout_s: 30          # every node must report its health within this, s
+stop_timeout_s: 5            # SIGTERM, then SIGKILL after this, s
+roles:
+  simulator:
+    exec: hil-simulator
+    args: [--name, "{name}", --mode, "{mode}", --domain, "{domain}", --dds-profile, "{dds_profile}",
+           --can, "{can}", --scenario, "{scenario}", --participants, "{participants}",
+           --truth-period, "{truth_period}"]
+  master:
+    exec: hil-master
+    args: [--name, "{name}", --mode, "{mode}", --domain, "{domain}", --dds-profile, "{dds_profile}"]
+  speed_controller:
+    exec: hil-speed-controller
+    args: [--name, "{name}", --mode, "{mode}", --domain, "{domain}", --dds-profile, "{dds_profile}",
+           --can, "{can}"]
+  monitor:
+    exec: hil-monitor
+    args: [--name, "{name}", --mode, "{mode}", --domain, "{domain}", --dds-profile, "{dds_profile}",
+           --scenario, "{scenario}", --truth-period, "{truth_period}"]

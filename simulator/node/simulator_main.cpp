@@ -1,0 +1,457 @@
+// hil-simulator: the real-time simulator. Steps the plant (platform, cables, eight hydraulic
+// winches) and its sensors, plays the eight CANopen drives on CAN, and publishes what the
+// controllers may see (hil/sensor_readings) and what only monitoring may see (hil/ground_truth).
+// In lockstep mode it is the time master (interfaces/node/lockstep.hpp).
+//
+// Each drive brakes its winch whenever it is not enabled (not operational, master lost, or
+// disabled by the controller): the drum is held and the valve closed to the holding flow, so a
+// loaded winch does not creep out on a lost controller.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <mutex>
+#include <optional>
+
+#include "config/params_loader.hpp"
+#include "config/scenario.hpp"
+#include "interfaces/can/bus.hpp"
+#include "interfaces/can/canopen.hpp"
+#include "interfaces/dds/dds.hpp"
+#include "interfaces/node/can_thread.hpp"
+#include "interfaces/node/health.hpp"
+#include "interfaces/node/lockstep.hpp"
+#include "interfaces/node/node.hpp"
+#include "interfaces/time/loop_stats.hpp"
+#include "simulator/model/plant.hpp"
+#include "simulator/model/sensors.hpp"
+
+namespace {
+
+using namespace hil;
+using std::chrono::nanoseconds;
+constexpr double kDeg = 180.0 / 3.14159265358979323846;
+
+enum Token : dds_attach_t { kDone = 1 };
+
+struct Options : node::NodeOptions {
+  std::string scenario_path;
+  std::vector<std::string> participants{"hil-master", "hil-speed-controller", "hil-monitor", "hil-rig"};
+  double sensor_period_s = 0.1;  ///< layer 1's period: the depth meters and inclinometer feed only layer 1
+  double truth_period_s = 0.1;
+  double run_for_s = 0.0;
+  std::string latency_out;
+};
+
+nanoseconds ToNs(double s) { return nanoseconds(std::llround(s * 1e9)); }
+
+/// The eight drives, shared between the CAN receive thread (frames) and the plant loop.
+class DriveBank {
+ public:
+  DriveBank(can::CanBus& bus, const time::Clock& clock) : bus_(bus), clock_(clock) {
+    for (int i = 0; i < can::kNumDrives; ++i) {
+      can::DriveNode::Config c;
+      c.node_id = static_cast<std::uint8_t>(i + 1);
+      drives_[static_cast<std::size_t>(i)].emplace(c);
+    }
+  }
+  void PowerOn(std::int64_t now_ns) {
+    std::lock_guard<std::mutex> l(m_);
+    now_ns_ = now_ns;
+    out_.Clear();
+    for (auto& d : drives_) d->PowerOn(now_ns, out_);
+    SendLocked();
+  }
+  /// The plant loop: time moves on; heartbeats; the latest measurements.
+  void Advance(std::int64_t now_ns, const model::SensorReadings& s) {
+    std::lock_guard<std::mutex> l(m_);
+    now_ns_ = now_ns;
+    out_.Clear();
+    for (std::size_t i = 0; i < drives_.size(); ++i) {
+      drives_[i]->SetMeasurement(s.speed_rad_s[i], s.load_pressure_pa[i]);
+      drives_[i]->Tick(now_ns, out_);
+    }
+    SendLocked();
+    ReportChangesLocked();
+  }
+  /// The CAN receive thread.
+  void OnFrame(const can::CanFrame& f) {
+    std::lock_guard<std::mutex> l(m_);
+    out_.Clear();
+    for (auto& d : drives_) d->OnFrame(f, now_ns_, out_);
+    SendLocked();
+    if (latency_capacity_ > 0) {
+      if (f.id == can::kCobSync) tpdo_sent_ = clock_.Now();
+      else if (f.id == can::kCobRpdo1 + 1 && tpdo_sent_.count() > 0 && latencies_.size() < latency_capacity_) {
+        latencies_.push_back((clock_.Now() - tpdo_sent_).count());
+        tpdo_sent_ = nanoseconds(0);
+      }
+    }
+    ++processed_;
+  }
+  /// Valve voltages the drives apply and which winches they brake.
+  void Outputs(std::array<double, 8>& valve, std::array<bool, 8>& brake) {
+    std::lock_guard<std::mutex> l(m_);
+    for (std::size_t i = 0; i < drives_.size(); ++i) {
+      valve[i] = drives_[i]->valve_command();
+      brake[i] = (drives_[i]->status_word() & can::kStatusEnabled) == 0;
+    }
+  }
+  std::uint64_t processed() const {
+    std::lock_guard<std::mutex> l(m_);
+    return processed_;
+  }
+  std::uint64_t sent() const {
+    std::lock_guard<std::mutex> l(m_);
+    return sent_;
+  }
+  /// Records feedback-to-command latencies (TPDO1 sent at SYNC to the next RPDO1 of drive 1).
+  void EnableLatencyProbe(std::size_t capacity) {
+    std::lock_guard<std::mutex> l(m_);
+    latencies_.reserve(capacity);
+    latency_capacity_ = capacity;
+  }
+  std::vector<std::int64_t> Latencies() const {
+    std::lock_guard<std::mutex> l(m_);
+    return latencies_;
+  }
+  std::uint64_t master_losses() const {
+    std::lock_guard<std::mutex> l(m_);
+    std::uint64_t n = 0;
+    for (const auto& d : drives_) n += d->counters().heartbeat_losses;
+    return n;
+  }
+
+ private:
+  void SendLocked() {
+    if (out_.size() > 0) sent_ += bus_.SendBatch(std::span<const can::CanFrame>(out_.begin(), out_.end()));
+  }
+  // Logs a drive's master-lost and brake transitions (with the simulated time).
+  void ReportChangesLocked() {
+    for (std::size_t i = 0; i < drives_.size(); ++i) {
+      const bool lost = drives_[i]->master_lost();
+      if (lost && !lost_[i])
+        spdlog::warn("drive {}: master heartbeat lost at t = {:.3f} s: valve {:.3f} V, brake on", i + 1,
+                     static_cast<double>(now_ns_) * 1e-9, drives_[i]->valve_command());
+      lost_[i] = lost;
+    }
+  }
+
+  can::CanBus& bus_;
+  const time::Clock& clock_;
+  mutable std::mutex m_;
+  std::array<std::optional<can::DriveNode>, can::kNumDrives> drives_;
+  std::array<bool, can::kNumDrives> lost_{};
+  can::FrameOut out_;
+  std::int64_t now_ns_ = 0;
+  std::uint64_t processed_ = 0, sent_ = 0;
+  std::size_t latency_capacity_ = 0;
+  std::vector<std::int64_t> latencies_;
+  nanoseconds tpdo_sent_{0};
+};
+
+class SimulatorNode {
+ public:
+  SimulatorNode(const Options& o, const config::Params& p, const config::Scenario& sc,
+                std::unique_ptr<can::CanBus> bus)
+      : o_(o),
+        p_(p),
+        plant_(p, model::ValveModel::kNonlinear),
+        sensors_(p.sensors, sc.seed),
+        bus_(std::move(bus)),
+        part_(o.dds),
+        ws_(part_),
+        t_sensors_(part_), t_truth_(part_), t_alarm_(part_),
+        w_sensors_(part_, t_sensors_, dds::Qos(dds::TopicKind::kStreamReliable)),
+        w_truth_(part_, t_truth_, dds::Qos(dds::TopicKind::kStreamReliable)),
+        w_alarm_(part_, t_alarm_),
+        health_(part_, o.name, hil_ROLE_SIMULATOR, ToNs(p.rates.plant_step_s)),
+        drives_(*bus_, mono_),
+        dt_(ToNs(p.rates.plant_step_s)),
+        sync_period_(ToNs(p.rates.speed_period_s)) {
+    x_ = plant_.Equilibrium({sc.initial_depth_m, sc.initial_heel_deg / kDeg, sc.initial_trim_deg / kDeg});
+    for (const config::WinchUncertainty& u : sc.uncertainties) {
+      model::CompoundUncertainty cu;
+      cu.lambda1 = {u.lambda1.regular, u.lambda1.sudden, u.lambda1.offset};
+      cu.lambda2 = {u.lambda2.regular, u.lambda2.sudden, u.lambda2.offset};
+      cu.sudden_start_s = u.sudden_start_s;
+      cu.sudden_duration_s = u.sudden_duration_s;
+      cu.offset_start_s = u.offset_start_s;
+      plant_.SetUncertainty(static_cast<std::size_t>(u.winch), cu);
+    }
+    hold_ = plant_.HoldingInput(x_);
+    sample_ = sensors_.Sample(plant_, x_);
+    if (o.mode == node::Mode::kLockstep)
+      coordinator_.emplace(part_, ws_, kDone, o.participants, sync_period_);
+    rx_.emplace(*bus_, [this](const can::CanFrame& f) {
+      drives_.OnFrame(f);
+      if (o_.mode == node::Mode::kLockstep) ws_.Wake();
+    });
+    spdlog::info("plant at rest at {:.2f} m, heel {:.3f} deg, trim {:.3f} deg; {} uncertain winches; CAN {}",
+                 sc.initial_depth_m, sc.initial_heel_deg, sc.initial_trim_deg, sc.uncertainties.size(), bus_->uri());
+  }
+
+  int Run() { return o_.mode == node::Mode::kLockstep ? RunLockstep() : RunRealTime(); }
+
+ private:
+  // One plant step of dt with the drives' outputs; a braked winch is held.
+  bool StepPlant(double t) {
+    std::array<double, 8> valve{};
+    std::array<bool, 8> brake{};
+    drives_.Outputs(valve, brake);
+    model::PlantInput in;
+    for (std::size_t i = 0; i < 8; ++i) {
+      if (brake[i] && !braked_[i]) hold_.valve_v[i] = plant_.HoldingInput(x_).valve_v[i];
+      in.valve_v[i] = brake[i] ? hold_.valve_v[i] : valve[i];
+      braked_[i] = brake[i];
+    }
+    const model::PlantStatus st = plant_.Step(in, x_, t, time::ToSeconds(dt_));
+    for (std::size_t i = 0; i < 8; ++i)
+      if (brake[i]) x_.winch[i].speed_rad_s = 0.0;
+    if (st == model::PlantStatus::kDiverged) {
+      Alarm(hil_SEVERITY_CRITICAL, 99, nanoseconds(0), "the plant diverged at t = %.3f s", t);
+      return false;
+    }
+    return true;
+  }
+
+  void PublishSensors(nanoseconds sample_time) {
+    hil_SensorReadings s{};
+    s.sample_time_ns = sample_time.count();
+    for (int i = 0; i < 4; ++i) s.depth_m[i] = sample_.depth_m[static_cast<std::size_t>(i)];
+    s.heel_rad = sample_.heel_rad;
+    s.trim_rad = sample_.trim_rad;
+    s.out_of_range_flags = sample_.out_of_range;
+    w_sensors_.Publish(s, mono_.Now());
+    ++counters_.messages_sent;
+  }
+  void PublishTruth(nanoseconds sample_time) {
+    const model::PlantTruth tr = plant_.Observe(x_);
+    hil_GroundTruth g{};
+    g.sample_time_ns = sample_time.count();
+    g.depth_m = x_.pose.depth_m;
+    g.heel_rad = x_.pose.heel_rad;
+    g.trim_rad = x_.pose.trim_rad;
+    g.depth_rate_m_per_s = x_.rate.depth_m_s;
+    g.heel_rate_rad_per_s = x_.rate.heel_rad_s;
+    g.trim_rate_rad_per_s = x_.rate.trim_rad_s;
+    for (std::size_t i = 0; i < 8; ++i) {
+      g.cable_tension_n[i] = tr.tension_n[i];
+      g.cable_length_m[i] = tr.length_m[i];
+      g.winch_speed_m_per_min[i] = model::RadPerSecToMPerMin(x_.winch[i].speed_rad_s, p_.winch);
+      g.load_pressure_pa[i] = tr.load_pressure_pa[i];
+    }
+    w_truth_.Publish(g, mono_.Now());
+    ++counters_.messages_sent;
+  }
+  template <typename... A>
+  void Alarm(hil_Severity sev, std::uint32_t code, nanoseconds t, const char* fmt, A... a) {
+    hil_Alarm al{};
+    al.sample_time_ns = t.count();
+    al.severity = sev;
+    std::strncpy(al.source, o_.name.c_str(), sizeof(al.source) - 1);
+    al.code = code;
+    std::snprintf(al.text, sizeof(al.text), fmt, a...);
+    w_alarm_.Publish(al, mono_.Now());
+    spdlog::warn("alarm {}: {}", code, al.text);
+  }
+  void PublishHealth(nanoseconds t) {
+    counters_.errors = bus_->counters().errors;
+    counters_.messages_received = drives_.processed();
+    health_.Publish(hil_NODE_RUNNING, stats_, overruns_, counters_, t, mono_.Now());
+  }
+
+  int RunLockstep() {
+    const std::int64_t sub = sync_period_ / dt_;
+    const std::int64_t sensor_every = std::max<std::int64_t>(1, std::llround(o_.sensor_period_s * 1e9 / sync_period_.count()));
+    const std::int64_t truth_every = std::max<std::int64_t>(1, std::llround(o_.truth_period_s * 1e9 / sync_period_.count()));
+    const std::int64_t health_every = std::max<std::int64_t>(1, std::llround(o_.health_period_s * 1e9 / sync_period_.count()));
+    drives_.PowerOn(0);
+    PublishHealth(nanoseconds(0));
+    spdlog::info("lockstep time master: step {} ms, waiting for {}", sync_period_.count() / 1e6,
+                 fmt::join(o_.participants, ", "));
+    // Everyone joins first (a node that never comes is named by the watchdog).
+    nanoseconds wait_start = mono_.Now();
+    while (!coordinator_->AllJoined()) {
+      if (node::StopRequested()) return Stop();
+      if (mono_.Now() - wait_start > ToNs(o_.watchdog_s * 6)) return Stuck(-1);
+      ws_.Wait(std::chrono::milliseconds(50));
+    }
+    spdlog::info("every participant joined: stepping");
+    for (std::int64_t k = 0;; ++k) {
+      const nanoseconds t(k * sync_period_.count());
+      sample_ = sensors_.Sample(plant_, x_);
+      drives_.Advance(t.count(), sample_);
+      if (k % sensor_every == 0) PublishSensors(t);
+      if (k % truth_every == 0) PublishTruth(t);
+      if (k % health_every == 0) PublishHealth(t);
+      coordinator_->PublishTick(k, mono_.Now());
+      wait_start = mono_.Now();
+      while (!coordinator_->StepComplete(k, drives_.processed())) {
+        if (node::StopRequested()) {
+          spdlog::info("stopped at step {} (t = {:.3f} s)", k, time::ToSeconds(t));
+          return Stop();
+        }
+        if (mono_.Now() - wait_start > ToNs(o_.watchdog_s)) return Stuck(k);
+        ws_.Wait(std::chrono::milliseconds(50));
+      }
+      for (std::int64_t j = 0; j < sub; ++j)
+        if (!StepPlant(time::ToSeconds(t + j * dt_))) return 1;
+      if (k % 12000 == 0)
+        spdlog::debug("t = {:.0f} s: depth {:.3f} m, heel {:.3f} deg, trim {:.3f} deg", time::ToSeconds(t),
+                      x_.pose.depth_m, x_.pose.heel_rad * kDeg, x_.pose.trim_rad * kDeg);
+    }
+  }
+
+  int Stuck(std::int64_t k) {
+    const std::string who = coordinator_->Waiting(k, drives_.processed());
+    spdlog::error("lockstep watchdog: step {} waited more than {} s for: {}", k, o_.watchdog_s, who);
+    Alarm(hil_SEVERITY_CRITICAL, 90, nanoseconds(std::max<std::int64_t>(0, k) * sync_period_.count()),
+          "lockstep: step %lld stuck, waiting for %s", static_cast<long long>(k), who.c_str());
+    health_.Leave();
+    return 3;
+  }
+  int Stop() {
+    health_.Leave();
+    spdlog::info("stopped");
+    return 0;
+  }
+
+  int RunRealTime() {
+    time::RealTimeResult rt;
+    if (o_.rt_priority > 0) {
+      rt = time::EnableRealTime(o_.rt_priority);
+      if (!rt.fifo) spdlog::warn("SCHED_FIFO priority {} refused ({}): running without a real-time priority", o_.rt_priority, std::strerror(rt.fifo_errno));
+      if (!rt.locked) spdlog::warn("mlockall refused ({}): memory may page", std::strerror(rt.lock_errno));
+    }
+    const std::int64_t sensor_every = std::max<std::int64_t>(1, std::llround(o_.sensor_period_s / p_.rates.plant_step_s));
+    const std::int64_t truth_every = std::max<std::int64_t>(1, std::llround(o_.truth_period_s / p_.rates.plant_step_s));
+    const std::size_t cap = o_.run_for_s > 0 ? static_cast<std::size_t>(o_.run_for_s / p_.rates.plant_step_s) + 16 : 0;
+    std::vector<std::int64_t> wakeups;
+    if (!o_.latency_out.empty() && cap > 0) {
+      wakeups.reserve(cap);
+      drives_.EnableLatencyProbe(cap / 5 + 16);
+    }
+    drives_.PowerOn(mono_.Now().count());
+    time::PeriodicSchedule sched(mono_, dt_);
+    const nanoseconds start = sched.NextDeadline();
+    nanoseconds next_health = start;
+    spdlog::info("running in real time: plant step {} ms", dt_.count() / 1e6);
+    std::int64_t k = 0;
+    for (; !node::StopRequested(); ++k) {
+      const nanoseconds late = sched.WaitNext();
+      stats_.Record(late);
+      total_.Record(late);
+      if (wakeups.size() < wakeups.capacity()) wakeups.push_back(late.count());
+      overruns_ = sched.Overruns();
+      const nanoseconds now = mono_.Now();
+      const double t = static_cast<double>(k) * time::ToSeconds(dt_);
+      if (!StepPlant(t)) return 1;
+      sample_ = sensors_.Sample(plant_, x_);
+      drives_.Advance(now.count(), sample_);
+      if (k % sensor_every == 0) PublishSensors(now);
+      if (k % truth_every == 0) PublishTruth(now);
+      if (now >= next_health) {
+        PublishHealth(now);
+        next_health = now + ToNs(o_.health_period_s);
+      }
+      if (o_.run_for_s > 0 && now - start >= ToNs(o_.run_for_s)) break;
+    }
+    spdlog::info("stopped after {} steps: wake-up latency mean {} us, p99 <= {} us, max {} us, {} overruns",
+                 k, total_.Mean().count() / 1e3, total_.Quantile(0.99).count() / 1e3, total_.Max().count() / 1e3,
+                 sched.Overruns());
+    if (!o_.latency_out.empty()) WriteLatencies(wakeups, sched.Overruns(), rt);
+    health_.Leave();
+    return 0;
+  }
+
+  void WriteLatencies(std::vector<std::int64_t> wake, std::uint64_t overruns, const time::RealTimeResult& rt) {
+    std::vector<std::int64_t> fb = drives_.Latencies();
+    const auto q = [](std::vector<std::int64_t>& v, double p) -> double {
+      if (v.empty()) return 0.0;
+      std::sort(v.begin(), v.end());
+      return static_cast<double>(v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))]);
+    };
+    nlohmann::json j;
+    j["wakeup_ns"] = {{"count", wake.size()}, {"p50", q(wake, 0.5)}, {"p99", q(wake, 0.99)}, {"max", wake.empty() ? 0.0 : static_cast<double>(wake.back())}};
+    j["feedback_to_command_ns"] = {{"count", fb.size()}, {"p50", q(fb, 0.5)}, {"p99", q(fb, 0.99)}, {"max", fb.empty() ? 0.0 : static_cast<double>(fb.back())}};
+    j["overruns"] = overruns;
+    j["sched_fifo"] = rt.fifo;
+    j["mlockall"] = rt.locked;
+    j["resident_bytes"] = node::ResidentBytes();
+    j["wakeup_histogram_us"] = nlohmann::json::array();
+    std::ofstream f(o_.latency_out);
+    f << j.dump(2) << "\n";
+    std::ofstream raw(o_.latency_out + ".wakeups.txt");
+    for (std::int64_t v : wake) raw << v << "\n";
+    spdlog::info("latencies written to {}", o_.latency_out);
+  }
+
+  Options o_;
+  config::Params p_;
+  time::MonotonicClock mono_;
+  model::Plant plant_;
+  model::Sensors sensors_;
+  model::PlantState x_;
+  model::PlantInput hold_{};
+  std::array<bool, 8> braked_{};
+  model::SensorReadings sample_{};
+  std::unique_ptr<can::CanBus> bus_;
+  dds::Participant part_;
+  dds::WaitSet ws_;
+  dds::Topic<hil_SensorReadings> t_sensors_;
+  dds::Topic<hil_GroundTruth> t_truth_;
+  dds::Topic<hil_Alarm> t_alarm_;
+  dds::Writer<hil_SensorReadings> w_sensors_;
+  dds::Writer<hil_GroundTruth> w_truth_;
+  dds::Writer<hil_Alarm> w_alarm_;
+  node::HealthPublisher health_;
+  DriveBank drives_;
+  std::optional<node::LockstepCoordinator> coordinator_;
+  nanoseconds dt_, sync_period_;
+  time::LoopStats stats_, total_;
+  std::uint64_t overruns_ = 0;
+  node::HealthCounters counters_;
+  std::optional<node::CanReceiveThread> rx_;  // last: stopped first
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hil-simulator: the plant, its sensors and the eight CANopen drives (lockstep time master)", "hil-simulator"};
+  Options o;
+  node::AddCommonOptions(app, o, "hil-simulator", true);
+  app.add_option("--scenario", o.scenario_path, "scenario file: initial state, seed, uncertainties (default: built in)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--participants", o.participants, "lockstep: the node names to wait for each step")
+      ->delimiter(',')
+      ->capture_default_str();
+  app.add_option("--sensor-period", o.sensor_period_s, "hil/sensor_readings period, s")
+      ->check(CLI::Range(0.001, 1.0))->capture_default_str();
+  app.add_option("--truth-period", o.truth_period_s, "hil/ground_truth period, s")
+      ->check(CLI::Range(0.001, 1.0))->capture_default_str();
+  app.add_option("--run-for", o.run_for_s, "real time: stop after this many seconds (0: until SIGTERM)")
+      ->check(CLI::Range(0.0, 86400.0))->capture_default_str();
+  app.add_option("--latency-out", o.latency_out, "real time: write wake-up and feedback-to-command latencies (JSON) here at exit");
+  return node::RunMain(app, argc, argv, [&] {
+    node::ValidateCommonOptions(o);
+    node::SetUpLogging(o);
+    node::InstallStopHandlers();
+    const config::Params p = o.params_path.empty() ? config::DefaultParams() : config::LoadParams(o.params_path);
+    const config::Criteria crit = config::DefaultCriteria(p);
+    const config::Scenario sc = o.scenario_path.empty()
+                                    ? config::ParseScenario(std::string(config::DefaultScenarioYaml()), "built-in default.yaml", crit)
+                                    : config::LoadScenario(o.scenario_path, crit);
+    if (o.mode == node::Mode::kLockstep && o.participants.empty())
+      throw node::ConfigurationError("--participants: empty; expected the lockstep participants' node names");
+    can::OpenResult bus = can::OpenBus(o.can_uri);
+    if (!bus.bus) throw node::ConfigurationError("--can: " + bus.error);
+    SimulatorNode n(o, p, sc, std::move(bus.bus));
+    return n.Run();
+  });
+}
