@@ -18,6 +18,12 @@ class Map {
   Map(const YAML::Node& n, std::string path, const std::string& file) : n_(n), path_(std::move(path)), file_(file) {
     if (n_ && !n_.IsNull() && !n_.IsMap())
       throw ConfigError(file_, path_, Text(n_), "is not a mapping", "a mapping of keys to values");
+    if (n_ && n_.IsMap()) {  // yaml-cpp keeps one of two equal keys silently: refuse them
+      std::set<std::string> seen;
+      for (const auto& kv : n_)
+        if (!seen.insert(kv.first.Scalar()).second)
+          throw ConfigError(file_, Key(kv.first.Scalar()), Text(kv.second), "is given twice", "each key once");
+    }
   }
   ~Map() = default;
 
@@ -77,10 +83,12 @@ class Map {
     }
   }
   static std::string Text(const YAML::Node& v) {
-    if (!v) return std::string(kMissingValue);
+    if (!v || v.IsNull()) return std::string(kMissingValue);
     if (v.IsScalar()) return v.Scalar();
+    YAML::Node c = YAML::Clone(v);  // a parsed node keeps its block style: show it in one line
+    c.SetStyle(YAML::EmitterStyle::Flow);
     YAML::Emitter e;
-    e << YAML::Flow << v;
+    e << c;
     return e.c_str();
   }
 
@@ -135,7 +143,10 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file, co
   if (mode == "lockstep") s.mode = ScenarioMode::kLockstep;
   else if (mode == "realtime") s.mode = ScenarioMode::kRealTime;
   else throw ConfigError(file, "mode", mode, "is not a mode", "lockstep or realtime");
-  s.seed = static_cast<std::uint64_t>(top.Number("seed", 0, 4294967295.0, "an integer 0..4294967295", 1.0));
+  const double seed = top.Number("seed", 0, 4294967295.0, "an integer 0..4294967295", 1.0);
+  if (seed != std::floor(seed))
+    throw ConfigError(file, "seed", FormatNumber(seed), "is not an integer", "an integer 0..4294967295");
+  s.seed = static_cast<std::uint64_t>(seed);
   s.duration_s = top.Number("duration_s", 1.0, 86400.0, "a duration in [1, 86400] s");
   {
     Map in(top.Child("initial"), "initial", file);

@@ -37,8 +37,8 @@ struct WinchUncertainty {
 
 /// Pass criteria; Section II.E's by default (from params.yaml's planner limits).
 struct Criteria {
-  double final_depth_error_m = 0.5;  ///< |d_0 - target| at the end <= this
-  double speed_error_avg_pct = 5.0;  ///< mean |speed error| in the cruise phase <= this
+  double final_depth_error_m = 0.5;  ///< |d_0 - target| at the end < this (II.E: "less than")
+  double speed_error_avg_pct = 5.0;  ///< mean |speed error| in the cruise phase < this
   double heel_max_deg = 3.0;         ///< max |alpha| over the run <= this
   double trim_max_deg = 2.0;         ///< max |beta| over the run <= this
   bool require_cruise = true;        ///< the speed criterion needs a cruise phase to pass

@@ -47,10 +47,12 @@ MissionDecision MissionManager::Apply(const MissionRequest& r, double d0, double
       start_depth_m_ = d0;
       planner_state_ = planner_.Start({target_depth_m_, speed_m_per_min_}, d0, t);
       state_ = MissionState::kDiving;
+      held_surfacing_ = false;
       return {true, "ok"};
     }
     case MissionCommandKind::kHold:
       if (state_ != MissionState::kDiving && state_ != MissionState::kSurfacing) return {false, "nothing to hold"};
+      held_surfacing_ = state_ == MissionState::kSurfacing;
       planner_state_ = planner_.Start({d0, speed_m_per_min_}, d0, t);
       state_ = MissionState::kHolding;
       return {true, "ok"};
@@ -58,12 +60,14 @@ MissionDecision MissionManager::Apply(const MissionRequest& r, double d0, double
       if (state_ != MissionState::kHolding) return {false, "not holding"};
       if (std::abs(d0 - target_depth_m_) < 1e-9) return {false, "already at the target"};
       planner_state_ = planner_.Start({target_depth_m_, speed_m_per_min_}, d0, t);
-      state_ = MissionState::kDiving;
+      // A hold during an ascent after an abort resumes the ascent, not a dive.
+      state_ = held_surfacing_ ? MissionState::kSurfacing : MissionState::kDiving;
       return {true, "ok"};
     case MissionCommandKind::kAbort:
       if (state_ != MissionState::kDiving && state_ != MissionState::kHolding) return {false, "no mission to abort"};
       planner_state_ = planner_.Start({start_depth_m_, speed_m_per_min_}, d0, t);
       target_depth_m_ = start_depth_m_;
+      held_surfacing_ = false;
       state_ = MissionState::kSurfacing;
       return {true, "ok"};
   }

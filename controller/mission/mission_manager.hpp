@@ -68,6 +68,7 @@ class MissionManager {
   MissionState state_ = MissionState::kIdle;
   PlannerState planner_state_;
   double target_depth_m_ = 0.0, speed_m_per_min_ = 0.0, start_depth_m_ = 0.0;
+  bool held_surfacing_ = false;  ///< HOLDING entered from SURFACING
 };
 
 }  // namespace hil::control

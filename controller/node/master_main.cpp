@@ -49,7 +49,8 @@ class MasterNode {
         t_sensors_(part_), t_states_(part_), t_cmd_(part_), t_instr_(part_), t_status_(part_), t_ack_(part_),
         t_alarm_(part_),
         r_sensors_(part_, t_sensors_, dds::Qos(Lockstep() ? dds::TopicKind::kStreamReliable : dds::TopicKind::kStream)),
-        r_states_(part_, t_states_, dds::Qos(Lockstep() ? dds::TopicKind::kStreamReliable : dds::TopicKind::kStream)),
+        r_states_(part_, t_states_, Lockstep() ? dds::WithHistory(dds::TopicKind::kStreamReliable, 4)
+                                               : dds::Qos(dds::TopicKind::kStream)),
         r_cmd_(part_, t_cmd_),
         w_instr_(part_, t_instr_),
         w_status_(part_, t_status_),
@@ -89,8 +90,14 @@ class MasterNode {
     while (r_states_.TakeOne(s)) {
       states_ = s;
       have_states_ = true;
+      states_ring_[static_cast<std::size_t>(s.sample_time_ns / period_.count()) % states_ring_.size()] = s;
       ++counters_.messages_received;
     }
+  }
+  /// The winch states stamped exactly t (lockstep: layer 3 may already be a step ahead), or nullptr.
+  const hil_WinchStates* StatesAt(nanoseconds t) const {
+    const hil_WinchStates& s = states_ring_[static_cast<std::size_t>(t.count() / period_.count()) % states_ring_.size()];
+    return s.sample_time_ns == t.count() && s.publish_time_ns > 0 ? &s : nullptr;
   }
   // Commands are queued and applied at a step boundary: in lockstep exactly after the step
   // whose time they carry (docs/icd.md, "Lockstep"), in real time at the next cycle.
@@ -311,10 +318,10 @@ class MasterNode {
           !WaitFor([&] { return have_sensors_ && sensors_.sample_time_ns >= now.count(); },
                    "hil/sensor_readings from hil-simulator", k))
         break;
-      if (k > 0 &&
-          !WaitFor([&] { return have_states_ && states_.sample_time_ns >= now.count() - period_.count(); },
-                   "hil/winch_states from the speed controller", k))
+      if (k > 0 && !WaitFor([&] { return StatesAt(now - period_) != nullptr; },
+                            "hil/winch_states from the speed controller", k))
         break;
+      if (k > 0) states_ = *StatesAt(now - period_);
       Cycle(k, now);
       if (k % health_every == 0) PublishHealth(now, hil_NODE_RUNNING);
       lockstep_->Done(tick, k + 1, 0, mono_.Now());
@@ -358,6 +365,7 @@ class MasterNode {
   std::int64_t planner_every_, status_every_;
   hil_SensorReadings sensors_{};
   hil_WinchStates states_{};
+  std::array<hil_WinchStates, 4> states_ring_{};  ///< the last winch states by step
   bool have_sensors_ = false, have_states_ = false;
   bool unsafe_ = false, beyond_ = false;
   control::PlannerOutput plan_{};

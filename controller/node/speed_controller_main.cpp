@@ -53,7 +53,7 @@ class SpeedControllerNode {
         filter_(p.speed_loop),
         master_(can::Master::Config{}),
         t_instr_(part_), t_states_(part_), t_alarm_(part_),
-        r_instr_(part_, t_instr_),
+        r_instr_(part_, t_instr_, dds::WithHistory(dds::TopicKind::kInstruction, 4)),
         w_states_(part_, t_states_),
         w_alarm_(part_, t_alarm_),
         health_(part_, o.name, hil_ROLE_SPEED_CONTROLLER, ToNs(p.rates.speed_period_s)),
@@ -63,11 +63,14 @@ class SpeedControllerNode {
                                      config::FormatNumber(p.rates.speed_period_s));
     for (auto& s : arbfnn_state_) s = arbfnn_.InitialState();
     ws_.Attach(r_instr_, kInstructions);
-    if (o.mode == node::Mode::kLockstep) lockstep_.emplace(part_, ws_, kTick, o.name);
-    rx_.emplace(*bus_, [this](const can::CanFrame& f) {
-      queue_.Push(f);
-      ws_.Wake();
-    });
+    if (o.mode == node::Mode::kLockstep) lockstep_.emplace(part_, o.name);
+    // Real time: a receive thread hands frames over as they come. Lockstep: the loop reads the
+    // bus itself while it waits for the drives (one thread hand-off less per step).
+    if (o.mode == node::Mode::kRealTime)
+      rx_.emplace(*bus_, [this](const can::CanFrame& f) {
+        queue_.Push(f);
+        ws_.Wake();
+      });
   }
 
   int Run() { return o_.mode == node::Mode::kLockstep ? RunLockstep() : RunRealTime(); }
@@ -94,16 +97,23 @@ class SpeedControllerNode {
     }
     return true;
   }
-  /// Takes every new instruction sample; true if there was one.
+  /// Takes every new instruction sample; true if there was one. The last few are kept by
+  /// their step, so that lockstep can use exactly the one of t_k-1 even when t_k's is in.
   bool TakeInstructions() {
     hil_WinchSpeedInstructions s;
     bool any = false;
     while (r_instr_.TakeOne(s)) {
       instr_ = s;
       have_instr_ = any = true;
+      ring_[static_cast<std::size_t>(s.sample_time_ns / period_.count()) % ring_.size()] = s;
       ++counters_.messages_received;
     }
     return any;
+  }
+  /// The instruction stamped exactly t (lockstep), or nullptr.
+  const hil_WinchSpeedInstructions* InstructionAt(nanoseconds t) const {
+    const hil_WinchSpeedInstructions& s = ring_[static_cast<std::size_t>(t.count() / period_.count()) % ring_.size()];
+    return s.sample_time_ns == t.count() && s.publish_time_ns > 0 ? &s : nullptr;
   }
 
   template <typename... A>
@@ -247,40 +257,58 @@ class SpeedControllerNode {
     return true;
   }
 
+  // Lockstep (docs/icd.md, "Lockstep"): the drives see every frame of step k at t_k+1, so this
+  // node sends the SYNC of step k+1 at the end of step k (the first one on joining) and step k
+  // begins when the drives' TPDO1s of t_k arrive. It reads no ticks: t_k = k * period.
   int RunLockstep() {
-    lockstep_->Join(mono_.Now());
+    out_.Clear();
+    master_.Start(0, out_);
+    master_.Tick(0, out_);  // SYNC of step 0 and the first heartbeat
+    Send(out_);
+    lockstep_->Join(mono_.Now(), 0, frames_sent_);
     PublishHealth(nanoseconds(0));
     spdlog::info("joined lockstep: SYNC and layer 3 every {} ms of simulated time, law {}", period_.count() / 1e6, o_.law);
     const std::int64_t health_every = std::max<std::int64_t>(1, std::llround(o_.health_period_s * 1e9 / period_.count()));
-    hil_LockstepTick tick{};
-    bool started = false;
-    for (;;) {
-      if (!WaitFor([&] { return lockstep_->PollTick(tick); }, "the next tick from hil-simulator", lockstep_->next_step(),
-                   last_))
-        break;
-      const nanoseconds now(tick.sample_time_ns);
+    for (std::int64_t k = 0;; ++k) {
+      const nanoseconds now(k * period_.count());
       last_ = now;
-      PumpCan(now);
-      out_.Clear();
-      if (!started) {
-        master_.Start(now.count(), out_);
-        started = true;
-      }
-      master_.Tick(now.count(), out_);
-      Send(out_);
-      // The drives' answers to this SYNC, and layer 2's instruction of this step.
-      if (!WaitFor([&] { return AllTpdosAt(now); }, "TPDO1 of every drive (CAN, from hil-simulator)", tick.step, now))
+      if (!WaitForDrives(now, k)) break;
+      // Layer 2's instruction of the previous step: hil-master computes step k while this
+      // node does, so its output reaches layer 3 one period later, as between asynchronous
+      // nodes in real time (docs/icd.md, "Lockstep").
+      if (k > 0 && !WaitFor([&] { return InstructionAt(now - period_) != nullptr; },
+                            "hil/winch_speed_instructions from hil-master", k, now))
         break;
-      if (!WaitFor([&] { return have_instr_ && instr_.sample_time_ns >= now.count(); },
-                   "hil/winch_speed_instructions from hil-master", tick.step, now))
-        break;
+      if (k > 0) instr_ = *InstructionAt(now - period_);
       Control(now, true);
-      if (tick.step % health_every == 0) PublishHealth(now);
-      lockstep_->Done(tick, tick.step + 1, frames_sent_, mono_.Now());
+      out_.Clear();
+      master_.Tick((now + period_).count(), out_);  // SYNC (and heartbeat) of step k+1
+      Send(out_);
+      if (k % health_every == 0) PublishHealth(now);
+      lockstep_->DoneAt(k, now.count(), k + 1, frames_sent_, mono_.Now());
     }
     health_.Leave();
     spdlog::info("stopped");
     return 0;
+  }
+
+  // Reads the bus until every drive's TPDO1 of t_k is in (watchdog, stop).
+  bool WaitForDrives(nanoseconds now, std::int64_t k) {
+    const nanoseconds start = mono_.Now();
+    can::CanFrame f;
+    while (!AllTpdosAt(now)) {
+      if (node::StopRequested()) return false;
+      if (mono_.Now() - start > ToNs(o_.watchdog_s)) {
+        spdlog::error("lockstep watchdog: step {} waited {} s for TPDO1 of every drive (CAN, from hil-simulator)", k, o_.watchdog_s);
+        Raise(hil_SEVERITY_CRITICAL, 90, now, "lockstep: step %lld stuck waiting for the drives' TPDO1", static_cast<long long>(k));
+        std::exit(3);
+      }
+      if (!bus_->Receive(f, std::chrono::milliseconds(50))) continue;
+      out_.Clear();
+      master_.OnFrame(f, now.count(), out_);
+      Send(out_);
+    }
+    return true;
   }
 
   Options o_;
@@ -311,6 +339,7 @@ class SpeedControllerNode {
   nanoseconds period_;
   hil_WinchSpeedInstructions instr_{};
   bool have_instr_ = false;
+  std::array<hil_WinchSpeedInstructions, 4> ring_{};  ///< the last instructions by step
   nanoseconds last_{0};  ///< lockstep: time of the step being processed
   std::uint8_t reported_lost_ = 0;
   bool instructions_reported_ok_ = true;

@@ -89,6 +89,8 @@ class DriveNode {
   /// The valve command actually applied (V): 0 unless operational, enabled and master alive.
   double valve_command() const { return applied_valve_; }
   bool master_lost() const { return master_lost_; }
+  /// When the master's heartbeat was last received (ns, the caller's time base); 0 if never.
+  std::int64_t master_last_heard_ns() const { return master_last_ns_; }
   std::uint16_t status_word() const;
   const DriveCounters& counters() const { return counters_; }
   const DecodeCounters& decode_counters() const { return decoder_.counters(); }

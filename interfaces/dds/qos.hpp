@@ -48,6 +48,14 @@ class Qos {
   dds_qos_t* q_;
 };
 
+/// The kind's QoS with a deeper reader history (keep last `depth`): for a lockstep reader that
+/// must pick one sample by its time while the next one may already have arrived.
+inline Qos WithHistory(TopicKind kind, int depth) {
+  Qos q(kind);
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, depth);
+  return q;
+}
+
 inline dds_duration_t ToDuration(std::chrono::nanoseconds d) {
   return static_cast<dds_duration_t>(d.count());
 }

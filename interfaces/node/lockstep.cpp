@@ -15,15 +15,16 @@ LockstepParticipant::LockstepParticipant(const dds::Participant& p, dds::WaitSet
 LockstepParticipant::LockstepParticipant(const dds::Participant& p, std::string name)
     : tick_topic_(p), done_topic_(p), done_writer_(p, done_topic_) {
   if (name.empty() || name.size() >= sizeof(done_.node_name))
-    throw std::invalid_argument("lockstep: node name '" + name + "' must have 1..63 characters");
+    throw std::invalid_argument("lockstep: node name '" + name + "' must have 1..64 characters");
   std::strncpy(done_.node_name, name.c_str(), sizeof(done_.node_name) - 1);
 }
 
-void LockstepParticipant::Join(time::Nanoseconds publish_time, std::int64_t first_step) {
+void LockstepParticipant::Join(time::Nanoseconds publish_time, std::int64_t first_step,
+                               std::uint64_t can_frames_sent) {
   done_.step = -1;
   done_.next_step = first_step < 0 ? 0 : first_step;
   done_.sample_time_ns = 0;
-  done_.can_frames_sent = 0;
+  done_.can_frames_sent = can_frames_sent;
   next_step_ = done_.next_step;
   done_writer_.Publish(done_, publish_time);
 }
@@ -115,6 +116,13 @@ bool LockstepCoordinator::StepComplete(std::int64_t step, std::uint64_t frames_r
   for (const State& s : states_)
     if (s.next_step <= step && s.step < step) return false;
   return frames_received >= FramesSent();
+}
+
+std::uint64_t LockstepCoordinator::FramesPending(std::int64_t step, std::uint64_t frames_received) const {
+  for (const State& s : states_)
+    if (s.next_step <= step && s.step < step) return 0;
+  const std::uint64_t need = FramesSent();
+  return frames_received < need ? need : 0;
 }
 
 std::string LockstepCoordinator::Waiting(std::int64_t step, std::uint64_t frames_received) const {

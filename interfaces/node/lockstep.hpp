@@ -27,8 +27,9 @@ class LockstepParticipant {
   /// step they belong to) and reports with DoneAt. hil-monitor and hil-rig are such.
   LockstepParticipant(const dds::Participant& p, std::string name);
 
-  /// Announces the node: done with step -1, next needed at `first_step`.
-  void Join(time::Nanoseconds publish_time, std::int64_t first_step = 0);
+  /// Announces the node: done with step -1, next needed at `first_step`, having sent
+  /// `can_frames_sent` CAN frames while joining.
+  void Join(time::Nanoseconds publish_time, std::int64_t first_step = 0, std::uint64_t can_frames_sent = 0);
   /// Takes the newest tick if it is one this node must act on (step >= the next step it asked
   /// for); true then, with the tick in `out`.
   bool PollTick(hil_LockstepTick& out);
@@ -66,6 +67,9 @@ class LockstepCoordinator {
   /// Takes pending done reports; true when every participant due at `step` has finished it and
   /// `frames_received` (CAN frames the drives have received) covers what they sent.
   bool StepComplete(std::int64_t step, std::uint64_t frames_received);
+  /// The frame count step k waits for when every due participant is done but frames are
+  /// missing; 0 when it waits for a participant (or for nothing).
+  std::uint64_t FramesPending(std::int64_t step, std::uint64_t frames_received) const;
   /// Participants (comma-separated) that step k still waits for, or "CAN frames (n of m)" if
   /// only frames are missing: for the watchdog's message.
   std::string Waiting(std::int64_t step, std::uint64_t frames_received) const;

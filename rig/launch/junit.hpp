@@ -20,7 +20,8 @@ struct JUnitSuite {
   std::vector<JUnitCase> cases;
 };
 
-/// Escapes &, <, >, " and ' for XML text and attributes (control characters become spaces).
+/// Escapes &, <, >, " and ' for XML text and attributes; control characters other than newline
+/// and tab (which XML allows) become spaces.
 std::string XmlEscape(const std::string& s);
 /// Writes <testsuites> with every suite.
 void WriteJUnit(const std::filesystem::path& file, const std::vector<JUnitSuite>& suites);

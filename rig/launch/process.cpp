@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <linux/close_range.h>
 #include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -74,6 +75,9 @@ ChildProcess::ChildProcess(std::vector<std::string> argv, const std::string& log
     sigemptyset(&none);
     ::sigprocmask(SIG_SETMASK, &none, nullptr);
     ::signal(SIGPIPE, SIG_DFL);
+    // hil-rig's own descriptors (its DDS sockets above all) must not leak into the node: close
+    // them on exec (the error pipe is close-on-exec already).
+    ::close_range(3, ~0U, CLOSE_RANGE_CLOEXEC);
     ::execv(args[0], args.data());
     const int e = errno;
     (void)!::write(err_pipe[1], &e, sizeof e);

@@ -16,10 +16,12 @@ namespace {
 using config::ConfigError;
 
 std::string Text(const YAML::Node& v) {
-  if (!v) return std::string(config::kMissingValue);
+  if (!v || v.IsNull()) return std::string(config::kMissingValue);
   if (v.IsScalar()) return v.Scalar();
+  YAML::Node c = YAML::Clone(v);  // a parsed node keeps its block style: show it in one line
+  c.SetStyle(YAML::EmitterStyle::Flow);
   YAML::Emitter e;
-  e << YAML::Flow << v;
+  e << c;
   return e.c_str();
 }
 
@@ -87,7 +89,9 @@ RigConfig ParseRigConfig(const std::string& yaml_text, const std::string& file) 
     c.dds_profile = Scalar(d["profile"], "dds.profile", file);
   }
   if (const YAML::Node n = root["can"]) {
-    if (n.IsScalar() && n.Scalar() == "udp") {
+    if (n.IsScalar() && n.Scalar().empty()) {
+      throw ConfigError(file, "can", "", "is empty", "udp, a URI, or {simulator: URI, controllers: URI}");
+    } else if (n.IsScalar() && n.Scalar() == "udp") {
       c.can.kind = "udp";
     } else if (n.IsScalar()) {
       c.can.kind = "uri";

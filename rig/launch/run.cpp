@@ -541,6 +541,7 @@ class Run {
     WriteJUnit(fs::path(out_) / "junit.xml", {suite});
     std::printf("summary: %s/summary.json, JUnit: %s/junit.xml\n", out_.c_str(), out_.c_str());
     if (config_error_) return 2;
+    if (g_signal.load()) return 128 + g_signal.load();
     return passed ? 0 : 1;
   }
 

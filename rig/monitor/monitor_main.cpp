@@ -25,7 +25,7 @@ using namespace hil;
 using std::chrono::nanoseconds;
 constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
-enum Token : dds_attach_t { kTruth = 1, kSensors, kInstr, kStatus, kStates, kAlarm, kHealth };
+enum Token : dds_attach_t { kTruth = 1, kStatus, kAlarm, kHealth };
 
 struct Options : node::NodeOptions {
   std::string scenario_path;
@@ -48,10 +48,7 @@ class MonitorNode {
         t_truth_(part_), t_sensors_(part_), t_instr_(part_), t_status_(part_), t_states_(part_), t_alarm_(part_),
         t_health_(part_), t_verdict_(part_),
         r_truth_(part_, t_truth_, StreamQos()),
-        r_sensors_(part_, t_sensors_, dds::Qos(dds::TopicKind::kStream)),
-        r_instr_(part_, t_instr_, dds::Qos(dds::TopicKind::kStream)),
         r_status_(part_, t_status_),
-        r_states_(part_, t_states_, dds::Qos(dds::TopicKind::kStream)),
         r_alarm_(part_, t_alarm_),
         r_health_(part_, t_health_),
         w_verdict_(part_, t_verdict_),
@@ -59,11 +56,17 @@ class MonitorNode {
         health_(part_, o.name, hil_ROLE_MONITOR, nanoseconds(0)),
         step_period_(ToNs(p.rates.speed_period_s)),
         truth_every_(std::max<std::int64_t>(1, std::llround(o.truth_period_s / p.rates.speed_period_s))) {
+    // The 200 Hz topics (instructions, winch states) and the sensor readings wake nothing: they
+    // are taken, for the live view, whenever the 10 Hz ground truth or an event wakes the loop.
+    // In lockstep the 200 Hz topics are not subscribed at all: every extra reader of a per-step
+    // sample costs the whole rig a process wake-up per step (docs/operating.md).
+    if (!Lockstep()) {
+      r_sensors_.emplace(part_, t_sensors_, dds::Qos(dds::TopicKind::kStream));
+      r_instr_.emplace(part_, t_instr_, dds::Qos(dds::TopicKind::kStream));
+      r_states_.emplace(part_, t_states_, dds::Qos(dds::TopicKind::kStream));
+    }
     ws_.Attach(r_truth_, kTruth);
-    ws_.Attach(r_sensors_, kSensors);
-    ws_.Attach(r_instr_, kInstr);
     ws_.Attach(r_status_, kStatus);
-    ws_.Attach(r_states_, kStates);
     ws_.Attach(r_alarm_, kAlarm);
     ws_.Attach(r_health_, kHealth);
     if (Lockstep()) lockstep_.emplace(part_, o.name);
@@ -130,13 +133,13 @@ class MonitorNode {
       ++counters_.messages_received;
     }
     hil_SensorReadings s;
-    while (r_sensors_.TakeOne(s)) {
+    while (r_sensors_ && r_sensors_->TakeOne(s)) {
       sensors_ = s;
       have_sensors_ = true;
       ++counters_.messages_received;
     }
     hil_WinchSpeedInstructions i;
-    while (r_instr_.TakeOne(i)) {
+    while (r_instr_ && r_instr_->TakeOne(i)) {
       instr_ = i;
       have_instr_ = true;
       ++counters_.messages_received;
@@ -150,7 +153,7 @@ class MonitorNode {
       ++counters_.messages_received;
     }
     hil_WinchStates ws;
-    while (r_states_.TakeOne(ws)) {
+    while (r_states_ && r_states_->TakeOne(ws)) {
       states_ = ws;
       ++counters_.messages_received;
     }
@@ -271,8 +274,9 @@ class MonitorNode {
   }
 
   void PublishHealth(nanoseconds t) {
-    counters_.rejected_samples = r_truth_.rejected() + r_sensors_.rejected() + r_instr_.rejected() + r_status_.rejected() +
-                                 r_states_.rejected() + r_alarm_.rejected() + r_health_.rejected();
+    counters_.rejected_samples = r_truth_.rejected() + r_status_.rejected() + r_alarm_.rejected() + r_health_.rejected() +
+                                 (r_sensors_ ? r_sensors_->rejected() : 0) + (r_instr_ ? r_instr_->rejected() : 0) +
+                                 (r_states_ ? r_states_->rejected() : 0);
     health_.Publish(hil_NODE_RUNNING, stats_, 0, counters_, t, mono_.Now());
   }
 
@@ -299,10 +303,10 @@ class MonitorNode {
   dds::Topic<hil_NodeHealth> t_health_;
   dds::Topic<hil_Verdict> t_verdict_;
   dds::Reader<hil_GroundTruth> r_truth_;
-  dds::Reader<hil_SensorReadings> r_sensors_;
-  dds::Reader<hil_WinchSpeedInstructions> r_instr_;
+  std::optional<dds::Reader<hil_SensorReadings>> r_sensors_;        ///< real time only
+  std::optional<dds::Reader<hil_WinchSpeedInstructions>> r_instr_;  ///< real time only
   dds::Reader<hil_MissionStatus> r_status_;
-  dds::Reader<hil_WinchStates> r_states_;
+  std::optional<dds::Reader<hil_WinchStates>> r_states_;            ///< real time only
   dds::Reader<hil_Alarm> r_alarm_;
   dds::Reader<hil_NodeHealth> r_health_;
   dds::Writer<hil_Verdict> w_verdict_;

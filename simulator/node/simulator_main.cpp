@@ -53,7 +53,11 @@ nanoseconds ToNs(double s) { return nanoseconds(std::llround(s * 1e9)); }
 /// The eight drives, shared between the CAN receive thread (frames) and the plant loop.
 class DriveBank {
  public:
-  DriveBank(can::CanBus& bus, const time::Clock& clock) : bus_(bus), clock_(clock) {
+  /// `deferred` (lockstep): frames are queued as they arrive and delivered to the drives at the
+  /// start of the next step (Advance), so that a frame sent during step k acts at t_k+1 whatever
+  /// the wall-clock order; otherwise (real time) each frame is handled on arrival.
+  DriveBank(can::CanBus& bus, const time::Clock& clock, bool deferred)
+      : bus_(bus), clock_(clock), deferred_(deferred) {
     for (int i = 0; i < can::kNumDrives; ++i) {
       can::DriveNode::Config c;
       c.node_id = static_cast<std::uint8_t>(i + 1);
@@ -71,6 +75,18 @@ class DriveBank {
   void Advance(std::int64_t now_ns, const model::SensorReadings& s) {
     std::lock_guard<std::mutex> l(m_);
     now_ns_ = now_ns;
+    if (deferred_) {
+      // The frames of the last step, in arrival order, before the measurements change: a SYNC
+      // among them answers with the state at now_ns.
+      out_.Clear();
+      for (std::size_t i = 0; i < drives_.size(); ++i) drives_[i]->SetMeasurement(s.speed_rad_s[i], s.load_pressure_pa[i]);
+      const int n = queue_.PopAll(batch_);
+      for (int j = 0; j < n; ++j) {
+        for (auto& d : drives_) d->OnFrame(batch_[static_cast<std::size_t>(j)], now_ns_, out_);
+        if (out_.size() > can::FrameOut::kCapacity - 16) SendLocked(), out_.Clear();
+      }
+      SendLocked();
+    }
     out_.Clear();
     for (std::size_t i = 0; i < drives_.size(); ++i) {
       drives_[i]->SetMeasurement(s.speed_rad_s[i], s.load_pressure_pa[i]);
@@ -82,6 +98,11 @@ class DriveBank {
   /// The CAN receive thread.
   void OnFrame(const can::CanFrame& f) {
     std::lock_guard<std::mutex> l(m_);
+    if (deferred_) {
+      if (!queue_.Push(f)) ++dropped_;
+      ++processed_;
+      return;
+    }
     out_.Clear();
     for (auto& d : drives_) d->OnFrame(f, now_ns_, out_);
     SendLocked();
@@ -136,14 +157,20 @@ class DriveBank {
     for (std::size_t i = 0; i < drives_.size(); ++i) {
       const bool lost = drives_[i]->master_lost();
       if (lost && !lost_[i])
-        spdlog::warn("drive {}: master heartbeat lost at t = {:.3f} s: valve {:.3f} V, brake on", i + 1,
-                     static_cast<double>(now_ns_) * 1e-9, drives_[i]->valve_command());
+        spdlog::warn("drive {}: master heartbeat lost at t = {:.3f} s, {:.3f} s after it was last heard: "
+                     "valve {:.3f} V, brake on", i + 1, static_cast<double>(now_ns_) * 1e-9,
+                     static_cast<double>(now_ns_ - drives_[i]->master_last_heard_ns()) * 1e-9,
+                     drives_[i]->valve_command());
       lost_[i] = lost;
     }
   }
 
   can::CanBus& bus_;
   const time::Clock& clock_;
+  bool deferred_;
+  node::FrameQueue queue_;
+  std::array<can::CanFrame, node::FrameQueue::kCapacity> batch_{};
+  std::uint64_t dropped_ = 0;
   mutable std::mutex m_;
   std::array<std::optional<can::DriveNode>, can::kNumDrives> drives_;
   std::array<bool, can::kNumDrives> lost_{};
@@ -171,7 +198,7 @@ class SimulatorNode {
         w_truth_(part_, t_truth_, dds::Qos(dds::TopicKind::kStreamReliable)),
         w_alarm_(part_, t_alarm_),
         health_(part_, o.name, hil_ROLE_SIMULATOR, ToNs(p.rates.plant_step_s)),
-        drives_(*bus_, mono_),
+        drives_(*bus_, mono_, o.mode == node::Mode::kLockstep),
         dt_(ToNs(p.rates.plant_step_s)),
         sync_period_(ToNs(p.rates.speed_period_s)) {
     x_ = plant_.Equilibrium({sc.initial_depth_m, sc.initial_heel_deg / kDeg, sc.initial_trim_deg / kDeg});
@@ -188,10 +215,9 @@ class SimulatorNode {
     sample_ = sensors_.Sample(plant_, x_);
     if (o.mode == node::Mode::kLockstep)
       coordinator_.emplace(part_, ws_, kDone, o.participants, sync_period_);
-    rx_.emplace(*bus_, [this](const can::CanFrame& f) {
-      drives_.OnFrame(f);
-      if (o_.mode == node::Mode::kLockstep) ws_.Wake();
-    });
+    // Real time: frames are handled on a receive thread as they arrive (a SYNC is answered at
+    // once). Lockstep: the plant loop reads the bus itself while it waits (no thread hand-off).
+    if (o.mode == node::Mode::kRealTime) rx_.emplace(*bus_, [this](const can::CanFrame& f) { drives_.OnFrame(f); });
     spdlog::info("plant at rest at {:.2f} m, heel {:.3f} deg, trim {:.3f} deg; {} uncertain winches; CAN {}",
                  sc.initial_depth_m, sc.initial_heel_deg, sc.initial_trim_deg, sc.uncertainties.size(), bus_->uri());
   }
@@ -277,10 +303,13 @@ class SimulatorNode {
                  fmt::join(o_.participants, ", "));
     // Everyone joins first (a node that never comes is named by the watchdog).
     nanoseconds wait_start = mono_.Now();
-    while (!coordinator_->AllJoined()) {
+    // ... and what they sent on joining (the speed controller's NMT start and first SYNC) is in.
+    for (;;) {
+      DrainCan();
+      if (coordinator_->AllJoined() && coordinator_->StepComplete(-1, drives_.processed())) break;
       if (node::StopRequested()) return Stop();
       if (mono_.Now() - wait_start > ToNs(o_.watchdog_s * 6)) return Stuck(-1);
-      ws_.Wait(std::chrono::milliseconds(50));
+      WaitForDoneOrFrames(-1);
     }
     spdlog::info("every participant joined: stepping");
     for (std::int64_t k = 0;; ++k) {
@@ -292,19 +321,38 @@ class SimulatorNode {
       if (k % health_every == 0) PublishHealth(t);
       coordinator_->PublishTick(k, mono_.Now());
       wait_start = mono_.Now();
-      while (!coordinator_->StepComplete(k, drives_.processed())) {
+      for (;;) {
+        DrainCan();
+        if (coordinator_->StepComplete(k, drives_.processed())) break;
         if (node::StopRequested()) {
           spdlog::info("stopped at step {} (t = {:.3f} s)", k, time::ToSeconds(t));
           return Stop();
         }
         if (mono_.Now() - wait_start > ToNs(o_.watchdog_s)) return Stuck(k);
-        ws_.Wait(std::chrono::milliseconds(50));
+        WaitForDoneOrFrames(k);
       }
       for (std::int64_t j = 0; j < sub; ++j)
         if (!StepPlant(time::ToSeconds(t + j * dt_))) return 1;
       if (k % 12000 == 0)
         spdlog::debug("t = {:.0f} s: depth {:.3f} m, heel {:.3f} deg, trim {:.3f} deg", time::ToSeconds(t),
                       x_.pose.depth_m, x_.pose.heel_rad * kDeg, x_.pose.trim_rad * kDeg);
+    }
+  }
+
+  // Lockstep: every frame now readable goes to the drives' queue (delivered at the next step).
+  void DrainCan() {
+    can::CanFrame f;
+    while (bus_->Receive(f, nanoseconds(0))) drives_.OnFrame(f);
+  }
+  // Blocks on what step k still lacks: a done report (DDS), or, when every participant is done,
+  // the frames they sent (the CAN socket). Frames are sent before the done report, so they are
+  // normally in by the time it arrives.
+  void WaitForDoneOrFrames(std::int64_t k) {
+    if (coordinator_->FramesPending(k, drives_.processed()) > 0) {
+      can::CanFrame f;
+      if (bus_->Receive(f, std::chrono::milliseconds(50))) drives_.OnFrame(f);
+    } else {
+      ws_.Wait(std::chrono::milliseconds(50));
     }
   }
 
