@@ -1,0 +1,75 @@
+# Issue 4: the distributed rig end to end (label system). Included from tests/CMakeLists.txt.
+#   rig_default_run, rig_default_run_again  the default scenario in lockstep, every node a
+#                                           process (fixture rig_default)
+#   rig_acceptance_test                     the runs pass and agree (tests/system/rig_acceptance_test.cpp)
+#   rig_kill_speed_controller[_lockstep]    a node dies mid-run (rig_kill.sh)
+#   rig_interrupt                           SIGINT and SIGKILL of hil-rig leave no process
+#   rig_bad_*, node_*                       bad input: exit code 2, one line naming what is wrong
+set(HIL_RIG_RUNS ${CMAKE_BINARY_DIR}/rig-runs)
+add_test(NAME rig_runs_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${HIL_RIG_RUNS})
+set_tests_properties(rig_runs_clean PROPERTIES LABELS system FIXTURES_SETUP rig_clean)
+add_test(NAME rig_default_run COMMAND hil-rig run --out ${HIL_RIG_RUNS}/default-1 --domain 180 --no-progress)
+add_test(NAME rig_default_run_again COMMAND hil-rig run --out ${HIL_RIG_RUNS}/default-2 --domain 181 --no-progress)
+set_tests_properties(rig_default_run rig_default_run_again PROPERTIES LABELS system TIMEOUT 600 RUN_SERIAL TRUE
+                     FIXTURES_SETUP rig_default FIXTURES_REQUIRED rig_clean)
+
+add_executable(rig_acceptance_test system/rig_acceptance_test.cpp)
+target_link_libraries(rig_acceptance_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+gtest_discover_tests(rig_acceptance_test
+  PROPERTIES FIXTURES_REQUIRED rig_default LABELS system ENVIRONMENT "HIL_RIG_RUNS=${HIL_RIG_RUNS}")
+
+set(HIL_SHORT_DIVE ${CMAKE_CURRENT_SOURCE_DIR}/system/scenarios/short_dive.yaml)
+add_test(NAME rig_kill_speed_controller
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/rig_kill.sh $<TARGET_FILE:hil-rig> ${HIL_SHORT_DIVE}
+                 ${HIL_RIG_RUNS}/kill-realtime realtime 184)
+add_test(NAME rig_kill_speed_controller_lockstep
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/rig_kill.sh $<TARGET_FILE:hil-rig> ${HIL_SHORT_DIVE}
+                 ${HIL_RIG_RUNS}/kill-lockstep lockstep 185)
+add_test(NAME rig_interrupt
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/rig_interrupt.sh $<TARGET_FILE:hil-rig> ${HIL_SHORT_DIVE}
+                 ${HIL_RIG_RUNS}/interrupt 186)
+set_tests_properties(rig_kill_speed_controller rig_kill_speed_controller_lockstep rig_interrupt PROPERTIES
+                     LABELS system TIMEOUT 180 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean)
+
+# Bad input to hil-rig run and to the nodes.
+set(BADRIG ${CMAKE_CURRENT_BINARY_DIR}/bad_rig)
+file(MAKE_DIRECTORY ${BADRIG})
+file(READ ${PROJECT_SOURCE_DIR}/rig/scenarios/default.yaml HIL_DEFAULT_SCENARIO)
+string(REPLACE "target_depth_m: 40.0" "target_depth_m: 140.0" deep "${HIL_DEFAULT_SCENARIO}")
+file(WRITE ${BADRIG}/too_deep.yaml "${deep}")
+string(REPLACE "seed: 1" "seed: 1\nfaults: [{winch: T1, kind: stuck}]" faults "${HIL_DEFAULT_SCENARIO}")
+file(WRITE ${BADRIG}/faults.yaml "${faults}")
+string(REPLACE "duration_s:" "duraton_s: 10\nduration_s:" typo "${HIL_DEFAULT_SCENARIO}")
+file(WRITE ${BADRIG}/typo.yaml "${typo}")
+file(READ ${PROJECT_SOURCE_DIR}/rig/rig.yaml HIL_RIG_YAML)
+string(REPLACE "exec: hil-master" "exec: no-such-master" noexec "${HIL_RIG_YAML}")
+file(WRITE ${BADRIG}/no_exec.yaml "${noexec}")
+string(REPLACE "  monitor:" "  recorder:\n    exec: hil-monitor\n  monitor:" role "${HIL_RIG_YAML}")
+file(WRITE ${BADRIG}/unknown_role.yaml "${role}")
+# A master that never reports its health: the run must name it.
+string(REPLACE "exec: hil-master\n    args: [--name, \"{name}\", --mode, \"{mode}\", --domain, \"{domain}\", --dds-profile, \"{dds_profile}\"]"
+               "exec: /bin/sleep\n    args: [\"120\"]" silent "${HIL_RIG_YAML}")
+string(REPLACE "ready_timeout_s: 30" "ready_timeout_s: 3" silent "${silent}")
+file(WRITE ${BADRIG}/silent_master.yaml "${silent}")
+hil_bad_input(rig_bad_scenario_range "too_deep.yaml;mission\\[0\\].target_depth_m;140.0;expected a depth in \\[1, 100\\] m"
+              ${HIL_RIG} run ${BADRIG}/too_deep.yaml --out ${BADRIG}/out)
+hil_bad_input(rig_bad_scenario_faults "faults.yaml;key 'faults';not supported yet" ${HIL_RIG} run ${BADRIG}/faults.yaml --out ${BADRIG}/out)
+hil_bad_input(rig_bad_scenario_unknown_key "typo.yaml;duraton_s;unknown key" ${HIL_RIG} run ${BADRIG}/typo.yaml --out ${BADRIG}/out)
+hil_bad_input(rig_bad_exec "no_exec.yaml;roles.master.exec;no-such-master;expected" ${HIL_RIG} run --rig ${BADRIG}/no_exec.yaml --out ${BADRIG}/out)
+hil_bad_input(rig_bad_role "unknown_role.yaml;roles.recorder;unknown key" ${HIL_RIG} run --rig ${BADRIG}/unknown_role.yaml --out ${BADRIG}/out)
+hil_bad_input(rig_bad_mode "--mode;fast" ${HIL_RIG} run --mode fast)
+add_test(NAME rig_node_never_ready COMMAND ${CMAKE_COMMAND}
+         "-DCMD=${HIL_RIG};run;--rig;${BADRIG}/silent_master.yaml;--out;${BADRIG}/silent;--domain;187;--no-progress"
+         -DCODE=1 "-DMATCH=not ready after 3 s: hil-master \\(master\\) never reported its health"
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/system/expect_exit.cmake)
+set_tests_properties(rig_node_never_ready PROPERTIES LABELS system TIMEOUT 60 RUN_SERIAL TRUE)
+foreach(node hil-simulator hil-master hil-speed-controller hil-monitor)
+  add_test(NAME node_help_${node} COMMAND ${node} --help)
+  set_tests_properties(node_help_${node} PROPERTIES LABELS system PASS_REGULAR_EXPRESSION "--config")
+endforeach()
+hil_bad_input(node_bad_domain_hil-simulator "--domain;500" $<TARGET_FILE:hil-simulator> --domain 500 --can udp://1@127.0.0.1:2)
+hil_bad_input(node_bad_domain_hil-speed-controller "--domain;500" $<TARGET_FILE:hil-speed-controller> --domain 500 --can udp://1@127.0.0.1:2)
+hil_bad_input(node_bad_domain_hil-master "--domain;500" $<TARGET_FILE:hil-master> --domain 500)
+hil_bad_input(node_bad_domain_hil-monitor "--domain;500" $<TARGET_FILE:hil-monitor> --domain 500)
+hil_bad_input(node_bad_can_uri "--can;tcp://x;expected" $<TARGET_FILE:hil-simulator> --can tcp://x)
+hil_bad_input(node_bad_params "--params;/nonexistent" $<TARGET_FILE:hil-master> --params /nonexistent)

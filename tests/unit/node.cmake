@@ -1,0 +1,37 @@
+# Unit tests of the distributed rig's pure parts and shells (issue 4), label `unit`. Every ctest
+# name starts with rig_<executable>. so that `ctest -L unit -R rig_` selects exactly these.
+#   rig_scenario_test      config/scenario (hil_scenario)
+#   rig_mission_test       controller/mission (hil_mission)
+#   rig_requirements_test  rig/monitor/requirements (hil_requirements)
+#   rig_launch_test        rig/launch: rig_config, junit, process (hil_launch)
+#   rig_lockstep_test      interfaces/node/lockstep over DDS on loopback, domains 150..169
+set(HIL_RIG_UNIT_TMP ${CMAKE_CURRENT_BINARY_DIR}/rig_unit_tmp)
+
+add_executable(rig_scenario_test ${CMAKE_CURRENT_LIST_DIR}/rig_scenario_test.cpp)
+target_link_libraries(rig_scenario_test PRIVATE hil_scenario GTest::gtest_main)
+target_compile_definitions(rig_scenario_test PRIVATE
+  HIL_DEFAULT_SCENARIO_PATH="${PROJECT_SOURCE_DIR}/rig/scenarios/default.yaml")
+gtest_discover_tests(rig_scenario_test TEST_PREFIX rig_scenario. PROPERTIES LABELS unit)
+
+add_executable(rig_mission_test ${CMAKE_CURRENT_LIST_DIR}/rig_mission_test.cpp)
+target_link_libraries(rig_mission_test PRIVATE hil_mission hil_params_loader GTest::gtest_main)
+gtest_discover_tests(rig_mission_test TEST_PREFIX rig_mission. PROPERTIES LABELS unit)
+
+add_executable(rig_requirements_test ${CMAKE_CURRENT_LIST_DIR}/rig_requirements_test.cpp)
+target_link_libraries(rig_requirements_test PRIVATE hil_requirements hil_params_loader GTest::gtest_main)
+gtest_discover_tests(rig_requirements_test TEST_PREFIX rig_requirements. PROPERTIES LABELS unit)
+
+if(TARGET hil_launch)
+  add_executable(rig_launch_test ${CMAKE_CURRENT_LIST_DIR}/rig_config_test.cpp
+                 ${CMAKE_CURRENT_LIST_DIR}/rig_junit_test.cpp ${CMAKE_CURRENT_LIST_DIR}/rig_process_test.cpp)
+  target_link_libraries(rig_launch_test PRIVATE hil_launch GTest::gtest_main)
+  target_compile_definitions(rig_launch_test PRIVATE HIL_RIG_UNIT_TMP="${HIL_RIG_UNIT_TMP}")
+  gtest_discover_tests(rig_launch_test TEST_PREFIX rig_launch. PROPERTIES LABELS unit TIMEOUT 60)
+endif()
+
+if(TARGET hil_node)
+  add_executable(rig_lockstep_test ${CMAKE_CURRENT_LIST_DIR}/rig_lockstep_test.cpp)
+  target_link_libraries(rig_lockstep_test PRIVATE hil_node GTest::gtest_main)
+  gtest_discover_tests(rig_lockstep_test TEST_PREFIX rig_lockstep. PROPERTIES LABELS unit TIMEOUT 60
+                       DISCOVERY_TIMEOUT 30)
+endif()

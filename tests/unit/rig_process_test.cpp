@@ -1,0 +1,267 @@
+// Unit tests of rig/launch/process: ChildProcess start, exit status, Stop (SIGTERM, then SIGKILL
+// after the grace), start errors, the log file; ExitStatus texts; FindProgram. Waits poll the
+// child with a deadline; nothing sleeps a fixed time and expects the child to be done.
+#include "rig/launch/process.hpp"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+namespace hil::rig {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+// Generous: only a hung child or a broken Stop takes this long, never a slow machine.
+constexpr auto kDeadline = 20s;
+
+std::string LogPath() {
+  const auto* t = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::filesystem::path dir = std::filesystem::path(HIL_RIG_UNIT_TMP) / "process";
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path p = dir / (std::string(t->name()) + ".log");
+  std::filesystem::remove(p);
+  return p.string();
+}
+
+std::string ReadAll(const std::string& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// Polls `cond` until it holds or the deadline passes (the only thing to wait on is a child's
+// state, which has no event here); true if it held.
+bool WaitFor(const std::function<bool()>& cond, std::chrono::nanoseconds deadline = kDeadline) {
+  const auto end = Clock::now() + deadline;
+  while (!cond()) {
+    if (Clock::now() >= end) return false;
+    std::this_thread::sleep_for(2ms);
+  }
+  return true;
+}
+
+std::optional<ExitStatus> WaitExit(ChildProcess& c) {
+  std::optional<ExitStatus> st;
+  WaitFor([&] { return (st = c.Poll()).has_value(); });
+  return st;
+}
+
+bool Alive(pid_t pid) { return ::kill(pid, 0) == 0; }
+
+TEST(ChildProcess, ExitCodeIsReported) {
+  ChildProcess c({"/bin/sh", "-c", "exit 3"}, LogPath());
+  EXPECT_GT(c.pid(), 0);
+  const auto st = WaitExit(c);
+  ASSERT_TRUE(st.has_value()) << "child did not exit";
+  EXPECT_TRUE(st->exited);
+  EXPECT_EQ(st->code, 3);
+  EXPECT_FALSE(st->signaled);
+  EXPECT_EQ(st->ToString(), "exit code 3");
+  EXPECT_FALSE(c.running());
+  // Polling again returns the same status (reaped once).
+  const auto again = c.Poll();
+  ASSERT_TRUE(again.has_value());
+  EXPECT_EQ(again->code, 3);
+  // Stop after the end is a no-op returning the status.
+  const ExitStatus s = c.Stop(100ms);
+  EXPECT_TRUE(s.exited);
+  EXPECT_EQ(s.code, 3);
+}
+
+TEST(ChildProcess, ExitZero) {
+  ChildProcess c({"/bin/sh", "-c", "exit 0"}, LogPath());
+  const auto st = WaitExit(c);
+  ASSERT_TRUE(st.has_value());
+  EXPECT_TRUE(st->exited);
+  EXPECT_EQ(st->code, 0);
+}
+
+TEST(ChildProcess, RunningChildPollsEmpty) {
+  ChildProcess c({"/bin/sleep", "30"}, LogPath());
+  EXPECT_TRUE(c.running());
+  EXPECT_FALSE(c.Poll().has_value());
+  EXPECT_TRUE(Alive(c.pid()));
+  // Its own process group.
+  EXPECT_EQ(::getpgid(c.pid()), c.pid());
+}
+
+TEST(ChildProcess, StopEndsASleepWithSigterm) {
+  ChildProcess c({"/bin/sleep", "30"}, LogPath());
+  const pid_t pid = c.pid();
+  ASSERT_TRUE(c.running());
+  const auto t0 = Clock::now();
+  const ExitStatus st = c.Stop(15000ms);
+  const auto took = Clock::now() - t0;
+  EXPECT_TRUE(st.signaled) << st.ToString();
+  EXPECT_EQ(st.signal, SIGTERM) << st.ToString();  // not the SIGKILL after the grace
+  EXPECT_FALSE(st.exited);
+  EXPECT_LT(took, 15000ms) << "Stop waited out the whole grace";
+  EXPECT_FALSE(c.running());
+  EXPECT_FALSE(Alive(pid)) << "reaped, so the pid is gone";
+  EXPECT_EQ(st.ToString(), "killed by signal 15 (Terminated)");
+}
+
+TEST(ChildProcess, StopWithAHalfSecondGraceEndsBySigterm) {
+  ChildProcess c({"/bin/sleep", "30"}, LogPath());
+  const auto t0 = Clock::now();
+  const ExitStatus st = c.Stop(500ms);
+  EXPECT_TRUE(st.signaled) << st.ToString();
+  EXPECT_EQ(st.signal, SIGTERM) << st.ToString();
+  EXPECT_LT(Clock::now() - t0, 25s) << "far less than the child's 30 s";
+  EXPECT_FALSE(c.running());
+}
+
+TEST(ChildProcess, ChildIgnoringSigtermIsKilledAfterTheGrace) {
+  const std::string log = LogPath();
+  ChildProcess c({"/bin/sh", "-c", "trap '' TERM; echo trapped; exec sleep 30"}, log);
+  // Stop only once the trap is in place, or SIGTERM could land before it.
+  ASSERT_TRUE(WaitFor([&] { return ReadAll(log).find("trapped") != std::string::npos; }))
+      << "the shell never set its trap";
+  const auto t0 = Clock::now();
+  const ExitStatus st = c.Stop(300ms);
+  const auto took = Clock::now() - t0;
+  EXPECT_TRUE(st.signaled) << st.ToString();
+  EXPECT_EQ(st.signal, SIGKILL) << st.ToString();
+  EXPECT_GE(took, 300ms) << "SIGKILL came before the grace was over";
+  EXPECT_LT(took, kDeadline);
+  EXPECT_EQ(st.ToString(), "killed by signal 9 (Killed)");
+}
+
+TEST(ChildProcess, SignalGoesToTheProcessGroup) {
+  ChildProcess c({"/bin/sh", "-c", "sleep 30 & wait"}, LogPath());
+  c.Signal(SIGKILL);
+  const auto st = WaitExit(c);
+  ASSERT_TRUE(st.has_value());
+  EXPECT_TRUE(st->signaled);
+  EXPECT_EQ(st->signal, SIGKILL);
+}
+
+TEST(ChildProcess, DestructorStopsTheChild) {
+  pid_t pid = -1;
+  {
+    ChildProcess c({"/bin/sleep", "30"}, LogPath());
+    pid = c.pid();
+    ASSERT_TRUE(Alive(pid));
+  }
+  EXPECT_FALSE(Alive(pid));
+}
+
+TEST(ChildProcess, MovedFromOwnsNothing) {
+  ChildProcess a({"/bin/sleep", "30"}, LogPath());
+  const pid_t pid = a.pid();
+  ChildProcess b(std::move(a));
+  EXPECT_EQ(b.pid(), pid);
+  EXPECT_FALSE(a.running());  // NOLINT(bugprone-use-after-move): the moved-from state is specified
+  EXPECT_TRUE(b.running());
+  const ExitStatus st = b.Stop(5000ms);
+  EXPECT_TRUE(st.signaled);
+}
+
+TEST(ChildProcess, NonexistentProgramThrowsNamingIt) {
+  const std::string log = LogPath();
+  try {
+    ChildProcess c({"/nonexistent/no-such-program-xyz", "--flag"}, log);
+    FAIL() << "started";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("/nonexistent/no-such-program-xyz"), std::string::npos) << what;
+    EXPECT_NE(what.find("No such file or directory"), std::string::npos) << what;
+  }
+}
+
+TEST(ChildProcess, NonExecutableFileThrows) {
+  const std::string log = LogPath();
+  const std::string file = log + ".txt";
+  { std::ofstream(file) << "not a program\n"; }
+  EXPECT_THROW(ChildProcess({file}, log), std::runtime_error);
+}
+
+TEST(ChildProcess, EmptyArgvThrows) { EXPECT_THROW(ChildProcess({}, LogPath()), std::runtime_error); }
+
+TEST(ChildProcess, UnwritableLogThrowsNamingIt) {
+  try {
+    ChildProcess c({"/bin/sh", "-c", "exit 0"}, "/nonexistent/dir/child.log");
+    FAIL() << "started";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/child.log"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ChildProcess, OutputAndErrorsGoToTheLogAppended) {
+  const std::string log = LogPath();
+  { std::ofstream(log) << "earlier line\n"; }
+  ChildProcess c({"/bin/sh", "-c", "echo to-stdout; echo to-stderr >&2; read x || echo stdin-empty"}, log);
+  const auto st = WaitExit(c);
+  ASSERT_TRUE(st.has_value());
+  EXPECT_EQ(st->code, 0);
+  const std::string text = ReadAll(log);
+  EXPECT_EQ(text.rfind("earlier line\n", 0), 0u) << text;
+  EXPECT_NE(text.find("to-stdout\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("to-stderr\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("stdin-empty\n"), std::string::npos) << "stdin is /dev/null: " << text;
+}
+
+TEST(ChildProcess, ArgumentsArePassedVerbatim) {
+  const std::string log = LogPath();
+  ChildProcess c({"/bin/sh", "-c", "printf '<%s>' \"$@\"", "sh", "a b", "", "{name}"}, log);
+  const auto st = WaitExit(c);
+  ASSERT_TRUE(st.has_value());
+  EXPECT_EQ(ReadAll(log), "<a b><><{name}>");
+  EXPECT_EQ(c.argv().size(), 7u);
+}
+
+TEST(ExitStatus, ToStringTexts) {
+  ExitStatus e;
+  EXPECT_EQ(e.ToString(), "still running");
+  e.exited = true;
+  e.code = 1;
+  EXPECT_EQ(e.ToString(), "exit code 1");
+  e.code = 0;
+  EXPECT_EQ(e.ToString(), "exit code 0");
+  ExitStatus k;
+  k.signaled = true;
+  k.signal = SIGKILL;
+  EXPECT_EQ(k.ToString(), "killed by signal 9 (Killed)");
+  k.signal = SIGSEGV;
+  EXPECT_EQ(k.ToString(), "killed by signal 11 (Segmentation fault)");
+}
+
+TEST(FindProgram, FindsShAndNotAMissingOne) {
+  const std::string sh = FindProgram("sh");
+  ASSERT_FALSE(sh.empty());
+  EXPECT_EQ(sh.back() == 'h' && sh.size() >= 3 && sh.substr(sh.size() - 3) == "/sh", true) << sh;
+  EXPECT_EQ(::access(sh.c_str(), X_OK), 0) << sh;
+  EXPECT_EQ(FindProgram("no-such-program-xyz"), "");
+  EXPECT_EQ(FindProgram(""), "");
+}
+
+TEST(FindProgram, PathsAreTakenAsTheyAre) {
+  EXPECT_EQ(FindProgram("/bin/sh"), "/bin/sh");
+  EXPECT_EQ(FindProgram("/nonexistent/sh"), "");
+  EXPECT_EQ(FindProgram("/bin"), "") << "a directory is not a program";
+  const std::string text = LogPath() + ".txt";
+  { std::ofstream(text) << "data\n"; }
+  EXPECT_EQ(FindProgram(text), "") << "not executable";
+}
+
+TEST(FindProgram, ExecutableDirIsThisTestsDirectory) {
+  const std::string dir = ExecutableDir();
+  EXPECT_TRUE(std::filesystem::exists(dir + "/rig_launch_test")) << dir;
+  EXPECT_EQ(FindProgram("rig_launch_test"), dir + "/rig_launch_test");
+}
+
+}  // namespace
+}  // namespace hil::rig
