@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Set-up, build and run on a fresh Debian 12 machine (as root).
-#   bash rig/setup.sh main   install what is missing, build, run `hil-rig reproduce`
+#   bash rig/setup.sh main   install what is missing, build, run the default scenario on the
+#                            full rig (`hil-rig run`: every node its own process, lockstep)
 #   bash rig/setup.sh test   install what is missing, build, run every test (also under
 #                            AddressSanitizer and UBSan); exits non-zero on any failure
 set -euo pipefail
@@ -11,7 +12,7 @@ packages=(build-essential cmake libeigen3-dev libyaml-cpp-dev libcli11-dev libsp
           nlohmann-json3-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
           libboost1.74-dev cyclonedds-dev cyclonedds-tools libfastrtps-dev fastddsgen
           can-utils python3 python3-can python3-canmatrix qemu-system-x86 busybox-static iproute2
-          xz-utils)
+          xz-utils rt-tests procps)
 missing=()
 for p in "${packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if ((${#missing[@]})); then
@@ -27,8 +28,9 @@ cmake --build build -j"$jobs"
 
 case "$mode" in
   main)
-    ./build/rig/hil-rig reproduce --out out/reproduce --json out/reproduce.json
-    echo "figures and series: out/reproduce/, tables as JSON: out/reproduce.json"
+    ./build/rig/hil-rig run --out out/run
+    echo "verdict: out/run/summary.json and out/run/junit.xml, node logs: out/run/logs/"
+    echo "the paper's tables and figures: ./build/rig/hil-rig reproduce --out out/reproduce --json out/reproduce.json"
     ;;
   test)
     ctest --test-dir build --output-on-failure -j"$jobs" -LE open

@@ -38,6 +38,7 @@ enum Token : dds_attach_t { kTick = 1, kInstructions };
 struct Options : node::NodeOptions {
   std::string law = "arbfnn";
   double instruction_timeout_s = 0.1;
+  int instruction_lag = 1;  ///< lockstep: layer 3 at step k uses the instruction of step k - lag
 };
 
 class SpeedControllerNode {
@@ -261,6 +262,9 @@ class SpeedControllerNode {
   // node sends the SYNC of step k+1 at the end of step k (the first one on joining) and step k
   // begins when the drives' TPDO1s of t_k arrive. It reads no ticks: t_k = k * period.
   int RunLockstep() {
+    // The frames sent on joining must find the simulator's bus open.
+    while (!lockstep_->WaitForCoordinator(std::chrono::milliseconds(200)))
+      if (node::StopRequested()) return 0;
     out_.Clear();
     master_.Start(0, out_);
     master_.Tick(0, out_);  // SYNC of step 0 and the first heartbeat
@@ -276,10 +280,11 @@ class SpeedControllerNode {
       // Layer 2's instruction of the previous step: hil-master computes step k while this
       // node does, so its output reaches layer 3 one period later, as between asynchronous
       // nodes in real time (docs/icd.md, "Lockstep").
-      if (k > 0 && !WaitFor([&] { return InstructionAt(now - period_) != nullptr; },
-                            "hil/winch_speed_instructions from hil-master", k, now))
+      const nanoseconds lag = period_ * o_.instruction_lag;
+      if (k >= o_.instruction_lag && !WaitFor([&] { return InstructionAt(now - lag) != nullptr; },
+                                              "hil/winch_speed_instructions from hil-master", k, now))
         break;
-      if (k > 0) instr_ = *InstructionAt(now - period_);
+      if (k >= o_.instruction_lag) instr_ = *InstructionAt(now - lag);
       Control(now, true);
       out_.Clear();
       master_.Tick((now + period_).count(), out_);  // SYNC (and heartbeat) of step k+1
@@ -362,6 +367,10 @@ int main(int argc, char** argv) {
   app.add_option("--instruction-timeout", o.instruction_timeout_s,
                  "real time: instructions older than this are lost (valves 0 V), s")
       ->check(CLI::Range(0.01, 10.0))
+      ->capture_default_str();
+  app.add_option("--instruction-lag", o.instruction_lag,
+                 "lockstep: layer 3 at step k uses layer 2's instruction of step k - lag (0: wait for this step's)")
+      ->check(CLI::Range(0, 2))
       ->capture_default_str();
   return node::RunMain(app, argc, argv, [&] {
     node::ValidateCommonOptions(o);

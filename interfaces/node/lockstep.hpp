@@ -30,6 +30,9 @@ class LockstepParticipant {
   /// Announces the node: done with step -1, next needed at `first_step`, having sent
   /// `can_frames_sent` CAN frames while joining.
   void Join(time::Nanoseconds publish_time, std::int64_t first_step = 0, std::uint64_t can_frames_sent = 0);
+  /// Waits until the time master's reader of done reports is there (so that its CAN side is
+  /// up, too: the simulator opens its bus first); false at the timeout.
+  bool WaitForCoordinator(std::chrono::nanoseconds timeout) { return done_writer_.WaitForReaders(1, timeout); }
   /// Takes the newest tick if it is one this node must act on (step >= the next step it asked
   /// for); true then, with the tick in `out`.
   bool PollTick(hil_LockstepTick& out);

@@ -379,9 +379,11 @@ class SimulatorNode {
     }
     const std::int64_t sensor_every = std::max<std::int64_t>(1, std::llround(o_.sensor_period_s / p_.rates.plant_step_s));
     const std::int64_t truth_every = std::max<std::int64_t>(1, std::llround(o_.truth_period_s / p_.rates.plant_step_s));
-    const std::size_t cap = o_.run_for_s > 0 ? static_cast<std::size_t>(o_.run_for_s / p_.rates.plant_step_s) + 16 : 0;
+    // Raw latencies for the benchmark: room for --run-for, or 10 minutes, allocated up front.
+    const double record_s = o_.run_for_s > 0 ? o_.run_for_s : 600.0;
+    const std::size_t cap = static_cast<std::size_t>(record_s / p_.rates.plant_step_s) + 16;
     std::vector<std::int64_t> wakeups;
-    if (!o_.latency_out.empty() && cap > 0) {
+    if (!o_.latency_out.empty()) {
       wakeups.reserve(cap);
       drives_.EnableLatencyProbe(cap / 5 + 16);
     }
@@ -426,13 +428,14 @@ class SimulatorNode {
       return static_cast<double>(v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))]);
     };
     nlohmann::json j;
-    j["wakeup_ns"] = {{"count", wake.size()}, {"p50", q(wake, 0.5)}, {"p99", q(wake, 0.99)}, {"max", wake.empty() ? 0.0 : static_cast<double>(wake.back())}};
-    j["feedback_to_command_ns"] = {{"count", fb.size()}, {"p50", q(fb, 0.5)}, {"p99", q(fb, 0.99)}, {"max", fb.empty() ? 0.0 : static_cast<double>(fb.back())}};
+    j["wakeup_ns"] = {{"count", wake.size()}, {"p50", q(wake, 0.5)}, {"p90", q(wake, 0.9)}, {"p99", q(wake, 0.99)},
+                      {"p999", q(wake, 0.999)}, {"max", wake.empty() ? 0.0 : static_cast<double>(wake.back())}};
+    j["feedback_to_command_ns"] = {{"count", fb.size()}, {"p50", q(fb, 0.5)}, {"p90", q(fb, 0.9)}, {"p99", q(fb, 0.99)},
+                                   {"p999", q(fb, 0.999)}, {"max", fb.empty() ? 0.0 : static_cast<double>(fb.back())}};
     j["overruns"] = overruns;
     j["sched_fifo"] = rt.fifo;
     j["mlockall"] = rt.locked;
     j["resident_bytes"] = node::ResidentBytes();
-    j["wakeup_histogram_us"] = nlohmann::json::array();
     std::ofstream f(o_.latency_out);
     f << j.dump(2) << "\n";
     std::ofstream raw(o_.latency_out + ".wakeups.txt");

@@ -7,10 +7,15 @@
 //   - Cyclone DDS's C API, the C/C++ standard library and POSIX sockets.
 // It uses none of the project's libraries or headers.
 //
-//   in:  hil/winch_speed_instructions, hil/lockstep_tick (lockstep) over DDS;
+//   in:  hil/winch_speed_instructions over DDS;
 //        TPDO1 (speed, pressure, status word) and heartbeats of the 8 drives over CAN
 //   out: NMT, SYNC, heartbeat, RPDO1 (valve command, control word) over CAN;
 //        hil/winch_states, hil/node_health, hil/lockstep_done (lockstep) over DDS
+//
+// Lockstep (the drives get every frame sent during step k at t_k+1): this node reads no
+// lockstep ticks. It counts t_k = k * 5 ms itself, sends the SYNC of step k+1 at the end of
+// step k (the SYNC of step 0 on joining), begins step k when the eight TPDO1s answering that
+// SYNC are in, and uses layer 2's instruction of the previous step (stamped t_k-1).
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <linux/can.h>
@@ -68,6 +73,7 @@ constexpr std::int64_t kInstructionTimeoutNs = 100 * kMs;   // real time: instru
 constexpr std::int64_t kDriveTimeoutNs = 100 * kMs;         // real time: TPDO1 lost, ns
 constexpr std::int64_t kTpdoWaitNs = kPeriodNs / 2;         // real time: wait for the TPDO1s, ns
 constexpr std::int64_t kPollSliceNs = 50 * kMs;             // longest single blocking wait, ns
+constexpr int kInstructionDepth = 4;  // lockstep: instructions kept, by step (reader history and ring)
 
 // CANopen bits not in the DBC (CiA 408-like drive profile of the rig).
 constexpr std::uint16_t kControlWordEnable = 0x0001;  // RPDO1 ControlWord bit 0: enable
@@ -514,11 +520,12 @@ dds_entity_t Check(dds_entity_t e, const char* what) {
   return e;
 }
 
-/// The keep-last-1, reliable, transient-local base every topic of this node uses.
-dds_qos_t* BaseQos() {
+/// The keep-last-`depth` (1 unless told), reliable, transient-local base every topic of this
+/// node uses.
+dds_qos_t* BaseQos(int depth = 1) {
   dds_qos_t* q = dds_create_qos();
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
   dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
   return q;
 }
@@ -604,7 +611,9 @@ class Node {
     t_health_ = Check(dds_create_topic(participant_, &hil_NodeHealth_desc, "hil/node_health", nullptr, nullptr),
                       "dds_create_topic(hil/node_health)");
     {
-      dds_qos_t* q = BaseQos();
+      // Keep-last 4: in lockstep the instruction of step k (t_k) may already be in when this
+      // node, at step k, needs that of t_k-1.
+      dds_qos_t* q = BaseQos(kInstructionDepth);
       r_instr_ = Check(dds_create_reader(participant_, t_instr_, q, nullptr), "dds_create_reader(hil/winch_speed_instructions)");
       dds_delete_qos(q);
     }
@@ -625,19 +634,14 @@ class Node {
     waitset_ = Check(dds_create_waitset(participant_), "dds_create_waitset");
     rc_instr_ = Check(dds_create_readcondition(r_instr_, DDS_ANY_STATE), "dds_create_readcondition");
     Check(dds_waitset_attach(waitset_, rc_instr_, 0), "dds_waitset_attach");
-    if (o_.lockstep) {
-      t_tick_ = Check(dds_create_topic(participant_, &hil_LockstepTick_desc, "hil/lockstep_tick", nullptr, nullptr),
-                      "dds_create_topic(hil/lockstep_tick)");
+    if (o_.lockstep) {  // no tick reader: the time of a step is counted here (t_k = k * 5 ms)
       t_done_ = Check(dds_create_topic(participant_, &hil_LockstepDone_desc, "hil/lockstep_done", nullptr, nullptr),
                       "dds_create_topic(hil/lockstep_done)");
       dds_qos_t* q = BaseQos();
-      r_tick_ = Check(dds_create_reader(participant_, t_tick_, q, nullptr), "dds_create_reader(hil/lockstep_tick)");
       AddDurabilityService(q);
       dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, DDS_SECS(1));
       w_done_ = Check(dds_create_writer(participant_, t_done_, q, nullptr), "dds_create_writer(hil/lockstep_done)");
       dds_delete_qos(q);
-      rc_tick_ = Check(dds_create_readcondition(r_tick_, DDS_ANY_STATE), "dds_create_readcondition");
-      Check(dds_waitset_attach(waitset_, rc_tick_, 1), "dds_waitset_attach");
     }
     CopyName(health_.node_name, sizeof health_.node_name, o_.name);
     health_.role = hil_ROLE_SPEED_CONTROLLER;
@@ -694,14 +698,28 @@ class Node {
     if (domain_ > 0) dds_delete(domain_);
   }
 
-  /// Takes every instruction sample, keeping the latest; true if there was a new one.
+  /// Takes every instruction sample, keeping the latest (instr_, real time) and the last few
+  /// by their step (ring_, lockstep); true if there was a new one.
   bool TakeInstructions() {
     const int n = TakeAll<hil_WinchSpeedInstructions>(r_instr_, [&](const hil_WinchSpeedInstructions& s) {
       instr_ = s;
       have_instr_ = true;
+      if (s.sample_time_ns >= 0) {
+        const std::size_t slot = RingSlot(s.sample_time_ns);
+        ring_[slot] = s;
+        ring_valid_[slot] = true;
+      }
     });
     messages_received_ += static_cast<std::uint64_t>(n);
     return n > 0;
+  }
+  static std::size_t RingSlot(std::int64_t t_ns) {
+    return static_cast<std::size_t>((t_ns / kPeriodNs) % kInstructionDepth);
+  }
+  /// Lockstep: the instruction stamped exactly t_ns, or nullptr if it is not in (yet).
+  const hil_WinchSpeedInstructions* InstructionAt(std::int64_t t_ns) const {
+    const std::size_t slot = RingSlot(t_ns);
+    return ring_valid_[slot] && ring_[slot].sample_time_ns == t_ns ? &ring_[slot] : nullptr;
   }
 
   // --- CAN ---------------------------------------------------------------------------------------
@@ -779,10 +797,11 @@ class Node {
   static double MPerMinToRadPerS(double v) { return v / 60.0 * kReductionRatio / kDrumRadiusM; }
   static double RadPerSToMPerMin(double w) { return w * kDrumRadiusM / kReductionRatio * 60.0; }
 
-  /// One cycle: the PID of every winch, the RPDO1s, hil/winch_states. drive_ok[i] false or
+  /// One cycle: the PID of every winch with the references of instr_, the RPDO1s (sent), the
+  /// winch states in `st` (published by the caller, PublishStates). drive_ok[i] false or
   /// !instructions_ok: 0 V with the enable bit clear, the integrator reset.
-  void Control(std::int64_t sample_time_ns, bool instructions_ok, const bool drive_ok[kN]) {
-    hil_WinchStates st{};
+  void Control(bool instructions_ok, const bool drive_ok[kN], hil_WinchStates& st) {
+    st = hil_WinchStates{};
     for (int i = 0; i < kN; ++i) {
       const DriveView& d = drive_[i];
       double u = 0.0;
@@ -818,6 +837,8 @@ class Node {
       st.fault_flags[i] = 0;
     }
     SendFrames(tx_);
+  }
+  void PublishStates(hil_WinchStates& st, std::int64_t sample_time_ns) {
     st.seq = ++states_seq_;
     st.sample_time_ns = sample_time_ns;
     st.publish_time_ns = MonoNs();
@@ -854,55 +875,58 @@ class Node {
     }
   }
 
+  /// Lockstep (the drives' "deferred" mode: every frame sent during step k reaches them at
+  /// t_k+1). No ticks are read: t_k = k * 5 ms. On joining: NMT start-all, our heartbeat and the
+  /// SYNC of step 0, then the join report with that frame count. Step k: the eight TPDO1s
+  /// answering the last SYNC (state at t_k); layer 2's instruction stamped t_k-1 (none for k = 0:
+  /// every reference 0); the PID; the RPDO1s; the SYNC of step k+1 (and our heartbeat every
+  /// 100 ms of t_k+1); hil/winch_states at t_k; hil/lockstep_done with the frames sent so far.
   int RunLockstep() {
+    for (DriveView& d : drive_) d.tpdo_fresh = false;
+    tx_.push_back(NmtStart(0));
+    tx_.push_back(Heartbeat());
+    tx_.push_back(Sync());  // SYNC of step 0
+    SendFrames(tx_);
     PublishHealth(0);
-    PublishDone(-1, 0, 0);  // joined
+    PublishDone(-1, 0, 0);  // joined, with the count of the frames above
     std::fprintf(stderr, "%s: %s joined lockstep (domain %ld, CAN %s, Kp %g V/(rad/s), Ki %g V/rad)\n", kProgram,
                  o_.name.c_str(), o_.domain, o_.can.c_str(), o_.kp, o_.ki);
-    std::int64_t next_step = 0;
-    bool started = false;
     const bool all_ok[kN] = {true, true, true, true, true, true, true, true};
-    while (!g_stop) {
-      hil_LockstepTick tick{};
-      bool got = false;
-      auto poll_tick = [&] {
-        TakeInstructions();  // leave no sample behind in an attached reader
-        TakeAll<hil_LockstepTick>(r_tick_, [&](const hil_LockstepTick& t) {
-          if (t.step >= next_step) {
-            tick = t;
-            got = true;
-          }
-        });
-        return got;
-      };
-      if (!WaitFor(poll_tick, WaitOn::kDds, "hil/lockstep_tick from hil-simulator", next_step)) break;
-      const std::int64_t t = tick.sample_time_ns;
-      PumpCan();
-      bool heartbeat = false;
-      if (!started) {
-        tx_.push_back(NmtStart(0));
-        tx_.push_back(Heartbeat());
-        heartbeat = started = true;
-      }
-      if (!heartbeat && t % kHeartbeatPeriodNs == 0) tx_.push_back(Heartbeat());
-      tx_.push_back(Sync());
-      for (DriveView& d : drive_) d.tpdo_fresh = false;
-      SendFrames(tx_);
-      if (!WaitFor([&] { return AllFresh(); }, WaitOn::kCan, "TPDO1 of every drive (CAN, from hil-simulator)",
-                   tick.step))
-        break;
+    std::int64_t k = 0;
+    for (; !g_stop; ++k) {
+      const std::int64_t t = k * kPeriodNs;
+      // The TPDO1s answering the SYNC sent at the end of step k-1 (on joining for k = 0).
       if (!WaitFor([&] {
-            TakeInstructions();
-            return have_instr_ && instr_.sample_time_ns >= t;
-          }, WaitOn::kDds, "hil/winch_speed_instructions from hil-master", tick.step))
+            TakeInstructions();  // keep the reader drained while the drives are awaited
+            return AllFresh();
+          }, WaitOn::kCan, "TPDO1 of every drive (CAN, from hil-simulator)", k))
         break;
-      Control(t, true, all_ok);
-      if (tick.step % kHealthEverySteps == 0) PublishHealth(t);
-      PublishDone(tick.step, tick.step + 1, t);
-      next_step = tick.step + 1;
+      for (DriveView& d : drive_) d.tpdo_fresh = false;
+      // Layer 2's instruction of the previous step: hil-master computes step k while this node
+      // does, so its output of t_k-1 is the one layer 3 uses at t_k.
+      if (k == 0) {
+        instr_ = hil_WinchSpeedInstructions{};  // no instruction yet: every reference 0
+      } else {
+        const std::int64_t t_prev = t - kPeriodNs;
+        if (!WaitFor([&] {
+              TakeInstructions();
+              return InstructionAt(t_prev) != nullptr;
+            }, WaitOn::kDds, "hil/winch_speed_instructions from hil-master", k))
+          break;
+        instr_ = *InstructionAt(t_prev);
+      }
+      hil_WinchStates st;
+      Control(true, all_ok, st);  // PID and the RPDO1s
+      const std::int64_t t_next = t + kPeriodNs;
+      tx_.push_back(Sync());  // SYNC of step k+1
+      if (t_next % kHeartbeatPeriodNs == 0) tx_.push_back(Heartbeat());
+      SendFrames(tx_);
+      PublishStates(st, t);
+      if (k % kHealthEverySteps == 0) PublishHealth(t);
+      PublishDone(k, k + 1, t);
     }
     std::fprintf(stderr, "%s: stopped after step %lld, %llu CAN frames sent\n", kProgram,
-                 static_cast<long long>(next_step - 1), static_cast<unsigned long long>(frames_sent_));
+                 static_cast<long long>(k - 1), static_cast<unsigned long long>(frames_sent_));
     return 0;
   }
 
@@ -956,7 +980,9 @@ class Node {
       const bool instr_ok = have_instr_ && t - last_instr <= kInstructionTimeoutNs;
       bool drive_ok[kN];
       for (int i = 0; i < kN; ++i) drive_ok[i] = drive_[i].tpdo_seen && t - drive_[i].tpdo_mono_ns <= kDriveTimeoutNs;
-      Control(t, instr_ok, drive_ok);
+      hil_WinchStates st;
+      Control(instr_ok, drive_ok, st);
+      PublishStates(st, t);
       if (instr_ok != instr_reported_ok_) {
         std::fprintf(stderr, "%s: speed instructions %s\n", kProgram,
                      instr_ok ? "received" : "lost (none for 100 ms): every valve 0 V, drives disabled");
@@ -989,13 +1015,15 @@ class Node {
   std::uint64_t frames_sent_ = 0;
 
   dds_entity_t domain_ = 0, participant_ = 0, waitset_ = 0;
-  dds_entity_t t_instr_ = 0, t_states_ = 0, t_health_ = 0, t_tick_ = 0, t_done_ = 0;
-  dds_entity_t r_instr_ = 0, r_tick_ = 0, rc_instr_ = 0, rc_tick_ = 0;
+  dds_entity_t t_instr_ = 0, t_states_ = 0, t_health_ = 0, t_done_ = 0;
+  dds_entity_t r_instr_ = 0, rc_instr_ = 0;
   dds_entity_t w_states_ = 0, w_health_ = 0, w_done_ = 0;
   hil_NodeHealth health_{};
   hil_LockstepDone done_{};
   hil_WinchSpeedInstructions instr_{};
   bool have_instr_ = false;
+  hil_WinchSpeedInstructions ring_[kInstructionDepth] = {};  // lockstep: the last few, by step
+  bool ring_valid_[kInstructionDepth] = {};
   bool instr_reported_ok_ = false;  // real time: what was last logged about the instructions
   std::uint64_t health_seq_ = 0, done_seq_ = 0, states_seq_ = 0;
   std::uint64_t messages_sent_ = 0, messages_received_ = 0, errors_ = 0, overruns_ = 0;

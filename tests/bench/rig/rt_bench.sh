@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# The real-time benchmark of issue 4 (docs/operating.md, "Performance"): the full rig in real-time
+# mode for DURATION seconds (a dive under way) with SCHED_FIFO, and cyclictest at the same policy
+# and priority in the same run, on the same machine at the same time.
+#   - the simulator's 1 kHz loop: wake-up latency distribution (exact, from every wake-up) and
+#     overruns, against cyclictest's (-i 1000, 1 us histogram);
+#   - the feedback-to-command latency: a drive's TPDO1 leaving the simulator (at the SYNC) to the
+#     speed controller's next RPDO1 arriving back, measured in the simulator;
+#   - each node's peak resident memory (VmHWM), from hil-rig's summary.
+# Usage: bash tests/bench/rig/rt_bench.sh BUILD_DIR [DURATION_S] [OUT_DIR]   (root, for SCHED_FIFO)
+set -euo pipefail
+build=${1:-build}
+dur=${2:-60}
+out=${3:-out/rt_bench}
+here=$(cd "$(dirname "$0")/../../.." && pwd)
+prio=80
+rm -rf "$out" && mkdir -p "$out"
+out=$(cd "$out" && pwd)
+command -v cyclictest >/dev/null || { echo "cyclictest (Debian package rt-tests) is needed" >&2; exit 2; }
+
+# The scenario: a dive starting at once, a few seconds longer than the measurement.
+cat >"$out/scenario.yaml" <<YAML
+name: rt-bench
+description: real-time benchmark - a dive under way for ${dur} s
+mode: realtime
+duration_s: $((dur + 5))
+initial: {depth_m: 10.0}
+mission:
+  - {at_s: 0.5, command: start, target_depth_m: 40.0, speed_m_per_min: 1.5}
+criteria: {final_depth_error_m: 100.0, require_cruise: false}
+YAML
+# The rig: the built-in one with SCHED_FIFO for the simulator and the controllers, and the
+# simulator's latency record.
+sed -e "s|--truth-period, \"{truth_period}\"\]|--truth-period, \"{truth_period}\", --rt-priority, \"$prio\", --latency-out, \"$out/simulator_latency.json\", --run-for, \"$dur\"]|" \
+    -e "s|--can, \"{can}\"\]|--can, \"{can}\", --rt-priority, \"$((prio - 1))\"]|" \
+    "$here/rig/rig.yaml" >"$out/rig.yaml"
+# --run-for stops the simulator's record after DURATION s; it then exits, which ends the run: the
+# rig file gives it no drain. The verdict of this run does not matter, the latencies do.
+"$build/rig/hil-rig" run "$out/scenario.yaml" --rig "$out/rig.yaml" --out "$out/run" --domain 222 \
+  --no-progress --drain 0 >"$out/hil-rig.out" 2>&1 &
+rig_pid=$!
+cyclictest -m -p "$prio" -i 1000 -l $((dur * 1000)) -q -h 5000 >"$out/cyclictest.txt" 2>&1
+wait "$rig_pid" || true
+
+python3 - "$out" "$dur" <<'PY'
+import json, sys
+out, dur = sys.argv[1], int(sys.argv[2])
+sim = json.load(open(f"{out}/simulator_latency.json"))
+wake = sorted(int(l) for l in open(f"{out}/simulator_latency.json.wakeups.txt"))
+# cyclictest histogram: lines "NNNNNN CCCCCC" (us, count), then "# Max Latencies", "# Histogram Overflows"
+hist, overflow = [], 0
+for line in open(f"{out}/cyclictest.txt"):
+    p = line.split()
+    if len(p) == 2 and p[0].isdigit():
+        hist.append((int(p[0]), int(p[1])))
+    elif line.startswith("# Histogram Overflows"):
+        overflow = int(p[-1])
+n = sum(c for _, c in hist) + overflow
+def cq(q):
+    k, acc = q * n, 0
+    for us, c in hist:
+        acc += c
+        if acc >= k:
+            return us * 1000.0
+    return float("inf")
+def sq(q):
+    return float(wake[min(len(wake) - 1, int(q * len(wake)))]) if wake else float("nan")
+rows = [("p50", 0.5), ("p90", 0.9), ("p99", 0.99), ("p99.9", 0.999)]
+print(f"real-time benchmark, {dur} s, SCHED_FIFO {sim['sched_fifo']}, mlockall {sim['mlockall']}")
+print(f"{'wake-up latency (us)':24} {'hil-simulator':>14} {'cyclictest':>12}")
+for name, q in rows:
+    print(f"{name:24} {sq(q)/1e3:14.1f} {cq(q)/1e3:12.1f}")
+print(f"{'max':24} {wake[-1]/1e3 if wake else 0:14.1f} {max((u for u, c in hist if c), default=0):12.1f}")
+print(f"{'samples':24} {len(wake):14d} {n:12d}")
+ratio = sq(0.99) / cq(0.99) if cq(0.99) > 0 else float("inf")
+print(f"p99 ratio simulator / cyclictest: {ratio:.2f} (target <= 1.5); simulator overruns: {sim['overruns']}")
+fb = sim["feedback_to_command_ns"]
+print(f"feedback to command (us): p50 {fb['p50']/1e3:.1f}, p90 {fb['p90']/1e3:.1f}, p99 {fb['p99']/1e3:.1f}, "
+      f"max {fb['max']/1e3:.1f} over {fb['count']} cycles (target p99 <= 1000)")
+try:
+    s = json.load(open(f"{out}/run/summary.json"))
+    for name, node in s["wall"]["nodes"].items():
+        print(f"peak resident memory {name}: {node['peak_rss_bytes']/2**20:.1f} MiB (target <= 30)")
+except (OSError, KeyError, ValueError):
+    print("no hil-rig summary")
+json.dump({"simulator_p99_ns": sq(0.99), "cyclictest_p99_ns": cq(0.99), "ratio_p99": ratio,
+           "overruns": sim["overruns"], "feedback_to_command_ns": fb}, open(f"{out}/rt_bench.json", "w"), indent=2)
+PY
