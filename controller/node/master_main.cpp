@@ -82,7 +82,12 @@ class MasterNode {
       sensors_ = s;
       have_sensors_ = true;
       ++counters_.messages_received;
-      if (s.out_of_range_flags != 0) Raise(hil_SEVERITY_WARNING, 20, "a sensor reads out of its range (flags %u)", s.out_of_range_flags);
+      if (s.out_of_range_flags != reported_flags_) {
+        if (s.out_of_range_flags != 0)
+          Raise(hil_SEVERITY_WARNING, 20, "a sensor reads out of its range (flags %u)", s.out_of_range_flags);
+        reported_flags_ = s.out_of_range_flags;
+      }
+      last_sensors_ = mono_.Now();
     }
   }
   void TakeStates() {
@@ -159,6 +164,24 @@ class MasterNode {
     ++counters_.messages_sent;
     if (sev >= hil_SEVERITY_ERROR) spdlog::warn("alarm {}: {}", code, al.text);
     else spdlog::info("alarm {}: {}", code, al.text);
+  }
+
+  // Sensors missing (real time: none for sensor_timeout) or implausible (samples the reader
+  // rejected: NaN, out of the documented range): one alarm per change.
+  void WatchSensors(nanoseconds wall) {
+    if (!Lockstep()) {
+      const bool missing = wall - last_sensors_ > kSensorTimeout;
+      if (missing && !sensors_missing_)
+        Raise(hil_SEVERITY_CRITICAL, 21, "no sensor readings for %.1f s: layer 1 holds its last plan",
+              std::chrono::duration<double>(kSensorTimeout).count());
+      if (!missing && sensors_missing_) Raise(hil_SEVERITY_INFO, 23, "sensor readings back");
+      sensors_missing_ = missing;
+    }
+    if (r_sensors_.rejected() > reported_rejected_) {
+      Raise(hil_SEVERITY_ERROR, 22, "implausible sensor reading rejected: %s",
+            r_sensors_.last_rejection().ToString().c_str());
+      reported_rejected_ = r_sensors_.rejected();
+    }
   }
 
   // Section II.E's watch: entering the unsafe range and passing the hard limits raise alarms
@@ -244,6 +267,7 @@ class MasterNode {
   int RunRealTime() {
     if (o_.rt_priority > 0) ReportRealTime(time::EnableRealTime(o_.rt_priority));
     time::PeriodicSchedule sched(mono_, period_);
+    last_sensors_ = mono_.Now();  // the simulator gets kSensorTimeout to appear
     const nanoseconds health_every = ToNs(o_.health_period_s);
     nanoseconds next_health = mono_.Now();
     spdlog::info("running in real time: layer 2 every {} ms, layer 1 every {} cycles", period_.count() / 1e6, planner_every_);
@@ -256,6 +280,7 @@ class MasterNode {
       TakeStates();
       TakeCommands();
       ApplyCommands(now);
+      if (k % planner_every_ == 0) WatchSensors(now);
       Cycle(k, now);
       if (now >= next_health) {
         PublishHealth(now, hil_NODE_RUNNING);
@@ -322,6 +347,7 @@ class MasterNode {
                             "hil/winch_states from the speed controller", k))
         break;
       if (k > 0) states_ = *StatesAt(now - period_);
+      if (k % planner_every_ == 0) WatchSensors(now);
       Cycle(k, now);
       if (k % health_every == 0) PublishHealth(now, hil_NODE_RUNNING);
       lockstep_->Done(tick, k + 1, 0, mono_.Now());
@@ -368,6 +394,11 @@ class MasterNode {
   std::array<hil_WinchStates, 4> states_ring_{};  ///< the last winch states by step
   bool have_sensors_ = false, have_states_ = false;
   bool unsafe_ = false, beyond_ = false;
+  static constexpr nanoseconds kSensorTimeout{500'000'000};  ///< 5 layer-1 periods
+  std::uint32_t reported_flags_ = 0;
+  nanoseconds last_sensors_{0};
+  bool sensors_missing_ = false;
+  std::uint64_t reported_rejected_ = 0;
   control::PlannerOutput plan_{};
   std::deque<hil_MissionCommand> pending_;
   std::uint64_t active_command_ = 0;

@@ -22,6 +22,9 @@ void HealthPublisher::Publish(hil_NodeState state, time::LoopStats& window, std:
   h_.jitter_p99_ns = window.Quantile(0.99).count();
   h_.jitter_max_ns = window.Max().count();
   if (h_.jitter_max_ns < h_.jitter_min_ns) h_.jitter_max_ns = h_.jitter_min_ns;
+  static_assert(sizeof(h_.jitter_histogram) / sizeof(h_.jitter_histogram[0]) == time::LoopStats::kBuckets,
+                "NodeHealth.jitter_histogram has LoopStats' buckets");
+  for (int k = 0; k < time::LoopStats::kBuckets; ++k) h_.jitter_histogram[k] = window.Buckets()[static_cast<std::size_t>(k)];
   h_.overruns = overruns_total;
   h_.messages_sent = c.messages_sent;
   h_.messages_received = c.messages_received;
