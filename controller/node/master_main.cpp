@@ -265,7 +265,6 @@ class MasterNode {
 
   // --- real time --------------------------------------------------------------------------
   int RunRealTime() {
-    if (o_.rt_priority > 0) ReportRealTime(time::EnableRealTime(o_.rt_priority));
     time::PeriodicSchedule sched(mono_, period_);
     last_sensors_ = mono_.Now();  // the simulator gets kSensorTimeout to appear
     const nanoseconds health_every = ToNs(o_.health_period_s);
@@ -417,6 +416,7 @@ int main(int argc, char** argv) {
   return node::RunMain(app, argc, argv, [&] {
     node::ValidateCommonOptions(o);
     node::SetUpLogging(o);
+    node::EnterRealTime(o);
     node::InstallStopHandlers();
     const config::Params p = o.params_path.empty() ? config::DefaultParams() : config::LoadParams(o.params_path);
     MasterNode n(o, p);

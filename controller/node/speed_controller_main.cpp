@@ -197,10 +197,6 @@ class SpeedControllerNode {
   }
 
   int RunRealTime() {
-    if (o_.rt_priority > 0) {
-      const time::RealTimeResult r = time::EnableRealTime(o_.rt_priority);
-      if (!r.fifo) spdlog::warn("SCHED_FIFO refused ({}): running without a real-time priority", std::strerror(r.fifo_errno));
-    }
     out_.Clear();
     master_.Start(mono_.Now().count(), out_);
     Send(out_);
@@ -375,6 +371,7 @@ int main(int argc, char** argv) {
   return node::RunMain(app, argc, argv, [&] {
     node::ValidateCommonOptions(o);
     node::SetUpLogging(o);
+    node::EnterRealTime(o);
     node::InstallStopHandlers();
     const config::Params p = o.params_path.empty() ? config::DefaultParams() : config::LoadParams(o.params_path);
     can::OpenResult bus = can::OpenBus(o.can_uri);

@@ -3,9 +3,11 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <pthread.h>
 #include <unistd.h>
 
 #include <csignal>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
 
@@ -63,13 +65,42 @@ void ValidateCommonOptions(const NodeOptions& o) {
   }
 }
 
+void LimitThreadStacks(const NodeOptions& o) {
+  // With mlockall (real time) every page of every thread's stack is resident: glibc's 8 MiB
+  // default would make a node with eight threads 64 MiB. 512 KiB is plenty for Cyclone's
+  // threads and ours.
+  if (o.rt_priority <= 0) return;
+  pthread_attr_t a;
+  if (pthread_attr_init(&a) != 0) return;
+  if (pthread_attr_setstacksize(&a, 512 * 1024) == 0) pthread_setattr_default_np(&a);
+  pthread_attr_destroy(&a);
+}
+
 void SetUpLogging(const NodeOptions& o) {
+  LimitThreadStacks(o);
   auto logger = spdlog::stderr_color_mt(o.name);
   logger->set_pattern("%H:%M:%S.%e [%n] [%l] %v");
   logger->set_level(spdlog::level::from_str(o.log_level));
   logger->flush_on(spdlog::level::info);
   spdlog::set_default_logger(logger);
 }
+
+namespace {
+time::RealTimeResult g_rt;
+}
+
+void EnterRealTime(const NodeOptions& o) {
+  if (o.mode != Mode::kRealTime || o.rt_priority <= 0) return;
+  g_rt = time::EnableRealTime(o.rt_priority);
+  if (!g_rt.fifo)
+    spdlog::warn("SCHED_FIFO priority {} refused ({}): running without a real-time priority", o.rt_priority,
+                 std::strerror(g_rt.fifo_errno));
+  else
+    spdlog::info("SCHED_FIFO priority {} for every thread", o.rt_priority);
+  if (!g_rt.locked) spdlog::warn("mlockall refused ({}): memory may page", std::strerror(g_rt.lock_errno));
+}
+
+time::RealTimeResult RealTimeStatus() { return g_rt; }
 
 void InstallStopHandlers() {
   struct sigaction sa {};

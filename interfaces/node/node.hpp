@@ -13,6 +13,7 @@
 #include <string>
 
 #include "interfaces/dds/config.hpp"
+#include "interfaces/time/loop_stats.hpp"
 
 namespace CLI {
 class App;
@@ -52,6 +53,13 @@ void ValidateCommonOptions(const NodeOptions& o);
 
 /// Sets up spdlog: "<time> [<name>] [<level>] message" on stderr.
 void SetUpLogging(const NodeOptions& o);
+
+/// Real time with --rt-priority: SCHED_FIFO and mlockall for the whole process, before any
+/// thread exists (DDS, CAN receive), so that every thread inherits the policy; a refusal is a
+/// logged warning and the run goes on. Call after SetUpLogging, before building the node.
+void EnterRealTime(const NodeOptions& o);
+/// What EnterRealTime obtained (all false if it was not asked for).
+time::RealTimeResult RealTimeStatus();
 
 /// Installs SIGINT/SIGTERM handlers that set StopRequested(); SIGPIPE is ignored.
 void InstallStopHandlers();

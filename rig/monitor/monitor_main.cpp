@@ -345,6 +345,7 @@ int main(int argc, char** argv) {
   return node::RunMain(app, argc, argv, [&] {
     node::ValidateCommonOptions(o);
     node::SetUpLogging(o);
+    node::EnterRealTime(o);
     node::InstallStopHandlers();
     const config::Params p = o.params_path.empty() ? config::DefaultParams() : config::LoadParams(o.params_path);
     const config::Criteria crit = config::DefaultCriteria(p);

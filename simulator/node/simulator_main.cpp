@@ -371,12 +371,7 @@ class SimulatorNode {
   }
 
   int RunRealTime() {
-    time::RealTimeResult rt;
-    if (o_.rt_priority > 0) {
-      rt = time::EnableRealTime(o_.rt_priority);
-      if (!rt.fifo) spdlog::warn("SCHED_FIFO priority {} refused ({}): running without a real-time priority", o_.rt_priority, std::strerror(rt.fifo_errno));
-      if (!rt.locked) spdlog::warn("mlockall refused ({}): memory may page", std::strerror(rt.lock_errno));
-    }
+    const time::RealTimeResult rt = node::RealTimeStatus();
     const std::int64_t sensor_every = std::max<std::int64_t>(1, std::llround(o_.sensor_period_s / p_.rates.plant_step_s));
     const std::int64_t truth_every = std::max<std::int64_t>(1, std::llround(o_.truth_period_s / p_.rates.plant_step_s));
     // Raw latencies for the benchmark: room for --run-for, or 10 minutes, allocated up front.
@@ -492,6 +487,7 @@ int main(int argc, char** argv) {
   return node::RunMain(app, argc, argv, [&] {
     node::ValidateCommonOptions(o);
     node::SetUpLogging(o);
+    node::EnterRealTime(o);
     node::InstallStopHandlers();
     const config::Params p = o.params_path.empty() ? config::DefaultParams() : config::LoadParams(o.params_path);
     const config::Criteria crit = config::DefaultCriteria(p);

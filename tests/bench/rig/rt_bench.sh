@@ -31,9 +31,18 @@ criteria: {final_depth_error_m: 100.0, require_cruise: false}
 YAML
 # The rig: the built-in one with SCHED_FIFO for the simulator and the controllers, and the
 # simulator's latency record.
-sed -e "s|--truth-period, \"{truth_period}\"\]|--truth-period, \"{truth_period}\", --rt-priority, \"$prio\", --latency-out, \"$out/simulator_latency.json\", --run-for, \"$dur\"]|" \
-    -e "s|--can, \"{can}\"\]|--can, \"{can}\", --rt-priority, \"$((prio - 1))\"]|" \
-    "$here/rig/rig.yaml" >"$out/rig.yaml"
+python3 - "$here/rig/rig.yaml" "$out/rig.yaml" "$prio" "$out/simulator_latency.json" "$dur" <<'PY'
+import sys
+src, dst, prio, lat, dur = sys.argv[1:]
+text = open(src).read()
+sim = '--truth-period, "{truth_period}"]'
+at = text.index(sim, text.index("simulator:"))  # the simulator's args, not the monitor's
+text = text[:at] + f'--truth-period, "{{truth_period}}", --rt-priority, "{prio}", --latency-out, "{lat}", --run-for, "{dur}"]' + text[at + len(sim):]
+sc = '--can, "{can}"]'
+at = text.index(sc, text.index("speed_controller:"))
+text = text[:at] + f'--can, "{{can}}", --rt-priority, "{int(prio) - 1}"]' + text[at + len(sc):]
+open(dst, "w").write(text)
+PY
 # --run-for stops the simulator's record after DURATION s; it then exits, which ends the run: the
 # rig file gives it no drain. The verdict of this run does not matter, the latencies do.
 "$build/rig/hil-rig" run "$out/scenario.yaml" --rig "$out/rig.yaml" --out "$out/run" --domain 222 \
