@@ -323,6 +323,7 @@ class MasterNode {
     spdlog::info("joined lockstep: layer 2 every {} ms of simulated time", period_.count() / 1e6);
     PublishHealth(nanoseconds(0), hil_NODE_RUNNING);
     const std::int64_t health_every = std::max<std::int64_t>(1, std::llround(o_.health_period_s * 1e9 / period_.count()));
+    nanoseconds next_health_wall = mono_.Now() + ToNs(o_.health_period_s);
     hil_LockstepTick tick{};
     nanoseconds done_time(-1);  // time of the last step finished
     for (;;) {
@@ -348,7 +349,12 @@ class MasterNode {
       if (k > 0) states_ = *StatesAt(now - period_);
       if (k % planner_every_ == 0) WatchSensors(now);
       Cycle(k, now);
-      if (k % health_every == 0) PublishHealth(now, hil_NODE_RUNNING);
+      // Every health period of simulated time, and at least every one of wall time: a slow
+      // lockstep run (a VM) must not look like a node that stopped to hil-monitor.
+      if (k % health_every == 0 || mono_.Now() >= next_health_wall) {
+        PublishHealth(now, hil_NODE_RUNNING);
+        next_health_wall = mono_.Now() + ToNs(o_.health_period_s);
+      }
       lockstep_->Done(tick, k + 1, 0, mono_.Now());
       done_time = now;
     }

@@ -269,6 +269,7 @@ class SpeedControllerNode {
     PublishHealth(nanoseconds(0));
     spdlog::info("joined lockstep: SYNC and layer 3 every {} ms of simulated time, law {}", period_.count() / 1e6, o_.law);
     const std::int64_t health_every = std::max<std::int64_t>(1, std::llround(o_.health_period_s * 1e9 / period_.count()));
+    nanoseconds next_health_wall = mono_.Now() + ToNs(o_.health_period_s);
     for (std::int64_t k = 0;; ++k) {
       const nanoseconds now(k * period_.count());
       last_ = now;
@@ -285,7 +286,12 @@ class SpeedControllerNode {
       out_.Clear();
       master_.Tick((now + period_).count(), out_);  // SYNC (and heartbeat) of step k+1
       Send(out_);
-      if (k % health_every == 0) PublishHealth(now);
+      // Every health period of simulated time, and at least every one of wall time: a slow
+      // lockstep run (a VM) must not look like a node that stopped to hil-monitor.
+      if (k % health_every == 0 || mono_.Now() >= next_health_wall) {
+        PublishHealth(now);
+        next_health_wall = mono_.Now() + ToNs(o_.health_period_s);
+      }
       lockstep_->DoneAt(k, now.count(), k + 1, frames_sent_, mono_.Now());
     }
     health_.Leave();

@@ -297,6 +297,7 @@ class SimulatorNode {
     const std::int64_t sensor_every = std::max<std::int64_t>(1, std::llround(o_.sensor_period_s * 1e9 / sync_period_.count()));
     const std::int64_t truth_every = std::max<std::int64_t>(1, std::llround(o_.truth_period_s * 1e9 / sync_period_.count()));
     const std::int64_t health_every = std::max<std::int64_t>(1, std::llround(o_.health_period_s * 1e9 / sync_period_.count()));
+    nanoseconds next_health_wall = mono_.Now() + ToNs(o_.health_period_s);
     drives_.PowerOn(0);
     PublishHealth(nanoseconds(0));
     spdlog::info("lockstep time master: step {} ms, waiting for {}", sync_period_.count() / 1e6,
@@ -318,7 +319,12 @@ class SimulatorNode {
       drives_.Advance(t.count(), sample_);
       if (k % sensor_every == 0) PublishSensors(t);
       if (k % truth_every == 0) PublishTruth(t);
-      if (k % health_every == 0) PublishHealth(t);
+      // Every health period of simulated time, and at least every one of wall time: a slow
+      // lockstep run (a VM) must not look like a node that stopped to hil-monitor.
+      if (k % health_every == 0 || mono_.Now() >= next_health_wall) {
+        PublishHealth(t);
+        next_health_wall = mono_.Now() + ToNs(o_.health_period_s);
+      }
       coordinator_->PublishTick(k, mono_.Now());
       wait_start = mono_.Now();
       for (;;) {
