@@ -25,6 +25,9 @@ std::array<double, 2> DivePlanner::Profile(const PlannerState& x, double t) cons
   const double d = std::abs(dist);
   double v = std::abs(x.mission.speed_m_per_min) / 60.0;
   double ta = p_.accel_time_s;
+  // Nothing to travel (a hold at the depth reached): already there. The triangular profile
+  // below would divide 0 by 0.
+  if (!(d > 0.0) || !(v > 0.0)) return {x.mission.target_depth_m, 0.0};
   if (v * ta > d) {  // too short to reach the speed: triangular profile
     v = std::sqrt(d * v / ta);
     ta = d / v;

@@ -463,6 +463,25 @@ TEST(DivePlanner, ProfileStartsStopsAndRespectsMissionSpeed) {
   CheckProfile(10.0, 10.4, 1.5);  // too short for the cruise speed: triangular
 }
 
+// A hold plans a "mission" from the depth reached to itself: nothing to travel. The triangular
+// profile used to divide 0 by 0 there, and the NaN plan sent the platform up after a resume
+// (scenario hold_and_resume).
+TEST(DivePlanner, ZeroLengthMissionIsArrivedNotNaN) {
+  DivePlanner planner(config::DivePlannerParams{}, config::GeometryParams{});
+  PlannerState x = planner.Start({19.5, 1.5}, 19.5, 400.0);
+  for (const double t : {400.0, 400.1, 460.0, 1000.0}) {
+    const auto prof = planner.Profile(x, t);
+    EXPECT_EQ(prof[0], 19.5) << t;
+    EXPECT_EQ(prof[1], 0.0) << t;
+  }
+  PlannerInput in;
+  in.depth_m = {19.5, 19.5, 19.5, 19.5};
+  const PlannerOutput out = planner.Step(in, x, 400.1);
+  EXPECT_EQ(out.phase, DivePhase::kArrived);
+  for (const double v : out.tension_m_per_min) EXPECT_TRUE(std::isfinite(v));
+  EXPECT_TRUE(std::isfinite(out.planned_depth_m));
+}
+
 TEST(DivePlanner, CruisingInstructionMatchesMissionSpeed) {
   DivePlanner planner(config::DivePlannerParams{}, config::GeometryParams{});
   PlannerState x = planner.Start({40.0, 1.5}, 10.0, 0.0);
