@@ -365,7 +365,18 @@ class Run {
     for (;;) {
       const std::int64_t want = next_wanted();
       const nanoseconds t(want * step_period_.count());
-      WaitFor([&] { return have_truth_ && truth_.sample_time_ns >= t.count(); },
+      // A rejected ground-truth sample (the plant out of its documented ranges) stands for the
+      // step it belonged to: hil-monitor raises the alarm that fails the run.
+      WaitFor([&] {
+                if (r_truth_->rejected() > truth_rejected_) {
+                  truth_rejected_ = r_truth_->rejected();
+                  Fail("hil/ground_truth rejected at about t = " + FormatG(t.count() * 1e-9) +
+                       " s: " + r_truth_->last_rejection().ToString());
+                  sim_time_s_ = t.count() * 1e-9;
+                  return true;
+                }
+                return have_truth_ && truth_.sample_time_ns >= t.count();
+              },
               "hil/ground_truth of step " + std::to_string(want) + " (t = " + FormatG(t.count() * 1e-9) + " s)", 60.0);
       while (next_event < scenario_.mission.size() && EventStep(scenario_.mission[next_event]) <= want) {
         Command(scenario_.mission[next_event], t);
@@ -577,6 +588,7 @@ class Run {
   hil_Verdict verdict_{};
   hil_GroundTruth truth_{};
   bool have_verdict_ = false, have_truth_ = false;
+  std::uint64_t truth_rejected_ = 0;
   std::map<std::uint64_t, hil_MissionAck> acks_;
   std::vector<hil_Alarm> alarms_;
   Json commands_log_ = Json::array();

@@ -82,6 +82,20 @@ class MonitorNode {
     hil_GroundTruth gt{};
     while (!node::StopRequested()) {
       PollAll();
+      // A ground-truth sample the reader rejected (the plant left the documented ranges) is a
+      // critical alarm; in lockstep the step it belonged to is reported done all the same, so
+      // that the run ends with a verdict instead of a watchdog.
+      if (r_truth_.rejected() > truth_rejected_) {
+        truth_rejected_ = r_truth_.rejected();
+        req_.AddCriticalAlarm();
+        Alarm(hil_SEVERITY_CRITICAL, 52, "ground truth out of its documented range: %s",
+              r_truth_.last_rejection().ToString().c_str());
+        if (Lockstep() && !pending_truth_) {
+          const std::int64_t k = lockstep_->next_step();
+          PublishVerdict(k * step_period_.count());
+          lockstep_->DoneAt(k, k * step_period_.count(), k + truth_every_, 0, mono_.Now());
+        }
+      }
       if (pending_truth_) {
         gt = truth_;
         // In lockstep the other data of this instant are waited for (they are on their way);
@@ -317,6 +331,7 @@ class MonitorNode {
   std::int64_t truth_every_;
   hil_GroundTruth truth_{};
   bool pending_truth_ = false;
+  std::uint64_t truth_rejected_ = 0;
   hil_SensorReadings sensors_{};
   hil_WinchSpeedInstructions instr_{};
   hil_MissionStatus status_{};
