@@ -34,23 +34,44 @@ std::array<double, 2> DivePlanner::Profile(const PlannerState& x, double t) cons
   }
   const double a = ta > 0.0 ? v / ta : 0.0;
   const double tc = v > 0.0 ? (d - v * ta) / v : 0.0;  // cruise time
-  const double tau = std::max(0.0, t - x.start_time_s);
+  const auto trapezoid = [&](double tau, double& s, double& sd) {
+    if (tau < ta) {
+      s = 0.5 * a * tau * tau;
+      sd = a * tau;
+    } else if (tau < ta + tc) {
+      s = 0.5 * v * ta + v * (tau - ta);
+      sd = v;
+    } else if (tau < 2 * ta + tc) {
+      const double r = 2 * ta + tc - tau;
+      s = d - 0.5 * a * r * r;
+      sd = a * r;
+    } else {
+      s = d;
+      sd = 0.0;
+    }
+  };
   double s, sd;
-  if (tau < ta) {
-    s = 0.5 * a * tau * tau;
-    sd = a * tau;
-  } else if (tau < ta + tc) {
-    s = 0.5 * v * ta + v * (tau - ta);
-    sd = v;
-  } else if (tau < 2 * ta + tc) {
-    const double r = 2 * ta + tc - tau;
-    s = d - 0.5 * a * r * r;
-    sd = a * r;
+  if (t > x.stop_time_s && x.stop_time_s >= x.start_time_s) {
+    // Stopped (a hold): from the stop on, decelerate at the profile's own rate to rest.
+    double s0, v0;
+    trapezoid(x.stop_time_s - x.start_time_s, s0, v0);
+    const double r = t - x.stop_time_s, t_stop = a > 0.0 ? v0 / a : 0.0;
+    if (r < t_stop) {
+      s = s0 + v0 * r - 0.5 * a * r * r;
+      sd = v0 - a * r;
+    } else {
+      s = s0 + (a > 0.0 ? 0.5 * v0 * v0 / a : 0.0);
+      sd = 0.0;
+    }
+    s = std::min(s, d);
   } else {
-    s = d;
-    sd = 0.0;
+    trapezoid(std::max(0.0, t - x.start_time_s), s, sd);
   }
   return {x.start_depth_m + dir * s, dir * sd * 60.0};
+}
+
+void DivePlanner::Stop(PlannerState& x, double t) const {
+  if (x.active && t < x.stop_time_s) x.stop_time_s = t;
 }
 
 PlannerOutput DivePlanner::Step(const PlannerInput& in, PlannerState& x, double t) {

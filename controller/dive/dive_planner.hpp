@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 
 #include "config/params.hpp"
 #include "controller/status.hpp"
@@ -39,6 +40,8 @@ struct PlannerState {
   double start_time_s = 0.0;
   bool active = false;
   DivePhase phase = DivePhase::kIdle;
+  /// A hold: from this time on the profile decelerates to rest at its own rate (infinity: none).
+  double stop_time_s = std::numeric_limits<double>::infinity();
 };
 
 /// Layer 1's outputs, speeds in m/min, positive hauling in (diving).
@@ -63,6 +66,10 @@ class DivePlanner {
 
   /// Starts a mission at time t from the measured depth d_0.
   PlannerState Start(const DiveMission& mission, double measured_depth_m, double t) const;
+
+  /// Stops the profile at time t: it decelerates from its speed at t to rest at the profile's
+  /// acceleration (accel_time_s to full speed) and holds there; the depth feedback holds it.
+  void Stop(PlannerState& x, double t) const;
 
   /// One planning step at time t. A non-finite sensor value stops every winch (all
   /// instructions 0, the safe output) and counts the event. Does not allocate.

@@ -53,7 +53,9 @@ MissionDecision MissionManager::Apply(const MissionRequest& r, double d0, double
     case MissionCommandKind::kHold:
       if (state_ != MissionState::kDiving && state_ != MissionState::kSurfacing) return {false, "nothing to hold"};
       held_surfacing_ = state_ == MissionState::kSurfacing;
-      planner_state_ = planner_.Start({d0, speed_m_per_min_}, d0, t);
+      // Decelerate on the profile's ramp and hold where it comes to rest: stopping the winch
+      // instructions at once would jerk the cables (and back-drive a winch).
+      planner_.Stop(planner_state_, t);
       state_ = MissionState::kHolding;
       return {true, "ok"};
     case MissionCommandKind::kResume:

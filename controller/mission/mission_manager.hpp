@@ -4,7 +4,7 @@
 // reads a clock or allocates.
 //
 //   IDLE --sensors and drives seen--> READY --start--> DIVING --arrived--> HOLDING (at target)
-//   DIVING --hold--> HOLDING (at the depth reached) --resume--> DIVING
+//   DIVING --hold--> HOLDING (decelerates on the profile's ramp, holds there) --resume--> DIVING
 //   DIVING/HOLDING --abort--> SURFACING (back to the start depth) --arrived--> ABORTED
 //   any --emergency stop--> EMERGENCY_STOP (latched: every instruction 0)
 #pragma once

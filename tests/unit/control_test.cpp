@@ -482,6 +482,31 @@ TEST(DivePlanner, ZeroLengthMissionIsArrivedNotNaN) {
   EXPECT_TRUE(std::isfinite(out.planned_depth_m));
 }
 
+// A hold decelerates on the profile's own ramp from the speed it had, without a jump, and rests
+// v ta / 2 further on (scenario hold_and_resume: an instant stop back-drove a winch).
+TEST(DivePlanner, StopDeceleratesOnTheRampAndHolds) {
+  config::DivePlannerParams p;
+  DivePlanner planner(p, config::GeometryParams{});
+  PlannerState x = planner.Start({40.0, 1.5}, 10.0, 0.0);
+  const double t_stop = 400.0;  // cruising
+  const auto before = planner.Profile(x, t_stop);
+  ASSERT_NEAR(before[1], 1.5, 1e-12);
+  planner.Stop(x, t_stop);
+  const auto at = planner.Profile(x, t_stop);
+  EXPECT_NEAR(at[0], before[0], 1e-12);
+  const auto just_after = planner.Profile(x, t_stop + 0.1);
+  EXPECT_NEAR(just_after[1], 1.5 * (1.0 - 0.1 / p.accel_time_s), 1e-9) << "no jump in speed";
+  const auto rest = planner.Profile(x, t_stop + p.accel_time_s + 1.0);
+  EXPECT_EQ(rest[1], 0.0);
+  EXPECT_NEAR(rest[0], before[0] + 1.5 / 60.0 * p.accel_time_s / 2.0, 1e-9);
+  EXPECT_EQ(planner.Profile(x, t_stop + 1000.0)[0], rest[0]) << "holds";
+  // Stopping again later changes nothing; a new Start clears the stop.
+  planner.Stop(x, t_stop + 500.0);
+  EXPECT_EQ(planner.Profile(x, t_stop + 1000.0)[0], rest[0]);
+  x = planner.Start({40.0, 1.5}, rest[0], 600.0);
+  EXPECT_GT(planner.Profile(x, 700.0)[1], 0.0);
+}
+
 TEST(DivePlanner, CruisingInstructionMatchesMissionSpeed) {
   DivePlanner planner(config::DivePlannerParams{}, config::GeometryParams{});
   PlannerState x = planner.Start({40.0, 1.5}, 10.0, 0.0);

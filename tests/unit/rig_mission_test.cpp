@@ -161,8 +161,10 @@ TEST_F(Mission, HoldAndResume) {
   ASSERT_TRUE(h.accepted) << h.reason;
   EXPECT_EQ(m_.state(), MissionState::kHolding);
   EXPECT_FALSE(m_.outputs_zero());
-  // Layer 1 now holds the depth reached; the mission's target is kept for the resume.
-  EXPECT_EQ(m_.planner_state().mission.target_depth_m, 22.0);
+  // Layer 1 now decelerates on its ramp from the time of the hold and holds where it comes to
+  // rest; the mission's target is kept for the resume.
+  EXPECT_EQ(m_.planner_state().stop_time_s, 480.0);
+  EXPECT_EQ(m_.planner_state().mission.target_depth_m, 40.0);
   EXPECT_EQ(m_.target_depth_m(), 40.0);
   ExpectRefused(Cmd(MissionCommandKind::kHold), "nothing to hold", 22.0);
   const MissionDecision r = m_.Apply(Cmd(MissionCommandKind::kResume), 22.0, 600.0);
