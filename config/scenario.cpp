@@ -229,4 +229,9 @@ Scenario LoadScenario(const std::string& path, const Criteria& defaults) {
   return ParseScenario(ReadTextFile(path), path, defaults);
 }
 
+Scenario LoadScenarioOrDefault(const std::string& path, const Criteria& defaults) {
+  return path.empty() ? ParseScenario(std::string(DefaultScenarioYaml()), "built-in default.yaml", defaults)
+                      : LoadScenario(path, defaults);
+}
+
 }  // namespace hil::config

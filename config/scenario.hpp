@@ -68,6 +68,9 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source_n
 /// Reads and parses a scenario file.
 Scenario LoadScenario(const std::string& path, const Criteria& defaults);
 
+/// LoadScenario, or the built-in default scenario when `path` is empty.
+Scenario LoadScenarioOrDefault(const std::string& path, const Criteria& defaults);
+
 /// The built-in default scenario (rig/scenarios/default.yaml as it was built).
 std::string_view DefaultScenarioYaml();
 

@@ -363,11 +363,6 @@ class MasterNode {
     return 0;
   }
 
-  void ReportRealTime(const time::RealTimeResult& r) {
-    if (!r.fifo) spdlog::warn("SCHED_FIFO priority {} refused ({}): running without a real-time priority", o_.rt_priority, std::strerror(r.fifo_errno));
-    if (!r.locked) spdlog::warn("mlockall refused ({}): memory may page", std::strerror(r.lock_errno));
-  }
-
   node::NodeOptions o_;
   config::Params p_;
   time::MonotonicClock mono_;

@@ -33,7 +33,7 @@ namespace {
 using namespace hil;
 using std::chrono::nanoseconds;
 
-enum Token : dds_attach_t { kTick = 1, kInstructions };
+enum Token : dds_attach_t { kInstructions = 1 };
 
 struct Options : node::NodeOptions {
   std::string law = "arbfnn";
@@ -192,7 +192,6 @@ class SpeedControllerNode {
 
   void PublishHealth(nanoseconds t) {
     counters_.rejected_samples = r_instr_.rejected();
-    counters_.errors += 0;
     health_.Publish(hil_NODE_RUNNING, stats_, overruns_, counters_, t, mono_.Now());
   }
 

@@ -364,9 +364,7 @@ int main(int argc, char** argv) {
     node::InstallStopHandlers();
     const config::Params p = o.params_path.empty() ? config::DefaultParams() : config::LoadParams(o.params_path);
     const config::Criteria crit = config::DefaultCriteria(p);
-    const config::Scenario sc = o.scenario_path.empty()
-                                    ? config::ParseScenario(std::string(config::DefaultScenarioYaml()), "built-in default.yaml", crit)
-                                    : config::LoadScenario(o.scenario_path, crit);
+    const config::Scenario sc = config::LoadScenarioOrDefault(o.scenario_path, crit);
     MonitorNode n(o, p, sc);
     return n.Run();
   });

@@ -99,7 +99,7 @@ class DriveBank {
   void OnFrame(const can::CanFrame& f) {
     std::lock_guard<std::mutex> l(m_);
     if (deferred_) {
-      if (!queue_.Push(f)) ++dropped_;
+      queue_.Push(f);  // a full queue counts the drop (dropped())
       ++processed_;
       return;
     }
@@ -123,6 +123,8 @@ class DriveBank {
       brake[i] = (drives_[i]->status_word() & can::kStatusEnabled) == 0;
     }
   }
+  /// Frames lost because the lockstep queue was full.
+  std::uint64_t dropped() const { return queue_.dropped(); }
   std::uint64_t processed() const {
     std::lock_guard<std::mutex> l(m_);
     return processed_;
@@ -141,13 +143,6 @@ class DriveBank {
     std::lock_guard<std::mutex> l(m_);
     return latencies_;
   }
-  std::uint64_t master_losses() const {
-    std::lock_guard<std::mutex> l(m_);
-    std::uint64_t n = 0;
-    for (const auto& d : drives_) n += d->counters().heartbeat_losses;
-    return n;
-  }
-
  private:
   void SendLocked() {
     if (out_.size() > 0) sent_ += bus_.SendBatch(std::span<const can::CanFrame>(out_.begin(), out_.end()));
@@ -170,7 +165,6 @@ class DriveBank {
   bool deferred_;
   node::FrameQueue queue_;
   std::array<can::CanFrame, node::FrameQueue::kCapacity> batch_{};
-  std::uint64_t dropped_ = 0;
   mutable std::mutex m_;
   std::array<std::optional<can::DriveNode>, can::kNumDrives> drives_;
   std::array<bool, can::kNumDrives> lost_{};
@@ -287,7 +281,7 @@ class SimulatorNode {
     spdlog::warn("alarm {}: {}", code, al.text);
   }
   void PublishHealth(nanoseconds t) {
-    counters_.errors = bus_->counters().errors;
+    counters_.errors = bus_->counters().errors + drives_.dropped();
     counters_.messages_received = drives_.processed();
     health_.Publish(hil_NODE_RUNNING, stats_, overruns_, counters_, t, mono_.Now());
   }
@@ -497,9 +491,7 @@ int main(int argc, char** argv) {
     node::InstallStopHandlers();
     const config::Params p = o.params_path.empty() ? config::DefaultParams() : config::LoadParams(o.params_path);
     const config::Criteria crit = config::DefaultCriteria(p);
-    const config::Scenario sc = o.scenario_path.empty()
-                                    ? config::ParseScenario(std::string(config::DefaultScenarioYaml()), "built-in default.yaml", crit)
-                                    : config::LoadScenario(o.scenario_path, crit);
+    const config::Scenario sc = config::LoadScenarioOrDefault(o.scenario_path, crit);
     if (o.mode == node::Mode::kLockstep && o.participants.empty())
       throw node::ConfigurationError("--participants: empty; expected the lockstep participants' node names");
     can::OpenResult bus = can::OpenBus(o.can_uri);
