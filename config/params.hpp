@@ -120,6 +120,8 @@ struct ArbfnnParams {
   double rbf_width_2_n_m = 50.0;        ///< b_phi for network 2 (input z2, N m)
   double rbf_spacing_2_n_m = 50.0;      ///< network 2's initial centres at -s, 0, +s
   double adaptation_limit = 1e3;        ///< projection bound on |W|, |xi|, delta_hat, phi_hat
+  double tau1_floor = 0.1;              ///< lower bound of tau1 e^(-a t) in (44): a boundary layer
+  double leakage_per_s = 0.001;          ///< sigma-modification of (43), (45), (53), (69), 1/s
 };
 
 /// What every speed controller (ARBFNN-BSMC or PID) shares.

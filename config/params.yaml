@@ -111,6 +111,8 @@ arbfnn:
   rbf_width_2_n_m: 50.0                 # b_phi of eq. (42) for network 2 (input z2), N m (not in the paper: see docs/controller.md)
   rbf_spacing_2_n_m: 50.0               # network 2's initial centres at -s, 0, +s, N m (not in the paper: see docs/controller.md)
   adaptation_limit: 1e3                 # projection bound on |W|, |xi|, delta_hat, phi_hat, 1 (not in the paper: see docs/controller.md)
+  tau1_floor: 0.1                       # lower bound of tau_1 e^(-a t) in (44), a boundary layer, unit as tau_1 (not in the paper: see docs/controller.md)
+  leakage_per_s: 0.001                  # sigma-modification: every adaptive state of (43), (45), (53), (69) forgets at this rate, 1/s (not in the paper: see docs/controller.md)
 
 # PID speed controller, the paper's baseline (tuning: docs/controller.md).
 pid:

@@ -240,6 +240,8 @@ constexpr Field<ArbfnnParams> kArbfnn[] = {
     HIL_FIELD(ArbfnnParams, rbf_width_2_n_m, kPos),
     HIL_FIELD(ArbfnnParams, rbf_spacing_2_n_m, kPos),
     HIL_FIELD(ArbfnnParams, adaptation_limit, kPos),
+    HIL_FIELD(ArbfnnParams, tau1_floor, kNonNeg),
+    HIL_FIELD(ArbfnnParams, leakage_per_s, kNonNeg),
 };
 
 constexpr Field<PidParams> kPid[] = {

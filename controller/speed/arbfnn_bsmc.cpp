@@ -45,7 +45,10 @@ ValveCommand ArbfnnBsmc::Step(const SpeedReference& ref, const WinchFeedback& fb
     phi1[j] = std::exp(-d * d / bw1);  // (42)
     le1 += x.w1[j] * phi1[j];          // (41)
   }
-  const double decay = p_.tau1 * std::exp(-p_.a * t);
+  // The smoothing term of (44), kept above tau1_floor: as tau1 e^(-a t) decays, lambda_s1 tends
+  // to delta_hat1 sgn(z1), a switch of J_m delta_hat1 in x2d that the loop's delays turn into
+  // chatter; the floor keeps a boundary layer of width tau1_floor / delta_hat1 around z1 = 0.
+  const double decay = std::max(p_.tau1 * std::exp(-p_.a * t), p_.tau1_floor);
   const double ls1 = x.delta_hat1 * x.delta_hat1 * z1 / (x.delta_hat1 * std::abs(z1) + decay);  // (44)
   const double les1 = le1 + ls1;
   const double x2d_raw = (-c.a1 * x1 - c.a3 + ref.accel_rad_s2 - les1 - p_.k1 * z1) / c.a2;  // (40)
@@ -79,19 +82,24 @@ ValveCommand ArbfnnBsmc::Step(const SpeedReference& ref, const WinchFeedback& fb
   const double u_s = -(x.phi_hat2 + p_.eta_s) * Sgn(s) / c.b3;                            // (55)
   const double u = Clamp(u_eq + u_k + u_s, model_.ValveLimit());                          // (50)
 
-  // Adaptation laws (43), (45), (53), (69), with a projection bound.
+  // Adaptation laws (43), (45), (53), (69), with a projection bound and a leakage
+  // (sigma-modification): each state also decays at leakage_per_s, the weights and estimates
+  // towards 0 and the centres towards their initial places, so that an error that never quite
+  // vanishes (chatter, delay, quantisation) cannot integrate them up to the bound.
   const double lim = p_.adaptation_limit;
+  const double forget = dt * p_.leakage_per_s;
   for (int j = 0; j < n; ++j) {
     const double dphi1 = phi1[j] * (z1 - x.xi1[j]) / (p_.rbf_width_1_rad_s * p_.rbf_width_1_rad_s);
     const double dphi2 = phi2[j] * (z2 - x.xi2[j]) / (p_.rbf_width_2_n_m * p_.rbf_width_2_n_m);
     const double w1 = x.w1[j], w2 = x.w2[j];
-    x.w1[j] = Clamp(w1 + dt * p_.mu11 * phi1[j] * z1, lim);
-    x.xi1[j] = Clamp(x.xi1[j] + dt * p_.mu12 * z1 * w1 * dphi1, lim);
-    x.w2[j] = Clamp(w2 + dt * p_.mu21 * phi2[j] * s, lim);
-    x.xi2[j] = Clamp(x.xi2[j] + dt * p_.mu22 * s * w2 * dphi2, lim);
+    const double xi1_0 = (j - 1) * p_.rbf_spacing_1_rad_s, xi2_0 = (j - 1) * p_.rbf_spacing_2_n_m;
+    x.w1[j] = Clamp(w1 + dt * p_.mu11 * phi1[j] * z1 - forget * w1, lim);
+    x.xi1[j] = Clamp(x.xi1[j] + dt * p_.mu12 * z1 * w1 * dphi1 - forget * (x.xi1[j] - xi1_0), lim);
+    x.w2[j] = Clamp(w2 + dt * p_.mu21 * phi2[j] * s - forget * w2, lim);
+    x.xi2[j] = Clamp(x.xi2[j] + dt * p_.mu22 * s * w2 * dphi2 - forget * (x.xi2[j] - xi2_0), lim);
   }
-  x.delta_hat1 = std::min(x.delta_hat1 + dt * p_.r1 * std::abs(z1), lim);
-  x.phi_hat2 = std::min(x.phi_hat2 + dt * p_.r2 * std::abs(s), lim);
+  x.delta_hat1 = std::min(x.delta_hat1 + dt * p_.r1 * std::abs(z1) - forget * x.delta_hat1, lim);
+  x.phi_hat2 = std::min(x.phi_hat2 + dt * p_.r2 * std::abs(s) - forget * x.phi_hat2, lim);
   x.z2_integral = z2_integral;
   x.last_valve_v = u;
   x.last_x2d = x2d;

@@ -177,6 +177,63 @@ TEST(ArbfnnBsmc, TracksConstantSpeedOnNonlinearTestStand) {
             0.05);
 }
 
+// (45) with leakage: a constant speed error no longer integrates delta_hat1 without end; it
+// settles at r1 |z1| / leakage. Without leakage (the paper's law) it grows as r1 |z1| t.
+double DeltaHat1After(double leakage_per_s, double seconds) {
+  config::ArbfnnParams p;
+  p.leakage_per_s = leakage_per_s;
+  p.adaptation_limit = 1e6;
+  const config::WinchParams wp;
+  ArbfnnBsmc ctl(p, wp);
+  ArbfnnState x = ctl.InitialState();
+  const double h = 0.005;
+  const auto n = static_cast<int>(seconds / h);
+  for (int k = 0; k < n; ++k) {
+    // Open loop: the same 0.1 rad/s speed error on every step.
+    if (ctl.Step({17.0, 0.0, 0.0}, {16.9, 1.1e7}, x, k * h, h).status != StepStatus::kOk) return kNaN;
+  }
+  return x.delta_hat1;
+}
+
+TEST(ArbfnnBsmc, LeakageBoundsTheAdaptiveEstimates) {
+  const config::ArbfnnParams p;
+  ASSERT_GT(p.leakage_per_s, 0.0) << "the default has leakage";
+  const double leakage = 0.01;                        // 1/s: 100 s memory, settled after 1000 s
+  const double equilibrium = p.r1 * 0.1 / leakage;  // 2.0
+  EXPECT_NEAR(DeltaHat1After(leakage, 2000.0), equilibrium, 0.01 * equilibrium);
+  EXPECT_NEAR(DeltaHat1After(leakage, 1000.0), DeltaHat1After(leakage, 2000.0), 0.01 * equilibrium);
+  // The default's equilibrium is ten times higher, and reached ten times more slowly.
+  EXPECT_LT(DeltaHat1After(p.leakage_per_s, 2000.0), p.r1 * 0.1 / p.leakage_per_s);
+  // The paper's pure integrator: r1 |z1| t = 40 after 2000 s, twice the value after 1000 s.
+  EXPECT_NEAR(DeltaHat1After(0.0, 2000.0), p.r1 * 0.1 * 2000.0, 0.01);
+}
+
+// (44) with a floor on tau1 e^(-a t): long after the start, a speed error that changes sign by
+// 2e-6 rad/s must not switch the valve command (the chatter of the distributed rig).
+double ValveJumpAcrossZeroSpeedError(double tau1_floor) {
+  config::ArbfnnParams p;
+  p.tau1_floor = tau1_floor;
+  const config::WinchParams wp;
+  ArbfnnBsmc ctl(p, wp);
+  ArbfnnState base = ctl.InitialState();
+  base.delta_hat1 = 0.2;  // what a dive adapts to (docs/controller.md)
+  const double t = 1e4;   // tau1 e^(-a t) = e^-100: decayed
+  ArbfnnState above = base, below = base;
+  const ValveCommand a = ctl.Step({17.0, 0.0, 0.0}, {17.0 + 1e-6, 1.1e7}, above, t, 0.005);
+  const ValveCommand b = ctl.Step({17.0, 0.0, 0.0}, {17.0 - 1e-6, 1.1e7}, below, t, 0.005);
+  if (a.status != StepStatus::kOk || b.status != StepStatus::kOk) return kNaN;
+  return std::abs(a.valve_v - b.valve_v);
+}
+
+TEST(ArbfnnBsmc, BoundaryLayerKeepsLambdaS1Continuous) {
+  const config::ArbfnnParams p;
+  ASSERT_GT(p.tau1_floor, 0.0) << "the default has a boundary layer";
+  const double with_floor = ValveJumpAcrossZeroSpeedError(p.tau1_floor);
+  const double without = ValveJumpAcrossZeroSpeedError(0.0);
+  EXPECT_LT(with_floor, 1e-6);  // V
+  EXPECT_GT(without, 1e-4);     // V: the switch J_m delta_hat1 sgn(z1)
+}
+
 // ---------------------------------------------------------------------------------------------
 // Layer 3: PID and the reference filter
 // ---------------------------------------------------------------------------------------------
