@@ -181,12 +181,17 @@ class SpeedControllerNode {
                 "drive %d lost (no heartbeat for 250 ms): valve 0 V, disabled", i + 1);
       reported_lost_ = lost;
     }
+    // Until the first instruction arrives the valves are closed as well, but nothing was lost:
+    // the master may start after this node (real time), so the start is not an alarm.
     if (instructions_ok != instructions_reported_ok_) {
       if (!instructions_ok)
         Raise(hil_SEVERITY_CRITICAL, 40, now, "speed instructions lost: every valve 0 V, drives disabled");
-      else
+      else if (instructions_seen_)
         Raise(hil_SEVERITY_INFO, 41, now, "speed instructions back");
+      else
+        spdlog::info("first speed instructions at t = {:.3f} s", time::ToSeconds(now));
       instructions_reported_ok_ = instructions_ok;
+      instructions_seen_ = instructions_seen_ || instructions_ok;
     }
   }
 
@@ -348,7 +353,8 @@ class SpeedControllerNode {
   std::array<hil_WinchSpeedInstructions, 4> ring_{};  ///< the last instructions by step
   nanoseconds last_{0};  ///< lockstep: time of the step being processed
   std::uint8_t reported_lost_ = 0;
-  bool instructions_reported_ok_ = true;
+  bool instructions_reported_ok_ = false;  ///< as last reported; none yet at the start
+  bool instructions_seen_ = false;         ///< an instruction has arrived since the start
   std::uint64_t frames_sent_ = 0;
   time::LoopStats stats_;
   std::uint64_t overruns_ = 0;
