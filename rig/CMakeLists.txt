@@ -1,4 +1,5 @@
 add_subdirectory(report)
+add_subdirectory(record)
 
 add_library(hil_closed_loop scenario/closed_loop.cpp)
 target_include_directories(hil_closed_loop PUBLIC ${PROJECT_SOURCE_DIR})
@@ -22,7 +23,7 @@ target_include_directories(hil_requirements PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hil_requirements PUBLIC hil_scenario hil_mission)
 
 add_executable(hil-monitor monitor/monitor_main.cpp)
-target_link_libraries(hil-monitor PRIVATE hil_node hil_requirements hil_idl)
+target_link_libraries(hil-monitor PRIVATE hil_node hil_requirements hil_idl hil_topic_recorder)
 
 # hil-rig run / test: the launcher (rig/rig.yaml compiled in).
 set(HIL_RIG_YAML_CPP ${CMAKE_CURRENT_BINARY_DIR}/rig_yaml_embedded.cpp)
@@ -30,7 +31,7 @@ hil_embed_yaml(${CMAKE_CURRENT_SOURCE_DIR}/rig.yaml DefaultRigYaml ${HIL_RIG_YAM
 add_library(hil_launch launch/rig_config.cpp launch/process.cpp launch/junit.cpp launch/run.cpp
             launch/test_folder.cpp ${HIL_RIG_YAML_CPP})
 target_include_directories(hil_launch PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hil_launch PUBLIC hil_node hil_scenario hil_idl nlohmann_json::nlohmann_json)
+target_link_libraries(hil_launch PUBLIC hil_node hil_scenario hil_idl hil_run_report nlohmann_json::nlohmann_json)
 target_link_libraries(hil-rig PRIVATE hil_launch)
 
 # Every node next to the others, where hil-rig looks for them (build/bin).

@@ -16,3 +16,7 @@ target_include_directories(hil_dds PUBLIC ${PROJECT_SOURCE_DIR})
 # give users its header directory; they get the descriptors from hil_dds.
 target_link_libraries(hil_dds PRIVATE hil_idl PUBLIC CycloneDDS::ddsc hil_clock)
 target_include_directories(hil_dds PUBLIC $<TARGET_PROPERTY:hil_idl,INTERFACE_INCLUDE_DIRECTORIES>)
+
+# The IDL types as JSON and their JSON Schemas (recordings, the web panel).
+add_library(hil_dds_json STATIC json.cpp)
+target_link_libraries(hil_dds_json PUBLIC hil_dds nlohmann_json::nlohmann_json)

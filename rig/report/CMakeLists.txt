@@ -10,3 +10,11 @@ add_library(hil_report STATIC
 target_compile_features(hil_report PUBLIC cxx_std_20)
 target_include_directories(hil_report PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hil_report PRIVATE fmt::fmt)
+
+# The report of one rig run (self-contained HTML with embedded figures) and the index of runs.
+add_library(hil_run_report STATIC
+  run_report.cpp
+)
+target_compile_features(hil_run_report PUBLIC cxx_std_20)
+target_include_directories(hil_run_report PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hil_run_report PRIVATE hil_report fmt::fmt)

@@ -1,0 +1,545 @@
+#include "rig/report/run_report.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "rig/report/plot.hpp"
+
+namespace hil::report {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Files
+
+std::string ReadBinary(const fs::path& path, std::string_view who) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw std::runtime_error(
+        fmt::format("{}: cannot open '{}': {}", who, path.string(), std::strerror(errno)));
+  }
+  std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (in.bad()) throw std::runtime_error(fmt::format("{}: cannot read '{}'", who, path.string()));
+  return bytes;
+}
+
+void WriteText(const fs::path& path, const std::string& text, std::string_view who) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) {
+    throw std::runtime_error(
+        fmt::format("{}: cannot write '{}': {}", who, path.string(), std::strerror(errno)));
+  }
+  out << text;
+  out.close();
+  if (!out) throw std::runtime_error(fmt::format("{}: cannot write '{}'", who, path.string()));
+}
+
+// Creates `dir` and its parents; `for_file`, if given, is named in the error message.
+void CreateDirectory(const fs::path& dir, std::string_view who, const fs::path& for_file = {}) {
+  if (dir.empty()) return;  // the current directory
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    throw std::runtime_error(fmt::format(
+        "{}: cannot create directory '{}'{}: {}", who, dir.string(),
+        for_file.empty() ? std::string() : fmt::format(" for '{}'", for_file.string()),
+        ec ? ec.message() : std::string("not a directory")));
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The series CSV
+
+constexpr const char* kWho = "WriteRunReport";
+
+std::vector<std::string_view> SplitFields(std::string_view line) {
+  std::vector<std::string_view> fields;
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t end = std::min(line.find(',', begin), line.size());
+    fields.push_back(line.substr(begin, end - begin));
+    if (end == line.size()) break;
+    begin = end + 1;
+  }
+  return fields;
+}
+
+// The CSV's text split into lines (without '\r'), blank lines dropped; lines[0] is the header.
+struct Csv {
+  std::vector<std::string> lines;
+  std::vector<std::string> header;
+};
+
+Csv ReadSeries(const fs::path& path) {
+  if (!fs::is_regular_file(path)) {
+    throw std::runtime_error(
+        fmt::format("{}: series CSV '{}' is not a regular file", kWho, path.string()));
+  }
+  std::istringstream text(ReadBinary(path, kWho));
+  Csv csv;
+  for (std::string line; std::getline(text, line);) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (!line.empty()) csv.lines.push_back(std::move(line));
+  }
+  if (csv.lines.empty()) {
+    throw std::runtime_error(
+        fmt::format("{}: series CSV '{}' is empty (no header line)", kWho, path.string()));
+  }
+  for (const auto f : SplitFields(csv.lines[0])) csv.header.emplace_back(f);
+  return csv;
+}
+
+std::vector<std::string> RequiredColumns() {
+  std::vector<std::string> c = {"t_s",          "depth_m",  "planned_depth_m",
+                                "true_depth_m", "heel_deg", "trim_deg"};
+  for (int i = 1; i <= 8; ++i) c.push_back(fmt::format("instr{}_m_per_min", i));
+  for (int i = 1; i <= 8; ++i) c.push_back(fmt::format("speed{}_m_per_min", i));
+  c.emplace_back("sync_error_tension_m_per_min");
+  c.emplace_back("sync_error_mooring_m_per_min");
+  return c;
+}
+
+void CheckColumns(const Csv& csv, const fs::path& path) {
+  std::vector<std::string> missing;
+  for (const auto& c : RequiredColumns()) {
+    if (std::find(csv.header.begin(), csv.header.end(), c) == csv.header.end()) {
+      missing.push_back(c);
+    }
+  }
+  if (!missing.empty()) {
+    throw std::runtime_error(fmt::format("{}: series CSV '{}' lacks column(s) {}", kWho,
+                                         path.string(), fmt::join(missing, ", ")));
+  }
+}
+
+std::size_t ColumnIndex(const Csv& csv, std::string_view name) {
+  return static_cast<std::size_t>(
+      std::find(csv.header.begin(), csv.header.end(), name) - csv.header.begin());
+}
+
+// The limits drawn on the attitude figure, as constant columns of attitude.csv.
+struct Limit {
+  const char* column;
+  const char* value;
+};
+constexpr Limit kHeelLimits[] = {{"heel_safe_max_deg", "1.5"},
+                                 {"heel_safe_min_deg", "-1.5"},
+                                 {"heel_hard_max_deg", "3"},
+                                 {"heel_hard_min_deg", "-3"}};
+constexpr Limit kTrimLimits[] = {{"trim_safe_max_deg", "1"},
+                                 {"trim_safe_min_deg", "-1"},
+                                 {"trim_hard_max_deg", "2"},
+                                 {"trim_hard_min_deg", "-2"}};
+
+// Writes t_s, heel_deg, trim_deg (copied verbatim) and the limit columns.
+void WriteAttitudeCsv(const Csv& csv, const fs::path& series, const fs::path& out) {
+  const std::size_t idx[] = {ColumnIndex(csv, "t_s"), ColumnIndex(csv, "heel_deg"),
+                             ColumnIndex(csv, "trim_deg")};
+  const std::size_t need = *std::max_element(std::begin(idx), std::end(idx)) + 1;
+  std::string constants;
+  std::string text = "t_s,heel_deg,trim_deg";
+  for (const auto* limits : {kHeelLimits, kTrimLimits}) {
+    for (std::size_t i = 0; i < 4; ++i) {
+      text += ',';
+      text += limits[i].column;
+      constants += ',';
+      constants += limits[i].value;
+    }
+  }
+  text += '\n';
+  for (std::size_t n = 1; n < csv.lines.size(); ++n) {
+    const auto fields = SplitFields(csv.lines[n]);
+    if (fields.size() < need) {
+      throw std::runtime_error(fmt::format("{}: series CSV '{}' line {} has {} field(s), the "
+                                           "header {}",
+                                           kWho, series.string(), n + 1, fields.size(),
+                                           csv.header.size()));
+    }
+    fmt::format_to(std::back_inserter(text), "{},{},{}{}\n", fields[idx[0]], fields[idx[1]],
+                   fields[idx[2]], constants);
+  }
+  WriteText(out, text, kWho);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The figures
+
+// Okabe-Ito colours, one per winch of a panel.
+constexpr const char* kWinchColours[] = {"#0072b2", "#d55e00", "#009e73", "#cc79a7"};
+constexpr const char* kSafetyStyle = "lines lw 1.5 dt 2 lc rgb '#e69f00'";
+constexpr const char* kHardStyle = "lines lw 1.5 dt 4 lc rgb '#c00000'";
+
+Figure DepthFigure() {
+  Figure f;
+  f.title = "Depth";
+  f.xcolumn = "t_s";
+  f.xlabel = "time (s)";
+  f.height_px_per_panel = 320;
+  f.panels = {Panel{"depth (m)",
+                    {Curve{"planned_depth_m", "planned", "lines lw 2 dt 2 lc rgb '#000000'"},
+                     Curve{"depth_m", "measured", "lines lw 2 lc rgb '#0072b2'"},
+                     Curve{"true_depth_m", "true (plant)", "lines lw 1.5 lc rgb '#d55e00'"}}}};
+  return f;
+}
+
+Panel AttitudePanel(const char* what, const char* column, const Limit (&limits)[4]) {
+  Panel p{fmt::format("{} (°)", what), {Curve{column, what, "lines lw 2 lc rgb '#0072b2'"}}};
+  p.curves.push_back(Curve{limits[0].column, fmt::format("safety range +{}°", limits[0].value),
+                           kSafetyStyle});
+  p.curves.push_back(Curve{limits[1].column, fmt::format("safety range {}°", limits[1].value),
+                           kSafetyStyle});
+  p.curves.push_back(
+      Curve{limits[2].column, fmt::format("hard limit +{}°", limits[2].value), kHardStyle});
+  p.curves.push_back(
+      Curve{limits[3].column, fmt::format("hard limit {}°", limits[3].value), kHardStyle});
+  return p;
+}
+
+Figure AttitudeFigure() {
+  Figure f;
+  f.title = "Attitude";
+  f.xcolumn = "t_s";
+  f.xlabel = "time (s)";
+  f.panels = {AttitudePanel("heel", "heel_deg", kHeelLimits),
+              AttitudePanel("trim", "trim_deg", kTrimLimits)};
+  return f;
+}
+
+Panel WinchPanel(const char* ylabel, const char* prefix, int first) {
+  Panel p{ylabel, {}};
+  for (int k = 0; k < 4; ++k) {
+    const int w = first + k;
+    const char* colour = kWinchColours[k];
+    p.curves.push_back(Curve{fmt::format("instr{}_m_per_min", w),
+                             fmt::format("{}{} instructed", prefix, k + 1),
+                             fmt::format("lines lw 1 dt 2 lc rgb '{}'", colour)});
+    p.curves.push_back(Curve{fmt::format("speed{}_m_per_min", w),
+                             fmt::format("{}{} measured", prefix, k + 1),
+                             fmt::format("lines lw 2 lc rgb '{}'", colour)});
+  }
+  return p;
+}
+
+Figure WinchFigure() {
+  Figure f;
+  f.title = "Winch speeds, instructed (dashed) and measured";
+  f.xcolumn = "t_s";
+  f.xlabel = "time (s)";
+  f.height_px_per_panel = 320;
+  f.panels = {WinchPanel("tension winches (m/min)", "T", 1),
+              WinchPanel("mooring winches (m/min)", "M", 5)};
+  return f;
+}
+
+Figure SyncFigure() {
+  Figure f;
+  f.title = "Synchronisation errors";
+  f.xcolumn = "t_s";
+  f.xlabel = "time (s)";
+  f.panels = {Panel{"sync error (m/min)",
+                    {Curve{"sync_error_tension_m_per_min", "tension winches", ""},
+                     Curve{"sync_error_mooring_m_per_min", "mooring winches", ""}}}};
+  return f;
+}
+
+// One figure slot of the page: its image, or the note shown instead.
+struct FigureSlot {
+  std::string file;     // e.g. "depth.png"
+  std::string caption;
+  fs::path png;         // empty if not drawn
+  std::string note;     // shown if not drawn
+};
+
+// ---------------------------------------------------------------------------------------------
+// HTML
+
+constexpr const char* kCss = R"(
+body{font-family:system-ui,sans-serif;margin:2em auto;max-width:1100px;color:#222;padding:0 1em}
+h1{margin-bottom:.2em}
+.banner{font-size:1.6em;font-weight:bold;padding:.4em .8em;border-radius:4px;color:#fff;display:inline-block}
+.pass{background:#1a7f37}.fail{background:#c62828}
+table{border-collapse:collapse;margin:.5em 0 1.5em}
+th,td{border:1px solid #ccc;padding:.25em .6em;text-align:left}
+th{background:#f0f0f0}td.num{text-align:right;font-variant-numeric:tabular-nums}
+td.ok{color:#1a7f37;font-weight:bold}td.bad{color:#c62828;font-weight:bold}td.ne{color:#777;font-style:italic}
+tr.bad td{background:#fdecea}
+.note{border-left:4px solid #e69f00;background:#fff8e1;padding:.5em 1em}
+figure{margin:1em 0}figure img{max-width:100%;border:1px solid #ddd}
+dl.meta{display:grid;grid-template-columns:max-content auto;gap:.2em 1em}dl.meta dt{font-weight:bold}dl.meta dd{margin:0}
+)";
+
+std::string Esc(std::string_view s) { return HtmlEscape(s); }
+
+std::string G(double v) { return fmt::format("{:.6g}", v); }
+
+void Head(std::string& h, std::string_view title) {
+  h += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
+  h += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
+  fmt::format_to(std::back_inserter(h), "<title>{}</title>\n<style>{}</style>\n</head>\n<body>\n",
+                 Esc(title), kCss);
+}
+
+void CriteriaTable(std::string& h, const std::vector<ReportCriterion>& criteria) {
+  h += "<h2>Verdict</h2>\n";
+  if (criteria.empty()) {
+    h += "<p class=\"note\">No acceptance criteria.</p>\n";
+    return;
+  }
+  h += "<table class=\"criteria\">\n<tr><th>criterion</th><th>value</th><th>limit</th>"
+       "<th>result</th></tr>\n";
+  for (const auto& c : criteria) {
+    const char* row = c.evaluated && !c.passed ? "criterion bad" : "criterion";
+    const char* cls = !c.evaluated ? "ne" : c.passed ? "ok" : "bad";
+    const char* result = !c.evaluated ? "not evaluated" : c.passed ? "PASS" : "FAIL";
+    fmt::format_to(std::back_inserter(h),
+                   "<tr class=\"{}\"><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}"
+                   "</td><td class=\"{}\">{}</td></tr>\n",
+                   row, Esc(c.name), c.evaluated ? G(c.value) : "—", G(c.limit), cls, result);
+  }
+  h += "</table>\n";
+}
+
+void NodeTable(std::string& h, const std::vector<ReportNode>& nodes) {
+  h += "<h2>Node health</h2>\n";
+  if (nodes.empty()) {
+    h += "<p class=\"note\">No node reported.</p>\n";
+    return;
+  }
+  h += "<table class=\"nodes\">\n<tr><th>node</th><th>state</th><th>alive</th>"
+       "<th>period (ms)</th><th>latency p99 (µs)</th><th>latency max (µs)</th>"
+       "<th>overruns</th><th>received</th><th>sent</th><th>errors</th></tr>\n";
+  for (const auto& n : nodes) {
+    const bool bad = !n.alive || n.errors > 0 || n.overruns > 0;
+    fmt::format_to(std::back_inserter(h),
+                   "<tr class=\"{}\"><td>{}</td><td>{}</td><td class=\"{}\">{}</td>"
+                   "<td class=\"num\">{}</td><td class=\"num\">{:.1f}</td>"
+                   "<td class=\"num\">{:.1f}</td><td class=\"num\">{}</td>"
+                   "<td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>"
+                   "</tr>\n",
+                   bad ? "node bad" : "node", Esc(n.name), Esc(n.state),
+                   n.alive ? "ok" : "bad", n.alive ? "yes" : "NO", G(n.period_ms),
+                   n.latency_p99_us, n.latency_max_us, n.overruns, n.messages_received,
+                   n.messages_sent, n.errors);
+  }
+  h += "</table>\n";
+}
+
+void AlarmTable(std::string& h, const std::vector<ReportAlarm>& alarms) {
+  fmt::format_to(std::back_inserter(h), "<h2>Alarms ({})</h2>\n", alarms.size());
+  if (alarms.empty()) {
+    h += "<p>No alarm was raised.</p>\n";
+    return;
+  }
+  h += "<table class=\"alarms\">\n<tr><th>time (s)</th><th>source</th><th>severity</th>"
+       "<th>code</th><th>text</th><th>acknowledged</th></tr>\n";
+  for (const auto& a : alarms) {
+    fmt::format_to(std::back_inserter(h),
+                   "<tr class=\"alarm\"><td class=\"num\">{:.3f}</td><td>{}</td><td>{}</td>"
+                   "<td class=\"num\">{}</td><td>{}</td><td>{}</td></tr>\n",
+                   a.t_s, Esc(a.source), Esc(a.severity), a.code, Esc(a.text),
+                   a.acknowledged ? "yes" : "no");
+  }
+  h += "</table>\n";
+}
+
+void Figures(std::string& h, const std::vector<FigureSlot>& slots) {
+  h += "<h2>Figures</h2>\n";
+  for (const auto& s : slots) {
+    if (s.png.empty()) {
+      fmt::format_to(std::back_inserter(h),
+                     "<p class=\"note figure-missing\">{}: figure not drawn. {}</p>\n",
+                     Esc(s.caption), Esc(s.note));
+      continue;
+    }
+    fmt::format_to(std::back_inserter(h),
+                   "<figure><img alt=\"{}\" src=\"data:image/png;base64,{}\">"
+                   "<figcaption>{} ({})</figcaption></figure>\n",
+                   Esc(s.caption), Base64Encode(ReadBinary(s.png, kWho)), Esc(s.caption),
+                   Esc(s.file));
+  }
+}
+
+// Percent-encodes all but unreserved characters and '/', for an href.
+std::string UrlPath(std::string_view path) {
+  std::string out;
+  for (const char ch : path) {
+    const auto c = static_cast<unsigned char>(ch);
+    if ((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+        c == '-' || c == '.' || c == '_' || c == '~' || c == '/') {
+      out += ch;
+    } else {
+      fmt::format_to(std::back_inserter(out), "%{:02X}", c);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+std::string HtmlEscape(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string Base64Encode(std::string_view data) {
+  static constexpr char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((data.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 3 <= data.size(); i += 3) {
+    const std::uint32_t v = static_cast<std::uint32_t>(static_cast<unsigned char>(data[i])) << 16 |
+                            static_cast<std::uint32_t>(static_cast<unsigned char>(data[i + 1])) << 8 |
+                            static_cast<unsigned char>(data[i + 2]);
+    out += kAlphabet[v >> 18 & 63];
+    out += kAlphabet[v >> 12 & 63];
+    out += kAlphabet[v >> 6 & 63];
+    out += kAlphabet[v & 63];
+  }
+  const std::size_t rest = data.size() - i;
+  if (rest > 0) {
+    std::uint32_t v = static_cast<std::uint32_t>(static_cast<unsigned char>(data[i])) << 16;
+    if (rest == 2) v |= static_cast<std::uint32_t>(static_cast<unsigned char>(data[i + 1])) << 8;
+    out += kAlphabet[v >> 18 & 63];
+    out += kAlphabet[v >> 12 & 63];
+    out += rest == 2 ? kAlphabet[v >> 6 & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+RunReportFiles WriteRunReport(const RunReportInput& in, const fs::path& out_dir) {
+  CreateDirectory(out_dir, kWho);
+
+  std::vector<FigureSlot> slots = {
+      {"depth.png", "Depth: measured, planned and true", {}, {}},
+      {"attitude.png", "Heel and trim with safety range and hard limits", {}, {}},
+      {"winch_speeds.png", "Winch speeds, instructed vs measured", {}, {}},
+      {"sync_errors.png", "Synchronisation errors", {}, {}},
+  };
+  std::string missing_note;
+  if (in.series_csv.empty()) {
+    missing_note = "The time series is missing: no series CSV was given.";
+  } else if (!fs::exists(in.series_csv)) {
+    missing_note =
+        fmt::format("The time series is missing: '{}' does not exist.", in.series_csv.string());
+  }
+
+  RunReportFiles files;
+  files.html = out_dir / "report.html";
+  if (missing_note.empty()) {
+    const Csv csv = ReadSeries(in.series_csv);
+    CheckColumns(csv, in.series_csv);
+    if (!GnuplotAvailable()) {
+      for (auto& s : slots) {
+        s.note = "gnuplot not found: install the Debian package gnuplot-nox.";
+      }
+    } else {
+      const fs::path attitude_csv = out_dir / "attitude.csv";
+      WriteAttitudeCsv(csv, in.series_csv, attitude_csv);
+      const Figure figures[] = {DepthFigure(), AttitudeFigure(), WinchFigure(), SyncFigure()};
+      const fs::path sources[] = {in.series_csv, attitude_csv, in.series_csv, in.series_csv};
+      for (std::size_t i = 0; i < slots.size(); ++i) {
+        const fs::path png = out_dir / slots[i].file;
+        RenderPng(figures[i], sources[i], png);
+        slots[i].png = png;
+        files.pngs.push_back(png);
+      }
+    }
+  } else {
+    for (auto& s : slots) s.note = missing_note;
+  }
+  for (const auto& s : slots) {
+    if (s.png.empty()) {
+      std::error_code ignored;
+      fs::remove(out_dir / s.file, ignored);  // a stale figure must not pass for this run's
+    }
+  }
+
+  std::string h;
+  Head(h, in.scenario_name);
+  fmt::format_to(std::back_inserter(h), "<h1>{}</h1>\n", Esc(in.scenario_name));
+  fmt::format_to(std::back_inserter(h), "<p class=\"banner {}\">{}</p>\n",
+                 in.passed ? "pass" : "fail", in.passed ? "PASS" : "FAIL");
+  const std::string rtf =
+      in.wall_s > 0 ? fmt::format("{:.2f}", in.simulated_s / in.wall_s) : std::string("n/a");
+  fmt::format_to(std::back_inserter(h),
+                 "<dl class=\"meta\"><dt>scenario file</dt><dd>{}</dd><dt>mode</dt><dd>{}</dd>"
+                 "<dt>simulated time</dt><dd>{:.3f} s</dd><dt>wall time</dt><dd>{:.3f} s</dd>"
+                 "<dt>real-time factor</dt><dd class=\"rtf\">{}</dd></dl>\n",
+                 Esc(in.scenario_file), Esc(in.mode), in.simulated_s, in.wall_s, rtf);
+  if (!missing_note.empty()) {
+    fmt::format_to(std::back_inserter(h), "<p class=\"note series-missing\">{}</p>\n",
+                   Esc(missing_note));
+  }
+  CriteriaTable(h, in.criteria);
+  Figures(h, slots);
+  NodeTable(h, in.nodes);
+  AlarmTable(h, in.alarms);
+  h += "</body>\n</html>\n";
+  WriteText(files.html, h, kWho);
+  return files;
+}
+
+fs::path WriteIndex(const std::vector<IndexEntry>& runs, const fs::path& index_html,
+                    const std::string& title) {
+  constexpr const char* who = "WriteIndex";
+  CreateDirectory(index_html.parent_path(), who, index_html);
+  const fs::path base = fs::absolute(index_html).parent_path();
+  const auto passed = static_cast<std::size_t>(
+      std::count_if(runs.begin(), runs.end(), [](const IndexEntry& e) { return e.passed; }));
+
+  std::string h;
+  Head(h, title);
+  fmt::format_to(std::back_inserter(h), "<h1>{}</h1>\n", Esc(title));
+  fmt::format_to(std::back_inserter(h), "<p class=\"banner {}\"><span class=\"count\">{} of {} "
+                 "runs passed</span></p>\n",
+                 passed == runs.size() ? "pass" : "fail", passed, runs.size());
+  h += "<table class=\"runs\">\n<tr><th>run</th><th>result</th><th>failing criteria</th></tr>\n";
+  for (const auto& r : runs) {
+    fs::path link = r.report_html;
+    if (link.is_absolute()) {
+      const fs::path relative = link.lexically_relative(base);
+      if (!relative.empty()) link = relative;
+    }
+    fmt::format_to(std::back_inserter(h),
+                   "<tr class=\"{}\"><td><a href=\"{}\">{}</a></td><td class=\"{}\">{}</td>"
+                   "<td>{}</td></tr>\n",
+                   r.passed ? "run" : "run bad", Esc(UrlPath(link.generic_string())),
+                   Esc(r.name), r.passed ? "ok" : "bad", r.passed ? "PASS" : "FAIL",
+                   Esc(r.failing));
+  }
+  h += "</table>\n</body>\n</html>\n";
+  WriteText(index_html, h, who);
+  return index_html;
+}
+
+}  // namespace hil::report

@@ -1,0 +1,9 @@
+# Unit tests of the recording library hil_record (rig/record). Included from tests/CMakeLists.txt.
+include(GoogleTest)
+if(NOT TARGET GTest::gtest_main)
+  find_package(GTest REQUIRED)
+endif()
+
+add_executable(record_test ${CMAKE_CURRENT_LIST_DIR}/record_test.cpp)
+target_link_libraries(record_test PRIVATE hil_record hil_test_alloc_counter GTest::gtest_main)
+gtest_discover_tests(record_test PROPERTIES LABELS unit)
