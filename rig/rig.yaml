@@ -16,7 +16,7 @@ roles:
     exec: hil-simulator
     args: [--name, "{name}", --mode, "{mode}", --domain, "{domain}", --dds-profile, "{dds_profile}",
            --can, "{can}", --scenario, "{scenario}", --participants, "{participants}",
-           --truth-period, "{truth_period}"]
+           --truth-period, "{truth_period}", --can-log, "{out}/can.log"]
   master:
     exec: hil-master
     args: [--name, "{name}", --mode, "{mode}", --domain, "{domain}", --dds-profile, "{dds_profile}"]
@@ -27,4 +27,5 @@ roles:
   monitor:
     exec: hil-monitor
     args: [--name, "{name}", --mode, "{mode}", --domain, "{domain}", --dds-profile, "{dds_profile}",
-           --scenario, "{scenario}", --truth-period, "{truth_period}"]
+           --scenario, "{scenario}", --truth-period, "{truth_period}",
+           --record, "{out}/recording.mcap", --series, "{out}/series.csv"]

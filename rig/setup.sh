@@ -12,7 +12,7 @@ packages=(build-essential cmake libeigen3-dev libyaml-cpp-dev libcli11-dev libsp
           nlohmann-json3-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
           libboost1.74-dev cyclonedds-dev cyclonedds-tools libfastrtps-dev fastddsgen
           can-utils python3 python3-can python3-canmatrix qemu-system-x86 busybox-static iproute2
-          xz-utils rt-tests procps)
+          xz-utils rt-tests procps nodejs npm)
 missing=()
 for p in "${packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if ((${#missing[@]})); then
@@ -33,6 +33,8 @@ case "$mode" in
     echo "the paper's tables and figures: ./build/rig/hil-rig reproduce --out out/reproduce --json out/reproduce.json"
     ;;
   test)
+    # The node checks of recordings (tests/js): @mcap/core from the npm registry, as locked.
+    npm ci --prefix tests/js --no-audit --no-fund
     ctest --test-dir build --output-on-failure -j"$jobs" -LE open
     # The unit tests again under AddressSanitizer and UBSan.
     cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DHIL_SANITIZE=ON -DHIL_BUILD_BENCHMARKS=OFF >/dev/null

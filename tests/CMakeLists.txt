@@ -16,6 +16,7 @@ include(vm/vm.cmake OPTIONAL)
 # Issue 4: the distributed rig (each area in its own file).
 include(unit/node.cmake OPTIONAL)
 include(system/rig.cmake OPTIONAL)
+include(system/record.cmake OPTIONAL)
 include(swap/swap.cmake OPTIONAL)
 include(system/netns.cmake OPTIONAL)
 include(vm/rig_vm.cmake OPTIONAL)

@@ -21,6 +21,7 @@
 #include "interfaces/node/lockstep.hpp"
 #include "interfaces/time/clock.hpp"
 #include "rig/launch/junit.hpp"
+#include "rig/report/run_report.hpp"
 #include "rig/launch/process.hpp"
 #include "rig/launch/rig_config.hpp"
 
@@ -248,9 +249,11 @@ class Run {
   /// Takes every reader's samples (a wait must leave none behind).
   void PollAll() {
     hil_NodeHealth h;
-    while (r_health_->TakeOne(h))
+    while (r_health_->TakeOne(h)) {
       for (Node& n : nodes_)
         if (n.cfg.name == h.node_name && h.state == hil_NODE_RUNNING) n.ready = true;
+      last_health_[h.node_name] = h;
+    }
     hil_MissionStatus st;
     while (r_status_->TakeOne(st)) status_ = st;
     hil_MissionAck ack;
@@ -263,7 +266,7 @@ class Run {
     }
     hil_Alarm al;
     while (r_alarm_->TakeOne(al)) {
-      alarms_.push_back(al);
+      if (alarms_.size() < kMaxAlarms) alarms_.push_back(al);
       if (al.severity >= hil_SEVERITY_ERROR)
         std::fprintf(stderr, "\nalarm [%s] %s: %s\n", al.severity == hil_SEVERITY_CRITICAL ? "critical" : "error",
                      al.source, al.text);
@@ -551,9 +554,62 @@ class Run {
     suite.cases.push_back(run_case);
     WriteJUnit(fs::path(out_) / "junit.xml", {suite});
     std::printf("summary: %s/summary.json, JUnit: %s/junit.xml\n", out_.c_str(), out_.c_str());
+    WriteHtmlReport(passed, criteria);
     if (config_error_) return 2;
     if (g_signal.load()) return 128 + g_signal.load();
     return passed ? 0 : 1;
+  }
+
+  // The run's HTML report and PNG figures (rig/report/run_report.hpp), from the verdict, the
+  // nodes' last health, the alarms and hil-monitor's series.csv. A failure to draw is reported
+  // and does not change the run's exit code.
+  void WriteHtmlReport(bool passed, const Json& criteria) {
+    report::RunReportInput in;
+    in.scenario_name = scenario_.name;
+    in.scenario_file = scenario_path_;
+    in.mode = lockstep_mode_ ? "lockstep" : "realtime";
+    in.passed = passed;
+    in.simulated_s = sim_time_s_;
+    in.wall_s = wall_s_;
+    for (const Json& c : criteria)
+      in.criteria.push_back({c["name"].get<std::string>(), c["value"].get<double>(), c["limit"].get<double>(),
+                             c["evaluated"].get<bool>(), c["passed"].get<bool>()});
+    static constexpr const char* kStates[] = {"starting", "running", "degraded", "stopping", "failed"};
+    for (const Node& n : nodes_) {
+      report::ReportNode r;
+      r.name = n.cfg.name;
+      const auto it = last_health_.find(n.cfg.name);
+      if (it != last_health_.end()) {
+        const hil_NodeHealth& h = it->second;
+        const auto st = static_cast<std::size_t>(h.state);
+        r.state = st < std::size(kStates) ? kStates[st] : "?";
+        r.period_ms = h.loop_period_ns * 1e-6;
+        r.latency_p99_us = h.jitter_p99_ns * 1e-3;
+        r.latency_max_us = h.jitter_max_ns * 1e-3;
+        r.overruns = h.overruns;
+        r.messages_received = h.messages_received;
+        r.messages_sent = h.messages_sent;
+        r.errors = h.errors + h.rejected_samples;
+      } else {
+        r.state = "never reported";
+      }
+      r.alive = n.exit ? n.exit->ToString() == "exit code 0" : it != last_health_.end();
+      if (n.exit) r.state += " (" + n.exit->ToString() + ")";
+      in.nodes.push_back(r);
+    }
+    static constexpr const char* kSeverities[] = {"info", "warning", "error", "critical"};
+    for (const hil_Alarm& al : alarms_) {  // (at most kMaxAlarms kept)
+      const auto sv = static_cast<std::size_t>(al.severity);
+      in.alarms.push_back({al.sample_time_ns * 1e-9, al.source, sv < std::size(kSeverities) ? kSeverities[sv] : "?",
+                           al.code, al.text, false});
+    }
+    in.series_csv = fs::path(out_) / "series.csv";
+    try {
+      const report::RunReportFiles f = report::WriteRunReport(in, out_);
+      std::printf("report: %s\n", f.html.c_str());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "hil-rig: the HTML report was not written: %s\n", e.what());
+    }
   }
 
   RunArgs a_;
@@ -590,7 +646,9 @@ class Run {
   bool have_verdict_ = false, have_truth_ = false;
   std::uint64_t truth_rejected_ = 0;
   std::map<std::uint64_t, hil_MissionAck> acks_;
+  static constexpr std::size_t kMaxAlarms = 10000;  ///< kept for the report; the rest are counted by hil-monitor
   std::vector<hil_Alarm> alarms_;
+  std::map<std::string, hil_NodeHealth> last_health_;
   Json commands_log_ = Json::array();
   std::uint64_t command_id_ = 0;
   std::vector<std::string> failures_;

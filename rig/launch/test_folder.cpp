@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "rig/launch/junit.hpp"
+#include "rig/report/run_report.hpp"
 #include "rig/launch/process.hpp"
 #include "rig/launch/run.hpp"
 
@@ -84,6 +85,7 @@ int RunTestCommand(const TestArgs& a) {
   std::vector<JUnitSuite> suites;
   nlohmann::ordered_json agg = nlohmann::ordered_json::array();
   std::size_t passed = 0;
+  std::vector<report::IndexEntry> index;
   for (std::size_t i = 0; i < files.size(); ++i) {
     const std::string name = files[i].stem().string();
     const fs::path sum = fs::path(a.out_dir) / name / "summary.json";
@@ -114,8 +116,21 @@ int RunTestCommand(const TestArgs& a) {
     suites.push_back(s);
     agg.push_back({{"scenario", name}, {"file", files[i].string()}, {"passed", ok},
                    {"summary", (fs::path(name) / "summary.json").string()}});
+    std::string failing;
+    if (j.is_object() && j.contains("failing"))
+      for (const auto& f : j["failing"]) failing += (failing.empty() ? "" : ", ") + f.get<std::string>();
+    else if (!ok)
+      failing = "no summary";
+    index.push_back({name, ok, fs::path(name) / "report.html", failing});
   }
   WriteJUnit(fs::path(a.out_dir) / "junit.xml", suites);
+  try {
+    const fs::path page = report::WriteIndex(index, fs::path(a.out_dir) / "index.html",
+                                             "hil-rig test " + a.dir);
+    std::printf("reports: %s\n", page.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hil-rig: the index page was not written: %s\n", e.what());
+  }
   std::ofstream(fs::path(a.out_dir) / "summary.json")
       << nlohmann::ordered_json{{"passed", passed == files.size()}, {"scenarios", agg}, {"wall_time_s", wall}}.dump(2) << "\n";
   std::printf("%zu of %zu scenarios passed in %.0f s; JUnit: %s/junit.xml\n", passed, files.size(), wall, a.out_dir.c_str());

@@ -7,9 +7,14 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <deque>
+#include <fstream>
 #include <map>
+#include <memory>
 #include <optional>
+#include <stdexcept>
 
 #include "config/params_loader.hpp"
 #include "config/scenario.hpp"
@@ -18,6 +23,7 @@
 #include "interfaces/node/lockstep.hpp"
 #include "interfaces/node/node.hpp"
 #include "rig/monitor/requirements.hpp"
+#include "rig/record/topic_recorder.hpp"
 
 namespace {
 
@@ -32,6 +38,8 @@ struct Options : node::NodeOptions {
   double truth_period_s = 0.1;
   double status_period_s = 5.0;
   double node_timeout_s = 3.0;
+  std::string record_path;  ///< MCAP recording of every topic ("" : none)
+  std::string series_path;  ///< CSV time series for the run report ("" : none)
 };
 
 nanoseconds ToNs(double s) { return nanoseconds(std::llround(s * 1e9)); }
@@ -46,7 +54,7 @@ class MonitorNode {
         part_(o.dds),
         ws_(part_),
         t_truth_(part_), t_sensors_(part_), t_instr_(part_), t_status_(part_), t_states_(part_), t_alarm_(part_),
-        t_health_(part_), t_verdict_(part_),
+        t_health_(part_), t_verdict_(part_), t_cmd_(part_), t_ack_(part_),
         r_truth_(part_, t_truth_, StreamQos()),
         r_status_(part_, t_status_),
         r_alarm_(part_, t_alarm_),
@@ -60,10 +68,33 @@ class MonitorNode {
     // are taken, for the live view, whenever the 10 Hz ground truth or an event wakes the loop.
     // In lockstep the 200 Hz topics are not subscribed at all: every extra reader of a per-step
     // sample costs the whole rig a process wake-up per step (docs/operating.md).
-    if (!Lockstep()) {
+    // Recording (or the report's series) needs every sample of them, in lockstep too: their
+    // readers then keep a history deep enough for the 20 steps between two wake-ups.
+    if (Recording()) {
+      constexpr int kDepth = 256;
+      r_sensors_.emplace(part_, t_sensors_, dds::WithHistory(StreamKind(), kDepth));
+      r_instr_.emplace(part_, t_instr_, dds::WithHistory(dds::TopicKind::kInstruction, kDepth));
+      r_states_.emplace(part_, t_states_, dds::WithHistory(StreamKind(), kDepth));
+      r_cmd_.emplace(part_, t_cmd_, dds::WithHistory(dds::TopicKind::kCommand, kDepth));
+      r_ack_.emplace(part_, t_ack_, dds::WithHistory(dds::TopicKind::kCommand, kDepth));
+    } else if (!Lockstep()) {
       r_sensors_.emplace(part_, t_sensors_, dds::Qos(dds::TopicKind::kStream));
       r_instr_.emplace(part_, t_instr_, dds::Qos(dds::TopicKind::kStream));
       r_states_.emplace(part_, t_states_, dds::Qos(dds::TopicKind::kStream));
+    }
+    if (!o.record_path.empty()) {
+      if (const record::Status st = rec_.Open(o.record_path); !st)
+        throw node::ConfigurationError("--record: " + st.message());
+    }
+    if (!o.series_path.empty()) {
+      series_.reset(std::fopen(o.series_path.c_str(), "w"));
+      if (!series_) throw node::ConfigurationError("--series: cannot open '" + o.series_path + "' for writing");
+      std::fputs("t_s,depth_m,planned_depth_m,true_depth_m,heel_deg,trim_deg", series_.get());
+      for (int i = 1; i <= 8; ++i) std::fprintf(series_.get(), ",instr%d_m_per_min", i);
+      for (int i = 1; i <= 8; ++i) std::fprintf(series_.get(), ",speed%d_m_per_min", i);
+      std::fputs(",sync_error_tension_m_per_min,sync_error_mooring_m_per_min", series_.get());
+      for (int i = 1; i <= 8; ++i) std::fprintf(series_.get(), ",valve%d_v", i);
+      std::fputc('\n', series_.get());
     }
     ws_.Attach(r_truth_, kTruth);
     ws_.Attach(r_status_, kStatus);
@@ -123,6 +154,14 @@ class MonitorNode {
       ws_.Wait(std::chrono::milliseconds(100));
     }
     StatusLine();
+    FlushSeries(true);
+    if (rec_.IsOpen()) {
+      // The samples taken per topic, beside the recording, for checking it (tests/js).
+      nlohmann::json counts = rec_.Counts();
+      if (const record::Status st = rec_.Close(); !st) spdlog::error("recording: {}", st.message());
+      std::ofstream(o_.record_path + ".counts.json") << counts.dump(2) << "\n";
+      spdlog::info("recorded {}: {}", o_.record_path, counts.dump());
+    }
     health_.Leave();
     spdlog::info("stopped");
     return 0;
@@ -130,6 +169,57 @@ class MonitorNode {
 
  private:
   bool Lockstep() const { return o_.mode == node::Mode::kLockstep; }
+  bool Recording() const { return !o_.record_path.empty() || !o_.series_path.empty(); }
+  dds::TopicKind StreamKind() const {
+    return Lockstep() ? dds::TopicKind::kStreamReliable : dds::TopicKind::kStream;
+  }
+
+  // --- the report's time series: one row per ground-truth sample ----------------------------
+  // In lockstep a row takes the instructions and winch states stamped with the sample's own
+  // time, which may arrive after it: rows wait in pending_rows_ until both are there, so that
+  // the file is the same in every run. In real time the latest of each is used.
+  static constexpr std::size_t kRing = 64;
+  struct Row {
+    hil_GroundTruth truth;
+    hil_MissionStatus status;
+  };
+  std::int64_t Slot(std::int64_t t) const { return (t / step_period_.count()) % static_cast<std::int64_t>(kRing); }
+
+  void AddRow(const hil_GroundTruth& g) {
+    if (!series_) return;
+    pending_rows_.push_back({g, status_});
+    FlushSeries(false);
+  }
+
+  void FlushSeries(bool all) {
+    while (series_ && !pending_rows_.empty()) {
+      const Row& r = pending_rows_.front();
+      const std::int64_t t = r.truth.sample_time_ns;
+      const hil_WinchSpeedInstructions* in = &instr_;
+      const hil_WinchStates* st = &states_;
+      if (Lockstep()) {
+        const auto k = static_cast<std::size_t>(Slot(t));
+        const bool ready = instr_ring_[k].sample_time_ns == t && states_ring_[k].sample_time_ns == t;
+        if (!ready && !all) return;
+        if (ready) in = &instr_ring_[k], st = &states_ring_[k];
+      }
+      std::FILE* f = series_.get();
+      if (series_t0_ < 0) series_t0_ = Lockstep() ? 0 : t;  // real time: seconds since the first sample
+      std::fprintf(f, "%.3f,%.4f,%.4f,%.4f,%.5f,%.5f", (t - series_t0_) * 1e-9, r.status.depth_m, r.status.planned_depth_m,
+                   r.truth.depth_m, r.truth.heel_rad * kDeg, r.truth.trim_rad * kDeg);
+      for (double v : in->speed_m_per_min) std::fprintf(f, ",%.5f", v);
+      for (double v : st->speed_m_per_min) std::fprintf(f, ",%.5f", v);
+      auto spread = [&](int first) {
+        double lo = st->speed_m_per_min[first], hi = lo;
+        for (int i = first; i < first + 4; ++i) lo = std::min(lo, st->speed_m_per_min[i]), hi = std::max(hi, st->speed_m_per_min[i]);
+        return hi - lo;
+      };
+      std::fprintf(f, ",%.5f,%.5f", spread(0), spread(4));
+      for (double v : st->valve_v) std::fprintf(f, ",%.6f", v);
+      std::fputc('\n', f);
+      pending_rows_.pop_front();
+    }
+  }
   dds::Qos StreamQos() const {
     return dds::Qos(o_.mode == node::Mode::kLockstep ? dds::TopicKind::kStreamReliable : dds::TopicKind::kStream);
   }
@@ -145,18 +235,22 @@ class MonitorNode {
       truth_ = g;
       pending_truth_ = true;
       ++counters_.messages_received;
+      Record(g);
     }
     hil_SensorReadings s;
     while (r_sensors_ && r_sensors_->TakeOne(s)) {
       sensors_ = s;
       have_sensors_ = true;
       ++counters_.messages_received;
+      Record(s);
     }
     hil_WinchSpeedInstructions i;
     while (r_instr_ && r_instr_->TakeOne(i)) {
       instr_ = i;
       have_instr_ = true;
       ++counters_.messages_received;
+      instr_ring_[static_cast<std::size_t>(Slot(i.sample_time_ns))] = i;
+      Record(i);
     }
     hil_MissionStatus st;
     while (r_status_.TakeOne(st)) {
@@ -165,21 +259,37 @@ class MonitorNode {
       status_ = st;
       have_status_ = true;
       ++counters_.messages_received;
+      Record(st);
     }
     hil_WinchStates ws;
     while (r_states_ && r_states_->TakeOne(ws)) {
       states_ = ws;
       ++counters_.messages_received;
+      states_ring_[static_cast<std::size_t>(Slot(ws.sample_time_ns))] = ws;
+      Record(ws);
     }
+    hil_MissionCommand mc;
+    while (r_cmd_ && r_cmd_->TakeOne(mc)) {
+      ++counters_.messages_received;
+      Record(mc);
+    }
+    hil_MissionAck ack;
+    while (r_ack_ && r_ack_->TakeOne(ack)) {
+      ++counters_.messages_received;
+      Record(ack);
+    }
+    if (pending_truth_ || !pending_rows_.empty()) FlushSeries(false);
     hil_Alarm a;
     while (r_alarm_.TakeOne(a)) {
       ++counters_.messages_received;
+      Record(a);
       if (a.severity == hil_SEVERITY_CRITICAL) req_.AddCriticalAlarm();
       spdlog::info("alarm from {} (code {}, severity {}): {}", a.source, a.code, static_cast<int>(a.severity), a.text);
     }
     hil_NodeHealth h;
     while (r_health_.TakeOne(h)) {
       ++counters_.messages_received;
+      Record(h);
       NodeSeen& n = nodes_[h.node_name];
       if (n.seen && h.overruns > n.overruns)
         Alarm(hil_SEVERITY_WARNING, 51, "%s overran its loop %llu times (total %llu)", h.node_name,
@@ -207,6 +317,17 @@ class MonitorNode {
     s.true_trim_rad = g.trim_rad;
     req_.Add(s);
     PublishVerdict(g.sample_time_ns);
+    AddRow(g);
+  }
+
+  template <typename T>
+  void Record(const T& sample) {
+    if (!rec_.IsOpen()) return;
+    if (const record::Status st = rec_.Record(sample); !st && !record_failed_) {
+      record_failed_ = true;  // reported once; the run goes on without its recording
+      ++counters_.errors;
+      spdlog::error("recording: {}", st.message());
+    }
   }
 
   static void Fill(hil_AbsStats& o, const rig::AbsStatistics& s) {
@@ -245,6 +366,7 @@ class MonitorNode {
     }
     w_verdict_.Publish(v, mono_.Now());
     ++counters_.messages_sent;
+    Record(v);
   }
 
   // A node whose health stopped for node_timeout_s (wall clock) is reported once.
@@ -316,12 +438,16 @@ class MonitorNode {
   dds::Topic<hil_Alarm> t_alarm_;
   dds::Topic<hil_NodeHealth> t_health_;
   dds::Topic<hil_Verdict> t_verdict_;
+  dds::Topic<hil_MissionCommand> t_cmd_;
+  dds::Topic<hil_MissionAck> t_ack_;
   dds::Reader<hil_GroundTruth> r_truth_;
   std::optional<dds::Reader<hil_SensorReadings>> r_sensors_;        ///< real time only
   std::optional<dds::Reader<hil_WinchSpeedInstructions>> r_instr_;  ///< real time only
   dds::Reader<hil_MissionStatus> r_status_;
   std::optional<dds::Reader<hil_WinchStates>> r_states_;            ///< real time only
   dds::Reader<hil_Alarm> r_alarm_;
+  std::optional<dds::Reader<hil_MissionCommand>> r_cmd_;  ///< recording only
+  std::optional<dds::Reader<hil_MissionAck>> r_ack_;      ///< recording only
   dds::Reader<hil_NodeHealth> r_health_;
   dds::Writer<hil_Verdict> w_verdict_;
   dds::Writer<hil_Alarm> w_alarm_;
@@ -341,6 +467,16 @@ class MonitorNode {
   hil_Verdict verdict_{};
   time::LoopStats stats_;
   node::HealthCounters counters_;
+  record::TopicRecorder rec_;
+  bool record_failed_ = false;
+  struct FileCloser {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+  };
+  std::unique_ptr<std::FILE, FileCloser> series_;
+  std::deque<Row> pending_rows_;
+  std::int64_t series_t0_ = -1;  ///< time of the series' first row, ns
+  std::array<hil_WinchSpeedInstructions, kRing> instr_ring_{};
+  std::array<hil_WinchStates, kRing> states_ring_{};
 };
 
 }  // namespace
@@ -355,6 +491,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.001, 1.0))->capture_default_str();
   app.add_option("--status-period", o.status_period_s, "seconds between status lines")
       ->check(CLI::Range(0.1, 3600.0))->capture_default_str();
+  app.add_option("--record", o.record_path, "record every topic into this MCAP file (JSON with JSON Schemas)");
+  app.add_option("--series", o.series_path, "write the run report's time series (CSV, one row per ground-truth sample)");
   app.add_option("--node-timeout", o.node_timeout_s, "a node silent for this long (s) is reported stopped")
       ->check(CLI::Range(0.5, 60.0))->capture_default_str();
   return node::RunMain(app, argc, argv, [&] {

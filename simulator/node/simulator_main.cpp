@@ -21,6 +21,7 @@
 #include "config/params_loader.hpp"
 #include "config/scenario.hpp"
 #include "interfaces/can/bus.hpp"
+#include "interfaces/can/candump_log.hpp"
 #include "interfaces/can/canopen.hpp"
 #include "interfaces/dds/dds.hpp"
 #include "interfaces/node/can_thread.hpp"
@@ -46,6 +47,7 @@ struct Options : node::NodeOptions {
   double truth_period_s = 0.1;
   double run_for_s = 0.0;
   std::string latency_out;
+  std::string can_log;  ///< candump -l log of every frame the drives receive and send ("": none)
 };
 
 nanoseconds ToNs(double s) { return nanoseconds(std::llround(s * 1e9)); }
@@ -98,6 +100,7 @@ class DriveBank {
   /// The CAN receive thread.
   void OnFrame(const can::CanFrame& f) {
     std::lock_guard<std::mutex> l(m_);
+    LogLocked(f);
     if (deferred_) {
       queue_.Push(f);  // a full queue counts the drop (dropped())
       ++processed_;
@@ -133,6 +136,18 @@ class DriveBank {
     std::lock_guard<std::mutex> l(m_);
     return sent_;
   }
+  /// Logs every frame the drives receive and send to `path` in candump's -l format, stamped
+  /// with the plant's time (simulated in lockstep). Throws node::ConfigurationError naming the path.
+  void EnableLog(const std::string& path) {
+    std::lock_guard<std::mutex> l(m_);
+    std::string error;
+    if (!log_.Open(path, error)) throw node::ConfigurationError("--can-log: " + error);
+  }
+  /// Closes the log (flushes what is buffered).
+  void CloseLog() {
+    std::lock_guard<std::mutex> l(m_);
+    log_.Close();
+  }
   /// Records feedback-to-command latencies (TPDO1 sent at SYNC to the next RPDO1 of drive 1).
   void EnableLatencyProbe(std::size_t capacity) {
     std::lock_guard<std::mutex> l(m_);
@@ -145,8 +160,24 @@ class DriveBank {
   }
  private:
   void SendLocked() {
-    if (out_.size() > 0) sent_ += bus_.SendBatch(std::span<const can::CanFrame>(out_.begin(), out_.end()));
+    if (out_.size() == 0) return;
+    sent_ += bus_.SendBatch(std::span<const can::CanFrame>(out_.begin(), out_.end()));
+    for (const can::CanFrame& f : out_) LogLocked(f);
   }
+  // The CAN log: the frame at the drives' time; flushed every second of it, so that a killed
+  // simulator leaves all but about its last second on disk.
+  void LogLocked(const can::CanFrame& f) {
+    if (!log_.is_open()) return;
+    can::CanFrame g = f;
+    g.stamp_ns = now_ns_;
+    log_.Write(g, kLogIface);
+    if (now_ns_ - log_flushed_ns_ >= kLogFlushNs) {
+      log_.Flush();
+      log_flushed_ns_ = now_ns_;
+    }
+  }
+  static constexpr const char* kLogIface = "vcan0";  ///< the interface canplayer replays onto by default
+  static constexpr std::int64_t kLogFlushNs = 1'000'000'000;
   // Logs a drive's master-lost and brake transitions (with the simulated time).
   void ReportChangesLocked() {
     for (std::size_t i = 0; i < drives_.size(); ++i) {
@@ -166,6 +197,8 @@ class DriveBank {
   node::FrameQueue queue_;
   std::array<can::CanFrame, node::FrameQueue::kCapacity> batch_{};
   mutable std::mutex m_;
+  can::CandumpLogger log_;
+  std::int64_t log_flushed_ns_ = 0;
   std::array<std::optional<can::DriveNode>, can::kNumDrives> drives_;
   std::array<bool, can::kNumDrives> lost_{};
   can::FrameOut out_;
@@ -211,6 +244,7 @@ class SimulatorNode {
       coordinator_.emplace(part_, ws_, kDone, o.participants, sync_period_);
     // Real time: frames are handled on a receive thread as they arrive (a SYNC is answered at
     // once). Lockstep: the plant loop reads the bus itself while it waits (no thread hand-off).
+    if (!o.can_log.empty()) drives_.EnableLog(o.can_log);
     if (o.mode == node::Mode::kRealTime) rx_.emplace(*bus_, [this](const can::CanFrame& f) { drives_.OnFrame(f); });
     spdlog::info("plant at rest at {:.2f} m, heel {:.3f} deg, trim {:.3f} deg; {} uncertain winches; CAN {}",
                  sc.initial_depth_m, sc.initial_heel_deg, sc.initial_trim_deg, sc.uncertainties.size(), bus_->uri());
@@ -483,6 +517,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.001, 1.0))->capture_default_str();
   app.add_option("--run-for", o.run_for_s, "real time: stop after this many seconds (0: until SIGTERM)")
       ->check(CLI::Range(0.0, 86400.0))->capture_default_str();
+  app.add_option("--can-log", o.can_log, "log every CAN frame of the drives here (candump -l format, canplayer replays it)");
   app.add_option("--latency-out", o.latency_out, "real time: write wake-up and feedback-to-command latencies (JSON) here at exit");
   return node::RunMain(app, argc, argv, [&] {
     node::ValidateCommonOptions(o);

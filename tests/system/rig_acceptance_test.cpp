@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 namespace {
@@ -59,6 +61,46 @@ TEST(RigDefaultScenario, SummaryHasTheDiveKeysAndSectionIIEVerdict) {
   EXPECT_TRUE(j["requirements"]["speed"].get<bool>());
   EXPECT_TRUE(j["requirements"]["attitude"].get<bool>());
   EXPECT_GT(j["velocity_error_pct"]["max"].get<double>(), 0.0) << "no cruise-phase samples";
+}
+
+std::string Slurp(const std::string& run, const std::string& file) {
+  const char* dir = std::getenv("HIL_RIG_RUNS");
+  std::ifstream f(std::string(dir ? dir : ".") + "/" + run + "/" + file, std::ios::binary);
+  EXPECT_TRUE(f.good()) << "no " << file << " in run " << run;
+  std::ostringstream o;
+  o << f.rdbuf();
+  return o.str();
+}
+
+std::size_t Count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
+  return n;
+}
+
+// Issue 5: every run leaves a self-contained HTML report with its four figures (also as PNG
+// files), the time series behind them, a candump log of the CAN bus and an MCAP recording.
+TEST(RigDefaultScenario, LeavesReportSeriesCanLogAndRecording) {
+  const std::string html = Slurp("default-1", "report.html");
+  EXPECT_EQ(Count(html, "data:image/png;base64,"), 4u);
+  EXPECT_NE(html.find("final_depth_error_m"), std::string::npos);
+  EXPECT_EQ(Count(html, "src=\"http"), 0u) << "the report must not load anything";
+  for (const char* png : {"depth.png", "attitude.png", "winch_speeds.png", "sync_errors.png"})
+    EXPECT_EQ(Slurp("default-1", png).substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << png;
+  const std::string series = Slurp("default-1", "series.csv");
+  EXPECT_EQ(series.rfind("t_s,depth_m,planned_depth_m,true_depth_m,heel_deg,trim_deg,instr1_m_per_min", 0), 0u);
+  EXPECT_EQ(Count(series, "\n"), 13801u + 1u) << "a header and one row per 0.1 s of the 1380 s";
+  const std::string can = Slurp("default-1", "can.log");
+  EXPECT_EQ(can.rfind("(0000000000.", 0), 0u) << can.substr(0, 80);
+  EXPECT_GT(Count(can, " vcan0 "), 1380u * 200u * 16u) << "8 TPDO1s and 8 RPDO1s every 5 ms at least";
+  EXPECT_GT(Slurp("default-1", "recording.mcap").size(), 1000000u);
+}
+
+// The series is made of samples at their own simulated times, so it is the same in every run.
+TEST(RigDefaultScenario, TwoRunsGiveTheSameSeries) {
+  const std::string a = Slurp("default-1", "series.csv"), b = Slurp("default-2", "series.csv");
+  ASSERT_GT(a.size(), 1000u);
+  EXPECT_TRUE(a == b) << "series.csv differs between two runs of the same scenario";
 }
 
 TEST(RigDefaultScenario, TwoRunsAreIdenticalApartFromWallClockFields) {
