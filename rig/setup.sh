@@ -12,9 +12,11 @@ packages=(build-essential cmake libeigen3-dev libyaml-cpp-dev libcli11-dev libsp
           nlohmann-json3-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
           libboost1.74-dev cyclonedds-dev cyclonedds-tools libfastrtps-dev fastddsgen
           can-utils python3 python3-can python3-canmatrix qemu-system-x86 busybox-static iproute2
-          xz-utils rt-tests procps nodejs npm)
+          xz-utils rt-tests procps nodejs)
 missing=()
 for p in "${packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
+# npm: Debian's package, unless a Node.js that brings its own npm (e.g. NodeSource's) is there.
+command -v npm >/dev/null 2>&1 || missing+=(npm)
 if ((${#missing[@]})); then
   echo "installing: ${missing[*]}"
   export DEBIAN_FRONTEND=noninteractive
