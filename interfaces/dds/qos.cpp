@@ -12,11 +12,13 @@ Qos::Qos(TopicKind kind) : q_(dds_create_qos()) {
       break;
     case TopicKind::kStreamReliable:
       // Transient local: a reader that matches late (discovery is asynchronous) still gets the
-      // last sample, so that lockstep never waits for one that went out before the match.
+      // last kLateJoinerDepth samples, so that lockstep never waits for one that went out
+      // before the match. One is not enough: the speed controller can finish steps 0 and 1
+      // while hil-master still waits for the winch states of step 0 (seen in CI under load).
       dds_qset_reliability(q_, DDS_RELIABILITY_RELIABLE, ToDuration(kReliableBlocking));
-      dds_qset_history(q_, DDS_HISTORY_KEEP_LAST, 1);
+      dds_qset_history(q_, DDS_HISTORY_KEEP_LAST, kLateJoinerDepth);
       dds_qset_durability(q_, DDS_DURABILITY_TRANSIENT_LOCAL);
-      dds_qset_durability_service(q_, 0, DDS_HISTORY_KEEP_LAST, 1, DDS_LENGTH_UNLIMITED,
+      dds_qset_durability_service(q_, 0, DDS_HISTORY_KEEP_LAST, kLateJoinerDepth, DDS_LENGTH_UNLIMITED,
                                   DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
       dds_qset_deadline(q_, ToDuration(kStreamDeadline));
       break;

@@ -50,6 +50,9 @@ class Qos {
 
 /// The kind's QoS with a deeper reader history (keep last `depth`): for a lockstep reader that
 /// must pick one sample by its time while the next one may already have arrived.
+/// Samples a stream writer keeps for a reader that matches late (TopicKind::kStreamReliable).
+inline constexpr int kLateJoinerDepth = 4;
+
 inline Qos WithHistory(TopicKind kind, int depth) {
   Qos q(kind);
   dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, depth);
