@@ -13,7 +13,7 @@ if(NOT HIL_SYSTEM_PYTHON3)
 endif()
 
 add_executable(can_dbc_tool ${_can_dir}/can_dbc_tool.cpp)
-target_link_libraries(can_dbc_tool PRIVATE hil_can_codec)
+target_link_libraries(can_dbc_tool PRIVATE hil_can_codec hil_can_bus)
 
 set(_can_work ${CMAKE_CURRENT_BINARY_DIR}/can_work)
 file(MAKE_DIRECTORY ${_can_work})

@@ -6,12 +6,21 @@
 //                              prints "ID ok name=value ..." or "ID error REASON"
 //   can_dbc_tool log FILE      writes a candump -l log of a nominal cycle plus edge frames and
 //                              prints the same frames as "ID DLC DATA FLAGS STAMP_NS" lines
+//   can_dbc_tool listen URI FILE N SECONDS
+//                              the project's CAN reader: opens the bus by URI (interfaces/can/
+//                              bus.hpp), prints READY, logs every frame it receives to FILE
+//                              (candump -l) until N frames or SECONDS have passed; exit 0 when
+//                              N frames came (the VM stage replays a recording with canplayer)
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
 
+#include <chrono>
+#include <cstdlib>
+
+#include "interfaces/can/bus.hpp"
 #include "interfaces/can/candump_log.hpp"
 #include "interfaces/can/codec.hpp"
 
@@ -219,12 +228,40 @@ int WriteLog(const char* path) {
   return 0;
 }
 
+int Listen(const char* uri, const char* file, long n, long seconds) {
+  OpenResult r = OpenBus(uri);
+  if (!r.bus) {
+    std::fprintf(stderr, "listen: %s\n", r.error.c_str());
+    return 2;
+  }
+  CandumpLogger log;
+  std::string error;
+  if (!log.Open(file, error)) {
+    std::fprintf(stderr, "listen: %s\n", error.c_str());
+    return 2;
+  }
+  std::printf("READY\n");
+  std::fflush(stdout);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+  long got = 0;
+  CanFrame f;
+  while (got < n && r.bus->ReceiveUntil(f, deadline)) {
+    log.Write(f, r.bus->name());
+    ++got;
+  }
+  log.Close();
+  std::printf("RECEIVED %ld of %ld\n", got, n);
+  return got == n ? 0 : 1;
+}
+
 }  // namespace
 
 
 int main(int argc, char** argv) {
+  if (argc == 6 && std::string(argv[1]) == "listen")
+    return Listen(argv[2], argv[3], std::atol(argv[4]), std::atol(argv[5]));
   if (argc != 3) {
-    std::fprintf(stderr, "usage: %s encode|decode|log FILE\n", argv[0]);
+    std::fprintf(stderr, "usage: %s encode|decode|log FILE, or %s listen URI FILE N SECONDS\n", argv[0], argv[0]);
     return 2;
   }
   const std::string mode = argv[1];

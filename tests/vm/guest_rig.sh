@@ -224,6 +224,47 @@ else
   cat "$dump" >&2
 fi
 
+# --- canplayer replays the run's CAN log (issue 5) ---------------------------------------------
+# The simulator's can.log (candump -l, interface vcan0) goes back onto vcan0 with canplayer while
+# the project's own CAN reader (can_dbc_tool listen, interfaces/can/bus.hpp over SocketCAN)
+# records; it must see the same frames in the same order. The first $replay_n frames (about
+# 0.1 s of the run) keep the replay short under emulation.
+replay_n="${HIL_RIG_VM_REPLAY_FRAMES:-2000}"
+tool="$build/tests/can_dbc_tool"
+if ! command -v canplayer >/dev/null; then
+  fail "canplayer not found in the host tree (install can-utils)"
+elif [[ ! -x $tool ]]; then
+  fail "the project's CAN reader $tool is not built"
+elif [[ ! -s $out/can.log ]]; then
+  fail "the run left no CAN log ($out/can.log): hil-simulator --can-log"
+else
+  head -n "$replay_n" "$out/can.log" >"$res/replay_in.log"
+  n_in=$(wc -l <"$res/replay_in.log")
+  : >"$res/replay_reader.out"
+  "$tool" listen "socketcan://$iface" "$res/replay_seen.log" "$n_in" 120 >"$res/replay_reader.out" 2>&1 &
+  reader_pid=$!
+  for ((i = 0; i < 600; i++)); do
+    grep -q READY "$res/replay_reader.out" && break
+    kill -0 "$reader_pid" 2>/dev/null || break
+    sleep 0.1  # the reader's own READY line: nothing to block on across processes
+  done
+  if grep -q READY "$res/replay_reader.out"; then
+    canplayer -I "$res/replay_in.log" || fail "canplayer -I $res/replay_in.log exited $?"
+    wait "$reader_pid"
+    reader_rc=$?
+    awk '{ print toupper($3) }' "$res/replay_in.log" >"$res/replay_in.frames"
+    awk '{ print toupper($3) }' "$res/replay_seen.log" >"$res/replay_seen.frames"
+    if ((reader_rc == 0)) && cmp -s "$res/replay_in.frames" "$res/replay_seen.frames"; then
+      note "canplayer replayed $n_in frames of the run's can.log onto $iface; the project's reader saw the same $n_in frames in order"
+    else
+      fail "replay: the project's reader saw $(wc -l <"$res/replay_seen.frames") of $n_in frames ($(tail -1 "$res/replay_reader.out")); first difference: $(diff "$res/replay_in.frames" "$res/replay_seen.frames" | head -3 | tr '\n' ' ')"
+    fi
+  else
+    kill "$reader_pid" 2>/dev/null
+    fail "the project's CAN reader did not start on $iface: $(cat "$res/replay_reader.out")"
+  fi
+fi
+
 # --- what the run left -----------------------------------------------------------------------
 if [[ -f $out/summary.json ]]; then
   note "summary: $out/summary.json ($(grep -m1 '"passed"' "$out/summary.json" | tr -d ' ,'))"

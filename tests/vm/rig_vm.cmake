@@ -4,8 +4,12 @@
 #   vm_rig  boots the guest of vm_guest and runs tests/vm/guest_rig.sh: hil-rig run --can
 #           socketcan://vcan0 --out <results>/run --domain 50 --no-progress, with `candump -ta
 #           -n 2000 vcan0` in the background; passes when hil-rig exits 0 and candump saw the
-#           rig's frames. Results (summary.json, junit.xml, node logs, candump.txt,
-#           rig_vm.txt with the wall time and speed factor) in <build>/vm-results/rig.
+#           rig's frames. Then canplayer replays the first 2000 frames of the run's can.log
+#           (hil-simulator --can-log) onto vcan0 while the project's CAN reader
+#           (can_dbc_tool listen socketcan://vcan0) records them: it must see the same frames
+#           in the same order. Results (summary.json, junit.xml, node logs, candump.txt,
+#           replay_*.log, rig_vm.txt with the wall time and speed factor) in
+#           <build>/vm-results/rig.
 #
 # Under qemu's software emulation (no KVM, 2 vCPUs with multi-threaded TCG) the rig runs at
 # 0.27x to 0.52x real time on the shared 2-core machine (measured: a 60 s dive at 0.27x, the
