@@ -153,6 +153,7 @@ class MonitorNode {
       }
       ws_.Wait(std::chrono::milliseconds(100));
     }
+    PollAll();  // what arrived since the last wake-up (the 200 Hz readers wake nothing) is recorded too
     StatusLine();
     FlushSeries(true);
     if (rec_.IsOpen()) {
