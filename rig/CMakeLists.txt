@@ -29,9 +29,10 @@ target_link_libraries(hil-monitor PRIVATE hil_node hil_requirements hil_idl hil_
 set(HIL_RIG_YAML_CPP ${CMAKE_CURRENT_BINARY_DIR}/rig_yaml_embedded.cpp)
 hil_embed_yaml(${CMAKE_CURRENT_SOURCE_DIR}/rig.yaml DefaultRigYaml ${HIL_RIG_YAML_CPP})
 add_library(hil_launch launch/rig_config.cpp launch/process.cpp launch/junit.cpp launch/run.cpp
-            launch/test_folder.cpp ${HIL_RIG_YAML_CPP})
+            launch/test_folder.cpp launch/replay.cpp ${HIL_RIG_YAML_CPP})
 target_include_directories(hil_launch PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hil_launch PUBLIC hil_node hil_scenario hil_idl hil_run_report nlohmann_json::nlohmann_json)
+target_link_libraries(hil_launch PUBLIC hil_node hil_scenario hil_idl hil_run_report nlohmann_json::nlohmann_json
+                      hil_record hil_dds_json)
 target_link_libraries(hil-rig PRIVATE hil_launch)
 
 # Every node next to the others, where hil-rig looks for them (build/bin).

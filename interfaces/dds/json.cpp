@@ -1,7 +1,12 @@
 #include "interfaces/dds/json.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <type_traits>
 
 using nlohmann::json;
 
@@ -154,6 +159,295 @@ void to_json(json& j, const hil_Verdict& s) {
     c.push_back({{"name", ""}, {"value", 0.0}, {"limit", 0.0}, {"upper_bound", false},
                  {"evaluated", false}, {"passed", false}});
   j["criteria"] = c;
+}
+
+// --- from_json ---------------------------------------------------------------------------------
+namespace {
+
+std::string TypeOf(const json& v) {
+  switch (v.type()) {
+    case json::value_t::null: return "null";
+    case json::value_t::object: return "an object";
+    case json::value_t::array: return "an array of " + std::to_string(v.size()) + " items";
+    case json::value_t::string: return "a string";
+    case json::value_t::boolean: return "a boolean";
+    case json::value_t::number_float: return "a non-integer number";
+    default: return "a number";
+  }
+}
+
+std::string Shown(const json& v) {
+  std::string s = v.dump();
+  if (s.size() > 40) s = s.substr(0, 37) + "...";
+  return s;
+}
+
+[[noreturn]] void Bad(const std::string& field, const std::string& what) {
+  throw std::invalid_argument(field + ": " + what);
+}
+
+double ToDouble(const json& v, const std::string& field) {
+  if (v.is_null()) return std::numeric_limits<double>::quiet_NaN();  // to_json's non-finite value
+  if (!v.is_number()) Bad(field, "expected a number, got " + TypeOf(v) + " " + Shown(v));
+  return v.get<double>();
+}
+
+template <typename T>
+T ToInt(const json& v, const std::string& field) {
+  static_assert(std::is_integral_v<T>);
+  using L = std::numeric_limits<T>;
+  const auto range = [&] {
+    return "expected an integer " + std::to_string(+L::min()) + ".." + std::to_string(+L::max());
+  };
+  if (v.is_number_unsigned()) {
+    const auto u = v.get<std::uint64_t>();
+    if (u > static_cast<std::uint64_t>(L::max())) Bad(field, "value " + Shown(v) + " is out of range: " + range());
+    return static_cast<T>(u);
+  }
+  if (v.is_number_integer()) {
+    const auto i = v.get<std::int64_t>();
+    if constexpr (std::is_unsigned_v<T>) {
+      if (i < 0 || static_cast<std::uint64_t>(i) > static_cast<std::uint64_t>(L::max()))
+        Bad(field, "value " + Shown(v) + " is out of range: " + range());
+    } else {
+      if (i < static_cast<std::int64_t>(L::min()) || i > static_cast<std::int64_t>(L::max()))
+        Bad(field, "value " + Shown(v) + " is out of range: " + range());
+    }
+    return static_cast<T>(i);
+  }
+  Bad(field, range() + ", got " + TypeOf(v) + " " + Shown(v));
+}
+
+bool ToBool(const json& v, const std::string& field) {
+  if (!v.is_boolean()) Bad(field, "expected a boolean, got " + TypeOf(v) + " " + Shown(v));
+  return v.get<bool>();
+}
+
+// An IDL enum: an integer 0..count-1 (declaration order).
+template <typename E>
+E ToEnum(const json& v, const std::string& field, int count, const char* type) {
+  if (!v.is_number_integer())
+    Bad(field, std::string("expected a ") + type + " (an integer 0.." + std::to_string(count - 1) + "), got " +
+                   TypeOf(v) + " " + Shown(v));
+  const auto i = v.get<std::int64_t>();
+  if (i < 0 || i >= count)
+    Bad(field, "value " + Shown(v) + " is out of range: expected a " + type + " 0.." + std::to_string(count - 1));
+  return static_cast<E>(i);
+}
+
+// The fields of one JSON object, named "<type>.<field>" in errors.
+class In {
+ public:
+  In(const json& j, std::string where) : j_(j), where_(std::move(where)) {
+    if (!j.is_object()) Bad(where_, "expected an object, got " + TypeOf(j) + " " + Shown(j));
+  }
+  const json& At(const char* key) const {
+    const auto it = j_.find(key);
+    if (it == j_.end()) Bad(Name(key), "missing");
+    return *it;
+  }
+  std::string Name(const char* key) const { return where_ + "." + key; }
+
+  void Double(const char* k, double& out) const { out = ToDouble(At(k), Name(k)); }
+  template <typename T>
+  void Int(const char* k, T& out) const { out = ToInt<T>(At(k), Name(k)); }
+  void Bool(const char* k, bool& out) const { out = ToBool(At(k), Name(k)); }
+  template <typename E>
+  void Enum(const char* k, E& out, E last, const char* type) const {
+    out = ToEnum<E>(At(k), Name(k), static_cast<int>(last) + 1, type);
+  }
+  // A bounded string char[N]: at most N-1 bytes, terminated, the rest zeroed.
+  template <std::size_t N>
+  void Str(const char* k, char (&out)[N]) const { StrInto(At(k), Name(k), out); }
+  template <std::size_t N>
+  static void StrInto(const json& v, const std::string& field, char (&out)[N]) {
+    if (!v.is_string()) Bad(field, "expected a string, got " + TypeOf(v) + " " + Shown(v));
+    const auto& s = v.get_ref<const std::string&>();
+    std::memset(out, 0, N);
+    std::memcpy(out, s.data(), std::min(s.size(), N - 1));
+  }
+  // An IDL array T[N] of exactly N items, each converted by conv(item, "<field>[i]").
+  template <typename T, std::size_t N, typename Conv>
+  void Array(const char* k, T (&out)[N], const char* items, Conv conv) const {
+    const json& v = At(k);
+    if (!v.is_array() || v.size() != N)
+      Bad(Name(k), "expected an array of " + std::to_string(N) + " " + items + ", got " +
+                       (v.is_array() ? std::to_string(v.size()) + " items" : TypeOf(v) + " " + Shown(v)));
+    for (std::size_t i = 0; i < N; ++i) out[i] = conv(v[i], Name(k) + "[" + std::to_string(i) + "]");
+  }
+  template <std::size_t N>
+  void Doubles(const char* k, double (&out)[N]) const { Array(k, out, "numbers", ToDouble); }
+  template <typename T, std::size_t N>
+  void Ints(const char* k, T (&out)[N]) const { Array(k, out, "integers", ToInt<T>); }
+
+ private:
+  const json& j_;
+  std::string where_;
+};
+
+void Head(const In& in, std::uint64_t& seq, std::int64_t& sample_ns, std::int64_t& publish_ns) {
+  in.Int("seq", seq);
+  in.Int("sample_time_ns", sample_ns);
+  in.Int("publish_time_ns", publish_ns);
+}
+#define HIL_FROM_HEAD(in, s) Head(in, (s).seq, (s).sample_time_ns, (s).publish_time_ns)
+
+void StatsFrom(const In& parent, const char* k, hil_AbsStats& o) {
+  const In in(parent.At(k), parent.Name(k));
+  in.Double("avg", o.avg);
+  in.Double("max", o.max);
+  in.Double("min", o.min);
+  in.Int("count", o.count);
+}
+
+}  // namespace
+
+void from_json(const json& j, hil_SensorReadings& s) {
+  const In in(j, "hil::SensorReadings");
+  HIL_FROM_HEAD(in, s);
+  in.Doubles("depth_m", s.depth_m);
+  in.Double("heel_rad", s.heel_rad);
+  in.Double("trim_rad", s.trim_rad);
+  in.Int("out_of_range_flags", s.out_of_range_flags);
+}
+
+void from_json(const json& j, hil_GroundTruth& s) {
+  const In in(j, "hil::GroundTruth");
+  HIL_FROM_HEAD(in, s);
+  in.Double("depth_m", s.depth_m);
+  in.Double("heel_rad", s.heel_rad);
+  in.Double("trim_rad", s.trim_rad);
+  in.Double("depth_rate_m_per_s", s.depth_rate_m_per_s);
+  in.Double("heel_rate_rad_per_s", s.heel_rate_rad_per_s);
+  in.Double("trim_rate_rad_per_s", s.trim_rate_rad_per_s);
+  in.Doubles("cable_tension_n", s.cable_tension_n);
+  in.Doubles("cable_length_m", s.cable_length_m);
+  in.Doubles("winch_speed_m_per_min", s.winch_speed_m_per_min);
+  in.Doubles("load_pressure_pa", s.load_pressure_pa);
+}
+
+void from_json(const json& j, hil_WinchSpeedInstructions& s) {
+  const In in(j, "hil::WinchSpeedInstructions");
+  HIL_FROM_HEAD(in, s);
+  in.Doubles("speed_m_per_min", s.speed_m_per_min);
+  in.Double("ideal_speed_m_per_min", s.ideal_speed_m_per_min);
+  in.Double("mooring_ideal_speed_m_per_min", s.mooring_ideal_speed_m_per_min);
+  in.Double("planned_depth_m", s.planned_depth_m);
+  in.Enum("phase", s.phase, hil_DIVE_PHASE_ARRIVED, "DivePhase");
+  in.Bool("adjusting_attitude", s.adjusting_attitude);
+}
+
+void from_json(const json& j, hil_WinchStates& s) {
+  const In in(j, "hil::WinchStates");
+  HIL_FROM_HEAD(in, s);
+  in.Doubles("speed_rad_per_s", s.speed_rad_per_s);
+  in.Doubles("speed_m_per_min", s.speed_m_per_min);
+  in.Doubles("load_pressure_pa", s.load_pressure_pa);
+  in.Doubles("valve_v", s.valve_v);
+  in.Array("drive_state", s.drive_state, "DriveStates", [](const json& v, const std::string& f) {
+    return ToEnum<hil_DriveState>(v, f, hil_DRIVE_STATE_FAULT + 1, "DriveState");
+  });
+  in.Ints("fault_flags", s.fault_flags);
+}
+
+void from_json(const json& j, hil_MissionCommand& s) {
+  const In in(j, "hil::MissionCommand");
+  HIL_FROM_HEAD(in, s);
+  in.Int("command_id", s.command_id);
+  in.Str("issuer", s.issuer);
+  in.Enum("kind", s.kind, hil_COMMAND_EMERGENCY_STOP, "CommandKind");
+  in.Double("target_depth_m", s.target_depth_m);
+  in.Double("speed_m_per_min", s.speed_m_per_min);
+}
+
+void from_json(const json& j, hil_MissionAck& s) {
+  const In in(j, "hil::MissionAck");
+  HIL_FROM_HEAD(in, s);
+  in.Int("command_id", s.command_id);
+  in.Str("issuer", s.issuer);
+  in.Bool("accepted", s.accepted);
+  in.Str("reason", s.reason);
+}
+
+void from_json(const json& j, hil_MissionStatus& s) {
+  const In in(j, "hil::MissionStatus");
+  HIL_FROM_HEAD(in, s);
+  in.Enum("state", s.state, hil_MISSION_EMERGENCY_STOP, "MissionState");
+  in.Double("depth_m", s.depth_m);
+  in.Double("planned_depth_m", s.planned_depth_m);
+  in.Double("target_depth_m", s.target_depth_m);
+  in.Double("speed_m_per_min", s.speed_m_per_min);
+  in.Int("active_command_id", s.active_command_id);
+  in.Enum("phase", s.phase, hil_DIVE_PHASE_ARRIVED, "DivePhase");
+}
+
+void from_json(const json& j, hil_Alarm& s) {
+  const In in(j, "hil::Alarm");
+  HIL_FROM_HEAD(in, s);
+  in.Enum("severity", s.severity, hil_SEVERITY_CRITICAL, "Severity");
+  in.Str("source", s.source);
+  in.Int("code", s.code);
+  in.Str("text", s.text);
+}
+
+void from_json(const json& j, hil_NodeHealth& s) {
+  const In in(j, "hil::NodeHealth");
+  HIL_FROM_HEAD(in, s);
+  in.Str("node_name", s.node_name);
+  in.Enum("role", s.role, hil_ROLE_OTHER, "NodeRole");
+  in.Enum("state", s.state, hil_NODE_FAILED, "NodeState");
+  in.Int("loop_period_ns", s.loop_period_ns);
+  in.Int("jitter_min_ns", s.jitter_min_ns);
+  in.Int("jitter_mean_ns", s.jitter_mean_ns);
+  in.Int("jitter_p99_ns", s.jitter_p99_ns);
+  in.Int("jitter_max_ns", s.jitter_max_ns);
+  in.Ints("jitter_histogram", s.jitter_histogram);
+  in.Int("overruns", s.overruns);
+  in.Int("messages_sent", s.messages_sent);
+  in.Int("messages_received", s.messages_received);
+  in.Int("rejected_samples", s.rejected_samples);
+  in.Int("deadline_misses", s.deadline_misses);
+  in.Int("errors", s.errors);
+}
+
+void from_json(const json& j, hil_Verdict& s) {
+  const In in(j, "hil::Verdict");
+  HIL_FROM_HEAD(in, s);
+  in.Str("scenario", s.scenario);
+  in.Bool("passed", s.passed);
+  in.Int("samples", s.samples);
+  in.Double("start_depth_m", s.start_depth_m);
+  in.Double("target_depth_m", s.target_depth_m);
+  in.Double("speed_m_per_min", s.speed_m_per_min);
+  StatsFrom(in, "depth_error_m", s.depth_error_m);
+  StatsFrom(in, "speed_error_m_per_min", s.speed_error_m_per_min);
+  StatsFrom(in, "speed_error_pct", s.speed_error_pct);
+  StatsFrom(in, "heel_rad", s.heel_rad);
+  StatsFrom(in, "trim_rad", s.trim_rad);
+  in.Double("final_depth_error_m", s.final_depth_error_m);
+  in.Int("critical_alarms", s.critical_alarms);
+  const json& c = in.At("criteria");
+  constexpr std::size_t kMax = sizeof s.criteria / sizeof s.criteria[0];
+  if (!c.is_array() || c.size() > kMax)
+    Bad(in.Name("criteria"), "expected an array of 0.." + std::to_string(kMax) + " criteria, got " + TypeOf(c));
+  std::size_t n = c.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    hil_Criterion& k = s.criteria[i];
+    const In ci(c[i], in.Name("criteria") + "[" + std::to_string(i) + "]");
+    ci.Str("name", k.name);
+    ci.Double("value", k.value);
+    ci.Double("limit", k.limit);
+    ci.Bool("upper_bound", k.upper_bound);
+    ci.Bool("evaluated", k.evaluated);
+    ci.Bool("passed", k.passed);
+  }
+  // to_json writes one all-empty entry for a verdict without criteria (for its schema).
+  const hil_Criterion& k0 = s.criteria[0];
+  if (n == 1 && k0.name[0] == '\0' && k0.value == 0.0 && k0.limit == 0.0 && !k0.upper_bound && !k0.evaluated &&
+      !k0.passed)
+    n = 0;
+  for (std::size_t i = n; i < kMax; ++i) std::memset(&s.criteria[i], 0, sizeof s.criteria[i]);
+  s.criteria_count = static_cast<std::uint32_t>(n);
 }
 
 namespace hil::dds {

@@ -1,7 +1,7 @@
-// The IDL types of idl/hil.idl as JSON (nlohmann-json), for recordings and the web panel.
-// Field names are the IDL's; enums are their integer values (the IDL's declaration order);
-// bounded strings are JSON strings. A JSON Schema of each type is derived from a sample of it,
-// so the schema cannot disagree with what to_json writes.
+// The IDL types of idl/hil.idl as JSON (nlohmann-json), for recordings and the web panel, and
+// back (hil-rig replay). Field names are the IDL's; enums are their integer values (the IDL's
+// declaration order); bounded strings are JSON strings. A JSON Schema of each type is derived
+// from a sample of it, so the schema cannot disagree with what to_json writes.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -21,6 +21,29 @@ void to_json(nlohmann::json& j, const hil_MissionStatus& s);
 void to_json(nlohmann::json& j, const hil_Alarm& s);
 void to_json(nlohmann::json& j, const hil_NodeHealth& s);
 void to_json(nlohmann::json& j, const hil_Verdict& s);
+
+// The inverse of to_json: every field must be present (extra keys are ignored).
+// - Numbers: a double accepts any JSON number, and null as NaN (to_json writes a non-finite
+//   value as null); an integer field accepts only a JSON integer within its type's range.
+// - Booleans must be JSON booleans; enums integers in the IDL's range (Cyclone would refuse to
+//   write any other value).
+// - Arrays of the IDL must have their exact length. Verdict.criteria holds 0..8 entries and
+//   sets criteria_count (a single all-empty entry, which to_json writes for a verdict with no
+//   criteria, reads back as criteria_count 0); the entries after it are zeroed.
+// - Bounded strings are copied up to their bound (longer text is cut) and always terminated;
+//   the bytes after the terminator are zeroed.
+// A bad value throws std::invalid_argument naming the type and field, e.g.
+// "hil::GroundTruth.cable_tension_n: expected an array of 8 numbers, got 7 items".
+void from_json(const nlohmann::json& j, hil_SensorReadings& s);
+void from_json(const nlohmann::json& j, hil_GroundTruth& s);
+void from_json(const nlohmann::json& j, hil_WinchSpeedInstructions& s);
+void from_json(const nlohmann::json& j, hil_WinchStates& s);
+void from_json(const nlohmann::json& j, hil_MissionCommand& s);
+void from_json(const nlohmann::json& j, hil_MissionAck& s);
+void from_json(const nlohmann::json& j, hil_MissionStatus& s);
+void from_json(const nlohmann::json& j, hil_Alarm& s);
+void from_json(const nlohmann::json& j, hil_NodeHealth& s);
+void from_json(const nlohmann::json& j, hil_Verdict& s);
 
 namespace hil::dds {
 

@@ -1,5 +1,6 @@
 // hil-rig: the rig's command line. `dive` and `reproduce` run the libraries in one process on
-// simulated time; `run` and `test` launch the distributed nodes (rig/launch/).
+// simulated time; `run` and `test` launch the distributed nodes (rig/launch/); `replay` plays a
+// recording back onto DDS (and its CAN log onto a CAN transport).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
@@ -7,6 +8,7 @@
 
 #include "config/params_loader.hpp"
 #include "rig/cli/commands.hpp"
+#include "rig/launch/replay.hpp"
 #include "rig/launch/run.hpp"
 
 namespace {
@@ -128,6 +130,32 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   ts->add_option("--mode", test.mode, "override every scenario's mode")->check(CLI::IsMember({"lockstep", "realtime"}));
 
+  hil::rig::ReplayArgs replay;
+  bool replay_no_progress = false;
+  auto* rp = app.add_subcommand("replay", "Play a recording (the MCAP file of hil-monitor --record, e.g. a run's "
+                                          "recording.mcap) back onto DDS at its recorded pace, and a CAN log onto a "
+                                          "CAN transport; prints the messages sent per topic");
+  rp->add_option("file", replay.file, "the recording (MCAP)")->required();
+  rp->add_option("--speed", replay.speed, "playback speed, times the recorded pace")
+      ->default_val(1.0)
+      ->check(Between(0.1, 1000.0, "a speed factor in [0.1, 1000]"));
+  rp->add_option("--domain", replay.domain, "DDS domain to publish on")->check(CLI::Range(0, 232))->capture_default_str();
+  rp->add_option("--dds-profile", replay.dds_profile, "Cyclone configuration: loopback, multihost or an XML file")
+      ->capture_default_str();
+  auto* rp_log = rp->add_option("--can-log", replay.can_log,
+                                "a candump -l log (e.g. the run's can.log) whose frames are sent with the messages, "
+                                "on the same time base");
+  auto* rp_can = rp->add_option("--can", replay.can_uri, "CAN transport for --can-log: virtual://, udp:// or socketcan://");
+  rp_log->needs(rp_can);
+  rp_can->needs(rp_log);
+  rp->add_option("--topics", replay.topics, "replay only these topics, comma-separated (e.g. hil/ground_truth,hil/alarm)")
+      ->delimiter(',');
+  rp->add_option("--wait-readers", replay.wait_readers_s,
+                 "before the first message, wait at most this long (s) for every topic to have a reader")
+      ->check(Between(0.0, 60.0, "a time in [0, 60] s"))
+      ->capture_default_str();
+  rp->add_flag("--no-progress", replay_no_progress, "no progress line");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -137,7 +165,12 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ExtrasError& e) {
-    const CLI::App* sub = d->parsed() ? d : r->parsed() ? r : rn->parsed() ? rn : ts->parsed() ? ts : &app;
+    const CLI::App* sub = d->parsed()    ? d
+                          : r->parsed()  ? r
+                          : rn->parsed() ? rn
+                          : ts->parsed() ? ts
+                          : rp->parsed() ? rp
+                                         : &app;
     std::fprintf(stderr, "hil-rig: %s; expected one of: %s (see hil-rig %s --help)\n", e.what(),
                  OptionNames(*sub).c_str(), sub == &app ? "" : sub->get_name().c_str());
     return kUsageError;
@@ -157,6 +190,10 @@ int main(int argc, char** argv) {
       return hil::rig::RunScenarioCommand(run);
     }
     if (ts->parsed()) return hil::rig::RunTestCommand(test);
+    if (rp->parsed()) {
+      replay.progress = !replay_no_progress;
+      return hil::rig::RunReplayCommand(replay);
+    }
     return hil::rig::RunReproduceCommand(rep);
   } catch (const hil::config::ConfigError& e) {
     std::fprintf(stderr, "hil-rig: %s\n", e.what());

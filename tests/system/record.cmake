@@ -27,3 +27,24 @@ hil_bad_input(record_bad_series_path "--series;/nonexistent/dir/s.csv;cannot ope
 hil_bad_input(record_bad_can_log_path "--can-log;/nonexistent/dir/can.log;No such file"
               $<TARGET_FILE:hil-simulator> --can-log /nonexistent/dir/can.log --domain 189
               --can udp://21890@127.0.0.1:21891)
+
+# hil-rig replay (rig/launch/replay.hpp):
+#   replay_rerecords_the_same_counts  a real-time run of the short dive (domain 195) records
+#                                     recording.mcap; it is replayed at 5x onto domain 196 while
+#                                     a second hil-monitor records there: every replayed topic is
+#                                     re-recorded as often as it was recorded
+#                                     (tests/system/replay_rerecords.sh says what is left out)
+add_test(NAME replay_rerecords_the_same_counts
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/replay_rerecords.sh $<TARGET_FILE:hil-rig>
+                 $<TARGET_FILE:hil-monitor> ${HIL_SHORT_DIVE} ${HIL_RIG_RUNS}/replay 195 196)
+set_tests_properties(replay_rerecords_the_same_counts PROPERTIES LABELS system TIMEOUT 400 RUN_SERIAL TRUE
+                     FIXTURES_REQUIRED rig_clean)
+# Bad input: exit 2 and one line naming the file or the flag.
+hil_bad_input(replay_missing_file "/nonexistent/recording.mcap;No such file"
+              ${HIL_RIG} replay /nonexistent/recording.mcap)
+hil_bad_input(replay_not_mcap "short_dive.yaml;is not an MCAP file" ${HIL_RIG} replay ${HIL_SHORT_DIVE})
+hil_bad_input(replay_speed_zero "--speed;'0';expected a speed factor" ${HIL_RIG} replay ${HIL_SHORT_DIVE} --speed 0)
+hil_bad_input(replay_unknown_topic "--topics;'hil/lockstep_tick';expected a comma-separated list"
+              ${HIL_RIG} replay ${HIL_SHORT_DIVE} --topics hil/ground_truth,hil/lockstep_tick)
+hil_bad_input(replay_can_log_without_can "--can-log;requires --can" ${HIL_RIG} replay ${HIL_SHORT_DIVE}
+              --can-log ${HIL_SHORT_DIVE})

@@ -7,3 +7,8 @@ endif()
 add_executable(record_test ${CMAKE_CURRENT_LIST_DIR}/record_test.cpp)
 target_link_libraries(record_test PRIVATE hil_record hil_test_alloc_counter GTest::gtest_main)
 gtest_discover_tests(record_test PROPERTIES LABELS unit)
+
+# McapReader (rig/record/mcap_reader.hpp): round trip with McapWriter, cut and corrupt files.
+add_executable(mcap_reader_test ${CMAKE_CURRENT_LIST_DIR}/mcap_reader_test.cpp)
+target_link_libraries(mcap_reader_test PRIVATE hil_record GTest::gtest_main)
+gtest_discover_tests(mcap_reader_test PROPERTIES LABELS unit)

@@ -1,0 +1,306 @@
+#include "rig/record/mcap_reader.hpp"
+
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstring>
+
+namespace hil::record {
+namespace {
+
+constexpr unsigned char kMagic[8] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
+constexpr std::uint64_t kRecordHeaderBytes = 9;   // opcode u8, length u64
+constexpr std::uint64_t kMessageFixedBytes = 22;  // channel u16, sequence u32, two u64 times
+
+constexpr std::uint8_t kOpHeader = 0x01;
+constexpr std::uint8_t kOpFooter = 0x02;
+constexpr std::uint8_t kOpSchema = 0x03;
+constexpr std::uint8_t kOpChannel = 0x04;
+constexpr std::uint8_t kOpMessage = 0x05;
+constexpr std::uint8_t kOpChunk = 0x06;
+constexpr std::uint8_t kOpDataEnd = 0x0F;
+constexpr std::uint8_t kOpLastDefined = 0x0F;  // 0x10..0x7F are reserved, 0x80..0xFF private
+
+std::uint64_t GetLe(const unsigned char* p, int bytes) {
+  std::uint64_t v = 0;
+  for (int i = bytes - 1; i >= 0; --i) v = (v << 8) | p[i];
+  return v;
+}
+
+std::string Hex(unsigned v) {
+  char b[8];
+  std::snprintf(b, sizeof b, "0x%02X", v);
+  return b;
+}
+
+// Little-endian fields of a record's content, never reading past its end.
+class Cursor {
+ public:
+  explicit Cursor(const std::string& s) : p_(reinterpret_cast<const unsigned char*>(s.data())), n_(s.size()) {}
+  bool U16(std::uint16_t& v) { return Int(v, 2); }
+  bool U32(std::uint32_t& v) { return Int(v, 4); }
+  bool Str(std::string& out) {  // uint32 byte length + bytes (String and Bytes)
+    std::uint32_t len = 0;
+    if (!U32(len) || len > n_ - at_) return false;
+    out.assign(reinterpret_cast<const char*>(p_ + at_), len);
+    at_ += len;
+    return true;
+  }
+  std::size_t at() const { return at_; }
+  std::size_t left() const { return n_ - at_; }
+
+ private:
+  template <typename T>
+  bool Int(T& v, int bytes) {
+    if (n_ - at_ < static_cast<std::size_t>(bytes)) return false;
+    v = static_cast<T>(GetLe(p_ + at_, bytes));
+    at_ += static_cast<std::size_t>(bytes);
+    return true;
+  }
+  const unsigned char* p_;
+  std::size_t n_;
+  std::size_t at_ = 0;
+};
+
+}  // namespace
+
+McapReader::~McapReader() { Close(); }
+
+void McapReader::Close() {
+  if (file_) std::fclose(file_);
+  file_ = nullptr;
+}
+
+bool McapReader::Corrupt(std::uint64_t at, const std::string& what) {
+  status_ = Status::Error("'" + path_ + "': corrupt MCAP at byte offset " + std::to_string(at) + ": " + what);
+  ended_ = true;
+  return false;
+}
+
+bool McapReader::Cut() {
+  truncated_ = true;
+  ended_ = true;
+  return false;
+}
+
+Status McapReader::Open(const std::string& path) {
+  Close();
+  path_ = path;
+  size_ = limit_ = offset_ = 0;
+  closed_ = truncated_ = ended_ = false;
+  status_ = Status();
+  profile_.clear();
+  library_.clear();
+  schemas_.clear();
+  channels_.clear();
+
+  file_ = std::fopen(path.c_str(), "rb");
+  if (!file_) return status_ = Status::Error("cannot open '" + path + "': " + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(::fileno(file_), &st) != 0 || !S_ISREG(st.st_mode)) {
+    Close();
+    return status_ = Status::Error("cannot open '" + path + "': " +
+                                   (S_ISDIR(st.st_mode) ? std::string("it is a directory") : std::string("not a regular file")));
+  }
+  size_ = static_cast<std::uint64_t>(st.st_size);
+  const auto not_mcap = [&](const std::string& why) {
+    Close();
+    ended_ = true;
+    return status_ = Status::Error("'" + path + "' is not an MCAP file: " + why);
+  };
+  if (size_ == 0) return not_mcap("it is empty");
+  unsigned char head[sizeof kMagic] = {};
+  const std::size_t got = std::fread(head, 1, sizeof head, file_);
+  if (std::memcmp(head, kMagic, got) != 0 || got == 0)
+    return not_mcap("it does not begin with the MCAP magic (0x89 \"MCAP0\" CR LF)");
+  if (got < sizeof kMagic) {  // a prefix of the magic: cut before the Header
+    offset_ = got;
+    Cut();
+    return status_;
+  }
+  offset_ = sizeof kMagic;
+  // The closing magic (a writer that finished) makes any record running past it corruption.
+  if (size_ >= 2 * sizeof kMagic) {
+    unsigned char tail[sizeof kMagic] = {};
+    if (::fseeko(file_, static_cast<off_t>(size_ - sizeof kMagic), SEEK_SET) == 0 &&
+        std::fread(tail, 1, sizeof tail, file_) == sizeof tail && std::memcmp(tail, kMagic, sizeof kMagic) == 0)
+      closed_ = true;
+    if (::fseeko(file_, static_cast<off_t>(offset_), SEEK_SET) != 0)
+      return status_ = Status::Error("cannot read '" + path + "': " + std::strerror(errno));
+  }
+  limit_ = closed_ ? size_ - sizeof kMagic : size_;
+
+  std::uint8_t op = 0;
+  std::uint64_t length = 0;
+  const std::uint64_t at = offset_;
+  switch (ReadRecordHeader(op, length)) {
+    case Read::kOk: break;
+    case Read::kEnd:
+    case Read::kCut: Cut(); return status_;
+    case Read::kError: return status_;
+  }
+  if (op != kOpHeader) {
+    Corrupt(at, "the first record has opcode " + Hex(op) + ", expected a Header (0x01)");
+    return status_;
+  }
+  if (!ReadBody(length, body_)) return status_;
+  ParseHeader(body_, at);
+  return status_;
+}
+
+McapReader::Read McapReader::ReadRecordHeader(std::uint8_t& op, std::uint64_t& length) {
+  const std::uint64_t at = offset_;
+  if (at >= limit_) {
+    if (closed_) {
+      Corrupt(at, "the data section ends without a Data End or Footer record");
+      return Read::kError;
+    }
+    return Read::kEnd;
+  }
+  if (limit_ - at < kRecordHeaderBytes) {
+    if (closed_) {
+      Corrupt(at, "a record header runs past the end of the records");
+      return Read::kError;
+    }
+    return Read::kCut;
+  }
+  unsigned char h[kRecordHeaderBytes];
+  if (std::fread(h, 1, sizeof h, file_) != sizeof h) {
+    if (std::ferror(file_)) {
+      status_ = Status::Error("cannot read '" + path_ + "': " + std::strerror(errno));
+      ended_ = true;
+      return Read::kError;
+    }
+    return Read::kCut;  // the file shrank while we read it
+  }
+  op = h[0];
+  length = GetLe(h + 1, 8);
+  const std::uint64_t left = limit_ - at - kRecordHeaderBytes;
+  if (length > left) {
+    if (closed_ || length > kMaxCutRecordBytes) {
+      Corrupt(at, "record (opcode " + Hex(op) + ") claims " + std::to_string(length) + " bytes, but only " +
+                      std::to_string(left) + " follow");
+      return Read::kError;
+    }
+    return Read::kCut;
+  }
+  offset_ += kRecordHeaderBytes;
+  return Read::kOk;
+}
+
+bool McapReader::ReadBody(std::uint64_t length, std::string& into) {
+  // length <= the bytes left in the file (checked by ReadRecordHeader): no huge allocation.
+  into.resize(static_cast<std::size_t>(length));
+  if (length != 0 && std::fread(into.data(), 1, into.size(), file_) != into.size()) {
+    if (std::ferror(file_)) {
+      status_ = Status::Error("cannot read '" + path_ + "': " + std::strerror(errno));
+      ended_ = true;
+      return false;
+    }
+    return Cut();
+  }
+  offset_ += length;
+  return true;
+}
+
+bool McapReader::Skip(std::uint64_t length) {
+  if (::fseeko(file_, static_cast<off_t>(length), SEEK_CUR) != 0) {
+    status_ = Status::Error("cannot read '" + path_ + "': " + std::strerror(errno));
+    ended_ = true;
+    return false;
+  }
+  offset_ += length;
+  return true;
+}
+
+bool McapReader::ParseHeader(const std::string& body, std::uint64_t at) {
+  Cursor c(body);
+  if (!c.Str(profile_) || !c.Str(library_)) return Corrupt(at, "a Header record whose strings overrun it");
+  return true;
+}
+
+bool McapReader::ParseSchema(const std::string& body, std::uint64_t at) {
+  Cursor c(body);
+  McapSchema s;
+  if (!c.U16(s.id) || !c.Str(s.name) || !c.Str(s.encoding) || !c.Str(s.data))
+    return Corrupt(at, "a Schema record whose fields overrun it");
+  if (s.id == 0) return Corrupt(at, "a Schema record with ID 0 (reserved: no schema)");
+  schemas_[s.id] = std::move(s);
+  return true;
+}
+
+bool McapReader::ParseChannel(const std::string& body, std::uint64_t at) {
+  Cursor c(body);
+  McapChannel ch;
+  std::uint32_t map_bytes = 0;
+  if (!c.U16(ch.id) || !c.U16(ch.schema_id) || !c.Str(ch.topic) || !c.Str(ch.message_encoding) ||
+      !c.U32(map_bytes) || map_bytes > c.left())
+    return Corrupt(at, "a Channel record whose fields overrun it");
+  const std::size_t map_end = c.at() + map_bytes;
+  while (c.at() < map_end) {
+    std::string k, v;
+    if (!c.Str(k) || !c.Str(v) || c.at() > map_end)
+      return Corrupt(at, "a Channel record whose metadata overrun their map");
+    ch.metadata[std::move(k)] = std::move(v);
+  }
+  if (ch.schema_id != 0 && schemas_.find(ch.schema_id) == schemas_.end())
+    return Corrupt(at, "channel " + std::to_string(ch.id) + " ('" + ch.topic + "') names schema " +
+                           std::to_string(ch.schema_id) + ", which no Schema record before it defines");
+  channels_[ch.id] = std::move(ch);
+  return true;
+}
+
+bool McapReader::Next(McapMessage& out) {
+  if (ended_ || !file_) return false;
+  for (;;) {
+    const std::uint64_t at = offset_;
+    std::uint8_t op = 0;
+    std::uint64_t length = 0;
+    switch (ReadRecordHeader(op, length)) {
+      case Read::kOk: break;
+      case Read::kEnd:  // the records end at a record boundary, but without Data End
+      case Read::kCut: return Cut();
+      case Read::kError: return false;
+    }
+    switch (op) {
+      case kOpMessage: {
+        if (length < kMessageFixedBytes)
+          return Corrupt(at, "a Message record of " + std::to_string(length) + " bytes (at least 22)");
+        unsigned char f[kMessageFixedBytes];
+        if (std::fread(f, 1, sizeof f, file_) != sizeof f) return Cut();
+        offset_ += kMessageFixedBytes;
+        out.channel_id = static_cast<std::uint16_t>(GetLe(f, 2));
+        out.sequence = static_cast<std::uint32_t>(GetLe(f + 2, 4));
+        out.log_time_ns = GetLe(f + 6, 8);
+        out.publish_time_ns = GetLe(f + 14, 8);
+        out.offset = at;
+        if (channels_.find(out.channel_id) == channels_.end())
+          return Corrupt(at, "a Message on channel " + std::to_string(out.channel_id) +
+                                 ", which no Channel record before it defines");
+        if (!ReadBody(length - kMessageFixedBytes, out.data)) return false;
+        return true;
+      }
+      case kOpSchema:
+        if (!ReadBody(length, body_) || !ParseSchema(body_, at)) return false;
+        break;
+      case kOpChannel:
+        if (!ReadBody(length, body_) || !ParseChannel(body_, at)) return false;
+        break;
+      case kOpDataEnd:
+      case kOpFooter:  // a footer without Data End: the data section ends all the same
+        (void)Skip(length);
+        ended_ = true;
+        return false;
+      case kOpHeader: return Corrupt(at, "a second Header record");
+      case kOpChunk:
+        return Corrupt(at, "a Chunk record: chunked (e.g. compressed) MCAP files are not supported, only the "
+                           "unchunked ones hil-monitor --record writes");
+      default:
+        if (op == 0x00 || (op > kOpLastDefined && op < 0x80)) return Corrupt(at, "invalid opcode " + Hex(op));
+        if (!Skip(length)) return false;  // indexes, attachments, metadata, private records
+        break;
+    }
+  }
+}
+
+}  // namespace hil::record

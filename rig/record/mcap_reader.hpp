@@ -1,0 +1,122 @@
+// An MCAP reader (https://mcap.dev/spec) for the files McapWriter writes: the magic, the Header,
+// then unchunked Schema, Channel and Message records up to Data End (the summary after it is not
+// needed and not read).
+//
+// - A file cut short (its writer was killed) reads back up to its last whole record; the reader
+//   then reports truncated(). A cut is a record that runs past the end of a file that has no
+//   closing magic, or a file that ends without a Data End record.
+// - Records it does not need (Metadata, Attachment, indexes, private opcodes 0x80..0xFF) are
+//   skipped by their length. A Chunk record (compressed or chunked files of other writers) is an
+//   error: its messages would be lost silently.
+// - Every length is checked against the bytes the file still has before anything is allocated,
+//   so a corrupt file gives an error naming the file and the byte offset of the bad record (see
+//   status()), never a crash or a huge allocation. A record that claims more bytes than remain
+//   is a cut in a file without the closing magic if it claims at most kMaxCutRecordBytes, and
+//   corruption otherwise.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "rig/record/mcap_writer.hpp"  // Status
+
+namespace hil::record {
+
+/// A Schema record.
+struct McapSchema {
+  std::uint16_t id = 0;
+  std::string name, encoding, data;
+};
+
+/// A Channel record.
+struct McapChannel {
+  std::uint16_t id = 0;
+  std::uint16_t schema_id = 0;  ///< 0: no schema
+  std::string topic, message_encoding;
+  std::map<std::string, std::string> metadata;
+};
+
+/// A Message record.
+struct McapMessage {
+  std::uint16_t channel_id = 0;
+  std::uint32_t sequence = 0;
+  std::uint64_t log_time_ns = 0;
+  std::uint64_t publish_time_ns = 0;
+  std::string data;
+  std::uint64_t offset = 0;  ///< byte offset of the record in the file (for messages)
+};
+
+/// A record that runs past the end of a file without the closing magic is taken as the cut of a
+/// killed writer if it claims at most this many bytes; a larger claim is corruption.
+inline constexpr std::uint64_t kMaxCutRecordBytes = 256ull << 20;
+
+/// Reads one MCAP file sequentially. Not thread-safe.
+class McapReader {
+ public:
+  McapReader() = default;
+  ~McapReader();
+  McapReader(const McapReader&) = delete;
+  McapReader& operator=(const McapReader&) = delete;
+
+  /// Opens `path` and reads the magic and the Header record. Fails with
+  /// "cannot open '<path>': <errno text>", "'<path>' is not an MCAP file: ..." or
+  /// "'<path>': corrupt MCAP at byte offset N: ...". A file cut inside its Header opens (and
+  /// is truncated() with no messages).
+  Status Open(const std::string& path);
+
+  /// The next Message record (Schema and Channel records on the way are collected into
+  /// schemas() and channels()). False at the end of the data section, at a cut (truncated())
+  /// or at corruption (status() is then the error); every later call returns false too.
+  bool Next(McapMessage& out);
+
+  /// Schemas and channels read so far, by ID.
+  const std::map<std::uint16_t, McapSchema>& schemas() const noexcept { return schemas_; }
+  const std::map<std::uint16_t, McapChannel>& channels() const noexcept { return channels_; }
+
+  /// True once the reader found the file cut short (see the file comment).
+  bool truncated() const noexcept { return truncated_; }
+  /// True once Next() has returned false.
+  bool ended() const noexcept { return ended_; }
+  /// Ok, or what made the file unreadable (a corrupt record, a read error).
+  const Status& status() const noexcept { return status_; }
+
+  /// Bytes consumed so far, and the file's size (for a fraction done).
+  std::uint64_t offset() const noexcept { return offset_; }
+  std::uint64_t size() const noexcept { return size_; }
+  /// The Header's library (e.g. "hil-rig") and profile.
+  const std::string& library() const noexcept { return library_; }
+  const std::string& profile() const noexcept { return profile_; }
+  const std::string& path() const noexcept { return path_; }
+
+  /// Closes the file (Open does it too).
+  void Close();
+
+ private:
+  enum class Read { kOk, kEnd, kCut, kError };
+  Read ReadRecordHeader(std::uint8_t& op, std::uint64_t& length);
+  bool ReadBody(std::uint64_t length, std::string& into);
+  bool Skip(std::uint64_t length);
+  bool Corrupt(std::uint64_t at, const std::string& what);
+  bool Cut();
+  bool ParseHeader(const std::string& body, std::uint64_t at);
+  bool ParseSchema(const std::string& body, std::uint64_t at);
+  bool ParseChannel(const std::string& body, std::uint64_t at);
+
+  std::FILE* file_ = nullptr;
+  std::string path_;
+  std::uint64_t size_ = 0;
+  std::uint64_t limit_ = 0;  // records must end by here (size_, or before the closing magic)
+  bool closed_ = false;      // the file ends with the closing magic
+  std::uint64_t offset_ = 0;
+  bool truncated_ = false, ended_ = false;
+  Status status_;
+  std::string profile_, library_;
+  std::map<std::uint16_t, McapSchema> schemas_;
+  std::map<std::uint16_t, McapChannel> channels_;
+  std::string body_;
+};
+
+}  // namespace hil::record
