@@ -1,5 +1,7 @@
 #include "rig/launch/replay.hpp"
 
+#include "rig/launch/format.hpp"
+
 #include <nlohmann/json.hpp>
 #include <signal.h>
 #include <unistd.h>
@@ -50,12 +52,6 @@ struct ReplayError : std::runtime_error {
   int exit_code;
 };
 [[noreturn]] void BadInput(const std::string& m) { throw ReplayError(m, 2); }
-
-std::string FormatG(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
 
 // --- the rig's recorded topics ------------------------------------------------------------------
 

@@ -1,5 +1,7 @@
 #include "rig/launch/run.hpp"
 
+#include "rig/launch/format.hpp"
+
 #include <nlohmann/json.hpp>
 #include <signal.h>
 #include <unistd.h>
@@ -52,12 +54,6 @@ std::string Expand(std::string s, const std::map<std::string, std::string>& vars
       s.replace(at, key.size(), v);
   }
   return s;
-}
-
-std::string FormatG(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
 }
 
 /// One role as the run sees it.

@@ -1,5 +1,7 @@
 #include "rig/record/mcap_reader.hpp"
 
+#include "rig/record/mcap_format.hpp"
+
 #include <sys/stat.h>
 
 #include <cerrno>
@@ -8,18 +10,10 @@
 namespace hil::record {
 namespace {
 
-constexpr unsigned char kMagic[8] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
+using namespace mcap;  // kMagic and the opcodes (rig/record/mcap_format.hpp)
+
 constexpr std::uint64_t kRecordHeaderBytes = 9;   // opcode u8, length u64
 constexpr std::uint64_t kMessageFixedBytes = 22;  // channel u16, sequence u32, two u64 times
-
-constexpr std::uint8_t kOpHeader = 0x01;
-constexpr std::uint8_t kOpFooter = 0x02;
-constexpr std::uint8_t kOpSchema = 0x03;
-constexpr std::uint8_t kOpChannel = 0x04;
-constexpr std::uint8_t kOpMessage = 0x05;
-constexpr std::uint8_t kOpChunk = 0x06;
-constexpr std::uint8_t kOpDataEnd = 0x0F;
-constexpr std::uint8_t kOpLastDefined = 0x0F;  // 0x10..0x7F are reserved, 0x80..0xFF private
 
 std::uint64_t GetLe(const unsigned char* p, int bytes) {
   std::uint64_t v = 0;

@@ -1,5 +1,7 @@
 #include "rig/record/mcap_writer.hpp"
 
+#include "rig/record/mcap_format.hpp"
+
 #include <unistd.h>
 
 #include <array>
@@ -9,18 +11,9 @@
 namespace hil::record {
 namespace {
 
-constexpr unsigned char kMagic[8] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
-constexpr char kLibrary[] = "hil-rig";
+using namespace mcap;  // kMagic and the opcodes (rig/record/mcap_format.hpp)
 
-// Record opcodes used here (spec "Records").
-constexpr std::uint8_t kOpHeader = 0x01;
-constexpr std::uint8_t kOpFooter = 0x02;
-constexpr std::uint8_t kOpSchema = 0x03;
-constexpr std::uint8_t kOpChannel = 0x04;
-constexpr std::uint8_t kOpMessage = 0x05;
-constexpr std::uint8_t kOpStatistics = 0x0B;
-constexpr std::uint8_t kOpSummaryOffset = 0x0E;
-constexpr std::uint8_t kOpDataEnd = 0x0F;
+constexpr char kLibrary[] = "hil-rig";
 
 constexpr std::size_t kStdioBufferBytes = 64 * 1024;
 constexpr std::uint64_t kMaxU32 = 0xFFFFFFFFu;
