@@ -31,10 +31,13 @@ Qos::Qos(TopicKind kind) : q_(dds_create_qos()) {
       dds_qset_liveliness(q_, DDS_LIVELINESS_AUTOMATIC, ToDuration(kLockstepLease));
       break;
     case TopicKind::kInstruction:
+      // As kStreamReliable: hil-master can finish steps 0 and 1 before the speed controller's
+      // reader matches, which then needs the instruction of step 0 (seen in CI across two
+      // network namespaces).
       dds_qset_reliability(q_, DDS_RELIABILITY_RELIABLE, ToDuration(kReliableBlocking));
-      dds_qset_history(q_, DDS_HISTORY_KEEP_LAST, 1);
+      dds_qset_history(q_, DDS_HISTORY_KEEP_LAST, kLateJoinerDepth);
       dds_qset_durability(q_, DDS_DURABILITY_TRANSIENT_LOCAL);
-      dds_qset_durability_service(q_, 0, DDS_HISTORY_KEEP_LAST, 1, DDS_LENGTH_UNLIMITED,
+      dds_qset_durability_service(q_, 0, DDS_HISTORY_KEEP_LAST, kLateJoinerDepth, DDS_LENGTH_UNLIMITED,
                                   DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
       dds_qset_deadline(q_, ToDuration(kInstructionDeadline));
       break;
