@@ -1,6 +1,8 @@
 // Unit tests of hil_report: TimeSeries + WriteCsv, RenderPng, ComparisonTable.
 #include <gtest/gtest.h>
 
+#include "tests/unit/env_override.hpp"
+
 #include <array>
 #include <atomic>
 #include <charconv>
@@ -374,27 +376,7 @@ TEST_F(ReportTest, RenderPngReportsGnuplotErrors) {
   EXPECT_FALSE(fs::exists(dir_ / "bad.png"));
 }
 
-// Restores an environment variable on scope exit.
-class EnvOverride {
- public:
-  EnvOverride(const char* name, const char* value) : name_(name) {
-    if (const char* old = std::getenv(name)) old_ = old;
-    ::setenv(name, value, 1);
-  }
-  ~EnvOverride() {
-    if (old_) {
-      ::setenv(name_, old_->c_str(), 1);
-    } else {
-      ::unsetenv(name_);
-    }
-  }
-  EnvOverride(const EnvOverride&) = delete;
-  EnvOverride& operator=(const EnvOverride&) = delete;
-
- private:
-  const char* name_;
-  std::optional<std::string> old_;
-};
+using hil::test::EnvOverride;
 
 TEST_F(ReportTest, MissingGnuplotGivesInstallHint) {
   const fs::path csv = dir_ / "fig.csv";

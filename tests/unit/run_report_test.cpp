@@ -1,6 +1,8 @@
 // Unit tests of hil_run_report: WriteRunReport, WriteIndex, HtmlEscape, Base64Encode.
 #include <gtest/gtest.h>
 
+#include "tests/unit/env_override.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -330,27 +332,7 @@ TEST_F(RunReport, MissingSeriesWritesReportWithNote) {
   EXPECT_TRUE(Contains(ReadAll(WriteRunReport(in, dir_).html), "The time series is missing"));
 }
 
-// Restores an environment variable on scope exit.
-class EnvOverride {
- public:
-  EnvOverride(const char* name, const char* value) : name_(name) {
-    if (const char* old = std::getenv(name)) old_ = old;
-    ::setenv(name, value, 1);
-  }
-  ~EnvOverride() {
-    if (old_) {
-      ::setenv(name_, old_->c_str(), 1);
-    } else {
-      ::unsetenv(name_);
-    }
-  }
-  EnvOverride(const EnvOverride&) = delete;
-  EnvOverride& operator=(const EnvOverride&) = delete;
-
- private:
-  const char* name_;
-  std::optional<std::string> old_;
-};
+using hil::test::EnvOverride;
 
 TEST_F(RunReport, WithoutGnuplotWritesNoteInsteadOfFigures) {
   RunReportInput in = SampleInput();
