@@ -156,8 +156,9 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file, co
     in.Finish();
   }
   const YAML::Node mission = top.Child("mission");
-  if (!mission || !mission.IsSequence() || mission.size() == 0)
-    throw ConfigError(file, "mission", Map::Text(mission), "is not a list of steps", "at least one step (docs/scenarios.md)");
+  // An empty list is a run the operators command from the panel (rig/dry_run.yaml).
+  if (!mission || !mission.IsSequence())
+    throw ConfigError(file, "mission", Map::Text(mission), "is not a list of steps", "a list of steps, [] for none (docs/scenarios.md)");
   double last = -1.0;
   for (std::size_t i = 0; i < mission.size(); ++i) {
     const std::string key = "mission[" + std::to_string(i) + "]";

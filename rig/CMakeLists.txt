@@ -1,5 +1,6 @@
 add_subdirectory(report)
 add_subdirectory(record)
+add_subdirectory(web)
 
 add_library(hil_closed_loop scenario/closed_loop.cpp)
 target_include_directories(hil_closed_loop PUBLIC ${PROJECT_SOURCE_DIR})
@@ -23,7 +24,10 @@ target_include_directories(hil_requirements PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hil_requirements PUBLIC hil_scenario hil_mission)
 
 add_executable(hil-monitor monitor/monitor_main.cpp)
-target_link_libraries(hil-monitor PRIVATE hil_node hil_requirements hil_idl hil_topic_recorder)
+target_link_libraries(hil-monitor PRIVATE hil_node hil_requirements hil_idl hil_topic_recorder hil_panel_protocol
+                      hil_panel_server)
+add_dependencies(hil-monitor hil_panel_www)
+target_compile_definitions(hil-monitor PRIVATE HIL_WEB_ROOT="${HIL_WEB_ROOT}")
 
 # hil-rig run / test: the launcher (rig/rig.yaml compiled in).
 set(HIL_RIG_YAML_CPP ${CMAKE_CURRENT_BINARY_DIR}/rig_yaml_embedded.cpp)

@@ -1,8 +1,8 @@
 # The rig: which executable plays each role and how the nodes meet (docs/operating.md).
 # Swapping in another binary for a role is a change of its `exec` line; `external: true` marks
 # a role that is already running elsewhere (the rig waits for its health to appear).
-# In `args`, {name} {mode} {domain} {dds_profile} {can} {scenario} {participants} {out} and
-# {truth_period} are replaced by the run's values; `hil-rig run --params FILE` appends
+# In `args`, {name} {mode} {domain} {dds_profile} {can} {scenario} {participants} {out},
+# {truth_period} and {panel_port} are replaced by the run's values; `hil-rig run --params FILE` appends
 # `--params FILE` to every role it starts.
 dds:
   profile: loopback          # loopback, multihost or a Cyclone XML file
@@ -28,4 +28,5 @@ roles:
     exec: hil-monitor
     args: [--name, "{name}", --mode, "{mode}", --domain, "{domain}", --dds-profile, "{dds_profile}",
            --scenario, "{scenario}", --truth-period, "{truth_period}",
-           --record, "{out}/recording.mcap", --series, "{out}/series.csv"]
+           --record, "{out}/recording.mcap", --series, "{out}/series.csv",
+           --http-port, "{panel_port}", --panel-file, "{out}/panel.json"]

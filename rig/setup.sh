@@ -13,6 +13,8 @@ packages=(build-essential cmake libeigen3-dev libyaml-cpp-dev libcli11-dev libsp
           libboost1.74-dev cyclonedds-dev cyclonedds-tools libfastrtps-dev fastddsgen
           can-utils python3 python3-can python3-canmatrix qemu-system-x86 busybox-static iproute2
           xz-utils rt-tests procps nodejs)
+# The browser tests drive Debian's Chromium headless (playwright-core from npm, tests/js).
+[[ "$mode" == test ]] && packages+=(chromium)
 missing=()
 for p in "${packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 # npm: Debian's package, unless a Node.js that brings its own npm (e.g. NodeSource's) is there.
@@ -23,6 +25,11 @@ if ((${#missing[@]})); then
   apt-get update -qq
   apt-get install -y -qq "${missing[@]}"
 fi
+
+# The panel's charting library (uPlot, rig/web/package-lock.json), copied into the build's web
+# root; and, for the tests, @mcap/core, playwright-core and ws (tests/js). From the npm registry.
+npm ci --prefix rig/web --no-audit --no-fund
+[[ "$mode" == test ]] && npm ci --prefix tests/js --no-audit --no-fund
 
 jobs="$(nproc)"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
@@ -35,8 +42,6 @@ case "$mode" in
     echo "the paper's tables and figures: ./build/rig/hil-rig reproduce --out out/reproduce --json out/reproduce.json"
     ;;
   test)
-    # The node checks of recordings (tests/js): @mcap/core from the npm registry, as locked.
-    npm ci --prefix tests/js --no-audit --no-fund
     ctest --test-dir build --output-on-failure -j"$jobs" -LE open
     # The unit tests again under AddressSanitizer and UBSan.
     cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DHIL_SANITIZE=ON -DHIL_BUILD_BENCHMARKS=OFF >/dev/null

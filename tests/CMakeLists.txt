@@ -20,3 +20,6 @@ include(system/record.cmake OPTIONAL)
 include(swap/swap.cmake OPTIONAL)
 include(system/netns.cmake OPTIONAL)
 include(vm/rig_vm.cmake OPTIONAL)
+# Issue 5: the web panel (protocol and server unit tests; the browser tests).
+include(unit/web.cmake OPTIONAL)
+include(browser/browser.cmake OPTIONAL)

@@ -109,6 +109,8 @@ int main(int argc, char** argv) {
   rn->add_option("--domain", run.domain, "DDS domain (default: one derived from the process id)")
       ->check(CLI::Range(0, 232));
   rn->add_option("--can", run.can_uri, "CAN transport both sides use, e.g. socketcan://vcan0 (default: the rig file's)");
+  rn->add_option("--panel-port", run.panel_port, "TCP port of the web panel on 127.0.0.1 (default: any free port, printed)")
+      ->check(CLI::Range(0, 65535));
   rn->add_option("--udp-port-base", run.udp_port_base, "first of the two UDP ports of the CAN link (default: from the domain)")
       ->check(CLI::Range(1024, 65000));
   rn->add_option("--params", run.params_file, "parameter file for every node (default: the built-in params.yaml)")

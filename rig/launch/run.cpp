@@ -144,7 +144,7 @@ class Run {
           {"name", r.name}, {"mode", lockstep_mode_ ? "lockstep" : "realtime"}, {"domain", std::to_string(domain_)},
           {"dds_profile", rig_.dds_profile}, {"can", r.role == "simulator" ? can_sim_ : can_ctrl_},
           {"scenario", scenario_path_}, {"participants", participants}, {"out", fs::absolute(out_).string()},
-          {"truth_period", FormatG(rig_.truth_period_s)}};
+          {"truth_period", FormatG(rig_.truth_period_s)}, {"panel_port", std::to_string(a_.panel_port)}};
       if (!r.external) {
         const std::string exe = FindProgram(r.exec);
         if (exe.empty())
@@ -318,7 +318,18 @@ class Run {
     if (!w_cmd_->WaitForReaders(1, Ns(rig_.ready_timeout_s)))
       throw RunError("no reader of hil/mission_command (is the master running?)", 1);
     std::printf("every node is ready\n");
+    PrintPanel();
     std::fflush(stdout);
+  }
+
+  // hil-monitor's web panel, if the rig file gives it a --panel-file in the output folder.
+  void PrintPanel() const {
+    const std::string file = (fs::path(out_) / "panel.json").string();
+    std::ifstream f(file);
+    if (!f) return;
+    const Json p = Json::parse(f, nullptr, false);
+    if (p.is_object() && p.contains("url"))
+      std::printf("panel: %s (operator token in %s)\n", p.value("url", "").c_str(), file.c_str());
   }
 
   // --- the mission ---------------------------------------------------------------------------

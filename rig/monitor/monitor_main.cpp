@@ -3,6 +3,8 @@
 // the verdict on hil/verdict for hil-rig; raises alarms for a node that stops publishing its
 // health and for a loop that overruns. In lockstep it takes part at every ground-truth sample,
 // so the verdict is the same in every run of a scenario.
+// It also serves the web panel (rig/web): the live view to every browser, and the operators'
+// commands, checked (rig/web/panel_protocol.hpp), to hil-master on hil/mission_command.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
@@ -13,8 +15,11 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
+#include <random>
 #include <stdexcept>
+#include <sys/stat.h>
 
 #include "config/params_loader.hpp"
 #include "config/scenario.hpp"
@@ -24,6 +29,8 @@
 #include "interfaces/node/node.hpp"
 #include "rig/monitor/requirements.hpp"
 #include "rig/record/topic_recorder.hpp"
+#include "rig/web/panel_protocol.hpp"
+#include "rig/web/panel_server.hpp"
 
 namespace {
 
@@ -31,7 +38,7 @@ using namespace hil;
 using std::chrono::nanoseconds;
 constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
-enum Token : dds_attach_t { kTruth = 1, kStatus, kAlarm, kHealth };
+enum Token : dds_attach_t { kTruth = 1, kStatus, kAlarm, kHealth, kAck };
 
 struct Options : node::NodeOptions {
   std::string scenario_path;
@@ -40,7 +47,27 @@ struct Options : node::NodeOptions {
   double node_timeout_s = 3.0;
   std::string record_path;  ///< MCAP recording of every topic ("" : none)
   std::string series_path;  ///< CSV time series for the run report ("" : none)
+  // The web panel (docs/operating.md, "The panel").
+  bool panel = true;
+  std::string http_address = "127.0.0.1";
+  int http_port = 8080;                ///< 0: any free port
+  std::string web_root = HIL_WEB_ROOT;
+  std::string token;                   ///< "" : a random one, printed at start
+  std::vector<std::string> allowed_origins;
+  std::string panel_file;              ///< write {"url","port","token"} here (mode 0600)
+  double panel_update_hz = 20.0;       ///< live-view snapshots per second (wall clock)
 };
+
+/// `v` rounded to 0.001 (degrees from radians, for display).
+double Round3(double v) { return std::round(v * 1000.0) / 1000.0; }
+
+/// 128 random bits as 32 hex digits.
+std::string RandomToken() {
+  std::random_device rd;
+  std::string t;
+  for (int i = 0; i < 4; ++i) t += fmt::format("{:08x}", static_cast<std::uint32_t>(rd()));
+  return t;
+}
 
 nanoseconds ToNs(double s) { return nanoseconds(std::llround(s * 1e9)); }
 
@@ -82,6 +109,11 @@ class MonitorNode {
       r_instr_.emplace(part_, t_instr_, dds::Qos(dds::TopicKind::kStream));
       r_states_.emplace(part_, t_states_, dds::Qos(dds::TopicKind::kStream));
     }
+    if (o.panel) {
+      if (!r_ack_) r_ack_.emplace(part_, t_ack_, dds::Qos(dds::TopicKind::kCommand));
+      w_cmd_.emplace(part_, t_cmd_);
+      StartPanel();
+    }
     if (!o.record_path.empty()) {
       if (const record::Status st = rec_.Open(o.record_path); !st)
         throw node::ConfigurationError("--record: " + st.message());
@@ -100,6 +132,7 @@ class MonitorNode {
     ws_.Attach(r_status_, kStatus);
     ws_.Attach(r_alarm_, kAlarm);
     ws_.Attach(r_health_, kHealth);
+    if (r_ack_) ws_.Attach(*r_ack_, kAck);
     if (Lockstep()) lockstep_.emplace(part_, o.name);
     std::strncpy(verdict_.scenario, sc.name.c_str(), sizeof(verdict_.scenario) - 1);
   }
@@ -151,7 +184,12 @@ class MonitorNode {
         PublishHealth(nanoseconds(truth_.sample_time_ns));
         next_health = now + ToNs(o_.health_period_s);
       }
-      ws_.Wait(std::chrono::milliseconds(100));
+      nanoseconds wait = std::chrono::milliseconds(100);
+      if (panel_) {
+        ServePanel(now);
+        wait = std::min(wait, std::max(nanoseconds(0), next_snapshot_ - mono_.Now()));
+      }
+      ws_.Wait(wait);
     }
     PollAll();  // what arrived since the last wake-up (the 200 Hz readers wake nothing) is recorded too
     StatusLine();
@@ -163,12 +201,28 @@ class MonitorNode {
       std::ofstream(o_.record_path + ".counts.json") << counts.dump(2) << "\n";
       spdlog::info("recorded {}: {}", o_.record_path, counts.dump());
     }
+    if (dropped_ > 0) spdlog::warn("samples lost on the way (gaps in seq): {}", dropped_);
     health_.Leave();
+    panel_.reset();
     spdlog::info("stopped");
     return 0;
   }
 
  private:
+  /// A message from a browser, waiting for the loop (the server's thread puts it there).
+  struct Inbound {
+    std::string client;
+    bool authorised;
+    std::string text;
+  };
+  /// A panel command sent to hil-master: where its answer goes.
+  struct PendingCommand {
+    std::string client, request_id;
+    nanoseconds sent;  ///< wall clock, for kAckTimeout
+  };
+  /// A command hil-master has not answered within this is reported refused ("no answer").
+  static constexpr nanoseconds kAckTimeout = std::chrono::seconds(5);
+
   bool Lockstep() const { return o_.mode == node::Mode::kLockstep; }
   bool Recording() const { return !o_.record_path.empty() || !o_.series_path.empty(); }
   dds::TopicKind StreamKind() const {
@@ -232,6 +286,7 @@ class MonitorNode {
   void PollAll() {
     hil_GroundTruth g;
     while (r_truth_.TakeOne(g)) {
+      Gap(seq_truth_, g.seq);
       if (pending_truth_ && !Lockstep()) Evaluate(truth_);
       truth_ = g;
       pending_truth_ = true;
@@ -240,6 +295,7 @@ class MonitorNode {
     }
     hil_SensorReadings s;
     while (r_sensors_ && r_sensors_->TakeOne(s)) {
+      Gap(seq_sensors_, s.seq);
       sensors_ = s;
       have_sensors_ = true;
       ++counters_.messages_received;
@@ -247,6 +303,7 @@ class MonitorNode {
     }
     hil_WinchSpeedInstructions i;
     while (r_instr_ && r_instr_->TakeOne(i)) {
+      Gap(seq_instr_, i.seq);
       instr_ = i;
       have_instr_ = true;
       ++counters_.messages_received;
@@ -255,8 +312,10 @@ class MonitorNode {
     }
     hil_MissionStatus st;
     while (r_status_.TakeOne(st)) {
-      if (have_status_ && st.state != status_.state)
+      if (have_status_ && st.state != status_.state) {
         spdlog::info("mission: {} at t = {:.1f} s", MissionName(st.state), st.sample_time_ns * 1e-9);
+        next_snapshot_ = nanoseconds(0);  // a new state is shown at once
+      }
       status_ = st;
       have_status_ = true;
       ++counters_.messages_received;
@@ -264,7 +323,9 @@ class MonitorNode {
     }
     hil_WinchStates ws;
     while (r_states_ && r_states_->TakeOne(ws)) {
+      Gap(seq_states_, ws.seq);
       states_ = ws;
+      have_states_ = true;
       ++counters_.messages_received;
       states_ring_[static_cast<std::size_t>(Slot(ws.sample_time_ns))] = ws;
       Record(ws);
@@ -278,6 +339,7 @@ class MonitorNode {
     while (r_ack_ && r_ack_->TakeOne(ack)) {
       ++counters_.messages_received;
       Record(ack);
+      PanelAck(ack);
     }
     if (pending_truth_ || !pending_rows_.empty()) FlushSeries(false);
     hil_Alarm a;
@@ -286,6 +348,10 @@ class MonitorNode {
       Record(a);
       if (a.severity == hil_SEVERITY_CRITICAL) req_.AddCriticalAlarm();
       spdlog::info("alarm from {} (code {}, severity {}): {}", a.source, a.code, static_cast<int>(a.severity), a.text);
+      if (panel_) {
+        alarms_.Add(a);
+        panel_->Retain("alarms", alarms_.Json());
+      }
     }
     hil_NodeHealth h;
     while (r_health_.TakeOne(h)) {
@@ -296,12 +362,164 @@ class MonitorNode {
         Alarm(hil_SEVERITY_WARNING, 51, "%s overran its loop %llu times (total %llu)", h.node_name,
               static_cast<unsigned long long>(h.overruns - n.overruns), static_cast<unsigned long long>(h.overruns));
       if (n.lost) spdlog::info("node {} is back", h.node_name);
+      if (!n.seen) next_snapshot_ = nanoseconds(0);
       n.seen = true;
       n.lost = false;
       n.overruns = h.overruns;
       n.last = mono_.Now();
       n.health = h;
     }
+  }
+
+  // --- the web panel ------------------------------------------------------------------------
+  /// Counts the samples missing between two of one writer (a restarted writer starts again).
+  void Gap(std::uint64_t& last, std::uint64_t seq) {
+    if (last != 0 && seq > last + 1) dropped_ += seq - last - 1;
+    last = seq;
+  }
+
+  void StartPanel() {
+    if (o_.token.empty()) o_.token = RandomToken();
+    web::PanelServerConfig c;
+    c.address = o_.http_address;
+    c.port = static_cast<std::uint16_t>(o_.http_port);
+    c.web_root = o_.web_root;
+    c.token = o_.token;
+    c.allowed_origins = o_.allowed_origins;
+    nlohmann::json hello = {
+        {"scenario", sc_.name},
+        {"mode", node::ModeName(o_.mode)},
+        {"update_hz", o_.panel_update_hz},
+        {"panel_limits",
+         {{"min_depth_m", limits_.min_depth_m}, {"max_depth_m", limits_.max_depth_m},
+          {"min_speed_m_per_min", limits_.min_speed_m_per_min}, {"max_speed_m_per_min", limits_.max_speed_m_per_min}}},
+        {"attitude_limits_deg",
+         {{"safe_heel", Round3(p_.planner.safe_heel_rad * kDeg)}, {"safe_trim", Round3(p_.planner.safe_trim_rad * kDeg)},
+          {"limit_heel", Round3(p_.planner.limit_heel_rad * kDeg)}, {"limit_trim", Round3(p_.planner.limit_trim_rad * kDeg)}}}};
+    c.hello_json = hello.dump();
+    try {
+      panel_ = std::make_unique<web::PanelServer>(c, [this](const std::string& client, bool authorised, std::string text) {
+        {
+          const std::lock_guard<std::mutex> lock(inbox_mu_);
+          if (inbox_.size() < kMaxInbox) inbox_.push_back({client, authorised, std::move(text)});
+        }
+        ws_.Wake();
+      });
+    } catch (const std::runtime_error& e) {
+      throw node::ConfigurationError(std::string("--http-address/--http-port/--web-root: ") + e.what());
+    }
+    issuer_prefix_ = o_.name + "/panel/";
+    spdlog::info("panel: {} (operator token: {})", panel_->url(), o_.token);
+    if (!o_.panel_file.empty()) {
+      std::ofstream f(o_.panel_file, std::ios::trunc);
+      if (!f) throw node::ConfigurationError("--panel-file: cannot open '" + o_.panel_file + "' for writing");
+      ::chmod(o_.panel_file.c_str(), S_IRUSR | S_IWUSR);
+      f << nlohmann::json{{"url", panel_->url()}, {"port", panel_->port()}, {"token", o_.token}}.dump() << "\n";
+    }
+    panel_->Retain("alarms", alarms_.Json());
+    panel_->Retain("commands", commands_.Json());
+  }
+
+  /// Handles what the browsers sent, and sends the live view when it is due.
+  void ServePanel(nanoseconds now) {
+    std::vector<Inbound> in;
+    {
+      const std::lock_guard<std::mutex> lock(inbox_mu_);
+      in.swap(inbox_);
+    }
+    for (Inbound& m : in) HandlePanelMessage(m);
+    for (auto it = pending_commands_.begin(); it != pending_commands_.end();) {
+      if (now - it->second.sent < kAckTimeout) {
+        ++it;
+        continue;
+      }
+      const std::string why = fmt::format("no answer from hil-master within {} s", kAckTimeout.count() / 1000000000);
+      spdlog::warn("panel: command {}: {}", it->first, why);
+      panel_->SendTo(it->second.client, web::CommandResultJson(it->second.request_id, it->first, false, "master", why));
+      commands_.Resolve(it->first, false, why);
+      panel_->Retain("commands", commands_.Json());
+      it = pending_commands_.erase(it);
+    }
+    if (now < next_snapshot_) return;
+    next_snapshot_ = now + ToNs(1.0 / o_.panel_update_hz);
+    web::SnapshotInput si;
+    if (panel_t0_ < 0 && truth_.sample_time_ns > 0) panel_t0_ = Lockstep() ? 0 : truth_.sample_time_ns;
+    si.t_s = panel_t0_ < 0 ? 0.0 : (truth_.sample_time_ns - panel_t0_) * 1e-9;
+    si.status = have_status_ ? &status_ : nullptr;
+    si.sensors = have_sensors_ ? &sensors_ : nullptr;
+    si.instructions = have_instr_ ? &instr_ : nullptr;
+    si.states = have_states_ ? &states_ : nullptr;
+    si.samples_received = counters_.messages_received;
+    si.samples_dropped = dropped_;
+    si.clients = panel_->clients();
+    web::SnapshotBuilder b(si);
+    for (const auto& [name, n] : nodes_) b.AddNode({&n.health, n.seen && !n.lost});
+    panel_->Retain("snapshot", b.Dump());
+  }
+
+  void HandlePanelMessage(Inbound& m) {
+    const std::string issuer = issuer_prefix_ + m.client;
+    const web::ParseResult r = web::ParseClientMessage(m.text, limits_);
+    if (!r.message) {
+      spdlog::warn("panel {}: refused a message: {}", issuer, r.error);
+      if (r.type == "command") {
+        panel_->SendTo(m.client, web::CommandResultJson(r.request_id, 0, false, "panel", r.error));
+        commands_.AddRefused(issuer, r.kind, r.error);
+        panel_->Retain("commands", commands_.Json());
+      } else {
+        panel_->SendTo(m.client, web::ErrorJson(r.error));
+      }
+      return;
+    }
+    if (std::holds_alternative<web::AuthRequest>(*r.message)) return;  // answered by the server
+    if (!m.authorised) {
+      constexpr const char* kWhy = "not authorised: enter the operator token";
+      spdlog::warn("panel {}: refused {} ({})", issuer, r.type, kWhy);
+      if (std::holds_alternative<web::AlarmAcknowledgement>(*r.message))
+        panel_->SendTo(m.client, web::AckResultJson(r.request_id, std::get<web::AlarmAcknowledgement>(*r.message).alarm_id, false, kWhy));
+      else
+        panel_->SendTo(m.client, web::CommandResultJson(r.request_id, 0, false, "panel", kWhy));
+      return;
+    }
+    if (const auto* a = std::get_if<web::AlarmAcknowledgement>(&*r.message)) {
+      const bool ok = alarms_.Acknowledge(a->alarm_id, issuer);
+      spdlog::info("panel {}: alarm {} acknowledged: {}", issuer, a->alarm_id, ok ? "yes" : "no such open alarm");
+      panel_->SendTo(m.client, web::AckResultJson(a->request_id, a->alarm_id, ok,
+                                                  ok ? "acknowledged" : "no unacknowledged alarm with that id"));
+      if (ok) panel_->Retain("alarms", alarms_.Json());
+      return;
+    }
+    const auto& c = std::get<web::PanelCommand>(*r.message);
+    hil_MissionCommand mc{};
+    mc.sample_time_ns = have_status_ ? status_.sample_time_ns : truth_.sample_time_ns;
+    mc.command_id = next_command_id_++;
+    std::snprintf(mc.issuer, sizeof mc.issuer, "%s", issuer.c_str());
+    mc.kind = web::ToIdl(c.kind);
+    mc.target_depth_m = c.target_depth_m;
+    mc.speed_m_per_min = c.speed_m_per_min;
+    w_cmd_->Publish(mc, mono_.Now());
+    ++counters_.messages_sent;
+    Record(mc);
+    pending_commands_[mc.command_id] = {m.client, c.request_id, mono_.Now()};
+    commands_.AddSent(mc.command_id, issuer, c);
+    panel_->Retain("commands", commands_.Json());
+    spdlog::info("panel {}: command {} ({}{}) sent to hil-master", issuer, mc.command_id, web::PanelCommandKindName(c.kind),
+                 c.kind == web::PanelCommandKind::kStart
+                     ? fmt::format(" to {:.2f} m at {:.2f} m/min", c.target_depth_m, c.speed_m_per_min)
+                     : std::string());
+  }
+
+  /// hil-master's answer to a command of the panel goes back to the browser that sent it.
+  void PanelAck(const hil_MissionAck& a) {
+    if (!panel_ || std::strncmp(a.issuer, issuer_prefix_.c_str(), issuer_prefix_.size()) != 0) return;
+    const auto it = pending_commands_.find(a.command_id);
+    if (it == pending_commands_.end()) return;
+    spdlog::info("panel {}: command {} {} by hil-master ({})", a.issuer, a.command_id,
+                 a.accepted ? "accepted" : "refused", a.reason);
+    panel_->SendTo(it->second.client, web::CommandResultJson(it->second.request_id, a.command_id, a.accepted, "master", a.reason));
+    commands_.Resolve(a.command_id, a.accepted, a.reason);
+    panel_->Retain("commands", commands_.Json());
+    pending_commands_.erase(it);
   }
 
   void Evaluate(const hil_GroundTruth& g) {
@@ -478,6 +696,23 @@ class MonitorNode {
   std::int64_t series_t0_ = -1;  ///< time of the series' first row, ns
   std::array<hil_WinchSpeedInstructions, kRing> instr_ring_{};
   std::array<hil_WinchStates, kRing> states_ring_{};
+  // The web panel.
+  static constexpr std::size_t kMaxInbox = 256;  ///< messages waiting for the loop; more are dropped
+  std::optional<dds::Writer<hil_MissionCommand>> w_cmd_;  ///< panel only
+  web::PanelLimits limits_;
+  web::AlarmList alarms_;
+  web::CommandLog commands_;
+  std::map<std::uint64_t, PendingCommand> pending_commands_;
+  std::uint64_t next_command_id_ = 1;
+  std::string issuer_prefix_;
+  bool have_states_ = false;
+  std::uint64_t dropped_ = 0;
+  std::uint64_t seq_truth_ = 0, seq_sensors_ = 0, seq_instr_ = 0, seq_states_ = 0;
+  nanoseconds next_snapshot_{0};
+  std::int64_t panel_t0_ = -1;  ///< the panel's time origin, ns (real time: the first ground truth)
+  std::mutex inbox_mu_;
+  std::vector<Inbound> inbox_;
+  std::unique_ptr<web::PanelServer> panel_;  ///< last: its thread stops first
 };
 
 }  // namespace
@@ -496,6 +731,16 @@ int main(int argc, char** argv) {
   app.add_option("--series", o.series_path, "write the run report's time series (CSV, one row per ground-truth sample)");
   app.add_option("--node-timeout", o.node_timeout_s, "a node silent for this long (s) is reported stopped")
       ->check(CLI::Range(0.5, 60.0))->capture_default_str();
+  app.add_flag("!--no-panel", o.panel, "do not serve the web panel");
+  app.add_option("--http-address", o.http_address, "the panel's listen address (IP)")->capture_default_str();
+  app.add_option("--http-port", o.http_port, "the panel's TCP port (0: any free port, see --panel-file)")
+      ->check(CLI::Range(0, 65535))->capture_default_str();
+  app.add_option("--web-root", o.web_root, "the panel's files")->check(CLI::ExistingDirectory)->capture_default_str();
+  app.add_option("--token", o.token, "the operator token that authorises commands (default: a random one, printed)");
+  app.add_option("--allow-origin", o.allowed_origins, "another Origin the panel's WebSocket accepts (e.g. http://host:8080)");
+  app.add_option("--panel-file", o.panel_file, "write the panel's URL, port and token here as JSON (mode 0600)");
+  app.add_option("--panel-update-hz", o.panel_update_hz, "live-view updates per second to each browser")
+      ->check(CLI::Range(1.0, 50.0))->capture_default_str();
   return node::RunMain(app, argc, argv, [&] {
     node::ValidateCommonOptions(o);
     node::SetUpLogging(o);

@@ -10,7 +10,8 @@ set(HIL_RIG_UNIT_TMP ${CMAKE_CURRENT_BINARY_DIR}/rig_unit_tmp)
 add_executable(rig_scenario_test ${CMAKE_CURRENT_LIST_DIR}/rig_scenario_test.cpp)
 target_link_libraries(rig_scenario_test PRIVATE hil_scenario GTest::gtest_main)
 target_compile_definitions(rig_scenario_test PRIVATE
-  HIL_DEFAULT_SCENARIO_PATH="${PROJECT_SOURCE_DIR}/rig/scenarios/default.yaml")
+  HIL_DEFAULT_SCENARIO_PATH="${PROJECT_SOURCE_DIR}/rig/scenarios/default.yaml"
+  HIL_DRY_RUN_SCENARIO_PATH="${PROJECT_SOURCE_DIR}/rig/dry_run.yaml")
 gtest_discover_tests(rig_scenario_test TEST_PREFIX rig_scenario. PROPERTIES LABELS unit)
 
 add_executable(rig_mission_test ${CMAKE_CURRENT_LIST_DIR}/rig_mission_test.cpp)

@@ -226,6 +226,15 @@ TEST(ScenarioParse, DefaultYamlFileParsesAndMatchesTheBuiltIn) {
   ASSERT_EQ(file.mission.size(), built.mission.size());
 }
 
+// An empty mission is an operator-panel dry run: the operators command from the panel.
+TEST(ScenarioParse, DryRunHasNoMissionAndRunsInRealTime) {
+  const Scenario s = LoadScenario(HIL_DRY_RUN_SCENARIO_PATH, Defaults());
+  EXPECT_EQ(s.name, "dry_run");
+  EXPECT_EQ(s.mode, ScenarioMode::kRealTime);
+  EXPECT_TRUE(s.mission.empty());
+  EXPECT_TRUE(Parse("name: m\nduration_s: 100\ninitial: {depth_m: 10}\nmission: []\n").mission.empty());
+}
+
 TEST(ScenarioParse, LoadOfAMissingFileIsAConfigErrorNamingIt) {
   try {
     LoadScenario("/nonexistent/dir/s.yaml", Defaults());
@@ -365,7 +374,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "initial.heel_deg", "6", "is out of range"},
         BadCase{"trim_minus_6", "name: m\nduration_s: 100\ninitial: {depth_m: 10, trim_deg: -6}\n" + kStep,
                 "initial.trim_deg", "-6", "is out of range"},
-        BadCase{"empty_mission", kHead + "mission: []\n", "mission", "[]", "is not a list of steps"},
+        BadCase{"missing_mission", kHead, "mission", "<missing>", "is not a list of steps"},
         BadCase{"mission_not_a_list", kHead + "mission: {at_s: 0}\n", "mission", "{at_s: 0}",
                 "is not a list of steps"},
         BadCase{"step_not_a_map", kHead + "mission: [5]\n", "mission[0]", "5", "is not a mapping"},

@@ -1,0 +1,31 @@
+# The monitoring center's web application (issue 5): the panel protocol (pure), the Beast
+# server hil-monitor embeds, and the front end (www/) with uPlot from the npm registry.
+find_package(Boost 1.74 REQUIRED)
+find_package(Threads REQUIRED)
+
+# What a browser may send and what it is sent: parsing, checks, JSON. No I/O.
+add_library(hil_panel_protocol STATIC panel_protocol.cpp)
+target_include_directories(hil_panel_protocol PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hil_panel_protocol PUBLIC hil_idl nlohmann_json::nlohmann_json)
+
+# HTTP (static files) and WebSocket (/ws) on a thread of its own.
+add_library(hil_panel_server STATIC panel_server.cpp)
+target_include_directories(hil_panel_server PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hil_panel_server PUBLIC Boost::headers Threads::Threads nlohmann_json::nlohmann_json
+                      PRIVATE spdlog::spdlog)
+
+# The web root hil-monitor serves by default: www/ and uPlot's files (npm ci --prefix rig/web,
+# which rig/setup.sh runs) under vendor/, copied into the build tree at every build.
+set(HIL_WEB_ROOT ${CMAKE_BINARY_DIR}/rig/web/www CACHE INTERNAL "the panel's web root in the build tree")
+set(HIL_UPLOT_DIST ${CMAKE_CURRENT_SOURCE_DIR}/node_modules/uplot/dist)
+if(NOT EXISTS ${HIL_UPLOT_DIST}/uPlot.iife.min.js)
+  message(WARNING "uPlot is not installed (${HIL_UPLOT_DIST}): the panel will show no charts. "
+                  "Run `npm ci --prefix rig/web` and configure again.")
+endif()
+add_custom_target(hil_panel_www ALL
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/www ${HIL_WEB_ROOT}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${HIL_WEB_ROOT}/vendor
+  COMMAND ${CMAKE_COMMAND} -DSRC=${HIL_UPLOT_DIST} -DDST=${HIL_WEB_ROOT}/vendor
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/copy_vendor.cmake
+  COMMENT "the panel's web root: ${HIL_WEB_ROOT}"
+  VERBATIM)

@@ -1,0 +1,84 @@
+// The monitoring center's web server (Boost.Beast over Boost.Asio, on a thread of its own):
+// serves the panel's files from a web root over HTTP and speaks the panel protocol
+// (rig/web/panel_protocol.hpp) on the WebSocket at /ws. It knows nothing of DDS: hil-monitor
+// hands it JSON text to broadcast and gets the clients' messages back through a callback.
+//
+// Security (docs/operating.md, "The panel"):
+// - it listens on 127.0.0.1 unless told otherwise;
+// - a WebSocket whose Origin is not the server's own (or one configured) is refused with 403;
+//   a client that sends no Origin (not a browser) may connect;
+// - "auth" messages are answered here: the token is compared in constant time and a session
+//   that gave it is marked authorised; every other message is passed on with that mark;
+// - requests are bounded (8 KiB of HTTP header, 4 KiB per WebSocket message, kMaxClients).
+//
+// Threads: every public function may be called from any thread; the message callback runs on
+// the server's thread and must not block.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace hil::web {
+
+/// Where and how the server listens.
+struct PanelServerConfig {
+  std::string address = "127.0.0.1";        ///< listen address (IPv4 or IPv6 literal)
+  std::uint16_t port = 8080;                 ///< 0: any free port (see PanelServer::port())
+  std::filesystem::path web_root;            ///< the panel's files (index.html, app.js, vendor/, ...)
+  std::string token;                         ///< the operator token that authorises commands
+  std::vector<std::string> allowed_origins;  ///< Origins accepted besides http://{127.0.0.1,localhost,address}:port
+  std::string hello_json = "{}";             ///< sent to every new client, with "client_id" added
+  std::size_t max_clients = 64;              ///< WebSocket clients at once; more are refused (503)
+};
+
+/// A message from a client: its id ("c1", ...), whether it gave the token, the text.
+using PanelMessageHandler = std::function<void(const std::string& client, bool authorised, std::string text)>;
+
+class PanelServer {
+ public:
+  /// Binds and starts serving on its own thread; throws std::runtime_error naming the address
+  /// and port if it cannot listen, or the web root if it has no index.html.
+  PanelServer(PanelServerConfig config, PanelMessageHandler on_message);
+  /// Closes every connection and joins the thread.
+  ~PanelServer();
+  PanelServer(const PanelServer&) = delete;
+  PanelServer& operator=(const PanelServer&) = delete;
+
+  /// The port listened on (the chosen one when configured with 0).
+  std::uint16_t port() const;
+  /// "http://address:port/".
+  std::string url() const;
+
+  /// Sends `json` to every client now.
+  void Broadcast(std::string json);
+  /// Keeps `json` as the latest message of kind `key` (sent to each new client after hello) and
+  /// broadcasts it.
+  void Retain(const std::string& key, std::string json);
+  /// Sends `json` to one client (nothing if it has gone).
+  void SendTo(const std::string& client, std::string json);
+
+  /// WebSocket clients connected now.
+  std::size_t clients() const;
+  /// Messages not sent because a client's queue was full (a client too slow to keep up).
+  std::uint64_t dropped() const;
+
+  struct Impl;  ///< the server's state (panel_server.cpp); public for its sessions only
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The Content-Type of a file served from the web root, by its extension.
+const char* MimeTypeOf(const std::filesystem::path& p);
+/// The file under `root` that `target` (an HTTP request target) names, or empty if it names
+/// none or tries to leave the root ("..", a NUL, a backslash); "/" is index.html.
+std::filesystem::path ResolveTarget(const std::filesystem::path& root, std::string_view target);
+/// Constant-time equality of a token offered and the expected one.
+bool TokenMatches(std::string_view offered, std::string_view expected);
+
+}  // namespace hil::web

@@ -1,0 +1,13 @@
+# Unit tests of the web panel (rig/web, issue 5). Included from tests/CMakeLists.txt.
+if(NOT TARGET hil_panel_server)
+  return()
+endif()
+include(GoogleTest)
+# The protocol: every client message checked, bad input refused with a reason; the JSON sent.
+add_executable(panel_protocol_test ${CMAKE_CURRENT_LIST_DIR}/panel_protocol_test.cpp)
+target_link_libraries(panel_protocol_test PRIVATE hil_panel_protocol GTest::gtest_main)
+gtest_discover_tests(panel_protocol_test PROPERTIES LABELS unit)
+# The server over loopback TCP: files, Origin check, token, broadcast, limits, shutdown.
+add_executable(panel_server_test ${CMAKE_CURRENT_LIST_DIR}/panel_server_test.cpp)
+target_link_libraries(panel_server_test PRIVATE hil_panel_server GTest::gtest_main)
+gtest_discover_tests(panel_server_test PROPERTIES LABELS unit)
