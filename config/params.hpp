@@ -147,6 +147,20 @@ struct RateParams {
   double planner_period_s = 0.1;    ///< layer 1
 };
 
+/// The CAN drive network the simulated drives sit on (docs/icd.md (part 2, CAN)).
+struct CanParams {
+  double bitrate_bps = 1e6;         ///< bit rate, bit/s: the base of hil/can_bus_load's load_pct
+};
+
+/// What an operator may start from the web panel (rig/web/panel_protocol.hpp); hil-master keeps
+/// its own, wider limits (DivePlannerParams, MissionManager).
+struct PanelParams {
+  double min_target_depth_m = 40.0;       ///< Section II.E 1): "ultimate diving depth ranges from 40 m to 100 m"
+  double max_target_depth_m = 100.0;      ///< Section II.E 1); also the depth meters' full scale
+  double min_speed_m_per_min = 1.5;       ///< Section II.E 2): "ideal diving speed ranges from 1.5 m/min to 2.5 m/min"
+  double max_speed_m_per_min = 2.5;       ///< Section II.E 2)
+};
+
 /// Everything a closed-loop run needs.
 struct Params {
   PlatformParams platform;
@@ -160,6 +174,8 @@ struct Params {
   PidParams pid;
   SpeedLoopParams speed_loop;
   RateParams rates;
+  CanParams can;
+  PanelParams panel;
 };
 
 }  // namespace hil::config

@@ -132,3 +132,14 @@ rates:
   speed_period_s: 0.005                 # layer 3 period, the CAN SYNC period, s (not in the paper: see docs/model.md)
   sync_period_s: 0.005                  # layer 2 period, s (not in the paper: see docs/model.md)
   planner_period_s: 0.1                 # layer 1 period, s (not in the paper: see docs/model.md)
+
+# The CAN drive network (docs/icd.md, part 2): classic CAN, 11-bit identifiers.
+can:
+  bitrate_bps: 1000000                  # bit rate of the drive network, the base of hil/can_bus_load's load_pct, bit/s (docs/icd.md, part 2; classic CAN: 10 kbit/s..1 Mbit/s)
+
+# The web panel's limits on a start (hil-monitor; hil-master checks its own again).
+panel:
+  min_target_depth_m: 40.0              # shallowest target an operator may start, m (Section II.E 1): 40 m to 100 m)
+  max_target_depth_m: 100.0             # deepest, m (Section II.E 1); the depth meters' full scale)
+  min_speed_m_per_min: 1.5              # slowest dive speed, m/min (Section II.E 2): 1.5 to 2.5 m/min)
+  max_speed_m_per_min: 2.5              # fastest, m/min (Section II.E 2))

@@ -13,6 +13,8 @@
 #include <system_error>
 #include <utility>
 
+#include "interfaces/can/bus_load.hpp"  // the bit rates of classic CAN (header only)
+
 namespace hil::config {
 namespace {
 
@@ -128,6 +130,8 @@ constexpr Range kSafeAngle = Range::OpenClosed(0.0, 0.5235987755982988);   // (0
 constexpr Range kResolutionAngle = Range::Closed(0.0, 0.17453292519943295);  // [0, 10 deg]
 constexpr Range kMooringRatio = Range::Closed(0.0, 10.0);
 constexpr Range kPlantStep = Range::OpenClosed(0.0, 0.001);     // the issue: at most 1 ms
+// Classic CAN's bit rates, 10 kbit/s..1 Mbit/s (CiA 301).
+constexpr Range kCanBitRate = Range::Closed(can::kMinBitRate_bps, can::kMaxBitRate_bps);
 
 template <class S>
 struct Field {
@@ -262,6 +266,19 @@ constexpr Field<RateParams> kRates[] = {
     HIL_FIELD(RateParams, planner_period_s, kPos),  // "
 };
 
+constexpr Field<CanParams> kCan[] = {
+    HIL_FIELD(CanParams, bitrate_bps, kCanBitRate),
+};
+
+constexpr Range kPanelDepth = Range::Closed(1.0, 100.0);   // what hil-master accepts, m
+constexpr Range kPanelSpeed = Range::Closed(0.1, 3.5);     // m/min
+constexpr Field<PanelParams> kPanel[] = {
+    HIL_FIELD(PanelParams, min_target_depth_m, kPanelDepth),
+    HIL_FIELD(PanelParams, max_target_depth_m, kPanelDepth),
+    HIL_FIELD(PanelParams, min_speed_m_per_min, kPanelSpeed),
+    HIL_FIELD(PanelParams, max_speed_m_per_min, kPanelSpeed),
+};
+
 #undef HIL_FIELD
 
 // Compile-time guard: a table covers its struct (all members are doubles, so the count must
@@ -287,6 +304,8 @@ static_assert(CoversEachMemberOnce(kArbfnn), "kArbfnn must bind every ArbfnnPara
 static_assert(CoversEachMemberOnce(kPid), "kPid must bind every PidParams member");
 static_assert(CoversEachMemberOnce(kSpeedLoop), "kSpeedLoop must bind every SpeedLoopParams member");
 static_assert(CoversEachMemberOnce(kRates), "kRates must bind every RateParams member");
+static_assert(CoversEachMemberOnce(kCan), "kCan must bind every CanParams member");
+static_assert(CoversEachMemberOnce(kPanel), "kPanel must bind every PanelParams member");
 
 // Calls f(section name, member pointer into Params, that section's table) for every section,
 // in params.yaml order; the name is again the member's own name.
@@ -304,6 +323,8 @@ constexpr void ForEachSection(F&& f) {
   HIL_SECTION(pid, kPid);
   HIL_SECTION(speed_loop, kSpeedLoop);
   HIL_SECTION(rates, kRates);
+  HIL_SECTION(can, kCan);
+  HIL_SECTION(panel, kPanel);
 #undef HIL_SECTION
 }
 
@@ -337,6 +358,15 @@ void CheckCrossKeys(const Params& p, std::string_view source) {
   RequireMultipleOfStep(r.speed_period_s, "speed_period_s", r.plant_step_s, source);
   RequireMultipleOfStep(r.sync_period_s, "sync_period_s", r.plant_step_s, source);
   RequireMultipleOfStep(r.planner_period_s, "planner_period_s", r.plant_step_s, source);
+  const PanelParams& pn = p.panel;
+  if (!(pn.min_target_depth_m <= pn.max_target_depth_m))
+    throw ConfigError(std::string(source), "panel.min_target_depth_m", FormatNumber(pn.min_target_depth_m),
+                      "is above panel.max_target_depth_m = " + FormatNumber(pn.max_target_depth_m),
+                      "a depth in [1, " + FormatNumber(pn.max_target_depth_m) + "] m");
+  if (!(pn.min_speed_m_per_min <= pn.max_speed_m_per_min))
+    throw ConfigError(std::string(source), "panel.min_speed_m_per_min", FormatNumber(pn.min_speed_m_per_min),
+                      "is above panel.max_speed_m_per_min = " + FormatNumber(pn.max_speed_m_per_min),
+                      "a speed in [0.1, " + FormatNumber(pn.max_speed_m_per_min) + "] m/min");
   const WinchParams& w = p.winch;
   if (!(w.nominal_load_pressure_pa < w.supply_pressure_pa)) {
     throw ConfigError(std::string(source), "winch.nominal_load_pressure_pa",

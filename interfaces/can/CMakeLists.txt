@@ -1,9 +1,10 @@
 # The CAN half of the contract between nodes (issue 3): hil.dbc, its codec, CANopen logic,
-# transports (virtual, cannelloni UDP, SocketCAN) and a candump logger. See docs/icd.md (part 2, CAN).
+# transports (virtual, cannelloni UDP, SocketCAN), a candump logger and a bus-load meter. See
+# docs/icd.md (part 2, CAN).
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
 
-add_library(hil_can_codec STATIC codec.cpp canopen.cpp candump_log.cpp)
+add_library(hil_can_codec STATIC codec.cpp canopen.cpp candump_log.cpp bus_load.cpp)
 target_include_directories(hil_can_codec PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(hil_can_codec PUBLIC cxx_std_20)
 

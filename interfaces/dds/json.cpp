@@ -134,6 +134,18 @@ void to_json(json& j, const hil_NodeHealth& s) {
   j["errors"] = s.errors;
 }
 
+void to_json(json& j, const hil_CanBusLoad& s) {
+  j = HIL_HEAD(s);
+  j["node_name"] = Str(s.node_name);
+  j["bus"] = Str(s.bus);
+  j["window_ns"] = s.window_ns;
+  j["frames"] = s.frames;
+  j["bits"] = s.bits;
+  j["bitrate_bps"] = s.bitrate_bps;
+  j["load_pct"] = s.load_pct;
+  j["errors"] = s.errors;
+}
+
 void to_json(json& j, const hil_Verdict& s) {
   j = HIL_HEAD(s);
   j["scenario"] = Str(s.scenario);
@@ -407,6 +419,19 @@ void from_json(const json& j, hil_NodeHealth& s) {
   in.Int("messages_received", s.messages_received);
   in.Int("rejected_samples", s.rejected_samples);
   in.Int("deadline_misses", s.deadline_misses);
+  in.Int("errors", s.errors);
+}
+
+void from_json(const json& j, hil_CanBusLoad& s) {
+  const In in(j, "hil::CanBusLoad");
+  HIL_FROM_HEAD(in, s);
+  in.Str("node_name", s.node_name);
+  in.Str("bus", s.bus);
+  in.Int("window_ns", s.window_ns);
+  in.Int("frames", s.frames);
+  in.Int("bits", s.bits);
+  in.Double("bitrate_bps", s.bitrate_bps);
+  in.Double("load_pct", s.load_pct);
   in.Int("errors", s.errors);
 }
 

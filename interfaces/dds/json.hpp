@@ -20,6 +20,7 @@ void to_json(nlohmann::json& j, const hil_MissionAck& s);
 void to_json(nlohmann::json& j, const hil_MissionStatus& s);
 void to_json(nlohmann::json& j, const hil_Alarm& s);
 void to_json(nlohmann::json& j, const hil_NodeHealth& s);
+void to_json(nlohmann::json& j, const hil_CanBusLoad& s);
 void to_json(nlohmann::json& j, const hil_Verdict& s);
 
 // The inverse of to_json: every field must be present (extra keys are ignored).
@@ -43,6 +44,7 @@ void from_json(const nlohmann::json& j, hil_MissionAck& s);
 void from_json(const nlohmann::json& j, hil_MissionStatus& s);
 void from_json(const nlohmann::json& j, hil_Alarm& s);
 void from_json(const nlohmann::json& j, hil_NodeHealth& s);
+void from_json(const nlohmann::json& j, hil_CanBusLoad& s);
 void from_json(const nlohmann::json& j, hil_Verdict& s);
 
 namespace hil::dds {

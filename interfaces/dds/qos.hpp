@@ -12,8 +12,8 @@ enum class TopicKind {
                  ///< deadline kStreamDeadline, volatile
   kInstruction,  ///< winch speed instructions: reliable, keep last 1, deadline, transient local
   kCommand,      ///< mission command and ack: reliable, keep last kCommandDepth, volatile
-  kStatus,       ///< mission status, node health: reliable, keep last 1 per instance,
-                 ///< transient local, automatic liveliness with kLease
+  kStatus,       ///< mission status, node health, CAN bus load: reliable, keep last 1 per
+                 ///< instance, transient local, automatic liveliness with kLease
   kEvent,        ///< alarms: reliable, keep last kEventDepth, transient local, liveliness
   kStreamReliable,  ///< a stream writer (any reader matches), or a stream reader in lockstep
                     ///< (no sample may be lost): as kStream but reliable and transient local

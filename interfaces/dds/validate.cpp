@@ -1,9 +1,13 @@
 #include "interfaces/dds/validate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdint>
 #include <cstring>
+#include <limits>
+
+#include "interfaces/can/bus_load.hpp"  // the bit rates of classic CAN (header only)
 
 namespace hil::dds {
 namespace {
@@ -75,6 +79,14 @@ constexpr const char* kLength = "finite, 0..1000 m";
 constexpr const char* kValve = "finite, -10.5..10.5 V";
 constexpr const char* kMissionSpeed = "finite, 0..3.6 m/min";
 constexpr const char* kCount = ">= 0";
+constexpr const char* kBitRate = "finite, 10000..1000000 bit/s (classic CAN)";
+constexpr const char* kLoad = "finite, >= 0 %";
+
+static_assert(range::kCanBitRateMin_bps == can::kMinBitRate_bps &&
+                  range::kCanBitRateMax_bps == can::kMaxBitRate_bps,
+              "CanBusLoad.bitrate_bps is accepted in the bit rates the parameter loader accepts");
+constexpr double kNsPerSecond = 1e9;
+constexpr double kPercent = 100.0;
 
 }  // namespace
 
@@ -208,6 +220,26 @@ Validation Validate(const hil_NodeHealth& s) noexcept {
       .Int("loop_period_ns", static_cast<double>(s.loop_period_ns), s.loop_period_ns >= 0, kCount)
       .Int("jitter_max_ns", static_cast<double>(s.jitter_max_ns),
            s.jitter_min_ns <= s.jitter_max_ns, ">= jitter_min_ns");
+  return c.result();
+}
+
+Validation Validate(const hil_CanBusLoad& s) noexcept {
+  Checker c;
+  c.Stamp(s.sample_time_ns, s.publish_time_ns)
+      .Text("node_name", s.node_name, true)
+      .Text("bus", s.bus, true)
+      .Int("window_ns", static_cast<double>(s.window_ns), s.window_ns > 0, "> 0")
+      .Range("bitrate_bps", s.bitrate_bps, kCanBitRateMin_bps, kCanBitRateMax_bps, kBitRate)
+      .Range("load_pct", s.load_pct, 0.0, std::numeric_limits<double>::max(), kLoad);
+  if (c.result().ok()) {
+    // load_pct = bits / (bitrate_bps * window) * 100 (docs/icd.md, "Bus load"): a writer that
+    // sends a fraction, or another window, is caught here.
+    const double window_s = static_cast<double>(s.window_ns) / kNsPerSecond;
+    const double expected = kPercent * static_cast<double>(s.bits) / (s.bitrate_bps * window_s);
+    c.Int("load_pct", s.load_pct,
+          std::abs(s.load_pct - expected) <= kLoadConsistency * std::max(1.0, expected),
+          "bits / (bitrate_bps * window_ns * 1e-9) * 100");
+  }
   return c.result();
 }
 

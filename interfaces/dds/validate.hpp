@@ -23,6 +23,11 @@ inline constexpr double kTensionMax_n = 1.0e8;          // 0..1e8 N
 inline constexpr double kCableLengthMax_m = 1000.0;     // 0..1000 m
 inline constexpr double kValveMax_v = 10.5;             // |u| <= 10 V saturation (+ margin)
 inline constexpr double kMissionSpeedMax_m_per_min = 3.6;
+// CanBusLoad.bitrate_bps: classic CAN, interfaces/can/bus_load.hpp's kMinBitRate_bps..kMaxBitRate_bps.
+inline constexpr double kCanBitRateMin_bps = 10'000.0;
+inline constexpr double kCanBitRateMax_bps = 1'000'000.0;
+// CanBusLoad.load_pct against bits / (bitrate_bps * window) * 100: relative tolerance.
+inline constexpr double kLoadConsistency = 1e-9;
 }  // namespace range
 
 struct Validation {
@@ -46,6 +51,10 @@ Validation Validate(const hil_MissionAck& s) noexcept;
 Validation Validate(const hil_MissionStatus& s) noexcept;
 Validation Validate(const hil_Alarm& s) noexcept;
 Validation Validate(const hil_NodeHealth& s) noexcept;
+/// CanBusLoad: names non-empty, window_ns > 0, bitrate_bps a classic CAN rate, load_pct finite,
+/// >= 0 (no upper bound: an emulated bus has no physical limit) and equal to
+/// bits / (bitrate_bps * window) * 100.
+Validation Validate(const hil_CanBusLoad& s) noexcept;
 Validation Validate(const hil_LockstepTick& s) noexcept;
 Validation Validate(const hil_LockstepDone& s) noexcept;
 Validation Validate(const hil_Verdict& s) noexcept;

@@ -26,6 +26,7 @@
 #include "interfaces/dds/json.hpp"
 #include "interfaces/time/clock.hpp"
 #include "rig/record/mcap_reader.hpp"
+#include "rig/record/topic_recorder.hpp"
 
 namespace hil::rig {
 namespace {
@@ -102,14 +103,16 @@ TopicEntry Entry() {
           }};
 }
 
-constexpr std::size_t kTopicCount = 10;
+constexpr std::size_t kTopicCount = 11;
+static_assert(kTopicCount == static_cast<std::size_t>(record::RecordedTopic::kCount),
+              "replay every topic a recording holds");
 /// The topics a recording holds (rig/record/topic_recorder.hpp), in its channel order.
 const std::array<TopicEntry, kTopicCount>& Topics() {
   static const std::array<TopicEntry, kTopicCount> t{
       Entry<hil_SensorReadings>(), Entry<hil_GroundTruth>(),   Entry<hil_WinchSpeedInstructions>(),
       Entry<hil_WinchStates>(),    Entry<hil_MissionCommand>(), Entry<hil_MissionAck>(),
       Entry<hil_MissionStatus>(),  Entry<hil_Alarm>(),          Entry<hil_NodeHealth>(),
-      Entry<hil_Verdict>()};
+      Entry<hil_Verdict>(),        Entry<hil_CanBusLoad>()};
   return t;
 }
 

@@ -81,11 +81,12 @@ class MonitorNode {
         part_(o.dds),
         ws_(part_),
         t_truth_(part_), t_sensors_(part_), t_instr_(part_), t_status_(part_), t_states_(part_), t_alarm_(part_),
-        t_health_(part_), t_verdict_(part_), t_cmd_(part_), t_ack_(part_),
+        t_health_(part_), t_verdict_(part_), t_cmd_(part_), t_ack_(part_), t_busload_(part_),
         r_truth_(part_, t_truth_, StreamQos()),
         r_status_(part_, t_status_),
         r_alarm_(part_, t_alarm_),
         r_health_(part_, t_health_),
+        r_busload_(part_, t_busload_),
         w_verdict_(part_, t_verdict_),
         w_alarm_(part_, t_alarm_),
         health_(part_, o.name, hil_ROLE_MONITOR, nanoseconds(0)),
@@ -287,6 +288,7 @@ class MonitorNode {
     hil_GroundTruth g;
     while (r_truth_.TakeOne(g)) {
       Gap(seq_truth_, g.seq);
+      if (panel_t0_ < 0) panel_t0_ = Lockstep() ? 0 : g.sample_time_ns;
       if (pending_truth_ && !Lockstep()) Evaluate(truth_);
       truth_ = g;
       pending_truth_ = true;
@@ -313,7 +315,7 @@ class MonitorNode {
     hil_MissionStatus st;
     while (r_status_.TakeOne(st)) {
       if (have_status_ && st.state != status_.state) {
-        spdlog::info("mission: {} at t = {:.1f} s", MissionName(st.state), st.sample_time_ns * 1e-9);
+        spdlog::info("mission: {} at t = {:.1f} s", MissionName(st.state), RigSeconds(st.sample_time_ns));
         next_snapshot_ = nanoseconds(0);  // a new state is shown at once
       }
       status_ = st;
@@ -350,8 +352,14 @@ class MonitorNode {
       spdlog::info("alarm from {} (code {}, severity {}): {}", a.source, a.code, static_cast<int>(a.severity), a.text);
       if (panel_) {
         alarms_.Add(a);
-        panel_->Retain("alarms", alarms_.Json());
+        panel_->Retain("alarms", alarms_.Json(std::max<std::int64_t>(panel_t0_, 0)));
       }
+    }
+    hil_CanBusLoad bl;
+    while (r_busload_.TakeOne(bl)) {
+      ++counters_.messages_received;
+      Record(bl);
+      bus_load_pct_ = bl.load_pct;
     }
     hil_NodeHealth h;
     while (r_health_.TakeOne(h)) {
@@ -372,6 +380,11 @@ class MonitorNode {
   }
 
   // --- the web panel ------------------------------------------------------------------------
+  /// Rig time in seconds for people: simulated in lockstep; in real time since the first ground truth.
+  double RigSeconds(std::int64_t t_ns) const {
+    return panel_t0_ < 0 ? t_ns * 1e-9 : std::max<std::int64_t>(0, t_ns - panel_t0_) * 1e-9;
+  }
+
   /// Counts the samples missing between two of one writer (a restarted writer starts again).
   void Gap(std::uint64_t& last, std::uint64_t seq) {
     if (last != 0 && seq > last + 1) dropped_ += seq - last - 1;
@@ -380,6 +393,8 @@ class MonitorNode {
 
   void StartPanel() {
     if (o_.token.empty()) o_.token = RandomToken();
+    limits_ = {p_.panel.min_target_depth_m, p_.panel.max_target_depth_m, p_.panel.min_speed_m_per_min,
+               p_.panel.max_speed_m_per_min};
     web::PanelServerConfig c;
     c.address = o_.http_address;
     c.port = static_cast<std::uint16_t>(o_.http_port);
@@ -416,7 +431,7 @@ class MonitorNode {
       ::chmod(o_.panel_file.c_str(), S_IRUSR | S_IWUSR);
       f << nlohmann::json{{"url", panel_->url()}, {"port", panel_->port()}, {"token", o_.token}}.dump() << "\n";
     }
-    panel_->Retain("alarms", alarms_.Json());
+    panel_->Retain("alarms", alarms_.Json(std::max<std::int64_t>(panel_t0_, 0)));
     panel_->Retain("commands", commands_.Json());
   }
 
@@ -443,14 +458,19 @@ class MonitorNode {
     if (now < next_snapshot_) return;
     next_snapshot_ = now + ToNs(1.0 / o_.panel_update_hz);
     web::SnapshotInput si;
-    if (panel_t0_ < 0 && truth_.sample_time_ns > 0) panel_t0_ = Lockstep() ? 0 : truth_.sample_time_ns;
-    si.t_s = panel_t0_ < 0 ? 0.0 : (truth_.sample_time_ns - panel_t0_) * 1e-9;
+    // The newest instant shown: the 200 Hz streams move on between two ground-truth samples.
+    std::int64_t newest = truth_.sample_time_ns;
+    if (have_states_) newest = std::max<std::int64_t>(newest, states_.sample_time_ns);
+    if (have_sensors_) newest = std::max<std::int64_t>(newest, sensors_.sample_time_ns);
+    si.t_s = RigSeconds(newest);
     si.status = have_status_ ? &status_ : nullptr;
     si.sensors = have_sensors_ ? &sensors_ : nullptr;
     si.instructions = have_instr_ ? &instr_ : nullptr;
     si.states = have_states_ ? &states_ : nullptr;
     si.samples_received = counters_.messages_received;
     si.samples_dropped = dropped_;
+    si.can_bus_load_pct = bus_load_pct_;
+    si.updates_dropped = panel_->dropped();
     si.clients = panel_->clients();
     web::SnapshotBuilder b(si);
     for (const auto& [name, n] : nodes_) b.AddNode({&n.health, n.seen && !n.lost});
@@ -486,7 +506,7 @@ class MonitorNode {
       spdlog::info("panel {}: alarm {} acknowledged: {}", issuer, a->alarm_id, ok ? "yes" : "no such open alarm");
       panel_->SendTo(m.client, web::AckResultJson(a->request_id, a->alarm_id, ok,
                                                   ok ? "acknowledged" : "no unacknowledged alarm with that id"));
-      if (ok) panel_->Retain("alarms", alarms_.Json());
+      if (ok) panel_->Retain("alarms", alarms_.Json(std::max<std::int64_t>(panel_t0_, 0)));
       return;
     }
     const auto& c = std::get<web::PanelCommand>(*r.message);
@@ -497,9 +517,8 @@ class MonitorNode {
     mc.kind = web::ToIdl(c.kind);
     mc.target_depth_m = c.target_depth_m;
     mc.speed_m_per_min = c.speed_m_per_min;
-    w_cmd_->Publish(mc, mono_.Now());
+    w_cmd_->Publish(mc, mono_.Now());  // recorded when the monitor's own reader takes it
     ++counters_.messages_sent;
-    Record(mc);
     pending_commands_[mc.command_id] = {m.client, c.request_id, mono_.Now()};
     commands_.AddSent(mc.command_id, issuer, c);
     panel_->Retain("commands", commands_.Json());
@@ -619,7 +638,7 @@ class MonitorNode {
     for (const auto& [name, n] : nodes_)
       nodes += fmt::format(" {}:{}", name, n.lost ? "LOST" : "ok");
     spdlog::info("t = {:.1f} s | {} | depth {:.2f} m (planned {:.2f}) | heel {:.3f} deg trim {:.3f} deg | verdict {} |{}",
-                 truth_.sample_time_ns * 1e-9, have_status_ ? MissionName(status_.state) : "no status",
+                 RigSeconds(truth_.sample_time_ns), have_status_ ? MissionName(status_.state) : "no status",
                  truth_.depth_m, status_.planned_depth_m, truth_.heel_rad * kDeg, truth_.trim_rad * kDeg,
                  req_.Passed() ? "pass" : "not (yet) passed", nodes);
     spdlog::debug("matched writers: status {}, truth {}, accepted status {}", r_status_.MatchedWriters(), r_truth_.MatchedWriters(), r_status_.accepted());
@@ -631,7 +650,7 @@ class MonitorNode {
   void PublishHealth(nanoseconds t) {
     counters_.rejected_samples = r_truth_.rejected() + r_status_.rejected() + r_alarm_.rejected() + r_health_.rejected() +
                                  (r_sensors_ ? r_sensors_->rejected() : 0) + (r_instr_ ? r_instr_->rejected() : 0) +
-                                 (r_states_ ? r_states_->rejected() : 0);
+                                 (r_states_ ? r_states_->rejected() : 0) + r_busload_.rejected();
     health_.Publish(hil_NODE_RUNNING, stats_, 0, counters_, t, mono_.Now());
   }
 
@@ -659,6 +678,7 @@ class MonitorNode {
   dds::Topic<hil_Verdict> t_verdict_;
   dds::Topic<hil_MissionCommand> t_cmd_;
   dds::Topic<hil_MissionAck> t_ack_;
+  dds::Topic<hil_CanBusLoad> t_busload_;
   dds::Reader<hil_GroundTruth> r_truth_;
   std::optional<dds::Reader<hil_SensorReadings>> r_sensors_;        ///< real time only
   std::optional<dds::Reader<hil_WinchSpeedInstructions>> r_instr_;  ///< real time only
@@ -668,6 +688,8 @@ class MonitorNode {
   std::optional<dds::Reader<hil_MissionCommand>> r_cmd_;  ///< recording only
   std::optional<dds::Reader<hil_MissionAck>> r_ack_;      ///< recording only
   dds::Reader<hil_NodeHealth> r_health_;
+  dds::Reader<hil_CanBusLoad> r_busload_;  ///< the simulator's measured CAN bus load
+  std::optional<double> bus_load_pct_;
   dds::Writer<hil_Verdict> w_verdict_;
   dds::Writer<hil_Alarm> w_alarm_;
   node::HealthPublisher health_;

@@ -26,6 +26,7 @@ const char* TopicRecorder::TopicName(RecordedTopic t) {
     case RecordedTopic::kAlarm: return dds::TopicTraits<hil_Alarm>::kName;
     case RecordedTopic::kNodeHealth: return dds::TopicTraits<hil_NodeHealth>::kName;
     case RecordedTopic::kVerdict: return dds::TopicTraits<hil_Verdict>::kName;
+    case RecordedTopic::kCanBusLoad: return dds::TopicTraits<hil_CanBusLoad>::kName;
     case RecordedTopic::kCount: break;
   }
   return "?";
@@ -47,7 +48,8 @@ Status TopicRecorder::Open(const std::string& path) {
                    AddTopic<hil_MissionStatus>(writer_, "hil::MissionStatus", at(R::kMissionStatus)),
                    AddTopic<hil_Alarm>(writer_, "hil::Alarm", at(R::kAlarm)),
                    AddTopic<hil_NodeHealth>(writer_, "hil::NodeHealth", at(R::kNodeHealth)),
-                   AddTopic<hil_Verdict>(writer_, "hil::Verdict", at(R::kVerdict))})
+                   AddTopic<hil_Verdict>(writer_, "hil::Verdict", at(R::kVerdict)),
+                   AddTopic<hil_CanBusLoad>(writer_, "hil::CanBusLoad", at(R::kCanBusLoad))})
     if (!s) return Status::Error(path + ": " + s.message());
   return writer_.Flush();
 }

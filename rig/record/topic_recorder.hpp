@@ -19,7 +19,7 @@ namespace hil::record {
 /// The topics a TopicRecorder writes, in channel order.
 enum class RecordedTopic : std::uint8_t {
   kSensorReadings, kGroundTruth, kWinchSpeedInstructions, kWinchStates, kMissionCommand,
-  kMissionAck, kMissionStatus, kAlarm, kNodeHealth, kVerdict, kCount
+  kMissionAck, kMissionStatus, kAlarm, kNodeHealth, kVerdict, kCanBusLoad, kCount
 };
 
 /// One MCAP file of DDS samples. Not thread-safe; the caller takes the samples.
@@ -66,6 +66,7 @@ class TopicRecorder {
     else if constexpr (std::is_same_v<T, hil_MissionStatus>) return RecordedTopic::kMissionStatus;
     else if constexpr (std::is_same_v<T, hil_Alarm>) return RecordedTopic::kAlarm;
     else if constexpr (std::is_same_v<T, hil_NodeHealth>) return RecordedTopic::kNodeHealth;
+    else if constexpr (std::is_same_v<T, hil_CanBusLoad>) return RecordedTopic::kCanBusLoad;
     else {
       static_assert(std::is_same_v<T, hil_Verdict>, "not a recorded topic");
       return RecordedTopic::kVerdict;

@@ -96,6 +96,13 @@ ParseResult ParseClientMessage(std::string_view text, const PanelLimits& limits)
     r.error = "expected a JSON object";
     return r;
   }
+  const auto type = j.find("type");
+  if (type == j.end() || !type->is_string()) {
+    r.error = "missing field 'type' (auth, command or ack_alarm)";
+    return r;
+  }
+  const std::string& t = type->get_ref<const std::string&>();
+  if (t == "auth" || t == "command" || t == "ack_alarm") r.type = t;  // a refusal is then answered in kind
   if (const auto id = j.find("request_id"); id != j.end()) {
     if (!id->is_string() || id->get_ref<const std::string&>().size() > kMaxRequestId) {
       r.error = "'request_id' must be a string of at most " + std::to_string(kMaxRequestId) + " characters";
@@ -103,14 +110,7 @@ ParseResult ParseClientMessage(std::string_view text, const PanelLimits& limits)
     }
     r.request_id = id->get<std::string>();
   }
-  const auto type = j.find("type");
-  if (type == j.end() || !type->is_string()) {
-    r.error = "missing field 'type' (auth, command or ack_alarm)";
-    return r;
-  }
-  const std::string& t = type->get_ref<const std::string&>();
   if (t == "auth") {
-    r.type = t;
     const auto tok = j.find("token");
     if (tok == j.end() || !tok->is_string() || tok->get_ref<const std::string&>().size() > kMaxTokenLength) {
       r.error = "'token' must be a string of at most " + std::to_string(kMaxTokenLength) + " characters";
@@ -120,7 +120,6 @@ ParseResult ParseClientMessage(std::string_view text, const PanelLimits& limits)
     return r;
   }
   if (t == "ack_alarm") {
-    r.type = t;
     const auto id = j.find("id");
     if (id == j.end() || !id->is_number_unsigned() || id->get<std::uint64_t>() == 0) {
       r.error = "'id' must be an alarm id (a positive integer)";
@@ -133,7 +132,6 @@ ParseResult ParseClientMessage(std::string_view text, const PanelLimits& limits)
     r.error = "unknown type '" + t.substr(0, 32) + "' (auth, command or ack_alarm)";
     return r;
   }
-  r.type = t;
   const auto kind = j.find("kind");
   if (kind != j.end() && kind->is_string()) r.kind = kind->get<std::string>().substr(0, 32);
   const std::optional<PanelCommandKind> k =
@@ -281,6 +279,7 @@ SnapshotBuilder::SnapshotBuilder(const SnapshotInput& in) {
   j_["nodes"] = json::array();
   j_["monitor"] = {{"samples_received", in.samples_received},
                    {"samples_dropped", in.samples_dropped},
+                   {"updates_dropped", in.updates_dropped},
                    {"clients", in.clients}};
 }
 
@@ -322,11 +321,11 @@ std::size_t AlarmList::unacknowledged() const {
   return n;
 }
 
-std::string AlarmList::Json() const {
+std::string AlarmList::Json(std::int64_t t0_ns) const {
   json list = json::array();
   for (const Entry& e : alarms_) {
     list.push_back({{"id", e.id},
-                    {"t_s", e.alarm.sample_time_ns * 1e-9},
+                    {"t_s", std::max<std::int64_t>(0, e.alarm.sample_time_ns - t0_ns) * 1e-9},
                     {"severity", SeverityText(e.alarm.severity)},
                     {"source", e.alarm.source},
                     {"code", e.alarm.code},

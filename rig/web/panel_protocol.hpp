@@ -21,8 +21,8 @@
 
 namespace hil::web {
 
-/// What an operator may start from the panel (params.yaml `panel:`; the paper's lake dives are
-/// 40-100 m at 1.5-2.5 m/min). hil-master checks its own, wider limits again.
+/// What an operator may start from the panel (params.yaml `panel`, whose defaults, Section II.E's,
+/// are repeated here for tests). hil-master checks its own, wider limits again.
 struct PanelLimits {
   double min_depth_m = 40.0;
   double max_depth_m = 100.0;
@@ -110,7 +110,8 @@ struct SnapshotInput {
   const hil_WinchStates* states = nullptr;
   std::optional<double> can_bus_load_pct;
   std::uint64_t samples_received = 0;
-  std::uint64_t samples_dropped = 0;
+  std::uint64_t samples_dropped = 0;  ///< gaps in the seq of the streams the monitor takes
+  std::uint64_t updates_dropped = 0;  ///< messages not sent to a client too slow to take them
   std::size_t clients = 0;
 };
 
@@ -137,8 +138,8 @@ class AlarmList {
   std::uint64_t Add(const hil_Alarm& a);
   /// Marks alarm `id` acknowledged by `who`; false if there is no such alarm or it already was.
   bool Acknowledge(std::uint64_t id, std::string_view who);
-  /// `{"type":"alarms","alarms":[...]}`, oldest first.
-  std::string Json() const;
+  /// `{"type":"alarms","alarms":[...]}`, oldest first; times in s since `t0_ns` (the panel's origin).
+  std::string Json(std::int64_t t0_ns = 0) const;
   std::size_t size() const { return alarms_.size(); }
   /// How many are not acknowledged.
   std::size_t unacknowledged() const;

@@ -134,10 +134,11 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     beast::get_lowest_layer(ws_).socket().close(ec);
   }
 
+  // The client's slot in max_clients was taken at the upgrade (HttpSession::Upgrade).
   ~WsSession() {
+    --server_.clients;
     if (registered_) {
       server_.sessions.erase(id_);
-      --server_.clients;
       spdlog::info("panel client {} ({}) left", id_, peer_);
     }
   }
@@ -149,7 +150,6 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     if (ec) return;
     registered_ = true;
     server_.sessions[id_] = weak_from_this();
-    ++server_.clients;
     spdlog::info("panel client {} connected from {}", id_, peer_);
     nlohmann::json hello = nlohmann::json::parse(server_.cfg.hello_json, nullptr, false);
     if (!hello.is_object()) hello = nlohmann::json::object();
@@ -278,8 +278,12 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
       spdlog::warn("panel: refused a WebSocket from {} with the foreign Origin '{}'", peer, origin);
       return Reply(req, http::status::forbidden, "foreign Origin\n");
     }
-    if (server_.clients.load() >= server_.cfg.max_clients)
+    // The slot is taken here, before the handshake, so that clients arriving together cannot
+    // all pass the check; the session gives it back when it ends.
+    if (server_.clients.fetch_add(1) >= server_.cfg.max_clients) {
+      --server_.clients;
       return Reply(req, http::status::service_unavailable, "too many panel clients\n");
+    }
     stream_.expires_never();
     const std::string id = "c" + std::to_string(server_.next_client++);
     std::make_shared<WsSession>(stream_.release_socket(), server_, id, peer)->Start(std::move(req));

@@ -1,7 +1,9 @@
 // hil-simulator: the real-time simulator. Steps the plant (platform, cables, eight hydraulic
 // winches) and its sensors, plays the eight CANopen drives on CAN, and publishes what the
 // controllers may see (hil/sensor_readings) and what only monitoring may see (hil/ground_truth).
-// In lockstep mode it is the time master (interfaces/node/lockstep.hpp).
+// In lockstep mode it is the time master (interfaces/node/lockstep.hpp). It sees every frame on
+// the bus (the drives' and the controller's), so it also measures the bus load
+// (hil/can_bus_load, once per health period).
 //
 // Each drive brakes its winch whenever it is not enabled (not operational, master lost, or
 // disabled by the controller): the drum is held and the valve closed to the holding flow, so a
@@ -21,6 +23,7 @@
 #include "config/params_loader.hpp"
 #include "config/scenario.hpp"
 #include "interfaces/can/bus.hpp"
+#include "interfaces/can/bus_load.hpp"
 #include "interfaces/can/candump_log.hpp"
 #include "interfaces/can/canopen.hpp"
 #include "interfaces/dds/dds.hpp"
@@ -52,14 +55,16 @@ struct Options : node::NodeOptions {
 
 nanoseconds ToNs(double s) { return nanoseconds(std::llround(s * 1e9)); }
 
-/// The eight drives, shared between the CAN receive thread (frames) and the plant loop.
+/// The eight drives, shared between the CAN receive thread (frames) and the plant loop. Every
+/// frame they receive or send is counted for the bus load (TakeLoad).
 class DriveBank {
  public:
   /// `deferred` (lockstep): frames are queued as they arrive and delivered to the drives at the
   /// start of the next step (Advance), so that a frame sent during step k acts at t_k+1 whatever
-  /// the wall-clock order; otherwise (real time) each frame is handled on arrival.
-  DriveBank(can::CanBus& bus, const time::Clock& clock, bool deferred)
-      : bus_(bus), clock_(clock), deferred_(deferred) {
+  /// the wall-clock order; otherwise (real time) each frame is handled on arrival. The load is a
+  /// percentage of `bitrate_bps` (config can.bitrate_bps).
+  DriveBank(can::CanBus& bus, const time::Clock& clock, bool deferred, double bitrate_bps)
+      : bus_(bus), clock_(clock), deferred_(deferred), load_(bitrate_bps) {
     for (int i = 0; i < can::kNumDrives; ++i) {
       can::DriveNode::Config c;
       c.node_id = static_cast<std::uint8_t>(i + 1);
@@ -101,6 +106,7 @@ class DriveBank {
   void OnFrame(const can::CanFrame& f) {
     std::lock_guard<std::mutex> l(m_);
     LogLocked(f);
+    load_.Add(f);  // every frame on the bus, whether a drive takes it or not
     if (deferred_) {
       queue_.Push(f);  // a full queue counts the drop (dropped())
       ++processed_;
@@ -125,6 +131,11 @@ class DriveBank {
       valve[i] = drives_[i]->valve_command();
       brake[i] = (drives_[i]->status_word() & can::kStatusEnabled) == 0;
     }
+  }
+  /// The frames received and sent since the last call, as the load of a window `window_ns` long.
+  can::BusLoad TakeLoad(std::int64_t window_ns) {
+    std::lock_guard<std::mutex> l(m_);
+    return load_.Take(window_ns);
   }
   /// Frames lost because the lockstep queue was full.
   std::uint64_t dropped() const { return queue_.dropped(); }
@@ -161,7 +172,13 @@ class DriveBank {
  private:
   void SendLocked() {
     if (out_.size() == 0) return;
-    sent_ += bus_.SendBatch(std::span<const can::CanFrame>(out_.begin(), out_.end()));
+    const std::size_t n = bus_.SendBatch(std::span<const can::CanFrame>(out_.begin(), out_.end()));
+    sent_ += n;
+    // Only what went out loads the bus. SendBatch sends in order and says how many: a frame given
+    // up in between (ENOBUFS, rare) is miscounted as the last one, and the frames of one batch
+    // are all TPDO1s or all heartbeats, so the bits are right.
+    for (std::size_t i = 0; i < n && i < static_cast<std::size_t>(out_.size()); ++i)
+      load_.Add(out_[static_cast<int>(i)]);
     for (const can::CanFrame& f : out_) LogLocked(f);
   }
   // The CAN log: the frame at the drives' time; flushed every second of it, so that a killed
@@ -202,6 +219,7 @@ class DriveBank {
   std::array<std::optional<can::DriveNode>, can::kNumDrives> drives_;
   std::array<bool, can::kNumDrives> lost_{};
   can::FrameOut out_;
+  can::BusLoadMeter load_;
   std::int64_t now_ns_ = 0;
   std::uint64_t processed_ = 0, sent_ = 0;
   std::size_t latency_capacity_ = 0;
@@ -220,14 +238,19 @@ class SimulatorNode {
         bus_(std::move(bus)),
         part_(o.dds),
         ws_(part_),
-        t_sensors_(part_), t_truth_(part_), t_alarm_(part_),
+        t_sensors_(part_), t_truth_(part_), t_alarm_(part_), t_load_(part_),
         w_sensors_(part_, t_sensors_, dds::Qos(dds::TopicKind::kStreamReliable)),
         w_truth_(part_, t_truth_, dds::Qos(dds::TopicKind::kStreamReliable)),
         w_alarm_(part_, t_alarm_),
+        w_load_(part_, t_load_),  // status QoS, like hil/node_health
         health_(part_, o.name, hil_ROLE_SIMULATOR, ToNs(p.rates.plant_step_s)),
-        drives_(*bus_, mono_, o.mode == node::Mode::kLockstep),
+        drives_(*bus_, mono_, o.mode == node::Mode::kLockstep, p.can.bitrate_bps),
         dt_(ToNs(p.rates.plant_step_s)),
         sync_period_(ToNs(p.rates.speed_period_s)) {
+    std::strncpy(load_.node_name, o.name.c_str(), sizeof(load_.node_name) - 1);
+    std::strncpy(load_.bus, bus_->uri().c_str(), sizeof(load_.bus) - 1);  // a longer URI is cut
+    load_.bitrate_bps = p.can.bitrate_bps;
+    load_errors_ = TransportErrors();
     x_ = plant_.Equilibrium({sc.initial_depth_m, sc.initial_heel_deg / kDeg, sc.initial_trim_deg / kDeg});
     for (const config::WinchUncertainty& u : sc.uncertainties) {
       model::CompoundUncertainty cu;
@@ -315,9 +338,38 @@ class SimulatorNode {
     spdlog::warn("alarm {}: {}", code, al.text);
   }
   void PublishHealth(nanoseconds t) {
-    counters_.errors = bus_->counters().errors + drives_.dropped();
+    counters_.errors = TransportErrors();
     counters_.messages_received = drives_.processed();
     health_.Publish(hil_NODE_RUNNING, stats_, overruns_, counters_, t, mono_.Now());
+    PublishBusLoad(t);
+  }
+  // Errors of the bus (error frames, failed sends, malformed datagrams) and frames the lockstep
+  // queue dropped, since the start.
+  std::uint64_t TransportErrors() const { return bus_->counters().errors + drives_.dropped(); }
+  // hil/can_bus_load: the window from the last sample (or the start of the rig's time base) to
+  // `t`. A window shorter than one SYNC period holds no whole cycle of the traffic (the first
+  // health sample, at power-on; a repeated t = 0 in lockstep): it is not published, and its
+  // frames count in the next one.
+  void PublishBusLoad(nanoseconds t) {
+    const std::int64_t window = t.count() - load_start_ns_;
+    if (window < sync_period_.count()) return;
+    const can::BusLoad l = drives_.TakeLoad(window);
+    const std::uint64_t errors = TransportErrors();
+    load_.sample_time_ns = t.count();
+    load_.window_ns = l.window_ns;
+    load_.frames = l.frames;
+    load_.bits = l.bits;
+    load_.load_pct = l.load_pct;
+    load_.errors = errors - load_errors_;
+    w_load_.Publish(load_, mono_.Now());
+    ++counters_.messages_sent;
+    load_start_ns_ = t.count();
+    load_errors_ = errors;
+  }
+  // A clean stop or the watchdog: the monitor sees the node's instances leave, not die.
+  void Leave() {
+    health_.Leave();
+    w_load_.Dispose(load_);
   }
 
   int RunLockstep() {
@@ -395,11 +447,11 @@ class SimulatorNode {
     spdlog::error("lockstep watchdog: step {} waited more than {} s for: {}", k, o_.watchdog_s, who);
     Alarm(hil_SEVERITY_CRITICAL, 90, nanoseconds(std::max<std::int64_t>(0, k) * sync_period_.count()),
           "lockstep: step %lld stuck, waiting for %s", static_cast<long long>(k), who.c_str());
-    health_.Leave();
+    Leave();
     return 3;
   }
   int Stop() {
-    health_.Leave();
+    Leave();
     spdlog::info("stopped");
     return 0;
   }
@@ -416,7 +468,8 @@ class SimulatorNode {
       wakeups.reserve(cap);
       drives_.EnableLatencyProbe(cap / 5 + 16);
     }
-    drives_.PowerOn(mono_.Now().count());
+    load_start_ns_ = mono_.Now().count();  // the bus-load window starts with the drives' boot-up
+    drives_.PowerOn(load_start_ns_);
     time::PeriodicSchedule sched(mono_, dt_);
     const nanoseconds start = sched.NextDeadline();
     nanoseconds next_health = start;
@@ -445,7 +498,7 @@ class SimulatorNode {
                  k, total_.Mean().count() / 1e3, total_.Quantile(0.99).count() / 1e3, total_.Max().count() / 1e3,
                  sched.Overruns());
     if (!o_.latency_out.empty()) WriteLatencies(wakeups, sched.Overruns(), rt);
-    health_.Leave();
+    Leave();
     return 0;
   }
 
@@ -487,9 +540,14 @@ class SimulatorNode {
   dds::Topic<hil_SensorReadings> t_sensors_;
   dds::Topic<hil_GroundTruth> t_truth_;
   dds::Topic<hil_Alarm> t_alarm_;
+  dds::Topic<hil_CanBusLoad> t_load_;
   dds::Writer<hil_SensorReadings> w_sensors_;
   dds::Writer<hil_GroundTruth> w_truth_;
   dds::Writer<hil_Alarm> w_alarm_;
+  dds::Writer<hil_CanBusLoad> w_load_;
+  hil_CanBusLoad load_{};                ///< the node's instance; the counts of each window
+  std::int64_t load_start_ns_ = 0;       ///< start of the bus-load window (lockstep: simulated 0)
+  std::uint64_t load_errors_ = 0;        ///< TransportErrors() at that start
   node::HealthPublisher health_;
   DriveBank drives_;
   std::optional<node::LockstepCoordinator> coordinator_;

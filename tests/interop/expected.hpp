@@ -60,5 +60,11 @@ constexpr std::int64_t kNhPeriod = 5000000, kNhJMin = 1200, kNhJMean = 15000, kN
                        kNhJMax = 390000;
 constexpr std::uint64_t kNhOverruns = 3, kNhSent = 100001, kNhReceived = 200002,
                         kNhRejected = 4, kNhDeadline = 5, kNhErrors = 6;
+// CanBusLoad: one second of the drive network's cyclic traffic (docs/icd.md, "Bus load")
+constexpr const char* kClName = "hil-simulator";
+constexpr const char* kClBus = "udp://20800@127.0.0.1:20801";
+constexpr std::int64_t kClWindow = 1000000000;
+constexpr std::uint64_t kClFrames = 3490, kClBits = 418850, kClErrors = 7;
+constexpr double kClBitrate = 1e6, kClLoad = 41.885;  // = 100 * kClBits / (kClBitrate * 1 s)
 
 }  // namespace hil::interop

@@ -3,7 +3,7 @@
 //
 //   hil_fastdds_peer receive-all DOMAIN TIMEOUT_S
 //       subscribes to every hil topic, checks every field of the first sample of each against
-//       expected.hpp; exit 0 when all nine match, 1 on a mismatch, 2 at the timeout.
+//       expected.hpp; exit 0 when all ten match, 1 on a mismatch, 2 at the timeout.
 //   hil_fastdds_peer send-command DOMAIN TIMEOUT_S
 //       publishes a MissionCommand (kPeerCmd*) every 50 ms until a MissionAck with its
 //       command_id arrives (exit 0) or the timeout (exit 2).
@@ -166,6 +166,18 @@ void Check(const hil::NodeHealth& s) {
   Eq(t, "deadline_misses", s.deadline_misses(), x::kNhDeadline);
   Eq(t, "errors", s.errors(), x::kNhErrors);
 }
+void Check(const hil::CanBusLoad& s) {
+  const char* t = "CanBusLoad";
+  EqStamp(t, s);
+  EqStr(t, "node_name", s.node_name().c_str(), x::kClName);
+  EqStr(t, "bus", s.bus().c_str(), x::kClBus);
+  Eq(t, "window_ns", s.window_ns(), x::kClWindow);
+  Eq(t, "frames", s.frames(), x::kClFrames);
+  Eq(t, "bits", s.bits(), x::kClBits);
+  Eq(t, "bitrate_bps", s.bitrate_bps(), x::kClBitrate);
+  Eq(t, "load_pct", s.load_pct(), x::kClLoad);
+  Eq(t, "errors", s.errors(), x::kClErrors);
+}
 
 // Loopback only: UDPv4 on 127.0.0.1, unicast discovery towards Cyclone's participant ports
 // (RTPS port mapping: 7400 + 250 * domain + 10 + 2 * participant index).
@@ -241,6 +253,7 @@ int ReceiveAll(DomainParticipant* p, double timeout_s) {
   subs.emplace_back(new TypedSub<hil::MissionStatus, hil::MissionStatusPubSubType>(p, s, "hil/mission_status"));
   subs.emplace_back(new TypedSub<hil::Alarm, hil::AlarmPubSubType>(p, s, "hil/alarm"));
   subs.emplace_back(new TypedSub<hil::NodeHealth, hil::NodeHealthPubSubType>(p, s, "hil/node_health"));
+  subs.emplace_back(new TypedSub<hil::CanBusLoad, hil::CanBusLoadPubSubType>(p, s, "hil/can_bus_load"));
   std::printf("ready\n");
   std::fflush(stdout);
   const auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s);

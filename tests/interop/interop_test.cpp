@@ -77,6 +77,7 @@ int PublishAllToPeer(int kDomain, bool corrupt) {
   Topic<hil_MissionStatus> t7(p);
   Topic<hil_Alarm> t8(p);
   Topic<hil_NodeHealth> t9(p);
+  Topic<hil_CanBusLoad> t10(p);
   Writer<hil_SensorReadings> w1(p, t1);
   Writer<hil_GroundTruth> w2(p, t2);
   Writer<hil_WinchSpeedInstructions> w3(p, t3);
@@ -86,6 +87,7 @@ int PublishAllToPeer(int kDomain, bool corrupt) {
   Writer<hil_MissionStatus> w7(p, t7);
   Writer<hil_Alarm> w8(p, t8);
   Writer<hil_NodeHealth> w9(p, t9);
+  Writer<hil_CanBusLoad> w10(p, t10);
   const auto s1 = interop::MakeSensorReadings();
   const auto s2 = interop::MakeGroundTruth();
   const auto s3 = interop::MakeWinchSpeedInstructions();
@@ -96,6 +98,7 @@ int PublishAllToPeer(int kDomain, bool corrupt) {
   const auto s7 = interop::MakeMissionStatus();
   const auto s8 = interop::MakeAlarm();
   const auto s9 = interop::MakeNodeHealth();
+  const auto s10 = interop::MakeCanBusLoad();
 
   Peer peer("receive-all", kDomain);
   if (!peer.started()) return -1;
@@ -113,6 +116,7 @@ int PublishAllToPeer(int kDomain, bool corrupt) {
     w7.Write(s7);
     w8.Write(s8);
     w9.Write(s9);
+    w10.Write(s10);
     pacing.Wait(50ms);  // nothing attached: a bounded pause without sleep()
   }
   return peer.Exited() ? peer.exit_code() : -1;

@@ -139,6 +139,20 @@ inline hil_NodeHealth MakeNodeHealth() {
   return s;
 }
 
+inline hil_CanBusLoad MakeCanBusLoad() {
+  hil_CanBusLoad s{};
+  Stamp(s);
+  Copy(s.node_name, kClName);
+  Copy(s.bus, kClBus);
+  s.window_ns = kClWindow;
+  s.frames = kClFrames;
+  s.bits = kClBits;
+  s.bitrate_bps = kClBitrate;
+  s.load_pct = kClLoad;
+  s.errors = kClErrors;
+  return s;
+}
+
 // Make<T>() for typed tests.
 template <typename T> T Make();
 template <> inline hil_SensorReadings Make() { return MakeSensorReadings(); }
@@ -150,5 +164,6 @@ template <> inline hil_MissionAck Make() { return MakeMissionAck(); }
 template <> inline hil_MissionStatus Make() { return MakeMissionStatus(); }
 template <> inline hil_Alarm Make() { return MakeAlarm(); }
 template <> inline hil_NodeHealth Make() { return MakeNodeHealth(); }
+template <> inline hil_CanBusLoad Make() { return MakeCanBusLoad(); }
 
 }  // namespace hil::interop

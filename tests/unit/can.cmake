@@ -38,6 +38,10 @@ add_executable(can_codec_test ${_can_dir}/can_codec_test.cpp)
 target_link_libraries(can_codec_test PRIVATE hil_can_codec GTest::gtest_main)
 gtest_discover_tests(can_codec_test PROPERTIES LABELS unit)
 
+add_executable(can_bus_load_test ${_can_dir}/can_bus_load_test.cpp)
+target_link_libraries(can_bus_load_test PRIVATE hil_can_codec hil_test_alloc_counter GTest::gtest_main)
+gtest_discover_tests(can_bus_load_test PROPERTIES LABELS unit)
+
 add_executable(can_canopen_test ${_can_dir}/can_canopen_test.cpp)
 target_link_libraries(can_canopen_test PRIVATE hil_can_codec GTest::gtest_main)
 gtest_discover_tests(can_canopen_test PROPERTIES LABELS unit)

@@ -84,6 +84,38 @@ TEST(DdsJson, SchemaDescribesTheSampleTypes) {
   for (const auto& [k, v] : ack.items()) EXPECT_TRUE(a.at("properties").contains(k)) << k;
 }
 
+TEST(DdsJson, CanBusLoadHasEveryIdlFieldAndItsSchema) {
+  hil_CanBusLoad l{};
+  std::strcpy(l.node_name, "hil-simulator");
+  std::strcpy(l.bus, "udp://20000@127.0.0.1:20001");
+  l.window_ns = 1'000'000'000;
+  l.frames = 3490;
+  l.bits = 418'850;
+  l.bitrate_bps = 1e6;
+  l.load_pct = 41.885;
+  l.errors = 2;
+  const json j = l;
+  EXPECT_EQ(j.size(), 11u) << j.dump();  // the IDL struct's 11 members
+  EXPECT_EQ(j.at("node_name"), "hil-simulator");
+  EXPECT_EQ(j.at("bus"), "udp://20000@127.0.0.1:20001");
+  EXPECT_EQ(j.at("window_ns"), 1'000'000'000);
+  EXPECT_EQ(j.at("frames"), 3490u);
+  EXPECT_EQ(j.at("bits"), 418'850u);
+  EXPECT_DOUBLE_EQ(j.at("bitrate_bps").get<double>(), 1e6);
+  EXPECT_DOUBLE_EQ(j.at("load_pct").get<double>(), 41.885);
+  EXPECT_EQ(j.at("errors"), 2u);
+  const json s = hil::dds::SchemaOf<hil_CanBusLoad>("hil::CanBusLoad");
+  EXPECT_EQ(s.at("title"), "hil::CanBusLoad");
+  const json& p = s.at("properties");
+  EXPECT_EQ(p.size(), 11u);
+  EXPECT_EQ(p.at("node_name").at("type"), "string");
+  EXPECT_EQ(p.at("bus").at("type"), "string");
+  for (const char* k : {"seq", "sample_time_ns", "publish_time_ns", "window_ns", "frames", "bits", "errors"})
+    EXPECT_EQ(p.at(k).at("type"), "integer") << k;
+  EXPECT_EQ(p.at("bitrate_bps").at("type"), "number");
+  EXPECT_EQ(p.at("load_pct").at("type"), "number");
+}
+
 // --- from_json: the inverse of to_json (hil-rig replay) ----------------------------------------
 
 // Every field of each type set to a value unlike its zero (doubles that need all 17 digits).
@@ -203,6 +235,19 @@ void Fill(hil_NodeHealth& s) {
   s.deadline_misses = 9;
   s.errors = 10;
 }
+void Fill(hil_CanBusLoad& s) {
+  s.seq = 33;
+  s.sample_time_ns = 34;
+  s.publish_time_ns = 35;
+  Fill(s.node_name, "hil-simulator");
+  Fill(s.bus, "socketcan://vcan0");
+  s.window_ns = 1'000'000'000;
+  s.frames = 3490;
+  s.bits = 418'850;
+  s.bitrate_bps = 1e6;
+  s.load_pct = D(41);
+  s.errors = 36;
+}
 void Fill(hil_Verdict& s) {
   s.seq = 28;
   s.sample_time_ns = 29;
@@ -264,6 +309,7 @@ TEST(DdsJson, FromJsonRoundTripsEveryRecordedTypeByteForByte) {
   ExpectRoundTrip<hil_MissionStatus>("MissionStatus");
   ExpectRoundTrip<hil_Alarm>("Alarm");
   ExpectRoundTrip<hil_NodeHealth>("NodeHealth");
+  ExpectRoundTrip<hil_CanBusLoad>("CanBusLoad");
   ExpectRoundTrip<hil_Verdict>("Verdict");
 }
 
@@ -368,6 +414,34 @@ TEST(DdsJson, FromJsonChecksTypesAndIntegerRanges) {
   EXPECT_NE(FromJsonError<hil_MissionAck>(a).find("hil::MissionAck.accepted: expected a boolean"), std::string::npos);
   // Errors are std::invalid_argument (what hil-rig replay reports as bad input).
   EXPECT_THROW(json(a).get<hil_MissionAck>(), std::invalid_argument);
+}
+
+TEST(DdsJson, FromJsonRejectsAMalformedCanBusLoad) {
+  const json good = hil_CanBusLoad{};
+  EXPECT_EQ(FromJsonError<hil_CanBusLoad>(good), "");
+  json j = good;
+  j.erase("load_pct");
+  EXPECT_EQ(FromJsonError<hil_CanBusLoad>(j), "hil::CanBusLoad.load_pct: missing");
+  j = good;
+  j["frames"] = -1;  // uint64
+  EXPECT_NE(FromJsonError<hil_CanBusLoad>(j).find("hil::CanBusLoad.frames: value -1 is out of range"),
+            std::string::npos);
+  j = good;
+  j["bits"] = 1.5;
+  EXPECT_NE(FromJsonError<hil_CanBusLoad>(j).find("hil::CanBusLoad.bits: expected an integer"), std::string::npos);
+  j = good;
+  j["load_pct"] = "41.9 %";
+  EXPECT_NE(FromJsonError<hil_CanBusLoad>(j).find("hil::CanBusLoad.load_pct: expected a number, got a string"),
+            std::string::npos);
+  j = good;
+  j["bus"] = 5;
+  EXPECT_NE(FromJsonError<hil_CanBusLoad>(j).find("hil::CanBusLoad.bus: expected a string"), std::string::npos);
+  j = good;
+  j["window_ns"] = 9223372036854775808ull;  // int64 + 1
+  EXPECT_NE(FromJsonError<hil_CanBusLoad>(j).find("hil::CanBusLoad.window_ns: value 9223372036854775808 is out of range"),
+            std::string::npos);
+  EXPECT_NE(FromJsonError<hil_CanBusLoad>(json::array()).find("hil::CanBusLoad: expected an object"),
+            std::string::npos);
 }
 
 TEST(DdsJson, FromJsonCutsLongStringsAtTheirBoundAndTerminatesThem) {

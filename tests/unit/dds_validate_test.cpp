@@ -45,6 +45,7 @@ TEST(Validate, EveryReferenceSampleIsValid) {
   EXPECT_TRUE(Validate(interop::MakeMissionStatus()).ok());
   EXPECT_TRUE(Validate(interop::MakeAlarm()).ok());
   EXPECT_TRUE(Validate(interop::MakeNodeHealth()).ok());
+  EXPECT_TRUE(Validate(interop::MakeCanBusLoad()).ok()) << Validate(interop::MakeCanBusLoad()).ToString();
 }
 
 TEST(Validate, SensorReadings) {
@@ -117,6 +118,43 @@ TEST(Validate, NodeHealth) {
   ExpectRejected<T>([](T& s) { s.node_name[0] = '\0'; }, "node_name");
   ExpectRejected<T>([](T& s) { s.loop_period_ns = -1; }, "loop_period_ns");
   ExpectRejected<T>([](T& s) { s.jitter_max_ns = s.jitter_min_ns - 1; }, "jitter_max_ns");
+}
+
+TEST(Validate, CanBusLoad) {
+  using T = hil_CanBusLoad;
+  ExpectRejected<T>([](T& s) { s.sample_time_ns = -1; }, "sample_time_ns");
+  ExpectRejected<T>([](T& s) { s.node_name[0] = '\0'; }, "node_name");
+  ExpectRejected<T>([](T& s) { s.bus[0] = '\0'; }, "bus");
+  ExpectRejected<T>([](T& s) { std::memset(s.bus, 'u', sizeof s.bus); }, "bus");  // no terminator
+  ExpectRejected<T>([](T& s) { s.window_ns = 0; }, "window_ns");
+  ExpectRejected<T>([](T& s) { s.window_ns = -1'000'000'000; }, "window_ns");
+  ExpectRejected<T>([](T& s) { s.bitrate_bps = 0.0; }, "bitrate_bps");
+  ExpectRejected<T>([](T& s) { s.bitrate_bps = 2e6; }, "bitrate_bps");  // not classic CAN
+  ExpectRejected<T>([](T& s) { s.bitrate_bps = kNaN; }, "bitrate_bps");
+  ExpectRejected<T>([](T& s) { s.load_pct = kNaN; }, "load_pct");
+  ExpectRejected<T>([](T& s) { s.load_pct = kInf; }, "load_pct");
+  ExpectRejected<T>([](T& s) { s.load_pct = -0.5; }, "load_pct");
+  // A fraction instead of a percentage, or a load of another window or bit rate.
+  ExpectRejected<T>([](T& s) { s.load_pct /= 100.0; }, "load_pct");
+  ExpectRejected<T>([](T& s) { s.window_ns /= 2; }, "load_pct");
+  ExpectRejected<T>([](T& s) { s.bits += 1000; }, "load_pct");
+}
+
+TEST(Validate, CanBusLoadAcceptsAnIdleBusAndAnOverloadedEmulatedOne) {
+  hil_CanBusLoad s = interop::MakeCanBusLoad();
+  s.frames = s.bits = 0;
+  s.load_pct = 0.0;
+  EXPECT_TRUE(Validate(s).ok()) << Validate(s).ToString();
+  // UDP and virtual buses have no physical limit: more than 100 % is a measurement, not an error.
+  s.frames = 20'000;
+  s.bits = 2'700'000;
+  s.load_pct = 270.0;
+  EXPECT_TRUE(Validate(s).ok()) << Validate(s).ToString();
+  s.bitrate_bps = 125'000.0;
+  s.load_pct = 2160.0;
+  EXPECT_TRUE(Validate(s).ok()) << Validate(s).ToString();
+  s.load_pct = 216.0;
+  EXPECT_EQ(Validate(s).ToString(), "load_pct = 216: expected bits / (bitrate_bps * window_ns * 1e-9) * 100");
 }
 
 TEST(Validate, MessageNamesFieldValueAndExpected) {

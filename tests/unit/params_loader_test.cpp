@@ -164,7 +164,7 @@ TEST(ParamsLoader, UnknownSection) {
   const ConfigError e = ExpectParseError(yaml, "winches", "{inertia_kg_m2: 1}");
   EXPECT_EQ(e.expected(),
             "one of: platform, geometry, cable, winch, sensors, planner, sync, arbfnn, pid, "
-            "speed_loop, rates");
+            "speed_loop, rates, can, panel");
 }
 
 TEST(ParamsLoader, MissingSection) {
@@ -230,6 +230,32 @@ TEST(ParamsLoader, PeriodsThatAreMultiplesAreAccepted) {
 TEST(ParamsLoader, NominalLoadPressureMustBeBelowSupply) {
   ExpectParseError(WithValue("winch", "nominal_load_pressure_pa", "2e7"),
                    "winch.nominal_load_pressure_pa", "20000000");
+}
+
+// The panel's limits are Section II.E's, inside what hil-master accepts, and ordered.
+TEST(ParamsLoader, PanelLimitsAreSectionIIEAndOrdered) {
+  const PanelParams& p = DefaultParams().panel;
+  EXPECT_EQ(p.min_target_depth_m, 40.0);
+  EXPECT_EQ(p.max_target_depth_m, 100.0);
+  EXPECT_EQ(p.min_speed_m_per_min, 1.5);
+  EXPECT_EQ(p.max_speed_m_per_min, 2.5);
+  ExpectParseError(WithValue("panel", "max_target_depth_m", "101"), "panel.max_target_depth_m", "101");
+  ExpectParseError(WithValue("panel", "min_speed_m_per_min", "0"), "panel.min_speed_m_per_min", "0");
+  ExpectParseError(WithValue("panel", "min_target_depth_m", "100.5"), "panel.min_target_depth_m", "100.5");
+  ExpectParseError(WithValue("panel", "min_speed_m_per_min", "3"), "panel.min_speed_m_per_min", "3");
+  ExpectParseError(WithoutKey("panel", "max_speed_m_per_min"), "panel.max_speed_m_per_min", "<missing>");
+}
+
+TEST(ParamsLoader, CanBitRateIsAClassicCanRate) {
+  EXPECT_EQ(DefaultParams().can.bitrate_bps, 1e6);
+  EXPECT_EQ(ParseParams(WithValue("can", "bitrate_bps", "125000"), "params.yaml").can.bitrate_bps, 125000.0);
+  const ConfigError e = ExpectParseError(WithValue("can", "bitrate_bps", "2000000"), "can.bitrate_bps",
+                                         "2000000");
+  EXPECT_STREQ(e.what(),
+               "params.yaml: key 'can.bitrate_bps': value '2000000' is out of range; "
+               "expected a number in [10000, 1000000]");
+  ExpectParseError(WithValue("can", "bitrate_bps", "0"), "can.bitrate_bps", "0");
+  ExpectParseError(WithoutKey("can", "bitrate_bps"), "can.bitrate_bps", "<missing>");
 }
 
 TEST(ParamsLoader, MissingFile) {

@@ -110,7 +110,7 @@ function winchSeries(first) {
 
 // Every chart: its container, the unit of its y axis and its series (columns of `samples`).
 const CHARTS = [
-  { id: 'depth-chart', unit: 'm', invert: true, series: [
+  { id: 'depth-chart', unit: 'm', invert: true, minSpan: 1, series: [
     { key: 'planned', label: 'planned', stroke: '#000', dash: [8, 4], width: 2 },
     ...[0, 1, 2, 3].map((i) => ({ key: 'd' + i, label: 'depth meter ' + (i + 1), stroke: PALETTE[i] })),
   ] },
@@ -203,6 +203,16 @@ function attitudeRange(u, min, max) {
   return [lo - pad, hi + pad];
 }
 
+/** A y range at least `span` wide around the data (a flat depth would otherwise get ticks 0.001 m apart). */
+function spanRange(span) {
+  return (u, min, max) => {
+    if (min == null || max == null) return [0, span];
+    const mid = (min + max) / 2;
+    const half = Math.max((max - min) * 0.55, span / 2);
+    return [mid - half, mid + half];
+  };
+}
+
 /** A legend value formatter: the value at the cursor, or the latest one when the cursor is away. */
 function legendValue(digits) {
   return (u, value, sidx, idx) => {
@@ -217,6 +227,7 @@ function chartOptions(def, width) {
   const y = { auto: true };
   if (def.invert) y.dir = -1;
   if (def.limits) y.range = attitudeRange;
+  else if (def.minSpan) y.range = spanRange(def.minSpan);
   return {
     width,
     height: def.small ? SMALL_CHART_HEIGHT : CHART_HEIGHT,
