@@ -1,0 +1,27 @@
+# Issue 5: the operator panel against the real rig (label browser). Included from tests/CMakeLists.txt.
+#   browser_panel            the dry run for 60 s: headless Chromium loads the panel hil-monitor
+#                            serves, unlocks it, is refused a start at 3.0 m/min, starts, holds,
+#                            resumes and stops (emergency stop within 200 ms); hil-master's log shows
+#                            only the 4 commands the panel accepted; the run's report.html draws
+#                            (tests/browser/panel_rig.sh, panel_test.mjs)
+#   browser_ws_20_clients    20 WebSocket clients watch a dive for 20 s: each gets >= 10 snapshots a
+#                            second, monitor.samples_dropped does not grow; hil-monitor's CPU with
+#                            and without them in ws_load.json (tests/browser/ws_load.sh, ws_clients.mjs)
+# Both need node and `npm ci --prefix tests/js` (playwright-core, ws); browser_panel needs Chromium.
+find_program(HIL_NODE_JS node)
+find_program(HIL_CHROMIUM chromium)
+set(HIL_JS_DIR ${PROJECT_SOURCE_DIR}/tests/js)
+if(NOT HIL_NODE_JS)
+  set(HIL_NODE_JS node)  # the tests then fail saying so, rather than vanish
+endif()
+# A missing Chromium stays HIL_CHROMIUM-NOTFOUND: panel_rig.sh then fails naming it.
+set(HIL_BROWSER_OUT ${CMAKE_BINARY_DIR}/tests/browser-out)
+add_test(NAME browser_panel
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/panel_rig.sh $<TARGET_FILE:hil-rig>
+                 ${HIL_BROWSER_OUT}/panel 210 ${HIL_JS_DIR})
+add_test(NAME browser_ws_20_clients
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/ws_load.sh $<TARGET_FILE:hil-rig>
+                 ${HIL_BROWSER_OUT}/ws 212 ${HIL_JS_DIR})
+set_tests_properties(browser_panel browser_ws_20_clients PROPERTIES
+                     LABELS browser TIMEOUT 300 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean
+                     ENVIRONMENT "HIL_NODE_JS=${HIL_NODE_JS};HIL_CHROMIUM=${HIL_CHROMIUM}")
