@@ -110,11 +110,6 @@ class MonitorNode {
       r_instr_.emplace(part_, t_instr_, dds::Qos(dds::TopicKind::kStream));
       r_states_.emplace(part_, t_states_, dds::Qos(dds::TopicKind::kStream));
     }
-    if (o.panel) {
-      if (!r_ack_) r_ack_.emplace(part_, t_ack_, dds::Qos(dds::TopicKind::kCommand));
-      w_cmd_.emplace(part_, t_cmd_);
-      StartPanel();
-    }
     if (!o.record_path.empty()) {
       if (const record::Status st = rec_.Open(o.record_path); !st)
         throw node::ConfigurationError("--record: " + st.message());
@@ -128,6 +123,12 @@ class MonitorNode {
       std::fputs(",sync_error_tension_m_per_min,sync_error_mooring_m_per_min", series_.get());
       for (int i = 1; i <= 8; ++i) std::fprintf(series_.get(), ",valve%d_v", i);
       std::fputc('\n', series_.get());
+    }
+    // Last: the files named on the command line are checked before the port is taken.
+    if (o.panel) {
+      if (!r_ack_) r_ack_.emplace(part_, t_ack_, dds::Qos(dds::TopicKind::kCommand));
+      w_cmd_.emplace(part_, t_cmd_);
+      StartPanel();
     }
     ws_.Attach(r_truth_, kTruth);
     ws_.Attach(r_status_, kStatus);
@@ -420,8 +421,11 @@ class MonitorNode {
         }
         ws_.Wake();
       });
-    } catch (const std::runtime_error& e) {
-      throw node::ConfigurationError(std::string("--http-address/--http-port/--web-root: ") + e.what());
+    } catch (const web::PanelServerError& e) {
+      using S = web::PanelServerError::Setting;
+      const char* flag = e.setting() == S::kWebRoot ? "--web-root" : e.setting() == S::kAddress ? "--http-address"
+                                                                                               : "--http-port";
+      throw node::ConfigurationError(std::string(flag) + ": " + e.what() + " (or --no-panel)");
     }
     issuer_prefix_ = o_.name + "/panel/";
     spdlog::info("panel: {} (operator token: {})", panel_->url(), o_.token);

@@ -358,18 +358,21 @@ PanelServer::PanelServer(PanelServerConfig config, PanelMessageHandler on_messag
   Impl& m = *impl_;
   std::error_code fec;
   if (!std::filesystem::is_regular_file(m.cfg.web_root / "index.html", fec))
-    throw std::runtime_error("web root '" + m.cfg.web_root.string() + "' has no index.html");
+    throw PanelServerError(PanelServerError::Setting::kWebRoot,
+                           "web root '" + m.cfg.web_root.string() + "' has no index.html");
   beast::error_code ec;
   const net::ip::address addr = net::ip::make_address(m.cfg.address, ec);
-  if (ec) throw std::runtime_error("'" + m.cfg.address + "' is not an IP address: " + ec.message());
+  if (ec)
+    throw PanelServerError(PanelServerError::Setting::kAddress,
+                           "'" + m.cfg.address + "' is not an IP address: " + ec.message());
   const tcp::endpoint ep(addr, m.cfg.port);
   m.acceptor.open(ep.protocol(), ec);
   if (!ec) m.acceptor.set_option(net::socket_base::reuse_address(true), ec);
   if (!ec) m.acceptor.bind(ep, ec);
   if (!ec) m.acceptor.listen(net::socket_base::max_listen_connections, ec);
   if (ec)
-    throw std::runtime_error("cannot listen on " + m.cfg.address + ":" + std::to_string(m.cfg.port) + ": " +
-                             ec.message());
+    throw PanelServerError(PanelServerError::Setting::kPort, "cannot listen on " + m.cfg.address + ":" +
+                                                                 std::to_string(m.cfg.port) + ": " + ec.message());
   m.port = m.acceptor.local_endpoint().port();
   const std::string p = std::to_string(m.port);
   m.origins = {"http://127.0.0.1:" + p, "http://localhost:" + p, "http://" + m.cfg.address + ":" + p,

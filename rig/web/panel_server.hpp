@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -36,13 +37,24 @@ struct PanelServerConfig {
   std::size_t max_clients = 64;              ///< WebSocket clients at once; more are refused (503)
 };
 
+/// Why a PanelServer could not start, and which setting was at fault.
+class PanelServerError : public std::runtime_error {
+ public:
+  enum class Setting : std::uint8_t { kAddress, kPort, kWebRoot };
+  PanelServerError(Setting s, const std::string& what) : std::runtime_error(what), setting_(s) {}
+  Setting setting() const { return setting_; }
+
+ private:
+  Setting setting_;
+};
+
 /// A message from a client: its id ("c1", ...), whether it gave the token, the text.
 using PanelMessageHandler = std::function<void(const std::string& client, bool authorised, std::string text)>;
 
 class PanelServer {
  public:
-  /// Binds and starts serving on its own thread; throws std::runtime_error naming the address
-  /// and port if it cannot listen, or the web root if it has no index.html.
+  /// Binds and starts serving on its own thread; throws PanelServerError naming the address and
+  /// port if it cannot listen, or the web root if it has no index.html.
   PanelServer(PanelServerConfig config, PanelMessageHandler on_message);
   /// Closes every connection and joins the thread.
   ~PanelServer();

@@ -1,8 +1,9 @@
 # Issue 5: the operator panel against the real rig (label browser). Included from tests/CMakeLists.txt.
 #   browser_panel            the dry run for 60 s: headless Chromium loads the panel hil-monitor
 #                            serves, unlocks it, is refused a start at 3.0 m/min, starts, holds,
-#                            resumes and stops (emergency stop within 200 ms); hil-master's log shows
-#                            only the 4 commands the panel accepted; the run's report.html draws
+#                            resumes and stops (emergency stop within 200 ms), acknowledges its
+#                            alarm; hil-master's log shows only the 4 commands the panel
+#                            accepted; the run's report.html draws
 #                            (tests/browser/panel_rig.sh, panel_test.mjs)
 #   browser_ws_20_clients    20 WebSocket clients watch a dive for 20 s: each gets >= 10 snapshots a
 #                            second, monitor.samples_dropped does not grow; hil-monitor's CPU with
@@ -25,3 +26,13 @@ add_test(NAME browser_ws_20_clients
 set_tests_properties(browser_panel browser_ws_20_clients PROPERTIES
                      LABELS browser TIMEOUT 300 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean
                      ENVIRONMENT "HIL_NODE_JS=${HIL_NODE_JS};HIL_CHROMIUM=${HIL_CHROMIUM}")
+
+# Bad input of the panel's options: exit 2 and one line naming the option and the value.
+hil_bad_input(panel_bad_port "--http-port;70000" $<TARGET_FILE:hil-monitor> --http-port 70000 --domain 189)
+hil_bad_input(panel_bad_address "--http-address;not-an-ip;is not an IP address"
+              $<TARGET_FILE:hil-monitor> --http-address not-an-ip --http-port 0 --domain 189)
+hil_bad_input(panel_missing_web_root "--web-root;/nonexistent/www" $<TARGET_FILE:hil-monitor> --web-root /nonexistent/www
+              --domain 189)
+hil_bad_input(panel_web_root_without_index "--web-root;has no index.html"
+              $<TARGET_FILE:hil-monitor> --web-root ${CMAKE_CURRENT_SOURCE_DIR}/browser --http-port 0 --domain 189)
+hil_bad_input(panel_bad_update_rate "--panel-update-hz;500" $<TARGET_FILE:hil-monitor> --panel-update-hz 500 --domain 189)

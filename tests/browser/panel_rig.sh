@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # The operator panel against a real rig: the dry run (rig/dry_run.yaml, real time, no mission) for
 # 60 s; headless Chromium (tests/browser/panel_test.mjs) loads the panel that hil-monitor serves,
-# unlocks it with the operator token from OUT/run/panel.json and runs steps a-g (a refused start
-# at 3.0 m/min, a start, hold, resume, the emergency stop and its latency). Then hil-master's log
-# must show that nothing refused by the panel reached it: no command at 3.00 m/min, and exactly the
-# four commands the panel accepted (start, hold, resume, emergency stop). When the run has ended by
-# itself, step h checks its report.html (the dry run's verdict fails: that is expected).
+# unlocks it with the operator token from OUT/run/panel.json and runs steps a-g and i (a refused start
+# at 3.0 m/min, a start, hold, resume, the emergency stop and its latency, acknowledging its alarm).
+# Then hil-master's log must show that nothing refused by the panel reached it: no command at
+# 3.00 m/min, and exactly the four commands the panel accepted (start, hold, resume, emergency
+# stop). When the run has ended by itself, step h checks its report.html (the dry run's verdict
+# fails: that is expected).
 # Usage: panel_rig.sh HIL_RIG OUT DOMAIN JS_DIR
 #   Chromium: $HIL_CHROMIUM (default /usr/bin/chromium); node: $HIL_NODE_JS (default node on PATH);
 #   JS_DIR holds node_modules (npm ci --prefix JS_DIR).
@@ -13,35 +14,13 @@ set -u
 if (($# != 4)); then echo "usage: panel_rig.sh HIL_RIG OUT DOMAIN JS_DIR"; exit 2; fi
 rig=$1 out=$2 domain=$3 js=$4
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd -P)
-duration=60                      # s of rig time: start-up, steps a-g (about 15 s), and room
+duration=60                      # s of rig time: start-up, steps a-g and i (about 15 s), and room
 chromium=${HIL_CHROMIUM:-/usr/bin/chromium}
 rm -rf "$out" && mkdir -p "$out/artifacts"
-rig_pid=
 failures=()
 
-stop_rig() {  # SIGINT, as Ctrl-C does; SIGKILL if it is still there after 30 s
-  [[ -n "$rig_pid" ]] && kill -0 "$rig_pid" 2>/dev/null || return 0
-  kill -INT "$rig_pid"
-  local deadline=$((SECONDS + 30))
-  while kill -0 "$rig_pid" 2>/dev/null; do
-    if ((SECONDS >= deadline)); then
-      echo "hil-rig still runs 30 s after SIGINT: SIGKILL"
-      kill -KILL "$rig_pid"
-      break
-    fi
-    sleep 0.2  # polling a process that has no other signal to wait on with a deadline
-  done
-  wait "$rig_pid" 2>/dev/null
-}
-fail() {
-  echo "FAIL: $*"
-  if [[ -f "$out/rig.out" ]]; then
-    echo "--- hil-rig stdout (last 30 lines)"; tail -n 30 "$out/rig.out"
-    echo "--- hil-rig stderr (last 30 lines)"; tail -n 30 "$out/rig.err"
-  fi
-  stop_rig
-  exit 1
-}
+# shellcheck source=dry_run_lib.sh
+source "$here/dry_run_lib.sh"
 trap stop_rig EXIT
 
 [[ -x "$rig" ]] || fail "hil-rig '$rig' is not an executable"
@@ -52,34 +31,15 @@ command -v "$node" >/dev/null || fail "node not found: '$node' (install Node.js,
 export HIL_CHROMIUM=$chromium HIL_JS_DIR=$js
 
 # The dry run, ending by itself after $duration s.
-scenario=$out/dry_run.yaml
-sed "s/^duration_s:.*/duration_s: $duration/" "$here/../../rig/dry_run.yaml" >"$scenario" ||
-  fail "cannot copy $here/../../rig/dry_run.yaml"
-[[ $(grep -c "^duration_s: $duration\$" "$scenario") == 1 ]] || fail "no 'duration_s: $duration' line in $scenario"
-
 start=$SECONDS
-"$rig" run "$scenario" --out "$out/run" --domain "$domain" --no-progress >"$out/rig.out" 2>"$out/rig.err" &
-rig_pid=$!
-deadline=$((SECONDS + 90))
-until grep -q "^panel: http" "$out/rig.out" 2>/dev/null; do
-  kill -0 "$rig_pid" 2>/dev/null || fail "hil-rig ended before it printed the panel's address"
-  ((SECONDS < deadline)) || fail "no 'panel:' line from hil-rig within 90 s"
-  sleep 0.1  # polling a file that hil-rig writes: there is nothing to block on
-done
-grep "^panel: " "$out/rig.out"
-read -r url token < <("$node" -e '
-  const d = JSON.parse(require("fs").readFileSync(process.argv[1], "utf8"));
-  if (typeof d.url !== "string" || typeof d.token !== "string" || !d.url || !d.token) process.exit(1);
-  console.log(d.url, d.token);' "$out/run/panel.json" 2>/dev/null) ||
-  fail "$out/run/panel.json does not hold a url and a token"
-[[ -n "${url:-}" && -n "${token:-}" ]] || fail "$out/run/panel.json does not hold a url and a token"
+start_dry_run "$duration"
 
-# Steps a-g in the browser (their own timeouts are a few seconds each; 180 s for the whole).
-echo "--- panel_test.mjs steps a-g against $url"
+# Steps a-g and i in the browser (their own timeouts are a few seconds each; 180 s for the whole).
+echo "--- panel_test.mjs steps a-g, i against $url"
 timeout 180 "$node" "$here/panel_test.mjs" --url "$url" --token "$token" --out "$out/artifacts" 2>&1 |
   tee "$out/panel_test.out"
 rc=${PIPESTATUS[0]}
-((rc == 0)) || failures+=("panel_test.mjs steps a-g (exit code $rc)")
+((rc == 0)) || failures+=("panel_test.mjs steps a-g, i (exit code $rc)")
 latency=$("$node" -e '
   const d = JSON.parse(require("fs").readFileSync(process.argv[1], "utf8"));
   console.log(d.latency_ms === null ? "none" : d.latency_ms);' "$out/artifacts/panel_test.json" 2>/dev/null)

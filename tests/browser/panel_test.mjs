@@ -5,10 +5,11 @@
 //   node tests/browser/panel_test.mjs --report FILE.html --out DIR [--chromium ...]   (step h only)
 //
 // The rig behind the panel must be ready for a start (not diving, no latched emergency stop):
-// the test starts a dive, holds, resumes and ends with an emergency stop. Prints "ok X: ..." or
-// "FAIL X: ..." per step, writes DIR/panel_test.json ({latency_ms, steps}) and the screenshots,
-// and exits 1 on any failure (2 on bad arguments). With --report and no --url it only checks the
-// report (step h, no rig and no token needed) and writes DIR/report_test.json instead.
+// the test starts a dive, holds, resumes, ends with an emergency stop and acknowledges the alarm
+// it raised. Prints "ok X: ..." or "FAIL X: ..." per step, writes DIR/panel_test.json
+// ({latency_ms, steps}) and the screenshots, and exits 1 on any failure (2 on bad arguments).
+// With --report and no --url it only checks the report (step h, no rig and no token needed) and
+// writes DIR/report_test.json instead.
 // Chromium: --chromium, else $HIL_CHROMIUM, else /usr/bin/chromium. playwright-core:
 // `npm ci --prefix tests/js` (or the folder $HIL_JS_DIR names).
 import { createRequire } from 'node:module';
@@ -241,6 +242,13 @@ async function run(opts, results) {
           throw new Error(`instructed speeds not all 0 within 2 s: ${JSON.stringify(speeds)}`);
         });
         return `${shown}, instructed speeds 0`;
+      });
+      await step('i', async () => {
+        // The emergency stop raised a critical alarm; acknowledging it marks it by this panel.
+        const alarm = page.locator('#alarms li', { hasText: 'emergency stop by' }).first();
+        await alarm.locator('button.ack').click({ timeout: 5000 });
+        await alarm.locator('.ackd', { hasText: 'acknowledged by' }).waitFor({ timeout: 2000 });
+        return `alarm acknowledged: ${(await alarm.locator('.ackd').textContent()).trim()}`;
       });
     }
     if (opts.report) await step('h', () => checkReport(browser, opts.report, opts.out));

@@ -13,33 +13,9 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd -P)
 duration=300      # s; longer than start-up + 20 s baseline + 20 s of clients: stopped by SIGINT
 clients=20 seconds=20 baseline=20
 rm -rf "$out" && mkdir -p "$out"
-rig_pid=
 
-stop_rig() {  # SIGINT, as Ctrl-C does; SIGKILL if it is still there after 30 s
-  [[ -n "$rig_pid" ]] && kill -0 "$rig_pid" 2>/dev/null || return 0
-  kill -INT "$rig_pid"
-  local deadline=$((SECONDS + 30))
-  while kill -0 "$rig_pid" 2>/dev/null; do
-    if ((SECONDS >= deadline)); then
-      echo "FAIL: hil-rig still runs 30 s after SIGINT: SIGKILL"
-      kill -KILL "$rig_pid"
-      wait "$rig_pid" 2>/dev/null
-      return 1
-    fi
-    sleep 0.2  # polling a process: bash's wait has no deadline
-  done
-  wait "$rig_pid" 2>/dev/null
-  return 0
-}
-fail() {
-  echo "FAIL: $*"
-  if [[ -f "$out/rig.out" ]]; then
-    echo "--- hil-rig stdout (last 30 lines)"; tail -n 30 "$out/rig.out"
-    echo "--- hil-rig stderr (last 30 lines)"; tail -n 30 "$out/rig.err"
-  fi
-  stop_rig
-  exit 1
-}
+# shellcheck source=dry_run_lib.sh
+source "$here/dry_run_lib.sh"
 trap stop_rig EXIT
 
 [[ -x "$rig" ]] || fail "hil-rig '$rig' is not an executable"
@@ -48,25 +24,7 @@ command -v "$node" >/dev/null || fail "node not found: '$node' (install Node.js,
 [[ -d "$js/node_modules/ws" ]] || fail "ws is not installed: npm ci --prefix $js"
 export HIL_JS_DIR=$js
 
-scenario=$out/dry_run.yaml
-sed "s/^duration_s:.*/duration_s: $duration/" "$here/../../rig/dry_run.yaml" >"$scenario" ||
-  fail "cannot copy $here/../../rig/dry_run.yaml"
-[[ $(grep -c "^duration_s: $duration\$" "$scenario") == 1 ]] || fail "no 'duration_s: $duration' line in $scenario"
-
-"$rig" run "$scenario" --out "$out/run" --domain "$domain" --no-progress >"$out/rig.out" 2>"$out/rig.err" &
-rig_pid=$!
-deadline=$((SECONDS + 90))
-until grep -q "^panel: http" "$out/rig.out" 2>/dev/null; do
-  kill -0 "$rig_pid" 2>/dev/null || fail "hil-rig ended before it printed the panel's address"
-  ((SECONDS < deadline)) || fail "no 'panel:' line from hil-rig within 90 s"
-  sleep 0.1  # polling a file that hil-rig writes: there is nothing to block on
-done
-grep "^panel: " "$out/rig.out"
-read -r url token < <("$node" -e '
-  const d = JSON.parse(require("fs").readFileSync(process.argv[1], "utf8"));
-  if (typeof d.url !== "string" || typeof d.token !== "string" || !d.url || !d.token) process.exit(1);
-  console.log(d.url, d.token);' "$out/run/panel.json" 2>/dev/null) ||
-  fail "$out/run/panel.json does not hold a url and a token"
+start_dry_run "$duration"
 mon_pids=$(pgrep -f -- "hil-monitor.*--domain $domain( |\$)")
 (($(wc -w <<<"$mon_pids") == 1)) || fail "expected one hil-monitor of domain $domain, found: '${mon_pids}'"
 mon_pid=$mon_pids

@@ -190,7 +190,7 @@ roles:
   monitor:
     exec: hil-monitor
     args: [--name, "{name}", --mode, "{mode}", --domain, "{domain}", --dds-profile, "{dds_profile}",
-           --scenario, "{scenario}", --truth-period, "{truth_period}"]
+           --scenario, "{scenario}", --truth-period, "{truth_period}", --no-panel]
 EOF
 log "CAN: simulator $CAN_SIM | controllers $CAN_CTL; DDS domain $DOMAIN, profiles $DDS_SIM, $DDS_CTL"
 

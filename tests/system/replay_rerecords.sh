@@ -57,7 +57,7 @@ if chrt -f 10 true 2>/dev/null; then
 else
   echo "note: SCHED_FIFO refused: the monitor and the replay run without a real-time priority"
 fi
-"$monitor" --name "$name" --mode realtime --domain "$d_replay" --record "$out/rerecord.mcap" \
+"$monitor" --name "$name" --mode realtime --domain "$d_replay" --record "$out/rerecord.mcap" --no-panel \
   --node-timeout 60 --status-period 0.2 "${rt_monitor[@]}" >"$out/monitor.log" 2>&1 &
 mon_pid=$!
 deadline=$((SECONDS + 60))

@@ -225,20 +225,21 @@ TEST_F(PanelServerTest, RefusesABadAddressABusyPortAndAMissingWebRoot) {
   Inbox in;
   PanelServerConfig c = Config();
   c.address = "not-an-ip";
-  EXPECT_THROW(PanelServer(c, in.Handler()), std::runtime_error);
+  EXPECT_THROW(PanelServer(c, in.Handler()), PanelServerError);
   PanelServer first(Config(), in.Handler());
   c = Config();
   c.port = first.port();
   try {
     PanelServer second(c, in.Handler());
     FAIL() << "two servers on one port";
-  } catch (const std::runtime_error& e) {
+  } catch (const PanelServerError& e) {
+    EXPECT_EQ(e.setting(), PanelServerError::Setting::kPort);
     EXPECT_NE(std::string(e.what()).find("cannot listen on 127.0.0.1:" + std::to_string(first.port())), std::string::npos)
         << e.what();
   }
   c = Config();
   c.web_root = "/nonexistent";
-  EXPECT_THROW(PanelServer(c, in.Handler()), std::runtime_error);
+  EXPECT_THROW(PanelServer(c, in.Handler()), PanelServerError);
 }
 
 TEST_F(PanelServerTest, StopsPromptlyWithClientsConnected) {

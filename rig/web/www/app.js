@@ -2,7 +2,7 @@
 //
 // One WebSocket to the serving hil-monitor (/ws on the same host and port) carries JSON messages
 // of the panel protocol: the server sends hello, snapshot, alarms, commands, auth_result,
-// command_result and error; the panel sends auth, command and ack_alarm. The panel only shows
+// command_result, ack_result and error; the panel sends auth, command and ack_alarm. The panel only shows
 // the limits of a command: the server validates every command and the panel shows its answer.
 
 const HISTORY_POINTS = 12000;      // 10 minutes of snapshots at 20 Hz
@@ -491,6 +491,9 @@ function onMessage(msg) {
     case 'auth_result': onAuthResult(msg); break;
     case 'command_result': onCommandResult(msg); break;
     case 'error': addMessage(`server: ${msg.reason ?? 'error'}`, 'refused error'); break;
+    case 'ack_result':
+      if (!msg.ok) addMessage(`acknowledging alarm ${msg.id}: ${msg.reason ?? 'refused'}`, 'refused');
+      break;
     default: break;   // a newer server's message: ignored
   }
 }
