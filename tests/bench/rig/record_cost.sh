@@ -23,9 +23,9 @@ python3 - "$tmp" <<'PY'
 import sys
 d = sys.argv[1]
 s = open(d + "/record.yaml").read()
-cut = ',\n           --record, "{out}/recording.mcap", --series, "{out}/series.csv"]'
+cut = '--record, "{out}/recording.mcap", --series, "{out}/series.csv",\n           '
 assert cut in s, "rig/rig.yaml no longer has the monitor's --record line this script removes"
-open(d + "/no_record.yaml", "w").write(s.replace(cut, "]"))
+open(d + "/no_record.yaml", "w").write(s.replace(cut, ""))
 PY
 hz=$(getconf CLK_TCK)
 for v in no_record record; do
