@@ -256,7 +256,9 @@ class MonitorNode {
       const hil_WinchStates* st = &states_;
       if (Lockstep()) {
         const auto k = static_cast<std::size_t>(Slot(t));
-        const bool ready = instr_ring_[k].sample_time_ns == t && states_ring_[k].sample_time_ns == t;
+        // publish_time_ns > 0: a slot that has held a sample (an empty slot reads as time 0).
+        const bool ready = instr_ring_[k].sample_time_ns == t && instr_ring_[k].publish_time_ns > 0 &&
+                           states_ring_[k].sample_time_ns == t && states_ring_[k].publish_time_ns > 0;
         if (!ready && !all) return;
         if (ready) in = &instr_ring_[k], st = &states_ring_[k];
       }

@@ -108,7 +108,8 @@ function winchSeries(first) {
   return series;
 }
 
-// Every chart: its container, the unit of its y axis and its series (columns of `samples`).
+// Every chart: its container, the unit of its y axis, the narrowest y range it shows (minSpan, in
+// that unit: a flat line gets readable ticks) and its series (columns of `samples`).
 const CHARTS = [
   { id: 'depth-chart', unit: 'm', invert: true, minSpan: 1, series: [
     { key: 'planned', label: 'planned', stroke: '#000', dash: [8, 4], width: 2 },
@@ -118,15 +119,15 @@ const CHARTS = [
     { key: 'alpha', label: 'alpha (heel)', stroke: PALETTE[0] },
     { key: 'beta', label: 'beta (trim)', stroke: PALETTE[1] },
   ] },
-  { id: 'tension-chart', unit: 'm/min', series: winchSeries(0) },
-  { id: 'mooring-chart', unit: 'm/min', series: winchSeries(4) },
-  { id: 'sync-chart', unit: 'm/min', series: [
+  { id: 'tension-chart', unit: 'm/min', minSpan: 0.01, series: winchSeries(0) },
+  { id: 'mooring-chart', unit: 'm/min', minSpan: 0.01, series: winchSeries(4) },
+  { id: 'sync-chart', unit: 'm/min', minSpan: 0.01, series: [
     { key: 'sync_tension', label: 'tension', stroke: PALETTE[0] },
     { key: 'sync_mooring', label: 'mooring', stroke: PALETTE[1] },
   ] },
-  { id: 'valve-chart', unit: 'V', series: WINCH_LABELS.map((label, i) =>
+  { id: 'valve-chart', unit: 'V', minSpan: 0.01, series: WINCH_LABELS.map((label, i) =>
     ({ key: 'valve' + i, label, stroke: PALETTE[i], dash: i < 4 ? undefined : [6, 4] })) },
-  { id: 'can-chart', unit: '%', small: true, series: [
+  { id: 'can-chart', unit: '%', small: true, minSpan: 5, series: [
     { key: 'can', label: 'CAN bus load', stroke: PALETTE[4] },
   ] },
 ];
