@@ -60,6 +60,8 @@ class MissionManager {
     return state_ == MissionState::kEmergencyStop || state_ == MissionState::kIdle || state_ == MissionState::kReady;
   }
   double target_depth_m() const { return target_depth_m_; }
+  /// d_0 when the mission was started: where the profile z_d(t) begins.
+  double start_depth_m() const { return start_depth_m_; }
   double speed_m_per_min() const { return speed_m_per_min_; }
 
  private:

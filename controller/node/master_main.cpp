@@ -125,6 +125,7 @@ class MasterNode {
       const double d0 = have_sensors_ ? Depth() : NAN;
       const control::MissionDecision d = mission_.Apply(r, d0, time::ToSeconds(now));
       if (d.accepted) active_command_ = c.command_id;
+      if (d.accepted && r.kind == control::MissionCommandKind::kStart) plan_pending_ = true;
       Ack(c, d.accepted, d.reason, now);
       spdlog::info("command {} from '{}' (kind {}, target {:.2f} m, speed {:.2f} m/min): {} ({}); state {}",
                    c.command_id, c.issuer, static_cast<int>(c.kind), c.target_depth_m, c.speed_m_per_min,
@@ -213,6 +214,7 @@ class MasterNode {
       in.trim_rad = sensors_.trim_rad;
       plan_ = planner_.Step(in, mission_.planner_state(), time::ToSeconds(now));
       mission_.Update(plan_);
+      plan_pending_ = false;
     }
     hil_WinchSpeedInstructions out{};
     out.sample_time_ns = now.count();
@@ -249,7 +251,10 @@ class MasterNode {
     s.sample_time_ns = now.count();
     s.state = static_cast<hil_MissionState>(mission_.state());
     s.depth_m = have_sensors_ ? Depth() : 0.0;
-    s.planned_depth_m = std::isfinite(plan_.planned_depth_m) ? plan_.planned_depth_m : 0.0;
+    // Between an accepted start and layer 1's next step (real time: up to one planner period),
+    // the profile is at its beginning: the start depth, not the last plan's.
+    const double planned = plan_pending_ ? mission_.start_depth_m() : plan_.planned_depth_m;
+    s.planned_depth_m = std::isfinite(planned) ? planned : 0.0;
     s.target_depth_m = mission_.target_depth_m();
     s.speed_m_per_min = mission_.speed_m_per_min();
     s.active_command_id = active_command_;
@@ -401,6 +406,7 @@ class MasterNode {
   std::uint64_t reported_rejected_ = 0;
   control::PlannerOutput plan_{};
   std::deque<hil_MissionCommand> pending_;
+  bool plan_pending_ = false;  ///< a start accepted, layer 1 not stepped since
   std::uint64_t active_command_ = 0;
   nanoseconds now_{0};
   time::LoopStats stats_;
