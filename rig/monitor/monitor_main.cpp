@@ -263,17 +263,11 @@ class MonitorNode {
         if (ready) in = &instr_ring_[k], st = &states_ring_[k];
       }
       std::FILE* f = series_.get();
-      if (series_t0_ < 0) series_t0_ = Lockstep() ? 0 : t;  // real time: seconds since the first sample
-      std::fprintf(f, "%.3f,%.4f,%.4f,%.4f,%.5f,%.5f", (t - series_t0_) * 1e-9, r.status.depth_m, r.status.planned_depth_m,
+      std::fprintf(f, "%.3f,%.4f,%.4f,%.4f,%.5f,%.5f", RigSeconds(t), r.status.depth_m, r.status.planned_depth_m,
                    r.truth.depth_m, r.truth.heel_rad * kDeg, r.truth.trim_rad * kDeg);
       for (double v : in->speed_m_per_min) std::fprintf(f, ",%.5f", v);
       for (double v : st->speed_m_per_min) std::fprintf(f, ",%.5f", v);
-      auto spread = [&](int first) {
-        double lo = st->speed_m_per_min[first], hi = lo;
-        for (int i = first; i < first + 4; ++i) lo = std::min(lo, st->speed_m_per_min[i]), hi = std::max(hi, st->speed_m_per_min[i]);
-        return hi - lo;
-      };
-      std::fprintf(f, ",%.5f,%.5f", spread(0), spread(4));
+      std::fprintf(f, ",%.5f,%.5f", web::SyncErrorMPerMin(*st, 0), web::SyncErrorMPerMin(*st, 4));
       for (double v : st->valve_v) std::fprintf(f, ",%.6f", v);
       std::fputc('\n', f);
       pending_rows_.pop_front();
@@ -291,7 +285,7 @@ class MonitorNode {
     hil_GroundTruth g;
     while (r_truth_.TakeOne(g)) {
       Gap(seq_truth_, g.seq);
-      if (panel_t0_ < 0) panel_t0_ = Lockstep() ? 0 : g.sample_time_ns;
+      if (t0_ns_ < 0) t0_ns_ = Lockstep() ? 0 : g.sample_time_ns;
       if (pending_truth_ && !Lockstep()) Evaluate(truth_);
       truth_ = g;
       pending_truth_ = true;
@@ -355,7 +349,7 @@ class MonitorNode {
       spdlog::info("alarm from {} (code {}, severity {}): {}", a.source, a.code, static_cast<int>(a.severity), a.text);
       if (panel_) {
         alarms_.Add(a);
-        panel_->Retain("alarms", alarms_.Json(std::max<std::int64_t>(panel_t0_, 0)));
+        panel_->Retain("alarms", alarms_.Json(std::max<std::int64_t>(t0_ns_, 0)));
       }
     }
     hil_CanBusLoad bl;
@@ -384,8 +378,9 @@ class MonitorNode {
 
   // --- the web panel ------------------------------------------------------------------------
   /// Rig time in seconds for people: simulated in lockstep; in real time since the first ground truth.
+  /// (The series, the panel and the status lines share this one origin.)
   double RigSeconds(std::int64_t t_ns) const {
-    return panel_t0_ < 0 ? t_ns * 1e-9 : std::max<std::int64_t>(0, t_ns - panel_t0_) * 1e-9;
+    return t0_ns_ < 0 ? t_ns * 1e-9 : std::max<std::int64_t>(0, t_ns - t0_ns_) * 1e-9;
   }
 
   /// Counts the samples missing between two of one writer (a restarted writer starts again).
@@ -437,7 +432,7 @@ class MonitorNode {
       ::chmod(o_.panel_file.c_str(), S_IRUSR | S_IWUSR);
       f << nlohmann::json{{"url", panel_->url()}, {"port", panel_->port()}, {"token", o_.token}}.dump() << "\n";
     }
-    panel_->Retain("alarms", alarms_.Json(std::max<std::int64_t>(panel_t0_, 0)));
+    panel_->Retain("alarms", alarms_.Json(std::max<std::int64_t>(t0_ns_, 0)));
     panel_->Retain("commands", commands_.Json());
   }
 
@@ -512,7 +507,7 @@ class MonitorNode {
       spdlog::info("panel {}: alarm {} acknowledged: {}", issuer, a->alarm_id, ok ? "yes" : "no such open alarm");
       panel_->SendTo(m.client, web::AckResultJson(a->request_id, a->alarm_id, ok,
                                                   ok ? "acknowledged" : "no unacknowledged alarm with that id"));
-      if (ok) panel_->Retain("alarms", alarms_.Json(std::max<std::int64_t>(panel_t0_, 0)));
+      if (ok) panel_->Retain("alarms", alarms_.Json(std::max<std::int64_t>(t0_ns_, 0)));
       return;
     }
     const auto& c = std::get<web::PanelCommand>(*r.message);
@@ -721,7 +716,6 @@ class MonitorNode {
   };
   std::unique_ptr<std::FILE, FileCloser> series_;
   std::deque<Row> pending_rows_;
-  std::int64_t series_t0_ = -1;  ///< time of the series' first row, ns
   std::array<hil_WinchSpeedInstructions, kRing> instr_ring_{};
   std::array<hil_WinchStates, kRing> states_ring_{};
   // The web panel.
@@ -737,7 +731,7 @@ class MonitorNode {
   std::uint64_t dropped_ = 0;
   std::uint64_t seq_truth_ = 0, seq_sensors_ = 0, seq_instr_ = 0, seq_states_ = 0;
   nanoseconds next_snapshot_{0};
-  std::int64_t panel_t0_ = -1;  ///< the panel's time origin, ns (real time: the first ground truth)
+  std::int64_t t0_ns_ = -1;  ///< rig time's origin for people (series, panel, status lines), ns: 0 in lockstep, the first ground truth in real time
   std::mutex inbox_mu_;
   std::vector<Inbound> inbox_;
   std::unique_ptr<web::PanelServer> panel_;  ///< last: its thread stops first

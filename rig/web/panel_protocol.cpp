@@ -50,14 +50,13 @@ json Array8(const double (&a)[8]) {
   return out;
 }
 
-/// Largest minus smallest measured speed of the four winches from `first` (layer 2's error).
-double Spread(const hil_WinchStates& s, int first) {
+}  // namespace
+
+double SyncErrorMPerMin(const hil_WinchStates& s, int first) {
   double lo = s.speed_m_per_min[first], hi = lo;
   for (int i = first; i < first + 4; ++i) lo = std::min(lo, s.speed_m_per_min[i]), hi = std::max(hi, s.speed_m_per_min[i]);
   return hi - lo;
 }
-
-}  // namespace
 
 const char* PanelCommandKindName(PanelCommandKind k) {
   switch (k) {
@@ -268,7 +267,7 @@ SnapshotBuilder::SnapshotBuilder(const SnapshotInput& in) {
   j_["instructed_m_per_min"] = in.instructions ? Array8(in.instructions->speed_m_per_min) : json(nullptr);
   if (const hil_WinchStates* s = in.states) {
     j_["measured_m_per_min"] = Array8(s->speed_m_per_min);
-    j_["sync_error_m_per_min"] = {{"tension", Spread(*s, 0)}, {"mooring", Spread(*s, 4)}};
+    j_["sync_error_m_per_min"] = {{"tension", SyncErrorMPerMin(*s, 0)}, {"mooring", SyncErrorMPerMin(*s, 4)}};
     j_["valve_v"] = Array8(s->valve_v);
   } else {
     j_["measured_m_per_min"] = nullptr;

@@ -95,6 +95,11 @@ const char* RoleText(hil_NodeRole r);
 /// "starting", "running", ... of the IDL's NodeState.
 const char* NodeStateText(hil_NodeState s);
 
+/// Layer 2's synchronization error as shown: the largest minus the smallest measured speed of
+/// the four winches from `first` (0: tension, 4: mooring), m/min. The panel and the report's
+/// series both use it.
+double SyncErrorMPerMin(const hil_WinchStates& s, int first);
+
 /// One node as the monitor last saw it.
 struct NodeView {
   const hil_NodeHealth* health = nullptr;

@@ -1,10 +1,11 @@
 # Sourced by panel_rig.sh and ws_load.sh: a dry run of the rig (rig/dry_run.yaml, real time, no
-# mission) under test, and how to stop it. The caller sets rig, out, domain, node and here first.
+# mission) under test, and how to stop it. The caller sets rig, out, domain, js and here first.
 #   start_dry_run DURATION   copies the scenario with duration_s DURATION into $out, starts
 #                            hil-rig run in the background (rig_pid), waits for its "panel:" line
 #                            and sets url and token from $out/run/panel.json
 #   stop_rig                 SIGINT, as Ctrl-C does; SIGKILL after 30 s (returns 1 then)
 #   fail MESSAGE             prints it and the end of hil-rig's output, stops the rig, exits 1
+#   require_tools PACKAGE    hil-rig, node and the npm PACKAGE in $js are there (sets node)
 rig_pid=
 
 stop_rig() {
@@ -32,6 +33,13 @@ fail() {
   fi
   stop_rig
   exit 1
+}
+
+require_tools() {
+  [[ -x "$rig" ]] || fail "hil-rig '$rig' is not an executable"
+  node=${HIL_NODE_JS:-node}
+  command -v "$node" >/dev/null || fail "node not found: '$node' (install Node.js, or set HIL_NODE_JS)"
+  [[ -d "$js/node_modules/$1" ]] || fail "$1 is not installed: npm ci --prefix $js"
 }
 
 start_dry_run() {

@@ -23,10 +23,7 @@ failures=()
 source "$here/dry_run_lib.sh"
 trap stop_rig EXIT
 
-[[ -x "$rig" ]] || fail "hil-rig '$rig' is not an executable"
-node=${HIL_NODE_JS:-node}
-command -v "$node" >/dev/null || fail "node not found: '$node' (install Node.js, or set HIL_NODE_JS)"
-[[ -d "$js/node_modules/playwright-core" ]] || fail "playwright-core is not installed: npm ci --prefix $js"
+require_tools playwright-core
 [[ -x "$chromium" ]] || fail "Chromium not found: '$chromium' (install chromium, or set HIL_CHROMIUM to its path)"
 export HIL_CHROMIUM=$chromium HIL_JS_DIR=$js
 

@@ -18,10 +18,7 @@ rm -rf "$out" && mkdir -p "$out"
 source "$here/dry_run_lib.sh"
 trap stop_rig EXIT
 
-[[ -x "$rig" ]] || fail "hil-rig '$rig' is not an executable"
-node=${HIL_NODE_JS:-node}
-command -v "$node" >/dev/null || fail "node not found: '$node' (install Node.js, or set HIL_NODE_JS)"
-[[ -d "$js/node_modules/ws" ]] || fail "ws is not installed: npm ci --prefix $js"
+require_tools ws
 export HIL_JS_DIR=$js
 
 start_dry_run "$duration"
