@@ -271,32 +271,47 @@ class UdpBus final : public FdBus {
   }
 
  protected:
+  // One recvmmsg takes up to kRxBatch datagrams: in lockstep a node drains its socket several
+  // times a step, and one datagram per recv (plus the recv that finds the socket empty) was the
+  // larger part of the simulator's system calls. Buffers are members: nothing is allocated here.
   bool ReadSome() override {
-    std::uint8_t buf[1600];
-    const ssize_t r = ::recv(fd_, buf, sizeof buf, MSG_DONTWAIT);
-    if (r < 0) {
+    for (std::size_t i = 0; i < kRxBatch; ++i) {
+      rx_iov_[i] = iovec{rx_buf_[i], sizeof rx_buf_[i]};
+      rx_msgs_[i] = mmsghdr{};
+      rx_msgs_[i].msg_hdr.msg_iov = &rx_iov_[i];
+      rx_msgs_[i].msg_hdr.msg_iovlen = 1;
+    }
+    const int got = ::recvmmsg(fd_, rx_msgs_, kRxBatch, MSG_DONTWAIT, nullptr);
+    if (got < 0) {
       if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR && errno != ECONNREFUSED)
         ++errors_;
       return false;
     }
     const std::int64_t now = RealtimeNs();
-    const char* reason = "";
-    const int n = UnpackCannelloni(
-        buf, static_cast<std::size_t>(r),
-        [this, now](const CanFrame& in) {
-          CanFrame f = in;
-          f.stamp_ns = now;
-          if (PassesFilters(f)) Deliver(f);
-        },
-        &reason);
-    if (n < 0) ++errors_;
-    return true;
+    for (int i = 0; i < got; ++i) {
+      const char* reason = "";
+      const int n = UnpackCannelloni(
+          rx_buf_[i], rx_msgs_[i].msg_len,
+          [this, now](const CanFrame& in) {
+            CanFrame f = in;
+            f.stamp_ns = now;
+            if (PassesFilters(f)) Deliver(f);
+          },
+          &reason);
+      if (n < 0) ++errors_;
+    }
+    // A short batch emptied the socket; a full one may have left more.
+    return static_cast<std::size_t>(got) == kRxBatch;
   }
 
  private:
+  static constexpr std::size_t kRxBatch = 16;
   sockaddr_storage remote_;
   socklen_t remote_len_;
   std::uint8_t seq_ = 0;
+  std::uint8_t rx_buf_[kRxBatch][1600];
+  iovec rx_iov_[kRxBatch];
+  mmsghdr rx_msgs_[kRxBatch];
 };
 
 // ---------------------------------------------------------------------------------------------

@@ -31,7 +31,8 @@ class FdBus : public CanBus {
 
  protected:
   /// Reads what is readable without blocking into the pending queue (PushPending); returns false
-  /// when nothing more can be read now.
+  /// when nothing more can be read now (a transport that reads a batch at once returns false
+  /// after a batch that was not full: the socket is empty).
   virtual bool ReadSome() = 0;
   void PushPending(const CanFrame& f);
   /// Counts a frame that passed the filters (received; errors, bus-off and restarts for an
