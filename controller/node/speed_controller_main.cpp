@@ -130,7 +130,9 @@ class SpeedControllerNode {
   }
 
   // One layer-3 cycle at time `now` with the instruction `in` (nullptr: instructions lost).
-  void Control(nanoseconds now, bool instructions_ok) {
+  // The RPDO1s go out at once with `send` (real time: before the DDS write, the shortest path
+  // back to the drives); without, they are left in out_ for the caller to send with more.
+  void Control(nanoseconds now, bool instructions_ok, bool send) {
     const double h = time::ToSeconds(period_), t = time::ToSeconds(now);
     std::array<double, can::kNumDrives> valve{};
     std::uint8_t enable = 0;
@@ -170,7 +172,10 @@ class SpeedControllerNode {
     for (std::size_t i = 0; i < can::kNumDrives; ++i) st.valve_v[i] = valve[i];
     out_.Clear();
     master_.SendValveCommands(valve, enable, out_);
-    Send(out_);
+    if (send) {
+      Send(out_);
+      out_.Clear();
+    }
     w_states_.Publish(st, mono_.Now());
     ++counters_.messages_sent;
     // Alarms on a change of the lost-drive set or of the instructions' presence.
@@ -226,7 +231,7 @@ class SpeedControllerNode {
       PumpCan(mono_.Now());
       if (TakeInstructions()) last_instr = now;
       const bool instr_ok = have_instr_ && now - last_instr <= ToNs(o_.instruction_timeout_s);
-      Control(mono_.Now(), instr_ok);
+      Control(mono_.Now(), instr_ok, /*send=*/true);
       if (now >= next_health) {
         PublishHealth(now);
         next_health = now + ToNs(o_.health_period_s);
@@ -286,9 +291,9 @@ class SpeedControllerNode {
                                               "hil/winch_speed_instructions from hil-master", k, now))
         break;
       if (k >= o_.instruction_lag) instr_ = *InstructionAt(now - lag);
-      Control(now, true);
-      out_.Clear();
-      master_.Tick((now + period_).count(), out_);  // SYNC (and heartbeat) of step k+1
+      // The RPDO1s, then the SYNC (and heartbeat) of step k+1: one UDP datagram, one send.
+      Control(now, true, /*send=*/false);
+      master_.Tick((now + period_).count(), out_);
       Send(out_);
       // Every health period of simulated time, and at least every one of wall time: a slow
       // lockstep run (a VM) must not look like a node that stopped to hil-monitor.
