@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -207,12 +208,18 @@ class Run {
       cmds << '\n';
       const std::string log = (fs::path(out_) / "logs" / (n.cfg.name + ".log")).string();
       std::ofstream(log, std::ios::trunc);
+      // Pinning (roles.X.cpus): only the CPUs this host offers; none of them, no pinning.
+      const std::vector<int> cpus = UsableCpus(n.cfg.cpus);
+      std::string pinned;
+      for (const int c : cpus) pinned += (pinned.empty() ? ", CPU " : ",") + std::to_string(c);
+      if (!n.cfg.cpus.empty() && cpus.empty()) pinned = ", not pinned (no CPU of roles." + n.cfg.role + ".cpus here)";
       try {
-        n.proc.emplace(n.argv, log);
+        n.proc.emplace(n.argv, log, cpus);
       } catch (const std::exception& e) {
         throw RunError("role " + n.cfg.role + ": " + e.what(), 1);
       }
-      std::printf("  %-16s %s: pid %d, log %s\n", n.cfg.role.c_str(), n.cfg.name.c_str(), n.proc->pid(), log.c_str());
+      std::printf("  %-16s %s: pid %d%s, log %s\n", n.cfg.role.c_str(), n.cfg.name.c_str(), n.proc->pid(),
+                  pinned.c_str(), log.c_str());
     }
     std::fflush(stdout);
   }
@@ -220,9 +227,16 @@ class Run {
   // --- watching ------------------------------------------------------------------------------
   /// Polls the children; a node that ended is a failure (named with its exit status).
   void CheckChildren() {
+    // Peak memory is read from /proc at most every kRssSamplePeriod of wall time (and at the
+    // stop): this runs at every wake of the waits, hundreds of times a second in lockstep, and
+    // reading /proc/PID/status that often cost a few percent of a core. VmHWM is a peak, so
+    // sampling it late loses nothing.
+    const nanoseconds now = mono_.Now();
+    const bool sample_rss = now - last_rss_sample_ >= kRssSamplePeriod;
+    if (sample_rss) last_rss_sample_ = now;
     for (Node& n : nodes_) {
       if (!n.proc || n.exit) continue;
-      n.peak_rss = std::max(n.peak_rss, n.proc->PeakResidentBytes());
+      if (sample_rss) n.peak_rss = std::max(n.peak_rss, n.proc->PeakResidentBytes());
       if (auto st = n.proc->Poll()) {
         n.exit = st;
         death_seen_ = true;
@@ -630,6 +644,8 @@ class Run {
   std::string out_, scenario_path_, can_sim_, can_ctrl_;
   std::vector<Node> nodes_;
   time::MonotonicClock mono_;
+  static constexpr nanoseconds kRssSamplePeriod{200'000'000};  ///< VmHWM sampling, wall time
+  nanoseconds last_rss_sample_{std::numeric_limits<std::int64_t>::min() / 2};
   std::optional<dds::Participant> part_;
   std::optional<dds::WaitSet> ws_;
   std::optional<dds::Topic<hil_NodeHealth>> t_health_;
