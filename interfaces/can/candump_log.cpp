@@ -119,6 +119,11 @@ bool CandumpLogger::Open(const std::string& path, std::string& error) {
     error = "cannot open CAN log \"" + path + "\" for writing: " + std::strerror(errno);
     return false;
   }
+  // An own buffer: glibc ignores setvbuf's size without one (4 KiB, a write call every ~100
+  // frames). 256 KiB is about 1.7 s of a default run's traffic.
+  constexpr std::size_t kBufferBytes = 256 * 1024;
+  if (!buffer_) buffer_ = std::make_unique<char[]>(kBufferBytes);
+  std::setvbuf(file_, buffer_.get(), _IOFBF, kBufferBytes);
   lines_ = 0;
   return true;
 }

@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -40,6 +41,7 @@ class CandumpLogger {
 
  private:
   std::FILE* file_ = nullptr;
+  std::unique_ptr<char[]> buffer_;  ///< file_'s stdio buffer (outlives it; kept across Open)
   std::size_t lines_ = 0;
 };
 

@@ -15,7 +15,10 @@ using namespace mcap;  // kMagic and the opcodes (rig/record/mcap_format.hpp)
 
 constexpr char kLibrary[] = "hil-rig";
 
-constexpr std::size_t kStdioBufferBytes = 64 * 1024;
+// The stdio buffer, given to setvbuf (glibc ignores a size without a buffer and uses 4 KiB: a
+// default lockstep run wrote 4 KiB at a time, over a thousand write calls a second). A second
+// of a default run's recording is about 250 KiB, so a flush per second is about one write.
+constexpr std::size_t kStdioBufferBytes = 256 * 1024;
 constexpr std::uint64_t kMaxU32 = 0xFFFFFFFFu;
 constexpr std::size_t kMaxIds = 0xFFFF;  // IDs are uint16 and 0 is not handed out
 
@@ -141,7 +144,8 @@ Status McapWriter::Open(const std::string& path) {
     return Status::Error("McapWriter: cannot open '" + path +
                          "' for writing: " + std::strerror(errno));
   }
-  std::setvbuf(file_, nullptr, _IOFBF, kStdioBufferBytes);
+  if (!stdio_buffer_) stdio_buffer_ = std::make_unique<char[]>(kStdioBufferBytes);
+  std::setvbuf(file_, stdio_buffer_.get(), _IOFBF, kStdioBufferBytes);
   scratch_.clear();
   Buf b(scratch_);
   b.Raw(std::string_view(reinterpret_cast<const char*>(kMagic), sizeof kMagic));

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -126,6 +127,7 @@ class McapWriter {
 
   McapWriterOptions options_;
   std::FILE* file_ = nullptr;
+  std::unique_ptr<char[]> stdio_buffer_;  ///< file_'s buffer (outlives it; kept across Open)
   std::string path_;
   std::uint64_t offset_ = 0;  // bytes written so far = file offset of the next record
   std::vector<SchemaInfo> schemas_;    // schemas_[id - 1]
