@@ -378,7 +378,6 @@ class SimulatorNode {
     const std::int64_t truth_every = std::max<std::int64_t>(1, std::llround(o_.truth_period_s * 1e9 / sync_period_.count()));
     const std::int64_t health_every = std::max<std::int64_t>(1, std::llround(o_.health_period_s * 1e9 / sync_period_.count()));
     nanoseconds next_health_wall = mono_.Now() + ToNs(o_.health_period_s);
-    drives_.PowerOn(0);
     PublishHealth(nanoseconds(0));
     spdlog::info("lockstep time master: step {} ms, waiting for {}", sync_period_.count() / 1e6,
                  fmt::join(o_.participants, ", "));
@@ -392,6 +391,11 @@ class SimulatorNode {
       if (mono_.Now() - wait_start > ToNs(o_.watchdog_s * 6)) return Stuck(-1);
       WaitForDoneOrFrames(-1);
     }
+    // The drives power on (boot-up messages) only now that every participant has joined, so
+    // the speed controller's socket is open and it always sees them: powered on before, whether
+    // the boot-ups reached it depended on which process started first, and so did can.log (the
+    // CANopen master answers a boot-up with an NMT start of that node).
+    drives_.PowerOn(0);
     spdlog::info("every participant joined: stepping");
     for (std::int64_t k = 0;; ++k) {
       const nanoseconds t(k * sync_period_.count());

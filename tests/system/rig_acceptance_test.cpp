@@ -103,6 +103,28 @@ TEST(RigDefaultScenario, TwoRunsGiveTheSameSeries) {
   EXPECT_TRUE(a == b) << "series.csv differs between two runs of the same scenario";
 }
 
+// The CAN log is stamped with simulated time, so it too is the same in every run, frame for
+// frame. (It once was not: the drives' boot-up messages reached the speed controller or not
+// depending on which process had started first.)
+TEST(RigDefaultScenario, TwoRunsGiveTheSameCanLog) {
+  const char* dir = std::getenv("HIL_RIG_RUNS");
+  ASSERT_NE(dir, nullptr);
+  std::ifstream a(std::string(dir) + "/default-1/can.log"), b(std::string(dir) + "/default-2/can.log");
+  ASSERT_TRUE(a.good() && b.good());
+  std::string la, lb;
+  std::size_t line = 0;
+  for (;;) {
+    const bool ga = static_cast<bool>(std::getline(a, la)), gb = static_cast<bool>(std::getline(b, lb));
+    if (!ga || !gb) {
+      EXPECT_EQ(ga, gb) << "one can.log ends at line " << line;
+      break;
+    }
+    ++line;
+    ASSERT_EQ(la, lb) << "can.log differs at line " << line;
+  }
+  EXPECT_GT(line, 1380u * 200u * 16u);
+}
+
 TEST(RigDefaultScenario, TwoRunsAreIdenticalApartFromWallClockFields) {
   Json a = Load("default-1"), b = Load("default-2");
   ASSERT_TRUE(a.is_object() && b.is_object());
