@@ -1,6 +1,7 @@
 #include "rig/launch/process.hpp"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
 #include <linux/close_range.h>
 #include <sys/prctl.h>
@@ -44,8 +45,13 @@ bool IsExecutable(const std::string& p) {
 }
 }  // namespace
 
-ChildProcess::ChildProcess(std::vector<std::string> argv, const std::string& log_path) : argv_(std::move(argv)) {
+ChildProcess::ChildProcess(std::vector<std::string> argv, const std::string& log_path, const std::vector<int>& cpus)
+    : argv_(std::move(argv)) {
   if (argv_.empty()) throw std::runtime_error("no program to start");
+  cpu_set_t cpu_set;
+  CPU_ZERO(&cpu_set);
+  for (const int c : cpus)
+    if (c >= 0 && c < CPU_SETSIZE) CPU_SET(c, &cpu_set);
   const int log = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (log < 0) throw std::runtime_error("cannot open " + log_path + ": " + std::strerror(errno));
   std::vector<char*> args;
@@ -78,6 +84,11 @@ ChildProcess::ChildProcess(std::vector<std::string> argv, const std::string& log
     // hil-rig's own descriptors (its DDS sockets above all) must not leak into the node: close
     // them on exec (the error pipe is close-on-exec already).
     ::close_range(3, ~0U, CLOSE_RANGE_CLOEXEC);
+    if (!cpus.empty() && ::sched_setaffinity(0, sizeof cpu_set, &cpu_set) != 0) {
+      const int e = errno;
+      (void)!::write(err_pipe[1], &e, sizeof e);
+      ::_exit(127);
+    }
     ::execv(args[0], args.data());
     const int e = errno;
     (void)!::write(err_pipe[1], &e, sizeof e);
@@ -143,6 +154,16 @@ std::uint64_t ChildProcess::PeakResidentBytes() const {
       return kb * 1024;
     }
   return 0;
+}
+
+std::vector<int> UsableCpus(const std::vector<int>& wanted) {
+  cpu_set_t mine;
+  CPU_ZERO(&mine);
+  std::vector<int> out;
+  if (::sched_getaffinity(0, sizeof mine, &mine) != 0) return out;
+  for (const int c : wanted)
+    if (c >= 0 && c < CPU_SETSIZE && CPU_ISSET(c, &mine)) out.push_back(c);
+  return out;
 }
 
 std::string ExecutableDir() {

@@ -25,9 +25,10 @@ struct ExitStatus {
 
 class ChildProcess {
  public:
-  /// Starts argv[0] (a path) with argv; output appended to log_path. Throws std::runtime_error
-  /// (naming the program) if it cannot be started.
-  ChildProcess(std::vector<std::string> argv, const std::string& log_path);
+  /// Starts argv[0] (a path) with argv; output appended to log_path. With `cpus`, the child is
+  /// pinned to those CPUs before exec (they must be CPUs this process may run on: see
+  /// UsableCpus). Throws std::runtime_error (naming the program) if it cannot be started.
+  ChildProcess(std::vector<std::string> argv, const std::string& log_path, const std::vector<int>& cpus = {});
   ~ChildProcess();
   ChildProcess(ChildProcess&& o) noexcept;
   ChildProcess& operator=(ChildProcess&&) = delete;
@@ -51,6 +52,9 @@ class ChildProcess {
   pid_t pid_ = -1;
   std::optional<ExitStatus> status_;
 };
+
+/// Those of `wanted` that this process may run on (sched_getaffinity), in the given order.
+std::vector<int> UsableCpus(const std::vector<int>& wanted);
 
 /// The directory of the running executable (/proc/self/exe).
 std::string ExecutableDir();

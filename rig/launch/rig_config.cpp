@@ -55,6 +55,26 @@ std::vector<std::string> StringList(const YAML::Node& n, const std::string& key,
   return out;
 }
 
+// CPU numbers as sched_setaffinity takes them (CPU_SETSIZE = 1024).
+std::vector<int> CpuList(const YAML::Node& n, const std::string& key, const std::string& file) {
+  std::vector<int> out;
+  if (!n || n.IsNull()) return out;
+  if (!n.IsSequence()) throw ConfigError(file, key, Text(n), "is not a list", "a list of CPU numbers in [0, 1023]");
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string k = key + "[" + std::to_string(i) + "]";
+    long v = -1;
+    try {
+      if (!n[i].IsScalar()) throw YAML::Exception(YAML::Mark::null_mark(), "");
+      v = n[i].as<long>();
+    } catch (const YAML::Exception&) {
+      throw ConfigError(file, k, Text(n[i]), "is not an integer", "a CPU number in [0, 1023]");
+    }
+    if (v < 0 || v > 1023) throw ConfigError(file, k, Text(n[i]), "is out of range", "a CPU number in [0, 1023]");
+    out.push_back(static_cast<int>(v));
+  }
+  return out;
+}
+
 bool Bool(const YAML::Node& n, const std::string& key, const std::string& file, bool def) {
   if (!n) return def;
   bool b;
@@ -127,7 +147,7 @@ RigConfig ParseRigConfig(const std::string& yaml_text, const std::string& file) 
     const YAML::Node n = roles[r];
     if (!n) throw ConfigError(file, key, std::string(config::kMissingValue), "is missing", "every role: simulator, master, speed_controller, monitor");
     if (!n.IsMap()) throw ConfigError(file, key, Text(n), "is not a mapping", "{exec: ..., args: [...]}");
-    OnlyKeys(n, key, {"name", "exec", "args", "wrap", "external", "lockstep"}, file);
+    OnlyKeys(n, key, {"name", "exec", "args", "wrap", "cpus", "external", "lockstep"}, file);
     RoleConfig rc;
     rc.role = r;
     rc.name = n["name"] ? Scalar(n["name"], key + ".name", file) : "hil-" + (r == "speed_controller" ? std::string("speed-controller") : r);
@@ -135,6 +155,7 @@ RigConfig ParseRigConfig(const std::string& yaml_text, const std::string& file) 
     if (!rc.external) rc.exec = Scalar(n["exec"], key + ".exec", file);
     rc.args = StringList(n["args"], key + ".args", file);
     rc.wrap = StringList(n["wrap"], key + ".wrap", file);
+    rc.cpus = CpuList(n["cpus"], key + ".cpus", file);
     rc.lockstep = Bool(n["lockstep"], key + ".lockstep", file, !rc.external);
     if (rc.name.size() > 63) throw ConfigError(file, key + ".name", rc.name, "is too long", "at most 63 characters");
     c.roles.push_back(rc);

@@ -4,6 +4,7 @@
 #include "rig/launch/process.hpp"
 
 #include <gtest/gtest.h>
+#include <sched.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -16,6 +17,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace hil::rig {
 namespace {
@@ -221,6 +223,68 @@ TEST(ChildProcess, ArgumentsArePassedVerbatim) {
   ASSERT_TRUE(st.has_value());
   EXPECT_EQ(ReadAll(log), "<a b><><{name}>");
   EXPECT_EQ(c.argv().size(), 7u);
+}
+
+// The CPUs this test may run on (its own affinity), lowest first.
+std::vector<int> MyCpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  std::vector<int> out;
+  if (::sched_getaffinity(0, sizeof set, &set) == 0)
+    for (int c = 0; c < CPU_SETSIZE; ++c)
+      if (CPU_ISSET(c, &set)) out.push_back(c);
+  return out;
+}
+
+TEST(ChildProcess, PinnedToTheGivenCpus) {
+  const std::vector<int> mine = MyCpus();
+  ASSERT_FALSE(mine.empty());
+  const int cpu = mine.back();
+  const std::string log = LogPath();
+  // The kernel's own view of the child's affinity, printed by the child.
+  ChildProcess c({"/bin/sh", "-c", "grep Cpus_allowed_list /proc/self/status"}, log, {cpu});
+  const auto st = WaitExit(c);
+  ASSERT_TRUE(st.has_value());
+  EXPECT_EQ(st->code, 0);
+  EXPECT_EQ(ReadAll(log), "Cpus_allowed_list:\t" + std::to_string(cpu) + "\n");
+}
+
+TEST(ChildProcess, NotPinnedWithoutCpus) {
+  // Without cpus the child keeps this process's affinity.
+  std::string mine;
+  {
+    std::ifstream f("/proc/self/status");
+    for (std::string line; std::getline(f, line);)
+      if (line.rfind("Cpus_allowed_list:", 0) == 0) mine = line + "\n";
+  }
+  ASSERT_FALSE(mine.empty());
+  const std::string log = LogPath();
+  ChildProcess c({"/bin/sh", "-c", "grep Cpus_allowed_list /proc/self/status"}, log);
+  ASSERT_TRUE(WaitExit(c).has_value());
+  EXPECT_EQ(ReadAll(log), mine);
+}
+
+TEST(ChildProcess, ACpuItMayNotUseIsAStartError) {
+  // CPU 1023 is not offered here (no test machine has 1024 CPUs): sched_setaffinity fails in the
+  // child and the start throws, naming the program.
+  if (MyCpus().size() >= 1024) GTEST_SKIP() << "a machine with 1024 CPUs";
+  try {
+    ChildProcess c({"/bin/true"}, LogPath(), {1023});
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/bin/true"), std::string::npos) << e.what();
+  }
+}
+
+TEST(UsableCpus, KeepsOnlyThisProcessesCpusInOrder) {
+  const std::vector<int> mine = MyCpus();
+  ASSERT_FALSE(mine.empty());
+  EXPECT_EQ(UsableCpus({mine.front()}), std::vector<int>{mine.front()});
+  EXPECT_TRUE(UsableCpus({1023, -1, 5000}).empty());
+  EXPECT_TRUE(UsableCpus({}).empty());
+  if (mine.size() >= 2) {
+    EXPECT_EQ(UsableCpus({mine[1], 1023, mine[0]}), (std::vector<int>{mine[1], mine[0]}));
+  }
 }
 
 TEST(ExitStatus, ToStringTexts) {
