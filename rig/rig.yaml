@@ -1,11 +1,12 @@
 # The rig: which executable plays each role and how the nodes meet (docs/operating.md).
 # Swapping in another binary for a role is a change of its `exec` line; `external: true` marks
 # a role that is already running elsewhere (the rig waits for its health to appear).
-# `cpus: [N, ...]` pins a role's process (CPUs a host does not have are left out; with none left
-# the role is not pinned). The two pairs that hand each lockstep step to each other most share a
-# CPU, so a hand-off wakes a thread on the same core instead of the other one: the simulator with
-# hil-master (tick, done) on CPU 0, hil-speed-controller with hil-monitor on CPU 1. On this 2-core
-# VM it makes the default lockstep run about 15 % faster (docs/operating.md, "Performance").
+# `lockstep_cpus: [N, ...]` pins a role's process in lockstep runs (CPUs a host does not have are
+# left out; with none left the role is not pinned). The pairs that hand each lockstep step to each
+# other share a CPU, so a hand-off wakes a thread on the same core instead of the other one: the
+# simulator with hil-master (tick, done) on CPU 0, hil-speed-controller with hil-monitor on CPU 1;
+# about 20 % faster on these 2-core VMs. Real-time runs are not pinned: a simulator pinned to one
+# core with its SCHED_FIFO threads answered SYNCs late (docs/operating.md, "Performance").
 # In `args`, {name} {mode} {domain} {dds_profile} {can} {scenario} {participants} {out},
 # {truth_period} and {panel_port} are replaced by the run's values; `hil-rig run --params FILE` appends
 # `--params FILE` to every role it starts.
@@ -18,22 +19,22 @@ ready_timeout_s: 30          # every node must report its health within this, s
 stop_timeout_s: 5            # SIGTERM, then SIGKILL after this, s
 roles:
   simulator:
-    cpus: [0]
+    lockstep_cpus: [0]
     exec: hil-simulator
     args: [--name, "{name}", --mode, "{mode}", --domain, "{domain}", --dds-profile, "{dds_profile}",
            --can, "{can}", --scenario, "{scenario}", --participants, "{participants}",
            --truth-period, "{truth_period}", --can-log, "{out}/can.log"]
   master:
-    cpus: [0]
+    lockstep_cpus: [0]
     exec: hil-master
     args: [--name, "{name}", --mode, "{mode}", --domain, "{domain}", --dds-profile, "{dds_profile}"]
   speed_controller:
-    cpus: [1]
+    lockstep_cpus: [1]
     exec: hil-speed-controller
     args: [--name, "{name}", --mode, "{mode}", --domain, "{domain}", --dds-profile, "{dds_profile}",
            --can, "{can}"]
   monitor:
-    cpus: [1]
+    lockstep_cpus: [1]
     exec: hil-monitor
     args: [--name, "{name}", --mode, "{mode}", --domain, "{domain}", --dds-profile, "{dds_profile}",
            --scenario, "{scenario}", --truth-period, "{truth_period}",

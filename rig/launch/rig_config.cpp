@@ -147,7 +147,7 @@ RigConfig ParseRigConfig(const std::string& yaml_text, const std::string& file) 
     const YAML::Node n = roles[r];
     if (!n) throw ConfigError(file, key, std::string(config::kMissingValue), "is missing", "every role: simulator, master, speed_controller, monitor");
     if (!n.IsMap()) throw ConfigError(file, key, Text(n), "is not a mapping", "{exec: ..., args: [...]}");
-    OnlyKeys(n, key, {"name", "exec", "args", "wrap", "cpus", "external", "lockstep"}, file);
+    OnlyKeys(n, key, {"name", "exec", "args", "wrap", "lockstep_cpus", "external", "lockstep"}, file);
     RoleConfig rc;
     rc.role = r;
     rc.name = n["name"] ? Scalar(n["name"], key + ".name", file) : "hil-" + (r == "speed_controller" ? std::string("speed-controller") : r);
@@ -155,7 +155,7 @@ RigConfig ParseRigConfig(const std::string& yaml_text, const std::string& file) 
     if (!rc.external) rc.exec = Scalar(n["exec"], key + ".exec", file);
     rc.args = StringList(n["args"], key + ".args", file);
     rc.wrap = StringList(n["wrap"], key + ".wrap", file);
-    rc.cpus = CpuList(n["cpus"], key + ".cpus", file);
+    rc.lockstep_cpus = CpuList(n["lockstep_cpus"], key + ".lockstep_cpus", file);
     rc.lockstep = Bool(n["lockstep"], key + ".lockstep", file, !rc.external);
     if (rc.name.size() > 63) throw ConfigError(file, key + ".name", rc.name, "is too long", "at most 63 characters");
     c.roles.push_back(rc);

@@ -15,9 +15,10 @@ struct RoleConfig {
   std::string exec;                ///< executable: a path, or a name looked up next to hil-rig, then in PATH
   std::vector<std::string> args;   ///< with {placeholders}
   std::vector<std::string> wrap;   ///< prefix command (e.g. [ip, netns, exec, hostA])
-  /// CPUs the process is pinned to (sched_setaffinity before exec); empty: not pinned. CPUs this
-  /// host does not offer are left out at start; if none is left, the role is not pinned.
-  std::vector<int> cpus;
+  /// Lockstep runs only: CPUs the process is pinned to (sched_setaffinity before exec); empty:
+  /// not pinned. CPUs this host does not offer are left out at start; if none is left, the role
+  /// is not pinned. Real-time runs are never pinned (docs/operating.md, "The rig file").
+  std::vector<int> lockstep_cpus;
   bool external = false;           ///< already running elsewhere: not started, waited for
   bool lockstep = true;            ///< takes part in lockstep
 };

@@ -208,11 +208,13 @@ class Run {
       cmds << '\n';
       const std::string log = (fs::path(out_) / "logs" / (n.cfg.name + ".log")).string();
       std::ofstream(log, std::ios::trunc);
-      // Pinning (roles.X.cpus): only the CPUs this host offers; none of them, no pinning.
-      const std::vector<int> cpus = UsableCpus(n.cfg.cpus);
+      // Pinning (roles.X.lockstep_cpus), in lockstep only: the CPUs this host offers; none of
+      // them, no pinning.
+      const std::vector<int> cpus = lockstep_mode_ ? UsableCpus(n.cfg.lockstep_cpus) : std::vector<int>{};
       std::string pinned;
       for (const int c : cpus) pinned += (pinned.empty() ? ", CPU " : ",") + std::to_string(c);
-      if (!n.cfg.cpus.empty() && cpus.empty()) pinned = ", not pinned (no CPU of roles." + n.cfg.role + ".cpus here)";
+      if (lockstep_mode_ && !n.cfg.lockstep_cpus.empty() && cpus.empty())
+        pinned = ", not pinned (no CPU of roles." + n.cfg.role + ".lockstep_cpus here)";
       try {
         n.proc.emplace(n.argv, log, cpus);
       } catch (const std::exception& e) {

@@ -1,5 +1,5 @@
 // Unit tests of rig/launch/rig_config: the built-in rig.yaml, every form of the `can` key,
-// external roles, wrap, cpus, and the rejected configurations with the key they name.
+// external roles, wrap, lockstep_cpus, and the rejected configurations with the key they name.
 #include "rig/launch/rig_config.hpp"
 
 #include <gtest/gtest.h>
@@ -156,17 +156,17 @@ TEST(RigConfig, WrapAndArgs) {
   EXPECT_TRUE(FindRole(c, "simulator")->wrap.empty());
 }
 
-TEST(RigConfig, CpusPinARole) {
-  const RigConfig c = ParseRigConfig(Config("", ", cpus: [1, 0]"), kFile);
-  EXPECT_EQ(FindRole(c, "master")->cpus, (std::vector<int>{1, 0}));
-  EXPECT_TRUE(FindRole(c, "simulator")->cpus.empty());
+TEST(RigConfig, LockstepCpusPinARole) {
+  const RigConfig c = ParseRigConfig(Config("", ", lockstep_cpus: [1, 0]"), kFile);
+  EXPECT_EQ(FindRole(c, "master")->lockstep_cpus, (std::vector<int>{1, 0}));
+  EXPECT_TRUE(FindRole(c, "simulator")->lockstep_cpus.empty());
   // The built-in file pins the simulator with hil-master and the speed controller with the
   // monitor (rig/rig.yaml explains why).
   const RigConfig d = DefaultRigConfig();
-  EXPECT_EQ(FindRole(d, "simulator")->cpus, std::vector<int>{0});
-  EXPECT_EQ(FindRole(d, "master")->cpus, std::vector<int>{0});
-  EXPECT_EQ(FindRole(d, "speed_controller")->cpus, std::vector<int>{1});
-  EXPECT_EQ(FindRole(d, "monitor")->cpus, std::vector<int>{1});
+  EXPECT_EQ(FindRole(d, "simulator")->lockstep_cpus, std::vector<int>{0});
+  EXPECT_EQ(FindRole(d, "master")->lockstep_cpus, std::vector<int>{0});
+  EXPECT_EQ(FindRole(d, "speed_controller")->lockstep_cpus, std::vector<int>{1});
+  EXPECT_EQ(FindRole(d, "monitor")->lockstep_cpus, std::vector<int>{1});
 }
 
 TEST(RigConfig, BoundsOfThePeriods) {
@@ -255,12 +255,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadRig{"args_nested_list", Config("", ", args: [a, [b]]"), "roles.master.args[1]", "[b]",
                "is not a string"},
         BadRig{"wrap_not_a_list", Config("", ", wrap: sudo"), "roles.master.wrap", "sudo", "is not a list"},
-        BadRig{"cpus_not_a_list", Config("", ", cpus: 0"), "roles.master.cpus", "0", "is not a list"},
-        BadRig{"cpus_negative", Config("", ", cpus: [0, -1]"), "roles.master.cpus[1]", "-1", "is out of range"},
-        BadRig{"cpus_too_big", Config("", ", cpus: [1024]"), "roles.master.cpus[0]", "1024", "is out of range"},
-        BadRig{"cpus_text", Config("", ", cpus: [first]"), "roles.master.cpus[0]", "first", "is not an integer"},
-        BadRig{"cpus_fraction", Config("", ", cpus: [0.5]"), "roles.master.cpus[0]", "0.5", "is not an integer"},
-        BadRig{"cpus_nested", Config("", ", cpus: [[0]]"), "roles.master.cpus[0]", "[0]", "is not an integer"},
+        BadRig{"cpus_not_a_list", Config("", ", lockstep_cpus: 0"), "roles.master.lockstep_cpus", "0", "is not a list"},
+        BadRig{"cpus_negative", Config("", ", lockstep_cpus: [0, -1]"), "roles.master.lockstep_cpus[1]", "-1", "is out of range"},
+        BadRig{"cpus_too_big", Config("", ", lockstep_cpus: [1024]"), "roles.master.lockstep_cpus[0]", "1024", "is out of range"},
+        BadRig{"cpus_text", Config("", ", lockstep_cpus: [first]"), "roles.master.lockstep_cpus[0]", "first", "is not an integer"},
+        BadRig{"cpus_fraction", Config("", ", lockstep_cpus: [0.5]"), "roles.master.lockstep_cpus[0]", "0.5", "is not an integer"},
+        BadRig{"cpus_nested", Config("", ", lockstep_cpus: [[0]]"), "roles.master.lockstep_cpus[0]", "[0]", "is not an integer"},
         BadRig{"name_too_long", Config("", ", name: " + std::string(64, 'x')), "roles.master.name",
                std::string(64, 'x'), "is too long"},
         BadRig{"name_empty", Config("", ", name: ''"), "roles.master.name", "", "is not a non-empty string"},

@@ -35,12 +35,13 @@ python3 - "$here/rig/rig.yaml" "$out/rig.yaml" "$prio" "$out/simulator_latency.j
 import sys
 src, dst, prio, lat, dur = sys.argv[1:]
 text = open(src).read()
-sim = '--truth-period, "{truth_period}"]'
-at = text.index(sim, text.index("simulator:"))  # the simulator's args, not the monitor's
-text = text[:at] + f'--truth-period, "{{truth_period}}", --rt-priority, "{prio}", --latency-out, "{lat}", --run-for, "{dur}"]' + text[at + len(sim):]
-sc = '--can, "{can}"]'
-at = text.index(sc, text.index("speed_controller:"))
-text = text[:at] + f'--can, "{{can}}", --rt-priority, "{int(prio) - 1}"]' + text[at + len(sc):]
+def append_args(text, role, extra):
+    """Appends `extra` to the end of a role's args list (the first ']' after its 'args:')."""
+    at = text.index("args:", text.index(f"\n  {role}:"))
+    close = text.index("]", at)
+    return text[:close] + ", " + extra + text[close:]
+text = append_args(text, "simulator", f'--rt-priority, "{prio}", --latency-out, "{lat}", --run-for, "{dur}"')
+text = append_args(text, "speed_controller", f'--rt-priority, "{int(prio) - 1}"')
 open(dst, "w").write(text)
 PY
 # --run-for stops the simulator's record after DURATION s; it then exits, which ends the run: the
