@@ -56,6 +56,15 @@ class LockstepParticipant {
   std::int64_t next_step_ = 0;
 };
 
+/// Before joining: waits until `reader` has matched a writer, so that the participant receives
+/// that topic from t = 0 (a reader that discovers its writer only after the first steps misses
+/// their samples: the history kept for late joiners is a few samples, a few hundred microseconds
+/// of a lockstep run). True once matched; false at the timeout (the caller warns and joins).
+template <typename Reader>
+bool WaitForWriterBeforeJoining(Reader& reader, std::chrono::nanoseconds timeout) {
+  return reader.WaitForWriters(1, timeout);
+}
+
 /// The time master's side: publishes ticks, collects done reports.
 class LockstepCoordinator {
  public:

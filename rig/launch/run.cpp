@@ -232,7 +232,7 @@ class Run {
     // Peak memory is read from /proc at most every kRssSamplePeriod of wall time (and at the
     // stop): this runs at every wake of the waits, hundreds of times a second in lockstep, and
     // reading /proc/PID/status that often cost a few percent of a core. VmHWM is a peak, so
-    // sampling it late loses nothing.
+    // sampling it late loses nothing, except the last 200 ms of a node that dies.
     const nanoseconds now = mono_.Now();
     const bool sample_rss = now - last_rss_sample_ >= kRssSamplePeriod;
     if (sample_rss) last_rss_sample_ = now;
