@@ -136,8 +136,9 @@ if [[ -z $rig_file && $node_timeout != 0 ]]; then
   [[ -f $rig_src ]] || die "no $rig_src to copy"
   rig_file="$res/rig-vm.yaml"
   awk -v t="$node_timeout" '
-    /^  [a-z_]+:/ { in_mon = ($1 == "monitor:") }
-    in_mon && !done && /\]$/ { sub(/\]$/, ", --node-timeout, \"" t "\"]"); done = 1 }
+    /^  [a-z_]+:/ { in_mon = ($1 == "monitor:"); in_args = 0 }
+    in_mon && /^    args:/ { in_args = 1 }
+    in_mon && in_args && !done && /\]$/ { sub(/\]$/, ", --node-timeout, \"" t "\"]"); done = 1 }
     { print }
     END { if (!done) exit 1 }' "$rig_src" >"$rig_file" || die "could not add --node-timeout to the monitor's args of $rig_src"
   note "rig: $rig_file (rig/rig.yaml, the monitor with --node-timeout $node_timeout: lockstep health is in simulated time)"
