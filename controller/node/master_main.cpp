@@ -324,6 +324,8 @@ class MasterNode {
   }
 
   int RunLockstep() {
+    // Health first: the node is up (hil-rig's readiness) while it waits for its writers.
+    PublishHealth(nanoseconds(0), hil_NODE_RUNNING);
     // Join only once the step's inputs can arrive from t = 0 (a reader that finds its writer
     // after the first steps misses their samples, and the step that needs them never starts).
     if (!node::WaitForWriterBeforeJoining(r_sensors_, ToNs(o_.watchdog_s)))
@@ -332,7 +334,6 @@ class MasterNode {
       spdlog::warn("lockstep: no writer of hil/winch_states within {} s; joining anyway", o_.watchdog_s);
     lockstep_->Join(mono_.Now());
     spdlog::info("joined lockstep: layer 2 every {} ms of simulated time", period_.count() / 1e6);
-    PublishHealth(nanoseconds(0), hil_NODE_RUNNING);
     const std::int64_t health_every = std::max<std::int64_t>(1, std::llround(o_.health_period_s * 1e9 / period_.count()));
     nanoseconds next_health_wall = mono_.Now() + ToNs(o_.health_period_s);
     hil_LockstepTick tick{};

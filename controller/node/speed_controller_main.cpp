@@ -270,6 +270,8 @@ class SpeedControllerNode {
     // The frames sent on joining must find the simulator's bus open.
     while (!lockstep_->WaitForCoordinator(std::chrono::milliseconds(200)))
       if (node::StopRequested()) return 0;
+    // Health first: the node is up (hil-rig's readiness) while it waits for hil-master's writer.
+    PublishHealth(nanoseconds(0));
     // Layer 2's instructions must reach this node from t = 0 (see hil-master's join).
     if (!node::WaitForWriterBeforeJoining(r_instr_, ToNs(o_.watchdog_s)))
       spdlog::warn("lockstep: no writer of hil/winch_speed_instructions within {} s; joining anyway", o_.watchdog_s);
@@ -278,7 +280,6 @@ class SpeedControllerNode {
     master_.Tick(0, out_);  // SYNC of step 0 and the first heartbeat
     Send(out_);
     lockstep_->Join(mono_.Now(), 0, frames_sent_);
-    PublishHealth(nanoseconds(0));
     spdlog::info("joined lockstep: SYNC and layer 3 every {} ms of simulated time, law {}", period_.count() / 1e6, o_.law);
     const std::int64_t health_every = std::max<std::int64_t>(1, std::llround(o_.health_period_s * 1e9 / period_.count()));
     nanoseconds next_health_wall = mono_.Now() + ToNs(o_.health_period_s);

@@ -140,6 +140,8 @@ class MonitorNode {
   }
 
   int Run() {
+    // Health first: the node is up (hil-rig's readiness) while it waits for its writers below.
+    PublishHealth(nanoseconds(0));
     if (Lockstep()) {
       // The series and the recording need every sample from t = 0: join only once the readers
       // of the step's data have found their writers (a late discovery lost hil-monitor the first
@@ -150,7 +152,6 @@ class MonitorNode {
       if (r_states_) WaitForWriter(*r_states_, "hil/winch_states");
       lockstep_->Join(mono_.Now());
     }
-    PublishHealth(nanoseconds(0));
     spdlog::info("monitoring scenario '{}' ({})", sc_.name, node::ModeName(o_.mode));
     nanoseconds next_status = mono_.Now() + ToNs(o_.status_period_s);
     nanoseconds next_health = mono_.Now();
