@@ -48,10 +48,16 @@ class Qos {
   dds_qos_t* q_;
 };
 
+/// Samples a stream or instruction writer keeps for a reader that matches late (transient
+/// local). Discovery is asynchronous on both sides: a lockstep participant joins once its own
+/// readers have matched, but the writer may learn of the reader later, while the run is already
+/// stepping. With 4, hil-monitor once missed the winch state of t = 0 (the writer matched it
+/// more than four 5 ms steps, about a millisecond of wall time, into the run); 256 steps are
+/// 1.28 s of simulated time, some 40 ms of wall time at 30x, and as deep as hil-monitor's readers.
+inline constexpr int kLateJoinerDepth = 256;
+
 /// The kind's QoS with a deeper reader history (keep last `depth`): for a lockstep reader that
 /// must pick one sample by its time while the next one may already have arrived.
-/// Samples a stream writer keeps for a reader that matches late (TopicKind::kStreamReliable).
-inline constexpr int kLateJoinerDepth = 4;
 
 inline Qos WithHistory(TopicKind kind, int depth) {
   Qos q(kind);
