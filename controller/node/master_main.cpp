@@ -328,10 +328,8 @@ class MasterNode {
     PublishHealth(nanoseconds(0), hil_NODE_RUNNING);
     // Join only once the step's inputs can arrive from t = 0 (a reader that finds its writer
     // after the first steps misses their samples, and the step that needs them never starts).
-    if (!node::WaitForWriterBeforeJoining(r_sensors_, ToNs(o_.watchdog_s)))
-      spdlog::warn("lockstep: no writer of hil/sensor_readings within {} s; joining anyway", o_.watchdog_s);
-    if (!node::WaitForWriterBeforeJoining(r_states_, ToNs(o_.watchdog_s)))
-      spdlog::warn("lockstep: no writer of hil/winch_states within {} s; joining anyway", o_.watchdog_s);
+    node::WaitForWriterBeforeJoining(r_sensors_, "hil/sensor_readings", ToNs(o_.watchdog_s));
+    node::WaitForWriterBeforeJoining(r_states_, "hil/winch_states", ToNs(o_.watchdog_s));
     lockstep_->Join(mono_.Now());
     spdlog::info("joined lockstep: layer 2 every {} ms of simulated time", period_.count() / 1e6);
     const std::int64_t health_every = std::max<std::int64_t>(1, std::llround(o_.health_period_s * 1e9 / period_.count()));

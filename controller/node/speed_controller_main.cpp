@@ -273,8 +273,7 @@ class SpeedControllerNode {
     // Health first: the node is up (hil-rig's readiness) while it waits for hil-master's writer.
     PublishHealth(nanoseconds(0));
     // Layer 2's instructions must reach this node from t = 0 (see hil-master's join).
-    if (!node::WaitForWriterBeforeJoining(r_instr_, ToNs(o_.watchdog_s)))
-      spdlog::warn("lockstep: no writer of hil/winch_speed_instructions within {} s; joining anyway", o_.watchdog_s);
+    node::WaitForWriterBeforeJoining(r_instr_, "hil/winch_speed_instructions", ToNs(o_.watchdog_s));
     out_.Clear();
     master_.Start(0, out_);
     master_.Tick(0, out_);  // SYNC of step 0 and the first heartbeat

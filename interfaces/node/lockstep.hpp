@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <spdlog/spdlog.h>
+
 #include "interfaces/dds/dds.hpp"
 #include "interfaces/time/clock.hpp"
 
@@ -59,10 +61,14 @@ class LockstepParticipant {
 /// Before joining: waits until `reader` has matched a writer, so that the participant receives
 /// that topic from t = 0 (a reader that discovers its writer only after the first steps misses
 /// their samples: the history kept for late joiners is a few samples, a few hundred microseconds
-/// of a lockstep run). True once matched; false at the timeout (the caller warns and joins).
+/// of a lockstep run). True once matched; false at the timeout, with a warning naming `topic`
+/// (the node joins anyway: its first samples of that topic may be missing).
 template <typename Reader>
-bool WaitForWriterBeforeJoining(Reader& reader, std::chrono::nanoseconds timeout) {
-  return reader.WaitForWriters(1, timeout);
+bool WaitForWriterBeforeJoining(Reader& reader, const char* topic, std::chrono::nanoseconds timeout) {
+  if (reader.WaitForWriters(1, timeout)) return true;
+  spdlog::warn("lockstep: no writer of {} within {:.1f} s; joining anyway (its first samples may be missing)",
+               topic, std::chrono::duration<double>(timeout).count());
+  return false;
 }
 
 /// The time master's side: publishes ticks, collects done reports.

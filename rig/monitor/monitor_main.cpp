@@ -146,10 +146,10 @@ class MonitorNode {
       // The series and the recording need every sample from t = 0: join only once the readers
       // of the step's data have found their writers (a late discovery lost hil-monitor the first
       // winch states once, and the series then fell back to the latest values in every row).
-      WaitForWriter(r_truth_, "hil/ground_truth");
-      WaitForWriter(r_status_, "hil/mission_status");
-      if (r_instr_) WaitForWriter(*r_instr_, "hil/winch_speed_instructions");
-      if (r_states_) WaitForWriter(*r_states_, "hil/winch_states");
+      node::WaitForWriterBeforeJoining(r_truth_, "hil/ground_truth", kJoinMatchTimeout);
+      node::WaitForWriterBeforeJoining(r_status_, "hil/mission_status", kJoinMatchTimeout);
+      if (r_instr_) node::WaitForWriterBeforeJoining(*r_instr_, "hil/winch_speed_instructions", kJoinMatchTimeout);
+      if (r_states_) node::WaitForWriterBeforeJoining(*r_states_, "hil/winch_states", kJoinMatchTimeout);
       lockstep_->Join(mono_.Now());
     }
     spdlog::info("monitoring scenario '{}' ({})", sc_.name, node::ModeName(o_.mode));
@@ -283,15 +283,9 @@ class MonitorNode {
       pending_rows_.pop_front();
     }
   }
-  /// Lockstep, before joining: at most kJoinMatchTimeout per reader (the nodes' default lockstep
-  /// watchdog); a writer not found by then is a warning, and the run goes on.
+  /// Lockstep, before joining: how long to wait for each reader's writer (the nodes' default
+  /// lockstep watchdog; hil-monitor has no --watchdog).
   static constexpr std::chrono::seconds kJoinMatchTimeout{10};
-  template <typename Reader>
-  void WaitForWriter(Reader& r, const char* topic) {
-    if (!node::WaitForWriterBeforeJoining(r, kJoinMatchTimeout))
-      spdlog::warn("lockstep: no writer of {} within {} s; joining anyway (its first samples may be missing)", topic,
-                   kJoinMatchTimeout.count());
-  }
   dds::Qos StreamQos() const {
     return dds::Qos(o_.mode == node::Mode::kLockstep ? dds::TopicKind::kStreamReliable : dds::TopicKind::kStream);
   }

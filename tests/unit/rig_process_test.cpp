@@ -8,6 +8,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -265,12 +266,15 @@ TEST(ChildProcess, NotPinnedWithoutCpus) {
 }
 
 TEST(ChildProcess, ACpuItMayNotUseIsAStartError) {
-  // CPU 1023 is not offered here (no test machine has 1024 CPUs): sched_setaffinity fails in the
-  // child and the start throws, naming the program.
-  if (MyCpus().size() >= 1024) GTEST_SKIP() << "a machine with 1024 CPUs";
+  // The lowest CPU number this process may not run on: sched_setaffinity fails in the child and
+  // the start throws, naming the program.
+  const std::vector<int> mine = MyCpus();
+  int other = 0;
+  while (other < CPU_SETSIZE && std::find(mine.begin(), mine.end(), other) != mine.end()) ++other;
+  if (other == CPU_SETSIZE) GTEST_SKIP() << "this process may run on every CPU number there is";
   try {
-    ChildProcess c({"/bin/true"}, LogPath(), {1023});
-    ADD_FAILURE() << "no error";
+    ChildProcess c({"/bin/true"}, LogPath(), {other});
+    ADD_FAILURE() << "no error pinning to CPU " << other;
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("/bin/true"), std::string::npos) << e.what();
   }
