@@ -20,3 +20,8 @@ target_include_directories(hil_dds PUBLIC $<TARGET_PROPERTY:hil_idl,INTERFACE_IN
 # The IDL types as JSON and their JSON Schemas (recordings, the web panel).
 add_library(hil_dds_json STATIC json.cpp)
 target_link_libraries(hil_dds_json PUBLIC hil_dds nlohmann_json::nlohmann_json)
+
+# Writes off the control loop: QueuedWriter's ring and the node's WriterThread (writer_thread.hpp).
+find_package(Threads REQUIRED)
+add_library(hil_dds_writer_thread STATIC writer_thread.cpp)
+target_link_libraries(hil_dds_writer_thread PUBLIC hil_dds Threads::Threads)
