@@ -63,7 +63,15 @@ class MasterNode {
     ws_.Attach(r_sensors_, kSensors);
     ws_.Attach(r_states_, kStates);
     ws_.Attach(r_cmd_, kCommands);
-    if (Lockstep()) lockstep_.emplace(part_, ws_, kTick, o.name);
+    if (Lockstep()) {
+      lockstep_.emplace(part_, ws_, kTick, o.name);
+    } else {
+      w_instr_.OffloadTo(writer_thread_);
+      w_status_.OffloadTo(writer_thread_);
+      w_ack_.OffloadTo(writer_thread_);
+      w_alarm_.OffloadTo(writer_thread_);
+      health_.OffloadTo(writer_thread_);
+    }
   }
 
   int Run() {
@@ -265,11 +273,14 @@ class MasterNode {
 
   void PublishHealth(nanoseconds sample_time, hil_NodeState st) {
     counters_.rejected_samples = r_sensors_.rejected() + r_states_.rejected() + r_cmd_.rejected();
-    health_.Publish(st, stats_, overruns_, counters_, sample_time, mono_.Now());
+    node::HealthCounters c = counters_;
+    c.errors += writer_thread_.errors() + writer_thread_.dropped();  // real time: writes lost off the loop
+    health_.Publish(st, stats_, overruns_, c, sample_time, mono_.Now());
   }
 
   // --- real time --------------------------------------------------------------------------
   int RunRealTime() {
+    node::StartWriterThread(writer_thread_, o_);
     time::PeriodicSchedule sched(mono_, period_);
     last_sensors_ = mono_.Now();  // the simulator gets kSensorTimeout to appear
     const nanoseconds health_every = ToNs(o_.health_period_s);
@@ -291,6 +302,7 @@ class MasterNode {
         next_health = now + health_every;
       }
     }
+    writer_thread_.Stop();
     health_.Leave();
     spdlog::info("stopped");
     return 0;
@@ -391,12 +403,14 @@ class MasterNode {
   dds::Reader<hil_SensorReadings> r_sensors_;
   dds::Reader<hil_WinchStates> r_states_;
   dds::Reader<hil_MissionCommand> r_cmd_;
-  dds::Writer<hil_WinchSpeedInstructions> w_instr_;
-  dds::Writer<hil_MissionStatus> w_status_;
-  dds::Writer<hil_MissionAck> w_ack_;
-  dds::Writer<hil_Alarm> w_alarm_;
+  dds::QueuedWriter<hil_WinchSpeedInstructions> w_instr_;
+  dds::QueuedWriter<hil_MissionStatus> w_status_;
+  dds::QueuedWriter<hil_MissionAck> w_ack_;
+  dds::QueuedWriter<hil_Alarm> w_alarm_;
   node::HealthPublisher health_;
   std::optional<node::LockstepParticipant> lockstep_;
+  /// Real time: writes the queued samples off the loop. Declared after the writers it drains.
+  dds::WriterThread writer_thread_{mono_};
   nanoseconds period_;
   std::int64_t planner_every_, status_every_;
   hil_SensorReadings sensors_{};

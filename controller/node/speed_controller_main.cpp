@@ -64,7 +64,15 @@ class SpeedControllerNode {
                                      config::FormatNumber(p.rates.speed_period_s));
     for (auto& s : arbfnn_state_) s = arbfnn_.InitialState();
     ws_.Attach(r_instr_, kInstructions);
-    if (o.mode == node::Mode::kLockstep) lockstep_.emplace(part_, o.name);
+    if (o.mode == node::Mode::kLockstep) {
+      lockstep_.emplace(part_, o.name);
+    } else {
+      // Real time: the loop queues its samples; Cyclone's write (which allocates) runs on the
+      // writer thread, after the RPDO1s have gone out.
+      w_states_.OffloadTo(writer_thread_);
+      w_alarm_.OffloadTo(writer_thread_);
+      health_.OffloadTo(writer_thread_);
+    }
     // Real time: a receive thread hands frames over as they come. Lockstep: the loop reads the
     // bus itself while it waits for the drives (one thread hand-off less per step).
     if (o.mode == node::Mode::kRealTime)
@@ -202,10 +210,13 @@ class SpeedControllerNode {
 
   void PublishHealth(nanoseconds t) {
     counters_.rejected_samples = r_instr_.rejected();
-    health_.Publish(hil_NODE_RUNNING, stats_, overruns_, counters_, t, mono_.Now());
+    node::HealthCounters c = counters_;
+    c.errors += writer_thread_.errors() + writer_thread_.dropped();  // real time: writes lost off the loop
+    health_.Publish(hil_NODE_RUNNING, stats_, overruns_, c, t, mono_.Now());
   }
 
   int RunRealTime() {
+    node::StartWriterThread(writer_thread_, o_);
     out_.Clear();
     master_.Start(mono_.Now().count(), out_);
     Send(out_);
@@ -237,6 +248,7 @@ class SpeedControllerNode {
         next_health = now + ToNs(o_.health_period_s);
       }
     }
+    writer_thread_.Stop();
     health_.Leave();
     spdlog::info("stopped");
     return 0;
@@ -347,10 +359,12 @@ class SpeedControllerNode {
   dds::Topic<hil_WinchStates> t_states_;
   dds::Topic<hil_Alarm> t_alarm_;
   dds::Reader<hil_WinchSpeedInstructions> r_instr_;
-  dds::Writer<hil_WinchStates> w_states_;
-  dds::Writer<hil_Alarm> w_alarm_;
+  dds::QueuedWriter<hil_WinchStates> w_states_;
+  dds::QueuedWriter<hil_Alarm> w_alarm_;
   node::HealthPublisher health_;
   std::optional<node::LockstepParticipant> lockstep_;
+  /// Real time: writes the queued samples off the loop. Declared after the writers it drains.
+  dds::WriterThread writer_thread_{mono_};
   node::FrameQueue queue_;
   std::array<can::CanFrame, node::FrameQueue::kCapacity> rx_batch_{};
   can::FrameOut out_;

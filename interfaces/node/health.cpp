@@ -37,7 +37,7 @@ void HealthPublisher::Publish(hil_NodeState state, time::LoopStats& window, std:
 
 void HealthPublisher::Leave() {
   h_.state = hil_NODE_STOPPING;
-  writer_.Dispose(h_);
+  writer_.writer().Dispose(h_);
 }
 
 }  // namespace hil::node

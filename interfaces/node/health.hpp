@@ -6,6 +6,7 @@
 #include <string>
 
 #include "interfaces/dds/dds.hpp"
+#include "interfaces/dds/writer_thread.hpp"
 #include "interfaces/time/loop_stats.hpp"
 
 namespace hil::node {
@@ -28,13 +29,18 @@ class HealthPublisher {
   /// Publishes now: `sample_time` in the node's time base, `publish_time` CLOCK_MONOTONIC.
   void Publish(hil_NodeState state, time::LoopStats& window, std::uint64_t overruns_total,
                const HealthCounters& c, time::Nanoseconds sample_time, time::Nanoseconds publish_time);
-  /// Disposes the node's instance (clean shutdown: the monitor sees it leave, not die).
+  /// From now on Publish() queues for `thread` (real time: the write, which allocates in
+  /// Cyclone, runs off the loop; dds/writer_thread.hpp). Before the thread's Start().
+  void OffloadTo(dds::WriterThread& thread) { writer_.OffloadTo(thread); }
+  /// Disposes the node's instance (clean shutdown: the monitor sees it leave, not die). With a
+  /// WriterThread, after its Stop(): a health still queued would bring the instance back.
   void Leave();
-  std::uint64_t published() const { return writer_.seq(); }
+  /// Health samples written so far.
+  std::uint64_t published() const { return writer_.published(); }
 
  private:
   dds::Topic<hil_NodeHealth> topic_;
-  dds::Writer<hil_NodeHealth> writer_;
+  dds::QueuedWriter<hil_NodeHealth> writer_;
   hil_NodeHealth h_{};
 };
 

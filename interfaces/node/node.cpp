@@ -102,6 +102,17 @@ void EnterRealTime(const NodeOptions& o) {
 
 time::RealTimeResult RealTimeStatus() { return g_rt; }
 
+void StartWriterThread(dds::WriterThread& thread, const NodeOptions& o) {
+  const int priority = g_rt.fifo ? o.rt_priority - 1 : 0;
+  thread.Start(priority);
+  if (!thread.sched_error().empty())
+    spdlog::warn("DDS writer thread: scheduling policy refused ({}): it runs with the loop's", thread.sched_error());
+  else if (priority > 0)
+    spdlog::info("DDS writes on their own thread, SCHED_FIFO priority {} (the loop's minus one)", priority);
+  else
+    spdlog::info("DDS writes on their own thread (SCHED_OTHER)");
+}
+
 void InstallStopHandlers() {
   struct sigaction sa {};
   sa.sa_handler = OnStopSignal;

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "interfaces/dds/config.hpp"
+#include "interfaces/dds/writer_thread.hpp"
 #include "interfaces/time/loop_stats.hpp"
 
 namespace CLI {
@@ -60,6 +61,10 @@ void SetUpLogging(const NodeOptions& o);
 void EnterRealTime(const NodeOptions& o);
 /// What EnterRealTime obtained (all false if it was not asked for).
 time::RealTimeResult RealTimeStatus();
+
+/// Starts a real-time node's DDS writer thread (dds/writer_thread.hpp) one SCHED_FIFO priority
+/// below the loop when EnterRealTime obtained SCHED_FIFO, else at SCHED_OTHER; logs which.
+void StartWriterThread(dds::WriterThread& thread, const NodeOptions& o);
 
 /// Installs SIGINT/SIGTERM handlers that set StopRequested(); SIGPIPE is ignored.
 void InstallStopHandlers();

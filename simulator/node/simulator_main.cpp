@@ -268,7 +268,16 @@ class SimulatorNode {
     // Real time: frames are handled on a receive thread as they arrive (a SYNC is answered at
     // once). Lockstep: the plant loop reads the bus itself while it waits (no thread hand-off).
     if (!o.can_log.empty()) drives_.EnableLog(o.can_log);
-    if (o.mode == node::Mode::kRealTime) rx_.emplace(*bus_, [this](const can::CanFrame& f) { drives_.OnFrame(f); });
+    if (o.mode == node::Mode::kRealTime) {
+      rx_.emplace(*bus_, [this](const can::CanFrame& f) { drives_.OnFrame(f); });
+      // The plant loop queues its samples; Cyclone's write (which allocates for the ground
+      // truth, the health and the bus load) runs on the writer thread.
+      w_sensors_.OffloadTo(writer_thread_);
+      w_truth_.OffloadTo(writer_thread_);
+      w_alarm_.OffloadTo(writer_thread_);
+      w_load_.OffloadTo(writer_thread_);
+      health_.OffloadTo(writer_thread_);
+    }
     spdlog::info("plant at rest at {:.2f} m, heel {:.3f} deg, trim {:.3f} deg; {} uncertain winches; CAN {}",
                  sc.initial_depth_m, sc.initial_heel_deg, sc.initial_trim_deg, sc.uncertainties.size(), bus_->uri());
   }
@@ -338,7 +347,7 @@ class SimulatorNode {
     spdlog::warn("alarm {}: {}", code, al.text);
   }
   void PublishHealth(nanoseconds t) {
-    counters_.errors = TransportErrors();
+    counters_.errors = TransportErrors() + writer_thread_.errors() + writer_thread_.dropped();
     counters_.messages_received = drives_.processed();
     health_.Publish(hil_NODE_RUNNING, stats_, overruns_, counters_, t, mono_.Now());
     PublishBusLoad(t);
@@ -368,8 +377,9 @@ class SimulatorNode {
   }
   // A clean stop or the watchdog: the monitor sees the node's instances leave, not die.
   void Leave() {
+    writer_thread_.Stop();  // real time: what is queued goes out before the instances leave
     health_.Leave();
-    w_load_.Dispose(load_);
+    w_load_.writer().Dispose(load_);
   }
 
   int RunLockstep() {
@@ -472,6 +482,7 @@ class SimulatorNode {
       wakeups.reserve(cap);
       drives_.EnableLatencyProbe(cap / 5 + 16);
     }
+    node::StartWriterThread(writer_thread_, o_);
     load_start_ns_ = mono_.Now().count();  // the bus-load window starts with the drives' boot-up
     drives_.PowerOn(load_start_ns_);
     time::PeriodicSchedule sched(mono_, dt_);
@@ -545,16 +556,18 @@ class SimulatorNode {
   dds::Topic<hil_GroundTruth> t_truth_;
   dds::Topic<hil_Alarm> t_alarm_;
   dds::Topic<hil_CanBusLoad> t_load_;
-  dds::Writer<hil_SensorReadings> w_sensors_;
-  dds::Writer<hil_GroundTruth> w_truth_;
-  dds::Writer<hil_Alarm> w_alarm_;
-  dds::Writer<hil_CanBusLoad> w_load_;
+  dds::QueuedWriter<hil_SensorReadings> w_sensors_;
+  dds::QueuedWriter<hil_GroundTruth> w_truth_;
+  dds::QueuedWriter<hil_Alarm> w_alarm_;
+  dds::QueuedWriter<hil_CanBusLoad> w_load_;
   hil_CanBusLoad load_{};                ///< the node's instance; the counts of each window
   std::int64_t load_start_ns_ = 0;       ///< start of the bus-load window (lockstep: simulated 0)
   std::uint64_t load_errors_ = 0;        ///< TransportErrors() at that start
   node::HealthPublisher health_;
   DriveBank drives_;
   std::optional<node::LockstepCoordinator> coordinator_;
+  /// Real time: writes the queued samples off the loop. Declared after the writers it drains.
+  dds::WriterThread writer_thread_{mono_};
   nanoseconds dt_, sync_period_;
   time::LoopStats stats_, total_;
   std::uint64_t overruns_ = 0;
