@@ -54,13 +54,14 @@ PeriodicSchedule::PeriodicSchedule(Clock& clock, Nanoseconds period)
 Nanoseconds PeriodicSchedule::WaitNext() {
   clock_.SleepUntil(next_);
   const Nanoseconds now = clock_.Now();
-  Nanoseconds late = now - next_;
+  // The wake-up latency is against the deadline slept for, however late: a stall of 3 periods
+  // shows as 3 periods (as cyclictest measures it), not as the remainder past the last one.
+  const Nanoseconds late = now - next_;
   // Deadlines that passed while we were late are missed, not caught up.
   while (now - next_ >= period_) {
     next_ += period_;
     ++overruns_;
   }
-  late = now - next_;
   next_ += period_;
   return late.count() > 0 ? late : Nanoseconds{0};
 }

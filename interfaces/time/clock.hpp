@@ -65,9 +65,9 @@ class SimulatedClock final : public Clock {
 class PeriodicSchedule {
  public:
   PeriodicSchedule(Clock& clock, Nanoseconds period);
-  /// Sleeps until the next deadline and returns how late the wake-up was (>= 0). If deadlines
-  /// were missed, skips them, counts one overrun per missed deadline and returns the lateness
-  /// relative to the last missed one.
+  /// Sleeps until the next deadline and returns how late the wake-up was against it (>= 0). If
+  /// later deadlines passed too, skips them (the next one is the first still ahead) and counts
+  /// one overrun per deadline skipped.
   Nanoseconds WaitNext();
   /// The deadline WaitNext() will wait for.
   Nanoseconds NextDeadline() const { return next_; }

@@ -518,6 +518,10 @@ class SimulatorNode {
   }
 
   void WriteLatencies(std::vector<std::int64_t> wake, std::uint64_t overruns, const time::RealTimeResult& rt) {
+    {  // in time order (before the quantiles sort them), one wake-up per line, ns
+      std::ofstream raw(o_.latency_out + ".wakeups.txt");
+      for (std::int64_t v : wake) raw << v << "\n";
+    }
     std::vector<std::int64_t> fb = drives_.Latencies();
     const auto q = [](std::vector<std::int64_t>& v, double p) -> double {
       if (v.empty()) return 0.0;
@@ -535,8 +539,6 @@ class SimulatorNode {
     j["resident_bytes"] = node::ResidentBytes();
     std::ofstream f(o_.latency_out);
     f << j.dump(2) << "\n";
-    std::ofstream raw(o_.latency_out + ".wakeups.txt");
-    for (std::int64_t v : wake) raw << v << "\n";
     spdlog::info("latencies written to {}", o_.latency_out);
   }
 

@@ -84,6 +84,13 @@ print(f"{'max':24} {wake[-1]/1e3 if wake else 0:14.1f} {max((u for u, c in hist 
 print(f"{'samples':24} {len(wake):14d} {n:12d}")
 ratio = sq(0.99) / cq(0.99) if cq(0.99) > 0 else float("inf")
 print(f"p99 ratio simulator / cyclictest: {ratio:.2f} (target <= 1.5); simulator overruns: {sim['overruns']}")
+# A wake-up a period (1 ms) or more late: the simulator skips the deadlines it missed (each one
+# an overrun); cyclictest catches up instead, so a stall of n periods gives it about n samples
+# >= 1 ms. Either way the count is how often the kernel kept the thread off for a period.
+cyc_late = sum(c for us, c in hist if us >= 1000) + overflow
+sim_late = sum(1 for w in wake if w >= 1_000_000)
+print(f"wake-ups >= 1 ms late: hil-simulator {sim_late} (skipping {sim['overruns']} deadlines), "
+      f"cyclictest {cyc_late} of {n} (same policy and priority, same run)")
 fb = sim["feedback_to_command_ns"]
 print(f"feedback to command (us): p50 {fb['p50']/1e3:.1f}, p90 {fb['p90']/1e3:.1f}, p99 {fb['p99']/1e3:.1f}, "
       f"max {fb['max']/1e3:.1f} over {fb['count']} cycles (target p99 <= 1000)")
@@ -94,5 +101,6 @@ try:
 except (OSError, KeyError, ValueError):
     print("no hil-rig summary")
 json.dump({"simulator_p99_ns": sq(0.99), "cyclictest_p99_ns": cq(0.99), "ratio_p99": ratio,
-           "overruns": sim["overruns"], "feedback_to_command_ns": fb}, open(f"{out}/rt_bench.json", "w"), indent=2)
+           "overruns": sim["overruns"], "simulator_late_1ms": sim_late, "cyclictest_late_1ms": cyc_late,
+           "feedback_to_command_ns": fb}, open(f"{out}/rt_bench.json", "w"), indent=2)
 PY
