@@ -281,6 +281,7 @@ class MasterNode {
   // --- real time --------------------------------------------------------------------------
   int RunRealTime() {
     node::StartWriterThread(writer_thread_, o_);
+    node::RaiseToLoopPriority();
     time::PeriodicSchedule sched(mono_, period_);
     last_sensors_ = mono_.Now();  // the simulator gets kSensorTimeout to appear
     const nanoseconds health_every = ToNs(o_.health_period_s);

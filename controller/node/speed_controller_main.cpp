@@ -217,6 +217,7 @@ class SpeedControllerNode {
 
   int RunRealTime() {
     node::StartWriterThread(writer_thread_, o_);
+    node::RaiseToLoopPriority();
     out_.Clear();
     master_.Start(mono_.Now().count(), out_);
     Send(out_);

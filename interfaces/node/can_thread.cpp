@@ -1,11 +1,16 @@
 #include "interfaces/node/can_thread.hpp"
 
+#include "interfaces/node/node.hpp"
+
 namespace hil::node {
 
 CanReceiveThread::CanReceiveThread(can::CanBus& bus, can::CanBus::Handler handler)
     : bus_(bus), work_(boost::asio::make_work_guard(io_)) {
   bus_.StartReceive(io_, std::move(handler));
-  thread_ = std::thread([this] { io_.run(); });
+  thread_ = std::thread([this] {
+    RaiseToLoopPriority();  // real time: the loop's own I/O (a SYNC is answered from here)
+    io_.run();
+  });
 }
 
 CanReceiveThread::~CanReceiveThread() {

@@ -6,6 +6,7 @@
 #include <pthread.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstring>
 #include <cstdio>
@@ -87,23 +88,38 @@ void SetUpLogging(const NodeOptions& o) {
 
 namespace {
 time::RealTimeResult g_rt;
+int g_loop_priority = 0;  ///< the loop's SCHED_FIFO priority once EnterRealTime obtained it
 }
 
 void EnterRealTime(const NodeOptions& o) {
   if (o.mode != Mode::kRealTime || o.rt_priority <= 0) return;
-  g_rt = time::EnableRealTime(o.rt_priority);
+  // The process (so every thread created from here on: DDS, the writer) one below the loop;
+  // the loop and its CAN receive thread raise themselves (RaiseToLoopPriority), so that a busy
+  // helper thread of the same node cannot hold the loop's wake-up back.
+  const int helpers = std::max(1, o.rt_priority - 1);
+  g_rt = time::EnableRealTime(helpers);
+  if (g_rt.fifo) g_loop_priority = o.rt_priority;
   if (!g_rt.fifo)
-    spdlog::warn("SCHED_FIFO priority {} refused ({}): running without a real-time priority", o.rt_priority,
+    spdlog::warn("SCHED_FIFO priority {} refused ({}): running without a real-time priority", helpers,
                  std::strerror(g_rt.fifo_errno));
   else
-    spdlog::info("SCHED_FIFO priority {} for every thread", o.rt_priority);
+    spdlog::info("SCHED_FIFO priority {} for the loop and its CAN receive thread, {} for the other threads",
+                 o.rt_priority, helpers);
   if (!g_rt.locked) spdlog::warn("mlockall refused ({}): memory may page", std::strerror(g_rt.lock_errno));
+}
+
+void RaiseToLoopPriority() {
+  if (g_loop_priority <= 0) return;
+  sched_param sp{};
+  sp.sched_priority = g_loop_priority;
+  if (const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp); rc != 0)
+    spdlog::warn("SCHED_FIFO priority {} for the loop refused ({})", g_loop_priority, std::strerror(rc));
 }
 
 time::RealTimeResult RealTimeStatus() { return g_rt; }
 
 void StartWriterThread(dds::WriterThread& thread, const NodeOptions& o) {
-  const int priority = g_rt.fifo ? o.rt_priority - 1 : 0;
+  const int priority = g_rt.fifo ? std::max(1, o.rt_priority - 1) : 0;
   thread.Start(priority);
   if (!thread.sched_error().empty())
     spdlog::warn("DDS writer thread: scheduling policy refused ({}): it runs with the loop's", thread.sched_error());

@@ -55,15 +55,20 @@ void ValidateCommonOptions(const NodeOptions& o);
 /// Sets up spdlog: "<time> [<name>] [<level>] message" on stderr.
 void SetUpLogging(const NodeOptions& o);
 
-/// Real time with --rt-priority: SCHED_FIFO and mlockall for the whole process, before any
-/// thread exists (DDS, CAN receive), so that every thread inherits the policy; a refusal is a
-/// logged warning and the run goes on. Call after SetUpLogging, before building the node.
+/// Real time with --rt-priority P: mlockall, and SCHED_FIFO at P - 1 for the whole process
+/// before any thread exists (DDS, CAN receive, the writer), so that every thread inherits it;
+/// the loop and its CAN receive thread raise themselves to P (RaiseToLoopPriority). A refusal
+/// is a logged warning and the run goes on. Call after SetUpLogging, before building the node.
 void EnterRealTime(const NodeOptions& o);
+/// Real time with SCHED_FIFO obtained: puts the calling thread at the loop's priority P (the
+/// node's loop, at the start of its run; the CAN receive thread). Otherwise does nothing.
+void RaiseToLoopPriority();
 /// What EnterRealTime obtained (all false if it was not asked for).
 time::RealTimeResult RealTimeStatus();
 
 /// Starts a real-time node's DDS writer thread (dds/writer_thread.hpp) one SCHED_FIFO priority
-/// below the loop when EnterRealTime obtained SCHED_FIFO, else at SCHED_OTHER; logs which.
+/// below the loop (with the DDS threads) when EnterRealTime obtained SCHED_FIFO, else at
+/// SCHED_OTHER; logs which.
 void StartWriterThread(dds::WriterThread& thread, const NodeOptions& o);
 
 /// Installs SIGINT/SIGTERM handlers that set StopRequested(); SIGPIPE is ignored.

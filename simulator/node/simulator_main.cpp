@@ -483,6 +483,7 @@ class SimulatorNode {
       drives_.EnableLatencyProbe(cap / 5 + 16);
     }
     node::StartWriterThread(writer_thread_, o_);
+    node::RaiseToLoopPriority();
     load_start_ns_ = mono_.Now().count();  // the bus-load window starts with the drives' boot-up
     drives_.PowerOn(load_start_ns_);
     time::PeriodicSchedule sched(mono_, dt_);
