@@ -11,16 +11,16 @@
 #           replay_*.log, rig_vm.txt with the wall time and speed factor) in
 #           <build>/vm-results/rig.
 #
-# Under qemu's software emulation (no KVM, 2 vCPUs with multi-threaded TCG) the rig runs at
-# 0.27x to 0.52x real time on the shared 2-core machine (measured: a 60 s dive at 0.27x, the
-# 180 s run below at 0.52x; it dropped to 0.04x while other jobs loaded both cores; the host
-# itself runs the rig at about 30x), so the full default scenario (1380 s simulated) would
-# take 45 to 85 minutes. By default vm_rig runs the
-# default scenario shortened to HIL_VM_RIG_DURATION simulated seconds (180: the 60 s ramp and
-# 120 s of cruise at 1.5 m/min): guest_rig.sh writes a copy of rig/scenarios/default.yaml with
-# that duration_s (hil-rig has no duration flag) and final_depth_error_m relaxed to 30 m (a
-# shortened dive cannot reach 40 m). -DHIL_VM_RIG_DURATION= (empty) runs the full scenario;
-# then give it -DHIL_VM_RIG_TIMEOUT=6000 or so.
+# Under qemu's software emulation (no KVM, 2 vCPUs with multi-threaded TCG) the rig ran the
+# full default scenario (1380 s simulated) in 1313 s, 1.05x real time, on the shared 2-core
+# machine with nothing else running (2026-12-13; the whole VM 1326 s). It was 0.27x to 0.52x
+# before the rig's system-call cuts of that day (each system call is dear under TCG), and it
+# drops to a small fraction while other jobs load both cores: the test is RUN_SERIAL. So vm_rig
+# runs the full default scenario, as the issue asks, with a ctest TIMEOUT of 3600 s.
+# -DHIL_VM_RIG_DURATION=180 runs it shortened to that many simulated seconds (the 60 s ramp and
+# 120 s of cruise at 1.5 m/min) for a quick check: guest_rig.sh writes a copy of
+# rig/scenarios/default.yaml with that duration_s (hil-rig has no duration flag) and
+# final_depth_error_m relaxed to 30 m (a shortened dive cannot reach 40 m).
 #
 # The run uses a copy of rig/rig.yaml whose hil-monitor gets --node-timeout 60 (guest_rig.sh;
 # the most hil-monitor accepts):
@@ -30,9 +30,9 @@
 #
 # HIL_VM_RIG_BUILD: the build tree whose hil-rig and nodes run in the guest (default this one;
 # another tree's binaries can be used without building them here).
-set(HIL_VM_RIG_DURATION 180 CACHE STRING
-    "vm_rig: simulated seconds of the shortened default scenario (empty: the full default scenario)")
-set(HIL_VM_RIG_TIMEOUT 1200 CACHE STRING "vm_rig: ctest TIMEOUT, s")
+set(HIL_VM_RIG_DURATION "" CACHE STRING
+    "vm_rig: empty runs the full default scenario; N runs it shortened to N simulated seconds")
+set(HIL_VM_RIG_TIMEOUT 3600 CACHE STRING "vm_rig: ctest TIMEOUT, s")
 set(HIL_VM_RIG_BUILD "" CACHE PATH "vm_rig: build tree with rig/hil-rig and bin/ (empty: this one)")
 
 set(_hil_vm_rig_args --domain 50)
