@@ -9,7 +9,8 @@
 #     allocate as they receive.
 #   - hil-monitor is listed but not judged: it has no control cycle; it encodes every sample it
 #     records as JSON (rig/record), which allocates.
-# Prints a table per thread and exits 1 if a control node's main thread allocated.
+# Prints a table per thread and exits 1 if a control node's main thread allocated, with the call
+# stack of each such allocation (perf record on the main threads; $OUT/loops.txt).
 # Usage: bash tests/bench/rig/alloc_bench.sh BUILD_DIR [MEASURE_S] [OUT_DIR]   (root: uprobes, SCHED_FIFO)
 set -euo pipefail
 build=${1:-build}
@@ -65,9 +66,17 @@ for n in hil-simulator hil-master hil-speed-controller hil-monitor; do
   echo "$n $p" >>"$out/pids.txt"
   for t in /proc/"$p"/task/*; do echo "$n ${t##*/} $(cat "$t/comm")" >>"$out/threads.txt"; done
 done
+# The three control loops (main threads) are also recorded with their call stacks, so that an
+# allocation there shows where it came from (none expected: the file stays small).
+loops=$(head -3 "$out/pids.txt" | awk '{print $2}' | paste -sd,)
+perf record -q -e probe_libc:malloc,probe_libc:calloc,probe_libc:realloc --call-graph dwarf,32768 \
+  -t "$loops" -o "$out/loops.data" -- sleep "$measure" 2>/dev/null &
+rec_pid=$!
 perf stat -x, --per-thread -e probe_libc:malloc,probe_libc:calloc,probe_libc:realloc -p "$pids" \
   -o "$out/perf.csv" -- sleep "$measure"
+wait "$rec_pid" || true
 wait "$rig_pid" || true
+perf script -i "$out/loops.data" -F comm,tid,time,ip,sym,dso 2>/dev/null >"$out/loops.txt" || true
 
 python3 - "$out" "$measure" <<'PY'
 import collections, sys
@@ -107,6 +116,9 @@ for name in ("hil-simulator", "hil-master", "hil-speed-controller"):
 mon = sum(n for (comm, tid), n in counts.items() if tid == pids["hil-monitor"])
 print(f"{'hil-monitor':<22} main thread (no control cycle; JSON recording): {mon} ({mon / measure:.0f}/s)")
 if failed:
+    stacks = open(f"{out}/loops.txt").read().strip()
+    print("their stacks (perf script of the main threads):")
+    print(stacks[:6000] if stacks else "(none recorded)")
     print("FAIL: a control loop allocated:", ", ".join(failed))
     sys.exit(1)
 print("PASS: no allocation in a control loop")
