@@ -118,6 +118,11 @@ int main(int argc, char** argv) {
   rn->add_option("--drain", run.drain_s, "after a node dies, let the others run this long before stopping them, s")
       ->check(CLI::Range(0.0, 60.0))
       ->capture_default_str();
+  rn->add_option("--cpu-slot", run.cpu_slot,
+                 "lockstep: pin to the N-th copy of the rig file's lockstep_cpus (each CPU plus N times the set's "
+                 "width; hil-rig test gives each concurrent run its own); CPUs the host lacks are left out")
+      ->check(CLI::Range(0, 1023))
+      ->capture_default_str();
   rn->add_flag("--no-progress", no_progress, "no progress line");
 
   hil::rig::TestArgs test;

@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <limits>
 #include <set>
 
 #include "config/params_loader.hpp"
@@ -173,6 +175,20 @@ const RoleConfig* FindRole(const RigConfig& c, const std::string& role) {
   for (const RoleConfig& r : c.roles)
     if (r.role == role) return &r;
   return nullptr;
+}
+
+void ShiftLockstepCpus(RigConfig& c, int slot) {
+  if (slot <= 0) return;
+  int lo = std::numeric_limits<int>::max(), hi = -1;
+  for (const RoleConfig& r : c.roles)
+    for (const int cpu : r.lockstep_cpus) {
+      lo = std::min(lo, cpu);
+      hi = std::max(hi, cpu);
+    }
+  if (hi < 0) return;  // nothing pinned
+  const int width = hi - lo + 1;
+  for (RoleConfig& r : c.roles)
+    for (int& cpu : r.lockstep_cpus) cpu += slot * width;
 }
 
 }  // namespace hil::rig

@@ -50,4 +50,10 @@ RigConfig DefaultRigConfig();
 /// The role of that key, or nullptr.
 const RoleConfig* FindRole(const RigConfig& c, const std::string& role);
 
+/// Moves every role's lockstep_cpus to the `slot`-th copy of the rig's CPU set: each CPU plus
+/// slot x the set's width (highest minus lowest CPU of all roles, plus one). `hil-rig test`
+/// gives each of its concurrent runs its own slot, so that on a host with more cores than one
+/// run pins, parallel runs do not share the same cores. Slot 0, or no pinning: unchanged.
+void ShiftLockstepCpus(RigConfig& c, int slot);
+
 }  // namespace hil::rig

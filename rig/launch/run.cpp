@@ -106,6 +106,7 @@ class Run {
       scenario_ = config::ParseScenario(scenario_text, a_.scenario_file, crit);
     }
     rig_ = a_.rig_file.empty() ? DefaultRigConfig() : LoadRigConfig(a_.rig_file);
+    ShiftLockstepCpus(rig_, a_.cpu_slot);
     if (a_.mode.empty()) lockstep_mode_ = scenario_.mode == config::ScenarioMode::kLockstep;
     else lockstep_mode_ = a_.mode == "lockstep";
     for (const RoleConfig& r : rig_.roles)
@@ -213,8 +214,13 @@ class Run {
       const std::vector<int> cpus = lockstep_mode_ ? UsableCpus(n.cfg.lockstep_cpus) : std::vector<int>{};
       std::string pinned;
       for (const int c : cpus) pinned += (pinned.empty() ? ", CPU " : ",") + std::to_string(c);
-      if (lockstep_mode_ && !n.cfg.lockstep_cpus.empty() && cpus.empty())
-        pinned = ", not pinned (no CPU of roles." + n.cfg.role + ".lockstep_cpus here)";
+      if (lockstep_mode_ && !n.cfg.lockstep_cpus.empty() && cpus.empty()) {
+        std::string wanted;
+        for (const int c : n.cfg.lockstep_cpus) wanted += (wanted.empty() ? "" : ",") + std::to_string(c);
+        pinned = ", not pinned (roles." + n.cfg.role + ".lockstep_cpus" +
+                 (a_.cpu_slot > 0 ? " of CPU slot " + std::to_string(a_.cpu_slot) : std::string()) + ": CPU " + wanted +
+                 ", none of them here)";
+      }
       try {
         n.proc.emplace(n.argv, log, cpus);
       } catch (const std::exception& e) {

@@ -44,8 +44,10 @@ int RunTestCommand(const TestArgs& a) {
 
   struct Slot {
     std::size_t index;
+    unsigned cpu_slot;  ///< the copy of the rig's lockstep CPUs this run is pinned to (--cpu-slot)
     std::optional<ChildProcess> proc;
   };
+  std::vector<bool> cpu_slot_busy(jobs, false);
   std::list<Slot> running;  // erased from the middle; ChildProcess does not move-assign
   std::vector<std::optional<ExitStatus>> results(files.size());
   std::size_t next = 0;
@@ -55,11 +57,16 @@ int RunTestCommand(const TestArgs& a) {
       const std::string name = files[next].stem().string();
       const fs::path out = fs::path(a.out_dir) / name;
       fs::create_directories(out);
+      // The lowest free CPU slot: concurrent runs pinned to distinct cores where the host has them.
+      const auto free_slot = std::find(cpu_slot_busy.begin(), cpu_slot_busy.end(), false);
+      const auto cpu_slot = static_cast<unsigned>(free_slot - cpu_slot_busy.begin());
+      *free_slot = true;
       std::vector<std::string> argv{self, "run", files[next].string(), "--out", out.string(), "--domain",
-                                    std::to_string(a.domain_base + static_cast<int>(next)), "--no-progress"};
+                                    std::to_string(a.domain_base + static_cast<int>(next)), "--no-progress",
+                                    "--cpu-slot", std::to_string(cpu_slot)};
       if (!a.rig_file.empty()) argv.insert(argv.end(), {"--rig", a.rig_file});
       if (!a.mode.empty()) argv.insert(argv.end(), {"--mode", a.mode});
-      Slot s{next, std::nullopt};
+      Slot s{next, cpu_slot, std::nullopt};
       s.proc.emplace(argv, (out / "hil-rig.log").string());
       std::printf("  started %-32s (domain %d)\n", name.c_str(), a.domain_base + static_cast<int>(next));
       std::fflush(stdout);
@@ -69,6 +76,7 @@ int RunTestCommand(const TestArgs& a) {
     for (auto it = running.begin(); it != running.end();) {
       if (auto st = it->proc->Poll()) {
         results[it->index] = st;
+        cpu_slot_busy[it->cpu_slot] = false;
         const bool ok = st->exited && st->code == 0;
         std::printf("  %-8s %-32s %s\n", ok ? "PASSED" : "FAILED", files[it->index].stem().c_str(),
                     ok ? "" : st->ToString().c_str());

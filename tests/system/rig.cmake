@@ -58,6 +58,7 @@ hil_bad_input(rig_bad_scenario_unknown_key "typo.yaml;duraton_s;unknown key" ${H
 hil_bad_input(rig_bad_exec "no_exec.yaml;roles.master.exec;no-such-master;expected" ${HIL_RIG} run --rig ${BADRIG}/no_exec.yaml --out ${BADRIG}/out)
 hil_bad_input(rig_bad_role "unknown_role.yaml;roles.recorder;unknown key" ${HIL_RIG} run --rig ${BADRIG}/unknown_role.yaml --out ${BADRIG}/out)
 hil_bad_input(rig_bad_mode "--mode;fast" ${HIL_RIG} run --mode fast)
+hil_bad_input(rig_bad_cpu_slot "--cpu-slot;2000;not in range 0 to 1023" ${HIL_RIG} run --cpu-slot 2000)
 add_test(NAME rig_node_never_ready COMMAND ${CMAKE_COMMAND}
          "-DCMD=${HIL_RIG};run;--rig;${BADRIG}/silent_master.yaml;--out;${BADRIG}/silent;--domain;187;--no-progress"
          -DCODE=1 "-DMATCH=not ready after 3 s: hil-master \\(master\\) never reported its health"

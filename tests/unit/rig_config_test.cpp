@@ -169,6 +169,26 @@ TEST(RigConfig, LockstepCpusPinARole) {
   EXPECT_EQ(FindRole(d, "monitor")->lockstep_cpus, std::vector<int>{1});
 }
 
+TEST(RigConfig, ACpuSlotMovesThePinningByTheWidthOfTheRigsCpuSet) {
+  RigConfig d = DefaultRigConfig();  // CPUs 0 and 1: width 2
+  ShiftLockstepCpus(d, 0);
+  EXPECT_EQ(FindRole(d, "simulator")->lockstep_cpus, std::vector<int>{0});
+  ShiftLockstepCpus(d, 3);
+  EXPECT_EQ(FindRole(d, "simulator")->lockstep_cpus, std::vector<int>{6});
+  EXPECT_EQ(FindRole(d, "master")->lockstep_cpus, std::vector<int>{6});
+  EXPECT_EQ(FindRole(d, "speed_controller")->lockstep_cpus, std::vector<int>{7});
+  EXPECT_EQ(FindRole(d, "monitor")->lockstep_cpus, std::vector<int>{7});
+  // The width spans every role: [2, 5] on one role alone makes it 4.
+  RigConfig c = ParseRigConfig(Config("", ", lockstep_cpus: [5, 2]"), kFile);
+  ShiftLockstepCpus(c, 1);
+  EXPECT_EQ(FindRole(c, "master")->lockstep_cpus, (std::vector<int>{9, 6}));
+  EXPECT_TRUE(FindRole(c, "simulator")->lockstep_cpus.empty());
+  // Nothing pinned: nothing to move.
+  RigConfig none = ParseRigConfig(Config("", ""), kFile);
+  ShiftLockstepCpus(none, 2);
+  for (const RoleConfig& r : none.roles) EXPECT_TRUE(r.lockstep_cpus.empty()) << r.role;
+}
+
 TEST(RigConfig, BoundsOfThePeriods) {
   EXPECT_NO_THROW(ParseRigConfig(Config("truth_period_s: 0.005\nready_timeout_s: 0.1\nstop_timeout_s: 3600\n"), kFile));
   EXPECT_NO_THROW(ParseRigConfig(Config("truth_period_s: 1\n"), kFile));
