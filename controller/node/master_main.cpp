@@ -65,6 +65,9 @@ class MasterNode {
     ws_.Attach(r_cmd_, kCommands);
     if (Lockstep()) {
       lockstep_.emplace(part_, ws_, kTick, o.name);
+      // The readers of the step's outputs join once these have reached them (docs/icd.md).
+      w_instr_.WritePrime();
+      w_status_.WritePrime();
     } else {
       w_instr_.OffloadTo(writer_thread_);
       w_status_.OffloadTo(writer_thread_);
@@ -339,10 +342,11 @@ class MasterNode {
   int RunLockstep() {
     // Health first: the node is up (hil-rig's readiness) while it waits for its writers.
     PublishHealth(nanoseconds(0), hil_NODE_RUNNING);
-    // Join only once the step's inputs can arrive from t = 0 (a reader that finds its writer
-    // after the first steps misses their samples, and the step that needs them never starts).
-    node::WaitForWriterBeforeJoining(r_sensors_, "hil/sensor_readings", ToNs(o_.watchdog_s));
-    node::WaitForWriterBeforeJoining(r_states_, "hil/winch_states", ToNs(o_.watchdog_s));
+    // Join only once the step's inputs arrive from t = 0: their writers' priming samples are in
+    // (docs/icd.md; a reader that misses the first samples has a step that never starts).
+    const auto keep_alive = [this] { PublishHealth(nanoseconds(0), hil_NODE_RUNNING); };
+    node::WaitForPrimeBeforeJoining(r_sensors_, "hil/sensor_readings", ToNs(o_.watchdog_s), keep_alive);
+    node::WaitForPrimeBeforeJoining(r_states_, "hil/winch_states", ToNs(o_.watchdog_s), keep_alive);
     lockstep_->Join(mono_.Now());
     spdlog::info("joined lockstep: layer 2 every {} ms of simulated time", period_.count() / 1e6);
     const std::int64_t health_every = std::max<std::int64_t>(1, std::llround(o_.health_period_s * 1e9 / period_.count()));

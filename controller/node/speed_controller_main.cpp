@@ -66,6 +66,7 @@ class SpeedControllerNode {
     ws_.Attach(r_instr_, kInstructions);
     if (o.mode == node::Mode::kLockstep) {
       lockstep_.emplace(part_, o.name);
+      w_states_.WritePrime();  // hil-master and hil-monitor join once it has reached them (docs/icd.md)
     } else {
       // Real time: the loop queues its samples; Cyclone's write (which allocates) runs on the
       // writer thread, after the RPDO1s have gone out.
@@ -283,10 +284,11 @@ class SpeedControllerNode {
     // The frames sent on joining must find the simulator's bus open.
     while (!lockstep_->WaitForCoordinator(std::chrono::milliseconds(200)))
       if (node::StopRequested()) return 0;
-    // Health first: the node is up (hil-rig's readiness) while it waits for hil-master's writer.
+    // Health first: the node is up (hil-rig's readiness) while it waits for hil-master's prime.
     PublishHealth(nanoseconds(0));
     // Layer 2's instructions must reach this node from t = 0 (see hil-master's join).
-    node::WaitForWriterBeforeJoining(r_instr_, "hil/winch_speed_instructions", ToNs(o_.watchdog_s));
+    node::WaitForPrimeBeforeJoining(r_instr_, "hil/winch_speed_instructions", ToNs(o_.watchdog_s),
+                                    [this] { PublishHealth(nanoseconds(0)); });
     out_.Clear();
     master_.Start(0, out_);
     master_.Tick(0, out_);  // SYNC of step 0 and the first heartbeat

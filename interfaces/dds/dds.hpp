@@ -139,6 +139,16 @@ class Writer {
     Write(s);
   }
 
+  /// Lockstep start (docs/icd.md, "Priming"): writes the priming sample, T{} with seq 0, which
+  /// every Reader drops (counting it, see Reader::WaitForPrime). A reader that has received it
+  /// is in a working reliable session with this writer and gets every sample written after it;
+  /// with Cyclone 0.10 a reader that has merely matched can lose the first samples.
+  void WritePrime() {
+    T s{};
+    s.seq = 0;
+    Write(s);
+  }
+
   /// Disposes the instance of a keyed sample.
   void Dispose(const T& s) { Check(dds_dispose(writer_.get(), &s), "dds_dispose"); }
 
@@ -287,6 +297,25 @@ class Reader {
     return st.current_count;
   }
 
+  /// True once a writer's priming sample (seq 0, Writer::WritePrime) has arrived, false at the
+  /// timeout. It looks without taking: the samples that came with it stay for Take.
+  bool WaitForPrime(std::chrono::nanoseconds timeout) {
+    Entity unread(Check(dds_create_readcondition(reader_.get(), DDS_NOT_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE |
+                                                                    DDS_ANY_INSTANCE_STATE),
+                        "dds_create_readcondition"));
+    Entity ws(Check(dds_create_waitset(participant_), "dds_create_waitset"));
+    Check(dds_waitset_attach(ws.get(), unread.get(), 0), "dds_waitset_attach");
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    for (;;) {
+      if (primed_ || ReadPrime()) return true;
+      const auto left = deadline - std::chrono::steady_clock::now();
+      if (left <= std::chrono::nanoseconds::zero()) return false;
+      Check(dds_waitset_wait(ws.get(), nullptr, 0, Timeout(left)), "dds_waitset_wait");
+    }
+  }
+  /// Priming samples taken (and dropped).
+  std::uint64_t primes() const noexcept { return primes_; }
+
   /// True once at least n writers match, false at the timeout.
   bool WaitForWriters(std::uint32_t n, std::chrono::nanoseconds timeout) {
     return detail::WaitForCount(participant_, reader_.get(), DDS_SUBSCRIPTION_MATCHED_STATUS, n,
@@ -304,6 +333,11 @@ class Reader {
  private:
   bool Accept(const T& s, const dds_sample_info_t& si) noexcept {
     if (!si.valid_data) return false;
+    if (s.seq == 0) {  // a priming sample (Writer::WritePrime): not data
+      ++primes_;
+      primed_ = true;
+      return false;
+    }
     if (options_.validate) {
       const Validation v = Validate(s);
       if (!v.ok()) {
@@ -322,8 +356,25 @@ class Reader {
   Entity condition_;
   std::array<void*, kMaxBatch> ptrs_{};
   std::array<dds_sample_info_t, kMaxBatch> infos_{};
+  // Reads the unread samples (on loan, without taking them) for a priming one.
+  bool ReadPrime() {
+    std::array<void*, kMaxBatch> ptrs{};
+    std::array<dds_sample_info_t, kMaxBatch> infos{};
+    const int n = Check(dds_read_mask(reader_.get(), ptrs.data(), infos.data(), kMaxBatch, kMaxBatch,
+                                      DDS_NOT_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ANY_INSTANCE_STATE),
+                        "dds_read_mask");
+    bool found = false;
+    for (int i = 0; i < n; ++i)
+      if (infos[i].valid_data && static_cast<const T*>(ptrs[i])->seq == 0) found = true;
+    if (n > 0) dds_return_loan(reader_.get(), ptrs.data(), n);
+    if (found) primed_ = true;
+    return found;
+  }
+
   std::uint64_t rejected_ = 0;
   std::uint64_t accepted_ = 0;
+  std::uint64_t primes_ = 0;
+  bool primed_ = false;
   Validation last_rejection_;
 };
 

@@ -120,6 +120,9 @@ class QueuedWriter final : public WriterLane {
     return true;
   }
 
+  /// Writes the priming sample (Writer::WritePrime) in place; lockstep only (no WriterThread).
+  void WritePrime() { writer_.WritePrime(); }
+
   std::uint64_t Drain(const time::Clock& clock) noexcept override {
     std::uint64_t failed = 0;
     std::uint64_t tail = tail_.load(std::memory_order_relaxed);

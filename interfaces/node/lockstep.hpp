@@ -7,6 +7,7 @@
 // times are passed in, and the watchdog is the caller's.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -58,16 +59,40 @@ class LockstepParticipant {
   std::int64_t next_step_ = 0;
 };
 
-/// Before joining: waits until `reader` has matched a writer, so that the participant receives
-/// that topic from t = 0 (a reader that discovers its writer only after the first steps misses
-/// their samples: the history kept for late joiners is a few samples, a few hundred microseconds
-/// of a lockstep run). True once matched; false at the timeout, with a warning naming `topic`
-/// (the node joins anyway: its first samples of that topic may be missing).
-template <typename Reader>
-bool WaitForWriterBeforeJoining(Reader& reader, const char* topic, std::chrono::nanoseconds timeout) {
-  if (reader.WaitForWriters(1, timeout)) return true;
-  spdlog::warn("lockstep: no writer of {} within {:.1f} s; joining anyway (its first samples may be missing)",
-               topic, std::chrono::duration<double>(timeout).count());
+/// Before joining: waits until `reader` has matched a writer (within `timeout`) and then has
+/// received that writer's priming sample (docs/icd.md, "Priming"; within kPrimeAfterMatch), so
+/// that the participant receives that topic from t = 0. Having matched the writer is not
+/// enough: with Cyclone 0.10 a reader that the writer matched before it had heard any heartbeat
+/// from the writer drops the first samples, and the transient-local history does not bring them
+/// back (seen as 1 to 5 winch states missing from hil-monitor's recording in about one run in
+/// six). True once primed; false otherwise, with a warning naming `topic` (the node joins anyway:
+/// its first samples of that topic may be missing, e.g. from a writer that does not prime).
+/// `keep_alive` runs about every 0.5 s of the wait (the node's health, so that a long wait does
+/// not look like a dead node).
+inline constexpr std::chrono::nanoseconds kPrimeAfterMatch = std::chrono::seconds(2);
+
+template <typename Reader, typename KeepAlive>
+bool WaitForPrimeBeforeJoining(Reader& reader, const char* topic, std::chrono::nanoseconds timeout,
+                               KeepAlive&& keep_alive) {
+  constexpr std::chrono::nanoseconds kSlice = std::chrono::milliseconds(500);
+  const auto seconds = [](std::chrono::nanoseconds d) { return std::chrono::duration<double>(d).count(); };
+  bool matched = false;
+  for (std::chrono::nanoseconds left = timeout; !matched && left > std::chrono::nanoseconds::zero(); left -= kSlice) {
+    matched = reader.WaitForWriters(1, std::min(left, kSlice));
+    if (!matched) keep_alive();
+  }
+  if (!matched) {
+    spdlog::warn("lockstep: no writer of {} within {:.1f} s; joining anyway (its first samples may be missing)",
+                 topic, seconds(timeout));
+    return false;
+  }
+  for (std::chrono::nanoseconds left = kPrimeAfterMatch; left > std::chrono::nanoseconds::zero(); left -= kSlice) {
+    if (reader.WaitForPrime(std::min(left, kSlice))) return true;
+    keep_alive();
+  }
+  spdlog::warn("lockstep: the writer of {} sent no priming sample within {:.1f} s of matching; joining anyway "
+               "(its first samples may be missing)",
+               topic, seconds(kPrimeAfterMatch));
   return false;
 }
 

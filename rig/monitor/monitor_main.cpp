@@ -143,13 +143,16 @@ class MonitorNode {
     // Health first: the node is up (hil-rig's readiness) while it waits for its writers below.
     PublishHealth(nanoseconds(0));
     if (Lockstep()) {
-      // The series and the recording need every sample from t = 0: join only once the readers
-      // of the step's data have found their writers (a late discovery lost hil-monitor the first
-      // winch states once, and the series then fell back to the latest values in every row).
-      node::WaitForWriterBeforeJoining(r_truth_, "hil/ground_truth", kJoinMatchTimeout);
-      node::WaitForWriterBeforeJoining(r_status_, "hil/mission_status", kJoinMatchTimeout);
-      if (r_instr_) node::WaitForWriterBeforeJoining(*r_instr_, "hil/winch_speed_instructions", kJoinMatchTimeout);
-      if (r_states_) node::WaitForWriterBeforeJoining(*r_states_, "hil/winch_states", kJoinMatchTimeout);
+      // The series and the recording need every sample from t = 0: join only once each writer's
+      // priming sample has arrived (docs/icd.md, "Priming"; a reader that had only matched its
+      // writer lost the first winch states, and the series then fell back to the latest values
+      // in every row).
+      const auto keep_alive = [this] { PublishHealth(nanoseconds(0)); };
+      node::WaitForPrimeBeforeJoining(r_truth_, "hil/ground_truth", kJoinMatchTimeout, keep_alive);
+      node::WaitForPrimeBeforeJoining(r_status_, "hil/mission_status", kJoinMatchTimeout, keep_alive);
+      if (r_instr_) node::WaitForPrimeBeforeJoining(*r_instr_, "hil/winch_speed_instructions", kJoinMatchTimeout, keep_alive);
+      if (r_states_) node::WaitForPrimeBeforeJoining(*r_states_, "hil/winch_states", kJoinMatchTimeout, keep_alive);
+      if (r_sensors_) node::WaitForPrimeBeforeJoining(*r_sensors_, "hil/sensor_readings", kJoinMatchTimeout, keep_alive);
       lockstep_->Join(mono_.Now());
     }
     spdlog::info("monitoring scenario '{}' ({})", sc_.name, node::ModeName(o_.mode));
@@ -214,6 +217,9 @@ class MonitorNode {
       spdlog::info("recorded {}: {}", o_.record_path, counts.dump());
     }
     if (dropped_ > 0) spdlog::warn("samples lost on the way (gaps in seq): {}", dropped_);
+    if (series_rows_incomplete_ > 0)
+      spdlog::warn("series: {} rows lack the instructions or winch states of their own time (latest values used)",
+                   series_rows_incomplete_);
     health_.Leave();
     panel_.reset();
     spdlog::info("stopped");
@@ -267,10 +273,17 @@ class MonitorNode {
       if (Lockstep()) {
         const auto k = static_cast<std::size_t>(Slot(t));
         // publish_time_ns > 0: a slot that has held a sample (an empty slot reads as time 0).
-        const bool ready = instr_ring_[k].sample_time_ns == t && instr_ring_[k].publish_time_ns > 0 &&
-                           states_ring_[k].sample_time_ns == t && states_ring_[k].publish_time_ns > 0;
-        if (!ready && !all) return;
-        if (ready) in = &instr_ring_[k], st = &states_ring_[k];
+        const bool have_instr = instr_ring_[k].sample_time_ns == t && instr_ring_[k].publish_time_ns > 0;
+        const bool have_states = states_ring_[k].sample_time_ns == t && states_ring_[k].publish_time_ns > 0;
+        // A sample of time t that is missing while a later one of its topic is in will never
+        // come (reliable delivery is in order): the row is written with the latest values and
+        // counted, instead of holding back every row after it until the end of the run.
+        const bool lost = (!have_instr && have_instr_ && instr_.sample_time_ns > t) ||
+                          (!have_states && have_states_ && states_.sample_time_ns > t);
+        if (!(have_instr && have_states) && !lost && !all) return;
+        if (have_instr) in = &instr_ring_[k];
+        if (have_states) st = &states_ring_[k];
+        if (!(have_instr && have_states)) ++series_rows_incomplete_;
       }
       std::FILE* f = series_.get();
       std::fprintf(f, "%.3f,%.4f,%.4f,%.4f,%.5f,%.5f", RigSeconds(t), r.status.depth_m, r.status.planned_depth_m,
@@ -283,7 +296,7 @@ class MonitorNode {
       pending_rows_.pop_front();
     }
   }
-  /// Lockstep, before joining: how long to wait for each reader's writer (the nodes' default
+  /// Lockstep, before joining: how long to wait for each reader's priming sample (the nodes' default
   /// lockstep watchdog; hil-monitor has no --watchdog).
   static constexpr std::chrono::seconds kJoinMatchTimeout{10};
   dds::Qos StreamQos() const {
@@ -399,6 +412,9 @@ class MonitorNode {
   /// Counts the samples missing between two of one writer (a restarted writer starts again).
   void Gap(std::uint64_t& last, std::uint64_t seq) {
     if (last != 0 && seq > last + 1) dropped_ += seq - last - 1;
+    // Lockstep: every writer's first sample (seq 1) is of the run, so a later first one means
+    // the ones before it were lost.
+    if (last == 0 && Lockstep() && seq > 1) dropped_ += seq - 1;
     last = seq;
   }
 
@@ -742,6 +758,7 @@ class MonitorNode {
   std::string issuer_prefix_;
   bool have_states_ = false;
   std::uint64_t dropped_ = 0;
+  std::uint64_t series_rows_incomplete_ = 0;  ///< lockstep: rows written without their own instant's samples
   std::uint64_t seq_truth_ = 0, seq_sensors_ = 0, seq_instr_ = 0, seq_states_ = 0;
   nanoseconds next_snapshot_{0};
   std::int64_t t0_ns_ = -1;  ///< rig time's origin for people (series, panel, status lines), ns: 0 in lockstep, the first ground truth in real time

@@ -263,8 +263,12 @@ class SimulatorNode {
     }
     hold_ = plant_.HoldingInput(x_);
     sample_ = sensors_.Sample(plant_, x_);
-    if (o.mode == node::Mode::kLockstep)
+    if (o.mode == node::Mode::kLockstep) {
       coordinator_.emplace(part_, ws_, kDone, o.participants, sync_period_);
+      // The readers of the plant's outputs join once these have reached them (docs/icd.md).
+      w_sensors_.WritePrime();
+      w_truth_.WritePrime();
+    }
     // Real time: frames are handled on a receive thread as they arrive (a SYNC is answered at
     // once). Lockstep: the plant loop reads the bus itself while it waits (no thread hand-off).
     if (!o.can_log.empty()) drives_.EnableLog(o.can_log);

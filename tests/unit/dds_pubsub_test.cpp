@@ -367,5 +367,43 @@ TEST(Entities, ErrorsNameTheCallAndCycloneText) {
   }
 }
 
+// Lockstep start (docs/icd.md, "Priming"): the priming sample tells the reader that the reliable
+// session with its writer works; it is never handed over as data.
+TEST(Priming, TheReaderDropsThePrimeAndTakesWhatFollows) {
+  Participant p(Loopback());
+  Topic<hil_WinchStates> topic(p);
+  Reader<hil_WinchStates> reader(p, topic, dds::WithHistory(TopicKind::kStreamReliable, 16));
+  Writer<hil_WinchStates> writer(p, topic);
+  writer.WritePrime();  // before the match: it reaches the reader from the transient-local history
+  ASSERT_TRUE(reader.WaitForPrime(5s));
+  hil_WinchStates s = interop::Make<hil_WinchStates>();
+  writer.Publish(s, g_clock.Now());
+  ASSERT_TRUE(reader.WaitForData(5s));
+  hil_WinchStates got{};
+  ASSERT_TRUE(reader.TakeOne(got));
+  EXPECT_EQ(got.seq, 1u) << "the prime is not data: the first sample taken is seq 1";
+  EXPECT_FALSE(reader.TakeOne(got));
+  EXPECT_EQ(reader.primes(), 1u);
+  EXPECT_EQ(reader.rejected(), 0u) << "a prime is not a rejected sample";
+}
+
+TEST(Priming, WaitForPrimeLeavesTheSamplesAndTimesOutWithoutOne) {
+  Participant p(Loopback());
+  Topic<hil_WinchStates> topic(p);
+  Reader<hil_WinchStates> reader(p, topic, dds::WithHistory(TopicKind::kStreamReliable, 16));
+  Writer<hil_WinchStates> writer(p, topic);
+  ASSERT_TRUE(writer.WaitForReaders(1, 5s));
+  hil_WinchStates s = interop::Make<hil_WinchStates>();
+  writer.Publish(s, g_clock.Now());  // data, but no prime
+  ASSERT_TRUE(reader.WaitForData(5s));
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_FALSE(reader.WaitForPrime(200ms));
+  EXPECT_GE(std::chrono::steady_clock::now() - start, 200ms);
+  hil_WinchStates got{};
+  ASSERT_TRUE(reader.TakeOne(got)) << "looking for the prime must not take the data";
+  EXPECT_EQ(got.seq, 1u);
+  EXPECT_EQ(reader.primes(), 0u);
+}
+
 }  // namespace
 }  // namespace hil::dds

@@ -623,6 +623,12 @@ class Node {
       dds_qset_deadline(q, DDS_MSECS(100));
       w_states_ = Check(dds_create_writer(participant_, t_states_, q, nullptr), "dds_create_writer(hil/winch_states)");
       dds_delete_qos(q);
+      if (o_.lockstep) {
+        // The priming sample (docs/icd.md, "Lockstep"): its readers join once it is in.
+        hil_WinchStates prime{};
+        prime.seq = 0;
+        Check(dds_write(w_states_, &prime), "dds_write(hil/winch_states priming sample)");
+      }
     }
     {
       dds_qos_t* q = BaseQos();
@@ -702,6 +708,7 @@ class Node {
   /// by their step (ring_, lockstep); true if there was a new one.
   bool TakeInstructions() {
     const int n = TakeAll<hil_WinchSpeedInstructions>(r_instr_, [&](const hil_WinchSpeedInstructions& s) {
+      if (s.seq == 0) return;  // a priming sample (docs/icd.md, "Lockstep"): not data
       instr_ = s;
       have_instr_ = true;
       if (s.sample_time_ns >= 0) {
