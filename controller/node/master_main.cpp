@@ -365,7 +365,8 @@ class MasterNode {
       const nanoseconds now(tick.sample_time_ns);
       const std::int64_t k = tick.step;
       // Data of this step: the sensor readings of t_k when layer 1 runs, the winch states of
-      // the previous step (layer 3 publishes them before it reports that step done).
+      // the previous step (layer 3 publishes them right after it reports that step done, so
+      // they may still be on their way).
       if (k % planner_every_ == 0 &&
           !WaitFor([&] { return have_sensors_ && sensors_.sample_time_ns >= now.count(); },
                    "hil/sensor_readings from hil-simulator", k))

@@ -140,7 +140,8 @@ class SpeedControllerNode {
 
   // One layer-3 cycle at time `now` with the instruction `in` (nullptr: instructions lost).
   // The RPDO1s go out at once with `send` (real time: before the DDS write, the shortest path
-  // back to the drives); without, they are left in out_ for the caller to send with more.
+  // back to the drives), and the winch states are published; without, the RPDO1s are left in
+  // out_ for the caller to send with more, and the states in states_out_ for PublishStates().
   void Control(nanoseconds now, bool instructions_ok, bool send) {
     const double h = time::ToSeconds(period_), t = time::ToSeconds(now);
     std::array<double, can::kNumDrives> valve{};
@@ -181,12 +182,12 @@ class SpeedControllerNode {
     for (std::size_t i = 0; i < can::kNumDrives; ++i) st.valve_v[i] = valve[i];
     out_.Clear();
     master_.SendValveCommands(valve, enable, out_);
+    states_out_ = st;
     if (send) {
       Send(out_);
       out_.Clear();
+      PublishStates();
     }
-    w_states_.Publish(st, mono_.Now());
-    ++counters_.messages_sent;
     // Alarms on a change of the lost-drive set or of the instructions' presence.
     if (lost != reported_lost_) {
       for (int i = 0; i < can::kNumDrives; ++i)
@@ -320,10 +321,19 @@ class SpeedControllerNode {
         next_health_wall = mono_.Now() + ToNs(o_.health_period_s);
       }
       lockstep_->DoneAt(k, now.count(), k + 1, frames_sent_, mono_.Now());
+      // After the done report: the simulator integrates the plant (on its own core) while this
+      // write goes out. hil-master waits for these states by their time at step k+1.
+      PublishStates();
     }
     health_.Leave();
     spdlog::info("stopped");
     return 0;
+  }
+
+  // Publishes the winch states of the last Control().
+  void PublishStates() {
+    w_states_.Publish(states_out_, mono_.Now());
+    ++counters_.messages_sent;
   }
 
   // Reads the bus until every drive's TPDO1 of t_k is in (watchdog, stop).
@@ -363,6 +373,7 @@ class SpeedControllerNode {
   dds::Topic<hil_Alarm> t_alarm_;
   dds::Reader<hil_WinchSpeedInstructions> r_instr_;
   dds::QueuedWriter<hil_WinchStates> w_states_;
+  hil_WinchStates states_out_{};  ///< the last Control()'s winch states (lockstep: published after the done report)
   dds::QueuedWriter<hil_Alarm> w_alarm_;
   node::HealthPublisher health_;
   std::optional<node::LockstepParticipant> lockstep_;
