@@ -294,7 +294,9 @@ class SpeedControllerNode {
     master_.Start(0, out_);
     master_.Tick(0, out_);  // SYNC of step 0 and the first heartbeat
     Send(out_);
-    lockstep_->Join(mono_.Now(), 0, frames_sent_);
+    // Paced by its SYNCs: the simulator takes the SYNC of step k+1, the last frame this node
+    // sends in step k, for the done report of step k (docs/icd.md, "Lockstep").
+    lockstep_->JoinPacedBySync(mono_.Now(), frames_sent_);
     spdlog::info("joined lockstep: SYNC and layer 3 every {} ms of simulated time, law {}", period_.count() / 1e6, o_.law);
     const std::int64_t health_every = std::max<std::int64_t>(1, std::llround(o_.health_period_s * 1e9 / period_.count()));
     nanoseconds next_health_wall = mono_.Now() + ToNs(o_.health_period_s);
@@ -320,9 +322,8 @@ class SpeedControllerNode {
         PublishHealth(now);
         next_health_wall = mono_.Now() + ToNs(o_.health_period_s);
       }
-      lockstep_->DoneAt(k, now.count(), k + 1, frames_sent_, mono_.Now());
-      // After the done report: the simulator integrates the plant (on its own core) while this
-      // write goes out. hil-master waits for these states by their time at step k+1.
+      // The SYNC above stands for the done report: the simulator integrates the plant (on its
+      // own core) while this write goes out. hil-master waits for these states by their time.
       PublishStates();
     }
     health_.Leave();

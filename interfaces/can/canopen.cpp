@@ -208,6 +208,14 @@ void Master::Start(std::int64_t now_ns, FrameOut& out) {
 
 void Master::Tick(std::int64_t now_ns, FrameOut& out) {
   if (!started_) return;
+  // The heartbeat goes before the SYNC: the SYNC is the last frame of a cycle, so that in
+  // lockstep its arrival tells the simulator that the cycle's frames are all in (docs/icd.md).
+  if (now_ns >= next_heartbeat_ns_) {
+    CanFrame f;
+    PushEncoded(Encode(Heartbeat{kMasterNodeId, NmtState::kOperational}, f), f, out);
+    next_heartbeat_ns_ += cfg_.heartbeat_period_ns;
+    if (next_heartbeat_ns_ <= now_ns) next_heartbeat_ns_ = now_ns + cfg_.heartbeat_period_ns;
+  }
   if (now_ns >= next_sync_ns_) {
     sync_counter_ = static_cast<std::uint8_t>(sync_counter_ >= 240 ? 1 : sync_counter_ + 1);
     CanFrame f;
@@ -215,12 +223,6 @@ void Master::Tick(std::int64_t now_ns, FrameOut& out) {
     ++counters_.syncs;
     next_sync_ns_ += cfg_.sync_period_ns;
     if (next_sync_ns_ <= now_ns) next_sync_ns_ = now_ns + cfg_.sync_period_ns;  // no burst
-  }
-  if (now_ns >= next_heartbeat_ns_) {
-    CanFrame f;
-    PushEncoded(Encode(Heartbeat{kMasterNodeId, NmtState::kOperational}, f), f, out);
-    next_heartbeat_ns_ += cfg_.heartbeat_period_ns;
-    if (next_heartbeat_ns_ <= now_ns) next_heartbeat_ns_ = now_ns + cfg_.heartbeat_period_ns;
   }
   for (DriveView& d : drives_) {
     if (d.heartbeat_seen && !d.lost && now_ns - d.last_heartbeat_ns >= cfg_.drive_timeout_ns) {

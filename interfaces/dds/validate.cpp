@@ -259,7 +259,8 @@ Validation Validate(const hil_LockstepDone& s) noexcept {
   c.Stamp(s.sample_time_ns, s.publish_time_ns)
       .Text("node_name", s.node_name, true)
       .Int("step", static_cast<double>(s.step), s.step >= -1, ">= -1")
-      .Int("next_step", static_cast<double>(s.next_step), s.next_step > s.step, "> step");
+      .Int("next_step", static_cast<double>(s.next_step),
+           s.next_step > s.step || (s.step == -1 && s.next_step == -2), "> step, or -2 in a join (paced by SYNC)");
   return c.result();
 }
 

@@ -29,6 +29,15 @@ void LockstepParticipant::Join(time::Nanoseconds publish_time, std::int64_t firs
   done_writer_.Publish(done_, publish_time);
 }
 
+void LockstepParticipant::JoinPacedBySync(time::Nanoseconds publish_time, std::uint64_t can_frames_sent) {
+  done_.step = -1;
+  done_.next_step = kPacedBySync;
+  done_.sample_time_ns = 0;
+  done_.can_frames_sent = can_frames_sent;
+  next_step_ = 0;
+  done_writer_.Publish(done_, publish_time);
+}
+
 bool LockstepParticipant::PollTick(hil_LockstepTick& out) {
   if (!tick_reader_) return false;
   hil_LockstepTick t;
@@ -80,7 +89,10 @@ void LockstepCoordinator::Drain() {
         if (std::strcmp(d.node_name, names_[j].c_str()) != 0) continue;
         State& s = states_[j];
         s.joined = true;
-        if (d.step >= s.step) {  // reliable and ordered per writer; a restart would begin at -1
+        if (d.next_step == kPacedBySync) {
+          s.by_sync = true;
+          s.frames = d.can_frames_sent;
+        } else if (d.step >= s.step) {  // reliable and ordered per writer; a restart would begin at -1
           s.step = d.step;
           s.next_step = d.next_step;
           s.frames = d.can_frames_sent;
@@ -111,27 +123,47 @@ std::uint64_t LockstepCoordinator::FramesSent() const {
   return sum;
 }
 
-bool LockstepCoordinator::StepComplete(std::int64_t step, std::uint64_t frames_received) {
+namespace {
+// SYNCs the drives must have received for a SYNC-paced participant to be done with `step`.
+std::uint64_t SyncsFor(std::int64_t step) { return step < -1 ? 0 : static_cast<std::uint64_t>(step + 2); }
+}  // namespace
+
+bool LockstepCoordinator::WaitsForReport(const State& s, std::int64_t step) {
+  return !s.by_sync && s.next_step <= step && s.step < step;
+}
+
+bool LockstepCoordinator::StepComplete(std::int64_t step, std::uint64_t frames_received,
+                                       std::uint64_t syncs_received) {
   Drain();
   for (const State& s : states_)
-    if (s.next_step <= step && s.step < step) return false;
+    if (WaitsForReport(s, step) || (s.by_sync && syncs_received < SyncsFor(step))) return false;
   return frames_received >= FramesSent();
 }
 
-std::uint64_t LockstepCoordinator::FramesPending(std::int64_t step, std::uint64_t frames_received) const {
-  for (const State& s : states_)
-    if (s.next_step <= step && s.step < step) return 0;
+std::uint64_t LockstepCoordinator::FramesPending(std::int64_t step, std::uint64_t frames_received,
+                                                 std::uint64_t syncs_received) const {
+  bool sync_missing = false;
+  for (const State& s : states_) {
+    if (WaitsForReport(s, step)) return 0;
+    if (s.by_sync && syncs_received < SyncsFor(step)) sync_missing = true;
+  }
   const std::uint64_t need = FramesSent();
-  return frames_received < need ? need : 0;
+  if (frames_received < need) return need;
+  return sync_missing ? frames_received + 1 : 0;
 }
 
-std::string LockstepCoordinator::Waiting(std::int64_t step, std::uint64_t frames_received) const {
+std::string LockstepCoordinator::Waiting(std::int64_t step, std::uint64_t frames_received,
+                                         std::uint64_t syncs_received) const {
   std::string out;
   for (std::size_t j = 0; j < names_.size(); ++j) {
     const State& s = states_[j];
-    if (!s.joined || (s.next_step <= step && s.step < step)) {
+    if (!s.joined || WaitsForReport(s, step)) {
       if (!out.empty()) out += ", ";
       out += names_[j] + (s.joined ? " (done with step " + std::to_string(s.step) + ")" : " (never joined)");
+    } else if (s.by_sync && syncs_received < SyncsFor(step)) {
+      if (!out.empty()) out += ", ";
+      out += names_[j] + " (its SYNC of step " + std::to_string(step + 1) + ": " + std::to_string(syncs_received) +
+             " SYNCs received)";
     }
   }
   if (out.empty() && frames_received < FramesSent())

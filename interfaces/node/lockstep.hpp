@@ -21,6 +21,11 @@
 
 namespace hil::node {
 
+/// `next_step` of a join report that says: this participant (the drive network's CANopen
+/// master) reports no steps; it is done with step k when the simulator has received its SYNC of
+/// step k+1, the last frame it sends in a step (docs/icd.md, "Lockstep").
+inline constexpr std::int64_t kPacedBySync = -2;
+
 /// The participant's side: reads ticks, publishes its done reports.
 class LockstepParticipant {
  public:
@@ -33,6 +38,9 @@ class LockstepParticipant {
   /// Announces the node: done with step -1, next needed at `first_step`, having sent
   /// `can_frames_sent` CAN frames while joining.
   void Join(time::Nanoseconds publish_time, std::int64_t first_step = 0, std::uint64_t can_frames_sent = 0);
+  /// Announces the node as paced by its SYNCs (kPacedBySync): it sends no done reports after
+  /// this one; `can_frames_sent` are the frames sent while joining, the SYNC of step 0 last.
+  void JoinPacedBySync(time::Nanoseconds publish_time, std::uint64_t can_frames_sent);
   /// Waits until the time master's reader of done reports is there (so that its CAN side is
   /// up, too: the simulator opens its bus first); false at the timeout.
   bool WaitForCoordinator(std::chrono::nanoseconds timeout) { return done_writer_.WaitForReaders(1, timeout); }
@@ -107,15 +115,18 @@ class LockstepCoordinator {
   bool AllJoined();
   /// Publishes the tick of step k (time k * period).
   void PublishTick(std::int64_t step, time::Nanoseconds publish_time);
-  /// Takes pending done reports; true when every participant due at `step` has finished it and
-  /// `frames_received` (CAN frames the drives have received) covers what they sent.
-  bool StepComplete(std::int64_t step, std::uint64_t frames_received);
-  /// The frame count step k waits for when every due participant is done but frames are
-  /// missing; 0 when it waits for a participant (or for nothing).
-  std::uint64_t FramesPending(std::int64_t step, std::uint64_t frames_received) const;
+  /// Takes pending done reports; true when every participant due at `step` has finished it,
+  /// `frames_received` (CAN frames the drives have received) covers what they sent, and, for a
+  /// participant paced by its SYNCs, `syncs_received` counts its SYNC of step+1 (step + 2 of
+  /// them: the SYNC of step 0 is sent on joining).
+  bool StepComplete(std::int64_t step, std::uint64_t frames_received, std::uint64_t syncs_received = 0);
+  /// Nonzero when every participant that reports over DDS is done with step k but CAN frames
+  /// are missing (frames, or the SYNC of a participant paced by it): step k then waits on the
+  /// CAN bus. 0 when it waits for a done report (or for nothing).
+  std::uint64_t FramesPending(std::int64_t step, std::uint64_t frames_received, std::uint64_t syncs_received = 0) const;
   /// Participants (comma-separated) that step k still waits for, or "CAN frames (n of m)" if
   /// only frames are missing: for the watchdog's message.
-  std::string Waiting(std::int64_t step, std::uint64_t frames_received) const;
+  std::string Waiting(std::int64_t step, std::uint64_t frames_received, std::uint64_t syncs_received = 0) const;
   /// The participants' names.
   const std::vector<std::string>& participants() const { return names_; }
   time::Nanoseconds step_period() const { return period_; }
@@ -123,11 +134,14 @@ class LockstepCoordinator {
  private:
   struct State {
     bool joined = false;
+    bool by_sync = false;  ///< joined with kPacedBySync
     std::int64_t step = -1, next_step = 0;
     std::uint64_t frames = 0;
   };
   void Drain();
   std::uint64_t FramesSent() const;
+  /// True if `s` reports its steps over DDS and has not yet reported `step`, which is due.
+  static bool WaitsForReport(const State& s, std::int64_t step);
 
   std::vector<std::string> names_;
   std::vector<State> states_;

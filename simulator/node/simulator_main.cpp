@@ -110,6 +110,7 @@ class DriveBank {
     if (deferred_) {
       queue_.Push(f);  // a full queue counts the drop (dropped())
       ++processed_;
+      if (f.id == can::kCobSync && !f.error) ++syncs_;
       return;
     }
     out_.Clear();
@@ -146,6 +147,11 @@ class DriveBank {
   std::uint64_t sent() const {
     std::lock_guard<std::mutex> l(m_);
     return sent_;
+  }
+  /// Lockstep: SYNCs received (queued for the drives), for a participant paced by its SYNCs.
+  std::uint64_t syncs() const {
+    std::lock_guard<std::mutex> l(m_);
+    return syncs_;
   }
   /// Logs every frame the drives receive and send to `path` in candump's -l format, stamped
   /// with the plant's time (simulated in lockstep). Throws node::ConfigurationError naming the path.
@@ -221,7 +227,7 @@ class DriveBank {
   can::FrameOut out_;
   can::BusLoadMeter load_;
   std::int64_t now_ns_ = 0;
-  std::uint64_t processed_ = 0, sent_ = 0;
+  std::uint64_t processed_ = 0, sent_ = 0, syncs_ = 0;
   std::size_t latency_capacity_ = 0;
   std::vector<std::int64_t> latencies_;
   nanoseconds tpdo_sent_{0};
@@ -400,7 +406,7 @@ class SimulatorNode {
     // ... and what they sent on joining (the speed controller's NMT start and first SYNC) is in.
     for (;;) {
       DrainCan();
-      if (coordinator_->AllJoined() && coordinator_->StepComplete(-1, drives_.processed())) break;
+      if (coordinator_->AllJoined() && coordinator_->StepComplete(-1, drives_.processed(), drives_.syncs())) break;
       if (node::StopRequested()) return Stop();
       if (mono_.Now() - wait_start > ToNs(o_.watchdog_s * 6)) return Stuck(-1);
       WaitForDoneOrFrames(-1);
@@ -427,7 +433,7 @@ class SimulatorNode {
       wait_start = mono_.Now();
       for (;;) {
         DrainCan();
-        if (coordinator_->StepComplete(k, drives_.processed())) break;
+        if (coordinator_->StepComplete(k, drives_.processed(), drives_.syncs())) break;
         if (node::StopRequested()) {
           spdlog::info("stopped at step {} (t = {:.3f} s)", k, time::ToSeconds(t));
           return Stop();
@@ -452,7 +458,7 @@ class SimulatorNode {
   // the frames they sent (the CAN socket). Frames are sent before the done report, so they are
   // normally in by the time it arrives.
   void WaitForDoneOrFrames(std::int64_t k) {
-    if (coordinator_->FramesPending(k, drives_.processed()) > 0) {
+    if (coordinator_->FramesPending(k, drives_.processed(), drives_.syncs()) > 0) {
       can::CanFrame f;
       if (bus_->Receive(f, std::chrono::milliseconds(50))) drives_.OnFrame(f);
     } else {
@@ -461,7 +467,7 @@ class SimulatorNode {
   }
 
   int Stuck(std::int64_t k) {
-    const std::string who = coordinator_->Waiting(k, drives_.processed());
+    const std::string who = coordinator_->Waiting(k, drives_.processed(), drives_.syncs());
     spdlog::error("lockstep watchdog: step {} waited more than {} s for: {}", k, o_.watchdog_s, who);
     Alarm(hil_SEVERITY_CRITICAL, 90, nanoseconds(std::max<std::int64_t>(0, k) * sync_period_.count()),
           "lockstep: step %lld stuck, waiting for %s", static_cast<long long>(k), who.c_str());

@@ -106,6 +106,27 @@ TEST(CanOpen, SyncDrivesPdoExchangeAndRpdoIsAppliedAtNextSync) {
   EXPECT_EQ(net.drives[0].counters().tpdos, 5u);
 }
 
+// In lockstep the SYNC's arrival tells the simulator that the master's frames of a cycle are in
+// (docs/icd.md, "Lockstep"), so nothing may follow it in the cycle: the heartbeat goes first.
+TEST(CanOpen, TheSyncIsTheLastFrameOfTheMastersCycle) {
+  Network net;
+  net.PowerOn();
+  int cycles_with_both = 0;
+  for (int k = 0; k < 250; ++k) {
+    net.now += kMs;
+    FrameOut out;
+    net.master.Tick(net.now, out);
+    bool sync = false, heartbeat = false;
+    for (const CanFrame& f : out) {
+      EXPECT_FALSE(sync) << "a frame (id 0x" << std::hex << f.id << ") after the SYNC at t = " << std::dec << net.now;
+      if (f.id == 0x080) sync = true;
+      if (f.id == 0x700 + kMasterNodeId) heartbeat = true;
+    }
+    if (sync && heartbeat) ++cycles_with_both;
+  }
+  EXPECT_GE(cycles_with_both, 2) << "250 ms: heartbeats at 100 and 200 ms fall on SYNC cycles";
+}
+
 TEST(CanOpen, HeartbeatsEvery100ms) {
   Network net;
   net.PowerOn();

@@ -78,6 +78,28 @@ TEST(Validate, WinchSpeedInstructions) {
   ExpectRejected<T>([](T& s) { SetRaw(s.phase, -1); }, "phase");
 }
 
+// A join report may say "paced by my SYNCs" (next_step -2, node::kPacedBySync); nothing else
+// may ask for a step at or before the one it reports.
+TEST(Validate, LockstepDoneNextStep) {
+  hil_LockstepDone d{};
+  std::strncpy(d.node_name, "hil-speed-controller", sizeof d.node_name - 1);
+  d.step = -1;
+  d.next_step = 0;
+  EXPECT_TRUE(Validate(d).ok()) << Validate(d).ToString();
+  d.next_step = -2;
+  EXPECT_TRUE(Validate(d).ok()) << Validate(d).ToString();
+  d.next_step = -1;
+  EXPECT_FALSE(Validate(d).ok());
+  d.step = 3;
+  d.next_step = -2;
+  EXPECT_FALSE(Validate(d).ok()) << "only a join may be paced by SYNC";
+  EXPECT_STREQ(Validate(d).field, "next_step");
+  d.next_step = 3;
+  EXPECT_FALSE(Validate(d).ok());
+  d.next_step = 4;
+  EXPECT_TRUE(Validate(d).ok());
+}
+
 TEST(Validate, WinchStates) {
   using T = hil_WinchStates;
   ExpectRejected<T>([](T& s) { s.speed_rad_per_s[6] = kNaN; }, "speed_rad_per_s", 6);

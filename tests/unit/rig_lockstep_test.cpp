@@ -221,6 +221,35 @@ TEST(Lockstep, WaitingNamesParticipantsBeforeFrames) {
   EXPECT_EQ(r.c().Waiting(0, 100), "b (done with step -1)");
 }
 
+// The speed controller's way (docs/icd.md, "Lockstep"): it joins paced by its SYNCs and sends
+// no done reports; step k is done for it once the drives have received step + 2 SYNCs (the SYNC
+// of step 0 is sent on joining), and the frames it sent on joining count as before.
+TEST(Lockstep, AParticipantPacedBySyncIsDoneWithStepKAtItsSyncOfStepKPlus1) {
+  Rig r;
+  r.a.Join(g_clock.Now());
+  r.b.JoinPacedBySync(g_clock.Now(), 3);  // NMT start, heartbeat, SYNC of step 0
+  ASSERT_TRUE(r.Until([&] { return r.c().AllJoined() && !r.c().StepComplete(-1, 2, 1); }))
+      << r.c().Waiting(-1, 2, 1);
+  EXPECT_EQ(r.c().Waiting(-1, 2, 1), "CAN frames (2 of 3 received)");
+  EXPECT_FALSE(r.c().StepComplete(-1, 3, 0)) << "joined, but its SYNC of step 0 is not in";
+  EXPECT_EQ(r.c().Waiting(-1, 3, 0), "b (its SYNC of step 0: 0 SYNCs received)");
+  EXPECT_TRUE(r.c().StepComplete(-1, 3, 1));
+
+  r.a.DoneAt(0, Rig::T(0), 1, 0, g_clock.Now());
+  ASSERT_TRUE(r.Until([&] {
+    r.c().StepComplete(0, 3, 1);
+    return r.c().Waiting(0, 3, 1) == "b (its SYNC of step 1: 1 SYNCs received)";
+  })) << r.c().Waiting(0, 3, 1);
+  EXPECT_FALSE(r.c().StepComplete(0, 3, 1));
+  EXPECT_GT(r.c().FramesPending(0, 3, 1), 0u) << "a is done: what is missing comes over CAN";
+  EXPECT_TRUE(r.c().StepComplete(0, 12, 2));
+  EXPECT_EQ(r.c().FramesPending(0, 12, 2), 0u);
+  // Step 1: a's report is missing, so step 1 waits on DDS whatever the SYNCs say.
+  EXPECT_FALSE(r.c().StepComplete(1, 30, 3));
+  EXPECT_EQ(r.c().FramesPending(1, 30, 3), 0u);
+  EXPECT_EQ(r.c().Waiting(1, 30, 3), "a (done with step 0)");
+}
+
 TEST(Lockstep, ParticipantTakesOnlyTicksFromItsNextStep) {
   Rig r;
   r.a.Join(g_clock.Now(), 2);
