@@ -132,24 +132,26 @@ bool LockstepCoordinator::WaitsForReport(const State& s, std::int64_t step) {
   return !s.by_sync && s.next_step <= step && s.step < step;
 }
 
+bool LockstepCoordinator::WaitsForSync(const State& s, std::int64_t step, std::uint64_t syncs_received) {
+  return s.by_sync && syncs_received < SyncsFor(step);
+}
+
 bool LockstepCoordinator::StepComplete(std::int64_t step, std::uint64_t frames_received,
                                        std::uint64_t syncs_received) {
   Drain();
   for (const State& s : states_)
-    if (WaitsForReport(s, step) || (s.by_sync && syncs_received < SyncsFor(step))) return false;
+    if (WaitsForReport(s, step) || WaitsForSync(s, step, syncs_received)) return false;
   return frames_received >= FramesSent();
 }
 
-std::uint64_t LockstepCoordinator::FramesPending(std::int64_t step, std::uint64_t frames_received,
-                                                 std::uint64_t syncs_received) const {
+bool LockstepCoordinator::WaitsOnBus(std::int64_t step, std::uint64_t frames_received,
+                                     std::uint64_t syncs_received) const {
   bool sync_missing = false;
   for (const State& s : states_) {
-    if (WaitsForReport(s, step)) return 0;
-    if (s.by_sync && syncs_received < SyncsFor(step)) sync_missing = true;
+    if (WaitsForReport(s, step)) return false;
+    sync_missing = sync_missing || WaitsForSync(s, step, syncs_received);
   }
-  const std::uint64_t need = FramesSent();
-  if (frames_received < need) return need;
-  return sync_missing ? frames_received + 1 : 0;
+  return sync_missing || frames_received < FramesSent();
 }
 
 std::string LockstepCoordinator::Waiting(std::int64_t step, std::uint64_t frames_received,
@@ -160,7 +162,7 @@ std::string LockstepCoordinator::Waiting(std::int64_t step, std::uint64_t frames
     if (!s.joined || WaitsForReport(s, step)) {
       if (!out.empty()) out += ", ";
       out += names_[j] + (s.joined ? " (done with step " + std::to_string(s.step) + ")" : " (never joined)");
-    } else if (s.by_sync && syncs_received < SyncsFor(step)) {
+    } else if (WaitsForSync(s, step, syncs_received)) {
       if (!out.empty()) out += ", ";
       out += names_[j] + " (its SYNC of step " + std::to_string(step + 1) + ": " + std::to_string(syncs_received) +
              " SYNCs received)";

@@ -120,10 +120,10 @@ class LockstepCoordinator {
   /// participant paced by its SYNCs, `syncs_received` counts its SYNC of step+1 (step + 2 of
   /// them: the SYNC of step 0 is sent on joining).
   bool StepComplete(std::int64_t step, std::uint64_t frames_received, std::uint64_t syncs_received = 0);
-  /// Nonzero when every participant that reports over DDS is done with step k but CAN frames
-  /// are missing (frames, or the SYNC of a participant paced by it): step k then waits on the
-  /// CAN bus. 0 when it waits for a done report (or for nothing).
-  std::uint64_t FramesPending(std::int64_t step, std::uint64_t frames_received, std::uint64_t syncs_received = 0) const;
+  /// True when every participant that reports over DDS is done with step k but CAN frames are
+  /// missing (frames, or the SYNC of a participant paced by it): step k then waits on the CAN
+  /// bus. False when it waits for a done report (or for nothing).
+  bool WaitsOnBus(std::int64_t step, std::uint64_t frames_received, std::uint64_t syncs_received = 0) const;
   /// Participants (comma-separated) that step k still waits for, or "CAN frames (n of m)" if
   /// only frames are missing: for the watchdog's message.
   std::string Waiting(std::int64_t step, std::uint64_t frames_received, std::uint64_t syncs_received = 0) const;
@@ -142,6 +142,8 @@ class LockstepCoordinator {
   std::uint64_t FramesSent() const;
   /// True if `s` reports its steps over DDS and has not yet reported `step`, which is due.
   static bool WaitsForReport(const State& s, std::int64_t step);
+  /// True if `s` is paced by its SYNCs and its SYNC of step + 1 is not among `syncs_received`.
+  static bool WaitsForSync(const State& s, std::int64_t step, std::uint64_t syncs_received);
 
   std::vector<std::string> names_;
   std::vector<State> states_;

@@ -273,17 +273,17 @@ class MonitorNode {
       if (Lockstep()) {
         const auto k = static_cast<std::size_t>(Slot(t));
         // publish_time_ns > 0: a slot that has held a sample (an empty slot reads as time 0).
-        const bool have_instr = instr_ring_[k].sample_time_ns == t && instr_ring_[k].publish_time_ns > 0;
-        const bool have_states = states_ring_[k].sample_time_ns == t && states_ring_[k].publish_time_ns > 0;
+        const bool instr_at_t = instr_ring_[k].sample_time_ns == t && instr_ring_[k].publish_time_ns > 0;
+        const bool states_at_t = states_ring_[k].sample_time_ns == t && states_ring_[k].publish_time_ns > 0;
         // A sample of time t that is missing while a later one of its topic is in will never
         // come (reliable delivery is in order): the row is written with the latest values and
         // counted, instead of holding back every row after it until the end of the run.
-        const bool lost = (!have_instr && have_instr_ && instr_.sample_time_ns > t) ||
-                          (!have_states && have_states_ && states_.sample_time_ns > t);
-        if (!(have_instr && have_states) && !lost && !all) return;
-        if (have_instr) in = &instr_ring_[k];
-        if (have_states) st = &states_ring_[k];
-        if (!(have_instr && have_states)) ++series_rows_incomplete_;
+        const bool lost = (!instr_at_t && have_instr_ && instr_.sample_time_ns > t) ||
+                          (!states_at_t && have_states_ && states_.sample_time_ns > t);
+        if (!(instr_at_t && states_at_t) && !lost && !all) return;
+        if (instr_at_t) in = &instr_ring_[k];
+        if (states_at_t) st = &states_ring_[k];
+        if (!(instr_at_t && states_at_t)) ++series_rows_incomplete_;
       }
       std::FILE* f = series_.get();
       std::fprintf(f, "%.3f,%.4f,%.4f,%.4f,%.5f,%.5f", RigSeconds(t), r.status.depth_m, r.status.planned_depth_m,

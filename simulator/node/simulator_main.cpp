@@ -454,11 +454,11 @@ class SimulatorNode {
     can::CanFrame f;
     while (bus_->Receive(f, nanoseconds(0))) drives_.OnFrame(f);
   }
-  // Blocks on what step k still lacks: a done report (DDS), or, when every participant is done,
-  // the frames they sent (the CAN socket). Frames are sent before the done report, so they are
-  // normally in by the time it arrives.
+  // Blocks on what step k still lacks: a done report (DDS), or, when every participant that
+  // reports is done, frames (the CAN socket): those they sent before their report, normally in
+  // by the time it arrives, and the SYNC of a participant paced by it (the speed controller).
   void WaitForDoneOrFrames(std::int64_t k) {
-    if (coordinator_->FramesPending(k, drives_.processed(), drives_.syncs()) > 0) {
+    if (coordinator_->WaitsOnBus(k, drives_.processed(), drives_.syncs())) {
       can::CanFrame f;
       if (bus_->Receive(f, std::chrono::milliseconds(50))) drives_.OnFrame(f);
     } else {

@@ -241,12 +241,12 @@ TEST(Lockstep, AParticipantPacedBySyncIsDoneWithStepKAtItsSyncOfStepKPlus1) {
     return r.c().Waiting(0, 3, 1) == "b (its SYNC of step 1: 1 SYNCs received)";
   })) << r.c().Waiting(0, 3, 1);
   EXPECT_FALSE(r.c().StepComplete(0, 3, 1));
-  EXPECT_GT(r.c().FramesPending(0, 3, 1), 0u) << "a is done: what is missing comes over CAN";
+  EXPECT_TRUE(r.c().WaitsOnBus(0, 3, 1)) << "a is done: what is missing comes over CAN";
   EXPECT_TRUE(r.c().StepComplete(0, 12, 2));
-  EXPECT_EQ(r.c().FramesPending(0, 12, 2), 0u);
+  EXPECT_FALSE(r.c().WaitsOnBus(0, 12, 2));
   // Step 1: a's report is missing, so step 1 waits on DDS whatever the SYNCs say.
   EXPECT_FALSE(r.c().StepComplete(1, 30, 3));
-  EXPECT_EQ(r.c().FramesPending(1, 30, 3), 0u);
+  EXPECT_FALSE(r.c().WaitsOnBus(1, 30, 3));
   EXPECT_EQ(r.c().Waiting(1, 30, 3), "a (done with step 0)");
 }
 
