@@ -51,7 +51,7 @@ class MasterNode {
         r_sensors_(part_, t_sensors_, dds::Qos(Lockstep() ? dds::TopicKind::kStreamReliable : dds::TopicKind::kStream)),
         r_states_(part_, t_states_, Lockstep() ? dds::WithHistory(dds::TopicKind::kStreamReliable, 4)
                                                : dds::Qos(dds::TopicKind::kStream)),
-        r_cmd_(part_, t_cmd_),
+        r_cmd_(part_, t_cmd_, 64),
         w_instr_(part_, t_instr_),
         w_status_(part_, t_status_),
         w_ack_(part_, t_ack_),
@@ -60,15 +60,20 @@ class MasterNode {
         period_(ToNs(p.rates.sync_period_s)),
         planner_every_(std::llround(p.rates.planner_period_s / p.rates.sync_period_s)),
         status_every_(std::llround(0.1 / p.rates.sync_period_s)) {
-    ws_.Attach(r_sensors_, kSensors);
-    ws_.Attach(r_states_, kStates);
-    ws_.Attach(r_cmd_, kCommands);
     if (Lockstep()) {
+      ws_.Attach(r_sensors_.reader(), kSensors);
+      ws_.Attach(r_states_.reader(), kStates);
+      ws_.Attach(r_cmd_.reader(), kCommands);
       lockstep_.emplace(part_, ws_, kTick, o.name);
       // The readers of the step's outputs join once these have reached them (docs/icd.md).
       w_instr_.WritePrime();
       w_status_.WritePrime();
     } else {
+      // Real time: the loop neither takes nor writes in Cyclone (which can allocate): the reader
+      // thread fills its rings, the writer thread drains them (docs/operating.md, Performance).
+      r_sensors_.OffloadTo(reader_thread_);
+      r_states_.OffloadTo(reader_thread_);
+      r_cmd_.OffloadTo(reader_thread_);
       w_instr_.OffloadTo(writer_thread_);
       w_status_.OffloadTo(writer_thread_);
       w_ack_.OffloadTo(writer_thread_);
@@ -189,10 +194,10 @@ class MasterNode {
       if (!missing && sensors_missing_) Raise(hil_SEVERITY_INFO, 23, "sensor readings back");
       sensors_missing_ = missing;
     }
-    if (r_sensors_.rejected() > reported_rejected_) {
+    if (r_sensors_.reader().rejected() > reported_rejected_) {
       Raise(hil_SEVERITY_ERROR, 22, "implausible sensor reading rejected: %s",
-            r_sensors_.last_rejection().ToString().c_str());
-      reported_rejected_ = r_sensors_.rejected();
+            r_sensors_.reader().last_rejection().ToString().c_str());
+      reported_rejected_ = r_sensors_.reader().rejected();
     }
   }
 
@@ -275,15 +280,18 @@ class MasterNode {
   }
 
   void PublishHealth(nanoseconds sample_time, hil_NodeState st) {
-    counters_.rejected_samples = r_sensors_.rejected() + r_states_.rejected() + r_cmd_.rejected();
+    counters_.rejected_samples = r_sensors_.reader().rejected() + r_states_.reader().rejected() +
+                                 r_cmd_.reader().rejected();
     node::HealthCounters c = counters_;
-    c.errors += writer_thread_.errors() + writer_thread_.dropped();  // real time: writes lost off the loop
+    // Real time: writes and takes lost off the loop.
+    c.errors += writer_thread_.errors() + writer_thread_.dropped() + reader_thread_.errors() + reader_thread_.dropped();
     health_.Publish(st, stats_, overruns_, c, sample_time, mono_.Now());
   }
 
   // --- real time --------------------------------------------------------------------------
   int RunRealTime() {
     node::StartWriterThread(writer_thread_, o_);
+    node::StartReaderThread(reader_thread_, o_);
     node::RaiseToLoopPriority();
     time::PeriodicSchedule sched(mono_, period_);
     last_sensors_ = mono_.Now();  // the simulator gets kSensorTimeout to appear
@@ -306,6 +314,7 @@ class MasterNode {
         next_health = now + health_every;
       }
     }
+    reader_thread_.Stop();
     writer_thread_.Stop();
     health_.Leave();
     spdlog::info("stopped");
@@ -345,8 +354,8 @@ class MasterNode {
     // Join only once the step's inputs arrive from t = 0: their writers' priming samples are in
     // (docs/icd.md; a reader that misses the first samples has a step that never starts).
     const auto keep_alive = [this] { PublishHealth(nanoseconds(0), hil_NODE_RUNNING); };
-    node::WaitForPrimeBeforeJoining(r_sensors_, "hil/sensor_readings", ToNs(o_.watchdog_s), keep_alive);
-    node::WaitForPrimeBeforeJoining(r_states_, "hil/winch_states", ToNs(o_.watchdog_s), keep_alive);
+    node::WaitForPrimeBeforeJoining(r_sensors_.reader(), "hil/sensor_readings", ToNs(o_.watchdog_s), keep_alive);
+    node::WaitForPrimeBeforeJoining(r_states_.reader(), "hil/winch_states", ToNs(o_.watchdog_s), keep_alive);
     lockstep_->Join(mono_.Now());
     spdlog::info("joined lockstep: layer 2 every {} ms of simulated time", period_.count() / 1e6);
     const std::int64_t health_every = std::max<std::int64_t>(1, std::llround(o_.health_period_s * 1e9 / period_.count()));
@@ -406,9 +415,9 @@ class MasterNode {
   dds::Topic<hil_MissionStatus> t_status_;
   dds::Topic<hil_MissionAck> t_ack_;
   dds::Topic<hil_Alarm> t_alarm_;
-  dds::Reader<hil_SensorReadings> r_sensors_;
-  dds::Reader<hil_WinchStates> r_states_;
-  dds::Reader<hil_MissionCommand> r_cmd_;
+  dds::QueuedReader<hil_SensorReadings> r_sensors_;
+  dds::QueuedReader<hil_WinchStates> r_states_;
+  dds::QueuedReader<hil_MissionCommand> r_cmd_;
   dds::QueuedWriter<hil_WinchSpeedInstructions> w_instr_;
   dds::QueuedWriter<hil_MissionStatus> w_status_;
   dds::QueuedWriter<hil_MissionAck> w_ack_;
@@ -417,6 +426,8 @@ class MasterNode {
   std::optional<node::LockstepParticipant> lockstep_;
   /// Real time: writes the queued samples off the loop. Declared after the writers it drains.
   dds::WriterThread writer_thread_{mono_};
+  /// Real time: takes the samples off the loop. Declared after the readers it fills.
+  dds::ReaderThread reader_thread_{part_};
   nanoseconds period_;
   std::int64_t planner_every_, status_every_;
   hil_SensorReadings sensors_{};

@@ -63,13 +63,14 @@ class SpeedControllerNode {
       throw node::ConfigurationError("rates.speed_period_s must equal the DBC's SYNC period (0.005 s), not " +
                                      config::FormatNumber(p.rates.speed_period_s));
     for (auto& s : arbfnn_state_) s = arbfnn_.InitialState();
-    ws_.Attach(r_instr_, kInstructions);
     if (o.mode == node::Mode::kLockstep) {
+      ws_.Attach(r_instr_.reader(), kInstructions);
       lockstep_.emplace(part_, o.name);
       w_states_.WritePrime();  // hil-master and hil-monitor join once it has reached them (docs/icd.md)
     } else {
       // Real time: the loop queues its samples; Cyclone's write (which allocates) runs on the
-      // writer thread, after the RPDO1s have gone out.
+      // writer thread, after the RPDO1s have gone out; its takes run on the reader thread.
+      r_instr_.OffloadTo(reader_thread_);
       w_states_.OffloadTo(writer_thread_);
       w_alarm_.OffloadTo(writer_thread_);
       health_.OffloadTo(writer_thread_);
@@ -211,14 +212,16 @@ class SpeedControllerNode {
   }
 
   void PublishHealth(nanoseconds t) {
-    counters_.rejected_samples = r_instr_.rejected();
+    counters_.rejected_samples = r_instr_.reader().rejected();
     node::HealthCounters c = counters_;
-    c.errors += writer_thread_.errors() + writer_thread_.dropped();  // real time: writes lost off the loop
+    // Real time: writes and takes lost off the loop.
+    c.errors += writer_thread_.errors() + writer_thread_.dropped() + reader_thread_.errors() + reader_thread_.dropped();
     health_.Publish(hil_NODE_RUNNING, stats_, overruns_, c, t, mono_.Now());
   }
 
   int RunRealTime() {
     node::StartWriterThread(writer_thread_, o_);
+    node::StartReaderThread(reader_thread_, o_);
     node::RaiseToLoopPriority();
     out_.Clear();
     master_.Start(mono_.Now().count(), out_);
@@ -238,7 +241,7 @@ class SpeedControllerNode {
       // The drives answer the SYNC at once: wait up to half a period for their TPDO1s.
       const nanoseconds until = now + period_ / 2;
       while (!AllTpdosAt(now) && mono_.Now() < until && !node::StopRequested()) {
-        if (TakeInstructions()) last_instr = now;  // leave the reader empty, or the wait spins
+        if (TakeInstructions()) last_instr = now;  // one may come while the drives answer
         ws_.Wait(until - mono_.Now());
         PumpCan(mono_.Now());
       }
@@ -251,6 +254,7 @@ class SpeedControllerNode {
         next_health = now + ToNs(o_.health_period_s);
       }
     }
+    reader_thread_.Stop();
     writer_thread_.Stop();
     health_.Leave();
     spdlog::info("stopped");
@@ -288,7 +292,7 @@ class SpeedControllerNode {
     // Health first: the node is up (hil-rig's readiness) while it waits for hil-master's prime.
     PublishHealth(nanoseconds(0));
     // Layer 2's instructions must reach this node from t = 0 (see hil-master's join).
-    node::WaitForPrimeBeforeJoining(r_instr_, "hil/winch_speed_instructions", ToNs(o_.watchdog_s),
+    node::WaitForPrimeBeforeJoining(r_instr_.reader(), "hil/winch_speed_instructions", ToNs(o_.watchdog_s),
                                     [this] { PublishHealth(nanoseconds(0)); });
     out_.Clear();
     master_.Start(0, out_);
@@ -372,7 +376,7 @@ class SpeedControllerNode {
   dds::Topic<hil_WinchSpeedInstructions> t_instr_;
   dds::Topic<hil_WinchStates> t_states_;
   dds::Topic<hil_Alarm> t_alarm_;
-  dds::Reader<hil_WinchSpeedInstructions> r_instr_;
+  dds::QueuedReader<hil_WinchSpeedInstructions> r_instr_;
   dds::QueuedWriter<hil_WinchStates> w_states_;
   hil_WinchStates states_out_{};  ///< the last Control()'s winch states (lockstep: published after the done report)
   dds::QueuedWriter<hil_Alarm> w_alarm_;
@@ -380,6 +384,8 @@ class SpeedControllerNode {
   std::optional<node::LockstepParticipant> lockstep_;
   /// Real time: writes the queued samples off the loop. Declared after the writers it drains.
   dds::WriterThread writer_thread_{mono_};
+  /// Real time: takes the instructions off the loop. Declared after the reader it fills.
+  dds::ReaderThread reader_thread_{part_};
   node::FrameQueue queue_;
   std::array<can::CanFrame, node::FrameQueue::kCapacity> rx_batch_{};
   can::FrameOut out_;

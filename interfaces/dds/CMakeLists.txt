@@ -25,3 +25,7 @@ target_link_libraries(hil_dds_json PUBLIC hil_dds nlohmann_json::nlohmann_json)
 find_package(Threads REQUIRED)
 add_library(hil_dds_writer_thread STATIC writer_thread.cpp)
 target_link_libraries(hil_dds_writer_thread PUBLIC hil_dds Threads::Threads)
+
+# Reads off the control loop: QueuedReader's ring and the node's ReaderThread (reader_thread.hpp).
+add_library(hil_dds_reader_thread STATIC reader_thread.cpp)
+target_link_libraries(hil_dds_reader_thread PUBLIC hil_dds Threads::Threads)

@@ -257,6 +257,46 @@ class Reader {
     }
   }
 
+  /// Takes up to out.size() (at most kMaxBatch) samples with data into out[0..n) without judging
+  /// them (no counter moves, priming samples and invalid ones included): for a taker on another
+  /// thread (QueuedReader's ReaderThread), whose consumer then calls Admit() on each.
+  std::size_t TakeUnjudged(std::span<T> out) {
+    const int max = static_cast<int>(std::min<std::size_t>(out.size(), kMaxBatch));
+    if (max == 0) return 0;
+    for (;;) {
+      for (int i = 0; i < max; ++i) ptrs_[i] = &out[i];
+      const int n = Check(dds_take(reader_.get(), ptrs_.data(), infos_.data(), max, max), "dds_take");
+      std::size_t k = 0;
+      for (int i = 0; i < n; ++i) {
+        if (!infos_[i].valid_data) continue;  // a disposal or unregistration
+        if (k != static_cast<std::size_t>(i)) std::memcpy(&out[k], &out[i], sizeof(T));
+        ++k;
+      }
+      // A full batch of only disposals may hide samples behind it: take again.
+      if (k > 0 || n < max) return k;
+    }
+  }
+
+  /// Judges a sample with data as Take() does, counting it: false for a priming sample (primes())
+  /// and, with validation on, for one that fails Validate() (rejected(), last_rejection()).
+  bool Admit(const T& s) noexcept {
+    if (s.seq == 0) {  // a priming sample (Writer::WritePrime): not data
+      ++primes_;
+      primed_ = true;
+      return false;
+    }
+    if (options_.validate) {
+      const Validation v = Validate(s);
+      if (!v.ok()) {
+        ++rejected_;
+        last_rejection_ = v;
+        return false;
+      }
+    }
+    ++accepted_;
+    return true;
+  }
+
   /// Takes one usable sample into `out`; false if none is available.
   bool TakeOne(T& out, dds_sample_info_t* info = nullptr) {
     for (;;) {
@@ -331,24 +371,7 @@ class Reader {
   dds_entity_t condition() const noexcept { return condition_.get(); }
 
  private:
-  bool Accept(const T& s, const dds_sample_info_t& si) noexcept {
-    if (!si.valid_data) return false;
-    if (s.seq == 0) {  // a priming sample (Writer::WritePrime): not data
-      ++primes_;
-      primed_ = true;
-      return false;
-    }
-    if (options_.validate) {
-      const Validation v = Validate(s);
-      if (!v.ok()) {
-        ++rejected_;
-        last_rejection_ = v;
-        return false;
-      }
-    }
-    ++accepted_;
-    return true;
-  }
+  bool Accept(const T& s, const dds_sample_info_t& si) noexcept { return si.valid_data && Admit(s); }
 
   dds_entity_t participant_;
   ReaderOptions options_;
@@ -389,6 +412,10 @@ class WaitSet {
   template <HilTopic T>
   void Attach(const Reader<T>& r, dds_attach_t token) {
     Check(dds_waitset_attach(ws_.get(), r.condition(), token), "dds_waitset_attach");
+  }
+  /// `token` comes back from Wait() when `condition` (a read condition) triggers.
+  void AttachCondition(dds_entity_t condition, dds_attach_t token) {
+    Check(dds_waitset_attach(ws_.get(), condition, token), "dds_waitset_attach");
   }
   template <HilTopic T>
   void Detach(const Reader<T>& r) {

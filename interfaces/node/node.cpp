@@ -129,6 +129,17 @@ void StartWriterThread(dds::WriterThread& thread, const NodeOptions& o) {
     spdlog::info("DDS writes on their own thread (SCHED_OTHER)");
 }
 
+void StartReaderThread(dds::ReaderThread& thread, const NodeOptions& o) {
+  const int priority = g_rt.fifo ? std::max(1, o.rt_priority - 1) : 0;
+  thread.Start(priority);
+  if (!thread.sched_error().empty())
+    spdlog::warn("DDS reader thread: scheduling policy refused ({}): it runs with the loop's", thread.sched_error());
+  else if (priority > 0)
+    spdlog::info("DDS takes on their own thread, SCHED_FIFO priority {} (the loop's minus one)", priority);
+  else
+    spdlog::info("DDS takes on their own thread (SCHED_OTHER)");
+}
+
 void InstallStopHandlers() {
   struct sigaction sa {};
   sa.sa_handler = OnStopSignal;

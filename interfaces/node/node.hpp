@@ -13,6 +13,7 @@
 #include <string>
 
 #include "interfaces/dds/config.hpp"
+#include "interfaces/dds/reader_thread.hpp"
 #include "interfaces/dds/writer_thread.hpp"
 #include "interfaces/time/loop_stats.hpp"
 
@@ -70,6 +71,9 @@ time::RealTimeResult RealTimeStatus();
 /// below the loop (with the DDS threads) when EnterRealTime obtained SCHED_FIFO, else at
 /// SCHED_OTHER; logs which.
 void StartWriterThread(dds::WriterThread& thread, const NodeOptions& o);
+/// Starts a real-time node's DDS reader thread (dds/reader_thread.hpp) at the same priority as
+/// its writer thread; logs which.
+void StartReaderThread(dds::ReaderThread& thread, const NodeOptions& o);
 
 /// Installs SIGINT/SIGTERM handlers that set StopRequested(); SIGPIPE is ignored.
 void InstallStopHandlers();

@@ -1,7 +1,7 @@
 # Unit tests of the DDS layer (issue 3): interfaces/dds over Cyclone DDS, on loopback.
 # Domain ids (0..232, one per test so that ctest -j runs them in parallel):
 #   dds_pubsub_test 10..79 (10 + test index), dds_config_test 80..89, dds_alloc_test 90..99,
-#   dds_writer_thread_test 110..119,
+#   dds_writer_thread_test 110..119, dds_reader_thread_test 120..129,
 #   interop 200..209, bench 220..229.
 if(TARGET hil_dds)
   foreach(t dds_pubsub_test dds_validate_test dds_config_test dds_alloc_test)
@@ -28,4 +28,12 @@ if(TARGET hil_dds_writer_thread)
   target_link_libraries(dds_writer_thread_test PRIVATE hil_dds_writer_thread hil_test_malloc_counter
                         GTest::gtest_main)
   gtest_discover_tests(dds_writer_thread_test PROPERTIES LABELS unit TIMEOUT 60 DISCOVERY_TIMEOUT 30)
+endif()
+
+# The reader thread (interfaces/dds/reader_thread.hpp), with the same malloc counter.
+if(TARGET hil_dds_reader_thread)
+  add_executable(dds_reader_thread_test ${CMAKE_CURRENT_LIST_DIR}/dds_reader_thread_test.cpp)
+  target_link_libraries(dds_reader_thread_test PRIVATE hil_dds_reader_thread hil_test_malloc_counter
+                        GTest::gtest_main)
+  gtest_discover_tests(dds_reader_thread_test PROPERTIES LABELS unit TIMEOUT 60 DISCOVERY_TIMEOUT 30)
 endif()

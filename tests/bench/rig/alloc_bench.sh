@@ -5,8 +5,9 @@
 # MEASURE_S seconds in steady state (from 10 s after the start).
 #   - a node's control loop runs on its main thread (tid = pid): in steady state it must make
 #     no allocation. The DDS writes, whose Cyclone path allocates, run on its "dds-writer"
-#     thread (interfaces/dds/writer_thread.hpp); Cyclone's own threads (recvUC, tev, dq.*)
-#     allocate as they receive.
+#     thread (interfaces/dds/writer_thread.hpp), its takes on its "dds-reader" thread
+#     (interfaces/dds/reader_thread.hpp); Cyclone's own threads (recvUC, tev, dq.*) allocate as
+#     they receive.
 #   - hil-monitor is listed but not judged: it has no control cycle; it encodes every sample it
 #     records as JSON (rig/record), which allocates.
 # Prints a table per thread and exits 1 if a control node's main thread allocated, with the call
@@ -66,9 +67,10 @@ for n in hil-simulator hil-master hil-speed-controller hil-monitor; do
   echo "$n $p" >>"$out/pids.txt"
   for t in /proc/"$p"/task/*; do echo "$n ${t##*/} $(cat "$t/comm")" >>"$out/threads.txt"; done
 done
-# The three control loops (main threads) are also recorded with their call stacks, so that an
-# allocation there shows where it came from (none expected: the file stays small).
-loops=$(head -3 "$out/pids.txt" | awk '{print $2}' | paste -sd,)
+# The three control loops (main threads) and their reader threads are also recorded with their
+# call stacks, so that an allocation there shows where it came from (few expected: the file
+# stays small).
+loops=$( (head -3 "$out/pids.txt" | awk '{print $2}'; awk '$3 == "dds-reader" {print $2}' "$out/threads.txt") | paste -sd,)
 perf record -q -e probe_libc:malloc,probe_libc:calloc,probe_libc:realloc --call-graph dwarf,32768 \
   -t "$loops" -o "$out/loops.data" -- sleep "$measure" 2>/dev/null &
 rec_pid=$!
@@ -110,14 +112,16 @@ for name in ("hil-simulator", "hil-master", "hil-speed-controller"):
     pid = pids[name]
     main = sum(n for (comm, tid), n in counts.items() if tid == pid)
     writer = sum(n for (comm, tid), n in counts.items() if comm == "dds-writer" and node_of(tid) == name)
-    print(f"{name:<22} control loop (main thread, tid {pid}): {main} allocations; its dds-writer thread: {writer}")
+    reader = sum(n for (comm, tid), n in counts.items() if comm == "dds-reader" and node_of(tid) == name)
+    print(f"{name:<22} control loop (main thread, tid {pid}): {main} allocations; "
+          f"its dds-writer thread: {writer}, dds-reader thread: {reader}")
     if main:
         failed.append(name)
 mon = sum(n for (comm, tid), n in counts.items() if tid == pids["hil-monitor"])
 print(f"{'hil-monitor':<22} main thread (no control cycle; JSON recording): {mon} ({mon / measure:.0f}/s)")
 if failed:
     stacks = open(f"{out}/loops.txt").read().strip()
-    print("their stacks (perf script of the main threads):")
+    print("their stacks (perf script of the main and dds-reader threads):")
     print(stacks[:6000] if stacks else "(none recorded)")
     print("FAIL: a control loop allocated:", ", ".join(failed))
     sys.exit(1)
