@@ -4,6 +4,7 @@
 #   rig_acceptance_test                     the runs pass and agree (tests/system/rig_acceptance_test.cpp)
 #   rig_kill_speed_controller[_lockstep]    a node dies mid-run (rig_kill.sh)
 #   rig_interrupt                           SIGINT and SIGKILL of hil-rig leave no process
+#   rig_test_folder                         hil-rig test: two scenarios at once, aggregate JUnit (rig_test_folder.sh)
 #   rig_bad_*, node_*                       bad input: exit code 2, one line naming what is wrong
 set(HIL_RIG_RUNS ${CMAKE_BINARY_DIR}/rig-runs)
 add_test(NAME rig_runs_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${HIL_RIG_RUNS})
@@ -30,6 +31,11 @@ add_test(NAME rig_interrupt
                  ${HIL_RIG_RUNS}/interrupt 186)
 set_tests_properties(rig_kill_speed_controller rig_kill_speed_controller_lockstep rig_interrupt PROPERTIES
                      LABELS system TIMEOUT 180 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean)
+# hil-rig test: a folder of two scenarios at once, one failing; the aggregate reports.
+add_test(NAME rig_test_folder
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/rig_test_folder.sh $<TARGET_FILE:hil-rig>
+                 ${HIL_RIG_RUNS}/test-folder 176)
+set_tests_properties(rig_test_folder PROPERTIES LABELS system TIMEOUT 180 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean)
 
 # Bad input to hil-rig run and to the nodes.
 set(BADRIG ${CMAKE_CURRENT_BINARY_DIR}/bad_rig)
