@@ -6,171 +6,207 @@
 #include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <string_view>
 #include <type_traits>
 
 using nlohmann::json;
 
 namespace {
+// to_json refreshes `j` in place when it already holds the document of the same type (see
+// json.hpp): a member is looked up by a string_view (nlohmann's transparent comparator: no key
+// string is built) and only created when missing, numbers are assigned into their node, arrays
+// of the same length element by element, strings into their capacity. A fresh (null) `j` gets
+// every member created, in the same order, so the text is the same either way.
+json& Member(json& j, std::string_view key) {
+  if (!j.is_object()) j = json::object();
+  const auto it = j.find(key);
+  return it != j.end() ? *it : j[std::string(key)];
+}
+template <typename V>
+void Set(json& j, std::string_view key, const V& v) {
+  Member(j, key) = v;
+}
 // A bounded IDL string (char[N+1]) up to its terminator, or N chars if it has none.
 template <std::size_t N>
-std::string Str(const char (&s)[N]) {
-  return std::string(s, strnlen(s, N));
+void SetStr(json& j, std::string_view key, const char (&s)[N]) {
+  json& m = Member(j, key);
+  const std::size_t n = strnlen(s, N);
+  if (m.is_string()) m.get_ref<std::string&>().assign(s, n);
+  else m = std::string(s, n);
 }
+// An IDL array; enums as their integer values.
 template <typename T, std::size_t N>
-json Arr(const T (&a)[N]) {
-  json j = json::array();
-  for (const T& v : a) j.push_back(v);
-  return j;
+void SetArr(json& j, std::string_view key, const T (&a)[N]) {
+  json& m = Member(j, key);
+  const auto value = [](T v) {
+    if constexpr (std::is_enum_v<T>) return static_cast<int>(v);
+    else return v;
+  };
+  if (!m.is_array() || m.size() != N) {
+    m = json::array();
+    for (const T& v : a) m.push_back(value(v));
+    return;
+  }
+  for (std::size_t i = 0; i < N; ++i) m[i] = value(a[i]);
 }
-template <typename E, std::size_t N>
-json Enums(const E (&a)[N]) {
-  json j = json::array();
-  for (E v : a) j.push_back(static_cast<int>(v));
-  return j;
+template <typename S>
+void SetHead(json& j, const S& s) {
+  Set(j, "seq", s.seq);
+  Set(j, "sample_time_ns", s.sample_time_ns);
+  Set(j, "publish_time_ns", s.publish_time_ns);
 }
-json Head(unsigned long long seq, long long sample_ns, long long publish_ns) {
-  return {{"seq", seq}, {"sample_time_ns", sample_ns}, {"publish_time_ns", publish_ns}};
+void SetStats(json& j, std::string_view key, const hil_AbsStats& s) {
+  json& m = Member(j, key);
+  Set(m, "avg", s.avg);
+  Set(m, "max", s.max);
+  Set(m, "min", s.min);
+  Set(m, "count", s.count);
 }
-#define HIL_HEAD(s) Head((s).seq, (s).sample_time_ns, (s).publish_time_ns)
-json Stats(const hil_AbsStats& s) {
-  return {{"avg", s.avg}, {"max", s.max}, {"min", s.min}, {"count", s.count}};
+void SetCriterion(json& j, const hil_Criterion& k) {
+  SetStr(j, "name", k.name);
+  Set(j, "value", k.value);
+  Set(j, "limit", k.limit);
+  Set(j, "upper_bound", k.upper_bound);
+  Set(j, "evaluated", k.evaluated);
+  Set(j, "passed", k.passed);
 }
 }  // namespace
 
 void to_json(json& j, const hil_SensorReadings& s) {
-  j = HIL_HEAD(s);
-  j["depth_m"] = Arr(s.depth_m);
-  j["heel_rad"] = s.heel_rad;
-  j["trim_rad"] = s.trim_rad;
-  j["out_of_range_flags"] = s.out_of_range_flags;
+  SetHead(j, s);
+  SetArr(j, "depth_m", s.depth_m);
+  Set(j, "heel_rad", s.heel_rad);
+  Set(j, "trim_rad", s.trim_rad);
+  Set(j, "out_of_range_flags", s.out_of_range_flags);
 }
 
 void to_json(json& j, const hil_GroundTruth& s) {
-  j = HIL_HEAD(s);
-  j["depth_m"] = s.depth_m;
-  j["heel_rad"] = s.heel_rad;
-  j["trim_rad"] = s.trim_rad;
-  j["depth_rate_m_per_s"] = s.depth_rate_m_per_s;
-  j["heel_rate_rad_per_s"] = s.heel_rate_rad_per_s;
-  j["trim_rate_rad_per_s"] = s.trim_rate_rad_per_s;
-  j["cable_tension_n"] = Arr(s.cable_tension_n);
-  j["cable_length_m"] = Arr(s.cable_length_m);
-  j["winch_speed_m_per_min"] = Arr(s.winch_speed_m_per_min);
-  j["load_pressure_pa"] = Arr(s.load_pressure_pa);
+  SetHead(j, s);
+  Set(j, "depth_m", s.depth_m);
+  Set(j, "heel_rad", s.heel_rad);
+  Set(j, "trim_rad", s.trim_rad);
+  Set(j, "depth_rate_m_per_s", s.depth_rate_m_per_s);
+  Set(j, "heel_rate_rad_per_s", s.heel_rate_rad_per_s);
+  Set(j, "trim_rate_rad_per_s", s.trim_rate_rad_per_s);
+  SetArr(j, "cable_tension_n", s.cable_tension_n);
+  SetArr(j, "cable_length_m", s.cable_length_m);
+  SetArr(j, "winch_speed_m_per_min", s.winch_speed_m_per_min);
+  SetArr(j, "load_pressure_pa", s.load_pressure_pa);
 }
 
 void to_json(json& j, const hil_WinchSpeedInstructions& s) {
-  j = HIL_HEAD(s);
-  j["speed_m_per_min"] = Arr(s.speed_m_per_min);
-  j["ideal_speed_m_per_min"] = s.ideal_speed_m_per_min;
-  j["mooring_ideal_speed_m_per_min"] = s.mooring_ideal_speed_m_per_min;
-  j["planned_depth_m"] = s.planned_depth_m;
-  j["phase"] = static_cast<int>(s.phase);
-  j["adjusting_attitude"] = s.adjusting_attitude;
+  SetHead(j, s);
+  SetArr(j, "speed_m_per_min", s.speed_m_per_min);
+  Set(j, "ideal_speed_m_per_min", s.ideal_speed_m_per_min);
+  Set(j, "mooring_ideal_speed_m_per_min", s.mooring_ideal_speed_m_per_min);
+  Set(j, "planned_depth_m", s.planned_depth_m);
+  Set(j, "phase", static_cast<int>(s.phase));
+  Set(j, "adjusting_attitude", s.adjusting_attitude);
 }
 
 void to_json(json& j, const hil_WinchStates& s) {
-  j = HIL_HEAD(s);
-  j["speed_rad_per_s"] = Arr(s.speed_rad_per_s);
-  j["speed_m_per_min"] = Arr(s.speed_m_per_min);
-  j["load_pressure_pa"] = Arr(s.load_pressure_pa);
-  j["valve_v"] = Arr(s.valve_v);
-  j["drive_state"] = Enums(s.drive_state);
-  j["fault_flags"] = Arr(s.fault_flags);
+  SetHead(j, s);
+  SetArr(j, "speed_rad_per_s", s.speed_rad_per_s);
+  SetArr(j, "speed_m_per_min", s.speed_m_per_min);
+  SetArr(j, "load_pressure_pa", s.load_pressure_pa);
+  SetArr(j, "valve_v", s.valve_v);
+  SetArr(j, "drive_state", s.drive_state);
+  SetArr(j, "fault_flags", s.fault_flags);
 }
 
 void to_json(json& j, const hil_MissionCommand& s) {
-  j = HIL_HEAD(s);
-  j["command_id"] = s.command_id;
-  j["issuer"] = Str(s.issuer);
-  j["kind"] = static_cast<int>(s.kind);
-  j["target_depth_m"] = s.target_depth_m;
-  j["speed_m_per_min"] = s.speed_m_per_min;
+  SetHead(j, s);
+  Set(j, "command_id", s.command_id);
+  SetStr(j, "issuer", s.issuer);
+  Set(j, "kind", static_cast<int>(s.kind));
+  Set(j, "target_depth_m", s.target_depth_m);
+  Set(j, "speed_m_per_min", s.speed_m_per_min);
 }
 
 void to_json(json& j, const hil_MissionAck& s) {
-  j = HIL_HEAD(s);
-  j["command_id"] = s.command_id;
-  j["issuer"] = Str(s.issuer);
-  j["accepted"] = s.accepted;
-  j["reason"] = Str(s.reason);
+  SetHead(j, s);
+  Set(j, "command_id", s.command_id);
+  SetStr(j, "issuer", s.issuer);
+  Set(j, "accepted", s.accepted);
+  SetStr(j, "reason", s.reason);
 }
 
 void to_json(json& j, const hil_MissionStatus& s) {
-  j = HIL_HEAD(s);
-  j["state"] = static_cast<int>(s.state);
-  j["depth_m"] = s.depth_m;
-  j["planned_depth_m"] = s.planned_depth_m;
-  j["target_depth_m"] = s.target_depth_m;
-  j["speed_m_per_min"] = s.speed_m_per_min;
-  j["active_command_id"] = s.active_command_id;
-  j["phase"] = static_cast<int>(s.phase);
+  SetHead(j, s);
+  Set(j, "state", static_cast<int>(s.state));
+  Set(j, "depth_m", s.depth_m);
+  Set(j, "planned_depth_m", s.planned_depth_m);
+  Set(j, "target_depth_m", s.target_depth_m);
+  Set(j, "speed_m_per_min", s.speed_m_per_min);
+  Set(j, "active_command_id", s.active_command_id);
+  Set(j, "phase", static_cast<int>(s.phase));
 }
 
 void to_json(json& j, const hil_Alarm& s) {
-  j = HIL_HEAD(s);
-  j["severity"] = static_cast<int>(s.severity);
-  j["source"] = Str(s.source);
-  j["code"] = s.code;
-  j["text"] = Str(s.text);
+  SetHead(j, s);
+  Set(j, "severity", static_cast<int>(s.severity));
+  SetStr(j, "source", s.source);
+  Set(j, "code", s.code);
+  SetStr(j, "text", s.text);
 }
 
 void to_json(json& j, const hil_NodeHealth& s) {
-  j = HIL_HEAD(s);
-  j["node_name"] = Str(s.node_name);
-  j["role"] = static_cast<int>(s.role);
-  j["state"] = static_cast<int>(s.state);
-  j["loop_period_ns"] = s.loop_period_ns;
-  j["jitter_min_ns"] = s.jitter_min_ns;
-  j["jitter_mean_ns"] = s.jitter_mean_ns;
-  j["jitter_p99_ns"] = s.jitter_p99_ns;
-  j["jitter_max_ns"] = s.jitter_max_ns;
-  j["jitter_histogram"] = Arr(s.jitter_histogram);
-  j["overruns"] = s.overruns;
-  j["messages_sent"] = s.messages_sent;
-  j["messages_received"] = s.messages_received;
-  j["rejected_samples"] = s.rejected_samples;
-  j["deadline_misses"] = s.deadline_misses;
-  j["errors"] = s.errors;
+  SetHead(j, s);
+  SetStr(j, "node_name", s.node_name);
+  Set(j, "role", static_cast<int>(s.role));
+  Set(j, "state", static_cast<int>(s.state));
+  Set(j, "loop_period_ns", s.loop_period_ns);
+  Set(j, "jitter_min_ns", s.jitter_min_ns);
+  Set(j, "jitter_mean_ns", s.jitter_mean_ns);
+  Set(j, "jitter_p99_ns", s.jitter_p99_ns);
+  Set(j, "jitter_max_ns", s.jitter_max_ns);
+  SetArr(j, "jitter_histogram", s.jitter_histogram);
+  Set(j, "overruns", s.overruns);
+  Set(j, "messages_sent", s.messages_sent);
+  Set(j, "messages_received", s.messages_received);
+  Set(j, "rejected_samples", s.rejected_samples);
+  Set(j, "deadline_misses", s.deadline_misses);
+  Set(j, "errors", s.errors);
 }
 
 void to_json(json& j, const hil_CanBusLoad& s) {
-  j = HIL_HEAD(s);
-  j["node_name"] = Str(s.node_name);
-  j["bus"] = Str(s.bus);
-  j["window_ns"] = s.window_ns;
-  j["frames"] = s.frames;
-  j["bits"] = s.bits;
-  j["bitrate_bps"] = s.bitrate_bps;
-  j["load_pct"] = s.load_pct;
-  j["errors"] = s.errors;
+  SetHead(j, s);
+  SetStr(j, "node_name", s.node_name);
+  SetStr(j, "bus", s.bus);
+  Set(j, "window_ns", s.window_ns);
+  Set(j, "frames", s.frames);
+  Set(j, "bits", s.bits);
+  Set(j, "bitrate_bps", s.bitrate_bps);
+  Set(j, "load_pct", s.load_pct);
+  Set(j, "errors", s.errors);
 }
 
 void to_json(json& j, const hil_Verdict& s) {
-  j = HIL_HEAD(s);
-  j["scenario"] = Str(s.scenario);
-  j["passed"] = s.passed;
-  j["samples"] = s.samples;
-  j["start_depth_m"] = s.start_depth_m;
-  j["target_depth_m"] = s.target_depth_m;
-  j["speed_m_per_min"] = s.speed_m_per_min;
-  j["depth_error_m"] = Stats(s.depth_error_m);
-  j["speed_error_m_per_min"] = Stats(s.speed_error_m_per_min);
-  j["speed_error_pct"] = Stats(s.speed_error_pct);
-  j["heel_rad"] = Stats(s.heel_rad);
-  j["trim_rad"] = Stats(s.trim_rad);
-  j["final_depth_error_m"] = s.final_depth_error_m;
-  j["critical_alarms"] = s.critical_alarms;
-  json c = json::array();
-  for (unsigned i = 0; i < s.criteria_count && i < std::size(s.criteria); ++i) {
-    const hil_Criterion& k = s.criteria[i];
-    c.push_back({{"name", Str(k.name)}, {"value", k.value}, {"limit", k.limit},
-                 {"upper_bound", k.upper_bound}, {"evaluated", k.evaluated}, {"passed", k.passed}});
+  SetHead(j, s);
+  SetStr(j, "scenario", s.scenario);
+  Set(j, "passed", s.passed);
+  Set(j, "samples", s.samples);
+  Set(j, "start_depth_m", s.start_depth_m);
+  Set(j, "target_depth_m", s.target_depth_m);
+  Set(j, "speed_m_per_min", s.speed_m_per_min);
+  SetStats(j, "depth_error_m", s.depth_error_m);
+  SetStats(j, "speed_error_m_per_min", s.speed_error_m_per_min);
+  SetStats(j, "speed_error_pct", s.speed_error_pct);
+  SetStats(j, "heel_rad", s.heel_rad);
+  SetStats(j, "trim_rad", s.trim_rad);
+  Set(j, "final_depth_error_m", s.final_depth_error_m);
+  Set(j, "critical_alarms", s.critical_alarms);
+  // The valid criteria; a value-initialised verdict still shows the item type in its schema,
+  // with one empty criterion.
+  static const hil_Criterion kEmpty{};
+  const std::size_t n = std::min<std::size_t>(s.criteria_count, std::size(s.criteria));
+  const std::size_t items = n == 0 ? 1 : n;
+  json& c = Member(j, "criteria");
+  if (!c.is_array() || c.size() != items) {
+    c = json::array();
+    for (std::size_t i = 0; i < items; ++i) c.push_back(json::object());
   }
-  if (c.empty())  // a value-initialised verdict still shows the item type in its schema
-    c.push_back({{"name", ""}, {"value", 0.0}, {"limit", 0.0}, {"upper_bound", false},
-                 {"evaluated", false}, {"passed", false}});
-  j["criteria"] = c;
+  for (std::size_t i = 0; i < items; ++i) SetCriterion(c[i], n == 0 ? kEmpty : s.criteria[i]);
 }
 
 // --- from_json ---------------------------------------------------------------------------------

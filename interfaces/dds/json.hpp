@@ -11,6 +11,11 @@
 
 // nlohmann finds these by argument-dependent lookup: the generated C types live in the global
 // namespace, so the functions do too.
+// to_json refreshes `j` in place when it already holds a document of the same type (a recorder
+// keeps one per topic): existing members are found without building a key, numbers, arrays of
+// the same length and strings within their capacity reuse their nodes, so a stream of samples
+// is converted without heap allocation. `j` must be null (as in `json j = sample`) or hold the
+// same type's document; the result is the same as from a null `j`.
 void to_json(nlohmann::json& j, const hil_SensorReadings& s);
 void to_json(nlohmann::json& j, const hil_GroundTruth& s);
 void to_json(nlohmann::json& j, const hil_WinchSpeedInstructions& s);

@@ -8,6 +8,8 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <ostream>
+#include <streambuf>
 #include <string>
 
 #include "interfaces/dds/json.hpp"
@@ -38,8 +40,10 @@ class TopicRecorder {
     if (!writer_.IsOpen()) return {};
     constexpr RecordedTopic topic = TopicOf<T>();
     ++received_[static_cast<std::size_t>(topic)];
-    json_ = sample;
-    text_ = json_.dump();
+    nlohmann::json& doc = json_[static_cast<std::size_t>(topic)];
+    to_json(doc, sample);  // in place: the topic's document from the previous sample
+    text_.clear();
+    text_out_ << doc;  // into text_, whose capacity stays (the same text as doc.dump())
     return writer_.Write(channel_[static_cast<std::size_t>(topic)],
                          static_cast<std::uint32_t>(sample.seq), sample.sample_time_ns,
                          sample.publish_time_ns, text_);
@@ -77,8 +81,28 @@ class TopicRecorder {
   McapWriter writer_;
   std::array<std::uint16_t, kTopics> channel_{};
   std::array<std::uint64_t, kTopics> received_{};
-  nlohmann::json json_;
-  std::string text_;
+  /// Appends what an ostream writes to a string the owner clears and reuses.
+  class AppendToString : public std::streambuf {
+   public:
+    explicit AppendToString(std::string& s) : s_(s) {}
+
+   protected:
+    int_type overflow(int_type c) override {
+      if (!traits_type::eq_int_type(c, traits_type::eof())) s_.push_back(traits_type::to_char_type(c));
+      return traits_type::not_eof(c);
+    }
+    std::streamsize xsputn(const char* p, std::streamsize n) override {
+      s_.append(p, static_cast<std::size_t>(n));
+      return n;
+    }
+
+   private:
+    std::string& s_;
+  };
+  std::array<nlohmann::json, kTopics> json_{};  ///< per topic: the last sample's document, refreshed in place
+  std::string text_;                            ///< the message text, reused
+  AppendToString text_buf_{text_};
+  std::ostream text_out_{&text_buf_};
 };
 
 }  // namespace hil::record

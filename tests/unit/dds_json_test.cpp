@@ -10,6 +10,7 @@
 #include <string>
 
 #include "interfaces/dds/json.hpp"
+#include "tests/unit/alloc_counter.hpp"
 
 namespace {
 
@@ -311,6 +312,88 @@ TEST(DdsJson, FromJsonRoundTripsEveryRecordedTypeByteForByte) {
   ExpectRoundTrip<hil_NodeHealth>("NodeHealth");
   ExpectRoundTrip<hil_CanBusLoad>("CanBusLoad");
   ExpectRoundTrip<hil_Verdict>("Verdict");
+}
+
+// to_json into a document that holds the previous sample of the type (TopicRecorder's way) gives
+// the text a fresh document gives: for a filled sample after a zero one and back, strings that
+// grow and shrink, and a verdict whose criteria come and go.
+template <typename T>
+void ExpectInPlaceLikeFresh(const char* name) {
+  SCOPED_TRACE(name);
+  T zero{}, filled{}, other{};
+  Fill(filled);
+  Fill(other);
+  other.seq = 77;
+  json doc;  // null at first, as in `json j = sample`
+  for (const T* s : {&zero, &filled, &zero, &other, &filled}) {
+    to_json(doc, *s);
+    EXPECT_EQ(doc.dump(), json(*s).dump());
+  }
+}
+
+TEST(DdsJson, ToJsonInPlaceGivesTheTextOfAFreshDocument) {
+  ExpectInPlaceLikeFresh<hil_SensorReadings>("SensorReadings");
+  ExpectInPlaceLikeFresh<hil_GroundTruth>("GroundTruth");
+  ExpectInPlaceLikeFresh<hil_WinchSpeedInstructions>("WinchSpeedInstructions");
+  ExpectInPlaceLikeFresh<hil_WinchStates>("WinchStates");
+  ExpectInPlaceLikeFresh<hil_MissionCommand>("MissionCommand");
+  ExpectInPlaceLikeFresh<hil_MissionAck>("MissionAck");
+  ExpectInPlaceLikeFresh<hil_MissionStatus>("MissionStatus");
+  ExpectInPlaceLikeFresh<hil_Alarm>("Alarm");
+  ExpectInPlaceLikeFresh<hil_NodeHealth>("NodeHealth");
+  ExpectInPlaceLikeFresh<hil_CanBusLoad>("CanBusLoad");
+  ExpectInPlaceLikeFresh<hil_Verdict>("Verdict");
+  // Strings that change length, and criteria that change number.
+  hil_Alarm a{};
+  Fill(a);
+  json doc = a;
+  Fill(a.text, "a much longer text than the one before, to make the string grow");
+  to_json(doc, a);
+  EXPECT_EQ(doc.dump(), json(a).dump());
+  Fill(a.text, "x");
+  to_json(doc, a);
+  EXPECT_EQ(doc.dump(), json(a).dump());
+  hil_Verdict v{};
+  Fill(v);
+  json vdoc = v;
+  for (unsigned n : {3u, 0u, 5u, 1u}) {
+    v.criteria_count = n;
+    to_json(vdoc, v);
+    EXPECT_EQ(vdoc.dump(), json(v).dump()) << n << " criteria";
+  }
+}
+
+// Why in place: a stream of samples of one type converts without heap allocation (the
+// recording of every 200 Hz topic in hil-monitor), where a fresh document allocates per member.
+TEST(DdsJson, ToJsonInPlaceMakesNoAllocationWhereAFreshDocumentDoes) {
+  hil_WinchStates s{};
+  Fill(s);
+  hil_GroundTruth g{};
+  Fill(g);
+  json states = s, truth = g;
+  std::uint64_t in_place = 0, fresh = 0;
+  {
+    hil::test::AllocationCounter c;
+    for (int i = 0; i < 100; ++i) {
+      s.seq = static_cast<std::uint64_t>(i);
+      s.valve_v[i % 8] = D(i);
+      g.depth_m = D(i);
+      to_json(states, s);
+      to_json(truth, g);
+    }
+    in_place = c.Stop();
+  }
+  {
+    hil::test::AllocationCounter c;
+    for (int i = 0; i < 100; ++i) {
+      const json a = s, b = g;
+      EXPECT_TRUE(a.is_object() && b.is_object());
+    }
+    fresh = c.Stop();
+  }
+  EXPECT_EQ(in_place, 0u);
+  EXPECT_GT(fresh, 100u * 20u);  // dozens of allocations per fresh document
+  EXPECT_EQ(states.dump(), json(s).dump());
 }
 
 TEST(DdsJson, FromJsonOfAVerdictWithoutCriteria) {

@@ -12,3 +12,8 @@ gtest_discover_tests(record_test PROPERTIES LABELS unit)
 add_executable(mcap_reader_test ${CMAKE_CURRENT_LIST_DIR}/mcap_reader_test.cpp)
 target_link_libraries(mcap_reader_test PRIVATE hil_record GTest::gtest_main)
 gtest_discover_tests(mcap_reader_test PROPERTIES LABELS unit)
+
+# TopicRecorder (rig/record/topic_recorder.hpp): the JSON channels of the rig's topics.
+add_executable(topic_recorder_test ${CMAKE_CURRENT_LIST_DIR}/topic_recorder_test.cpp)
+target_link_libraries(topic_recorder_test PRIVATE hil_topic_recorder hil_test_alloc_counter GTest::gtest_main)
+gtest_discover_tests(topic_recorder_test PROPERTIES LABELS unit)
