@@ -21,11 +21,16 @@ target_include_directories(hil_dds PUBLIC $<TARGET_PROPERTY:hil_idl,INTERFACE_IN
 add_library(hil_dds_json STATIC json.cpp)
 target_link_libraries(hil_dds_json PUBLIC hil_dds nlohmann_json::nlohmann_json)
 
-# Writes off the control loop: QueuedWriter's ring and the node's WriterThread (writer_thread.hpp).
+# The helper threads' start: own name and scheduling policy (policy_thread.hpp).
 find_package(Threads REQUIRED)
+add_library(hil_dds_policy_thread STATIC policy_thread.cpp)
+target_include_directories(hil_dds_policy_thread PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hil_dds_policy_thread PUBLIC Threads::Threads)
+
+# Writes off the control loop: QueuedWriter's ring and the node's WriterThread (writer_thread.hpp).
 add_library(hil_dds_writer_thread STATIC writer_thread.cpp)
-target_link_libraries(hil_dds_writer_thread PUBLIC hil_dds Threads::Threads)
+target_link_libraries(hil_dds_writer_thread PUBLIC hil_dds hil_dds_policy_thread)
 
 # Reads off the control loop: QueuedReader's ring and the node's ReaderThread (reader_thread.hpp).
 add_library(hil_dds_reader_thread STATIC reader_thread.cpp)
-target_link_libraries(hil_dds_reader_thread PUBLIC hil_dds Threads::Threads)
+target_link_libraries(hil_dds_reader_thread PUBLIC hil_dds hil_dds_policy_thread)

@@ -240,41 +240,15 @@ class Reader {
   /// many usable ones are in out[0..n) (infos, if given, alongside). Disposals/unregistrations
   /// and rejected samples are dropped (rejected ones counted).
   std::size_t Take(std::span<T> out, std::span<dds_sample_info_t> infos = {}) {
-    const int max = static_cast<int>(std::min<std::size_t>(out.size(), kMaxBatch));
-    if (max == 0) return 0;
-    for (;;) {
-      for (int i = 0; i < max; ++i) ptrs_[i] = &out[i];
-      const int n = Check(dds_take(reader_.get(), ptrs_.data(), infos_.data(), max, max), "dds_take");
-      std::size_t k = 0;
-      for (int i = 0; i < n; ++i) {
-        if (!Accept(out[i], infos_[i])) continue;
-        if (k != static_cast<std::size_t>(i)) std::memcpy(&out[k], &out[i], sizeof(T));
-        if (k < infos.size()) infos[k] = infos_[i];
-        ++k;
-      }
-      // A full batch of only rejected samples may hide good ones behind it: take again.
-      if (k > 0 || n < max) return k;
-    }
+    return TakeKept(out, infos, [this](const T& s, const dds_sample_info_t& si) { return Accept(s, si); });
   }
 
   /// Takes up to out.size() (at most kMaxBatch) samples with data into out[0..n) without judging
   /// them (no counter moves, priming samples and invalid ones included): for a taker on another
   /// thread (QueuedReader's ReaderThread), whose consumer then calls Admit() on each.
   std::size_t TakeUnjudged(std::span<T> out) {
-    const int max = static_cast<int>(std::min<std::size_t>(out.size(), kMaxBatch));
-    if (max == 0) return 0;
-    for (;;) {
-      for (int i = 0; i < max; ++i) ptrs_[i] = &out[i];
-      const int n = Check(dds_take(reader_.get(), ptrs_.data(), infos_.data(), max, max), "dds_take");
-      std::size_t k = 0;
-      for (int i = 0; i < n; ++i) {
-        if (!infos_[i].valid_data) continue;  // a disposal or unregistration
-        if (k != static_cast<std::size_t>(i)) std::memcpy(&out[k], &out[i], sizeof(T));
-        ++k;
-      }
-      // A full batch of only disposals may hide samples behind it: take again.
-      if (k > 0 || n < max) return k;
-    }
+    // Disposals and unregistrations carry no data.
+    return TakeKept(out, {}, [](const T&, const dds_sample_info_t& si) { return si.valid_data; });
   }
 
   /// Judges a sample with data as Take() does, counting it: false for a priming sample (primes())
@@ -372,6 +346,27 @@ class Reader {
 
  private:
   bool Accept(const T& s, const dds_sample_info_t& si) noexcept { return si.valid_data && Admit(s); }
+
+  // Takes into out[0..n) the samples for which keep(sample, info) holds, packed to the front
+  // (infos alongside, if given).
+  template <typename Keep>
+  std::size_t TakeKept(std::span<T> out, std::span<dds_sample_info_t> infos, Keep keep) {
+    const int max = static_cast<int>(std::min<std::size_t>(out.size(), kMaxBatch));
+    if (max == 0) return 0;
+    for (;;) {
+      for (int i = 0; i < max; ++i) ptrs_[i] = &out[i];
+      const int n = Check(dds_take(reader_.get(), ptrs_.data(), infos_.data(), max, max), "dds_take");
+      std::size_t k = 0;
+      for (int i = 0; i < n; ++i) {
+        if (!keep(out[i], infos_[i])) continue;
+        if (k != static_cast<std::size_t>(i)) std::memcpy(&out[k], &out[i], sizeof(T));
+        if (k < infos.size()) infos[k] = infos_[i];
+        ++k;
+      }
+      // A full batch of only dropped samples may hide kept ones behind it: take again.
+      if (k > 0 || n < max) return k;
+    }
+  }
 
   dds_entity_t participant_;
   ReaderOptions options_;

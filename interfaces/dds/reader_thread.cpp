@@ -1,10 +1,6 @@
 #include "interfaces/dds/reader_thread.hpp"
 
-#include <pthread.h>
-#include <sched.h>
-
 #include <chrono>
-#include <cstring>
 #include <stdexcept>
 
 namespace hil::dds {
@@ -18,11 +14,7 @@ void ReaderThread::Attach(ReaderLane& lane) {
 void ReaderThread::Start(int fifo_priority) {
   if (running()) return;
   stop_.store(false, std::memory_order_relaxed);
-  sched_done_.store(false, std::memory_order_relaxed);
-  sched_error_.clear();
-  thread_ = std::thread([this, fifo_priority] { Run(fifo_priority); });
-  // The policy is set by the thread itself; wait for it so that sched_error() is settled.
-  while (!sched_done_.load(std::memory_order_acquire)) sched_done_.wait(false, std::memory_order_acquire);
+  thread_.Start("dds-reader", fifo_priority, [this] { Run(); });
 }
 
 void ReaderThread::Stop() noexcept {
@@ -32,7 +24,7 @@ void ReaderThread::Stop() noexcept {
     ws_.Wake();
   } catch (...) {  // the guard condition is gone: the wait's timeout ends the thread instead
   }
-  thread_.join();
+  thread_.Join();
 }
 
 std::uint64_t ReaderThread::dropped() const noexcept {
@@ -41,16 +33,7 @@ std::uint64_t ReaderThread::dropped() const noexcept {
   return n;
 }
 
-void ReaderThread::Run(int fifo_priority) noexcept {
-  pthread_setname_np(pthread_self(), "dds-reader");
-  // A thread inherits its creator's policy (see WriterThread::Run).
-  sched_param sp{};
-  sp.sched_priority = fifo_priority > 0 ? fifo_priority : 0;
-  const int rc = pthread_setschedparam(pthread_self(), fifo_priority > 0 ? SCHED_FIFO : SCHED_OTHER, &sp);
-  if (rc != 0) sched_error_ = std::strerror(rc);
-  sched_done_.store(true, std::memory_order_release);
-  sched_done_.notify_all();
-
+void ReaderThread::Run() noexcept {
   // A stop is seen within one wait at worst (Wake() makes it immediate).
   constexpr std::chrono::milliseconds kWaitSlice{100};
   while (!stop_.load(std::memory_order_acquire)) {

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "interfaces/dds/dds.hpp"
+#include "interfaces/dds/policy_thread.hpp"
 
 namespace hil::dds {
 
@@ -60,24 +61,22 @@ class ReaderThread {
   /// Stops the thread and joins it; idempotent. Samples still in the readers stay there.
   void Stop() noexcept;
 
-  bool running() const noexcept { return thread_.joinable(); }
+  bool running() const noexcept { return thread_.running(); }
   /// Takes that failed (dds_take returned an error), over all lanes.
   std::uint64_t errors() const noexcept { return errors_.load(std::memory_order_relaxed); }
   /// Samples dropped by full rings, over all lanes.
   std::uint64_t dropped() const noexcept;
   /// The errno text of a refused scheduling policy; empty if it was applied.
-  const std::string& sched_error() const noexcept { return sched_error_; }
+  const std::string& sched_error() const noexcept { return thread_.sched_error(); }
 
  private:
-  void Run(int fifo_priority) noexcept;
+  void Run() noexcept;
 
   WaitSet ws_;
   std::vector<ReaderLane*> lanes_;
   std::atomic<bool> stop_{false};
-  std::atomic<bool> sched_done_{false};
   std::atomic<std::uint64_t> errors_{0};
-  std::string sched_error_;
-  std::thread thread_;
+  PolicyThread thread_;
 };
 
 /// A Reader<T> with a fixed ring of `capacity` samples that a ReaderThread fills. TakeOne()

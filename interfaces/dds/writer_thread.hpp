@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "interfaces/dds/dds.hpp"
+#include "interfaces/dds/policy_thread.hpp"
 #include "interfaces/time/clock.hpp"
 
 namespace hil::dds {
@@ -61,25 +62,23 @@ class WriterThread {
   /// call only when the thread sleeps.
   void Notify() noexcept;
 
-  bool running() const noexcept { return thread_.joinable(); }
+  bool running() const noexcept { return thread_.running(); }
   /// Writes that failed (dds_write returned an error), over all lanes.
   std::uint64_t errors() const noexcept { return errors_.load(std::memory_order_relaxed); }
   /// Samples dropped by full rings, over all lanes.
   std::uint64_t dropped() const noexcept;
   /// The errno text of a refused scheduling policy; empty if it was applied.
-  const std::string& sched_error() const noexcept { return sched_error_; }
+  const std::string& sched_error() const noexcept { return thread_.sched_error(); }
 
  private:
-  void Run(int fifo_priority) noexcept;
+  void Run() noexcept;
 
   const time::Clock& clock_;
   std::vector<WriterLane*> lanes_;
   std::atomic<std::uint32_t> wake_{0};  ///< bumped per Notify; the thread waits on a change
   std::atomic<bool> stop_{false};
-  std::atomic<bool> sched_done_{false};
   std::atomic<std::uint64_t> errors_{0};
-  std::string sched_error_;
-  std::thread thread_;
+  PolicyThread thread_;
 };
 
 /// A Writer<T> with a fixed ring of `capacity` samples for a WriterThread. Publish() queues

@@ -118,27 +118,23 @@ void RaiseToLoopPriority() {
 
 time::RealTimeResult RealTimeStatus() { return g_rt; }
 
-void StartWriterThread(dds::WriterThread& thread, const NodeOptions& o) {
+namespace {
+// A DDS helper thread one priority below the loop (SCHED_OTHER without SCHED_FIFO); logs which.
+template <typename Thread>
+void StartHelper(Thread& thread, const NodeOptions& o, const char* what) {
   const int priority = g_rt.fifo ? std::max(1, o.rt_priority - 1) : 0;
   thread.Start(priority);
   if (!thread.sched_error().empty())
-    spdlog::warn("DDS writer thread: scheduling policy refused ({}): it runs with the loop's", thread.sched_error());
+    spdlog::warn("DDS {} thread: scheduling policy refused ({}): it runs with the loop's", what, thread.sched_error());
   else if (priority > 0)
-    spdlog::info("DDS writes on their own thread, SCHED_FIFO priority {} (the loop's minus one)", priority);
+    spdlog::info("DDS {} thread, SCHED_FIFO priority {} (the loop's minus one)", what, priority);
   else
-    spdlog::info("DDS writes on their own thread (SCHED_OTHER)");
+    spdlog::info("DDS {} thread (SCHED_OTHER)", what);
 }
+}  // namespace
 
-void StartReaderThread(dds::ReaderThread& thread, const NodeOptions& o) {
-  const int priority = g_rt.fifo ? std::max(1, o.rt_priority - 1) : 0;
-  thread.Start(priority);
-  if (!thread.sched_error().empty())
-    spdlog::warn("DDS reader thread: scheduling policy refused ({}): it runs with the loop's", thread.sched_error());
-  else if (priority > 0)
-    spdlog::info("DDS takes on their own thread, SCHED_FIFO priority {} (the loop's minus one)", priority);
-  else
-    spdlog::info("DDS takes on their own thread (SCHED_OTHER)");
-}
+void StartWriterThread(dds::WriterThread& thread, const NodeOptions& o) { StartHelper(thread, o, "writer"); }
+void StartReaderThread(dds::ReaderThread& thread, const NodeOptions& o) { StartHelper(thread, o, "reader"); }
 
 void InstallStopHandlers() {
   struct sigaction sa {};

@@ -41,6 +41,26 @@ bool Eventually(Done done) {
 /// A reliable reader with a history of 64, so that nothing is replaced before the thread takes.
 Qos Deep() { return WithHistory(TopicKind::kStreamReliable, 64); }
 
+/// A QueuedReader of `capacity` offloaded to a started ReaderThread, and a writer it matches.
+struct Offloaded {
+  Offloaded(int domain, std::size_t capacity)
+      : p(Loopback(domain)), topic(p), r(p, topic, Deep(), capacity), thread(p), w(p, topic, Qos(TopicKind::kStreamReliable)) {
+    r.OffloadTo(thread);
+    EXPECT_TRUE(w.WaitForReaders(1, 5s));
+    thread.Start();
+  }
+  /// Writes a sample stamped `sample_time_ns` (seq numbered by the writer).
+  void Write(std::int64_t sample_time_ns) {
+    Instructions s = At(sample_time_ns);
+    w.Publish(s, time::Nanoseconds(1));
+  }
+  Participant p;
+  Topic<Instructions> topic;
+  QueuedReader<Instructions> r;
+  ReaderThread thread;  // after the reader it fills
+  Writer<Instructions> w;
+};
+
 TEST(QueuedReader, WithoutAThreadTakesFromTheReaderAndJudgesAsTheReaderDoes) {
   Participant p(Loopback(120));
   Topic<Instructions> topic(p);
@@ -60,20 +80,12 @@ TEST(QueuedReader, WithoutAThreadTakesFromTheReaderAndJudgesAsTheReaderDoes) {
 }
 
 TEST(QueuedReader, TheThreadHandsTheSamplesOverInOrder) {
-  Participant p(Loopback(121));
-  Topic<Instructions> topic(p);
-  QueuedReader<Instructions> r(p, topic, Deep(), 64);
-  ReaderThread thread(p);
-  r.OffloadTo(thread);
-  Writer<Instructions> w(p, topic, Qos(TopicKind::kStreamReliable));
-  ASSERT_TRUE(w.WaitForReaders(1, 5s));
-  thread.Start();
+  Offloaded o(121, 64);
+  auto& r = o.r;
+  auto& thread = o.thread;
   EXPECT_TRUE(thread.running());
   EXPECT_TRUE(thread.sched_error().empty()) << thread.sched_error();
-  for (int i = 0; i < 40; ++i) {
-    Instructions s = At(i * 5'000'000LL);
-    w.Publish(s, time::Nanoseconds(1));
-  }
+  for (int i = 0; i < 40; ++i) o.Write(i * 5'000'000LL);
   std::vector<Instructions> got;
   ASSERT_TRUE(Eventually([&] {
     Instructions s{};
@@ -93,20 +105,13 @@ TEST(QueuedReader, TheThreadHandsTheSamplesOverInOrder) {
 }
 
 TEST(QueuedReader, TheConsumerDropsPrimesAndRejectsInvalidSamplesCountingBoth) {
-  Participant p(Loopback(122));
-  Topic<Instructions> topic(p);
-  QueuedReader<Instructions> r(p, topic, Deep(), 8);
-  ReaderThread thread(p);
-  r.OffloadTo(thread);
-  Writer<Instructions> w(p, topic, Qos(TopicKind::kStreamReliable));
-  ASSERT_TRUE(w.WaitForReaders(1, 5s));
-  thread.Start();
-  w.WritePrime();
+  Offloaded o(122, 8);
+  auto& r = o.r;
+  o.w.WritePrime();
   Instructions bad = At(1);
   bad.speed_m_per_min[3] = std::nan("");
-  w.Publish(bad, time::Nanoseconds(1));
-  Instructions good = At(2);
-  w.Publish(good, time::Nanoseconds(1));
+  o.w.Publish(bad, time::Nanoseconds(1));
+  o.Write(2);
   // All three reach the ring as they are: the reader thread does not judge.
   ASSERT_TRUE(Eventually([&] { return r.queued() == 3; }));
   EXPECT_EQ(r.reader().primes(), 0u);
@@ -122,20 +127,11 @@ TEST(QueuedReader, TheConsumerDropsPrimesAndRejectsInvalidSamplesCountingBoth) {
 }
 
 TEST(QueuedReader, AFullRingDropsTheNewestAndCountsIt) {
-  Participant p(Loopback(123));
-  Topic<Instructions> topic(p);
-  QueuedReader<Instructions> r(p, topic, Deep(), 3);
-  ReaderThread thread(p);
-  r.OffloadTo(thread);
-  Writer<Instructions> w(p, topic, Qos(TopicKind::kStreamReliable));
-  ASSERT_TRUE(w.WaitForReaders(1, 5s));
-  thread.Start();
-  for (int i = 0; i < 5; ++i) {
-    Instructions s = At(i);
-    w.Publish(s, time::Nanoseconds(1));
-  }
+  Offloaded o(123, 3);
+  auto& r = o.r;
+  for (int i = 0; i < 5; ++i) o.Write(i);
   ASSERT_TRUE(Eventually([&] { return r.dropped() == 2; }));
-  EXPECT_EQ(thread.dropped(), 2u);
+  EXPECT_EQ(o.thread.dropped(), 2u);
   EXPECT_EQ(r.queued(), 3u);
   Instructions got{};
   for (int i = 0; i < 3; ++i) {
@@ -144,8 +140,7 @@ TEST(QueuedReader, AFullRingDropsTheNewestAndCountsIt) {
   }
   EXPECT_FALSE(r.TakeOne(got));
   // The ring has room again: the next sample comes through.
-  Instructions s = At(99);
-  w.Publish(s, time::Nanoseconds(1));
+  o.Write(99);
   ASSERT_TRUE(Eventually([&] { return r.TakeOne(got); }));
   EXPECT_EQ(got.sample_time_ns, 99);
 }
@@ -170,19 +165,12 @@ TEST(ReaderThread, AttachAfterStartIsRefusedAndStopIsIdempotent) {
 // Cyclone call and no allocation, however many samples go through.
 TEST(ReaderThread, TakingFromTheRingMakesNoHeapAllocation) {
   if (!test::ThreadMallocCounter::Available()) GTEST_SKIP() << "malloc counting is off under sanitizers";
-  Participant p(Loopback(125));
-  Topic<Instructions> topic(p);
-  QueuedReader<Instructions> r(p, topic, Deep(), 64);
-  ReaderThread thread(p);
-  r.OffloadTo(thread);
-  Writer<Instructions> w(p, topic, Qos(TopicKind::kStreamReliable));
-  ASSERT_TRUE(w.WaitForReaders(1, 5s));
-  thread.Start();
+  Offloaded o(125, 64);
+  auto& r = o.r;
   std::uint64_t taken = 0, allocations = 0;
   Instructions got{};
   for (int i = 0; i < 200; ++i) {
-    Instructions s = At(i);
-    w.Publish(s, time::Nanoseconds(1));
+    o.Write(i);
     ASSERT_TRUE(Eventually([&] { return r.queued() > 0; })) << i;
     test::ThreadMallocCounter c;
     while (r.TakeOne(got)) ++taken;
