@@ -406,7 +406,7 @@ class WaitSet {
   /// `token` comes back from Wait() when this reader has data.
   template <HilTopic T>
   void Attach(const Reader<T>& r, dds_attach_t token) {
-    Check(dds_waitset_attach(ws_.get(), r.condition(), token), "dds_waitset_attach");
+    AttachCondition(r.condition(), token);
   }
   /// `token` comes back from Wait() when `condition` (a read condition) triggers.
   void AttachCondition(dds_entity_t condition, dds_attach_t token) {

@@ -17,7 +17,6 @@
 #include <atomic>
 #include <cstdint>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "interfaces/dds/dds.hpp"
