@@ -128,6 +128,8 @@ struct ArbfnnParams {
 struct SpeedLoopParams {
   double reference_filter_hz = 1.0;     ///< 2nd-order prefilter that turns stepwise instructions
                                         ///< into x1d and its two derivatives
+  double max_accel_rad_s2 = 0.6;        ///< bound on x1d', the motor's acceleration the reference
+                                        ///< asks for (0: none); docs/controller.md
 };
 
 /// PID speed controller, the paper's baseline (docs/controller.md: tuning).

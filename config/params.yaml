@@ -124,6 +124,7 @@ pid:
 # What every speed controller (ARBFNN-BSMC or PID) shares.
 speed_loop:
   reference_filter_hz: 1.0              # 2nd-order prefilter turning stepwise instructions into x1d and its derivatives, Hz (not in the paper: see docs/controller.md)
+  max_accel_rad_s2: 0.6                 # bound on the filtered reference's acceleration x1d' at the motor (0: none), rad/s^2 (not in the paper: see docs/controller.md)
 
 # Loop periods: the plant integrates at plant_step_s (at most 1 ms); every layer period must be
 # an integer multiple of it.

@@ -257,6 +257,7 @@ constexpr Field<PidParams> kPid[] = {
 
 constexpr Field<SpeedLoopParams> kSpeedLoop[] = {
     HIL_FIELD(SpeedLoopParams, reference_filter_hz, kPos),
+    HIL_FIELD(SpeedLoopParams, max_accel_rad_s2, kNonNeg),  // 0: unbounded
 };
 
 constexpr Field<RateParams> kRates[] = {

@@ -13,7 +13,8 @@ struct ReferenceFilterState {
   double accel_rad_s2 = 0.0;
 };
 
-/// Critically damped second-order filter x1d'' = w^2 (r - x1d) - 2 w x1d'.
+/// Critically damped second-order filter x1d'' = w^2 (r - x1d) - 2 w x1d', with x1d' bounded
+/// by max_accel_rad_s2 (what the winch's pressure margin can deliver; 0: unbounded).
 class ReferenceFilter {
  public:
   explicit ReferenceFilter(const config::SpeedLoopParams& p);
@@ -29,6 +30,7 @@ class ReferenceFilter {
 
  private:
   double omega_;
+  double max_accel_;  ///< bound on |x1d'|, rad/s^2; 0: none
   FaultCounters faults_;
 };
 

@@ -312,7 +312,9 @@ TEST(ReferenceFilter, NonFiniteInputsHoldTheFilter) {
 }
 
 TEST(ReferenceFilter, ConvergesToStepWithoutOvershoot) {
-  ReferenceFilter f(config::SpeedLoopParams{});
+  config::SpeedLoopParams unbounded;
+  unbounded.max_accel_rad_s2 = 0.0;  // the linear filter alone
+  ReferenceFilter f(unbounded);
   ReferenceFilterState x;
   double peak = 0.0;
   StepStatus st = StepStatus::kRejectedInput;
@@ -325,6 +327,42 @@ TEST(ReferenceFilter, ConvergesToStepWithoutOvershoot) {
   EXPECT_NEAR(r.speed_rad_s, 17.0, 1e-3);
   EXPECT_NEAR(r.accel_rad_s2, 0.0, 1e-3);
   EXPECT_LT(peak, 17.0 * 1.001);
+}
+
+// The attitude correction of layer 1 switches in and out as a step of up to 0.15 m/min
+// (1.7 rad/s at the motor); unbounded, the 1 Hz filter would ask 4 rad/s^2 of the motor, about
+// 600 N m and 25 MPa, far past the 4 MPa the supply leaves above Table 9's load pressure.
+TEST(ReferenceFilter, BoundsTheAccelerationItAsksForAndStillConvergesWithoutOvershoot) {
+  const config::SpeedLoopParams p;  // the defaults: 1 Hz, 0.6 rad/s^2
+  ASSERT_GT(p.max_accel_rad_s2, 0.0);
+  ReferenceFilter f(p);
+  ReferenceFilterState x;
+  x.speed_rad_s = 23.0;  // cruising at 2 m/min
+  double peak = 0.0, max_accel = 0.0;
+  SpeedReference r;
+  bool reached_bound = false;
+  for (int k = 0; k < 2000; ++k) {  // 10 s
+    r = f.Step(24.7, x, 0.005);
+    peak = std::max(peak, r.speed_rad_s);
+    max_accel = std::max(max_accel, std::abs(r.accel_rad_s2));
+    if (r.accel_rad_s2 == p.max_accel_rad_s2) {
+      reached_bound = true;
+      EXPECT_LE(r.jerk_rad_s3, 0.0) << "at the bound x1d'' may only take it back, k = " << k;
+    }
+  }
+  EXPECT_TRUE(reached_bound);
+  EXPECT_LE(max_accel, p.max_accel_rad_s2);
+  EXPECT_NEAR(r.speed_rad_s, 24.7, 1e-3);
+  EXPECT_LT(peak, 24.7 + 1e-3);
+  // The same step without the bound asks for far more.
+  config::SpeedLoopParams unbounded = p;
+  unbounded.max_accel_rad_s2 = 0.0;
+  ReferenceFilter g(unbounded);
+  ReferenceFilterState y;
+  y.speed_rad_s = 23.0;
+  double max_unbounded = 0.0;
+  for (int k = 0; k < 400; ++k) max_unbounded = std::max(max_unbounded, g.Step(24.7, y, 0.005).accel_rad_s2);
+  EXPECT_GT(max_unbounded, 3.0 * p.max_accel_rad_s2);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -172,7 +172,7 @@ TEST(ParamsLoader, MissingSection) {
   const std::size_t sec = yaml.find("\nspeed_loop:\n");
   yaml.erase(sec + 1, yaml.find("\n\n", sec + 1) - sec);
   const ConfigError e = ExpectParseError(yaml, "speed_loop", "<missing>");
-  EXPECT_EQ(e.expected(), "a mapping with keys reference_filter_hz");
+  EXPECT_EQ(e.expected(), "a mapping with keys reference_filter_hz, max_accel_rad_s2");
 }
 
 TEST(ParamsLoader, NanAndInfAreNotFinite) {
