@@ -534,6 +534,10 @@ class SimulatorNode {
       for (std::int64_t v : wake) raw << v << "\n";
     }
     std::vector<std::int64_t> fb = drives_.Latencies();
+    {  // the same for the feedback-to-command latencies, one cycle per line, ns
+      std::ofstream raw(o_.latency_out + ".feedback.txt");
+      for (std::int64_t v : fb) raw << v << "\n";
+    }
     const auto q = [](std::vector<std::int64_t>& v, double p) -> double {
       if (v.empty()) return 0.0;
       std::sort(v.begin(), v.end());

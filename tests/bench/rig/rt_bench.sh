@@ -94,6 +94,15 @@ print(f"wake-ups >= 1 ms late: hil-simulator {sim_late} (skipping {sim['overruns
 fb = sim["feedback_to_command_ns"]
 print(f"feedback to command (us): p50 {fb['p50']/1e3:.1f}, p90 {fb['p90']/1e3:.1f}, p99 {fb['p99']/1e3:.1f}, "
       f"max {fb['max']/1e3:.1f} over {fb['count']} cycles (target p99 <= 1000)")
+# A command within 10 us of the SYNC's TPDO1s cannot have been computed from them (a loop
+# turn takes longer): the speed controller sent it on older feedback, after a stall. Until
+# 2026-12-14 it then stayed a cycle behind, and such pairs were 44 % of a run.
+try:
+    raw = [int(x) for x in open(f"{out}/simulator_latency.json.feedback.txt")]
+    early = sum(1 for x in raw if x < 10_000)
+    print(f"commands within 10 us of the feedback (sent on older feedback): {early} of {len(raw)}")
+except (OSError, ValueError):
+    early = None
 try:
     s = json.load(open(f"{out}/run/summary.json"))
     for name, node in s["wall"]["nodes"].items():
@@ -102,5 +111,5 @@ except (OSError, KeyError, ValueError):
     print("no hil-rig summary")
 json.dump({"simulator_p99_ns": sq(0.99), "cyclictest_p99_ns": cq(0.99), "ratio_p99": ratio,
            "overruns": sim["overruns"], "simulator_late_1ms": sim_late, "cyclictest_late_1ms": cyc_late,
-           "feedback_to_command_ns": fb}, open(f"{out}/rt_bench.json", "w"), indent=2)
+           "feedback_to_command_ns": fb, "commands_on_older_feedback": early}, open(f"{out}/rt_bench.json", "w"), indent=2)
 PY
