@@ -238,9 +238,14 @@ class SpeedControllerNode {
       out_.Clear();
       master_.Tick(now.count(), out_);
       Send(out_);
-      // The drives answer the SYNC at once: wait up to half a period for their TPDO1s.
+      // The drives answer the SYNC at once: wait up to half a period for their TPDO1s. Only a
+      // TPDO1 taken after this SYNC went out answers it. The ones PumpCan(now) took above came
+      // in since the last cycle: they answer an earlier SYNC (after a stall). Stamped with
+      // `now`, they used to count as this SYNC's, and the loop then ran a cycle behind from
+      // that stall on, every command a SYNC period older than its feedback.
+      const nanoseconds sync_sent = mono_.Now();
       const nanoseconds until = now + period_ / 2;
-      while (!AllTpdosAt(now) && mono_.Now() < until && !node::StopRequested()) {
+      while (!AllTpdosAt(sync_sent) && mono_.Now() < until && !node::StopRequested()) {
         if (TakeInstructions()) last_instr = now;  // one may come while the drives answer
         ws_.Wait(until - mono_.Now());
         PumpCan(mono_.Now());
