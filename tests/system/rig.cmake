@@ -5,6 +5,8 @@
 #   rig_kill_speed_controller[_lockstep]    a node dies mid-run (rig_kill.sh)
 #   rig_interrupt                           SIGINT and SIGKILL of hil-rig leave no process
 #   rig_test_folder                         hil-rig test: two scenarios at once, aggregate JUnit (rig_test_folder.sh)
+#   rt_commands_follow_feedback             real time: the valve commands answer their own SYNC's
+#                                           feedback (rt_commands_follow_feedback.sh)
 #   rig_bad_*, node_*                       bad input: exit code 2, one line naming what is wrong
 set(HIL_RIG_RUNS ${CMAKE_BINARY_DIR}/rig-runs)
 add_test(NAME rig_runs_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${HIL_RIG_RUNS})
@@ -36,6 +38,12 @@ add_test(NAME rig_test_folder
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/rig_test_folder.sh $<TARGET_FILE:hil-rig>
                  ${HIL_RIG_RUNS}/test-folder 176)
 set_tests_properties(rig_test_folder PROPERTIES LABELS system TIMEOUT 180 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean)
+# Real time (rt_bench for 10 s, domain 222): the speed controller does not fall a cycle behind.
+add_test(NAME rt_commands_follow_feedback
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/rt_commands_follow_feedback.sh ${CMAKE_BINARY_DIR}
+                 ${HIL_RIG_RUNS}/rt-feedback)
+set_tests_properties(rt_commands_follow_feedback PROPERTIES LABELS system TIMEOUT 120 RUN_SERIAL TRUE
+                     FIXTURES_REQUIRED rig_clean)
 
 # Bad input to hil-rig run and to the nodes.
 set(BADRIG ${CMAKE_CURRENT_BINARY_DIR}/bad_rig)
