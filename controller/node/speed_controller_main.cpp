@@ -21,7 +21,6 @@
 #include "interfaces/can/bus.hpp"
 #include "interfaces/can/canopen.hpp"
 #include "interfaces/dds/dds.hpp"
-#include "interfaces/node/can_thread.hpp"
 #include "interfaces/node/health.hpp"
 #include "interfaces/node/lockstep.hpp"
 #include "interfaces/node/node.hpp"
@@ -75,13 +74,10 @@ class SpeedControllerNode {
       w_alarm_.OffloadTo(writer_thread_);
       health_.OffloadTo(writer_thread_);
     }
-    // Real time: a receive thread hands frames over as they come. Lockstep: the loop reads the
-    // bus itself while it waits for the drives (one thread hand-off less per step).
-    if (o.mode == node::Mode::kRealTime)
-      rx_.emplace(*bus_, [this](const can::CanFrame& f) {
-        queue_.Push(f);
-        ws_.Wake();
-      });
+    // The loop reads the bus itself, in both modes: in real time it drains what came in since
+    // the last cycle at the cycle's start and then blocks on the bus for its SYNC's TPDO1s. A
+    // receive thread handing frames over (it did until 2026-12-14) put a second wake-up, and a
+    // second chance of a host stall, into the feedback-to-command path.
   }
 
   int Run() { return o_.mode == node::Mode::kLockstep ? RunLockstep() : RunRealTime(); }
@@ -95,10 +91,11 @@ class SpeedControllerNode {
     frames_sent_ += n;
     counters_.errors += static_cast<std::uint64_t>(out.size()) - n;
   }
+  /// Takes every frame the bus holds now, stamped `now`, and sends the master's answers.
   void PumpCan(nanoseconds now) {
-    const int n = queue_.PopAll(rx_batch_);
     out_.Clear();
-    for (int i = 0; i < n; ++i) master_.OnFrame(rx_batch_[static_cast<std::size_t>(i)], now.count(), out_);
+    can::CanFrame f;
+    while (bus_->Receive(f, nanoseconds(0))) master_.OnFrame(f, now.count(), out_);
     Send(out_);
   }
   bool AllTpdosAt(nanoseconds t) const {
@@ -247,7 +244,13 @@ class SpeedControllerNode {
       const nanoseconds until = now + period_ / 2;
       while (!AllTpdosAt(sync_sent) && mono_.Now() < until && !node::StopRequested()) {
         if (TakeInstructions()) last_instr = now;  // one may come while the drives answer
-        ws_.Wait(until - mono_.Now());
+        can::CanFrame f;
+        const nanoseconds left = until - mono_.Now();
+        if (left > nanoseconds(0) && bus_->Receive(f, left)) {
+          out_.Clear();
+          master_.OnFrame(f, mono_.Now().count(), out_);
+          Send(out_);
+        }
         PumpCan(mono_.Now());
       }
       PumpCan(mono_.Now());
@@ -267,12 +270,12 @@ class SpeedControllerNode {
   }
 
   template <typename Ready>
-  bool WaitFor(Ready ready, const char* what, std::int64_t step, nanoseconds now) {
+  bool WaitFor(Ready ready, const char* what, std::int64_t step) {
     const nanoseconds start = mono_.Now();
     for (;;) {
       // Leave no sample behind in an attached reader (its condition would keep the wait from
-      // blocking): instructions are kept as the latest one.
-      PumpCan(now);
+      // blocking): instructions are kept as the latest one. The bus is left alone: the frames
+      // after the drives' TPDO1s are WaitForDrives' to take, at the next step's time.
       TakeInstructions();
       if (ready()) break;
       if (node::StopRequested()) return false;
@@ -318,7 +321,7 @@ class SpeedControllerNode {
       // nodes in real time (docs/icd.md, "Lockstep").
       const nanoseconds lag = period_ * o_.instruction_lag;
       if (k >= o_.instruction_lag && !WaitFor([&] { return InstructionAt(now - lag) != nullptr; },
-                                              "hil/winch_speed_instructions from hil-master", k, now))
+                                              "hil/winch_speed_instructions from hil-master", k))
         break;
       if (k >= o_.instruction_lag) instr_ = *InstructionAt(now - lag);
       // The RPDO1s, then the SYNC (and heartbeat) of step k+1: one UDP datagram, one send.
@@ -391,10 +394,7 @@ class SpeedControllerNode {
   dds::WriterThread writer_thread_{mono_};
   /// Real time: takes the instructions off the loop. Declared after the reader it fills.
   dds::ReaderThread reader_thread_{part_};
-  node::FrameQueue queue_;
-  std::array<can::CanFrame, node::FrameQueue::kCapacity> rx_batch_{};
   can::FrameOut out_;
-  std::optional<node::CanReceiveThread> rx_;  // last: stopped first
   nanoseconds period_;
   hil_WinchSpeedInstructions instr_{};
   bool have_instr_ = false;
