@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <optional>
@@ -74,10 +75,8 @@ class SpeedControllerNode {
       w_alarm_.OffloadTo(writer_thread_);
       health_.OffloadTo(writer_thread_);
     }
-    // The loop reads the bus itself, in both modes: in real time it drains what came in since
-    // the last cycle at the cycle's start and then blocks on the bus for its SYNC's TPDO1s. A
-    // receive thread handing frames over (it did until 2026-12-14) put a second wake-up, and a
-    // second chance of a host stall, into the feedback-to-command path.
+    // The loop reads the bus itself, in both modes (no receive thread: a hand-off between
+    // threads would put a second wake-up into the feedback-to-command path).
   }
 
   int Run() { return o_.mode == node::Mode::kLockstep ? RunLockstep() : RunRealTime(); }
@@ -91,11 +90,16 @@ class SpeedControllerNode {
     frames_sent_ += n;
     counters_.errors += static_cast<std::uint64_t>(out.size()) - n;
   }
-  /// Takes every frame the bus holds now, stamped `now`, and sends the master's answers.
-  void PumpCan(nanoseconds now) {
+  /// Real time: waits up to `wait` for a frame, then takes every frame the bus holds, stamped
+  /// with the time they were taken, and sends the master's answers.
+  void PumpCan(nanoseconds wait) {
     out_.Clear();
     can::CanFrame f;
-    while (bus_->Receive(f, nanoseconds(0))) master_.OnFrame(f, now.count(), out_);
+    if (bus_->Receive(f, std::max(wait, nanoseconds(0)))) {
+      const std::int64_t taken = mono_.Now().count();
+      do master_.OnFrame(f, taken, out_);
+      while (bus_->Receive(f, nanoseconds(0)));
+    }
     Send(out_);
   }
   bool AllTpdosAt(nanoseconds t) const {
@@ -231,29 +235,21 @@ class SpeedControllerNode {
       stats_.Record(sched.WaitNext());
       overruns_ = sched.Overruns();
       const nanoseconds now = mono_.Now();
-      PumpCan(now);
+      PumpCan(nanoseconds(0));
       out_.Clear();
       master_.Tick(now.count(), out_);
       Send(out_);
       // The drives answer the SYNC at once: wait up to half a period for their TPDO1s. Only a
-      // TPDO1 taken after this SYNC went out answers it. The ones PumpCan(now) took above came
-      // in since the last cycle: they answer an earlier SYNC (after a stall). Stamped with
-      // `now`, they used to count as this SYNC's, and the loop then ran a cycle behind from
-      // that stall on, every command a SYNC period older than its feedback.
+      // TPDO1 taken after this SYNC went out answers it; the ones taken above came in since the
+      // last cycle and answer an earlier SYNC (after a stall). Counting them would leave the
+      // loop a cycle behind from that stall on (rt_commands_follow_feedback).
       const nanoseconds sync_sent = mono_.Now();
       const nanoseconds until = now + period_ / 2;
       while (!AllTpdosAt(sync_sent) && mono_.Now() < until && !node::StopRequested()) {
         if (TakeInstructions()) last_instr = now;  // one may come while the drives answer
-        can::CanFrame f;
-        const nanoseconds left = until - mono_.Now();
-        if (left > nanoseconds(0) && bus_->Receive(f, left)) {
-          out_.Clear();
-          master_.OnFrame(f, mono_.Now().count(), out_);
-          Send(out_);
-        }
-        PumpCan(mono_.Now());
+        PumpCan(until - mono_.Now());
       }
-      PumpCan(mono_.Now());
+      PumpCan(nanoseconds(0));
       if (TakeInstructions()) last_instr = now;
       const bool instr_ok = have_instr_ && now - last_instr <= ToNs(o_.instruction_timeout_s);
       Control(mono_.Now(), instr_ok, /*send=*/true);
