@@ -45,7 +45,8 @@ bool IsExecutable(const std::string& p) {
 }
 }  // namespace
 
-ChildProcess::ChildProcess(std::vector<std::string> argv, const std::string& log_path, const std::vector<int>& cpus)
+ChildProcess::ChildProcess(std::vector<std::string> argv, const std::string& log_path, const std::vector<int>& cpus,
+                           bool batch)
     : argv_(std::move(argv)) {
   if (argv_.empty()) throw std::runtime_error("no program to start");
   cpu_set_t cpu_set;
@@ -85,6 +86,12 @@ ChildProcess::ChildProcess(std::vector<std::string> argv, const std::string& log
     // them on exec (the error pipe is close-on-exec already).
     ::close_range(3, ~0U, CLOSE_RANGE_CLOEXEC);
     if (!cpus.empty() && ::sched_setaffinity(0, sizeof cpu_set, &cpu_set) != 0) {
+      const int e = errno;
+      (void)!::write(err_pipe[1], &e, sizeof e);
+      ::_exit(127);
+    }
+    const sched_param no_priority{};  // SCHED_BATCH takes priority 0
+    if (batch && ::sched_setscheduler(0, SCHED_BATCH, &no_priority) != 0) {
       const int e = errno;
       (void)!::write(err_pipe[1], &e, sizeof e);
       ::_exit(127);

@@ -27,8 +27,10 @@ class ChildProcess {
  public:
   /// Starts argv[0] (a path) with argv; output appended to log_path. With `cpus`, the child is
   /// pinned to those CPUs before exec (they must be CPUs this process may run on: see
-  /// UsableCpus). Throws std::runtime_error (naming the program) if it cannot be started.
-  ChildProcess(std::vector<std::string> argv, const std::string& log_path, const std::vector<int>& cpus = {});
+  /// UsableCpus); with `batch`, it runs under SCHED_BATCH (inherited by its threads). Throws
+  /// std::runtime_error (naming the program) if it cannot be started.
+  ChildProcess(std::vector<std::string> argv, const std::string& log_path, const std::vector<int>& cpus = {},
+               bool batch = false);
   ~ChildProcess();
   ChildProcess(ChildProcess&& o) noexcept;
   ChildProcess& operator=(ChildProcess&&) = delete;

@@ -149,7 +149,7 @@ RigConfig ParseRigConfig(const std::string& yaml_text, const std::string& file) 
     const YAML::Node n = roles[r];
     if (!n) throw ConfigError(file, key, std::string(config::kMissingValue), "is missing", "every role: simulator, master, speed_controller, monitor");
     if (!n.IsMap()) throw ConfigError(file, key, Text(n), "is not a mapping", "{exec: ..., args: [...]}");
-    OnlyKeys(n, key, {"name", "exec", "args", "wrap", "lockstep_cpus", "external", "lockstep"}, file);
+    OnlyKeys(n, key, {"name", "exec", "args", "wrap", "lockstep_cpus", "lockstep_sched", "external", "lockstep"}, file);
     RoleConfig rc;
     rc.role = r;
     rc.name = n["name"] ? Scalar(n["name"], key + ".name", file) : "hil-" + (r == "speed_controller" ? std::string("speed-controller") : r);
@@ -159,6 +159,12 @@ RigConfig ParseRigConfig(const std::string& yaml_text, const std::string& file) 
     rc.wrap = StringList(n["wrap"], key + ".wrap", file);
     rc.lockstep_cpus = CpuList(n["lockstep_cpus"], key + ".lockstep_cpus", file);
     rc.lockstep = Bool(n["lockstep"], key + ".lockstep", file, !rc.external);
+    if (const YAML::Node s = n["lockstep_sched"]) {
+      const std::string v = s.IsScalar() ? s.Scalar() : Text(s);
+      if (!s.IsScalar() || (v != "normal" && v != "batch"))
+        throw ConfigError(file, key + ".lockstep_sched", v, "is not a scheduling policy", "normal or batch");
+      rc.lockstep_batch = v == "batch";
+    }
     if (rc.name.size() > 63) throw ConfigError(file, key + ".name", rc.name, "is too long", "at most 63 characters");
     c.roles.push_back(rc);
   }

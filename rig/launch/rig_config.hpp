@@ -19,6 +19,12 @@ struct RoleConfig {
   /// not pinned. CPUs this host does not offer are left out at start; if none is left, the role
   /// is not pinned. Real-time runs are never pinned (docs/operating.md, "The rig file").
   std::vector<int> lockstep_cpus;
+  /// Lockstep runs only: start the process under SCHED_BATCH (key `lockstep_sched: batch`;
+  /// default `normal`, SCHED_OTHER). A woken batch thread does not preempt the running one, so
+  /// a node that hands a step to another on its core finishes its turn and blocks before the
+  /// other runs: one context switch per hand-off instead of two or three (docs/operating.md,
+  /// "The rig file"). Real-time runs never change the policy.
+  bool lockstep_batch = false;
   bool external = false;           ///< already running elsewhere: not started, waited for
   bool lockstep = true;            ///< takes part in lockstep
 };

@@ -221,8 +221,11 @@ class Run {
                  (a_.cpu_slot > 0 ? " of CPU slot " + std::to_string(a_.cpu_slot) : std::string()) + ": CPU " + wanted +
                  ", none of them here)";
       }
+      // Scheduling policy (roles.X.lockstep_sched), in lockstep only.
+      const bool batch = lockstep_mode_ && n.cfg.lockstep_batch;
+      if (batch) pinned += ", SCHED_BATCH";
       try {
-        n.proc.emplace(n.argv, log, cpus);
+        n.proc.emplace(n.argv, log, cpus, batch);
       } catch (const std::exception& e) {
         throw RunError("role " + n.cfg.role + ": " + e.what(), 1);
       }

@@ -169,6 +169,16 @@ TEST(RigConfig, LockstepCpusPinARole) {
   EXPECT_EQ(FindRole(d, "monitor")->lockstep_cpus, std::vector<int>{1});
 }
 
+TEST(RigConfig, LockstepSchedChoosesBatchPerRole) {
+  const RigConfig c = ParseRigConfig(Config("", ", lockstep_sched: batch"), kFile);
+  EXPECT_TRUE(FindRole(c, "master")->lockstep_batch);
+  EXPECT_FALSE(FindRole(c, "simulator")->lockstep_batch);  // not given: normal
+  EXPECT_FALSE(FindRole(ParseRigConfig(Config("", ", lockstep_sched: normal"), kFile), "master")->lockstep_batch);
+  // The built-in file starts every role under SCHED_BATCH in lockstep (rig/rig.yaml says why).
+  const RigConfig d = DefaultRigConfig();
+  for (const RoleConfig& r : d.roles) EXPECT_TRUE(r.lockstep_batch) << r.role;
+}
+
 TEST(RigConfig, ACpuSlotMovesThePinningByTheWidthOfTheRigsCpuSet) {
   RigConfig d = DefaultRigConfig();  // CPUs 0 and 1: width 2
   ShiftLockstepCpus(d, 0);
@@ -278,6 +288,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadRig{"cpus_not_a_list", Config("", ", lockstep_cpus: 0"), "roles.master.lockstep_cpus", "0", "is not a list"},
         BadRig{"cpus_negative", Config("", ", lockstep_cpus: [0, -1]"), "roles.master.lockstep_cpus[1]", "-1", "is out of range"},
         BadRig{"cpus_too_big", Config("", ", lockstep_cpus: [1024]"), "roles.master.lockstep_cpus[0]", "1024", "is out of range"},
+        BadRig{"sched_unknown", Config("", ", lockstep_sched: fifo"), "roles.master.lockstep_sched", "fifo",
+               "is not a scheduling policy"},
+        BadRig{"sched_list", Config("", ", lockstep_sched: [batch]"), "roles.master.lockstep_sched", "[batch]",
+               "is not a scheduling policy"},
+        BadRig{"sched_capitals", Config("", ", lockstep_sched: BATCH"), "roles.master.lockstep_sched", "BATCH",
+               "is not a scheduling policy"},
         BadRig{"cpus_text", Config("", ", lockstep_cpus: [first]"), "roles.master.lockstep_cpus[0]", "first", "is not an integer"},
         BadRig{"cpus_fraction", Config("", ", lockstep_cpus: [0.5]"), "roles.master.lockstep_cpus[0]", "0.5", "is not an integer"},
         BadRig{"cpus_nested", Config("", ", lockstep_cpus: [[0]]"), "roles.master.lockstep_cpus[0]", "[0]", "is not an integer"},

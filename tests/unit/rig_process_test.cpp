@@ -265,6 +265,20 @@ TEST(ChildProcess, NotPinnedWithoutCpus) {
   EXPECT_EQ(ReadAll(log), mine);
 }
 
+// The child's scheduling policy as the kernel reports it: field 41 of /proc/self/stat, read by
+// `cut`, which inherits it from the shell (SCHED_OTHER 0, SCHED_BATCH 3).
+TEST(ChildProcess, BatchStartsTheChildUnderSchedBatch) {
+  const std::string cmd = "cut -d' ' -f41 /proc/self/stat";
+  const std::string batch_log = LogPath();
+  ChildProcess b({"/bin/sh", "-c", cmd}, batch_log, {}, /*batch=*/true);
+  ASSERT_TRUE(WaitExit(b).has_value());
+  EXPECT_EQ(ReadAll(batch_log), std::to_string(SCHED_BATCH) + "\n");
+  const std::string normal_log = LogPath();
+  ChildProcess n({"/bin/sh", "-c", cmd}, normal_log);
+  ASSERT_TRUE(WaitExit(n).has_value());
+  EXPECT_EQ(ReadAll(normal_log), std::to_string(::sched_getscheduler(0)) + "\n");  // this process's
+}
+
 TEST(ChildProcess, ACpuItMayNotUseIsAStartError) {
   // The lowest CPU number this process may not run on: sched_setaffinity fails in the child and
   // the start throws, naming the program.
