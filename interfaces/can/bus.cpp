@@ -274,12 +274,16 @@ class UdpBus final : public FdBus {
   // One recvmmsg takes up to kRxBatch datagrams: in lockstep a node drains its socket several
   // times a step, and one datagram per recv (plus the recv that finds the socket empty) was the
   // larger part of the simulator's system calls. Buffers are members: nothing is allocated here.
+  // Each frame is stamped with the kernel's receive time of its datagram (SO_TIMESTAMPNS, set
+  // at open), as SocketCAN stamps a frame off the bus, not with the time it was read.
   bool ReadSome() override {
     for (std::size_t i = 0; i < kRxBatch; ++i) {
       rx_iov_[i] = iovec{rx_buf_[i], sizeof rx_buf_[i]};
       rx_msgs_[i] = mmsghdr{};
       rx_msgs_[i].msg_hdr.msg_iov = &rx_iov_[i];
       rx_msgs_[i].msg_hdr.msg_iovlen = 1;
+      rx_msgs_[i].msg_hdr.msg_control = rx_ctl_[i];
+      rx_msgs_[i].msg_hdr.msg_controllen = sizeof rx_ctl_[i];
     }
     const int got = ::recvmmsg(fd_, rx_msgs_, kRxBatch, MSG_DONTWAIT, nullptr);
     if (got < 0) {
@@ -289,12 +293,20 @@ class UdpBus final : public FdBus {
     }
     const std::int64_t now = RealtimeNs();
     for (int i = 0; i < got; ++i) {
+      std::int64_t stamp = now;  // no kernel stamp (not expected): the time it was read
+      for (cmsghdr* c = CMSG_FIRSTHDR(&rx_msgs_[i].msg_hdr); c != nullptr; c = CMSG_NXTHDR(&rx_msgs_[i].msg_hdr, c)) {
+        if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_TIMESTAMPNS) {
+          timespec ts;
+          std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
+          stamp = static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+        }
+      }
       const char* reason = "";
       const int n = UnpackCannelloni(
           rx_buf_[i], rx_msgs_[i].msg_len,
-          [this, now](const CanFrame& in) {
+          [this, stamp](const CanFrame& in) {
             CanFrame f = in;
-            f.stamp_ns = now;
+            f.stamp_ns = stamp;
             if (PassesFilters(f)) Deliver(f);
           },
           &reason);
@@ -310,6 +322,7 @@ class UdpBus final : public FdBus {
   socklen_t remote_len_;
   std::uint8_t seq_ = 0;
   std::uint8_t rx_buf_[kRxBatch][1600];
+  alignas(cmsghdr) char rx_ctl_[kRxBatch][CMSG_SPACE(sizeof(timespec))];
   iovec rx_iov_[kRxBatch];
   mmsghdr rx_msgs_[kRxBatch];
 };
@@ -515,6 +528,12 @@ OpenResult OpenUdp(std::string_view rest, std::string_view uri) {
     ::close(fd);
     return OpenResult{nullptr, std::string(uri) + ": cannot bind UDP port " +
                                    std::to_string(local) + ": " + std::strerror(e)};
+  }
+  const int one = 1;  // kernel receive stamps (ReadSome)
+  if (::setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one) != 0) {
+    const int e = errno;
+    ::close(fd);
+    return OpenResult{nullptr, std::string(uri) + ": setsockopt SO_TIMESTAMPNS: " + std::strerror(e)};
   }
   return OpenResult{std::make_unique<detail::UdpBus>(fd, rs, rlen, std::string(uri),
                                                      "udp" + std::to_string(local)),

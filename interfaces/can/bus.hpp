@@ -57,7 +57,8 @@ class CanBus {
     return n;
   }
   /// Waits up to `timeout` for a frame; true and fills `out` if one arrived. stamp_ns is the
-  /// receive time (kernel time for socketcan, CLOCK_REALTIME ns at arrival otherwise).
+  /// receive time, CLOCK_REALTIME ns: the kernel's (SO_TIMESTAMPNS) for socketcan and udp, the
+  /// time of the send for virtual.
   virtual bool Receive(CanFrame& out, std::chrono::nanoseconds timeout) = 0;
   /// Waits until `deadline` for a frame (a deadline in the past polls once).
   bool ReceiveUntil(CanFrame& out, std::chrono::steady_clock::time_point deadline) {

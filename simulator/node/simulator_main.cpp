@@ -115,11 +115,18 @@ class DriveBank {
     }
     out_.Clear();
     for (auto& d : drives_) d->OnFrame(f, now_ns_, out_);
+    // The probe's two ends of a cycle: the TPDO1s leave (wall time just before their send;
+    // CLOCK_REALTIME, the clock of the frames' kernel receive stamps) and drive 1's next RPDO1
+    // arrives (its kernel receive stamp), and, as measured before 2026-12-14, the same from
+    // after the send to when this thread takes the RPDO1 (monotonic).
+    const bool probe = latency_capacity_ > 0;
+    if (probe && f.id == can::kCobSync) tpdo_left_wall_ns_ = wall_.Now().count();
     SendLocked();
-    if (latency_capacity_ > 0) {
+    if (probe) {
       if (f.id == can::kCobSync) tpdo_sent_ = clock_.Now();
       else if (f.id == can::kCobRpdo1 + 1 && tpdo_sent_.count() > 0 && latencies_.size() < latency_capacity_) {
         latencies_.push_back((clock_.Now() - tpdo_sent_).count());
+        arrivals_.push_back(f.stamp_ns - tpdo_left_wall_ns_);
         tpdo_sent_ = nanoseconds(0);
       }
     }
@@ -169,11 +176,18 @@ class DriveBank {
   void EnableLatencyProbe(std::size_t capacity) {
     std::lock_guard<std::mutex> l(m_);
     latencies_.reserve(capacity);
+    arrivals_.reserve(capacity);
     latency_capacity_ = capacity;
   }
+  /// From after the TPDO1s' send to when the receive thread took the RPDO1, ns, per cycle.
   std::vector<std::int64_t> Latencies() const {
     std::lock_guard<std::mutex> l(m_);
     return latencies_;
+  }
+  /// From just before the TPDO1s' send to the RPDO1's kernel receive stamp, ns, per cycle.
+  std::vector<std::int64_t> Arrivals() const {
+    std::lock_guard<std::mutex> l(m_);
+    return arrivals_;
   }
  private:
   void SendLocked() {
@@ -230,7 +244,10 @@ class DriveBank {
   std::uint64_t processed_ = 0, sent_ = 0, syncs_ = 0;
   std::size_t latency_capacity_ = 0;
   std::vector<std::int64_t> latencies_;
+  std::vector<std::int64_t> arrivals_;
   nanoseconds tpdo_sent_{0};
+  std::int64_t tpdo_left_wall_ns_ = 0;
+  time::WallClock wall_;  // the probe's: frames are stamped in CLOCK_REALTIME
 };
 
 class SimulatorNode {
@@ -534,9 +551,12 @@ class SimulatorNode {
       for (std::int64_t v : wake) raw << v << "\n";
     }
     std::vector<std::int64_t> fb = drives_.Latencies();
+    std::vector<std::int64_t> arr = drives_.Arrivals();
     {  // the same for the feedback-to-command latencies, one cycle per line, ns
       std::ofstream raw(o_.latency_out + ".feedback.txt");
       for (std::int64_t v : fb) raw << v << "\n";
+      std::ofstream raw_arrival(o_.latency_out + ".feedback_arrival.txt");
+      for (std::int64_t v : arr) raw_arrival << v << "\n";
     }
     const auto q = [](std::vector<std::int64_t>& v, double p) -> double {
       if (v.empty()) return 0.0;
@@ -548,6 +568,11 @@ class SimulatorNode {
                       {"p999", q(wake, 0.999)}, {"max", wake.empty() ? 0.0 : static_cast<double>(wake.back())}};
     j["feedback_to_command_ns"] = {{"count", fb.size()}, {"p50", q(fb, 0.5)}, {"p90", q(fb, 0.9)}, {"p99", q(fb, 0.99)},
                                    {"p999", q(fb, 0.999)}, {"max", fb.empty() ? 0.0 : static_cast<double>(fb.back())}};
+    // Negative: a command that reached this host before the feedback left (sent on older feedback).
+    j["feedback_to_command_arrival_ns"] = {
+        {"count", arr.size()}, {"p50", q(arr, 0.5)}, {"p90", q(arr, 0.9)}, {"p99", q(arr, 0.99)},
+        {"p999", q(arr, 0.999)}, {"max", arr.empty() ? 0.0 : static_cast<double>(arr.back())},
+        {"min", arr.empty() ? 0.0 : static_cast<double>(arr.front())}};
     j["overruns"] = overruns;
     j["sched_fifo"] = rt.fifo;
     j["mlockall"] = rt.locked;

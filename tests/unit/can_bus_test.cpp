@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <ctime>
 #include <string>
 #include <thread>
 #include <vector>
@@ -150,6 +151,49 @@ TEST(CanCannelloni, PacksTheDocumentedFormat) {
 }
 
 int PortBase() { return 20000 + (::getpid() % 20000); }
+
+namespace {
+std::int64_t RealtimeNowNs() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+}  // namespace
+
+// A frame is stamped with the kernel's receive time of its datagram, not with the time it is
+// read: the frame sits in the socket for 20 ms here (that gap is what is tested, not a wait),
+// and its stamp still lies between the send and the send's return.
+TEST(CanBusUdp, AFrameCarriesTheKernelsReceiveTimeNotTheTimeItWasRead) {
+  const int pa = PortBase() + 10, pb = pa + 1;
+  OpenResult a = OpenBus("udp://" + std::to_string(pa) + "@127.0.0.1:" + std::to_string(pb));
+  OpenResult b = OpenBus("udp://" + std::to_string(pb) + "@127.0.0.1:" + std::to_string(pa));
+  ASSERT_TRUE(a.bus) << a.error;
+  ASSERT_TRUE(b.bus) << b.error;
+  // The kernel turns receive stamping on for the whole host a moment after the first socket
+  // asks for it (net_enable_timestamp defers it to a work item); until then it stamps at the
+  // read. Wait for that, with a deadline: a frame left 5 ms in the socket is stamped early.
+  CanFrame f, g;
+  bool stamping = false;
+  for (int attempt = 0; attempt < 200 && !stamping; ++attempt) {
+    ASSERT_EQ(a.bus->Send(Frame(0x700, {0})), SendResult::kOk);
+    std::this_thread::sleep_for(5ms);
+    ASSERT_TRUE(b.bus->Receive(f, 1s));
+    stamping = RealtimeNowNs() - f.stamp_ns >= 5'000'000;
+  }
+  ASSERT_TRUE(stamping) << "no kernel receive stamps within 1 s";
+  const std::int64_t before = RealtimeNowNs();
+  const CanFrame two[] = {Frame(0x181, {1}), Frame(0x182, {2})};
+  ASSERT_EQ(a.bus->SendBatch(two), 2u);  // one datagram, one stamp
+  const std::int64_t after = RealtimeNowNs();  // loopback: the datagram is queued by now
+  std::this_thread::sleep_for(20ms);
+  ASSERT_TRUE(b.bus->Receive(f, 1s));
+  ASSERT_TRUE(b.bus->Receive(g, 1s));
+  const std::int64_t read = RealtimeNowNs();
+  EXPECT_GE(f.stamp_ns, before);
+  EXPECT_LE(f.stamp_ns, after);
+  EXPECT_EQ(g.stamp_ns, f.stamp_ns);
+  EXPECT_GE(read - f.stamp_ns, 20'000'000) << "stamped when read, not when received";
+}
 
 TEST(CanBusUdp, TwoEndsExchangeFramesOverLoopback) {
   const int pa = PortBase(), pb = pa + 1;

@@ -5,7 +5,9 @@
 #   - the simulator's 1 kHz loop: wake-up latency distribution (exact, from every wake-up) and
 #     overruns, against cyclictest's (-i 1000, 1 us histogram);
 #   - the feedback-to-command latency: a drive's TPDO1 leaving the simulator (at the SYNC) to the
-#     speed controller's next RPDO1 arriving back, measured in the simulator;
+#     speed controller's next RPDO1 arriving back, measured in the simulator: to the RPDO1's
+#     kernel receive stamp (arrival, the target's figure), and to when the simulator's receive
+#     thread took it (taken: arrival plus that thread's wake-up and lock);
 #   - each node's peak resident memory (VmHWM), from hil-rig's summary.
 # Usage: bash tests/bench/rig/rt_bench.sh BUILD_DIR [DURATION_S] [OUT_DIR]   (root, for SCHED_FIFO)
 set -euo pipefail
@@ -92,8 +94,13 @@ sim_late = sum(1 for w in wake if w >= 1_000_000)
 print(f"wake-ups >= 1 ms late: hil-simulator {sim_late} (skipping {sim['overruns']} deadlines), "
       f"cyclictest {cyc_late} of {n} (same policy and priority, same run)")
 fb = sim["feedback_to_command_ns"]
-print(f"feedback to command (us): p50 {fb['p50']/1e3:.1f}, p90 {fb['p90']/1e3:.1f}, p99 {fb['p99']/1e3:.1f}, "
-      f"max {fb['max']/1e3:.1f} over {fb['count']} cycles (target p99 <= 1000)")
+fa = sim.get("feedback_to_command_arrival_ns", {})
+if fa:
+    print(f"feedback to command, arrival (us): p50 {fa['p50']/1e3:.1f}, p90 {fa['p90']/1e3:.1f}, "
+          f"p99 {fa['p99']/1e3:.1f}, max {fa['max']/1e3:.1f}, min {fa['min']/1e3:.1f} over {fa['count']} cycles "
+          f"(target p99 <= 1000)")
+print(f"feedback to command, taken by the simulator (us): p50 {fb['p50']/1e3:.1f}, p90 {fb['p90']/1e3:.1f}, "
+      f"p99 {fb['p99']/1e3:.1f}, max {fb['max']/1e3:.1f} over {fb['count']} cycles")
 # A command within 10 us of the SYNC's TPDO1s cannot have been computed from them (a loop
 # turn takes longer): the speed controller sent it on older feedback, after a stall. Until
 # 2026-12-14 it then stayed a cycle behind, and such pairs were 44 % of a run.
@@ -103,6 +110,12 @@ try:
     print(f"commands within 10 us of the feedback (sent on older feedback): {early} of {len(raw)}")
 except (OSError, ValueError):
     early = None
+try:  # by the kernel stamps: a command that reached the host before its feedback left
+    arrival = [int(x) for x in open(f"{out}/simulator_latency.json.feedback_arrival.txt")]
+    before = sum(1 for x in arrival if x < 0)
+    print(f"commands that arrived before the feedback left (kernel stamps): {before} of {len(arrival)}")
+except (OSError, ValueError):
+    pass
 try:
     s = json.load(open(f"{out}/run/summary.json"))
     for name, node in s["wall"]["nodes"].items():
@@ -111,5 +124,6 @@ except (OSError, KeyError, ValueError):
     print("no hil-rig summary")
 json.dump({"simulator_p99_ns": sq(0.99), "cyclictest_p99_ns": cq(0.99), "ratio_p99": ratio,
            "overruns": sim["overruns"], "simulator_late_1ms": sim_late, "cyclictest_late_1ms": cyc_late,
-           "feedback_to_command_ns": fb, "commands_on_older_feedback": early}, open(f"{out}/rt_bench.json", "w"), indent=2)
+           "feedback_to_command_ns": fb, "feedback_to_command_arrival_ns": fa,
+           "commands_on_older_feedback": early}, open(f"{out}/rt_bench.json", "w"), indent=2)
 PY
