@@ -52,8 +52,13 @@ PeriodicSchedule::PeriodicSchedule(Clock& clock, Nanoseconds period)
 }
 
 Nanoseconds PeriodicSchedule::WaitNext() {
+  if (woke_.count() >= 0) {
+    last_work_ = clock_.Now() - woke_;
+    if (last_work_ > period_) ++work_overruns_;
+  }
   clock_.SleepUntil(next_);
   const Nanoseconds now = clock_.Now();
+  woke_ = now;
   // The wake-up latency is against the deadline slept for, however late: a stall of 3 periods
   // shows as 3 periods (as cyclictest measures it), not as the remainder past the last one.
   const Nanoseconds late = now - next_;

@@ -73,6 +73,12 @@ class PeriodicSchedule {
   Nanoseconds NextDeadline() const { return next_; }
   /// Missed deadlines so far.
   std::uint64_t Overruns() const { return overruns_; }
+  /// How long the last cycle's work took: from its wake-up to this WaitNext() call (0 before
+  /// the first wake-up). Preemption and stalls during the work count in it.
+  Nanoseconds LastWork() const { return last_work_; }
+  /// Cycles whose work alone took longer than the period: the overruns the loop itself caused
+  /// (the others are late wake-ups).
+  std::uint64_t WorkOverruns() const { return work_overruns_; }
   /// The period.
   Nanoseconds Period() const { return period_; }
 
@@ -81,6 +87,9 @@ class PeriodicSchedule {
   Nanoseconds period_;
   Nanoseconds next_;
   std::uint64_t overruns_ = 0;
+  Nanoseconds woke_{-1};  // the last wake-up; negative before the first
+  Nanoseconds last_work_{0};
+  std::uint64_t work_overruns_ = 0;
 };
 
 }  // namespace hil::time

@@ -504,9 +504,10 @@ class SimulatorNode {
     // Raw latencies for the benchmark: room for --run-for, or 10 minutes, allocated up front.
     const double record_s = o_.run_for_s > 0 ? o_.run_for_s : 600.0;
     const std::size_t cap = static_cast<std::size_t>(record_s / p_.rates.plant_step_s) + 16;
-    std::vector<std::int64_t> wakeups;
+    std::vector<std::int64_t> wakeups, work;
     if (!o_.latency_out.empty()) {
       wakeups.reserve(cap);
+      work.reserve(cap);
       drives_.EnableLatencyProbe(cap / 5 + 16);
     }
     node::StartWriterThread(writer_thread_, o_);
@@ -523,6 +524,7 @@ class SimulatorNode {
       stats_.Record(late);
       total_.Record(late);
       if (wakeups.size() < wakeups.capacity()) wakeups.push_back(late.count());
+      if (k > 0 && work.size() < work.capacity()) work.push_back(sched.LastWork().count());
       overruns_ = sched.Overruns();
       const nanoseconds now = mono_.Now();
       const double t = static_cast<double>(k) * time::ToSeconds(dt_);
@@ -540,12 +542,13 @@ class SimulatorNode {
     spdlog::info("stopped after {} steps: wake-up latency mean {} us, p99 <= {} us, max {} us, {} overruns",
                  k, total_.Mean().count() / 1e3, total_.Quantile(0.99).count() / 1e3, total_.Max().count() / 1e3,
                  sched.Overruns());
-    if (!o_.latency_out.empty()) WriteLatencies(wakeups, sched.Overruns(), rt);
+    if (!o_.latency_out.empty()) WriteLatencies(wakeups, work, sched, rt);
     Leave();
     return 0;
   }
 
-  void WriteLatencies(std::vector<std::int64_t> wake, std::uint64_t overruns, const time::RealTimeResult& rt) {
+  void WriteLatencies(std::vector<std::int64_t> wake, std::vector<std::int64_t> work, const time::PeriodicSchedule& sched,
+                      const time::RealTimeResult& rt) {
     {  // in time order (before the quantiles sort them), one wake-up per line, ns
       std::ofstream raw(o_.latency_out + ".wakeups.txt");
       for (std::int64_t v : wake) raw << v << "\n";
@@ -573,7 +576,11 @@ class SimulatorNode {
         {"count", arr.size()}, {"p50", q(arr, 0.5)}, {"p90", q(arr, 0.9)}, {"p99", q(arr, 0.99)},
         {"p999", q(arr, 0.999)}, {"max", arr.empty() ? 0.0 : static_cast<double>(arr.back())},
         {"min", arr.empty() ? 0.0 : static_cast<double>(arr.front())}};
-    j["overruns"] = overruns;
+    // Each cycle's own work (wake-up to the next wait): the share of the overruns the loop made.
+    j["work_ns"] = {{"count", work.size()}, {"p50", q(work, 0.5)}, {"p99", q(work, 0.99)}, {"p999", q(work, 0.999)},
+                    {"max", work.empty() ? 0.0 : static_cast<double>(work.back())}};
+    j["overruns"] = sched.Overruns();
+    j["work_overruns"] = sched.WorkOverruns();
     j["sched_fifo"] = rt.fifo;
     j["mlockall"] = rt.locked;
     j["resident_bytes"] = node::ResidentBytes();

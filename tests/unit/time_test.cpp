@@ -2,6 +2,8 @@
 // overruns without drifting.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "interfaces/time/clock.hpp"
 
 namespace hil::time {
@@ -41,6 +43,35 @@ TEST(PeriodicSchedule, DeadlinesAreAbsoluteAndOverrunsCounted) {
   EXPECT_EQ(s.WaitNext(), 12ms);  // the lateness against the deadline slept for
   EXPECT_EQ(s.Overruns(), 2u);
   EXPECT_EQ(s.NextDeadline(), 30ms);
+}
+
+// A clock whose sleeps end `stall` after their deadline (a kernel that wakes the loop late).
+class StallingClock final : public Clock {
+ public:
+  Nanoseconds Now() const override { return now; }
+  void SleepUntil(Nanoseconds deadline) override { now = std::max(now, deadline) + stall; }
+  Nanoseconds now{0};
+  Nanoseconds stall{0};
+};
+
+TEST(PeriodicSchedule, TheLoopsOwnWorkIsMeasuredApartFromLateWakeUps) {
+  StallingClock c;
+  PeriodicSchedule s(c, 5ms);
+  s.WaitNext();  // wakes at 5
+  EXPECT_EQ(s.LastWork(), 0ms);  // no cycle before the first wake-up
+  c.now += 1ms;  // 1 ms of work
+  c.stall = 12ms;
+  EXPECT_EQ(s.WaitNext(), 12ms);  // slept for 10, woke at 22: 10 and 15 missed by the kernel
+  EXPECT_EQ(s.LastWork(), 1ms);
+  EXPECT_EQ(s.Overruns(), 2u);
+  EXPECT_EQ(s.WorkOverruns(), 0u);  // not the loop's doing
+  c.now += 8ms;  // 8 ms of work, longer than the period: at 30, the deadline 25 has passed
+  c.stall = 0ms;
+  EXPECT_EQ(s.WaitNext(), 5ms);
+  EXPECT_EQ(s.LastWork(), 8ms);
+  EXPECT_EQ(s.WorkOverruns(), 1u);
+  EXPECT_EQ(s.Overruns(), 3u);  // 25 missed, 30 served
+  EXPECT_EQ(s.NextDeadline(), 35ms);
 }
 
 TEST(MonotonicClock, SleepUntilReachesTheDeadline) {

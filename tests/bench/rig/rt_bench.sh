@@ -86,6 +86,11 @@ print(f"{'max':24} {wake[-1]/1e3 if wake else 0:14.1f} {max((u for u, c in hist 
 print(f"{'samples':24} {len(wake):14d} {n:12d}")
 ratio = sq(0.99) / cq(0.99) if cq(0.99) > 0 else float("inf")
 print(f"p99 ratio simulator / cyclictest: {ratio:.2f} (target <= 1.5); simulator overruns: {sim['overruns']}")
+if "work_ns" in sim:
+    w = sim["work_ns"]
+    print(f"the loop's own work per cycle (us): p50 {w['p50']/1e3:.1f}, p99 {w['p99']/1e3:.1f}, "
+          f"p99.9 {w['p999']/1e3:.1f}, max {w['max']/1e3:.1f}; cycles whose work took longer than the "
+          f"1 ms period: {sim['work_overruns']}")
 # A wake-up a period (1 ms) or more late: the simulator skips the deadlines it missed (each one
 # an overrun); cyclictest catches up instead, so a stall of n periods gives it about n samples
 # >= 1 ms. Either way the count is how often the kernel kept the thread off for a period.
@@ -123,7 +128,8 @@ try:
 except (OSError, KeyError, ValueError):
     print("no hil-rig summary")
 json.dump({"simulator_p99_ns": sq(0.99), "cyclictest_p99_ns": cq(0.99), "ratio_p99": ratio,
-           "overruns": sim["overruns"], "simulator_late_1ms": sim_late, "cyclictest_late_1ms": cyc_late,
+           "overruns": sim["overruns"], "work_overruns": sim.get("work_overruns"),
+           "work_ns": sim.get("work_ns"), "simulator_late_1ms": sim_late, "cyclictest_late_1ms": cyc_late,
            "feedback_to_command_ns": fb, "feedback_to_command_arrival_ns": fa,
            "commands_on_older_feedback": early}, open(f"{out}/rt_bench.json", "w"), indent=2)
 PY
