@@ -93,6 +93,17 @@ std::int64_t RealtimeNs() {
   return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
 }
 
+std::int64_t KernelStampNs(msghdr& msg) {
+  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_TIMESTAMPNS) {
+      timespec ts;
+      std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
+      return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+    }
+  }
+  return 0;
+}
+
 // ---------------------------------------------------------------------------------------------
 // FdBus
 // ---------------------------------------------------------------------------------------------
@@ -293,14 +304,8 @@ class UdpBus final : public FdBus {
     }
     const std::int64_t now = RealtimeNs();
     for (int i = 0; i < got; ++i) {
-      std::int64_t stamp = now;  // no kernel stamp (not expected): the time it was read
-      for (cmsghdr* c = CMSG_FIRSTHDR(&rx_msgs_[i].msg_hdr); c != nullptr; c = CMSG_NXTHDR(&rx_msgs_[i].msg_hdr, c)) {
-        if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_TIMESTAMPNS) {
-          timespec ts;
-          std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
-          stamp = static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-        }
-      }
+      std::int64_t stamp = KernelStampNs(rx_msgs_[i].msg_hdr);
+      if (stamp == 0) stamp = now;  // no kernel stamp (not expected): the time it was read
       const char* reason = "";
       const int n = UnpackCannelloni(
           rx_buf_[i], rx_msgs_[i].msg_len,

@@ -3,6 +3,8 @@
 // boost::asio::posix::stream_descriptor on a dup() of it, on the caller's io_context.
 #pragma once
 
+#include <sys/socket.h>
+
 #include <atomic>
 #include <memory>
 #include <optional>
@@ -16,6 +18,9 @@
 namespace hil::can::detail {
 
 std::int64_t RealtimeNs();
+/// The kernel receive stamp (SO_TIMESTAMPNS, CLOCK_REALTIME ns) in a received message's control
+/// data; 0 if it carries none.
+std::int64_t KernelStampNs(msghdr& msg);
 
 class FdBus : public CanBus {
  public:

@@ -99,14 +99,7 @@ class SocketCanBus final : public FdBus {
     FromLinuxId(cf.can_id, f);
     f.dlc = cf.can_dlc > 8 ? 8 : cf.can_dlc;
     std::memcpy(f.data, cf.data, 8);
-    f.stamp_ns = 0;
-    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
-      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_TIMESTAMPNS) {
-        timespec ts;
-        std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
-        f.stamp_ns = static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-      }
-    }
+    f.stamp_ns = KernelStampNs(msg);
     if (f.stamp_ns == 0) f.stamp_ns = RealtimeNs();
     Deliver(f);
     return true;
