@@ -99,6 +99,12 @@ double Seconds(const YAML::Node& n, const std::string& key, const std::string& f
 
 }  // namespace
 
+const std::vector<std::string>& RoleKeys() {
+  static const std::vector<std::string> keys{"name",           "exec",     "args", "wrap", "lockstep_cpus",
+                                             "lockstep_sched", "external", "lockstep"};
+  return keys;
+}
+
 RigConfig ParseRigConfig(const std::string& yaml_text, const std::string& file) {
   const YAML::Node root = config::ParseYamlDocument(yaml_text, file);
   if (!root || !root.IsMap()) throw ConfigError(file, "", Text(root), "is not a mapping", "a rig configuration (docs/operating.md)");
@@ -149,7 +155,7 @@ RigConfig ParseRigConfig(const std::string& yaml_text, const std::string& file) 
     const YAML::Node n = roles[r];
     if (!n) throw ConfigError(file, key, std::string(config::kMissingValue), "is missing", "every role: simulator, master, speed_controller, monitor");
     if (!n.IsMap()) throw ConfigError(file, key, Text(n), "is not a mapping", "{exec: ..., args: [...]}");
-    OnlyKeys(n, key, {"name", "exec", "args", "wrap", "lockstep_cpus", "lockstep_sched", "external", "lockstep"}, file);
+    OnlyKeys(n, key, {RoleKeys().begin(), RoleKeys().end()}, file);
     RoleConfig rc;
     rc.role = r;
     rc.name = n["name"] ? Scalar(n["name"], key + ".name", file) : "hil-" + (r == "speed_controller" ? std::string("speed-controller") : r);

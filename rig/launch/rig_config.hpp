@@ -46,6 +46,9 @@ struct RigConfig {
   std::string source;
 };
 
+/// The keys a role of the rig file may have (roles.X.KEY), as the parser accepts them.
+const std::vector<std::string>& RoleKeys();
+
 /// Parses a rig configuration (strict: unknown keys and roles are errors, naming file and key).
 RigConfig ParseRigConfig(const std::string& yaml_text, const std::string& source_name);
 /// Reads one.

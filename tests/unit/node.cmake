@@ -26,7 +26,8 @@ if(TARGET hil_launch)
   add_executable(rig_launch_test ${CMAKE_CURRENT_LIST_DIR}/rig_config_test.cpp
                  ${CMAKE_CURRENT_LIST_DIR}/rig_junit_test.cpp ${CMAKE_CURRENT_LIST_DIR}/rig_process_test.cpp)
   target_link_libraries(rig_launch_test PRIVATE hil_launch GTest::gtest_main)
-  target_compile_definitions(rig_launch_test PRIVATE HIL_RIG_UNIT_TMP="${HIL_RIG_UNIT_TMP}")
+  target_compile_definitions(rig_launch_test PRIVATE HIL_RIG_UNIT_TMP="${HIL_RIG_UNIT_TMP}"
+                             HIL_OPERATING_MD_PATH="${PROJECT_SOURCE_DIR}/docs/operating.md")
   gtest_discover_tests(rig_launch_test TEST_PREFIX rig_launch. PROPERTIES LABELS unit TIMEOUT 60)
 endif()
 

@@ -3,6 +3,8 @@
 #include "rig/launch/rig_config.hpp"
 
 #include <gtest/gtest.h>
+#include <sstream>
+#include <fstream>
 
 #include <algorithm>
 #include <string>
@@ -177,6 +179,23 @@ TEST(RigConfig, LockstepSchedChoosesBatchPerRole) {
   // The built-in file starts every role under SCHED_BATCH in lockstep (rig/rig.yaml says why).
   const RigConfig d = DefaultRigConfig();
   for (const RoleConfig& r : d.roles) EXPECT_TRUE(r.lockstep_batch) << r.role;
+}
+
+// docs/operating.md, "The rig file", explains every key a role may have (as `key` or `key:`),
+// so a key added to the parser without its documentation fails here.
+TEST(RigConfig, TheOperatingGuideDocumentsEveryRoleKey) {
+  std::ifstream f(HIL_OPERATING_MD_PATH);
+  ASSERT_TRUE(f) << HIL_OPERATING_MD_PATH;
+  std::stringstream text;
+  text << f.rdbuf();
+  const std::string doc = text.str();
+  const std::size_t from = doc.find("## The rig file");
+  ASSERT_NE(from, std::string::npos) << "no section 'The rig file'";
+  const std::size_t to = doc.find("\n## ", from + 1);
+  const std::string section = doc.substr(from, to == std::string::npos ? std::string::npos : to - from);
+  for (const std::string& key : RoleKeys())
+    EXPECT_TRUE(section.find("`" + key + "`") != std::string::npos || section.find("`" + key + ":") != std::string::npos)
+        << "docs/operating.md, 'The rig file', does not explain roles.X." << key;
 }
 
 TEST(RigConfig, ACpuSlotMovesThePinningByTheWidthOfTheRigsCpuSet) {
