@@ -212,25 +212,25 @@ class Run {
       // Pinning (roles.X.lockstep_cpus), in lockstep only: the CPUs this host offers; none of
       // them, no pinning.
       const std::vector<int> cpus = lockstep_mode_ ? UsableCpus(n.cfg.lockstep_cpus) : std::vector<int>{};
-      std::string pinned;
-      for (const int c : cpus) pinned += (pinned.empty() ? ", CPU " : ",") + std::to_string(c);
+      std::string placement;
+      for (const int c : cpus) placement += (placement.empty() ? ", CPU " : ",") + std::to_string(c);
       if (lockstep_mode_ && !n.cfg.lockstep_cpus.empty() && cpus.empty()) {
         std::string wanted;
         for (const int c : n.cfg.lockstep_cpus) wanted += (wanted.empty() ? "" : ",") + std::to_string(c);
-        pinned = ", not pinned (roles." + n.cfg.role + ".lockstep_cpus" +
-                 (a_.cpu_slot > 0 ? " of CPU slot " + std::to_string(a_.cpu_slot) : std::string()) + ": CPU " + wanted +
-                 ", none of them here)";
+        placement = ", not pinned (roles." + n.cfg.role + ".lockstep_cpus" +
+                    (a_.cpu_slot > 0 ? " of CPU slot " + std::to_string(a_.cpu_slot) : std::string()) + ": CPU " + wanted +
+                    ", none of them here)";
       }
       // Scheduling policy (roles.X.lockstep_sched), in lockstep only.
       const bool batch = lockstep_mode_ && n.cfg.lockstep_batch;
-      if (batch) pinned += ", SCHED_BATCH";
+      if (batch) placement += ", SCHED_BATCH";
       try {
         n.proc.emplace(n.argv, log, cpus, batch);
       } catch (const std::exception& e) {
         throw RunError("role " + n.cfg.role + ": " + e.what(), 1);
       }
       std::printf("  %-16s %s: pid %d%s, log %s\n", n.cfg.role.c_str(), n.cfg.name.c_str(), n.proc->pid(),
-                  pinned.c_str(), log.c_str());
+                  placement.c_str(), log.c_str());
     }
     std::fflush(stdout);
   }

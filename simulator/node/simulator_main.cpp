@@ -561,24 +561,23 @@ class SimulatorNode {
       std::ofstream raw_arrival(o_.latency_out + ".feedback_arrival.txt");
       for (std::int64_t v : arr) raw_arrival << v << "\n";
     }
-    const auto q = [](std::vector<std::int64_t>& v, double p) -> double {
-      if (v.empty()) return 0.0;
+    // One distribution: its count, quantiles and extremes (sorts `v`), ns.
+    const auto distribution = [](std::vector<std::int64_t>& v) {
       std::sort(v.begin(), v.end());
-      return static_cast<double>(v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))]);
+      const auto q = [&v](double p) -> double {
+        return v.empty() ? 0.0 : static_cast<double>(v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))]);
+      };
+      return nlohmann::json{{"count", v.size()}, {"p50", q(0.5)}, {"p90", q(0.9)}, {"p99", q(0.99)}, {"p999", q(0.999)},
+                            {"min", v.empty() ? 0.0 : static_cast<double>(v.front())},
+                            {"max", v.empty() ? 0.0 : static_cast<double>(v.back())}};
     };
     nlohmann::json j;
-    j["wakeup_ns"] = {{"count", wake.size()}, {"p50", q(wake, 0.5)}, {"p90", q(wake, 0.9)}, {"p99", q(wake, 0.99)},
-                      {"p999", q(wake, 0.999)}, {"max", wake.empty() ? 0.0 : static_cast<double>(wake.back())}};
-    j["feedback_to_command_ns"] = {{"count", fb.size()}, {"p50", q(fb, 0.5)}, {"p90", q(fb, 0.9)}, {"p99", q(fb, 0.99)},
-                                   {"p999", q(fb, 0.999)}, {"max", fb.empty() ? 0.0 : static_cast<double>(fb.back())}};
+    j["wakeup_ns"] = distribution(wake);
+    j["feedback_to_command_ns"] = distribution(fb);
     // Negative: a command that reached this host before the feedback left (sent on older feedback).
-    j["feedback_to_command_arrival_ns"] = {
-        {"count", arr.size()}, {"p50", q(arr, 0.5)}, {"p90", q(arr, 0.9)}, {"p99", q(arr, 0.99)},
-        {"p999", q(arr, 0.999)}, {"max", arr.empty() ? 0.0 : static_cast<double>(arr.back())},
-        {"min", arr.empty() ? 0.0 : static_cast<double>(arr.front())}};
+    j["feedback_to_command_arrival_ns"] = distribution(arr);
     // Each cycle's own work (wake-up to the next wait): the share of the overruns the loop made.
-    j["work_ns"] = {{"count", work.size()}, {"p50", q(work, 0.5)}, {"p99", q(work, 0.99)}, {"p999", q(work, 0.999)},
-                    {"max", work.empty() ? 0.0 : static_cast<double>(work.back())}};
+    j["work_ns"] = distribution(work);
     j["overruns"] = sched.Overruns();
     j["work_overruns"] = sched.WorkOverruns();
     j["sched_fifo"] = rt.fifo;
