@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <limits>
 
 #include "interfaces/can/bus.hpp"
 
@@ -61,9 +62,12 @@ bool ParseCandumpLine(std::string_view line, CanFrame& f, std::string* iface) {
   if (dot == std::string_view::npos) return false;
   long long sec = 0, frac = 0;
   int frac_digits = 0;
+  // The most seconds whose ns, plus any fraction, fit in the int64 stamp.
+  constexpr long long kMaxSec = (std::numeric_limits<std::int64_t>::max() - 999999999) / 1000000000;
   for (std::size_t i = 0; i < dot; ++i) {
     if (ts[i] < '0' || ts[i] > '9') return false;
     sec = sec * 10 + (ts[i] - '0');
+    if (sec > kMaxSec) return false;
   }
   for (std::size_t i = dot + 1; i < ts.size(); ++i) {
     if (ts[i] < '0' || ts[i] > '9' || frac_digits >= 9) return false;

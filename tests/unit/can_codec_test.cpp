@@ -263,5 +263,16 @@ TEST(CanCandump, FormatsAndParsesLines) {
   EXPECT_EQ(FormatCandumpLine(f, "vcan0", buf, 10), 0u);
 }
 
+// Found by tests/fuzz (candump): seconds beyond what int64 ns hold overflowed the stamp (UB,
+// aborts under UBSan); a time the stamp cannot hold is refused, the largest one it can is read.
+TEST(CanCandump, RefusesATimeBeyondTheStampsRange) {
+  CanFrame g;
+  EXPECT_FALSE(ParseCandumpLine("(17000000000816.000000) vcan0 123#00", g));
+  EXPECT_FALSE(ParseCandumpLine("(99999999999999999999999.0) vcan0 123#00", g));
+  EXPECT_FALSE(ParseCandumpLine("(9223372037.000000) vcan0 123#00", g));
+  ASSERT_TRUE(ParseCandumpLine("(9223372035.999999) vcan0 123#00", g));
+  EXPECT_EQ(g.stamp_ns, 9223372035999999000);
+}
+
 }  // namespace
 }  // namespace hil::can
