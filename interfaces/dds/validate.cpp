@@ -85,6 +85,12 @@ constexpr const char* kLoad = "finite, >= 0 %";
 static_assert(range::kCanBitRateMin_bps == can::kMinBitRate_bps &&
                   range::kCanBitRateMax_bps == can::kMaxBitRate_bps,
               "CanBusLoad.bitrate_bps is accepted in the bit rates the parameter loader accepts");
+// t == step * period, false when the product does not fit in int64 (a forged tick).
+bool IsStepTime(long long step, long long period, long long t) noexcept {
+  long long product = 0;
+  return !__builtin_mul_overflow(step, period, &product) && product == t;
+}
+
 constexpr double kNsPerSecond = 1e9;
 constexpr double kPercent = 100.0;
 
@@ -249,7 +255,7 @@ Validation Validate(const hil_LockstepTick& s) noexcept {
       .Int("step", static_cast<double>(s.step), s.step >= 0, kCount)
       .Int("step_period_ns", static_cast<double>(s.step_period_ns), s.step_period_ns > 0, "> 0")
       .Int("sample_time_ns", static_cast<double>(s.sample_time_ns),
-           s.step_period_ns > 0 && s.sample_time_ns == s.step * s.step_period_ns,
+           s.step_period_ns > 0 && IsStepTime(s.step, s.step_period_ns, s.sample_time_ns),
            "step * step_period_ns");
   return c.result();
 }

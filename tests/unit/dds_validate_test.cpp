@@ -179,6 +179,22 @@ TEST(Validate, CanBusLoadAcceptsAnIdleBusAndAnOverloadedEmulatedOne) {
   EXPECT_EQ(Validate(s).ToString(), "load_pct = 216: expected bits / (bitrate_bps * window_ns * 1e-9) * 100");
 }
 
+// Found by tests/fuzz (dds_validate): step * step_period_ns overflowed int64 (undefined
+// behaviour; with wrap-around a forged tick of step 2^62, period 4 and time 0 passed).
+TEST(Validate, LockstepTickWhoseStepTimeOverflowsIsRefused) {
+  hil_LockstepTick t{};
+  t.step = std::int64_t{1} << 62;
+  t.step_period_ns = 4;
+  t.sample_time_ns = 0;
+  const Validation v = Validate(t);
+  EXPECT_FALSE(v.ok());
+  EXPECT_STREQ(v.field, "sample_time_ns");
+  t.step = 7;
+  t.step_period_ns = 5'000'000;
+  t.sample_time_ns = 35'000'000;
+  EXPECT_TRUE(Validate(t).ok()) << Validate(t).ToString();
+}
+
 TEST(Validate, MessageNamesFieldValueAndExpected) {
   hil_SensorReadings s = interop::MakeSensorReadings();
   s.depth_m[2] = 150.0;
