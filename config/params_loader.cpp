@@ -20,11 +20,11 @@ namespace {
 
 constexpr std::size_t kMaxValueChars = 80;
 
-// Escapes control characters so that what() stays one line, and caps the length.
-std::string Printable(std::string_view s) {
+// Escapes control characters (DEL too) so that what() stays one line, and caps the length.
+std::string Printable(std::string_view s, std::size_t max_chars = kMaxValueChars) {
   std::string out;
   for (const char c : s) {
-    if (out.size() >= kMaxValueChars) {
+    if (out.size() >= max_chars) {
       out += "...";
       break;
     }
@@ -34,7 +34,7 @@ std::string Printable(std::string_view s) {
       out += "\\r";
     } else if (c == '\t') {
       out += "\\t";
-    } else if (static_cast<unsigned char>(c) < 0x20) {
+    } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) {
       out += '?';
     } else {
       out += c;
@@ -45,8 +45,10 @@ std::string Printable(std::string_view s) {
 
 std::string BuildMessage(const std::string& file, const std::string& key, const std::string& value,
                          const std::string& problem, const std::string& expected) {
-  return file + ": key '" + Printable(key) + "': value '" + Printable(value) + "' " + problem +
-         "; expected " + expected;
+  // The problem may quote yaml-cpp's message, which shows a bad character raw: escaped too.
+  constexpr std::size_t kWhole = std::string_view::npos;
+  return Printable(file, kWhole) + ": key '" + Printable(key) + "': value '" + Printable(value) + "' " +
+         Printable(problem, kWhole) + "; expected " + Printable(expected, kWhole);
 }
 
 std::string Join(const std::vector<std::string>& items) {

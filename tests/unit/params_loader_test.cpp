@@ -203,6 +203,22 @@ TEST(ParamsLoader, MalformedYamlNamesLineAndColumn) {
   EXPECT_EQ(e.expected(), "a YAML mapping of sections");
 }
 
+// Found by tests/fuzz (params): yaml-cpp's message quotes a bad escape's character raw ("unknown
+// escape character: \x0C") and a DEL in a value was not escaped, so what() was not one clean line.
+TEST(ParamsLoader, MessageHasNoRawControlCharacters) {
+  for (const std::string& yaml : {WithValue("winch", "inertia_kg_m2", "\"\\\x0c\""),
+                                  WithValue("winch", "inertia_kg_m2", "2.0 \x7f")}) {
+    try {
+      ParseParams(yaml, "params.yaml");
+      ADD_FAILURE() << "accepted";
+    } catch (const ConfigError& e) {
+      const std::string what = e.what();
+      for (const char c : what)
+        EXPECT_FALSE(static_cast<unsigned char>(c) < 0x20 || c == 0x7F) << "raw control character in: " << what;
+    }
+  }
+}
+
 TEST(ParamsLoader, PlantStepAboveOneMillisecond) {
   const ConfigError e = ExpectParseError(WithValue("rates", "plant_step_s", "0.002"),
                                          "rates.plant_step_s", "0.002");
