@@ -9,6 +9,58 @@ namespace {
 
 using nlohmann::json;
 constexpr double kDeg = 180.0 / 3.14159265358979323846;
+constexpr std::string_view kReplacementCharacter = "\xEF\xBF\xBD";  ///< U+FFFD in UTF-8
+
+/// The text of a reply: any string in `j` that is not UTF-8 has its bad bytes replaced by U+FFFD
+/// (a strict dump() would throw type_error 316 out of whoever asked for the reply).
+std::string Dump(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
+
+/// A fixed-size character array of a DDS sample as text, up to its first NUL or its end.
+template <std::size_t N>
+std::string_view FixedText(const char (&s)[N]) {
+  std::size_t n = 0;
+  while (n < N && s[n] != '\0') ++n;
+  return {s, n};
+}
+
+/// The length of the valid UTF-8 character at the start of `s`, or 0 if none begins there;
+/// `bad_prefix` is then the length of the ill-formed sequence to replace by one U+FFFD (the
+/// Unicode standard's "maximal subpart": at least 1).
+std::size_t Utf8CharLength(std::string_view s, std::size_t& bad_prefix) {
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(s[i]); };
+  const unsigned char b0 = byte(0);
+  std::size_t len = 0;
+  unsigned char lo = 0x80, hi = 0xBF;  // the range of the second byte
+  if (b0 < 0x80) return 1;
+  if (b0 >= 0xC2 && b0 <= 0xDF) len = 2;
+  else if (b0 >= 0xE0 && b0 <= 0xEF) {
+    len = 3;
+    if (b0 == 0xE0) lo = 0xA0;   // no overlong form
+    if (b0 == 0xED) hi = 0x9F;   // no surrogate
+  } else if (b0 >= 0xF0 && b0 <= 0xF4) {
+    len = 4;
+    if (b0 == 0xF0) lo = 0x90;   // no overlong form
+    if (b0 == 0xF4) hi = 0x8F;   // nothing above U+10FFFF
+  } else {
+    bad_prefix = 1;
+    return 0;
+  }
+  std::size_t i = 1;
+  for (; i < len && i < s.size(); ++i) {
+    const unsigned char b = byte(i);
+    if (i == 1 ? (b < lo || b > hi) : (b < 0x80 || b > 0xBF)) break;
+  }
+  if (i == len) return len;
+  bad_prefix = i;
+  return 0;
+}
+
+/// True for a C0 or C1 control character or DEL (what a log line or a panel must not show raw).
+bool IsControl(std::string_view c) {
+  const auto b0 = static_cast<unsigned char>(c[0]);
+  if (c.size() == 1) return b0 < 0x20 || b0 == 0x7F;
+  return c.size() == 2 && b0 == 0xC2 && static_cast<unsigned char>(c[1]) < 0xA0;
+}
 
 std::string Fmt(double v) {
   char b[32];
@@ -24,7 +76,7 @@ std::optional<double> Number(const json& j, const char* key, std::string& error)
     return std::nullopt;
   }
   if (!it->is_number()) {
-    error = std::string("'") + key + "' must be a number, got " + it->dump();
+    error = std::string("'") + key + "' must be a number, got " + EchoText(Dump(*it));
     return std::nullopt;
   }
   const double v = it->get<double>();
@@ -80,7 +132,23 @@ hil_CommandKind ToIdl(PanelCommandKind k) {
   return hil_COMMAND_EMERGENCY_STOP;  // unreachable: every kind is listed
 }
 
-ParseResult ParseClientMessage(std::string_view text, const PanelLimits& limits) {
+std::string EchoText(std::string_view text, std::size_t max_bytes) {
+  std::string out;
+  while (!text.empty()) {
+    std::size_t bad = 0;
+    const std::size_t len = Utf8CharLength(text, bad);
+    const std::string_view c = len == 0 || IsControl(text.substr(0, len)) ? kReplacementCharacter : text.substr(0, len);
+    if (out.size() + c.size() > max_bytes) break;
+    out += c;
+    text.remove_prefix(len == 0 ? bad : len);
+  }
+  return out;
+}
+
+namespace {
+
+/// ParseClientMessage without its guard.
+ParseResult Parse(std::string_view text, const PanelLimits& limits) {
   ParseResult r;
   if (text.size() > kMaxMessageBytes) {
     r.error = "message of " + std::to_string(text.size()) + " bytes, at most " + std::to_string(kMaxMessageBytes);
@@ -104,7 +172,7 @@ ParseResult ParseClientMessage(std::string_view text, const PanelLimits& limits)
   if (t == "auth" || t == "command" || t == "ack_alarm") r.type = t;  // a refusal is then answered in kind
   if (const auto id = j.find("request_id"); id != j.end()) {
     if (!id->is_string() || id->get_ref<const std::string&>().size() > kMaxRequestId) {
-      r.error = "'request_id' must be a string of at most " + std::to_string(kMaxRequestId) + " characters";
+      r.error = "'request_id' must be a string of at most " + std::to_string(kMaxRequestId) + " bytes";
       return r;
     }
     r.request_id = id->get<std::string>();
@@ -112,7 +180,7 @@ ParseResult ParseClientMessage(std::string_view text, const PanelLimits& limits)
   if (t == "auth") {
     const auto tok = j.find("token");
     if (tok == j.end() || !tok->is_string() || tok->get_ref<const std::string&>().size() > kMaxTokenLength) {
-      r.error = "'token' must be a string of at most " + std::to_string(kMaxTokenLength) + " characters";
+      r.error = "'token' must be a string of at most " + std::to_string(kMaxTokenLength) + " bytes";
       return r;
     }
     r.message = AuthRequest{tok->get<std::string>()};
@@ -128,13 +196,13 @@ ParseResult ParseClientMessage(std::string_view text, const PanelLimits& limits)
     return r;
   }
   if (t != "command") {
-    r.error = "unknown type '" + t.substr(0, 32) + "' (auth, command or ack_alarm)";
+    r.error = "unknown type '" + EchoText(t) + "' (auth, command or ack_alarm)";
     return r;
   }
   const auto kind = j.find("kind");
-  if (kind != j.end() && kind->is_string()) r.kind = kind->get<std::string>().substr(0, 32);
-  const std::optional<PanelCommandKind> k =
-      kind != j.end() && kind->is_string() ? KindOf(kind->get<std::string>()) : std::nullopt;
+  const bool kind_is_text = kind != j.end() && kind->is_string();
+  if (kind_is_text) r.kind = EchoText(kind->get_ref<const std::string&>());
+  const std::optional<PanelCommandKind> k = kind_is_text ? KindOf(kind->get_ref<const std::string&>()) : std::nullopt;
   if (!k) {
     r.error = "'kind' must be start, hold, resume, abort or emergency_stop";
     return r;
@@ -164,22 +232,34 @@ ParseResult ParseClientMessage(std::string_view text, const PanelLimits& limits)
   return r;
 }
 
-std::string CommandResultJson(std::string_view request_id, std::uint64_t command_id, bool accepted,
-                              std::string_view stage, std::string_view reason) {
-  return json{{"type", "command_result"}, {"request_id", request_id}, {"command_id", command_id},
-              {"accepted", accepted},     {"stage", stage},           {"reason", reason}}
-      .dump();
+}  // namespace
+
+ParseResult ParseClientMessage(std::string_view text, const PanelLimits& limits) {
+  // Parse checks every value before it reads it; this guard keeps anything it missed (or a
+  // bad_alloc) from leaving hil-monitor's loop as an exception.
+  try {
+    return Parse(text, limits);
+  } catch (const std::exception& e) {
+    ParseResult r;
+    r.error = "message not understood (" + EchoText(e.what(), kMaxErrorDetailBytes) + ")";
+    return r;
+  }
 }
 
-std::string ErrorJson(std::string_view reason) { return json{{"type", "error"}, {"reason", reason}}.dump(); }
+std::string CommandResultJson(std::string_view request_id, std::uint64_t command_id, bool accepted,
+                              std::string_view stage, std::string_view reason) {
+  return Dump(json{{"type", "command_result"}, {"request_id", request_id}, {"command_id", command_id},
+              {"accepted", accepted},     {"stage", stage},           {"reason", reason}});
+}
+
+std::string ErrorJson(std::string_view reason) { return Dump(json{{"type", "error"}, {"reason", reason}}); }
 
 std::string AuthResultJson(bool ok, std::string_view reason) {
-  return json{{"type", "auth_result"}, {"ok", ok}, {"reason", reason}}.dump();
+  return Dump(json{{"type", "auth_result"}, {"ok", ok}, {"reason", reason}});
 }
 
 std::string AckResultJson(std::string_view request_id, std::uint64_t alarm_id, bool ok, std::string_view reason) {
-  return json{{"type", "ack_result"}, {"request_id", request_id}, {"id", alarm_id}, {"ok", ok}, {"reason", reason}}
-      .dump();
+  return Dump(json{{"type", "ack_result"}, {"request_id", request_id}, {"id", alarm_id}, {"ok", ok}, {"reason", reason}});
 }
 
 const char* MissionStateText(hil_MissionState s) {
@@ -282,10 +362,12 @@ SnapshotBuilder::SnapshotBuilder(const SnapshotInput& in) {
                    {"clients", in.clients}};
 }
 
+std::string SnapshotBuilder::Dump() const { return web::Dump(j_); }
+
 void SnapshotBuilder::AddNode(const NodeView& n) {
   if (!n.health) return;
   const hil_NodeHealth& h = *n.health;
-  j_["nodes"].push_back({{"name", h.node_name},
+  j_["nodes"].push_back({{"name", FixedText(h.node_name)},
                          {"role", RoleText(h.role)},
                          {"state", NodeStateText(h.state)},
                          {"alive", n.alive},
@@ -326,13 +408,13 @@ std::string AlarmList::Json(std::int64_t t0_ns) const {
     list.push_back({{"id", e.id},
                     {"t_s", std::max<std::int64_t>(0, e.alarm.sample_time_ns - t0_ns) * 1e-9},
                     {"severity", SeverityText(e.alarm.severity)},
-                    {"source", e.alarm.source},
+                    {"source", FixedText(e.alarm.source)},
                     {"code", e.alarm.code},
-                    {"text", e.alarm.text},
+                    {"text", FixedText(e.alarm.text)},
                     {"acknowledged", e.acknowledged},
                     {"acknowledged_by", e.by}});
   }
-  return json{{"type", "alarms"}, {"alarms", std::move(list)}}.dump();
+  return Dump(json{{"type", "alarms"}, {"alarms", std::move(list)}});
 }
 
 void CommandLog::AddSent(std::uint64_t command_id, std::string_view issuer, const PanelCommand& c) {
@@ -367,7 +449,7 @@ bool CommandLog::Resolve(std::uint64_t command_id, bool accepted, std::string_vi
 std::string CommandLog::Json() const {
   json list = json::array();
   for (const json& e : entries_) list.push_back(e);
-  return json{{"type", "commands"}, {"commands", std::move(list)}}.dump();
+  return Dump(json{{"type", "commands"}, {"commands", std::move(list)}});
 }
 
 }  // namespace hil::web

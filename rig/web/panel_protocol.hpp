@@ -62,17 +62,30 @@ using ClientMessage = std::variant<AuthRequest, PanelCommand, AlarmAcknowledgeme
 struct ParseResult {
   std::optional<ClientMessage> message;
   std::string error;       ///< empty when `message` is set
-  std::string request_id;  ///< as sent, if it was a string of at most kMaxRequestId characters
+  std::string request_id;  ///< as sent, if it was a string of at most kMaxRequestId bytes (valid UTF-8: it was parsed)
   std::string type;        ///< the "type" sent, if it was a known one
-  std::string kind;        ///< a command's "kind" as sent (at most 32 characters), for the log
+  std::string kind;        ///< a command's "kind" as sent, through EchoText (at most kMaxEchoBytes), for the log
 };
 
-inline constexpr std::size_t kMaxRequestId = 32;    ///< characters of a request_id
-inline constexpr std::size_t kMaxTokenLength = 128;  ///< characters of a token
-inline constexpr std::size_t kMaxMessageBytes = 4096;  ///< a client message larger than this is refused
+inline constexpr std::size_t kMaxRequestId = 32;         ///< bytes of a request_id
+inline constexpr std::size_t kMaxTokenLength = 128;      ///< bytes of a token
+inline constexpr std::size_t kMaxMessageBytes = 4096;    ///< a client message larger than this is refused
+inline constexpr std::size_t kMaxEchoBytes = 32;         ///< bytes of client text quoted back (a type, a kind, a value)
+inline constexpr std::size_t kMaxErrorDetailBytes = 96;  ///< bytes of an internal error's text in a refusal
 
-/// Parses and checks one client message (docs/icd.md lists every rule).
+/// `text` made safe to quote back: cut to at most `max_bytes` bytes at a character boundary,
+/// each byte that is not part of a valid UTF-8 character and each control character replaced
+/// by U+FFFD.
+std::string EchoText(std::string_view text, std::size_t max_bytes = kMaxEchoBytes);
+
+/// Parses and checks one client message (docs/icd.md lists every rule). Never throws: whatever
+/// `text` holds, the result is a message or an error; every text in the result is valid UTF-8
+/// (quotes of the client's text go through EchoText).
 ParseResult ParseClientMessage(std::string_view text, const PanelLimits& limits);
+
+// The reply builders below take any bytes: a string that is not UTF-8 has its bad bytes
+// replaced by U+FFFD, so that they never throw (hil-monitor's loop calls them with fields of
+// ParseResult and with hil-master's reasons).
 
 /// `{"type":"command_result",...}`: the panel's or the master's answer to a command.
 std::string CommandResultJson(std::string_view request_id, std::uint64_t command_id, bool accepted,
@@ -127,8 +140,8 @@ class SnapshotBuilder {
   explicit SnapshotBuilder(const SnapshotInput& in);
   /// Adds one node's health row.
   void AddNode(const NodeView& n);
-  /// The snapshot as text.
-  std::string Dump() const { return j_.dump(); }
+  /// The snapshot as text (a node name that is not UTF-8 has its bad bytes replaced by U+FFFD).
+  std::string Dump() const;
 
  private:
   nlohmann::json j_;
@@ -143,7 +156,8 @@ class AlarmList {
   std::uint64_t Add(const hil_Alarm& a);
   /// Marks alarm `id` acknowledged by `who`; false if there is no such alarm or it already was.
   bool Acknowledge(std::uint64_t id, std::string_view who);
-  /// `{"type":"alarms","alarms":[...]}`, oldest first; times in s since `t0_ns` (the panel's origin).
+  /// `{"type":"alarms","alarms":[...]}`, oldest first; times in s since `t0_ns` (the panel's origin);
+  /// a source or text that is not UTF-8 has its bad bytes replaced by U+FFFD.
   std::string Json(std::int64_t t0_ns = 0) const;
   std::size_t size() const { return alarms_.size(); }
   /// How many are not acknowledged.
@@ -170,7 +184,7 @@ class CommandLog {
   void AddRefused(std::string_view issuer, std::string_view kind, std::string_view reason);
   /// The master's answer to `command_id`; false if the command is not in the log.
   bool Resolve(std::uint64_t command_id, bool accepted, std::string_view reason);
-  /// `{"type":"commands","commands":[...]}`, oldest first.
+  /// `{"type":"commands","commands":[...]}`, oldest first (bytes that are not UTF-8: U+FFFD).
   std::string Json() const;
 
  private:

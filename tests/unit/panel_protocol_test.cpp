@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <random>
+#include <vector>
 
 namespace hil::web {
 namespace {
@@ -12,6 +15,55 @@ namespace {
 using nlohmann::json;
 
 ParseResult Parse(const std::string& text) { return ParseClientMessage(text, PanelLimits{}); }
+
+/// True when `s` is valid UTF-8 (a strict dump() throws on anything else) with no control
+/// character (no byte below 0x20, nor 0x7f).
+bool CleanUtf8(const std::string& s) {
+  for (const unsigned char c : s)
+    if (c < 0x20 || c == 0x7f) return false;
+  try {
+    (void)json(s).dump();
+    return true;
+  } catch (const json::type_error&) {
+    return false;
+  }
+}
+
+/// What hil-monitor's loop does with a message (rig/monitor/monitor_main.cpp, HandlePanelMessage):
+/// parse it and build every reply that can follow from its fields. Each reply must parse back
+/// as strict JSON (valid UTF-8); returns the replies.
+std::vector<json> MonitorReplies(const std::string& text) {
+  const ParseResult r = Parse(text);
+  std::vector<std::string> out;
+  CommandLog log;
+  if (!r.message) {
+    EXPECT_FALSE(r.error.empty()) << text;
+    out.push_back(CommandResultJson(r.request_id, 0, false, "panel", r.error));
+    out.push_back(ErrorJson(r.error));
+    log.AddRefused("monitor/panel/c1", r.kind, r.error);
+  } else if (const auto* k = std::get_if<AlarmAcknowledgement>(&*r.message)) {
+    out.push_back(AckResultJson(k->request_id, k->alarm_id, false, "not authorised: enter the operator token"));
+  } else if (const auto* c = std::get_if<PanelCommand>(&*r.message)) {
+    out.push_back(CommandResultJson(c->request_id, 0, false, "panel", "not authorised: enter the operator token"));
+    log.AddSent(1, "monitor/panel/c1", *c);
+    log.Resolve(1, false, r.kind);
+  }
+  out.push_back(log.Json());
+  std::vector<json> parsed;
+  for (const std::string& o : out) {
+    json j = json::parse(o, nullptr, false);
+    EXPECT_FALSE(j.is_discarded()) << text << " -> " << o;
+    parsed.push_back(std::move(j));
+  }
+  EXPECT_TRUE(CleanUtf8(r.error)) << text << " -> " << r.error;
+  EXPECT_TRUE(CleanUtf8(r.kind)) << text << " -> " << r.kind;
+  EXPECT_LE(r.kind.size(), kMaxEchoBytes);
+  EXPECT_LE(r.request_id.size(), kMaxRequestId);
+  return parsed;
+}
+
+/// Characters of 2, 3 and 4 bytes, and one of 3 that is the issue's example.
+const char* const kWideCharacters[] = {"\u00e9", "\u20ac", "\u4e2d\u6587", "\U0001d11e", "\U0001f600"};
 
 TEST(PanelProtocol, ParsesAValidStart) {
   const ParseResult r = Parse(R"({"type":"command","request_id":"r1","kind":"start","target_depth_m":60,"speed_m_per_min":2.0})");
@@ -215,6 +267,178 @@ TEST(PanelProtocol, CommandLogRecordsOutcomes) {
   EXPECT_EQ(j["commands"][0]["target_depth_m"], 60.0);
   EXPECT_EQ(j["commands"][1]["kind"], "start");
   EXPECT_EQ(j["commands"][1]["stage"], "panel");
+}
+
+// Issue 16: a `type` of 31 ASCII characters and a euro sign was cut at 32 bytes inside the
+// euro sign, and dumping the error that quoted it threw (type_error 316) out of hil-monitor's loop.
+TEST(PanelProtocol, AQuotedTypeIsCutAtACharacterBoundary) {
+  for (std::size_t n = 24; n <= 40; ++n) {
+    for (const char* wide : kWideCharacters) {
+      const std::string type = std::string(n, 'a') + wide + wide;
+      const std::string text = json{{"type", type}}.dump();
+      const ParseResult r = Parse(text);
+      ASSERT_FALSE(r.message);
+      EXPECT_EQ(r.error.rfind("unknown type '", 0), 0u) << r.error;
+      std::vector<json> replies;
+      ASSERT_NO_THROW(replies = MonitorReplies(text)) << n << " " << wide;
+      ASSERT_GE(replies.size(), 2u);
+      const std::string reason = replies[1].value("reason", "");
+      EXPECT_EQ(reason, r.error);
+      // The quote is the type's first characters, whole ones only.
+      const std::string quoted = reason.substr(14, reason.find("' (auth") - 14);
+      EXPECT_LE(quoted.size(), kMaxEchoBytes);
+      EXPECT_EQ(type.rfind(quoted, 0), 0u) << quoted;
+      EXPECT_GE(quoted.size(), std::min<std::size_t>(n, kMaxEchoBytes - 3));
+    }
+  }
+}
+
+// The same cut of a command's `kind` reached the command log, whose JSON then threw.
+TEST(PanelProtocol, AQuotedKindIsCutAtACharacterBoundary) {
+  for (std::size_t n = 24; n <= 40; ++n) {
+    for (const char* wide : kWideCharacters) {
+      const std::string kind = std::string(n, 'k') + wide;
+      const std::string text = json{{"type", "command"}, {"request_id", "r1"}, {"kind", kind}}.dump();
+      const ParseResult r = Parse(text);
+      ASSERT_FALSE(r.message);
+      EXPECT_EQ(r.type, "command");
+      EXPECT_EQ(r.request_id, "r1");
+      EXPECT_EQ(kind.rfind(r.kind, 0), 0u) << r.kind;
+      CommandLog log;
+      log.AddRefused("monitor/panel/c1", r.kind, r.error);
+      std::string list;
+      ASSERT_NO_THROW(list = log.Json()) << n << " " << wide;
+      EXPECT_EQ(json::parse(list)["commands"][0]["kind"], r.kind);
+      ASSERT_NO_THROW(MonitorReplies(text));
+    }
+  }
+}
+
+// hil-monitor's loop builds replies from ParseResult's fields and hil-master's reasons: any
+// bytes at all must give valid JSON, with U+FFFD for what is not UTF-8.
+TEST(PanelProtocol, RepliesAreValidJsonWhateverTheBytes) {
+  const std::string bad[] = {"\xff", "\xe2\x82", "a\xc3", "\xed\xa0\x80", "\xf4\x90\x80\x80", "\xc0\xaf",
+                             std::string("nul\0inside", 11), "\x80\x80\x80", "ok"};
+  for (const std::string& b : bad) {
+    std::string c, e, a, k;
+    ASSERT_NO_THROW(c = CommandResultJson(b, 3, false, b, b)) << b;
+    ASSERT_NO_THROW(e = ErrorJson(b)) << b;
+    ASSERT_NO_THROW(a = AuthResultJson(false, b)) << b;
+    ASSERT_NO_THROW(k = AckResultJson(b, 4, false, b)) << b;
+    for (const std::string* reply : {&c, &e, &a, &k}) {
+      const json j = json::parse(*reply, nullptr, false);
+      ASSERT_FALSE(j.is_discarded()) << *reply;
+      EXPECT_TRUE(j["reason"].is_string());
+    }
+    CommandLog log;
+    PanelCommand cmd;
+    log.AddSent(9, b, cmd);
+    EXPECT_TRUE(log.Resolve(9, false, b));
+    log.AddRefused(b, b, b);
+    std::string list;
+    ASSERT_NO_THROW(list = log.Json()) << b;
+    EXPECT_FALSE(json::parse(list, nullptr, false).is_discarded());
+  }
+  EXPECT_EQ(json::parse(ErrorJson("\xff"))["reason"], "\ufffd");
+  EXPECT_EQ(json::parse(ErrorJson("caf\xc3\xa9"))["reason"], "caf\u00e9");  // valid text is kept as it is
+}
+
+// Text from DDS (an alarm's source and text, a node's name) is not trusted either.
+TEST(PanelProtocol, AlarmsAndSnapshotsAreValidJsonWhateverTheBytes) {
+  AlarmList l;
+  hil_Alarm a{};
+  std::memcpy(a.source, "m\xe2\x82", 4);
+  std::memset(a.text, '\xff', sizeof a.text - 1);
+  l.Add(a);
+  std::string alarms;
+  ASSERT_NO_THROW(alarms = l.Json());
+  EXPECT_FALSE(json::parse(alarms, nullptr, false).is_discarded());
+  hil_NodeHealth h{};
+  std::memset(h.node_name, '\xc3', sizeof h.node_name - 1);
+  SnapshotBuilder b(SnapshotInput{});
+  b.AddNode({&h, true});
+  std::string snapshot;
+  ASSERT_NO_THROW(snapshot = b.Dump());
+  EXPECT_FALSE(json::parse(snapshot, nullptr, false).is_discarded());
+}
+
+TEST(PanelProtocol, EchoTextKeepsWholeCharactersAndReplacesTheRest) {
+  EXPECT_EQ(EchoText("abc"), "abc");
+  EXPECT_EQ(EchoText(std::string(40, 'x')), std::string(kMaxEchoBytes, 'x'));
+  EXPECT_EQ(EchoText(std::string(31, 'a') + "\u20ac"), std::string(31, 'a'));  // no half euro sign
+  EXPECT_EQ(EchoText(std::string(29, 'a') + "\u20ac"), std::string(29, 'a') + "\u20ac");
+  EXPECT_EQ(EchoText("\xff"), "\ufffd");
+  EXPECT_EQ(EchoText("a\nb\x7f"), "a\ufffdb\ufffd");       // no line break into the log
+  EXPECT_EQ(EchoText("\xe2\x82"), "\ufffd");            // a truncated character: one replacement
+  EXPECT_EQ(EchoText("\xed\xa0\x80"), "\ufffd\ufffd\ufffd");  // a surrogate is not UTF-8
+  EXPECT_EQ(EchoText("\xc0\xaf"), "\ufffd\ufffd");         // nor an overlong form
+  EXPECT_EQ(EchoText("\U0001f600", 3), "");               // a 4-byte character does not fit in 3
+  EXPECT_EQ(EchoText("\u00e9\u4e2d\U0001f600"), "\u00e9\u4e2d\U0001f600");
+  EXPECT_EQ(EchoText(""), "");
+  EXPECT_TRUE(CleanUtf8(EchoText(std::string("\0\x01\xc2\x80\xc2\x9f", 6))));  // C0 and C1 controls
+}
+
+// Every field of every message with every kind of JSON value: refused (or taken) without an
+// exception, and every reply hil-monitor builds is valid JSON.
+TEST(PanelProtocol, EveryFieldWithEveryKindOfValueIsCheckedWithoutThrowing) {
+  std::string deep = "1";
+  for (int i = 0; i < 1000; ++i) deep = "[" + deep + "]";
+  const std::string values[] = {"null", "true", "false", "0", "-1", "1.5", "-0.0", "1e308", "-1e308",
+                                "18446744073709551615", "-9223372036854775808", "\"\"", "\"x\"",
+                                "\"" + std::string(3000, 'y') + "\"", "[]", "{}", "[1,\"a\"]", "{\"a\":{\"b\":[]}}",
+                                "\"\\u0000\"", "\"\\ud83d\\ude00\"", "\"\\u20ac\\u20ac\"", deep};
+  const std::vector<std::pair<std::string, std::vector<std::string>>> messages = {
+      {"auth", {"type", "token", "request_id"}},
+      {"ack_alarm", {"type", "id", "request_id"}},
+      {"command", {"type", "kind", "request_id"}},
+      {"start", {"type", "kind", "request_id", "target_depth_m", "speed_m_per_min"}},
+  };
+  for (const auto& [what, fields] : messages) {
+    for (const std::string& field : fields) {
+      for (const std::string& v : values) {
+        json base;
+        if (what == "auth") base = {{"type", "auth"}, {"token", "t"}};
+        if (what == "ack_alarm") base = {{"type", "ack_alarm"}, {"id", 1}};
+        if (what == "command") base = {{"type", "command"}, {"kind", "hold"}};
+        if (what == "start") base = {{"type", "command"}, {"kind", "start"}, {"target_depth_m", 60}, {"speed_m_per_min", 2}};
+        base["request_id"] = "r1";
+        base.erase(field);
+        std::string text = base.dump();
+        text.insert(1, "\"" + field + "\":" + v + ",");
+        ASSERT_NO_THROW(MonitorReplies(text)) << text.substr(0, 200);
+      }
+    }
+  }
+}
+
+// Every prefix of valid messages (a message cut anywhere), deep nesting, and random bytes.
+TEST(PanelProtocol, TruncatedNestedAndRandomTextIsRefusedWithoutThrowing) {
+  const std::string whole[] = {
+      R"({"type":"command","request_id":"r\u20ac1","kind":"start","target_depth_m":60,"speed_m_per_min":2.0})",
+      R"({"type":"auth","token":"s3cret-\u20ac"})", R"({"type":"ack_alarm","request_id":"k1","id":4})",
+      "{\"type\":\"" + std::string(31, 'a') + "\u20ac\"}"};
+  for (const std::string& w : whole) {
+    for (std::size_t n = 0; n < w.size(); ++n) ASSERT_NO_THROW(MonitorReplies(w.substr(0, n))) << w.substr(0, n);
+  }
+  for (const char* open : {"[", "{\"a\":"}) {
+    std::string nested;
+    while (nested.size() + std::strlen(open) < kMaxMessageBytes) nested += open;
+    ASSERT_NO_THROW(MonitorReplies(nested));
+    ASSERT_NO_THROW(MonitorReplies("{\"type\":\"command\",\"kind\":\"start\",\"target_depth_m\":" +
+                                   nested.substr(0, kMaxMessageBytes - 100)));
+  }
+  std::mt19937 rng(16);  // fixed: the same inputs on every run
+  const std::string pieces[] = {"{", "}", "[", "]", ":", ",", "\"", "\\u", "type", "command", "kind", "start",
+                                "auth", "token", "request_id", "id", "1", "-", "e9", "\xe2\x82\xac", "\xff", "\xc3"};
+  for (int i = 0; i < 20000; ++i) {
+    std::string text;
+    const int n = static_cast<int>(rng() % 40);
+    for (int k = 0; k < n; ++k) {
+      if (rng() % 4 == 0) text += static_cast<char>(rng() % 256);
+      else text += pieces[rng() % std::size(pieces)];
+    }
+    ASSERT_NO_THROW(MonitorReplies(text)) << i;
+  }
 }
 
 TEST(PanelProtocol, TextsOfEveryEnum) {
