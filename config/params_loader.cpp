@@ -1,5 +1,6 @@
 #include "config/params_loader.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -563,11 +564,44 @@ void StrictDocument::Read(const YAML::Node& root, std::string_view source_name) 
   }
 }
 
+namespace {
+
+// Takes yaml-cpp's parse events and keeps none: for counting documents.
+class IgnoreEvents : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+// The number of documents in `text`, counting up to `cap`. Not YAML::LoadAll: for some inputs
+// (e.g. "! ,\x02") yaml-cpp 0.7 parses an endless series of empty documents, and LoadAll never
+// returns (found by fuzzing).
+std::size_t CountDocuments(const std::string& text, std::size_t cap) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  IgnoreEvents events;
+  std::size_t n = 0;
+  while (n < cap && parser.HandleNextDocument(events)) ++n;
+  return n;
+}
+
+}  // namespace
+
 YAML::Node ParseYamlDocument(std::string_view yaml_text, std::string_view source_name) {
   const std::string text(yaml_text);
-  std::vector<YAML::Node> docs;
+  constexpr std::size_t kMaxDocuments = 100;  // a count for the message, not a limit of the format
+  std::size_t documents = 0;
+  YAML::Node first;
   try {
-    docs = YAML::LoadAll(text);
+    documents = CountDocuments(text, kMaxDocuments);
+    if (documents == 1) first = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     std::string line;
     if (!e.mark.is_null()) {
@@ -581,12 +615,13 @@ YAML::Node ParseYamlDocument(std::string_view yaml_text, std::string_view source
                       std::string("is not valid YAML (") + e.what() + ")",
                       "a YAML mapping of sections");
   }
-  if (docs.size() > 1) {
+  if (documents > 1) {
     throw ConfigError(std::string(source_name), "", "---",
-                      "starts a second YAML document (" + std::to_string(docs.size()) + " in all)",
+                      "starts a second YAML document (" + std::to_string(documents) +
+                          (documents == kMaxDocuments ? " or more" : "") + " in all)",
                       "exactly one document");
   }
-  return docs.empty() ? YAML::Node(YAML::NodeType::Null) : docs.front();
+  return documents == 0 ? YAML::Node(YAML::NodeType::Null) : first;
 }
 
 std::string ReadTextFile(const std::string& path) {

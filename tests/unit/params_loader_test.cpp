@@ -294,6 +294,13 @@ TEST(ParamsLoader, SecondDocumentIsRejected) {
   ExpectParseError(yaml, "", "---");
 }
 
+// Found by tests/fuzz (scenario, rig_config): for "! ,\x02" yaml-cpp 0.7's LoadAll never returns
+// (an endless series of empty documents, memory growing), so hil-rig hung on such a file.
+TEST(ParamsLoader, EndlessDocumentSeriesIsRejected) {
+  const ConfigError e = ExpectParseError(std::string("! ,\x02"), "", "---");
+  EXPECT_NE(std::string(e.what()).find("starts a second YAML document"), std::string::npos) << e.what();
+}
+
 // ---- the generic strict reader --------------------------------------------------------------
 
 TEST(StrictSection, ReadsBoundFieldsAndAcceptsYamlNumberForms) {
