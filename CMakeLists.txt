@@ -23,6 +23,16 @@ if(HIL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# Issue 16: the libFuzzer targets (tests/fuzz) in a build tree of their own, configured with
+# clang: CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DHIL_FUZZ=ON ...; build fuzz_targets.
+option(HIL_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; target fuzz_targets)" OFF)
+if(HIL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HIL_FUZZ needs clang: configure with CC=clang-14 CXX=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
 # sqrt and exp need not set errno: lets them inline (the plant calls them ~100 times a step).
 add_compile_options(-fno-math-errno)

@@ -15,6 +15,8 @@ packages=(build-essential cmake libeigen3-dev libyaml-cpp-dev libcli11-dev libsp
           xz-utils rt-tests procps nodejs)
 # The browser tests drive Debian's Chromium headless (playwright-core from npm, tests/js).
 [[ "$mode" == test ]] && packages+=(chromium)
+# The fuzz targets (tests/fuzz): clang-14 with its libFuzzer runtime; llvm-14 symbolizes findings.
+[[ "$mode" == test ]] && packages+=(clang-14 libclang-rt-14-dev llvm-14)
 missing=()
 for p in "${packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 # npm: Debian's package, unless a Node.js that brings its own npm (e.g. NodeSource's) is there.
@@ -47,6 +49,12 @@ case "$mode" in
     cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DHIL_SANITIZE=ON -DHIL_BUILD_BENCHMARKS=OFF >/dev/null
     cmake --build build-asan -j"$jobs"
     ctest --test-dir build-asan --output-on-failure -j"$jobs" -L unit
+    # The fuzz targets (label fuzz): libFuzzer with ASan and UBSan, each for a short while over its
+    # committed corpus and crash reproducers (tests/fuzz/run.sh SECONDS runs them longer).
+    CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHIL_FUZZ=ON \
+      -DHIL_BUILD_BENCHMARKS=OFF >/dev/null
+    cmake --build build-fuzz --target fuzz_targets -j"$jobs"
+    ctest --test-dir build-fuzz --output-on-failure -j"$jobs" -L fuzz
     ;;
   *)
     echo "usage: bash rig/setup.sh main|test" >&2

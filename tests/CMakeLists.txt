@@ -23,3 +23,5 @@ include(vm/rig_vm.cmake OPTIONAL)
 # Issue 5: the web panel (protocol and server unit tests; the browser tests).
 include(unit/web.cmake OPTIONAL)
 include(browser/browser.cmake OPTIONAL)
+# Issue 16: the fuzz targets (HIL_FUZZ) and, in every build, the replay of their corpora.
+add_subdirectory(fuzz)

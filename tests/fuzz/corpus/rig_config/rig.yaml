@@ -1,0 +1,49 @@
+# The rig: which executable plays each role and how the nodes meet (docs/operating.md).
+# Swapping in another binary for a role is a change of its `exec` line; `external: true` marks
+# a role that is already running elsewhere (the rig waits for its health to appear).
+# `lockstep_cpus: [N, ...]` pins a role's process in lockstep runs (CPUs a host does not have are
+# left out; with none left the role is not pinned). The pairs that hand each lockstep step to each
+# other share a CPU, so a hand-off wakes a thread on the same core instead of the other one: the
+# simulator with hil-master (tick, done) on CPU 0, hil-speed-controller with hil-monitor on CPU 1;
+# about 20 % faster on these 2-core VMs. Real-time runs are not pinned: a simulator pinned to one
+# core with its SCHED_FIFO threads answered SYNCs late (docs/operating.md, "Performance").
+# `lockstep_sched: batch` starts a role under SCHED_BATCH in lockstep runs (default `normal`): a
+# woken batch thread does not preempt the one running on its core, so each hand-off of a step
+# is one context switch, not two or three; 10-25 % faster on these VMs (docs/operating.md).
+# In `args`, {name} {mode} {domain} {dds_profile} {can} {scenario} {participants} {out},
+# {truth_period} and {panel_port} are replaced by the run's values; `hil-rig run --params FILE` appends
+# `--params FILE` to every role it starts.
+dds:
+  profile: loopback          # loopback, multihost or a Cyclone XML file
+can: udp                     # udp: a loopback UDP pair per run; or a URI both sides use
+                             # (socketcan://vcan0); or {simulator: URI, controllers: URI}
+truth_period_s: 0.1          # hil/ground_truth period: the rig and the monitor act on its samples, s
+ready_timeout_s: 30          # every node must report its health within this, s
+stop_timeout_s: 5            # SIGTERM, then SIGKILL after this, s
+roles:
+  simulator:
+    lockstep_cpus: [0]
+    lockstep_sched: batch
+    exec: hil-simulator
+    args: [--name, "{name}", --mode, "{mode}", --domain, "{domain}", --dds-profile, "{dds_profile}",
+           --can, "{can}", --scenario, "{scenario}", --participants, "{participants}",
+           --truth-period, "{truth_period}", --can-log, "{out}/can.log"]
+  master:
+    lockstep_cpus: [0]
+    lockstep_sched: batch
+    exec: hil-master
+    args: [--name, "{name}", --mode, "{mode}", --domain, "{domain}", --dds-profile, "{dds_profile}"]
+  speed_controller:
+    lockstep_cpus: [1]
+    lockstep_sched: batch
+    exec: hil-speed-controller
+    args: [--name, "{name}", --mode, "{mode}", --domain, "{domain}", --dds-profile, "{dds_profile}",
+           --can, "{can}"]
+  monitor:
+    lockstep_cpus: [1]
+    lockstep_sched: batch
+    exec: hil-monitor
+    args: [--name, "{name}", --mode, "{mode}", --domain, "{domain}", --dds-profile, "{dds_profile}",
+           --scenario, "{scenario}", --truth-period, "{truth_period}",
+           --record, "{out}/recording.mcap", --series, "{out}/series.csv",
+           --http-port, "{panel_port}", --panel-file, "{out}/panel.json"]
