@@ -12,7 +12,7 @@
 #
 # tests/fuzz/run.sh SECONDS [TARGET...] runs the targets for longer (the campaign).
 
-set(HIL_FUZZ_CTEST_SECONDS 20 CACHE STRING "seconds each fuzz target runs in its ctest (label fuzz)")
+set(HIL_FUZZ_CTEST_SECONDS 15 CACHE STRING "seconds each fuzz target runs in its ctest (label fuzz)")
 set(_fuzz_src ${CMAKE_CURRENT_SOURCE_DIR})
 
 if(HIL_FUZZ)

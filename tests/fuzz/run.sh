@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Runs the fuzz targets of tests/fuzz for longer than CI does (docs/operating.md, "Fuzzing").
 #
-#   tests/fuzz/run.sh SECONDS [TARGET...]    fuzz each TARGET (default: all) for SECONDS
+#   tests/fuzz/run.sh SECONDS [TARGET...]    fuzz each TARGET (default: all) for SECONDS of CPU
+#                                            time (not wall time: at nice 19 on a busy machine a
+#                                            target gets less CPU than the clock shows)
 #   tests/fuzz/run.sh merge [TARGET...]      minimise committed corpus + work corpus (-merge=1)
 #                                            into build-fuzz/work/TARGET/minimised
 #
@@ -67,14 +69,31 @@ if [[ "$mode" == merge ]]; then
 fi
 
 seconds="$mode"
-run_one() {  # fuzz $1 for $seconds; writes fuzz.log and cpu (user sys real) into work/$1
+tck="$(getconf CLK_TCK)"
+run_one() {  # fuzz $1 for $seconds of CPU time; writes fuzz.log, cpu (s) and rc into work/$1
   local t="$1"
   seed "$t"
-  local TIMEFORMAT='%U %S %R'
+  # libFuzzer stops on wall time only: give it ample, and interrupt it (SIGINT: it prints its
+  # final stats and exits with 72) once its CPU time reaches $seconds.
   # shellcheck disable=SC2046
-  { time ("$build/tests/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-            -artifact_prefix="$work/$t/findings/" $(dict_of "$t") "$work/$t/corpus" >"$work/$t/fuzz.log" 2>&1;
-          echo $? >"$work/$t/rc"); } 2>"$work/$t/cpu"
+  "$build/tests/fuzz/fuzz_$t" -max_total_time=$((seconds * 20 + 60)) -timeout=10 -rss_limit_mb=2048 \
+    -print_final_stats=1 -artifact_prefix="$work/$t/findings/" $(dict_of "$t") \
+    "$work/$t/corpus" >"$work/$t/fuzz.log" 2>&1 &
+  local pid=$! cpu=0 stat
+  while kill -0 "$pid" 2>/dev/null; do
+    if stat="$(cat "/proc/$pid/stat" 2>/dev/null)"; then
+      stat="${stat##*) }"  # the fields after the command name; utime and stime are 12th and 13th
+      read -r -a f <<<"$stat"
+      cpu=$(((f[11] + f[12]) / tck))
+      if ((cpu >= seconds)); then kill -INT "$pid" 2>/dev/null || true; fi
+    fi
+    sleep 2
+  done
+  local rc=0
+  wait "$pid" || rc=$?
+  ((rc != 72)) || rc=0  # interrupted by us
+  echo "$rc" >"$work/$t/rc"
+  echo "$cpu" >"$work/$t/cpu"
 }
 
 running=0
@@ -99,13 +118,12 @@ echo "[" >"$json"
 first=1
 for t in "${targets[@]}"; do
   log="$work/$t/fuzz.log"
-  execs="$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | awk '{print $2}' | tail -1)"
-  eps="$(grep -o 'stat::average_exec_per_sec: [0-9]*' "$log" | awk '{print $2}' | tail -1)"
+  execs="$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | awk '{print $2}' | tail -1)"
+  eps="$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | awk '{print $2}' | tail -1)"
   last="$(grep -E '^#[0-9]+' "$log" | tail -1)"
   cov="$(grep -o 'cov: [0-9]*' <<<"$last" | awk '{print $2}')"
   ft="$(grep -o 'ft: [0-9]*' <<<"$last" | awk '{print $2}')"
-  read -r user sys _real <"$work/$t/cpu"
-  cpu="$(awk -v u="$user" -v s="$sys" 'BEGIN { printf "%.0f", u + s }')"
+  cpu="$(cat "$work/$t/cpu")"
   corpus="$(ls "$work/$t/corpus" | wc -l)"
   found=()
   while IFS= read -r f; do found+=("$(basename "$f")"); done < <(find "$work/$t/findings" -type f | sort)
