@@ -8,6 +8,8 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <span>
 #include <sstream>
@@ -624,7 +626,42 @@ YAML::Node ParseYamlDocument(std::string_view yaml_text, std::string_view source
   return documents == 0 ? YAML::Node(YAML::NodeType::Null) : first;
 }
 
+bool IsPrintableText(std::string_view s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c < 0x20 || c == 0x7F) return false;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    // A multi-byte sequence: its length from the lead byte, the shortest form, no surrogates,
+    // nothing above U+10FFFF (RFC 3629).
+    std::size_t n = 0;
+    std::uint32_t cp = 0;
+    if (c >= 0xC2 && c <= 0xDF) n = 1, cp = c & 0x1Fu;
+    else if (c >= 0xE0 && c <= 0xEF) n = 2, cp = c & 0x0Fu;
+    else if (c >= 0xF0 && c <= 0xF4) n = 3, cp = c & 0x07u;
+    else return false;
+    if (s.size() - i <= n) return false;  // truncated
+    for (std::size_t j = 1; j <= n; ++j) {
+      const auto b = static_cast<unsigned char>(s[i + j]);
+      if ((b & 0xC0) != 0x80) return false;
+      cp = (cp << 6) | (b & 0x3Fu);
+    }
+    if ((n == 2 && cp < 0x800) || (n == 3 && (cp < 0x10000 || cp > 0x10FFFF)) || (cp >= 0xD800 && cp <= 0xDFFF))
+      return false;
+    if (cp >= 0x80 && cp <= 0x9F) return false;  // C1 control characters
+    i += n + 1;
+  }
+  return true;
+}
+
 std::string ReadTextFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw ConfigError(path, "", "",
+                      std::filesystem::is_directory(path, ec) ? "is a directory" : "is not a regular file",
+                      "a readable YAML file");
   errno = 0;
   std::ifstream in(path, std::ios::binary);
   if (!in) {

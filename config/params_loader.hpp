@@ -135,7 +135,12 @@ class StrictDocument {
 /// ConfigError with key '', the offending line as value and yaml-cpp's line/column message.
 YAML::Node ParseYamlDocument(std::string_view yaml_text, std::string_view source_name);
 
-/// Reads a whole text file; ConfigError naming `path` if it cannot be opened or read.
+/// True if `s` is valid UTF-8 with no control character (U+0000..U+001F, U+007F): text that
+/// may be printed on a terminal and written into JSON and XML as it is (names, titles).
+bool IsPrintableText(std::string_view s);
+
+/// Reads a whole text file; ConfigError naming `path` if it cannot be opened or read, or is not
+/// a regular file (a directory, a device).
 std::string ReadTextFile(const std::string& path);
 
 /// One parameter of Params as the loader binds it.

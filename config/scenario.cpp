@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -138,7 +139,14 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file, co
   s.name = top.String("name");
   if (s.name.empty() || s.name.size() > 63)
     throw ConfigError(file, "name", s.name, "has the wrong length", "1..63 characters");
+  // The name is printed, and written into summary.json, junit.xml and the report as it is.
+  constexpr const char* kPrintable = "printable UTF-8 text (no control characters)";
+  if (!IsPrintableText(s.name)) throw ConfigError(file, "name", s.name, "is not printable text", kPrintable);
   s.description = top.String("description", std::string());
+  std::string laid_out = s.description;  // line breaks and tabs may lay it out; nothing else
+  std::replace_if(laid_out.begin(), laid_out.end(), [](char ch) { return ch == '\n' || ch == '\t'; }, ' ');
+  if (!IsPrintableText(laid_out))
+    throw ConfigError(file, "description", s.description, "is not printable text", kPrintable);
   const std::string mode = top.String("mode", std::string("lockstep"));
   if (mode == "lockstep") s.mode = ScenarioMode::kLockstep;
   else if (mode == "realtime") s.mode = ScenarioMode::kRealTime;

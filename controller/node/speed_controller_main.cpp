@@ -417,7 +417,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--instruction-timeout", o.instruction_timeout_s,
                  "real time: instructions older than this are lost (valves 0 V), s")
-      ->check(CLI::Range(0.01, 10.0))
+      ->check(node::NumberIn(0.01, 10.0, "seconds in [0.01, 10]"))
       ->capture_default_str();
   app.add_option("--instruction-lag", o.instruction_lag,
                  "lockstep: layer 3 at step k uses layer 2's instruction of step k - lag (0: wait for this step's)")

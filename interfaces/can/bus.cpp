@@ -498,19 +498,26 @@ bool ParsePort(std::string_view s, int& port) {
   return ec == std::errc() && p == s.data() + s.size() && port >= 1 && port <= 65535;
 }
 
-OpenResult OpenUdp(std::string_view rest, std::string_view uri) {
+// The parts of udp://LOCAL_PORT@REMOTE_HOST:REMOTE_PORT after the scheme; empty on success,
+// else what is wrong.
+std::string ParseUdp(std::string_view rest, int& local, std::string& host, int& remote) {
   const auto at = rest.find('@');
-  if (at == std::string_view::npos) return Bad(uri, "missing '@' between local port and remote");
-  int local = 0, remote = 0;
+  if (at == std::string_view::npos) return "missing '@' between local port and remote";
   if (!ParsePort(rest.substr(0, at), local))
-    return Bad(uri, "local port \"" + std::string(rest.substr(0, at)) + "\" is not 1..65535");
+    return "local port \"" + std::string(rest.substr(0, at)) + "\" is not 1..65535";
   const std::string_view hp = rest.substr(at + 1);
   const auto colon = hp.rfind(':');
-  if (colon == std::string_view::npos || colon == 0)
-    return Bad(uri, "remote must be REMOTE_HOST:REMOTE_PORT");
+  if (colon == std::string_view::npos || colon == 0) return "remote must be REMOTE_HOST:REMOTE_PORT";
   if (!ParsePort(hp.substr(colon + 1), remote))
-    return Bad(uri, "remote port \"" + std::string(hp.substr(colon + 1)) + "\" is not 1..65535");
-  const std::string host(hp.substr(0, colon));
+    return "remote port \"" + std::string(hp.substr(colon + 1)) + "\" is not 1..65535";
+  host = std::string(hp.substr(0, colon));
+  return {};
+}
+
+OpenResult OpenUdp(std::string_view rest, std::string_view uri) {
+  int local = 0, remote = 0;
+  std::string host;
+  if (const std::string why = ParseUdp(rest, local, host, remote); !why.empty()) return Bad(uri, why);
   addrinfo hints{};
   hints.ai_family = AF_INET;
   hints.ai_socktype = SOCK_DGRAM;
@@ -554,6 +561,22 @@ bool ValidName(std::string_view s, std::size_t max) {
 }
 
 }  // namespace
+
+std::string CheckBusUri(std::string_view uri) {
+  constexpr std::string_view kVirtual = "virtual://", kUdp = "udp://", kSocketCan = "socketcan://";
+  const auto bad = [&](const std::string& why) { return Bad(uri, why).error; };
+  if (uri.starts_with(kVirtual))
+    return ValidName(uri.substr(kVirtual.size()), 64) ? std::string() : bad("NAME must be 1..64 of [A-Za-z0-9_.-]");
+  if (uri.starts_with(kUdp)) {
+    int local = 0, remote = 0;
+    std::string host;
+    const std::string why = ParseUdp(uri.substr(kUdp.size()), local, host, remote);
+    return why.empty() ? std::string() : bad(why);
+  }
+  if (uri.starts_with(kSocketCan))
+    return ValidName(uri.substr(kSocketCan.size()), 15) ? std::string() : bad("IFACE must be 1..15 of [A-Za-z0-9_.-]");
+  return bad("unknown scheme");
+}
 
 OpenResult OpenBus(std::string_view uri) {
   try {

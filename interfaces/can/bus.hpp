@@ -89,6 +89,10 @@ struct OpenResult {
 /// Opens a bus by URI (forms above). Never throws.
 OpenResult OpenBus(std::string_view uri);
 
+/// Checks a URI's form as OpenBus does, without opening anything (no socket, no name lookup):
+/// empty if it is well formed, else the message OpenBus would give for it.
+std::string CheckBusUri(std::string_view uri);
+
 /// The forms OpenBus accepts, for messages.
 inline constexpr const char* kBusUriForms =
     "virtual://NAME, udp://LOCAL_PORT@REMOTE_HOST:REMOTE_PORT or socketcan://IFACE";

@@ -20,6 +20,23 @@ std::atomic<bool> g_stop{false};
 extern "C" void OnStopSignal(int) { g_stop.store(true); }
 }  // namespace
 
+CLI::Validator NumberIn(double lo, double hi, const std::string& what) {
+  return CLI::Validator(
+      [lo, hi, what](std::string& s) -> std::string {
+        double v = 0;
+        std::size_t used = 0;
+        try {
+          v = std::stod(s, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used == 0 || used != s.size()) return "value '" + s + "' is not a number; expected " + what;
+        if (!(v >= lo && v <= hi)) return "value '" + s + "' is out of range; expected " + what;
+        return {};
+      },
+      what);
+}
+
 const char* ModeName(Mode m) { return m == Mode::kLockstep ? "lockstep" : "realtime"; }
 
 void AddCommonOptions(CLI::App& app, NodeOptions& o, const std::string& default_name, bool uses_can) {
@@ -51,10 +68,10 @@ void AddCommonOptions(CLI::App& app, NodeOptions& o, const std::string& default_
       ->check(CLI::Range(0, 99))
       ->capture_default_str();
   app.add_option("--watchdog", o.watchdog_s, "lockstep: seconds a wait may take before the stuck node is reported")
-      ->check(CLI::Range(0.1, 3600.0))
+      ->check(NumberIn(0.1, 3600.0, "seconds in [0.1, 3600]"))
       ->capture_default_str();
   app.add_option("--health-period", o.health_period_s, "seconds between NodeHealth samples")
-      ->check(CLI::Range(0.01, 60.0))
+      ->check(NumberIn(0.01, 60.0, "seconds in [0.01, 60]"))
       ->capture_default_str();
 }
 

@@ -4,7 +4,8 @@
 //
 // Exit codes of every node: 0 clean stop, 1 runtime failure, 2 bad configuration or command
 // line (one line naming the file or flag, the value and what was expected), 3 lockstep watchdog
-// (a participant stuck: the message names it).
+// (a participant stuck: the message names it), 4 an output file (recording, series, CAN log)
+// could not be written (an alarm and the log name the file and the reason).
 #pragma once
 
 #include <atomic>
@@ -19,9 +20,17 @@
 
 namespace CLI {
 class App;
+class Validator;
 }  // namespace CLI
 
 namespace hil::node {
+
+/// The exit codes above.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitConfiguration = 2;
+inline constexpr int kExitWatchdog = 3;
+inline constexpr int kExitOutputError = 4;
 
 /// How a node keeps time (docs/operating.md).
 enum class Mode : std::uint8_t {
@@ -48,6 +57,11 @@ struct NodeOptions {
 /// Adds the common options to `app` (with `default_name` as --name's default), including
 /// `--config FILE`: a TOML file whose keys are these long option names (the command line wins).
 void AddCommonOptions(CLI::App& app, NodeOptions& o, const std::string& default_name, bool uses_can);
+
+/// A CLI11 check that an option's value is a number in [lo, hi]; its message names the value
+/// and `what` ("seconds in [0.1, 3600]"). CLI::Range lets "nan" through (every comparison with
+/// NaN is false); this refuses NaN and the infinities.
+CLI::Validator NumberIn(double lo, double hi, const std::string& what);
 
 /// Validates what CLI11 cannot (DDS domain and profile); throws std::invalid_argument naming
 /// the flag, the value and the expected form.

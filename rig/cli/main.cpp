@@ -2,11 +2,15 @@
 // simulated time; `run` and `test` launch the distributed nodes (rig/launch/); `replay` plays a
 // recording back onto DDS (and its CAN log onto a CAN transport).
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
+#include <filesystem>
 #include <string>
 
 #include "config/params_loader.hpp"
+#include "interfaces/node/node.hpp"
 #include "rig/cli/commands.hpp"
 #include "rig/launch/replay.hpp"
 #include "rig/launch/run.hpp"
@@ -16,32 +20,33 @@ namespace {
 constexpr int kUsageError = 2;
 
 // Validators whose messages say what was expected.
-CLI::Validator Between(double lo, double hi, const std::string& what) {
-  return CLI::Validator(
-      [lo, hi, what](std::string& s) -> std::string {
-        double v = 0;
-        try {
-          std::size_t used = 0;
-          v = std::stod(s, &used);
-          if (used != s.size()) throw std::invalid_argument(s);
-        } catch (const std::exception&) {
-          return "value '" + s + "' is not a number; expected " + what;
-        }
-        if (!(v >= lo && v <= hi)) return "value '" + s + "' is out of range; expected " + what;
-        return {};
-      },
-      what);
-}
+CLI::Validator Between(double lo, double hi, const std::string& what) { return hil::node::NumberIn(lo, hi, what); }
 
-CLI::Validator ReadableFile() {
+// A file the command will read: it must exist, be a regular file and be readable.
+CLI::Validator ReadableFile(const std::string& kind) {
   return CLI::Validator(
-      [](std::string& s) -> std::string {
+      [kind](std::string& s) -> std::string {
+        std::error_code ec;
+        if (!std::filesystem::exists(s, ec))
+          return "value '" + s + "' does not exist; expected " + kind;
+        if (std::filesystem::is_directory(s, ec)) return "value '" + s + "' is a directory; expected " + kind;
+        if (!std::filesystem::is_regular_file(s, ec)) return "value '" + s + "' is not a regular file; expected " + kind;
         std::FILE* f = std::fopen(s.c_str(), "r");
-        if (!f) return "value '" + s + "' cannot be opened; expected a readable YAML parameter file";
+        if (!f) return "value '" + s + "' cannot be opened (" + std::strerror(errno) + "); expected " + kind;
         std::fclose(f);
         return {};
       },
       "FILE");
+}
+
+// An output folder: not empty (an empty --out would write into the current folder).
+CLI::Validator OutputFolder() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        if (s.empty()) return "value '' is empty; expected a folder to write into";
+        return {};
+      },
+      "DIR");
 }
 
 // "--a, --b, ..." of a subcommand, for the unknown-option message.
@@ -80,7 +85,7 @@ int main(int argc, char** argv) {
   d->add_option("--sync", sync, "layer-2 synchronous control")->default_val("on")->check(CLI::IsMember({"on", "off"}));
   d->add_option("--seed", dive.dive.seed, "sensor noise seed")->default_val(1);
   d->add_option("--params", dive.params_file, "parameter file (default: the built-in config/params.yaml)")
-      ->check(ReadableFile());
+      ->check(ReadableFile("a parameter file (YAML)"));
   d->add_option("--out", dive.out_dir, "write the time series (CSV) and figures (PNG) here");
   d->add_option("--json", dive.json_file, "write the summary as JSON here");
 
@@ -88,10 +93,10 @@ int main(int argc, char** argv) {
   auto* r = app.add_subcommand("reproduce", "The paper's Section IV simulations and both lake dives, each beside "
                                             "the paper's values (Tables 1-4, Figs. 15, 17-21, Tables 6-7)");
   r->add_option("--params", rep.params_file, "parameter file (default: the built-in config/params.yaml)")
-      ->check(ReadableFile());
+      ->check(ReadableFile("a parameter file (YAML)"));
   r->add_option("--reproduce", rep.reproduce_file,
                 "experiment definitions (default: the built-in config/reproduce.yaml)")
-      ->check(ReadableFile());
+      ->check(ReadableFile("an experiment file (YAML, docs/reproduce.md)"));
   r->add_option("--out", rep.out_dir, "write CSV series and PNG figures here");
   r->add_option("--json", rep.json_file, "write every table as JSON here (docs/reproduce.md)");
   r->add_option("--jobs", rep.jobs, "simulations run in parallel (default: one per core)")
@@ -102,9 +107,12 @@ int main(int argc, char** argv) {
   auto* rn = app.add_subcommand("run", "Run a scenario on the full rig, every node its own process over DDS and "
                                        "CAN; prints the verdict, writes JUnit XML and a JSON summary; exit 0 on pass, 1 on fail");
   rn->add_option("scenario", run.scenario_file, "scenario file (default: the built-in rig/scenarios/default.yaml)")
-      ->check(ReadableFile());
-  rn->add_option("--rig", run.rig_file, "rig configuration (default: the built-in rig/rig.yaml)")->check(ReadableFile());
-  rn->add_option("--out", run.out_dir, "output folder (logs, summary.json, junit.xml)")->capture_default_str();
+      ->check(ReadableFile("a scenario file (YAML, docs/scenarios.md)"));
+  rn->add_option("--rig", run.rig_file, "rig configuration (default: the built-in rig/rig.yaml)")
+      ->check(ReadableFile("a rig file (YAML, docs/operating.md)"));
+  rn->add_option("--out", run.out_dir, "output folder (logs, summary.json, junit.xml)")
+      ->check(OutputFolder())
+      ->capture_default_str();
   rn->add_option("--mode", run.mode, "override the scenario's mode")->check(CLI::IsMember({"lockstep", "realtime"}));
   rn->add_option("--domain", run.domain, "DDS domain (default: one derived from the process id)")
       ->check(CLI::Range(0, 232));
@@ -114,9 +122,9 @@ int main(int argc, char** argv) {
   rn->add_option("--udp-port-base", run.udp_port_base, "first of the two UDP ports of the CAN link (default: from the domain)")
       ->check(CLI::Range(1024, 65000));
   rn->add_option("--params", run.params_file, "parameter file for every node (default: the built-in params.yaml)")
-      ->check(ReadableFile());
+      ->check(ReadableFile("a parameter file (YAML)"));
   rn->add_option("--drain", run.drain_s, "after a node dies, let the others run this long before stopping them, s")
-      ->check(CLI::Range(0.0, 60.0))
+      ->check(Between(0.0, 60.0, "seconds in [0, 60]"))
       ->capture_default_str();
   rn->add_option("--cpu-slot", run.cpu_slot,
                  "lockstep: pin to the N-th copy of the rig file's lockstep_cpus (each CPU plus N times the set's "
@@ -129,8 +137,9 @@ int main(int argc, char** argv) {
   auto* ts = app.add_subcommand("test", "Run every scenario of a folder, several at once, each in its own DDS domain "
                                         "and CAN channel; one aggregate JUnit report; exit 0 when all pass");
   ts->add_option("dir", test.dir, "folder of scenario files (*.yaml)")->required()->check(CLI::ExistingDirectory);
-  ts->add_option("--rig", test.rig_file, "rig configuration (default: the built-in rig/rig.yaml)")->check(ReadableFile());
-  ts->add_option("--out", test.out_dir, "output folder")->capture_default_str();
+  ts->add_option("--rig", test.rig_file, "rig configuration (default: the built-in rig/rig.yaml)")
+      ->check(ReadableFile("a rig file (YAML, docs/operating.md)"));
+  ts->add_option("--out", test.out_dir, "output folder")->check(OutputFolder())->capture_default_str();
   ts->add_option("--jobs", test.jobs, "scenarios at once (default: one per two cores)")->check(CLI::Range(1u, 64u));
   ts->add_option("--domain-base", test.domain_base, "DDS domain of the first scenario (the others follow)")
       ->check(CLI::Range(0, 200))

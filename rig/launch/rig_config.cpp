@@ -27,14 +27,20 @@ std::string Text(const YAML::Node& v) {
   return e.c_str();
 }
 
+// Rejects keys not in `keys`, and a key given twice (yaml-cpp keeps both and `n[k]` finds the
+// first: a second `master:` role would be silently ignored).
 void OnlyKeys(const YAML::Node& n, const std::string& path, const std::set<std::string>& keys,
               const std::string& file) {
+  std::set<std::string> seen;
   for (const auto& kv : n) {
     const std::string k = kv.first.Scalar();
+    const std::string dotted = path.empty() ? k : path + "." + k;
+    if (keys.count(k) && !seen.insert(k).second)
+      throw ConfigError(file, dotted, Text(kv.second), "is given twice", "each key once");
     if (!keys.count(k)) {
       std::string list;
       for (const auto& x : keys) list += (list.empty() ? "" : ", ") + x;
-      throw ConfigError(file, path.empty() ? k : path + "." + k, Text(kv.second), "is an unknown key", "one of " + list);
+      throw ConfigError(file, dotted, Text(kv.second), "is an unknown key", "one of " + list);
     }
   }
 }
@@ -98,6 +104,14 @@ double Seconds(const YAML::Node& n, const std::string& key, const std::string& f
 }
 
 }  // namespace
+
+bool IsNodeName(std::string_view s) {
+  if (s.empty() || s.size() > 63 || s.front() == '.') return false;
+  return std::all_of(s.begin(), s.end(), [](char ch) {
+    return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_' ||
+           ch == '-' || ch == '.';
+  });
+}
 
 const std::vector<std::string>& RoleKeys() {
   static const std::vector<std::string> keys{"name",           "exec",     "args", "wrap", "lockstep_cpus",
@@ -172,6 +186,13 @@ RigConfig ParseRigConfig(const std::string& yaml_text, const std::string& file) 
       rc.lockstep_batch = v == "batch";
     }
     if (rc.name.size() > 63) throw ConfigError(file, key + ".name", rc.name, "is too long", "at most 63 characters");
+    if (!IsNodeName(rc.name))
+      throw ConfigError(file, key + ".name", rc.name, "is not a node name", kNodeNameForm);
+    for (const RoleConfig& other : c.roles)
+      if (other.name == rc.name)
+        throw ConfigError(file, key + ".name", rc.name, "is the name of roles." + other.role + " too",
+                          "a name of its own for every role (it is the node's health key, lockstep participant "
+                          "name and log file)");
     c.roles.push_back(rc);
   }
   if (!FindRole(c, "simulator")->lockstep)

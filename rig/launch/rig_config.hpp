@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace hil::rig {
@@ -45,6 +46,13 @@ struct RigConfig {
   std::vector<RoleConfig> roles;   ///< in start order: simulator first
   std::string source;
 };
+
+/// True if `s` can name a node: 1..63 of [A-Za-z0-9_.-], not starting with '.'. The name is
+/// also its log file's name under --out, so it can hold no '/' and cannot be "." or "..".
+bool IsNodeName(std::string_view s);
+/// The form IsNodeName accepts, for messages.
+inline constexpr const char* kNodeNameForm =
+    "1..63 of letters, digits, '_', '-' and '.', not starting with '.'";
 
 /// The keys a role of the rig file may have (roles.X.KEY), as the parser accepts them.
 const std::vector<std::string>& RoleKeys();

@@ -45,6 +45,19 @@ TEST(CanBusUri, RejectsBadUrisNamingTheUriAndTheForms) {
   }
 }
 
+// CheckBusUri judges a URI as OpenBus does, opening nothing (hil-rig checks the rig's URIs
+// before it starts a node).
+TEST(CanBusUri, CheckBusUriAgreesWithOpenBusAndOpensNothing) {
+  for (const char* uri : {"", "vcan0", "virtual://", "virtual://a b", "udp://", "udp://x@h:1",
+                          "udp://1234", "udp://1234@host", "udp://1234@:99", "udp://70000@h:1",
+                          "udp://1234@127.0.0.1:0", "socketcan://", "socketcan://waytoolongname16c",
+                          "tcp://x", "socketcan://vcan0/x"})
+    EXPECT_EQ(CheckBusUri(uri), OpenBus(uri).error) << uri;
+  for (const char* uri : {"virtual://rig", "udp://20000@127.0.0.1:20001", "udp://1@no-such-host.invalid:2",
+                          "socketcan://vcan0"})
+    EXPECT_EQ(CheckBusUri(uri), "") << uri;  // well formed; opening may still fail (no AF_CAN, no host)
+}
+
 TEST(CanBusSocketCan, FailsClearlyWithoutAfCan) {
   const int probe = ::socket(PF_CAN, SOCK_RAW, 1 /*CAN_RAW*/);
   const int err = errno;

@@ -11,7 +11,8 @@ add_executable(rig_scenario_test ${CMAKE_CURRENT_LIST_DIR}/rig_scenario_test.cpp
 target_link_libraries(rig_scenario_test PRIVATE hil_scenario GTest::gtest_main)
 target_compile_definitions(rig_scenario_test PRIVATE
   HIL_DEFAULT_SCENARIO_PATH="${PROJECT_SOURCE_DIR}/rig/scenarios/default.yaml"
-  HIL_DRY_RUN_SCENARIO_PATH="${PROJECT_SOURCE_DIR}/rig/dry_run.yaml")
+  HIL_DRY_RUN_SCENARIO_PATH="${PROJECT_SOURCE_DIR}/rig/dry_run.yaml"
+  HIL_SCENARIO_TEST_DIR="${PROJECT_SOURCE_DIR}/rig/scenarios")
 gtest_discover_tests(rig_scenario_test TEST_PREFIX rig_scenario. PROPERTIES LABELS unit)
 
 add_executable(rig_mission_test ${CMAKE_CURRENT_LIST_DIR}/rig_mission_test.cpp)
@@ -32,6 +33,9 @@ if(TARGET hil_launch)
 endif()
 
 if(TARGET hil_node)
+  add_executable(rig_node_options_test ${CMAKE_CURRENT_LIST_DIR}/node_options_test.cpp)
+  target_link_libraries(rig_node_options_test PRIVATE hil_node GTest::gtest_main)
+  gtest_discover_tests(rig_node_options_test TEST_PREFIX rig_node_options. PROPERTIES LABELS unit)
   add_executable(rig_lockstep_test ${CMAKE_CURRENT_LIST_DIR}/rig_lockstep_test.cpp)
   target_link_libraries(rig_lockstep_test PRIVATE hil_node GTest::gtest_main)
   gtest_discover_tests(rig_lockstep_test TEST_PREFIX rig_lockstep. PROPERTIES LABELS unit TIMEOUT 60

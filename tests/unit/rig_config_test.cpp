@@ -351,7 +351,36 @@ INSTANTIATE_TEST_SUITE_P(
                "is an unknown key"},
         BadRig{"can_missing_side", Config("can: {simulator: socketcan://vcan0}\n"), "can.controllers",
                "<missing>", "is missing"},
-        BadRig{"root_not_a_map", "[roles]\n", "", "[roles]", "is not a mapping"}));
+        BadRig{"root_not_a_map", "[roles]\n", "", "[roles]", "is not a mapping"},
+        // A key given twice: yaml-cpp keeps both and the first won (a second master ignored).
+        BadRig{"role_twice", Config() + "  master: {exec: other-master}\n", "roles.master", "{exec: other-master}",
+               "is given twice"},
+        BadRig{"role_key_twice", Config("", ", exec: other"), "roles.master.exec", "other", "is given twice"},
+        BadRig{"top_key_twice", Config("stop_timeout_s: 5\nstop_timeout_s: 1\n"), "stop_timeout_s", "1",
+               "is given twice"},
+        BadRig{"dds_key_twice", Config("dds: {profile: loopback, profile: multihost}\n"), "dds.profile", "multihost",
+               "is given twice"},
+        // A node name is its log file's name under --out: no path in it.
+        BadRig{"name_with_path", Config("", ", name: ../escaped"), "roles.master.name", "../escaped",
+               "is not a node name"},
+        BadRig{"name_with_slash", Config("", ", name: logs/x"), "roles.master.name", "logs/x", "is not a node name"},
+        BadRig{"name_dot", Config("", ", name: ."), "roles.master.name", ".", "is not a node name"},
+        BadRig{"name_space", Config("", ", name: 'my master'"), "roles.master.name", "my master", "is not a node name"},
+        // Two roles of one name would wait for each other's health and lockstep reports forever.
+        BadRig{"name_of_another_role", Config("", ", name: hil-simulator"), "roles.master.name", "hil-simulator",
+               "is the name of roles.simulator too"}));
+
+TEST(RigConfig, NodeNamesAreWhatALogFileCanBeNamed) {
+  EXPECT_TRUE(IsNodeName("hil-master"));
+  EXPECT_TRUE(IsNodeName("cabinet_2.speed"));
+  EXPECT_FALSE(IsNodeName(""));
+  EXPECT_FALSE(IsNodeName(".."));
+  EXPECT_FALSE(IsNodeName(".hidden"));
+  EXPECT_FALSE(IsNodeName("a/b"));
+  EXPECT_FALSE(IsNodeName(std::string("a\0b", 3)));
+  EXPECT_FALSE(IsNodeName(std::string(64, 'x')));
+  EXPECT_TRUE(IsNodeName(std::string(63, 'x')));
+}
 
 TEST(RigConfigErrors, MalformedYaml) {
   const config::ConfigError e = ErrorOf("truth_period_s: 0.1\nroles: {simulator: [\n");

@@ -532,5 +532,57 @@ TEST(ScenarioErrors, DuplicateKeyIsRejected) {
   }
 }
 
+// The name is printed on the terminal and written into summary.json, junit.xml and the report
+// as it is: control characters, NUL and bytes that are not UTF-8 are refused, naming the key.
+TEST(ScenarioErrors, ANameThatIsNotPrintableTextIsRejected) {
+  const std::string minimal = Minimal();
+  for (const std::string& name : {std::string("\"bell\\a\""), std::string("\"nul\\0here\""),
+                                   std::string("\"esc\\e[31mred\""), std::string("\"del\\x7f\""),
+                                   std::string("\"c1 \\x85\""), std::string("\"tab\\tname\"")}) {
+    std::string text = minimal;
+    text.replace(text.find("name: m"), 7, "name: " + name);
+    const ConfigError e = ErrorOf(text);
+    EXPECT_EQ(e.key(), "name") << name;
+    EXPECT_EQ(e.problem(), "is not printable text") << name;
+    for (const char ch : std::string(e.what()))
+      EXPECT_FALSE(static_cast<unsigned char>(ch) < 0x20) << "raw control character in: " << e.what();
+  }
+  // Printable UTF-8 is a name.
+  std::string text = minimal;
+  text.replace(text.find("name: m"), 7, "name: Tauchgang Süd 40 m");
+  EXPECT_EQ(Parse(text).name, "Tauchgang Süd 40 m");
+}
+
+TEST(ScenarioErrors, ADescriptionMayBreakLinesButHoldsNoOtherControlCharacter) {
+  EXPECT_EQ(Parse(Minimal("description: \"two\\nlines\\tand a tab\"\n")).description, "two\nlines\tand a tab");
+  const ConfigError e = ErrorOf(Minimal("description: \"ring \\a the bell\"\n"));
+  EXPECT_EQ(e.key(), "description");
+}
+
+TEST(ScenarioErrors, ADirectoryGivenAsTheFileIsNamedAsOne) {
+  try {
+    LoadScenario(HIL_SCENARIO_TEST_DIR, Defaults());
+    FAIL() << "a directory was read as a scenario";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.file(), HIL_SCENARIO_TEST_DIR);
+    EXPECT_EQ(e.problem(), "is a directory") << e.what();
+  }
+}
+
+TEST(PrintableText, IsValidUtf8WithoutControlCharacters) {
+  EXPECT_TRUE(IsPrintableText("plain"));
+  EXPECT_TRUE(IsPrintableText("\xe2\x82\xac 40 m"));      // the euro sign
+  EXPECT_TRUE(IsPrintableText("\xf0\x9f\x8c\x8a"));       // U+1F30A
+  EXPECT_FALSE(IsPrintableText(std::string("a\0b", 3)));
+  EXPECT_FALSE(IsPrintableText("a\x1b[0m"));
+  EXPECT_FALSE(IsPrintableText("\x7f"));
+  EXPECT_FALSE(IsPrintableText("\xc2\x85"));               // U+0085, a C1 control
+  EXPECT_FALSE(IsPrintableText("\xe2\x82"));               // cut in the middle of a character
+  EXPECT_FALSE(IsPrintableText("\xc0\xaf"));               // an overlong '/'
+  EXPECT_FALSE(IsPrintableText("\xed\xa0\x80"));           // a surrogate
+  EXPECT_FALSE(IsPrintableText("\xf4\x90\x80\x80"));       // above U+10FFFF
+  EXPECT_FALSE(IsPrintableText("\x80"));
+}
+
 }  // namespace
 }  // namespace hil::config

@@ -1,0 +1,54 @@
+// Unit tests of the node shells' common command line (interfaces/node/node.hpp): a number
+// option refuses what is not a finite number in its range, naming the value.
+#include "interfaces/node/node.hpp"
+
+#include <CLI/CLI.hpp>
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+namespace hil::node {
+namespace {
+
+// Parses "--x VALUE" with NumberIn(lo, hi); the error text, empty if accepted.
+std::string Parse(const std::string& value, double lo = 0.0, double hi = 60.0) {
+  CLI::App app{"t"};
+  double x = 0;
+  app.add_option("--x", x)->check(NumberIn(lo, hi, "seconds in [0, 60]"));
+  std::vector<std::string> args{value, "--x"};  // CLI11 takes them last-first
+  try {
+    app.parse(args);
+  } catch (const CLI::ParseError& e) {
+    return e.what();
+  }
+  return {};
+}
+
+TEST(NodeOptions, NumberInRefusesNanAndTheInfinitiesThatCliRangeLetsThrough) {
+  for (const char* v : {"nan", "NaN", "-nan", "inf", "-inf", "infinity", "1e400"}) {
+    const std::string e = Parse(v);
+    EXPECT_NE(e.find(std::string("'") + v + "'"), std::string::npos) << v << ": " << e;
+    EXPECT_NE(e.find("expected seconds in [0, 60]"), std::string::npos) << v << ": " << e;
+  }
+  // What CLI::Range lets through: a comparison with NaN is false both ways.
+  CLI::App app{"t"};
+  double x = 0;
+  app.add_option("--x", x)->check(CLI::Range(0.0, 60.0));
+  std::vector<std::string> args{"nan", "--x"};
+  EXPECT_NO_THROW(app.parse(args));
+}
+
+TEST(NodeOptions, NumberInRefusesTextAndTrailingCharactersAndOutOfRange) {
+  EXPECT_NE(Parse("soon").find("is not a number"), std::string::npos);
+  EXPECT_NE(Parse("5x").find("is not a number"), std::string::npos);
+  EXPECT_NE(Parse("").find("is not a number"), std::string::npos);
+  EXPECT_NE(Parse("60.5").find("is out of range"), std::string::npos);
+  EXPECT_NE(Parse("-0.1").find("is out of range"), std::string::npos);
+  EXPECT_EQ(Parse("0"), "");
+  EXPECT_EQ(Parse("60"), "");
+  EXPECT_EQ(Parse("1.5e1"), "");
+}
+
+}  // namespace
+}  // namespace hil::node
