@@ -23,8 +23,13 @@ add_library(hil_requirements monitor/requirements.cpp)
 target_include_directories(hil_requirements PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hil_requirements PUBLIC hil_scenario hil_mission)
 
+# The private channel on which hil-rig takes the verdict of the monitor it started.
+add_library(hil_verdict_channel monitor/verdict_channel.cpp)
+target_include_directories(hil_verdict_channel PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hil_verdict_channel PUBLIC hil_idl hil_dds_json nlohmann_json::nlohmann_json)
+
 add_executable(hil-monitor monitor/monitor_main.cpp)
-target_link_libraries(hil-monitor PRIVATE hil_node hil_requirements hil_idl hil_topic_recorder hil_panel_protocol
+target_link_libraries(hil-monitor PRIVATE hil_node hil_requirements hil_idl hil_topic_recorder hil_verdict_channel hil_panel_protocol
                       hil_panel_server)
 add_dependencies(hil-monitor hil_panel_www)
 target_compile_definitions(hil-monitor PRIVATE HIL_WEB_ROOT="${HIL_WEB_ROOT}")
@@ -32,10 +37,10 @@ target_compile_definitions(hil-monitor PRIVATE HIL_WEB_ROOT="${HIL_WEB_ROOT}")
 # hil-rig run / test: the launcher (rig/rig.yaml compiled in).
 set(HIL_RIG_YAML_CPP ${CMAKE_CURRENT_BINARY_DIR}/rig_yaml_embedded.cpp)
 hil_embed_yaml(${CMAKE_CURRENT_SOURCE_DIR}/rig.yaml DefaultRigYaml ${HIL_RIG_YAML_CPP})
-add_library(hil_launch launch/rig_config.cpp launch/process.cpp launch/junit.cpp launch/run.cpp
+add_library(hil_launch launch/rig_config.cpp launch/process.cpp launch/junit.cpp launch/output.cpp launch/run.cpp
             launch/test_folder.cpp launch/replay.cpp ${HIL_RIG_YAML_CPP})
 target_include_directories(hil_launch PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hil_launch PUBLIC hil_node hil_scenario hil_idl hil_run_report nlohmann_json::nlohmann_json
+target_link_libraries(hil_launch PUBLIC hil_node hil_file hil_verdict_channel hil_scenario hil_idl hil_run_report nlohmann_json::nlohmann_json
                       hil_record hil_dds_json)
 target_link_libraries(hil-rig PRIVATE hil_launch)
 

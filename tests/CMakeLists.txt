@@ -17,6 +17,8 @@ include(vm/vm.cmake OPTIONAL)
 include(unit/node.cmake OPTIONAL)
 include(system/rig.cmake OPTIONAL)
 include(system/record.cmake OPTIONAL)
+# Issue 16: a verdict that can be trusted (robustness against the disk, forgers and outside traffic).
+include(system/robustness.cmake OPTIONAL)
 include(swap/swap.cmake OPTIONAL)
 include(system/netns.cmake OPTIONAL)
 include(vm/rig_vm.cmake OPTIONAL)

@@ -129,7 +129,14 @@ bool CandumpLogger::Open(const std::string& path, std::string& error) {
   if (!buffer_) buffer_ = std::make_unique<char[]>(kBufferBytes);
   std::setvbuf(file_, buffer_.get(), _IOFBF, kBufferBytes);
   lines_ = 0;
+  path_ = path;
+  error_.clear();
   return true;
+}
+
+bool CandumpLogger::Failed(int err) {
+  if (error_.empty()) error_ = "cannot write CAN log \"" + path_ + "\": " + std::strerror(err);
+  return false;
 }
 
 bool CandumpLogger::Write(const CanFrame& frame, std::string_view iface) {
@@ -137,20 +144,26 @@ bool CandumpLogger::Write(const CanFrame& frame, std::string_view iface) {
   char buf[160];
   if (iface.size() > 32) iface = iface.substr(0, 32);
   const std::size_t n = FormatCandumpLine(frame, iface, buf, sizeof buf);
-  if (n == 0 || std::fwrite(buf, 1, n, file_) != n) return false;
+  if (n == 0) return false;
+  if (std::fwrite(buf, 1, n, file_) != n) return Failed(errno);
   ++lines_;
   return true;
 }
 
-void CandumpLogger::Flush() {
-  if (file_) std::fflush(file_);
+bool CandumpLogger::Flush() {
+  if (file_ && std::fflush(file_) != 0) return Failed(errno);
+  return true;
 }
 
-void CandumpLogger::Close() {
-  if (file_) {
-    std::fclose(file_);
-    file_ = nullptr;
-  }
+bool CandumpLogger::Close() {
+  if (!file_) return error_.empty();
+  const bool flushed = std::fflush(file_) == 0;
+  const int err = errno;
+  const bool closed = std::fclose(file_) == 0;
+  file_ = nullptr;
+  if (!flushed) return Failed(err);
+  if (!closed) return Failed(errno);
+  return error_.empty();
 }
 
 }  // namespace hil::can

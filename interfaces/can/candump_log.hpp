@@ -32,15 +32,21 @@ class CandumpLogger {
 
   /// Opens (truncates) the file; false with `error` set on failure.
   bool Open(const std::string& path, std::string& error);
-  /// Writes one frame (no allocation); false if not open or the write failed.
+  /// Writes one frame (no allocation); false if not open or the write failed (error()).
   bool Write(const CanFrame& frame, std::string_view iface);
-  void Flush();
-  void Close();
+  /// Flushes what is buffered; false if the write failed (error()).
+  bool Flush();
+  /// Flushes and closes; false if any write failed since Open (error()).
+  bool Close();
   bool is_open() const { return file_ != nullptr; }
   std::size_t lines() const { return lines_; }
+  /// The first write failure since Open, naming the file and the reason ("" if none).
+  const std::string& error() const { return error_; }
 
  private:
+  bool Failed(int err);  // keeps the first failure; false
   std::FILE* file_ = nullptr;
+  std::string path_, error_;
   std::unique_ptr<char[]> buffer_;  ///< file_'s stdio buffer (outlives it; kept across Open)
   std::size_t lines_ = 0;
 };

@@ -1,7 +1,9 @@
 #include "rig/launch/junit.hpp"
 
 #include <cstdio>
-#include <fstream>
+#include <sstream>
+
+#include "interfaces/file/write_file.hpp"
 
 namespace hil::rig {
 
@@ -21,14 +23,14 @@ std::string XmlEscape(const std::string& s) {
   return o;
 }
 
-void WriteJUnit(const std::filesystem::path& file, const std::vector<JUnitSuite>& suites) {
+std::string JUnitXml(const std::vector<JUnitSuite>& suites) {
   std::size_t tests = 0, failures = 0;
   for (const JUnitSuite& s : suites)
     for (const JUnitCase& c : s.cases) {
       ++tests;
       if (!c.failure.empty()) ++failures;
     }
-  std::ofstream f(file);
+  std::ostringstream f;
   char t[32];
   f << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   f << "<testsuites name=\"hil-rig\" tests=\"" << tests << "\" failures=\"" << failures << "\">\n";
@@ -51,6 +53,11 @@ void WriteJUnit(const std::filesystem::path& file, const std::vector<JUnitSuite>
     f << "  </testsuite>\n";
   }
   f << "</testsuites>\n";
+  return f.str();
+}
+
+void WriteJUnit(const std::filesystem::path& file, const std::vector<JUnitSuite>& suites) {
+  file::WriteFileAtomically(file, JUnitXml(suites));
 }
 
 }  // namespace hil::rig

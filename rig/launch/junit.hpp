@@ -23,7 +23,10 @@ struct JUnitSuite {
 /// Escapes &, <, >, " and ' for XML text and attributes; control characters other than newline
 /// and tab (which XML allows) become spaces.
 std::string XmlEscape(const std::string& s);
-/// Writes <testsuites> with every suite.
+/// The <testsuites> document with every suite.
+std::string JUnitXml(const std::vector<JUnitSuite>& suites);
+/// Writes JUnitXml(suites) to `file` whole or not at all; throws file::WriteError
+/// (interfaces/file/write_file.hpp).
 void WriteJUnit(const std::filesystem::path& file, const std::vector<JUnitSuite>& suites);
 
 }  // namespace hil::rig

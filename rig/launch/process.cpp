@@ -46,7 +46,7 @@ bool IsExecutable(const std::string& p) {
 }  // namespace
 
 ChildProcess::ChildProcess(std::vector<std::string> argv, const std::string& log_path, const std::vector<int>& cpus,
-                           bool batch)
+                           bool batch, const std::vector<int>& pass_fds)
     : argv_(std::move(argv)) {
   if (argv_.empty()) throw std::runtime_error("no program to start");
   cpu_set_t cpu_set;
@@ -85,6 +85,8 @@ ChildProcess::ChildProcess(std::vector<std::string> argv, const std::string& log
     // hil-rig's own descriptors (its DDS sockets above all) must not leak into the node: close
     // them on exec (the error pipe is close-on-exec already).
     ::close_range(3, ~0U, CLOSE_RANGE_CLOEXEC);
+    for (const int fd : pass_fds)
+      if (fd > STDERR_FILENO) ::fcntl(fd, F_SETFD, 0);  // these reach the program
     if (!cpus.empty() && ::sched_setaffinity(0, sizeof cpu_set, &cpu_set) != 0) {
       const int e = errno;
       (void)!::write(err_pipe[1], &e, sizeof e);

@@ -27,10 +27,11 @@ class ChildProcess {
  public:
   /// Starts argv[0] (a path) with argv; output appended to log_path. With `cpus`, the child is
   /// pinned to those CPUs before exec (they must be CPUs this process may run on: see
-  /// UsableCpus); with `batch`, it runs under SCHED_BATCH (inherited by its threads). Throws
-  /// std::runtime_error (naming the program) if it cannot be started.
+  /// UsableCpus); with `batch`, it runs under SCHED_BATCH (inherited by its threads). Of this
+  /// process's descriptors only `pass_fds` reach the child (under the same numbers); every other
+  /// one is closed on exec. Throws std::runtime_error (naming the program) if it cannot be started.
   ChildProcess(std::vector<std::string> argv, const std::string& log_path, const std::vector<int>& cpus = {},
-               bool batch = false);
+               bool batch = false, const std::vector<int>& pass_fds = {});
   ~ChildProcess();
   ChildProcess(ChildProcess&& o) noexcept;
   ChildProcess& operator=(ChildProcess&&) = delete;

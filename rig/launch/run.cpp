@@ -20,13 +20,18 @@
 
 #include "config/params_loader.hpp"
 #include "config/scenario.hpp"
+#include "interfaces/can/bus.hpp"
 #include "interfaces/dds/dds.hpp"
+#include "interfaces/file/write_file.hpp"
 #include "interfaces/node/lockstep.hpp"
+#include "interfaces/node/node.hpp"
 #include "interfaces/time/clock.hpp"
 #include "rig/launch/junit.hpp"
+#include "rig/launch/output.hpp"
 #include "rig/report/run_report.hpp"
 #include "rig/launch/process.hpp"
 #include "rig/launch/rig_config.hpp"
+#include "rig/monitor/verdict_channel.hpp"
 
 namespace hil::rig {
 namespace {
@@ -61,6 +66,7 @@ std::string Expand(std::string s, const std::map<std::string, std::string>& vars
 struct Node {
   RoleConfig cfg;
   std::vector<std::string> argv;
+  std::vector<int> pass_fds;  ///< descriptors the process inherits (the monitor's verdict channel)
   std::optional<ChildProcess> proc;
   bool ready = false;
   std::optional<ExitStatus> exit;
@@ -86,8 +92,13 @@ class Run {
       if (e.exit_code == 2) config_error_ = true;
     }
     if (g_signal.load()) Fail(std::string("interrupted by signal ") + std::to_string(g_signal.load()));
-    if (death_seen_) Drain();
+    if (death_seen_ && !refused_configuration_) Drain();
     StopNodes();
+    // The monitor's last report, sent as it stopped (its recording closed by then).
+    if (verdict_channel_ && verdict_channel_->Poll()) {
+      verdict_ = verdict_channel_->latest()->verdict;
+      have_verdict_ = true;
+    }
     wall_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     return Report();
   }
@@ -95,15 +106,16 @@ class Run {
  private:
   // --- set-up ---------------------------------------------------------------------------------
   void Prepare() {
+    // Everything given is checked before anything is written to the output folder.
     params_ = a_.params_file.empty() ? config::DefaultParams() : config::LoadParams(a_.params_file);
+    CheckRigParams();
     const config::Criteria crit = config::DefaultCriteria(params_);
-    std::string scenario_text;
     if (a_.scenario_file.empty()) {
-      scenario_text = std::string(config::DefaultScenarioYaml());
-      scenario_ = config::ParseScenario(scenario_text, "built-in default.yaml", crit);
+      scenario_text_ = std::string(config::DefaultScenarioYaml());
+      scenario_ = config::ParseScenario(scenario_text_, "built-in default.yaml", crit);
     } else {
-      scenario_text = config::ReadTextFile(a_.scenario_file);
-      scenario_ = config::ParseScenario(scenario_text, a_.scenario_file, crit);
+      scenario_text_ = config::ReadTextFile(a_.scenario_file);
+      scenario_ = config::ParseScenario(scenario_text_, a_.scenario_file, crit);
     }
     rig_ = a_.rig_file.empty() ? DefaultRigConfig() : LoadRigConfig(a_.rig_file);
     ShiftLockstepCpus(rig_, a_.cpu_slot);
@@ -121,11 +133,10 @@ class Run {
                          FormatG(params_.rates.speed_period_s) + " s", 2);
     domain_ = a_.domain >= 0 ? a_.domain : static_cast<int>(::getpid() % 200) + 1;
     out_ = a_.out_dir;
-    fs::create_directories(fs::path(out_) / "logs");
     scenario_path_ = fs::absolute(fs::path(out_) / "scenario.yaml").string();
-    std::ofstream(scenario_path_) << scenario_text;
-    // CAN wiring.
+    // CAN wiring: the nodes are separate processes, so an in-process bus cannot join them.
     if (!a_.can_uri.empty()) {
+      CheckCanUri(a_.can_uri, "--can: value '" + a_.can_uri + "'");
       can_sim_ = can_ctrl_ = a_.can_uri;
     } else if (rig_.can.kind == "udp") {
       const int base = a_.udp_port_base > 0 ? a_.udp_port_base : 20000 + 4 * domain_;
@@ -134,6 +145,13 @@ class Run {
     } else {
       can_sim_ = rig_.can.simulator_uri;
       can_ctrl_ = rig_.can.controllers_uri;
+      CheckCanUri(can_sim_, rig_.source + ": key 'can' (the simulator's side): value '" + can_sim_ + "'");
+      CheckCanUri(can_ctrl_, rig_.source + ": key 'can' (the controllers' side): value '" + can_ctrl_ + "'");
+    }
+    try {
+      dds::ValidateDdsConfig(dds::DdsConfig{domain_, rig_.dds_profile});
+    } catch (const std::invalid_argument& e) {
+      throw RunError(rig_.source + ": " + e.what(), 2);  // names the key, the value and the forms
     }
     std::string participants;
     for (const RoleConfig& r : rig_.roles)
@@ -166,10 +184,24 @@ class Run {
           n.argv.push_back("--params");
           n.argv.push_back(fs::absolute(a_.params_file).string());
         }
+        // The monitor this run starts reports its verdict on a pipe only it holds (the DDS
+        // topic hil/verdict is writable by any participant of the domain).
+        if (r.role == "monitor") {
+          verdict_channel_.emplace();
+          n.pass_fds.push_back(verdict_channel_->write_fd());
+          n.argv.push_back("--verdict-fd");
+          n.argv.push_back(std::to_string(verdict_channel_->write_fd()));
+        }
       }
       nodes_.push_back(std::move(n));
     }
-    part_.emplace(dds::DdsConfig{domain_, rig_.dds_profile});
+    try {
+      part_.emplace(dds::DdsConfig{domain_, rig_.dds_profile});
+    } catch (const std::exception& e) {
+      throw RunError(rig_.source + ": key 'dds.profile': value '" + rig_.dds_profile +
+                         "' does not start a DDS participant (" + e.what() +
+                         "); expected loopback, multihost or a Cyclone XML file (docs/operating.md)", 2);
+    }
     ws_.emplace(*part_);
     t_health_.emplace(*part_);
     t_status_.emplace(*part_);
@@ -181,7 +213,11 @@ class Run {
     r_health_.emplace(*part_, *t_health_);
     r_status_.emplace(*part_, *t_status_);
     r_ack_.emplace(*part_, *t_ack_);
-    r_verdict_.emplace(*part_, *t_verdict_);
+    if (!verdict_channel_) {
+      r_verdict_.emplace(*part_, *t_verdict_);
+      std::printf("the monitor is external: its verdict comes over DDS (hil/verdict), which any participant "
+                  "of domain %d can write\n", domain_);
+    }
     r_alarm_.emplace(*part_, *t_alarm_);
     r_truth_.emplace(*part_, *t_truth_,
                      dds::Qos(lockstep_mode_ ? dds::TopicKind::kStreamReliable : dds::TopicKind::kStream));
@@ -189,26 +225,66 @@ class Run {
     ws_->Attach(*r_health_, kHealth);
     ws_->Attach(*r_status_, kStatus);
     ws_->Attach(*r_ack_, kAck);
-    ws_->Attach(*r_verdict_, kVerdict);
+    if (r_verdict_) ws_->Attach(*r_verdict_, kVerdict);
     ws_->Attach(*r_alarm_, kAlarm);
     ws_->Attach(*r_truth_, kTruth);
     if (lockstep_mode_) lockstep_.emplace(*part_, kRigNodeName);
+    // The output folder (cleared of an earlier run's results by RunScenarioCommand).
+    try {
+      fs::create_directories(fs::path(out_) / "logs");
+      file::WriteFileAtomically(scenario_path_, scenario_text_);
+    } catch (const std::exception& e) {
+      throw RunError(std::string("--out: ") + e.what(), 2);
+    }
     std::printf("scenario '%s' (%s), %s mode, DDS domain %d (%s), CAN %s | %s; output in %s\n", scenario_.name.c_str(),
                 scenario_.source.c_str(), lockstep_mode_ ? "lockstep" : "real-time", domain_, rig_.dds_profile.c_str(),
                 can_sim_.c_str(), can_ctrl_.c_str(), out_.c_str());
   }
 
+  // The rig's nodes step layer 2 and layer 3 together (one lockstep step per SYNC period): the
+  // speed period must be the DBC's SYNC period, and layer 2's period the same.
+  void CheckRigParams() const {
+    const std::string file = a_.params_file.empty() ? "built-in params.yaml" : a_.params_file;
+    const double sync_s = static_cast<double>(can::kSyncPeriodNs) * 1e-9;
+    if (std::llround(params_.rates.speed_period_s * 1e9) != can::kSyncPeriodNs)
+      throw config::ConfigError(file, "rates.speed_period_s", config::FormatNumber(params_.rates.speed_period_s),
+                                "is not the CAN network's SYNC period",
+                                config::FormatNumber(sync_s) + " s (interfaces/can/hil.dbc)");
+    if (std::llround(params_.rates.sync_period_s * 1e9) != can::kSyncPeriodNs)
+      throw config::ConfigError(file, "rates.sync_period_s", config::FormatNumber(params_.rates.sync_period_s),
+                                "differs from rates.speed_period_s",
+                                config::FormatNumber(sync_s) +
+                                    " s: on the rig layer 2 runs once per SYNC period, with layer 3");
+  }
+
+  // A CAN URI both rig processes can open: well formed, and not the in-process virtual:// bus.
+  static void CheckCanUri(const std::string& uri, const std::string& where) {
+    if (const std::string why = can::CheckBusUri(uri); !why.empty()) throw RunError(where + ": " + why, 2);
+    if (uri.rfind("virtual://", 0) == 0)
+      throw RunError(where + " is an in-process bus, which the rig's nodes (separate processes) cannot share; "
+                                 "expected udp://LOCAL_PORT@REMOTE_HOST:REMOTE_PORT or socketcan://IFACE",
+                     2);
+  }
+
   void StartNodes() {
-    std::ofstream cmds(fs::path(out_) / "commands.txt");
+    std::string cmds;  // every command line, for the record
+    for (const Node& n : nodes_) {
+      if (n.cfg.external) continue;
+      for (const std::string& x : n.argv) cmds += x + ' ';
+      cmds += '\n';
+    }
+    try {
+      file::WriteFileAtomically(fs::path(out_) / "commands.txt", cmds);
+    } catch (const file::WriteError& e) {
+      throw RunError(std::string("--out: ") + e.what(), 1);
+    }
     for (Node& n : nodes_) {
       if (n.cfg.external) {
         std::printf("  %-16s %s: external, waiting for it\n", n.cfg.role.c_str(), n.cfg.name.c_str());
         continue;
       }
-      for (const std::string& x : n.argv) cmds << x << ' ';
-      cmds << '\n';
+      // A new, empty log: PrepareOutputFolder removed an earlier run's.
       const std::string log = (fs::path(out_) / "logs" / (n.cfg.name + ".log")).string();
-      std::ofstream(log, std::ios::trunc);
       // Pinning (roles.X.lockstep_cpus), in lockstep only: the CPUs this host offers; none of
       // them, no pinning.
       const std::vector<int> cpus = lockstep_mode_ ? UsableCpus(n.cfg.lockstep_cpus) : std::vector<int>{};
@@ -225,10 +301,12 @@ class Run {
       const bool batch = lockstep_mode_ && n.cfg.lockstep_batch;
       if (batch) placement += ", SCHED_BATCH";
       try {
-        n.proc.emplace(n.argv, log, cpus, batch);
+        n.proc.emplace(n.argv, log, cpus, batch, n.pass_fds);
       } catch (const std::exception& e) {
         throw RunError("role " + n.cfg.role + ": " + e.what(), 1);
       }
+      // The monitor holds the verdict channel's write end now; this copy would keep it open.
+      if (!n.pass_fds.empty() && verdict_channel_) verdict_channel_->CloseWriteEnd();
       std::printf("  %-16s %s: pid %d%s, log %s\n", n.cfg.role.c_str(), n.cfg.name.c_str(), n.proc->pid(),
                   placement.c_str(), log.c_str());
     }
@@ -251,12 +329,33 @@ class Run {
       if (auto st = n.proc->Poll()) {
         n.exit = st;
         death_seen_ = true;
-        Fail("node " + n.cfg.name + " (role " + n.cfg.role + ") died: " + st->ToString() + " at t = " +
-             FormatG(sim_time_s_) + " s; its log: " + (fs::path(out_) / "logs" / (n.cfg.name + ".log")).string());
+        const fs::path log = fs::path(out_) / "logs" / (n.cfg.name + ".log");
+        // Exit code 2 before the run began: the node refused what it was given (docs/operating.md,
+        // exit codes), a configuration error of the run like any other.
+        if (!started_ && st->exited && st->code == 2) {
+          refused_configuration_ = true;
+          Fail("node " + n.cfg.name + " (role " + n.cfg.role + ") refused its configuration: " + LastLine(log) +
+               " (its log: " + log.string() + ")");
+        } else {
+          Fail("node " + n.cfg.name + " (role " + n.cfg.role + ") died: " + st->ToString() + " at t = " +
+               FormatG(sim_time_s_) + " s; its log: " + log.string());
+        }
       }
     }
     if (g_signal.load()) throw RunError("interrupted", 1);
+    if (refused_configuration_) throw RunError("a node died", 2);
     if (death_seen_) throw RunError("a node died", 1);
+  }
+
+  // The last non-empty line of a log (its error message), at most kLineMax bytes.
+  static std::string LastLine(const fs::path& log) {
+    constexpr std::size_t kLineMax = 400;
+    std::ifstream f(log, std::ios::binary);
+    std::string line, last;
+    while (std::getline(f, line))
+      if (!line.empty()) last = line;
+    if (last.size() > kLineMax) last = last.substr(0, kLineMax) + "...";
+    return last.empty() ? std::string("(its log is empty)") : last;
   }
 
   void Fail(const std::string& why) {
@@ -280,8 +379,12 @@ class Run {
     hil_MissionAck ack;
     while (r_ack_->TakeOne(ack))
       if (std::strcmp(ack.issuer, kRigNodeName) == 0) acks_[ack.command_id] = ack;
+    if (verdict_channel_ && verdict_channel_->Poll()) {
+      verdict_ = verdict_channel_->latest()->verdict;
+      have_verdict_ = true;
+    }
     hil_Verdict v;
-    while (r_verdict_->TakeOne(v)) {
+    while (r_verdict_ && r_verdict_->TakeOne(v)) {
       verdict_ = v;
       have_verdict_ = true;
     }
@@ -342,6 +445,7 @@ class Run {
     }
     if (!w_cmd_->WaitForReaders(1, Ns(rig_.ready_timeout_s)))
       throw RunError("no reader of hil/mission_command (is the master running?)", 1);
+    started_ = true;
     std::printf("every node is ready\n");
     PrintPanel();
     std::fflush(stdout);
@@ -486,14 +590,24 @@ class Run {
   }
 
   void StopNodes() {
-    // The controllers first, the simulator last.
-    for (auto it = nodes_.rbegin(); it != nodes_.rend(); ++it) {
-      Node& n = *it;
-      if (!n.proc) continue;
-      n.peak_rss = std::max(n.peak_rss, n.proc->PeakResidentBytes());
-      if (!n.exit) {
-        n.exit = n.proc->Stop(std::chrono::milliseconds(static_cast<int>(rig_.stop_timeout_s * 1000)));
-        if (!(n.exit->exited && n.exit->code == 0) && !death_seen_)
+    // Every node is asked at once (each stops within a second, docs/operating.md), the
+    // controllers and the monitor first, the simulator last; each then gets stop_timeout_s
+    // before it is killed.
+    const auto grace = std::chrono::milliseconds(static_cast<int>(rig_.stop_timeout_s * 1000));
+    for (int pass = 0; pass < 2; ++pass) {
+      const auto in_pass = [pass](const Node& n) { return (n.cfg.role == "simulator") == (pass == 1); };
+      for (Node& n : nodes_)
+        if (in_pass(n) && n.proc && !n.exit) n.proc->Signal(SIGTERM);
+      for (auto it = nodes_.rbegin(); it != nodes_.rend(); ++it) {
+        Node& n = *it;
+        if (!in_pass(n) || !n.proc) continue;
+        n.peak_rss = std::max(n.peak_rss, n.proc->PeakResidentBytes());
+        if (n.exit) continue;
+        n.exit = n.proc->Stop(grace);
+        if (n.exit->exited && n.exit->code == node::kExitOutputError)
+          Fail("node " + n.cfg.name + " could not write one of its output files (exit code " +
+               std::to_string(node::kExitOutputError) + "; its alarms and log say which)");
+        else if (!(n.exit->exited && n.exit->code == 0) && !death_seen_)
           Fail("node " + n.cfg.name + " did not stop cleanly: " + n.exit->ToString());
       }
     }
@@ -504,28 +618,30 @@ class Run {
   }
 
   int Report() {
+    // What the monitor could not write (its recording, its series) fails the run like any
+    // other failure; hil/verdict samples from elsewhere were ignored, and are counted.
+    std::uint64_t foreign_verdicts = 0;
+    if (verdict_channel_ && verdict_channel_->latest()) {
+      for (const std::string& e : verdict_channel_->latest()->output_errors) Fail("hil-monitor: " + e);
+      foreign_verdicts = verdict_channel_->latest()->foreign_verdicts;
+    }
     const bool have = have_verdict_;
-    std::vector<std::string> failing;
     Json criteria = Json::array();
     if (have) {
-      std::printf("\nverdict of '%s' at t = %.1f s (hil-monitor, %llu samples):\n", scenario_.name.c_str(),
-                  verdict_.sample_time_ns * 1e-9, static_cast<unsigned long long>(verdict_.samples));
-      std::printf("  %-22s %14s %12s  %s\n", "criterion", "value", "limit", "result");
       for (std::uint32_t i = 0; i < verdict_.criteria_count && i < 8; ++i) {
         const hil_Criterion& c = verdict_.criteria[i];
-        const char* res = !c.evaluated ? "not evaluated" : c.passed ? "pass" : "FAIL";
-        std::printf("  %-22s %14.6g %12.6g  %s\n", c.name, c.value, c.limit, res);
         criteria.push_back({{"name", c.name}, {"value", c.value}, {"limit", c.limit},
                             {"evaluated", static_cast<bool>(c.evaluated)}, {"passed", static_cast<bool>(c.passed)}});
-        if (!c.evaluated || !c.passed) failing.push_back(c.name);
       }
     } else {
-      failing.push_back("verdict");
-      Fail("no verdict from hil-monitor");
+      Fail(verdict_channel_ ? "no verdict from hil-monitor (on its verdict channel)" : "no verdict from hil-monitor");
     }
-    for (std::size_t i = 0; i < failures_.size(); ++i) failing.push_back("run: " + failures_[i]);
-    const bool passed = have && verdict_.passed && failures_.empty();
-    std::printf("%s: %s\n", scenario_.name.c_str(), passed ? "PASSED" : "FAILED");
+    // The report first: a report that could not be written fails the run before its verdict
+    // files say anything.
+    if (const std::string why = WriteHtmlReport(have && verdict_.passed && failures_.empty(), criteria); !why.empty())
+      Fail(why);
+    bool passed = have && verdict_.passed && failures_.empty();
+    const std::vector<std::string> failing = Failing(criteria, have);
 
     double target = scenario_.initial_depth_m, speed = 0.0;
     for (const config::MissionStep& m : scenario_.mission)
@@ -560,6 +676,7 @@ class Run {
     j["samples"] = verdict_.samples;
     j["critical_alarms"] = verdict_.critical_alarms;
     j["commands"] = commands_log_;
+    j["foreign_verdicts"] = foreign_verdicts;
     j["sim_time_s"] = sim_time_s_;
     j["wall_time_s"] = wall_s_;
     Json nodes = Json::object();
@@ -569,7 +686,6 @@ class Run {
                            {"exit", n.exit ? n.exit->ToString() : std::string("external")},
                            {"peak_rss_bytes", n.peak_rss}};
     j["wall"] = {{"real_time_factor", wall_s_ > 0 ? sim_time_s_ / wall_s_ : 0.0}, {"nodes", nodes}};
-    std::ofstream(fs::path(out_) / "summary.json") << j.dump(2) << "\n";
 
     JUnitSuite suite;
     suite.name = scenario_.name;
@@ -584,18 +700,54 @@ class Run {
     JUnitCase run_case{"run", "", wall_s_};
     for (const std::string& f : failures_) run_case.failure += (run_case.failure.empty() ? "" : "; ") + f;
     suite.cases.push_back(run_case);
-    WriteJUnit(fs::path(out_) / "junit.xml", {suite});
-    std::printf("summary: %s/summary.json, JUnit: %s/junit.xml\n", out_.c_str(), out_.c_str());
-    WriteHtmlReport(passed, criteria);
+    // The verdict files, each whole or not at all; one that cannot be written fails the run,
+    // and takes the report with it (so that no file in the folder claims a pass).
+    bool written = true;
+    try {
+      file::WriteFileAtomically(fs::path(out_) / "summary.json", j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n");
+      WriteJUnit(fs::path(out_) / "junit.xml", {suite});
+    } catch (const file::WriteError& e) {
+      Fail(e.what());
+      passed = written = false;
+      std::error_code ec;
+      for (const char* f : {"summary.json", "junit.xml", "report.html"}) fs::remove(fs::path(out_) / f, ec);
+    }
+    PrintVerdict(have, passed, written);
     if (config_error_) return 2;
     if (g_signal.load()) return 128 + g_signal.load();
     return passed ? 0 : 1;
   }
 
+  // The criteria that failed or were not evaluated, then every failure of the run.
+  std::vector<std::string> Failing(const Json& criteria, bool have) const {
+    std::vector<std::string> failing;
+    if (!have) failing.push_back("verdict");
+    for (const Json& c : criteria)
+      if (!c["evaluated"].get<bool>() || !c["passed"].get<bool>()) failing.push_back(c["name"].get<std::string>());
+    for (const std::string& f : failures_) failing.push_back("run: " + f);
+    return failing;
+  }
+
+  void PrintVerdict(bool have, bool passed, bool written) const {
+    if (have) {
+      std::printf("\nverdict of '%s' at t = %.1f s (hil-monitor, %llu samples):\n", scenario_.name.c_str(),
+                  verdict_.sample_time_ns * 1e-9, static_cast<unsigned long long>(verdict_.samples));
+      std::printf("  %-22s %14s %12s  %s\n", "criterion", "value", "limit", "result");
+      for (std::uint32_t i = 0; i < verdict_.criteria_count && i < 8; ++i) {
+        const hil_Criterion& c = verdict_.criteria[i];
+        const char* res = !c.evaluated ? "not evaluated" : c.passed ? "pass" : "FAIL";
+        std::printf("  %-22s %14.6g %12.6g  %s\n", c.name, c.value, c.limit, res);
+      }
+    }
+    std::printf("%s: %s\n", scenario_.name.c_str(), passed ? "PASSED" : "FAILED");
+    if (written) std::printf("summary: %s/summary.json, JUnit: %s/junit.xml\n", out_.c_str(), out_.c_str());
+    else std::printf("no summary.json or junit.xml: they could not be written (above)\n");
+  }
+
   // The run's HTML report and PNG figures (rig/report/run_report.hpp), from the verdict, the
-  // nodes' last health, the alarms and hil-monitor's series.csv. A failure to draw is reported
-  // and does not change the run's exit code.
-  void WriteHtmlReport(bool passed, const Json& criteria) {
+  // nodes' last health, the alarms and hil-monitor's series.csv. Returns what went wrong (the
+  // run then fails), empty if it was written.
+  std::string WriteHtmlReport(bool passed, const Json& criteria) {
     report::RunReportInput in;
     in.scenario_name = scenario_.name;
     in.scenario_file = scenario_path_;
@@ -640,8 +792,9 @@ class Run {
       const report::RunReportFiles f = report::WriteRunReport(in, out_);
       std::printf("report: %s\n", f.html.c_str());
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "hil-rig: the HTML report was not written: %s\n", e.what());
+      return std::string("the HTML report was not written: ") + e.what();
     }
+    return {};
   }
 
   RunArgs a_;
@@ -652,7 +805,7 @@ class Run {
   nanoseconds step_period_{0}, final_time_{0};
   std::int64_t truth_every_ = 20;
   int domain_ = 0;
-  std::string out_, scenario_path_, can_sim_, can_ctrl_;
+  std::string out_, scenario_path_, scenario_text_, can_sim_, can_ctrl_;
   std::vector<Node> nodes_;
   time::MonotonicClock mono_;
   static constexpr nanoseconds kRssSamplePeriod{200'000'000};  ///< VmHWM sampling, wall time
@@ -674,6 +827,7 @@ class Run {
   std::optional<dds::Reader<hil_GroundTruth>> r_truth_;
   std::optional<dds::Writer<hil_MissionCommand>> w_cmd_;
   std::optional<node::LockstepParticipant> lockstep_;
+  std::optional<VerdictChannelReader> verdict_channel_;  ///< the monitor this run started reports here
   hil_MissionStatus status_{};
   hil_Verdict verdict_{};
   hil_GroundTruth truth_{};
@@ -687,6 +841,8 @@ class Run {
   std::uint64_t command_id_ = 0;
   std::vector<std::string> failures_;
   bool death_seen_ = false, config_error_ = false, progress_tty_ = false;
+  bool started_ = false;                 ///< every node reported ready
+  bool refused_configuration_ = false;   ///< a node exited with code 2 before that
   double sim_time_s_ = 0.0, wall_s_ = 0.0;
   std::chrono::steady_clock::time_point last_progress_{}, progress_start_ = std::chrono::steady_clock::now();
 };
@@ -705,6 +861,14 @@ void InstallRigSignals() {
 int RunScenarioCommand(const RunArgs& a) {
   InstallRigSignals();
   try {
+    // First of all, before any input is read: an earlier run's results leave the folder, so
+    // that whatever happens next (a configuration error, a kill) it never shows them as this
+    // run's.
+    try {
+      PrepareOutputFolder(a.out_dir, RunOutputFiles(), /*logs=*/true);
+    } catch (const OutputError& e) {
+      throw RunError(std::string("--out: ") + e.what(), 2);
+    }
     Run r(a);
     return r.Execute();
   } catch (const RunError& e) {

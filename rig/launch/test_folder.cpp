@@ -11,7 +11,9 @@
 #include <optional>
 #include <thread>
 
+#include "interfaces/file/write_file.hpp"
 #include "rig/launch/junit.hpp"
+#include "rig/launch/output.hpp"
 #include "rig/report/run_report.hpp"
 #include "rig/launch/process.hpp"
 #include "rig/launch/run.hpp"
@@ -39,7 +41,13 @@ int RunTestCommand(const TestArgs& a) {
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   const unsigned jobs = a.jobs > 0 ? a.jobs : std::max(1u, cores / 2);
   const std::string self = ExecutableDir() + "/hil-rig";
-  fs::create_directories(a.out_dir);
+  // An earlier test's aggregate verdict leaves first (each run clears its own folder).
+  try {
+    PrepareOutputFolder(a.out_dir, TestOutputFiles(), /*logs=*/false);
+  } catch (const OutputError& e) {
+    std::fprintf(stderr, "hil-rig test: --out: %s\n", e.what());
+    return 2;
+  }
   std::printf("%zu scenarios from %s, %u at a time; output in %s\n", files.size(), a.dir.c_str(), jobs, a.out_dir.c_str());
 
   struct Slot {
@@ -57,6 +65,8 @@ int RunTestCommand(const TestArgs& a) {
       const std::string name = files[next].stem().string();
       const fs::path out = fs::path(a.out_dir) / name;
       fs::create_directories(out);
+      std::error_code old_log;
+      fs::remove(out / "hil-rig.log", old_log);  // an earlier test's: this run's log starts empty
       // The lowest free CPU slot: concurrent runs pinned to distinct cores where the host has them.
       const auto free_slot = std::find(cpu_slot_busy.begin(), cpu_slot_busy.end(), false);
       const auto cpu_slot = static_cast<unsigned>(free_slot - cpu_slot_busy.begin());
@@ -131,18 +141,24 @@ int RunTestCommand(const TestArgs& a) {
       failing = "no summary";
     index.push_back({name, ok, fs::path(name) / "report.html", failing});
   }
-  WriteJUnit(fs::path(a.out_dir) / "junit.xml", suites);
+  // The aggregate verdict, each file whole or not at all; one that cannot be written fails the test.
+  bool written = true;
   try {
     const fs::path page = report::WriteIndex(index, fs::path(a.out_dir) / "index.html",
                                              "hil-rig test " + a.dir);
     std::printf("reports: %s\n", page.c_str());
+    WriteJUnit(fs::path(a.out_dir) / "junit.xml", suites);
+    const nlohmann::ordered_json sum{{"passed", passed == files.size()}, {"scenarios", agg}, {"wall_time_s", wall}};
+    file::WriteFileAtomically(fs::path(a.out_dir) / "summary.json",
+                              sum.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n");
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "hil-rig: the index page was not written: %s\n", e.what());
+    std::fprintf(stderr, "hil-rig test: %s\n", e.what());
+    written = false;
+    std::error_code rm;
+    for (const std::string& f : TestOutputFiles()) fs::remove(fs::path(a.out_dir) / f, rm);
   }
-  std::ofstream(fs::path(a.out_dir) / "summary.json")
-      << nlohmann::ordered_json{{"passed", passed == files.size()}, {"scenarios", agg}, {"wall_time_s", wall}}.dump(2) << "\n";
   std::printf("%zu of %zu scenarios passed in %.0f s; JUnit: %s/junit.xml\n", passed, files.size(), wall, a.out_dir.c_str());
-  return passed == files.size() ? 0 : 1;
+  return written && passed == files.size() ? 0 : 1;
 }
 
 }  // namespace hil::rig

@@ -28,6 +28,7 @@
 #include "interfaces/node/lockstep.hpp"
 #include "interfaces/node/node.hpp"
 #include "rig/monitor/requirements.hpp"
+#include "rig/monitor/verdict_channel.hpp"
 #include "rig/record/topic_recorder.hpp"
 #include "rig/web/panel_protocol.hpp"
 #include "rig/web/panel_server.hpp"
@@ -39,6 +40,16 @@ using std::chrono::nanoseconds;
 constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
 enum Token : dds_attach_t { kTruth = 1, kStatus, kAlarm, kHealth, kAck };
+
+/// Alarm codes of hil-monitor (docs/icd.md, "Alarms").
+constexpr std::uint32_t kAlarmOutputFile = 60;     ///< the recording or the series could not be written
+constexpr std::uint32_t kAlarmForeignVerdict = 53;  ///< hil/verdict from another participant (ignored)
+
+/// Only the samples of other participants: hil/verdict as someone else writes it.
+dds::Qos ForeignOnly(dds::Qos q) {
+  dds_qset_ignorelocal(q.get(), DDS_IGNORELOCAL_PARTICIPANT);
+  return q;
+}
 
 struct Options : node::NodeOptions {
   std::string scenario_path;
@@ -56,6 +67,7 @@ struct Options : node::NodeOptions {
   std::vector<std::string> allowed_origins;
   std::string panel_file;              ///< write {"url","port","token"} here (mode 0600)
   double panel_update_hz = 20.0;       ///< live-view snapshots per second (wall clock)
+  int verdict_fd = -1;                 ///< hil-rig's verdict channel (rig/monitor/verdict_channel.hpp); -1: none
 };
 
 /// `v` rounded to 0.001 (degrees from radians, for display).
@@ -87,6 +99,7 @@ class MonitorNode {
         r_alarm_(part_, t_alarm_),
         r_health_(part_, t_health_),
         r_busload_(part_, t_busload_),
+        r_verdict_(part_, t_verdict_, ForeignOnly(dds::Qos(dds::TopicKind::kStatus))),
         w_verdict_(part_, t_verdict_),
         w_alarm_(part_, t_alarm_),
         health_(part_, o.name, hil_ROLE_MONITOR, nanoseconds(0)),
@@ -109,6 +122,13 @@ class MonitorNode {
       r_sensors_.emplace(part_, t_sensors_, dds::Qos(dds::TopicKind::kStream));
       r_instr_.emplace(part_, t_instr_, dds::Qos(dds::TopicKind::kStream));
       r_states_.emplace(part_, t_states_, dds::Qos(dds::TopicKind::kStream));
+    }
+    if (o.verdict_fd >= 0) {
+      try {
+        verdict_out_.emplace(o.verdict_fd);
+      } catch (const std::invalid_argument& e) {
+        throw node::ConfigurationError(e.what());
+      }
     }
     if (!o.record_path.empty()) {
       if (const record::Status st = rec_.Open(o.record_path); !st)
@@ -199,6 +219,8 @@ class MonitorNode {
         PublishHealth(nanoseconds(truth_.sample_time_ns));
         next_health = now + ToNs(o_.health_period_s);
       }
+      WatchForeignVerdicts();
+      if (verdict_out_) verdict_out_->Poll(now);
       nanoseconds wait = std::chrono::milliseconds(100);
       if (panel_) {
         ServePanel(now);
@@ -209,12 +231,19 @@ class MonitorNode {
     PollAll();  // what arrived since the last wake-up (the 200 Hz readers wake nothing) is recorded too
     StatusLine();
     FlushSeries(true);
+    if (series_ && (std::fflush(series_.get()) != 0 || std::ferror(series_.get()))) SeriesFailed(errno);
+    if (series_ && std::fclose(series_.release()) != 0) SeriesFailed(errno);
     if (rec_.IsOpen()) {
       // The samples taken per topic, beside the recording, for checking it (tests/js).
       nlohmann::json counts = rec_.Counts();
-      if (const record::Status st = rec_.Close(); !st) spdlog::error("recording: {}", st.message());
+      if (const record::Status st = rec_.Close(); !st) OutputFailed("recording", st.message());
       std::ofstream(o_.record_path + ".counts.json") << counts.dump(2) << "\n";
       spdlog::info("recorded {}: {}", o_.record_path, counts.dump());
+    }
+    // The last report on the verdict channel, after the files are closed.
+    if (verdict_out_) {
+      verdict_out_->Offer(Report(), mono_.Now());
+      if (!verdict_out_->Finish(kVerdictFinishTimeout)) spdlog::warn("verdict channel: the last report did not go out");
     }
     if (dropped_ > 0) spdlog::warn("samples lost on the way (gaps in seq): {}", dropped_);
     if (series_rows_incomplete_ > 0)
@@ -223,7 +252,7 @@ class MonitorNode {
     health_.Leave();
     panel_.reset();
     spdlog::info("stopped");
-    return 0;
+    return output_errors_.empty() ? node::kExitOk : node::kExitOutputError;
   }
 
  private:
@@ -294,6 +323,10 @@ class MonitorNode {
       for (double v : st->valve_v) std::fprintf(f, ",%.6f", v);
       std::fputc('\n', f);
       pending_rows_.pop_front();
+      if (std::ferror(f)) {
+        SeriesFailed(errno);
+        return;
+      }
     }
   }
   /// Lockstep, before joining: how long to wait for each reader's priming sample (the nodes' default
@@ -472,7 +505,16 @@ class MonitorNode {
       const std::lock_guard<std::mutex> lock(inbox_mu_);
       in.swap(inbox_);
     }
-    for (Inbound& m : in) HandlePanelMessage(m);
+    for (Inbound& m : in) {
+      // Whatever a browser sends, the monitor (its verdict, its recording, the panel's emergency
+      // stop) goes on: a message that throws is refused with an error reply.
+      try {
+        HandlePanelMessage(m);
+      } catch (const std::exception& e) {
+        spdlog::warn("panel {}: refused a message that could not be handled: {}", m.client, e.what());
+        panel_->SendTo(m.client, R"({"type":"error","reason":"message not understood"})");
+      }
+    }
     for (auto it = pending_commands_.begin(); it != pending_commands_.end();) {
       if (now - it->second.sent < kAckTimeout) {
         ++it;
@@ -591,10 +633,12 @@ class MonitorNode {
   template <typename T>
   void Record(const T& sample) {
     if (!rec_.IsOpen()) return;
-    if (const record::Status st = rec_.Record(sample); !st && !record_failed_) {
-      record_failed_ = true;  // reported once; the run goes on without its recording
+    if (const record::Status st = rec_.Record(sample); !st) {
+      // The recording ends here, closed as a valid file up to its last message (a full disk:
+      // rig/record/mcap_writer.hpp); the run goes on, and fails for it.
       ++counters_.errors;
-      spdlog::error("recording: {}", st.message());
+      OutputFailed("recording", st.message());
+      if (const record::Status c = rec_.Close(); !c && c.message() != st.message()) OutputFailed("recording", c.message());
     }
   }
 
@@ -603,6 +647,48 @@ class MonitorNode {
     o.max = s.max;
     o.min = s.min;
     o.count = s.count;
+  }
+
+  // An output file could not be written: a critical alarm (the verdict fails), hil-rig is told
+  // on the verdict channel, and the node exits with kExitOutputError.
+  void OutputFailed(const char* what, const std::string& why) {
+    const std::string text = std::string(what) + ": " + why;
+    for (const std::string& e : output_errors_)
+      if (e == text) return;
+    output_errors_.push_back(text);
+    spdlog::error("{}", text);
+    Alarm(hil_SEVERITY_CRITICAL, kAlarmOutputFile, "%s", text.c_str());
+    OfferVerdict();
+  }
+  void SeriesFailed(int err) {
+    series_.reset();  // the rows written so far stay; no more are written
+    OutputFailed("series", "cannot write '" + o_.series_path + "': " + std::strerror(err));
+  }
+
+  // hil/verdict samples of other participants: never the run's verdict (hil-rig takes the
+  // monitor's on its verdict channel); the first one raises an alarm, every one is counted.
+  void WatchForeignVerdicts() {
+    hil_Verdict v;
+    dds_sample_info_t si;
+    while (r_verdict_.TakeOne(v, &si)) {
+      if (foreign_verdicts_++ == 0)
+        Alarm(hil_SEVERITY_ERROR, kAlarmForeignVerdict,
+              "a hil/verdict from another participant (scenario '%s', passed %s) was ignored: the run's verdict is "
+              "this monitor's",
+              v.scenario, v.passed ? "true" : "false");
+      OfferVerdict();
+    }
+  }
+
+  rig::VerdictReport Report() const {
+    rig::VerdictReport r;
+    r.verdict = verdict_;
+    r.output_errors = output_errors_;
+    r.foreign_verdicts = foreign_verdicts_;
+    return r;
+  }
+  void OfferVerdict() {
+    if (verdict_out_) verdict_out_->Offer(Report(), mono_.Now());
   }
 
   void PublishVerdict(std::int64_t t) {
@@ -635,6 +721,7 @@ class MonitorNode {
     w_verdict_.Publish(v, mono_.Now());
     ++counters_.messages_sent;
     Record(v);
+    OfferVerdict();
   }
 
   // A node whose health stopped for node_timeout_s (wall clock) is reported once.
@@ -719,6 +806,7 @@ class MonitorNode {
   std::optional<dds::Reader<hil_MissionAck>> r_ack_;      ///< recording only
   dds::Reader<hil_NodeHealth> r_health_;
   dds::Reader<hil_CanBusLoad> r_busload_;  ///< the simulator's measured CAN bus load
+  dds::Reader<hil_Verdict> r_verdict_;     ///< others' verdicts: never taken for the run's, only alarmed
   std::optional<double> bus_load_pct_;
   dds::Writer<hil_Verdict> w_verdict_;
   dds::Writer<hil_Alarm> w_alarm_;
@@ -739,7 +827,10 @@ class MonitorNode {
   time::LoopStats stats_;
   node::HealthCounters counters_;
   record::TopicRecorder rec_;
-  bool record_failed_ = false;
+  std::vector<std::string> output_errors_;  ///< files that could not be written ("recording: ...")
+  std::uint64_t foreign_verdicts_ = 0;       ///< hil/verdict samples of other participants
+  std::optional<rig::VerdictChannelWriter> verdict_out_;  ///< hil-rig's verdict channel
+  static constexpr std::chrono::seconds kVerdictFinishTimeout{1};
   struct FileCloser {
     void operator()(std::FILE* f) const { std::fclose(f); }
   };
@@ -776,13 +867,13 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", o.scenario_path, "scenario file: name and pass criteria (default: built in)")
       ->check(CLI::ExistingFile);
   app.add_option("--truth-period", o.truth_period_s, "hil/ground_truth period of the simulator, s")
-      ->check(CLI::Range(0.001, 1.0))->capture_default_str();
+      ->check(node::NumberIn(0.001, 1.0, "seconds in [0.001, 1]"))->capture_default_str();
   app.add_option("--status-period", o.status_period_s, "seconds between status lines")
-      ->check(CLI::Range(0.1, 3600.0))->capture_default_str();
+      ->check(node::NumberIn(0.1, 3600.0, "seconds in [0.1, 3600]"))->capture_default_str();
   app.add_option("--record", o.record_path, "record every topic into this MCAP file (JSON with JSON Schemas)");
   app.add_option("--series", o.series_path, "write the run report's time series (CSV, one row per ground-truth sample)");
   app.add_option("--node-timeout", o.node_timeout_s, "a node silent for this long (s) is reported stopped")
-      ->check(CLI::Range(0.5, 60.0))->capture_default_str();
+      ->check(node::NumberIn(0.5, 60.0, "seconds in [0.5, 60]"))->capture_default_str();
   app.add_flag("!--no-panel", o.panel, "do not serve the web panel");
   app.add_option("--http-address", o.http_address, "the panel's listen address (IP)")->capture_default_str();
   app.add_option("--http-port", o.http_port, "the panel's TCP port (0: any free port, see --panel-file)")
@@ -791,8 +882,11 @@ int main(int argc, char** argv) {
   app.add_option("--token", o.token, "the operator token that authorises commands (default: a random one, printed)");
   app.add_option("--allow-origin", o.allowed_origins, "another Origin the panel's WebSocket accepts (e.g. http://host:8080)");
   app.add_option("--panel-file", o.panel_file, "write the panel's URL, port and token here as JSON (mode 0600)");
+  app.add_option("--verdict-fd", o.verdict_fd,
+                 "report the verdict on this inherited pipe (hil-rig passes it; hil/verdict on DDS stays the live view)")
+      ->check(CLI::Range(3, 65535));
   app.add_option("--panel-update-hz", o.panel_update_hz, "live-view updates per second to each browser")
-      ->check(CLI::Range(1.0, 50.0))->capture_default_str();
+      ->check(node::NumberIn(1.0, 50.0, "updates per second in [1, 50]"))->capture_default_str();
   return node::RunMain(app, argc, argv, [&] {
     node::ValidateCommonOptions(o);
     node::SetUpLogging(o);

@@ -2,6 +2,8 @@
 
 #include "rig/record/mcap_format.hpp"
 
+#include <fcntl.h>
+#include <stdio_ext.h>
 #include <unistd.h>
 
 #include <array>
@@ -19,6 +21,13 @@ constexpr char kLibrary[] = "hil-rig";
 // default lockstep run wrote 4 KiB at a time, over a thousand write calls a second). A second
 // of a default run's recording is about 250 KiB, so a flush per second is about one write.
 constexpr std::size_t kStdioBufferBytes = 256 * 1024;
+// The space kept allocated ahead of the write position (fallocate, beyond the file's size), so
+// that when the disk fills the recording still has room to close as a valid file: it is
+// extended by kReserveStepBytes whenever less than kReserveLowBytes is left, and a full disk
+// shows at that extension, while everything buffered (kStdioBufferBytes) and the summary
+// (schemas, channels, statistics: tens of KiB) still fit in what is left.
+constexpr std::uint64_t kReserveStepBytes = 1024 * 1024;
+constexpr std::uint64_t kReserveLowBytes = 384 * 1024;
 constexpr std::uint64_t kMaxU32 = 0xFFFFFFFFu;
 constexpr std::size_t kMaxIds = 0xFFFF;  // IDs are uint16 and 0 is not handed out
 
@@ -121,13 +130,47 @@ Status McapWriter::Fail(const char* what, int err) const {
 }
 
 Status McapWriter::WriteBytes(const void* data, std::size_t size) {
-  if (size != 0 && std::fwrite(data, 1, size, file_) != size) return Fail("write", errno);
+  if (failed_) return Status::Error(failure_);
+  if (size != 0 && std::fwrite(data, 1, size, file_) != size) {
+    write_failed_ = true;
+    return Broken(Fail("write", errno));
+  }
   offset_ += size;
   return {};
 }
 
+Status McapWriter::Reserve(std::uint64_t upcoming) {
+  if (failed_) return Status::Error(failure_);
+  const std::uint64_t end = offset_ + upcoming;
+  if (!reserving_ || closing_ || (reserved_end_ > end && reserved_end_ - end >= kReserveLowBytes)) return {};
+  const int fd = ::fileno(file_);
+  const auto start = static_cast<off_t>(std::max(reserved_end_, offset_));
+  const std::uint64_t step = std::max(kReserveStepBytes, end + kReserveLowBytes - static_cast<std::uint64_t>(start));
+  if (::fallocate(fd, FALLOC_FL_KEEP_SIZE, start, static_cast<off_t>(step)) == 0) {
+    reserved_end_ = static_cast<std::uint64_t>(start) + step;
+    return {};
+  }
+  const int err = errno;
+  if (err == EOPNOTSUPP || err == ENOSYS) {  // a file system without it: writes fail where they fail
+    reserving_ = false;
+    return {};
+  }
+  // The disk is full (or the file at its size limit): what is written stays, within the space
+  // kept, and Close() ends the file there.
+  return Broken(Fail("reserve space for", err));
+}
+
+Status McapWriter::Broken(Status st) {
+  if (!failed_) {
+    failed_ = true;
+    failure_ = st.message();
+  }
+  return st;
+}
+
 Status McapWriter::WriteScratch() {
-  Status st = WriteBytes(scratch_.data(), scratch_.size());
+  Status st = Reserve(scratch_.size());
+  if (st) st = WriteBytes(scratch_.data(), scratch_.size());
   scratch_.clear();
   return st;
 }
@@ -137,7 +180,10 @@ Status McapWriter::Open(const std::string& path) {
   schemas_.clear();
   channels_.clear();
   total_messages_ = first_log_time_ = last_log_time_ = last_flush_log_time_ = 0;
-  offset_ = 0;
+  offset_ = durable_offset_ = reserved_end_ = 0;
+  failed_ = closing_ = write_failed_ = false;
+  reserving_ = true;
+  failure_.clear();
   path_ = path;
   file_ = std::fopen(path.c_str(), "wb");
   if (!file_) {
@@ -214,6 +260,8 @@ Status McapWriter::Write(std::uint16_t channel_id, std::uint32_t sequence,
   PutLe(h + 11, sequence, 4);
   PutLe(h + 15, log_time, 8);
   PutLe(h + 23, ToTimestamp(publish_time_ns), 8);
+  // Room first, so that a full disk never cuts a record in two.
+  if (Status st = Reserve(sizeof message_header_ + data.size()); !st) return st;
   if (Status st = WriteBytes(h, sizeof message_header_); !st) return st;
   if (Status st = WriteBytes(data.data(), data.size()); !st) return st;
 
@@ -242,13 +290,34 @@ Status McapWriter::Write(std::uint16_t channel_id, std::uint32_t sequence,
 
 Status McapWriter::Flush() {
   if (!file_) return {};
-  if (std::fflush(file_) != 0) return Fail("flush", errno);
-  if (options_.sync_on_flush && ::fdatasync(::fileno(file_)) != 0) return Fail("fdatasync", errno);
+  if (failed_) return Status::Error(failure_);
+  if (std::fflush(file_) != 0) {
+    write_failed_ = true;
+    return Broken(Fail("flush", errno));
+  }
+  if (options_.sync_on_flush && ::fdatasync(::fileno(file_)) != 0) return Broken(Fail("fdatasync", errno));
+  durable_offset_ = offset_;
   return {};
 }
 
 Status McapWriter::Close() {
   if (!file_) return {};
+  closing_ = true;
+  Status first_failure = failed_ ? Status::Error(failure_) : Status();
+  if (write_failed_) {
+    // A write failed although space was kept (a file system that cannot allocate ahead, a file
+    // size limit): what stdio still holds is dropped and the file cut back to the last flush,
+    // a record boundary, before the summary.
+    __fpurge(file_);
+    offset_ = durable_offset_;
+    if (::ftruncate(::fileno(file_), static_cast<off_t>(offset_)) != 0 ||
+        ::fseeko(file_, static_cast<off_t>(offset_), SEEK_SET) != 0) {
+      std::fclose(file_);
+      file_ = nullptr;
+      return first_failure;
+    }
+  }
+  failed_ = false;  // the summary and footer go into the space kept
   scratch_.clear();
   Buf b(scratch_);
   std::size_t r = b.Begin(kOpDataEnd);
@@ -318,8 +387,14 @@ Status McapWriter::Close() {
   b.Raw(std::string_view(reinterpret_cast<const char*>(kMagic), sizeof kMagic));
   if (Status s = WriteScratch(); st && !s) st = std::move(s);
 
+  if (std::fflush(file_) != 0 && st) st = Fail("flush", errno);
+  // The space kept beyond the end goes back to the file system.
+  if (reserved_end_ > offset_ && ::ftruncate(::fileno(file_), static_cast<off_t>(offset_)) != 0 && st)
+    st = Fail("truncate", errno);
   if (std::fclose(file_) != 0 && st) st = Fail("close", errno);
   file_ = nullptr;
+  closing_ = false;
+  if (!first_failure) return first_failure;  // the recording ended early; the file is valid up to there
   return st;
 }
 

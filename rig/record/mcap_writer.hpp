@@ -8,6 +8,14 @@
 // Crash safety without a clock: the writer fflush()es whenever the log time of a message is at
 // least `flush_period_ns` past the log time of the previous flush, so after a SIGKILL the file
 // holds every message older than about one flush period before the last one written.
+//
+// A full disk: the writer keeps space allocated ahead of what it has written (fallocate beyond
+// the file's size, about 1 MiB), so a full disk shows when that space cannot be extended, and
+// from then on every call fails with that error while the file still has room to be closed
+// valid: Close() writes the summary and footer into the space kept, gives the rest back, and
+// returns the error (the recording ends at the last message written). Where a write fails all
+// the same (a file system that cannot allocate ahead, a file size limit), the file is cut back
+// to the last flush before it is closed: the messages buffered since are lost.
 #pragma once
 
 #include <cstddef>
@@ -100,7 +108,9 @@ class McapWriter {
   Status Flush();
 
   /// Writes Data End, the summary, the footer and the magic, and closes the file. Ok if no file
-  /// is open. The counters below keep their values until the next Open().
+  /// is open; after a failure (a full disk) the file is still closed valid, up to the last
+  /// message written, and the first failure is returned. The counters below keep their values
+  /// until the next Open().
   Status Close();
 
   /// True between a successful Open() and Close().
@@ -122,6 +132,8 @@ class McapWriter {
   };
 
   Status WriteBytes(const void* data, std::size_t size);
+  Status Reserve(std::uint64_t upcoming);  // keeps kReserveLowBytes allocated beyond the next `upcoming` bytes
+  Status Broken(Status st);      // the first failure: every later call returns it
   Status WriteScratch();  // writes scratch_ and clears it
   Status Fail(const char* what, int err) const;
 
@@ -130,6 +142,13 @@ class McapWriter {
   std::unique_ptr<char[]> stdio_buffer_;  ///< file_'s buffer (outlives it; kept across Open)
   std::string path_;
   std::uint64_t offset_ = 0;  // bytes written so far = file offset of the next record
+  std::uint64_t durable_offset_ = 0;  // offset_ at the last successful flush (a record boundary)
+  std::uint64_t reserved_end_ = 0;    // the file is allocated up to here (beyond its size)
+  bool reserving_ = true;   // false where the file system cannot allocate ahead
+  bool failed_ = false;     // a write, flush or reservation failed: the recording has ended
+  bool write_failed_ = false;  // a write or flush failed (not the reservation): cut back at Close
+  bool closing_ = false;    // in Close(): writes go into the space kept
+  std::string failure_;     // the first failure's message
   std::vector<SchemaInfo> schemas_;    // schemas_[id - 1]
   std::vector<ChannelInfo> channels_;  // channels_[id - 1]
   std::uint64_t total_messages_ = 0;

@@ -17,4 +17,4 @@ add_library(hil_run_report STATIC
 )
 target_compile_features(hil_run_report PUBLIC cxx_std_20)
 target_include_directories(hil_run_report PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hil_run_report PRIVATE hil_report fmt::fmt)
+target_link_libraries(hil_run_report PRIVATE hil_report hil_file fmt::fmt)

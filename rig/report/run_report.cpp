@@ -1,5 +1,7 @@
 #include "rig/report/run_report.hpp"
 
+#include "interfaces/file/write_file.hpp"
+
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
@@ -38,15 +40,13 @@ std::string ReadBinary(const fs::path& path, std::string_view who) {
   return bytes;
 }
 
+// Whole or not at all (a report cut short by a full disk must not stand as the run's).
 void WriteText(const fs::path& path, const std::string& text, std::string_view who) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) {
-    throw std::runtime_error(
-        fmt::format("{}: cannot write '{}': {}", who, path.string(), std::strerror(errno)));
+  try {
+    file::WriteFileAtomically(path, text);
+  } catch (const file::WriteError& e) {
+    throw std::runtime_error(fmt::format("{}: {}", who, e.what()));
   }
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error(fmt::format("{}: cannot write '{}'", who, path.string()));
 }
 
 // Creates `dir` and its parents; `for_file`, if given, is named in the error message.

@@ -42,6 +42,7 @@ using std::chrono::nanoseconds;
 constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
 enum Token : dds_attach_t { kDone = 1 };
+constexpr std::uint32_t kAlarmOutputFile = 61;  ///< the CAN log could not be written (docs/icd.md, "Alarms")
 
 struct Options : node::NodeOptions {
   std::string scenario_path;
@@ -167,10 +168,17 @@ class DriveBank {
     std::string error;
     if (!log_.Open(path, error)) throw node::ConfigurationError("--can-log: " + error);
   }
-  /// Closes the log (flushes what is buffered).
-  void CloseLog() {
+  /// Closes the log (flushes what is buffered); the first write failure since it was opened
+  /// ("" if none: a full disk, say, names the file and the reason).
+  std::string CloseLog() {
     std::lock_guard<std::mutex> l(m_);
     log_.Close();
+    return log_.error();
+  }
+  /// The log's first write failure so far ("" if none).
+  std::string LogError() const {
+    std::lock_guard<std::mutex> l(m_);
+    return log_.error();
   }
   /// Records feedback-to-command latencies (TPDO1 sent at SYNC to the next RPDO1 of drive 1).
   void EnableLatencyProbe(std::size_t capacity) {
@@ -207,11 +215,12 @@ class DriveBank {
     if (!log_.is_open()) return;
     can::CanFrame g = f;
     g.stamp_ns = now_ns_;
-    log_.Write(g, kLogIface);
-    if (now_ns_ - log_flushed_ns_ >= kLogFlushNs) {
-      log_.Flush();
+    bool ok = log_.Write(g, kLogIface);
+    if (ok && now_ns_ - log_flushed_ns_ >= kLogFlushNs) {
+      ok = log_.Flush();
       log_flushed_ns_ = now_ns_;
     }
+    if (!ok && !log_.error().empty()) log_.Close();  // the log ends at its last whole line; the plant goes on
   }
   static constexpr const char* kLogIface = "vcan0";  ///< the interface canplayer replays onto by default
   static constexpr std::int64_t kLogFlushNs = 1'000'000'000;
@@ -373,7 +382,17 @@ class SimulatorNode {
     w_alarm_.Publish(al, mono_.Now());
     spdlog::warn("alarm {}: {}", code, al.text);
   }
+  // The CAN log could not be written (a full disk): a critical alarm once (the run fails),
+  // and the node exits with kExitOutputError.
+  void CheckLog(nanoseconds t, const std::string& error) {
+    if (error.empty()) return;
+    output_failed_ = true;
+    if (log_alarmed_) return;
+    log_alarmed_ = true;
+    Alarm(hil_SEVERITY_CRITICAL, kAlarmOutputFile, t, "%s", error.c_str());
+  }
   void PublishHealth(nanoseconds t) {
+    CheckLog(t, drives_.LogError());
     counters_.errors = TransportErrors() + writer_thread_.errors() + writer_thread_.dropped();
     counters_.messages_received = drives_.processed();
     health_.Publish(hil_NODE_RUNNING, stats_, overruns_, counters_, t, mono_.Now());
@@ -404,6 +423,7 @@ class SimulatorNode {
   }
   // A clean stop or the watchdog: the monitor sees the node's instances leave, not die.
   void Leave() {
+    CheckLog(nanoseconds(0), drives_.CloseLog());
     writer_thread_.Stop();  // real time: what is queued goes out before the instances leave
     health_.Leave();
     w_load_.writer().Dispose(load_);
@@ -494,7 +514,7 @@ class SimulatorNode {
   int Stop() {
     Leave();
     spdlog::info("stopped");
-    return 0;
+    return output_failed_ ? node::kExitOutputError : node::kExitOk;
   }
 
   int RunRealTime() {
@@ -543,8 +563,7 @@ class SimulatorNode {
                  k, total_.Mean().count() / 1e3, total_.Quantile(0.99).count() / 1e3, total_.Max().count() / 1e3,
                  sched.Overruns());
     if (!o_.latency_out.empty()) WriteLatencies(wakeups, work, sched, rt);
-    Leave();
-    return 0;
+    return Stop();
   }
 
   void WriteLatencies(std::vector<std::int64_t> wake, std::vector<std::int64_t> work, const time::PeriodicSchedule& sched,
@@ -620,6 +639,7 @@ class SimulatorNode {
   time::LoopStats stats_, total_;
   std::uint64_t overruns_ = 0;
   node::HealthCounters counters_;
+  bool output_failed_ = false, log_alarmed_ = false;  ///< the CAN log could not be written
   std::optional<node::CanReceiveThread> rx_;  // last: stopped first
 };
 
@@ -635,11 +655,11 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->capture_default_str();
   app.add_option("--sensor-period", o.sensor_period_s, "hil/sensor_readings period, s")
-      ->check(CLI::Range(0.001, 1.0))->capture_default_str();
+      ->check(node::NumberIn(0.001, 1.0, "seconds in [0.001, 1]"))->capture_default_str();
   app.add_option("--truth-period", o.truth_period_s, "hil/ground_truth period, s")
-      ->check(CLI::Range(0.001, 1.0))->capture_default_str();
+      ->check(node::NumberIn(0.001, 1.0, "seconds in [0.001, 1]"))->capture_default_str();
   app.add_option("--run-for", o.run_for_s, "real time: stop after this many seconds (0: until SIGTERM)")
-      ->check(CLI::Range(0.0, 86400.0))->capture_default_str();
+      ->check(node::NumberIn(0.0, 86400.0, "seconds in [0, 86400]"))->capture_default_str();
   app.add_option("--can-log", o.can_log, "log every CAN frame of the drives here (candump -l format, canplayer replays it)");
   app.add_option("--latency-out", o.latency_out, "real time: write wake-up and feedback-to-command latencies (JSON) here at exit");
   return node::RunMain(app, argc, argv, [&] {

@@ -5,6 +5,9 @@
 #   rig_requirements_test  rig/monitor/requirements (hil_requirements)
 #   rig_launch_test        rig/launch: rig_config, junit, process (hil_launch)
 #   rig_lockstep_test      interfaces/node/lockstep over DDS on loopback, domains 150..169
+#   rig_node_options_test  interfaces/node/node: the common options' number checks
+#   rig_write_file_test    interfaces/file/write_file: whole or not at all, failures named
+#   rig_verdict_channel_test  rig/monitor/verdict_channel: hil-rig's private verdict pipe
 set(HIL_RIG_UNIT_TMP ${CMAKE_CURRENT_BINARY_DIR}/rig_unit_tmp)
 
 add_executable(rig_scenario_test ${CMAKE_CURRENT_LIST_DIR}/rig_scenario_test.cpp)
@@ -31,6 +34,14 @@ if(TARGET hil_launch)
                              HIL_OPERATING_MD_PATH="${PROJECT_SOURCE_DIR}/docs/operating.md")
   gtest_discover_tests(rig_launch_test TEST_PREFIX rig_launch. PROPERTIES LABELS unit TIMEOUT 60)
 endif()
+
+add_executable(rig_write_file_test ${CMAKE_CURRENT_LIST_DIR}/write_file_test.cpp)
+target_link_libraries(rig_write_file_test PRIVATE hil_file GTest::gtest_main)
+gtest_discover_tests(rig_write_file_test TEST_PREFIX rig_write_file. PROPERTIES LABELS unit)
+
+add_executable(rig_verdict_channel_test ${CMAKE_CURRENT_LIST_DIR}/verdict_channel_test.cpp)
+target_link_libraries(rig_verdict_channel_test PRIVATE hil_verdict_channel GTest::gtest_main)
+gtest_discover_tests(rig_verdict_channel_test TEST_PREFIX rig_verdict_channel. PROPERTIES LABELS unit)
 
 if(TARGET hil_node)
   add_executable(rig_node_options_test ${CMAKE_CURRENT_LIST_DIR}/node_options_test.cpp)

@@ -1,7 +1,10 @@
 // Unit tests of hil_record: McapWriter, checked with a minimal MCAP reader written here from the
 // spec (https://mcap.dev/spec). No test sleeps or reads a clock.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <unistd.h>
+
+#include <csignal>
 
 #include <cerrno>
 #include <cstdint>
@@ -628,6 +631,75 @@ TEST(McapWriter, WriteDoesNotAllocateInSteadyState) {
   }
   EXPECT_EQ(counter.Stop(), 0u);
   EXPECT_EQ(w.TotalMessages(), 5001u);
+}
+
+// A write that fails although space was kept ahead (here: the file size limit, which fails the
+// write with EFBIG but not the reservation beyond the file's size): the writer reports it, every
+// later call fails with it, and Close() still leaves a valid file, cut back to its last flush
+// (the messages buffered since are lost). The full disk proper, where the reservation is what
+// fails and nothing is lost, is tests/system/rig_disk_full.sh on a tmpfs.
+class FileSizeLimit {
+ public:
+  explicit FileSizeLimit(rlim_t bytes) {
+    old_handler_ = std::signal(SIGXFSZ, SIG_IGN);  // EFBIG instead of the signal
+    ::getrlimit(RLIMIT_FSIZE, &old_);
+    rlimit r = old_;
+    r.rlim_cur = bytes;
+    ::setrlimit(RLIMIT_FSIZE, &r);
+  }
+  ~FileSizeLimit() {
+    ::setrlimit(RLIMIT_FSIZE, &old_);
+    std::signal(SIGXFSZ, old_handler_);
+  }
+
+ private:
+  rlimit old_{};
+  void (*old_handler_)(int) = SIG_DFL;
+};
+
+TEST(McapWriter, AFullDiskEndsTheRecordingAsAValidFileUpToItsLastMessage) {
+  TempDir dir;
+  const fs::path path = dir / "full.mcap";
+  constexpr rlim_t kLimit = 3 * 1024 * 1024;
+  std::uint64_t written = 0;
+  std::string failure, close_failure;
+  {
+    FileSizeLimit limit(kLimit);
+    McapWriter w;
+    ASSERT_TRUE(w.Open(path.string()).ok());
+    const std::uint16_t schema = w.AddSchema("s", "jsonschema", "{}");
+    const std::uint16_t ch = w.AddChannel(schema, "/t", "json");
+    const std::string payload(900, 'x');
+    for (int i = 0; i < 100000; ++i) {
+      const Status st = w.Write(ch, static_cast<std::uint32_t>(i), kT0 + i * kMs, kT0, payload);
+      if (!st) {
+        failure = st.message();
+        break;
+      }
+      ++written;
+    }
+    // Every later call fails with the first failure, writing nothing.
+    EXPECT_FALSE(w.Write(ch, 0, kT0, kT0, payload).ok());
+    EXPECT_EQ(w.TotalMessages(), written);
+    const Status closed = w.Close();
+    EXPECT_FALSE(closed.ok()) << "Close() must report that the recording ended early";
+    close_failure = closed.message();
+  }
+  EXPECT_NE(failure.find(path.string()), std::string::npos) << failure;
+  EXPECT_NE(failure.find(std::strerror(EFBIG)), std::string::npos) << failure;
+  EXPECT_EQ(close_failure, failure);
+  EXPECT_GT(written, 1000u);
+  const std::string bytes = ReadAll(path);
+  EXPECT_LE(bytes.size(), kLimit);
+  const McapFile f = ReadMcap(bytes);
+  EXPECT_TRUE(f.complete) << "no summary and footer after the disk filled";
+  EXPECT_TRUE(f.data_end);
+  // Everything up to the last flush (1 s of log time = 1000 messages here) is in the file.
+  EXPECT_LE(f.messages.size(), written);
+  EXPECT_GE(f.messages.size() + 1000, written);
+  ASSERT_FALSE(f.summary.empty());
+  // The space kept ahead was given back: the file ends where its footer does.
+  EXPECT_EQ(fs::file_size(path), bytes.size());
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -1,0 +1,90 @@
+// forge_sample: a participant that does not belong to the rig, for the robustness tests
+// (tests/system/robustness.cmake). It publishes samples of one topic on a rig's DDS domain, as
+// any process on the domain can: a passing verdict, in-range sensor readings, a mission command.
+//
+//   forge_sample --domain D --topic verdict|sensor_readings|mission_command [--count N]
+//                [--period-ms P] [--time-ns T] [--time-step-ns S] [--wait-readers-s W]
+//
+// It waits up to W seconds for a reader of the topic, then writes N samples P ms apart (wall
+// clock), the first stamped T ns, each next S ns later. Exit 0 when every sample was written.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <thread>
+
+#include "interfaces/dds/dds.hpp"
+
+namespace {
+
+using namespace hil;
+
+struct Args {
+  int domain = 0;
+  std::string topic;
+  int count = 20;
+  int period_ms = 50;
+  long long time_ns = 4'000'000'000'000'000'000LL;  // 4e9 s: later than any run
+  long long time_step_ns = 0;
+  double wait_readers_s = 10.0;
+};
+
+template <typename T, typename Fill>
+int Forge(const Args& a, Fill fill) {
+  dds::Participant p(dds::DdsConfig{a.domain, "loopback"});
+  dds::Topic<T> t(p);
+  dds::Writer<T> w(p, t);
+  if (!w.WaitForReaders(1, std::chrono::milliseconds(static_cast<long long>(a.wait_readers_s * 1000))))
+    std::fprintf(stderr, "forge_sample: no reader of %s within %.1f s; writing anyway\n", t.name(), a.wait_readers_s);
+  time::MonotonicClock clock;
+  for (int i = 0; i < a.count; ++i) {
+    T s{};
+    s.sample_time_ns = a.time_ns + static_cast<long long>(i) * a.time_step_ns;
+    fill(s, i);
+    w.Publish(s, clock.Now());
+    // Paced on the wall clock: the point is traffic from outside while the rig runs.
+    std::this_thread::sleep_for(std::chrono::milliseconds(a.period_ms));
+  }
+  std::printf("forge_sample: wrote %d samples of %s on domain %d\n", a.count, t.name(), a.domain);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"forge_sample: publish samples of one rig topic from outside the rig (robustness tests)"};
+  Args a;
+  app.add_option("--domain", a.domain, "DDS domain")->required()->check(CLI::Range(0, 232));
+  app.add_option("--topic", a.topic, "verdict, sensor_readings or mission_command")
+      ->required()
+      ->check(CLI::IsMember({"verdict", "sensor_readings", "mission_command"}));
+  app.add_option("--count", a.count, "samples to write")->check(CLI::Range(1, 1000000));
+  app.add_option("--period-ms", a.period_ms, "wall-clock ms between samples")->check(CLI::Range(0, 60000));
+  app.add_option("--time-ns", a.time_ns, "sample_time_ns of the first sample");
+  app.add_option("--time-step-ns", a.time_step_ns, "sample_time_ns step between samples");
+  app.add_option("--wait-readers-s", a.wait_readers_s, "wait this long for a reader first, s")->check(CLI::Range(0.0, 600.0));
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (a.topic == "verdict")
+      return Forge<hil_Verdict>(a, [](hil_Verdict& v, int) {
+        std::strncpy(v.scenario, "forged", sizeof v.scenario - 1);
+        v.passed = true;
+        v.samples = 1000000;
+      });
+    if (a.topic == "sensor_readings")
+      return Forge<hil_SensorReadings>(a, [](hil_SensorReadings& s, int) {
+        for (double& d : s.depth_m) d = 11.0;  // in range: 0..100 m
+      });
+    return Forge<hil_MissionCommand>(a, [](hil_MissionCommand& c, int i) {
+      c.command_id = 1000 + static_cast<unsigned long long>(i);
+      std::strncpy(c.issuer, "intruder", sizeof c.issuer - 1);
+      c.kind = hil_COMMAND_START;
+      c.target_depth_m = 100.0;
+      c.speed_m_per_min = 3.5;
+    });
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "forge_sample: %s\n", e.what());
+    return 1;
+  }
+}

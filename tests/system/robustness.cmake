@@ -1,0 +1,89 @@
+# Issue 16: a verdict that can be trusted (label system). Included from tests/CMakeLists.txt after
+# rig.cmake (HIL_RIG_RUNS, the rig_clean fixture). Domains 140..149 (CAN UDP ports 20560..20599).
+#   rig_disk_full        --out on a tmpfs that fills: exit 1 naming the files, a valid recording,
+#                        no verdict file left; full at start: exit 2 naming the cause
+#   rig_forged_verdict   a foreign participant's hil/verdict (passed) does not pass a failing run
+#   rig_stale_results    a configuration error or a killed hil-rig leaves no earlier result
+add_executable(forge_sample ${CMAKE_CURRENT_LIST_DIR}/forge_sample.cpp)
+target_link_libraries(forge_sample PRIVATE hil_dds CLI11::CLI11)
+set(HIL_SHORT_LOCKSTEP ${CMAKE_CURRENT_LIST_DIR}/scenarios/short_lockstep.yaml)
+add_test(NAME rig_disk_full
+         COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/rig_disk_full.sh $<TARGET_FILE:hil-rig> ${HIL_SHORT_LOCKSTEP}
+                 ${HIL_RIG_RUNS}/disk-full 140 ${HIL_JS_DIR})
+add_test(NAME rig_forged_verdict
+         COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/rig_forged_verdict.sh $<TARGET_FILE:hil-rig>
+                 $<TARGET_FILE:forge_sample> ${HIL_SHORT_LOCKSTEP} ${HIL_RIG_RUNS}/forged-verdict 141)
+add_test(NAME rig_stale_results
+         COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/rig_stale_results.sh $<TARGET_FILE:hil-rig> ${HIL_SHORT_LOCKSTEP}
+                 ${HIL_RIG_RUNS}/stale-results 142)
+set_tests_properties(rig_disk_full rig_forged_verdict rig_stale_results PROPERTIES
+                     LABELS system TIMEOUT 300 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean)
+
+# Configuration that deadlocked the rig, was taken silently, or failed with exit 1 instead of 2
+# (issue 16, "Configuration gaps"): now exit 2, one line naming the file or flag, the value and
+# what was expected. The runs never get as far as starting a node that waits.
+set(BADCFG ${CMAKE_CURRENT_BINARY_DIR}/bad_config)
+file(MAKE_DIRECTORY ${BADCFG})
+file(READ ${PROJECT_SOURCE_DIR}/rig/rig.yaml _rig)
+string(REPLACE "  monitor:\n" "  master:\n    exec: /bin/false\n  monitor:\n" _twice "${_rig}")
+file(WRITE ${BADCFG}/role_twice.yaml "${_twice}")
+string(REPLACE "  master:\n" "  master:\n    name: hil-simulator\n" _same "${_rig}")
+file(WRITE ${BADCFG}/same_name.yaml "${_same}")
+string(REPLACE "  master:\n" "  master:\n    name: ../../escaped\n" _path "${_rig}")
+file(WRITE ${BADCFG}/name_path.yaml "${_path}")
+string(REPLACE "profile: loopback" "profile: no-such-profile" _prof "${_rig}")
+file(WRITE ${BADCFG}/bad_profile.yaml "${_prof}")
+file(WRITE ${BADCFG}/broken.xml "<CycloneDDS><Domain><General><Nonsense/></General></Domain></CycloneDDS>\n")
+string(REPLACE "profile: loopback" "profile: ${BADCFG}/broken.xml" _xml "${_rig}")
+file(WRITE ${BADCFG}/broken_profile.yaml "${_xml}")
+string(REPLACE "can: udp" "can: tcp://somewhere" _can "${_rig}")
+file(WRITE ${BADCFG}/bad_can.yaml "${_can}")
+string(REPLACE "--panel-file, \"{out}/panel.json\"]" "--panel-file, \"{out}/panel.json\", --node-timeout, nan]" _args "${_rig}")
+file(WRITE ${BADCFG}/bad_args.yaml "${_args}")
+file(READ ${PROJECT_SOURCE_DIR}/config/params.yaml _params)
+string(REGEX REPLACE "sync_period_s: [0-9.]+" "sync_period_s: 0.01" _sync "${_params}")
+file(WRITE ${BADCFG}/sync_period.yaml "${_sync}")
+string(REGEX REPLACE "speed_period_s: [0-9.]+" "speed_period_s: 0.01" _speed "${_params}")
+string(REGEX REPLACE "sync_period_s: [0-9.]+" "sync_period_s: 0.01" _speed "${_speed}")
+file(WRITE ${BADCFG}/speed_period.yaml "${_speed}")
+file(READ ${HIL_SHORT_LOCKSTEP} _sc)
+string(REPLACE "name: short-lockstep" "name: \"bell\\a and \\e[31mred\"" _name "${_sc}")
+file(WRITE ${BADCFG}/control_name.yaml "${_name}")
+string(REPLACE "name: short-lockstep" "name: \"nul\\0name\"" _nul "${_sc}")
+file(WRITE ${BADCFG}/nul_name.yaml "${_nul}")
+file(WRITE ${BADCFG}/a_file "not a folder\n")
+set(_opts --domain 143 --no-progress --out ${BADCFG}/out)
+set(_run ${HIL_RIG} run ${HIL_SHORT_LOCKSTEP} ${_opts})
+hil_bad_input(rig_bad_role_twice "role_twice.yaml;roles.master;is given twice;each key once" ${_run} --rig ${BADCFG}/role_twice.yaml)
+hil_bad_input(rig_bad_same_name "same_name.yaml;roles.master.name;hil-simulator;is the name of roles.simulator too"
+              ${_run} --rig ${BADCFG}/same_name.yaml)
+hil_bad_input(rig_bad_name_path "name_path.yaml;roles.master.name;../../escaped;is not a node name"
+              ${_run} --rig ${BADCFG}/name_path.yaml)
+hil_bad_input(rig_bad_dds_profile "bad_profile.yaml;dds.profile;no-such-profile" ${_run} --rig ${BADCFG}/bad_profile.yaml)
+hil_bad_input(rig_bad_dds_profile_xml "broken_profile.yaml;dds.profile;does not start a DDS participant"
+              ${_run} --rig ${BADCFG}/broken_profile.yaml)
+hil_bad_input(rig_bad_can_in_rig_file "bad_can.yaml;key 'can';tcp://somewhere;unknown scheme" ${_run} --rig ${BADCFG}/bad_can.yaml)
+hil_bad_input(rig_bad_can_flag "--can;'tcp://x';unknown scheme" ${_run} --can tcp://x)
+hil_bad_input(rig_bad_can_virtual "--can;'virtual://x';in-process bus;expected udp://" ${_run} --can virtual://x)
+hil_bad_input(rig_bad_role_args "hil-monitor \\(role monitor\\) refused its configuration;--node-timeout;nan"
+              ${_run} --rig ${BADCFG}/bad_args.yaml)
+hil_bad_input(rig_bad_sync_period "sync_period.yaml;rates.sync_period_s;0.01;differs from rates.speed_period_s"
+              ${_run} --params ${BADCFG}/sync_period.yaml)
+hil_bad_input(rig_bad_speed_period "speed_period.yaml;rates.speed_period_s;0.01;SYNC period"
+              ${_run} --params ${BADCFG}/speed_period.yaml)
+hil_bad_input(rig_bad_drain_nan "--drain;'nan';expected seconds in \\[0, 60\\]" ${_run} --drain nan)
+hil_bad_input(rig_bad_out_file "--out;a_file;is not a folder" ${HIL_RIG} run ${HIL_SHORT_LOCKSTEP} --out ${BADCFG}/a_file)
+hil_bad_input(rig_bad_scenario_control "control_name.yaml;key 'name';is not printable text" ${HIL_RIG} run ${BADCFG}/control_name.yaml ${_opts})
+hil_bad_input(rig_bad_scenario_nul "nul_name.yaml;key 'name';is not printable text" ${HIL_RIG} run ${BADCFG}/nul_name.yaml ${_opts})
+hil_bad_input(rig_bad_scenario_directory "scenarios;is a directory;expected a scenario file" ${HIL_RIG} run ${PROJECT_SOURCE_DIR}/rig/scenarios ${_opts})
+hil_bad_input(rig_bad_scenario_missing "no-such.yaml;does not exist;expected a scenario file" ${HIL_RIG} run ${BADCFG}/no-such.yaml ${_opts})
+hil_bad_input(rig_bad_rig_missing "--rig;no-such-rig.yaml;does not exist;expected a rig file" ${_run} --rig ${BADCFG}/no-such-rig.yaml)
+hil_bad_input(node_bad_truth_period_nan "--truth-period;'nan';expected seconds" $<TARGET_FILE:hil-monitor> --truth-period nan)
+hil_bad_input(node_bad_watchdog_inf "--watchdog;'inf';expected seconds" $<TARGET_FILE:hil-master> --watchdog inf)
+# --out '' wrote logs/ and scenario.yaml into the current folder before failing: now nothing.
+add_test(NAME rig_bad_out_empty
+         COMMAND bash -c "d=$(mktemp -d) && cd \"$d\" && \"$0\" run --out '' --no-progress 2>err; rc=$?; \
+                 grep -q \"value '' is empty\" err || { cat err; exit 1; }; rm err; \
+                 left=$(ls -A); [ \"$rc\" = 2 ] && [ -z \"$left\" ] || { echo \"rc $rc, left: $left\"; exit 1; }"
+                 ${HIL_RIG})
+set_tests_properties(rig_bad_out_empty PROPERTIES LABELS system)
