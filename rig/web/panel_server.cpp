@@ -27,11 +27,36 @@ namespace {
 std::string_view Sv(beast::string_view s) { return {s.data(), s.size()}; }
 constexpr std::size_t kMaxHeaderBytes = 8192;
 constexpr std::size_t kMaxQueuedMessages = 64;  ///< per client; beyond it, new messages are dropped
+constexpr std::size_t kMaxMessageBytesOnWire = 4096;  ///< a larger WebSocket message closes the connection
 constexpr auto kHttpTimeout = std::chrono::seconds(30);
+/// The WebSocket's opening handshake (and Beast's wait for the peer's close frame).
+constexpr auto kWsHandshakeTimeout = std::chrono::seconds(5);
+/// After the server sent its close frame, how long the peer has to answer before the TCP
+/// connection is dropped.
+constexpr auto kCloseGrace = std::chrono::seconds(1);
+/// The longest close reason a close frame carries (RFC 6455: 125 bytes of payload, 2 of them the code).
+constexpr std::size_t kMaxCloseReasonBytes = 123;
 constexpr const char* kServerName = "hil-monitor";
 // Same-origin only; uPlot sets styles from script (allowed), the panel has no inline script.
 constexpr const char* kContentSecurityPolicy =
     "default-src 'self'; connect-src 'self'; img-src 'self' data:; style-src 'self' 'unsafe-inline'";
+
+/// JSON text of `j`; a string that is not UTF-8 has its bad bytes replaced (never throws type_error 316).
+std::string Dump(const nlohmann::json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
+
+/// `{"type":"error","reason":...}`.
+std::string ErrorText(std::string_view reason) { return Dump({{"type", "error"}, {"reason", reason}}); }
+
+/// Milliseconds of a duration, for messages.
+long long Ms(std::chrono::milliseconds d) { return static_cast<long long>(d.count()); }
+
+/// A session's place among max_clients (PanelServerConfig).
+enum class Slot : std::uint8_t {
+  kNone,       ///< holds none: closing, or closed
+  kViewer,     ///< without the token, in one of max_clients - reserved_operator_slots
+  kProbation,  ///< without the token, beyond the viewers' slots: must authenticate by its deadline
+  kOperator,   ///< gave the token
+};
 }  // namespace
 
 const char* MimeTypeOf(const std::filesystem::path& p) {
@@ -82,42 +107,86 @@ struct PanelServer::Impl {
   std::uint16_t port = 0;
   std::vector<std::string> origins;
   // The members below belong to the server thread.
-  std::map<std::string, std::weak_ptr<WsSession>> sessions;
+  std::map<std::string, std::weak_ptr<WsSession>> sessions;  ///< every WebSocket session, from its upgrade to its end
   std::map<std::uint64_t, std::weak_ptr<HttpSession>> http_sessions;  ///< to close them at shutdown
   std::uint64_t next_http = 1;
   std::map<std::string, Message> retained;
   std::uint64_t next_client = 1;
-  std::atomic<std::size_t> clients{0};
+  std::size_t viewers = 0;      ///< sessions in Slot::kViewer
+  std::size_t on_probation = 0;  ///< sessions in Slot::kProbation
+  // Read by any thread.
+  std::atomic<std::size_t> clients{0};    ///< slots held (viewers, on probation, operators)
+  std::atomic<std::size_t> operators{0};  ///< sessions in Slot::kOperator
   std::atomic<std::uint64_t> dropped{0};
+  struct AtomicCounters {
+    std::atomic<std::uint64_t> auth_failures{0}, closed_auth_failures{0}, closed_auth_deadline{0}, closed_idle{0},
+        evicted{0}, refused_full{0}, bad_messages{0};
+  } counters;
   std::thread thread;
 
   void Accept();
+  /// Runs the server's handlers until every connection has closed; a handler's exception is
+  /// logged and the loop goes on (no client can end the process through it).
+  void Run();
   bool OriginAllowed(std::string_view origin) const {
     if (origin.empty()) return true;  // not a browser: it may watch; commanding needs the token
     for (const std::string& o : origins)
       if (o == origin) return true;
     return false;
   }
+  /// The slots sessions without the token may hold without a deadline.
+  std::size_t ViewerSlots() const { return cfg.max_clients - std::min(cfg.reserved_operator_slots, cfg.max_clients); }
+  /// The slot of a new connection: a viewer's while there is one, else on probation; when every
+  /// slot is held, the oldest session without the token is closed first; none when all are operators.
+  std::optional<Slot> Admit();
+  /// Counts a session into `to` and out of `from`; a viewer's slot that comes free goes to the
+  /// oldest session on probation.
+  void Move(Slot from, Slot to);
+
+ private:
+  /// The oldest session (first connected) in `slot`, if any.
+  std::shared_ptr<WsSession> Oldest(Slot slot);
+  /// Counts one session into (`in`) or out of `s`.
+  void Count(Slot s, bool in);
 };
 
 // A WebSocket client. Asynchronous operations own it (shared_from_this): it lives until the
 // last of its handlers has run, which only the operations themselves know; the server keeps
-// weak references to reach it.
+// weak references to reach it. Its deadline and close-grace timers hold weak references, so
+// that a pending deadline does not keep a finished session alive; the pause after a wrong token
+// holds a strong one (it is then the session's only operation).
 class WsSession : public std::enable_shared_from_this<WsSession> {
  public:
-  WsSession(tcp::socket&& s, PanelServer::Impl& server, std::string id, std::string peer)
-      : ws_(std::move(s)), server_(server), id_(std::move(id)), peer_(std::move(peer)) {}
+  WsSession(tcp::socket&& s, PanelServer::Impl& server, std::uint64_t serial, std::string peer, Slot slot)
+      : ws_(std::move(s)),
+        deadline_(ws_.get_executor()),
+        pause_(ws_.get_executor()),
+        grace_(ws_.get_executor()),
+        server_(server),
+        serial_(serial),
+        id_("c" + std::to_string(serial)),
+        peer_(std::move(peer)),
+        slot_(slot) {}
 
+  /// Registers with the server and answers the upgrade `req`.
   void Start(http::request<http::string_body> req) {
-    ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+    server_.sessions[id_] = weak_from_this();
+    websocket::stream_base::timeout t{};
+    t.handshake_timeout = kWsHandshakeTimeout;
+    t.idle_timeout = server_.cfg.idle_timeout_ms.count() > 0
+                         ? std::chrono::duration_cast<websocket::stream_base::duration>(server_.cfg.idle_timeout_ms)
+                         : websocket::stream_base::none();
+    t.keep_alive_pings = true;
+    ws_.set_option(t);
     ws_.set_option(websocket::stream_base::decorator(
         [](websocket::response_type& r) { r.set(http::field::server, kServerName); }));
     ws_.read_message_max(kMaxMessageBytesOnWire);
+    if (slot_ == Slot::kProbation) ArmDeadline();
     ws_.async_accept(req, [self = shared_from_this()](beast::error_code ec) { self->OnAccept(ec); });
   }
 
   void Send(const Message& m) {
-    if (closed_) return;
+    if (!open_ || closing_ || closed_) return;
     if (queue_.size() >= kMaxQueuedMessages) {
       ++server_.dropped;
       return;
@@ -126,70 +195,190 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     if (queue_.size() == 1) Write();
   }
 
+  /// Drops the connection at once: every pending operation ends with an error.
   void Close() {
     if (closed_) return;
     closed_ = true;
+    ReleaseSlot();
     beast::error_code ec;
+    deadline_.cancel();
+    pause_.cancel();
+    grace_.cancel();
     beast::get_lowest_layer(ws_).socket().shutdown(tcp::socket::shutdown_both, ec);
     beast::get_lowest_layer(ws_).socket().close(ec);
   }
 
-  // The client's slot in max_clients was taken at the upgrade (HttpSession::Upgrade).
+  /// Ends the session for `why` (counted in `counter`): its slot is given back now, a close
+  /// frame with code 1008 (policy) and `why` is sent, and the connection is dropped if the peer
+  /// has not answered it within kCloseGrace.
+  void Shut(std::atomic<std::uint64_t>& counter, const std::string& why) {
+    if (closing_ || closed_) return;
+    closing_ = true;
+    ++counter;
+    spdlog::warn("panel client {} ({}): closed: {}", id_, peer_, why);
+    ReleaseSlot();
+    deadline_.cancel();
+    if (!open_) return Close();  // still in the opening handshake: nothing to say
+    if (queue_.size() > 1) queue_.erase(queue_.begin() + 1, queue_.end());  // keep the one being written
+    ws_.async_close(websocket::close_reason(websocket::close_code::policy_error, why.substr(0, kMaxCloseReasonBytes)),
+                    [w = weak_from_this()](beast::error_code ec) {
+                      if (auto self = w.lock(); self && ec) self->Close();
+                    });
+    grace_.expires_after(kCloseGrace);
+    grace_.async_wait([w = weak_from_this()](beast::error_code ec) {
+      if (auto self = w.lock(); self && !ec) self->Close();
+    });
+    // A session paused after a wrong token reads again, to take the peer's close frame.
+    pause_.cancel();
+  }
+
+  /// Ends a probation: the session now holds a viewer's slot (no deadline).
+  void BecomeViewer() {
+    if (slot_ != Slot::kProbation) return;
+    slot_ = Slot::kViewer;
+    deadline_.cancel();
+    server_.Move(Slot::kProbation, Slot::kViewer);
+    spdlog::info("panel client {} ({}): a viewer's slot came free: no deadline to authenticate", id_, peer_);
+  }
+
+  Slot slot() const { return slot_; }
+  std::uint64_t serial() const { return serial_; }
+
   ~WsSession() {
-    --server_.clients;
-    if (registered_) {
-      server_.sessions.erase(id_);
-      spdlog::info("panel client {} ({}) left", id_, peer_);
-    }
+    ReleaseSlot();
+    server_.sessions.erase(id_);
+    if (open_) spdlog::info("panel client {} ({}) left", id_, peer_);
   }
 
  private:
-  static constexpr std::size_t kMaxMessageBytesOnWire = 4096;
-
   void OnAccept(beast::error_code ec) {
-    if (ec) return;
-    registered_ = true;
-    server_.sessions[id_] = weak_from_this();
-    spdlog::info("panel client {} connected from {}", id_, peer_);
+    if (ec || closing_ || closed_) return Close();
+    open_ = true;
+    spdlog::info("panel client {} connected from {}{}", id_, peer_,
+                 slot_ == Slot::kProbation ? fmt::format(" (every viewer slot taken: it must authenticate within {} ms)",
+                                                         Ms(server_.cfg.auth_deadline_ms))
+                                           : std::string());
     nlohmann::json hello = nlohmann::json::parse(server_.cfg.hello_json, nullptr, false);
     if (!hello.is_object()) hello = nlohmann::json::object();
     hello["type"] = "hello";
     hello["client_id"] = id_;
-    Send(std::make_shared<const std::string>(hello.dump()));
+    Send(std::make_shared<const std::string>(Dump(hello)));
     for (const auto& [key, m] : server_.retained) Send(m);
     Read();
   }
 
   void Read() {
+    if (closed_) return;
     ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t) { self->OnRead(ec); });
   }
 
   void OnRead(beast::error_code ec) {
     if (ec) {
-      closed_ = true;
-      return;  // closed, timed out or a message over the limit: the session ends here
+      if (ec == beast::error::timeout && !closing_ && !closed_) {
+        ++server_.counters.closed_idle;
+        spdlog::warn("panel client {} ({}): closed: nothing received for {} ms", id_, peer_,
+                     Ms(server_.cfg.idle_timeout_ms));
+      }
+      return Close();  // closed, timed out or a message over the limit: the session ends here
     }
     std::string text = beast::buffers_to_string(buffer_.data());
     buffer_.consume(buffer_.size());
-    if (!ws_.got_text()) {
-      Send(std::make_shared<const std::string>(R"({"type":"error","reason":"binary messages are not understood"})"));
-    } else if (!HandleAuth(text)) {
-      server_.on_message(id_, authorised_, std::move(text));
-    }
+    if (closing_) return Read();  // waiting for the peer's close frame: nothing more is taken
+    const bool pause = Take(std::move(text));
+    if (pause && !closing_) return Pause();
     Read();
   }
 
-  // Answers an "auth" message here, where the session's mark lives; false for any other.
-  bool HandleAuth(const std::string& text) {
+  // Handles one message; true when the session must wait auth_failure_delay_ms before the next.
+  // No exception leaves it: the message is then answered with an error.
+  bool Take(std::string text) {
+    try {
+      if (!ws_.got_text()) {
+        Send(std::make_shared<const std::string>(ErrorText("binary messages are not understood")));
+        return false;
+      }
+      if (const std::optional<std::string> token = AuthToken(text)) return Authenticate(*token);
+      server_.on_message(id_, slot_ == Slot::kOperator, std::move(text));
+      return false;
+    } catch (const std::exception& e) {
+      Refuse(e.what());
+    } catch (...) {
+      Refuse("unknown exception");
+    }
+    return false;
+  }
+
+  void Refuse(std::string_view what) {
+    ++server_.counters.bad_messages;
+    spdlog::warn("panel client {} ({}): a message raised an error: {}", id_, peer_, what);
+    Send(std::make_shared<const std::string>(ErrorText("the server could not take this message")));
+  }
+
+  // The token of an "auth" message ("" if it has none or it is not a string), or nothing for
+  // any other message (passed on).
+  static std::optional<std::string> AuthToken(const std::string& text) {
     const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-    if (!j.is_object() || j.value("type", "") != "auth") return false;
+    if (!j.is_object()) return std::nullopt;
+    const auto type = j.find("type");
+    if (type == j.end() || !type->is_string() || type->get_ref<const std::string&>() != "auth") return std::nullopt;
     const auto tok = j.find("token");
-    const bool ok = tok != j.end() && tok->is_string() && TokenMatches(tok->get<std::string>(), server_.cfg.token);
-    authorised_ = authorised_ || ok;
-    spdlog::info("panel client {} ({}): token {}", id_, peer_, ok ? "accepted: may command" : "refused");
-    nlohmann::json r = {{"type", "auth_result"}, {"ok", ok}, {"reason", ok ? "authorised" : "wrong token"}};
-    Send(std::make_shared<const std::string>(r.dump()));
-    return true;
+    return tok != j.end() && tok->is_string() ? tok->get<std::string>() : std::string();
+  }
+
+  // Answers an "auth" message here, where the session's mark lives; true to pause reading.
+  bool Authenticate(const std::string& token) {
+    const PanelServerConfig& cfg = server_.cfg;
+    if (TokenMatches(token, cfg.token)) {
+      if (slot_ != Slot::kOperator && slot_ != Slot::kNone) {
+        const Slot from = slot_;
+        slot_ = Slot::kOperator;
+        deadline_.cancel();
+        server_.Move(from, Slot::kOperator);
+      }
+      spdlog::info("panel client {} ({}): token accepted: may command", id_, peer_);
+      Send(std::make_shared<const std::string>(Dump({{"type", "auth_result"}, {"ok", true}, {"reason", "authorised"}})));
+      return false;
+    }
+    ++server_.counters.auth_failures;
+    if (slot_ == Slot::kOperator) {  // already authorised: a typo is no attack, and it must not delay a command
+      spdlog::info("panel client {} ({}): a wrong token (the session stays authorised)", id_, peer_);
+      Send(std::make_shared<const std::string>(Dump({{"type", "auth_result"}, {"ok", false}, {"reason", "wrong token"}})));
+      return false;
+    }
+    ++auth_failures_;
+    const std::size_t allowed = std::max<std::size_t>(cfg.max_auth_failures, 1);
+    spdlog::warn("panel client {} ({}): token refused ({} of {} on this connection)", id_, peer_, auth_failures_, allowed);
+    const std::string reason = fmt::format("wrong token ({} of {} tries on this connection)", auth_failures_, allowed);
+    Send(std::make_shared<const std::string>(Dump({{"type", "auth_result"}, {"ok", false}, {"reason", reason}})));
+    if (auth_failures_ >= allowed) {
+      Shut(server_.counters.closed_auth_failures, fmt::format("{} wrong tokens", auth_failures_));
+      return false;
+    }
+    return cfg.auth_failure_delay_ms.count() > 0;
+  }
+
+  // Reads again after auth_failure_delay_ms (at once if the session is shut meanwhile, to take
+  // the peer's close frame). The timer holds the session: no other operation may be pending.
+  void Pause() {
+    pause_.expires_after(server_.cfg.auth_failure_delay_ms);
+    pause_.async_wait([self = shared_from_this()](beast::error_code) { self->Read(); });
+  }
+
+  void ArmDeadline() {
+    deadline_.expires_after(server_.cfg.auth_deadline_ms);
+    deadline_.async_wait([w = weak_from_this()](beast::error_code ec) {
+      auto self = w.lock();
+      if (ec || !self || self->slot_ != Slot::kProbation) return;
+      if (self->server_.viewers < self->server_.ViewerSlots()) return self->BecomeViewer();
+      self->Shut(self->server_.counters.closed_auth_deadline,
+                 fmt::format("no token within {} ms while every viewer slot is taken", Ms(self->server_.cfg.auth_deadline_ms)));
+    });
+  }
+
+  void ReleaseSlot() {
+    const Slot from = slot_;
+    slot_ = Slot::kNone;
+    if (from != Slot::kNone) server_.Move(from, Slot::kNone);
   }
 
   void Write() {
@@ -197,21 +386,79 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     ws_.async_write(net::buffer(*queue_.front()), [self = shared_from_this()](beast::error_code ec, std::size_t) {
       self->queue_.pop_front();
       if (ec) {
-        self->closed_ = true;
         self->queue_.clear();
-        return;
+        return self->Close();
       }
-      if (!self->queue_.empty()) self->Write();
+      if (!self->queue_.empty() && !self->closing_) self->Write();
     });
   }
 
   websocket::stream<beast::tcp_stream> ws_;
+  net::steady_timer deadline_;  ///< the end of a probation
+  net::steady_timer pause_;     ///< the wait after a wrong token
+  net::steady_timer grace_;     ///< the peer's time to answer the server's close frame
   PanelServer::Impl& server_;
+  std::uint64_t serial_;
   std::string id_, peer_;
+  Slot slot_;
   beast::flat_buffer buffer_;
   std::deque<Message> queue_;
-  bool authorised_ = false, registered_ = false, closed_ = false;
+  std::size_t auth_failures_ = 0;  ///< wrong tokens while not authorised
+  bool open_ = false;     ///< the opening handshake is done
+  bool closing_ = false;  ///< shut: its close frame is sent or queued
+  bool closed_ = false;   ///< the socket is closed
 };
+
+std::shared_ptr<WsSession> PanelServer::Impl::Oldest(Slot slot) {
+  std::shared_ptr<WsSession> oldest;
+  for (auto& [id, w] : sessions) {
+    auto s = w.lock();
+    if (s && s->slot() == slot && (!oldest || s->serial() < oldest->serial())) oldest = std::move(s);
+  }
+  return oldest;
+}
+
+std::optional<Slot> PanelServer::Impl::Admit() {
+  if (clients.load() >= cfg.max_clients) {
+    std::shared_ptr<WsSession> victim = Oldest(Slot::kProbation);
+    if (!victim) victim = Oldest(Slot::kViewer);
+    if (!victim) return std::nullopt;  // every slot is an operator's
+    victim->Shut(counters.evicted, "every panel slot is taken: this session without the token made room for a new connection");
+  }
+  const Slot slot = viewers < ViewerSlots() ? Slot::kViewer : Slot::kProbation;
+  Move(Slot::kNone, slot);
+  return slot;
+}
+
+void PanelServer::Impl::Count(Slot s, bool in) {
+  switch (s) {
+    case Slot::kNone: return;
+    case Slot::kViewer: in ? ++viewers : --viewers; break;
+    case Slot::kProbation: in ? ++on_probation : --on_probation; break;
+    case Slot::kOperator: in ? ++operators : --operators; break;
+  }
+  in ? ++clients : --clients;
+}
+
+void PanelServer::Impl::Move(Slot from, Slot to) {
+  Count(from, false);
+  Count(to, true);
+  if (from == Slot::kViewer && viewers < ViewerSlots())
+    if (std::shared_ptr<WsSession> next = Oldest(Slot::kProbation)) next->BecomeViewer();
+}
+
+void PanelServer::Impl::Run() {
+  for (;;) {
+    try {
+      ioc.run();
+      return;
+    } catch (const std::exception& e) {
+      spdlog::error("panel: a handler raised an error (the server goes on): {}", e.what());
+    } catch (...) {
+      spdlog::error("panel: a handler raised an unknown exception (the server goes on)");
+    }
+  }
+}
 
 // One HTTP connection: static files, or the upgrade to a WebSocket at /ws.
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
@@ -280,13 +527,14 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     }
     // The slot is taken here, before the handshake, so that clients arriving together cannot
     // all pass the check; the session gives it back when it ends.
-    if (server_.clients.fetch_add(1) >= server_.cfg.max_clients) {
-      --server_.clients;
+    const std::optional<Slot> slot = server_.Admit();
+    if (!slot) {
+      ++server_.counters.refused_full;
+      spdlog::warn("panel: refused a WebSocket from {}: all {} slots are held by operators", peer, server_.cfg.max_clients);
       return Reply(req, http::status::service_unavailable, "too many panel clients\n");
     }
     stream_.expires_never();
-    const std::string id = "c" + std::to_string(server_.next_client++);
-    std::make_shared<WsSession>(stream_.release_socket(), server_, id, peer)->Start(std::move(req));
+    std::make_shared<WsSession>(stream_.release_socket(), server_, server_.next_client++, peer, *slot)->Start(std::move(req));
   }
 
   static bool IsWsTarget(std::string_view target) {
@@ -379,7 +627,7 @@ PanelServer::PanelServer(PanelServerConfig config, PanelMessageHandler on_messag
                "http://[" + m.cfg.address + "]:" + p};
   for (const std::string& o : m.cfg.allowed_origins) m.origins.push_back(o);
   m.Accept();
-  m.thread = std::thread([&m] { m.ioc.run(); });
+  m.thread = std::thread([&m] { m.Run(); });
 }
 
 PanelServer::~PanelServer() {
@@ -430,5 +678,19 @@ void PanelServer::SendTo(const std::string& client, std::string json) {
 
 std::size_t PanelServer::clients() const { return impl_->clients.load(); }
 std::uint64_t PanelServer::dropped() const { return impl_->dropped.load(); }
+std::size_t PanelServer::operators() const { return impl_->operators.load(); }
+
+PanelServerCounters PanelServer::counters() const {
+  const Impl::AtomicCounters& c = impl_->counters;
+  PanelServerCounters out;
+  out.auth_failures = c.auth_failures.load();
+  out.closed_auth_failures = c.closed_auth_failures.load();
+  out.closed_auth_deadline = c.closed_auth_deadline.load();
+  out.closed_idle = c.closed_idle.load();
+  out.evicted = c.evicted.load();
+  out.refused_full = c.refused_full.load();
+  out.bad_messages = c.bad_messages.load();
+  return out;
+}
 
 }  // namespace hil::web

@@ -9,13 +9,25 @@
 //   a client that sends no Origin (not a browser) may connect;
 // - "auth" messages are answered here: the token is compared in constant time and a session
 //   that gave it is marked authorised; every other message is passed on with that mark;
-// - requests are bounded (8 KiB of HTTP header, 4 KiB per WebSocket message, kMaxClients).
+// - requests are bounded (8 KiB of HTTP header, 4 KiB per WebSocket message, max_clients);
+// - slots: sessions without the token (viewers) hold at most max_clients -
+//   reserved_operator_slots; a connection beyond them is on probation and must give the token
+//   within auth_deadline_ms or is closed; a connection that finds every slot taken closes the
+//   oldest unauthorised one (on probation first), so only max_clients authorised sessions can
+//   fill the server;
+// - a connection that sends nothing (no message, no answer to the server's pings) for
+//   idle_timeout_ms is closed; a browser answers pings by itself, so an open panel stays;
+// - a wrong token on a session without the token pauses its reading for
+//   auth_failure_delay_ms, and the max_auth_failures-th closes it;
+// - no exception from a client's message leaves its session: the message is answered with
+//   {"type":"error"} and the session goes on.
 //
 // Threads: every public function may be called from any thread; the message callback runs on
 // the server's thread and must not block.
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -26,7 +38,7 @@
 
 namespace hil::web {
 
-/// Where and how the server listens.
+/// Where and how the server listens, and how it guards its slots against idle or hostile clients.
 struct PanelServerConfig {
   std::string address = "127.0.0.1";        ///< listen address (IPv4 or IPv6 literal)
   std::uint16_t port = 8080;                 ///< 0: any free port (see PanelServer::port())
@@ -34,7 +46,33 @@ struct PanelServerConfig {
   std::string token;                         ///< the operator token that authorises commands
   std::vector<std::string> allowed_origins;  ///< Origins accepted besides http://{127.0.0.1,localhost,address}:port
   std::string hello_json = "{}";             ///< sent to every new client, with "client_id" added
-  std::size_t max_clients = 64;              ///< WebSocket clients at once; more are refused (503)
+  std::size_t max_clients = 64;              ///< WebSocket sessions at once; more are refused (503) only when all are authorised
+  /// Of max_clients, the slots a session without the token cannot keep: a connection that finds
+  /// the other slots taken by viewers is on probation and must authenticate within auth_deadline_ms.
+  std::size_t reserved_operator_slots = 8;
+  /// How long a connection on probation has to give the token before it is closed (unless a
+  /// viewer slot has come free by then: it then stays as a viewer).
+  std::chrono::milliseconds auth_deadline_ms{10'000};
+  /// The server pings every connection every idle_timeout_ms / 2 and closes one that sent
+  /// nothing (no message, no pong) from one ping to the next: a silent connection is closed
+  /// within idle_timeout_ms, a browser (which answers pings by itself) never. 0: never.
+  std::chrono::milliseconds idle_timeout_ms{60'000};
+  /// Wrong tokens a session without the token may send; the last one closes the connection (0 counts as 1).
+  std::size_t max_auth_failures = 5;
+  /// After a wrong token, a session without the token is not read for this long (its next
+  /// message, right or wrong, waits), so a connection tries at most one token per delay.
+  std::chrono::milliseconds auth_failure_delay_ms{1'000};
+};
+
+/// What the server refused or closed, since it started (each counter only grows).
+struct PanelServerCounters {
+  std::uint64_t auth_failures = 0;         ///< wrong tokens (every session, authorised or not)
+  std::uint64_t closed_auth_failures = 0;  ///< connections closed at their max_auth_failures-th wrong token
+  std::uint64_t closed_auth_deadline = 0;  ///< connections on probation closed for not authenticating in time
+  std::uint64_t closed_idle = 0;           ///< connections closed after idle_timeout_ms of silence
+  std::uint64_t evicted = 0;               ///< unauthorised sessions closed to let a new connection in
+  std::uint64_t refused_full = 0;          ///< upgrades refused with 503 (every slot held by an authorised session)
+  std::uint64_t bad_messages = 0;          ///< messages that raised an error in the server or the callback
 };
 
 /// Why a PanelServer could not start, and which setting was at fault.
@@ -78,6 +116,10 @@ class PanelServer {
   std::size_t clients() const;
   /// Messages not sent because a client's queue was full (a client too slow to keep up).
   std::uint64_t dropped() const;
+  /// Authorised WebSocket sessions now.
+  std::size_t operators() const;
+  /// What was refused or closed so far.
+  PanelServerCounters counters() const;
 
   struct Impl;  ///< the server's state (panel_server.cpp); public for its sessions only
 

@@ -1,6 +1,8 @@
 // The panel's web server (rig/web/panel_server.hpp) over loopback TCP, with Beast clients:
 // static files and what it refuses, the WebSocket's Origin check, the token, broadcasts,
-// per-message limits and a prompt shutdown with clients connected.
+// per-message limits and a prompt shutdown with clients connected; and hostile clients (issue
+// 16): messages that threw out of the session, idle sockets that took every slot, floods of
+// wrong tokens.
 #include "rig/web/panel_server.hpp"
 
 #include <boost/asio/connect.hpp>
@@ -14,7 +16,9 @@
 #include <chrono>
 #include <condition_variable>
 #include <fstream>
+#include <functional>
 #include <mutex>
+#include <stdexcept>
 #include <unistd.h>
 
 namespace hil::web {
@@ -59,7 +63,85 @@ struct Inbox {
     std::unique_lock<std::mutex> l(mu);
     return cv.wait_for(l, 5s, [&] { return got.size() >= n; });
   }
+  std::size_t size() {
+    std::lock_guard<std::mutex> l(mu);
+    return got.size();
+  }
 };
+
+using Ws = websocket::stream<tcp::socket>;
+
+/// What a client read until the server closed the connection, or until a deadline.
+struct ReadOutcome {
+  std::vector<json> messages;
+  bool closed = false;                ///< the server ended the connection (close frame, EOF or reset)
+  websocket::close_reason reason;     ///< the close frame's code and reason, if one came
+  std::chrono::steady_clock::duration after{};  ///< when it closed, from the start of the read
+};
+
+/// Reads `ws` on `ioc` (answering pings, as a browser does) until the server closes it or
+/// `deadline` passes; `on_message` may stop the read early by returning false. A read stopped
+/// by the deadline is cancelled, which leaves `ws` unusable: use it where a close is expected.
+ReadOutcome ReadUntilClosed(net::io_context& ioc, Ws& ws, std::chrono::milliseconds deadline,
+                            const std::function<bool(const json&)>& on_message = {}) {
+  ReadOutcome out;
+  beast::flat_buffer b;
+  bool done = false;
+  bool stop = false;  // set at the deadline: a read that completes then is not followed by another
+  const auto t0 = std::chrono::steady_clock::now();
+  std::function<void()> next = [&] {
+    ws.async_read(b, [&](beast::error_code ec, std::size_t) {
+      if (ec) {
+        out.closed = ec != net::error::operation_aborted;
+        out.reason = ws.reason();
+        out.after = std::chrono::steady_clock::now() - t0;
+        done = true;
+        return;
+      }
+      json j = json::parse(beast::buffers_to_string(b.data()), nullptr, false);
+      b.consume(b.size());
+      out.messages.push_back(j);
+      if (stop || (on_message && !on_message(j))) {
+        done = true;  // no further read: the stream stays usable
+        return;
+      }
+      next();
+    });
+  };
+  next();
+  ioc.restart();
+  ioc.run_until(t0 + deadline);
+  if (!done) {  // the deadline: no close seen
+    stop = true;
+    beast::get_lowest_layer(ws).cancel();
+  }
+  ioc.restart();
+  ioc.run();  // the cancelled read's handler
+  return out;
+}
+
+/// The "type" of a server message ("" if it has none).
+std::string TypeOf(const json& j) { return j.is_object() ? j.value("type", "") : ""; }
+
+/// True when `ws` is still served after `d`: nothing closed it meanwhile, and a broadcast sent
+/// then reaches it.
+bool StaysOpen(net::io_context& ioc, Ws& ws, PanelServer& s, std::chrono::milliseconds d) {
+  net::steady_timer t(ioc, d);
+  t.async_wait([&](beast::error_code) { s.Broadcast(R"({"type":"still_there"})"); });
+  const ReadOutcome r = ReadUntilClosed(ioc, ws, d + 5000ms, [](const json& j) { return TypeOf(j) != "still_there"; });
+  return !r.closed && !r.messages.empty() && TypeOf(r.messages.back()) == "still_there";
+}
+
+/// Waits until `condition` holds, up to `deadline`, running `ioc` meanwhile (clients' reads).
+bool WaitUntil(net::io_context& ioc, const std::function<bool()>& condition, std::chrono::milliseconds deadline = 5000ms) {
+  const auto end = std::chrono::steady_clock::now() + deadline;
+  while (!condition()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    ioc.restart();
+    ioc.run_for(5ms);
+  }
+  return true;
+}
 
 class PanelServerTest : public ::testing::Test {
  protected:
@@ -69,6 +151,7 @@ class PanelServerTest : public ::testing::Test {
     c.web_root = root_.dir;
     c.token = "s3cret-token";
     c.hello_json = R"({"scenario":"test"})";
+    c.auth_failure_delay_ms = 20ms;  // the tests of the rate limit set their own
     return c;
   }
   http::response<http::string_body> Get(std::uint16_t port, const std::string& target,
@@ -106,6 +189,16 @@ class PanelServerTest : public ::testing::Test {
       if (j["type"] == type) return j;
     }
     return {};
+  }
+  /// Sends one text message.
+  static void SendText(Ws& ws, const std::string& text) {
+    ws.text(true);
+    ws.write(net::buffer(text));
+  }
+  /// Sends the token and returns the auth_result's "ok".
+  static bool Authenticate(Ws& ws, const std::string& token) {
+    SendText(ws, json{{"type", "auth"}, {"token", token}}.dump());
+    return NextOf(ws, "auth_result").value("ok", false);
   }
   WebRoot root_;
   net::io_context ioc_;
@@ -256,6 +349,276 @@ TEST_F(PanelServerTest, StopsPromptlyWithClientsConnected) {
   beast::error_code ec;
   ws->read(b, ec);
   EXPECT_TRUE(ec);
+}
+
+// Issue 16: {"type":5} threw nlohmann's type_error 302 out of the session's read handler and
+// ended hil-monitor. No message, however malformed, may end a session or the server.
+TEST_F(PanelServerTest, HostileMessagesNeverEndTheSessionOrTheServer) {
+  Inbox in;
+  PanelServerConfig c = Config();
+  c.max_auth_failures = 1000;  // this test is about exceptions, not the rate limit
+  c.auth_failure_delay_ms = 0ms;
+  PanelServer s(c, in.Handler());
+  auto ws = Connect(s.port(), "");
+  Next(*ws);  // hello
+  std::string deep;
+  while (deep.size() < 4000) deep += "[";
+  const std::string passed_on[] = {
+      R"({"type":5})", R"({"type":null})", R"({"type":true})", R"({"type":1.5})", R"({"type":[]})",
+      R"({"type":{}})", R"({"type":-1})", R"({"type":18446744073709551615})", R"({"kind":"hold"})",
+      "[]", "5", "null", "\"auth\"", "", "{", R"({"type":"au)", deep, R"({"type":"command","kind":5})",
+      "{\"type\":\"" + std::string(31, 'a') + "\u20ac\"}", R"({"type":"\u0000"})"};
+  const std::string auth_refused[] = {R"({"type":"auth"})", R"({"type":"auth","token":5})",
+                                      R"({"type":"auth","token":null})", R"({"type":"auth","token":[]})",
+                                      R"({"type":"auth","token":{"a":1}})", R"({"type":"auth","token":"\u0000"})",
+                                      R"({"type":"auth","token":true})"};
+  for (const std::string& m : passed_on) SendText(*ws, m);
+  for (const std::string& m : auth_refused) {
+    SendText(*ws, m);
+    const json r = NextOf(*ws, "auth_result");
+    EXPECT_EQ(r.value("ok", true), false) << m;
+  }
+  ws->binary(true);
+  ws->write(net::buffer(std::string(R"({"type":"auth","token":"s3cret-token"})")));  // binary: not taken
+  EXPECT_EQ(NextOf(*ws, "error").value("reason", ""), "binary messages are not understood");
+  ASSERT_TRUE(in.WaitFor(std::size(passed_on)));
+  // The session still works: the token is taken and marks what follows.
+  EXPECT_TRUE(Authenticate(*ws, "s3cret-token"));
+  SendText(*ws, R"({"type":"command","kind":"hold"})");
+  ASSERT_TRUE(in.WaitFor(std::size(passed_on) + 1));
+  {
+    std::lock_guard<std::mutex> l(in.mu);
+    EXPECT_EQ(std::get<2>(in.got[0]), R"({"type":5})");
+    EXPECT_FALSE(std::get<1>(in.got[0]));
+    EXPECT_EQ(std::get<2>(in.got.back()), R"({"type":"command","kind":"hold"})");
+    EXPECT_TRUE(std::get<1>(in.got.back()));
+  }
+  EXPECT_EQ(s.counters().auth_failures, std::size(auth_refused));
+  // Ill-formed UTF-8 in a text frame closes that connection (RFC 6455), and only that one.
+  auto bad = Connect(s.port(), "");
+  Next(*bad);
+  SendText(*bad, std::string("{\"type\":\"\xff\"}"));
+  EXPECT_TRUE(ReadUntilClosed(ioc_, *bad, 5000ms).closed);
+  auto again = Connect(s.port(), "");
+  EXPECT_EQ(Next(*again)["type"], "hello");
+  EXPECT_TRUE(Authenticate(*ws, "s3cret-token"));  // the first session is untouched
+}
+
+// An exception from the message callback (hil-monitor's) is answered, not fatal.
+TEST_F(PanelServerTest, AnExceptionFromTheCallbackIsAnsweredAndTheSessionGoesOn) {
+  Inbox in;
+  PanelServer s(Config(), [&in](const std::string& c, bool a, std::string t) {
+    if (t == "throw") throw std::runtime_error("the callback failed");
+    if (t == "throw int") throw 7;
+    in.Handler()(c, a, std::move(t));
+  });
+  auto ws = Connect(s.port(), "");
+  Next(*ws);
+  SendText(*ws, "throw");
+  EXPECT_EQ(NextOf(*ws, "error")["type"], "error");
+  SendText(*ws, "throw int");
+  EXPECT_EQ(NextOf(*ws, "error")["type"], "error");
+  SendText(*ws, "after");
+  ASSERT_TRUE(in.WaitFor(1));
+  EXPECT_EQ(std::get<2>(in.got[0]), "after");
+  EXPECT_EQ(s.counters().bad_messages, 2u);
+}
+
+// Issue 16: 64 idle unauthenticated WebSockets took every slot and the operator got 503. Now
+// 1000 of them, opened before the operator and never read, cannot keep an operator out.
+TEST_F(PanelServerTest, AThousandIdleSocketsCannotLockAnOperatorOut) {
+  Inbox in;
+  PanelServerConfig c = Config();  // max_clients 64, reserved_operator_slots 8
+  c.auth_deadline_ms = 60000ms;    // no deadline passes during the test: what frees a slot is the operator's arrival
+  PanelServer s(c, in.Handler());
+  constexpr std::size_t kIdle = 1000;
+  std::vector<std::unique_ptr<Ws>> idle;
+  for (std::size_t i = 0; i < kIdle; ++i) {
+    ASSERT_NO_THROW(idle.push_back(Connect(s.port(), ""))) << "connection " << i;
+    ASSERT_LE(s.clients(), c.max_clients);
+  }
+  EXPECT_EQ(s.clients(), c.max_clients);
+  EXPECT_EQ(s.counters().evicted, kIdle - c.max_clients);
+  auto op = Connect(s.port(), "http://127.0.0.1:" + std::to_string(s.port()));
+  EXPECT_EQ(Next(*op)["type"], "hello");
+  EXPECT_TRUE(Authenticate(*op, "s3cret-token"));
+  EXPECT_EQ(s.operators(), 1u);
+  // A second and a third operator, while the idle sockets stay.
+  std::vector<std::unique_ptr<Ws>> more;
+  for (int i = 0; i < 2; ++i) {
+    more.push_back(Connect(s.port(), ""));
+    Next(*more.back());
+    EXPECT_TRUE(Authenticate(*more.back(), "s3cret-token"));
+  }
+  EXPECT_EQ(s.operators(), 3u);
+  EXPECT_EQ(s.clients(), c.max_clients);
+  // The first viewers (the oldest idle sockets) were never the ones closed.
+  EXPECT_EQ(Next(*idle[0])["type"], "hello");
+}
+
+// Only authorised sessions can fill the server: a new connection then gets 503, and not before.
+TEST_F(PanelServerTest, OnlyAuthorisedSessionsCanFillTheServer) {
+  Inbox in;
+  PanelServerConfig c = Config();
+  c.max_clients = 4;
+  c.reserved_operator_slots = 1;
+  PanelServer s(c, in.Handler());
+  std::vector<std::unique_ptr<Ws>> viewers;
+  for (int i = 0; i < 3; ++i) viewers.push_back(Connect(s.port(), ""));
+  std::vector<std::unique_ptr<Ws>> ops;
+  for (int i = 0; i < 4; ++i) {
+    ops.push_back(Connect(s.port(), ""));
+    Next(*ops.back());
+    ASSERT_TRUE(Authenticate(*ops.back(), "s3cret-token")) << i;
+  }
+  EXPECT_EQ(s.operators(), 4u);
+  EXPECT_EQ(s.counters().evicted, 3u);  // the viewers, oldest first, to let operators in
+  try {
+    Connect(s.port(), "");
+    FAIL() << "a fifth connection was let in beside four operators";
+  } catch (const beast::system_error& e) {
+    EXPECT_EQ(e.code(), websocket::error::upgrade_declined);
+  }
+  EXPECT_EQ(s.counters().refused_full, 1u);
+}
+
+// A connection beyond the viewer slots must give the token within auth_deadline_ms; one that
+// does stays, and the viewers stay.
+TEST_F(PanelServerTest, AConnectionOnProbationMustAuthenticateInTime) {
+  Inbox in;
+  PanelServerConfig c = Config();
+  c.max_clients = 4;
+  c.reserved_operator_slots = 2;
+  c.auth_deadline_ms = 200ms;
+  PanelServer s(c, in.Handler());
+  auto v1 = Connect(s.port(), "");
+  auto v2 = Connect(s.port(), "");
+  const auto t0 = std::chrono::steady_clock::now();
+  auto late = Connect(s.port(), "");  // on probation: both viewer slots are taken
+  auto op = Connect(s.port(), "");    // on probation too, but gives the token
+  Next(*op);
+  EXPECT_TRUE(Authenticate(*op, "s3cret-token"));
+  const ReadOutcome r = ReadUntilClosed(ioc_, *late, 5000ms);
+  ASSERT_TRUE(r.closed) << "a connection on probation was not closed";
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, c.auth_deadline_ms);
+  EXPECT_EQ(r.reason.code, websocket::close_code::policy_error);
+  EXPECT_NE(std::string(r.reason.reason.c_str()).find("token"), std::string::npos) << r.reason.reason.c_str();
+  EXPECT_EQ(s.counters().closed_auth_deadline, 1u);
+  // The operator and the viewers are still served, after several deadlines.
+  EXPECT_TRUE(StaysOpen(ioc_, *op, s, 3 * c.auth_deadline_ms));
+  s.Broadcast(R"({"type":"snapshot","t_s":2})");
+  EXPECT_EQ(NextOf(*op, "snapshot")["t_s"], 2);
+  EXPECT_EQ(NextOf(*v1, "snapshot")["t_s"], 2);
+  EXPECT_EQ(NextOf(*v2, "snapshot")["t_s"], 2);
+  EXPECT_EQ(s.clients(), 3u);
+}
+
+// A viewer slot that comes free is given to the oldest connection on probation: it then stays.
+TEST_F(PanelServerTest, AViewerSlotComingFreeEndsAProbation) {
+  Inbox in;
+  PanelServerConfig c = Config();
+  c.max_clients = 3;
+  c.reserved_operator_slots = 1;
+  c.auth_deadline_ms = 300ms;
+  PanelServer s(c, in.Handler());
+  auto v1 = Connect(s.port(), "");
+  auto v2 = Connect(s.port(), "");
+  auto third = Connect(s.port(), "");  // on probation
+  Next(*third);
+  v1->close(websocket::close_code::normal);
+  ASSERT_TRUE(WaitUntil(ioc_, [&] { return s.clients() == 2; }));
+  EXPECT_TRUE(StaysOpen(ioc_, *third, s, 3 * c.auth_deadline_ms));
+  EXPECT_EQ(s.counters().closed_auth_deadline, 0u);
+}
+
+// A connection that answers nothing (no message, no pong) for idle_timeout_ms is closed; one
+// that answers the server's pings, as every browser does, stays however long it only watches.
+TEST_F(PanelServerTest, ASilentConnectionIsClosedAndOneThatAnswersPingsStays) {
+  Inbox in;
+  PanelServerConfig c = Config();
+  c.idle_timeout_ms = 300ms;
+  PanelServer s(c, in.Handler());
+  auto watcher = Connect(s.port(), "");
+  auto silent = Connect(s.port(), "");  // never read: it answers no ping
+  auto op = Connect(s.port(), "");
+  Next(*op);
+  ASSERT_TRUE(Authenticate(*op, "s3cret-token"));
+  int pings = 0;
+  watcher->control_callback([&](websocket::frame_type k, beast::string_view) { pings += k == websocket::frame_type::ping; });
+  op->control_callback([&](websocket::frame_type k, beast::string_view) { pings += k == websocket::frame_type::ping; });
+  // Both readers answer pings while reading; run until the silent one is gone and each of the
+  // other two has been pinged at least three times (longer than two idle timeouts).
+  beast::flat_buffer bw, bo;
+  beast::error_code ew, eo;
+  bool stop = false;  // set at the end: a read that completes then is not followed by another
+  std::function<void()> rw = [&] {
+    watcher->async_read(bw, [&](beast::error_code e, std::size_t) {
+      bw.consume(bw.size());
+      if (e) ew = e;
+      else if (!stop) rw();
+    });
+  };
+  std::function<void()> ro = [&] {
+    op->async_read(bo, [&](beast::error_code e, std::size_t) {
+      bo.consume(bo.size());
+      if (e) eo = e;
+      else if (!stop) ro();
+    });
+  };
+  rw();
+  ro();
+  ASSERT_TRUE(WaitUntil(ioc_, [&] { return s.counters().closed_idle >= 1 && pings >= 6; })) << pings << " pings";
+  EXPECT_EQ(s.counters().closed_idle, 1u);
+  EXPECT_FALSE(ew) << ew.message();
+  EXPECT_FALSE(eo) << eo.message();
+  EXPECT_EQ(s.clients(), 2u);
+  EXPECT_EQ(s.operators(), 1u);
+  stop = true;
+  beast::get_lowest_layer(*watcher).cancel();
+  beast::get_lowest_layer(*op).cancel();
+  ioc_.restart();
+  ioc_.run();
+  EXPECT_TRUE(ReadUntilClosed(ioc_, *silent, 5000ms).closed);
+}
+
+// Issue 16: 2000 wrong tokens in 1.5 s were all answered. A connection without the token now
+// gets one try per auth_failure_delay_ms and is closed at its max_auth_failures-th wrong token.
+TEST_F(PanelServerTest, WrongTokensAreRateLimitedAndCounted) {
+  Inbox in;
+  PanelServerConfig c = Config();
+  c.max_auth_failures = 5;
+  c.auth_failure_delay_ms = 50ms;
+  PanelServer s(c, in.Handler());
+  auto ws = Connect(s.port(), "");
+  Next(*ws);
+  const auto t0 = std::chrono::steady_clock::now();
+  constexpr int kTries = 2000;
+  beast::error_code ec;
+  ws->text(true);
+  for (int i = 0; i < kTries && !ec; ++i)
+    ws->write(net::buffer(json{{"type", "auth"}, {"token", "guess-" + std::to_string(i)}}.dump()), ec);
+  const ReadOutcome r = ReadUntilClosed(ioc_, *ws, 10000ms);
+  ASSERT_TRUE(r.closed) << "still open after " << kTries << " wrong tokens";
+  int answers = 0;
+  for (const json& m : r.messages) {
+    if (TypeOf(m) != "auth_result") continue;
+    ++answers;
+    EXPECT_EQ(m.value("ok", true), false);
+  }
+  EXPECT_EQ(answers, 5);
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, 4 * c.auth_failure_delay_ms);  // one try per delay
+  EXPECT_EQ(r.reason.code, websocket::close_code::policy_error);
+  EXPECT_EQ(s.counters().auth_failures, 5u);
+  EXPECT_EQ(s.counters().closed_auth_failures, 1u);
+  // The operator, on another connection, is not held back by them.
+  auto op = Connect(s.port(), "");
+  Next(*op);
+  EXPECT_TRUE(Authenticate(*op, "s3cret-token"));
+  // An authorised session that mistypes the token is answered, not paused nor closed.
+  EXPECT_FALSE(Authenticate(*op, "typo"));
+  SendText(*op, R"({"type":"command","kind":"emergency_stop"})");
+  ASSERT_TRUE(in.WaitFor(1));
+  EXPECT_TRUE(std::get<1>(in.got[0]));
 }
 
 TEST(PanelToken, ComparesWholeTokens) {
