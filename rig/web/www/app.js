@@ -509,9 +509,13 @@ function connect() {
     state.connected = true;
     state.retryMs = RECONNECT_MIN_MS;
     renderConnection('connected');
-    if (state.acceptedToken) {
-      state.pendingToken = state.acceptedToken;
-      send({ type: 'auth', token: state.acceptedToken });
+    // The token accepted before, or one entered whose answer never came (the server closes a
+    // connection that has not authenticated in time when every viewer slot is taken): sent at
+    // once, before anything else.
+    const token = state.acceptedToken ?? state.pendingToken;
+    if (token) {
+      state.pendingToken = token;
+      send({ type: 'auth', token });
     }
     updateControls();
   });
@@ -525,7 +529,7 @@ function connect() {
     }
     onMessage(msg);
   });
-  ws.addEventListener('close', () => {
+  ws.addEventListener('close', (ev) => {
     state.ws = null;
     state.connected = false;
     state.authorised = false;
@@ -538,7 +542,9 @@ function connect() {
     updateControls();
     const delay = state.retryMs * (0.8 + 0.4 * Math.random());
     state.retryMs = Math.min(state.retryMs * 2, RECONNECT_MAX_MS);
-    renderConnection('disconnected', `retry in ${(delay / 1000).toFixed(1)} s`);
+    // The server's reason, when it closed the connection itself (e.g. too many wrong tokens).
+    const why = ev.reason ? `${ev.reason}; ` : '';
+    renderConnection('disconnected', `${why}retry in ${(delay / 1000).toFixed(1)} s`);
     setTimeout(connect, delay);
   });
 }
