@@ -20,6 +20,7 @@
 #include "interfaces/node/health.hpp"
 #include "interfaces/node/lockstep.hpp"
 #include "interfaces/node/node.hpp"
+#include "interfaces/node/step_window.hpp"
 #include "interfaces/time/loop_stats.hpp"
 
 namespace {
@@ -35,9 +36,20 @@ struct Alarms {
   bool active = false;
 };
 
+struct Options : node::NodeOptions {
+  /// Issuers whose mission commands this master takes; one ending in '/' is a prefix (the
+  /// panel's operators are "<monitor>/panel/<client>"). Anyone on the DDS domain can publish
+  /// a command under any name: this keeps a stray or mistyped issuer out, it does not
+  /// authenticate one (docs/operating.md).
+  std::vector<std::string> accept_issuers{"hil-rig", "hil-monitor/panel/"};
+};
+
+/// Alarm code of a command from an issuer the master does not take (docs/icd.md, "Alarms").
+constexpr std::uint32_t kAlarmForeignIssuer = 5;
+
 class MasterNode {
  public:
-  MasterNode(const node::NodeOptions& o, const config::Params& p)
+  MasterNode(const Options& o, const config::Params& p)
       : o_(o),
         p_(p),
         part_(o.dds),
@@ -60,6 +72,9 @@ class MasterNode {
         period_(ToNs(p.rates.sync_period_s)),
         planner_every_(std::llround(p.rates.planner_period_s / p.rates.sync_period_s)),
         status_every_(std::llround(0.1 / p.rates.sync_period_s)) {
+    port_sensors_ = counters_.inputs.AddPort("hil/sensor_readings");
+    port_states_ = counters_.inputs.AddPort("hil/winch_states");
+    port_cmd_ = counters_.inputs.AddPort("hil/mission_command");
     if (Lockstep()) {
       ws_.Attach(r_sensors_.reader(), kSensors);
       ws_.Attach(r_states_.reader(), kStates);
@@ -92,33 +107,38 @@ class MasterNode {
   bool Lockstep() const { return o_.mode == node::Mode::kLockstep; }
 
   // --- inputs -----------------------------------------------------------------------------
+  // Real time: the latest sample of each is used. Lockstep: they are kept by their step
+  // (StepWindow) and a step uses exactly its own, so that a sample from outside the rig, or a
+  // copy, can neither stand in for it nor push it out; what is refused is counted.
   void TakeSensors() {
     hil_SensorReadings s;
     while (r_sensors_.TakeOne(s)) {
-      sensors_ = s;
-      have_sensors_ = true;
       ++counters_.messages_received;
-      if (s.out_of_range_flags != reported_flags_) {
-        if (s.out_of_range_flags != 0)
-          Raise(hil_SEVERITY_WARNING, 20, "a sensor reads out of its range (flags %u)", s.out_of_range_flags);
-        reported_flags_ = s.out_of_range_flags;
-      }
+      if (Lockstep()) sensors_window_.Put(s);
+      else UseSensors(s);
       last_sensors_ = mono_.Now();
+    }
+  }
+  void UseSensors(const hil_SensorReadings& s) {
+    sensors_ = s;
+    have_sensors_ = true;
+    if (s.out_of_range_flags != reported_flags_) {
+      if (s.out_of_range_flags != 0)
+        Raise(hil_SEVERITY_WARNING, 20, "a sensor reads out of its range (flags %u)", s.out_of_range_flags);
+      reported_flags_ = s.out_of_range_flags;
     }
   }
   void TakeStates() {
     hil_WinchStates s;
     while (r_states_.TakeOne(s)) {
-      states_ = s;
-      have_states_ = true;
-      states_ring_[static_cast<std::size_t>(s.sample_time_ns / period_.count()) % states_ring_.size()] = s;
       ++counters_.messages_received;
+      if (Lockstep()) {
+        states_window_.Put(s);
+      } else {
+        states_ = s;
+        have_states_ = true;
+      }
     }
-  }
-  /// The winch states stamped exactly t (lockstep: layer 3 may already be a step ahead), or nullptr.
-  const hil_WinchStates* StatesAt(nanoseconds t) const {
-    const hil_WinchStates& s = states_ring_[static_cast<std::size_t>(t.count() / period_.count()) % states_ring_.size()];
-    return s.sample_time_ns == t.count() && s.publish_time_ns > 0 ? &s : nullptr;
   }
   // Commands are queued and applied at a step boundary: in lockstep exactly after the step
   // whose time they carry (docs/icd.md, "Lockstep"), in real time at the next cycle.
@@ -126,9 +146,34 @@ class MasterNode {
     hil_MissionCommand c;
     while (r_cmd_.TakeOne(c)) {
       ++counters_.messages_received;
+      if (!Accepted(c.issuer)) {
+        RefuseIssuer(c);
+        continue;
+      }
       if (pending_.size() < 64) pending_.push_back(c);
       else Refuse(c, "too many commands pending");
     }
+  }
+  bool Accepted(const char* issuer) const {
+    const std::string_view who(issuer);
+    for (const std::string& a : o_.accept_issuers)
+      if (a.empty() ? false : a.back() == '/' ? who.starts_with(a) : who == a) return true;
+    return false;
+  }
+  // A command from an issuer this master does not take: refused (answered), logged, alarmed
+  // (once per issuer, at most kMaxAlarmedIssuers of them) and counted on its port.
+  void RefuseIssuer(const hil_MissionCommand& c) {
+    ++counters_.inputs[port_cmd_].foreign;
+    spdlog::warn("command {} from '{}' (kind {}, target {:.2f} m, speed {:.2f} m/min) refused: not an issuer this "
+                 "master takes (--accept-issuer)",
+                 c.command_id, c.issuer, static_cast<int>(c.kind), c.target_depth_m, c.speed_m_per_min);
+    Refuse(c, "issuer not accepted by this master (--accept-issuer)");
+    for (const std::string& i : alarmed_issuers_)
+      if (i == c.issuer) return;
+    if (alarmed_issuers_.size() >= kMaxAlarmedIssuers) return;
+    alarmed_issuers_.emplace_back(c.issuer);
+    Raise(hil_SEVERITY_ERROR, kAlarmForeignIssuer, "mission command from '%s' refused: not an issuer this master takes",
+          c.issuer);
   }
   void ApplyCommands(nanoseconds now) {
     while (!pending_.empty() && (!Lockstep() || pending_.front().sample_time_ns <= now.count())) {
@@ -279,7 +324,18 @@ class MasterNode {
     ++counters_.messages_sent;
   }
 
+  // What the ports took in and did not use (docs/icd.md, "Input accounting").
+  void CountInputs() {
+    node::PortInputCounts& sensors = counters_.inputs[port_sensors_];
+    sensors.malformed = r_sensors_.reader().rejected();
+    sensors.extra = sensors_window_.refused();
+    node::PortInputCounts& states = counters_.inputs[port_states_];
+    states.malformed = r_states_.reader().rejected();
+    states.extra = states_window_.refused();
+    counters_.inputs[port_cmd_].malformed = r_cmd_.reader().rejected();
+  }
   void PublishHealth(nanoseconds sample_time, hil_NodeState st) {
+    CountInputs();
     counters_.rejected_samples = r_sensors_.reader().rejected() + r_states_.reader().rejected() +
                                  r_cmd_.reader().rejected();
     node::HealthCounters c = counters_;
@@ -338,10 +394,11 @@ class MasterNode {
       PollAll();
       if (ready()) break;
       if (node::StopRequested()) return false;
-      if (mono_.Now() - start > ToNs(o_.watchdog_s)) {
-        spdlog::error("lockstep watchdog: step {} waited {} s for {}", step, o_.watchdog_s, what);
+      if (mono_.Now() - start > node::ParticipantWatchdog(o_)) {
+        spdlog::error("lockstep watchdog: step {} waited {} s for {}", step,
+                      std::chrono::duration<double>(node::ParticipantWatchdog(o_)).count(), what);
         Raise(hil_SEVERITY_CRITICAL, 90, "lockstep: step %lld stuck waiting for %s", static_cast<long long>(step), what);
-        std::exit(3);
+        std::exit(node::kExitWatchdog);
       }
       ws_.Wait(std::chrono::milliseconds(50));
     }
@@ -376,14 +433,19 @@ class MasterNode {
       // Data of this step: the sensor readings of t_k when layer 1 runs, the winch states of
       // the previous step (layer 3 publishes them right after it reports that step done, so
       // they may still be on their way).
-      if (k % planner_every_ == 0 &&
-          !WaitFor([&] { return have_sensors_ && sensors_.sample_time_ns >= now.count(); },
-                   "hil/sensor_readings from hil-simulator", k))
-        break;
-      if (k > 0 && !WaitFor([&] { return StatesAt(now - period_) != nullptr; },
-                            "hil/winch_states from the speed controller", k))
-        break;
-      if (k > 0) states_ = *StatesAt(now - period_);
+      if (k % planner_every_ == 0) {
+        if (!WaitFor([&] { return sensors_window_.At(k) != nullptr; }, "hil/sensor_readings from hil-simulator", k))
+          break;
+        UseSensors(*sensors_window_.At(k));
+        sensors_window_.Release(k + 1);
+      }
+      if (k > 0) {
+        if (!WaitFor([&] { return states_window_.At(k - 1) != nullptr; }, "hil/winch_states from the speed controller", k))
+          break;
+        states_ = *states_window_.At(k - 1);
+        have_states_ = true;
+        states_window_.Release(k);
+      }
       if (k % planner_every_ == 0) WatchSensors(now);
       Cycle(k, now);
       // Every health period of simulated time, and at least every one of wall time: a slow
@@ -400,7 +462,7 @@ class MasterNode {
     return 0;
   }
 
-  node::NodeOptions o_;
+  Options o_;
   config::Params p_;
   time::MonotonicClock mono_;
   dds::Participant part_;
@@ -432,7 +494,9 @@ class MasterNode {
   std::int64_t planner_every_, status_every_;
   hil_SensorReadings sensors_{};
   hil_WinchStates states_{};
-  std::array<hil_WinchStates, 4> states_ring_{};  ///< the last winch states by step
+  /// Lockstep: the sensor readings (one per layer-1 period) and winch states by step.
+  node::StepWindow<hil_SensorReadings, 4> sensors_window_{period_.count(), planner_every_};
+  node::StepWindow<hil_WinchStates, 4> states_window_{period_.count(), 1};
   bool have_sensors_ = false, have_states_ = false;
   bool unsafe_ = false, beyond_ = false;
   static constexpr nanoseconds kSensorTimeout{500'000'000};  ///< 5 layer-1 periods
@@ -442,6 +506,9 @@ class MasterNode {
   std::uint64_t reported_rejected_ = 0;
   control::PlannerOutput plan_{};
   std::deque<hil_MissionCommand> pending_;
+  static constexpr std::size_t kMaxAlarmedIssuers = 16;
+  std::vector<std::string> alarmed_issuers_;       ///< issuers refused so far (alarmed once each)
+  std::size_t port_sensors_ = 0, port_states_ = 0, port_cmd_ = 0;  ///< counters_.inputs' ports
   bool plan_pending_ = false;  ///< a start accepted, layer 1 not stepped since
   std::uint64_t active_command_ = 0;
   nanoseconds now_{0};
@@ -454,8 +521,12 @@ class MasterNode {
 
 int main(int argc, char** argv) {
   CLI::App app{"hil-master: the master and diving controller (mission management, layers 1 and 2)", "hil-master"};
-  node::NodeOptions o;
+  Options o;
   node::AddCommonOptions(app, o, "hil-master", false);
+  app.add_option("--accept-issuer", o.accept_issuers,
+                 "take mission commands from this issuer (repeatable; ending in '/': a prefix); others are refused "
+                 "and alarmed")
+      ->capture_default_str();
   return node::RunMain(app, argc, argv, [&] {
     node::ValidateCommonOptions(o);
     node::SetUpLogging(o);

@@ -21,10 +21,12 @@
 #include "controller/speed/reference_filter.hpp"
 #include "interfaces/can/bus.hpp"
 #include "interfaces/can/canopen.hpp"
+#include "interfaces/can/lockstep_frames.hpp"
 #include "interfaces/dds/dds.hpp"
 #include "interfaces/node/health.hpp"
 #include "interfaces/node/lockstep.hpp"
 #include "interfaces/node/node.hpp"
+#include "interfaces/node/step_window.hpp"
 #include "interfaces/time/loop_stats.hpp"
 #include "simulator/model/hydraulic_winch.hpp"
 
@@ -59,6 +61,8 @@ class SpeedControllerNode {
         w_alarm_(part_, t_alarm_),
         health_(part_, o.name, hil_ROLE_SPEED_CONTROLLER, ToNs(p.rates.speed_period_s)),
         period_(ToNs(p.rates.speed_period_s)) {
+    port_can_ = counters_.inputs.AddPort("can " + bus_->uri());
+    port_instr_ = counters_.inputs.AddPort("hil/winch_speed_instructions");
     if (period_.count() != can::kSyncPeriodNs)
       throw node::ConfigurationError("rates.speed_period_s must equal the DBC's SYNC period (0.005 s), not " +
                                      config::FormatNumber(p.rates.speed_period_s));
@@ -97,8 +101,10 @@ class SpeedControllerNode {
     can::CanFrame f;
     if (bus_->Receive(f, std::max(wait, nanoseconds(0)))) {
       const std::int64_t taken = mono_.Now().count();
-      do master_.OnFrame(f, taken, out_);
-      while (bus_->Receive(f, nanoseconds(0)));
+      do {
+        if (can::TakenByMaster(f)) master_.OnFrame(f, taken, out_);
+        else ++foreign_ids_;  // not the drives': from outside the rig
+      } while (bus_->Receive(f, nanoseconds(0)));
     }
     Send(out_);
   }
@@ -109,24 +115,25 @@ class SpeedControllerNode {
     }
     return true;
   }
-  /// Takes every new instruction sample; true if there was one. The last few are kept by
-  /// their step, so that lockstep can use exactly the one of t_k-1 even when t_k's is in.
+  /// Takes every new instruction sample; true if there was one. Real time: the latest is used.
+  /// Lockstep: they are kept by their step (StepWindow), so that the step uses exactly the one
+  /// of t_k-1 even when t_k's is in, and one from outside the rig cannot replace it.
   bool TakeInstructions() {
     hil_WinchSpeedInstructions s;
     bool any = false;
     while (r_instr_.TakeOne(s)) {
-      instr_ = s;
-      have_instr_ = any = true;
-      ring_[static_cast<std::size_t>(s.sample_time_ns / period_.count()) % ring_.size()] = s;
       ++counters_.messages_received;
+      if (o_.mode == node::Mode::kLockstep) {
+        if (window_.Put(s) != node::StepAdmission::kAccepted) continue;
+      } else {
+        instr_ = s;
+      }
+      have_instr_ = any = true;
     }
     return any;
   }
   /// The instruction stamped exactly t (lockstep), or nullptr.
-  const hil_WinchSpeedInstructions* InstructionAt(nanoseconds t) const {
-    const hil_WinchSpeedInstructions& s = ring_[static_cast<std::size_t>(t.count() / period_.count()) % ring_.size()];
-    return s.sample_time_ns == t.count() && s.publish_time_ns > 0 ? &s : nullptr;
-  }
+  const hil_WinchSpeedInstructions* InstructionAt(nanoseconds t) const { return window_.At(t.count() / period_.count()); }
 
   template <typename... A>
   void Raise(hil_Severity sev, std::uint32_t code, nanoseconds t, const char* fmt, A... a) {
@@ -212,7 +219,20 @@ class SpeedControllerNode {
     }
   }
 
+  // What the ports took in and did not use (docs/icd.md, "Input accounting").
+  void CountInputs() {
+    const can::BusCounters b = bus_->counters();
+    node::PortInputCounts& can = counters_.inputs[port_can_];
+    can.foreign = b.foreign + foreign_ids_ + step_frames_.counts().foreign;
+    can.malformed = b.malformed + step_frames_.counts().malformed;
+    can.extra = step_frames_.counts().extra;
+    can.lost = b.kernel_dropped + b.dropped;
+    node::PortInputCounts& instr = counters_.inputs[port_instr_];
+    instr.malformed = r_instr_.reader().rejected();
+    instr.extra = window_.refused();
+  }
   void PublishHealth(nanoseconds t) {
+    CountInputs();
     counters_.rejected_samples = r_instr_.reader().rejected();
     node::HealthCounters c = counters_;
     // Real time: writes and takes lost off the loop.
@@ -275,11 +295,12 @@ class SpeedControllerNode {
       TakeInstructions();
       if (ready()) break;
       if (node::StopRequested()) return false;
-      if (mono_.Now() - start > ToNs(o_.watchdog_s)) {
-        spdlog::error("lockstep watchdog: step {} waited {} s for {}", step, o_.watchdog_s, what);
+      if (mono_.Now() - start > node::ParticipantWatchdog(o_)) {
+        spdlog::error("lockstep watchdog: step {} waited {} s for {}", step,
+                      std::chrono::duration<double>(node::ParticipantWatchdog(o_)).count(), what);
         Raise(hil_SEVERITY_CRITICAL, 90, nanoseconds(0), "lockstep: step %lld stuck waiting for %s",
               static_cast<long long>(step), what);
-        std::exit(3);
+        std::exit(node::kExitWatchdog);
       }
       ws_.Wait(std::chrono::milliseconds(50));
     }
@@ -291,6 +312,7 @@ class SpeedControllerNode {
   // begins when the drives' TPDO1s of t_k arrive. It reads no ticks: t_k = k * period.
   int RunLockstep() {
     // The frames sent on joining must find the simulator's bus open.
+    spdlog::info("lockstep: waiting for the time master (hil-simulator) before joining");
     while (!lockstep_->WaitForCoordinator(std::chrono::milliseconds(200)))
       if (node::StopRequested()) return 0;
     // Health first: the node is up (hil-rig's readiness) while it waits for hil-master's prime.
@@ -301,7 +323,7 @@ class SpeedControllerNode {
     out_.Clear();
     master_.Start(0, out_);
     master_.Tick(0, out_);  // SYNC of step 0 and the first heartbeat
-    Send(out_);
+    SendAndKeep(out_);
     // Paced by its SYNCs: the simulator takes the SYNC of step k+1, the last frame this node
     // sends in step k, for the done report of step k (docs/icd.md, "Lockstep").
     lockstep_->JoinPacedBySync(mono_.Now(), frames_sent_);
@@ -311,7 +333,7 @@ class SpeedControllerNode {
     for (std::int64_t k = 0;; ++k) {
       const nanoseconds now(k * period_.count());
       last_ = now;
-      if (!WaitForDrives(now, k)) break;
+      if (!WaitForStepFrames(now, k)) break;
       // Layer 2's instruction of the previous step: hil-master computes step k while this
       // node does, so its output reaches layer 3 one period later, as between asynchronous
       // nodes in real time (docs/icd.md, "Lockstep").
@@ -319,11 +341,14 @@ class SpeedControllerNode {
       if (k >= o_.instruction_lag && !WaitFor([&] { return InstructionAt(now - lag) != nullptr; },
                                               "hil/winch_speed_instructions from hil-master", k))
         break;
-      if (k >= o_.instruction_lag) instr_ = *InstructionAt(now - lag);
+      if (k >= o_.instruction_lag) {
+        instr_ = *InstructionAt(now - lag);
+        window_.Release((now - lag).count() / period_.count());
+      }
       // The RPDO1s, then the SYNC (and heartbeat) of step k+1: one UDP datagram, one send.
       Control(now, true, /*send=*/false);
       master_.Tick((now + period_).count(), out_);
-      Send(out_);
+      SendAndKeep(out_);
       // Every health period of simulated time, and at least every one of wall time: a slow
       // lockstep run (a VM) must not look like a node that stopped to hil-monitor.
       if (k % health_every == 0 || mono_.Now() >= next_health_wall) {
@@ -345,23 +370,47 @@ class SpeedControllerNode {
     ++counters_.messages_sent;
   }
 
-  // Reads the bus until every drive's TPDO1 of t_k is in (watchdog, stop).
-  bool WaitForDrives(nanoseconds now, std::int64_t k) {
+  // Lockstep: reads the bus until the simulator's TIME of t_k closes the step's frames, and
+  // takes the frames before it as t_k's (docs/icd.md, "Lockstep"): a drive that did not answer
+  // the SYNC (stopped, faulted) simply has no TPDO1 of t_k. Frames of an earlier step (a copy
+  // sent again) are dropped; a frame no master takes is counted and dropped. If the step's
+  // frames do not come within kResendAfter, the last frames sent (this step's SYNC with them)
+  // go again: a flood can make the kernel drop either side's datagrams, and the simulator
+  // answers a SYNC it already has with its step's frames once more.
+  bool WaitForStepFrames(nanoseconds now, std::int64_t k) {
     const nanoseconds start = mono_.Now();
+    nanoseconds last_send = start;
+    step_frames_.Await(now.count());
     can::CanFrame f;
-    while (!AllTpdosAt(now)) {
+    for (;;) {
       if (node::StopRequested()) return false;
-      if (mono_.Now() - start > ToNs(o_.watchdog_s)) {
-        spdlog::error("lockstep watchdog: step {} waited {} s for TPDO1 of every drive (CAN, from hil-simulator)", k, o_.watchdog_s);
-        Raise(hil_SEVERITY_CRITICAL, 90, now, "lockstep: step %lld stuck waiting for the drives' TPDO1", static_cast<long long>(k));
-        std::exit(3);
+      const nanoseconds wall = mono_.Now();
+      if (wall - start > node::ParticipantWatchdog(o_)) {
+        spdlog::error("lockstep watchdog: step {} waited {} s for the drives' frames of t = {:.3f} s (CAN, from "
+                      "hil-simulator; {} sent again)", k, std::chrono::duration<double>(node::ParticipantWatchdog(o_)).count(),
+                      time::ToSeconds(now), resends_);
+        Raise(hil_SEVERITY_CRITICAL, 90, now, "lockstep: step %lld stuck waiting for the drives' frames (TIME of t = %.3f s)",
+              static_cast<long long>(k), time::ToSeconds(now));
+        std::exit(node::kExitWatchdog);
       }
-      if (!bus_->Receive(f, std::chrono::milliseconds(50))) continue;
+      if (wall - last_send >= kResendAfter) {
+        Send(last_batch_);
+        ++resends_;
+        last_send = wall;
+      }
+      if (!bus_->Receive(f, std::min<nanoseconds>(kResendAfter - (wall - last_send), std::chrono::milliseconds(50))))
+        continue;
+      if (step_frames_.Add(f) != can::StepFrames::Result::kComplete) continue;
       out_.Clear();
-      master_.OnFrame(f, now.count(), out_);
-      Send(out_);
+      for (const can::CanFrame& g : step_frames_.frames()) master_.OnFrame(g, now.count(), out_);
+      Send(out_);  // the master's answers (an NMT start for a drive that booted or was stopped)
+      return true;
     }
-    return true;
+  }
+  // Sends `out` and keeps it as the last batch (lockstep: sent again if the step's frames do not come).
+  void SendAndKeep(const can::FrameOut& out) {
+    Send(out);
+    last_batch_ = out;
   }
 
   Options o_;
@@ -394,12 +443,20 @@ class SpeedControllerNode {
   nanoseconds period_;
   hil_WinchSpeedInstructions instr_{};
   bool have_instr_ = false;
-  std::array<hil_WinchSpeedInstructions, 4> ring_{};  ///< the last instructions by step
+  /// Lockstep: the instructions by step, from the one the next step uses.
+  node::StepWindow<hil_WinchSpeedInstructions, 4> window_{period_.count(), 1};
   nanoseconds last_{0};  ///< lockstep: time of the step being processed
   std::uint8_t reported_lost_ = 0;
   bool instructions_reported_ok_ = false;  ///< as last reported; none yet at the start
   bool instructions_seen_ = false;         ///< an instruction has arrived since the start
   std::uint64_t frames_sent_ = 0;
+  // Lockstep: the frames of the step under way (up to the simulator's TIME), the last batch
+  // sent (for a resend), and what was not of this step or not the drives'.
+  static constexpr nanoseconds kResendAfter{std::chrono::milliseconds(200)};
+  can::StepFrames step_frames_;
+  can::FrameOut last_batch_;
+  std::uint64_t resends_ = 0, foreign_ids_ = 0;  ///< real time: frames of ids the master does not take
+  std::size_t port_can_ = 0, port_instr_ = 0;  ///< counters_.inputs' ports
   time::LoopStats stats_;
   std::uint64_t overruns_ = 0;
   node::HealthCounters counters_;

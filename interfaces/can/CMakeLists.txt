@@ -4,7 +4,7 @@
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
 
-add_library(hil_can_codec STATIC codec.cpp canopen.cpp candump_log.cpp bus_load.cpp)
+add_library(hil_can_codec STATIC codec.cpp canopen.cpp candump_log.cpp bus_load.cpp lockstep_frames.cpp)
 target_include_directories(hil_can_codec PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(hil_can_codec PUBLIC cxx_std_20)
 

@@ -3,6 +3,7 @@
 
 #include <arpa/inet.h>
 #include <fcntl.h>
+#include <linux/sock_diag.h>
 #include <netdb.h>
 #include <netinet/in.h>
 #include <poll.h>
@@ -116,9 +117,22 @@ FdBus::~FdBus() {
   if (fd_ >= 0) ::close(fd_);
 }
 
+bool EnableReceiveStamps(int fd) {
+  const int one = 1;
+  return ::setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one) == 0;
+}
+
 BusCounters FdBus::counters() const {
-  return BusCounters{sent_.load(), received_.load(), errors_.load(), dropped_.load(),
-                     bus_off_.load(), restarts_.load()};
+  BusCounters c{sent_.load(), received_.load(), errors_.load(), dropped_.load(), bus_off_.load(), restarts_.load()};
+  c.foreign = foreign_.load();
+  c.malformed = malformed_.load();
+  // The socket's own count of what it dropped for a full receive buffer (sk_drops): readable at
+  // any time, also after the last packet (a packet's SO_RXQ_OVFL would only tell a later one).
+  std::uint32_t mem[SK_MEMINFO_VARS] = {};
+  socklen_t len = sizeof mem;
+  if (::getsockopt(fd_, SOL_SOCKET, SO_MEMINFO, mem, &len) == 0 && len > SK_MEMINFO_DROPS * sizeof mem[0])
+    c.kernel_dropped = mem[SK_MEMINFO_DROPS];
+  return c;
 }
 
 void FdBus::Deliver(const CanFrame& f) {
@@ -288,15 +302,21 @@ class UdpBus final : public FdBus {
   // Each frame is stamped with the kernel's receive time of its datagram (SO_TIMESTAMPNS, set
   // at open), as SocketCAN stamps a frame off the bus, not with the time it was read.
   bool ReadSome() override {
-    for (std::size_t i = 0; i < kRxBatch; ++i) {
+    // Never more datagrams than the pending queue can take whole: what is not read stays in
+    // the socket (where a flood is the kernel's drop, counted), not half-delivered here.
+    const std::size_t batch = std::min(kRxBatch, PendingRoom() / kMaxFramesPerDatagram);
+    if (batch == 0) return false;
+    for (std::size_t i = 0; i < batch; ++i) {
       rx_iov_[i] = iovec{rx_buf_[i], sizeof rx_buf_[i]};
       rx_msgs_[i] = mmsghdr{};
+      rx_msgs_[i].msg_hdr.msg_name = &rx_from_[i];
+      rx_msgs_[i].msg_hdr.msg_namelen = sizeof rx_from_[i];
       rx_msgs_[i].msg_hdr.msg_iov = &rx_iov_[i];
       rx_msgs_[i].msg_hdr.msg_iovlen = 1;
       rx_msgs_[i].msg_hdr.msg_control = rx_ctl_[i];
       rx_msgs_[i].msg_hdr.msg_controllen = sizeof rx_ctl_[i];
     }
-    const int got = ::recvmmsg(fd_, rx_msgs_, kRxBatch, MSG_DONTWAIT, nullptr);
+    const int got = ::recvmmsg(fd_, rx_msgs_, static_cast<unsigned>(batch), MSG_DONTWAIT, nullptr);
     if (got < 0) {
       if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR && errno != ECONNREFUSED)
         ++errors_;
@@ -304,7 +324,12 @@ class UdpBus final : public FdBus {
     }
     const std::int64_t now = RealtimeNs();
     for (int i = 0; i < got; ++i) {
-      std::int64_t stamp = KernelStampNs(rx_msgs_[i].msg_hdr);
+      msghdr& m = rx_msgs_[i].msg_hdr;
+      if (!FromRemote(rx_from_[i], m.msg_namelen)) {
+        ++foreign_;  // not the link's peer: from outside the rig
+        continue;
+      }
+      std::int64_t stamp = KernelStampNs(m);
       if (stamp == 0) stamp = now;  // no kernel stamp (not expected): the time it was read
       const char* reason = "";
       const int n = UnpackCannelloni(
@@ -315,19 +340,32 @@ class UdpBus final : public FdBus {
             if (PassesFilters(f)) Deliver(f);
           },
           &reason);
-      if (n < 0) ++errors_;
+      if (n < 0) {
+        ++errors_;
+        ++malformed_;
+      }
     }
     // A short batch emptied the socket; a full one may have left more.
-    return static_cast<std::size_t>(got) == kRxBatch;
+    return static_cast<std::size_t>(got) == batch;
   }
 
  private:
+  // The largest number of frames one datagram of rx_buf_'s size can carry (5 bytes per frame
+  // without data after the header).
+  static constexpr std::size_t kMaxFramesPerDatagram = (1600 - kCannelloniHeaderSize) / 5;
+  bool FromRemote(const sockaddr_storage& from, socklen_t len) const {
+    if (remote_.ss_family != AF_INET || from.ss_family != AF_INET || len < sizeof(sockaddr_in)) return false;
+    const auto& a = reinterpret_cast<const sockaddr_in&>(from);
+    const auto& b = reinterpret_cast<const sockaddr_in&>(remote_);
+    return a.sin_port == b.sin_port && a.sin_addr.s_addr == b.sin_addr.s_addr;
+  }
   static constexpr std::size_t kRxBatch = 16;
   sockaddr_storage remote_;
   socklen_t remote_len_;
   std::uint8_t seq_ = 0;
   std::uint8_t rx_buf_[kRxBatch][1600];
-  alignas(cmsghdr) char rx_ctl_[kRxBatch][CMSG_SPACE(sizeof(timespec))];
+  alignas(cmsghdr) char rx_ctl_[kRxBatch][kRxControlBytes];
+  sockaddr_storage rx_from_[kRxBatch];
   iovec rx_iov_[kRxBatch];
   mmsghdr rx_msgs_[kRxBatch];
 };
@@ -541,8 +579,7 @@ OpenResult OpenUdp(std::string_view rest, std::string_view uri) {
     return OpenResult{nullptr, std::string(uri) + ": cannot bind UDP port " +
                                    std::to_string(local) + ": " + std::strerror(e)};
   }
-  const int one = 1;  // kernel receive stamps (ReadSome)
-  if (::setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one) != 0) {
+  if (!detail::EnableReceiveStamps(fd)) {  // kernel receive stamps (ReadSome)
     const int e = errno;
     ::close(fd);
     return OpenResult{nullptr, std::string(uri) + ": setsockopt SO_TIMESTAMPNS: " + std::strerror(e)};

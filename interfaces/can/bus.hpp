@@ -29,6 +29,14 @@ struct BusCounters {
   std::uint64_t dropped = 0;  ///< frames lost: receive queue full, send given up (ENOBUFS)
   std::uint64_t bus_off = 0;  ///< bus-off error frames seen
   std::uint64_t restarts = 0; ///< controller-restarted error frames seen
+  /// UDP: datagrams from another sender than the configured remote, dropped unread (a
+  /// cannelloni link is point to point; anything else on the port is from outside the rig).
+  std::uint64_t foreign = 0;
+  /// Datagrams (UDP) or reads (SocketCAN) that were not frames (also counted in `errors`).
+  std::uint64_t malformed = 0;
+  /// Datagrams or frames the kernel dropped because the socket's receive buffer was full (the
+  /// socket's drop count, SO_MEMINFO): a flood, or a reader that fell behind.
+  std::uint64_t kernel_dropped = 0;
 };
 
 enum class SendResult : std::uint8_t { kOk, kDropped, kError };

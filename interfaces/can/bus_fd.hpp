@@ -5,7 +5,10 @@
 
 #include <sys/socket.h>
 
+#include <time.h>
+
 #include <atomic>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -21,6 +24,10 @@ std::int64_t RealtimeNs();
 /// The kernel receive stamp (SO_TIMESTAMPNS, CLOCK_REALTIME ns) in a received message's control
 /// data; 0 if it carries none.
 std::int64_t KernelStampNs(msghdr& msg);
+/// Room for the control message above.
+inline constexpr std::size_t kRxControlBytes = CMSG_SPACE(sizeof(timespec));
+/// Asks the kernel for receive stamps on `fd` (SO_TIMESTAMPNS); false with errno set if it refuses.
+bool EnableReceiveStamps(int fd);
 
 class FdBus : public CanBus {
  public:
@@ -40,6 +47,8 @@ class FdBus : public CanBus {
   /// after a batch that was not full: the socket is empty).
   virtual bool ReadSome() = 0;
   void PushPending(const CanFrame& f);
+  /// Frames the pending queue can still take.
+  std::size_t PendingRoom() const { return kPending - count_; }
   /// Counts a frame that passed the filters (received; errors, bus-off and restarts for an
   /// error frame) and queues it: the one place every fd transport accounts for what it reads.
   void Deliver(const CanFrame& f);
@@ -50,11 +59,11 @@ class FdBus : public CanBus {
   std::string uri_, name_;
   std::vector<CanFilter> filters_;  // software filters (UDP); set before traffic
   std::atomic<std::uint64_t> sent_{0}, received_{0}, errors_{0}, dropped_{0}, bus_off_{0},
-      restarts_{0};
+      restarts_{0}, foreign_{0}, malformed_{0};
 
  private:
   void Arm();
-  static constexpr std::size_t kPending = 256;
+  static constexpr std::size_t kPending = 1024;
   CanFrame pending_[kPending];
   std::size_t head_ = 0, count_ = 0;
   std::optional<boost::asio::posix::stream_descriptor> sd_;

@@ -80,7 +80,7 @@ class SocketCanBus final : public FdBus {
   bool ReadSome() override {
     can_frame cf{};
     iovec iov{&cf, sizeof cf};
-    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec)) + 64];
+    alignas(cmsghdr) char control[kRxControlBytes + 64];
     msghdr msg{};
     msg.msg_iov = &iov;
     msg.msg_iovlen = 1;
@@ -93,6 +93,7 @@ class SocketCanBus final : public FdBus {
     }
     if (r != static_cast<ssize_t>(sizeof cf)) {
       ++errors_;  // a CAN FD frame (not enabled) or garbage
+      ++malformed_;
       return true;
     }
     CanFrame f;
@@ -134,9 +135,7 @@ OpenResult OpenSocketCan(std::string_view iface, std::string_view uri) {
   const can_err_mask_t err_mask = CAN_ERR_MASK;  // every error class
   if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) != 0)
     return fail("setsockopt CAN_RAW_ERR_FILTER");
-  const int one = 1;
-  if (::setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one) != 0)
-    return fail("setsockopt SO_TIMESTAMPNS");
+  if (!EnableReceiveStamps(fd)) return fail("setsockopt SO_TIMESTAMPNS");
   sockaddr_can addr{};
   addr.can_family = AF_CAN;
   addr.can_ifindex = ifr.ifr_ifindex;

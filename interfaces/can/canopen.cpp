@@ -251,9 +251,13 @@ void Master::OnFrame(const CanFrame& frame, std::int64_t now_ns, FrameOut& out) 
       d.lost = false;
       d.state = m.heartbeat.state;
       d.last_heartbeat_ns = now_ns;
-      // A drive that (re)booted or fell back to pre-operational is started again.
-      if (started_ && (d.state == NmtState::kBootUp || d.state == NmtState::kPreOperational))
+      // A drive that (re)booted, fell back to pre-operational or was stopped (this master never
+      // stops one: an NMT command from elsewhere on the bus did) is started again.
+      if (started_ && (d.state == NmtState::kBootUp || d.state == NmtState::kPreOperational ||
+                       d.state == NmtState::kStopped)) {
         SendNmt(NmtCommandSpecifier::kStart, n, out);
+        ++counters_.restarts;
+      }
       return;
     }
     case MessageKind::kTpdo1: {

@@ -5,8 +5,9 @@
 //   DriveNode  - one winch drive (CiA 408-like): NMT slave, heartbeat producer (100 ms) and
 //                consumer of the master's heartbeat (250 ms), SYNC-driven TPDO1/RPDO1, EMCY.
 //   Master     - SPEED_CTRL: NMT start-all, SYNC producer (5 ms), heartbeat producer, consumer
-//                of the eight drives' heartbeats (reports a lost drive), TPDO1 cache with
-//                staleness (older than 3 SYNC periods), RPDO1 sender.
+//                of the eight drives' heartbeats (reports a lost drive, starts again a drive
+//                that booted, fell back to pre-operational or was stopped by someone else),
+//                TPDO1 cache with staleness (older than 3 SYNC periods), RPDO1 sender.
 #pragma once
 
 #include <array>
@@ -129,6 +130,7 @@ struct MasterCounters {
   std::uint64_t rate_limited = 0;
   std::uint64_t drive_losses = 0;
   std::uint64_t encode_errors = 0;
+  std::uint64_t restarts = 0;  ///< NMT starts sent to a drive found booted, pre-operational or stopped
 };
 
 /// What the master knows about one drive.

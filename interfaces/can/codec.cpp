@@ -156,6 +156,23 @@ Status Encode(const Heartbeat& m, CanFrame& out) {
   return Status::kOk;
 }
 
+Status Encode(const Time& m, CanFrame& out) {
+  if (m.ms_after_midnight >= kMsPerDay) return Status::kOutOfRange;
+  Start(out, kCobTime, 6);
+  Put32(out.data, m.ms_after_midnight);  // 28 bits; the 4 above are reserved (0)
+  Put16(out.data + 4, m.days);
+  return Status::kOk;
+}
+
+Time TimeOfNs(std::int64_t ns) {
+  const std::int64_t ms = ns < 0 ? 0 : ns / 1'000'000;
+  return Time{static_cast<std::uint32_t>(ms % kMsPerDay), static_cast<std::uint16_t>(ms / kMsPerDay)};
+}
+
+std::int64_t NsOfTime(const Time& t) {
+  return (static_cast<std::int64_t>(t.days) * kMsPerDay + t.ms_after_midnight) * 1'000'000;
+}
+
 DecodeResult Decode(const CanFrame& f, Message& out) {
   out.kind = MessageKind::kNone;
   out.stamp_ns = f.stamp_ns;
@@ -186,6 +203,15 @@ DecodeResult Decode(const CanFrame& f, Message& out) {
     if (d[0] < 1 || d[0] > 240) return Fail(Status::kOutOfRange, "SYNC: counter outside 1..240");
     out.kind = MessageKind::kSync;
     out.sync = Sync{true, d[0]};
+    return {};
+  }
+  if (id == kCobTime) {
+    if (f.dlc != 6) return Fail(Status::kWrongDlc, "TIME: DLC must be 6");
+    const std::uint32_t word = Get32(d);
+    if ((word >> 28) != 0) return Fail(Status::kOutOfRange, "TIME: reserved bits set");
+    if (word >= kMsPerDay) return Fail(Status::kOutOfRange, "TIME: milliseconds after midnight above 86399999");
+    out.kind = MessageKind::kTime;
+    out.time = Time{word, Get16(d + 4)};
     return {};
   }
   if (fn == kCobEmcy && ValidDrive(node)) {

@@ -44,6 +44,7 @@ inline constexpr std::uint8_t kMasterNodeId = 0x10;  ///< SPEED_CTRL
 inline constexpr std::uint32_t kBitRate = 1000000;
 inline constexpr std::uint32_t kCobNmt = 0x000;
 inline constexpr std::uint32_t kCobSync = 0x080;
+inline constexpr std::uint32_t kCobTime = 0x100;   ///< TIME, lockstep only (the rig's time master)
 inline constexpr std::uint32_t kCobEmcy = 0x080;   ///< + node id
 inline constexpr std::uint32_t kCobTpdo1 = 0x180;  ///< + node id
 inline constexpr std::uint32_t kCobRpdo1 = 0x200;  ///< + node id
@@ -110,6 +111,18 @@ struct Heartbeat {
   std::uint8_t node_id = 1;
   NmtState state = NmtState::kBootUp;
 };
+/// CiA 301 TIME (TIME_OF_DAY): milliseconds after midnight and days since 1984-01-01. In
+/// lockstep the simulator sends it after its frames of each step, stamped with the step's
+/// simulated time from 0 (docs/icd.md, "Lockstep"): the controllers' master takes the frames
+/// before it as the step's.
+struct Time {
+  std::uint32_t ms_after_midnight = 0;  ///< 0..86399999
+  std::uint16_t days = 0;
+};
+inline constexpr std::uint32_t kMsPerDay = 86'400'000;
+/// The TIME of a time in ns from 0 (ms resolution: the rest is dropped), and back.
+Time TimeOfNs(std::int64_t ns);
+std::int64_t NsOfTime(const Time& t);
 
 // EMCY error codes used by the drives (CiA 301 / CiA 402 ranges).
 inline constexpr std::uint16_t kEmcyErrorReset = 0x0000;
@@ -143,9 +156,10 @@ Status Encode(const Emcy& m, CanFrame& out);
 Status Encode(const Rpdo1& m, CanFrame& out);
 Status Encode(const Tpdo1& m, CanFrame& out);
 Status Encode(const Heartbeat& m, CanFrame& out);
+Status Encode(const Time& m, CanFrame& out);
 
 // --- Decoder -----------------------------------------------------------------------------------
-enum class MessageKind : std::uint8_t { kNone, kNmt, kSync, kEmcy, kRpdo1, kTpdo1, kHeartbeat };
+enum class MessageKind : std::uint8_t { kNone, kNmt, kSync, kEmcy, kRpdo1, kTpdo1, kHeartbeat, kTime };
 
 /// One decoded frame: `kind` says which member is valid.
 struct Message {
@@ -156,6 +170,7 @@ struct Message {
   Rpdo1 rpdo1;
   Tpdo1 tpdo1;
   Heartbeat heartbeat;
+  Time time;
   std::int64_t stamp_ns = 0;
 };
 

@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
 """Writes hil.dbc (the drive network of the HIL rig) to stdout.
 
-The DBC is checked in; this script is how it was written, so that the 35 messages stay
+The DBC is checked in; this script is how it was written, so that the 36 messages stay
 regular. Run: python3 interfaces/can/gen_dbc.py > interfaces/can/hil.dbc
 The scalings and ranges here must match interfaces/can/codec.hpp (the codec test checks it).
 """
 
 DRIVES = ["T1", "T2", "T3", "T4", "M1", "M2", "M3", "M4"]  # CANopen node ids 1..8
 MASTER = "SPEED_CTRL"
+CLOCK = "RIG_CLOCK"  # the lockstep time master (hil-simulator), which sends TIME in lockstep only
 MASTER_NODE_ID = 0x10
 ALL_DRIVES = ",".join(DRIVES)
 
@@ -32,6 +33,12 @@ vals.append('VAL_ 0 NMT_CommandSpecifier 1 "Start" 2 "Stop" 128 "EnterPreOperati
 msgs.append((0x080, "SYNC", 1, MASTER, [
     sig("SYNC_Counter", 0, 8, False, 1, 0, 1, 240, "", ALL_DRIVES),
 ], 5, "SYNC at the layer-3 period (5 ms); the counter runs 1..240 (DLC 0 also accepted)"))
+
+msgs.append((0x100, "TIME", 6, CLOCK, [
+    sig("TIME_Milliseconds", 0, 28, False, 1, 0, 0, 86399999, "ms", MASTER),
+    sig("TIME_Days", 32, 16, False, 1, 0, 0, 65535, "d", MASTER),
+], None, "TIME of day (CiA 301), lockstep only: the simulated time of the step, sent after the "
+         "step's drive frames; the master takes the frames before it as that step's"))
 
 for i, d in enumerate(DRIVES):
     node = i + 1
@@ -73,7 +80,7 @@ for ns in ["CM_", "BA_DEF_", "BA_", "VAL_", "BA_DEF_DEF_", "VAL_TABLE_", "SIG_VA
 out.append("")
 out.append("BS_:")
 out.append("")
-out.append("BU_: " + " ".join([MASTER] + DRIVES))
+out.append("BU_: " + " ".join([MASTER] + DRIVES + [CLOCK]))
 out.append("")
 for (mid, name, dlc, prod, sigs, cyc, com) in msgs:
     out.append(f"BO_ {mid} {name}: {dlc} {prod}")
@@ -84,6 +91,7 @@ out.append('CM_ "HIL rig drive network (CANopen-style, CiA 408-like valve drives
 out.append(f'CM_ BU_ {MASTER} "Layer-3 speed controller, CANopen master, node id {MASTER_NODE_ID}";')
 for i, d in enumerate(DRIVES):
     out.append(f'CM_ BU_ {d} "Winch drive {d}, CANopen node id {i + 1} (played by the simulator)";')
+out.append(f'CM_ BU_ {CLOCK} "The lockstep time master (hil-simulator): TIME after each step, lockstep only";')
 for (mid, name, dlc, prod, sigs, cyc, com) in msgs:
     out.append(f'CM_ BO_ {mid} "{com}";')
 out.append('BA_DEF_ BO_ "GenMsgCycleTime" INT 0 65535;')

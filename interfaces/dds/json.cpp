@@ -167,6 +167,24 @@ void to_json(json& j, const hil_NodeHealth& s) {
   Set(j, "rejected_samples", s.rejected_samples);
   Set(j, "deadline_misses", s.deadline_misses);
   Set(j, "errors", s.errors);
+  // The valid ports; none still shows the item type in the schema, with one empty port.
+  static const hil_PortInput kNoPort{};
+  const std::size_t n = std::min<std::size_t>(s.input_port_count, std::size(s.input_ports));
+  const std::size_t items = n == 0 ? 1 : n;
+  json& ports = Member(j, "input_ports");
+  if (!ports.is_array() || ports.size() != items) {
+    ports = json::array();
+    for (std::size_t i = 0; i < items; ++i) ports.push_back(json::object());
+  }
+  for (std::size_t i = 0; i < items; ++i) {
+    const hil_PortInput& p = n == 0 ? kNoPort : s.input_ports[i];
+    json& o = ports[i];
+    SetStr(o, "port", p.port);
+    Set(o, "foreign", p.foreign);
+    Set(o, "malformed", p.malformed);
+    Set(o, "extra", p.extra);
+    Set(o, "lost", p.lost);
+  }
 }
 
 void to_json(json& j, const hil_CanBusLoad& s) {
@@ -456,6 +474,25 @@ void from_json(const json& j, hil_NodeHealth& s) {
   in.Int("rejected_samples", s.rejected_samples);
   in.Int("deadline_misses", s.deadline_misses);
   in.Int("errors", s.errors);
+  const json& ports = in.At("input_ports");
+  constexpr std::size_t kMax = sizeof s.input_ports / sizeof s.input_ports[0];
+  if (!ports.is_array() || ports.size() > kMax)
+    Bad(in.Name("input_ports"), "expected an array of 0.." + std::to_string(kMax) + " ports, got " + TypeOf(ports));
+  std::size_t n = ports.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    hil_PortInput& p = s.input_ports[i];
+    const In pi(ports[i], in.Name("input_ports") + "[" + std::to_string(i) + "]");
+    pi.Str("port", p.port);
+    pi.Int("foreign", p.foreign);
+    pi.Int("malformed", p.malformed);
+    pi.Int("extra", p.extra);
+    pi.Int("lost", p.lost);
+  }
+  // to_json writes one all-empty entry for a health without ports (for its schema).
+  const hil_PortInput& p0 = s.input_ports[0];
+  if (n == 1 && p0.port[0] == '\0' && p0.foreign == 0 && p0.malformed == 0 && p0.extra == 0 && p0.lost == 0) n = 0;
+  for (std::size_t i = n; i < kMax; ++i) std::memset(&s.input_ports[i], 0, sizeof s.input_ports[i]);
+  s.input_port_count = static_cast<std::uint32_t>(n);
 }
 
 void from_json(const json& j, hil_CanBusLoad& s) {

@@ -225,7 +225,11 @@ Validation Validate(const hil_NodeHealth& s) noexcept {
       .Enum("state", Raw(s.state), hil_NODE_FAILED, "a NodeState (0..4)")
       .Int("loop_period_ns", static_cast<double>(s.loop_period_ns), s.loop_period_ns >= 0, kCount)
       .Int("jitter_max_ns", static_cast<double>(s.jitter_max_ns),
-           s.jitter_min_ns <= s.jitter_max_ns, ">= jitter_min_ns");
+           s.jitter_min_ns <= s.jitter_max_ns, ">= jitter_min_ns")
+      .Int("input_port_count", static_cast<double>(s.input_port_count),
+           s.input_port_count <= sizeof s.input_ports / sizeof s.input_ports[0], "0..6");
+  for (std::uint32_t i = 0; c.result().ok() && i < s.input_port_count && i < 6; ++i)
+    c.Text("input_ports.port", s.input_ports[i].port, true);
   return c.result();
 }
 

@@ -1,8 +1,42 @@
 #include "interfaces/node/health.hpp"
 
+#include <algorithm>
 #include <cstring>
+#include <stdexcept>
 
 namespace hil::node {
+
+std::size_t InputLedger::AddPort(std::string_view name) {
+  if (size_ == kMaxPorts) throw std::length_error("InputLedger: more than 6 ports (NodeHealth.input_ports)");
+  const std::size_t n = std::min(name.size(), kNameBytes - 1);  // a longer name is cut
+  std::memcpy(names_[size_].data(), name.data(), n);
+  names_[size_][n] = '\0';
+  return size_++;
+}
+
+std::uint64_t InputLedger::total() const {
+  std::uint64_t t = 0;
+  for (std::size_t i = 0; i < size_; ++i) t += counts_[i].total();
+  return t;
+}
+
+void InputLedger::Fill(hil_NodeHealth& h) const {
+  h.input_port_count = static_cast<std::uint32_t>(size_);
+  for (std::size_t i = 0; i < kMaxPorts; ++i) {
+    hil_PortInput& p = h.input_ports[i];
+    std::memset(p.port, 0, sizeof p.port);
+    if (i >= size_) {
+      p.foreign = p.malformed = p.extra = p.lost = 0;
+      continue;
+    }
+
+    std::memcpy(p.port, names_[i].data(), kNameBytes);
+    p.foreign = counts_[i].foreign;
+    p.malformed = counts_[i].malformed;
+    p.extra = counts_[i].extra;
+    p.lost = counts_[i].lost;
+  }
+}
 
 HealthPublisher::HealthPublisher(const dds::Participant& p, const std::string& name, hil_NodeRole role,
                                  time::Nanoseconds loop_period)
@@ -31,6 +65,7 @@ void HealthPublisher::Publish(hil_NodeState state, time::LoopStats& window, std:
   h_.rejected_samples = c.rejected_samples;
   h_.deadline_misses = c.deadline_misses;
   h_.errors = c.errors;
+  c.inputs.Fill(h_);
   writer_.Publish(h_, publish_time);
   window = time::LoopStats{};
 }

@@ -2,14 +2,51 @@
 // message/error counters, once per health period, on hil/node_health (keyed by node name).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 #include "interfaces/dds/dds.hpp"
 #include "interfaces/dds/writer_thread.hpp"
 #include "interfaces/time/loop_stats.hpp"
 
 namespace hil::node {
+
+/// What one port of a node received and did not use (NodeHealth.input_ports, docs/icd.md,
+/// "Input accounting").
+struct PortInputCounts {
+  std::uint64_t foreign = 0;    ///< from a sender that is not the port's peer, or of an id or kind nothing here takes
+  std::uint64_t malformed = 0;  ///< not decodable, or failed validation
+  std::uint64_t extra = 0;      ///< well formed, of no step the node waits for (a copy, out of its window)
+  std::uint64_t lost = 0;       ///< dropped before the node read it (kernel buffer, a full queue)
+  std::uint64_t total() const { return foreign + malformed + extra + lost; }
+};
+
+/// The ports of a node and their PortInputCounts: the node names its ports once (a DDS topic it
+/// reads, its CAN bus) and keeps their counts up to date; the health carries them. Fixed
+/// storage: copying one allocates nothing (a real-time loop copies its counters into a health).
+class InputLedger {
+ public:
+  static constexpr std::size_t kMaxPorts = 6;  ///< NodeHealth.input_ports
+  /// Adds a port; returns its index. Throws std::length_error beyond kMaxPorts (a programming error).
+  std::size_t AddPort(std::string_view name);
+  /// The counts of port `i` (as returned by AddPort), to count into.
+  PortInputCounts& operator[](std::size_t i) { return counts_[i]; }
+  const PortInputCounts& operator[](std::size_t i) const { return counts_[i]; }
+  std::size_t size() const { return size_; }
+  const char* name(std::size_t i) const { return names_[i].data(); }
+  /// Everything counted, over every port.
+  std::uint64_t total() const;
+  /// Copies the ports into a NodeHealth (names cut to the IDL bound of 48 bytes).
+  void Fill(hil_NodeHealth& h) const;
+
+ private:
+  static constexpr std::size_t kNameBytes = sizeof(hil_PortInput::port);  ///< string<48> and its terminator
+  std::array<std::array<char, kNameBytes>, kMaxPorts> names_{};
+  std::array<PortInputCounts, kMaxPorts> counts_{};
+  std::size_t size_ = 0;
+};
 
 /// Counters a node reports in its health.
 struct HealthCounters {
@@ -18,6 +55,7 @@ struct HealthCounters {
   std::uint64_t rejected_samples = 0;
   std::uint64_t deadline_misses = 0;
   std::uint64_t errors = 0;
+  InputLedger inputs;  ///< per port: input received and not used
 };
 
 /// Publishes one node's NodeHealth. The latency statistics are of the window since the last

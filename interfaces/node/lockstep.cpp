@@ -1,6 +1,8 @@
 #include "interfaces/node/lockstep.hpp"
 
 #include <cstring>
+
+#include "interfaces/can/lockstep_frames.hpp"
 #include <stdexcept>
 
 namespace hil::node {
@@ -85,8 +87,10 @@ void LockstepCoordinator::Drain() {
     const std::size_t n = done_reader_.Take(batch_);
     for (std::size_t i = 0; i < n; ++i) {
       const hil_LockstepDone& d = batch_[i];
+      bool participant = false;
       for (std::size_t j = 0; j < names_.size(); ++j) {
         if (std::strcmp(d.node_name, names_[j].c_str()) != 0) continue;
+        participant = true;
         State& s = states_[j];
         s.joined = true;
         if (d.next_step == kPacedBySync) {
@@ -96,8 +100,11 @@ void LockstepCoordinator::Drain() {
           s.step = d.step;
           s.next_step = d.next_step;
           s.frames = d.can_frames_sent;
+        } else {
+          ++stale_reports_;
         }
       }
+      if (!participant) ++foreign_reports_;
     }
     if (n < batch_.size()) return;
   }
@@ -123,49 +130,43 @@ std::uint64_t LockstepCoordinator::FramesSent() const {
   return sum;
 }
 
-namespace {
-// SYNCs the drives must have received for a SYNC-paced participant to be done with `step`.
-std::uint64_t SyncsFor(std::int64_t step) { return step < -1 ? 0 : static_cast<std::uint64_t>(step + 2); }
-}  // namespace
-
 bool LockstepCoordinator::WaitsForReport(const State& s, std::int64_t step) {
   return !s.by_sync && s.next_step <= step && s.step < step;
 }
 
-bool LockstepCoordinator::WaitsForSync(const State& s, std::int64_t step, std::uint64_t syncs_received) {
-  return s.by_sync && syncs_received < SyncsFor(step);
+bool LockstepCoordinator::WaitsForSync(const State& s, std::int64_t step, std::int64_t synced_step) {
+  return s.by_sync && synced_step < step + 1;
 }
 
-bool LockstepCoordinator::StepComplete(std::int64_t step, std::uint64_t frames_received,
-                                       std::uint64_t syncs_received) {
+bool LockstepCoordinator::StepComplete(std::int64_t step, std::uint64_t frames_received, std::int64_t synced_step) {
   Drain();
   for (const State& s : states_)
-    if (WaitsForReport(s, step) || WaitsForSync(s, step, syncs_received)) return false;
+    if (WaitsForReport(s, step) || WaitsForSync(s, step, synced_step)) return false;
   return frames_received >= FramesSent();
 }
 
-bool LockstepCoordinator::WaitsOnBus(std::int64_t step, std::uint64_t frames_received,
-                                     std::uint64_t syncs_received) const {
+bool LockstepCoordinator::WaitsOnBus(std::int64_t step, std::uint64_t frames_received, std::int64_t synced_step) const {
   bool sync_missing = false;
   for (const State& s : states_) {
     if (WaitsForReport(s, step)) return false;
-    sync_missing = sync_missing || WaitsForSync(s, step, syncs_received);
+    sync_missing = sync_missing || WaitsForSync(s, step, synced_step);
   }
   return sync_missing || frames_received < FramesSent();
 }
 
 std::string LockstepCoordinator::Waiting(std::int64_t step, std::uint64_t frames_received,
-                                         std::uint64_t syncs_received) const {
+                                         std::int64_t synced_step) const {
   std::string out;
   for (std::size_t j = 0; j < names_.size(); ++j) {
     const State& s = states_[j];
     if (!s.joined || WaitsForReport(s, step)) {
       if (!out.empty()) out += ", ";
       out += names_[j] + (s.joined ? " (done with step " + std::to_string(s.step) + ")" : " (never joined)");
-    } else if (WaitsForSync(s, step, syncs_received)) {
+    } else if (WaitsForSync(s, step, synced_step)) {
       if (!out.empty()) out += ", ";
-      out += names_[j] + " (its SYNC of step " + std::to_string(step + 1) + ": " + std::to_string(syncs_received) +
-             " SYNCs received)";
+      out += names_[j] + " (its SYNC of step " + std::to_string(step + 1) + ", counter " +
+             std::to_string(can::SyncCounterOfStep(step + 1)) + "; the latest received: step " +
+             std::to_string(synced_step) + ")";
     }
   }
   if (out.empty() && frames_received < FramesSent())

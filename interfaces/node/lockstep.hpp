@@ -3,7 +3,8 @@
 // hil/lockstep_done for step k when it has finished everything that step k asks of it, saying
 // at which step it must be waited for again and how many CAN frames it has sent so far. The
 // simulator steps the plant from t_k to t_k+1 only when every due participant is done and every
-// one of those frames has reached the simulated drives. Nothing here reads a clock: publish
+// one of those frames has reached the simulated drives. Done reports of a node that is not a
+// participant are counted (foreign) and change nothing. Nothing here reads a clock: publish
 // times are passed in, and the watchdog is the caller's.
 #pragma once
 
@@ -17,6 +18,7 @@
 #include <spdlog/spdlog.h>
 
 #include "interfaces/dds/dds.hpp"
+#include "interfaces/node/node.hpp"
 #include "interfaces/time/clock.hpp"
 
 namespace hil::node {
@@ -25,6 +27,7 @@ namespace hil::node {
 /// master) reports no steps; it is done with step k when the simulator has received its SYNC of
 /// step k+1, the last frame it sends in a step (docs/icd.md, "Lockstep").
 inline constexpr std::int64_t kPacedBySync = -2;
+
 
 /// The participant's side: reads ticks, publishes its done reports.
 class LockstepParticipant {
@@ -74,18 +77,21 @@ class LockstepParticipant {
 /// from the writer drops the first samples, and the transient-local history does not bring them
 /// back (seen as 1 to 5 winch states missing from hil-monitor's recording in about one run in
 /// six). True once primed; false otherwise, with a warning naming `topic` (the node joins anyway:
-/// its first samples of that topic may be missing, e.g. from a writer that does not prime).
-/// `keep_alive` runs about every 0.5 s of the wait (the node's health, so that a long wait does
+/// its first samples of that topic may be missing, e.g. from a writer that does not prime), or
+/// at once when a stop is requested (StopRequested: the node then stops, within a slice).
+/// `keep_alive` runs about every slice of the wait (the node's health, so that a long wait does
 /// not look like a dead node).
 inline constexpr std::chrono::nanoseconds kPrimeAfterMatch = std::chrono::seconds(2);
 
 template <typename Reader, typename KeepAlive>
 bool WaitForPrimeBeforeJoining(Reader& reader, const char* topic, std::chrono::nanoseconds timeout,
                                KeepAlive&& keep_alive) {
-  constexpr std::chrono::nanoseconds kSlice = std::chrono::milliseconds(500);
+  constexpr std::chrono::nanoseconds kSlice = std::chrono::milliseconds(200);
   const auto seconds = [](std::chrono::nanoseconds d) { return std::chrono::duration<double>(d).count(); };
+  spdlog::info("lockstep: waiting for the first sample of {} before joining", topic);
   bool matched = false;
   for (std::chrono::nanoseconds left = timeout; !matched && left > std::chrono::nanoseconds::zero(); left -= kSlice) {
+    if (StopRequested()) return false;
     matched = reader.WaitForWriters(1, std::min(left, kSlice));
     if (!matched) keep_alive();
   }
@@ -95,6 +101,7 @@ bool WaitForPrimeBeforeJoining(Reader& reader, const char* topic, std::chrono::n
     return false;
   }
   for (std::chrono::nanoseconds left = kPrimeAfterMatch; left > std::chrono::nanoseconds::zero(); left -= kSlice) {
+    if (StopRequested()) return false;
     if (reader.WaitForPrime(std::min(left, kSlice))) return true;
     keep_alive();
   }
@@ -117,16 +124,21 @@ class LockstepCoordinator {
   void PublishTick(std::int64_t step, time::Nanoseconds publish_time);
   /// Takes pending done reports; true when every participant due at `step` has finished it,
   /// `frames_received` (CAN frames the drives have received) covers what they sent, and, for a
-  /// participant paced by its SYNCs, `syncs_received` counts its SYNC of step+1 (step + 2 of
-  /// them: the SYNC of step 0 is sent on joining).
-  bool StepComplete(std::int64_t step, std::uint64_t frames_received, std::uint64_t syncs_received = 0);
+  /// participant paced by its SYNCs, `synced_step` (the latest step whose SYNC the drives have
+  /// received, by its counter; -1 for none) has reached step+1 (the SYNC of step 0 is sent on
+  /// joining).
+  bool StepComplete(std::int64_t step, std::uint64_t frames_received, std::int64_t synced_step = -1);
   /// True when every participant that reports over DDS is done with step k but CAN frames are
   /// missing (frames, or the SYNC of a participant paced by it): step k then waits on the CAN
   /// bus. False when it waits for a done report (or for nothing).
-  bool WaitsOnBus(std::int64_t step, std::uint64_t frames_received, std::uint64_t syncs_received = 0) const;
+  bool WaitsOnBus(std::int64_t step, std::uint64_t frames_received, std::int64_t synced_step = -1) const;
   /// Participants (comma-separated) that step k still waits for, or "CAN frames (n of m)" if
   /// only frames are missing: for the watchdog's message.
-  std::string Waiting(std::int64_t step, std::uint64_t frames_received, std::uint64_t syncs_received = 0) const;
+  std::string Waiting(std::int64_t step, std::uint64_t frames_received, std::int64_t synced_step = -1) const;
+  /// Done reports from a node that is not a participant (ignored) and reports that go back
+  /// in a participant's steps (ignored).
+  std::uint64_t foreign_reports() const { return foreign_reports_; }
+  std::uint64_t stale_reports() const { return stale_reports_; }
   /// The participants' names.
   const std::vector<std::string>& participants() const { return names_; }
   time::Nanoseconds step_period() const { return period_; }
@@ -142,8 +154,8 @@ class LockstepCoordinator {
   std::uint64_t FramesSent() const;
   /// True if `s` reports its steps over DDS and has not yet reported `step`, which is due.
   static bool WaitsForReport(const State& s, std::int64_t step);
-  /// True if `s` is paced by its SYNCs and its SYNC of step + 1 is not among `syncs_received`.
-  static bool WaitsForSync(const State& s, std::int64_t step, std::uint64_t syncs_received);
+  /// True if `s` is paced by its SYNCs and its SYNC of step + 1 has not been received.
+  static bool WaitsForSync(const State& s, std::int64_t step, std::int64_t synced_step);
 
   std::vector<std::string> names_;
   std::vector<State> states_;
@@ -154,6 +166,7 @@ class LockstepCoordinator {
   dds::Reader<hil_LockstepDone> done_reader_;
   std::array<hil_LockstepDone, 16> batch_{};
   hil_LockstepTick tick_{};
+  std::uint64_t foreign_reports_ = 0, stale_reports_ = 0;
 };
 
 }  // namespace hil::node

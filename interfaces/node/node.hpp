@@ -9,6 +9,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -53,6 +54,14 @@ struct NodeOptions {
   double watchdog_s = 10.0;         ///< lockstep: wall-clock seconds before a stuck wait is reported
   double health_period_s = 1.0;     ///< NodeHealth period (wall clock in real time, simulated in lockstep)
 };
+
+/// How long a lockstep participant (every node but the time master) waits in one step before
+/// its own watchdog ends it: three times --watchdog, so that the time master's watchdog, which
+/// names the participant it is waiting for, fires first; this one is the backstop for a time
+/// master that is itself stuck.
+inline std::chrono::nanoseconds ParticipantWatchdog(const NodeOptions& o) {
+  return std::chrono::nanoseconds(static_cast<std::int64_t>(3.0 * o.watchdog_s * 1e9));
+}
 
 /// Adds the common options to `app` (with `default_name` as --name's default), including
 /// `--config FILE`: a TOML file whose keys are these long option names (the command line wins).

@@ -219,8 +219,12 @@ class Run {
                   "of domain %d can write\n", domain_);
     }
     r_alarm_.emplace(*part_, *t_alarm_);
+    // Validated here (BadTruth), not by the reader: the awaited step's own ground truth out of
+    // range ends the step; another one is only counted.
     r_truth_.emplace(*part_, *t_truth_,
-                     dds::Qos(lockstep_mode_ ? dds::TopicKind::kStreamReliable : dds::TopicKind::kStream));
+                     dds::Qos(lockstep_mode_ ? dds::TopicKind::kStreamReliable : dds::TopicKind::kStream),
+                     dds::ReaderOptions{false});
+
     w_cmd_.emplace(*part_, *t_cmd_);
     ws_->Attach(*r_health_, kHealth);
     ws_->Attach(*r_status_, kStatus);
@@ -336,6 +340,13 @@ class Run {
           refused_configuration_ = true;
           Fail("node " + n.cfg.name + " (role " + n.cfg.role + ") refused its configuration: " + LastLine(log) +
                " (its log: " + log.string() + ")");
+        } else if (st->exited && st->code == node::kExitWatchdog) {
+          // A lockstep watchdog: the node that was waited for, as its alarm names it.
+          PollAll();
+          const auto it = stuck_.find(n.cfg.name);
+          Fail("node " + n.cfg.name + " (role " + n.cfg.role + ") ended the run at t = " + FormatG(sim_time_s_) +
+               " s with its lockstep watchdog: " + (it != stuck_.end() ? it->second : std::string("(no alarm came)")) +
+               "; its log: " + log.string());
         } else {
           Fail("node " + n.cfg.name + " (role " + n.cfg.role + ") died: " + st->ToString() + " at t = " +
                FormatG(sim_time_s_) + " s; its log: " + log.string());
@@ -376,9 +387,16 @@ class Run {
     }
     hil_MissionStatus st;
     while (r_status_->TakeOne(st)) status_ = st;
+    // Every command hil-master answered, whoever issued it (the summary lists them all); this
+    // run's own are matched to their command.
     hil_MissionAck ack;
-    while (r_ack_->TakeOne(ack))
+    while (r_ack_->TakeOne(ack)) {
       if (std::strcmp(ack.issuer, kRigNodeName) == 0) acks_[ack.command_id] = ack;
+      if (acted_on_.size() < kMaxActedOn)
+        acted_on_.push_back({{"t_s", ack.sample_time_ns * 1e-9}, {"issuer", ack.issuer}, {"command_id", ack.command_id},
+                             {"accepted", static_cast<bool>(ack.accepted)}, {"reason", ack.reason}});
+      ++acks_seen_;
+    }
     if (verdict_channel_ && verdict_channel_->Poll()) {
       verdict_ = verdict_channel_->latest()->verdict;
       have_verdict_ = true;
@@ -391,15 +409,37 @@ class Run {
     hil_Alarm al;
     while (r_alarm_->TakeOne(al)) {
       if (alarms_.size() < kMaxAlarms) alarms_.push_back(al);
+      if (al.code == kAlarmLockstepStuck) stuck_[al.source] = al.text;
       if (al.severity >= hil_SEVERITY_ERROR)
         std::fprintf(stderr, "\nalarm [%s] %s: %s\n", al.severity == hil_SEVERITY_CRITICAL ? "critical" : "error",
                      al.source, al.text);
     }
+    // Real time: the latest ground truth (for the progress line). Lockstep: only the one of
+    // the step hil-rig is due at next (by its time, the first to come): no other can move the
+    // run's time on (hil-rig takes part at the mission's steps only, and sees every other).
     hil_GroundTruth g;
     while (r_truth_->TakeOne(g)) {
+      const dds::Validation v = dds::Validate(g);
+      if (lockstep_mode_ && g.sample_time_ns != awaited_truth_ns_) {
+        if (!v.ok()) ++malformed_truth_;
+        // The steps between hil-rig's own show how far the run is (the progress line and the
+        // watchdog, which waits for simulated time to move): on the ground truth's grid,
+        // forward, and not beyond the step awaited.
+        const std::int64_t grid = truth_every_ * step_period_.count();
+        if (v.ok() && g.sample_time_ns % grid == 0 && g.sample_time_ns < awaited_truth_ns_ &&
+            g.sample_time_ns * 1e-9 > sim_time_s_)
+          sim_time_s_ = g.sample_time_ns * 1e-9;
+        continue;
+      }
+      if (!v.ok()) {
+        bad_truth_ = true;
+        bad_truth_why_ = v.ToString();
+        continue;
+      }
+      if (lockstep_mode_ && awaited_truth_) continue;  // a second one of that time
+      if (lockstep_mode_) awaited_truth_ = g;
       truth_ = g;
       have_truth_ = true;
-      if (lockstep_mode_) sim_time_s_ = g.sample_time_ns * 1e-9;
     }
   }
 
@@ -500,21 +540,23 @@ class Run {
       return next_event < scenario_.mission.size() ? std::min(EventStep(scenario_.mission[next_event]), final_step)
                                                    : final_step;
     };
+    Await(next_wanted());
     lockstep_->Join(mono_.Now(), next_wanted());
     for (;;) {
       const std::int64_t want = next_wanted();
       const nanoseconds t(want * step_period_.count());
-      // A rejected ground-truth sample (the plant out of its documented ranges) stands for the
-      // step it belonged to: hil-monitor raises the alarm that fails the run.
+      // The step's ground truth, by its time; one out of its documented range (the plant
+      // left them) stands for the step: hil-monitor raises the alarm that fails the run.
       WaitFor([&] {
-                if (r_truth_->rejected() > truth_rejected_) {
-                  truth_rejected_ = r_truth_->rejected();
-                  Fail("hil/ground_truth rejected at about t = " + FormatG(t.count() * 1e-9) +
-                       " s: " + r_truth_->last_rejection().ToString());
+                if (bad_truth_) {
+                  bad_truth_ = false;
+                  Fail("hil/ground_truth of t = " + FormatG(t.count() * 1e-9) + " s out of its range: " + bad_truth_why_);
                   sim_time_s_ = t.count() * 1e-9;
                   return true;
                 }
-                return have_truth_ && truth_.sample_time_ns >= t.count();
+                if (!awaited_truth_) return false;
+                sim_time_s_ = t.count() * 1e-9;
+                return true;
               },
               "hil/ground_truth of step " + std::to_string(want) + " (t = " + FormatG(t.count() * 1e-9) + " s)", 60.0);
       while (next_event < scenario_.mission.size() && EventStep(scenario_.mission[next_event]) <= want) {
@@ -522,12 +564,20 @@ class Run {
         ++next_event;
       }
       if (want >= final_step) break;
+      // The next step's ground truth is awaited before this step is reported done: it cannot
+      // come before (the simulator waits for that report).
+      Await(next_wanted());
       lockstep_->DoneAt(want, t.count(), next_wanted(), 0, mono_.Now());
     }
     WaitFor([&] { return have_verdict_ && verdict_.sample_time_ns >= final_time_.count(); },
             "hil-monitor's verdict at the end (t = " + FormatG(final_time_.count() * 1e-9) + " s)", 60.0);
     sim_time_s_ = final_time_.count() * 1e-9;
     Progress(true);
+  }
+
+  void Await(std::int64_t step) {
+    awaited_truth_ns_ = step * step_period_.count();
+    awaited_truth_.reset();
   }
 
   void PlayRealTime() {
@@ -676,6 +726,9 @@ class Run {
     j["samples"] = verdict_.samples;
     j["critical_alarms"] = verdict_.critical_alarms;
     j["commands"] = commands_log_;
+    j["commands_acted_on"] = acted_on_;  // hil-master's answer to every command it saw, whoever issued it
+    j["commands_acted_on_count"] = acks_seen_;
+    j["inputs"] = Inputs();
     j["foreign_verdicts"] = foreign_verdicts;
     j["sim_time_s"] = sim_time_s_;
     j["wall_time_s"] = wall_s_;
@@ -716,6 +769,23 @@ class Run {
     if (config_error_) return 2;
     if (g_signal.load()) return 128 + g_signal.load();
     return passed ? 0 : 1;
+  }
+
+  // What every node's ports received and did not use (their last health), and hil-rig's own.
+  Json Inputs() const {
+    Json all = Json::object();
+    for (const auto& [name, h] : last_health_) {
+      Json ports = Json::array();
+      for (std::uint32_t i = 0; i < h.input_port_count && i < 6; ++i) {
+        const hil_PortInput& p = h.input_ports[i];
+        ports.push_back({{"port", p.port}, {"foreign", p.foreign}, {"malformed", p.malformed}, {"extra", p.extra},
+                         {"lost", p.lost}});
+      }
+      all[name] = ports;
+    }
+    all[kRigNodeName] = Json::array({{{"port", "hil/ground_truth"}, {"foreign", 0}, {"malformed", malformed_truth_},
+                                      {"extra", 0}, {"lost", 0}}});
+    return all;
   }
 
   // The criteria that failed or were not evaluated, then every failure of the run.
@@ -832,11 +902,22 @@ class Run {
   hil_Verdict verdict_{};
   hil_GroundTruth truth_{};
   bool have_verdict_ = false, have_truth_ = false;
-  std::uint64_t truth_rejected_ = 0;
+  /// Lockstep: the time of the ground truth awaited, that one once in, one of that time out of
+  /// range (and why), and bad ones of other times (counted).
+  std::int64_t awaited_truth_ns_ = -1;
+  std::optional<hil_GroundTruth> awaited_truth_;
+  bool bad_truth_ = false;
+  std::string bad_truth_why_;
+  std::uint64_t malformed_truth_ = 0;
   std::map<std::uint64_t, hil_MissionAck> acks_;
   static constexpr std::size_t kMaxAlarms = 10000;  ///< kept for the report; the rest are counted by hil-monitor
   std::vector<hil_Alarm> alarms_;
   std::map<std::string, hil_NodeHealth> last_health_;
+  static constexpr std::size_t kMaxActedOn = 1000;  ///< answers kept for the summary (all are counted)
+  Json acted_on_ = Json::array();
+  std::uint64_t acks_seen_ = 0;
+  static constexpr std::uint32_t kAlarmLockstepStuck = 90;  ///< a node's lockstep watchdog (docs/icd.md, "Alarms")
+  std::map<std::string, std::string> stuck_;                ///< per node: its watchdog alarm's text
   Json commands_log_ = Json::array();
   std::uint64_t command_id_ = 0;
   std::vector<std::string> failures_;

@@ -27,6 +27,7 @@
 #include "interfaces/node/health.hpp"
 #include "interfaces/node/lockstep.hpp"
 #include "interfaces/node/node.hpp"
+#include "interfaces/node/step_window.hpp"
 #include "rig/monitor/requirements.hpp"
 #include "rig/monitor/verdict_channel.hpp"
 #include "rig/record/topic_recorder.hpp"
@@ -94,7 +95,9 @@ class MonitorNode {
         ws_(part_),
         t_truth_(part_), t_sensors_(part_), t_instr_(part_), t_status_(part_), t_states_(part_), t_alarm_(part_),
         t_health_(part_), t_verdict_(part_), t_cmd_(part_), t_ack_(part_), t_busload_(part_),
-        r_truth_(part_, t_truth_, StreamQos()),
+        // Validated here, not by the reader: a ground truth out of its documented range that is
+        // the step's own ends the step with a critical alarm, one of another time is counted.
+        r_truth_(part_, t_truth_, StreamQos(), dds::ReaderOptions{false}),
         r_status_(part_, t_status_),
         r_alarm_(part_, t_alarm_),
         r_health_(part_, t_health_),
@@ -123,6 +126,9 @@ class MonitorNode {
       r_instr_.emplace(part_, t_instr_, dds::Qos(dds::TopicKind::kStream));
       r_states_.emplace(part_, t_states_, dds::Qos(dds::TopicKind::kStream));
     }
+    port_truth_ = counters_.inputs.AddPort("hil/ground_truth");
+    port_status_ = counters_.inputs.AddPort("hil/mission_status");
+    port_verdict_ = counters_.inputs.AddPort("hil/verdict");
     if (o.verdict_fd >= 0) {
       try {
         verdict_out_.emplace(o.verdict_fd);
@@ -178,37 +184,9 @@ class MonitorNode {
     spdlog::info("monitoring scenario '{}' ({})", sc_.name, node::ModeName(o_.mode));
     nanoseconds next_status = mono_.Now() + ToNs(o_.status_period_s);
     nanoseconds next_health = mono_.Now();
-    hil_GroundTruth gt{};
     while (!node::StopRequested()) {
       PollAll();
-      // A ground-truth sample the reader rejected (the plant left the documented ranges) is a
-      // critical alarm; in lockstep the step it belonged to is reported done all the same, so
-      // that the run ends with a verdict instead of a watchdog.
-      if (r_truth_.rejected() > truth_rejected_) {
-        truth_rejected_ = r_truth_.rejected();
-        req_.AddCriticalAlarm();
-        Alarm(hil_SEVERITY_CRITICAL, 52, "ground truth out of its documented range: %s",
-              r_truth_.last_rejection().ToString().c_str());
-        if (Lockstep() && !pending_truth_) {
-          const std::int64_t k = lockstep_->next_step();
-          PublishVerdict(k * step_period_.count());
-          lockstep_->DoneAt(k, k * step_period_.count(), k + truth_every_, 0, mono_.Now());
-        }
-      }
-      if (pending_truth_) {
-        gt = truth_;
-        // In lockstep the other data of this instant are waited for (they are on their way);
-        // in real time the latest of each is used.
-        if (!Lockstep() || Complete(gt.sample_time_ns)) {
-          pending_truth_ = false;
-          Evaluate(gt);
-          if (Lockstep()) {
-            const std::int64_t k = gt.sample_time_ns / step_period_.count();
-            lockstep_->DoneAt(k, gt.sample_time_ns, k + truth_every_, 0, mono_.Now());
-          }
-          continue;
-        }
-      }
+      if (Lockstep() ? StepLockstep() : EvaluatePending()) continue;
       const nanoseconds now = mono_.Now();
       if (now >= next_status) {
         StatusLine();
@@ -250,6 +228,13 @@ class MonitorNode {
       spdlog::warn("series: {} rows lack the instructions or winch states of their own time (latest values used)",
                    series_rows_incomplete_);
     health_.Leave();
+    if (panel_) {
+      const web::PanelServerCounters pc = panel_->counters();
+      spdlog::info("panel: {} wrong tokens ({} connections closed for them), {} closed without a token in time, {} idle, "
+                   "{} closed to make room, {} refused (503), {} messages that raised an error",
+                   pc.auth_failures, pc.closed_auth_failures, pc.closed_auth_deadline, pc.closed_idle, pc.evicted,
+                   pc.refused_full, pc.bad_messages);
+    }
     panel_.reset();
     spdlog::info("stopped");
     return output_errors_.empty() ? node::kExitOk : node::kExitOutputError;
@@ -336,19 +321,76 @@ class MonitorNode {
     return dds::Qos(o_.mode == node::Mode::kLockstep ? dds::TopicKind::kStreamReliable : dds::TopicKind::kStream);
   }
 
-  // The verdict of an instant needs the ground truth and the mission status of that instant
-  // (both at the ground-truth period); the other topics are for the live view only.
-  bool Complete(std::int64_t t) const { return have_status_ && status_.sample_time_ns >= t; }
+  // Real time: the latest ground truth is evaluated with the latest of everything else.
+  bool EvaluatePending() {
+    if (!pending_truth_) return false;
+    pending_truth_ = false;
+    Evaluate(truth_);
+    return true;
+  }
+
+  // Lockstep: the step the monitor is due at (every ground-truth period), once its ground
+  // truth and the mission status of its instant are in, by their times (StepWindow): samples
+  // from outside the rig, copies and a flood can neither stand in for them nor push them out.
+  // Its verdict, its row, and its done report. A ground truth of the step that is out of its
+  // documented range (the plant left them) stands for the step with a critical alarm, so that
+  // the run ends with a verdict instead of a watchdog.
+  bool StepLockstep() {
+    const std::int64_t k = lockstep_->next_step();
+    const std::int64_t t = k * step_period_.count();
+    const hil_GroundTruth* g = truth_window_.At(k);
+    if (!g && bad_truth_at_ != t) return false;
+    const std::int64_t status_step = StatusStepOf(k);
+    const hil_MissionStatus* st = status_window_.At(status_step);
+    if (g && !st) return false;
+    if (g) {
+      truth_ = *g;
+      status_ = *st;
+      have_status_ = true;
+      Evaluate(truth_);
+    } else {
+      PublishVerdict(t);
+    }
+    lockstep_->DoneAt(k, t, k + truth_every_, 0, mono_.Now());
+    truth_window_.Release(k + 1);
+    status_window_.Release(status_step);
+    return true;
+  }
+  // The mission status the verdict at step k uses: hil-master's of that instant, or the last
+  // one before it (it publishes one every kStatusPeriod).
+  std::int64_t StatusStepOf(std::int64_t k) const { return k - k % status_every_; }
+
+  // A ground truth that fails validation: the step's own is the plant out of its documented
+  // ranges (a critical alarm; in lockstep it stands for its step); any other is counted.
+  void BadTruth(const hil_GroundTruth& g, const dds::Validation& v) {
+    const bool the_steps = !Lockstep() || g.sample_time_ns == lockstep_->next_step() * step_period_.count();
+    if (!the_steps) {
+      ++counters_.inputs[port_truth_].malformed;
+      return;
+    }
+    ++truth_rejected_;
+    if (Lockstep()) bad_truth_at_ = g.sample_time_ns;
+    req_.AddCriticalAlarm();
+    Alarm(hil_SEVERITY_CRITICAL, 52, "ground truth out of its documented range: %s", v.ToString().c_str());
+  }
 
   void PollAll() {
     hil_GroundTruth g;
     while (r_truth_.TakeOne(g)) {
+      ++counters_.messages_received;
+      if (const dds::Validation v = dds::Validate(g); !v.ok()) {
+        BadTruth(g, v);
+        continue;
+      }
+      if (Lockstep()) {
+        if (truth_window_.Put(g) != node::StepAdmission::kAccepted) continue;
+      } else {
+        if (pending_truth_) Evaluate(truth_);
+        truth_ = g;
+        pending_truth_ = true;
+      }
       Gap(seq_truth_, g.seq);
       if (t0_ns_ < 0) t0_ns_ = Lockstep() ? 0 : g.sample_time_ns;
-      if (pending_truth_ && !Lockstep()) Evaluate(truth_);
-      truth_ = g;
-      pending_truth_ = true;
-      ++counters_.messages_received;
       Record(g);
     }
     hil_SensorReadings s;
@@ -370,13 +412,18 @@ class MonitorNode {
     }
     hil_MissionStatus st;
     while (r_status_.TakeOne(st)) {
-      if (have_status_ && st.state != status_.state) {
+      ++counters_.messages_received;
+      // Lockstep: kept by its step for the verdict of that instant (StepLockstep takes it).
+      if (Lockstep() && status_window_.Put(st) != node::StepAdmission::kAccepted) continue;
+      if (have_status_ && st.state != last_state_) {
         spdlog::info("mission: {} at t = {:.1f} s", MissionName(st.state), RigSeconds(st.sample_time_ns));
         next_snapshot_ = nanoseconds(0);  // a new state is shown at once
       }
-      status_ = st;
-      have_status_ = true;
-      ++counters_.messages_received;
+      last_state_ = st.state;
+      if (!Lockstep()) {
+        status_ = st;
+        have_status_ = true;
+      }
       Record(st);
     }
     hil_WinchStates ws;
@@ -471,7 +518,7 @@ class MonitorNode {
         {"attitude_limits_deg",
          {{"safe_heel", Round3(p_.planner.safe_heel_rad * kDeg)}, {"safe_trim", Round3(p_.planner.safe_trim_rad * kDeg)},
           {"limit_heel", Round3(p_.planner.limit_heel_rad * kDeg)}, {"limit_trim", Round3(p_.planner.limit_trim_rad * kDeg)}}}};
-    c.hello_json = hello.dump();
+    c.hello_json = hello.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     try {
       panel_ = std::make_unique<web::PanelServer>(c, [this](const std::string& client, bool authorised, std::string text) {
         {
@@ -724,12 +771,18 @@ class MonitorNode {
     OfferVerdict();
   }
 
-  // A node whose health stopped for node_timeout_s (wall clock) is reported once.
+  // A node whose health stopped for node_timeout_s is reported once: in real time of wall
+  // clock; in lockstep of simulated time (every node reports every health period of it), so
+  // that a rig that stands still (a slow host, a paused node) loses no one: a stuck step is
+  // the lockstep watchdog's to name.
   void CheckNodes(nanoseconds now) {
     for (auto& [name, n] : nodes_) {
-      if (n.seen && !n.lost && now - n.last > ToNs(o_.node_timeout_s)) {
+      const bool silent = Lockstep() ? truth_.sample_time_ns - n.health.sample_time_ns > ToNs(o_.node_timeout_s).count()
+                                     : now - n.last > ToNs(o_.node_timeout_s);
+      if (n.seen && !n.lost && silent) {
         n.lost = true;
-        Alarm(hil_SEVERITY_CRITICAL, 50, "node %s stopped: no health for %.1f s", name.c_str(), o_.node_timeout_s);
+        Alarm(hil_SEVERITY_CRITICAL, 50, "node %s stopped: no health for %.1f s of %s time", name.c_str(), o_.node_timeout_s,
+              Lockstep() ? "simulated" : "wall-clock");
       }
     }
   }
@@ -764,7 +817,16 @@ class MonitorNode {
                    r_status_.last_rejection().ToString(), r_truth_.rejected());
   }
 
+  // What the ports took in and did not use (docs/icd.md, "Input accounting").
+  void CountInputs() {
+    counters_.inputs[port_truth_].extra = truth_window_.refused();
+    node::PortInputCounts& status = counters_.inputs[port_status_];
+    status.malformed = r_status_.rejected();
+    status.extra = status_window_.refused();
+    counters_.inputs[port_verdict_].foreign = foreign_verdicts_;
+  }
   void PublishHealth(nanoseconds t) {
+    CountInputs();
     counters_.rejected_samples = r_truth_.rejected() + r_status_.rejected() + r_alarm_.rejected() + r_health_.rejected() +
                                  (r_sensors_ ? r_sensors_->rejected() : 0) + (r_instr_ ? r_instr_->rejected() : 0) +
                                  (r_states_ ? r_states_->rejected() : 0) + r_busload_.rejected();
@@ -815,8 +877,16 @@ class MonitorNode {
   nanoseconds step_period_;
   std::int64_t truth_every_;
   hil_GroundTruth truth_{};
-  bool pending_truth_ = false;
+  bool pending_truth_ = false;               ///< real time: a ground truth not evaluated yet
   std::uint64_t truth_rejected_ = 0;
+  std::int64_t bad_truth_at_ = -1;           ///< lockstep: the step time whose ground truth was out of range
+  hil_MissionState last_state_{};            ///< for the log line on a change
+  /// hil-master's mission status period (it publishes one per 0.1 s), in steps.
+  std::int64_t status_every_ = std::max<std::int64_t>(1, std::llround(0.1 / p_.rates.speed_period_s));
+  /// Lockstep: the ground truth (every ground-truth period) and mission status by step.
+  node::StepWindow<hil_GroundTruth, 4> truth_window_{step_period_.count(), truth_every_};
+  node::StepWindow<hil_MissionStatus, 4> status_window_{step_period_.count(), status_every_};
+  std::size_t port_truth_ = 0, port_status_ = 0, port_verdict_ = 0;  ///< counters_.inputs' ports
   hil_SensorReadings sensors_{};
   hil_WinchSpeedInstructions instr_{};
   hil_MissionStatus status_{};

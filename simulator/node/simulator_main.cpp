@@ -26,6 +26,7 @@
 #include "interfaces/can/bus_load.hpp"
 #include "interfaces/can/candump_log.hpp"
 #include "interfaces/can/canopen.hpp"
+#include "interfaces/can/lockstep_frames.hpp"
 #include "interfaces/dds/dds.hpp"
 #include "interfaces/node/can_thread.hpp"
 #include "interfaces/node/health.hpp"
@@ -79,41 +80,54 @@ class DriveBank {
     for (auto& d : drives_) d->PowerOn(now_ns, out_);
     SendLocked();
   }
-  /// The plant loop: time moves on; heartbeats; the latest measurements.
+  /// The plant loop: time moves on; heartbeats; the latest measurements. Lockstep: first the
+  /// frames of the last step (in arrival order, before the measurements change: a SYNC among
+  /// them answers with the state at now_ns), then the heartbeats, then TIME(now_ns): the last
+  /// frame of the step, after which the controllers' master takes the step's frames as in.
   void Advance(std::int64_t now_ns, const model::SensorReadings& s) {
     std::lock_guard<std::mutex> l(m_);
     now_ns_ = now_ns;
+    out_.Clear();
+    for (std::size_t i = 0; i < drives_.size(); ++i) drives_[i]->SetMeasurement(s.speed_rad_s[i], s.load_pressure_pa[i]);
     if (deferred_) {
-      // The frames of the last step, in arrival order, before the measurements change: a SYNC
-      // among them answers with the state at now_ns.
-      out_.Clear();
-      for (std::size_t i = 0; i < drives_.size(); ++i) drives_[i]->SetMeasurement(s.speed_rad_s[i], s.load_pressure_pa[i]);
+      step_frames_n_ = 0;
       const int n = queue_.PopAll(batch_);
       for (int j = 0; j < n; ++j) {
         for (auto& d : drives_) d->OnFrame(batch_[static_cast<std::size_t>(j)], now_ns_, out_);
         if (out_.size() > can::FrameOut::kCapacity - 16) SendLocked(), out_.Clear();
       }
-      SendLocked();
     }
-    out_.Clear();
-    for (std::size_t i = 0; i < drives_.size(); ++i) {
-      drives_[i]->SetMeasurement(s.speed_rad_s[i], s.load_pressure_pa[i]);
-      drives_[i]->Tick(now_ns, out_);
+    if (out_.size() > can::FrameOut::kCapacity - 16) SendLocked(), out_.Clear();
+    for (auto& d : drives_) d->Tick(now_ns, out_);
+    if (deferred_) {
+      can::CanFrame t;
+      if (can::Encode(can::TimeOfNs(now_ns), t) == can::Status::kOk) out_.Push(t);
     }
     SendLocked();
     ReportChangesLocked();
   }
-  /// The CAN receive thread.
+  /// A frame from the bus (lockstep: the plant loop's DrainCan; real time: the receive thread).
+  /// Lockstep: a frame no drive takes is counted and dropped; the others wait for the SYNC that
+  /// closes the controller's step (by its counter: the SYNC of the next step), and go to the
+  /// drives at the next step with it. A SYNC of the step already begun is the controller asking
+  /// again (it did not get this step's frames): its frames are dropped and this step's frames
+  /// are sent once more (ResendIfAsked).
   void OnFrame(const can::CanFrame& f) {
     std::lock_guard<std::mutex> l(m_);
-    LogLocked(f);
-    load_.Add(f);  // every frame on the bus, whether a drive takes it or not
     if (deferred_) {
-      queue_.Push(f);  // a full queue counts the drop (dropped())
+      const can::SyncGroups::Result r = groups_.Add(f);
+      if (r == can::SyncGroups::Result::kDropped && !can::TakenByDrives(f)) return;  // from outside: counted
+      LogLocked(f);
+      load_.Add(f);
       ++processed_;
-      if (f.id == can::kCobSync && !f.error) ++syncs_;
+      if (r == can::SyncGroups::Result::kStepClosed)
+        for (const can::CanFrame& g : groups_.TakeClosed()) queue_.Push(g);  // a full queue counts the drop
+      if (r == can::SyncGroups::Result::kResendAsked) resend_asked_ = true;
       return;
     }
+    if (!can::TakenByDrives(f)) ++foreign_ids_;  // the drives' decoders ignore it; the log keeps the bus
+    LogLocked(f);
+    load_.Add(f);  // every frame on the bus, whether a drive takes it or not
     out_.Clear();
     for (auto& d : drives_) d->OnFrame(f, now_ns_, out_);
     // The probe's two ends of a cycle: the TPDO1s leave (wall time just before their send;
@@ -133,6 +147,17 @@ class DriveBank {
     }
     ++processed_;
   }
+  /// Lockstep: sends this step's frames once more if the controller asked for them (a SYNC of
+  /// the step already begun came in); true if it did.
+  bool ResendIfAsked() {
+    std::lock_guard<std::mutex> l(m_);
+    if (!resend_asked_) return false;
+    resend_asked_ = false;
+    const std::size_t n = bus_.SendBatch(std::span<const can::CanFrame>(step_frames_.data(), step_frames_n_));
+    for (std::size_t i = 0; i < n; ++i) load_.Add(step_frames_[i]);
+    ++resends_;
+    return true;
+  }
   /// Valve voltages the drives apply and which winches they brake.
   void Outputs(std::array<double, 8>& valve, std::array<bool, 8>& brake) {
     std::lock_guard<std::mutex> l(m_);
@@ -146,8 +171,24 @@ class DriveBank {
     std::lock_guard<std::mutex> l(m_);
     return load_.Take(window_ns);
   }
-  /// Frames lost because the lockstep queue was full.
+  /// Frames lost because the lockstep queue was full, or because more of them came than a
+  /// step's without a SYNC.
   std::uint64_t dropped() const { return queue_.dropped(); }
+  /// Frames with an id no drive takes (not the controller's: from outside the rig), dropped.
+  std::uint64_t foreign_ids() const {
+    std::lock_guard<std::mutex> l(m_);
+    return foreign_ids_ + groups_.counts().foreign;
+  }
+  /// Lockstep: frames of no step the drives wait for (a step the controller sent again, a
+  /// SYNC of no step), dropped.
+  std::uint64_t extra_frames() const {
+    std::lock_guard<std::mutex> l(m_);
+    return groups_.counts().extra;
+  }
+  std::uint64_t resends() const {
+    std::lock_guard<std::mutex> l(m_);
+    return resends_;
+  }
   std::uint64_t processed() const {
     std::lock_guard<std::mutex> l(m_);
     return processed_;
@@ -156,10 +197,11 @@ class DriveBank {
     std::lock_guard<std::mutex> l(m_);
     return sent_;
   }
-  /// Lockstep: SYNCs received (queued for the drives), for a participant paced by its SYNCs.
-  std::uint64_t syncs() const {
+  /// Lockstep: the latest step whose SYNC (by its counter) the drives have received, -1 for
+  /// none, for a participant paced by its SYNCs.
+  std::int64_t synced_step() const {
     std::lock_guard<std::mutex> l(m_);
-    return syncs_;
+    return groups_.synced_step();
   }
   /// Logs every frame the drives receive and send to `path` in candump's -l format, stamped
   /// with the plant's time (simulated in lockstep). Throws node::ConfigurationError naming the path.
@@ -208,7 +250,12 @@ class DriveBank {
     for (std::size_t i = 0; i < n && i < static_cast<std::size_t>(out_.size()); ++i)
       load_.Add(out_[static_cast<int>(i)]);
     for (const can::CanFrame& f : out_) LogLocked(f);
+    // Lockstep: the step's frames, kept in case the controller asks for them again.
+    if (deferred_)
+      for (const can::CanFrame& f : out_)
+        if (step_frames_n_ < step_frames_.size()) step_frames_[step_frames_n_++] = f;
   }
+
   // The CAN log: the frame at the drives' time; flushed every second of it, so that a killed
   // simulator leaves all but about its last second on disk.
   void LogLocked(const can::CanFrame& f) {
@@ -250,7 +297,14 @@ class DriveBank {
   can::FrameOut out_;
   can::BusLoadMeter load_;
   std::int64_t now_ns_ = 0;
-  std::uint64_t processed_ = 0, sent_ = 0, syncs_ = 0;
+  std::uint64_t processed_ = 0, sent_ = 0;
+  // Lockstep: the controller's frames by step (closed by its SYNCs), this step's frames (for a
+  // resend), and frames no drive takes (real time; lockstep: SyncGroups counts them).
+  can::SyncGroups groups_;
+  std::array<can::CanFrame, can::kMaxStepFrames> step_frames_{};
+  std::size_t step_frames_n_ = 0;
+  bool resend_asked_ = false;
+  std::uint64_t foreign_ids_ = 0, resends_ = 0;
   std::size_t latency_capacity_ = 0;
   std::vector<std::int64_t> latencies_;
   std::vector<std::int64_t> arrivals_;
@@ -279,6 +333,8 @@ class SimulatorNode {
         drives_(*bus_, mono_, o.mode == node::Mode::kLockstep, p.can.bitrate_bps),
         dt_(ToNs(p.rates.plant_step_s)),
         sync_period_(ToNs(p.rates.speed_period_s)) {
+    port_can_ = counters_.inputs.AddPort("can " + bus_->uri());
+    if (o.mode == node::Mode::kLockstep) port_done_ = counters_.inputs.AddPort("hil/lockstep_done");
     std::strncpy(load_.node_name, o.name.c_str(), sizeof(load_.node_name) - 1);
     std::strncpy(load_.bus, bus_->uri().c_str(), sizeof(load_.bus) - 1);  // a longer URI is cut
     load_.bitrate_bps = p.can.bitrate_bps;
@@ -391,8 +447,23 @@ class SimulatorNode {
     log_alarmed_ = true;
     Alarm(hil_SEVERITY_CRITICAL, kAlarmOutputFile, t, "%s", error.c_str());
   }
+  // What the ports took in and did not use (docs/icd.md, "Input accounting").
+  void CountInputs() {
+    const can::BusCounters b = bus_->counters();
+    node::PortInputCounts& can = counters_.inputs[port_can_];
+    can.foreign = b.foreign + drives_.foreign_ids();
+    can.malformed = b.malformed;
+    can.extra = drives_.extra_frames();
+    can.lost = b.kernel_dropped + b.dropped + drives_.dropped();
+    if (coordinator_) {
+      node::PortInputCounts& done = counters_.inputs[port_done_];
+      done.foreign = coordinator_->foreign_reports();
+      done.extra = coordinator_->stale_reports();
+    }
+  }
   void PublishHealth(nanoseconds t) {
     CheckLog(t, drives_.LogError());
+    CountInputs();
     counters_.errors = TransportErrors() + writer_thread_.errors() + writer_thread_.dropped();
     counters_.messages_received = drives_.processed();
     health_.Publish(hil_NODE_RUNNING, stats_, overruns_, counters_, t, mono_.Now());
@@ -443,7 +514,7 @@ class SimulatorNode {
     // ... and what they sent on joining (the speed controller's NMT start and first SYNC) is in.
     for (;;) {
       DrainCan();
-      if (coordinator_->AllJoined() && coordinator_->StepComplete(-1, drives_.processed(), drives_.syncs())) break;
+      if (coordinator_->AllJoined() && coordinator_->StepComplete(-1, drives_.processed(), drives_.synced_step())) break;
       if (node::StopRequested()) return Stop();
       if (mono_.Now() - wait_start > ToNs(o_.watchdog_s * 6)) return Stuck(-1);
       WaitForDoneOrFrames(-1);
@@ -470,7 +541,7 @@ class SimulatorNode {
       wait_start = mono_.Now();
       for (;;) {
         DrainCan();
-        if (coordinator_->StepComplete(k, drives_.processed(), drives_.syncs())) break;
+        if (coordinator_->StepComplete(k, drives_.processed(), drives_.synced_step())) break;
         if (node::StopRequested()) {
           spdlog::info("stopped at step {} (t = {:.3f} s)", k, time::ToSeconds(t));
           return Stop();
@@ -486,25 +557,28 @@ class SimulatorNode {
     }
   }
 
-  // Lockstep: every frame now readable goes to the drives' queue (delivered at the next step).
+  // Lockstep: every frame now readable goes to the drives' queue (delivered at the next step);
+  // a controller that asked again for this step's frames gets them.
   void DrainCan() {
     can::CanFrame f;
     while (bus_->Receive(f, nanoseconds(0))) drives_.OnFrame(f);
+    drives_.ResendIfAsked();
   }
   // Blocks on what step k still lacks: a done report (DDS), or, when every participant that
   // reports is done, frames (the CAN socket): those they sent before their report, normally in
   // by the time it arrives, and the SYNC of a participant paced by it (the speed controller).
   void WaitForDoneOrFrames(std::int64_t k) {
-    if (coordinator_->WaitsOnBus(k, drives_.processed(), drives_.syncs())) {
+    if (coordinator_->WaitsOnBus(k, drives_.processed(), drives_.synced_step())) {
       can::CanFrame f;
       if (bus_->Receive(f, std::chrono::milliseconds(50))) drives_.OnFrame(f);
+      drives_.ResendIfAsked();
     } else {
       ws_.Wait(std::chrono::milliseconds(50));
     }
   }
 
   int Stuck(std::int64_t k) {
-    const std::string who = coordinator_->Waiting(k, drives_.processed(), drives_.syncs());
+    const std::string who = coordinator_->Waiting(k, drives_.processed(), drives_.synced_step());
     spdlog::error("lockstep watchdog: step {} waited more than {} s for: {}", k, o_.watchdog_s, who);
     Alarm(hil_SEVERITY_CRITICAL, 90, nanoseconds(std::max<std::int64_t>(0, k) * sync_period_.count()),
           "lockstep: step %lld stuck, waiting for %s", static_cast<long long>(k), who.c_str());
@@ -640,6 +714,7 @@ class SimulatorNode {
   std::uint64_t overruns_ = 0;
   node::HealthCounters counters_;
   bool output_failed_ = false, log_alarmed_ = false;  ///< the CAN log could not be written
+  std::size_t port_can_ = 0, port_done_ = 0;          ///< counters_.inputs' ports
   std::optional<node::CanReceiveThread> rx_;  // last: stopped first
 };
 

@@ -1,5 +1,5 @@
 # Issue 16: a verdict that can be trusted (label system). Included from tests/CMakeLists.txt after
-# rig.cmake (HIL_RIG_RUNS, the rig_clean fixture). Domains 140..149 (CAN UDP ports 20560..20599).
+# rig.cmake (HIL_RIG_RUNS, the rig_clean fixture). Domains 138..149 (CAN UDP ports 20552..20599).
 #   rig_disk_full        --out on a tmpfs that fills: exit 1 naming the files, a valid recording,
 #                        no verdict file left; full at start: exit 2 naming the cause
 #   rig_forged_verdict   a foreign participant's hil/verdict (passed) does not pass a failing run
@@ -87,3 +87,25 @@ add_test(NAME rig_bad_out_empty
                  left=$(ls -A); [ \"$rc\" = 2 ] && [ -z \"$left\" ] || { echo \"rc $rc, left: $left\"; exit 1; }"
                  ${HIL_RIG})
 set_tests_properties(rig_bad_out_empty PROPERTIES LABELS system)
+
+# Traffic from outside the rig during a lockstep run: the run goes on and passes, the traffic
+# is counted per node and port (rig_outside_traffic.sh). Domains 144..149.
+set(HIL_CAN_INJECT ${CMAKE_CURRENT_LIST_DIR}/can_inject.py)
+set(_dom 144)
+foreach(mode unknown-ids flood random nmt-stop sensors command)
+  add_test(NAME rig_outside_${mode}
+           COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/rig_outside_traffic.sh ${mode} $<TARGET_FILE:hil-rig>
+                   $<TARGET_FILE:forge_sample> ${HIL_CAN_INJECT} ${HIL_SHORT_LOCKSTEP} ${HIL_RIG_RUNS}/outside-${mode} ${_dom})
+  set_tests_properties(rig_outside_${mode} PROPERTIES LABELS system TIMEOUT 300 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean)
+  math(EXPR _dom "${_dom} + 1")
+endforeach()
+
+# A node paused in lockstep (rig_node_paused.sh, domain 138); every node stops within 1 s of
+# SIGTERM, joining and running (node_stop_on_sigterm.sh, domain 139).
+add_test(NAME rig_node_paused
+         COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/rig_node_paused.sh $<TARGET_FILE:hil-rig> ${HIL_SHORT_LOCKSTEP}
+                 ${HIL_RIG_RUNS}/paused 138)
+set_tests_properties(rig_node_paused PROPERTIES LABELS system TIMEOUT 300 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean)
+add_test(NAME node_stop_on_sigterm
+         COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/node_stop_on_sigterm.sh ${CMAKE_BINARY_DIR}/bin ${HIL_RIG_RUNS}/sigterm 139)
+set_tests_properties(node_stop_on_sigterm PROPERTIES LABELS system TIMEOUT 120 FIXTURES_REQUIRED rig_clean)

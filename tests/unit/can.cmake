@@ -46,6 +46,10 @@ add_executable(can_canopen_test ${_can_dir}/can_canopen_test.cpp)
 target_link_libraries(can_canopen_test PRIVATE hil_can_codec GTest::gtest_main)
 gtest_discover_tests(can_canopen_test PROPERTIES LABELS unit)
 
+add_executable(can_lockstep_frames_test ${_can_dir}/can_lockstep_frames_test.cpp)
+target_link_libraries(can_lockstep_frames_test PRIVATE hil_can_codec GTest::gtest_main)
+gtest_discover_tests(can_lockstep_frames_test PROPERTIES LABELS unit)
+
 add_executable(can_bus_test ${_can_dir}/can_bus_test.cpp)
 target_link_libraries(can_bus_test PRIVATE hil_can_bus GTest::gtest_main)
 gtest_discover_tests(can_bus_test PROPERTIES LABELS unit)

@@ -208,6 +208,61 @@ TEST(CanBusUdp, AFrameCarriesTheKernelsReceiveTimeNotTheTimeItWasRead) {
   EXPECT_GE(read - f.stamp_ns, 20'000'000) << "stamped when read, not when received";
 }
 
+// The link's peer is the only sender heard: well-formed frames from anyone else on the port
+// are foreign, the peer's garbage is malformed, and neither reaches the node.
+TEST(CanBusUdp, OnlyThePeerIsHeardAndItsGarbageIsCounted) {
+  const int pb = PortBase() + 2, peer_port = PortBase() + 3;
+  const int peer = ::socket(AF_INET, SOCK_DGRAM, 0);  // plays the configured remote
+  sockaddr_in me{};
+  me.sin_family = AF_INET;
+  me.sin_port = htons(static_cast<std::uint16_t>(peer_port));
+  me.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(peer, reinterpret_cast<sockaddr*>(&me), sizeof me), 0) << std::strerror(errno);
+  OpenResult b = OpenBus("udp://" + std::to_string(pb) + "@127.0.0.1:" + std::to_string(peer_port));
+  ASSERT_TRUE(b.bus) << b.error;
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(static_cast<std::uint16_t>(pb));
+  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  std::uint8_t good[kCannelloniHeaderSize + 13];
+  const CanFrame sync = Frame(0x080, {7});
+  const std::size_t n = PackCannelloni(std::span<const CanFrame>(&sync, 1), 0, good, sizeof good);
+  const int stranger = ::socket(AF_INET, SOCK_DGRAM, 0);
+  for (int i = 0; i < 5; ++i)  // well formed, from outside
+    ::sendto(stranger, good, n, 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
+  const std::uint8_t short_header[3] = {2, 0, 0};
+  ::sendto(peer, short_header, sizeof short_header, 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
+  ::sendto(peer, good, n, 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
+  CanFrame f;
+  ASSERT_TRUE(b.bus->Receive(f, 1s));
+  EXPECT_EQ(f.data[0], 7);
+  EXPECT_FALSE(b.bus->Receive(f, 50ms)) << "a frame from outside the link reached the node";
+  const BusCounters c = b.bus->counters();
+  EXPECT_EQ(c.received, 1u);
+  EXPECT_EQ(c.foreign, 5u);
+  EXPECT_EQ(c.malformed, 1u);
+  ::close(stranger);
+  ::close(peer);
+}
+
+// A flood the socket cannot hold is the kernel's drop, and it is counted (SO_RXQ_OVFL): the
+// frames read plus the frames dropped are the frames sent.
+TEST(CanBusUdp, FramesTheKernelDroppedAreCounted) {
+  const int pa = PortBase() + 4, pb = pa + 1;
+  OpenResult a = OpenBus("udp://" + std::to_string(pa) + "@127.0.0.1:" + std::to_string(pb));
+  OpenResult b = OpenBus("udp://" + std::to_string(pb) + "@127.0.0.1:" + std::to_string(pa));
+  ASSERT_TRUE(a.bus && b.bus) << a.error << b.error;
+  constexpr int kSent = 20000;  // one frame a datagram: far more than a receive buffer holds
+  int sent = 0;
+  for (int i = 0; i < kSent; ++i) sent += a.bus->Send(Frame(0x181, {1})) == SendResult::kOk;
+  CanFrame f;
+  std::uint64_t read = 0;
+  while (b.bus->Receive(f, 20ms)) ++read;
+  const BusCounters c = b.bus->counters();
+  EXPECT_GT(c.kernel_dropped, 0u) << "the buffer held " << read << " of " << sent;
+  EXPECT_EQ(read + c.kernel_dropped, static_cast<std::uint64_t>(sent));
+}
+
 TEST(CanBusUdp, TwoEndsExchangeFramesOverLoopback) {
   const int pa = PortBase(), pb = pa + 1;
   OpenResult a = OpenBus("udp://" + std::to_string(pa) + "@127.0.0.1:" + std::to_string(pb));
@@ -224,7 +279,8 @@ TEST(CanBusUdp, TwoEndsExchangeFramesOverLoopback) {
     EXPECT_EQ(f.dlc, 8);
   }
   EXPECT_EQ(b.bus->counters().received, 20u);
-  // Garbage datagram: counted as an error, the bus survives.
+  // A datagram from another sender than the link's peer: dropped unread and counted as
+  // foreign; the bus goes on.
   const int raw = ::socket(AF_INET, SOCK_DGRAM, 0);
   sockaddr_in to{};
   to.sin_family = AF_INET;
@@ -237,7 +293,8 @@ TEST(CanBusUdp, TwoEndsExchangeFramesOverLoopback) {
   CanFrame f;
   ASSERT_TRUE(b.bus->Receive(f, 1s));
   EXPECT_EQ(f.id, 0x080u);
-  EXPECT_EQ(b.bus->counters().errors, 1u);
+  EXPECT_EQ(b.bus->counters().foreign, 1u);
+  EXPECT_EQ(b.bus->counters().errors, 0u);
   // Async on an io_context.
   boost::asio::io_context io;
   int n = 0;

@@ -225,8 +225,16 @@ TEST(CanOpen, NmtStopAndResetAndPreOperational) {
   EXPECT_EQ(net.drives[1].valve_command(), 0.0);
   EXPECT_EQ(net.drives[0].state(), NmtState::kOperational);
   const auto tpdos = net.drives[1].counters().tpdos;
-  for (int k = 0; k < 20; ++k) net.Step(Valves(0.05));
+  for (int k = 0; k < 20; ++k) net.Step(Valves(0.05));  // 20 ms (a step is 1 ms): before its next heartbeat
   EXPECT_EQ(net.drives[1].counters().tpdos, tpdos) << "no PDOs when stopped";
+  EXPECT_EQ(net.drives[1].state(), NmtState::kStopped);
+  // Its heartbeat says it is stopped, which this master never does to a drive: someone else on
+  // the bus did, and the master starts it again (a stopped drive would leave its winch braked).
+  for (int k = 0; k < 150 && net.drives[1].state() == NmtState::kStopped; ++k) net.Step(Valves(0.05));
+  EXPECT_EQ(net.drives[1].state(), NmtState::kOperational);
+  EXPECT_EQ(net.master.counters().restarts, 1u);
+  for (int k = 0; k < 10; ++k) net.Step(Valves(0.05));
+  EXPECT_GT(net.drives[1].counters().tpdos, tpdos) << "PDOs again once started";
   out.Clear();
   net.master.SendNmt(NmtCommandSpecifier::kEnterPreOperational, 0, out);
   net.Deliver(out, -1);

@@ -69,6 +69,10 @@ std::vector<Named> Signals(const Message& m) {
       s = {{"NmtState_" + n, static_cast<double>(m.heartbeat.state)}};
       break;
     }
+    case MessageKind::kTime:
+      s = {{"TIME_Milliseconds", static_cast<double>(m.time.ms_after_midnight)},
+           {"TIME_Days", static_cast<double>(m.time.days)}};
+      break;
     default: break;
   }
   return s;
@@ -112,6 +116,9 @@ int EncodeAll(const char* path) {
                   NmtCommandSpecifier::kResetCommunication})
     for (std::uint8_t node : {0, 1, 8, 127}) Emit(out, NmtCommand{cs, node}, n);
   for (std::uint8_t c : {1, 2, 120, 240}) Emit(out, Sync{true, c}, n);
+  for (std::int64_t t_ns : {0LL, 5'000'000LL, 1'380'000'000'000LL, 86'399'999'000'000LL, 86'400'000'000'000LL,
+                            5'662'310'399'999'000'000LL})  // the last: day 65535, 23:59:59.999
+    Emit(out, TimeOfNs(t_ns), n);
   for (std::uint8_t node = 1; node <= kNumDrives; ++node) {
     for (double v : {kValveMin, kValveMax, 0.0, 0.05, -0.0731, 1e-5, -1e-5, 0.099999})
       for (std::uint16_t cw : {0, 1, 65535}) Emit(out, Rpdo1{node, v, cw}, n);

@@ -235,6 +235,15 @@ void Fill(hil_NodeHealth& s) {
   s.rejected_samples = 8;
   s.deadline_misses = 9;
   s.errors = 10;
+  s.input_port_count = 2;
+  Fill(s.input_ports[0].port, "can udp://20001@127.0.0.1:20000");
+  Fill(s.input_ports[1].port, "hil/winch_speed_instructions");
+  for (std::uint32_t i = 0; i < 2; ++i) {
+    s.input_ports[i].foreign = 11 + i;
+    s.input_ports[i].malformed = 13 + i;
+    s.input_ports[i].extra = 15 + i;
+    s.input_ports[i].lost = 17 + i;
+  }
 }
 void Fill(hil_CanBusLoad& s) {
   s.seq = 33;

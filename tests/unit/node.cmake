@@ -6,6 +6,7 @@
 #   rig_launch_test        rig/launch: rig_config, junit, process (hil_launch)
 #   rig_lockstep_test      interfaces/node/lockstep over DDS on loopback, domains 150..169
 #   rig_node_options_test  interfaces/node/node: the common options' number checks
+#   rig_step_window_test   interfaces/node/step_window (samples by step) and the input ledger
 #   rig_write_file_test    interfaces/file/write_file: whole or not at all, failures named
 #   rig_verdict_channel_test  rig/monitor/verdict_channel: hil-rig's private verdict pipe
 set(HIL_RIG_UNIT_TMP ${CMAKE_CURRENT_BINARY_DIR}/rig_unit_tmp)
@@ -44,6 +45,9 @@ target_link_libraries(rig_verdict_channel_test PRIVATE hil_verdict_channel GTest
 gtest_discover_tests(rig_verdict_channel_test TEST_PREFIX rig_verdict_channel. PROPERTIES LABELS unit)
 
 if(TARGET hil_node)
+  add_executable(rig_step_window_test ${CMAKE_CURRENT_LIST_DIR}/step_window_test.cpp)
+  target_link_libraries(rig_step_window_test PRIVATE hil_node GTest::gtest_main)
+  gtest_discover_tests(rig_step_window_test TEST_PREFIX rig_step_window. PROPERTIES LABELS unit)
   add_executable(rig_node_options_test ${CMAKE_CURRENT_LIST_DIR}/node_options_test.cpp)
   target_link_libraries(rig_node_options_test PRIVATE hil_node GTest::gtest_main)
   gtest_discover_tests(rig_node_options_test TEST_PREFIX rig_node_options. PROPERTIES LABELS unit)

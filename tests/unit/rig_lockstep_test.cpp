@@ -222,33 +222,53 @@ TEST(Lockstep, WaitingNamesParticipantsBeforeFrames) {
 }
 
 // The speed controller's way (docs/icd.md, "Lockstep"): it joins paced by its SYNCs and sends
-// no done reports; step k is done for it once the drives have received step + 2 SYNCs (the SYNC
-// of step 0 is sent on joining), and the frames it sent on joining count as before.
+// no done reports; step k is done for it once the drives have received its SYNC of step k+1
+// (by the SYNC's counter: the simulator passes the latest step whose SYNC came in; the SYNC of
+// step 0 is sent on joining), and the frames it sent on joining count as before.
 TEST(Lockstep, AParticipantPacedBySyncIsDoneWithStepKAtItsSyncOfStepKPlus1) {
   Rig r;
   r.a.Join(g_clock.Now());
   r.b.JoinPacedBySync(g_clock.Now(), 3);  // NMT start, heartbeat, SYNC of step 0
-  ASSERT_TRUE(r.Until([&] { return r.c().AllJoined() && !r.c().StepComplete(-1, 2, 1); }))
-      << r.c().Waiting(-1, 2, 1);
-  EXPECT_EQ(r.c().Waiting(-1, 2, 1), "CAN frames (2 of 3 received)");
-  EXPECT_FALSE(r.c().StepComplete(-1, 3, 0)) << "joined, but its SYNC of step 0 is not in";
-  EXPECT_EQ(r.c().Waiting(-1, 3, 0), "b (its SYNC of step 0: 0 SYNCs received)");
-  EXPECT_TRUE(r.c().StepComplete(-1, 3, 1));
+  ASSERT_TRUE(r.Until([&] { return r.c().AllJoined() && !r.c().StepComplete(-1, 2, 0); }))
+      << r.c().Waiting(-1, 2, 0);
+  EXPECT_EQ(r.c().Waiting(-1, 2, 0), "CAN frames (2 of 3 received)");
+  EXPECT_FALSE(r.c().StepComplete(-1, 3, -1)) << "joined, but its SYNC of step 0 is not in";
+  EXPECT_EQ(r.c().Waiting(-1, 3, -1), "b (its SYNC of step 0, counter 1; the latest received: step -1)");
+  EXPECT_TRUE(r.c().StepComplete(-1, 3, 0));
 
   r.a.DoneAt(0, Rig::T(0), 1, 0, g_clock.Now());
   ASSERT_TRUE(r.Until([&] {
-    r.c().StepComplete(0, 3, 1);
-    return r.c().Waiting(0, 3, 1) == "b (its SYNC of step 1: 1 SYNCs received)";
-  })) << r.c().Waiting(0, 3, 1);
-  EXPECT_FALSE(r.c().StepComplete(0, 3, 1));
-  EXPECT_TRUE(r.c().WaitsOnBus(0, 3, 1)) << "a is done: what is missing comes over CAN";
-  EXPECT_TRUE(r.c().StepComplete(0, 12, 2));
-  EXPECT_FALSE(r.c().WaitsOnBus(0, 12, 2));
+    r.c().StepComplete(0, 3, 0);
+    return r.c().Waiting(0, 3, 0) == "b (its SYNC of step 1, counter 2; the latest received: step 0)";
+  })) << r.c().Waiting(0, 3, 0);
+  EXPECT_FALSE(r.c().StepComplete(0, 3, 0));
+  EXPECT_TRUE(r.c().WaitsOnBus(0, 3, 0)) << "a is done: what is missing comes over CAN";
+  EXPECT_TRUE(r.c().StepComplete(0, 12, 1));
+  EXPECT_FALSE(r.c().WaitsOnBus(0, 12, 1));
   // Step 1: a's report is missing, so step 1 waits on DDS whatever the SYNCs say.
-  EXPECT_FALSE(r.c().StepComplete(1, 30, 3));
-  EXPECT_FALSE(r.c().WaitsOnBus(1, 30, 3));
-  EXPECT_EQ(r.c().Waiting(1, 30, 3), "a (done with step 0)");
+  EXPECT_FALSE(r.c().StepComplete(1, 30, 2));
+  EXPECT_FALSE(r.c().WaitsOnBus(1, 30, 2));
+  EXPECT_EQ(r.c().Waiting(1, 30, 2), "a (done with step 0)");
 }
+
+// A done report from a node that is not a participant (outside the rig, or a typo in a rig
+// file) changes nothing and is counted; one that goes back in a participant's steps too.
+TEST(Lockstep, DoneReportsOfOthersChangeNothingAndAreCounted) {
+  Rig r;
+  dds::Participant p(r.cfg);
+  LockstepParticipant stranger(p, "intruder");
+  r.a.Join(g_clock.Now());
+  r.b.Join(g_clock.Now());
+  stranger.DoneAt(5, Rig::T(5), 6, 0, g_clock.Now());
+  ASSERT_TRUE(r.Until([&] {
+    r.c().AllJoined();
+    return r.c().foreign_reports() > 0;
+  }));
+  EXPECT_FALSE(r.c().StepComplete(0, 0));
+  EXPECT_EQ(r.c().Waiting(0, 0), "a (done with step -1), b (done with step -1)");
+  EXPECT_EQ(r.c().foreign_reports(), 1u);
+}
+
 
 TEST(Lockstep, ParticipantTakesOnlyTicksFromItsNextStep) {
   Rig r;
