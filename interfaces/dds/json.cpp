@@ -474,7 +474,10 @@ void from_json(const json& j, hil_NodeHealth& s) {
   in.Int("rejected_samples", s.rejected_samples);
   in.Int("deadline_misses", s.deadline_misses);
   in.Int("errors", s.errors);
-  const json& ports = in.At("input_ports");
+  // Recordings made before the input accounting have none: no ports.
+  static const json kNoPorts = json::array();
+  const auto found = j.find("input_ports");
+  const json& ports = found == j.end() ? kNoPorts : *found;
   constexpr std::size_t kMax = sizeof s.input_ports / sizeof s.input_ports[0];
   if (!ports.is_array() || ports.size() > kMax)
     Bad(in.Name("input_ports"), "expected an array of 0.." + std::to_string(kMax) + " ports, got " + TypeOf(ports));

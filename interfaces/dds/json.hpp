@@ -28,7 +28,8 @@ void to_json(nlohmann::json& j, const hil_NodeHealth& s);
 void to_json(nlohmann::json& j, const hil_CanBusLoad& s);
 void to_json(nlohmann::json& j, const hil_Verdict& s);
 
-// The inverse of to_json: every field must be present (extra keys are ignored).
+// The inverse of to_json: every field must be present (extra keys are ignored), except
+// NodeHealth.input_ports, which recordings made before the input accounting lack (no ports).
 // - Numbers: a double accepts any JSON number, and null as NaN (to_json writes a non-finite
 //   value as null); an integer field accepts only a JSON integer within its type's range.
 // - Booleans must be JSON booleans; enums integers in the IDL's range (Cyclone would refuse to

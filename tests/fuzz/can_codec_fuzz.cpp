@@ -42,6 +42,11 @@ void CheckRoundTrip(const CanFrame& f, const Message& m) {
       s = Encode(m.tpdo1, e);
       break;
     case MessageKind::kHeartbeat: s = Encode(m.heartbeat, e); break;
+    case MessageKind::kTime:
+      FUZZ_CHECK(m.time.ms_after_midnight < kMsPerDay);
+      FUZZ_CHECK(NsOfTime(m.time) / 1'000'000 == static_cast<std::int64_t>(m.time.days) * kMsPerDay + m.time.ms_after_midnight);
+      s = Encode(m.time, e);
+      break;
     case MessageKind::kNone: FUZZ_CHECK(!"a decoded frame has a kind"); break;
   }
   FUZZ_CHECK(s == Status::kOk);

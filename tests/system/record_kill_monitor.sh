@@ -4,6 +4,7 @@
 # the kill must be readable, up to about one second (the flush period) before it.
 # Usage: record_kill_monitor.sh HIL_RIG SCENARIO OUT DOMAIN JS_DIR
 set -u
+source "$(dirname "$0")/rig_lib.sh"
 rig=$1 scenario=$2 out=$3 domain=$4 js=$5
 rm -rf "$out" && mkdir -p "$out"
 fail() { echo "FAIL: $*"; echo "--- hil-rig stdout"; cat "$out/rig.out"; echo "--- hil-rig stderr"; cat "$out/rig.err"; exit 1; }
@@ -14,11 +15,7 @@ fail() { echo "FAIL: $*"; echo "--- hil-rig stdout"; cat "$out/rig.out"; echo "-
 rig_pid=$!
 # Wait (with a deadline) until the dive has gone on for 5 s, then kill the monitor.
 deadline=$((SECONDS + 90))
-until grep -q "start at t = .*: accepted" "$out/rig.out" 2>/dev/null; do
-  kill -0 "$rig_pid" 2>/dev/null || fail "hil-rig ended before the dive started"
-  ((SECONDS < deadline)) || fail "the dive did not start within 90 s"
-  sleep 0.1  # polling a file that hil-rig writes: there is nothing to block on
-done
+wait_for_dive "$rig_pid" "$out/rig.out" 90
 until (($(wc -l < "$out/run/series.csv" 2>/dev/null || echo 0) > 50)); do
   ((SECONDS < deadline)) || fail "the monitor wrote no 5 s of series within 90 s"
   sleep 0.1

@@ -5,6 +5,7 @@
 #   - no process of the run is left.
 # Usage: rig_kill.sh HIL_RIG SCENARIO OUT MODE DOMAIN
 set -u
+source "$(dirname "$0")/rig_lib.sh"
 rig=$1 scenario=$2 out=$3 mode=$4 domain=$5
 rm -rf "$out" && mkdir -p "$out"
 fail() { echo "FAIL: $*"; echo "--- hil-rig stdout"; cat "$out/rig.out"; echo "--- hil-rig stderr"; cat "$out/rig.err"; exit 1; }
@@ -14,12 +15,7 @@ left() { pgrep -f -- "--domain $domain( |\$)" | grep -v "^$$\$" || true; }
   >"$out/rig.out" 2>"$out/rig.err" &
 rig_pid=$!
 # Wait (with a deadline) until the dive is under way, then kill the speed controller.
-deadline=$((SECONDS + 90))
-until grep -q "start at t = .*: accepted" "$out/rig.out" 2>/dev/null; do
-  kill -0 "$rig_pid" 2>/dev/null || fail "hil-rig ended before the dive started"
-  ((SECONDS < deadline)) || fail "the dive did not start within 90 s"
-  sleep 0.1  # polling a file that hil-rig writes: there is nothing to block on
-done
+wait_for_dive "$rig_pid" "$out/rig.out" 90
 sc_pid=$(pgrep -f -- "hil-speed-controller .*--domain $domain( |\$)" | head -1)
 [[ -n "$sc_pid" ]] || fail "no hil-speed-controller process of domain $domain"
 kill -9 "$sc_pid"

@@ -6,6 +6,7 @@
 # other node's watchdog blames anyone else.
 # Usage: rig_node_paused.sh HIL_RIG SCENARIO OUT DOMAIN
 set -u
+source "$(dirname "$0")/rig_lib.sh"
 rig=$1 scenario=$2 out=$3 domain=$4
 rm -rf "$out" && mkdir -p "$out"
 fail() { echo "FAIL: $*"; for f in "$out"/*.out "$out"/*.err; do echo "--- $f"; tail -30 "$f"; done; exit 1; }
@@ -16,12 +17,7 @@ sed 's/^duration_s: .*/duration_s: 300/' "$scenario" >"$out/scenario.yaml"
 start_and_pause() {
   "$rig" run "$out/scenario.yaml" --out "$out/$1" --domain "$domain" --no-progress >"$out/$1.out" 2>"$out/$1.err" &
   local rig_pid=$!
-  local deadline=$((SECONDS + 120))
-  until grep -q "start at t = .*: accepted" "$out/$1.out" 2>/dev/null; do
-    kill -0 "$rig_pid" 2>/dev/null || fail "$1: hil-rig ended before the dive started"
-    ((SECONDS < deadline)) || fail "$1: the dive did not start within 120 s"
-    sleep 0.1  # polling a file that hil-rig writes: there is nothing to block on
-  done
+  wait_for_dive "$rig_pid" "$out/$1.out" 120
   local pid
   pid=$(pgrep -f -- "$2 .*--domain $domain( |\$)" | head -1)
   [[ -n "$pid" ]] || fail "$1: no $2 process of domain $domain"

@@ -11,6 +11,7 @@
 #                logged and alarmed, and listed among the commands the master acted on
 # Usage: rig_outside_traffic.sh MODE HIL_RIG FORGE INJECT_PY SCENARIO OUT DOMAIN
 set -u
+source "$(dirname "$0")/rig_lib.sh"
 mode=$1 rig=$2 forge=$3 inject=$4 scenario=$5 out=$6 domain=$7
 rm -rf "$out" && mkdir -p "$out"
 fail() { echo "FAIL: $*"; for f in "$out"/*.out "$out"/*.err; do echo "--- $f"; tail -40 "$f"; done; exit 1; }
@@ -21,12 +22,7 @@ sed 's/^duration_s: .*/duration_s: 300/' "$scenario" >"$out/scenario.yaml"
 base=$((20000 + 4 * domain))  # hil-rig's CAN UDP pair for the domain: simulator, speed controller
 "$rig" run "$out/scenario.yaml" --out "$out/run" --domain "$domain" --no-progress >"$out/rig.out" 2>"$out/rig.err" &
 rig_pid=$!
-deadline=$((SECONDS + 120))
-until grep -q "start at t = .*: accepted" "$out/rig.out" 2>/dev/null; do
-  kill -0 "$rig_pid" 2>/dev/null || fail "hil-rig ended before the dive started"
-  ((SECONDS < deadline)) || fail "the dive did not start within 120 s"
-  sleep 0.1  # polling a file that hil-rig writes: there is nothing to block on
-done
+wait_for_dive "$rig_pid" "$out/rig.out" 120
 case "$mode" in
   unknown-ids) "$py" "$inject" "$base,$((base + 1))" unknown-ids --count 1400 >"$out/inject.out" 2>&1 ;;
   flood) "$py" "$inject" "$base,$((base + 1))" flood --count 100000 >"$out/inject.out" 2>&1 ;;

@@ -4,6 +4,7 @@
 # killed by SIGKILL each leave no summary.json, junit.xml or report.html behind.
 # Usage: rig_stale_results.sh HIL_RIG SCENARIO OUT DOMAIN
 set -u
+source "$(dirname "$0")/rig_lib.sh"
 rig=$1 scenario=$2 out=$3 domain=$4
 rm -rf "$out" && mkdir -p "$out"
 fail() { echo "FAIL: $*"; for f in "$out"/*.out "$out"/*.err; do echo "--- $f"; cat "$f"; done; exit 1; }
@@ -28,12 +29,7 @@ left=$(results)
 [[ -n "$(results)" ]] || fail "the second passing run left no results"
 "$rig" run "$scenario" --out "$out/run" --domain "$domain" --no-progress >"$out/kill.out" 2>"$out/kill.err" &
 rig_pid=$!
-deadline=$((SECONDS + 90))
-until grep -q "start at t = .*: accepted" "$out/kill.out" 2>/dev/null; do
-  kill -0 "$rig_pid" 2>/dev/null || fail "hil-rig ended before the dive started"
-  ((SECONDS < deadline)) || fail "the dive did not start within 90 s"
-  sleep 0.1  # polling a file that hil-rig writes: there is nothing to block on
-done
+wait_for_dive "$rig_pid" "$out/kill.out" 90
 kill -9 "$rig_pid"
 wait "$rig_pid" 2>/dev/null
 left=$(results)

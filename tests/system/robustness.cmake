@@ -79,7 +79,7 @@ hil_bad_input(rig_bad_scenario_directory "scenarios;is a directory;expected a sc
 hil_bad_input(rig_bad_scenario_missing "no-such.yaml;does not exist;expected a scenario file" ${HIL_RIG} run ${BADCFG}/no-such.yaml ${_opts})
 hil_bad_input(rig_bad_rig_missing "--rig;no-such-rig.yaml;does not exist;expected a rig file" ${_run} --rig ${BADCFG}/no-such-rig.yaml)
 hil_bad_input(node_bad_truth_period_nan "--truth-period;'nan';expected seconds" $<TARGET_FILE:hil-monitor> --truth-period nan)
-hil_bad_input(node_bad_watchdog_inf "--watchdog;'inf';expected seconds" $<TARGET_FILE:hil-master> --watchdog inf)
+hil_bad_input(node_bad_watchdog_nan "--watchdog;'nan';expected seconds" $<TARGET_FILE:hil-master> --watchdog nan)
 # --out '' wrote logs/ and scenario.yaml into the current folder before failing: now nothing.
 add_test(NAME rig_bad_out_empty
          COMMAND bash -c "d=$(mktemp -d) && cd \"$d\" && \"$0\" run --out '' --no-progress 2>err; rc=$?; \

@@ -428,6 +428,25 @@ std::string FromJsonError(const json& j) {
   return "";
 }
 
+// A recording made before the input accounting has no input_ports: it reads back with none;
+// ports that are there are checked like any field.
+TEST(DdsJson, NodeHealthWithoutInputPortsReadsBackWithNone) {
+  hil_NodeHealth with{};
+  Fill(with);
+  json j = with;
+  j.erase("input_ports");
+  hil_NodeHealth back{};
+  back.input_port_count = 3;
+  ASSERT_NO_THROW(from_json(j, back));
+  EXPECT_EQ(back.input_port_count, 0u);
+  EXPECT_EQ(back.input_ports[0].foreign, 0u);
+  j["input_ports"] = json::array({{{"port", "p"}, {"foreign", -1}, {"malformed", 0}, {"extra", 0}, {"lost", 0}}});
+  EXPECT_NE(FromJsonError<hil_NodeHealth>(j).find("input_ports[0].foreign"), std::string::npos);
+  j["input_ports"] = json::array();
+  for (int i = 0; i < 7; ++i) j["input_ports"].push_back({{"port", "p"}, {"foreign", 0}, {"malformed", 0}, {"extra", 0}, {"lost", 0}});
+  EXPECT_NE(FromJsonError<hil_NodeHealth>(j).find("expected an array of 0..6 ports"), std::string::npos);
+}
+
 TEST(DdsJson, FromJsonRejectsAnArrayOfTheWrongLength) {
   hil_GroundTruth g{};
   json j = g;
