@@ -10,7 +10,7 @@ rm -rf "$out" && mkdir -p "$out"
 fail() { echo "FAIL: $*"; for f in "$out"/*.out "$out"/*.err; do echo "--- $f"; cat "$f"; done; exit 1; }
 # The scenario cannot pass: its depth criterion is 1 mm at the end of a dive still under way.
 sed 's/final_depth_error_m: [0-9.]*/final_depth_error_m: 0.001/' "$scenario" >"$out/failing.yaml"
-"$forge" --domain "$domain" --topic verdict --count 2000 --period-ms 10 --wait-readers-s 60 \
+"$forge" --domain "$domain" --topic verdict --count 200000 --period-ms 1 --wait-readers-s 60 \
   >"$out/forge.out" 2>"$out/forge.err" &
 forge_pid=$!
 "$rig" run "$out/failing.yaml" --out "$out/run" --domain "$domain" --no-progress >"$out/rig.out" 2>"$out/rig.err"
