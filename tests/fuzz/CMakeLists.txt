@@ -63,6 +63,7 @@ endfunction()
 
 hil_fuzz_target(can_codec hil_can_codec)
 hil_fuzz_target(canopen hil_can_codec)
+hil_fuzz_target(lockstep_frames hil_can_codec)
 hil_fuzz_target(cannelloni hil_can_bus)
 hil_fuzz_target(candump hil_can_codec)
 hil_fuzz_target(mcap_reader hil_record)

@@ -19,7 +19,7 @@ here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 build="${HIL_FUZZ_BUILD:-$root/build-fuzz}"
 jobs="${HIL_FUZZ_JOBS:-1}"
-all_targets=(can_codec canopen cannelloni candump mcap_reader params scenario rig_config panel_protocol dds_validate)
+all_targets=(can_codec canopen lockstep_frames cannelloni candump mcap_reader params scenario rig_config panel_protocol dds_validate)
 
 usage() {
   echo "usage: tests/fuzz/run.sh SECONDS|merge [TARGET...]; targets: ${all_targets[*]}" >&2

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Every node stops within 1 s of SIGTERM in every state (issue 16, "Stopping"): alone in lockstep
+# Every node stops within 1 s of SIGTERM in every state: alone in lockstep
 # (each waits to join, for writers or participants that never come), and running in real time.
 # Usage: node_stop_on_sigterm.sh BIN_DIR OUT DOMAIN
 set -u

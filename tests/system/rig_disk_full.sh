@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A run whose --out is on a file system that fills up (issue 16, "Disk full"), in a mount
+# A run whose --out is on a file system that fills up, in a mount
 # namespace of its own with small tmpfs mounts (needs root, as CI has):
 #   - 3 MB: the disk fills during the run. hil-rig exits 1 naming the files that could not be
 #     written and the reason; no summary.json or junit.xml is left claiming anything; the

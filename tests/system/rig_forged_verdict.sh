@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A participant that does not belong to the rig publishes hil/verdict with passed = true (sample
-# time 4e9 s) during a run that fails its criteria (issue 16, "A forged verdict"). hil-rig takes
+# time 4e9 s) during a run that fails its criteria. hil-rig takes
 # the verdict from the monitor it started, on the monitor's own channel: the run still fails
 # (exit 1), the forged samples are counted in summary.json, and the monitor raises an alarm.
 # Usage: rig_forged_verdict.sh HIL_RIG FORGE SCENARIO OUT DOMAIN

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A node paused during a lockstep run (issue 16): in lockstep liveness is judged on simulated
+# A node paused during a lockstep run: in lockstep liveness is judged on simulated
 # time, so a pause shorter than the watchdog (SIGSTOP for 5 s, then SIGCONT) costs the run only
 # the wall time: it passes, with no "node stopped" alarm. A pause longer than the watchdog
 # (10 s) ends the run through the time master's watchdog, which names the paused node, and no

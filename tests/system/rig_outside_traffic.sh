@@ -1,7 +1,6 @@
 #!/usr/bin/env bash
-# Traffic from outside the rig during a lockstep run (issue 16, "Lockstep that does not deadlock
-# on outside traffic"): the run goes on and passes, and what came in is counted on the port it
-# came to, in the nodes' health and in summary.json's "inputs".
+# Traffic from outside the rig during a lockstep run: the run goes on and passes, and what came
+# in is counted on the port it came to, in the nodes' health and in summary.json's "inputs".
 #   unknown-ids  1400 well-formed frames of ids the network does not use, to each CAN port
 #   flood        100000 datagrams to each CAN port (more than the kernel's buffer: some dropped)
 #   random       1000 datagrams of random bytes to each CAN port
@@ -17,8 +16,8 @@ rm -rf "$out" && mkdir -p "$out"
 fail() { echo "FAIL: $*"; for f in "$out"/*.out "$out"/*.err; do echo "--- $f"; tail -40 "$f"; done; exit 1; }
 py=/usr/bin/python3
 [[ -x $py ]] || py=python3
-# Long enough (300 s simulated) for the traffic to arrive while it runs.
-sed 's/^duration_s: .*/duration_s: 300/' "$scenario" >"$out/scenario.yaml"
+# Long enough (200 s simulated, a few seconds of wall time) for the traffic to arrive while it runs.
+sed "s/^duration_s: .*/duration_s: 200/" "$scenario" >"$out/scenario.yaml"
 base=$((20000 + 4 * domain))  # hil-rig's CAN UDP pair for the domain: simulator, speed controller
 "$rig" run "$out/scenario.yaml" --out "$out/run" --domain "$domain" --no-progress >"$out/rig.out" 2>"$out/rig.err" &
 rig_pid=$!

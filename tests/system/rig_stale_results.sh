@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A reused --out never shows an earlier run's result as this run's (issue 16, "Stale success"):
+# A reused --out never shows an earlier run's result as this run's:
 # after a passing run, a run refused for bad configuration (exit 2) and a run whose hil-rig is
 # killed by SIGKILL each leave no summary.json, junit.xml or report.html behind.
 # Usage: rig_stale_results.sh HIL_RIG SCENARIO OUT DOMAIN

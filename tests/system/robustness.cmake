@@ -19,9 +19,9 @@ add_test(NAME rig_stale_results
 set_tests_properties(rig_disk_full rig_forged_verdict rig_stale_results PROPERTIES
                      LABELS system TIMEOUT 300 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean)
 
-# Configuration that deadlocked the rig, was taken silently, or failed with exit 1 instead of 2
-# (issue 16, "Configuration gaps"): now exit 2, one line naming the file or flag, the value and
-# what was expected. The runs never get as far as starting a node that waits.
+# Configuration that could deadlock the rig, be taken silently or be mistaken for a run failure:
+# each is refused with exit 2 and one line naming the file or flag, the value and what was
+# expected. The runs never get as far as starting a node that waits.
 set(BADCFG ${CMAKE_CURRENT_BINARY_DIR}/bad_config)
 file(MAKE_DIRECTORY ${BADCFG})
 file(READ ${PROJECT_SOURCE_DIR}/rig/rig.yaml _rig)
