@@ -1,4 +1,12 @@
 include(GoogleTest)
+# A unit test of one source file: hil_unit_test(NAME SOURCE LIBRARY...) builds NAME_test from
+# unit/SOURCE, links it to the libraries and GoogleTest, and registers its tests as NAME.* with
+# the label unit.
+function(hil_unit_test name source)
+  add_executable(${name}_test ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/unit/${source})
+  target_link_libraries(${name}_test PRIVATE ${ARGN} GTest::gtest_main)
+  gtest_discover_tests(${name}_test TEST_PREFIX ${name}. PROPERTIES LABELS unit)
+endfunction()
 include(unit/params_loader.cmake)
 include(unit/report.cmake)
 include(unit/model.cmake)
@@ -7,23 +15,23 @@ if(HIL_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 include(system/system.cmake)
-# Issue 3: the interfaces' tests, each area in its own file.
+# The interfaces' tests, each area in its own file.
 include(unit/time.cmake)
 include(unit/dds.cmake OPTIONAL)
 include(unit/can.cmake OPTIONAL)
 include(interop/interop.cmake OPTIONAL)
 include(vm/vm.cmake OPTIONAL)
-# Issue 4: the distributed rig (each area in its own file).
+# The distributed rig (each area in its own file).
 include(unit/node.cmake OPTIONAL)
 include(system/rig.cmake OPTIONAL)
 include(system/record.cmake OPTIONAL)
-# Issue 16: a verdict that can be trusted (robustness against the disk, forgers and outside traffic).
+# Robustness of the verdict: a full disk, forgers, outside traffic, paused and stopped nodes.
 include(system/robustness.cmake OPTIONAL)
 include(swap/swap.cmake OPTIONAL)
 include(system/netns.cmake OPTIONAL)
 include(vm/rig_vm.cmake OPTIONAL)
-# Issue 5: the web panel (protocol and server unit tests; the browser tests).
+# The web panel (protocol and server unit tests; the browser tests).
 include(unit/web.cmake OPTIONAL)
 include(browser/browser.cmake OPTIONAL)
-# Issue 16: the fuzz targets (HIL_FUZZ) and, in every build, the replay of their corpora.
+# The fuzz targets (HIL_FUZZ) and, in every build, the replay of their corpora.
 add_subdirectory(fuzz)

@@ -341,6 +341,28 @@ class In {
                        (v.is_array() ? std::to_string(v.size()) + " items" : TypeOf(v) + " " + Shown(v)));
     for (std::size_t i = 0; i < N; ++i) out[i] = conv(v[i], Name(k) + "[" + std::to_string(i) + "]");
   }
+  // A bounded sequence kept as T[N] and a count: 0..N objects, each filled by
+  // fill(item_in, out[i]); the rest are zeroed. to_json writes one all-zero entry for an empty
+  // sequence (for its schema), which reads back as empty. An absent key reads as empty when
+  // optional (recordings made before the field existed).
+  template <typename T, std::size_t N, typename Fill>
+  std::uint32_t Sequence(const char* k, T (&out)[N], const char* items, bool optional, Fill fill) const {
+    static const json kEmpty = json::array();
+    const auto it = j_.find(k);
+    const json& v = it != j_.end() ? *it : optional ? kEmpty : At(k);
+    if (!v.is_array() || v.size() > N)
+      Bad(Name(k), "expected an array of 0.." + std::to_string(N) + " " + items + ", got " +
+                       (v.is_array() ? std::to_string(v.size()) + " items" : TypeOf(v)));
+    std::size_t n = v.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      std::memset(&out[i], 0, sizeof(T));  // padding too, for the comparison below
+      fill(In(v[i], Name(k) + "[" + std::to_string(i) + "]"), out[i]);
+    }
+    static const T kZero{};
+    if (n == 1 && std::memcmp(&out[0], &kZero, sizeof(T)) == 0) n = 0;
+    for (std::size_t i = n; i < N; ++i) std::memset(&out[i], 0, sizeof(T));
+    return static_cast<std::uint32_t>(n);
+  }
   template <std::size_t N>
   void Doubles(const char* k, double (&out)[N]) const { Array(k, out, "numbers", ToDouble); }
   template <typename T, std::size_t N>
@@ -474,28 +496,13 @@ void from_json(const json& j, hil_NodeHealth& s) {
   in.Int("rejected_samples", s.rejected_samples);
   in.Int("deadline_misses", s.deadline_misses);
   in.Int("errors", s.errors);
-  // Recordings made before the input accounting have none: no ports.
-  static const json kNoPorts = json::array();
-  const auto found = j.find("input_ports");
-  const json& ports = found == j.end() ? kNoPorts : *found;
-  constexpr std::size_t kMax = sizeof s.input_ports / sizeof s.input_ports[0];
-  if (!ports.is_array() || ports.size() > kMax)
-    Bad(in.Name("input_ports"), "expected an array of 0.." + std::to_string(kMax) + " ports, got " + TypeOf(ports));
-  std::size_t n = ports.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    hil_PortInput& p = s.input_ports[i];
-    const In pi(ports[i], in.Name("input_ports") + "[" + std::to_string(i) + "]");
+  s.input_port_count = in.Sequence("input_ports", s.input_ports, "ports", true, [](const In& pi, hil_PortInput& p) {
     pi.Str("port", p.port);
     pi.Int("foreign", p.foreign);
     pi.Int("malformed", p.malformed);
     pi.Int("extra", p.extra);
     pi.Int("lost", p.lost);
-  }
-  // to_json writes one all-empty entry for a health without ports (for its schema).
-  const hil_PortInput& p0 = s.input_ports[0];
-  if (n == 1 && p0.port[0] == '\0' && p0.foreign == 0 && p0.malformed == 0 && p0.extra == 0 && p0.lost == 0) n = 0;
-  for (std::size_t i = n; i < kMax; ++i) std::memset(&s.input_ports[i], 0, sizeof s.input_ports[i]);
-  s.input_port_count = static_cast<std::uint32_t>(n);
+  });
 }
 
 void from_json(const json& j, hil_CanBusLoad& s) {
@@ -527,28 +534,14 @@ void from_json(const json& j, hil_Verdict& s) {
   StatsFrom(in, "trim_rad", s.trim_rad);
   in.Double("final_depth_error_m", s.final_depth_error_m);
   in.Int("critical_alarms", s.critical_alarms);
-  const json& c = in.At("criteria");
-  constexpr std::size_t kMax = sizeof s.criteria / sizeof s.criteria[0];
-  if (!c.is_array() || c.size() > kMax)
-    Bad(in.Name("criteria"), "expected an array of 0.." + std::to_string(kMax) + " criteria, got " + TypeOf(c));
-  std::size_t n = c.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    hil_Criterion& k = s.criteria[i];
-    const In ci(c[i], in.Name("criteria") + "[" + std::to_string(i) + "]");
+  s.criteria_count = in.Sequence("criteria", s.criteria, "criteria", false, [](const In& ci, hil_Criterion& k) {
     ci.Str("name", k.name);
     ci.Double("value", k.value);
     ci.Double("limit", k.limit);
     ci.Bool("upper_bound", k.upper_bound);
     ci.Bool("evaluated", k.evaluated);
     ci.Bool("passed", k.passed);
-  }
-  // to_json writes one all-empty entry for a verdict without criteria (for its schema).
-  const hil_Criterion& k0 = s.criteria[0];
-  if (n == 1 && k0.name[0] == '\0' && k0.value == 0.0 && k0.limit == 0.0 && !k0.upper_bound && !k0.evaluated &&
-      !k0.passed)
-    n = 0;
-  for (std::size_t i = n; i < kMax; ++i) std::memset(&s.criteria[i], 0, sizeof s.criteria[i]);
-  s.criteria_count = static_cast<std::uint32_t>(n);
+  });
 }
 
 namespace hil::dds {

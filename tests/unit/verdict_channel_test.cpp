@@ -51,7 +51,7 @@ TEST(VerdictChannel, AReportRoundTripsWithinOneAtomicPipeWrite) {
 
 TEST(VerdictChannel, LongOutputErrorsStayWithinOneAtomicWrite) {
   VerdictReport r = Sample(1, false);
-  for (int i = 0; i < 10; ++i) r.output_errors.push_back(std::string(1000, 'e'));
+  r.output_errors.assign(10, std::string(1000, 'e'));
   const std::string line = EncodeVerdictReport(r);
   EXPECT_LE(line.size(), static_cast<std::size_t>(PIPE_BUF));
   const auto back = DecodeVerdictReport(line.substr(0, line.size() - 1));
