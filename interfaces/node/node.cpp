@@ -44,10 +44,10 @@ void AddCommonOptions(CLI::App& app, NodeOptions& o, const std::string& default_
   app.set_config("--config", "", "TOML file of these options (long names as keys); flags win");
   app.add_option("--name", o.name, "node name (health key, lockstep participant)")
       ->capture_default_str();
-  app.add_option("--mode", o.mode, "realtime or lockstep")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, Mode>{{"realtime", Mode::kRealTime},
-                                                                      {"lockstep", Mode::kLockstep}},
-                                          CLI::ignore_case))
+  app.add_option_function<std::string>(
+         "--mode", [&o](const std::string& m) { o.mode = m == "lockstep" ? Mode::kLockstep : Mode::kRealTime; },
+         "realtime or lockstep")
+      ->transform(CLI::IsMember({"realtime", "lockstep"}, CLI::ignore_case))
       ->default_str("realtime");
   app.add_option("--domain", o.dds.domain_id, "DDS domain id")
       ->check(CLI::Range(0, dds::kMaxDomainId))

@@ -6,8 +6,9 @@ Standard library only. Usage: gen_dbc_header.py HIL_DBC OUTPUT_HEADER
 Emits, for the messages the PID speed controller uses (NMT_Command, SYNC, RPDO1_<drive>,
 TPDO1_<drive>, Heartbeat_<node>), their CAN ids and DLCs and, for every one of their signals,
 the start bit, length, signedness, factor, offset and range, plus the value tables (VAL_) it
-needs (NMT command specifiers, NMT states). The drive order is the DBC's node order after the
-master (BU_: SPEED_CTRL T1 T2 T3 T4 M1 M2 M3 M4), i.e. cable index 0..7.
+needs (NMT command specifiers, NMT states). The master is the first node of BU_; the drives
+are the other nodes the master sends an RPDO1_<node> to, in the DBC's node order
+(BU_: SPEED_CTRL T1 T2 T3 T4 M1 M2 M3 M4 RIG_CLOCK: T1..M4), i.e. cable index 0..7.
 Fails (exit 1) if the database does not have what the controller relies on.
 """
 import re
@@ -73,7 +74,9 @@ def main():
     if len(nodes) < 2:
         fail("no BU_ line with the master and the drives")
     master = nodes[0]
-    drives = nodes[1:]
+    drives = [n for n in nodes[1:] if "RPDO1_" + n in messages]
+    if not drives:
+        fail("no drive (a node with an RPDO1_<node> message) in %s" % dbc_path)
 
     def need(name):
         if name not in messages:
