@@ -50,5 +50,30 @@ TEST(NodeOptions, NumberInRefusesTextAndTrailingCharactersAndOutOfRange) {
   EXPECT_EQ(Parse("1.5e1"), "");
 }
 
+// The common options' help and their errors are printable text (the mode's help once showed
+// its enum values as raw bytes 0x01 and NUL).
+TEST(NodeOptions, HelpAndModeErrorArePrintable) {
+  CLI::App app{"t", "t"};
+  NodeOptions o;
+  AddCommonOptions(app, o, "t", true);
+  const std::string help = app.help();
+  for (const char c : help) EXPECT_TRUE(c == '\n' || static_cast<unsigned char>(c) >= 0x20) << static_cast<int>(c);
+  EXPECT_NE(help.find("--mode TEXT:{realtime,lockstep}=realtime"), std::string::npos) << help;
+
+  std::vector<std::string> args{"bogus", "--mode"};
+  try {
+    app.parse(args);
+    ADD_FAILURE() << "--mode bogus was accepted";
+  } catch (const CLI::ParseError& e) {
+    EXPECT_EQ(std::string(e.what()), "--mode: bogus not in {realtime,lockstep}");
+  }
+  CLI::App app2{"t", "t"};
+  NodeOptions o2;
+  AddCommonOptions(app2, o2, "t", true);
+  std::vector<std::string> lock{"udp://127.0.0.1:1:2", "--can", "LockStep", "--mode"};
+  app2.parse(lock);
+  EXPECT_EQ(o2.mode, Mode::kLockstep);
+}
+
 }  // namespace
 }  // namespace hil::node
