@@ -164,6 +164,10 @@ class Writer {
                                 timeout, [this] { return MatchedReaders(); });
   }
 
+  /// True once every matched reliable reader acknowledged every sample written, false at the
+  /// timeout (before a writer that is about to go away).
+  bool WaitForAcks(std::chrono::nanoseconds timeout) { return dds_wait_for_acks(writer_.get(), timeout.count()) == DDS_RETCODE_OK; }
+
   std::uint64_t seq() const noexcept { return seq_; }
   dds_entity_t get() const noexcept { return writer_.get(); }
 

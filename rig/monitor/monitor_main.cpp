@@ -351,6 +351,13 @@ class MonitorNode {
     } else {
       PublishVerdict(t);
     }
+    // In lockstep every node reports its health each health period of simulated time; so does
+    // the monitor, and it judges the others' liveness on the same beat.
+    if (t >= next_health_sim_ns_) {
+      CheckNodes(mono_.Now());
+      PublishHealth(nanoseconds(t));
+      next_health_sim_ns_ = t + ToNs(o_.health_period_s).count();
+    }
     lockstep_->DoneAt(k, t, k + truth_every_, 0, mono_.Now());
     truth_window_.Release(k + 1);
     status_window_.Release(status_step);
@@ -777,6 +784,7 @@ class MonitorNode {
   // the lockstep watchdog's to name.
   void CheckNodes(nanoseconds now) {
     for (auto& [name, n] : nodes_) {
+      if (name == o_.name) continue;  // its own health is the one it publishes
       const bool silent = Lockstep() ? truth_.sample_time_ns - n.health.sample_time_ns > ToNs(o_.node_timeout_s).count()
                                      : now - n.last > ToNs(o_.node_timeout_s);
       if (n.seen && !n.lost && silent) {
@@ -880,6 +888,7 @@ class MonitorNode {
   bool pending_truth_ = false;               ///< real time: a ground truth not evaluated yet
   std::uint64_t truth_rejected_ = 0;
   std::int64_t bad_truth_at_ = -1;           ///< lockstep: the step time whose ground truth was out of range
+  std::int64_t next_health_sim_ns_ = 0;      ///< lockstep: simulated time of the next own NodeHealth
   hil_MissionState last_state_{};            ///< for the log line on a change
   /// hil-master's mission status period (it publishes one per 0.1 s), in steps.
   std::int64_t status_every_ = std::max<std::int64_t>(1, std::llround(0.1 / p_.rates.speed_period_s));

@@ -3,10 +3,11 @@
 // any process on the domain can: a passing verdict, in-range sensor readings, a mission command.
 //
 //   forge_sample --domain D --topic verdict|sensor_readings|mission_command [--count N]
-//                [--period-ms P] [--time-ns T] [--time-step-ns S] [--wait-readers-s W]
+//                [--period-ms P] [--time-ns T] [--time-step-ns S] [--wait-readers-s W] [--readers R]
 //
-// It waits up to W seconds for a reader of the topic, then writes N samples P ms apart (wall
-// clock), the first stamped T ns, each next S ns later. Exit 0 when every sample was written.
+// It waits up to W seconds for R readers of the topic, then writes N samples P ms apart (wall
+// clock), the first stamped T ns, each next S ns later, and waits up to W seconds for the
+// readers to acknowledge them. Exit 0 when every sample was written.
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -28,6 +29,7 @@ struct Args {
   long long time_ns = 4'000'000'000'000'000'000LL;  // 4e9 s: later than any run
   long long time_step_ns = 0;
   double wait_readers_s = 10.0;
+  unsigned readers = 1;
 };
 
 template <typename T, typename Fill>
@@ -35,8 +37,10 @@ int Forge(const Args& a, Fill fill) {
   dds::Participant p(dds::DdsConfig{a.domain, "loopback"});
   dds::Topic<T> t(p);
   dds::Writer<T> w(p, t);
-  if (!w.WaitForReaders(1, std::chrono::milliseconds(static_cast<long long>(a.wait_readers_s * 1000))))
-    std::fprintf(stderr, "forge_sample: no reader of %s within %.1f s; writing anyway\n", t.name(), a.wait_readers_s);
+  const std::chrono::milliseconds wait(static_cast<long long>(a.wait_readers_s * 1000));
+  if (!w.WaitForReaders(a.readers, wait))
+    std::fprintf(stderr, "forge_sample: fewer than %u readers of %s within %.1f s; writing anyway\n", a.readers, t.name(),
+                 a.wait_readers_s);
   time::MonotonicClock clock;
   for (int i = 0; i < a.count; ++i) {
     T s{};
@@ -46,6 +50,7 @@ int Forge(const Args& a, Fill fill) {
     // Paced on the wall clock: the point is traffic from outside while the rig runs.
     std::this_thread::sleep_for(std::chrono::milliseconds(a.period_ms));
   }
+  if (!w.WaitForAcks(wait)) std::fprintf(stderr, "forge_sample: not every reader acknowledged within %.1f s\n", a.wait_readers_s);
   std::printf("forge_sample: wrote %d samples of %s on domain %d\n", a.count, t.name(), a.domain);
   return 0;
 }
@@ -64,6 +69,7 @@ int main(int argc, char** argv) {
   app.add_option("--time-ns", a.time_ns, "sample_time_ns of the first sample");
   app.add_option("--time-step-ns", a.time_step_ns, "sample_time_ns step between samples");
   app.add_option("--wait-readers-s", a.wait_readers_s, "wait this long for a reader first, s")->check(CLI::Range(0.0, 600.0));
+  app.add_option("--readers", a.readers, "readers to wait for")->check(CLI::Range(1u, 64u));
   CLI11_PARSE(app, argc, argv);
   try {
     if (a.topic == "verdict")

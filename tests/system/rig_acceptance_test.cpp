@@ -131,6 +131,12 @@ TEST(RigDefaultScenario, TwoRunsAreIdenticalApartFromWallClockFields) {
   for (Json* j : {&a, &b}) {
     j->erase("wall_time_s");
     j->erase("wall");
+    // A CAN port is named by its bus URI, whose UDP ports hil-rig picks free for each run.
+    for (auto& [node, ports] : (*j)["inputs"].items())
+      for (Json& port : ports) {
+        const std::string name = port.value("port", "");
+        if (name.rfind("can udp://", 0) == 0) port["port"] = "can udp";
+      }
   }
   EXPECT_EQ(a.dump(2), b.dump(2));
 }

@@ -6,7 +6,7 @@
 #   random       1000 datagrams of random bytes to each CAN port
 #   nmt-stop     an NMT "stop all nodes" to each CAN port
 #   sensors      hil/sensor_readings (in range) from another participant, off the step grid
-#   command      a START to 100 m at 3.5 m/min from an issuer hil-master does not take: refused,
+#   command      three STARTs to 100 m at 3.5 m/min from an issuer hil-master does not take: refused,
 #                logged and alarmed, and listed among the commands the master acted on
 # Usage: rig_outside_traffic.sh MODE HIL_RIG FORGE INJECT_PY SCENARIO OUT DOMAIN
 set -u
@@ -29,8 +29,8 @@ case "$mode" in
   nmt-stop) "$py" "$inject" "$base,$((base + 1))" nmt-stop >"$out/inject.out" 2>&1 ;;
   sensors) "$forge" --domain "$domain" --topic sensor_readings --count 200 --period-ms 2 --time-ns 1 \
              --time-step-ns 7000001 --wait-readers-s 5 >"$out/inject.out" 2>&1 ;;
-  command) "$forge" --domain "$domain" --topic mission_command --count 1 --period-ms 0 --time-ns 0 \
-             --wait-readers-s 5 >"$out/inject.out" 2>&1 ;;
+  command) "$forge" --domain "$domain" --topic mission_command --count 3 --period-ms 200 --time-ns 0 \
+             --readers 2 --wait-readers-s 5 >"$out/inject.out" 2>&1 ;;
   *) fail "unknown mode $mode" ;;
 esac || fail "the injection failed: $(cat "$out/inject.out")"
 cat "$out/inject.out"
