@@ -1,4 +1,4 @@
-# Issue 16: fuzz targets of every parser of outside input (docs/operating.md, "Fuzzing").
+# Fuzz targets of every parser of outside input (docs/operating.md, "Fuzzing").
 #
 # With HIL_FUZZ (a build tree of its own, configured with clang-14; the top-level CMakeLists.txt
 # then compiles everything with -fsanitize=fuzzer-no-link,address,undefined): one libFuzzer

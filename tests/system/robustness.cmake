@@ -1,5 +1,5 @@
-# Issue 16: a verdict that can be trusted (label system). Included from tests/CMakeLists.txt after
-# rig.cmake (HIL_RIG_RUNS, the rig_clean fixture). Domains 138..149 (CAN UDP ports 20552..20599).
+# Runs that try to get a false verdict, a crash or a deadlock out of the rig (label system).
+# Included from tests/CMakeLists.txt after rig.cmake (HIL_RIG_RUNS, the rig_clean fixture). Domains 138..149 (CAN UDP ports 20552..20599).
 #   rig_disk_full        --out on a tmpfs that fills: exit 1 naming the files, a valid recording,
 #                        no verdict file left; full at start: exit 2 naming the cause
 #   rig_forged_verdict   a foreign participant's hil/verdict (passed) does not pass a failing run

@@ -269,8 +269,9 @@ TEST(PanelProtocol, CommandLogRecordsOutcomes) {
   EXPECT_EQ(j["commands"][1]["stage"], "panel");
 }
 
-// Issue 16: a `type` of 31 ASCII characters and a euro sign was cut at 32 bytes inside the
-// euro sign, and dumping the error that quoted it threw (type_error 316) out of hil-monitor's loop.
+// A quoted `type` is cut at a character boundary: a `type` of 31 ASCII characters and a euro
+// sign cut at 32 bytes would split the euro sign, and dumping the error quoting it would throw
+// (nlohmann's type_error 316).
 TEST(PanelProtocol, AQuotedTypeIsCutAtACharacterBoundary) {
   for (std::size_t n = 24; n <= 40; ++n) {
     for (const char* wide : kWideCharacters) {

@@ -79,6 +79,9 @@ struct ReadOutcome {
   std::chrono::steady_clock::duration after{};  ///< when it closed, from the start of the read
 };
 
+/// How long the handlers of cancelled reads get to run (they are due at once).
+constexpr std::chrono::milliseconds kCancelGrace{2000};
+
 /// Reads `ws` on `ioc` (answering pings, as a browser does) until the server closes it or
 /// `deadline` passes; `on_message` may stop the read early by returning false. A read stopped
 /// by the deadline is cancelled, which leaves `ws` unusable: use it where a close is expected.
@@ -116,7 +119,7 @@ ReadOutcome ReadUntilClosed(net::io_context& ioc, Ws& ws, std::chrono::milliseco
     beast::get_lowest_layer(ws).cancel();
   }
   ioc.restart();
-  ioc.run();  // the cancelled read's handler
+  ioc.run_for(kCancelGrace);  // the cancelled read's handler
   return out;
 }
 
@@ -351,8 +354,8 @@ TEST_F(PanelServerTest, StopsPromptlyWithClientsConnected) {
   EXPECT_TRUE(ec);
 }
 
-// Issue 16: {"type":5} threw nlohmann's type_error 302 out of the session's read handler and
-// ended hil-monitor. No message, however malformed, may end a session or the server.
+// No message, however malformed, may end a session or the server (a message such as
+// {"type":5} makes nlohmann's json throw type_error 302 when read as text).
 TEST_F(PanelServerTest, HostileMessagesNeverEndTheSessionOrTheServer) {
   Inbox in;
   PanelServerConfig c = Config();
@@ -424,8 +427,8 @@ TEST_F(PanelServerTest, AnExceptionFromTheCallbackIsAnsweredAndTheSessionGoesOn)
   EXPECT_EQ(s.counters().bad_messages, 2u);
 }
 
-// Issue 16: 64 idle unauthenticated WebSockets took every slot and the operator got 503. Now
-// 1000 of them, opened before the operator and never read, cannot keep an operator out.
+// Idle unauthenticated WebSockets cannot take every slot: 1000 of them, opened before the
+// operator and never read, cannot keep an operator out (no 503).
 TEST_F(PanelServerTest, AThousandIdleSocketsCannotLockAnOperatorOut) {
   Inbox in;
   PanelServerConfig c = Config();  // max_clients 64, reserved_operator_slots 8
@@ -536,7 +539,9 @@ TEST_F(PanelServerTest, AViewerSlotComingFreeEndsAProbation) {
 TEST_F(PanelServerTest, ASilentConnectionIsClosedAndOneThatAnswersPingsStays) {
   Inbox in;
   PanelServerConfig c = Config();
-  c.idle_timeout_ms = 300ms;
+  // A ping every 500 ms; a reader answers it within 1 s even on a loaded machine (with 300 ms
+  // a test process descheduled by a parallel ctest job had its watcher closed).
+  c.idle_timeout_ms = 1000ms;
   PanelServer s(c, in.Handler());
   auto watcher = Connect(s.port(), "");
   auto silent = Connect(s.port(), "");  // never read: it answers no ping
@@ -567,7 +572,7 @@ TEST_F(PanelServerTest, ASilentConnectionIsClosedAndOneThatAnswersPingsStays) {
   };
   rw();
   ro();
-  ASSERT_TRUE(WaitUntil(ioc_, [&] { return s.counters().closed_idle >= 1 && pings >= 6; })) << pings << " pings";
+  ASSERT_TRUE(WaitUntil(ioc_, [&] { return s.counters().closed_idle >= 1 && pings >= 6; }, 10000ms)) << pings << " pings";
   EXPECT_EQ(s.counters().closed_idle, 1u);
   EXPECT_FALSE(ew) << ew.message();
   EXPECT_FALSE(eo) << eo.message();
@@ -577,12 +582,12 @@ TEST_F(PanelServerTest, ASilentConnectionIsClosedAndOneThatAnswersPingsStays) {
   beast::get_lowest_layer(*watcher).cancel();
   beast::get_lowest_layer(*op).cancel();
   ioc_.restart();
-  ioc_.run();
+  ioc_.run_for(kCancelGrace);  // the cancelled reads' handlers
   EXPECT_TRUE(ReadUntilClosed(ioc_, *silent, 5000ms).closed);
 }
 
-// Issue 16: 2000 wrong tokens in 1.5 s were all answered. A connection without the token now
-// gets one try per auth_failure_delay_ms and is closed at its max_auth_failures-th wrong token.
+// Wrong tokens are paced: a connection without the token gets one try per
+// auth_failure_delay_ms and is closed at its max_auth_failures-th wrong token.
 TEST_F(PanelServerTest, WrongTokensAreRateLimitedAndCounted) {
   Inbox in;
   PanelServerConfig c = Config();
