@@ -1,8 +1,4 @@
 # The pure plant model: no clock, no I/O, no allocation in a step.
-add_library(hil_kinematics model/kinematics.cpp)
-target_include_directories(hil_kinematics PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hil_kinematics PUBLIC hil_params)
-
 add_library(hil_winch model/hydraulic_winch.cpp)
 target_include_directories(hil_winch PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hil_winch PUBLIC hil_params)

@@ -13,7 +13,7 @@
 
 #include "config/params.hpp"
 #include "controller/status.hpp"
-#include "simulator/model/kinematics.hpp"
+#include "interfaces/platform/kinematics.hpp"
 
 namespace hil::control {
 

@@ -28,7 +28,7 @@
 #include "interfaces/node/node.hpp"
 #include "interfaces/node/step_window.hpp"
 #include "interfaces/time/loop_stats.hpp"
-#include "simulator/model/hydraulic_winch.hpp"
+#include "interfaces/platform/winch_units.hpp"
 
 namespace {
 

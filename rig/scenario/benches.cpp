@@ -7,6 +7,7 @@
 #include "controller/speed/arbfnn_bsmc.hpp"
 #include "controller/speed/pid_speed.hpp"
 #include "controller/sync/relative_coupling.hpp"
+#include "interfaces/platform/winch_units.hpp"
 #include "simulator/model/winch_test_stand.hpp"
 
 namespace hil::rig {

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "interfaces/platform/winch_units.hpp"
+
 namespace hil::rig {
 namespace {
 std::int64_t Every(double period, double dt, const char* name) {

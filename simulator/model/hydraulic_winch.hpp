@@ -87,8 +87,4 @@ class HydraulicWinch {
   double inv_inertia_, inv_displacement_, linear_root_;
 };
 
-/// Cable speed in m/min of a motor speed, and back (for tables in the paper's units).
-double RadPerSecToMPerMin(double speed_rad_s, const config::WinchParams& p);
-double MPerMinToRadPerSec(double speed_m_per_min, const config::WinchParams& p);
-
 }  // namespace hil::model

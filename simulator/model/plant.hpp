@@ -12,7 +12,7 @@
 
 #include "config/params.hpp"
 #include "simulator/model/hydraulic_winch.hpp"
-#include "simulator/model/kinematics.hpp"
+#include "interfaces/platform/kinematics.hpp"
 
 namespace hil::model {
 

@@ -9,7 +9,7 @@
 #include <random>
 
 #include "config/params.hpp"
-#include "simulator/model/kinematics.hpp"
+#include "interfaces/platform/kinematics.hpp"
 #include "simulator/model/plant.hpp"
 
 namespace hil::model {

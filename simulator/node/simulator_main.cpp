@@ -32,6 +32,7 @@
 #include "interfaces/node/health.hpp"
 #include "interfaces/node/lockstep.hpp"
 #include "interfaces/node/node.hpp"
+#include "interfaces/platform/winch_units.hpp"
 #include "interfaces/time/loop_stats.hpp"
 #include "simulator/model/plant.hpp"
 #include "simulator/model/sensors.hpp"

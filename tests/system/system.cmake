@@ -57,6 +57,11 @@ add_test(NAME docs_cover_params COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_
          -P ${CMAKE_CURRENT_SOURCE_DIR}/system/docs_cover_params.cmake)
 set_tests_properties(docs_cover_params PROPERTIES LABELS system)
 
+# The controller contains no simulator code (includes and links).
+add_test(NAME controller_links_no_simulator COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/system/controller_links_no_simulator.cmake)
+set_tests_properties(controller_links_no_simulator PROPERTIES LABELS system)
+
 # The interface control document names every IDL type and every DBC message, ID and signal.
 add_test(NAME icd_matches_contract COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/system/icd_matches_contract.cmake)

@@ -20,7 +20,7 @@
 #include "controller/speed/reference_filter.hpp"
 #include "controller/speed/speed_types.hpp"
 #include "controller/sync/relative_coupling.hpp"
-#include "simulator/model/kinematics.hpp"
+#include "interfaces/platform/kinematics.hpp"
 #include "simulator/model/winch_test_stand.hpp"
 
 namespace hil::control {

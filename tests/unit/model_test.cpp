@@ -12,7 +12,7 @@
 #include "config/params.hpp"
 #include "controller/speed/winch_model.hpp"
 #include "simulator/model/hydraulic_winch.hpp"
-#include "simulator/model/kinematics.hpp"
+#include "interfaces/platform/kinematics.hpp"
 #include "simulator/model/plant.hpp"
 #include "simulator/model/sensors.hpp"
 

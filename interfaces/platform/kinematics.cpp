@@ -1,4 +1,4 @@
-#include "simulator/model/kinematics.hpp"
+#include "interfaces/platform/kinematics.hpp"
 
 #include <cmath>
 
