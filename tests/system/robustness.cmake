@@ -61,8 +61,11 @@ hil_bad_input(rig_bad_dds_profile_xml "broken_profile.yaml;dds.profile;does not 
 hil_bad_input(rig_bad_can_in_rig_file "bad_can.yaml;key 'can';tcp://somewhere;unknown scheme" ${_run} --rig ${BADCFG}/bad_can.yaml)
 hil_bad_input(rig_bad_can_flag "--can;'tcp://x';unknown scheme" ${_run} --can tcp://x)
 hil_bad_input(rig_bad_can_virtual "--can;'virtual://x';in-process bus;expected udp://" ${_run} --can virtual://x)
+# The one of these that starts nodes: an --out of its own, so that the others, clearing theirs
+# at the same time under ctest -j, cannot empty the log it quotes.
 hil_bad_input(rig_bad_role_args "hil-monitor \\(role monitor\\) refused its configuration;--node-timeout;nan"
-              ${_run} --rig ${BADCFG}/bad_args.yaml)
+              ${HIL_RIG} run ${HIL_SHORT_LOCKSTEP} --domain 143 --no-progress --out ${BADCFG}/out-role-args
+              --rig ${BADCFG}/bad_args.yaml)
 hil_bad_input(rig_bad_sync_period "sync_period.yaml;rates.sync_period_s;0.01;differs from rates.speed_period_s"
               ${_run} --params ${BADCFG}/sync_period.yaml)
 hil_bad_input(rig_bad_speed_period "speed_period.yaml;rates.speed_period_s;0.01;SYNC period"
