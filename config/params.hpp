@@ -151,6 +151,9 @@ struct RateParams {
 
 /// The CAN drive network the simulated drives sit on (docs/icd.md (part 2, CAN)).
 struct CanParams {
+  /// Bit rates of classic CAN (CiA 301's bit-timing table: 10 kbit/s .. 1 Mbit/s), bit/s.
+  static constexpr double kMinBitRate_bps = 10'000.0;
+  static constexpr double kMaxBitRate_bps = 1'000'000.0;  ///< see kMinBitRate_bps
   double bitrate_bps = 1e6;         ///< bit rate, bit/s: the base of hil/can_bus_load's load_pct
 };
 

@@ -16,43 +16,9 @@
 #include <system_error>
 #include <utility>
 
-#include "interfaces/can/bus_load.hpp"  // the bit rates of classic CAN (header only)
 
 namespace hil::config {
 namespace {
-
-constexpr std::size_t kMaxValueChars = 80;
-
-// Escapes control characters (DEL too) so that what() stays one line, and caps the length.
-std::string Printable(std::string_view s, std::size_t max_chars = kMaxValueChars) {
-  std::string out;
-  for (const char c : s) {
-    if (out.size() >= max_chars) {
-      out += "...";
-      break;
-    }
-    if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\r') {
-      out += "\\r";
-    } else if (c == '\t') {
-      out += "\\t";
-    } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) {
-      out += '?';
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
-std::string BuildMessage(const std::string& file, const std::string& key, const std::string& value,
-                         const std::string& problem, const std::string& expected) {
-  // The problem may quote yaml-cpp's message, which shows a bad character raw: escaped too.
-  constexpr std::size_t kWhole = std::string_view::npos;
-  return Printable(file, kWhole) + ": key '" + Printable(key) + "': value '" + Printable(value) + "' " +
-         Printable(problem, kWhole) + "; expected " + Printable(expected, kWhole);
-}
 
 std::string Join(const std::vector<std::string>& items) {
   std::string out;
@@ -136,7 +102,7 @@ constexpr Range kResolutionAngle = Range::Closed(0.0, 0.17453292519943295);  // 
 constexpr Range kMooringRatio = Range::Closed(0.0, 10.0);
 constexpr Range kPlantStep = Range::OpenClosed(0.0, 0.001);     // the issue: at most 1 ms
 // Classic CAN's bit rates, 10 kbit/s..1 Mbit/s (CiA 301).
-constexpr Range kCanBitRate = Range::Closed(can::kMinBitRate_bps, can::kMaxBitRate_bps);
+constexpr Range kCanBitRate = Range::Closed(CanParams::kMinBitRate_bps, CanParams::kMaxBitRate_bps);
 
 template <class S>
 struct Field {
@@ -385,15 +351,6 @@ void CheckCrossKeys(const Params& p, std::string_view source) {
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
-
-ConfigError::ConfigError(std::string file, std::string key, std::string value, std::string problem,
-                         std::string expected)
-    : std::runtime_error(BuildMessage(file, key, value, problem, expected)),
-      file_(std::move(file)),
-      key_(std::move(key)),
-      value_(std::move(value)),
-      problem_(std::move(problem)),
-      expected_(std::move(expected)) {}
 
 bool Range::Contains(double v) const {
   if (!std::isfinite(v)) return false;

@@ -17,6 +17,7 @@
 #include <string_view>
 #include <vector>
 
+#include "config/config_error.hpp"
 #include "config/params.hpp"
 
 namespace YAML {
@@ -24,35 +25,6 @@ class Node;
 }  // namespace YAML
 
 namespace hil::config {
-
-/// Value text a ConfigError carries for a key or section that is absent.
-inline constexpr std::string_view kMissingValue = "<missing>";
-
-/// A parameter-file error; what() is "<file>: key '<key>': value '<value>' <problem>; expected <expected>".
-class ConfigError : public std::runtime_error {
- public:
-  /// Builds the one-line message from its parts (control characters in key/value are escaped).
-  ConfigError(std::string file, std::string key, std::string value, std::string problem,
-              std::string expected);
-
-  /// The file (or source name) the error is in.
-  const std::string& file() const noexcept { return file_; }
-  /// Dotted key ("winch.inertia_kg_m2"), a section name, or "" for a whole-document error.
-  const std::string& key() const noexcept { return key_; }
-  /// The offending value as written, kMissingValue if absent, "" if there is none.
-  const std::string& value() const noexcept { return value_; }
-  /// What is wrong, e.g. "is out of range".
-  const std::string& problem() const noexcept { return problem_; }
-  /// What would have been accepted, e.g. "a number > 0".
-  const std::string& expected() const noexcept { return expected_; }
-
- private:
-  std::string file_;
-  std::string key_;
-  std::string value_;
-  std::string problem_;
-  std::string expected_;
-};
 
 /// The interval a numeric parameter must lie in; an infinite bound means "unbounded".
 struct Range {

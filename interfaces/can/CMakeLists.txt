@@ -6,6 +6,7 @@ find_package(Threads REQUIRED)
 
 add_library(hil_can_codec STATIC codec.cpp canopen.cpp candump_log.cpp bus_load.cpp lockstep_frames.cpp)
 target_include_directories(hil_can_codec PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hil_can_codec PUBLIC hil_params)
 target_compile_features(hil_can_codec PUBLIC cxx_std_20)
 
 add_library(hil_can_bus STATIC bus.cpp bus_socketcan.cpp)

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 
+#include "config/params.hpp"
 #include "interfaces/can/codec.hpp"
 
 namespace hil::can {
@@ -29,9 +30,9 @@ inline constexpr std::uint32_t kBitsPerStuffBit = 4;
 inline constexpr std::uint8_t kMaxDataBytes = 8;
 inline constexpr std::uint32_t kBitsPerByte = 8;
 
-/// Bit rates of classic CAN (CiA 301's bit-timing table: 10 kbit/s .. 1 Mbit/s), bit/s.
-inline constexpr double kMinBitRate_bps = 10'000.0;
-inline constexpr double kMaxBitRate_bps = 1'000'000.0;
+/// Bit rates of classic CAN, bit/s: the range of the can.bitrate_bps parameter.
+inline constexpr double kMinBitRate_bps = config::CanParams::kMinBitRate_bps;
+inline constexpr double kMaxBitRate_bps = config::CanParams::kMaxBitRate_bps;  ///< see kMinBitRate_bps
 
 /// Worst-case length on the wire, bits, of a classic frame with `dlc` (clamped to 8: a DLC of
 /// 9..15 carries 8 bytes, and anything larger is no valid DLC; the clamp is the longest frame,

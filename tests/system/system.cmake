@@ -62,6 +62,11 @@ add_test(NAME controller_links_no_simulator COMMAND ${CMAKE_COMMAND} -DSRC=${PRO
          -P ${CMAKE_CURRENT_SOURCE_DIR}/system/controller_links_no_simulator.cmake)
 set_tests_properties(controller_links_no_simulator PROPERTIES LABELS system)
 
+# config/ includes no other room; its one error type depends on the standard library alone.
+add_test(NAME config_depends_on_nothing COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/system/config_depends_on_nothing.cmake)
+set_tests_properties(config_depends_on_nothing PROPERTIES LABELS system)
+
 # The interface control document names every IDL type and every DBC message, ID and signal.
 add_test(NAME icd_matches_contract COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/system/icd_matches_contract.cmake)
