@@ -7,11 +7,11 @@
 #include <set>
 
 #include "config/params_loader.hpp"
+#include "config/units.hpp"
 
 namespace hil::config {
 namespace {
 
-constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
 // A strict view of one YAML mapping: every key must be consumed, each value is checked.
 class Map {
@@ -114,8 +114,8 @@ Criteria DefaultCriteria(const Params& p) {
   Criteria c;
   c.final_depth_error_m = p.planner.limit_depth_error_m;
   c.speed_error_avg_pct = p.planner.limit_speed_error_pct;
-  c.heel_max_deg = p.planner.limit_heel_rad * kDeg;
-  c.trim_max_deg = p.planner.limit_trim_rad * kDeg;
+  c.heel_max_deg = p.planner.limit_heel_rad * kDegPerRad;
+  c.trim_max_deg = p.planner.limit_trim_rad * kDegPerRad;
   return c;
 }
 
@@ -214,6 +214,34 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file, co
       m.Finish();
       s.uncertainties.push_back(w);
     }
+  }
+  {
+    Map pl(top.Child("plant"), "plant", file);
+    s.plant.net_buoyancy_error_pct =
+        pl.Number("net_buoyancy_error_pct", -50.0, 50.0, "a percentage in [-50, 50]", 0.0);
+    const YAML::Node anchors = pl.Child("anchor_offsets");
+    if (anchors && !anchors.IsNull()) {
+      if (!anchors.IsSequence())
+        throw ConfigError(file, "plant.anchor_offsets", Map::Text(anchors), "is not a list",
+                          "a list of {anchor, x_m, y_m, z_m}");
+      std::set<int> seen;
+      for (std::size_t i = 0; i < anchors.size(); ++i) {
+        const std::string key = "plant.anchor_offsets[" + std::to_string(i) + "]";
+        Map a(anchors[i], key, file);
+        const double n = a.Number("anchor", 1.0, 4.0, "an anchor number 1..4");
+        if (n != std::floor(n)) throw ConfigError(file, key + ".anchor", FormatNumber(n), "is not an integer", "an anchor number 1..4");
+        const int k = static_cast<int>(n);
+        if (!seen.insert(k).second)
+          throw ConfigError(file, key + ".anchor", FormatNumber(n), "is given twice", "each anchor once");
+        auto& off = s.plant.anchor_offset_m[static_cast<std::size_t>(k - 1)];
+        const char* e = "a length in [-10, 10] m";
+        off[0] = a.Number("x_m", -10.0, 10.0, e, 0.0);
+        off[1] = a.Number("y_m", -10.0, 10.0, e, 0.0);
+        off[2] = a.Number("z_m", -10.0, 10.0, e, 0.0);
+        a.Finish();
+      }
+    }
+    pl.Finish();
   }
   {
     Map c(top.Child("criteria"), "criteria", file);

@@ -45,6 +45,25 @@ struct Criteria {
   bool no_critical_alarms = true;    ///< no CRITICAL alarm during the run
 };
 
+/// How the plant differs from the model of it that the controllers have (params.yaml, which
+/// every node reads): the controllers keep the parameter file's platform, the simulator builds
+/// its plant with these deviations (model mismatch, docs/scenarios.md "plant").
+struct PlantDeviation {
+  /// The plant's net buoyancy is the parameter's times (1 + this / 100).
+  double net_buoyancy_error_pct = 0.0;
+  /// Where each gravity anchor (1..4, below T1..T4's fairleads) really lies against the
+  /// parameter file's geometry, {O} x, y, z in m.
+  std::array<std::array<double, 3>, 4> anchor_offset_m{};
+  /// True if the plant is the model (every deviation zero).
+  bool None() const {
+    if (net_buoyancy_error_pct != 0.0) return false;
+    for (const auto& a : anchor_offset_m)
+      for (double v : a)
+        if (v != 0.0) return false;
+    return true;
+  }
+};
+
 enum class ScenarioMode : std::uint8_t { kLockstep, kRealTime };
 
 struct Scenario {
@@ -57,6 +76,7 @@ struct Scenario {
   std::vector<MissionStep> mission;
   std::vector<WinchUncertainty> uncertainties;
   Criteria criteria;
+  PlantDeviation plant;  ///< the plant against the controllers' model of it
   std::string source;  ///< the file it came from
 };
 

@@ -11,7 +11,9 @@ constexpr std::array<double, kCorners> kSy{1.0, -1.0, -1.0, 1.0};
 constexpr std::array<std::size_t, kCorners> kMooringAnchor{3, 2, 1, 0};
 }  // namespace
 
-CableGeometry MakeCableGeometry(const config::GeometryParams& g) {
+CableGeometry MakeCableGeometry(const config::GeometryParams& g) { return MakeCableGeometry(g, {}); }
+
+CableGeometry MakeCableGeometry(const config::GeometryParams& g, const std::array<Vec3, kCorners>& anchor_offset_m) {
   CableGeometry geo;
   for (std::size_t i = 0; i < kCorners; ++i) {
     geo.fairlead_body[i] = {kSx[i] * g.tension_arm_x_m, kSy[i] * g.tension_arm_y_m,
@@ -21,7 +23,8 @@ CableGeometry MakeCableGeometry(const config::GeometryParams& g) {
     geo.depth_meter_body[i] = {kSx[i] * g.tension_arm_x_m, kSy[i] * g.tension_arm_y_m, 0.0};
   }
   for (std::size_t k = 0; k < kCorners; ++k) {
-    geo.anchor_world[k] = {geo.fairlead_body[k].x, geo.fairlead_body[k].y, g.anchor_depth_m};
+    const Vec3& d = anchor_offset_m[k];
+    geo.anchor_world[k] = {geo.fairlead_body[k].x + d.x, geo.fairlead_body[k].y + d.y, g.anchor_depth_m + d.z};
   }
   for (std::size_t j = 0; j < kCorners; ++j) {
     geo.anchor_world[kCorners + j] = geo.anchor_world[kMooringAnchor[j]];

@@ -58,6 +58,9 @@ struct CableState {
 
 /// Builds the attachment points from Table 8 and the anchor depth.
 CableGeometry MakeCableGeometry(const config::GeometryParams& g);
+/// The same with anchor k (0..3, below tension fairlead k) moved by anchor_offset_m[k] in {O}:
+/// the tension cable and the mooring cable that share it both run to the moved point.
+CableGeometry MakeCableGeometry(const config::GeometryParams& g, const std::array<Vec3, kCorners>& anchor_offset_m);
 
 /// Sines and cosines of heel and trim, computed once per pose.
 struct Attitude {

@@ -31,8 +31,22 @@ bool AllFinite(const auto& v) {
 
 }  // namespace
 
-Plant::Plant(const config::Params& p, ValveModel valve)
-    : p_(p), winch_(p.winch, valve), geo_(MakeCableGeometry(p.geometry)) {
+namespace {
+// The plant's parameters: the model's, with its net buoyancy off by the deviation.
+config::Params Deviated(config::Params p, const config::PlantDeviation& d) {
+  if (d.net_buoyancy_error_pct != 0.0) p.platform.net_buoyancy_n *= 1.0 + d.net_buoyancy_error_pct / 100.0;
+  return p;
+}
+std::array<Vec3, kCorners> AnchorOffsets(const config::PlantDeviation& d) {
+  std::array<Vec3, kCorners> out{};
+  for (std::size_t k = 0; k < kCorners; ++k)
+    out[k] = {d.anchor_offset_m[k][0], d.anchor_offset_m[k][1], d.anchor_offset_m[k][2]};
+  return out;
+}
+}  // namespace
+
+Plant::Plant(const config::Params& p, ValveModel valve, const config::PlantDeviation& deviation)
+    : p_(Deviated(p, deviation)), winch_(p.winch, valve), geo_(MakeCableGeometry(p.geometry, AnchorOffsets(deviation))) {
   for (std::size_t i = 0; i < kCables; ++i) {
     fair_x_[i] = geo_.fairlead_body[i].x;
     fair_y_[i] = geo_.fairlead_body[i].y;

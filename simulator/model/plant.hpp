@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "config/params.hpp"
+#include "config/scenario.hpp"
 #include "simulator/model/hydraulic_winch.hpp"
 #include "interfaces/platform/kinematics.hpp"
 
@@ -51,8 +52,11 @@ enum class PlantStatus : std::uint8_t {
 /// The simulated platform, cables and winches.
 class Plant {
  public:
-  /// Throws std::invalid_argument on inconsistent parameters.
-  Plant(const config::Params& p, ValveModel valve = ValveModel::kNonlinear);
+  /// The plant of the parameters `p`, deviating from them by `deviation` (the controllers keep
+  /// `p` as their model: a model mismatch). Throws std::invalid_argument on inconsistent
+  /// parameters.
+  Plant(const config::Params& p, ValveModel valve = ValveModel::kNonlinear,
+        const config::PlantDeviation& deviation = {});
 
   /// The state at rest in static equilibrium at the given pose: every tension cable carries
   /// the same tension, the mooring cables mooring_tension_ratio of it, trimmed per corner so

@@ -445,7 +445,39 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"faults_mapping", Minimal("faults: {drive: 1}\n"), "faults", "{drive: 1}",
                 "is not supported yet"},
         BadCase{"faults_scalar", Minimal("faults: none\n"), "faults", "none", "is not supported yet"},
-        BadCase{"root_is_a_list", "[{name: m}]\n", "", "[{name: m}]", "is not a mapping"}));
+        BadCase{"root_is_a_list", "[{name: m}]\n", "", "[{name: m}]", "is not a mapping"},
+        BadCase{"plant_buoyancy_out_of_range", Minimal("plant: {net_buoyancy_error_pct: 60}\n"),
+                "plant.net_buoyancy_error_pct", "60", "is out of range"},
+        BadCase{"plant_unknown_key", Minimal("plant: {buoyancy_pct: 5}\n"), "plant.buoyancy_pct", "5",
+                "is an unknown key"},
+        BadCase{"plant_anchors_not_a_list", Minimal("plant: {anchor_offsets: 1}\n"), "plant.anchor_offsets", "1",
+                "is not a list"},
+        BadCase{"plant_anchor_missing", Minimal("plant: {anchor_offsets: [{x_m: 0.5}]}\n"),
+                "plant.anchor_offsets[0].anchor", "<missing>", "is missing"},
+        BadCase{"plant_anchor_five", Minimal("plant: {anchor_offsets: [{anchor: 5}]}\n"),
+                "plant.anchor_offsets[0].anchor", "5", "is out of range"},
+        BadCase{"plant_anchor_fraction", Minimal("plant: {anchor_offsets: [{anchor: 1.5}]}\n"),
+                "plant.anchor_offsets[0].anchor", "1.5", "is not an integer"},
+        BadCase{"plant_anchor_twice", Minimal("plant: {anchor_offsets: [{anchor: 2}, {anchor: 2, y_m: 1}]}\n"),
+                "plant.anchor_offsets[1].anchor", "2", "is given twice"},
+        BadCase{"plant_anchor_far", Minimal("plant: {anchor_offsets: [{anchor: 1, z_m: -11}]}\n"),
+                "plant.anchor_offsets[0].z_m", "-11", "is out of range"},
+        BadCase{"plant_anchor_nan", Minimal("plant: {anchor_offsets: [{anchor: 1, x_m: .nan}]}\n"),
+                "plant.anchor_offsets[0].x_m", ".nan", "is out of range"}));
+
+TEST(ScenarioParse, APlantSectionGivesThePlantsDeviationFromTheModel) {
+  const Scenario s = ParseScenario(
+      Minimal("plant:\n  net_buoyancy_error_pct: 5\n  anchor_offsets:\n    - {anchor: 1, x_m: 0.5}\n"
+              "    - {anchor: 4, y_m: -0.25, z_m: 1}\n"),
+      kFile, Criteria{});
+  EXPECT_DOUBLE_EQ(s.plant.net_buoyancy_error_pct, 5.0);
+  EXPECT_DOUBLE_EQ(s.plant.anchor_offset_m[0][0], 0.5);
+  EXPECT_DOUBLE_EQ(s.plant.anchor_offset_m[0][1], 0.0);
+  EXPECT_DOUBLE_EQ(s.plant.anchor_offset_m[3][1], -0.25);
+  EXPECT_DOUBLE_EQ(s.plant.anchor_offset_m[3][2], 1.0);
+  EXPECT_FALSE(s.plant.None());
+  EXPECT_TRUE(ParseScenario(Minimal(""), kFile, Criteria{}).plant.None()) << "no plant section: the model";
+}
 
 TEST(ScenarioErrors, EmptyDocumentIsRejected) {
   for (const char* text : {"", "# only a comment\n", "~\n"}) {
