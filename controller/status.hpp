@@ -11,6 +11,8 @@ enum class StepStatus : std::uint8_t {
   kOk,             ///< inputs valid, outputs computed
   kRejectedInput,  ///< a NaN or infinite input: the documented safe output was returned and
                    ///< the layer's internal state was left unchanged
+  kInputsLost,     ///< the caller reported its inputs lost: the safe output, the state reset
+  kNonFiniteOutput,  ///< the law gave a NaN or an infinity: the safe output instead
 };
 
 /// Counts of rejected inputs, per layer instance.

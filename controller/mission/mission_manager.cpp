@@ -17,7 +17,7 @@ const char* MissionStateName(MissionState s) {
   return "?";
 }
 
-MissionManager::MissionManager(DivePlanner& planner, const MissionLimits& limits)
+MissionManager::MissionManager(const DivePlanner& planner, const MissionLimits& limits)
     : planner_(planner), limits_(limits) {}
 
 void MissionManager::SetPlantSeen(bool seen) {

@@ -42,7 +42,7 @@ struct MissionLimits {
 
 class MissionManager {
  public:
-  MissionManager(DivePlanner& planner, const MissionLimits& limits);
+  MissionManager(const DivePlanner& planner, const MissionLimits& limits);
 
   /// Becomes READY from IDLE once the plant has been seen (sensors and drives).
   void SetPlantSeen(bool seen);
@@ -65,7 +65,7 @@ class MissionManager {
   double speed_m_per_min() const { return speed_m_per_min_; }
 
  private:
-  DivePlanner& planner_;
+  const DivePlanner& planner_;
   MissionLimits limits_;
   MissionState state_ = MissionState::kIdle;
   PlannerState planner_state_;

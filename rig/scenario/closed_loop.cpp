@@ -20,31 +20,29 @@ std::int64_t Every(double period, double dt, const char* name) {
 ClosedLoop::ClosedLoop(const config::Params& p, const ClosedLoopOptions& o)
     : p_(p),
       o_(o),
-      plant_(p, model::ValveModel::kNonlinear),
+      plant_(p, model::ValveModel::kNonlinear, o.plant),
       sensors_(p.sensors, o.seed),
-      planner_(p.planner, p.geometry),
-      sync_tension_(p.sync.tension_gain, p.sync.min_speed_m_per_min),
-      sync_mooring_(p.sync.mooring_gain, p.sync.min_speed_m_per_min),
-      arbfnn_(p.arbfnn, p.winch),
-      pid_(p.pid, p.winch.valve_limit_v),
-      filter_(p.speed_loop),
+      diving_(p.planner, p.geometry, p.sync),
+      speed_(p, o.controller),
       dt_(p.rates.plant_step_s),
       planner_every_(Every(p.rates.planner_period_s, p.rates.plant_step_s, "planner_period_s")),
       sync_every_(Every(p.rates.sync_period_s, p.rates.plant_step_s, "sync_period_s")),
       speed_every_(Every(p.rates.speed_period_s, p.rates.plant_step_s, "speed_period_s")) {
   snap_.plant = plant_.Equilibrium(o.initial_pose);
   input_ = plant_.HoldingInput(snap_.plant);
-  for (auto& s : arbfnn_state_) s = arbfnn_.InitialState();
+  for (auto& s : speed_state_) s = speed_.InitialState();
   snap_.sensors = sensors_.Sample(plant_, snap_.plant);
   planner_state_.start_depth_m = model::Sensors::PlatformDepth(snap_.sensors);
 }
 
 void ClosedLoop::StartMission(const control::DiveMission& m) {
-  planner_state_ = planner_.Start(m, model::Sensors::PlatformDepth(snap_.sensors), Time());
+  control::DivePlanner& planner = diving_.planner();
+  planner_state_ = planner.Start(m, model::Sensors::PlatformDepth(snap_.sensors), Time());
   // Layer 1's view at the start, so a snapshot taken before the next step shows the plan.
   const model::SensorReadings& s = snap_.sensors;
   control::PlannerState probe = planner_state_;
-  snap_.planner = planner_.Step({s.depth_m, s.heel_rad, s.trim_rad}, probe, Time());
+  snap_.planner = planner.Step({s.depth_m, s.heel_rad, s.trim_rad}, probe, Time());
+  diving_.SetPlan(snap_.planner);
 }
 
 bool ClosedLoop::Step() {
@@ -54,40 +52,21 @@ bool ClosedLoop::Step() {
   if (speed_due) snap_.sensors = sensors_.Sample(plant_, snap_.plant);
   const model::SensorReadings& s = snap_.sensors;
   if (planner_phase_ == 0) {
-    const control::PlannerInput in{s.depth_m, s.heel_rad, s.trim_rad};
-    snap_.planner = planner_.Step(in, planner_state_, t);
-    for (int i = 0; i < 4; ++i) {
-      snap_.instruction_m_per_min[i] = snap_.planner.tension_m_per_min[i];
-      snap_.instruction_m_per_min[4 + i] = snap_.planner.mooring_m_per_min[i];
-    }
+    const control::AttitudeEvents ev = diving_.StepPlanner({s.depth_m, s.heel_rad, s.trim_rad}, planner_state_, t);
+    attitude_alarms_ += static_cast<std::uint64_t>(ev.entered_unsafe) + static_cast<std::uint64_t>(ev.entered_beyond);
+    snap_.planner = diving_.plan();
+    if (!o_.sync) snap_.instruction_m_per_min = diving_.PlanInstructions();
   }
   if (o_.sync && sync_phase_ == 0) {
-    control::SyncInput ti, mi;
-    for (int i = 0; i < 4; ++i) {
-      ti.instruction_m_per_min[i] = snap_.planner.tension_m_per_min[i];
-      ti.measured_m_per_min[i] = model::RadPerSecToMPerMin(s.speed_rad_s[i], wp);
-      mi.instruction_m_per_min[i] = snap_.planner.mooring_m_per_min[i];
-      mi.measured_m_per_min[i] = model::RadPerSecToMPerMin(s.speed_rad_s[4 + i], wp);
-    }
-    ti.criterion_m_per_min = snap_.planner.ideal_speed_m_per_min;
-    mi.criterion_m_per_min = snap_.planner.mooring_ideal_m_per_min;
-    const control::SyncOutput to = sync_tension_.Step(ti);
-    const control::SyncOutput mo = sync_mooring_.Step(mi);
-    for (int i = 0; i < 4; ++i) {
-      snap_.instruction_m_per_min[i] = to.instruction_m_per_min[i];
-      snap_.instruction_m_per_min[4 + i] = mo.instruction_m_per_min[i];
-    }
+    control::WinchInstructions measured;
+    for (std::size_t i = 0; i < 8; ++i) measured[i] = model::RadPerSecToMPerMin(s.speed_rad_s[i], wp);
+    snap_.instruction_m_per_min = diving_.StepSync(measured);
   }
   if (speed_due) {
     const double h = static_cast<double>(speed_every_) * dt_;
     for (std::size_t i = 0; i < 8; ++i) {
-      const double r = model::MPerMinToRadPerSec(snap_.instruction_m_per_min[i], wp);
-      const control::SpeedReference ref = filter_.Step(r, filter_state_[i], h);
-      const control::WinchFeedback fb{s.speed_rad_s[i], s.load_pressure_pa[i]};
-      const control::ValveCommand cmd = o_.controller == SpeedControllerKind::kArbfnnBsmc
-                                            ? arbfnn_.Step(ref, fb, arbfnn_state_[i], t, h)
-                                            : pid_.Step(ref, fb, pid_state_[i], h);
-      input_.valve_v[i] = cmd.valve_v;
+      const control::WinchSpeedInput in{snap_.instruction_m_per_min[i], {s.speed_rad_s[i], s.load_pressure_pa[i]}, true};
+      input_.valve_v[i] = speed_.Step(in, speed_state_[i], t, h).valve_v;
     }
     snap_.valve_v = input_.valve_v;
   }

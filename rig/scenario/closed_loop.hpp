@@ -1,6 +1,7 @@
 // The whole closed loop in one process: the plant, its sensors and the three control layers,
-// each stepped at its own period on simulated time. This is what `hil-rig dive` runs; the
-// distributed nodes step the same libraries the same way.
+// each stepped at its own period on simulated time. This is what `hil-rig dive` runs. Layers 1
+// and 2 are the control::DivingController that hil-master steps, layer 3 the
+// control::WinchSpeedLoop that hil-speed-controller steps for each drive.
 #pragma once
 
 #include <array>
@@ -8,18 +9,15 @@
 #include <optional>
 
 #include "config/params.hpp"
-#include "controller/dive/dive_planner.hpp"
-#include "controller/speed/arbfnn_bsmc.hpp"
-#include "controller/speed/pid_speed.hpp"
-#include "controller/speed/reference_filter.hpp"
-#include "controller/sync/relative_coupling.hpp"
+#include "controller/dive/diving_controller.hpp"
+#include "controller/speed/winch_speed_loop.hpp"
 #include "simulator/model/plant.hpp"
 #include "simulator/model/sensors.hpp"
 
 namespace hil::rig {
 
 /// Which layer-3 law drives the winches.
-enum class SpeedControllerKind : std::uint8_t { kArbfnnBsmc, kPid };
+using SpeedControllerKind = control::SpeedLaw;
 
 /// Options of one closed-loop run.
 struct ClosedLoopOptions {
@@ -27,6 +25,7 @@ struct ClosedLoopOptions {
   bool sync = true;                 ///< layer 2 on or off
   std::uint64_t seed = 1;           ///< sensor noise seed
   model::Pose initial_pose{10.0, 0.0, 0.0};
+  config::PlantDeviation plant;     ///< how the plant differs from the controllers' model (p)
 };
 
 /// A snapshot of the loop for recording.
@@ -60,6 +59,8 @@ class ClosedLoop {
   const model::Plant& PlantModel() const { return plant_; }
   /// Layer 1's state.
   const control::PlannerState& Planner() const { return planner_state_; }
+  /// Alarms of the attitude watch so far: entries into the unsafe range and beyond the limits.
+  std::uint64_t AttitudeAlarms() const { return attitude_alarms_; }
   /// Plant steps per layer-1 period.
   std::int64_t PlannerEvery() const { return planner_every_; }
 
@@ -68,15 +69,11 @@ class ClosedLoop {
   ClosedLoopOptions o_;
   model::Plant plant_;
   model::Sensors sensors_;
-  control::DivePlanner planner_;
-  control::RelativeCoupling sync_tension_, sync_mooring_;
-  control::ArbfnnBsmc arbfnn_;
-  control::PidSpeed pid_;
-  control::ReferenceFilter filter_;
+  control::DivingController diving_;
+  control::WinchSpeedLoop speed_;
   control::PlannerState planner_state_;
-  std::array<control::ArbfnnState, 8> arbfnn_state_{};
-  std::array<control::PidState, 8> pid_state_{};
-  std::array<control::ReferenceFilterState, 8> filter_state_{};
+  std::array<control::WinchSpeedState, 8> speed_state_{};
+  std::uint64_t attitude_alarms_ = 0;
   model::PlantInput input_{};
   LoopSnapshot snap_{};
   double dt_;

@@ -16,10 +16,15 @@ add_test(NAME rig_default_run_again COMMAND hil-rig run --out ${HIL_RIG_RUNS}/de
 set_tests_properties(rig_default_run rig_default_run_again PROPERTIES LABELS system TIMEOUT 600 RUN_SERIAL TRUE
                      FIXTURES_SETUP rig_default FIXTURES_REQUIRED rig_clean)
 
+# The same default dive in one process (hil-rig dive: the control libraries stepped by
+# rig/scenario/closed_loop), for RigDefaultScenario.TheFullRigAndTheInProcessLoopAgree.
+add_test(NAME rig_dive_default COMMAND hil-rig dive --json ${HIL_RIG_RUNS}/dive-default/dive.json)
+set_tests_properties(rig_dive_default PROPERTIES LABELS system FIXTURES_SETUP rig_dive FIXTURES_REQUIRED rig_clean)
+
 add_executable(rig_acceptance_test system/rig_acceptance_test.cpp)
 target_link_libraries(rig_acceptance_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 gtest_discover_tests(rig_acceptance_test
-  PROPERTIES FIXTURES_REQUIRED rig_default LABELS system ENVIRONMENT "HIL_RIG_RUNS=${HIL_RIG_RUNS}")
+  PROPERTIES FIXTURES_REQUIRED "rig_default;rig_dive" LABELS system ENVIRONMENT "HIL_RIG_RUNS=${HIL_RIG_RUNS}")
 
 set(HIL_SHORT_DIVE ${CMAKE_CURRENT_SOURCE_DIR}/system/scenarios/short_dive.yaml)
 add_test(NAME rig_kill_speed_controller

@@ -4,6 +4,7 @@
 // the wall-clock fields.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -61,6 +62,29 @@ TEST(RigDefaultScenario, SummaryHasTheDiveKeysAndSectionIIEVerdict) {
   EXPECT_TRUE(j["requirements"]["speed"].get<bool>());
   EXPECT_TRUE(j["requirements"]["attitude"].get<bool>());
   EXPECT_GT(j["velocity_error_pct"]["max"].get<double>(), 0.0) << "no cruise-phase samples";
+}
+
+// One wiring of the control loop: the nodes (every layer its own process, on DDS and CAN) and
+// the in-process loop of `hil-rig dive` step the same loop objects (control::DivingController,
+// control::WinchSpeedLoop), so the default dive comes out the same both ways, up to what only
+// the rig has: the CAN frames' resolution and layer 3's one-period lag behind layer 2.
+TEST(RigDefaultScenario, TheFullRigAndTheInProcessLoopAgree) {
+  const Json rig = Load("default-1");
+  const char* dir = std::getenv("HIL_RIG_RUNS");
+  std::ifstream f(std::string(dir ? dir : ".") + "/dive-default/dive.json");
+  ASSERT_TRUE(f.good()) << "no dive.json of test rig_dive_default";
+  Json dive;
+  f >> dive;
+  const auto d = [](const Json& j) { return j["final_depth_error_m"].get<double>(); };
+  EXPECT_NEAR(d(rig), d(dive), 0.01) << "final depth error, m";
+  const auto v = [](const Json& j) { return j["velocity_error_pct"]["avg"].get<double>(); };
+  EXPECT_NEAR(v(rig), v(dive), 0.1) << "cruise-average speed error, percentage points";
+  for (const char* a : {"alpha_deg", "beta_deg"})
+    EXPECT_NEAR(rig[a]["max"].get<double>(), dive[a]["max"].get<double>(), 0.01) << "largest " << a;
+  std::printf("final depth error %.4f / %.4f m, speed error %.4f / %.4f %%, heel %.4f / %.4f deg, trim %.4f / %.4f deg "
+              "(rig / in-process)\n",
+              d(rig), d(dive), v(rig), v(dive), rig["alpha_deg"]["max"].get<double>(), dive["alpha_deg"]["max"].get<double>(),
+              rig["beta_deg"]["max"].get<double>(), dive["beta_deg"]["max"].get<double>());
 }
 
 std::string Slurp(const std::string& run, const std::string& file) {

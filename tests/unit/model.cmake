@@ -17,3 +17,17 @@ target_include_directories(hil_test_alloc_counter PUBLIC ${PROJECT_SOURCE_DIR})
 add_executable(closed_loop_test ${CMAKE_CURRENT_LIST_DIR}/closed_loop_test.cpp)
 target_link_libraries(closed_loop_test PRIVATE hil_closed_loop hil_test_alloc_counter GTest::gtest_main)
 gtest_discover_tests(closed_loop_test PROPERTIES LABELS unit)
+
+# The controllers' model of the platform against a plant that differs from it.
+add_executable(model_mismatch_test ${CMAKE_CURRENT_LIST_DIR}/model_mismatch_test.cpp)
+target_link_libraries(model_mismatch_test PRIVATE hil_closed_loop GTest::gtest_main)
+gtest_discover_tests(model_mismatch_test PROPERTIES LABELS unit)
+
+# The loop objects hil-master, hil-speed-controller and the in-process loop all step.
+add_executable(control_loops_test ${CMAKE_CURRENT_LIST_DIR}/control_loops_test.cpp)
+target_link_libraries(control_loops_test PRIVATE hil_diving_controller hil_winch_speed_loop GTest::gtest_main)
+gtest_discover_tests(control_loops_test PROPERTIES LABELS unit)
+
+add_executable(winch_units_test ${CMAKE_CURRENT_LIST_DIR}/winch_units_test.cpp)
+target_link_libraries(winch_units_test PRIVATE hil_winch_units GTest::gtest_main)
+gtest_discover_tests(winch_units_test PROPERTIES LABELS unit)
