@@ -1,6 +1,7 @@
 #include "interfaces/node/health.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
@@ -73,6 +74,25 @@ void HealthPublisher::Publish(hil_NodeState state, time::LoopStats& window, std:
 void HealthPublisher::Leave() {
   h_.state = hil_NODE_STOPPING;
   writer_.writer().Dispose(h_);
+}
+
+void AddOffLoopLosses(HealthCounters& c, const dds::WriterThread& writer, const dds::ReaderThread* reader) {
+  c.errors += writer.errors() + writer.dropped();
+  if (reader != nullptr) c.errors += reader->errors() + reader->dropped();
+}
+
+bool HealthCadence::Due(time::Nanoseconds now) {
+  if (now < next_) return false;
+  next_ = now + period_;
+  return true;
+}
+
+bool HealthCadence::DueAtStep(std::int64_t k, time::Nanoseconds step_period, time::Nanoseconds wall) {
+  const std::int64_t every = std::max<std::int64_t>(
+      1, std::llround(static_cast<double>(period_.count()) / static_cast<double>(std::max<std::int64_t>(1, step_period.count()))));
+  if (k % every != 0 && wall < next_wall_) return false;
+  next_wall_ = wall + period_;
+  return true;
 }
 
 }  // namespace hil::node

@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "interfaces/dds/dds.hpp"
+#include "interfaces/dds/reader_thread.hpp"
 #include "interfaces/dds/writer_thread.hpp"
 #include "interfaces/time/loop_stats.hpp"
 
@@ -80,6 +81,32 @@ class HealthPublisher {
   dds::Topic<hil_NodeHealth> topic_;
   dds::QueuedWriter<hil_NodeHealth> writer_;
   hil_NodeHealth h_{};
+};
+
+/// Adds what a real-time node lost off its loop (writes its writer thread could not make or
+/// dropped, takes its reader thread could not make or dropped) to `c.errors`.
+void AddOffLoopLosses(HealthCounters& c, const dds::WriterThread& writer, const dds::ReaderThread* reader);
+
+/// When a node publishes its health: every `period` of the node's time, and in lockstep also
+/// at least once every `period` of wall time (a slow lockstep run must not look like a node
+/// that stopped to hil-monitor).
+class HealthCadence {
+ public:
+  explicit HealthCadence(time::Nanoseconds period) : period_(period) {}
+  /// Real time, at the loop's time `now`: true on the first call, then once `period` has passed
+  /// since the last true.
+  bool Due(time::Nanoseconds now);
+  /// Lockstep, at step `k` of `step_period` and wall time `wall`: true at every step that
+  /// starts a period of simulated time, and when `period` of wall time has passed since the
+  /// last true (or since Start()).
+  bool DueAtStep(std::int64_t k, time::Nanoseconds step_period, time::Nanoseconds wall);
+  /// Lockstep: the wall time from which DueAtStep counts (the node joined).
+  void Start(time::Nanoseconds wall) { next_wall_ = wall + period_; }
+
+ private:
+  time::Nanoseconds period_;
+  time::Nanoseconds next_{time::Nanoseconds::min()};
+  time::Nanoseconds next_wall_{0};
 };
 
 }  // namespace hil::node

@@ -1,5 +1,7 @@
 #include "interfaces/node/node.hpp"
 
+#include "config/params_loader.hpp"
+
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -12,7 +14,6 @@
 #include <cstdio>
 #include <fstream>
 
-#include "config/params_loader.hpp"
 
 namespace hil::node {
 namespace {
@@ -81,6 +82,23 @@ void ValidateCommonOptions(const NodeOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw ConfigurationError(e.what());
   }
+}
+
+NodeConfig StartNode(const NodeOptions& o, const std::string& scenario_path) {
+  ValidateCommonOptions(o);
+  SetUpLogging(o);
+  EnterRealTime(o);
+  InstallStopHandlers();
+  NodeConfig c;
+  c.params = o.params_path.empty() ? config::DefaultParams() : config::LoadParams(o.params_path);
+  c.scenario = config::LoadScenarioOrDefault(scenario_path, config::DefaultCriteria(c.params));
+  return c;
+}
+
+void StartRealTimeLoop(const NodeOptions& o, dds::WriterThread& writer, dds::ReaderThread* reader) {
+  StartWriterThread(writer, o);
+  if (reader != nullptr) StartReaderThread(*reader, o);
+  RaiseToLoopPriority();
 }
 
 void LimitThreadStacks(const NodeOptions& o) {
@@ -185,9 +203,6 @@ int RunMain(CLI::App& app, int argc, char** argv, const std::function<int()>& bo
   }
   try {
     return body();
-  } catch (const ConfigurationError& e) {
-    std::fprintf(stderr, "%s: %s\n", app.get_name().c_str(), e.what());
-    return 2;
   } catch (const config::ConfigError& e) {
     std::fprintf(stderr, "%s: %s\n", app.get_name().c_str(), e.what());
     return 2;

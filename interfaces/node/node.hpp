@@ -14,6 +14,9 @@
 #include <functional>
 #include <string>
 
+#include "config/config_error.hpp"
+#include "config/params.hpp"
+#include "config/scenario.hpp"
 #include "interfaces/dds/config.hpp"
 #include "interfaces/dds/reader_thread.hpp"
 #include "interfaces/dds/writer_thread.hpp"
@@ -90,6 +93,24 @@ void RaiseToLoopPriority();
 /// What EnterRealTime obtained (all false if it was not asked for).
 time::RealTimeResult RealTimeStatus();
 
+/// What a node starts from: the parameters of --params (the built-in ones without) and a
+/// scenario (the built-in default without a path) judged by Section II.E's criteria from those
+/// parameters unless it says otherwise.
+struct NodeConfig {
+  config::Params params;
+  config::Scenario scenario;
+};
+
+/// The start of every node's main, in this order: the common options checked, logging set up,
+/// real time entered (EnterRealTime), the stop handlers installed, the parameters and the
+/// scenario of `scenario_path` loaded. A bad option or file throws config::ConfigError.
+NodeConfig StartNode(const NodeOptions& o, const std::string& scenario_path = "");
+
+/// Real time: starts the node's writer thread and, if it has one, its reader thread
+/// (StartWriterThread, StartReaderThread), then raises the calling thread, the loop, to the
+/// loop's priority (RaiseToLoopPriority).
+void StartRealTimeLoop(const NodeOptions& o, dds::WriterThread& writer, dds::ReaderThread* reader);
+
 /// Starts a real-time node's DDS writer thread (dds/writer_thread.hpp) one SCHED_FIFO priority
 /// below the loop (with the DDS threads) when EnterRealTime obtained SCHED_FIFO, else at
 /// SCHED_OTHER; logs which.
@@ -112,9 +133,7 @@ std::uint64_t ResidentBytes();
 /// with one line on stderr, other exceptions into exit code 1, and returns `body()`'s code.
 int RunMain(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 
-/// An error in the node's configuration: exit code 2.
-struct ConfigurationError : std::invalid_argument {
-  using std::invalid_argument::invalid_argument;
-};
+/// An error in the node's configuration (exit code 2): the rig's one configuration-error type.
+using ConfigurationError = config::ConfigError;
 
 }  // namespace hil::node

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 
 namespace hil::time {
@@ -18,6 +19,8 @@ inline std::int64_t ToWire(Nanoseconds t) { return t.count(); }
 inline Nanoseconds FromWire(std::int64_t ns) { return Nanoseconds{ns}; }
 /// Seconds as a double, for the control laws' dt and t arguments.
 inline double ToSeconds(Nanoseconds t) { return std::chrono::duration<double>(t).count(); }
+/// Seconds (a parameter or an option) as a duration, rounded to the nearest nanosecond.
+inline Nanoseconds FromSeconds(double s) { return Nanoseconds{std::llround(s * 1e9)}; }
 
 /// A source of time.
 class Clock {

@@ -9,11 +9,11 @@
 #include "controller/sync/relative_coupling.hpp"
 #include "interfaces/platform/winch_units.hpp"
 #include "simulator/model/winch_test_stand.hpp"
+#include "config/units.hpp"
 
 namespace hil::rig {
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 std::int64_t StepsPer(double period, double dt) { return std::max<std::int64_t>(1, std::llround(period / dt)); }
 
@@ -261,7 +261,7 @@ AttitudeBenchResult RunAttitudeBench(const config::Params& base, const config::R
   p.planner.epsilon_m = epsilon_m;
   const auto& ab = r.attitude;
   ClosedLoopOptions o;
-  o.initial_pose = {ab.start_depth_m, heel0_deg / kDeg, trim0_deg / kDeg};
+  o.initial_pose = {ab.start_depth_m, heel0_deg / kDegPerRad, trim0_deg / kDegPerRad};
   ClosedLoop loop(p, o);
   loop.StartMission({ab.target_depth_m, ab.speed_m_per_min});
   AttitudeBenchResult out{heel0_deg, trim0_deg, epsilon_m, -1.0, 0.0,
@@ -273,10 +273,10 @@ AttitudeBenchResult RunAttitudeBench(const config::Params& base, const config::R
     const LoopSnapshot& s = loop.Snapshot();
     const double a = s.plant.pose.heel_rad, b = s.plant.pose.trim_rad;
     if (k % every == 0) {
-      const double row[] = {s.t_s, s.plant.pose.depth_m, a * kDeg, b * kDeg, s.planner.adjusting_attitude ? 1.0 : 0.0};
+      const double row[] = {s.t_s, s.plant.pose.depth_m, a * kDegPerRad, b * kDegPerRad, s.planner.adjusting_attitude ? 1.0 : 0.0};
       out.series.Append(row);
     }
-    out.overshoot_deg = std::max({out.overshoot_deg, -sh * a * kDeg, -st * b * kDeg});
+    out.overshoot_deg = std::max({out.overshoot_deg, -sh * a * kDegPerRad, -st * b * kDegPerRad});
     // Inside the safety range as layer 1 sees it: the inclinometer's (0.01 deg) readings.
     if (out.settle_time_s < 0 && std::abs(s.sensors.heel_rad) < p.planner.safe_heel_rad &&
         std::abs(s.sensors.trim_rad) < p.planner.safe_trim_rad)
@@ -293,7 +293,7 @@ DiveResult RunDive(const config::Params& p, const DiveOptions& o) {
   lo.controller = o.controller;
   lo.sync = o.sync;
   lo.seed = o.seed;
-  lo.initial_pose = {o.from_m, o.heel0_deg / kDeg, o.trim0_deg / kDeg};
+  lo.initial_pose = {o.from_m, o.heel0_deg / kDegPerRad, o.trim0_deg / kDegPerRad};
   ClosedLoop loop(p, lo);
   loop.StartMission({o.to_m, o.speed_m_per_min});
   const auto profile_end = [&] {
@@ -318,7 +318,7 @@ DiveResult RunDive(const config::Params& p, const DiveOptions& o) {
       const double t = s.t_s;
       const double speed = s.plant.rate.depth_m_s * 60.0 * (o.to_m >= o.from_m ? 1.0 : -1.0);
       const auto tr = loop.PlantModel().Observe(s.plant);
-      const double a = s.plant.pose.heel_rad * kDeg, b = s.plant.pose.trim_rad * kDeg;
+      const double a = s.plant.pose.heel_rad * kDegPerRad, b = s.plant.pose.trim_rad * kDegPerRad;
       const double d0 = model::Sensors::PlatformDepth(s.sensors);
       const double row[] = {t, s.planner.planned_depth_m, d0, s.plant.pose.depth_m,
                             std::abs(s.planner.planned_speed_m_per_min), speed, a, b,
@@ -352,8 +352,8 @@ DiveResult RunDive(const config::Params& p, const DiveOptions& o) {
   // Section II.E.
   out.req_depth = out.final_depth_error_m < p.planner.limit_depth_error_m;
   out.req_speed = vel_pct.Count() > 0 && out.velocity_error_pct.avg < p.planner.limit_speed_error_pct;
-  out.req_attitude = out.heel_deg.max <= p.planner.limit_heel_rad * kDeg + 1e-9 &&
-                     out.trim_deg.max <= p.planner.limit_trim_rad * kDeg + 1e-9;
+  out.req_attitude = out.heel_deg.max <= p.planner.limit_heel_rad * kDegPerRad + 1e-9 &&
+                     out.trim_deg.max <= p.planner.limit_trim_rad * kDegPerRad + 1e-9;
   return out;
 }
 

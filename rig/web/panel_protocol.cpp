@@ -1,4 +1,5 @@
 #include "rig/web/panel_protocol.hpp"
+#include "config/units.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -8,7 +9,6 @@ namespace hil::web {
 namespace {
 
 using nlohmann::json;
-constexpr double kDeg = 180.0 / 3.14159265358979323846;
 constexpr std::string_view kReplacementCharacter = "\xEF\xBF\xBD";  ///< U+FFFD in UTF-8
 
 /// The text of a reply: any string in `j` that is not UTF-8 has its bad bytes replaced by U+FFFD
@@ -337,8 +337,8 @@ SnapshotBuilder::SnapshotBuilder(const SnapshotInput& in) {
   }
   if (const hil_SensorReadings* s = in.sensors) {
     j_["depth_meters_m"] = {s->depth_m[0], s->depth_m[1], s->depth_m[2], s->depth_m[3]};
-    j_["alpha_deg"] = s->heel_rad * kDeg;
-    j_["beta_deg"] = s->trim_rad * kDeg;
+    j_["alpha_deg"] = s->heel_rad * kDegPerRad;
+    j_["beta_deg"] = s->trim_rad * kDegPerRad;
   } else {
     j_["depth_meters_m"] = nullptr;
     j_["alpha_deg"] = nullptr;

@@ -1,0 +1,470 @@
+#include "controller/node/master_node.hpp"
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <cstring>
+#include <deque>
+#include <optional>
+
+#include "controller/dive/diving_controller.hpp"
+#include "controller/mission/mission_manager.hpp"
+#include "controller/node/contract_enums.hpp"
+#include "interfaces/dds/dds.hpp"
+#include "interfaces/node/alarm.hpp"
+#include "interfaces/node/health.hpp"
+#include "interfaces/node/lockstep.hpp"
+#include "interfaces/node/node.hpp"
+#include "interfaces/node/step_window.hpp"
+#include "interfaces/time/loop_stats.hpp"
+#include "config/units.hpp"
+
+namespace hil::master {
+namespace {
+
+using namespace hil;
+using std::chrono::nanoseconds;
+
+enum Token : dds_attach_t { kTick = 1, kSensors, kStates, kCommands };
+
+struct Alarms {
+  std::uint32_t code = 0;
+  bool active = false;
+};
+
+
+class MasterNode {
+ public:
+  MasterNode(const MasterOptions& o, const config::Params& p, time::Clock& wall)
+      : o_(o),
+        p_(p),
+        mono_(wall),
+        part_(o.dds),
+        ws_(part_),
+        diving_(p.planner, p.geometry, p.sync),
+        mission_(diving_.planner(), {1.0, 100.0, 0.1, p.planner.max_speed_m_per_min}),
+        t_sensors_(part_), t_states_(part_), t_cmd_(part_), t_instr_(part_), t_status_(part_), t_ack_(part_),        r_sensors_(part_, t_sensors_, dds::Qos(Lockstep() ? dds::TopicKind::kStreamReliable : dds::TopicKind::kStream)),
+        r_states_(part_, t_states_, Lockstep() ? dds::WithHistory(dds::TopicKind::kStreamReliable, 4)
+                                               : dds::Qos(dds::TopicKind::kStream)),
+        r_cmd_(part_, t_cmd_, 64),
+        w_instr_(part_, t_instr_),
+        w_status_(part_, t_status_),
+        w_ack_(part_, t_ack_),
+        alarms_(part_, o.name, mono_),
+        health_(part_, o.name, hil_ROLE_MASTER, time::FromSeconds(p.rates.sync_period_s)),
+        period_(time::FromSeconds(p.rates.sync_period_s)),
+        planner_every_(std::llround(p.rates.planner_period_s / p.rates.sync_period_s)),
+        status_every_(std::llround(0.1 / p.rates.sync_period_s)) {
+    port_sensors_ = counters_.inputs.AddPort("hil/sensor_readings");
+    port_states_ = counters_.inputs.AddPort("hil/winch_states");
+    port_cmd_ = counters_.inputs.AddPort("hil/mission_command");
+    if (Lockstep()) {
+      ws_.Attach(r_sensors_.reader(), kSensors);
+      ws_.Attach(r_states_.reader(), kStates);
+      ws_.Attach(r_cmd_.reader(), kCommands);
+      lockstep_.emplace(part_, ws_, kTick, o.name);
+      // The readers of the step's outputs join once these have reached them (docs/icd.md).
+      w_instr_.WritePrime();
+      w_status_.WritePrime();
+    } else {
+      // Real time: the loop neither takes nor writes in Cyclone (which can allocate): the reader
+      // thread fills its rings, the writer thread drains them (docs/operating.md, Performance).
+      r_sensors_.OffloadTo(reader_thread_);
+      r_states_.OffloadTo(reader_thread_);
+      r_cmd_.OffloadTo(reader_thread_);
+      w_instr_.OffloadTo(writer_thread_);
+      w_status_.OffloadTo(writer_thread_);
+      w_ack_.OffloadTo(writer_thread_);
+      alarms_.OffloadTo(writer_thread_);
+      health_.OffloadTo(writer_thread_);
+    }
+  }
+
+  int Run() {
+    if (Lockstep()) return RunLockstep();
+    return RunRealTime();
+  }
+
+ private:
+  bool Lockstep() const { return o_.mode == node::Mode::kLockstep; }
+
+  // --- inputs -----------------------------------------------------------------------------
+  // Real time: the latest sample of each is used. Lockstep: they are kept by their step
+  // (StepWindow) and a step uses exactly its own, so that a sample from outside the rig, or a
+  // copy, can neither stand in for it nor push it out; what is refused is counted.
+  void TakeSensors() {
+    hil_SensorReadings s;
+    while (r_sensors_.TakeOne(s)) {
+      ++counters_.messages_received;
+      if (Lockstep()) sensors_window_.Put(s);
+      else UseSensors(s);
+      last_sensors_ = mono_.Now();
+    }
+  }
+  void UseSensors(const hil_SensorReadings& s) {
+    sensors_ = s;
+    have_sensors_ = true;
+    if (s.out_of_range_flags != reported_flags_) {
+      if (s.out_of_range_flags != 0)
+        alarms_.Raise(hil_SEVERITY_WARNING, hil_ALARM_SENSOR_CLIPPED, now_, "a sensor reads out of its range (flags %u)", s.out_of_range_flags);
+      reported_flags_ = s.out_of_range_flags;
+    }
+  }
+  void TakeStates() {
+    hil_WinchStates s;
+    while (r_states_.TakeOne(s)) {
+      ++counters_.messages_received;
+      if (Lockstep()) {
+        states_window_.Put(s);
+      } else {
+        states_ = s;
+        have_states_ = true;
+      }
+    }
+  }
+  // Commands are queued and applied at a step boundary: in lockstep exactly after the step
+  // whose time they carry (docs/icd.md, "Lockstep"), in real time at the next cycle.
+  void TakeCommands() {
+    hil_MissionCommand c;
+    while (r_cmd_.TakeOne(c)) {
+      ++counters_.messages_received;
+      if (!Accepted(c.issuer)) {
+        RefuseIssuer(c);
+        continue;
+      }
+      if (pending_.size() < 64) pending_.push_back(c);
+      else Refuse(c, "too many commands pending");
+    }
+  }
+  bool Accepted(const char* issuer) const {
+    const std::string_view who(issuer);
+    for (const std::string& a : o_.accept_issuers)
+      if (a.empty() ? false : a.back() == '/' ? who.starts_with(a) : who == a) return true;
+    return false;
+  }
+  // A command from an issuer this master does not take: refused (answered), logged, alarmed
+  // (once per issuer, at most kMaxAlarmedIssuers of them) and counted on its port.
+  void RefuseIssuer(const hil_MissionCommand& c) {
+    ++counters_.inputs[port_cmd_].foreign;
+    spdlog::warn("command {} from '{}' (kind {}, target {:.2f} m, speed {:.2f} m/min) refused: not an issuer this "
+                 "master takes (--accept-issuer)",
+                 c.command_id, c.issuer, static_cast<int>(c.kind), c.target_depth_m, c.speed_m_per_min);
+    Refuse(c, "issuer not accepted by this master (--accept-issuer)");
+    for (const std::string& i : alarmed_issuers_)
+      if (i == c.issuer) return;
+    if (alarmed_issuers_.size() >= kMaxAlarmedIssuers) return;
+    alarmed_issuers_.emplace_back(c.issuer);
+    alarms_.Raise(hil_SEVERITY_ERROR, hil_ALARM_FOREIGN_ISSUER, now_, "mission command from '%s' refused: not an issuer this master takes",
+          c.issuer);
+  }
+  void ApplyCommands(nanoseconds now) {
+    while (!pending_.empty() && (!Lockstep() || pending_.front().sample_time_ns <= now.count())) {
+      const hil_MissionCommand c = pending_.front();
+      pending_.pop_front();
+      control::MissionRequest r;
+      r.kind = control::FromIdl(c.kind);
+      r.target_depth_m = c.target_depth_m;
+      r.speed_m_per_min = c.speed_m_per_min;
+      const double d0 = have_sensors_ ? Depth() : NAN;
+      const control::MissionDecision d = mission_.Apply(r, d0, time::ToSeconds(now));
+      if (d.accepted) active_command_ = c.command_id;
+      if (d.accepted && r.kind == control::MissionCommandKind::kStart) plan_pending_ = true;
+      Ack(c, d.accepted, d.reason, now);
+      spdlog::info("command {} from '{}' (kind {}, target {:.2f} m, speed {:.2f} m/min): {} ({}); state {}",
+                   c.command_id, c.issuer, static_cast<int>(c.kind), c.target_depth_m, c.speed_m_per_min,
+                   d.accepted ? "accepted" : "refused", d.reason, control::MissionStateName(mission_.state()));
+      if (r.kind == control::MissionCommandKind::kEmergencyStop && d.accepted)
+        alarms_.Raise(hil_SEVERITY_CRITICAL, hil_ALARM_EMERGENCY_STOP, now_, "emergency stop by '%s'", c.issuer);
+      // On change in real time; in lockstep only at the status period, so that there is exactly
+      // one status per sample time.
+      if (!Lockstep()) PublishStatus(now);
+    }
+  }
+  void Refuse(const hil_MissionCommand& c, const char* why) { Ack(c, false, why, nanoseconds(c.sample_time_ns)); }
+  void Ack(const hil_MissionCommand& c, bool ok, const char* reason, nanoseconds now) {
+    hil_MissionAck a{};
+    a.sample_time_ns = now.count();
+    a.command_id = c.command_id;
+    std::strncpy(a.issuer, c.issuer, sizeof(a.issuer) - 1);
+    a.accepted = ok;
+    std::strncpy(a.reason, reason, sizeof(a.reason) - 1);
+    w_ack_.Publish(a, mono_.Now());
+    ++counters_.messages_sent;
+  }
+
+  double Depth() const {
+    return 0.25 * (sensors_.depth_m[0] + sensors_.depth_m[1] + sensors_.depth_m[2] + sensors_.depth_m[3]);
+  }
+
+  // Sensors missing (real time: none for sensor_timeout) or implausible (samples the reader
+  // rejected: NaN, out of the documented range): one alarm per change.
+  void WatchSensors(nanoseconds wall) {
+    if (!Lockstep()) {
+      const bool missing = wall - last_sensors_ > kSensorTimeout;
+      if (missing && !sensors_missing_)
+        alarms_.Raise(hil_SEVERITY_CRITICAL, hil_ALARM_SENSORS_MISSING, now_, "no sensor readings for %.1f s: layer 1 holds its last plan",
+              std::chrono::duration<double>(kSensorTimeout).count());
+      if (!missing && sensors_missing_) alarms_.Raise(hil_SEVERITY_INFO, hil_ALARM_SENSORS_BACK, now_, "sensor readings back");
+      sensors_missing_ = missing;
+    }
+    if (r_sensors_.reader().rejected() > reported_rejected_) {
+      alarms_.Raise(hil_SEVERITY_ERROR, hil_ALARM_SENSOR_IMPLAUSIBLE, now_, "implausible sensor reading rejected: %s",
+            r_sensors_.reader().last_rejection().ToString().c_str());
+      reported_rejected_ = r_sensors_.reader().rejected();
+    }
+  }
+
+  // --- one control cycle (k: cycle number, now: its time) ----------------------------------
+  void Cycle(std::int64_t k, nanoseconds now) {
+    now_ = now;
+    // Ready once the plant's sensors are seen (layer 2 takes unmeasured winch speeds as 0).
+    mission_.SetPlantSeen(have_sensors_);
+    if (k % planner_every_ == 0 && have_sensors_) {
+      control::PlannerInput in;
+      for (int i = 0; i < 4; ++i) in.depth_m[static_cast<std::size_t>(i)] = sensors_.depth_m[i];
+      in.heel_rad = sensors_.heel_rad;
+      in.trim_rad = sensors_.trim_rad;
+      const control::AttitudeEvents ev = diving_.StepPlanner(in, mission_.planner_state(), time::ToSeconds(now));
+      if (ev.entered_unsafe)
+        alarms_.Raise(hil_SEVERITY_WARNING, hil_ALARM_ATTITUDE_UNSAFE, now_, "attitude outside the safety range: heel %.2f deg, trim %.2f deg",
+              sensors_.heel_rad * kDegPerRad, sensors_.trim_rad * kDegPerRad);
+      if (ev.entered_beyond)
+        alarms_.Raise(hil_SEVERITY_CRITICAL, hil_ALARM_ATTITUDE_BEYOND_LIMITS, now_, "attitude beyond the limits of Section II.E: heel %.2f deg, trim %.2f deg",
+              sensors_.heel_rad * kDegPerRad, sensors_.trim_rad * kDegPerRad);
+      plan_ = diving_.plan();
+      mission_.Update(plan_);
+      plan_pending_ = false;
+    }
+    hil_WinchSpeedInstructions out{};
+    out.sample_time_ns = now.count();
+    if (!mission_.outputs_zero() && have_sensors_) {
+      control::WinchInstructions measured;
+      for (std::size_t i = 0; i < 8; ++i) measured[i] = have_states_ ? states_.speed_m_per_min[i] : 0.0;
+      const control::WinchInstructions v = diving_.StepSync(measured);
+      for (std::size_t i = 0; i < 8; ++i) out.speed_m_per_min[i] = v[i];
+      out.ideal_speed_m_per_min = plan_.ideal_speed_m_per_min;
+      out.mooring_ideal_speed_m_per_min = plan_.mooring_ideal_m_per_min;
+      out.adjusting_attitude = plan_.adjusting_attitude;
+    }
+    out.planned_depth_m = std::isfinite(plan_.planned_depth_m) ? plan_.planned_depth_m : 0.0;
+    out.phase = control::ToIdl(plan_.phase);
+    for (double& v : out.speed_m_per_min)
+      if (!std::isfinite(v)) v = 0.0;  // never pass on a NaN: the safe instruction is 0
+    w_instr_.Publish(out, mono_.Now());
+    ++counters_.messages_sent;
+    if (k % status_every_ == 0) PublishStatus(now);
+  }
+
+  void PublishStatus(nanoseconds now) {
+    hil_MissionStatus s{};
+    s.sample_time_ns = now.count();
+    s.state = control::ToIdl(mission_.state());
+    s.depth_m = have_sensors_ ? Depth() : 0.0;
+    // Between an accepted start and layer 1's next step (real time: up to one planner period),
+    // the profile is at its beginning: the start depth, not the last plan's.
+    const double planned = plan_pending_ ? mission_.start_depth_m() : plan_.planned_depth_m;
+    s.planned_depth_m = std::isfinite(planned) ? planned : 0.0;
+    s.target_depth_m = mission_.target_depth_m();
+    s.speed_m_per_min = mission_.speed_m_per_min();
+    s.active_command_id = active_command_;
+    s.phase = control::ToIdl(plan_.phase);
+    w_status_.Publish(s, mono_.Now());
+    ++counters_.messages_sent;
+  }
+
+  // What the ports took in and did not use (docs/icd.md, "Input accounting").
+  void CountInputs() {
+    node::PortInputCounts& sensors = counters_.inputs[port_sensors_];
+    sensors.malformed = r_sensors_.reader().rejected();
+    sensors.extra = sensors_window_.refused();
+    node::PortInputCounts& states = counters_.inputs[port_states_];
+    states.malformed = r_states_.reader().rejected();
+    states.extra = states_window_.refused();
+    counters_.inputs[port_cmd_].malformed = r_cmd_.reader().rejected();
+  }
+  void PublishHealth(nanoseconds sample_time, hil_NodeState st) {
+    CountInputs();
+    counters_.rejected_samples = r_sensors_.reader().rejected() + r_states_.reader().rejected() +
+                                 r_cmd_.reader().rejected();
+    node::HealthCounters c = counters_;
+    c.messages_sent += alarms_.raised();
+    node::AddOffLoopLosses(c, writer_thread_, &reader_thread_);
+    health_.Publish(st, stats_, overruns_, c, sample_time, mono_.Now());
+  }
+
+  // --- real time --------------------------------------------------------------------------
+  int RunRealTime() {
+    node::StartRealTimeLoop(o_, writer_thread_, &reader_thread_);
+    time::PeriodicSchedule sched(mono_, period_);
+    last_sensors_ = mono_.Now();  // the simulator gets kSensorTimeout to appear
+    node::HealthCadence health_due(time::FromSeconds(o_.health_period_s));
+    spdlog::info("running in real time: layer 2 every {} ms, layer 1 every {} cycles", period_.count() / 1e6, planner_every_);
+    for (std::int64_t k = 0; !node::StopRequested(); ++k) {
+      const nanoseconds late = sched.WaitNext();
+      stats_.Record(late);
+      overruns_ = sched.Overruns();
+      const nanoseconds now = mono_.Now();
+      TakeSensors();
+      TakeStates();
+      TakeCommands();
+      ApplyCommands(now);
+      if (k % planner_every_ == 0) WatchSensors(now);
+      Cycle(k, now);
+      if (health_due.Due(now)) PublishHealth(now, hil_NODE_RUNNING);
+    }
+    reader_thread_.Stop();
+    writer_thread_.Stop();
+    health_.Leave();
+    spdlog::info("stopped");
+    return 0;
+  }
+
+  // --- lockstep ---------------------------------------------------------------------------
+  // Waits for a condition with the watchdog; returns false on stop, exits 3 on a stuck wait.
+  // Takes whatever every attached reader holds (a read condition stays triggered while its
+  // reader has samples, so a wait must leave none behind, or it would spin).
+  void PollAll() {
+    TakeSensors();
+    TakeStates();
+    TakeCommands();
+  }
+
+  template <typename Ready>
+  bool WaitFor(Ready ready, const char* what, std::int64_t step) {
+    const nanoseconds start = mono_.Now();
+    for (;;) {
+      PollAll();
+      if (ready()) break;
+      if (node::StopRequested()) return false;
+      if (mono_.Now() - start > node::ParticipantWatchdog(o_)) {
+        spdlog::error("lockstep watchdog: step {} waited {} s for {}", step,
+                      std::chrono::duration<double>(node::ParticipantWatchdog(o_)).count(), what);
+        alarms_.Raise(hil_SEVERITY_CRITICAL, hil_ALARM_LOCKSTEP_STUCK, now_, "lockstep: step %lld stuck waiting for %s", static_cast<long long>(step), what);
+        std::exit(node::kExitWatchdog);
+      }
+      ws_.Wait(std::chrono::milliseconds(50));
+    }
+    return true;
+  }
+
+  int RunLockstep() {
+    // Health first: the node is up (hil-rig's readiness) while it waits for its writers.
+    PublishHealth(nanoseconds(0), hil_NODE_RUNNING);
+    // Join only once the step's inputs arrive from t = 0: their writers' priming samples are in
+    // (docs/icd.md; a reader that misses the first samples has a step that never starts).
+    const auto keep_alive = [this] { PublishHealth(nanoseconds(0), hil_NODE_RUNNING); };
+    node::WaitForPrimeBeforeJoining(r_sensors_.reader(), "hil/sensor_readings", time::FromSeconds(o_.watchdog_s), keep_alive);
+    node::WaitForPrimeBeforeJoining(r_states_.reader(), "hil/winch_states", time::FromSeconds(o_.watchdog_s), keep_alive);
+    lockstep_->Join(mono_.Now());
+    spdlog::info("joined lockstep: layer 2 every {} ms of simulated time", period_.count() / 1e6);
+    node::HealthCadence health_due(time::FromSeconds(o_.health_period_s));
+    health_due.Start(mono_.Now());
+    hil_LockstepTick tick{};
+    nanoseconds done_time(-1);  // time of the last step finished
+    for (;;) {
+      // Between steps: commands carrying a time up to the last finished step take effect now
+      // (later ones wait for their step), so a command's effect does not depend on when it
+      // arrived.
+      if (!WaitFor([&] {
+            ApplyCommands(done_time);
+            return lockstep_->PollTick(tick);
+          }, "the next tick from hil-simulator", lockstep_->next_step()))
+        break;
+      const nanoseconds now(tick.sample_time_ns);
+      const std::int64_t k = tick.step;
+      // Data of this step: the sensor readings of t_k when layer 1 runs, the winch states of
+      // the previous step (layer 3 publishes them right after it reports that step done, so
+      // they may still be on their way).
+      if (k % planner_every_ == 0) {
+        if (!WaitFor([&] { return sensors_window_.At(k) != nullptr; }, "hil/sensor_readings from hil-simulator", k))
+          break;
+        UseSensors(*sensors_window_.At(k));
+        sensors_window_.Release(k + 1);
+      }
+      if (k > 0) {
+        if (!WaitFor([&] { return states_window_.At(k - 1) != nullptr; }, "hil/winch_states from the speed controller", k))
+          break;
+        states_ = *states_window_.At(k - 1);
+        have_states_ = true;
+        states_window_.Release(k);
+      }
+      if (k % planner_every_ == 0) WatchSensors(now);
+      Cycle(k, now);
+      if (health_due.DueAtStep(k, period_, mono_.Now())) PublishHealth(now, hil_NODE_RUNNING);
+      lockstep_->Done(tick, k + 1, 0, mono_.Now());
+      done_time = now;
+    }
+    health_.Leave();
+    spdlog::info("stopped");
+    return 0;
+  }
+
+  MasterOptions o_;
+  config::Params p_;
+  time::Clock& mono_;  ///< wall time (CLOCK_MONOTONIC in the nodes, handed in)
+  dds::Participant part_;
+  dds::WaitSet ws_;
+  control::DivingController diving_;
+  control::MissionManager mission_;
+  dds::Topic<hil_SensorReadings> t_sensors_;
+  dds::Topic<hil_WinchStates> t_states_;
+  dds::Topic<hil_MissionCommand> t_cmd_;
+  dds::Topic<hil_WinchSpeedInstructions> t_instr_;
+  dds::Topic<hil_MissionStatus> t_status_;
+  dds::Topic<hil_MissionAck> t_ack_;
+  dds::QueuedReader<hil_SensorReadings> r_sensors_;
+  dds::QueuedReader<hil_WinchStates> r_states_;
+  dds::QueuedReader<hil_MissionCommand> r_cmd_;
+  dds::QueuedWriter<hil_WinchSpeedInstructions> w_instr_;
+  dds::QueuedWriter<hil_MissionStatus> w_status_;
+  dds::QueuedWriter<hil_MissionAck> w_ack_;
+  node::AlarmPublisher alarms_;
+  node::HealthPublisher health_;
+  std::optional<node::LockstepParticipant> lockstep_;
+  /// Real time: writes the queued samples off the loop. Declared after the writers it drains.
+  dds::WriterThread writer_thread_{mono_};
+  /// Real time: takes the samples off the loop. Declared after the readers it fills.
+  dds::ReaderThread reader_thread_{part_};
+  nanoseconds period_;
+  std::int64_t planner_every_, status_every_;
+  hil_SensorReadings sensors_{};
+  hil_WinchStates states_{};
+  /// Lockstep: the sensor readings (one per layer-1 period) and winch states by step.
+  node::StepWindow<hil_SensorReadings, 4> sensors_window_{period_.count(), planner_every_};
+  node::StepWindow<hil_WinchStates, 4> states_window_{period_.count(), 1};
+  bool have_sensors_ = false, have_states_ = false;
+  static constexpr nanoseconds kSensorTimeout{500'000'000};  ///< 5 layer-1 periods
+  std::uint32_t reported_flags_ = 0;
+  nanoseconds last_sensors_{0};
+  bool sensors_missing_ = false;
+  std::uint64_t reported_rejected_ = 0;
+  control::PlannerOutput plan_{};
+  std::deque<hil_MissionCommand> pending_;
+  static constexpr std::size_t kMaxAlarmedIssuers = 16;
+  std::vector<std::string> alarmed_issuers_;       ///< issuers refused so far (alarmed once each)
+  std::size_t port_sensors_ = 0, port_states_ = 0, port_cmd_ = 0;  ///< counters_.inputs' ports
+  bool plan_pending_ = false;  ///< a start accepted, layer 1 not stepped since
+  std::uint64_t active_command_ = 0;
+  nanoseconds now_{0};
+  time::LoopStats stats_;
+  std::uint64_t overruns_ = 0;
+  node::HealthCounters counters_;
+};
+
+}  // namespace
+
+int RunMaster(const MasterOptions& o, const config::Params& p, time::Clock& wall) {
+  MasterNode n(o, p, wall);
+  return n.Run();
+}
+
+void AddMasterOptions(CLI::App& app, MasterOptions& o) {
+  node::AddCommonOptions(app, o, "hil-master", false);
+  app.add_option("--accept-issuer", o.accept_issuers,
+                 "take mission commands from this issuer (repeatable; ending in '/': a prefix); others are refused "
+                 "and alarmed")
+      ->capture_default_str();
+}
+
+}  // namespace hil::master
