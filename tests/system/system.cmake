@@ -57,6 +57,11 @@ add_test(NAME docs_cover_params COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_
          -P ${CMAKE_CURRENT_SOURCE_DIR}/system/docs_cover_params.cmake)
 set_tests_properties(docs_cover_params PROPERTIES LABELS system)
 
+# Docs and comments say what is: no tracker references, stage labels, dates or narration.
+add_test(NAME no_narrative COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/system/no_narrative.cmake)
+set_tests_properties(no_narrative PROPERTIES LABELS unit)
+
 # The controller contains no simulator code (includes and links).
 add_test(NAME controller_links_no_simulator COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/system/controller_links_no_simulator.cmake)
