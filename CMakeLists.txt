@@ -23,7 +23,7 @@ if(HIL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
-# Issue 16: the libFuzzer targets (tests/fuzz) in a build tree of their own, configured with
+# The libFuzzer targets (tests/fuzz) in a build tree of their own, configured with
 # clang: CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DHIL_FUZZ=ON ...; build fuzz_targets.
 option(HIL_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; target fuzz_targets)" OFF)
 if(HIL_FUZZ)
@@ -50,7 +50,7 @@ endif()
 add_subdirectory(config)
 add_subdirectory(simulator)
 add_subdirectory(controller)
-# The contract between nodes (issue 3): DDS types and transports, the CAN network.
+# The contract between nodes: DDS types and transports, the CAN network.
 if(EXISTS ${PROJECT_SOURCE_DIR}/idl/CMakeLists.txt)
   add_subdirectory(idl)
 endif()

@@ -134,7 +134,7 @@ constexpr Range kRightAngle = Range::OpenClosed(0.0, 1.5707963267948966);  // (0
 constexpr Range kSafeAngle = Range::OpenClosed(0.0, 0.5235987755982988);   // (0, 30 deg]
 constexpr Range kResolutionAngle = Range::Closed(0.0, 0.17453292519943295);  // [0, 10 deg]
 constexpr Range kMooringRatio = Range::Closed(0.0, 10.0);
-constexpr Range kPlantStep = Range::OpenClosed(0.0, 0.001);     // the issue: at most 1 ms
+constexpr Range kPlantStep = Range::OpenClosed(0.0, 0.001);     // the plant step: at most 1 ms
 // Classic CAN's bit rates, 10 kbit/s..1 Mbit/s (CiA 301).
 constexpr Range kCanBitRate = Range::Closed(can::kMinBitRate_bps, can::kMaxBitRate_bps);
 

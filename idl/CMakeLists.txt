@@ -1,3 +1,3 @@
-# The DDS contract (issue 3): hil.idl compiled to C by Cyclone's idlc.
+# The DDS contract: hil.idl compiled to C by Cyclone's idlc.
 find_package(CycloneDDS REQUIRED)
 idlc_generate(TARGET hil_idl FILES hil.idl WARNINGS no-implicit-extensibility)

@@ -1,4 +1,4 @@
-# The CAN half of the contract between nodes (issue 3): hil.dbc, its codec, CANopen logic,
+# The CAN half of the contract between nodes: hil.dbc, its codec, CANopen logic,
 # transports (virtual, cannelloni UDP, SocketCAN), a candump logger and a bus-load meter. See
 # docs/icd.md (part 2, CAN).
 find_package(Boost 1.74 REQUIRED)

@@ -1,4 +1,4 @@
-# The DDS transport (issue 3): a C++ RAII layer over Cyclone DDS's C API, the QoS of every topic
+# The DDS transport: a C++ RAII layer over Cyclone DDS's C API, the QoS of every topic
 # kind, the configuration profiles and the validation of incoming samples.
 find_package(CycloneDDS REQUIRED)
 

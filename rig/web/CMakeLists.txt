@@ -1,4 +1,4 @@
-# The monitoring center's web application (issue 5): the panel protocol (pure), the Beast
+# The monitoring center's web application: the panel protocol (pure), the Beast
 # server hil-monitor embeds, and the front end (www/) with uPlot from the npm registry.
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)

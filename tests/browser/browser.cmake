@@ -1,4 +1,4 @@
-# Issue 5: the operator panel against the real rig (label browser). Included from tests/CMakeLists.txt.
+# The operator panel against the real rig (label browser). Included from tests/CMakeLists.txt.
 #   browser_panel            the dry run for 60 s: headless Chromium loads the panel hil-monitor
 #                            serves, unlocks it, is refused a start at 3.0 m/min, starts, holds,
 #                            resumes and stops (emergency stop within 200 ms), acknowledges its

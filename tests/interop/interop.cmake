@@ -1,4 +1,4 @@
-# Interop with a second, independent DDS implementation (issue 3): a Fast DDS 2.9 peer built
+# Interop with a second, independent DDS implementation: a Fast DDS 2.9 peer built
 # by fastddsgen from the same idl/hil.idl (no -typeobject: Cyclone 0.10 ignores readers that
 # send TYPE_INFORMATION). Label `interop`; domains 200..202, loopback only.
 find_package(fastcdr QUIET)

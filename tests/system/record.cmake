@@ -1,4 +1,4 @@
-# Issue 5: recordings (label system). Included from tests/CMakeLists.txt after rig.cmake.
+# Recordings (label system). Included from tests/CMakeLists.txt after rig.cmake.
 #   record_default_mcap   the default run's MCAP read by @mcap/core: a channel and a schema per
 #                         topic, counts equal to hil-monitor's own, log times never go back
 #   record_kill_monitor   hil-monitor killed by SIGKILL mid-run: its file still reads back

@@ -1,5 +1,6 @@
-// Issue 2's acceptance lines, checked against `hil-rig reproduce --json` (run by the ctest
-// fixture `reproduce_run`, twice for the determinism check). Paths come from the environment.
+// The reproduction's acceptance checks (docs/reproduce.md), run against `hil-rig reproduce --json`
+// (run by the ctest fixture `reproduce_run`, twice for the determinism check). Paths come from the
+// environment.
 #include <gtest/gtest.h>
 
 #include <string>

@@ -1,4 +1,4 @@
-# Issue 4: the distributed rig end to end (label system). Included from tests/CMakeLists.txt.
+# The distributed rig end to end (label system). Included from tests/CMakeLists.txt.
 #   rig_default_run, rig_default_run_again  the default scenario in lockstep, every node a
 #                                           process (fixture rig_default)
 #   rig_acceptance_test                     the runs pass and agree (tests/system/rig_acceptance_test.cpp)

@@ -1,4 +1,4 @@
-// Issue 4's acceptance lines over two lockstep runs of the default scenario on the full rig
+// The distributed rig's acceptance checks over two lockstep runs of the default scenario on the full rig
 // (fixture rig_default in tests/system/rig.cmake): the run passes with every node a process,
 // the summary carries the `hil-rig dive` keys, and two runs give identical outputs apart from
 // the wall-clock fields.
@@ -78,7 +78,7 @@ std::size_t Count(const std::string& text, const std::string& what) {
   return n;
 }
 
-// Issue 5: every run leaves a self-contained HTML report with its four figures (also as PNG
+// Every run leaves a self-contained HTML report with its four figures (also as PNG
 // files), the time series behind them, a candump log of the CAN bus and an MCAP recording.
 TEST(RigDefaultScenario, LeavesReportSeriesCanLogAndRecording) {
   const std::string html = Slurp("default-1", "report.html");

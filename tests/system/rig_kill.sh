@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Kills hil-speed-controller in the middle of a run and checks what the issue asks:
+# Kills hil-speed-controller in the middle of a run and checks:
 #   - hil-rig fails the run (exit 1) naming the node and how it died;
 #   - (real time) every drive closes its valve and brakes within its 250 ms heartbeat timeout;
 #   - no process of the run is left.

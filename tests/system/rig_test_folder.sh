@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# hil-rig test DIR (issue 4): a folder of two short lockstep scenarios, one that passes and one
+# hil-rig test DIR: a folder of two short lockstep scenarios, one that passes and one
 # whose final-depth limit it cannot meet, run two at a time. Checks:
 #   - exit code 1 (not every scenario passed), and a line per scenario naming PASSED/FAILED;
 #   - each scenario ran in its own DDS domain (base, base + 1) and has its own summary.json;

@@ -1,4 +1,4 @@
-# Unit tests of the CAN network (interfaces/can, issue 3). Included from tests/CMakeLists.txt.
+# Unit tests of the CAN network (interfaces/can). Included from tests/CMakeLists.txt.
 if(NOT TARGET hil_can_bus)
   return()
 endif()

@@ -177,7 +177,7 @@ TEST(ArbfnnBsmc, TracksConstantSpeedOnNonlinearTestStand) {
             0.05);
 }
 
-// (45) with leakage: a constant speed error no longer integrates delta_hat1 without end; it
+// (45) with leakage: under a constant speed error delta_hat1 does not integrate without end; it
 // settles at r1 |z1| / leakage. Without leakage (the paper's law) it grows as r1 |z1| t.
 double DeltaHat1After(double leakage_per_s, double seconds) {
   config::ArbfnnParams p;
@@ -559,7 +559,7 @@ TEST(DivePlanner, ProfileStartsStopsAndRespectsMissionSpeed) {
 }
 
 // A hold plans a "mission" from the depth reached to itself: nothing to travel. The triangular
-// profile used to divide 0 by 0 there, and the NaN plan sent the platform up after a resume
+// profile must not divide 0 by 0 there: a NaN plan would send the platform up after a resume
 // (scenario hold_and_resume).
 TEST(DivePlanner, ZeroLengthMissionIsArrivedNotNaN) {
   DivePlanner planner(config::DivePlannerParams{}, config::GeometryParams{});

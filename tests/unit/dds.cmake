@@ -1,4 +1,4 @@
-# Unit tests of the DDS layer (issue 3): interfaces/dds over Cyclone DDS, on loopback.
+# Unit tests of the DDS layer: interfaces/dds over Cyclone DDS, on loopback.
 # Domain ids (0..232, one per test so that ctest -j runs them in parallel):
 #   dds_pubsub_test 10..79 (10 + test index), dds_config_test 80..89, dds_alloc_test 90..99,
 #   dds_writer_thread_test 110..119, dds_reader_thread_test 120..129,

@@ -1,4 +1,4 @@
-# Unit tests of the distributed rig's pure parts and shells (issue 4), label `unit`. Every ctest
+# Unit tests of the distributed rig's pure parts and shells, label `unit`. Every ctest
 # name starts with rig_<executable>. so that `ctest -L unit -R rig_` selects exactly these.
 #   rig_scenario_test      config/scenario (hil_scenario)
 #   rig_mission_test       controller/mission (hil_mission)

@@ -62,7 +62,7 @@ std::vector<json> MonitorReplies(const std::string& text) {
   return parsed;
 }
 
-/// Characters of 2, 3 and 4 bytes, and one of 3 that is the example.
+/// Characters of 2, 3 and 4 bytes (the euro sign is one of 3).
 const char* const kWideCharacters[] = {"\u00e9", "\u20ac", "\u4e2d\u6587", "\U0001d11e", "\U0001f600"};
 
 TEST(PanelProtocol, ParsesAValidStart) {
@@ -294,7 +294,8 @@ TEST(PanelProtocol, AQuotedTypeIsCutAtACharacterBoundary) {
   }
 }
 
-// The same cut of a command's `kind` reached the command log, whose JSON then threw.
+// A command's `kind` is cut the same way before it reaches the command log (whose JSON would throw
+// on a split character).
 TEST(PanelProtocol, AQuotedKindIsCutAtACharacterBoundary) {
   for (std::size_t n = 24; n <= 40; ++n) {
     for (const char* wide : kWideCharacters) {

@@ -1,4 +1,4 @@
-# Unit tests of the web panel (rig/web, issue 5). Included from tests/CMakeLists.txt.
+# Unit tests of the web panel (rig/web). Included from tests/CMakeLists.txt.
 if(NOT TARGET hil_panel_server)
   return()
 endif()

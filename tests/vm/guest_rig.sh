@@ -225,7 +225,7 @@ else
   cat "$dump" >&2
 fi
 
-# --- canplayer replays the run's CAN log (issue 5) ---------------------------------------------
+# --- canplayer replays the run's CAN log -------------------------------------------------------
 # The simulator's can.log (candump -l, interface vcan0) goes back onto vcan0 with canplayer while
 # the project's own CAN reader (can_dbc_tool listen, interfaces/can/bus.hpp over SocketCAN)
 # records; it must see the same frames in the same order. The first $replay_n frames (about

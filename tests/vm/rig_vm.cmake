@@ -12,11 +12,11 @@
 #           <build>/vm-results/rig.
 #
 # Under qemu's software emulation (no KVM, 2 vCPUs with multi-threaded TCG) the rig ran the
-# full default scenario (1380 s simulated) in 1313 s, 1.05x real time, on the shared 2-core
-# machine with nothing else running (2026-12-13; the whole VM 1326 s). It was 0.27x to 0.52x
-# before the rig's system-call cuts of that day (each system call is dear under TCG), and it
-# drops to a small fraction while other jobs load both cores: the test is RUN_SERIAL. So vm_rig
-# runs the full default scenario, as the issue asks, with a ctest TIMEOUT of 3600 s.
+# full default scenario (1380 s simulated) in 1313 s, 1.05x real time, on the 2-core machine
+# with nothing else running (the whole VM 1326 s; the latest measurement on this machine type).
+# Each system call is dear under TCG, and the factor drops to a small fraction while other jobs
+# load both cores: the test is RUN_SERIAL. So vm_rig runs the full default scenario with a
+# ctest TIMEOUT of 3600 s.
 # -DHIL_VM_RIG_DURATION=180 runs it shortened to that many simulated seconds (the 60 s ramp and
 # 120 s of cruise at 1.5 m/min) for a quick check: guest_rig.sh writes a copy of
 # rig/scenarios/default.yaml with that duration_s (hil-rig has no duration flag) and

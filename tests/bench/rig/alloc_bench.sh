@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Heap allocations in the nodes' control cycles (issue 4, docs/operating.md "Performance"): the
+# Heap allocations in the nodes' control cycles (docs/operating.md "Performance"): the
 # full rig in real-time mode (a dive under way, SCHED_FIFO as in rt_bench.sh), and perf's uprobes
 # on glibc's malloc, calloc and realloc counting every call per thread over a window of
 # MEASURE_S seconds in steady state (from 10 s after the start).

@@ -24,7 +24,7 @@ import sys
 d = sys.argv[1]
 s = open(d + "/record.yaml").read()
 cut = '--record, "{out}/recording.mcap", --series, "{out}/series.csv",\n           '
-assert cut in s, "rig/rig.yaml no longer has the monitor's --record line this script removes"
+assert cut in s, "rig/rig.yaml lacks the monitor's --record line this script removes"
 open(d + "/no_record.yaml", "w").write(s.replace(cut, ""))
 PY
 hz=$(getconf CLK_TCK)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The real-time benchmark of issue 4 (docs/operating.md, "Performance"): the full rig in real-time
+# The real-time benchmark (docs/operating.md, "Performance"): the full rig in real-time
 # mode for DURATION seconds (a dive under way) with SCHED_FIFO, and cyclictest at the same policy
 # and priority in the same run, on the same machine at the same time.
 #   - the simulator's 1 kHz loop: wake-up latency distribution (exact, from every wake-up) and
@@ -107,8 +107,8 @@ if fa:
 print(f"feedback to command, taken by the simulator (us): p50 {fb['p50']/1e3:.1f}, p90 {fb['p90']/1e3:.1f}, "
       f"p99 {fb['p99']/1e3:.1f}, max {fb['max']/1e3:.1f} over {fb['count']} cycles")
 # A command within 10 us of the SYNC's TPDO1s cannot have been computed from them (a loop
-# turn takes longer): the speed controller sent it on older feedback, after a stall. Until
-# 2026-12-14 it then stayed a cycle behind, and such pairs were 44 % of a run.
+# turn takes longer): the speed controller sent it on older feedback, after a stall. A loop that
+# stays a cycle behind after a stall shows here as a large share of such pairs.
 try:
     raw = [int(x) for x in open(f"{out}/simulator_latency.json.feedback.txt")]
     early = sum(1 for x in raw if x < 10_000)
