@@ -28,9 +28,29 @@ add_library(hil_verdict_channel monitor/verdict_channel.cpp)
 target_include_directories(hil_verdict_channel PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hil_verdict_channel PUBLIC hil_idl hil_dds_json nlohmann_json::nlohmann_json)
 
-add_executable(hil-monitor monitor/monitor_main.cpp)
-target_link_libraries(hil-monitor PRIVATE hil_node hil_requirements hil_idl hil_topic_recorder hil_verdict_channel hil_panel_protocol
-                      hil_panel_server)
+# The monitoring center's components, each a library with its unit test (tests/unit/monitor.cmake).
+add_library(hil_sequence_gaps monitor/sequence_gaps.cpp)
+target_include_directories(hil_sequence_gaps PUBLIC ${PROJECT_SOURCE_DIR})
+
+add_library(hil_series_writer monitor/series_writer.cpp)
+target_include_directories(hil_series_writer PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hil_series_writer PUBLIC hil_idl PRIVATE hil_panel_protocol)
+
+add_library(hil_verdict monitor/verdict.cpp)
+target_link_libraries(hil_verdict PUBLIC hil_requirements hil_idl)
+
+add_library(hil_liveness_watch monitor/liveness_watch.cpp)
+target_include_directories(hil_liveness_watch PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hil_liveness_watch PUBLIC hil_idl)
+
+add_library(hil_panel_bridge monitor/panel_bridge.cpp)
+target_link_libraries(hil_panel_bridge PUBLIC hil_panel_protocol hil_params hil_idl PRIVATE spdlog::spdlog)
+
+# hil-monitor: the node wires the components to DDS, the recording, the verdict channel and the panel.
+add_executable(hil-monitor monitor/node/monitor_main.cpp monitor/node/monitor_node.cpp)
+target_link_libraries(hil-monitor PRIVATE hil_node hil_requirements hil_idl hil_topic_recorder hil_verdict_channel
+                      hil_panel_protocol hil_panel_server hil_sequence_gaps hil_series_writer hil_verdict
+                      hil_liveness_watch hil_panel_bridge)
 add_dependencies(hil-monitor hil_panel_www)
 target_compile_definitions(hil-monitor PRIVATE HIL_WEB_ROOT="${HIL_WEB_ROOT}")
 
