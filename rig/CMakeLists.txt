@@ -39,6 +39,9 @@ target_link_libraries(hil_series_writer PUBLIC hil_idl PRIVATE hil_panel_protoco
 add_library(hil_verdict monitor/verdict.cpp)
 target_link_libraries(hil_verdict PUBLIC hil_requirements hil_idl)
 
+add_library(hil_lockstep_inputs monitor/lockstep_inputs.cpp)
+target_link_libraries(hil_lockstep_inputs PUBLIC hil_node hil_idl)
+
 add_library(hil_liveness_watch monitor/liveness_watch.cpp)
 target_include_directories(hil_liveness_watch PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hil_liveness_watch PUBLIC hil_idl)
@@ -50,7 +53,7 @@ target_link_libraries(hil_panel_bridge PUBLIC hil_panel_protocol hil_params hil_
 add_executable(hil-monitor monitor/node/monitor_main.cpp monitor/node/monitor_node.cpp)
 target_link_libraries(hil-monitor PRIVATE hil_node hil_requirements hil_idl hil_topic_recorder hil_verdict_channel
                       hil_panel_protocol hil_panel_server hil_sequence_gaps hil_series_writer hil_verdict
-                      hil_liveness_watch hil_panel_bridge)
+                      hil_liveness_watch hil_panel_bridge hil_lockstep_inputs)
 add_dependencies(hil-monitor hil_panel_www)
 target_compile_definitions(hil-monitor PRIVATE HIL_WEB_ROOT="${HIL_WEB_ROOT}")
 

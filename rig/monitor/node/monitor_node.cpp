@@ -88,9 +88,8 @@ MonitorNode::MonitorNode(const MonitorOptions& o, const config::Params& p, const
       health_(part_, o.name, hil_ROLE_MONITOR, nanoseconds(0)),
       step_period_(ToNs(p.rates.speed_period_s)),
       truth_every_(std::max<std::int64_t>(1, std::llround(o.truth_period_s / p.rates.speed_period_s))),
-      status_every_(std::max<std::int64_t>(1, std::llround(0.1 / p.rates.speed_period_s))),
-      truth_window_(step_period_.count(), truth_every_),
-      status_window_(step_period_.count(), status_every_),
+      // hil-master publishes its mission status every 0.1 s.
+      steps_(step_period_.count(), truth_every_, std::max<std::int64_t>(1, std::llround(0.1 / p.rates.speed_period_s))),
       liveness_(o.name, o.node_timeout_s, o.mode == node::Mode::kLockstep),
       gaps_(o.mode == node::Mode::kLockstep) {
   // The 200 Hz topics (instructions, winch states) and the sensor readings wake nothing: they
@@ -248,25 +247,16 @@ bool MonitorNode::EvaluatePending() {
   return true;
 }
 
-// Lockstep: the step the monitor is due at (every ground-truth period), once its ground
-// truth and the mission status of its instant are in, by their times (StepWindow): samples
-// from outside the rig, copies and a flood can neither stand in for them nor push them out.
-// Its verdict, its row, and its done report. A ground truth of the step that is out of its
-// documented range (the plant left them) stands for the step with a critical alarm, so that
-// the run ends with a verdict instead of a watchdog.
+// Lockstep: the step the monitor is due at (every ground-truth period), once its inputs are in
+// (LockstepInputs): its verdict, its row, and its done report.
 bool MonitorNode::StepLockstep() {
   const std::int64_t k = lockstep_->next_step();
-  const std::int64_t t = k * step_period_.count();
-  const hil_GroundTruth* g = truth_window_.At(k);
-  if (!g && bad_truth_at_ != t) return false;
-  // The mission status the verdict at step k uses: hil-master's of that instant, or the last
-  // one before it (it publishes one every status period).
-  const std::int64_t status_step = StatusStepOf(k);
-  const hil_MissionStatus* st = status_window_.At(status_step);
-  if (g && !st) return false;
-  if (g) {
-    truth_ = *g;
-    status_ = *st;
+  const std::optional<LockstepInputs::Step> step = steps_.Due(k);
+  if (!step) return false;
+  const std::int64_t t = step->t_ns;
+  if (step->truth) {
+    truth_ = *step->truth;
+    status_ = *step->status;
     have_status_ = true;
     Evaluate(truth_);
   } else {
@@ -280,8 +270,7 @@ bool MonitorNode::StepLockstep() {
     next_health_sim_ns_ = t + ToNs(o_.health_period_s).count();
   }
   lockstep_->DoneAt(k, t, k + truth_every_, 0, Now());
-  truth_window_.Release(k + 1);
-  status_window_.Release(status_step);
+  steps_.Release(k);
   return true;
 }
 
@@ -293,7 +282,7 @@ void MonitorNode::BadTruth(const hil_GroundTruth& g, const dds::Validation& v) {
     ++counters_.inputs[port_truth_].malformed;
     return;
   }
-  if (Lockstep()) bad_truth_at_ = g.sample_time_ns;
+  if (Lockstep()) steps_.MarkTruthOutOfRange(g.sample_time_ns);
   req_.AddCriticalAlarm();
   Raise({hil_SEVERITY_CRITICAL, kAlarmBadTruth, "ground truth out of its documented range: " + v.ToString()});
 }
@@ -305,7 +294,7 @@ void MonitorNode::TakeTruth(const hil_GroundTruth& g) {
     return;
   }
   if (Lockstep()) {
-    if (truth_window_.Put(g) != node::StepAdmission::kAccepted) return;
+    if (steps_.PutTruth(g) != node::StepAdmission::kAccepted) return;
   } else {
     if (pending_truth_) Evaluate(truth_);
     truth_ = g;
@@ -343,7 +332,7 @@ void MonitorNode::PollAll() {
   while (r_status_.TakeOne(st)) {
     ++counters_.messages_received;
     // Lockstep: kept by its step for the verdict of that instant (StepLockstep takes it).
-    if (Lockstep() && status_window_.Put(st) != node::StepAdmission::kAccepted) continue;
+    if (Lockstep() && steps_.PutStatus(st) != node::StepAdmission::kAccepted) continue;
     if (have_status_ && st.state != last_state_) {
       spdlog::info("mission: {} at t = {:.1f} s", MissionName(st.state), RigSeconds(st.sample_time_ns));
       if (bridge_) bridge_->ShowSoon();  // a new state is shown at once
@@ -572,10 +561,10 @@ void MonitorNode::StatusLine() {
 
 // What the ports took in and did not use (docs/icd.md, "Input accounting"), and the node's health.
 void MonitorNode::PublishHealth(nanoseconds t) {
-  counters_.inputs[port_truth_].extra = truth_window_.refused();
+  counters_.inputs[port_truth_].extra = steps_.truth_refused();
   node::PortInputCounts& status = counters_.inputs[port_status_];
   status.malformed = r_status_.rejected();
-  status.extra = status_window_.refused();
+  status.extra = steps_.status_refused();
   counters_.inputs[port_verdict_].foreign = foreign_verdicts_;
   counters_.rejected_samples = r_truth_.rejected() + r_status_.rejected() + r_alarm_.rejected() + r_health_.rejected() +
                                (r_sensors_ ? r_sensors_->rejected() : 0) + (r_instr_ ? r_instr_->rejected() : 0) +

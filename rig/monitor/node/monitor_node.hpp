@@ -15,8 +15,8 @@
 #include "interfaces/node/health.hpp"
 #include "interfaces/node/lockstep.hpp"
 #include "interfaces/node/node.hpp"
-#include "interfaces/node/step_window.hpp"
 #include "rig/monitor/liveness_watch.hpp"
+#include "rig/monitor/lockstep_inputs.hpp"
 #include "rig/monitor/monitor_alarm.hpp"
 #include "rig/monitor/panel_bridge.hpp"
 #include "rig/monitor/requirements.hpp"
@@ -77,7 +77,6 @@ class MonitorNode {
   void TakeTruth(const hil_GroundTruth& g);
   bool EvaluatePending();
   bool StepLockstep();
-  std::int64_t StatusStepOf(std::int64_t k) const { return k - k % status_every_; }
   void BadTruth(const hil_GroundTruth& g, const dds::Validation& v);
   void Evaluate(const hil_GroundTruth& g);
   void AddRow(const hil_GroundTruth& g);
@@ -134,14 +133,10 @@ class MonitorNode {
   std::int64_t truth_every_;
   hil_GroundTruth truth_{};
   bool pending_truth_ = false;           ///< real time: a ground truth not evaluated yet
-  std::int64_t bad_truth_at_ = -1;       ///< lockstep: the step time whose ground truth was out of range
   std::int64_t next_health_sim_ns_ = 0;  ///< lockstep: simulated time of the next own NodeHealth
   hil_MissionState last_state_{};        ///< for the log line on a change
-  /// hil-master's mission status period (it publishes one per 0.1 s), in steps.
-  std::int64_t status_every_;
   /// Lockstep: the ground truth (every ground-truth period) and mission status by step.
-  node::StepWindow<hil_GroundTruth, 4> truth_window_;
-  node::StepWindow<hil_MissionStatus, 4> status_window_;
+  LockstepInputs steps_;
   std::size_t port_truth_ = 0, port_status_ = 0, port_verdict_ = 0;  ///< counters_.inputs' ports
   hil_SensorReadings sensors_{};
   hil_WinchSpeedInstructions instr_{};
