@@ -21,9 +21,9 @@ namespace hil::rig {
 class LivenessWatch {
  public:
   /// Alarm code: a node stopped publishing its health (critical).
-  static constexpr std::uint32_t kAlarmNodeStopped = 50;
+  static constexpr std::uint32_t kAlarmNodeStopped = hil_ALARM_NODE_STOPPED;
   /// Alarm code: a node's overrun count went up (warning).
-  static constexpr std::uint32_t kAlarmOverrun = 51;
+  static constexpr std::uint32_t kAlarmOverrun = hil_ALARM_NODE_OVERRUNS;
 
   /// What is known of one node.
   struct Node {

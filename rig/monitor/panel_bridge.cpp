@@ -1,4 +1,5 @@
 #include "rig/monitor/panel_bridge.hpp"
+#include "config/units.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -12,7 +13,6 @@
 namespace hil::rig {
 namespace {
 
-constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
 /// `v` rounded to 0.001 (degrees from radians, for display).
 double Round3(double v) { return std::round(v * 1000.0) / 1000.0; }
@@ -156,8 +156,8 @@ std::string PanelHelloJson(std::string_view scenario, std::string_view mode, dou
        {{"min_depth_m", limits.min_depth_m}, {"max_depth_m", limits.max_depth_m},
         {"min_speed_m_per_min", limits.min_speed_m_per_min}, {"max_speed_m_per_min", limits.max_speed_m_per_min}}},
       {"attitude_limits_deg",
-       {{"safe_heel", Round3(planner.safe_heel_rad * kDeg)}, {"safe_trim", Round3(planner.safe_trim_rad * kDeg)},
-        {"limit_heel", Round3(planner.limit_heel_rad * kDeg)}, {"limit_trim", Round3(planner.limit_trim_rad * kDeg)}}}};
+       {{"safe_heel", Round3(planner.safe_heel_rad * kDegPerRad)}, {"safe_trim", Round3(planner.safe_trim_rad * kDegPerRad)},
+        {"limit_heel", Round3(planner.limit_heel_rad * kDegPerRad)}, {"limit_trim", Round3(planner.limit_trim_rad * kDegPerRad)}}}};
   return hello.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 

@@ -1,11 +1,11 @@
 #include "rig/monitor/requirements.hpp"
+#include "config/units.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 namespace hil::rig {
 namespace {
-constexpr double kDeg = 180.0 / 3.14159265358979323846;
 }
 
 void AbsStatistics::Add(double x) {
@@ -51,10 +51,10 @@ std::array<CriterionResult, RequirementsMonitor::kCriteria> RequirementsMonitor:
   const bool cruise = speed_pct_.count > 0;
   r[1] = {"speed_error_avg_pct", speed_pct_.avg(), c_.speed_error_avg_pct, true, cruise || !c_.require_cruise,
           cruise ? speed_pct_.avg() < c_.speed_error_avg_pct : !c_.require_cruise};
-  r[2] = {"heel_max_deg", heel_.max * kDeg, c_.heel_max_deg, true, samples_ > 0,
-          samples_ > 0 && heel_.max * kDeg <= c_.heel_max_deg + 1e-9};
-  r[3] = {"trim_max_deg", trim_.max * kDeg, c_.trim_max_deg, true, samples_ > 0,
-          samples_ > 0 && trim_.max * kDeg <= c_.trim_max_deg + 1e-9};
+  r[2] = {"heel_max_deg", heel_.max * kDegPerRad, c_.heel_max_deg, true, samples_ > 0,
+          samples_ > 0 && heel_.max * kDegPerRad <= c_.heel_max_deg + 1e-9};
+  r[3] = {"trim_max_deg", trim_.max * kDegPerRad, c_.trim_max_deg, true, samples_ > 0,
+          samples_ > 0 && trim_.max * kDegPerRad <= c_.trim_max_deg + 1e-9};
   r[4] = {"critical_alarms", static_cast<double>(critical_alarms_), 0.0, true, true,
           !c_.no_critical_alarms || critical_alarms_ == 0};
   return r;

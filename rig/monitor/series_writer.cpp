@@ -4,10 +4,10 @@
 #include <cstring>
 
 #include "rig/web/panel_protocol.hpp"
+#include "config/units.hpp"
 
 namespace hil::rig {
 namespace {
-constexpr double kDeg = 180.0 / 3.14159265358979323846;
 }  // namespace
 
 SeriesWriter::SeriesWriter(const std::string& path, std::int64_t step_period_ns, bool lockstep)
@@ -69,7 +69,7 @@ std::optional<std::string> SeriesWriter::Flush(bool all) {
     }
     std::FILE* f = file_.get();
     std::fprintf(f, "%.3f,%.4f,%.4f,%.4f,%.5f,%.5f", r.t_s, r.status.depth_m, r.status.planned_depth_m,
-                 r.truth.depth_m, r.truth.heel_rad * kDeg, r.truth.trim_rad * kDeg);
+                 r.truth.depth_m, r.truth.heel_rad * kDegPerRad, r.truth.trim_rad * kDegPerRad);
     for (double v : in->speed_m_per_min) std::fprintf(f, ",%.5f", v);
     for (double v : st->speed_m_per_min) std::fprintf(f, ",%.5f", v);
     std::fprintf(f, ",%.5f,%.5f", web::SyncErrorMPerMin(*st, 0), web::SyncErrorMPerMin(*st, 4));

@@ -39,15 +39,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(3, 65535));
   app.add_option("--panel-update-hz", o.panel_update_hz, "live-view updates per second to each browser")
       ->check(node::NumberIn(1.0, 50.0, "updates per second in [1, 50]"))->capture_default_str();
+  time::MonotonicClock wall;
   return node::RunMain(app, argc, argv, [&] {
-    node::ValidateCommonOptions(o);
-    node::SetUpLogging(o);
-    node::EnterRealTime(o);
-    node::InstallStopHandlers();
-    const config::Params p = o.params_path.empty() ? config::DefaultParams() : config::LoadParams(o.params_path);
-    const config::Criteria crit = config::DefaultCriteria(p);
-    const config::Scenario sc = config::LoadScenarioOrDefault(o.scenario_path, crit);
-    rig::MonitorNode n(o, p, sc);
+    const node::NodeConfig c = node::StartNode(o, o.scenario_path);
+    rig::MonitorNode n(o, c.params, c.scenario, wall);
     return n.Run();
   });
 }

@@ -12,17 +12,14 @@
 #include <stdexcept>
 
 #include "rig/monitor/verdict.hpp"
+#include "config/units.hpp"
 
 namespace hil::rig {
 namespace {
 
 using std::chrono::nanoseconds;
-constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
 /// Alarm codes of hil-monitor (docs/icd.md, "Alarms"); the liveness watch raises 50 and 51.
-constexpr std::uint32_t kAlarmBadTruth = 52;        ///< the ground truth left its documented range
-constexpr std::uint32_t kAlarmForeignVerdict = 53;  ///< hil/verdict from another participant (ignored)
-constexpr std::uint32_t kAlarmOutputFile = 60;      ///< the recording or the series could not be written
 
 /// Lockstep, before joining: how long to wait for each reader's priming sample (the nodes' default
 /// lockstep watchdog; hil-monitor has no --watchdog).
@@ -43,7 +40,6 @@ std::string RandomToken() {
   return t;
 }
 
-nanoseconds ToNs(double s) { return nanoseconds(std::llround(s * 1e9)); }
 
 const char* MissionName(hil_MissionState s) {
   return control::MissionStateName(static_cast<control::MissionState>(s));
@@ -66,11 +62,13 @@ dds::TopicKind MonitorNode::StreamKind() const {
   return Lockstep() ? dds::TopicKind::kStreamReliable : dds::TopicKind::kStream;
 }
 
-MonitorNode::MonitorNode(const MonitorOptions& o, const config::Params& p, const config::Scenario& sc)
+MonitorNode::MonitorNode(const MonitorOptions& o, const config::Params& p, const config::Scenario& sc,
+                         time::Clock& wall)
     : o_(o),
       p_(p),
       sc_(sc),
       req_(sc.criteria),
+      mono_(wall),
       part_(o.dds),
       ws_(part_),
       t_truth_(part_), t_sensors_(part_), t_instr_(part_), t_status_(part_), t_states_(part_), t_alarm_(part_),
@@ -84,9 +82,9 @@ MonitorNode::MonitorNode(const MonitorOptions& o, const config::Params& p, const
       r_busload_(part_, t_busload_),
       r_verdict_(part_, t_verdict_, ForeignOnly(dds::Qos(dds::TopicKind::kStatus))),
       w_verdict_(part_, t_verdict_),
-      w_alarm_(part_, t_alarm_),
+      alarms_(part_, o.name, wall),
       health_(part_, o.name, hil_ROLE_MONITOR, nanoseconds(0)),
-      step_period_(ToNs(p.rates.speed_period_s)),
+      step_period_(time::FromSeconds(p.rates.speed_period_s)),
       truth_every_(std::max<std::int64_t>(1, std::llround(o.truth_period_s / p.rates.speed_period_s))),
       // hil-master publishes its mission status every 0.1 s.
       steps_(step_period_.count(), truth_every_, std::max<std::int64_t>(1, std::llround(0.1 / p.rates.speed_period_s))),
@@ -165,7 +163,7 @@ int MonitorNode::Run() {
     lockstep_->Join(Now());
   }
   spdlog::info("monitoring scenario '{}' ({})", sc_.name, node::ModeName(o_.mode));
-  nanoseconds next_status = Now() + ToNs(o_.status_period_s);
+  nanoseconds next_status = Now() + time::FromSeconds(o_.status_period_s);
   nanoseconds next_health = Now();
   while (!node::StopRequested()) {
     PollAll();
@@ -173,12 +171,12 @@ int MonitorNode::Run() {
     const nanoseconds now = Now();
     if (now >= next_status) {
       StatusLine();
-      next_status = now + ToNs(o_.status_period_s);
+      next_status = now + time::FromSeconds(o_.status_period_s);
     }
     if (now >= next_health) {
       CheckNodes(now);
       PublishHealth(nanoseconds(truth_.sample_time_ns));
-      next_health = now + ToNs(o_.health_period_s);
+      next_health = now + time::FromSeconds(o_.health_period_s);
     }
     WatchForeignVerdicts();
     if (verdict_out_) verdict_out_->Poll(now);
@@ -267,7 +265,7 @@ bool MonitorNode::StepLockstep() {
   if (t >= next_health_sim_ns_) {
     CheckNodes(Now());
     PublishHealth(nanoseconds(t));
-    next_health_sim_ns_ = t + ToNs(o_.health_period_s).count();
+    next_health_sim_ns_ = t + time::FromSeconds(o_.health_period_s).count();
   }
   lockstep_->DoneAt(k, t, k + truth_every_, 0, Now());
   steps_.Release(k);
@@ -284,7 +282,7 @@ void MonitorNode::BadTruth(const hil_GroundTruth& g, const dds::Validation& v) {
   }
   if (Lockstep()) steps_.MarkTruthOutOfRange(g.sample_time_ns);
   req_.AddCriticalAlarm();
-  Raise({hil_SEVERITY_CRITICAL, kAlarmBadTruth, "ground truth out of its documented range: " + v.ToString()});
+  Raise({hil_SEVERITY_CRITICAL, hil_ALARM_TRUTH_OUT_OF_RANGE, "ground truth out of its documented range: " + v.ToString()});
 }
 
 void MonitorNode::TakeTruth(const hil_GroundTruth& g) {
@@ -490,7 +488,7 @@ void MonitorNode::OutputFailed(const char* what, const std::string& why) {
     if (e == text) return;
   output_errors_.push_back(text);
   spdlog::error("{}", text);
-  Raise({hil_SEVERITY_CRITICAL, kAlarmOutputFile, text});
+  Raise({hil_SEVERITY_CRITICAL, hil_ALARM_MONITOR_OUTPUT_FILE, text});
   OfferVerdict();
 }
 
@@ -501,7 +499,7 @@ void MonitorNode::WatchForeignVerdicts() {
   dds_sample_info_t si;
   while (r_verdict_.TakeOne(v, &si)) {
     if (foreign_verdicts_++ == 0)
-      Raise({hil_SEVERITY_ERROR, kAlarmForeignVerdict,
+      Raise({hil_SEVERITY_ERROR, hil_ALARM_FOREIGN_VERDICT,
              fmt::format("a hil/verdict from another participant (scenario '{}', passed {}) was ignored: the run's "
                          "verdict is this monitor's",
                          static_cast<const char*>(v.scenario), v.passed ? "true" : "false")});
@@ -535,14 +533,7 @@ void MonitorNode::CheckNodes(nanoseconds now) {
 
 // Published on hil/alarm at the rig's time, under this node's name.
 void MonitorNode::Raise(const MonitorAlarm& a) {
-  hil_Alarm al{};
-  al.sample_time_ns = truth_.sample_time_ns;
-  al.severity = a.severity;
-  std::strncpy(al.source, o_.name.c_str(), sizeof(al.source) - 1);
-  al.code = a.code;
-  std::snprintf(al.text, sizeof(al.text), "%s", a.text.c_str());
-  w_alarm_.Publish(al, Now());
-  spdlog::warn("alarm {}: {}", a.code, al.text);
+  alarms_.Raise(a.severity, a.code, nanoseconds(truth_.sample_time_ns), "%s", a.text.c_str());
 }
 
 void MonitorNode::StatusLine() {
@@ -550,7 +541,7 @@ void MonitorNode::StatusLine() {
   for (const auto& [name, n] : liveness_.nodes()) nodes += fmt::format(" {}:{}", name, n.lost ? "LOST" : "ok");
   spdlog::info("t = {:.1f} s | {} | depth {:.2f} m (planned {:.2f}) | heel {:.3f} deg trim {:.3f} deg | verdict {} |{}",
                RigSeconds(truth_.sample_time_ns), have_status_ ? MissionName(status_.state) : "no status",
-               truth_.depth_m, status_.planned_depth_m, truth_.heel_rad * kDeg, truth_.trim_rad * kDeg,
+               truth_.depth_m, status_.planned_depth_m, truth_.heel_rad * kDegPerRad, truth_.trim_rad * kDegPerRad,
                req_.Passed() ? "pass" : "not (yet) passed", nodes);
   spdlog::debug("matched writers: status {}, truth {}, accepted status {}", r_status_.MatchedWriters(),
                 r_truth_.MatchedWriters(), r_status_.accepted());

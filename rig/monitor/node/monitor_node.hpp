@@ -12,6 +12,7 @@
 #include "config/params.hpp"
 #include "config/scenario.hpp"
 #include "interfaces/dds/dds.hpp"
+#include "interfaces/node/alarm.hpp"
 #include "interfaces/node/health.hpp"
 #include "interfaces/node/lockstep.hpp"
 #include "interfaces/node/node.hpp"
@@ -55,7 +56,8 @@ struct MonitorOptions : node::NodeOptions {
 class MonitorNode {
  public:
   /// Opens the output files and the panel; node::ConfigurationError names the option at fault.
-  MonitorNode(const MonitorOptions& o, const config::Params& p, const config::Scenario& sc);
+  /// `wall` is the node's wall time (publish stamps, liveness in real time, the panel's pace).
+  MonitorNode(const MonitorOptions& o, const config::Params& p, const config::Scenario& sc, time::Clock& wall);
   ~MonitorNode();
 
   /// Runs until a stop is requested; the node's exit code.
@@ -97,7 +99,7 @@ class MonitorNode {
   config::Params p_;
   config::Scenario sc_;
   RequirementsMonitor req_;
-  time::MonotonicClock mono_;
+  time::Clock& mono_;  ///< wall time, handed in
   dds::Participant part_;
   dds::WaitSet ws_;
   dds::Topic<hil_GroundTruth> t_truth_;
@@ -126,7 +128,7 @@ class MonitorNode {
   dds::Reader<hil_Verdict> r_verdict_;     ///< others' verdicts: never taken for the run's, only alarmed
   std::optional<double> bus_load_pct_;
   dds::Writer<hil_Verdict> w_verdict_;
-  dds::Writer<hil_Alarm> w_alarm_;
+  node::AlarmPublisher alarms_;
   node::HealthPublisher health_;
   std::optional<node::LockstepParticipant> lockstep_;
   std::chrono::nanoseconds step_period_;
