@@ -332,20 +332,8 @@ class MasterNode {
 
   template <typename Ready>
   bool WaitFor(Ready ready, const char* what, std::int64_t step) {
-    const nanoseconds start = mono_.Now();
-    for (;;) {
-      PollAll();
-      if (ready()) break;
-      if (node::StopRequested()) return false;
-      if (mono_.Now() - start > node::ParticipantWatchdog(o_)) {
-        spdlog::error("lockstep watchdog: step {} waited {} s for {}", step,
-                      std::chrono::duration<double>(node::ParticipantWatchdog(o_)).count(), what);
-        alarms_.Raise(hil_SEVERITY_CRITICAL, hil_ALARM_LOCKSTEP_STUCK, now_, "lockstep: step %lld stuck waiting for %s", static_cast<long long>(step), what);
-        std::exit(node::kExitWatchdog);
-      }
-      ws_.Wait(std::chrono::milliseconds(50));
-    }
-    return true;
+    return node::WaitInStep(ws_, mono_, node::ParticipantWatchdog(o_), alarms_, now_, step, what, [this] { PollAll(); },
+                            ready);
   }
 
   int RunLockstep() {

@@ -250,26 +250,13 @@ class SpeedControllerNode {
     return 0;
   }
 
+  // Leaves no sample behind in an attached reader (its condition would keep the wait from
+  // blocking): instructions are kept as the latest one. The bus is left alone: the frames after
+  // the drives' TPDO1s are WaitForStepFrames' to take, at the next step's time.
   template <typename Ready>
   bool WaitFor(Ready ready, const char* what, std::int64_t step) {
-    const nanoseconds start = mono_.Now();
-    for (;;) {
-      // Leave no sample behind in an attached reader (its condition would keep the wait from
-      // blocking): instructions are kept as the latest one. The bus is left alone: the frames
-      // after the drives' TPDO1s are WaitForDrives' to take, at the next step's time.
-      TakeInstructions();
-      if (ready()) break;
-      if (node::StopRequested()) return false;
-      if (mono_.Now() - start > node::ParticipantWatchdog(o_)) {
-        spdlog::error("lockstep watchdog: step {} waited {} s for {}", step,
-                      std::chrono::duration<double>(node::ParticipantWatchdog(o_)).count(), what);
-        alarms_.Raise(hil_SEVERITY_CRITICAL, hil_ALARM_LOCKSTEP_STUCK, nanoseconds(0), "lockstep: step %lld stuck waiting for %s",
-              static_cast<long long>(step), what);
-        std::exit(node::kExitWatchdog);
-      }
-      ws_.Wait(std::chrono::milliseconds(50));
-    }
-    return true;
+    return node::WaitInStep(ws_, mono_, node::ParticipantWatchdog(o_), alarms_, nanoseconds(0), step, what,
+                            [this] { TakeInstructions(); }, ready);
   }
 
   // Lockstep (docs/icd.md, "Lockstep"): the drives see every frame of step k at t_k+1, so this

@@ -1,5 +1,7 @@
 #include "interfaces/node/lockstep.hpp"
 
+#include <cstdlib>
+
 #include <cstring>
 
 #include "interfaces/can/lockstep_frames.hpp"
@@ -173,6 +175,15 @@ std::string LockstepCoordinator::Waiting(std::int64_t step, std::uint64_t frames
     out = "CAN frames (" + std::to_string(frames_received) + " of " + std::to_string(FramesSent()) +
           " received)";
   return out;
+}
+
+void ExitStuck(AlarmPublisher& alarms, std::chrono::nanoseconds watchdog, std::chrono::nanoseconds sample_time,
+               std::int64_t step, const char* what) {
+  spdlog::error("lockstep watchdog: step {} waited {} s for {}", step, std::chrono::duration<double>(watchdog).count(),
+                what);
+  alarms.Raise(hil_SEVERITY_CRITICAL, hil_ALARM_LOCKSTEP_STUCK, sample_time, "lockstep: step %lld stuck waiting for %s",
+               static_cast<long long>(step), what);
+  std::exit(kExitWatchdog);
 }
 
 }  // namespace hil::node

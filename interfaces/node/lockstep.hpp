@@ -18,6 +18,7 @@
 #include <spdlog/spdlog.h>
 
 #include "interfaces/dds/dds.hpp"
+#include "interfaces/node/alarm.hpp"
 #include "interfaces/node/node.hpp"
 #include "interfaces/time/clock.hpp"
 
@@ -168,5 +169,28 @@ class LockstepCoordinator {
   hil_LockstepTick tick_{};
   std::uint64_t foreign_reports_ = 0, stale_reports_ = 0;
 };
+
+/// A lockstep wait that took longer than its watchdog: logged, alarm ALARM_LOCKSTEP_STUCK
+/// raised at `sample_time` naming the step and what was awaited, then the process exits with
+/// kExitWatchdog (hil-rig names the stuck node from the alarm).
+[[noreturn]] void ExitStuck(AlarmPublisher& alarms, std::chrono::nanoseconds watchdog, std::chrono::nanoseconds sample_time,
+                            std::int64_t step, const char* what);
+
+/// Lockstep: waits for `ready()`, calling `poll()` before each check (a read condition stays
+/// triggered while its reader holds samples, so a wait must leave none behind), blocking on `ws`
+/// up to 50 ms at a time. False when a stop is requested; after `watchdog` of `wall` time,
+/// ExitStuck.
+template <typename Poll, typename Ready>
+bool WaitInStep(dds::WaitSet& ws, const time::Clock& wall, std::chrono::nanoseconds watchdog, AlarmPublisher& alarms,
+                std::chrono::nanoseconds sample_time, std::int64_t step, const char* what, Poll poll, Ready ready) {
+  const std::chrono::nanoseconds start = wall.Now();
+  for (;;) {
+    poll();
+    if (ready()) return true;
+    if (StopRequested()) return false;
+    if (wall.Now() - start > watchdog) ExitStuck(alarms, watchdog, sample_time, step, what);
+    ws.Wait(std::chrono::milliseconds(50));
+  }
+}
 
 }  // namespace hil::node
