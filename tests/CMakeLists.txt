@@ -23,6 +23,7 @@ include(interop/interop.cmake OPTIONAL)
 include(vm/vm.cmake OPTIONAL)
 # The distributed rig (each area in its own file).
 include(unit/node.cmake OPTIONAL)
+include(unit/simulator_node.cmake OPTIONAL)
 include(system/rig.cmake OPTIONAL)
 include(system/record.cmake OPTIONAL)
 # Robustness of the verdict: a full disk, forgers, outside traffic, paused and stopped nodes.

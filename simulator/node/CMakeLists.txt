@@ -1,4 +1,20 @@
 # hil-simulator: wires the plant model to DDS, CAN and a clock (docs/operating.md).
+# The eight simulated CANopen drives on a CAN bus: frames, answers, log, bus load.
+add_library(hil_drive_bank STATIC drive_bank.cpp)
+target_include_directories(hil_drive_bank PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hil_drive_bank PUBLIC hil_node hil_can_bus)
+
+# The drives' feedback-to-command latency in real time (hil-simulator --latency-out).
+add_library(hil_latency_probe STATIC latency_probe.cpp)
+target_include_directories(hil_latency_probe PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hil_latency_probe PUBLIC hil_can_codec nlohmann_json::nlohmann_json)
+
+# The plant, its sensors and the winch brakes as the node steps them; its DDS samples.
+add_library(hil_simulated_plant STATIC simulated_plant.cpp)
+target_include_directories(hil_simulated_plant PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hil_simulated_plant PUBLIC hil_plant hil_sensors hil_winch_units hil_scenario hil_idl
+                      hil_drive_bank hil_clock)
+
 add_executable(hil-simulator simulator_main.cpp)
 target_link_libraries(hil-simulator PRIVATE hil_node hil_plant hil_winch_units hil_sensors hil_scenario hil_idl
                       nlohmann_json::nlohmann_json)

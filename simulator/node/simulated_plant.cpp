@@ -1,0 +1,83 @@
+#include "simulator/node/simulated_plant.hpp"
+
+#include <cstdio>
+
+#include "interfaces/platform/winch_units.hpp"
+#include "interfaces/time/clock.hpp"
+
+namespace hil::sim {
+namespace {
+
+constexpr double kDeg = 180.0 / 3.14159265358979323846;
+
+}  // namespace
+
+SimulatedPlant::SimulatedPlant(const config::Params& p, const config::Scenario& sc)
+    : winch_(p.winch), plant_(p, model::ValveModel::kNonlinear), sensors_(p.sensors, sc.seed) {
+  x_ = plant_.Equilibrium({sc.initial_depth_m, sc.initial_heel_deg / kDeg, sc.initial_trim_deg / kDeg});
+  for (const config::WinchUncertainty& u : sc.uncertainties) {
+    model::CompoundUncertainty cu;
+    cu.lambda1 = {u.lambda1.regular, u.lambda1.sudden, u.lambda1.offset};
+    cu.lambda2 = {u.lambda2.regular, u.lambda2.sudden, u.lambda2.offset};
+    cu.sudden_start_s = u.sudden_start_s;
+    cu.sudden_duration_s = u.sudden_duration_s;
+    cu.offset_start_s = u.offset_start_s;
+    plant_.SetUncertainty(static_cast<std::size_t>(u.winch), cu);
+  }
+  hold_ = plant_.HoldingInput(x_);
+  sample_ = sensors_.Sample(plant_, x_);
+}
+
+std::optional<AlarmEvent> SimulatedPlant::Step(const DriveOutputs& drives, std::chrono::nanoseconds t,
+                                               std::chrono::nanoseconds dt) {
+  const double t_s = time::ToSeconds(t);
+  model::PlantInput in;
+  for (std::size_t i = 0; i < braked_.size(); ++i) {
+    if (drives.brake[i] && !braked_[i]) hold_.valve_v[i] = plant_.HoldingInput(x_).valve_v[i];
+    in.valve_v[i] = drives.brake[i] ? hold_.valve_v[i] : drives.valve_v[i];
+    braked_[i] = drives.brake[i];
+  }
+  const model::PlantStatus st = plant_.Step(in, x_, t_s, time::ToSeconds(dt));
+  for (std::size_t i = 0; i < braked_.size(); ++i)
+    if (drives.brake[i]) x_.winch[i].speed_rad_s = 0.0;
+  if (st != model::PlantStatus::kDiverged) return std::nullopt;
+  char text[96];
+  std::snprintf(text, sizeof(text), "the plant diverged at t = %.3f s", t_s);
+  return AlarmEvent{hil_SEVERITY_CRITICAL, kAlarmPlantDiverged, std::chrono::nanoseconds(0), text};
+}
+
+const model::SensorReadings& SimulatedPlant::SampleSensors() {
+  sample_ = sensors_.Sample(plant_, x_);
+  return sample_;
+}
+
+hil_SensorReadings SimulatedPlant::SensorMessage(std::chrono::nanoseconds sample_time) const {
+  hil_SensorReadings s{};
+  s.sample_time_ns = sample_time.count();
+  for (int i = 0; i < 4; ++i) s.depth_m[i] = sample_.depth_m[static_cast<std::size_t>(i)];
+  s.heel_rad = sample_.heel_rad;
+  s.trim_rad = sample_.trim_rad;
+  s.out_of_range_flags = sample_.out_of_range;
+  return s;
+}
+
+hil_GroundTruth SimulatedPlant::TruthMessage(std::chrono::nanoseconds sample_time) const {
+  const model::PlantTruth tr = plant_.Observe(x_);
+  hil_GroundTruth g{};
+  g.sample_time_ns = sample_time.count();
+  g.depth_m = x_.pose.depth_m;
+  g.heel_rad = x_.pose.heel_rad;
+  g.trim_rad = x_.pose.trim_rad;
+  g.depth_rate_m_per_s = x_.rate.depth_m_s;
+  g.heel_rate_rad_per_s = x_.rate.heel_rad_s;
+  g.trim_rate_rad_per_s = x_.rate.trim_rad_s;
+  for (std::size_t i = 0; i < 8; ++i) {
+    g.cable_tension_n[i] = tr.tension_n[i];
+    g.cable_length_m[i] = tr.length_m[i];
+    g.winch_speed_m_per_min[i] = model::RadPerSecToMPerMin(x_.winch[i].speed_rad_s, winch_);
+    g.load_pressure_pa[i] = tr.load_pressure_pa[i];
+  }
+  return g;
+}
+
+}  // namespace hil::sim

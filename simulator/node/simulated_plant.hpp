@@ -1,0 +1,57 @@
+// The plant as the simulator node runs it: the platform, its cables and eight hydraulic winches
+// (model::Plant) with the scenario's initial rest state and winch uncertainties, its sensors
+// (model::Sensors, seeded by the scenario), and the drives' brakes: a braked winch holds its
+// drum (speed 0) on the valve voltage that held it when the brake came on. Packs what the
+// controllers may see (hil/sensor_readings) and what only monitoring may see (hil/ground_truth).
+// Reads no clock, does no I/O and does not allocate in a step: time is an argument.
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <optional>
+
+#include "config/params.hpp"
+#include "config/scenario.hpp"
+#include "hil.h"
+#include "simulator/model/plant.hpp"
+#include "simulator/model/sensors.hpp"
+#include "simulator/node/alarm_event.hpp"
+#include "simulator/node/drive_bank.hpp"
+
+namespace hil::sim {
+
+/// Alarm code: the plant's state diverged (docs/icd.md, "Alarms").
+inline constexpr std::uint32_t kAlarmPlantDiverged = 99;
+
+/// The plant, its sensors and the winch brakes, stepped with the drives' outputs.
+class SimulatedPlant {
+ public:
+  /// At rest at the scenario's initial depth, heel and trim, with its uncertainties; the
+  /// sensors are sampled once (Sample()).
+  SimulatedPlant(const config::Params& p, const config::Scenario& sc);
+
+  /// One plant step from `t` to `t + dt` with the drives' outputs; a braked winch is held. An
+  /// alarm (critical, kAlarmPlantDiverged) if the state diverged: the plant must stop then.
+  std::optional<AlarmEvent> Step(const DriveOutputs& drives, std::chrono::nanoseconds t, std::chrono::nanoseconds dt);
+  /// Samples the sensors at the current state (draws their noise); Sample() returns it.
+  const model::SensorReadings& SampleSensors();
+  /// The last sensor sample.
+  const model::SensorReadings& Sample() const { return sample_; }
+  /// The last sensor sample as hil/sensor_readings at `sample_time`.
+  hil_SensorReadings SensorMessage(std::chrono::nanoseconds sample_time) const;
+  /// The current state as hil/ground_truth at `sample_time`.
+  hil_GroundTruth TruthMessage(std::chrono::nanoseconds sample_time) const;
+  /// The current state.
+  const model::PlantState& state() const { return x_; }
+
+ private:
+  config::WinchParams winch_;
+  model::Plant plant_;
+  model::Sensors sensors_;
+  model::PlantState x_;
+  model::PlantInput hold_{};
+  std::array<bool, model::kCables> braked_{};
+  model::SensorReadings sample_{};
+};
+
+}  // namespace hil::sim
