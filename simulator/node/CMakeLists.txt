@@ -15,7 +15,16 @@ target_include_directories(hil_simulated_plant PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hil_simulated_plant PUBLIC hil_plant hil_sensors hil_winch_units hil_scenario hil_idl
                       hil_drive_bank hil_clock)
 
+# Which periodic publications fall due at a step of the loop.
+add_library(hil_publication_schedule STATIC publication_schedule.cpp)
+target_include_directories(hil_publication_schedule PUBLIC ${PROJECT_SOURCE_DIR})
+
+# The node: the components wired to DDS, CAN and the clock.
+add_library(hil_simulator_node STATIC simulator_node.cpp)
+target_link_libraries(hil_simulator_node PUBLIC hil_simulated_plant hil_drive_bank hil_latency_probe hil_publication_schedule
+                      hil_node
+                      hil_idl nlohmann_json::nlohmann_json)
+
 add_executable(hil-simulator simulator_main.cpp)
-target_link_libraries(hil-simulator PRIVATE hil_node hil_plant hil_winch_units hil_sensors hil_scenario hil_idl
-                      nlohmann_json::nlohmann_json)
+target_link_libraries(hil-simulator PRIVATE hil_simulator_node hil_params_loader hil_scenario)
 set_target_properties(hil-simulator PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -11,7 +11,7 @@ void LatencyProbe::Enable(std::size_t capacity) {
   latencies_.reserve(capacity);
   arrivals_.reserve(capacity);
   capacity_ = capacity;
-  enabled_ = capacity > 0;
+  enabled_.store(capacity > 0, std::memory_order_release);
 }
 
 void LatencyProbe::OnFrame(const can::CanFrame& f, std::chrono::nanoseconds wall_before,

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -25,7 +26,7 @@ class LatencyProbe {
   /// Room for `capacity` cycles, allocated now; 0: the probe is off.
   void Enable(std::size_t capacity);
   /// True once enabled with a capacity > 0.
-  bool enabled() const { return enabled_; }
+  bool enabled() const { return enabled_.load(std::memory_order_acquire); }
   /// A frame the drives have just handled: `wall_before` is CLOCK_REALTIME read before they
   /// answered it, `mono_after` the monotonic time after their answer was sent. A SYNC starts a
   /// cycle; drive 1's RPDO1 ends it (recorded while there is room).
@@ -37,7 +38,7 @@ class LatencyProbe {
 
  private:
   mutable std::mutex m_;
-  bool enabled_ = false;
+  std::atomic<bool> enabled_{false};  ///< read by the receive thread without the lock
   std::size_t capacity_ = 0;
   std::vector<std::int64_t> latencies_, arrivals_;
   std::chrono::nanoseconds tpdo_sent_{0};
