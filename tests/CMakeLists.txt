@@ -24,6 +24,7 @@ include(vm/vm.cmake OPTIONAL)
 # The distributed rig (each area in its own file).
 include(unit/node.cmake OPTIONAL)
 include(unit/monitor.cmake OPTIONAL)
+include(unit/simulator_node.cmake OPTIONAL)
 include(system/rig.cmake OPTIONAL)
 include(system/record.cmake OPTIONAL)
 # Robustness of the verdict: a full disk, forgers, outside traffic, paused and stopped nodes.
