@@ -4,17 +4,17 @@
 
 #include "interfaces/platform/winch_units.hpp"
 #include "interfaces/time/clock.hpp"
+#include "config/units.hpp"
 
 namespace hil::sim {
 namespace {
 
-constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
 }  // namespace
 
 SimulatedPlant::SimulatedPlant(const config::Params& p, const config::Scenario& sc)
-    : winch_(p.winch), plant_(p, model::ValveModel::kNonlinear), sensors_(p.sensors, sc.seed) {
-  x_ = plant_.Equilibrium({sc.initial_depth_m, sc.initial_heel_deg / kDeg, sc.initial_trim_deg / kDeg});
+    : winch_(p.winch), plant_(p, model::ValveModel::kNonlinear, sc.plant), sensors_(p.sensors, sc.seed) {
+  x_ = plant_.Equilibrium({sc.initial_depth_m, sc.initial_heel_deg / kDegPerRad, sc.initial_trim_deg / kDegPerRad});
   for (const config::WinchUncertainty& u : sc.uncertainties) {
     model::CompoundUncertainty cu;
     cu.lambda1 = {u.lambda1.regular, u.lambda1.sudden, u.lambda1.offset};

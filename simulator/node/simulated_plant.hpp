@@ -21,7 +21,7 @@
 namespace hil::sim {
 
 /// Alarm code: the plant's state diverged (docs/icd.md, "Alarms").
-inline constexpr std::uint32_t kAlarmPlantDiverged = 99;
+inline constexpr std::uint32_t kAlarmPlantDiverged = hil_ALARM_PLANT_DIVERGED;
 
 /// The plant, its sensors and the winch brakes, stepped with the drives' outputs.
 class SimulatedPlant {

@@ -37,19 +37,14 @@ int main(int argc, char** argv) {
                  "log every CAN frame of the drives here (candump -l format, canplayer replays it)");
   app.add_option("--latency-out", o.latency_out,
                  "real time: write wake-up and feedback-to-command latencies (JSON) here at exit");
+  time::MonotonicClock wall;
   return node::RunMain(app, argc, argv, [&] {
-    node::ValidateCommonOptions(o);
-    node::SetUpLogging(o);
-    node::EnterRealTime(o);
-    node::InstallStopHandlers();
-    const config::Params p = o.params_path.empty() ? config::DefaultParams() : config::LoadParams(o.params_path);
-    const config::Criteria crit = config::DefaultCriteria(p);
-    const config::Scenario sc = config::LoadScenarioOrDefault(o.scenario_path, crit);
+    const node::NodeConfig c = node::StartNode(o, o.scenario_path);
     if (o.mode == node::Mode::kLockstep && o.participants.empty())
-      throw node::ConfigurationError("--participants: empty; expected the lockstep participants' node names");
+      throw config::ConfigError("--participants: empty; expected the lockstep participants' node names");
     can::OpenResult bus = can::OpenBus(o.can_uri);
-    if (!bus.bus) throw node::ConfigurationError("--can: " + bus.error);
-    sim::SimulatorNode n(o, p, sc, std::move(bus.bus));
+    if (!bus.bus) throw config::ConfigError("--can: " + bus.error);
+    sim::SimulatorNode n(o, c.params, c.scenario, std::move(bus.bus), wall);
     return n.Run();
   });
 }

@@ -1,4 +1,5 @@
 #include "simulator/node/simulator_node.hpp"
+#include "config/units.hpp"
 
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
@@ -14,36 +15,32 @@ namespace hil::sim {
 namespace {
 
 using std::chrono::nanoseconds;
-constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
 enum Token : dds_attach_t { kDone = 1 };
-constexpr std::uint32_t kAlarmOutputFile = 61;     ///< the CAN log could not be written (docs/icd.md, "Alarms")
-constexpr std::uint32_t kAlarmLockstepStuck = 90;  ///< a lockstep step waited past the watchdog
 
-nanoseconds ToNs(double s) { return nanoseconds(std::llround(s * 1e9)); }
 
 }  // namespace
 
 SimulatorNode::SimulatorNode(const SimulatorOptions& o, const config::Params& p, const config::Scenario& sc,
-                             std::unique_ptr<can::CanBus> bus)
+                             std::unique_ptr<can::CanBus> bus, time::Clock& wall)
     : o_(o),
       p_(p),
+      mono_(wall),
       plant_(p, sc),
       bus_(std::move(bus)),
       part_(o.dds),
       ws_(part_),
       t_sensors_(part_),
       t_truth_(part_),
-      t_alarm_(part_),
       t_load_(part_),
       w_sensors_(part_, t_sensors_, dds::Qos(dds::TopicKind::kStreamReliable)),
       w_truth_(part_, t_truth_, dds::Qos(dds::TopicKind::kStreamReliable)),
-      w_alarm_(part_, t_alarm_),
+      alarms_(part_, o.name, wall),
       w_load_(part_, t_load_),  // status QoS, like hil/node_health
-      health_(part_, o.name, hil_ROLE_SIMULATOR, ToNs(p.rates.plant_step_s)),
+      health_(part_, o.name, hil_ROLE_SIMULATOR, time::FromSeconds(p.rates.plant_step_s)),
       drives_(*bus_, o.mode == node::Mode::kLockstep, p.can.bitrate_bps),
-      dt_(ToNs(p.rates.plant_step_s)),
-      sync_period_(ToNs(p.rates.speed_period_s)) {
+      dt_(time::FromSeconds(p.rates.plant_step_s)),
+      sync_period_(time::FromSeconds(p.rates.speed_period_s)) {
   port_can_ = counters_.inputs.AddPort("can " + bus_->uri());
   if (o.mode == node::Mode::kLockstep) port_done_ = counters_.inputs.AddPort("hil/lockstep_done");
   std::strncpy(load_.node_name, o.name.c_str(), sizeof(load_.node_name) - 1);
@@ -70,7 +67,7 @@ SimulatorNode::SimulatorNode(const SimulatorOptions& o, const config::Params& p,
     // truth, the health and the bus load) runs on the writer thread.
     w_sensors_.OffloadTo(writer_thread_);
     w_truth_.OffloadTo(writer_thread_);
-    w_alarm_.OffloadTo(writer_thread_);
+    alarms_.OffloadTo(writer_thread_);
     w_load_.OffloadTo(writer_thread_);
     health_.OffloadTo(writer_thread_);
   }
@@ -99,14 +96,7 @@ void SimulatorNode::PublishTruth(nanoseconds sample_time) {
 }
 
 void SimulatorNode::Alarm(const AlarmEvent& e) {
-  hil_Alarm al{};
-  al.sample_time_ns = e.sample_time.count();
-  al.severity = e.severity;
-  std::strncpy(al.source, o_.name.c_str(), sizeof(al.source) - 1);
-  al.code = e.code;
-  std::snprintf(al.text, sizeof(al.text), "%s", e.text.c_str());
-  w_alarm_.Publish(al, mono_.Now());
-  spdlog::warn("alarm {}: {}", e.code, al.text);
+  alarms_.Raise(e.severity, e.code, e.sample_time, "%s", e.text.c_str());
 }
 
 // The CAN log could not be written (a full disk): a critical alarm once (the run fails), and
@@ -116,7 +106,7 @@ void SimulatorNode::CheckLog(nanoseconds t, const std::string& error) {
   output_failed_ = true;
   if (log_alarmed_) return;
   log_alarmed_ = true;
-  Alarm({hil_SEVERITY_CRITICAL, kAlarmOutputFile, t, error});
+  Alarm({hil_SEVERITY_CRITICAL, hil_ALARM_CAN_LOG_FILE, t, error});
 }
 
 // What the ports took in and did not use (docs/icd.md, "Input accounting").
@@ -179,7 +169,7 @@ void SimulatorNode::Leave() {
 int SimulatorNode::RunLockstep() {
   const std::int64_t sub = sync_period_ / dt_;
   const PublicationSchedule due(o_.sensor_period_s, o_.truth_period_s, o_.health_period_s, sync_period_);
-  nanoseconds next_health_wall = mono_.Now() + ToNs(o_.health_period_s);
+  nanoseconds next_health_wall = mono_.Now() + time::FromSeconds(o_.health_period_s);
   PublishHealth(nanoseconds(0));
   spdlog::info("lockstep time master: step {} ms, waiting for {}", sync_period_.count() / 1e6,
                fmt::join(o_.participants, ", "));
@@ -191,7 +181,7 @@ int SimulatorNode::RunLockstep() {
     if (coordinator_->AllJoined() && coordinator_->StepComplete(-1, drives_.processed(), drives_.synced_step()))
       break;
     if (node::StopRequested()) return Stop();
-    if (mono_.Now() - wait_start > ToNs(o_.watchdog_s * 6)) return Stuck(-1);
+    if (mono_.Now() - wait_start > time::FromSeconds(o_.watchdog_s * 6)) return Stuck(-1);
     WaitForDoneOrFrames(-1);
   }
   // The drives power on (boot-up messages) only now that every participant has joined, so the
@@ -209,7 +199,7 @@ int SimulatorNode::RunLockstep() {
     // lockstep run (a VM) must not look like a node that stopped to hil-monitor.
     if (due.HealthDue(k) || mono_.Now() >= next_health_wall) {
       PublishHealth(t);
-      next_health_wall = mono_.Now() + ToNs(o_.health_period_s);
+      next_health_wall = mono_.Now() + time::FromSeconds(o_.health_period_s);
     }
     coordinator_->PublishTick(k, mono_.Now());
     wait_start = mono_.Now();
@@ -220,15 +210,15 @@ int SimulatorNode::RunLockstep() {
         spdlog::info("stopped at step {} (t = {:.3f} s)", k, time::ToSeconds(t));
         return Stop();
       }
-      if (mono_.Now() - wait_start > ToNs(o_.watchdog_s)) return Stuck(k);
+      if (mono_.Now() - wait_start > time::FromSeconds(o_.watchdog_s)) return Stuck(k);
       WaitForDoneOrFrames(k);
     }
     for (std::int64_t j = 0; j < sub; ++j)
       if (!StepPlant(t + j * dt_)) return 1;
     if (k % 12000 == 0)
       spdlog::debug("t = {:.0f} s: depth {:.3f} m, heel {:.3f} deg, trim {:.3f} deg", time::ToSeconds(t),
-                    plant_.state().pose.depth_m, plant_.state().pose.heel_rad * kDeg,
-                    plant_.state().pose.trim_rad * kDeg);
+                    plant_.state().pose.depth_m, plant_.state().pose.heel_rad * kDegPerRad,
+                    plant_.state().pose.trim_rad * kDegPerRad);
   }
 }
 
@@ -259,7 +249,7 @@ int SimulatorNode::Stuck(std::int64_t k) {
   char text[sizeof(hil_Alarm{}.text)];
   std::snprintf(text, sizeof(text), "lockstep: step %lld stuck, waiting for %s", static_cast<long long>(k),
                 who.c_str());
-  Alarm({hil_SEVERITY_CRITICAL, kAlarmLockstepStuck, nanoseconds(std::max<std::int64_t>(0, k) * sync_period_.count()),
+  Alarm({hil_SEVERITY_CRITICAL, hil_ALARM_LOCKSTEP_STUCK, nanoseconds(std::max<std::int64_t>(0, k) * sync_period_.count()),
          text});
   Leave();
   return 3;
@@ -284,8 +274,7 @@ int SimulatorNode::RunRealTime() {
     work.reserve(cap);
     probe_.Enable(cap / 5 + 16);
   }
-  node::StartWriterThread(writer_thread_, o_);
-  node::RaiseToLoopPriority();
+  node::StartRealTimeLoop(o_, writer_thread_, nullptr);
   load_start_ns_ = mono_.Now().count();  // the bus-load window starts with the drives' boot-up
   drives_.PowerOn(nanoseconds(load_start_ns_));
   time::PeriodicSchedule sched(mono_, dt_);
@@ -308,9 +297,9 @@ int SimulatorNode::RunRealTime() {
     if (due.TruthDue(k)) PublishTruth(now);
     if (now >= next_health) {
       PublishHealth(now);
-      next_health = now + ToNs(o_.health_period_s);
+      next_health = now + time::FromSeconds(o_.health_period_s);
     }
-    if (o_.run_for_s > 0 && now - start >= ToNs(o_.run_for_s)) break;
+    if (o_.run_for_s > 0 && now - start >= time::FromSeconds(o_.run_for_s)) break;
   }
   spdlog::info("stopped after {} steps: wake-up latency mean {} us, p99 <= {} us, max {} us, {} overruns", k,
                total_.Mean().count() / 1e3, total_.Quantile(0.99).count() / 1e3, total_.Max().count() / 1e3,

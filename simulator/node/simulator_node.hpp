@@ -16,6 +16,7 @@
 #include "interfaces/can/bus.hpp"
 #include "interfaces/dds/dds.hpp"
 #include "interfaces/node/can_thread.hpp"
+#include "interfaces/node/alarm.hpp"
 #include "interfaces/node/health.hpp"
 #include "interfaces/node/lockstep.hpp"
 #include "interfaces/node/node.hpp"
@@ -42,8 +43,11 @@ struct SimulatorOptions : node::NodeOptions {
 /// The simulator node; Run() returns the process's exit code.
 class SimulatorNode {
  public:
+  /// The plant of `p` as the scenario `sc` has it (its deviation from `p`, its uncertainties),
+  /// its drives on `bus`; `wall` is the node's wall time (publish stamps, real-time deadlines,
+  /// watchdogs).
   SimulatorNode(const SimulatorOptions& o, const config::Params& p, const config::Scenario& sc,
-                std::unique_ptr<can::CanBus> bus);
+                std::unique_ptr<can::CanBus> bus, time::Clock& wall);
   /// Runs until a stop is requested, --run-for is over, the plant diverged or (lockstep) the
   /// watchdog fired: node::kExitOk, node::kExitOutputError (the CAN log failed), 1 (diverged)
   /// or 3 (stuck).
@@ -71,7 +75,7 @@ class SimulatorNode {
 
   SimulatorOptions o_;
   config::Params p_;
-  time::MonotonicClock mono_;
+  time::Clock& mono_;  ///< wall time, handed in
   time::WallClock wall_;  ///< the latency probe's: frames are stamped in CLOCK_REALTIME
   SimulatedPlant plant_;
   std::unique_ptr<can::CanBus> bus_;
@@ -79,11 +83,10 @@ class SimulatorNode {
   dds::WaitSet ws_;
   dds::Topic<hil_SensorReadings> t_sensors_;
   dds::Topic<hil_GroundTruth> t_truth_;
-  dds::Topic<hil_Alarm> t_alarm_;
   dds::Topic<hil_CanBusLoad> t_load_;
   dds::QueuedWriter<hil_SensorReadings> w_sensors_;
   dds::QueuedWriter<hil_GroundTruth> w_truth_;
-  dds::QueuedWriter<hil_Alarm> w_alarm_;
+  node::AlarmPublisher alarms_;
   dds::QueuedWriter<hil_CanBusLoad> w_load_;
   hil_CanBusLoad load_{};           ///< the node's instance; the counts of each window
   std::int64_t load_start_ns_ = 0;  ///< start of the bus-load window (lockstep: simulated 0)

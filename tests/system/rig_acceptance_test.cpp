@@ -87,6 +87,19 @@ TEST(RigDefaultScenario, TheFullRigAndTheInProcessLoopAgree) {
               rig["beta_deg"]["max"].get<double>(), dive["beta_deg"]["max"].get<double>());
 }
 
+// The controllers' model is params.yaml's platform; the plant's anchor 1 lies 0.5 m off and its
+// net buoyancy is 5 % higher (tests/system/scenarios/model_mismatch.yaml). The dive passes, and
+// the mismatch shows: the symmetric default dive never heels, this one does.
+TEST(RigModelMismatch, PassesOnAPlantThatIsNotTheControllersModel) {
+  const Json j = Load("model-mismatch");
+  ASSERT_TRUE(j.is_object());
+  EXPECT_EQ(j["scenario"], "model-mismatch");
+  EXPECT_TRUE(j["passed"].get<bool>()) << j["failing"].dump();
+  EXPECT_LT(j["final_depth_error_m"].get<double>(), 0.5);
+  EXPECT_GT(j["alpha_deg"]["max"].get<double>(), 1e-3) << "the plant heels: the anchor is off";
+  EXPECT_EQ(Load("default-1")["alpha_deg"]["max"].get<double>(), 0.0) << "the matched plant does not";
+}
+
 std::string Slurp(const std::string& run, const std::string& file) {
   const char* dir = std::getenv("HIL_RIG_RUNS");
   std::ifstream f(std::string(dir ? dir : ".") + "/" + run + "/" + file, std::ios::binary);
