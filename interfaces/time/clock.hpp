@@ -1,7 +1,9 @@
 // One notion of time. Inside the rig, time is a std::chrono duration since an epoch; on the
-// wire it is int64 nanoseconds. Nothing else in the project reads a clock: a node is handed a
-// Clock, which gives either the host's monotonic time (real-time mode) or a simulated time that
-// only advances when told to (lockstep mode, tests).
+// wire it is int64 nanoseconds. Nothing outside interfaces/time reads a clock (the unit test
+// no_clock_reads checks the tree): a node is handed a Clock, which gives either the host's
+// monotonic time (real-time mode) or a simulated time that only advances when told to (lockstep
+// mode: StepClock in step_clock.hpp; tests). I/O waits with a timeout hold a Deadline, elapsed
+// times come from a Stopwatch (deadline.hpp).
 #pragma once
 
 #include <chrono>
