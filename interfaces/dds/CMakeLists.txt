@@ -34,3 +34,11 @@ target_link_libraries(hil_dds_writer_thread PUBLIC hil_dds hil_dds_policy_thread
 # Reads off the control loop: QueuedReader's ring and the node's ReaderThread (reader_thread.hpp).
 add_library(hil_dds_reader_thread STATIC reader_thread.cpp)
 target_link_libraries(hil_dds_reader_thread PUBLIC hil_dds hil_dds_policy_thread)
+
+# DDS domain ids leased per process (domain_lease.hpp), and the command that holds a lease for
+# a shell-script test's life.
+add_library(hil_domain_lease STATIC domain_lease.cpp)
+target_include_directories(hil_domain_lease PUBLIC ${PROJECT_SOURCE_DIR})
+add_executable(hil-domain-lease domain_lease_main.cpp)
+target_link_libraries(hil-domain-lease PRIVATE hil_domain_lease)
+set_target_properties(hil-domain-lease PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

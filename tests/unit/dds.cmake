@@ -1,17 +1,18 @@
 # Unit tests of the DDS layer (issue 3): interfaces/dds over Cyclone DDS, on loopback.
-# Domain ids (0..232, one per test so that ctest -j runs them in parallel):
-#   dds_pubsub_test 10..79 (10 + test index), dds_config_test 80..89, dds_alloc_test 90..99,
-#   dds_writer_thread_test 110..119, dds_reader_thread_test 120..129,
-#   interop 200..209, bench 220..229.
+# Each test process leases its DDS domain ids (interfaces/dds/domain_lease.hpp, through
+# tests/unit/test_domain.hpp), so that ctest -j, and several build trees at once, never share one.
 if(TARGET hil_dds)
   foreach(t dds_pubsub_test dds_validate_test dds_config_test dds_alloc_test)
     add_executable(${t} ${CMAKE_CURRENT_LIST_DIR}/${t}.cpp)
-    target_link_libraries(${t} PRIVATE hil_dds GTest::gtest_main)
+    target_link_libraries(${t} PRIVATE hil_dds hil_domain_lease GTest::gtest_main)
     if(t STREQUAL dds_alloc_test)
       target_link_libraries(${t} PRIVATE hil_test_alloc_counter)
     endif()
     gtest_discover_tests(${t} PROPERTIES LABELS unit TIMEOUT 60 DISCOVERY_TIMEOUT 30)
   endforeach()
+  add_executable(dds_domain_lease_test ${CMAKE_CURRENT_LIST_DIR}/dds_domain_lease_test.cpp)
+  target_link_libraries(dds_domain_lease_test PRIVATE hil_domain_lease GTest::gtest_main)
+  gtest_discover_tests(dds_domain_lease_test PROPERTIES LABELS unit)
   add_executable(dds_json_test ${CMAKE_CURRENT_LIST_DIR}/dds_json_test.cpp)
   target_link_libraries(dds_json_test PRIVATE hil_dds_json hil_test_alloc_counter GTest::gtest_main)
   gtest_discover_tests(dds_json_test PROPERTIES LABELS unit)
@@ -25,7 +26,7 @@ if(TARGET hil_dds_writer_thread)
   add_library(hil_test_malloc_counter OBJECT ${CMAKE_CURRENT_LIST_DIR}/malloc_counter.cpp)
   target_include_directories(hil_test_malloc_counter PUBLIC ${PROJECT_SOURCE_DIR})
   add_executable(dds_writer_thread_test ${CMAKE_CURRENT_LIST_DIR}/dds_writer_thread_test.cpp)
-  target_link_libraries(dds_writer_thread_test PRIVATE hil_dds_writer_thread hil_test_malloc_counter
+  target_link_libraries(dds_writer_thread_test PRIVATE hil_dds_writer_thread hil_domain_lease hil_test_malloc_counter
                         GTest::gtest_main)
   gtest_discover_tests(dds_writer_thread_test PROPERTIES LABELS unit TIMEOUT 60 DISCOVERY_TIMEOUT 30)
 endif()
@@ -33,7 +34,7 @@ endif()
 # The reader thread (interfaces/dds/reader_thread.hpp), with the same malloc counter.
 if(TARGET hil_dds_reader_thread)
   add_executable(dds_reader_thread_test ${CMAKE_CURRENT_LIST_DIR}/dds_reader_thread_test.cpp)
-  target_link_libraries(dds_reader_thread_test PRIVATE hil_dds_reader_thread hil_test_malloc_counter
+  target_link_libraries(dds_reader_thread_test PRIVATE hil_dds_reader_thread hil_domain_lease hil_test_malloc_counter
                         GTest::gtest_main)
   gtest_discover_tests(dds_reader_thread_test PROPERTIES LABELS unit TIMEOUT 60 DISCOVERY_TIMEOUT 30)
 endif()
