@@ -9,6 +9,6 @@ target_include_directories(hil_can_codec PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(hil_can_codec PUBLIC cxx_std_20)
 
 add_library(hil_can_bus STATIC bus.cpp bus_socketcan.cpp)
-target_link_libraries(hil_can_bus PUBLIC hil_can_codec Boost::headers Threads::Threads)
+target_link_libraries(hil_can_bus PUBLIC hil_can_codec hil_clock Boost::headers Threads::Threads)
 
 set(HIL_CAN_DBC ${CMAKE_CURRENT_SOURCE_DIR}/hil.dbc CACHE INTERNAL "The drive network DBC")

@@ -23,6 +23,7 @@
 #include <boost/asio/post.hpp>
 
 #include "interfaces/can/bus_fd.hpp"
+#include "interfaces/time/clock.hpp"
 
 namespace hil::can {
 
@@ -88,11 +89,7 @@ int UnpackCannelloni(const std::uint8_t* buf, std::size_t size,
 
 namespace detail {
 
-std::int64_t RealtimeNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
+std::int64_t RealtimeNs() { return time::WallClock{}.Now().count(); }
 
 std::int64_t KernelStampNs(msghdr& msg) {
   for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
@@ -170,14 +167,14 @@ bool FdBus::PassesFilters(const CanFrame& f) const {
 }
 
 bool FdBus::Receive(CanFrame& out, std::chrono::nanoseconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  const time::Deadline deadline(timeout);
   for (;;) {
     if (PopPending(out)) return true;
     while (ReadSome()) {
     }
     if (PopPending(out)) return true;
-    const auto left = deadline - std::chrono::steady_clock::now();
-    if (left <= std::chrono::nanoseconds::zero()) return false;
+    const time::Nanoseconds left = deadline.Left();
+    if (left.count() == 0) return false;
     pollfd p{fd_, POLLIN, 0};
     const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(left).count();
     const int r = ::poll(&p, 1, static_cast<int>(std::max<std::int64_t>(ms, 1)));

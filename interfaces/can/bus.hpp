@@ -19,6 +19,7 @@
 #include <boost/asio/io_context.hpp>
 
 #include "interfaces/can/codec.hpp"
+#include "interfaces/time/deadline.hpp"
 
 namespace hil::can {
 
@@ -69,12 +70,7 @@ class CanBus {
   /// time of the send for virtual.
   virtual bool Receive(CanFrame& out, std::chrono::nanoseconds timeout) = 0;
   /// Waits until `deadline` for a frame (a deadline in the past polls once).
-  bool ReceiveUntil(CanFrame& out, std::chrono::steady_clock::time_point deadline) {
-    const auto left = deadline - std::chrono::steady_clock::now();
-    return Receive(out, left > std::chrono::nanoseconds::zero()
-                            ? std::chrono::duration_cast<std::chrono::nanoseconds>(left)
-                            : std::chrono::nanoseconds::zero());
-  }
+  bool ReceiveUntil(CanFrame& out, const time::Deadline& deadline) { return Receive(out, deadline.Left()); }
   /// Calls `handler` on `io`'s thread for every frame received from now on, until Stop() or the
   /// bus is destroyed (destroy the bus before `io`).
   virtual void StartReceive(boost::asio::io_context& io, Handler handler) = 0;

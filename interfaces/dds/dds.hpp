@@ -21,14 +21,13 @@
 
 #include "interfaces/dds/config.hpp"
 #include "interfaces/time/clock.hpp"
+#include "interfaces/time/deadline.hpp"
 #include "interfaces/dds/error.hpp"
 #include "interfaces/dds/qos.hpp"
 #include "interfaces/dds/topics.hpp"
 #include "interfaces/dds/validate.hpp"
 
 namespace hil::dds {
-
-/// CLOCK_MONOTONIC in ns: the time base of publish_time_ns.
 
 /// Relative Cyclone timeout from a std duration (negative: 0).
 inline dds_duration_t Timeout(std::chrono::nanoseconds d) {
@@ -106,10 +105,10 @@ bool WaitStatus(dds_entity_t participant, dds_entity_t entity, std::uint32_t sta
 template <typename Count>
 bool WaitForCount(dds_entity_t participant, dds_entity_t entity, std::uint32_t status,
                   std::uint32_t n, std::chrono::nanoseconds timeout, Count count) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  const time::Deadline deadline(timeout);
   while (count() < n) {
-    const auto left = deadline - std::chrono::steady_clock::now();
-    if (left <= std::chrono::nanoseconds::zero()) return false;
+    const time::Nanoseconds left = deadline.Left();
+    if (left.count() == 0) return false;
     WaitStatus(participant, entity, status, left);
   }
   return true;
@@ -323,11 +322,11 @@ class Reader {
                         "dds_create_readcondition"));
     Entity ws(Check(dds_create_waitset(participant_), "dds_create_waitset"));
     Check(dds_waitset_attach(ws.get(), unread.get(), 0), "dds_waitset_attach");
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    const time::Deadline deadline(timeout);
     for (;;) {
       if (primed_ || ReadPrime()) return true;
-      const auto left = deadline - std::chrono::steady_clock::now();
-      if (left <= std::chrono::nanoseconds::zero()) return false;
+      const time::Nanoseconds left = deadline.Left();
+      if (left.count() == 0) return false;
       Check(dds_waitset_wait(ws.get(), nullptr, 0, Timeout(left)), "dds_waitset_wait");
     }
   }
@@ -424,9 +423,8 @@ class WaitSet {
   /// Blocks until an attached reader has data, Wake() is called or the timeout passes. Returns
   /// the tokens of the triggered readers (empty on timeout; kWakeToken after Wake()).
   std::span<const dds_attach_t> Wait(std::chrono::nanoseconds timeout);
-  std::span<const dds_attach_t> WaitUntil(std::chrono::steady_clock::time_point deadline) {
-    return Wait(deadline - std::chrono::steady_clock::now());
-  }
+  /// Wait() until `deadline` (one already passed polls once).
+  std::span<const dds_attach_t> WaitUntil(const time::Deadline& deadline) { return Wait(deadline.Left()); }
   /// Wakes a Wait() from another thread (e.g. for shutdown); safe from any thread.
   void Wake();
 

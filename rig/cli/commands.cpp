@@ -14,6 +14,7 @@
 
 #include "config/params_loader.hpp"
 #include "config/reproduce_loader.hpp"
+#include "interfaces/time/deadline.hpp"
 #include "rig/cli/paper_values.hpp"
 #include "rig/report/plot.hpp"
 #include "rig/report/table.hpp"
@@ -31,12 +32,10 @@ config::Params LoadParamsArg(const std::string& file) {
 // Wall time of the simulations, for the report only: nothing in a simulation reads it.
 class Stopwatch {
  public:
-  double Seconds() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  }
+  double Seconds() const { return watch_.ElapsedSeconds(); }
 
  private:
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  time::Stopwatch watch_{time::Monotonic()};
 };
 
 Json Stats(const AbsStats& s) { return Json{{"avg", s.avg}, {"max", s.max}, {"min", s.min}}; }

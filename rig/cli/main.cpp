@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
       ->check(OutputFolder())
       ->capture_default_str();
   rn->add_option("--mode", run.mode, "override the scenario's mode")->check(CLI::IsMember({"lockstep", "realtime"}));
-  rn->add_option("--domain", run.domain, "DDS domain (default: one derived from the process id)")
+  rn->add_option("--domain", run.domain, "DDS domain (default: a free one, leased for the run)")
       ->check(CLI::Range(0, 232));
   rn->add_option("--can", run.can_uri, "CAN transport both sides use, e.g. socketcan://vcan0 (default: the rig file's)");
   rn->add_option("--panel-port", run.panel_port, "TCP port of the web panel on 127.0.0.1 (default: any free port, printed)")
@@ -141,9 +141,9 @@ int main(int argc, char** argv) {
       ->check(ReadableFile("a rig file (YAML, docs/operating.md)"));
   ts->add_option("--out", test.out_dir, "output folder")->check(OutputFolder())->capture_default_str();
   ts->add_option("--jobs", test.jobs, "scenarios at once (default: one per two cores)")->check(CLI::Range(1u, 64u));
-  ts->add_option("--domain-base", test.domain_base, "DDS domain of the first scenario (the others follow)")
-      ->check(CLI::Range(0, 200))
-      ->capture_default_str();
+  ts->add_option("--domain-base", test.domain_base,
+                 "DDS domain of the first scenario, the others following (default: each a free one, leased)")
+      ->check(CLI::Range(0, 200));
   ts->add_option("--mode", test.mode, "override every scenario's mode")->check(CLI::IsMember({"lockstep", "realtime"}));
 
   hil::rig::ReplayArgs replay;

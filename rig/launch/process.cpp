@@ -18,6 +18,8 @@
 #include <thread>
 #include <utility>
 
+#include "interfaces/time/deadline.hpp"
+
 namespace hil::rig {
 
 std::string ExitStatus::ToString() const {
@@ -139,8 +141,8 @@ ExitStatus ChildProcess::Stop(std::chrono::milliseconds grace) {
   if (Poll()) return *status_;
   if (pid_ <= 0) return ExitStatus{};
   ::kill(-pid_, SIGTERM);
-  const auto deadline = std::chrono::steady_clock::now() + grace;
-  while (!Poll() && std::chrono::steady_clock::now() < deadline)
+  const time::Deadline deadline(grace);
+  while (!Poll() && !deadline.Expired())
     std::this_thread::sleep_for(std::chrono::milliseconds(10));  // polling a child's exit: no event to wait on
   if (!status_) {
     ::kill(-pid_, SIGKILL);

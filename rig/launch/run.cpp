@@ -22,10 +22,13 @@
 #include "config/scenario.hpp"
 #include "interfaces/can/bus.hpp"
 #include "interfaces/dds/dds.hpp"
+#include "interfaces/dds/domain_lease.hpp"
 #include "interfaces/file/write_file.hpp"
 #include "interfaces/node/lockstep.hpp"
 #include "interfaces/node/node.hpp"
 #include "interfaces/time/clock.hpp"
+#include "interfaces/time/deadline.hpp"
+#include "interfaces/time/step_clock.hpp"
 #include "rig/launch/junit.hpp"
 #include "rig/launch/output.hpp"
 #include "rig/report/run_report.hpp"
@@ -80,7 +83,7 @@ class Run {
   Run(const RunArgs& a) : a_(a) {}
 
   int Execute() {
-    const auto wall_start = std::chrono::steady_clock::now();
+    const time::Stopwatch wall(mono_);
     Prepare();
     try {
       StartNodes();
@@ -99,7 +102,7 @@ class Run {
       verdict_ = verdict_channel_->latest()->verdict;
       have_verdict_ = true;
     }
-    wall_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    wall_s_ = wall.ElapsedSeconds();
     return Report();
   }
 
@@ -131,7 +134,16 @@ class Run {
       throw RunError(rig_.source + ": key 'truth_period_s': value '" + FormatG(rig_.truth_period_s) +
                          "' is not a multiple of rates.speed_period_s; expected a multiple of " +
                          FormatG(params_.rates.speed_period_s) + " s", 2);
-    domain_ = a_.domain >= 0 ? a_.domain : static_cast<int>(::getpid() % 200) + 1;
+    if (a_.domain >= 0) {
+      domain_ = a_.domain;
+    } else {  // a domain no other run or test on this host holds, kept until the run ends
+      try {
+        domain_lease_.emplace(dds::DomainLease::Acquire());
+      } catch (const std::exception& e) {
+        throw RunError(std::string("--domain not given and none free: ") + e.what(), 2);
+      }
+      domain_ = domain_lease_->first();
+    }
     out_ = a_.out_dir;
     scenario_path_ = fs::absolute(fs::path(out_) / "scenario.yaml").string();
     // CAN wiring: the nodes are separate processes, so an in-process bus cannot join them.
@@ -447,7 +459,7 @@ class Run {
   /// simulated time moving on (a long lockstep run is not a stuck one).
   template <typename Ready>
   void WaitFor(Ready ready, const std::string& what, double timeout_s) {
-    auto start = std::chrono::steady_clock::now();
+    time::Deadline watchdog(mono_, Ns(timeout_s));
     double seen = sim_time_s_;
     for (;;) {
       PollAll();
@@ -455,9 +467,9 @@ class Run {
       CheckChildren();
       if (sim_time_s_ != seen) {
         seen = sim_time_s_;
-        start = std::chrono::steady_clock::now();
+        watchdog.Restart(Ns(timeout_s));
       }
-      if (std::chrono::steady_clock::now() - start > Ns(timeout_s))
+      if (watchdog.Expired())
         throw RunError("waited " + FormatG(timeout_s) + " s (simulated time standing at " + FormatG(sim_time_s_) +
                            " s) for " + what, 1);
       ws_->Wait(std::chrono::milliseconds(50));
@@ -473,12 +485,12 @@ class Run {
         if (!n.ready) missing += (missing.empty() ? "" : ", ") + n.cfg.name + " (" + n.cfg.role + ")";
       return missing.empty();
     };
-    const auto start = std::chrono::steady_clock::now();
+    const time::Deadline ready_by(mono_, Ns(rig_.ready_timeout_s));
     for (;;) {
       PollAll();
       if (all()) break;
       CheckChildren();
-      if (std::chrono::steady_clock::now() - start > Ns(rig_.ready_timeout_s))
+      if (ready_by.Expired())
         throw RunError("not ready after " + FormatG(rig_.ready_timeout_s) + " s: " + missing +
                            " never reported its health on hil/node_health", 1);
       ws_->Wait(std::chrono::milliseconds(50));
@@ -534,7 +546,7 @@ class Run {
   void PlayLockstep() {
     const std::int64_t final_step =
         static_cast<std::int64_t>(std::ceil(scenario_.duration_s / rig_.truth_period_s - 1e-9)) * truth_every_;
-    final_time_ = nanoseconds(final_step * step_period_.count());
+    final_time_ = time::StepTime(final_step, step_period_);
     std::size_t next_event = 0;
     const auto next_wanted = [&] {
       return next_event < scenario_.mission.size() ? std::min(EventStep(scenario_.mission[next_event]), final_step)
@@ -544,7 +556,7 @@ class Run {
     lockstep_->Join(mono_.Now(), next_wanted());
     for (;;) {
       const std::int64_t want = next_wanted();
-      const nanoseconds t(want * step_period_.count());
+      const nanoseconds t = time::StepTime(want, step_period_);
       // The step's ground truth, by its time; one out of its documented range (the plant
       // left them) stands for the step: hil-monitor raises the alarm that fails the run.
       WaitFor([&] {
@@ -576,7 +588,7 @@ class Run {
   }
 
   void Await(std::int64_t step) {
-    awaited_truth_ns_ = step * step_period_.count();
+    awaited_truth_ns_ = time::StepTime(step, step_period_).count();
     awaited_truth_.reset();
   }
 
@@ -608,12 +620,12 @@ class Run {
   void Progress(bool final) {
     const bool tty = a_.progress && ::isatty(STDOUT_FILENO);
     progress_tty_ = tty;
-    const auto now = std::chrono::steady_clock::now();
+    const nanoseconds now = mono_.Now();
     if (!final && now - last_progress_ < (tty ? std::chrono::milliseconds(250) : std::chrono::milliseconds(10000))) return;
     if (!final && !tty && !a_.progress) return;
     last_progress_ = now;
     const double total = scenario_.duration_s;
-    const double elapsed = std::chrono::duration<double>(now - progress_start_).count();
+    const double elapsed = progress_watch_.ElapsedSeconds();
     const double left = sim_time_s_ > 1.0 ? elapsed * (total - sim_time_s_) / sim_time_s_ : 0.0;
     char line[256];
     std::snprintf(line, sizeof line, "t = %7.1f / %.0f s | depth %6.2f m | %s | %5.1fx real time | %4.0f s left",
@@ -632,8 +644,8 @@ class Run {
   // --- the end -------------------------------------------------------------------------------
   void Drain() {
     // Let the surviving nodes run a little (a drive's heartbeat timeout, the simulator's report).
-    const auto until = std::chrono::steady_clock::now() + Ns(a_.drain_s);
-    while (std::chrono::steady_clock::now() < until) {
+    const time::Deadline until(mono_, Ns(a_.drain_s));
+    while (!until.Expired()) {
       PollAll();
       ws_->Wait(std::chrono::milliseconds(50));
     }
@@ -875,6 +887,7 @@ class Run {
   nanoseconds step_period_{0}, final_time_{0};
   std::int64_t truth_every_ = 20;
   int domain_ = 0;
+  std::optional<dds::DomainLease> domain_lease_;  ///< held while the run lasts when no --domain was given
   std::string out_, scenario_path_, scenario_text_, can_sim_, can_ctrl_;
   std::vector<Node> nodes_;
   time::MonotonicClock mono_;
@@ -925,7 +938,8 @@ class Run {
   bool started_ = false;                 ///< every node reported ready
   bool refused_configuration_ = false;   ///< a node exited with code 2 before that
   double sim_time_s_ = 0.0, wall_s_ = 0.0;
-  std::chrono::steady_clock::time_point last_progress_{}, progress_start_ = std::chrono::steady_clock::now();
+  nanoseconds last_progress_{0};               ///< on mono_: the last progress line
+  time::Stopwatch progress_watch_{mono_};     ///< wall time since the run began, for the rate
 };
 
 void InstallRigSignals() {

@@ -12,7 +12,7 @@ struct RunArgs {
   std::string rig_file;        ///< empty: the built-in rig/rig.yaml
   std::string out_dir = "out/run";
   std::string mode;            ///< "", "lockstep" or "realtime": overrides the scenario's
-  int domain = -1;             ///< DDS domain; -1: derived from the process id
+  int domain = -1;             ///< DDS domain; -1: a free one, leased (interfaces/dds/domain_lease.hpp)
   std::string can_uri;         ///< overrides the rig file's CAN wiring (both sides)
   int udp_port_base = 0;       ///< 0: derived from the domain
   std::string params_file;     ///< passed to every node as --params
@@ -30,7 +30,7 @@ struct TestArgs {
   std::string rig_file;
   std::string out_dir = "out/test";
   unsigned jobs = 0;           ///< 0: one run per two cores
-  int domain_base = 100;
+  int domain_base = -1;        ///< DDS domain of the first scenario, the others following; -1: each leases one
   std::string mode;
 };
 

@@ -11,7 +11,9 @@
 #include <optional>
 #include <thread>
 
+#include "interfaces/dds/domain_lease.hpp"
 #include "interfaces/file/write_file.hpp"
+#include "interfaces/time/deadline.hpp"
 #include "rig/launch/junit.hpp"
 #include "rig/launch/output.hpp"
 #include "rig/report/run_report.hpp"
@@ -53,13 +55,15 @@ int RunTestCommand(const TestArgs& a) {
   struct Slot {
     std::size_t index;
     unsigned cpu_slot;  ///< the copy of the rig's lockstep CPUs this run is pinned to (--cpu-slot)
+    std::optional<dds::DomainLease> lease;  ///< the run's domain, held here while it runs (no --domain-base)
     std::optional<ChildProcess> proc;
   };
   std::vector<bool> cpu_slot_busy(jobs, false);
   std::list<Slot> running;  // erased from the middle; ChildProcess does not move-assign
   std::vector<std::optional<ExitStatus>> results(files.size());
   std::size_t next = 0;
-  const auto start = std::chrono::steady_clock::now();
+  const time::MonotonicClock mono;
+  const time::Stopwatch since_start(mono);
   while (next < files.size() || !running.empty()) {
     while (next < files.size() && running.size() < jobs) {
       const std::string name = files[next].stem().string();
@@ -71,14 +75,23 @@ int RunTestCommand(const TestArgs& a) {
       const auto free_slot = std::find(cpu_slot_busy.begin(), cpu_slot_busy.end(), false);
       const auto cpu_slot = static_cast<unsigned>(free_slot - cpu_slot_busy.begin());
       *free_slot = true;
+      std::optional<dds::DomainLease> lease;
+      if (a.domain_base < 0) {
+        try {
+          lease.emplace(dds::DomainLease::Acquire());
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "hil-rig test: no DDS domain for %s: %s\n", name.c_str(), e.what());
+          return 2;
+        }
+      }
+      const int domain = lease ? lease->first() : a.domain_base + static_cast<int>(next);
       std::vector<std::string> argv{self, "run", files[next].string(), "--out", out.string(), "--domain",
-                                    std::to_string(a.domain_base + static_cast<int>(next)), "--no-progress",
-                                    "--cpu-slot", std::to_string(cpu_slot)};
+                                    std::to_string(domain), "--no-progress", "--cpu-slot", std::to_string(cpu_slot)};
       if (!a.rig_file.empty()) argv.insert(argv.end(), {"--rig", a.rig_file});
       if (!a.mode.empty()) argv.insert(argv.end(), {"--mode", a.mode});
-      Slot s{next, cpu_slot, std::nullopt};
+      Slot s{next, cpu_slot, std::move(lease), std::nullopt};
       s.proc.emplace(argv, (out / "hil-rig.log").string());
-      std::printf("  started %-32s (domain %d)\n", name.c_str(), a.domain_base + static_cast<int>(next));
+      std::printf("  started %-32s (domain %d)\n", name.c_str(), domain);
       std::fflush(stdout);
       running.push_back(std::move(s));
       ++next;
@@ -98,7 +111,7 @@ int RunTestCommand(const TestArgs& a) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(100));  // polling children's exit
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall = since_start.ElapsedSeconds();
 
   std::vector<JUnitSuite> suites;
   nlohmann::ordered_json agg = nlohmann::ordered_json::array();

@@ -1,6 +1,6 @@
 # Interop with a second, independent DDS implementation (issue 3): a Fast DDS 2.9 peer built
 # by fastddsgen from the same idl/hil.idl (no -typeobject: Cyclone 0.10 ignores readers that
-# send TYPE_INFORMATION). Label `interop`; domains 200..202, loopback only.
+# send TYPE_INFORMATION). Label `interop`; each test on a leased domain, loopback only.
 find_package(fastcdr QUIET)
 find_package(fastrtps QUIET)
 find_program(HIL_FASTDDSGEN fastddsgen)
@@ -28,7 +28,7 @@ if(TARGET hil_dds AND fastcdr_FOUND AND fastrtps_FOUND AND HIL_FASTDDSGEN)
   endif()
 
   add_executable(dds_interop_test ${CMAKE_CURRENT_LIST_DIR}/interop_test.cpp)
-  target_link_libraries(dds_interop_test PRIVATE hil_dds GTest::gtest_main)
+  target_link_libraries(dds_interop_test PRIVATE hil_dds hil_domain_lease GTest::gtest_main)
   target_compile_definitions(dds_interop_test PRIVATE
                              HIL_FASTDDS_PEER="$<TARGET_FILE:hil_fastdds_peer>")
   add_dependencies(dds_interop_test hil_fastdds_peer)

@@ -1,7 +1,7 @@
 // Cyclone DDS (this project's RAII layer) <-> Fast DDS 2.9 (hil_fastdds_peer, a separate
 // process built by fastddsgen from the same idl/hil.idl), on loopback. Every wait has a
 // deadline; the peer is killed if it outlives its own.
-// Domains: 200 (Cyclone to Fast DDS), 201 (Fast DDS to Cyclone), 202 (a wrong field).
+// Each test runs on a DDS domain of its own, leased (tests/unit/test_domain.hpp).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
@@ -14,6 +14,8 @@
 
 #include "interfaces/dds/dds.hpp"
 #include "interfaces/time/clock.hpp"
+#include "interfaces/time/deadline.hpp"
+#include "tests/unit/test_domain.hpp"
 #include "tests/interop/samples.hpp"
 
 extern char** environ;
@@ -25,7 +27,6 @@ namespace {
 hil::time::MonotonicClock g_clock;
 
 using namespace std::chrono_literals;
-using Clock = std::chrono::steady_clock;
 
 constexpr auto kPeerTimeout = 20s;  // the peer's own deadline
 constexpr auto kTestTimeout = 30s;  // ours: the peer is killed after it
@@ -105,8 +106,8 @@ int PublishAllToPeer(int kDomain, bool corrupt) {
   // Write every topic until the peer has checked them all: best-effort streams and discovery
   // races make a single write insufficient. 20 Hz, bounded by the test's deadline.
   WaitSet pacing(p);
-  const auto deadline = Clock::now() + kTestTimeout;
-  while (!peer.Exited() && Clock::now() < deadline) {
+  const time::Deadline deadline(g_clock, kTestTimeout);
+  while (!peer.Exited() && !deadline.Expired()) {
     w1.Write(s1);
     w2.Write(s2);
     w3.Write(s3);
@@ -123,18 +124,18 @@ int PublishAllToPeer(int kDomain, bool corrupt) {
 }
 
 TEST(Interop, FastDdsReceivesEveryTopicFromCyclone) {
-  EXPECT_EQ(PublishAllToPeer(200, false), 0)
+  EXPECT_EQ(PublishAllToPeer(hil::testing::TestDomain(), false), 0)
       << "-1: the peer did not finish within its deadline, 1: a field mismatched, 2: a topic "
          "never arrived (see the peer's stderr)";
 }
 
 // The peer's checks have teeth: one wrong value in one array element fails it.
 TEST(Interop, FastDdsPeerDetectsAWrongField) {
-  EXPECT_EQ(PublishAllToPeer(202, true), 1);
+  EXPECT_EQ(PublishAllToPeer(hil::testing::TestDomain(), true), 1);
 }
 
 TEST(Interop, CycloneReceivesAMissionCommandFromFastDds) {
-  constexpr int kDomain = 201;
+  const int kDomain = hil::testing::TestDomain();
   Participant p(DdsConfig{kDomain, "loopback"});
   Topic<hil_MissionCommand> tc(p);
   Topic<hil_MissionAck> ta(p);
@@ -144,8 +145,8 @@ TEST(Interop, CycloneReceivesAMissionCommandFromFastDds) {
   ASSERT_TRUE(peer.started()) << HIL_FASTDDS_PEER;
   bool received = false;
   hil_MissionCommand got{};
-  const auto deadline = Clock::now() + kTestTimeout;
-  while (!peer.Exited() && Clock::now() < deadline) {
+  const time::Deadline deadline(g_clock, kTestTimeout);
+  while (!peer.Exited() && !deadline.Expired()) {
     if (!reader.WaitForData(50ms)) continue;
     hil_MissionCommand c{};
     while (reader.TakeOne(c)) {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "interfaces/can/bus.hpp"
+#include "interfaces/time/deadline.hpp"
 
 namespace hil::can {
 namespace {
@@ -88,10 +89,11 @@ TEST(CanBusVirtual, EveryBusOfTheSameNameSeesTheOthersFrames) {
   EXPECT_GT(f.stamp_ns, 0);
   ASSERT_TRUE(c.bus->Receive(f, 100ms));
   EXPECT_FALSE(a.bus->Receive(f, 1ms)) << "a bus does not receive its own frames";
-  const auto t0 = std::chrono::steady_clock::now();
-  EXPECT_FALSE(a.bus->ReceiveUntil(f, t0 + 20ms));
-  EXPECT_GE(std::chrono::steady_clock::now() - t0, 19ms) << "waits until the deadline";
-  EXPECT_FALSE(a.bus->ReceiveUntil(f, t0 - 1s)) << "a past deadline polls once";
+  const time::MonotonicClock mono;
+  const time::Stopwatch waited(mono);
+  EXPECT_FALSE(a.bus->ReceiveUntil(f, time::Deadline(mono, 20ms)));
+  EXPECT_GE(waited.Elapsed(), 19ms) << "waits until the deadline";
+  EXPECT_FALSE(a.bus->ReceiveUntil(f, time::Deadline(mono, -1s))) << "a past deadline polls once";
   EXPECT_FALSE(other.bus->Receive(f, 1ms)) << "another name is another network";
   EXPECT_EQ(a.bus->counters().sent, 1u);
   EXPECT_EQ(b.bus->counters().received, 1u);
@@ -163,14 +165,13 @@ TEST(CanCannelloni, PacksTheDocumentedFormat) {
   EXPECT_EQ(UnpackCannelloni(bad, n, [](const CanFrame&) {}, &reason), -1);
 }
 
-int PortBase() { return 20000 + (::getpid() % 20000); }
+// UDP ports of this process (ctest runs each test in its own), above those of the rig's CAN
+// links (20000 + 4 x domain and the next, up to 20929).
+int PortBase() { return 21000 + (::getpid() % 20000); }
 
 namespace {
-std::int64_t RealtimeNowNs() {
-  timespec ts{};
-  ::clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
+// CLOCK_REALTIME, the clock of the kernel's receive stamps.
+std::int64_t RealtimeNowNs() { return time::WallClock{}.Now().count(); }
 }  // namespace
 
 // A frame is stamped with the kernel's receive time of its datagram, not with the time it is
@@ -301,8 +302,8 @@ TEST(CanBusUdp, TwoEndsExchangeFramesOverLoopback) {
   a.bus->StartReceive(io, [&](const CanFrame&) { ++n; });
   b.bus->Send(Frame(0x701, {5}));
   b.bus->Send(Frame(0x702, {5}));
-  const auto until = std::chrono::steady_clock::now() + 2s;
-  while (n < 2 && std::chrono::steady_clock::now() < until) io.run_for(10ms);
+  const time::Deadline until(2s);
+  while (n < 2 && !until.Expired()) io.run_for(10ms);
   EXPECT_EQ(n, 2);
   a.bus->Stop();
   // Port in use.

@@ -23,6 +23,7 @@
 #include "interfaces/can/bus.hpp"
 #include "interfaces/can/candump_log.hpp"
 #include "interfaces/can/codec.hpp"
+#include "interfaces/time/deadline.hpp"
 
 using namespace hil::can;
 
@@ -249,7 +250,7 @@ int Listen(const char* uri, const char* file, long n, long seconds) {
   }
   std::printf("READY\n");
   std::fflush(stdout);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+  const hil::time::Deadline deadline{std::chrono::seconds(seconds)};
   long got = 0;
   CanFrame f;
   while (got < n && r.bus->ReceiveUntil(f, deadline)) {

@@ -21,6 +21,7 @@
 #include "interfaces/can/bus.hpp"
 #include "interfaces/can/candump_log.hpp"
 #include "interfaces/can/canopen.hpp"
+#include "interfaces/time/deadline.hpp"
 
 namespace hil::can {
 namespace {
@@ -83,9 +84,7 @@ TEST(SocketCan, SendsTheNominalCycleAndAnotherSocketReceivesIt) {
   }
   const std::vector<CanFrame> cycle = NominalCycle();
   for (CanFrame f : cycle) {
-    timespec ts{};
-    clock_gettime(CLOCK_REALTIME, &ts);
-    f.stamp_ns = static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+    f.stamp_ns = time::WallClock{}.Now().count();
     ASSERT_EQ(tx.bus->Send(f), SendResult::kOk) << Text(f);
     if (log.is_open()) log.Write(f, Iface());
   }
@@ -132,8 +131,8 @@ TEST(SocketCan, ReportsInjectedBadFramesAndSurvives) {
   bool wrong_dlc = false, unknown_id = false, error_frame = !expect_error_frame;
   std::printf("READY\n");
   std::fflush(stdout);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(timeout_s);
-  while (!(wrong_dlc && unknown_id && error_frame) && std::chrono::steady_clock::now() < deadline) {
+  const time::Deadline deadline{std::chrono::seconds(timeout_s)};
+  while (!(wrong_dlc && unknown_id && error_frame) && !deadline.Expired()) {
     CanFrame f;
     if (!r.bus->Receive(f, 100ms)) continue;
     Message m;

@@ -1,7 +1,7 @@
 // No C++ heap allocation per write, take or loaned take in steady state. This file replaces
 // the global allocation functions with counting ones (as closed_loop_test.cpp does). Cyclone
 // itself allocates with malloc, which these counters do not see: they check the C++ layer.
-// Domains 90..99.
+// Each measurement on a DDS domain of its own, leased (interfaces/dds/domain_lease.hpp).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -10,6 +10,7 @@
 #include <new>
 
 #include "interfaces/dds/dds.hpp"
+#include "interfaces/dds/domain_lease.hpp"
 #include "interfaces/time/clock.hpp"
 #include "tests/unit/alloc_counter.hpp"
 #include "tests/interop/samples.hpp"
@@ -27,8 +28,9 @@ namespace {
 using namespace std::chrono_literals;
 
 template <typename T>
-std::uint64_t AllocationsPerCycle(int domain_id, bool loaned) {
-  Participant p(DdsConfig{domain_id, "loopback"});
+std::uint64_t AllocationsPerCycle(bool loaned) {
+  const DomainLease domain = DomainLease::Acquire();  // one per call: each its own domain
+  Participant p(DdsConfig{domain.first(), "loopback"});
   Topic<T> topic(p);
   Reader<T> reader(p, topic);
   Writer<T> writer(p, topic);
@@ -56,14 +58,14 @@ std::uint64_t AllocationsPerCycle(int domain_id, bool loaned) {
 }
 
 TEST(DdsAllocation, WriteAndTakeDoNotAllocate) {
-  EXPECT_EQ(AllocationsPerCycle<hil_SensorReadings>(90, false), 0u);
-  EXPECT_EQ(AllocationsPerCycle<hil_WinchSpeedInstructions>(91, false), 0u);
-  EXPECT_EQ(AllocationsPerCycle<hil_NodeHealth>(92, false), 0u);
+  EXPECT_EQ(AllocationsPerCycle<hil_SensorReadings>(false), 0u);
+  EXPECT_EQ(AllocationsPerCycle<hil_WinchSpeedInstructions>(false), 0u);
+  EXPECT_EQ(AllocationsPerCycle<hil_NodeHealth>(false), 0u);
 }
 
 TEST(DdsAllocation, LoanedTakeDoesNotAllocate) {
-  EXPECT_EQ(AllocationsPerCycle<hil_WinchStates>(93, true), 0u);
-  EXPECT_EQ(AllocationsPerCycle<hil_MissionCommand>(94, true), 0u);
+  EXPECT_EQ(AllocationsPerCycle<hil_WinchStates>(true), 0u);
+  EXPECT_EQ(AllocationsPerCycle<hil_MissionCommand>(true), 0u);
 }
 
 }  // namespace

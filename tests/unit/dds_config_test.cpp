@@ -1,4 +1,5 @@
-// DdsConfig parsing and the errors of a bad profile or domain id. Domains 80..89.
+// DdsConfig parsing and the errors of a bad profile or domain id. Participants' domains are
+// leased (tests/unit/test_domain.hpp).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -7,6 +8,8 @@
 #include <string>
 
 #include "interfaces/dds/dds.hpp"
+#include "interfaces/dds/domain_lease.hpp"
+#include "tests/unit/test_domain.hpp"
 
 namespace hil::dds {
 namespace {
@@ -76,9 +79,10 @@ TEST(DdsConfigTest, ParticipantAcceptsAProfileFile) {
     std::ofstream f(path);
     f << BuiltinProfileXml("loopback");
   }
-  Participant p(DdsConfig{86, path});
+  const int domain = hil::testing::TestDomain();
+  Participant p(DdsConfig{domain, path});
   EXPECT_GT(p.get(), 0);
-  EXPECT_EQ(p.domain_id(), 86);
+  EXPECT_EQ(p.domain_id(), domain);
   std::remove(path.c_str());
 }
 
@@ -91,8 +95,9 @@ TEST(DdsConfigTest, BuiltinProfilesAreLoopbackAndMultihost) {
   EXPECT_FALSE(BuiltinProfileXml("multihost").empty());
   EXPECT_TRUE(BuiltinProfileXml("other").empty());
   // Both create a domain.
-  { Participant p(DdsConfig{87, "loopback"}); }
-  { Participant p(DdsConfig{88, "multihost"}); }
+  const DomainLease two = DomainLease::Acquire({.count = 2});
+  { Participant p(DdsConfig{two.first(), "loopback"}); }
+  { Participant p(DdsConfig{two.first() + 1, "multihost"}); }
 }
 
 }  // namespace

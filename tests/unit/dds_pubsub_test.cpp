@@ -1,8 +1,8 @@
 // DDS unit tests on loopback, in process: every type round trip, transient-local late joiners,
 // keyed health instances, waitset deadlines, validation on the reader side, moves.
 //
-// Domain ids: each test runs in its own domain, 10 + the test's index in this executable, so
-// that ctest -j runs them in parallel (the other dds_*_test executables use other ranges).
+// Domain ids: each test runs in a domain of its own, leased (tests/unit/test_domain.hpp), so that
+// ctest -j and other build trees run beside it.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -14,7 +14,9 @@
 
 #include "interfaces/dds/dds.hpp"
 #include "interfaces/time/clock.hpp"
+#include "interfaces/time/deadline.hpp"
 #include "tests/interop/samples.hpp"
+#include "tests/unit/test_domain.hpp"
 
 namespace hil::dds {
 namespace {
@@ -32,31 +34,7 @@ void SetRaw(E& e, std::int32_t v) {
 
 using namespace std::chrono_literals;
 
-int TestIndex() {
-  const auto* unit = ::testing::UnitTest::GetInstance();
-  const auto* cur = unit->current_test_info();
-  int index = 0;
-  for (int i = 0; i < unit->total_test_suite_count(); ++i) {
-    const auto* suite = unit->GetTestSuite(i);
-    for (int j = 0; j < suite->total_test_count(); ++j, ++index) {
-      const auto* t = suite->GetTestInfo(j);
-      if (std::strcmp(t->test_suite_name(), cur->test_suite_name()) == 0 &&
-          std::strcmp(t->name(), cur->name()) == 0)
-        return index;
-    }
-  }
-  return index;
-}
-
-constexpr int kDomainBase = 10;  // 10..79
-
-DdsConfig Loopback() {
-  DdsConfig c;
-  c.domain_id = kDomainBase + TestIndex();
-  c.profile = "loopback";
-  EXPECT_LT(c.domain_id, 80) << "too many tests for this executable's domain range";
-  return c;
-}
+DdsConfig Loopback() { return DdsConfig{hil::testing::TestDomain(), "loopback"}; }
 
 template <typename T>
 class RoundTrip : public ::testing::Test {};
@@ -138,8 +116,8 @@ TEST(Durability, LateJoinerGetsTheLastHealthOfEveryNode) {
   std::array<hil_NodeHealth, 8> got{};
   std::array<dds_sample_info_t, 8> infos{};
   std::size_t n = 0;
-  const auto deadline = std::chrono::steady_clock::now() + 5s;
-  while (n < 3 && std::chrono::steady_clock::now() < deadline) {
+  const hil::time::Deadline deadline(5s);
+  while (n < 3 && !deadline.Expired()) {
     n += reader.Take(std::span(got).subspan(n), std::span(infos).subspan(n));
     if (n < 3) reader.WaitForData(100ms);
   }
@@ -166,8 +144,8 @@ TEST(Keys, DisposeOfOneNodeLeavesTheOthers) {
   std::array<hil_NodeHealth, 8> got{};
   std::array<dds_sample_info_t, 8> infos{};
   std::size_t n = 0;
-  const auto deadline = std::chrono::steady_clock::now() + 5s;
-  while (n < 2 && std::chrono::steady_clock::now() < deadline) {
+  const hil::time::Deadline deadline(5s);
+  while (n < 2 && !deadline.Expired()) {
     n += reader.Take(std::span(got).subspan(n), std::span(infos).subspan(n));
     if (n < 2) reader.WaitForData(100ms);
   }
@@ -206,16 +184,16 @@ TEST(WaitSetTest, ReturnsAtTheDeadlineWhenNothingArrives) {
   Reader<hil_SensorReadings> reader(p, topic);
   WaitSet ws(p);
   ws.Attach(reader, 7);
-  const auto t0 = std::chrono::steady_clock::now();
+  const hil::time::Stopwatch t0(hil::time::Monotonic());
   const auto triggered = ws.Wait(100ms);
-  const auto dt = std::chrono::steady_clock::now() - t0;
+  const auto dt = t0.Elapsed();
   EXPECT_TRUE(triggered.empty());
   EXPECT_GE(dt, 95ms);
   EXPECT_LT(dt, 1s);
   // A deadline already passed returns at once.
-  const auto t1 = std::chrono::steady_clock::now();
-  EXPECT_TRUE(ws.WaitUntil(t1 - 1s).empty());
-  EXPECT_LT(std::chrono::steady_clock::now() - t1, 500ms);
+  const hil::time::Stopwatch t1(hil::time::Monotonic());
+  EXPECT_TRUE(ws.WaitUntil(hil::time::Deadline(-1s)).empty());
+  EXPECT_LT(t1.Elapsed(), 500ms);
 }
 
 TEST(WaitSetTest, ReturnsTheTokenOfTheReaderWithData) {
@@ -269,8 +247,8 @@ TEST(Validation, ReaderRejectsAndCountsBadSamplesAndNeverHandsThemOver) {
   writer.Publish(good, g_clock.Now());
   std::array<hil_SensorReadings, 8> got{};
   std::size_t n = 0;
-  const auto deadline = std::chrono::steady_clock::now() + 5s;
-  while (reader.rejected() + n < 4 && std::chrono::steady_clock::now() < deadline) {
+  const hil::time::Deadline deadline(5s);
+  while (reader.rejected() + n < 4 && !deadline.Expired()) {
     reader.WaitForData(100ms);
     n += reader.Take(std::span(got).subspan(n));
   }
@@ -293,8 +271,8 @@ TEST(Validation, LoanedTakeMarksBadSamplesUnusable) {
   writer.Publish(bad, g_clock.Now());
   writer.Publish(good, g_clock.Now());
   int usable = 0, total = 0;
-  const auto deadline = std::chrono::steady_clock::now() + 5s;
-  while (total < 2 && std::chrono::steady_clock::now() < deadline) {
+  const hil::time::Deadline deadline(5s);
+  while (total < 2 && !deadline.Expired()) {
     reader.WaitForData(100ms);
     Loan<hil_MissionCommand> loan = reader.TakeLoaned();
     for (int i = 0; i < loan.size(); ++i) {
@@ -396,9 +374,9 @@ TEST(Priming, WaitForPrimeLeavesTheSamplesAndTimesOutWithoutOne) {
   hil_WinchStates s = interop::Make<hil_WinchStates>();
   writer.Publish(s, g_clock.Now());  // data, but no prime
   ASSERT_TRUE(reader.WaitForData(5s));
-  const auto start = std::chrono::steady_clock::now();
+  const hil::time::Stopwatch start(hil::time::Monotonic());
   EXPECT_FALSE(reader.WaitForPrime(200ms));
-  EXPECT_GE(std::chrono::steady_clock::now() - start, 200ms);
+  EXPECT_GE(start.Elapsed(), 200ms);
   hil_WinchStates got{};
   ASSERT_TRUE(reader.TakeOne(got)) << "looking for the prime must not take the data";
   EXPECT_EQ(got.seq, 1u);

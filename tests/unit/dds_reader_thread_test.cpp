@@ -1,7 +1,7 @@
 // QueuedReader and ReaderThread (interfaces/dds/reader_thread.hpp): the order of the samples
 // the thread hands over, priming and invalid samples judged (and counted) by the consumer, a
 // full ring, Stop(), and the point of it all: taking from the ring makes no C heap allocation
-// and no Cyclone call on the consumer's thread. Domains 120..129.
+// and no Cyclone call on the consumer's thread. Each test's domain is leased (tests/unit/test_domain.hpp).
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "interfaces/dds/reader_thread.hpp"
+#include "interfaces/time/deadline.hpp"
+#include "tests/unit/test_domain.hpp"
 #include "tests/interop/samples.hpp"
 #include "tests/unit/malloc_counter.hpp"
 
@@ -20,7 +22,7 @@ namespace {
 using namespace std::chrono_literals;
 using Instructions = hil_WinchSpeedInstructions;
 
-DdsConfig Loopback(int domain) { return DdsConfig{domain, "loopback"}; }
+DdsConfig Loopback() { return DdsConfig{hil::testing::TestDomain(), "loopback"}; }
 
 Instructions At(std::int64_t sample_time_ns) {
   Instructions s = interop::Make<Instructions>();
@@ -31,9 +33,9 @@ Instructions At(std::int64_t sample_time_ns) {
 /// Waits (yielding, with a 5 s deadline) until `done()`; true if it happened.
 template <typename Done>
 bool Eventually(Done done) {
-  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  const time::Deadline deadline(5s);
   while (!done())
-    if (std::chrono::steady_clock::now() > deadline) return false;
+    if (deadline.Expired()) return false;
     else std::this_thread::yield();
   return true;
 }
@@ -43,8 +45,8 @@ Qos Deep() { return WithHistory(TopicKind::kStreamReliable, 64); }
 
 /// A QueuedReader of `capacity` offloaded to a started ReaderThread, and a writer it matches.
 struct Offloaded {
-  Offloaded(int domain, std::size_t capacity)
-      : p(Loopback(domain)), topic(p), r(p, topic, Deep(), capacity), thread(p), w(p, topic, Qos(TopicKind::kStreamReliable)) {
+  explicit Offloaded(std::size_t capacity)
+      : p(Loopback()), topic(p), r(p, topic, Deep(), capacity), thread(p), w(p, topic, Qos(TopicKind::kStreamReliable)) {
     r.OffloadTo(thread);
     EXPECT_TRUE(w.WaitForReaders(1, 5s));
     thread.Start();
@@ -62,7 +64,7 @@ struct Offloaded {
 };
 
 TEST(QueuedReader, WithoutAThreadTakesFromTheReaderAndJudgesAsTheReaderDoes) {
-  Participant p(Loopback(120));
+  Participant p(Loopback());
   Topic<Instructions> topic(p);
   QueuedReader<Instructions> r(p, topic, Deep(), 8);
   Writer<Instructions> w(p, topic, Qos(TopicKind::kStreamReliable));
@@ -80,7 +82,7 @@ TEST(QueuedReader, WithoutAThreadTakesFromTheReaderAndJudgesAsTheReaderDoes) {
 }
 
 TEST(QueuedReader, TheThreadHandsTheSamplesOverInOrder) {
-  Offloaded o(121, 64);
+  Offloaded o(64);
   auto& r = o.r;
   auto& thread = o.thread;
   EXPECT_TRUE(thread.running());
@@ -105,7 +107,7 @@ TEST(QueuedReader, TheThreadHandsTheSamplesOverInOrder) {
 }
 
 TEST(QueuedReader, TheConsumerDropsPrimesAndRejectsInvalidSamplesCountingBoth) {
-  Offloaded o(122, 8);
+  Offloaded o(8);
   auto& r = o.r;
   o.w.WritePrime();
   Instructions bad = At(1);
@@ -127,7 +129,7 @@ TEST(QueuedReader, TheConsumerDropsPrimesAndRejectsInvalidSamplesCountingBoth) {
 }
 
 TEST(QueuedReader, AFullRingDropsTheNewestAndCountsIt) {
-  Offloaded o(123, 3);
+  Offloaded o(3);
   auto& r = o.r;
   for (int i = 0; i < 5; ++i) o.Write(i);
   ASSERT_TRUE(Eventually([&] { return r.dropped() == 2; }));
@@ -146,16 +148,17 @@ TEST(QueuedReader, AFullRingDropsTheNewestAndCountsIt) {
 }
 
 TEST(ReaderThread, AttachAfterStartIsRefusedAndStopIsIdempotent) {
-  Participant p(Loopback(124));
+  Participant p(Loopback());
   Topic<Instructions> topic(p);
   QueuedReader<Instructions> r(p, topic);
   ReaderThread thread(p);
   thread.Start();
   EXPECT_THROW(r.OffloadTo(thread), std::logic_error);
-  const auto t0 = std::chrono::steady_clock::now();
+  const time::MonotonicClock mono;
+  const time::Stopwatch stopping(mono);
   thread.Stop();
   // Stop wakes the thread's wait: it does not wait out the 100 ms slice (a generous bound).
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, 90ms);
+  EXPECT_LT(stopping.Elapsed(), 90ms);
   EXPECT_FALSE(thread.running());
   thread.Stop();
   EXPECT_FALSE(thread.running());
@@ -165,7 +168,7 @@ TEST(ReaderThread, AttachAfterStartIsRefusedAndStopIsIdempotent) {
 // Cyclone call and no allocation, however many samples go through.
 TEST(ReaderThread, TakingFromTheRingMakesNoHeapAllocation) {
   if (!test::ThreadMallocCounter::Available()) GTEST_SKIP() << "malloc counting is off under sanitizers";
-  Offloaded o(125, 64);
+  Offloaded o(64);
   auto& r = o.r;
   std::uint64_t taken = 0, allocations = 0;
   Instructions got{};

@@ -1,7 +1,7 @@
 // QueuedWriter and WriterThread (interfaces/dds/writer_thread.hpp): the order and stamps of
 // queued writes, a full ring, a failed write, Stop() with samples queued, and the point of it
 // all: the publishing thread makes no C heap allocation when it queues, while the same write
-// made in place does (Cyclone's serialized sample). Domains 110..119.
+// made in place does (Cyclone's serialized sample). Each test's domain is leased (tests/unit/test_domain.hpp).
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "interfaces/dds/writer_thread.hpp"
+#include "interfaces/time/deadline.hpp"
+#include "tests/unit/test_domain.hpp"
 #include "tests/interop/samples.hpp"
 #include "tests/unit/malloc_counter.hpp"
 
@@ -20,7 +22,7 @@ namespace {
 
 using namespace std::chrono_literals;
 
-DdsConfig Loopback(int domain) { return DdsConfig{domain, "loopback"}; }
+DdsConfig Loopback() { return DdsConfig{hil::testing::TestDomain(), "loopback"}; }
 
 /// Takes until `n` samples arrived or 5 s passed (a condition with a deadline, not a sleep).
 template <HilTopic T>
@@ -29,8 +31,8 @@ std::vector<T> TakeN(Participant& p, Reader<T>& reader, std::size_t n) {
   ws.Attach(reader, 1);
   std::vector<T> got;
   std::array<T, 16> buf{};
-  const auto deadline = std::chrono::steady_clock::now() + 5s;
-  while (got.size() < n && std::chrono::steady_clock::now() < deadline) {
+  const time::Deadline deadline(5s);
+  while (got.size() < n && !deadline.Expired()) {
     ws.Wait(100ms);
     const std::size_t k = reader.Take(std::span(buf));
     for (std::size_t i = 0; i < k; ++i) got.push_back(buf[i]);
@@ -41,9 +43,9 @@ std::vector<T> TakeN(Participant& p, Reader<T>& reader, std::size_t n) {
 /// True once the writer thread has written everything queued on `w` (within 5 s).
 template <HilTopic T>
 bool Drained(const QueuedWriter<T>& w) {
-  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  const time::Deadline deadline(5s);
   while (w.queued() > 0)
-    if (std::chrono::steady_clock::now() > deadline) return false;
+    if (deadline.Expired()) return false;
     else std::this_thread::yield();
   return true;
 }
@@ -55,7 +57,7 @@ hil_WinchStates States(std::int64_t sample_time_ns) {
 }
 
 TEST(QueuedWriter, WithoutAThreadWritesAtOnceWithTheCallersStamp) {
-  Participant p(Loopback(110));
+  Participant p(Loopback());
   Topic<hil_WinchStates> topic(p);
   Reader<hil_WinchStates> reader(p, topic, Qos(TopicKind::kStreamReliable));
   QueuedWriter<hil_WinchStates> w(p, topic, 4);
@@ -72,7 +74,7 @@ TEST(QueuedWriter, WithoutAThreadWritesAtOnceWithTheCallersStamp) {
 }
 
 TEST(QueuedWriter, TheThreadWritesInOrderStampedWithItsClock) {
-  Participant p(Loopback(111));
+  Participant p(Loopback());
   Topic<hil_WinchStates> topic(p);
   Reader<hil_WinchStates> reader(p, topic, WithHistory(TopicKind::kStreamReliable, 64));
   QueuedWriter<hil_WinchStates> w(p, topic, 64);
@@ -102,7 +104,7 @@ TEST(QueuedWriter, TheThreadWritesInOrderStampedWithItsClock) {
 }
 
 TEST(QueuedWriter, AFullRingDropsTheNewSampleAndCountsIt) {
-  Participant p(Loopback(112));
+  Participant p(Loopback());
   Topic<hil_WinchStates> topic(p);
   Reader<hil_WinchStates> reader(p, topic, WithHistory(TopicKind::kStreamReliable, 16));
   QueuedWriter<hil_WinchStates> w(p, topic, 3);
@@ -126,7 +128,7 @@ TEST(QueuedWriter, AFullRingDropsTheNewSampleAndCountsIt) {
 }
 
 TEST(QueuedWriter, StopWritesWhatIsStillQueued) {
-  Participant p(Loopback(113));
+  Participant p(Loopback());
   Topic<hil_WinchStates> topic(p);
   Reader<hil_WinchStates> reader(p, topic, WithHistory(TopicKind::kStreamReliable, 64));
   QueuedWriter<hil_WinchStates> w(p, topic, 64);
@@ -147,7 +149,7 @@ TEST(QueuedWriter, StopWritesWhatIsStillQueued) {
 }
 
 TEST(WriterThread, AttachAfterStartIsRefused) {
-  Participant p(Loopback(114));
+  Participant p(Loopback());
   Topic<hil_Alarm> topic(p);
   QueuedWriter<hil_Alarm> w(p, topic);
   time::SimulatedClock clock;
@@ -161,7 +163,7 @@ TEST(WriterThread, AFailedWriteIsCountedAndTheNextOneGoesOut) {
   GTEST_SKIP() << "Cyclone 0.10.2 leaks the serdata of a refused dds_write (see "
                   "Keys.CycloneRefusesToWriteAnUnknownEnumValue): LSan would fail this test";
 #endif
-  Participant p(Loopback(115));
+  Participant p(Loopback());
   Topic<hil_Alarm> topic(p);
   Reader<hil_Alarm> reader(p, topic);
   QueuedWriter<hil_Alarm> w(p, topic);
@@ -189,7 +191,7 @@ TEST(WriterThread, AFailedWriteIsCountedAndTheNextOneGoesOut) {
 // pool entries, so each dds_write mallocs. Queued, the publishing thread makes no allocation.
 TEST(WriterThread, QueuingMakesNoHeapAllocationWhereWritingDoes) {
   if (!test::ThreadMallocCounter::Available()) GTEST_SKIP() << "malloc counting is off under sanitizers";
-  Participant p(Loopback(116));
+  Participant p(Loopback());
   Topic<hil_WinchStates> topic(p);
   Reader<hil_WinchStates> reader(p, topic, WithHistory(TopicKind::kStreamReliable, 256));
   QueuedWriter<hil_WinchStates> inline_writer(p, topic, 8);

@@ -4,7 +4,7 @@
 #   rig_mission_test       controller/mission (hil_mission)
 #   rig_requirements_test  rig/monitor/requirements (hil_requirements)
 #   rig_launch_test        rig/launch: rig_config, junit, process (hil_launch)
-#   rig_lockstep_test      interfaces/node/lockstep over DDS on loopback, domains 150..169
+#   rig_lockstep_test      interfaces/node/lockstep over DDS on loopback, each test on a leased domain
 #   rig_node_options_test  interfaces/node/node: the common options' number checks
 #   rig_step_window_test   interfaces/node/step_window (samples by step) and the input ledger
 #   rig_write_file_test    interfaces/file/write_file: whole or not at all, failures named
@@ -43,7 +43,7 @@ if(TARGET hil_node)
   hil_unit_test(rig_step_window step_window_test.cpp hil_node)
   hil_unit_test(rig_node_options node_options_test.cpp hil_node)
   add_executable(rig_lockstep_test ${CMAKE_CURRENT_LIST_DIR}/rig_lockstep_test.cpp)
-  target_link_libraries(rig_lockstep_test PRIVATE hil_node GTest::gtest_main)
+  target_link_libraries(rig_lockstep_test PRIVATE hil_node hil_domain_lease GTest::gtest_main)
   gtest_discover_tests(rig_lockstep_test TEST_PREFIX rig_lockstep. PROPERTIES LABELS unit TIMEOUT 60
                        DISCOVERY_TIMEOUT 30)
 endif()

@@ -4,6 +4,7 @@
 // 16): messages that threw out of the session, idle sockets that took every slot, floods of
 // wrong tokens.
 #include "rig/web/panel_server.hpp"
+#include "interfaces/time/deadline.hpp"
 
 #include <boost/asio/connect.hpp>
 #include <boost/asio/ip/tcp.hpp>
@@ -76,7 +77,7 @@ struct ReadOutcome {
   std::vector<json> messages;
   bool closed = false;                ///< the server ended the connection (close frame, EOF or reset)
   websocket::close_reason reason;     ///< the close frame's code and reason, if one came
-  std::chrono::steady_clock::duration after{};  ///< when it closed, from the start of the read
+  hil::time::Nanoseconds after{};      ///< when it closed, from the start of the read
 };
 
 /// How long the handlers of cancelled reads get to run (they are due at once).
@@ -91,13 +92,14 @@ ReadOutcome ReadUntilClosed(net::io_context& ioc, Ws& ws, std::chrono::milliseco
   beast::flat_buffer b;
   bool done = false;
   bool stop = false;  // set at the deadline: a read that completes then is not followed by another
-  const auto t0 = std::chrono::steady_clock::now();
+  const hil::time::Stopwatch t0(hil::time::Monotonic());
+  const hil::time::Deadline until(deadline);
   std::function<void()> next = [&] {
     ws.async_read(b, [&](beast::error_code ec, std::size_t) {
       if (ec) {
         out.closed = ec != net::error::operation_aborted;
         out.reason = ws.reason();
-        out.after = std::chrono::steady_clock::now() - t0;
+        out.after = t0.Elapsed();
         done = true;
         return;
       }
@@ -113,7 +115,7 @@ ReadOutcome ReadUntilClosed(net::io_context& ioc, Ws& ws, std::chrono::milliseco
   };
   next();
   ioc.restart();
-  ioc.run_until(t0 + deadline);
+  ioc.run_for(until.Left());
   if (!done) {  // the deadline: no close seen
     stop = true;
     beast::get_lowest_layer(ws).cancel();
@@ -137,9 +139,9 @@ bool StaysOpen(net::io_context& ioc, Ws& ws, PanelServer& s, std::chrono::millis
 
 /// Waits until `condition` holds, up to `deadline`, running `ioc` meanwhile (clients' reads).
 bool WaitUntil(net::io_context& ioc, const std::function<bool()>& condition, std::chrono::milliseconds deadline = 5000ms) {
-  const auto end = std::chrono::steady_clock::now() + deadline;
+  const hil::time::Deadline end(deadline);
   while (!condition()) {
-    if (std::chrono::steady_clock::now() > end) return false;
+    if (end.Expired()) return false;
     ioc.restart();
     ioc.run_for(5ms);
   }
@@ -345,9 +347,9 @@ TEST_F(PanelServerTest, StopsPromptlyWithClientsConnected) {
   Next(*ws);
   tcp::socket idle(ioc_);  // an HTTP connection that never sends a request
   idle.connect({net::ip::make_address("127.0.0.1"), s->port()});
-  const auto t0 = std::chrono::steady_clock::now();
+  const hil::time::Stopwatch t0(hil::time::Monotonic());
   s.reset();
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, 2s);
+  EXPECT_LT(t0.Elapsed(), 2s);
   beast::flat_buffer b;
   beast::error_code ec;
   ws->read(b, ec);
@@ -496,14 +498,14 @@ TEST_F(PanelServerTest, AConnectionOnProbationMustAuthenticateInTime) {
   PanelServer s(c, in.Handler());
   auto v1 = Connect(s.port(), "");
   auto v2 = Connect(s.port(), "");
-  const auto t0 = std::chrono::steady_clock::now();
+  const hil::time::Stopwatch t0(hil::time::Monotonic());
   auto late = Connect(s.port(), "");  // on probation: both viewer slots are taken
   auto op = Connect(s.port(), "");    // on probation too, but gives the token
   Next(*op);
   EXPECT_TRUE(Authenticate(*op, "s3cret-token"));
   const ReadOutcome r = ReadUntilClosed(ioc_, *late, 5000ms);
   ASSERT_TRUE(r.closed) << "a connection on probation was not closed";
-  EXPECT_GE(std::chrono::steady_clock::now() - t0, c.auth_deadline_ms);
+  EXPECT_GE(t0.Elapsed(), c.auth_deadline_ms);
   EXPECT_EQ(r.reason.code, websocket::close_code::policy_error);
   EXPECT_NE(std::string(r.reason.reason.c_str()).find("token"), std::string::npos) << r.reason.reason.c_str();
   EXPECT_EQ(s.counters().closed_auth_deadline, 1u);
@@ -596,7 +598,7 @@ TEST_F(PanelServerTest, WrongTokensAreRateLimitedAndCounted) {
   PanelServer s(c, in.Handler());
   auto ws = Connect(s.port(), "");
   Next(*ws);
-  const auto t0 = std::chrono::steady_clock::now();
+  const hil::time::Stopwatch t0(hil::time::Monotonic());
   constexpr int kTries = 2000;
   beast::error_code ec;
   ws->text(true);
@@ -611,7 +613,7 @@ TEST_F(PanelServerTest, WrongTokensAreRateLimitedAndCounted) {
     EXPECT_EQ(m.value("ok", true), false);
   }
   EXPECT_EQ(answers, 5);
-  EXPECT_GE(std::chrono::steady_clock::now() - t0, 4 * c.auth_failure_delay_ms);  // one try per delay
+  EXPECT_GE(t0.Elapsed(), 4 * c.auth_failure_delay_ms);  // one try per delay
   EXPECT_EQ(r.reason.code, websocket::close_code::policy_error);
   EXPECT_EQ(s.counters().auth_failures, 5u);
   EXPECT_EQ(s.counters().closed_auth_failures, 1u);

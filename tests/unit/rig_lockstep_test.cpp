@@ -3,9 +3,11 @@
 // would be. Delivery is asynchronous: every expectation about what the coordinator has seen is
 // a condition waited for with a deadline, the waits being WaitSet waits of a few ms (no sleep).
 //
-// Domain ids: 150 + the test's index in this executable (150..169), so that ctest -j can run
-// the tests in parallel without them seeing each other.
+// Domain ids: each test runs in a domain of its own, leased (tests/unit/test_domain.hpp), so
+// that ctest -j and other build trees run beside it without seeing each other.
 #include "interfaces/node/lockstep.hpp"
+#include "interfaces/time/deadline.hpp"
+#include "tests/unit/test_domain.hpp"
 
 #include <gtest/gtest.h>
 
@@ -21,7 +23,6 @@ namespace hil::node {
 namespace {
 
 using namespace std::chrono_literals;
-using Clock = std::chrono::steady_clock;
 
 hil::time::MonotonicClock g_clock;
 
@@ -29,45 +30,23 @@ constexpr auto kPeriod = std::chrono::nanoseconds(10'000'000);  // 10 ms steps
 constexpr auto kDeadline = 5s;
 constexpr dds_attach_t kCoordToken = 1, kAToken = 2, kBToken = 3;
 
-int TestIndex() {
-  const auto* unit = ::testing::UnitTest::GetInstance();
-  const auto* cur = unit->current_test_info();
-  int index = 0;
-  for (int i = 0; i < unit->total_test_suite_count(); ++i) {
-    const auto* suite = unit->GetTestSuite(i);
-    for (int j = 0; j < suite->total_test_count(); ++j, ++index) {
-      const auto* t = suite->GetTestInfo(j);
-      if (std::strcmp(t->test_suite_name(), cur->test_suite_name()) == 0 &&
-          std::strcmp(t->name(), cur->name()) == 0)
-        return index;
-    }
-  }
-  return index;
-}
-
-dds::DdsConfig Loopback() {
-  dds::DdsConfig c;
-  c.domain_id = 150 + TestIndex();
-  c.profile = "loopback";
-  EXPECT_LT(c.domain_id, 170) << "too many tests for this executable's domain range";
-  return c;
-}
+dds::DdsConfig Loopback() { return dds::DdsConfig{hil::testing::TestDomain(), "loopback"}; }
 
 // Waits until `cond` holds, waking on `ws` (data for an attached reader) or every few ms.
 bool WaitUntil(dds::WaitSet& ws, const std::function<bool()>& cond) {
-  const auto end = Clock::now() + kDeadline;
+  const time::Deadline end(g_clock, kDeadline);
   for (;;) {
     if (cond()) return true;
-    const auto left = end - Clock::now();
-    if (left <= Clock::duration::zero()) return false;
+    const time::Nanoseconds left = end.Left();
+    if (left.count() == 0) return false;
     ws.Wait(std::min<std::chrono::nanoseconds>(left, 5ms));
   }
 }
 
 // Waits until the reader attached to `ws` has data (a tick has arrived); true if it did.
 bool WaitForData(dds::WaitSet& ws) {
-  const auto end = Clock::now() + kDeadline;
-  while (Clock::now() < end)
+  const time::Deadline end(g_clock, kDeadline);
+  while (!end.Expired())
     if (!ws.WaitUntil(end).empty()) return true;
   return false;
 }

@@ -2,6 +2,7 @@
 // after the grace), start errors, the log file; ExitStatus texts; FindProgram. Waits poll the
 // child with a deadline; nothing sleeps a fixed time and expects the child to be done.
 #include "rig/launch/process.hpp"
+#include "interfaces/time/deadline.hpp"
 
 #include <gtest/gtest.h>
 #include <sched.h>
@@ -24,7 +25,7 @@ namespace hil::rig {
 namespace {
 
 using namespace std::chrono_literals;
-using Clock = std::chrono::steady_clock;
+const hil::time::MonotonicClock g_mono;
 
 // Generous: only a hung child or a broken Stop takes this long, never a slow machine.
 constexpr auto kDeadline = 20s;
@@ -48,9 +49,9 @@ std::string ReadAll(const std::string& p) {
 // Polls `cond` until it holds or the deadline passes (the only thing to wait on is a child's
 // state, which has no event here); true if it held.
 bool WaitFor(const std::function<bool()>& cond, std::chrono::nanoseconds deadline = kDeadline) {
-  const auto end = Clock::now() + deadline;
+  const hil::time::Deadline end(g_mono, deadline);
   while (!cond()) {
-    if (Clock::now() >= end) return false;
+    if (end.Expired()) return false;
     std::this_thread::sleep_for(2ms);
   }
   return true;
@@ -105,9 +106,9 @@ TEST(ChildProcess, StopEndsASleepWithSigterm) {
   ChildProcess c({"/bin/sleep", "30"}, LogPath());
   const pid_t pid = c.pid();
   ASSERT_TRUE(c.running());
-  const auto t0 = Clock::now();
+  const hil::time::Stopwatch t0(g_mono);
   const ExitStatus st = c.Stop(15000ms);
-  const auto took = Clock::now() - t0;
+  const auto took = t0.Elapsed();
   EXPECT_TRUE(st.signaled) << st.ToString();
   EXPECT_EQ(st.signal, SIGTERM) << st.ToString();  // not the SIGKILL after the grace
   EXPECT_FALSE(st.exited);
@@ -119,11 +120,11 @@ TEST(ChildProcess, StopEndsASleepWithSigterm) {
 
 TEST(ChildProcess, StopWithAHalfSecondGraceEndsBySigterm) {
   ChildProcess c({"/bin/sleep", "30"}, LogPath());
-  const auto t0 = Clock::now();
+  const hil::time::Stopwatch t0(g_mono);
   const ExitStatus st = c.Stop(500ms);
   EXPECT_TRUE(st.signaled) << st.ToString();
   EXPECT_EQ(st.signal, SIGTERM) << st.ToString();
-  EXPECT_LT(Clock::now() - t0, 25s) << "far less than the child's 30 s";
+  EXPECT_LT(t0.Elapsed(), 25s) << "far less than the child's 30 s";
   EXPECT_FALSE(c.running());
 }
 
@@ -133,9 +134,9 @@ TEST(ChildProcess, ChildIgnoringSigtermIsKilledAfterTheGrace) {
   // Stop only once the trap is in place, or SIGTERM could land before it.
   ASSERT_TRUE(WaitFor([&] { return ReadAll(log).find("trapped") != std::string::npos; }))
       << "the shell never set its trap";
-  const auto t0 = Clock::now();
+  const hil::time::Stopwatch t0(g_mono);
   const ExitStatus st = c.Stop(300ms);
-  const auto took = Clock::now() - t0;
+  const auto took = t0.Elapsed();
   EXPECT_TRUE(st.signaled) << st.ToString();
   EXPECT_EQ(st.signal, SIGKILL) << st.ToString();
   EXPECT_GE(took, 300ms) << "SIGKILL came before the grace was over";

@@ -9,5 +9,5 @@ target_link_libraries(panel_protocol_test PRIVATE hil_panel_protocol GTest::gtes
 gtest_discover_tests(panel_protocol_test PROPERTIES LABELS unit)
 # The server over loopback TCP: files, Origin check, token, broadcast, limits, shutdown.
 add_executable(panel_server_test ${CMAKE_CURRENT_LIST_DIR}/panel_server_test.cpp)
-target_link_libraries(panel_server_test PRIVATE hil_panel_server GTest::gtest_main)
+target_link_libraries(panel_server_test PRIVATE hil_panel_server hil_clock GTest::gtest_main)
 gtest_discover_tests(panel_server_test PROPERTIES LABELS unit)

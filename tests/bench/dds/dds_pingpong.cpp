@@ -17,6 +17,7 @@
 
 #include "interfaces/dds/dds.hpp"
 #include "interfaces/time/clock.hpp"
+#include "interfaces/time/deadline.hpp"
 
 using namespace std::chrono_literals;
 using namespace hil::dds;
@@ -36,8 +37,8 @@ int Pong(int domain, double duration_s) {
   ws.Attach(in, 1);
   std::array<hil_SensorReadings, 4> s{};
   hil_WinchSpeedInstructions r{};
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(duration_s);
-  while (std::chrono::steady_clock::now() < deadline) {
+  const hil::time::Deadline deadline(std::chrono::duration_cast<hil::time::Nanoseconds>(std::chrono::duration<double>(duration_s)));
+  while (!deadline.Expired()) {
     if (ws.Wait(100ms).empty()) continue;
     const std::size_t n = in.Take(s);  // one take per wake-up, as ddsperf does
     for (std::size_t i = 0; i < n; ++i) {
@@ -80,8 +81,8 @@ int Ping(int domain, long roundtrips) {
     s.publish_time_ns = t0;
     out.Write(s);
     bool got = false;
-    const auto deadline = std::chrono::steady_clock::now() + 1s;
-    while (!got && std::chrono::steady_clock::now() < deadline) {
+    const hil::time::Deadline deadline(1s);
+    while (!got && !deadline.Expired()) {
       if (ws.WaitUntil(deadline).empty()) continue;
       const std::size_t n = in.Take(r);
       for (std::size_t i = 0; i < n; ++i)
