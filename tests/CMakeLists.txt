@@ -14,6 +14,11 @@ include(unit/record.cmake)
 if(HIL_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+# Tests that run the rig or a node take DDS domains no other test on the host holds: hil-rig
+# leases one when no --domain is given, and a script test runs under hil-domain-lease, which
+# leases and puts the id in place of {domain} (interfaces/dds/domain_lease.hpp). The CAN UDP
+# ports follow from the domain. So several ctest jobs and build trees run side by side.
+set(HIL_LEASE $<TARGET_FILE:hil-domain-lease>)
 include(system/system.cmake)
 # The interfaces' tests, each area in its own file.
 include(unit/time.cmake)

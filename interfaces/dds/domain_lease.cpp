@@ -7,6 +7,9 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <set>
+#include <sstream>
 #include <stdexcept>
 #include <utility>
 
@@ -30,7 +33,36 @@ int TryLock(const std::string& dir, int id) {
   throw std::runtime_error("DDS domain lease: flock on '" + path + "': " + std::strerror(err));
 }
 
+// The local ports of the bound UDP sockets of this host (IPv4 and IPv6).
+std::set<int> BoundUdpPorts() {
+  std::set<int> ports;
+  for (const char* table : {"/proc/net/udp", "/proc/net/udp6"}) {
+    std::ifstream f(table);
+    std::string line;
+    std::getline(f, line);  // the header
+    while (std::getline(f, line)) {
+      std::istringstream in(line);
+      std::string slot, local;
+      if (!(in >> slot >> local)) continue;
+      const std::size_t colon = local.rfind(':');
+      if (colon == std::string::npos) continue;
+      ports.insert(static_cast<int>(std::strtol(local.c_str() + colon + 1, nullptr, 16)));
+    }
+  }
+  return ports;
+}
+
+bool InUse(const std::set<int>& bound, int id) {
+  const auto any_in = [&](int lo, int hi) {
+    const auto it = bound.lower_bound(lo);
+    return it != bound.end() && *it <= hi;
+  };
+  return any_in(7400 + 250 * id, 7400 + 250 * id + 249) || any_in(20000 + 4 * id, 20000 + 4 * id + 3);
+}
+
 }  // namespace
+
+bool DomainPortsInUse(int id) { return InUse(BoundUdpPorts(), id); }
 
 std::string DomainLeaseDir(const std::string& dir) {
   if (!dir.empty()) return dir;
@@ -46,10 +78,12 @@ DomainLease DomainLease::Acquire(const DomainLeaseOptions& o) {
   const std::string dir = DomainLeaseDir(o.dir);
   const int starts = span - o.count + 1;
   const int offset = static_cast<int>(::getpid() % starts);
+  const std::set<int> bound = o.skip_in_use ? BoundUdpPorts() : std::set<int>{};
   for (int i = 0; i < starts; ++i) {
     const int first = o.lowest + (offset + i) % starts;
     std::vector<int> fds;
     for (int id = first; id < first + o.count; ++id) {
+      if (o.skip_in_use && InUse(bound, id)) break;
       const int fd = TryLock(dir, id);
       if (fd < 0) break;
       fds.push_back(fd);
@@ -58,8 +92,8 @@ DomainLease DomainLease::Acquire(const DomainLeaseOptions& o) {
     for (int fd : fds) ::close(fd);
   }
   throw std::runtime_error("DDS domain lease: no " + std::to_string(o.count) + " free consecutive ids in " +
-                           std::to_string(o.lowest) + ".." + std::to_string(o.highest) + " (every lock in " + dir +
-                           " is held)");
+                           std::to_string(o.lowest) + ".." + std::to_string(o.highest) + " (each is locked in " + dir +
+                           " or has its UDP ports bound)");
 }
 
 DomainLease::DomainLease(DomainLease&& other) noexcept

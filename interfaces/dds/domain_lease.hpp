@@ -17,6 +17,10 @@ struct DomainLeaseOptions {
   int lowest = 1;     ///< the range leased from (Cyclone's default port mapping admits 0..232;
   int highest = 232;  ///< 0, the default domain of any DDS program, is left out)
   std::string dir;    ///< the lock files' folder; empty: $HIL_DOMAIN_LEASE_DIR, else /tmp
+  /// Skips an id whose UDP ports someone has bound without a lease (a program given a fixed
+  /// --domain): Cyclone's discovery and data ports of the id (7400 + 250 x id .. + 249) and the
+  /// rig's CAN ports (20000 + 4 x id .. + 3), as /proc/net/udp and udp6 list them.
+  bool skip_in_use = true;
 };
 
 /// A block of consecutive DDS domain ids held by this process. Move-only; released when
@@ -52,5 +56,8 @@ class DomainLease {
 
 /// The lock files' folder for `dir` (DomainLeaseOptions::dir's rule).
 std::string DomainLeaseDir(const std::string& dir = "");
+
+/// True if a UDP port of domain `id` (DomainLeaseOptions::skip_in_use) is bound on this host.
+bool DomainPortsInUse(int id);
 
 }  // namespace hil::dds

@@ -18,11 +18,11 @@ endif()
 # A missing Chromium stays HIL_CHROMIUM-NOTFOUND: panel_rig.sh then fails naming it.
 set(HIL_BROWSER_OUT ${CMAKE_BINARY_DIR}/tests/browser-out)
 add_test(NAME browser_panel
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/panel_rig.sh $<TARGET_FILE:hil-rig>
-                 ${HIL_BROWSER_OUT}/panel 210 ${HIL_JS_DIR})
+         COMMAND ${HIL_LEASE} bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/panel_rig.sh $<TARGET_FILE:hil-rig>
+                 ${HIL_BROWSER_OUT}/panel {domain} ${HIL_JS_DIR})
 add_test(NAME browser_ws_20_clients
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/ws_load.sh $<TARGET_FILE:hil-rig>
-                 ${HIL_BROWSER_OUT}/ws 212 ${HIL_JS_DIR})
+         COMMAND ${HIL_LEASE} bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/ws_load.sh $<TARGET_FILE:hil-rig>
+                 ${HIL_BROWSER_OUT}/ws {domain} ${HIL_JS_DIR})
 set_tests_properties(browser_panel browser_ws_20_clients PROPERTIES
                      LABELS browser TIMEOUT 300 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean
                      ENVIRONMENT "HIL_NODE_JS=${HIL_NODE_JS};HIL_CHROMIUM=${HIL_CHROMIUM}")

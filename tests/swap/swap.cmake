@@ -38,9 +38,9 @@ add_test(NAME swap_bad_value
                  "-DMATCH=--domain;'abc';expected" -P ${CMAKE_CURRENT_SOURCE_DIR}/system/expect_exit.cmake)
 set_tests_properties(swap_bad_flag swap_bad_value PROPERTIES LABELS system FIXTURES_REQUIRED swap_bin)
 
-# One rig at a time (RUN_SERIAL); its own DDS domain (and so its own CAN UDP ports), apart from
-# the other rig tests' 180..186.
+# One rig at a time (RUN_SERIAL); hil-rig leases its own DDS domain (and so its own CAN UDP
+# ports).
 add_test(NAME swap_pid_speed_controller
-         COMMAND $<TARGET_FILE:hil-rig> run --rig ${HIL_SWAP_RIG} --out ${HIL_SWAP_RUN} --domain 190 --no-progress)
+         COMMAND $<TARGET_FILE:hil-rig> run --rig ${HIL_SWAP_RIG} --out ${HIL_SWAP_RUN} --no-progress)
 set_tests_properties(swap_pid_speed_controller PROPERTIES LABELS system TIMEOUT 300 RUN_SERIAL TRUE
                      FIXTURES_REQUIRED swap_bin)

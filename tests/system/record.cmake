@@ -14,8 +14,8 @@ add_test(NAME record_default_mcap
          WORKING_DIRECTORY ${HIL_JS_DIR})
 set_tests_properties(record_default_mcap PROPERTIES LABELS system FIXTURES_REQUIRED rig_default TIMEOUT 300)
 add_test(NAME record_kill_monitor
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/record_kill_monitor.sh $<TARGET_FILE:hil-rig>
-                 ${HIL_SHORT_DIVE} ${HIL_RIG_RUNS}/kill-monitor 188 ${HIL_JS_DIR})
+         COMMAND ${HIL_LEASE} bash ${CMAKE_CURRENT_SOURCE_DIR}/system/record_kill_monitor.sh $<TARGET_FILE:hil-rig>
+                 ${HIL_SHORT_DIVE} ${HIL_RIG_RUNS}/kill-monitor {domain} ${HIL_JS_DIR})
 set_tests_properties(record_kill_monitor PROPERTIES LABELS system TIMEOUT 180 RUN_SERIAL TRUE
                      FIXTURES_REQUIRED rig_clean)
 
@@ -29,14 +29,14 @@ hil_bad_input(record_bad_can_log_path "--can-log;/nonexistent/dir/can.log;No suc
               --can udp://21890@127.0.0.1:21891)
 
 # hil-rig replay (rig/launch/replay.hpp):
-#   replay_rerecords_the_same_counts  a real-time run of the short dive (domain 195) records
-#                                     recording.mcap; it is replayed at 5x onto domain 196 while
+#   replay_rerecords_the_same_counts  a real-time run of the short dive (one leased domain) records
+#                                     recording.mcap; it is replayed at 5x onto the next while
 #                                     a second hil-monitor records there: every replayed topic is
 #                                     re-recorded as often as it was recorded
 #                                     (tests/system/replay_rerecords.sh says what is left out)
 add_test(NAME replay_rerecords_the_same_counts
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/replay_rerecords.sh $<TARGET_FILE:hil-rig>
-                 $<TARGET_FILE:hil-monitor> ${HIL_SHORT_DIVE} ${HIL_RIG_RUNS}/replay 195 196)
+         COMMAND ${HIL_LEASE} --count 2 bash ${CMAKE_CURRENT_SOURCE_DIR}/system/replay_rerecords.sh
+                 $<TARGET_FILE:hil-rig> $<TARGET_FILE:hil-monitor> ${HIL_SHORT_DIVE} ${HIL_RIG_RUNS}/replay {domain})
 set_tests_properties(replay_rerecords_the_same_counts PROPERTIES LABELS system TIMEOUT 400 RUN_SERIAL TRUE
                      FIXTURES_REQUIRED rig_clean)
 # Bad input: exit 2 and one line naming the file or the flag.

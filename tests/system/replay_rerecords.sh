@@ -23,7 +23,7 @@
 #
 # Usage: replay_rerecords.sh HIL_RIG HIL_MONITOR SCENARIO OUT RUN_DOMAIN REPLAY_DOMAIN
 set -u
-rig=$1 monitor=$2 scenario=$3 out=$4 d_run=$5 d_replay=$6
+rig=$1 monitor=$2 scenario=$3 out=$4 d_run=$5 d_replay=${6:-$((d_run + 1))}
 name=replay-monitor
 rm -rf "$out" && mkdir -p "$out"
 mon_pid="" rx_pid=""
@@ -175,7 +175,7 @@ EOF
 #    listener here, which must get every frame, in order and intact.
 head -n 3000 "$out/run/can.log" >"$out/can_head.log"
 awk '{print $3}' "$out/can_head.log" >"$out/can_expected.txt"
-port_tx=20784 port_rx=20785  # the UDP pair of domain 196, where no rig runs
+port_tx=$((20000 + 4 * d_replay)) port_rx=$((20001 + 4 * d_replay))  # the UDP pair of the replay domain, where no rig runs
 python3 - "$port_rx" "$out/can_received.txt" 3000 >"$out/can_listener.out" 2>&1 <<'EOF' &
 import socket, struct, sys, time
 port, path, want = int(sys.argv[1]), sys.argv[2], int(sys.argv[3])

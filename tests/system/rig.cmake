@@ -11,8 +11,8 @@
 set(HIL_RIG_RUNS ${CMAKE_BINARY_DIR}/rig-runs)
 add_test(NAME rig_runs_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${HIL_RIG_RUNS})
 set_tests_properties(rig_runs_clean PROPERTIES LABELS system FIXTURES_SETUP rig_clean)
-add_test(NAME rig_default_run COMMAND hil-rig run --out ${HIL_RIG_RUNS}/default-1 --domain 180 --no-progress)
-add_test(NAME rig_default_run_again COMMAND hil-rig run --out ${HIL_RIG_RUNS}/default-2 --domain 181 --no-progress)
+add_test(NAME rig_default_run COMMAND hil-rig run --out ${HIL_RIG_RUNS}/default-1 --no-progress)
+add_test(NAME rig_default_run_again COMMAND hil-rig run --out ${HIL_RIG_RUNS}/default-2 --no-progress)
 set_tests_properties(rig_default_run rig_default_run_again PROPERTIES LABELS system TIMEOUT 600 RUN_SERIAL TRUE
                      FIXTURES_SETUP rig_default FIXTURES_REQUIRED rig_clean)
 
@@ -23,20 +23,20 @@ gtest_discover_tests(rig_acceptance_test
 
 set(HIL_SHORT_DIVE ${CMAKE_CURRENT_SOURCE_DIR}/system/scenarios/short_dive.yaml)
 add_test(NAME rig_kill_speed_controller
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/rig_kill.sh $<TARGET_FILE:hil-rig> ${HIL_SHORT_DIVE}
-                 ${HIL_RIG_RUNS}/kill-realtime realtime 184)
+         COMMAND ${HIL_LEASE} bash ${CMAKE_CURRENT_SOURCE_DIR}/system/rig_kill.sh $<TARGET_FILE:hil-rig> ${HIL_SHORT_DIVE}
+                 ${HIL_RIG_RUNS}/kill-realtime realtime {domain})
 add_test(NAME rig_kill_speed_controller_lockstep
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/rig_kill.sh $<TARGET_FILE:hil-rig> ${HIL_SHORT_DIVE}
-                 ${HIL_RIG_RUNS}/kill-lockstep lockstep 185)
+         COMMAND ${HIL_LEASE} bash ${CMAKE_CURRENT_SOURCE_DIR}/system/rig_kill.sh $<TARGET_FILE:hil-rig> ${HIL_SHORT_DIVE}
+                 ${HIL_RIG_RUNS}/kill-lockstep lockstep {domain})
 add_test(NAME rig_interrupt
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/rig_interrupt.sh $<TARGET_FILE:hil-rig> ${HIL_SHORT_DIVE}
-                 ${HIL_RIG_RUNS}/interrupt 186)
+         COMMAND ${HIL_LEASE} --count 2 bash ${CMAKE_CURRENT_SOURCE_DIR}/system/rig_interrupt.sh $<TARGET_FILE:hil-rig>
+                 ${HIL_SHORT_DIVE} ${HIL_RIG_RUNS}/interrupt {domain})
 set_tests_properties(rig_kill_speed_controller rig_kill_speed_controller_lockstep rig_interrupt PROPERTIES
                      LABELS system TIMEOUT 180 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean)
 # hil-rig test: a folder of two scenarios at once, one failing; the aggregate reports.
 add_test(NAME rig_test_folder
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/rig_test_folder.sh $<TARGET_FILE:hil-rig>
-                 ${HIL_RIG_RUNS}/test-folder 176)
+         COMMAND ${HIL_LEASE} --count 2 bash ${CMAKE_CURRENT_SOURCE_DIR}/system/rig_test_folder.sh $<TARGET_FILE:hil-rig>
+                 ${HIL_RIG_RUNS}/test-folder {domain})
 set_tests_properties(rig_test_folder PROPERTIES LABELS system TIMEOUT 180 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean)
 # Real time (rt_bench for 10 s, domain 222): the speed controller does not fall a cycle behind.
 add_test(NAME rt_commands_follow_feedback
@@ -74,7 +74,7 @@ hil_bad_input(rig_bad_role "unknown_role.yaml;roles.recorder;unknown key" ${HIL_
 hil_bad_input(rig_bad_mode "--mode;fast" ${HIL_RIG} run --mode fast)
 hil_bad_input(rig_bad_cpu_slot "--cpu-slot;2000;not in range 0 to 1023" ${HIL_RIG} run --cpu-slot 2000)
 add_test(NAME rig_node_never_ready COMMAND ${CMAKE_COMMAND}
-         "-DCMD=${HIL_RIG};run;--rig;${BADRIG}/silent_master.yaml;--out;${BADRIG}/silent;--domain;187;--no-progress"
+         "-DCMD=${HIL_RIG};run;--rig;${BADRIG}/silent_master.yaml;--out;${BADRIG}/silent;--no-progress"
          -DCODE=1 "-DMATCH=not ready after 3 s: hil-master \\(master\\) never reported its health"
          -P ${CMAKE_CURRENT_SOURCE_DIR}/system/expect_exit.cmake)
 set_tests_properties(rig_node_never_ready PROPERTIES LABELS system TIMEOUT 60 RUN_SERIAL TRUE)

@@ -1,5 +1,6 @@
 # Runs that try to get a false verdict, a crash or a deadlock out of the rig (label system).
-# Included from tests/CMakeLists.txt after rig.cmake (HIL_RIG_RUNS, the rig_clean fixture). Domains 138..149 (CAN UDP ports 20552..20599).
+# Included from tests/CMakeLists.txt after rig.cmake (HIL_RIG_RUNS, the rig_clean fixture). Each test leases its DDS
+# domain (HIL_LEASE, tests/CMakeLists.txt), and so its CAN UDP ports.
 #   rig_disk_full        --out on a tmpfs that fills: exit 1 naming the files, a valid recording,
 #                        no verdict file left; full at start: exit 2 naming the cause
 #   rig_forged_verdict   a foreign participant's hil/verdict (passed) does not pass a failing run
@@ -8,14 +9,14 @@ add_executable(forge_sample ${CMAKE_CURRENT_LIST_DIR}/forge_sample.cpp)
 target_link_libraries(forge_sample PRIVATE hil_dds CLI11::CLI11)
 set(HIL_SHORT_LOCKSTEP ${CMAKE_CURRENT_LIST_DIR}/scenarios/short_lockstep.yaml)
 add_test(NAME rig_disk_full
-         COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/rig_disk_full.sh $<TARGET_FILE:hil-rig> ${HIL_SHORT_LOCKSTEP}
-                 ${HIL_RIG_RUNS}/disk-full 140 ${HIL_JS_DIR})
+         COMMAND ${HIL_LEASE} bash ${CMAKE_CURRENT_LIST_DIR}/rig_disk_full.sh $<TARGET_FILE:hil-rig> ${HIL_SHORT_LOCKSTEP}
+                 ${HIL_RIG_RUNS}/disk-full {domain} ${HIL_JS_DIR})
 add_test(NAME rig_forged_verdict
-         COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/rig_forged_verdict.sh $<TARGET_FILE:hil-rig>
-                 $<TARGET_FILE:forge_sample> ${HIL_SHORT_LOCKSTEP} ${HIL_RIG_RUNS}/forged-verdict 141)
+         COMMAND ${HIL_LEASE} bash ${CMAKE_CURRENT_LIST_DIR}/rig_forged_verdict.sh $<TARGET_FILE:hil-rig>
+                 $<TARGET_FILE:forge_sample> ${HIL_SHORT_LOCKSTEP} ${HIL_RIG_RUNS}/forged-verdict {domain})
 add_test(NAME rig_stale_results
-         COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/rig_stale_results.sh $<TARGET_FILE:hil-rig> ${HIL_SHORT_LOCKSTEP}
-                 ${HIL_RIG_RUNS}/stale-results 142)
+         COMMAND ${HIL_LEASE} bash ${CMAKE_CURRENT_LIST_DIR}/rig_stale_results.sh $<TARGET_FILE:hil-rig> ${HIL_SHORT_LOCKSTEP}
+                 ${HIL_RIG_RUNS}/stale-results {domain})
 set_tests_properties(rig_disk_full rig_forged_verdict rig_stale_results PROPERTIES
                      LABELS system TIMEOUT 300 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean)
 
@@ -48,7 +49,7 @@ file(READ ${HIL_SHORT_LOCKSTEP} _sc)
 hil_bad_variant(control_name.yaml "${_sc}" "name: short-lockstep" "name: \"bell\\a and \\e[31mred\"")
 hil_bad_variant(nul_name.yaml "${_sc}" "name: short-lockstep" "name: \"nul\\0name\"")
 file(WRITE ${BADCFG}/a_file "not a folder\n")
-set(_opts --domain 143 --no-progress --out ${BADCFG}/out)
+set(_opts --no-progress --out ${BADCFG}/out)
 set(_run ${HIL_RIG} run ${HIL_SHORT_LOCKSTEP} ${_opts})
 hil_bad_input(rig_bad_role_twice "role_twice.yaml;roles.master;is given twice;each key once" ${_run} --rig ${BADCFG}/role_twice.yaml)
 hil_bad_input(rig_bad_same_name "same_name.yaml;roles.master.name;hil-simulator;is the name of roles.simulator too"
@@ -64,7 +65,7 @@ hil_bad_input(rig_bad_can_virtual "--can;'virtual://x';in-process bus;expected u
 # The one of these that starts nodes: an --out of its own, so that the others, clearing theirs
 # at the same time under ctest -j, cannot empty the log it quotes.
 hil_bad_input(rig_bad_role_args "hil-monitor \\(role monitor\\) refused its configuration;--node-timeout;nan"
-              ${HIL_RIG} run ${HIL_SHORT_LOCKSTEP} --domain 143 --no-progress --out ${BADCFG}/out-role-args
+              ${HIL_RIG} run ${HIL_SHORT_LOCKSTEP} --no-progress --out ${BADCFG}/out-role-args
               --rig ${BADCFG}/bad_args.yaml)
 hil_bad_input(rig_bad_sync_period "sync_period.yaml;rates.sync_period_s;0.01;differs from rates.speed_period_s"
               ${_run} --params ${BADCFG}/sync_period.yaml)
@@ -88,23 +89,22 @@ add_test(NAME rig_bad_out_empty
 set_tests_properties(rig_bad_out_empty PROPERTIES LABELS system)
 
 # Traffic from outside the rig during a lockstep run: the run goes on and passes, the traffic
-# is counted per node and port (rig_outside_traffic.sh). Domains 144..149.
+# is counted per node and port (rig_outside_traffic.sh).
 set(HIL_CAN_INJECT ${CMAKE_CURRENT_LIST_DIR}/can_inject.py)
-set(_dom 144)
 foreach(mode unknown-ids flood random nmt-stop sensors command)
   add_test(NAME rig_outside_${mode}
-           COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/rig_outside_traffic.sh ${mode} $<TARGET_FILE:hil-rig>
-                   $<TARGET_FILE:forge_sample> ${HIL_CAN_INJECT} ${HIL_SHORT_LOCKSTEP} ${HIL_RIG_RUNS}/outside-${mode} ${_dom})
+           COMMAND ${HIL_LEASE} bash ${CMAKE_CURRENT_LIST_DIR}/rig_outside_traffic.sh ${mode} $<TARGET_FILE:hil-rig>
+                   $<TARGET_FILE:forge_sample> ${HIL_CAN_INJECT} ${HIL_SHORT_LOCKSTEP} ${HIL_RIG_RUNS}/outside-${mode} {domain})
   set_tests_properties(rig_outside_${mode} PROPERTIES LABELS system TIMEOUT 300 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean)
-  math(EXPR _dom "${_dom} + 1")
 endforeach()
 
-# A node paused in lockstep (rig_node_paused.sh, domain 138); every node stops within 1 s of
-# SIGTERM, joining and running (node_stop_on_sigterm.sh, domain 139).
+# A node paused in lockstep (rig_node_paused.sh); every node stops within 1 s of SIGTERM,
+# joining and running (node_stop_on_sigterm.sh).
 add_test(NAME rig_node_paused
-         COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/rig_node_paused.sh $<TARGET_FILE:hil-rig> ${HIL_SHORT_LOCKSTEP}
-                 ${HIL_RIG_RUNS}/paused 138)
+         COMMAND ${HIL_LEASE} bash ${CMAKE_CURRENT_LIST_DIR}/rig_node_paused.sh $<TARGET_FILE:hil-rig> ${HIL_SHORT_LOCKSTEP}
+                 ${HIL_RIG_RUNS}/paused {domain})
 set_tests_properties(rig_node_paused PROPERTIES LABELS system TIMEOUT 300 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean)
 add_test(NAME node_stop_on_sigterm
-         COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/node_stop_on_sigterm.sh ${CMAKE_BINARY_DIR}/bin ${HIL_RIG_RUNS}/sigterm 139)
+         COMMAND ${HIL_LEASE} bash ${CMAKE_CURRENT_LIST_DIR}/node_stop_on_sigterm.sh ${CMAKE_BINARY_DIR}/bin
+                 ${HIL_RIG_RUNS}/sigterm {domain})
 set_tests_properties(node_stop_on_sigterm PROPERTIES LABELS system TIMEOUT 120 FIXTURES_REQUIRED rig_clean)

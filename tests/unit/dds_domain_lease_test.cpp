@@ -2,6 +2,9 @@
 // is free again, a full range is refused with a message naming it, and a lease ends with the
 // process that held it. Each test leases in a folder of its own, apart from every real lease.
 #include <gtest/gtest.h>
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -24,7 +27,8 @@ class DomainLeaseTest : public ::testing::Test {
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
   DomainLeaseOptions In(int lowest, int highest, int count = 1) const {
-    return DomainLeaseOptions{.count = count, .lowest = lowest, .highest = highest, .dir = dir_};
+    // Ports are not looked at: other programs on the host may use these ids without a lease.
+    return DomainLeaseOptions{.count = count, .lowest = lowest, .highest = highest, .dir = dir_, .skip_in_use = false};
   }
   std::string dir_;
 };
@@ -101,6 +105,27 @@ TEST_F(DomainLeaseTest, AnotherProcessSeesTheLeaseUntilItsHolderEnds) {
   int st = 0;
   ASSERT_EQ(::waitpid(child, &st, 0), child);
   EXPECT_EQ(DomainLease::Acquire(In(60, 60)).first(), 60) << "the kernel dropped the lock with the child";
+}
+
+TEST_F(DomainLeaseTest, AnIdWhosePortsSomeoneBoundWithoutALeaseIsSkipped) {
+  // Domain 231's first discovery port, bound here as a program on a fixed --domain 231 would.
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(7400 + 250 * 231 + 10);
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+    ::close(fd);
+    GTEST_SKIP() << "port " << 7400 + 250 * 231 + 10 << " is taken already";
+  }
+  EXPECT_TRUE(DomainPortsInUse(231));
+  DomainLeaseOptions o = In(231, 232);
+  o.skip_in_use = true;
+  if (!DomainPortsInUse(232)) EXPECT_EQ(DomainLease::Acquire(o).first(), 232);
+  o.highest = 231;
+  EXPECT_THROW(DomainLease::Acquire(o), std::runtime_error);
+  ::close(fd);
 }
 
 TEST(DomainLeaseDir, IsTheGivenFolderElseTheEnvironmentsElseTmp) {

@@ -19,8 +19,10 @@ bin=$(find "$build" -name dds_pingpong -type f -perm -u+x | head -1)
 [[ -x "$bin" ]] || { echo "dds_pingpong not found under $build (build target dds_pingpong)" >&2; exit 2; }
 command -v ddsperf >/dev/null || { echo "ddsperf not found (apt-get install cyclonedds-tools)" >&2; exit 2; }
 xml=$root/interfaces/dds/config/loopback.xml
-domain_wrapper=220
-domain_ddsperf=221
+# Two DDS domains of its own, leased for the script's life (interfaces/dds/domain_lease.hpp).
+[[ -n ${HIL_DDS_DOMAIN:-} ]] || exec "$build/bin/hil-domain-lease" --count 2 bash "$0" "$@"
+domain_wrapper=$HIL_DDS_DOMAIN
+domain_ddsperf=$((HIL_DDS_DOMAIN + 1))
 tmp=$(mktemp -d)
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; rm -rf "$tmp"; }

@@ -55,7 +55,7 @@ for role, p in (("simulator", int(prio)), ("master", int(prio) - 2), ("speed_con
     text = append_args(text, role, f'--rt-priority, "{p}"')
 open(dst, "w").write(text)
 PY
-"$build/rig/hil-rig" run "$out/scenario.yaml" --rig "$out/rig.yaml" --out "$out/run" --domain 224 \
+"$build/rig/hil-rig" run "$out/scenario.yaml" --rig "$out/rig.yaml" --out "$out/run" \
   --no-progress --drain 0 >"$out/hil-rig.out" 2>&1 &
 rig_pid=$!
 sleep "$warmup"  # the benchmark's own warm-up: start-up allocates, steady state must not

@@ -7,6 +7,9 @@ set -euo pipefail
 cd "$(dirname "$0")/../../.."
 build=${1:-build}
 rig="$build/rig/hil-rig"
+# A DDS domain of its own, leased for the script's life (interfaces/dds/domain_lease.hpp).
+[[ -n ${HIL_DDS_DOMAIN:-} ]] || exec "$build/bin/hil-domain-lease" bash "$0" "$@"
+domain=$HIL_DDS_DOMAIN
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cat > "$tmp/rt60.yaml" <<'YAML'
@@ -29,12 +32,12 @@ open(d + "/no_record.yaml", "w").write(s.replace(cut, ""))
 PY
 hz=$(getconf CLK_TCK)
 for v in no_record record; do
-  "$rig" run "$tmp/rt60.yaml" --rig "$tmp/$v.yaml" --out "$tmp/out_$v" --domain 205 --no-progress \
+  "$rig" run "$tmp/rt60.yaml" --rig "$tmp/$v.yaml" --out "$tmp/out_$v" --domain "$domain" --no-progress \
     > "$tmp/$v.log" 2>&1 &
   run=$!
   pid=""
   for _ in $(seq 300); do
-    pid=$(pgrep -f "hil-monitor .*--domain 205( |\$)" | head -1 || true)
+    pid=$(pgrep -f "hil-monitor .*--domain $domain( |\$)" | head -1 || true)
     [[ -n "$pid" ]] && break
     sleep 0.1
   done

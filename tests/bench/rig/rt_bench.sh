@@ -48,7 +48,7 @@ open(dst, "w").write(text)
 PY
 # --run-for stops the simulator's record after DURATION s; it then exits, which ends the run: the
 # rig file gives it no drain. The verdict of this run does not matter, the latencies do.
-"$build/rig/hil-rig" run "$out/scenario.yaml" --rig "$out/rig.yaml" --out "$out/run" --domain 222 \
+"$build/rig/hil-rig" run "$out/scenario.yaml" --rig "$out/rig.yaml" --out "$out/run" \
   --no-progress --drain 0 >"$out/hil-rig.out" 2>&1 &
 rig_pid=$!
 cyclictest -m -p "$prio" -i 1000 -l $((dur * 1000)) -q -h 5000 >"$out/cyclictest.txt" 2>&1
