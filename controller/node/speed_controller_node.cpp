@@ -21,6 +21,7 @@
 #include "interfaces/node/step_window.hpp"
 #include "interfaces/time/loop_stats.hpp"
 #include "interfaces/platform/winch_units.hpp"
+#include "interfaces/time/step_clock.hpp"
 
 namespace hil::speed {
 namespace {
@@ -283,7 +284,7 @@ class SpeedControllerNode {
     node::HealthCadence health_due(time::FromSeconds(o_.health_period_s));
     health_due.Start(mono_.Now());
     for (std::int64_t k = 0;; ++k) {
-      const nanoseconds now(k * period_.count());
+      const nanoseconds now = time::StepTime(k, period_);
       last_ = now;
       if (!WaitForStepFrames(now, k)) break;
       // Layer 2's instruction of the previous step: hil-master computes step k while this

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "interfaces/can/lockstep_frames.hpp"
+#include "interfaces/time/step_clock.hpp"
 #include <stdexcept>
 
 namespace hil::node {
@@ -122,7 +123,7 @@ bool LockstepCoordinator::AllJoined() {
 void LockstepCoordinator::PublishTick(std::int64_t step, time::Nanoseconds publish_time) {
   tick_.step = step;
   tick_.step_period_ns = period_.count();
-  tick_.sample_time_ns = step * period_.count();
+  tick_.sample_time_ns = time::StepTime(step, period_).count();
   tick_writer_.Publish(tick_, publish_time);
 }
 

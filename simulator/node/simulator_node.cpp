@@ -1,5 +1,6 @@
 #include "simulator/node/simulator_node.hpp"
 #include "config/units.hpp"
+#include "interfaces/time/step_clock.hpp"
 
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
@@ -190,7 +191,7 @@ int SimulatorNode::RunLockstep() {
   drives_.PowerOn(nanoseconds(0));
   spdlog::info("every participant joined: stepping");
   for (std::int64_t k = 0;; ++k) {
-    const nanoseconds t(k * sync_period_.count());
+    const nanoseconds t = time::StepTime(k, sync_period_);
     const model::SensorReadings& sample = plant_.SampleSensors();
     drives_.Advance(t, sample.speed_rad_s, sample.load_pressure_pa);
     if (due.SensorsDue(k)) PublishSensors(t);
@@ -249,7 +250,7 @@ int SimulatorNode::Stuck(std::int64_t k) {
   char text[sizeof(hil_Alarm{}.text)];
   std::snprintf(text, sizeof(text), "lockstep: step %lld stuck, waiting for %s", static_cast<long long>(k),
                 who.c_str());
-  Alarm({hil_SEVERITY_CRITICAL, hil_ALARM_LOCKSTEP_STUCK, nanoseconds(std::max<std::int64_t>(0, k) * sync_period_.count()),
+  Alarm({hil_SEVERITY_CRITICAL, hil_ALARM_LOCKSTEP_STUCK, time::StepTime(std::max<std::int64_t>(0, k), sync_period_),
          text});
   Leave();
   return 3;

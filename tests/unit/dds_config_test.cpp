@@ -95,7 +95,7 @@ TEST(DdsConfigTest, BuiltinProfilesAreLoopbackAndMultihost) {
   EXPECT_FALSE(BuiltinProfileXml("multihost").empty());
   EXPECT_TRUE(BuiltinProfileXml("other").empty());
   // Both create a domain.
-  const DomainLease two = DomainLease::Acquire({.count = 2});
+  const DomainLease two = DomainLease::Acquire({.count = 2, .lowest = 1, .highest = 232, .dir = {}});
   { Participant p(DdsConfig{two.first(), "loopback"}); }
   { Participant p(DdsConfig{two.first() + 1, "multihost"}); }
 }

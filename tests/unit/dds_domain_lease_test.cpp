@@ -122,7 +122,9 @@ TEST_F(DomainLeaseTest, AnIdWhosePortsSomeoneBoundWithoutALeaseIsSkipped) {
   EXPECT_TRUE(DomainPortsInUse(231));
   DomainLeaseOptions o = In(231, 232);
   o.skip_in_use = true;
-  if (!DomainPortsInUse(232)) EXPECT_EQ(DomainLease::Acquire(o).first(), 232);
+  if (!DomainPortsInUse(232)) {
+    EXPECT_EQ(DomainLease::Acquire(o).first(), 232);
+  }
   o.highest = 231;
   EXPECT_THROW(DomainLease::Acquire(o), std::runtime_error);
   ::close(fd);

@@ -71,7 +71,9 @@ TEST(Verdict, CarriesTheStatisticsAndCriteriaOfTheSamples) {
     EXPECT_EQ(v.criteria[i].evaluated, crit[i].evaluated) << crit[i].name;
     EXPECT_EQ(v.criteria[i].passed, crit[i].passed) << crit[i].name;
     EXPECT_EQ(v.criteria[i].upper_bound, crit[i].upper_bound) << crit[i].name;
-    if (std::isfinite(crit[i].value)) EXPECT_DOUBLE_EQ(v.criteria[i].value, crit[i].value) << crit[i].name;
+    if (std::isfinite(crit[i].value)) {
+      EXPECT_DOUBLE_EQ(v.criteria[i].value, crit[i].value) << crit[i].name;
+    }
   }
 }
 

@@ -42,8 +42,8 @@ hil_unit_test(rig_verdict_channel verdict_channel_test.cpp hil_verdict_channel)
 if(TARGET hil_node)
   hil_unit_test(rig_step_window step_window_test.cpp hil_node)
   hil_unit_test(rig_node_options node_options_test.cpp hil_node)
-  # The alarm publisher (domains 170..179) and the health cadence.
-  hil_unit_test(rig_node_plumbing node_plumbing_test.cpp hil_node)
+  # The alarm publisher (on a leased domain) and the health cadence.
+  hil_unit_test(rig_node_plumbing node_plumbing_test.cpp hil_node hil_domain_lease)
   add_executable(rig_lockstep_test ${CMAKE_CURRENT_LIST_DIR}/rig_lockstep_test.cpp)
   target_link_libraries(rig_lockstep_test PRIVATE hil_node hil_domain_lease GTest::gtest_main)
   gtest_discover_tests(rig_lockstep_test TEST_PREFIX rig_lockstep. PROPERTIES LABELS unit TIMEOUT 60

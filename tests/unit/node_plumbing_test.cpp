@@ -12,6 +12,7 @@
 #include "interfaces/node/alarm.hpp"
 #include "interfaces/node/health.hpp"
 #include "interfaces/time/clock.hpp"
+#include "tests/unit/test_domain.hpp"
 
 namespace hil::node {
 namespace {
@@ -46,16 +47,16 @@ TEST(HealthCadence, LockstepIsDueEveryPeriodOfSimulatedTimeAndOfWallTime) {
   EXPECT_EQ(at, (std::vector<std::int64_t>{1002, 1006, 1010}));
 }
 
-// A reader of hil/alarm on the test's own loopback domain.
-dds::DdsConfig Loopback(int index) {
+// The test's own loopback domain (leased: tests/unit/test_domain.hpp).
+dds::DdsConfig Loopback() {
   dds::DdsConfig c;
-  c.domain_id = 170 + index;  // 170..179: this executable's
+  c.domain_id = hil::testing::TestDomain();
   c.profile = "loopback";
   return c;
 }
 
 TEST(AlarmPublisher, EachAlarmIsOneSampleWithTheNodesNameCodeAndText) {
-  const dds::Participant part(Loopback(0));
+  const dds::Participant part(Loopback());
   const time::SimulatedClock clock(std::chrono::nanoseconds(42));
   const dds::Topic<hil_Alarm> topic(part);
   dds::Reader<hil_Alarm> reader(part, topic);

@@ -13,6 +13,7 @@
 
 #include "rig/monitor/verdict.hpp"
 #include "config/units.hpp"
+#include "interfaces/time/step_clock.hpp"
 
 namespace hil::rig {
 namespace {
@@ -275,7 +276,7 @@ bool MonitorNode::StepLockstep() {
 // A ground truth that fails validation: the step's own is the plant out of its documented
 // ranges (a critical alarm; in lockstep it stands for its step); any other is counted.
 void MonitorNode::BadTruth(const hil_GroundTruth& g, const dds::Validation& v) {
-  const bool the_steps = !Lockstep() || g.sample_time_ns == lockstep_->next_step() * step_period_.count();
+  const bool the_steps = !Lockstep() || g.sample_time_ns == time::StepTime(lockstep_->next_step(), step_period_).count();
   if (!the_steps) {
     ++counters_.inputs[port_truth_].malformed;
     return;
