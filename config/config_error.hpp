@@ -75,9 +75,8 @@ class ConfigError : public std::runtime_error {
   static std::string Message(const std::string& file, const std::string& key, const std::string& value,
                              const std::string& problem, const std::string& expected) {
     // The problem may quote yaml-cpp's message, which shows a bad character raw: escaped too.
-    return EscapeForMessage(file, npos()) + ": key '" + EscapeForMessage(key) + "': value '" +
-           EscapeForMessage(value) + "' " + EscapeForMessage(problem, npos()) + "; expected " +
-           EscapeForMessage(expected, npos());
+    return EscapeForMessage(file, npos()) + ": key '" + EscapeForMessage(key) + "': value '" + EscapeForMessage(value) +
+           "' " + EscapeForMessage(problem, npos()) + "; expected " + EscapeForMessage(expected, npos());
   }
   std::string file_;
   std::string key_;

@@ -13,32 +13,32 @@ namespace hil::config {
 
 /// Platform body and hydrodynamics (Table 8; eq. (11)).
 struct PlatformParams {
-  double length_m = 50.4;                       ///< a_0
-  double width_m = 18.0;                        ///< b_0
-  double height_m = 2.0;                        ///< c_0
-  double mass_kg = 2.32886e6;                   ///< m_1
-  double added_mass_kg = 1.32e7;                ///< Delta m
-  double roll_inertia_kg_m2 = 6.29e7;           ///< about X1 (heel); Table 8 prints it as I_y
-  double pitch_inertia_kg_m2 = 4.93e8;          ///< about Y1 (trim); Table 8 prints it as I_x
-  double added_roll_inertia_kg_m2 = 2.05e8;     ///< Delta I_x
-  double added_pitch_inertia_kg_m2 = 2.0e9;     ///< Delta I_y
-  double net_buoyancy_n = 1.40e6;               ///< F_b - G at rest (upwards positive)
-  double water_density_kg_m3 = 1000.0;          ///< rho_0 of the lake
-  double drag_coefficient = 1.21;               ///< C_d of F_d = 0.5 C_d rho v^2 A (343.1 N at 1.5 m/min)
-  double drag_area_m2 = 907.2;                  ///< A = a_0 * b_0
-  double heave_damping_n_s_per_m = 0.0;         ///< extra linear heave damping
-  double roll_damping_n_m_s_per_rad = 0.0;      ///< extra linear roll damping
-  double pitch_damping_n_m_s_per_rad = 0.0;     ///< extra linear pitch damping
+  double length_m = 50.4;                    ///< a_0
+  double width_m = 18.0;                     ///< b_0
+  double height_m = 2.0;                     ///< c_0
+  double mass_kg = 2.32886e6;                ///< m_1
+  double added_mass_kg = 1.32e7;             ///< Delta m
+  double roll_inertia_kg_m2 = 6.29e7;        ///< about X1 (heel); Table 8 prints it as I_y
+  double pitch_inertia_kg_m2 = 4.93e8;       ///< about Y1 (trim); Table 8 prints it as I_x
+  double added_roll_inertia_kg_m2 = 2.05e8;  ///< Delta I_x
+  double added_pitch_inertia_kg_m2 = 2.0e9;  ///< Delta I_y
+  double net_buoyancy_n = 1.40e6;            ///< F_b - G at rest (upwards positive)
+  double water_density_kg_m3 = 1000.0;       ///< rho_0 of the lake
+  double drag_coefficient = 1.21;            ///< C_d of F_d = 0.5 C_d rho v^2 A (343.1 N at 1.5 m/min)
+  double drag_area_m2 = 907.2;               ///< A = a_0 * b_0
+  double heave_damping_n_s_per_m = 0.0;      ///< extra linear heave damping
+  double roll_damping_n_m_s_per_rad = 0.0;   ///< extra linear roll damping
+  double pitch_damping_n_m_s_per_rad = 0.0;  ///< extra linear pitch damping
 };
 
 /// Where the cables act on the platform and where they are anchored (Table 8; eqs. (1)-(8)).
 struct GeometryParams {
-  double tension_arm_x_m = 23.7;   ///< a'/2: longitudinal arm of the tension cables
-  double tension_arm_y_m = 7.5;    ///< b'/2: lateral arm of the tension cables
-  double mooring_arm_x_m = 25.2;   ///< a''/2: longitudinal arm of the mooring cables
-  double mooring_arm_y_m = 7.5;    ///< b''/2: lateral arm of the mooring cables
-  double fairlead_depth_m = 2.0;   ///< h_i: depth of every fairlead below the top surface (keel)
-  double anchor_depth_m = 150.0;   ///< depth of the four gravity anchors (lake bed)
+  double tension_arm_x_m = 23.7;  ///< a'/2: longitudinal arm of the tension cables
+  double tension_arm_y_m = 7.5;   ///< b'/2: lateral arm of the tension cables
+  double mooring_arm_x_m = 25.2;  ///< a''/2: longitudinal arm of the mooring cables
+  double mooring_arm_y_m = 7.5;   ///< b''/2: lateral arm of the mooring cables
+  double fairlead_depth_m = 2.0;  ///< h_i: depth of every fairlead below the top surface (keel)
+  double anchor_depth_m = 150.0;  ///< depth of the four gravity anchors (lake bed)
 };
 
 /// Elastic steel cables: taut-only spring-dampers.
@@ -50,21 +50,21 @@ struct CableParams {
 
 /// One valve-controlled hydraulic motor with reducer and drum (Table 9; eqs. (13)-(16), (22)-(27)).
 struct WinchParams {
-  double drum_radius_m = 0.768;                 ///< R (Table 9 calls it r)
-  double reduction_ratio = 536.0;               ///< n
-  double valve_gain_m_per_v = 1.25e-3;          ///< K
-  double flow_coefficient = 0.61;               ///< C_d of the valve port
-  double area_gradient_m = 0.785;               ///< omega
-  double supply_pressure_pa = 1.5e7;            ///< P_s
-  double oil_density_kg_m3 = 850.0;             ///< rho
-  double displacement_m3_per_rev = 150e-6;      ///< D_m (150 ml/r)
-  double volume_m3 = 1.47e-3;                   ///< V_m
-  double bulk_modulus_pa = 7.0e8;               ///< beta_e
-  double leakage_m5_per_n_s = 1.9e-11;          ///< C_lm
-  double inertia_kg_m2 = 152.06;                ///< J_m, referred to the motor shaft
-  double damping_n_s_per_m = 800.0;             ///< B_m as printed: linear, at the cable
-  double nominal_load_pressure_pa = 1.1e7;      ///< p_L of Table 9: linearisation point of b3
-  double valve_limit_v = 10.0;                  ///< |u| saturation of the valve amplifier
+  double drum_radius_m = 0.768;             ///< R (Table 9 calls it r)
+  double reduction_ratio = 536.0;           ///< n
+  double valve_gain_m_per_v = 1.25e-3;      ///< K
+  double flow_coefficient = 0.61;           ///< C_d of the valve port
+  double area_gradient_m = 0.785;           ///< omega
+  double supply_pressure_pa = 1.5e7;        ///< P_s
+  double oil_density_kg_m3 = 850.0;         ///< rho
+  double displacement_m3_per_rev = 150e-6;  ///< D_m (150 ml/r)
+  double volume_m3 = 1.47e-3;               ///< V_m
+  double bulk_modulus_pa = 7.0e8;           ///< beta_e
+  double leakage_m5_per_n_s = 1.9e-11;      ///< C_lm
+  double inertia_kg_m2 = 152.06;            ///< J_m, referred to the motor shaft
+  double damping_n_s_per_m = 800.0;         ///< B_m as printed: linear, at the cable
+  double nominal_load_pressure_pa = 1.1e7;  ///< p_L of Table 9: linearisation point of b3
+  double valve_limit_v = 10.0;              ///< |u| saturation of the valve amplifier
 };
 
 /// Sensors as installed in Section V.
@@ -72,7 +72,7 @@ struct SensorParams {
   double depth_range_max_m = 100.0;
   double depth_resolution_m = 0.01;
   double depth_noise_std_m = 0.0;
-  double inclinometer_range_rad = 0.174533;     ///< +-10 deg
+  double inclinometer_range_rad = 0.174533;         ///< +-10 deg
   double inclinometer_resolution_rad = 1.74533e-4;  ///< 0.01 deg
   double inclinometer_noise_std_rad = 0.0;
   double speed_noise_std_rad_s = 0.0;
@@ -81,23 +81,23 @@ struct SensorParams {
 
 /// Layer 1: dive planning and general monitoring (Section III.B; eqs. (28)-(31)).
 struct DivePlannerParams {
-  double safe_heel_rad = 0.0261799;       ///< |alpha| < 1.5 deg
-  double safe_trim_rad = 0.0174533;       ///< |beta| < 1 deg
-  double limit_heel_rad = 0.0523599;      ///< Section II.E requirement |alpha| <= 3 deg
-  double limit_trim_rad = 0.0349066;      ///< Section II.E requirement |beta| <= 2 deg
-  double limit_depth_error_m = 0.5;       ///< Section II.E: final depth error < 0.5 m
-  double limit_speed_error_pct = 5.0;     ///< Section II.E: steady speed error < 5 %
-  double epsilon_m = 80.0;                ///< epsilon_i of (30), a length (docs/controller.md)
-  double accel_time_s = 60.0;             ///< ramp of the ideal speed from rest to the dive speed
-  double depth_gain_per_s = 0.01;         ///< feedback of the depth error onto the ideal speed
-  double max_speed_m_per_min = 3.5;       ///< clamp of every instruction (MRH750: 400 rpm = 3.6 m/min)
-  double arrival_tolerance_m = 0.05;      ///< mission complete when within this of the target
+  double safe_heel_rad = 0.0261799;    ///< |alpha| < 1.5 deg
+  double safe_trim_rad = 0.0174533;    ///< |beta| < 1 deg
+  double limit_heel_rad = 0.0523599;   ///< Section II.E requirement |alpha| <= 3 deg
+  double limit_trim_rad = 0.0349066;   ///< Section II.E requirement |beta| <= 2 deg
+  double limit_depth_error_m = 0.5;    ///< Section II.E: final depth error < 0.5 m
+  double limit_speed_error_pct = 5.0;  ///< Section II.E: steady speed error < 5 %
+  double epsilon_m = 80.0;             ///< epsilon_i of (30), a length (docs/controller.md)
+  double accel_time_s = 60.0;          ///< ramp of the ideal speed from rest to the dive speed
+  double depth_gain_per_s = 0.01;      ///< feedback of the depth error onto the ideal speed
+  double max_speed_m_per_min = 3.5;    ///< clamp of every instruction (MRH750: 400 rpm = 3.6 m/min)
+  double arrival_tolerance_m = 0.05;   ///< mission complete when within this of the target
 };
 
 /// Layer 2: improved relative coupling synchronous control (Section III.C; eqs. (32)-(35)).
 struct SyncParams {
-  double tension_gain = 1.0;      ///< K_ij for the tension synchronizer
-  double mooring_gain = 1.0;      ///< K_ij for the mooring synchronizer
+  double tension_gain = 1.0;          ///< K_ij for the tension synchronizer
+  double mooring_gain = 1.0;          ///< K_ij for the mooring synchronizer
   double min_speed_m_per_min = 0.05;  ///< below this |V_s| the quantisation (32) is not defined: off
 };
 
@@ -115,21 +115,21 @@ struct ArbfnnParams {
   double mu12 = 0.05;
   double mu21 = 0.1;
   double mu22 = 0.1;
-  double rbf_width_1_rad_s = 1.0;       ///< b_phi of (42) for network 1 (input z1, rad/s)
-  double rbf_spacing_1_rad_s = 1.0;     ///< network 1's initial centres at -s, 0, +s
-  double rbf_width_2_n_m = 50.0;        ///< b_phi for network 2 (input z2, N m)
-  double rbf_spacing_2_n_m = 50.0;      ///< network 2's initial centres at -s, 0, +s
-  double adaptation_limit = 1e3;        ///< projection bound on |W|, |xi|, delta_hat, phi_hat
-  double tau1_floor = 0.1;              ///< lower bound of tau1 e^(-a t) in (44): a boundary layer
-  double leakage_per_s = 0.001;          ///< sigma-modification of (43), (45), (53), (69), 1/s
+  double rbf_width_1_rad_s = 1.0;    ///< b_phi of (42) for network 1 (input z1, rad/s)
+  double rbf_spacing_1_rad_s = 1.0;  ///< network 1's initial centres at -s, 0, +s
+  double rbf_width_2_n_m = 50.0;     ///< b_phi for network 2 (input z2, N m)
+  double rbf_spacing_2_n_m = 50.0;   ///< network 2's initial centres at -s, 0, +s
+  double adaptation_limit = 1e3;     ///< projection bound on |W|, |xi|, delta_hat, phi_hat
+  double tau1_floor = 0.1;           ///< lower bound of tau1 e^(-a t) in (44): a boundary layer
+  double leakage_per_s = 0.001;      ///< sigma-modification of (43), (45), (53), (69), 1/s
 };
 
 /// What every speed controller (ARBFNN-BSMC or PID) shares.
 struct SpeedLoopParams {
-  double reference_filter_hz = 1.0;     ///< 2nd-order prefilter that turns stepwise instructions
-                                        ///< into x1d and its two derivatives
-  double max_accel_rad_s2 = 0.6;        ///< bound on x1d', the motor's acceleration the reference
-                                        ///< asks for (0: none); docs/controller.md
+  double reference_filter_hz = 1.0;  ///< 2nd-order prefilter that turns stepwise instructions
+                                     ///< into x1d and its two derivatives
+  double max_accel_rad_s2 = 0.6;     ///< bound on x1d', the motor's acceleration the reference
+                                     ///< asks for (0: none); docs/controller.md
 };
 
 /// PID speed controller, the paper's baseline (docs/controller.md: tuning).
@@ -144,9 +144,9 @@ struct PidParams {
 /// each an integer multiple of the plant step.
 struct RateParams {
   double plant_step_s = 0.001;
-  double speed_period_s = 0.005;    ///< layer 3 (the CAN SYNC period)
-  double sync_period_s = 0.005;     ///< layer 2
-  double planner_period_s = 0.1;    ///< layer 1
+  double speed_period_s = 0.005;  ///< layer 3 (the CAN SYNC period)
+  double sync_period_s = 0.005;   ///< layer 2
+  double planner_period_s = 0.1;  ///< layer 1
 };
 
 /// The CAN drive network the simulated drives sit on (docs/icd.md (part 2, CAN)).
@@ -154,16 +154,16 @@ struct CanParams {
   /// Bit rates of classic CAN (CiA 301's bit-timing table: 10 kbit/s .. 1 Mbit/s), bit/s.
   static constexpr double kMinBitRate_bps = 10'000.0;
   static constexpr double kMaxBitRate_bps = 1'000'000.0;  ///< see kMinBitRate_bps
-  double bitrate_bps = 1e6;         ///< bit rate, bit/s: the base of hil/can_bus_load's load_pct
+  double bitrate_bps = 1e6;                               ///< bit rate, bit/s: the base of hil/can_bus_load's load_pct
 };
 
 /// What an operator may start from the web panel (rig/web/panel_protocol.hpp); hil-master keeps
 /// its own, wider limits (DivePlannerParams, MissionManager).
 struct PanelParams {
-  double min_target_depth_m = 40.0;       ///< Section II.E 1): "ultimate diving depth ranges from 40 m to 100 m"
-  double max_target_depth_m = 100.0;      ///< Section II.E 1); also the depth meters' full scale
-  double min_speed_m_per_min = 1.5;       ///< Section II.E 2): "ideal diving speed ranges from 1.5 m/min to 2.5 m/min"
-  double max_speed_m_per_min = 2.5;       ///< Section II.E 2)
+  double min_target_depth_m = 40.0;   ///< Section II.E 1): "ultimate diving depth ranges from 40 m to 100 m"
+  double max_target_depth_m = 100.0;  ///< Section II.E 1); also the depth meters' full scale
+  double min_speed_m_per_min = 1.5;   ///< Section II.E 2): "ideal diving speed ranges from 1.5 m/min to 2.5 m/min"
+  double max_speed_m_per_min = 2.5;   ///< Section II.E 2)
 };
 
 /// Everything a closed-loop run needs.

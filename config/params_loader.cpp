@@ -16,7 +16,6 @@
 #include <system_error>
 #include <utility>
 
-
 namespace hil::config {
 namespace {
 
@@ -50,9 +49,7 @@ std::string Describe(const YAML::Node& node) {
   return text;
 }
 
-std::string KeyText(const YAML::Node& key) {
-  return key.IsScalar() ? key.Scalar() : Describe(key);
-}
+std::string KeyText(const YAML::Node& key) { return key.IsScalar() ? key.Scalar() : Describe(key); }
 
 enum class NumberStatus { kOk, kNotNumber, kNotFinite };
 
@@ -69,8 +66,7 @@ NumberStatus ParseNumber(std::string_view text, double& out) {
   std::string lower(unsigned_part);
   std::transform(lower.begin(), lower.end(), lower.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (lower == ".nan" || lower == ".inf" || lower == "nan" || lower == "inf" ||
-      lower == "infinity") {
+  if (lower == ".nan" || lower == ".inf" || lower == "nan" || lower == "inf" || lower == "infinity") {
     return NumberStatus::kNotFinite;
   }
   // from_chars would accept "nan(...)" and friends: insist on the decimal-number alphabet.
@@ -86,8 +82,7 @@ NumberStatus ParseNumber(std::string_view text, double& out) {
 }
 
 bool IsNumericTag(const std::string& tag) {
-  return tag.empty() || tag == "?" || tag == "tag:yaml.org,2002:float" ||
-         tag == "tag:yaml.org,2002:int";
+  return tag.empty() || tag == "?" || tag == "tag:yaml.org,2002:float" || tag == "tag:yaml.org,2002:int";
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -95,12 +90,12 @@ bool IsNumericTag(const std::string& tag) {
 
 constexpr Range kPos = Range::Positive();
 constexpr Range kNonNeg = Range::NonNegative();
-constexpr Range kFraction = Range::OpenClosed(0.0, 1.0);          // (0, 1]
-constexpr Range kRightAngle = Range::OpenClosed(0.0, 1.5707963267948966);  // (0, 90 deg]
-constexpr Range kSafeAngle = Range::OpenClosed(0.0, 0.5235987755982988);   // (0, 30 deg]
+constexpr Range kFraction = Range::OpenClosed(0.0, 1.0);                     // (0, 1]
+constexpr Range kRightAngle = Range::OpenClosed(0.0, 1.5707963267948966);    // (0, 90 deg]
+constexpr Range kSafeAngle = Range::OpenClosed(0.0, 0.5235987755982988);     // (0, 30 deg]
 constexpr Range kResolutionAngle = Range::Closed(0.0, 0.17453292519943295);  // [0, 10 deg]
 constexpr Range kMooringRatio = Range::Closed(0.0, 10.0);
-constexpr Range kPlantStep = Range::OpenClosed(0.0, 0.001);     // the plant step: at most 1 ms
+constexpr Range kPlantStep = Range::OpenClosed(0.0, 0.001);  // the plant step: at most 1 ms
 // Classic CAN's bit rates, 10 kbit/s..1 Mbit/s (CiA 301).
 constexpr Range kCanBitRate = Range::Closed(CanParams::kMinBitRate_bps, CanParams::kMaxBitRate_bps);
 
@@ -112,7 +107,8 @@ struct Field {
 };
 
 // The key is the member's own name, so the YAML key cannot drift from the C++ name.
-#define HIL_FIELD(S, member, range) Field<S>{#member, &S::member, range}
+#define HIL_FIELD(S, member, range) \
+  Field<S> { #member, &S::member, range }
 
 constexpr Field<PlatformParams> kPlatform[] = {
     HIL_FIELD(PlatformParams, length_m, kPos),
@@ -134,12 +130,9 @@ constexpr Field<PlatformParams> kPlatform[] = {
 };
 
 constexpr Field<GeometryParams> kGeometry[] = {
-    HIL_FIELD(GeometryParams, tension_arm_x_m, kPos),
-    HIL_FIELD(GeometryParams, tension_arm_y_m, kPos),
-    HIL_FIELD(GeometryParams, mooring_arm_x_m, kPos),
-    HIL_FIELD(GeometryParams, mooring_arm_y_m, kPos),
-    HIL_FIELD(GeometryParams, fairlead_depth_m, kNonNeg),
-    HIL_FIELD(GeometryParams, anchor_depth_m, kPos),
+    HIL_FIELD(GeometryParams, tension_arm_x_m, kPos),     HIL_FIELD(GeometryParams, tension_arm_y_m, kPos),
+    HIL_FIELD(GeometryParams, mooring_arm_x_m, kPos),     HIL_FIELD(GeometryParams, mooring_arm_y_m, kPos),
+    HIL_FIELD(GeometryParams, fairlead_depth_m, kNonNeg), HIL_FIELD(GeometryParams, anchor_depth_m, kPos),
 };
 
 constexpr Field<CableParams> kCable[] = {
@@ -220,10 +213,8 @@ constexpr Field<ArbfnnParams> kArbfnn[] = {
 };
 
 constexpr Field<PidParams> kPid[] = {
-    HIL_FIELD(PidParams, kp_v_per_rad_s, kNonNeg),
-    HIL_FIELD(PidParams, ki_v_per_rad, kNonNeg),
-    HIL_FIELD(PidParams, kd_v_s_per_rad, kNonNeg),
-    HIL_FIELD(PidParams, derivative_filter_s, kNonNeg),  // 0: unfiltered
+    HIL_FIELD(PidParams, kp_v_per_rad_s, kNonNeg), HIL_FIELD(PidParams, ki_v_per_rad, kNonNeg),
+    HIL_FIELD(PidParams, kd_v_s_per_rad, kNonNeg), HIL_FIELD(PidParams, derivative_filter_s, kNonNeg),  // 0: unfiltered
 };
 
 constexpr Field<SpeedLoopParams> kSpeedLoop[] = {
@@ -242,8 +233,8 @@ constexpr Field<CanParams> kCan[] = {
     HIL_FIELD(CanParams, bitrate_bps, kCanBitRate),
 };
 
-constexpr Range kPanelDepth = Range::Closed(1.0, 100.0);   // what hil-master accepts, m
-constexpr Range kPanelSpeed = Range::Closed(0.1, 3.5);     // m/min
+constexpr Range kPanelDepth = Range::Closed(1.0, 100.0);  // what hil-master accepts, m
+constexpr Range kPanelSpeed = Range::Closed(0.1, 3.5);    // m/min
 constexpr Field<PanelParams> kPanel[] = {
     HIL_FIELD(PanelParams, min_target_depth_m, kPanelDepth),
     HIL_FIELD(PanelParams, max_target_depth_m, kPanelDepth),
@@ -341,8 +332,7 @@ void CheckCrossKeys(const Params& p, std::string_view source) {
                       "a speed in [0.1, " + FormatNumber(pn.max_speed_m_per_min) + "] m/min");
   const WinchParams& w = p.winch;
   if (!(w.nominal_load_pressure_pa < w.supply_pressure_pa)) {
-    throw ConfigError(std::string(source), "winch.nominal_load_pressure_pa",
-                      FormatNumber(w.nominal_load_pressure_pa),
+    throw ConfigError(std::string(source), "winch.nominal_load_pressure_pa", FormatNumber(w.nominal_load_pressure_pa),
                       "is not below winch.supply_pressure_pa = " + FormatNumber(w.supply_pressure_pa),
                       "a number in [0, " + FormatNumber(w.supply_pressure_pa) + ")");
   }
@@ -363,8 +353,8 @@ std::string Range::Describe() const {
   const bool has_lo = std::isfinite(lo);
   const bool has_hi = std::isfinite(hi);
   if (has_lo && has_hi) {
-    return std::string("a number in ") + (lo_closed ? "[" : "(") + FormatNumber(lo) + ", " +
-           FormatNumber(hi) + (hi_closed ? "]" : ")");
+    return std::string("a number in ") + (lo_closed ? "[" : "(") + FormatNumber(lo) + ", " + FormatNumber(hi) +
+           (hi_closed ? "]" : ")");
   }
   if (has_lo) return std::string("a number ") + (lo_closed ? ">= " : "> ") + FormatNumber(lo);
   if (has_hi) return std::string("a number ") + (hi_closed ? "<= " : "< ") + FormatNumber(hi);
@@ -415,20 +405,17 @@ void StrictSection::Read(const YAML::Node& node, std::string_view source_name) c
   const std::string file(source_name);
   const std::string list = "one of: " + Join(Keys());
   if (!node.IsDefined()) {
-    throw ConfigError(file, name_, std::string(kMissingValue), "is missing",
-                      "a mapping with keys " + Join(Keys()));
+    throw ConfigError(file, name_, std::string(kMissingValue), "is missing", "a mapping with keys " + Join(Keys()));
   }
   if (!node.IsNull() && !node.IsMap()) {
-    throw ConfigError(file, name_, Describe(node), "is not a mapping",
-                      "a mapping with keys " + Join(Keys()));
+    throw ConfigError(file, name_, Describe(node), "is not a mapping", "a mapping with keys " + Join(Keys()));
   }
   std::vector<bool> seen(fields_.size(), false);
   if (node.IsMap()) {
     for (auto it = node.begin(); it != node.end(); ++it) {
       const std::string key = KeyText(it->first);
       const YAML::Node value = it->second;
-      const auto f = std::find_if(fields_.begin(), fields_.end(),
-                                  [&](const Field& fd) { return fd.key == key; });
+      const auto f = std::find_if(fields_.begin(), fields_.end(), [&](const Field& fd) { return fd.key == key; });
       if (f == fields_.end()) {
         throw ConfigError(file, DottedKey(key), Describe(value), "is not a known parameter", list);
       }
@@ -436,8 +423,7 @@ void StrictSection::Read(const YAML::Node& node, std::string_view source_name) c
       const std::string dotted = DottedKey(key);
       const std::string expected = f->range.Describe();
       if (seen[index]) {
-        throw ConfigError(file, dotted, Describe(value), "is a second value for this key",
-                          "each key once");
+        throw ConfigError(file, dotted, Describe(value), "is a second value for this key", "each key once");
       }
       seen[index] = true;
       if (value.IsNull()) throw ConfigError(file, dotted, "", "is empty", expected);
@@ -446,8 +432,7 @@ void StrictSection::Read(const YAML::Node& node, std::string_view source_name) c
         throw ConfigError(file, dotted, value.Scalar(), "is quoted text, not a number", expected);
       }
       if (!IsNumericTag(value.Tag())) {
-        throw ConfigError(file, dotted, value.Scalar(),
-                          "is tagged '" + value.Tag() + "', not a number", expected);
+        throw ConfigError(file, dotted, value.Scalar(), "is tagged '" + value.Tag() + "', not a number", expected);
       }
       double v = 0.0;
       switch (ParseNumber(value.Scalar(), v)) {
@@ -474,9 +459,7 @@ void StrictSection::Read(const YAML::Node& node, std::string_view source_name) c
 
 // ---------------------------------------------------------------------------------------------
 
-StrictSection& StrictDocument::AddSection(std::string name) {
-  return sections_.emplace_back(std::move(name));
-}
+StrictSection& StrictDocument::AddSection(std::string name) { return sections_.emplace_back(std::move(name)); }
 
 std::vector<std::string> StrictDocument::SectionNames() const {
   std::vector<std::string> names;
@@ -493,23 +476,20 @@ void StrictDocument::Read(const YAML::Node& root, std::string_view source_name) 
   const std::string file(source_name);
   const std::string names = Join(SectionNames());
   if (!root.IsNull() && !root.IsMap()) {
-    throw ConfigError(file, "", Describe(root), "is not a mapping of sections",
-                      "a mapping with sections " + names);
+    throw ConfigError(file, "", Describe(root), "is not a mapping of sections", "a mapping with sections " + names);
   }
   std::vector<bool> seen(sections_.size(), false);
   if (root.IsMap()) {
     for (auto it = root.begin(); it != root.end(); ++it) {
       const std::string key = KeyText(it->first);
-      const auto s = std::find_if(sections_.begin(), sections_.end(),
-                                  [&](const StrictSection& sec) { return sec.name() == key; });
+      const auto s =
+          std::find_if(sections_.begin(), sections_.end(), [&](const StrictSection& sec) { return sec.name() == key; });
       if (s == sections_.end()) {
-        throw ConfigError(file, key, Describe(it->second), "is not a known section",
-                          "one of: " + names);
+        throw ConfigError(file, key, Describe(it->second), "is not a known section", "one of: " + names);
       }
       const std::size_t index = static_cast<std::size_t>(s - sections_.begin());
       if (seen[index]) {
-        throw ConfigError(file, key, Describe(it->second), "is a second copy of this section",
-                          "each section once");
+        throw ConfigError(file, key, Describe(it->second), "is a second copy of this section", "each section once");
       }
       seen[index] = true;
       s->Read(it->second, source_name);
@@ -567,12 +547,11 @@ YAML::Node ParseYamlDocument(std::string_view yaml_text, std::string_view source
       std::istringstream in(text);
       for (int i = 0; i <= e.mark.line && std::getline(in, line); ++i) {
       }
-      if (in.fail()) line.clear();  // the mark is past the last line
+      if (in.fail()) line.clear();             // the mark is past the last line
       line = line.substr(0, line.find(" #"));  // drop a trailing comment
     }
     throw ConfigError(std::string(source_name), "", std::string(Trim(line)),
-                      std::string("is not valid YAML (") + e.what() + ")",
-                      "a YAML mapping of sections");
+                      std::string("is not valid YAML (") + e.what() + ")", "a YAML mapping of sections");
   }
   if (documents > 1) {
     throw ConfigError(std::string(source_name), "", "---",
@@ -623,10 +602,10 @@ std::string ReadTextFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     const int err = errno;
-    throw ConfigError(path, "", "",
-                      "cannot be opened" +
-                          (err != 0 ? " (" + std::generic_category().message(err) + ")" : std::string()),
-                      "a readable YAML file");
+    throw ConfigError(
+        path, "", "",
+        "cannot be opened" + (err != 0 ? " (" + std::generic_category().message(err) + ")" : std::string()),
+        "a readable YAML file");
   }
   std::ostringstream text;
   text << in.rdbuf();

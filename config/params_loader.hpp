@@ -28,10 +28,10 @@ namespace hil::config {
 
 /// The interval a numeric parameter must lie in; an infinite bound means "unbounded".
 struct Range {
-  double lo;        ///< lower bound
-  double hi;        ///< upper bound
-  bool lo_closed;   ///< lo itself is allowed
-  bool hi_closed;   ///< hi itself is allowed
+  double lo;       ///< lower bound
+  double hi;       ///< upper bound
+  bool lo_closed;  ///< lo itself is allowed
+  bool hi_closed;  ///< hi itself is allowed
 
   /// (0, inf): strictly positive.
   static constexpr Range Positive() { return {0.0, kInf(), false, false}; }

@@ -59,9 +59,7 @@ ReproduceParams ParseReproduceParams(std::string_view yaml_text, std::string_vie
   return r;
 }
 
-ReproduceParams LoadReproduceParams(const std::string& path) {
-  return ParseReproduceParams(ReadTextFile(path), path);
-}
+ReproduceParams LoadReproduceParams(const std::string& path) { return ParseReproduceParams(ReadTextFile(path), path); }
 
 ReproduceParams DefaultReproduceParams() {
   return ParseReproduceParams(DefaultReproduceYaml(), "built-in reproduce.yaml");

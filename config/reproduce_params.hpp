@@ -14,8 +14,8 @@ struct CurveParams {
   double sine_period_s = 20.0;
   double ramp_start_m_per_min = 1.0;
   double ramp_slope_m_per_min_per_s = 0.03;
-  double dive_start_m_per_min = 1.0;   ///< diving curve: cosine rise from this speed ...
-  double dive_speed_m_per_min = 1.5;   ///< ... to the dive speed, then constant
+  double dive_start_m_per_min = 1.0;  ///< diving curve: cosine rise from this speed ...
+  double dive_speed_m_per_min = 1.5;  ///< ... to the dive speed, then constant
   double dive_rise_time_s = 18.0;
 
   bool operator==(const CurveParams&) const = default;
@@ -24,14 +24,14 @@ struct CurveParams {
 /// Layer-3 simulations (Tables 1 and 2).
 struct SpeedBenchParams {
   double duration_s = 20.0;
-  double adjusting_period_s = 2.0;      ///< Table 1: before this, overshoot; after, steady state
-  double lambda1_regular = 0.02;        ///< lambda_1 = c cos(x1^2), rad/s^2
-  double lambda2_regular = 20.0;        ///< lambda_2 = c cos(x2^2), N m/s
-  double lambda1_sudden = 20.0;         ///< at t = 12 s
+  double adjusting_period_s = 2.0;  ///< Table 1: before this, overshoot; after, steady state
+  double lambda1_regular = 0.02;    ///< lambda_1 = c cos(x1^2), rad/s^2
+  double lambda2_regular = 20.0;    ///< lambda_2 = c cos(x2^2), N m/s
+  double lambda1_sudden = 20.0;     ///< at t = 12 s
   double lambda2_sudden = 20000.0;
   double sudden_start_s = 12.0;
-  double sudden_duration_s = 0.1;       ///< "t = 12 s" read as a 100 ms window
-  double settle_band_fraction = 0.1;    ///< Table 2: band = this fraction of the own peak error
+  double sudden_duration_s = 0.1;     ///< "t = 12 s" read as a 100 ms window
+  double settle_band_fraction = 0.1;  ///< Table 2: band = this fraction of the own peak error
 
   bool operator==(const SpeedBenchParams&) const = default;
 };
@@ -39,11 +39,11 @@ struct SpeedBenchParams {
 /// Layer-2 simulations (Tables 3-4, Fig. 15): four tension winches.
 struct SyncBenchParams {
   double duration_s = 20.0;
-  double offset_start_s = 7.5;          ///< long-term different uncertainties after 7.5 s
-  double offset_step = -2.0;            ///< winch i gets offset i * step: -2, -4, -6, -8 rad/s^2
-  double transient_start_s = 10.0;      ///< Fig. 15: transient different uncertainties at 10 s
+  double offset_start_s = 7.5;      ///< long-term different uncertainties after 7.5 s
+  double offset_step = -2.0;        ///< winch i gets offset i * step: -2, -4, -6, -8 rad/s^2
+  double transient_start_s = 10.0;  ///< Fig. 15: transient different uncertainties at 10 s
   double transient_duration_s = 0.1;
-  double transient_step = 20.0;         ///< winch i: 10 + (i-1) * 20 = 10, 30, 50, 70
+  double transient_step = 20.0;  ///< winch i: 10 + (i-1) * 20 = 10, 30, 50, 70
   double transient_base = 10.0;
 
   bool operator==(const SyncBenchParams&) const = default;
@@ -53,11 +53,11 @@ struct SyncBenchParams {
 struct AttitudeBenchParams {
   double start_depth_m = 10.0;
   double target_depth_m = 100.0;
-  double speed_m_per_min = 2.0;         ///< V_t1..V_t4 = 2 m/min
-  double heel0_deg = 3.0;               ///< the four initial attitudes are (+-heel0, +-trim0)
+  double speed_m_per_min = 2.0;  ///< V_t1..V_t4 = 2 m/min
+  double heel0_deg = 3.0;        ///< the four initial attitudes are (+-heel0, +-trim0)
   double trim0_deg = 2.0;
   double max_time_s = 3000.0;
-  double hold_after_settle_s = 60.0;    ///< keep simulating this long after the safety range
+  double hold_after_settle_s = 60.0;  ///< keep simulating this long after the safety range
 
   bool operator==(const AttitudeBenchParams&) const = default;
 };
@@ -82,7 +82,7 @@ struct ReproduceParams {
   AttitudeBenchParams attitude;
   LakeDiveParams dive1;
   LakeDiveParams dive2{20.0, 50.0, 2.0, 0.476, 0.119};
-  double dive_settle_s = 120.0;         ///< simulated after the profile ends, for the final error
+  double dive_settle_s = 120.0;  ///< simulated after the profile ends, for the final error
 
   bool operator==(const ReproduceParams&) const = default;
 };

@@ -12,7 +12,6 @@
 namespace hil::config {
 namespace {
 
-
 // A strict view of one YAML mapping: every key must be consumed, each value is checked.
 class Map {
  public:
@@ -39,16 +38,14 @@ class Map {
       throw ConfigError(file_, Key(k), std::string(kMissingValue), "is missing", expected);
     }
     const YAML::Node v = n_[k];
-    if (!v.IsScalar() || v.Tag() == "!")
-      throw ConfigError(file_, Key(k), Text(v), "is not a number", expected);
+    if (!v.IsScalar() || v.Tag() == "!") throw ConfigError(file_, Key(k), Text(v), "is not a number", expected);
     double d;
     try {
       d = v.as<double>();
     } catch (const YAML::Exception&) {
       throw ConfigError(file_, Key(k), Text(v), "is not a number", expected);
     }
-    if (!std::isfinite(d) || d < lo || d > hi)
-      throw ConfigError(file_, Key(k), Text(v), "is out of range", expected);
+    if (!std::isfinite(d) || d < lo || d > hi) throw ConfigError(file_, Key(k), Text(v), "is out of range", expected);
     return d;
   }
   std::string String(const std::string& k, std::optional<std::string> def = std::nullopt) {
@@ -121,18 +118,24 @@ Criteria DefaultCriteria(const Params& p) {
 
 const char* MissionStepName(MissionStep::Kind k) {
   switch (k) {
-    case MissionStep::Kind::kStart: return "start";
-    case MissionStep::Kind::kHold: return "hold";
-    case MissionStep::Kind::kResume: return "resume";
-    case MissionStep::Kind::kAbort: return "abort";
-    case MissionStep::Kind::kEmergencyStop: return "emergency_stop";
+    case MissionStep::Kind::kStart:
+      return "start";
+    case MissionStep::Kind::kHold:
+      return "hold";
+    case MissionStep::Kind::kResume:
+      return "resume";
+    case MissionStep::Kind::kAbort:
+      return "abort";
+    case MissionStep::Kind::kEmergencyStop:
+      return "emergency_stop";
   }
   return "?";
 }
 
 Scenario ParseScenario(const std::string& yaml_text, const std::string& file, const Criteria& defaults) {
   const YAML::Node root = ParseYamlDocument(yaml_text, file);
-  if (!root || !root.IsMap()) throw ConfigError(file, "", Map::Text(root), "is not a mapping", "a scenario (docs/scenarios.md)");
+  if (!root || !root.IsMap())
+    throw ConfigError(file, "", Map::Text(root), "is not a mapping", "a scenario (docs/scenarios.md)");
   Scenario s;
   s.source = file;
   Map top(root, "", file);
@@ -144,7 +147,8 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file, co
   if (!IsPrintableText(s.name)) throw ConfigError(file, "name", s.name, "is not printable text", kPrintable);
   s.description = top.String("description", std::string());
   std::string laid_out = s.description;  // line breaks and tabs may lay it out; nothing else
-  std::replace_if(laid_out.begin(), laid_out.end(), [](char ch) { return ch == '\n' || ch == '\t'; }, ' ');
+  std::replace_if(
+      laid_out.begin(), laid_out.end(), [](char ch) { return ch == '\n' || ch == '\t'; }, ' ');
   if (!IsPrintableText(laid_out))
     throw ConfigError(file, "description", s.description, "is not printable text", kPrintable);
   const std::string mode = top.String("mode", std::string("lockstep"));
@@ -166,14 +170,16 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file, co
   const YAML::Node mission = top.Child("mission");
   // An empty list is a run the operators command from the panel (rig/dry_run.yaml).
   if (!mission || !mission.IsSequence())
-    throw ConfigError(file, "mission", Map::Text(mission), "is not a list of steps", "a list of steps, [] for none (docs/scenarios.md)");
+    throw ConfigError(file, "mission", Map::Text(mission), "is not a list of steps",
+                      "a list of steps, [] for none (docs/scenarios.md)");
   double last = -1.0;
   for (std::size_t i = 0; i < mission.size(); ++i) {
     const std::string key = "mission[" + std::to_string(i) + "]";
     Map m(mission[i], key, file);
     MissionStep st;
     st.at_s = m.Number("at_s", 0.0, s.duration_s, "a time in [0, duration_s] s");
-    if (st.at_s < last) throw ConfigError(file, key + ".at_s", FormatNumber(st.at_s), "goes back in time", "steps in time order");
+    if (st.at_s < last)
+      throw ConfigError(file, key + ".at_s", FormatNumber(st.at_s), "goes back in time", "steps in time order");
     last = st.at_s;
     const std::string c = m.String("command");
     if (c == "start") {
@@ -184,13 +190,15 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file, co
     else if (c == "resume") st.kind = MissionStep::Kind::kResume;
     else if (c == "abort") st.kind = MissionStep::Kind::kAbort;
     else if (c == "emergency_stop") st.kind = MissionStep::Kind::kEmergencyStop;
-    else throw ConfigError(file, key + ".command", c, "is not a command", "start, hold, resume, abort or emergency_stop");
+    else
+      throw ConfigError(file, key + ".command", c, "is not a command", "start, hold, resume, abort or emergency_stop");
     m.Finish();
     s.mission.push_back(st);
   }
   const YAML::Node un = top.Child("uncertainties");
   if (un && !un.IsNull()) {
-    if (!un.IsSequence()) throw ConfigError(file, "uncertainties", Map::Text(un), "is not a list", "a list of per-winch uncertainties");
+    if (!un.IsSequence())
+      throw ConfigError(file, "uncertainties", Map::Text(un), "is not a list", "a list of per-winch uncertainties");
     for (std::size_t i = 0; i < un.size(); ++i) {
       const std::string key = "uncertainties[" + std::to_string(i) + "]";
       Map m(un[i], key, file);
@@ -217,8 +225,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file, co
   }
   {
     Map pl(top.Child("plant"), "plant", file);
-    s.plant.net_buoyancy_error_pct =
-        pl.Number("net_buoyancy_error_pct", -50.0, 50.0, "a percentage in [-50, 50]", 0.0);
+    s.plant.net_buoyancy_error_pct = pl.Number("net_buoyancy_error_pct", -50.0, 50.0, "a percentage in [-50, 50]", 0.0);
     const YAML::Node anchors = pl.Child("anchor_offsets");
     if (anchors && !anchors.IsNull()) {
       if (!anchors.IsSequence())
@@ -229,7 +236,8 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file, co
         const std::string key = "plant.anchor_offsets[" + std::to_string(i) + "]";
         Map a(anchors[i], key, file);
         const double n = a.Number("anchor", 1.0, 4.0, "an anchor number 1..4");
-        if (n != std::floor(n)) throw ConfigError(file, key + ".anchor", FormatNumber(n), "is not an integer", "an anchor number 1..4");
+        if (n != std::floor(n))
+          throw ConfigError(file, key + ".anchor", FormatNumber(n), "is not an integer", "an anchor number 1..4");
         const int k = static_cast<int>(n);
         if (!seen.insert(k).second)
           throw ConfigError(file, key + ".anchor", FormatNumber(n), "is given twice", "each anchor once");
@@ -247,8 +255,10 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file, co
     Map c(top.Child("criteria"), "criteria", file);
     Criteria& k = s.criteria;
     k = defaults;
-    k.final_depth_error_m = c.Number("final_depth_error_m", 0.0, 100.0, "a length in [0, 100] m", defaults.final_depth_error_m);
-    k.speed_error_avg_pct = c.Number("speed_error_avg_pct", 0.0, 100.0, "a percentage in [0, 100]", defaults.speed_error_avg_pct);
+    k.final_depth_error_m =
+        c.Number("final_depth_error_m", 0.0, 100.0, "a length in [0, 100] m", defaults.final_depth_error_m);
+    k.speed_error_avg_pct =
+        c.Number("speed_error_avg_pct", 0.0, 100.0, "a percentage in [0, 100]", defaults.speed_error_avg_pct);
     k.heel_max_deg = c.Number("heel_max_deg", 0.0, 90.0, "an angle in [0, 90] deg", defaults.heel_max_deg);
     k.trim_max_deg = c.Number("trim_max_deg", 0.0, 90.0, "an angle in [0, 90] deg", defaults.trim_max_deg);
     k.require_cruise = c.Bool("require_cruise", defaults.require_cruise);
@@ -257,7 +267,8 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file, co
   }
   const YAML::Node faults = top.Child("faults");
   if (faults && !faults.IsNull() && !(faults.IsSequence() && faults.size() == 0))
-    throw ConfigError(file, "faults", Map::Text(faults), "is not supported yet", "an empty list (fault injection comes in a later issue)");
+    throw ConfigError(file, "faults", Map::Text(faults), "is not supported yet",
+                      "an empty list (fault injection comes in a later issue)");
   top.Finish();
   return s;
 }

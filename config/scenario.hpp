@@ -77,7 +77,7 @@ struct Scenario {
   std::vector<WinchUncertainty> uncertainties;
   Criteria criteria;
   PlantDeviation plant;  ///< the plant against the controllers' model of it
-  std::string source;  ///< the file it came from
+  std::string source;    ///< the file it came from
 };
 
 /// Section II.E's criteria from the parameters (planner.limit_*).

@@ -8,10 +8,10 @@ namespace hil::control {
 
 /// What a layer's Step() did with its inputs.
 enum class StepStatus : std::uint8_t {
-  kOk,             ///< inputs valid, outputs computed
-  kRejectedInput,  ///< a NaN or infinite input: the documented safe output was returned and
-                   ///< the layer's internal state was left unchanged
-  kInputsLost,     ///< the caller reported its inputs lost: the safe output, the state reset
+  kOk,               ///< inputs valid, outputs computed
+  kRejectedInput,    ///< a NaN or infinite input: the documented safe output was returned and
+                     ///< the layer's internal state was left unchanged
+  kInputsLost,       ///< the caller reported its inputs lost: the safe output, the state reset
   kNonFiniteOutput,  ///< the law gave a NaN or an infinity: the safe output instead
 };
 

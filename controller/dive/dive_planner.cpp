@@ -86,8 +86,7 @@ PlannerOutput DivePlanner::Step(const PlannerInput& in, PlannerState& x, double 
   }
   const double d0 = 0.25 * (in.depth_m[0] + in.depth_m[1] + in.depth_m[2] + in.depth_m[3]);
   out.measured_depth_m = d0;
-  out.beyond_requirement =
-      std::abs(in.heel_rad) > p_.limit_heel_rad || std::abs(in.trim_rad) > p_.limit_trim_rad;
+  out.beyond_requirement = std::abs(in.heel_rad) > p_.limit_heel_rad || std::abs(in.trim_rad) > p_.limit_trim_rad;
   const auto [zd, vd] = Profile(x, t);
   out.planned_depth_m = zd;
   out.planned_speed_m_per_min = vd;
@@ -101,7 +100,7 @@ PlannerOutput DivePlanner::Step(const PlannerInput& in, PlannerState& x, double 
   if (x.phase != DivePhase::kArrived) {
     if (profile_done) {
       x.phase = std::abs(x.mission.target_depth_m - d0) <= p_.arrival_tolerance_m ? DivePhase::kArrived
-                                                                               : DivePhase::kDecelerating;
+                                                                                  : DivePhase::kDecelerating;
     } else if (std::abs(vd) >= std::abs(x.mission.speed_m_per_min) - 1e-9) {
       x.phase = DivePhase::kCruising;
     } else {
@@ -115,25 +114,22 @@ PlannerOutput DivePlanner::Step(const PlannerInput& in, PlannerState& x, double 
   // tension cable by the inverse kinematics (the tension cables are vertical: dL_i/dz = -1,
   // evaluated from (1)-(5) at the measured attitude).
   double ideal = 0.0;
-  if (x.phase != DivePhase::kArrived)
-    ideal = std::clamp(vd + p_.depth_gain_per_s * 60.0 * (zd - d0), -vmax, vmax);
+  if (x.phase != DivePhase::kArrived) ideal = std::clamp(vd + p_.depth_gain_per_s * 60.0 * (zd - d0), -vmax, vmax);
   out.ideal_speed_m_per_min = ideal;
   const model::Pose pose{d0, in.heel_rad, in.trim_rad};
   const double h = 0.01;  // m, finite-difference step of the inverse kinematics
   const model::Pose deeper{d0 + h, in.heel_rad, in.trim_rad};
   // Step 2: attitude monitoring and adjustment (28)-(31).
-  out.adjusting_attitude =
-      std::abs(in.heel_rad) >= p_.safe_heel_rad || std::abs(in.trim_rad) >= p_.safe_trim_rad;
+  out.adjusting_attitude = std::abs(in.heel_rad) >= p_.safe_heel_rad || std::abs(in.trim_rad) >= p_.safe_trim_rad;
   double mooring_sum = 0.0;
   for (int i = 0; i < 4; ++i) {
-    const double dl_dz =
-        -(model::Cable(geo_, i, deeper, {}).length_m - model::Cable(geo_, i, pose, {}).length_m) / h;
-    const double vii = ideal * dl_dz;  // V_ii
+    const double dl_dz = -(model::Cable(geo_, i, deeper, {}).length_m - model::Cable(geo_, i, pose, {}).length_m) / h;
+    const double vii = ideal * dl_dz;           // V_ii
     const double delta_d = in.depth_m[i] - d0;  // Delta d_li
     // (30) with |V_ii|: as printed, V_ii / eps * Delta d breaks (29) on an ascent (V_ii < 0),
     // where it would slow the deeper corner's rise instead of speeding it.
     const double f = out.adjusting_attitude ? std::abs(vii) / p_.epsilon_m * delta_d : 0.0;
-    out.tension_m_per_min[i] = std::clamp(vii - f, -vmax, vmax);                  // (31)
+    out.tension_m_per_min[i] = std::clamp(vii - f, -vmax, vmax);  // (31)
     // Step 3: mooring j follows the tension winch of its own corner, scaled by dL'/dL of (8):
     // the vertical run of (8) is measured at this corner, the horizontal offsets a_Delta and
     // b_Delta are fixed by the geometry.

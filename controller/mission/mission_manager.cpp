@@ -6,13 +6,20 @@ namespace hil::control {
 
 const char* MissionStateName(MissionState s) {
   switch (s) {
-    case MissionState::kIdle: return "idle";
-    case MissionState::kReady: return "ready";
-    case MissionState::kDiving: return "diving";
-    case MissionState::kHolding: return "holding";
-    case MissionState::kSurfacing: return "surfacing";
-    case MissionState::kAborted: return "aborted";
-    case MissionState::kEmergencyStop: return "emergency stop";
+    case MissionState::kIdle:
+      return "idle";
+    case MissionState::kReady:
+      return "ready";
+    case MissionState::kDiving:
+      return "diving";
+    case MissionState::kHolding:
+      return "holding";
+    case MissionState::kSurfacing:
+      return "surfacing";
+    case MissionState::kAborted:
+      return "aborted";
+    case MissionState::kEmergencyStop:
+      return "emergency stop";
   }
   return "?";
 }

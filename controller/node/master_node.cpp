@@ -1,13 +1,14 @@
 #include "controller/node/master_node.hpp"
 
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <cmath>
 #include <cstring>
 #include <deque>
 #include <optional>
 
+#include "config/units.hpp"
 #include "controller/dive/diving_controller.hpp"
 #include "controller/mission/mission_manager.hpp"
 #include "controller/node/contract_enums.hpp"
@@ -18,7 +19,6 @@
 #include "interfaces/node/node.hpp"
 #include "interfaces/node/step_window.hpp"
 #include "interfaces/time/loop_stats.hpp"
-#include "config/units.hpp"
 
 namespace hil::master {
 namespace {
@@ -33,7 +33,6 @@ struct Alarms {
   bool active = false;
 };
 
-
 class MasterNode {
  public:
   MasterNode(const MasterOptions& o, const config::Params& p, time::Clock& wall)
@@ -44,9 +43,16 @@ class MasterNode {
         ws_(part_),
         diving_(p.planner, p.geometry, p.sync),
         mission_(diving_.planner(), {1.0, 100.0, 0.1, p.planner.max_speed_m_per_min}),
-        t_sensors_(part_), t_states_(part_), t_cmd_(part_), t_instr_(part_), t_status_(part_), t_ack_(part_),        r_sensors_(part_, t_sensors_, dds::Qos(Lockstep() ? dds::TopicKind::kStreamReliable : dds::TopicKind::kStream)),
-        r_states_(part_, t_states_, Lockstep() ? dds::WithHistory(dds::TopicKind::kStreamReliable, 4)
-                                               : dds::Qos(dds::TopicKind::kStream)),
+        t_sensors_(part_),
+        t_states_(part_),
+        t_cmd_(part_),
+        t_instr_(part_),
+        t_status_(part_),
+        t_ack_(part_),
+        r_sensors_(part_, t_sensors_, dds::Qos(Lockstep() ? dds::TopicKind::kStreamReliable : dds::TopicKind::kStream)),
+        r_states_(
+            part_, t_states_,
+            Lockstep() ? dds::WithHistory(dds::TopicKind::kStreamReliable, 4) : dds::Qos(dds::TopicKind::kStream)),
         r_cmd_(part_, t_cmd_, 64),
         w_instr_(part_, t_instr_),
         w_status_(part_, t_status_),
@@ -107,7 +113,8 @@ class MasterNode {
     have_sensors_ = true;
     if (s.out_of_range_flags != reported_flags_) {
       if (s.out_of_range_flags != 0)
-        alarms_.Raise(hil_SEVERITY_WARNING, hil_ALARM_SENSOR_CLIPPED, now_, "a sensor reads out of its range (flags %u)", s.out_of_range_flags);
+        alarms_.Raise(hil_SEVERITY_WARNING, hil_ALARM_SENSOR_CLIPPED, now_,
+                      "a sensor reads out of its range (flags %u)", s.out_of_range_flags);
       reported_flags_ = s.out_of_range_flags;
     }
   }
@@ -147,16 +154,17 @@ class MasterNode {
   // (once per issuer, at most kMaxAlarmedIssuers of them) and counted on its port.
   void RefuseIssuer(const hil_MissionCommand& c) {
     ++counters_.inputs[port_cmd_].foreign;
-    spdlog::warn("command {} from '{}' (kind {}, target {:.2f} m, speed {:.2f} m/min) refused: not an issuer this "
-                 "master takes (--accept-issuer)",
-                 c.command_id, c.issuer, static_cast<int>(c.kind), c.target_depth_m, c.speed_m_per_min);
+    spdlog::warn(
+        "command {} from '{}' (kind {}, target {:.2f} m, speed {:.2f} m/min) refused: not an issuer this "
+        "master takes (--accept-issuer)",
+        c.command_id, c.issuer, static_cast<int>(c.kind), c.target_depth_m, c.speed_m_per_min);
     Refuse(c, "issuer not accepted by this master (--accept-issuer)");
     for (const std::string& i : alarmed_issuers_)
       if (i == c.issuer) return;
     if (alarmed_issuers_.size() >= kMaxAlarmedIssuers) return;
     alarmed_issuers_.emplace_back(c.issuer);
-    alarms_.Raise(hil_SEVERITY_ERROR, hil_ALARM_FOREIGN_ISSUER, now_, "mission command from '%s' refused: not an issuer this master takes",
-          c.issuer);
+    alarms_.Raise(hil_SEVERITY_ERROR, hil_ALARM_FOREIGN_ISSUER, now_,
+                  "mission command from '%s' refused: not an issuer this master takes", c.issuer);
   }
   void ApplyCommands(nanoseconds now) {
     while (!pending_.empty() && (!Lockstep() || pending_.front().sample_time_ns <= now.count())) {
@@ -203,14 +211,16 @@ class MasterNode {
     if (!Lockstep()) {
       const bool missing = wall - last_sensors_ > kSensorTimeout;
       if (missing && !sensors_missing_)
-        alarms_.Raise(hil_SEVERITY_CRITICAL, hil_ALARM_SENSORS_MISSING, now_, "no sensor readings for %.1f s: layer 1 holds its last plan",
-              std::chrono::duration<double>(kSensorTimeout).count());
-      if (!missing && sensors_missing_) alarms_.Raise(hil_SEVERITY_INFO, hil_ALARM_SENSORS_BACK, now_, "sensor readings back");
+        alarms_.Raise(hil_SEVERITY_CRITICAL, hil_ALARM_SENSORS_MISSING, now_,
+                      "no sensor readings for %.1f s: layer 1 holds its last plan",
+                      std::chrono::duration<double>(kSensorTimeout).count());
+      if (!missing && sensors_missing_)
+        alarms_.Raise(hil_SEVERITY_INFO, hil_ALARM_SENSORS_BACK, now_, "sensor readings back");
       sensors_missing_ = missing;
     }
     if (r_sensors_.reader().rejected() > reported_rejected_) {
       alarms_.Raise(hil_SEVERITY_ERROR, hil_ALARM_SENSOR_IMPLAUSIBLE, now_, "implausible sensor reading rejected: %s",
-            r_sensors_.reader().last_rejection().ToString().c_str());
+                    r_sensors_.reader().last_rejection().ToString().c_str());
       reported_rejected_ = r_sensors_.reader().rejected();
     }
   }
@@ -227,11 +237,13 @@ class MasterNode {
       in.trim_rad = sensors_.trim_rad;
       const control::AttitudeEvents ev = diving_.StepPlanner(in, mission_.planner_state(), time::ToSeconds(now));
       if (ev.entered_unsafe)
-        alarms_.Raise(hil_SEVERITY_WARNING, hil_ALARM_ATTITUDE_UNSAFE, now_, "attitude outside the safety range: heel %.2f deg, trim %.2f deg",
-              sensors_.heel_rad * kDegPerRad, sensors_.trim_rad * kDegPerRad);
+        alarms_.Raise(hil_SEVERITY_WARNING, hil_ALARM_ATTITUDE_UNSAFE, now_,
+                      "attitude outside the safety range: heel %.2f deg, trim %.2f deg", sensors_.heel_rad * kDegPerRad,
+                      sensors_.trim_rad * kDegPerRad);
       if (ev.entered_beyond)
-        alarms_.Raise(hil_SEVERITY_CRITICAL, hil_ALARM_ATTITUDE_BEYOND_LIMITS, now_, "attitude beyond the limits of Section II.E: heel %.2f deg, trim %.2f deg",
-              sensors_.heel_rad * kDegPerRad, sensors_.trim_rad * kDegPerRad);
+        alarms_.Raise(hil_SEVERITY_CRITICAL, hil_ALARM_ATTITUDE_BEYOND_LIMITS, now_,
+                      "attitude beyond the limits of Section II.E: heel %.2f deg, trim %.2f deg",
+                      sensors_.heel_rad * kDegPerRad, sensors_.trim_rad * kDegPerRad);
       plan_ = diving_.plan();
       mission_.Update(plan_);
       plan_pending_ = false;
@@ -285,8 +297,8 @@ class MasterNode {
   }
   void PublishHealth(nanoseconds sample_time, hil_NodeState st) {
     CountInputs();
-    counters_.rejected_samples = r_sensors_.reader().rejected() + r_states_.reader().rejected() +
-                                 r_cmd_.reader().rejected();
+    counters_.rejected_samples =
+        r_sensors_.reader().rejected() + r_states_.reader().rejected() + r_cmd_.reader().rejected();
     node::HealthCounters c = counters_;
     c.messages_sent += alarms_.raised();
     node::AddOffLoopLosses(c, writer_thread_, &reader_thread_);
@@ -299,7 +311,8 @@ class MasterNode {
     time::PeriodicSchedule sched(mono_, period_);
     last_sensors_ = mono_.Now();  // the simulator gets kSensorTimeout to appear
     node::HealthCadence health_due(time::FromSeconds(o_.health_period_s));
-    spdlog::info("running in real time: layer 2 every {} ms, layer 1 every {} cycles", period_.count() / 1e6, planner_every_);
+    spdlog::info("running in real time: layer 2 every {} ms, layer 1 every {} cycles", period_.count() / 1e6,
+                 planner_every_);
     for (std::int64_t k = 0; !node::StopRequested(); ++k) {
       const nanoseconds late = sched.WaitNext();
       stats_.Record(late);
@@ -332,8 +345,8 @@ class MasterNode {
 
   template <typename Ready>
   bool WaitFor(Ready ready, const char* what, std::int64_t step) {
-    return node::WaitInStep(ws_, mono_, node::ParticipantWatchdog(o_), alarms_, now_, step, what, [this] { PollAll(); },
-                            ready);
+    return node::WaitInStep(
+        ws_, mono_, node::ParticipantWatchdog(o_), alarms_, now_, step, what, [this] { PollAll(); }, ready);
   }
 
   int RunLockstep() {
@@ -342,8 +355,10 @@ class MasterNode {
     // Join only once the step's inputs arrive from t = 0: their writers' priming samples are in
     // (docs/icd.md; a reader that misses the first samples has a step that never starts).
     const auto keep_alive = [this] { PublishHealth(nanoseconds(0), hil_NODE_RUNNING); };
-    node::WaitForPrimeBeforeJoining(r_sensors_.reader(), "hil/sensor_readings", time::FromSeconds(o_.watchdog_s), keep_alive);
-    node::WaitForPrimeBeforeJoining(r_states_.reader(), "hil/winch_states", time::FromSeconds(o_.watchdog_s), keep_alive);
+    node::WaitForPrimeBeforeJoining(r_sensors_.reader(), "hil/sensor_readings", time::FromSeconds(o_.watchdog_s),
+                                    keep_alive);
+    node::WaitForPrimeBeforeJoining(r_states_.reader(), "hil/winch_states", time::FromSeconds(o_.watchdog_s),
+                                    keep_alive);
     lockstep_->Join(mono_.Now());
     spdlog::info("joined lockstep: layer 2 every {} ms of simulated time", period_.count() / 1e6);
     node::HealthCadence health_due(time::FromSeconds(o_.health_period_s));
@@ -354,10 +369,12 @@ class MasterNode {
       // Between steps: commands carrying a time up to the last finished step take effect now
       // (later ones wait for their step), so a command's effect does not depend on when it
       // arrived.
-      if (!WaitFor([&] {
-            ApplyCommands(done_time);
-            return lockstep_->PollTick(tick);
-          }, "the next tick from hil-simulator", lockstep_->next_step()))
+      if (!WaitFor(
+              [&] {
+                ApplyCommands(done_time);
+                return lockstep_->PollTick(tick);
+              },
+              "the next tick from hil-simulator", lockstep_->next_step()))
         break;
       const nanoseconds now(tick.sample_time_ns);
       const std::int64_t k = tick.step;
@@ -371,7 +388,8 @@ class MasterNode {
         sensors_window_.Release(k + 1);
       }
       if (k > 0) {
-        if (!WaitFor([&] { return states_window_.At(k - 1) != nullptr; }, "hil/winch_states from the speed controller", k))
+        if (!WaitFor([&] { return states_window_.At(k - 1) != nullptr; }, "hil/winch_states from the speed controller",
+                     k))
           break;
         states_ = *states_window_.At(k - 1);
         have_states_ = true;
@@ -430,9 +448,9 @@ class MasterNode {
   control::PlannerOutput plan_{};
   std::deque<hil_MissionCommand> pending_;
   static constexpr std::size_t kMaxAlarmedIssuers = 16;
-  std::vector<std::string> alarmed_issuers_;       ///< issuers refused so far (alarmed once each)
+  std::vector<std::string> alarmed_issuers_;                       ///< issuers refused so far (alarmed once each)
   std::size_t port_sensors_ = 0, port_states_ = 0, port_cmd_ = 0;  ///< counters_.inputs' ports
-  bool plan_pending_ = false;  ///< a start accepted, layer 1 not stepped since
+  bool plan_pending_ = false;                                      ///< a start accepted, layer 1 not stepped since
   std::uint64_t active_command_ = 0;
   nanoseconds now_{0};
   time::LoopStats stats_;

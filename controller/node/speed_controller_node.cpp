@@ -1,7 +1,7 @@
 #include "controller/node/speed_controller_node.hpp"
 
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -19,8 +19,8 @@
 #include "interfaces/node/lockstep.hpp"
 #include "interfaces/node/node.hpp"
 #include "interfaces/node/step_window.hpp"
-#include "interfaces/time/loop_stats.hpp"
 #include "interfaces/platform/winch_units.hpp"
+#include "interfaces/time/loop_stats.hpp"
 #include "interfaces/time/step_clock.hpp"
 
 namespace hil::speed {
@@ -34,7 +34,6 @@ enum Token : dds_attach_t { kInstructions = 1 };
 static_assert(hil_ALARM_DRIVE8_LOST == hil_ALARM_DRIVE1_LOST + 7 && can::kNumDrives == 8,
               "drive n's alarm is ALARM_DRIVE1_LOST + n - 1");
 
-
 class SpeedControllerNode {
  public:
   SpeedControllerNode(const SpeedControllerOptions& o, const config::Params& p, std::unique_ptr<can::CanBus> bus,
@@ -47,7 +46,8 @@ class SpeedControllerNode {
         ws_(part_),
         loop_(p, o.law == "pid" ? control::SpeedLaw::kPid : control::SpeedLaw::kArbfnnBsmc),
         master_(can::Master::Config{}),
-        t_instr_(part_), t_states_(part_),
+        t_instr_(part_),
+        t_states_(part_),
         r_instr_(part_, t_instr_, dds::WithHistory(dds::TopicKind::kInstruction, 4)),
         w_states_(part_, t_states_),
         alarms_(part_, o.name, mono_),
@@ -78,7 +78,6 @@ class SpeedControllerNode {
   int Run() { return o_.mode == node::Mode::kLockstep ? RunLockstep() : RunRealTime(); }
 
  private:
-
   void Send(const can::FrameOut& out) {
     if (out.size() == 0) return;
     const std::size_t n = bus_->SendBatch(std::span<const can::CanFrame>(out.begin(), out.end()));
@@ -124,7 +123,9 @@ class SpeedControllerNode {
     return any;
   }
   /// The instruction stamped exactly t (lockstep), or nullptr.
-  const hil_WinchSpeedInstructions* InstructionAt(nanoseconds t) const { return window_.At(t.count() / period_.count()); }
+  const hil_WinchSpeedInstructions* InstructionAt(nanoseconds t) const {
+    return window_.At(t.count() / period_.count());
+  }
 
   // One layer-3 cycle at time `now` with the instruction `in` (nullptr: instructions lost).
   // The RPDO1s go out at once with `send` (real time: before the DDS write, the shortest path
@@ -144,15 +145,15 @@ class SpeedControllerNode {
       st.speed_rad_per_s[i] = stale ? 0.0 : m.speed_rad_s;
       st.speed_m_per_min[i] = model::RadPerSecToMPerMin(st.speed_rad_per_s[i], p_.winch);
       st.load_pressure_pa[i] = stale ? 0.0 : m.pressure_pa;
-      st.drive_state[i] = (lost >> i) & 1u ? hil_DRIVE_STATE_FAULT
-                          : stale            ? hil_DRIVE_STATE_OFF
+      st.drive_state[i] = (lost >> i) & 1u                        ? hil_DRIVE_STATE_FAULT
+                          : stale                                 ? hil_DRIVE_STATE_OFF
                           : (m.status_word & can::kStatusEnabled) ? hil_DRIVE_STATE_RUNNING
-                                                                 : hil_DRIVE_STATE_READY;
+                                                                  : hil_DRIVE_STATE_READY;
       if (stale || ((lost >> i) & 1u)) st.fault_flags[i] |= hil_WINCH_FAULT_COMM_TIMEOUT;
       // Lost inputs: the safe output (valve closed, drive disabled) and the law's state reset,
       // so that it starts clean when they come back; a NaN from the law is never passed on.
-      const control::WinchSpeedInput in{instr_.speed_m_per_min[i], {m.speed_rad_s, m.pressure_pa},
-                                        instructions_ok && drive_ok};
+      const control::WinchSpeedInput in{
+          instr_.speed_m_per_min[i], {m.speed_rad_s, m.pressure_pa}, instructions_ok && drive_ok};
       const control::WinchSpeedOutput u = loop_.Step(in, loop_state_[i], t, h);
       if (!u.enabled) continue;
       valve[i] = u.valve_v;
@@ -173,18 +174,18 @@ class SpeedControllerNode {
       for (int i = 0; i < can::kNumDrives; ++i)
         if (((lost >> i) & 1u) && !((reported_lost_ >> i) & 1u))
           alarms_.Raise(hil_SEVERITY_CRITICAL, hil_ALARM_DRIVE1_LOST + static_cast<std::uint32_t>(i), now,
-                "drive %d lost (no heartbeat for 250 ms): valve 0 V, disabled", i + 1);
+                        "drive %d lost (no heartbeat for 250 ms): valve 0 V, disabled", i + 1);
       reported_lost_ = lost;
     }
     // Until the first instruction arrives the valves are closed as well, but nothing was lost:
     // the master may start after this node (real time), so the start is not an alarm.
     if (instructions_ok != instructions_reported_ok_) {
       if (!instructions_ok)
-        alarms_.Raise(hil_SEVERITY_CRITICAL, hil_ALARM_INSTRUCTIONS_LOST, now, "speed instructions lost: every valve 0 V, drives disabled");
+        alarms_.Raise(hil_SEVERITY_CRITICAL, hil_ALARM_INSTRUCTIONS_LOST, now,
+                      "speed instructions lost: every valve 0 V, drives disabled");
       else if (instructions_seen_)
         alarms_.Raise(hil_SEVERITY_INFO, hil_ALARM_INSTRUCTIONS_BACK, now, "speed instructions back");
-      else
-        spdlog::info("first speed instructions at t = {:.3f} s", time::ToSeconds(now));
+      else spdlog::info("first speed instructions at t = {:.3f} s", time::ToSeconds(now));
       instructions_reported_ok_ = instructions_ok;
       instructions_seen_ = instructions_seen_ || instructions_ok;
     }
@@ -256,8 +257,9 @@ class SpeedControllerNode {
   // the drives' TPDO1s are WaitForStepFrames' to take, at the next step's time.
   template <typename Ready>
   bool WaitFor(Ready ready, const char* what, std::int64_t step) {
-    return node::WaitInStep(ws_, mono_, node::ParticipantWatchdog(o_), alarms_, nanoseconds(0), step, what,
-                            [this] { TakeInstructions(); }, ready);
+    return node::WaitInStep(
+        ws_, mono_, node::ParticipantWatchdog(o_), alarms_, nanoseconds(0), step, what, [this] { TakeInstructions(); },
+        ready);
   }
 
   // Lockstep (docs/icd.md, "Lockstep"): the drives see every frame of step k at t_k+1, so this
@@ -280,7 +282,8 @@ class SpeedControllerNode {
     // Paced by its SYNCs: the simulator takes the SYNC of step k+1, the last frame this node
     // sends in step k, for the done report of step k (docs/icd.md, "Lockstep").
     lockstep_->JoinPacedBySync(mono_.Now(), frames_sent_);
-    spdlog::info("joined lockstep: SYNC and layer 3 every {} ms of simulated time, law {}", period_.count() / 1e6, o_.law);
+    spdlog::info("joined lockstep: SYNC and layer 3 every {} ms of simulated time, law {}", period_.count() / 1e6,
+                 o_.law);
     node::HealthCadence health_due(time::FromSeconds(o_.health_period_s));
     health_due.Start(mono_.Now());
     for (std::int64_t k = 0;; ++k) {
@@ -334,11 +337,13 @@ class SpeedControllerNode {
       if (node::StopRequested()) return false;
       const nanoseconds wall = mono_.Now();
       if (wall - start > node::ParticipantWatchdog(o_)) {
-        spdlog::error("lockstep watchdog: step {} waited {} s for the drives' frames of t = {:.3f} s (CAN, from "
-                      "hil-simulator; {} sent again)", k, std::chrono::duration<double>(node::ParticipantWatchdog(o_)).count(),
-                      time::ToSeconds(now), resends_);
-        alarms_.Raise(hil_SEVERITY_CRITICAL, hil_ALARM_LOCKSTEP_STUCK, now, "lockstep: step %lld stuck waiting for the drives' frames (TIME of t = %.3f s)",
-              static_cast<long long>(k), time::ToSeconds(now));
+        spdlog::error(
+            "lockstep watchdog: step {} waited {} s for the drives' frames of t = {:.3f} s (CAN, from "
+            "hil-simulator; {} sent again)",
+            k, std::chrono::duration<double>(node::ParticipantWatchdog(o_)).count(), time::ToSeconds(now), resends_);
+        alarms_.Raise(hil_SEVERITY_CRITICAL, hil_ALARM_LOCKSTEP_STUCK, now,
+                      "lockstep: step %lld stuck waiting for the drives' frames (TIME of t = %.3f s)",
+                      static_cast<long long>(k), time::ToSeconds(now));
         std::exit(node::kExitWatchdog);
       }
       if (wall - last_send >= kResendAfter) {
@@ -367,7 +372,7 @@ class SpeedControllerNode {
   time::Clock& mono_;  ///< wall time (CLOCK_MONOTONIC in the nodes, handed in)
   dds::Participant part_;
   dds::WaitSet ws_;
-  control::WinchSpeedLoop loop_;                               ///< layer 3 of one winch
+  control::WinchSpeedLoop loop_;                                        ///< layer 3 of one winch
   std::array<control::WinchSpeedState, can::kNumDrives> loop_state_{};  ///< each drive's
   can::Master master_;
   dds::Topic<hil_WinchSpeedInstructions> t_instr_;
@@ -399,7 +404,7 @@ class SpeedControllerNode {
   can::StepFrames step_frames_;
   can::FrameOut last_batch_;
   std::uint64_t resends_ = 0, foreign_ids_ = 0;  ///< real time: frames of ids the master does not take
-  std::size_t port_can_ = 0, port_instr_ = 0;  ///< counters_.inputs' ports
+  std::size_t port_can_ = 0, port_instr_ = 0;    ///< counters_.inputs' ports
   time::LoopStats stats_;
   std::uint64_t overruns_ = 0;
   node::HealthCounters counters_;

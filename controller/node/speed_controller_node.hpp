@@ -23,9 +23,9 @@ namespace hil::speed {
 
 /// hil-speed-controller's options: the common ones and its own.
 struct SpeedControllerOptions : node::NodeOptions {
-  std::string law = "arbfnn";  ///< arbfnn (ARBFNN-BSMC) or pid
+  std::string law = "arbfnn";          ///< arbfnn (ARBFNN-BSMC) or pid
   double instruction_timeout_s = 0.1;  ///< real time: instructions older than this are lost, s
-  int instruction_lag = 1;  ///< lockstep: layer 3 at step k uses the instruction of step k - lag
+  int instruction_lag = 1;             ///< lockstep: layer 3 at step k uses the instruction of step k - lag
 };
 
 /// Adds hil-speed-controller's options (the common ones, --law, --instruction-timeout,

@@ -9,8 +9,7 @@ double Sgn(double v) { return (v > 0.0) - (v < 0.0); }
 double Clamp(double v, double lim) { return std::clamp(v, -lim, lim); }
 }  // namespace
 
-ArbfnnBsmc::ArbfnnBsmc(const config::ArbfnnParams& p, const config::WinchParams& winch,
-                       NominalWinchModel::B3 b3)
+ArbfnnBsmc::ArbfnnBsmc(const config::ArbfnnParams& p, const config::WinchParams& winch, NominalWinchModel::B3 b3)
     : p_(p), model_(winch, b3) {}
 
 ArbfnnState ArbfnnBsmc::InitialState() const {
@@ -22,10 +21,9 @@ ArbfnnState ArbfnnBsmc::InitialState() const {
   return x;
 }
 
-ValveCommand ArbfnnBsmc::Step(const SpeedReference& ref, const WinchFeedback& fb, ArbfnnState& x,
-                              double t, double dt) {
-  if (!AllFinite(ref.speed_rad_s, ref.accel_rad_s2, ref.jerk_rad_s3, fb.speed_rad_s,
-                 fb.load_pressure_pa, t, dt) || !(dt > 0.0)) {
+ValveCommand ArbfnnBsmc::Step(const SpeedReference& ref, const WinchFeedback& fb, ArbfnnState& x, double t, double dt) {
+  if (!AllFinite(ref.speed_rad_s, ref.accel_rad_s2, ref.jerk_rad_s3, fb.speed_rad_s, fb.load_pressure_pa, t, dt) ||
+      !(dt > 0.0)) {
     ++faults_.rejected_inputs;
     return {0.0, StepStatus::kRejectedInput};
   }
@@ -78,9 +76,9 @@ ValveCommand ArbfnnBsmc::Step(const SpeedReference& ref, const WinchFeedback& fb
     le2 += x.w2[j] * phi2[j];  // (52)
   }
   const double u_eq = -(c.b1 * x1 + c.b2 * x2 - x2d_dot + p_.lambda_s * z2 + le2) / c.b3;  // (51)
-  const double u_k = -p_.k2 * s / c.b3;                                                  // (54)
-  const double u_s = -(x.phi_hat2 + p_.eta_s) * Sgn(s) / c.b3;                            // (55)
-  const double u = Clamp(u_eq + u_k + u_s, model_.ValveLimit());                          // (50)
+  const double u_k = -p_.k2 * s / c.b3;                                                    // (54)
+  const double u_s = -(x.phi_hat2 + p_.eta_s) * Sgn(s) / c.b3;                             // (55)
+  const double u = Clamp(u_eq + u_k + u_s, model_.ValveLimit());                           // (50)
 
   // Adaptation laws (43), (45), (53), (69), with a projection bound and a leakage
   // (sigma-modification): each state also decays at leakage_per_s, the weights and estimates

@@ -6,10 +6,9 @@ namespace hil::control {
 
 PidSpeed::PidSpeed(const config::PidParams& p, double valve_limit_v) : p_(p), limit_(valve_limit_v) {}
 
-ValveCommand PidSpeed::Step(const SpeedReference& ref, const WinchFeedback& fb, PidState& x,
-                            double dt) {
-  if (!AllFinite(ref.speed_rad_s, ref.accel_rad_s2, ref.jerk_rad_s3, fb.speed_rad_s,
-                 fb.load_pressure_pa, dt) || !(dt > 0.0)) {
+ValveCommand PidSpeed::Step(const SpeedReference& ref, const WinchFeedback& fb, PidState& x, double dt) {
+  if (!AllFinite(ref.speed_rad_s, ref.accel_rad_s2, ref.jerk_rad_s3, fb.speed_rad_s, fb.load_pressure_pa, dt) ||
+      !(dt > 0.0)) {
     ++faults_.rejected_inputs;
     return {0.0, StepStatus::kRejectedInput};
   }

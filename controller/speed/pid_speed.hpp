@@ -8,7 +8,7 @@ namespace hil::control {
 
 /// Integrator and derivative-filter state.
 struct PidState {
-  double integral = 0.0;          ///< int e dt, rad
+  double integral = 0.0;  ///< int e dt, rad
   double filtered_derivative = 0.0;
   double last_error = 0.0;
   bool primed = false;

@@ -9,8 +9,7 @@ namespace hil::control {
 ReferenceFilter::ReferenceFilter(const config::SpeedLoopParams& p)
     : omega_(2.0 * std::numbers::pi * p.reference_filter_hz), max_accel_(p.max_accel_rad_s2) {}
 
-SpeedReference ReferenceFilter::Step(double r, ReferenceFilterState& x, double dt,
-                                     StepStatus* status) {
+SpeedReference ReferenceFilter::Step(double r, ReferenceFilterState& x, double dt, StepStatus* status) {
   const bool ok = AllFinite(r, dt) && dt > 0.0;
   if (status) *status = ok ? StepStatus::kOk : StepStatus::kRejectedInput;
   if (!ok) {

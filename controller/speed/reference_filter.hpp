@@ -22,8 +22,7 @@ class ReferenceFilter {
   /// Advances the filter by dt towards the instruction r; returns x1d, x1d', x1d''.
   /// A non-finite r or dt holds the filter (its speed, zero derivatives; status
   /// kRejectedInput) and counts the event.
-  SpeedReference Step(double instruction_rad_s, ReferenceFilterState& x, double dt,
-                      StepStatus* status = nullptr);
+  SpeedReference Step(double instruction_rad_s, ReferenceFilterState& x, double dt, StepStatus* status = nullptr);
 
   /// Rejected inputs so far.
   const FaultCounters& Faults() const { return faults_; }

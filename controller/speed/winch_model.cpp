@@ -10,8 +10,7 @@ NominalWinchModel::NominalWinchModel(const config::WinchParams& p, B3 b3) : p_(p
   displacement_ = p.displacement_m3_per_rev / (2.0 * std::numbers::pi);
   const double ratio = p.drum_radius_m / p.reduction_ratio;
   damping_rot_ = p.damping_n_s_per_m * ratio * ratio;
-  valve_gain_ = p.flow_coefficient * p.area_gradient_m * p.valve_gain_m_per_v /
-                std::sqrt(p.oil_density_kg_m3);
+  valve_gain_ = p.flow_coefficient * p.area_gradient_m * p.valve_gain_m_per_v / std::sqrt(p.oil_density_kg_m3);
   stiffness_ = 4.0 * p.bulk_modulus_pa / p.volume_m3;
 }
 
@@ -27,8 +26,7 @@ WinchCoefficients NominalWinchModel::At(double load_pressure_pa, double valve_si
                         ? p_.supply_pressure_pa - p_.nominal_load_pressure_pa
                         : p_.supply_pressure_pa - load_pressure_pa * (valve_sign >= 0.0 ? 1.0 : -1.0);
   // Keep b3 away from zero near p_s, where the valve loses authority: the law divides by it.
-  c.b3 = stiffness_ * displacement_ * valve_gain_ *
-         std::sqrt(std::max(dp, 0.05 * p_.supply_pressure_pa));
+  c.b3 = stiffness_ * displacement_ * valve_gain_ * std::sqrt(std::max(dp, 0.05 * p_.supply_pressure_pa));
   return c;
 }
 

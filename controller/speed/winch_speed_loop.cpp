@@ -7,7 +7,11 @@
 namespace hil::control {
 
 WinchSpeedLoop::WinchSpeedLoop(const config::Params& p, SpeedLaw law)
-    : winch_(p.winch), law_(law), arbfnn_(p.arbfnn, p.winch), pid_(p.pid, p.winch.valve_limit_v), filter_(p.speed_loop) {}
+    : winch_(p.winch),
+      law_(law),
+      arbfnn_(p.arbfnn, p.winch),
+      pid_(p.pid, p.winch.valve_limit_v),
+      filter_(p.speed_loop) {}
 
 WinchSpeedState WinchSpeedLoop::InitialState() const {
   WinchSpeedState x;

@@ -35,8 +35,8 @@ struct WinchSpeedInput {
 
 /// What the loop gives the valve.
 struct WinchSpeedOutput {
-  double valve_v = 0.0;  ///< the command, 0 V when not enabled
-  bool enabled = false;  ///< the drive may act on it (false: valve closed, brake on)
+  double valve_v = 0.0;    ///< the command, 0 V when not enabled
+  bool enabled = false;    ///< the drive may act on it (false: valve closed, brake on)
   bool saturated = false;  ///< |valve_v| reached winch.valve_limit_v
   /// The law's status; kInputsLost when the inputs were lost; kNonFiniteOutput when the law gave
   /// a NaN or an infinity (the output is then the safe one, and the state is kept).

@@ -18,8 +18,8 @@ struct SyncInput {
 
 /// Outputs: the corrected instructions v_i of (35) and the deviations of (33).
 struct SyncOutput {
-  std::array<double, 4> instruction_m_per_min{};   ///< v_i = V_si - V_ci
-  std::array<double, 4> compensation_m_per_min{};  ///< V_ci of (34)
+  std::array<double, 4> instruction_m_per_min{};     ///< v_i = V_si - V_ci
+  std::array<double, 4> compensation_m_per_min{};    ///< V_ci of (34)
   std::array<std::array<double, 4>, 4> deviation{};  ///< e_ij of (33), m/min
   bool active = false;  ///< false when |V_s| is too small for (32): instructions pass through
   StepStatus status = StepStatus::kOk;

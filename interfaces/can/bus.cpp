@@ -27,8 +27,7 @@
 
 namespace hil::can {
 
-std::size_t PackCannelloni(std::span<const CanFrame> frames, std::uint8_t seq, std::uint8_t* buf,
-                           std::size_t size) {
+std::size_t PackCannelloni(std::span<const CanFrame> frames, std::uint8_t seq, std::uint8_t* buf, std::size_t size) {
   std::size_t need = kCannelloniHeaderSize;
   for (const CanFrame& f : frames) need += 5 + std::min<std::size_t>(f.dlc, 8);
   if (need > size || frames.size() > 0xFFFF) return 0;
@@ -52,8 +51,8 @@ std::size_t PackCannelloni(std::span<const CanFrame> frames, std::uint8_t seq, s
   return p;
 }
 
-int UnpackCannelloni(const std::uint8_t* buf, std::size_t size,
-                     const std::function<void(const CanFrame&)>& sink, const char** reason) {
+int UnpackCannelloni(const std::uint8_t* buf, std::size_t size, const std::function<void(const CanFrame&)>& sink,
+                     const char** reason) {
   auto fail = [&](const char* r) {
     if (reason) *reason = r;
     return -1;
@@ -200,15 +199,14 @@ void FdBus::StartReceive(boost::asio::io_context& io, Handler handler) {
 void FdBus::Arm() {
   if (!sd_) return;
   std::weak_ptr<char> alive = alive_;
-  sd_->async_wait(boost::asio::posix::stream_descriptor::wait_read,
-                  [this, alive](const boost::system::error_code& ec) {
-                    if (alive.expired() || ec) return;
-                    while (ReadSome()) {
-                    }
-                    CanFrame f;
-                    while (PopPending(f)) handler_(f);
-                    Arm();
-                  });
+  sd_->async_wait(boost::asio::posix::stream_descriptor::wait_read, [this, alive](const boost::system::error_code& ec) {
+    if (alive.expired() || ec) return;
+    while (ReadSome()) {
+    }
+    CanFrame f;
+    while (PopPending(f)) handler_(f);
+    Arm();
+  });
 }
 
 void FdBus::Stop() {
@@ -238,8 +236,7 @@ class UdpBus final : public FdBus {
     std::uint8_t buf[kCannelloniHeaderSize + 13];
     const std::size_t n = PackCannelloni(std::span<const CanFrame>(&f, 1), seq_++, buf, sizeof buf);
     for (int attempt = 0; attempt < 3; ++attempt) {
-      const ssize_t r = ::sendto(fd_, buf, n, 0, reinterpret_cast<const sockaddr*>(&remote_),
-                                 remote_len_);
+      const ssize_t r = ::sendto(fd_, buf, n, 0, reinterpret_cast<const sockaddr*>(&remote_), remote_len_);
       if (r == static_cast<ssize_t>(n)) {
         ++sent_;
         return SendResult::kOk;
@@ -315,8 +312,7 @@ class UdpBus final : public FdBus {
     }
     const int got = ::recvmmsg(fd_, rx_msgs_, static_cast<unsigned>(batch), MSG_DONTWAIT, nullptr);
     if (got < 0) {
-      if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR && errno != ECONNREFUSED)
-        ++errors_;
+      if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR && errno != ECONNREFUSED) ++errors_;
       return false;
     }
     const std::int64_t now = RealtimeNs();
@@ -414,8 +410,7 @@ void Drain(const std::weak_ptr<Endpoint>& weak) {
 class VirtualBus final : public CanBus {
  public:
   VirtualBus(std::shared_ptr<Hub> hub, std::string uri, std::string name)
-      : hub_(std::move(hub)), ep_(std::make_shared<Endpoint>()), uri_(std::move(uri)),
-        name_(std::move(name)) {
+      : hub_(std::move(hub)), ep_(std::make_shared<Endpoint>()), uri_(std::move(uri)), name_(std::move(name)) {
     std::lock_guard lk(hub_->mu);
     hub_->members.push_back(ep_);
   }
@@ -469,8 +464,8 @@ class VirtualBus final : public CanBus {
     return true;
   }
   BusCounters counters() const override {
-    return BusCounters{sent_.load(), ep_->received.load(), errors_.load() + ep_->errors.load(),
-                       ep_->dropped.load(), 0, 0};
+    return BusCounters{
+        sent_.load(), ep_->received.load(), errors_.load() + ep_->errors.load(), ep_->dropped.load(), 0, 0};
   }
   const std::string& uri() const override { return uri_; }
   const std::string& name() const override { return name_; }
@@ -523,8 +518,7 @@ OpenResult OpenVirtual(std::string_view name, std::string_view uri) {
 namespace {
 
 OpenResult Bad(std::string_view uri, const std::string& why) {
-  return OpenResult{nullptr, "bad CAN bus URI \"" + std::string(uri) + "\": " + why +
-                                 "; expected " + kBusUriForms};
+  return OpenResult{nullptr, "bad CAN bus URI \"" + std::string(uri) + "\": " + why + "; expected " + kBusUriForms};
 }
 
 bool ParsePort(std::string_view s, int& port) {
@@ -557,8 +551,7 @@ OpenResult OpenUdp(std::string_view rest, std::string_view uri) {
   hints.ai_family = AF_INET;
   hints.ai_socktype = SOCK_DGRAM;
   addrinfo* res = nullptr;
-  if (const int g = ::getaddrinfo(host.c_str(), std::to_string(remote).c_str(), &hints, &res);
-      g != 0 || res == nullptr)
+  if (const int g = ::getaddrinfo(host.c_str(), std::to_string(remote).c_str(), &hints, &res); g != 0 || res == nullptr)
     return Bad(uri, "cannot resolve remote host \"" + host + "\": " + gai_strerror(g));
   sockaddr_storage rs{};
   std::memcpy(&rs, res->ai_addr, res->ai_addrlen);
@@ -573,24 +566,23 @@ OpenResult OpenUdp(std::string_view rest, std::string_view uri) {
   if (::bind(fd, reinterpret_cast<sockaddr*>(&la), sizeof la) != 0) {
     const int e = errno;
     ::close(fd);
-    return OpenResult{nullptr, std::string(uri) + ": cannot bind UDP port " +
-                                   std::to_string(local) + ": " + std::strerror(e)};
+    return OpenResult{nullptr,
+                      std::string(uri) + ": cannot bind UDP port " + std::to_string(local) + ": " + std::strerror(e)};
   }
   if (!detail::EnableReceiveStamps(fd)) {  // kernel receive stamps (ReadSome)
     const int e = errno;
     ::close(fd);
     return OpenResult{nullptr, std::string(uri) + ": setsockopt SO_TIMESTAMPNS: " + std::strerror(e)};
   }
-  return OpenResult{std::make_unique<detail::UdpBus>(fd, rs, rlen, std::string(uri),
-                                                     "udp" + std::to_string(local)),
+  return OpenResult{std::make_unique<detail::UdpBus>(fd, rs, rlen, std::string(uri), "udp" + std::to_string(local)),
                     {}};
 }
 
 bool ValidName(std::string_view s, std::size_t max) {
   if (s.empty() || s.size() > max) return false;
   return std::all_of(s.begin(), s.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-           c == '_' || c == '-' || c == '.';
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
+           c == '.';
   });
 }
 

@@ -26,10 +26,10 @@ namespace hil::can {
 struct BusCounters {
   std::uint64_t sent = 0;
   std::uint64_t received = 0;
-  std::uint64_t errors = 0;   ///< error frames received, send/receive failures, malformed input
-  std::uint64_t dropped = 0;  ///< frames lost: receive queue full, send given up (ENOBUFS)
-  std::uint64_t bus_off = 0;  ///< bus-off error frames seen
-  std::uint64_t restarts = 0; ///< controller-restarted error frames seen
+  std::uint64_t errors = 0;    ///< error frames received, send/receive failures, malformed input
+  std::uint64_t dropped = 0;   ///< frames lost: receive queue full, send given up (ENOBUFS)
+  std::uint64_t bus_off = 0;   ///< bus-off error frames seen
+  std::uint64_t restarts = 0;  ///< controller-restarted error frames seen
   /// UDP: datagrams from another sender than the configured remote, dropped unread (a
   /// cannelloni link is point to point; anything else on the port is from outside the rig).
   std::uint64_t foreign = 0;
@@ -107,11 +107,10 @@ inline constexpr std::uint8_t kCannelloniOpData = 0;
 inline constexpr std::size_t kCannelloniHeaderSize = 5;
 
 /// Writes a cannelloni data packet with `frames` into buf; returns its size, 0 if buf is small.
-std::size_t PackCannelloni(std::span<const CanFrame> frames, std::uint8_t seq, std::uint8_t* buf,
-                           std::size_t size);
+std::size_t PackCannelloni(std::span<const CanFrame> frames, std::uint8_t seq, std::uint8_t* buf, std::size_t size);
 /// Parses a cannelloni packet; calls `sink` per frame; returns the number of frames, or -1 (with
 /// `reason`) when the packet is malformed (frames before the error are delivered).
-int UnpackCannelloni(const std::uint8_t* buf, std::size_t size,
-                     const std::function<void(const CanFrame&)>& sink, const char** reason);
+int UnpackCannelloni(const std::uint8_t* buf, std::size_t size, const std::function<void(const CanFrame&)>& sink,
+                     const char** reason);
 
 }  // namespace hil::can

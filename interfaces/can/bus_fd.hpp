@@ -58,8 +58,8 @@ class FdBus : public CanBus {
   int fd_;
   std::string uri_, name_;
   std::vector<CanFilter> filters_;  // software filters (UDP); set before traffic
-  std::atomic<std::uint64_t> sent_{0}, received_{0}, errors_{0}, dropped_{0}, bus_off_{0},
-      restarts_{0}, foreign_{0}, malformed_{0};
+  std::atomic<std::uint64_t> sent_{0}, received_{0}, errors_{0}, dropped_{0}, bus_off_{0}, restarts_{0}, foreign_{0},
+      malformed_{0};
 
  private:
   void Arm();

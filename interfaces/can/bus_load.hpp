@@ -38,8 +38,7 @@ inline constexpr double kMaxBitRate_bps = config::CanParams::kMaxBitRate_bps;  /
 /// 9..15 carries 8 bytes, and anything larger is no valid DLC; the clamp is the longest frame,
 /// so the load is never underestimated). A remote frame carries no data whatever its DLC.
 /// Standard frames: DLC 0 -> 55, 1 -> 65, 2 -> 75, 6 -> 115, 8 -> 135 (the ICD's table).
-constexpr std::uint32_t WorstCaseFrameBits(std::uint8_t dlc, bool extended = false,
-                                           bool remote = false) noexcept {
+constexpr std::uint32_t WorstCaseFrameBits(std::uint8_t dlc, bool extended = false, bool remote = false) noexcept {
   const std::uint32_t bytes = remote ? 0u : (dlc > kMaxDataBytes ? kMaxDataBytes : dlc);
   const std::uint32_t g = extended ? kStuffedBitsExtended : kStuffedBitsStandard;
   const std::uint32_t stuffed = g + kBitsPerByte * bytes;

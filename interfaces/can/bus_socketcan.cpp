@@ -21,10 +21,9 @@
 namespace hil::can::detail {
 namespace {
 
-static_assert(CAN_EFF_FLAG == kLinuxEffFlag && CAN_RTR_FLAG == kLinuxRtrFlag &&
-              CAN_ERR_FLAG == kLinuxErrFlag);
-static_assert(CAN_ERR_BUSOFF == kErrBusOff && CAN_ERR_RESTARTED == kErrRestarted &&
-              CAN_ERR_CRTL == kErrCrtl && CAN_ERR_CRTL_TX_PASSIVE == kErrCrtlTxPassive);
+static_assert(CAN_EFF_FLAG == kLinuxEffFlag && CAN_RTR_FLAG == kLinuxRtrFlag && CAN_ERR_FLAG == kLinuxErrFlag);
+static_assert(CAN_ERR_BUSOFF == kErrBusOff && CAN_ERR_RESTARTED == kErrRestarted && CAN_ERR_CRTL == kErrCrtl &&
+              CAN_ERR_CRTL_TX_PASSIVE == kErrCrtlTxPassive);
 
 class SocketCanBus final : public FdBus {
  public:
@@ -71,8 +70,7 @@ class SocketCanBus final : public FdBus {
     // An empty filter list receives all frames (kernel default filter: id 0 mask 0).
     can_filter all{0, 0};
     const void* p = filters.empty() ? static_cast<const void*>(&all) : kf;
-    const socklen_t n =
-        static_cast<socklen_t>((filters.empty() ? 1 : filters.size()) * sizeof(can_filter));
+    const socklen_t n = static_cast<socklen_t>((filters.empty() ? 1 : filters.size()) * sizeof(can_filter));
     return ::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, p, n) == 0;
   }
 
@@ -115,10 +113,11 @@ OpenResult OpenSocketCan(std::string_view iface, std::string_view uri) {
   if (fd < 0) {
     const int e = errno;
     if (e == EAFNOSUPPORT || e == EPROTONOSUPPORT)
-      return {nullptr, u + ": this kernel has no SocketCAN (AF_CAN): socket(PF_CAN, SOCK_RAW, "
-                           "CAN_RAW) failed with " + std::string(e == EAFNOSUPPORT ? "EAFNOSUPPORT"
-                                                                          : "EPROTONOSUPPORT") +
-                           " (" + std::strerror(e) +
+      return {nullptr, u +
+                           ": this kernel has no SocketCAN (AF_CAN): socket(PF_CAN, SOCK_RAW, "
+                           "CAN_RAW) failed with " +
+                           std::string(e == EAFNOSUPPORT ? "EAFNOSUPPORT" : "EPROTONOSUPPORT") + " (" +
+                           std::strerror(e) +
                            "); load the can and can-raw modules (and vcan for a virtual bus), "
                            "or use virtual://NAME or udp://LOCAL_PORT@REMOTE_HOST:REMOTE_PORT"};
     return {nullptr, u + ": socket(PF_CAN) failed: " + std::strerror(e)};
@@ -130,8 +129,7 @@ OpenResult OpenSocketCan(std::string_view iface, std::string_view uri) {
   };
   ifreq ifr{};
   std::memcpy(ifr.ifr_name, name.data(), name.size());
-  if (::ioctl(fd, SIOCGIFINDEX, &ifr) != 0)
-    return fail("no CAN interface \"" + name + "\" (ioctl SIOCGIFINDEX)");
+  if (::ioctl(fd, SIOCGIFINDEX, &ifr) != 0) return fail("no CAN interface \"" + name + "\" (ioctl SIOCGIFINDEX)");
   const can_err_mask_t err_mask = CAN_ERR_MASK;  // every error class
   if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) != 0)
     return fail("setsockopt CAN_RAW_ERR_FILTER");
@@ -139,8 +137,7 @@ OpenResult OpenSocketCan(std::string_view iface, std::string_view uri) {
   sockaddr_can addr{};
   addr.can_family = AF_CAN;
   addr.can_ifindex = ifr.ifr_ifindex;
-  if (::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0)
-    return fail("bind to \"" + name + "\"");
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) return fail("bind to \"" + name + "\"");
   return OpenResult{std::make_unique<SocketCanBus>(fd, u, name), {}};
 }
 

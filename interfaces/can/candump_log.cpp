@@ -20,15 +20,13 @@ int HexVal(char c) {
 
 }  // namespace
 
-std::size_t FormatCandumpLine(const CanFrame& f, std::string_view iface, char* buf,
-                              std::size_t size) {
+std::size_t FormatCandumpLine(const CanFrame& f, std::string_view iface, char* buf, std::size_t size) {
   if (size < 64 + iface.size()) return 0;
   std::int64_t ns = f.stamp_ns;
   if (ns < 0) ns = 0;
   const long long sec = ns / 1000000000;
   const long usec = static_cast<long>((ns % 1000000000) / 1000);
-  int n = std::snprintf(buf, size, "(%010lld.%06ld) %.*s ", sec, usec,
-                        static_cast<int>(iface.size()), iface.data());
+  int n = std::snprintf(buf, size, "(%010lld.%06ld) %.*s ", sec, usec, static_cast<int>(iface.size()), iface.data());
   if (n < 0) return 0;
   std::size_t p = static_cast<std::size_t>(n);
   const std::uint32_t lid = ToLinuxId(f);

@@ -17,8 +17,7 @@
 namespace hil::can {
 
 /// Formats one line (with '\n') into buf; returns its length (0 if buf is too small, < 64).
-std::size_t FormatCandumpLine(const CanFrame& frame, std::string_view iface, char* buf,
-                              std::size_t size);
+std::size_t FormatCandumpLine(const CanFrame& frame, std::string_view iface, char* buf, std::size_t size);
 
 /// Parses one line (without or with '\n'); false if malformed. iface receives the interface.
 bool ParseCandumpLine(std::string_view line, CanFrame& frame, std::string* iface = nullptr);

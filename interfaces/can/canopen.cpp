@@ -59,15 +59,14 @@ void DriveNode::SetMeasurement(double speed_rad_s, double pressure_pa) {
 std::uint16_t DriveNode::status_word() const {
   std::uint16_t s = 0;
   if (powered_) s |= kStatusReady;
-  if (state_ == NmtState::kOperational && !master_lost_ && (pending_control_ & kControlEnable))
-    s |= kStatusEnabled;
+  if (state_ == NmtState::kOperational && !master_lost_ && (pending_control_ & kControlEnable)) s |= kStatusEnabled;
   if (fault_ || measurement_bad_) s |= kStatusFault;
   if (master_lost_) s |= kStatusMasterLost;
   return s;
 }
 
-void DriveNode::RaiseFault(std::uint16_t code, std::uint8_t vendor_code, std::uint32_t vendor_data,
-                           std::int64_t now_ns, FrameOut& out) {
+void DriveNode::RaiseFault(std::uint16_t code, std::uint8_t vendor_code, std::uint32_t vendor_data, std::int64_t now_ns,
+                           FrameOut& out) {
   fault_ = true;
   // Stopped nodes send no EMCY (CiA 301); the inhibit time limits a fault storm.
   if (state_ == NmtState::kStopped || !powered_) return;
@@ -93,8 +92,8 @@ void DriveNode::OnFrame(const CanFrame& frame, std::int64_t now_ns, FrameOut& ou
     // A malformed RPDO addressed to this drive is a fault of the drive's input: EMCY.
     if (!frame.error && (frame.id & ~kSffMask) == 0 && frame.id == kCobRpdo1 + cfg_.node_id &&
         state_ == NmtState::kOperational) {
-      RaiseFault(r.status == Status::kWrongDlc ? kEmcyPdoLength : kEmcyPdoValue,
-                 static_cast<std::uint8_t>(r.status), frame.dlc, now_ns, out);
+      RaiseFault(r.status == Status::kWrongDlc ? kEmcyPdoLength : kEmcyPdoValue, static_cast<std::uint8_t>(r.status),
+                 frame.dlc, now_ns, out);
     }
     return;
   }
@@ -105,13 +104,19 @@ void DriveNode::OnFrame(const CanFrame& frame, std::int64_t now_ns, FrameOut& ou
         return;
       }
       switch (m.nmt.command) {
-        case NmtCommandSpecifier::kStart: Enter(NmtState::kOperational, now_ns, out); break;
-        case NmtCommandSpecifier::kStop: Enter(NmtState::kStopped, now_ns, out); break;
+        case NmtCommandSpecifier::kStart:
+          Enter(NmtState::kOperational, now_ns, out);
+          break;
+        case NmtCommandSpecifier::kStop:
+          Enter(NmtState::kStopped, now_ns, out);
+          break;
         case NmtCommandSpecifier::kEnterPreOperational:
           Enter(NmtState::kPreOperational, now_ns, out);
           break;
         case NmtCommandSpecifier::kResetNode:
-        case NmtCommandSpecifier::kResetCommunication: PowerOn(now_ns, out); break;
+        case NmtCommandSpecifier::kResetCommunication:
+          PowerOn(now_ns, out);
+          break;
       }
       return;
     }
@@ -119,10 +124,8 @@ void DriveNode::OnFrame(const CanFrame& frame, std::int64_t now_ns, FrameOut& ou
       ++counters_.syncs;
       if (state_ != NmtState::kOperational) return;
       // Synchronous RPDO: the command received in the last cycle is actuated now.
-      if (have_pending_ && !master_lost_ && (pending_control_ & kControlEnable))
-        applied_valve_ = pending_valve_;
-      else
-        applied_valve_ = 0.0;
+      if (have_pending_ && !master_lost_ && (pending_control_ & kControlEnable)) applied_valve_ = pending_valve_;
+      else applied_valve_ = 0.0;
       CanFrame f;
       const Status s = Encode(Tpdo1{cfg_.node_id, speed_, pressure_, status_word()}, f);
       if (s == Status::kOk) {
@@ -161,7 +164,9 @@ void DriveNode::OnFrame(const CanFrame& frame, std::int64_t now_ns, FrameOut& ou
       }
       return;
     }
-    default: ++counters_.ignored; return;
+    default:
+      ++counters_.ignored;
+      return;
   }
 }
 
@@ -253,8 +258,8 @@ void Master::OnFrame(const CanFrame& frame, std::int64_t now_ns, FrameOut& out) 
       d.last_heartbeat_ns = now_ns;
       // A drive that (re)booted, fell back to pre-operational or was stopped (this master never
       // stops one: an NMT command from elsewhere on the bus did) is started again.
-      if (started_ && (d.state == NmtState::kBootUp || d.state == NmtState::kPreOperational ||
-                       d.state == NmtState::kStopped)) {
+      if (started_ &&
+          (d.state == NmtState::kBootUp || d.state == NmtState::kPreOperational || d.state == NmtState::kStopped)) {
         SendNmt(NmtCommandSpecifier::kStart, n, out);
         ++counters_.restarts;
       }
@@ -275,7 +280,8 @@ void Master::OnFrame(const CanFrame& frame, std::int64_t now_ns, FrameOut& out) 
       ++counters_.emcys;
       return;
     }
-    default: return;
+    default:
+      return;
   }
 }
 
@@ -283,8 +289,7 @@ void Master::SendValveCommands(const std::array<double, kNumDrives>& valve_v, Fr
   SendValveCommands(valve_v, 0xFF, out);
 }
 
-void Master::SendValveCommands(const std::array<double, kNumDrives>& valve_v, std::uint8_t enable_mask,
-                               FrameOut& out) {
+void Master::SendValveCommands(const std::array<double, kNumDrives>& valve_v, std::uint8_t enable_mask, FrameOut& out) {
   for (int i = 0; i < kNumDrives; ++i) {
     CanFrame f;
     const bool enable = (enable_mask >> i) & 1u;

@@ -43,10 +43,10 @@ class FrameOut {
 };
 
 // Status word bits of TPDO1 (CiA 408-like device status).
-inline constexpr std::uint16_t kStatusReady = 0x0001;        ///< drive powered and ready
-inline constexpr std::uint16_t kStatusEnabled = 0x0002;      ///< operational, valve follows RPDO
-inline constexpr std::uint16_t kStatusFault = 0x0008;        ///< an EMCY is active
-inline constexpr std::uint16_t kStatusMasterLost = 0x0010;   ///< master heartbeat timed out
+inline constexpr std::uint16_t kStatusReady = 0x0001;       ///< drive powered and ready
+inline constexpr std::uint16_t kStatusEnabled = 0x0002;     ///< operational, valve follows RPDO
+inline constexpr std::uint16_t kStatusFault = 0x0008;       ///< an EMCY is active
+inline constexpr std::uint16_t kStatusMasterLost = 0x0010;  ///< master heartbeat timed out
 // Control word bits of RPDO1.
 inline constexpr std::uint16_t kControlEnable = 0x0001;  ///< valve follows the command
 inline constexpr std::uint16_t kControlFaultReset = 0x0080;
@@ -56,10 +56,10 @@ struct DriveCounters {
   std::uint64_t rpdos = 0;
   std::uint64_t tpdos = 0;
   std::uint64_t emcys = 0;
-  std::uint64_t rejected = 0;         ///< frames the decoder rejected
-  std::uint64_t ignored = 0;          ///< valid frames not for this node or state
+  std::uint64_t rejected = 0;  ///< frames the decoder rejected
+  std::uint64_t ignored = 0;   ///< valid frames not for this node or state
   std::uint64_t heartbeat_losses = 0;
-  std::uint64_t emcy_inhibited = 0;   ///< EMCYs suppressed by the inhibit time
+  std::uint64_t emcy_inhibited = 0;  ///< EMCYs suppressed by the inhibit time
 };
 
 class DriveNode {
@@ -83,8 +83,8 @@ class DriveNode {
   /// and a NaN is sent as 0 with the fault bit set).
   void SetMeasurement(double speed_rad_s, double pressure_pa);
   /// Raise an EMCY (subject to the inhibit time) and set the fault bit.
-  void RaiseFault(std::uint16_t code, std::uint8_t vendor_code, std::uint32_t vendor_data,
-                  std::int64_t now_ns, FrameOut& out);
+  void RaiseFault(std::uint16_t code, std::uint8_t vendor_code, std::uint32_t vendor_data, std::int64_t now_ns,
+                  FrameOut& out);
 
   NmtState state() const { return state_; }
   /// The valve command actually applied (V): 0 unless operational, enabled and master alive.
@@ -152,7 +152,7 @@ class Master {
     std::int64_t sync_period_ns = kSyncPeriodNs;
     std::int64_t heartbeat_period_ns = kHeartbeatPeriodNs;
     std::int64_t drive_timeout_ns = kHeartbeatTimeoutNs;
-    int stale_cycles = 3;  ///< a TPDO older than stale_cycles * sync_period is stale
+    int stale_cycles = 3;                           ///< a TPDO older than stale_cycles * sync_period is stale
     std::uint32_t max_frames_per_id_per_cycle = 4;  ///< babbling-node limit
   };
 
@@ -168,8 +168,7 @@ class Master {
   void SendValveCommands(const std::array<double, kNumDrives>& valve_v, FrameOut& out);
   /// The same with drive i+1 enabled only if bit i of enable_mask is set; a disabled drive gets
   /// 0 V with the enable bit clear (it closes its valve and applies its brake).
-  void SendValveCommands(const std::array<double, kNumDrives>& valve_v, std::uint8_t enable_mask,
-                         FrameOut& out);
+  void SendValveCommands(const std::array<double, kNumDrives>& valve_v, std::uint8_t enable_mask, FrameOut& out);
   /// Sends an NMT command.
   void SendNmt(NmtCommandSpecifier cs, std::uint8_t node_id, FrameOut& out);
 

@@ -15,9 +15,7 @@ void Put16(std::uint8_t* p, std::uint16_t v) {
 void Put32(std::uint8_t* p, std::uint32_t v) {
   for (int i = 0; i < 4; ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * i));
 }
-std::uint16_t Get16(const std::uint8_t* p) {
-  return static_cast<std::uint16_t>(p[0] | (p[1] << 8));
-}
+std::uint16_t Get16(const std::uint8_t* p) { return static_cast<std::uint16_t>(p[0] | (p[1] << 8)); }
 std::uint32_t Get32(const std::uint8_t* p) {
   return static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
          (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
@@ -33,9 +31,7 @@ Status ToRaw(double v, double factor, double lo, double hi, std::int32_t& raw) {
   return Status::kOk;
 }
 
-bool ValidCs(std::uint8_t cs) {
-  return cs == 0x01 || cs == 0x02 || cs == 0x80 || cs == 0x81 || cs == 0x82;
-}
+bool ValidCs(std::uint8_t cs) { return cs == 0x01 || cs == 0x02 || cs == 0x80 || cs == 0x81 || cs == 0x82; }
 bool ValidState(std::uint8_t s) { return s == 0x00 || s == 0x04 || s == 0x05 || s == 0x7F; }
 
 void Start(CanFrame& f, std::uint32_t id, std::uint8_t dlc) {
@@ -76,16 +72,26 @@ const char* NodeName(std::uint8_t node_id) {
 
 const char* StatusName(Status s) {
   switch (s) {
-    case Status::kOk: return "ok";
-    case Status::kNaN: return "NaN";
-    case Status::kOutOfRange: return "out of range";
-    case Status::kBadNodeId: return "bad node id";
-    case Status::kBadEnum: return "undefined enumeration value";
-    case Status::kWrongDlc: return "wrong DLC";
-    case Status::kUnknownId: return "unknown id";
-    case Status::kErrorFrame: return "error frame";
-    case Status::kRemoteFrame: return "remote frame";
-    case Status::kExtendedId: return "extended id";
+    case Status::kOk:
+      return "ok";
+    case Status::kNaN:
+      return "NaN";
+    case Status::kOutOfRange:
+      return "out of range";
+    case Status::kBadNodeId:
+      return "bad node id";
+    case Status::kBadEnum:
+      return "undefined enumeration value";
+    case Status::kWrongDlc:
+      return "wrong DLC";
+    case Status::kUnknownId:
+      return "unknown id";
+    case Status::kErrorFrame:
+      return "error frame";
+    case Status::kRemoteFrame:
+      return "remote frame";
+    case Status::kExtendedId:
+      return "extended id";
   }
   return "?";
 }
@@ -124,8 +130,7 @@ Status Encode(const Emcy& m, CanFrame& out) {
 Status Encode(const Rpdo1& m, CanFrame& out) {
   if (!ValidDrive(m.node_id)) return Status::kBadNodeId;
   std::int32_t raw = 0;
-  if (Status s = ToRaw(m.valve_v, kValveFactor, kValveMin, kValveMax, raw); s != Status::kOk)
-    return s;
+  if (Status s = ToRaw(m.valve_v, kValveFactor, kValveMin, kValveMax, raw); s != Status::kOk) return s;
   Start(out, kCobRpdo1 + m.node_id, 6);
   Put32(out.data, static_cast<std::uint32_t>(raw));
   Put16(out.data + 4, m.control_word);
@@ -135,10 +140,8 @@ Status Encode(const Rpdo1& m, CanFrame& out) {
 Status Encode(const Tpdo1& m, CanFrame& out) {
   if (!ValidDrive(m.node_id)) return Status::kBadNodeId;
   std::int32_t speed = 0, pressure = 0;
-  if (Status s = ToRaw(m.speed_rad_s, kSpeedFactor, kSpeedMin, kSpeedMax, speed); s != Status::kOk)
-    return s;
-  if (Status s = ToRaw(m.pressure_pa, kPressureFactor, kPressureMin, kPressureMax, pressure);
-      s != Status::kOk)
+  if (Status s = ToRaw(m.speed_rad_s, kSpeedFactor, kSpeedMin, kSpeedMax, speed); s != Status::kOk) return s;
+  if (Status s = ToRaw(m.pressure_pa, kPressureFactor, kPressureMin, kPressureMax, pressure); s != Status::kOk)
     return s;
   Start(out, kCobTpdo1 + m.node_id, 8);
   Put16(out.data, static_cast<std::uint16_t>(static_cast<std::int16_t>(speed)));
@@ -224,8 +227,7 @@ DecodeResult Decode(const CanFrame& f, Message& out) {
     if (f.dlc != 6) return Fail(Status::kWrongDlc, "RPDO1: DLC must be 6");
     const auto raw = static_cast<std::int32_t>(Get32(d));
     const double v = raw * kValveFactor;
-    if (v < kValveMin || v > kValveMax)
-      return Fail(Status::kOutOfRange, "RPDO1: valve command outside -10..10 V");
+    if (v < kValveMin || v > kValveMax) return Fail(Status::kOutOfRange, "RPDO1: valve command outside -10..10 V");
     out.kind = MessageKind::kRpdo1;
     out.rpdo1 = Rpdo1{node, v, Get16(d + 4)};
     return {};
@@ -234,8 +236,7 @@ DecodeResult Decode(const CanFrame& f, Message& out) {
     if (f.dlc != 8) return Fail(Status::kWrongDlc, "TPDO1: DLC must be 8");
     const double w = static_cast<std::int16_t>(Get16(d)) * kSpeedFactor;
     const double p = static_cast<std::int32_t>(Get32(d + 2)) * kPressureFactor;
-    if (w < kSpeedMin || w > kSpeedMax)
-      return Fail(Status::kOutOfRange, "TPDO1: motor speed outside -50..50 rad/s");
+    if (w < kSpeedMin || w > kSpeedMax) return Fail(Status::kOutOfRange, "TPDO1: motor speed outside -50..50 rad/s");
     if (p < kPressureMin || p > kPressureMax)
       return Fail(Status::kOutOfRange, "TPDO1: load pressure outside -20..20 MPa");
     out.kind = MessageKind::kTpdo1;
@@ -255,12 +256,24 @@ DecodeResult Decode(const CanFrame& f, Message& out) {
 DecodeResult Decoder::Decode(const CanFrame& frame, Message& out) {
   const DecodeResult r = hil::can::Decode(frame, out);
   switch (r.status) {
-    case Status::kOk: ++counters_.decoded; break;
-    case Status::kWrongDlc: ++counters_.wrong_dlc; break;
-    case Status::kUnknownId: ++counters_.unknown_id; break;
-    case Status::kOutOfRange: ++counters_.out_of_range; break;
-    case Status::kErrorFrame: ++counters_.error_frames; break;
-    default: ++counters_.other; break;
+    case Status::kOk:
+      ++counters_.decoded;
+      break;
+    case Status::kWrongDlc:
+      ++counters_.wrong_dlc;
+      break;
+    case Status::kUnknownId:
+      ++counters_.unknown_id;
+      break;
+    case Status::kOutOfRange:
+      ++counters_.out_of_range;
+      break;
+    case Status::kErrorFrame:
+      ++counters_.error_frames;
+      break;
+    default:
+      ++counters_.other;
+      break;
   }
   return r;
 }

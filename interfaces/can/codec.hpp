@@ -39,17 +39,17 @@ std::uint32_t ToLinuxId(const CanFrame& f);
 void FromLinuxId(std::uint32_t can_id, CanFrame& f);
 
 // --- The network (see docs/icd.md (part 2, CAN)) ---------------------------------------------------------
-inline constexpr int kNumDrives = 8;            ///< T1..T4 = nodes 1..4, M1..M4 = nodes 5..8
+inline constexpr int kNumDrives = 8;                 ///< T1..T4 = nodes 1..4, M1..M4 = nodes 5..8
 inline constexpr std::uint8_t kMasterNodeId = 0x10;  ///< SPEED_CTRL
 inline constexpr std::uint32_t kBitRate = 1000000;
 inline constexpr std::uint32_t kCobNmt = 0x000;
 inline constexpr std::uint32_t kCobSync = 0x080;
-inline constexpr std::uint32_t kCobTime = 0x100;   ///< TIME, lockstep only (the rig's time master)
-inline constexpr std::uint32_t kCobEmcy = 0x080;   ///< + node id
-inline constexpr std::uint32_t kCobTpdo1 = 0x180;  ///< + node id
-inline constexpr std::uint32_t kCobRpdo1 = 0x200;  ///< + node id
-inline constexpr std::uint32_t kCobHeartbeat = 0x700;  ///< + node id
-inline constexpr std::int64_t kSyncPeriodNs = 5'000'000;       ///< layer-3 period, 200 Hz
+inline constexpr std::uint32_t kCobTime = 0x100;          ///< TIME, lockstep only (the rig's time master)
+inline constexpr std::uint32_t kCobEmcy = 0x080;          ///< + node id
+inline constexpr std::uint32_t kCobTpdo1 = 0x180;         ///< + node id
+inline constexpr std::uint32_t kCobRpdo1 = 0x200;         ///< + node id
+inline constexpr std::uint32_t kCobHeartbeat = 0x700;     ///< + node id
+inline constexpr std::int64_t kSyncPeriodNs = 5'000'000;  ///< layer-3 period, 200 Hz
 inline constexpr std::int64_t kHeartbeatPeriodNs = 100'000'000;
 inline constexpr std::int64_t kHeartbeatTimeoutNs = 250'000'000;  ///< consumer timeout
 inline constexpr std::int64_t kEmcyInhibitNs = 100'000'000;
@@ -58,7 +58,7 @@ inline constexpr std::int64_t kEmcyInhibitNs = 100'000'000;
 const char* NodeName(std::uint8_t node_id);
 
 // --- Scalings (identical to hil.dbc) -----------------------------------------------------------
-inline constexpr double kValveFactor = 1e-5;   ///< V per bit, int32
+inline constexpr double kValveFactor = 1e-5;  ///< V per bit, int32
 inline constexpr double kValveMin = -10.0, kValveMax = 10.0;
 inline constexpr double kSpeedFactor = 0.002;  ///< rad/s per bit, int16
 inline constexpr double kSpeedMin = -50.0, kSpeedMax = 50.0;
@@ -137,10 +137,10 @@ inline constexpr std::uint8_t kErrRegCommunication = 0x10;
 // --- Status ------------------------------------------------------------------------------------
 enum class Status : std::uint8_t {
   kOk = 0,
-  kNaN,          ///< encode: a value is NaN
-  kOutOfRange,   ///< encode: value outside the DBC min/max; decode: raw value outside it
-  kBadNodeId,    ///< node id outside 1..8 (or 0..127 for NMT)
-  kBadEnum,      ///< command specifier / NMT state not defined
+  kNaN,         ///< encode: a value is NaN
+  kOutOfRange,  ///< encode: value outside the DBC min/max; decode: raw value outside it
+  kBadNodeId,   ///< node id outside 1..8 (or 0..127 for NMT)
+  kBadEnum,     ///< command specifier / NMT state not defined
   kWrongDlc,
   kUnknownId,
   kErrorFrame,
@@ -188,9 +188,7 @@ struct DecodeCounters {
   std::uint64_t out_of_range = 0;
   std::uint64_t error_frames = 0;
   std::uint64_t other = 0;  ///< remote frames, extended ids, bad enum values
-  std::uint64_t rejected() const {
-    return wrong_dlc + unknown_id + out_of_range + error_frames + other;
-  }
+  std::uint64_t rejected() const { return wrong_dlc + unknown_id + out_of_range + error_frames + other; }
 };
 
 /// Stateless decode (no counting).
@@ -254,8 +252,7 @@ const char* DescribeErrorFrame(const CanFrame& frame, char* buf, std::size_t siz
 /// window is refused (and counted). Fixed storage, no allocation.
 class RateLimiter {
  public:
-  RateLimiter(std::int64_t window_ns, std::uint32_t max_per_window)
-      : window_ns_(window_ns), max_(max_per_window) {}
+  RateLimiter(std::int64_t window_ns, std::uint32_t max_per_window) : window_ns_(window_ns), max_(max_per_window) {}
   /// True if the frame may pass.
   bool Admit(std::uint32_t id, std::int64_t now_ns);
   std::uint64_t refused() const { return refused_; }

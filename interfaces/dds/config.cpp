@@ -9,8 +9,7 @@ namespace hil::dds {
 namespace {
 
 bool IsPath(std::string_view p) {
-  return p.find('/') != std::string_view::npos ||
-         (p.size() > 4 && p.substr(p.size() - 4) == ".xml");
+  return p.find('/') != std::string_view::npos || (p.size() > 4 && p.substr(p.size() - 4) == ".xml");
 }
 
 [[noreturn]] void Bad(std::string_view key, std::string_view value, std::string_view expected) {
@@ -18,8 +17,7 @@ bool IsPath(std::string_view p) {
                               std::string(expected));
 }
 
-constexpr std::string_view kProfileExpected =
-    "\"loopback\", \"multihost\" or the path of a Cyclone XML file";
+constexpr std::string_view kProfileExpected = "\"loopback\", \"multihost\" or the path of a Cyclone XML file";
 
 void CheckProfile(std::string_view profile) {
   if (profile == "loopback" || profile == "multihost") return;

@@ -28,8 +28,7 @@ void AcquireDomain(const DdsConfig& c) {
     const dds_entity_t d = dds_create_domain(static_cast<dds_domainid_t>(c.domain_id), xml.c_str());
     if (d < 0) {
       Domains().erase(c.domain_id);
-      throw DdsError("dds_create_domain", d,
-                     "domain " + std::to_string(c.domain_id) + ", profile " + c.profile);
+      throw DdsError("dds_create_domain", d, "domain " + std::to_string(c.domain_id) + ", profile " + c.profile);
     }
     ref.domain = d;
   }
@@ -47,7 +46,6 @@ void ReleaseDomain(int domain_id) noexcept {
 }
 
 }  // namespace
-
 
 Participant::Participant(const DdsConfig& config) {
   AcquireDomain(config);
@@ -78,8 +76,7 @@ void Participant::Release() noexcept {
 }
 
 namespace detail {
-bool WaitStatus(dds_entity_t participant, dds_entity_t entity, std::uint32_t status,
-                std::chrono::nanoseconds timeout) {
+bool WaitStatus(dds_entity_t participant, dds_entity_t entity, std::uint32_t status, std::chrono::nanoseconds timeout) {
   Check(dds_set_status_mask(entity, status), "dds_set_status_mask");
   Entity ws(Check(dds_create_waitset(participant), "dds_create_waitset"));
   Check(dds_waitset_attach(ws.get(), entity, 0), "dds_waitset_attach");
@@ -97,9 +94,8 @@ WaitSet::WaitSet(const Participant& p) {
 }
 
 std::span<const dds_attach_t> WaitSet::Wait(std::chrono::nanoseconds timeout) {
-  const dds_return_t n = Check(dds_waitset_wait(ws_.get(), triggered_.data(), triggered_.size(),
-                                                Timeout(timeout)),
-                               "dds_waitset_wait");
+  const dds_return_t n =
+      Check(dds_waitset_wait(ws_.get(), triggered_.data(), triggered_.size(), Timeout(timeout)), "dds_waitset_wait");
   const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(n), triggered_.size());
   for (std::size_t i = 0; i < k; ++i)
     if (triggered_[i] == kWakeToken) {

@@ -20,12 +20,12 @@
 #include <utility>
 
 #include "interfaces/dds/config.hpp"
-#include "interfaces/time/clock.hpp"
-#include "interfaces/time/deadline.hpp"
 #include "interfaces/dds/error.hpp"
 #include "interfaces/dds/qos.hpp"
 #include "interfaces/dds/topics.hpp"
 #include "interfaces/dds/validate.hpp"
+#include "interfaces/time/clock.hpp"
+#include "interfaces/time/deadline.hpp"
 
 namespace hil::dds {
 
@@ -42,7 +42,10 @@ class Entity {
   ~Entity() { Reset(); }
   Entity(Entity&& o) noexcept : e_(std::exchange(o.e_, 0)) {}
   Entity& operator=(Entity&& o) noexcept {
-    if (this != &o) { Reset(); e_ = std::exchange(o.e_, 0); }
+    if (this != &o) {
+      Reset();
+      e_ = std::exchange(o.e_, 0);
+    }
     return *this;
   }
   Entity(const Entity&) = delete;
@@ -85,9 +88,9 @@ class Topic {
  public:
   explicit Topic(const Participant& p) {
     Qos qos(TopicTraits<T>::kKind);
-    topic_ = Entity(Check(dds_create_topic(p.get(), TopicTraits<T>::descriptor(),
-                                           TopicTraits<T>::kName, qos.get(), nullptr),
-                          "dds_create_topic"));
+    topic_ =
+        Entity(Check(dds_create_topic(p.get(), TopicTraits<T>::descriptor(), TopicTraits<T>::kName, qos.get(), nullptr),
+                     "dds_create_topic"));
   }
   dds_entity_t get() const noexcept { return topic_.get(); }
   static constexpr const char* name() { return TopicTraits<T>::kName; }
@@ -98,13 +101,12 @@ class Topic {
 
 namespace detail {
 /// Waits until `entity`'s `status` triggers (or the timeout passes); true if it triggered.
-bool WaitStatus(dds_entity_t participant, dds_entity_t entity, std::uint32_t status,
-                std::chrono::nanoseconds timeout);
+bool WaitStatus(dds_entity_t participant, dds_entity_t entity, std::uint32_t status, std::chrono::nanoseconds timeout);
 
 /// Waits on `status` of `entity` until count() >= n or the timeout passes; true if reached.
 template <typename Count>
-bool WaitForCount(dds_entity_t participant, dds_entity_t entity, std::uint32_t status,
-                  std::uint32_t n, std::chrono::nanoseconds timeout, Count count) {
+bool WaitForCount(dds_entity_t participant, dds_entity_t entity, std::uint32_t status, std::uint32_t n,
+                  std::chrono::nanoseconds timeout, Count count) {
   const time::Deadline deadline(timeout);
   while (count() < n) {
     const time::Nanoseconds left = deadline.Left();
@@ -121,8 +123,8 @@ class Writer {
   /// The topic kind's QoS (qos.hpp); a stream writer is reliable (kStreamReliable), so that
   /// best-effort readers (real time) and reliable ones (lockstep) both match it.
   Writer(const Participant& p, const Topic<T>& t)
-      : Writer(p, t, Qos(TopicTraits<T>::kKind == TopicKind::kStream ? TopicKind::kStreamReliable
-                                                                      : TopicTraits<T>::kKind)) {}
+      : Writer(p, t,
+               Qos(TopicTraits<T>::kKind == TopicKind::kStream ? TopicKind::kStreamReliable : TopicTraits<T>::kKind)) {}
   Writer(const Participant& p, const Topic<T>& t, const Qos& qos) : participant_(p.get()) {
     writer_ = Entity(Check(dds_create_writer(p.get(), t.get(), qos.get(), nullptr), "dds_create_writer"));
   }
@@ -159,13 +161,15 @@ class Writer {
 
   /// True once at least n readers match, false at the timeout.
   bool WaitForReaders(std::uint32_t n, std::chrono::nanoseconds timeout) {
-    return detail::WaitForCount(participant_, writer_.get(), DDS_PUBLICATION_MATCHED_STATUS, n,
-                                timeout, [this] { return MatchedReaders(); });
+    return detail::WaitForCount(participant_, writer_.get(), DDS_PUBLICATION_MATCHED_STATUS, n, timeout,
+                                [this] { return MatchedReaders(); });
   }
 
   /// True once every matched reliable reader acknowledged every sample written, false at the
   /// timeout (before a writer that is about to go away).
-  bool WaitForAcks(std::chrono::nanoseconds timeout) { return dds_wait_for_acks(writer_.get(), timeout.count()) == DDS_RETCODE_OK; }
+  bool WaitForAcks(std::chrono::nanoseconds timeout) {
+    return dds_wait_for_acks(writer_.get(), timeout.count()) == DDS_RETCODE_OK;
+  }
 
   std::uint64_t seq() const noexcept { return seq_; }
   dds_entity_t get() const noexcept { return writer_.get(); }
@@ -230,13 +234,11 @@ class Loan {
 template <HilTopic T>
 class Reader {
  public:
-  Reader(const Participant& p, const Topic<T>& t, ReaderOptions o = {})
-      : Reader(p, t, Qos(TopicTraits<T>::kKind), o) {}
+  Reader(const Participant& p, const Topic<T>& t, ReaderOptions o = {}) : Reader(p, t, Qos(TopicTraits<T>::kKind), o) {}
   Reader(const Participant& p, const Topic<T>& t, const Qos& qos, ReaderOptions o = {})
       : participant_(p.get()), options_(o) {
     reader_ = Entity(Check(dds_create_reader(p.get(), t.get(), qos.get(), nullptr), "dds_create_reader"));
-    condition_ = Entity(Check(dds_create_readcondition(reader_.get(), DDS_ANY_STATE),
-                              "dds_create_readcondition"));
+    condition_ = Entity(Check(dds_create_readcondition(reader_.get(), DDS_ANY_STATE), "dds_create_readcondition"));
   }
 
   /// Takes up to out.size() (at most kMaxBatch) samples into caller-owned storage; returns how
@@ -293,8 +295,7 @@ class Reader {
     Loan<T> loan;
     max = std::clamp(max, 1, kMaxBatch);
     loan.ptrs_[0] = nullptr;
-    const int n = Check(dds_take(reader_.get(), loan.ptrs_.data(), loan.infos_.data(), max, max),
-                        "dds_take");
+    const int n = Check(dds_take(reader_.get(), loan.ptrs_.data(), loan.infos_.data(), max, max), "dds_take");
     loan.reader_ = reader_.get();
     loan.n_ = n;
     for (int i = 0; i < n; ++i) loan.usable_[i] = Accept(loan[i], loan.infos_[i]);
@@ -317,8 +318,8 @@ class Reader {
   /// True once a writer's priming sample (seq 0, Writer::WritePrime) has arrived, false at the
   /// timeout. It looks without taking: the samples that came with it stay for Take.
   bool WaitForPrime(std::chrono::nanoseconds timeout) {
-    Entity unread(Check(dds_create_readcondition(reader_.get(), DDS_NOT_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE |
-                                                                    DDS_ANY_INSTANCE_STATE),
+    Entity unread(Check(dds_create_readcondition(
+                            reader_.get(), DDS_NOT_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ANY_INSTANCE_STATE),
                         "dds_create_readcondition"));
     Entity ws(Check(dds_create_waitset(participant_), "dds_create_waitset"));
     Check(dds_waitset_attach(ws.get(), unread.get(), 0), "dds_waitset_attach");
@@ -335,8 +336,8 @@ class Reader {
 
   /// True once at least n writers match, false at the timeout.
   bool WaitForWriters(std::uint32_t n, std::chrono::nanoseconds timeout) {
-    return detail::WaitForCount(participant_, reader_.get(), DDS_SUBSCRIPTION_MATCHED_STATUS, n,
-                                timeout, [this] { return MatchedWriters(); });
+    return detail::WaitForCount(participant_, reader_.get(), DDS_SUBSCRIPTION_MATCHED_STATUS, n, timeout,
+                                [this] { return MatchedWriters(); });
   }
 
   std::uint64_t rejected() const noexcept { return rejected_; }

@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
     char* end = nullptr;
     const long n = std::strtol(argv[i + 1], &end, 10);
     if (*argv[i + 1] == '\0' || *end != '\0' || n < 1 || n > 16) {
-      std::fprintf(stderr, "hil-domain-lease: --count: value '%s' is not valid: expected an integer 1..16\n", argv[i + 1]);
+      std::fprintf(stderr, "hil-domain-lease: --count: value '%s' is not valid: expected an integer 1..16\n",
+                   argv[i + 1]);
       return 2;
     }
     o.count = static_cast<int>(n);

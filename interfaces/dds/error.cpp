@@ -3,8 +3,7 @@
 namespace hil::dds {
 namespace {
 std::string Message(const char* call, dds_return_t rc, const std::string& detail) {
-  std::string m = std::string(call) + " failed: " + dds_strretcode(rc) + " (" +
-                  std::to_string(rc) + ")";
+  std::string m = std::string(call) + " failed: " + dds_strretcode(rc) + " (" + std::to_string(rc) + ")";
   if (!detail.empty()) m += ": " + detail;
   return m;
 }

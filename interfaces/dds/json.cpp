@@ -232,13 +232,20 @@ namespace {
 
 std::string TypeOf(const json& v) {
   switch (v.type()) {
-    case json::value_t::null: return "null";
-    case json::value_t::object: return "an object";
-    case json::value_t::array: return "an array of " + std::to_string(v.size()) + " items";
-    case json::value_t::string: return "a string";
-    case json::value_t::boolean: return "a boolean";
-    case json::value_t::number_float: return "a non-integer number";
-    default: return "a number";
+    case json::value_t::null:
+      return "null";
+    case json::value_t::object:
+      return "an object";
+    case json::value_t::array:
+      return "an array of " + std::to_string(v.size()) + " items";
+    case json::value_t::string:
+      return "a string";
+    case json::value_t::boolean:
+      return "a boolean";
+    case json::value_t::number_float:
+      return "a non-integer number";
+    default:
+      return "a number";
   }
 }
 
@@ -316,7 +323,9 @@ class In {
 
   void Double(const char* k, double& out) const { out = ToDouble(At(k), Name(k)); }
   template <typename T>
-  void Int(const char* k, T& out) const { out = ToInt<T>(At(k), Name(k)); }
+  void Int(const char* k, T& out) const {
+    out = ToInt<T>(At(k), Name(k));
+  }
   void Bool(const char* k, bool& out) const { out = ToBool(At(k), Name(k)); }
   template <typename E>
   void Enum(const char* k, E& out, E last, const char* type) const {
@@ -324,7 +333,9 @@ class In {
   }
   // A bounded string char[N]: at most N-1 bytes, terminated, the rest zeroed.
   template <std::size_t N>
-  void Str(const char* k, char (&out)[N]) const { StrInto(At(k), Name(k), out); }
+  void Str(const char* k, char (&out)[N]) const {
+    StrInto(At(k), Name(k), out);
+  }
   template <std::size_t N>
   static void StrInto(const json& v, const std::string& field, char (&out)[N]) {
     if (!v.is_string()) Bad(field, "expected a string, got " + TypeOf(v) + " " + Shown(v));
@@ -364,9 +375,13 @@ class In {
     return static_cast<std::uint32_t>(n);
   }
   template <std::size_t N>
-  void Doubles(const char* k, double (&out)[N]) const { Array(k, out, "numbers", ToDouble); }
+  void Doubles(const char* k, double (&out)[N]) const {
+    Array(k, out, "numbers", ToDouble);
+  }
   template <typename T, std::size_t N>
-  void Ints(const char* k, T (&out)[N]) const { Array(k, out, "integers", ToInt<T>); }
+  void Ints(const char* k, T (&out)[N]) const {
+    Array(k, out, "integers", ToInt<T>);
+  }
 
  private:
   const json& j_;
@@ -560,12 +575,22 @@ json SchemaOf(const json& v, const std::string& title) {
       s["type"] = "array";
       if (!v.empty()) s["items"] = SchemaOf(v.front(), "");
       break;
-    case json::value_t::boolean: s["type"] = "boolean"; break;
+    case json::value_t::boolean:
+      s["type"] = "boolean";
+      break;
     case json::value_t::number_integer:
-    case json::value_t::number_unsigned: s["type"] = "integer"; break;
-    case json::value_t::number_float: s["type"] = "number"; break;
-    case json::value_t::string: s["type"] = "string"; break;
-    default: s["type"] = "null"; break;
+    case json::value_t::number_unsigned:
+      s["type"] = "integer";
+      break;
+    case json::value_t::number_float:
+      s["type"] = "number";
+      break;
+    case json::value_t::string:
+      s["type"] = "string";
+      break;
+    default:
+      s["type"] = "null";
+      break;
   }
   if (!title.empty()) {
     s["$schema"] = "https://json-schema.org/draft/2020-12/schema";

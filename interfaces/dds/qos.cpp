@@ -26,8 +26,8 @@ Qos::Qos(TopicKind kind) : q_(dds_create_qos()) {
       dds_qset_reliability(q_, DDS_RELIABILITY_RELIABLE, ToDuration(kReliableBlocking));
       dds_qset_history(q_, DDS_HISTORY_KEEP_LAST, 1);
       dds_qset_durability(q_, DDS_DURABILITY_TRANSIENT_LOCAL);
-      dds_qset_durability_service(q_, 0, DDS_HISTORY_KEEP_LAST, 1, DDS_LENGTH_UNLIMITED,
-                                  DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+      dds_qset_durability_service(q_, 0, DDS_HISTORY_KEEP_LAST, 1, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED,
+                                  DDS_LENGTH_UNLIMITED);
       dds_qset_liveliness(q_, DDS_LIVELINESS_AUTOMATIC, ToDuration(kLockstepLease));
       break;
     case TopicKind::kInstruction:
@@ -50,16 +50,16 @@ Qos::Qos(TopicKind kind) : q_(dds_create_qos()) {
       dds_qset_reliability(q_, DDS_RELIABILITY_RELIABLE, ToDuration(kReliableBlocking));
       dds_qset_history(q_, DDS_HISTORY_KEEP_LAST, 1);
       dds_qset_durability(q_, DDS_DURABILITY_TRANSIENT_LOCAL);
-      dds_qset_durability_service(q_, 0, DDS_HISTORY_KEEP_LAST, 1, DDS_LENGTH_UNLIMITED,
-                                  DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+      dds_qset_durability_service(q_, 0, DDS_HISTORY_KEEP_LAST, 1, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED,
+                                  DDS_LENGTH_UNLIMITED);
       dds_qset_liveliness(q_, DDS_LIVELINESS_AUTOMATIC, ToDuration(kLease));
       break;
     case TopicKind::kEvent:
       dds_qset_reliability(q_, DDS_RELIABILITY_RELIABLE, ToDuration(kReliableBlocking));
       dds_qset_history(q_, DDS_HISTORY_KEEP_LAST, kEventDepth);
       dds_qset_durability(q_, DDS_DURABILITY_TRANSIENT_LOCAL);
-      dds_qset_durability_service(q_, 0, DDS_HISTORY_KEEP_LAST, kEventDepth, DDS_LENGTH_UNLIMITED,
-                                  DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+      dds_qset_durability_service(q_, 0, DDS_HISTORY_KEEP_LAST, kEventDepth, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED,
+                                  DDS_LENGTH_UNLIMITED);
       dds_qset_liveliness(q_, DDS_LIVELINESS_AUTOMATIC, ToDuration(kLease));
       break;
   }

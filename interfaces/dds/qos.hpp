@@ -8,24 +8,24 @@
 namespace hil::dds {
 
 enum class TopicKind {
-  kStream,       ///< sensor readings, winch states, ground truth: best effort, keep last 1,
-                 ///< deadline kStreamDeadline, volatile
-  kInstruction,  ///< winch speed instructions: reliable, keep last 1, deadline, transient local
-  kCommand,      ///< mission command and ack: reliable, keep last kCommandDepth, volatile
-  kStatus,       ///< mission status, node health, CAN bus load: reliable, keep last 1 per
-                 ///< instance, transient local, automatic liveliness with kLease
-  kEvent,        ///< alarms: reliable, keep last kEventDepth, transient local, liveliness
+  kStream,          ///< sensor readings, winch states, ground truth: best effort, keep last 1,
+                    ///< deadline kStreamDeadline, volatile
+  kInstruction,     ///< winch speed instructions: reliable, keep last 1, deadline, transient local
+  kCommand,         ///< mission command and ack: reliable, keep last kCommandDepth, volatile
+  kStatus,          ///< mission status, node health, CAN bus load: reliable, keep last 1 per
+                    ///< instance, transient local, automatic liveliness with kLease
+  kEvent,           ///< alarms: reliable, keep last kEventDepth, transient local, liveliness
   kStreamReliable,  ///< a stream writer (any reader matches), or a stream reader in lockstep
                     ///< (no sample may be lost): as kStream but reliable and transient local
-  kLockstep,     ///< lockstep tick and done: reliable, keep last 1 per instance, transient
-                 ///< local, liveliness with kLockstepLease, no deadline
+  kLockstep,        ///< lockstep tick and done: reliable, keep last 1 per instance, transient
+                    ///< local, liveliness with kLockstepLease, no deadline
 };
 
-inline constexpr std::chrono::milliseconds kStreamDeadline{100};       // 20 periods at 200 Hz
+inline constexpr std::chrono::milliseconds kStreamDeadline{100};  // 20 periods at 200 Hz
 inline constexpr std::chrono::milliseconds kInstructionDeadline{100};
-inline constexpr std::chrono::milliseconds kReliableBlocking{100};     // max_blocking_time
-inline constexpr std::chrono::milliseconds kLease{3000};               // 3 health periods
-inline constexpr std::chrono::milliseconds kLockstepLease{1000};  // a participant lost
+inline constexpr std::chrono::milliseconds kReliableBlocking{100};  // max_blocking_time
+inline constexpr std::chrono::milliseconds kLease{3000};            // 3 health periods
+inline constexpr std::chrono::milliseconds kLockstepLease{1000};    // a participant lost
 inline constexpr int kCommandDepth = 32;
 inline constexpr int kEventDepth = 64;
 
@@ -34,10 +34,16 @@ class Qos {
  public:
   Qos() : q_(dds_create_qos()) {}
   explicit Qos(TopicKind kind);
-  ~Qos() { if (q_) dds_delete_qos(q_); }
+  ~Qos() {
+    if (q_) dds_delete_qos(q_);
+  }
   Qos(Qos&& o) noexcept : q_(o.q_) { o.q_ = nullptr; }
   Qos& operator=(Qos&& o) noexcept {
-    if (this != &o) { if (q_) dds_delete_qos(q_); q_ = o.q_; o.q_ = nullptr; }
+    if (this != &o) {
+      if (q_) dds_delete_qos(q_);
+      q_ = o.q_;
+      o.q_ = nullptr;
+    }
     return *this;
   }
   Qos(const Qos&) = delete;
@@ -65,8 +71,6 @@ inline Qos WithHistory(TopicKind kind, int depth) {
   return q;
 }
 
-inline dds_duration_t ToDuration(std::chrono::nanoseconds d) {
-  return static_cast<dds_duration_t>(d.count());
-}
+inline dds_duration_t ToDuration(std::chrono::nanoseconds d) { return static_cast<dds_duration_t>(d.count()); }
 
 }  // namespace hil::dds

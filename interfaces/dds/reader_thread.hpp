@@ -86,8 +86,7 @@ template <HilTopic T>
 class QueuedReader final : public ReaderLane {
  public:
   /// A reader with the given QoS and a ring of `capacity` (>= 1) samples.
-  QueuedReader(const Participant& p, const Topic<T>& t, const Qos& qos, std::size_t capacity = 32,
-               ReaderOptions o = {})
+  QueuedReader(const Participant& p, const Topic<T>& t, const Qos& qos, std::size_t capacity = 32, ReaderOptions o = {})
       : reader_(p, t, qos, o), ring_(capacity < 1 ? 1 : capacity) {}
   /// The topic kind's QoS (see Reader).
   QueuedReader(const Participant& p, const Topic<T>& t, std::size_t capacity = 32, ReaderOptions o = {})

@@ -10,12 +10,12 @@ namespace hil::dds {
 template <typename T>
 struct TopicTraits;  // undefined for a type that is not a topic
 
-#define HIL_DDS_TOPIC(Type, Name, Kind)                                  \
-  template <>                                                            \
-  struct TopicTraits<Type> {                                             \
+#define HIL_DDS_TOPIC(Type, Name, Kind)                                        \
+  template <>                                                                  \
+  struct TopicTraits<Type> {                                                   \
     static const dds_topic_descriptor_t* descriptor() { return &Type##_desc; } \
-    static constexpr const char* kName = Name;                           \
-    static constexpr TopicKind kKind = Kind;                             \
+    static constexpr const char* kName = Name;                                 \
+    static constexpr TopicKind kKind = Kind;                                   \
   };
 
 HIL_DDS_TOPIC(hil_SensorReadings, "hil/sensor_readings", TopicKind::kStream)
@@ -35,6 +35,8 @@ HIL_DDS_TOPIC(hil_Verdict, "hil/verdict", TopicKind::kStatus)
 #undef HIL_DDS_TOPIC
 
 template <typename T>
-concept HilTopic = requires { TopicTraits<T>::kName; };
+concept HilTopic = requires {
+  TopicTraits<T>::kName;
+};
 
 }  // namespace hil::dds

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 
@@ -30,15 +30,13 @@ class Checker {
     Int("publish_time_ns", static_cast<double>(publish_time_ns), publish_time_ns >= 0, ">= 0");
     return *this;
   }
-  Checker& Range(const char* field, double v, double lo, double hi, const char* expected,
-                 int index = -1) {
+  Checker& Range(const char* field, double v, double lo, double hi, const char* expected, int index = -1) {
     if (!r_.ok()) return *this;
     if (!std::isfinite(v) || v < lo || v > hi) r_ = {field, index, v, expected};
     return *this;
   }
   template <std::size_t N>
-  Checker& Ranges(const char* field, const double (&v)[N], double lo, double hi,
-                  const char* expected) {
+  Checker& Ranges(const char* field, const double (&v)[N], double lo, double hi, const char* expected) {
     for (std::size_t i = 0; i < N; ++i) Range(field, v[i], lo, hi, expected, static_cast<int>(i));
     return *this;
   }
@@ -82,8 +80,7 @@ constexpr const char* kCount = ">= 0";
 constexpr const char* kBitRate = "finite, 10000..1000000 bit/s (classic CAN)";
 constexpr const char* kLoad = "finite, >= 0 %";
 
-static_assert(range::kCanBitRateMin_bps == can::kMinBitRate_bps &&
-                  range::kCanBitRateMax_bps == can::kMaxBitRate_bps,
+static_assert(range::kCanBitRateMin_bps == can::kMinBitRate_bps && range::kCanBitRateMax_bps == can::kMaxBitRate_bps,
               "CanBusLoad.bitrate_bps is accepted in the bit rates the parameter loader accepts");
 // t == step * period, false when the product does not fit in int64 (a forged tick).
 bool IsStepTime(long long step, long long period, long long t) noexcept {
@@ -117,8 +114,7 @@ Validation Validate(const hil_SensorReadings& s) noexcept {
       .Ranges("depth_m", s.depth_m, 0.0, kDepthMax_m, kDepth)
       .Range("heel_rad", s.heel_rad, -kInclinometer_rad, kInclinometer_rad, kIncl)
       .Range("trim_rad", s.trim_rad, -kInclinometer_rad, kInclinometer_rad, kIncl)
-      .Int("out_of_range_flags", s.out_of_range_flags, s.out_of_range_flags < 32u,
-           "bits 0..4 only");
+      .Int("out_of_range_flags", s.out_of_range_flags, s.out_of_range_flags < 32u, "bits 0..4 only");
   return c.result();
 }
 
@@ -133,8 +129,8 @@ Validation Validate(const hil_GroundTruth& s) noexcept {
       .Range("trim_rate_rad_per_s", s.trim_rate_rad_per_s, -kRateMax_per_s, kRateMax_per_s, kRate)
       .Ranges("cable_tension_n", s.cable_tension_n, 0.0, kTensionMax_n, kTension)
       .Ranges("cable_length_m", s.cable_length_m, 0.0, kCableLengthMax_m, kLength)
-      .Ranges("winch_speed_m_per_min", s.winch_speed_m_per_min, -kWinchSpeedMax_m_per_min,
-              kWinchSpeedMax_m_per_min, kWinch)
+      .Ranges("winch_speed_m_per_min", s.winch_speed_m_per_min, -kWinchSpeedMax_m_per_min, kWinchSpeedMax_m_per_min,
+              kWinch)
       .Ranges("load_pressure_pa", s.load_pressure_pa, -kPressureMax_pa, kPressureMax_pa, kPressure);
   return c.result();
 }
@@ -142,14 +138,12 @@ Validation Validate(const hil_GroundTruth& s) noexcept {
 Validation Validate(const hil_WinchSpeedInstructions& s) noexcept {
   Checker c;
   c.Stamp(s.sample_time_ns, s.publish_time_ns)
-      .Ranges("speed_m_per_min", s.speed_m_per_min, -kWinchSpeedMax_m_per_min,
-              kWinchSpeedMax_m_per_min, kWinch)
-      .Range("ideal_speed_m_per_min", s.ideal_speed_m_per_min, -kWinchSpeedMax_m_per_min,
+      .Ranges("speed_m_per_min", s.speed_m_per_min, -kWinchSpeedMax_m_per_min, kWinchSpeedMax_m_per_min, kWinch)
+      .Range("ideal_speed_m_per_min", s.ideal_speed_m_per_min, -kWinchSpeedMax_m_per_min, kWinchSpeedMax_m_per_min,
+             kWinch)
+      .Range("mooring_ideal_speed_m_per_min", s.mooring_ideal_speed_m_per_min, -kWinchSpeedMax_m_per_min,
              kWinchSpeedMax_m_per_min, kWinch)
-      .Range("mooring_ideal_speed_m_per_min", s.mooring_ideal_speed_m_per_min,
-             -kWinchSpeedMax_m_per_min, kWinchSpeedMax_m_per_min, kWinch)
-      .Range("planned_depth_m", s.planned_depth_m, -kPlatformDepthMax_m, kPlatformDepthMax_m,
-             kPlatformDepth)
+      .Range("planned_depth_m", s.planned_depth_m, -kPlatformDepthMax_m, kPlatformDepthMax_m, kPlatformDepth)
       .Enum("phase", Raw(s.phase), hil_DIVE_PHASE_ARRIVED, "a DivePhase (0..4)");
   return c.result();
 }
@@ -157,17 +151,13 @@ Validation Validate(const hil_WinchSpeedInstructions& s) noexcept {
 Validation Validate(const hil_WinchStates& s) noexcept {
   Checker c;
   c.Stamp(s.sample_time_ns, s.publish_time_ns)
-      .Ranges("speed_rad_per_s", s.speed_rad_per_s, -kMotorSpeedMax_rad_per_s,
-              kMotorSpeedMax_rad_per_s, kMotor)
-      .Ranges("speed_m_per_min", s.speed_m_per_min, -kWinchSpeedMax_m_per_min,
-              kWinchSpeedMax_m_per_min, kWinch)
+      .Ranges("speed_rad_per_s", s.speed_rad_per_s, -kMotorSpeedMax_rad_per_s, kMotorSpeedMax_rad_per_s, kMotor)
+      .Ranges("speed_m_per_min", s.speed_m_per_min, -kWinchSpeedMax_m_per_min, kWinchSpeedMax_m_per_min, kWinch)
       .Ranges("load_pressure_pa", s.load_pressure_pa, -kPressureMax_pa, kPressureMax_pa, kPressure)
       .Ranges("valve_v", s.valve_v, -kValveMax_v, kValveMax_v, kValve);
   for (int i = 0; i < 8; ++i)
-    c.Enum("drive_state", Raw(s.drive_state[i]), hil_DRIVE_STATE_FAULT,
-           "a DriveState (0..3)", i);
-  for (int i = 0; i < 8; ++i)
-    c.Int("fault_flags", s.fault_flags[i], s.fault_flags[i] < 16u, "bits 0..3 only", i);
+    c.Enum("drive_state", Raw(s.drive_state[i]), hil_DRIVE_STATE_FAULT, "a DriveState (0..3)", i);
+  for (int i = 0; i < 8; ++i) c.Int("fault_flags", s.fault_flags[i], s.fault_flags[i] < 16u, "bits 0..3 only", i);
   return c.result();
 }
 
@@ -178,13 +168,10 @@ Validation Validate(const hil_MissionCommand& s) noexcept {
       .Enum("kind", Raw(s.kind), hil_COMMAND_EMERGENCY_STOP, "a CommandKind (0..4)");
   if (Raw(s.kind) == hil_COMMAND_START)
     c.Range("target_depth_m", s.target_depth_m, 0.0, kDepthMax_m, kDepth)
-        .Range("speed_m_per_min", s.speed_m_per_min, 0.0, kMissionSpeedMax_m_per_min,
-               kMissionSpeed);
+        .Range("speed_m_per_min", s.speed_m_per_min, 0.0, kMissionSpeedMax_m_per_min, kMissionSpeed);
   else
-    c.Range("target_depth_m", s.target_depth_m, -kPlatformDepthMax_m, kPlatformDepthMax_m,
-            kPlatformDepth)
-        .Range("speed_m_per_min", s.speed_m_per_min, -kWinchSpeedMax_m_per_min,
-               kWinchSpeedMax_m_per_min, kWinch);
+    c.Range("target_depth_m", s.target_depth_m, -kPlatformDepthMax_m, kPlatformDepthMax_m, kPlatformDepth)
+        .Range("speed_m_per_min", s.speed_m_per_min, -kWinchSpeedMax_m_per_min, kWinchSpeedMax_m_per_min, kWinch);
   return c.result();
 }
 
@@ -199,10 +186,8 @@ Validation Validate(const hil_MissionStatus& s) noexcept {
   c.Stamp(s.sample_time_ns, s.publish_time_ns)
       .Enum("state", Raw(s.state), hil_MISSION_EMERGENCY_STOP, "a MissionState (0..6)")
       .Range("depth_m", s.depth_m, -kPlatformDepthMax_m, kPlatformDepthMax_m, kPlatformDepth)
-      .Range("planned_depth_m", s.planned_depth_m, -kPlatformDepthMax_m, kPlatformDepthMax_m,
-             kPlatformDepth)
-      .Range("target_depth_m", s.target_depth_m, -kPlatformDepthMax_m, kPlatformDepthMax_m,
-             kPlatformDepth)
+      .Range("planned_depth_m", s.planned_depth_m, -kPlatformDepthMax_m, kPlatformDepthMax_m, kPlatformDepth)
+      .Range("target_depth_m", s.target_depth_m, -kPlatformDepthMax_m, kPlatformDepthMax_m, kPlatformDepth)
       .Range("speed_m_per_min", s.speed_m_per_min, 0.0, kMissionSpeedMax_m_per_min, kMissionSpeed)
       .Enum("phase", Raw(s.phase), hil_DIVE_PHASE_ARRIVED, "a DivePhase (0..4)");
   return c.result();
@@ -224,8 +209,8 @@ Validation Validate(const hil_NodeHealth& s) noexcept {
       .Enum("role", Raw(s.role), hil_ROLE_OTHER, "a NodeRole (0..5)")
       .Enum("state", Raw(s.state), hil_NODE_FAILED, "a NodeState (0..4)")
       .Int("loop_period_ns", static_cast<double>(s.loop_period_ns), s.loop_period_ns >= 0, kCount)
-      .Int("jitter_max_ns", static_cast<double>(s.jitter_max_ns),
-           s.jitter_min_ns <= s.jitter_max_ns, ">= jitter_min_ns")
+      .Int("jitter_max_ns", static_cast<double>(s.jitter_max_ns), s.jitter_min_ns <= s.jitter_max_ns,
+           ">= jitter_min_ns")
       .Int("input_port_count", static_cast<double>(s.input_port_count),
            s.input_port_count <= sizeof s.input_ports / sizeof s.input_ports[0], "0..6");
   for (std::uint32_t i = 0; c.result().ok() && i < s.input_port_count && i < 6; ++i)
@@ -246,8 +231,7 @@ Validation Validate(const hil_CanBusLoad& s) noexcept {
     // sends a fraction, or another window, is caught here.
     const double window_s = static_cast<double>(s.window_ns) / kNsPerSecond;
     const double expected = kPercent * static_cast<double>(s.bits) / (s.bitrate_bps * window_s);
-    c.Int("load_pct", s.load_pct,
-          std::abs(s.load_pct - expected) <= kLoadConsistency * std::max(1.0, expected),
+    c.Int("load_pct", s.load_pct, std::abs(s.load_pct - expected) <= kLoadConsistency * std::max(1.0, expected),
           "bits / (bitrate_bps * window_ns * 1e-9) * 100");
   }
   return c.result();
@@ -259,8 +243,7 @@ Validation Validate(const hil_LockstepTick& s) noexcept {
       .Int("step", static_cast<double>(s.step), s.step >= 0, kCount)
       .Int("step_period_ns", static_cast<double>(s.step_period_ns), s.step_period_ns > 0, "> 0")
       .Int("sample_time_ns", static_cast<double>(s.sample_time_ns),
-           s.step_period_ns > 0 && IsStepTime(s.step, s.step_period_ns, s.sample_time_ns),
-           "step * step_period_ns");
+           s.step_period_ns > 0 && IsStepTime(s.step, s.step_period_ns, s.sample_time_ns), "step * step_period_ns");
   return c.result();
 }
 
@@ -269,8 +252,8 @@ Validation Validate(const hil_LockstepDone& s) noexcept {
   c.Stamp(s.sample_time_ns, s.publish_time_ns)
       .Text("node_name", s.node_name, true)
       .Int("step", static_cast<double>(s.step), s.step >= -1, ">= -1")
-      .Int("next_step", static_cast<double>(s.next_step),
-           s.next_step > s.step || (s.step == -1 && s.next_step == -2), "> step, or -2 in a join (paced by SYNC)");
+      .Int("next_step", static_cast<double>(s.next_step), s.next_step > s.step || (s.step == -1 && s.next_step == -2),
+           "> step, or -2 in a join (paced by SYNC)");
   return c.result();
 }
 

@@ -11,17 +11,17 @@ namespace hil::dds {
 
 /// Documented ranges (physical limits of the rig, wider than the controllers' own clamps).
 namespace range {
-inline constexpr double kDepthMax_m = 100.0;            // depth meters: 0..100 m
-inline constexpr double kPlatformDepthMax_m = 200.0;    // ground truth, planned, target
-inline constexpr double kInclinometer_rad = 0.1745330;  // +-10 deg (+ resolution)
-inline constexpr double kAttitudeMax_rad = 1.5707963;   // ground truth: +-90 deg
-inline constexpr double kRateMax_per_s = 100.0;         // ground-truth rates, m/s and rad/s
+inline constexpr double kDepthMax_m = 100.0;              // depth meters: 0..100 m
+inline constexpr double kPlatformDepthMax_m = 200.0;      // ground truth, planned, target
+inline constexpr double kInclinometer_rad = 0.1745330;    // +-10 deg (+ resolution)
+inline constexpr double kAttitudeMax_rad = 1.5707963;     // ground truth: +-90 deg
+inline constexpr double kRateMax_per_s = 100.0;           // ground-truth rates, m/s and rad/s
 inline constexpr double kWinchSpeedMax_m_per_min = 10.0;  // MRH750 400 rpm = 3.6 m/min, margin
 inline constexpr double kMotorSpeedMax_rad_per_s = 200.0;
-inline constexpr double kPressureMax_pa = 5.0e7;        // |p_L| <= 50 MPa
-inline constexpr double kTensionMax_n = 1.0e8;          // 0..1e8 N
-inline constexpr double kCableLengthMax_m = 1000.0;     // 0..1000 m
-inline constexpr double kValveMax_v = 10.5;             // |u| <= 10 V saturation (+ margin)
+inline constexpr double kPressureMax_pa = 5.0e7;     // |p_L| <= 50 MPa
+inline constexpr double kTensionMax_n = 1.0e8;       // 0..1e8 N
+inline constexpr double kCableLengthMax_m = 1000.0;  // 0..1000 m
+inline constexpr double kValveMax_v = 10.5;          // |u| <= 10 V saturation (+ margin)
 inline constexpr double kMissionSpeedMax_m_per_min = 3.6;
 // CanBusLoad.bitrate_bps: classic CAN, interfaces/can/bus_load.hpp's kMinBitRate_bps..kMaxBitRate_bps.
 inline constexpr double kCanBitRateMin_bps = 10'000.0;

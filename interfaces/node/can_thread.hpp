@@ -3,8 +3,8 @@
 // destructor stops the bus and joins the thread.
 #pragma once
 
-#include <boost/asio/io_context.hpp>
 #include <boost/asio/executor_work_guard.hpp>
+#include <boost/asio/io_context.hpp>
 
 #include <array>
 #include <cstdint>

@@ -48,8 +48,7 @@ HealthPublisher::HealthPublisher(const dds::Participant& p, const std::string& n
 }
 
 void HealthPublisher::Publish(hil_NodeState state, time::LoopStats& window, std::uint64_t overruns_total,
-                              const HealthCounters& c, time::Nanoseconds sample_time,
-                              time::Nanoseconds publish_time) {
+                              const HealthCounters& c, time::Nanoseconds sample_time, time::Nanoseconds publish_time) {
   h_.state = state;
   h_.sample_time_ns = sample_time.count();
   h_.jitter_min_ns = window.Min().count();
@@ -59,7 +58,8 @@ void HealthPublisher::Publish(hil_NodeState state, time::LoopStats& window, std:
   if (h_.jitter_max_ns < h_.jitter_min_ns) h_.jitter_max_ns = h_.jitter_min_ns;
   static_assert(sizeof(h_.jitter_histogram) / sizeof(h_.jitter_histogram[0]) == time::LoopStats::kBuckets,
                 "NodeHealth.jitter_histogram has LoopStats' buckets");
-  for (int k = 0; k < time::LoopStats::kBuckets; ++k) h_.jitter_histogram[k] = window.Buckets()[static_cast<std::size_t>(k)];
+  for (int k = 0; k < time::LoopStats::kBuckets; ++k)
+    h_.jitter_histogram[k] = window.Buckets()[static_cast<std::size_t>(k)];
   h_.overruns = overruns_total;
   h_.messages_sent = c.messages_sent;
   h_.messages_received = c.messages_received;
@@ -88,8 +88,9 @@ bool HealthCadence::Due(time::Nanoseconds now) {
 }
 
 bool HealthCadence::DueAtStep(std::int64_t k, time::Nanoseconds step_period, time::Nanoseconds wall) {
-  const std::int64_t every = std::max<std::int64_t>(
-      1, std::llround(static_cast<double>(period_.count()) / static_cast<double>(std::max<std::int64_t>(1, step_period.count()))));
+  const std::int64_t every =
+      std::max<std::int64_t>(1, std::llround(static_cast<double>(period_.count()) /
+                                             static_cast<double>(std::max<std::int64_t>(1, step_period.count()))));
   if (k % every != 0 && wall < next_wall_) return false;
   next_wall_ = wall + period_;
   return true;

@@ -63,11 +63,10 @@ struct HealthCounters {
 /// report (the histogram is reset after each report).
 class HealthPublisher {
  public:
-  HealthPublisher(const dds::Participant& p, const std::string& name, hil_NodeRole role,
-                  time::Nanoseconds loop_period);
+  HealthPublisher(const dds::Participant& p, const std::string& name, hil_NodeRole role, time::Nanoseconds loop_period);
   /// Publishes now: `sample_time` in the node's time base, `publish_time` CLOCK_MONOTONIC.
-  void Publish(hil_NodeState state, time::LoopStats& window, std::uint64_t overruns_total,
-               const HealthCounters& c, time::Nanoseconds sample_time, time::Nanoseconds publish_time);
+  void Publish(hil_NodeState state, time::LoopStats& window, std::uint64_t overruns_total, const HealthCounters& c,
+               time::Nanoseconds sample_time, time::Nanoseconds publish_time);
   /// From now on Publish() queues for `thread` (real time: the write, which allocates in
   /// Cyclone, runs off the loop; dds/writer_thread.hpp). Before the thread's Start().
   void OffloadTo(dds::WriterThread& thread) { writer_.OffloadTo(thread); }

@@ -4,9 +4,9 @@
 
 #include <cstring>
 
+#include <stdexcept>
 #include "interfaces/can/lockstep_frames.hpp"
 #include "interfaces/time/step_clock.hpp"
-#include <stdexcept>
 
 namespace hil::node {
 
@@ -24,8 +24,7 @@ LockstepParticipant::LockstepParticipant(const dds::Participant& p, std::string 
   std::strncpy(done_.node_name, name.c_str(), sizeof(done_.node_name) - 1);
 }
 
-void LockstepParticipant::Join(time::Nanoseconds publish_time, std::int64_t first_step,
-                               std::uint64_t can_frames_sent) {
+void LockstepParticipant::Join(time::Nanoseconds publish_time, std::int64_t first_step, std::uint64_t can_frames_sent) {
   done_.step = -1;
   done_.next_step = first_step < 0 ? 0 : first_step;
   done_.sample_time_ns = 0;
@@ -56,8 +55,8 @@ bool LockstepParticipant::PollTick(hil_LockstepTick& out) {
   return got;
 }
 
-void LockstepParticipant::Done(const hil_LockstepTick& tick, std::int64_t next_step,
-                               std::uint64_t can_frames_sent, time::Nanoseconds publish_time) {
+void LockstepParticipant::Done(const hil_LockstepTick& tick, std::int64_t next_step, std::uint64_t can_frames_sent,
+                               time::Nanoseconds publish_time) {
   DoneAt(tick.step, tick.sample_time_ns, next_step, can_frames_sent, publish_time);
 }
 
@@ -72,8 +71,7 @@ void LockstepParticipant::DoneAt(std::int64_t step, std::int64_t sample_time_ns,
 }
 
 LockstepCoordinator::LockstepCoordinator(const dds::Participant& p, dds::WaitSet& ws, dds_attach_t token,
-                                         std::vector<std::string> participants,
-                                         time::Nanoseconds step_period)
+                                         std::vector<std::string> participants, time::Nanoseconds step_period)
     : names_(std::move(participants)),
       states_(names_.size()),
       period_(step_period),
@@ -173,8 +171,7 @@ std::string LockstepCoordinator::Waiting(std::int64_t step, std::uint64_t frames
     }
   }
   if (out.empty() && frames_received < FramesSent())
-    out = "CAN frames (" + std::to_string(frames_received) + " of " + std::to_string(FramesSent()) +
-          " received)";
+    out = "CAN frames (" + std::to_string(frames_received) + " of " + std::to_string(FramesSent()) + " received)";
   return out;
 }
 

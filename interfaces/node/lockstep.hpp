@@ -29,7 +29,6 @@ namespace hil::node {
 /// step k+1, the last frame it sends in a step (docs/icd.md, "Lockstep").
 inline constexpr std::int64_t kPacedBySync = -2;
 
-
 /// The participant's side: reads ticks, publishes its done reports.
 class LockstepParticipant {
  public:
@@ -55,8 +54,8 @@ class LockstepParticipant {
   void Done(const hil_LockstepTick& tick, std::int64_t next_step, std::uint64_t can_frames_sent,
             time::Nanoseconds publish_time);
   /// Reports step `step` (time `sample_time_ns`) done without a tick.
-  void DoneAt(std::int64_t step, std::int64_t sample_time_ns, std::int64_t next_step,
-              std::uint64_t can_frames_sent, time::Nanoseconds publish_time);
+  void DoneAt(std::int64_t step, std::int64_t sample_time_ns, std::int64_t next_step, std::uint64_t can_frames_sent,
+              time::Nanoseconds publish_time);
   /// The step the node asked to be woken at.
   std::int64_t next_step() const { return next_step_; }
   /// Samples rejected by validation (ticks).
@@ -97,8 +96,8 @@ bool WaitForPrimeBeforeJoining(Reader& reader, const char* topic, std::chrono::n
     if (!matched) keep_alive();
   }
   if (!matched) {
-    spdlog::warn("lockstep: no writer of {} within {:.1f} s; joining anyway (its first samples may be missing)",
-                 topic, seconds(timeout));
+    spdlog::warn("lockstep: no writer of {} within {:.1f} s; joining anyway (its first samples may be missing)", topic,
+                 seconds(timeout));
     return false;
   }
   for (std::chrono::nanoseconds left = kPrimeAfterMatch; left > std::chrono::nanoseconds::zero(); left -= kSlice) {
@@ -106,9 +105,10 @@ bool WaitForPrimeBeforeJoining(Reader& reader, const char* topic, std::chrono::n
     if (reader.WaitForPrime(std::min(left, kSlice))) return true;
     keep_alive();
   }
-  spdlog::warn("lockstep: the writer of {} sent no priming sample within {:.1f} s of matching; joining anyway "
-               "(its first samples may be missing)",
-               topic, seconds(kPrimeAfterMatch));
+  spdlog::warn(
+      "lockstep: the writer of {} sent no priming sample within {:.1f} s of matching; joining anyway "
+      "(its first samples may be missing)",
+      topic, seconds(kPrimeAfterMatch));
   return false;
 }
 
@@ -173,8 +173,8 @@ class LockstepCoordinator {
 /// A lockstep wait that took longer than its watchdog: logged, alarm ALARM_LOCKSTEP_STUCK
 /// raised at `sample_time` naming the step and what was awaited, then the process exits with
 /// kExitWatchdog (hil-rig names the stuck node from the alarm).
-[[noreturn]] void ExitStuck(AlarmPublisher& alarms, std::chrono::nanoseconds watchdog, std::chrono::nanoseconds sample_time,
-                            std::int64_t step, const char* what);
+[[noreturn]] void ExitStuck(AlarmPublisher& alarms, std::chrono::nanoseconds watchdog,
+                            std::chrono::nanoseconds sample_time, std::int64_t step, const char* what);
 
 /// Lockstep: waits for `ready()`, calling `poll()` before each check (a read condition stays
 /// triggered while its reader holds samples, so a wait must leave none behind), blocking on `ws`

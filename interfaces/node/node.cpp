@@ -2,18 +2,17 @@
 
 #include "config/params_loader.hpp"
 
-#include <CLI/CLI.hpp>
+#include <pthread.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
-#include <pthread.h>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <csignal>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
-
 
 namespace hil::node {
 namespace {
@@ -43,8 +42,7 @@ const char* ModeName(Mode m) { return m == Mode::kLockstep ? "lockstep" : "realt
 void AddCommonOptions(CLI::App& app, NodeOptions& o, const std::string& default_name, bool uses_can) {
   o.name = default_name;
   app.set_config("--config", "", "TOML file of these options (long names as keys); flags win");
-  app.add_option("--name", o.name, "node name (health key, lockstep participant)")
-      ->capture_default_str();
+  app.add_option("--name", o.name, "node name (health key, lockstep participant)")->capture_default_str();
   app.add_option_function<std::string>(
          "--mode", [&o](const std::string& m) { o.mode = m == "lockstep" ? Mode::kLockstep : Mode::kRealTime; },
          "realtime or lockstep")
@@ -53,12 +51,9 @@ void AddCommonOptions(CLI::App& app, NodeOptions& o, const std::string& default_
   app.add_option("--domain", o.dds.domain_id, "DDS domain id")
       ->check(CLI::Range(0, dds::kMaxDomainId))
       ->capture_default_str();
-  app.add_option("--dds-profile", o.dds.profile,
-                 "Cyclone configuration: loopback, multihost or an XML file")
+  app.add_option("--dds-profile", o.dds.profile, "Cyclone configuration: loopback, multihost or an XML file")
       ->capture_default_str();
-  if (uses_can)
-    app.add_option("--can", o.can_uri, "CAN transport URI (virtual://, udp://, socketcan://)")
-        ->required();
+  if (uses_can) app.add_option("--can", o.can_uri, "CAN transport URI (virtual://, udp://, socketcan://)")->required();
   app.add_option("--params", o.params_path, "parameter file (default: the built-in params.yaml)")
       ->check(CLI::ExistingFile);
   app.add_option("--log-level", o.log_level, "trace, debug, info, warn or error")
@@ -124,7 +119,7 @@ void SetUpLogging(const NodeOptions& o) {
 namespace {
 time::RealTimeResult g_rt;
 int g_loop_priority = 0;  ///< the loop's SCHED_FIFO priority once EnterRealTime obtained it
-}
+}  // namespace
 
 void EnterRealTime(const NodeOptions& o) {
   if (o.mode != Mode::kRealTime || o.rt_priority <= 0) return;
@@ -161,10 +156,8 @@ void StartHelper(Thread& thread, const NodeOptions& o, const char* what) {
   thread.Start(priority);
   if (!thread.sched_error().empty())
     spdlog::warn("DDS {} thread: scheduling policy refused ({}): it runs with the loop's", what, thread.sched_error());
-  else if (priority > 0)
-    spdlog::info("DDS {} thread, SCHED_FIFO priority {} (the loop's minus one)", what, priority);
-  else
-    spdlog::info("DDS {} thread (SCHED_OTHER)", what);
+  else if (priority > 0) spdlog::info("DDS {} thread, SCHED_FIFO priority {} (the loop's minus one)", what, priority);
+  else spdlog::info("DDS {} thread (SCHED_OTHER)", what);
 }
 }  // namespace
 

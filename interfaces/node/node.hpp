@@ -47,15 +47,15 @@ const char* ModeName(Mode m);
 
 /// The options every node takes.
 struct NodeOptions {
-  std::string name;                 ///< node name (NodeHealth key, lockstep participant name)
+  std::string name;  ///< node name (NodeHealth key, lockstep participant name)
   Mode mode = Mode::kRealTime;
-  dds::DdsConfig dds;               ///< --domain, --dds-profile
-  std::string can_uri;              ///< --can (roles that use CAN)
-  std::string params_path;          ///< --params: a params.yaml; empty = the built-in defaults
-  std::string log_level = "info";   ///< trace, debug, info, warn, error
-  int rt_priority = 0;              ///< --rt-priority: SCHED_FIFO priority, 0 = none asked
-  double watchdog_s = 10.0;         ///< lockstep: wall-clock seconds before a stuck wait is reported
-  double health_period_s = 1.0;     ///< NodeHealth period (wall clock in real time, simulated in lockstep)
+  dds::DdsConfig dds;              ///< --domain, --dds-profile
+  std::string can_uri;             ///< --can (roles that use CAN)
+  std::string params_path;         ///< --params: a params.yaml; empty = the built-in defaults
+  std::string log_level = "info";  ///< trace, debug, info, warn, error
+  int rt_priority = 0;             ///< --rt-priority: SCHED_FIFO priority, 0 = none asked
+  double watchdog_s = 10.0;        ///< lockstep: wall-clock seconds before a stuck wait is reported
+  double health_period_s = 1.0;    ///< NodeHealth period (wall clock in real time, simulated in lockstep)
 };
 
 /// How long a lockstep participant (every node but the time master) waits in one step before

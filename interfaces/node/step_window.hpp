@@ -24,9 +24,7 @@ template <typename T, std::size_t N>
 class StepWindow {
  public:
   /// `step_ns`: the lockstep step; `grid_steps`: the topic's period in steps (1: every step).
-  StepWindow(std::int64_t step_ns, std::int64_t grid_steps) : step_ns_(step_ns), grid_(grid_steps) {
-    steps_.fill(-1);
-  }
+  StepWindow(std::int64_t step_ns, std::int64_t grid_steps) : step_ns_(step_ns), grid_(grid_steps) { steps_.fill(-1); }
 
   /// Keeps `s` for its step if it is one the window waits for; says why not otherwise.
   StepAdmission Put(const T& s) {
@@ -62,7 +60,9 @@ class StepWindow {
   std::uint64_t refused() const { return refused_[1] + refused_[2] + refused_[3]; }
 
  private:
-  std::size_t Slot(std::int64_t step) const { return static_cast<std::size_t>((step / grid_) % static_cast<std::int64_t>(N)); }
+  std::size_t Slot(std::int64_t step) const {
+    return static_cast<std::size_t>((step / grid_) % static_cast<std::int64_t>(N));
+  }
   StepAdmission Count(StepAdmission a) {
     ++refused_[static_cast<std::size_t>(a)];
     return a;

@@ -16,10 +16,8 @@ CableGeometry MakeCableGeometry(const config::GeometryParams& g) { return MakeCa
 CableGeometry MakeCableGeometry(const config::GeometryParams& g, const std::array<Vec3, kCorners>& anchor_offset_m) {
   CableGeometry geo;
   for (std::size_t i = 0; i < kCorners; ++i) {
-    geo.fairlead_body[i] = {kSx[i] * g.tension_arm_x_m, kSy[i] * g.tension_arm_y_m,
-                            g.fairlead_depth_m};
-    geo.fairlead_body[kCorners + i] = {kSx[i] * g.mooring_arm_x_m, kSy[i] * g.mooring_arm_y_m,
-                                       g.fairlead_depth_m};
+    geo.fairlead_body[i] = {kSx[i] * g.tension_arm_x_m, kSy[i] * g.tension_arm_y_m, g.fairlead_depth_m};
+    geo.fairlead_body[kCorners + i] = {kSx[i] * g.mooring_arm_x_m, kSy[i] * g.mooring_arm_y_m, g.fairlead_depth_m};
     geo.depth_meter_body[i] = {kSx[i] * g.tension_arm_x_m, kSy[i] * g.tension_arm_y_m, 0.0};
   }
   for (std::size_t k = 0; k < kCorners; ++k) {
@@ -33,8 +31,7 @@ CableGeometry MakeCableGeometry(const config::GeometryParams& g, const std::arra
 }
 
 Attitude Attitude::Of(const Pose& pose) {
-  return {std::cos(pose.heel_rad), std::sin(pose.heel_rad), std::cos(pose.trim_rad),
-          std::sin(pose.trim_rad)};
+  return {std::cos(pose.heel_rad), std::sin(pose.heel_rad), std::cos(pose.trim_rad), std::sin(pose.trim_rad)};
 }
 
 namespace {
@@ -65,9 +62,7 @@ Vec3 RotateToWorld(const Attitude& r, const Vec3& v) {
 
 Vec3 RotateToWorld(const Pose& pose, const Vec3& v) { return RotateToWorld(Attitude::Of(pose), v); }
 
-double PointDepth(const Pose& pose, const Vec3& body) {
-  return pose.depth_m + RotateToWorld(pose, body).z;
-}
+double PointDepth(const Pose& pose, const Vec3& body) { return pose.depth_m + RotateToWorld(pose, body).z; }
 
 double PointDepth(const Pose& pose, const Attitude& att, const Vec3& body) {
   return pose.depth_m + RotateToWorld(att, body).z;
@@ -77,8 +72,7 @@ CableState Cable(const CableGeometry& geo, std::size_t i, const Pose& pose, cons
   return Cable(geo, i, pose, Attitude::Of(pose), rate);
 }
 
-CableState Cable(const CableGeometry& geo, std::size_t i, const Pose& pose, const Attitude& att,
-                 const PoseRate& rate) {
+CableState Cable(const CableGeometry& geo, std::size_t i, const Pose& pose, const Attitude& att, const PoseRate& rate) {
   const Vec3 r = RotateToWorld(att, geo.fairlead_body[i]);
   CableState c;
   c.fairlead_world = {r.x, r.y, pose.depth_m + r.z};

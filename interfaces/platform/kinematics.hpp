@@ -43,16 +43,16 @@ struct PoseRate {
 
 /// Cable attachment points, fixed once from the parameters.
 struct CableGeometry {
-  std::array<Vec3, kCables> fairlead_body{};  ///< M_i / D_i in {O1}
-  std::array<Vec3, kCables> anchor_world{};   ///< anchor point in {O}
+  std::array<Vec3, kCables> fairlead_body{};      ///< M_i / D_i in {O1}
+  std::array<Vec3, kCables> anchor_world{};       ///< anchor point in {O}
   std::array<Vec3, kCorners> depth_meter_body{};  ///< depth meters near A_i, on the top surface
 };
 
 /// The cable's vector from fairlead to anchor, its length and the rate of that length.
 struct CableState {
-  Vec3 unit{};                ///< e_i, from the fairlead towards the anchor
-  Vec3 fairlead_world{};      ///< fairlead position in {O}
-  double length_m = 0.0;      ///< |L_i|
+  Vec3 unit{};            ///< e_i, from the fairlead towards the anchor
+  Vec3 fairlead_world{};  ///< fairlead position in {O}
+  double length_m = 0.0;  ///< |L_i|
   double length_rate_m_s = 0.0;
 };
 
@@ -81,8 +81,7 @@ Vec3 RotateToWorld(const Attitude& att, const Vec3& body);
 /// Eq. (1): L_i = OO1 + R O1M_i - OA_i, with its length and length rate for the given pose rate.
 CableState Cable(const CableGeometry& geo, std::size_t i, const Pose& pose, const PoseRate& rate);
 /// The same with the attitude's trigonometry already done (the plant's inner loop).
-CableState Cable(const CableGeometry& geo, std::size_t i, const Pose& pose, const Attitude& att,
-                 const PoseRate& rate);
+CableState Cable(const CableGeometry& geo, std::size_t i, const Pose& pose, const Attitude& att, const PoseRate& rate);
 
 /// All eight cable lengths at a pose (the inverse kinematics).
 std::array<double, kCables> CableLengths(const CableGeometry& geo, const Pose& pose);

@@ -25,8 +25,7 @@ void LoopStats::Record(Nanoseconds late) {
 }
 
 Nanoseconds LoopStats::Mean() const {
-  return count_ ? Nanoseconds{static_cast<std::int64_t>(sum_ns_ / static_cast<long double>(count_))}
-                : Nanoseconds{0};
+  return count_ ? Nanoseconds{static_cast<std::int64_t>(sum_ns_ / static_cast<long double>(count_))} : Nanoseconds{0};
 }
 
 Nanoseconds LoopStats::Quantile(double q) const {
@@ -44,8 +43,10 @@ RealTimeResult EnableRealTime(int priority) {
   RealTimeResult r;
   sched_param sp{};
   sp.sched_priority = priority;
-  if (sched_setscheduler(0, SCHED_FIFO, &sp) == 0) r.fifo = true; else r.fifo_errno = errno;
-  if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) r.locked = true; else r.lock_errno = errno;
+  if (sched_setscheduler(0, SCHED_FIFO, &sp) == 0) r.fifo = true;
+  else r.fifo_errno = errno;
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) r.locked = true;
+  else r.lock_errno = errno;
   return r;
 }
 

@@ -64,8 +64,7 @@ void WriteJson(const Json& j, const std::string& path) {
   if (!f) throw std::runtime_error("cannot write " + path);
 }
 
-void PrintDiveTable(const DiveResult& r, const std::array<std::array<double, 3>, 5>* paper,
-                    const std::string& title) {
+void PrintDiveTable(const DiveResult& r, const std::array<std::array<double, 3>, 5>* paper, const std::string& title) {
   std::vector<std::string> head{"parameter", "average", "maximum", "minimum"};
   if (paper) head = {"parameter", "paper avg", "rig avg", "paper max", "rig max", "paper min", "rig min"};
   report::ComparisonTable t(title, head);
@@ -77,28 +76,33 @@ void PrintDiveTable(const DiveResult& r, const std::array<std::array<double, 3>,
        {"absolute trim beta (deg)", &r.trim_deg}}};
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const AbsStats& s = *rows[i].second;
-    if (paper)
-      t.AddRow({rows[i].first, (*paper)[i][0], s.avg, (*paper)[i][1], s.max, (*paper)[i][2], s.min});
-    else
-      t.AddRow({rows[i].first, s.avg, s.max, s.min});
+    if (paper) t.AddRow({rows[i].first, (*paper)[i][0], s.avg, (*paper)[i][1], s.max, (*paper)[i][2], s.min});
+    else t.AddRow({rows[i].first, s.avg, s.max, s.min});
   }
   t.Print(std::cout);
   auto yes = [](bool b) { return b ? "met" : "NOT MET"; };
-  std::printf("final depth error %.3f m. Section II.E: depth (< 0.5 m) %s, speed (< 5 %%) %s, attitude "
-              "(|alpha| <= 3 deg, |beta| <= 2 deg) %s\n\n",
-              r.final_depth_error_m, yes(r.req_depth), yes(r.req_speed), yes(r.req_attitude));
+  std::printf(
+      "final depth error %.3f m. Section II.E: depth (< 0.5 m) %s, speed (< 5 %%) %s, attitude "
+      "(|alpha| <= 3 deg, |beta| <= 2 deg) %s\n\n",
+      r.final_depth_error_m, yes(r.req_depth), yes(r.req_speed), yes(r.req_attitude));
 }
 
 void WriteDiveFigure(const DiveResult& r, const fs::path& dir, const std::string& stem, const std::string& title) {
   fs::create_directories(dir);
   const fs::path csv = dir / (stem + ".csv");
   report::WriteCsv(r.series, csv);
-  report::Figure f{title, "t_s", "time (s)",
+  report::Figure f{title,
+                   "t_s",
+                   "time (s)",
                    {{"depth (m)", {{"planned_depth_m", "planned", "lines dt 2 lw 2"}, {"depth_m", "measured d_0", ""}}},
-                    {"speed (m/min)", {{"planned_speed_m_per_min", "planned", "lines dt 2 lw 2"}, {"speed_m_per_min", "platform", ""}}},
+                    {"speed (m/min)",
+                     {{"planned_speed_m_per_min", "planned", "lines dt 2 lw 2"}, {"speed_m_per_min", "platform", ""}}},
                     {"angle (deg)", {{"heel_deg", "heel alpha", ""}, {"trim_deg", "trim beta", ""}}},
-                    {"winch speed (m/min)", {{"winch1_m_per_min", "T1", ""}, {"winch2_m_per_min", "T2", ""},
-                                             {"winch3_m_per_min", "T3", ""}, {"winch4_m_per_min", "T4", ""}}}}};
+                    {"winch speed (m/min)",
+                     {{"winch1_m_per_min", "T1", ""},
+                      {"winch2_m_per_min", "T2", ""},
+                      {"winch3_m_per_min", "T3", ""},
+                      {"winch4_m_per_min", "T4", ""}}}}};
   report::RenderPng(f, csv, dir / (stem + ".png"));
 }
 
@@ -111,8 +115,9 @@ int RunDiveCommand(const DiveArgs& a) {
   Stopwatch sw;
   const DiveResult r = RunDive(p, a.dive);
   const double wall = sw.Seconds();
-  PrintDiveTable(r, nullptr, "Dive " + report::Format(a.dive.from_m, 1) + " m to " + report::Format(a.dive.to_m, 1) +
-                                 " m at " + report::Format(a.dive.speed_m_per_min, 2) + " m/min");
+  PrintDiveTable(r, nullptr,
+                 "Dive " + report::Format(a.dive.from_m, 1) + " m to " + report::Format(a.dive.to_m, 1) + " m at " +
+                     report::Format(a.dive.speed_m_per_min, 2) + " m/min");
   std::printf("simulated %.1f s in %.3f s of wall time (%.0fx real time)\n", r.sim_time_s, wall, r.sim_time_s / wall);
   if (!a.json_file.empty()) WriteJson(DiveJson(r, wall), a.json_file);
   if (!a.out_dir.empty()) WriteDiveFigure(r, a.out_dir, "dive", "Dive (cf. Figs. 22-23)");
@@ -121,8 +126,8 @@ int RunDiveCommand(const DiveArgs& a) {
 
 int RunReproduceCommand(const ReproduceArgs& a) {
   const config::Params p = LoadParamsArg(a.params_file);
-  const config::ReproduceParams rp = a.reproduce_file.empty() ? config::DefaultReproduceParams()
-                                                               : config::LoadReproduceParams(a.reproduce_file);
+  const config::ReproduceParams rp =
+      a.reproduce_file.empty() ? config::DefaultReproduceParams() : config::LoadReproduceParams(a.reproduce_file);
   const std::array<Curve, 3> curves{Curve::kSinusoidal, Curve::kRamp, Curve::kDiving};
   const std::array<SpeedControllerKind, 2> kinds{SpeedControllerKind::kArbfnnBsmc, SpeedControllerKind::kPid};
 
@@ -142,16 +147,19 @@ int RunReproduceCommand(const ReproduceArgs& a) {
       tasks.push_back([&, ci, ki, idx] { sudden[idx] = RunSpeedBench(p, rp, curves[ci], kinds[ki], true); });
     }
   sync_runs.resize(4, SyncBenchResult{{}, {}, 0, {{"t_s"}, 0}});
-  const std::array<std::pair<SyncCase, bool>, 4> sync_cases{
-      {{SyncCase::kLongTerm, false}, {SyncCase::kLongTerm, true}, {SyncCase::kTransient, false}, {SyncCase::kTransient, true}}};
+  const std::array<std::pair<SyncCase, bool>, 4> sync_cases{{{SyncCase::kLongTerm, false},
+                                                             {SyncCase::kLongTerm, true},
+                                                             {SyncCase::kTransient, false},
+                                                             {SyncCase::kTransient, true}}};
   for (std::size_t i = 0; i < 4; ++i)
     tasks.push_back([&, i] { sync_runs[i] = RunSyncBench(p, rp, sync_cases[i].first, sync_cases[i].second); });
   const double h0 = rp.attitude.heel0_deg, t0 = rp.attitude.trim0_deg;
-  const std::array<std::array<double, 3>, 6> att_cases{{{h0, t0, 80}, {h0, -t0, 80}, {-h0, t0, 80}, {-h0, -t0, 80},
-                                                        {h0, t0, 60}, {h0, t0, 100}}};
+  const std::array<std::array<double, 3>, 6> att_cases{
+      {{h0, t0, 80}, {h0, -t0, 80}, {-h0, t0, 80}, {-h0, -t0, 80}, {h0, t0, 60}, {h0, t0, 100}}};
   attitude.resize(6, AttitudeBenchResult{0, 0, 0, 0, 0, {{"t_s"}, 0}});
   for (std::size_t i = 0; i < 6; ++i)
-    tasks.push_back([&, i] { attitude[i] = RunAttitudeBench(p, rp, att_cases[i][0], att_cases[i][1], att_cases[i][2]); });
+    tasks.push_back(
+        [&, i] { attitude[i] = RunAttitudeBench(p, rp, att_cases[i][0], att_cases[i][1], att_cases[i][2]); });
   dives.resize(2);
   std::array<double, 2> dive_wall{};
   const std::array<const config::LakeDiveParams*, 2> lake{&rp.dive1, &rp.dive2};
@@ -248,7 +256,8 @@ int RunReproduceCommand(const ReproduceArgs& a) {
     t34.AddRow({"V" + std::to_string(i + 1), paper::kTable3Speeds[i], s3.speeds_m_per_min[i], paper::kTable4Speeds[i],
                 s4.speeds_m_per_min[i]});
   for (std::size_t i = 1; i < 4; ++i)
-    t34.AddRow({"e1" + std::to_string(i + 1), paper::kTable3E1[i - 1], s3.e[0][i], paper::kTable4E1[i - 1], s4.e[0][i]});
+    t34.AddRow(
+        {"e1" + std::to_string(i + 1), paper::kTable3E1[i - 1], s3.e[0][i], paper::kTable4E1[i - 1], s4.e[0][i]});
   t34.Print(std::cout);
   std::printf("Fig. 15 (transient uncertainties at 10 s): largest |e_1i| %.4f m/min without sync, %.4f with\n\n",
               sync_runs[2].max_abs_e1_m_per_min, sync_runs[3].max_abs_e1_m_per_min);
@@ -309,22 +318,29 @@ int RunReproduceCommand(const ReproduceArgs& a) {
         }
         const fs::path csv = dir / (stem + ".csv");
         report::WriteCsv(both, csv);
-        report::RenderPng({stem + (sd ? ": sudden change at 12 s (Table 2)" : ": regular uncertainties (Table 1)"),
-                           "t_s", "time (s)",
-                           {{"speed (m/min)", {{"reference_m_per_min", "reference", "lines dt 2 lw 2"},
-                                               {"arbfnn_m_per_min", "ARBFNN-BSMC", ""},
-                                               {"pid_m_per_min", "PID", ""}}},
-                            {"error (m/min)", {{"arbfnn_error_m_per_min", "ARBFNN-BSMC", ""},
-                                               {"pid_error_m_per_min", "PID", ""}}}}},
-                          csv, dir / (stem + ".png"));
+        report::RenderPng(
+            {stem + (sd ? ": sudden change at 12 s (Table 2)" : ": regular uncertainties (Table 1)"),
+             "t_s",
+             "time (s)",
+             {{"speed (m/min)",
+               {{"reference_m_per_min", "reference", "lines dt 2 lw 2"},
+                {"arbfnn_m_per_min", "ARBFNN-BSMC", ""},
+                {"pid_m_per_min", "PID", ""}}},
+              {"error (m/min)", {{"arbfnn_error_m_per_min", "ARBFNN-BSMC", ""}, {"pid_error_m_per_min", "PID", ""}}}}},
+            csv, dir / (stem + ".png"));
       }
     const std::array<const char*, 4> sync_names{"fig16a_no_sync", "fig16b_sync", "fig15a_no_sync", "fig15b_sync"};
     for (std::size_t i = 0; i < 4; ++i) {
       const fs::path csv = dir / (std::string(sync_names[i]) + ".csv");
       report::WriteCsv(sync_runs[i].series, csv);
-      report::RenderPng({sync_names[i], "t_s", "time (s)",
-                         {{"speed (m/min)", {{"v1_m_per_min", "winch 1", ""}, {"v2_m_per_min", "winch 2", ""},
-                                             {"v3_m_per_min", "winch 3", ""}, {"v4_m_per_min", "winch 4", ""}}}}},
+      report::RenderPng({sync_names[i],
+                         "t_s",
+                         "time (s)",
+                         {{"speed (m/min)",
+                           {{"v1_m_per_min", "winch 1", ""},
+                            {"v2_m_per_min", "winch 2", ""},
+                            {"v3_m_per_min", "winch 3", ""},
+                            {"v4_m_per_min", "winch 4", ""}}}}},
                         csv, dir / (std::string(sync_names[i]) + ".png"));
     }
     const std::array<const char*, 6> att_names{"fig17", "fig18", "fig19", "fig20", "fig21a_eps60", "fig21c_eps100"};
@@ -335,7 +351,9 @@ int RunReproduceCommand(const ReproduceArgs& a) {
       const std::string title = std::string(att_names[i]) + ": alpha0 " + report::Format(ar.heel0_deg, 1) +
                                 " deg, beta0 " + report::Format(ar.trim0_deg, 1) + " deg, epsilon " +
                                 report::Format(ar.epsilon, 0) + " m";
-      report::RenderPng({title, "t_s", "time (s)",
+      report::RenderPng({title,
+                         "t_s",
+                         "time (s)",
                          {{"angle (deg)", {{"heel_deg", "heel alpha", ""}, {"trim_deg", "trim beta", ""}}},
                           {"depth (m)", {{"depth_m", "depth", ""}}}}},
                         csv, dir / (std::string(att_names[i]) + ".png"));

@@ -27,10 +27,10 @@ CLI::Validator ReadableFile(const std::string& kind) {
   return CLI::Validator(
       [kind](std::string& s) -> std::string {
         std::error_code ec;
-        if (!std::filesystem::exists(s, ec))
-          return "value '" + s + "' does not exist; expected " + kind;
+        if (!std::filesystem::exists(s, ec)) return "value '" + s + "' does not exist; expected " + kind;
         if (std::filesystem::is_directory(s, ec)) return "value '" + s + "' is a directory; expected " + kind;
-        if (!std::filesystem::is_regular_file(s, ec)) return "value '" + s + "' is not a regular file; expected " + kind;
+        if (!std::filesystem::is_regular_file(s, ec))
+          return "value '" + s + "' is not a regular file; expected " + kind;
         std::FILE* f = std::fopen(s.c_str(), "r");
         if (!f) return "value '" + s + "' cannot be opened (" + std::strerror(errno) + "); expected " + kind;
         std::fclose(f);
@@ -63,22 +63,32 @@ std::string OptionNames(const CLI::App& app) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"hil-rig: hardware-in-the-loop rig for the cable-driven underwater parallel platform "
-               "(Xia et al., IEEE Access 2018)"};
+  CLI::App app{
+      "hil-rig: hardware-in-the-loop rig for the cable-driven underwater parallel platform "
+      "(Xia et al., IEEE Access 2018)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "hil-rig 0.1.0");
 
   hil::rig::DiveArgs dive;
   std::string controller = "arbfnn-bsmc", sync = "on";
-  auto* d = app.add_subcommand("dive", "One closed-loop dive of the full plant with all three layers, in "
-                                       "simulated time; prints a Table 6/7-style summary and the Section II.E verdict");
-  d->add_option("--from", dive.dive.from_m, "start depth (m)")->default_val(10.0)->check(Between(1.0, 100.0, "a depth in [1, 100] m"));
-  d->add_option("--to", dive.dive.to_m, "target depth (m)")->default_val(40.0)->check(Between(1.0, 100.0, "a depth in [1, 100] m"));
+  auto* d = app.add_subcommand("dive",
+                               "One closed-loop dive of the full plant with all three layers, in "
+                               "simulated time; prints a Table 6/7-style summary and the Section II.E verdict");
+  d->add_option("--from", dive.dive.from_m, "start depth (m)")
+      ->default_val(10.0)
+      ->check(Between(1.0, 100.0, "a depth in [1, 100] m"));
+  d->add_option("--to", dive.dive.to_m, "target depth (m)")
+      ->default_val(40.0)
+      ->check(Between(1.0, 100.0, "a depth in [1, 100] m"));
   d->add_option("--speed", dive.dive.speed_m_per_min, "dive speed (m/min)")
       ->default_val(1.5)
       ->check(Between(0.1, 3.5, "a speed in [0.1, 3.5] m/min"));
-  d->add_option("--alpha0", dive.dive.heel0_deg, "initial heel alpha (deg)")->default_val(0.0)->check(Between(-5.0, 5.0, "an angle in [-5, 5] deg"));
-  d->add_option("--beta0", dive.dive.trim0_deg, "initial trim beta (deg)")->default_val(0.0)->check(Between(-5.0, 5.0, "an angle in [-5, 5] deg"));
+  d->add_option("--alpha0", dive.dive.heel0_deg, "initial heel alpha (deg)")
+      ->default_val(0.0)
+      ->check(Between(-5.0, 5.0, "an angle in [-5, 5] deg"));
+  d->add_option("--beta0", dive.dive.trim0_deg, "initial trim beta (deg)")
+      ->default_val(0.0)
+      ->check(Between(-5.0, 5.0, "an angle in [-5, 5] deg"));
   d->add_option("--controller", controller, "layer-3 speed controller")
       ->default_val("arbfnn-bsmc")
       ->check(CLI::IsMember({"arbfnn-bsmc", "pid"}));
@@ -90,8 +100,9 @@ int main(int argc, char** argv) {
   d->add_option("--json", dive.json_file, "write the summary as JSON here");
 
   hil::rig::ReproduceArgs rep;
-  auto* r = app.add_subcommand("reproduce", "The paper's Section IV simulations and both lake dives, each beside "
-                                            "the paper's values (Tables 1-4, Figs. 15, 17-21, Tables 6-7)");
+  auto* r = app.add_subcommand("reproduce",
+                               "The paper's Section IV simulations and both lake dives, each beside "
+                               "the paper's values (Tables 1-4, Figs. 15, 17-21, Tables 6-7)");
   r->add_option("--params", rep.params_file, "parameter file (default: the built-in config/params.yaml)")
       ->check(ReadableFile("a parameter file (YAML)"));
   r->add_option("--reproduce", rep.reproduce_file,
@@ -99,13 +110,14 @@ int main(int argc, char** argv) {
       ->check(ReadableFile("an experiment file (YAML, docs/reproduce.md)"));
   r->add_option("--out", rep.out_dir, "write CSV series and PNG figures here");
   r->add_option("--json", rep.json_file, "write every table as JSON here (docs/reproduce.md)");
-  r->add_option("--jobs", rep.jobs, "simulations run in parallel (default: one per core)")
-      ->check(CLI::Range(1u, 64u));
+  r->add_option("--jobs", rep.jobs, "simulations run in parallel (default: one per core)")->check(CLI::Range(1u, 64u));
 
   hil::rig::RunArgs run;
   bool no_progress = false;
-  auto* rn = app.add_subcommand("run", "Run a scenario on the full rig, every node its own process over DDS and "
-                                       "CAN; prints the verdict, writes JUnit XML and a JSON summary; exit 0 on pass, 1 on fail");
+  auto* rn =
+      app.add_subcommand("run",
+                         "Run a scenario on the full rig, every node its own process over DDS and "
+                         "CAN; prints the verdict, writes JUnit XML and a JSON summary; exit 0 on pass, 1 on fail");
   rn->add_option("scenario", run.scenario_file, "scenario file (default: the built-in rig/scenarios/default.yaml)")
       ->check(ReadableFile("a scenario file (YAML, docs/scenarios.md)"));
   rn->add_option("--rig", run.rig_file, "rig configuration (default: the built-in rig/rig.yaml)")
@@ -116,10 +128,13 @@ int main(int argc, char** argv) {
   rn->add_option("--mode", run.mode, "override the scenario's mode")->check(CLI::IsMember({"lockstep", "realtime"}));
   rn->add_option("--domain", run.domain, "DDS domain (default: a free one, leased for the run)")
       ->check(CLI::Range(0, 232));
-  rn->add_option("--can", run.can_uri, "CAN transport both sides use, e.g. socketcan://vcan0 (default: the rig file's)");
-  rn->add_option("--panel-port", run.panel_port, "TCP port of the web panel on 127.0.0.1 (default: any free port, printed)")
+  rn->add_option("--can", run.can_uri,
+                 "CAN transport both sides use, e.g. socketcan://vcan0 (default: the rig file's)");
+  rn->add_option("--panel-port", run.panel_port,
+                 "TCP port of the web panel on 127.0.0.1 (default: any free port, printed)")
       ->check(CLI::Range(0, 65535));
-  rn->add_option("--udp-port-base", run.udp_port_base, "first of the two UDP ports of the CAN link (default: from the domain)")
+  rn->add_option("--udp-port-base", run.udp_port_base,
+                 "first of the two UDP ports of the CAN link (default: from the domain)")
       ->check(CLI::Range(1024, 65000));
   rn->add_option("--params", run.params_file, "parameter file for every node (default: the built-in params.yaml)")
       ->check(ReadableFile("a parameter file (YAML)"));
@@ -134,8 +149,9 @@ int main(int argc, char** argv) {
   rn->add_flag("--no-progress", no_progress, "no progress line");
 
   hil::rig::TestArgs test;
-  auto* ts = app.add_subcommand("test", "Run every scenario of a folder, several at once, each in its own DDS domain "
-                                        "and CAN channel; one aggregate JUnit report; exit 0 when all pass");
+  auto* ts = app.add_subcommand("test",
+                                "Run every scenario of a folder, several at once, each in its own DDS domain "
+                                "and CAN channel; one aggregate JUnit report; exit 0 when all pass");
   ts->add_option("dir", test.dir, "folder of scenario files (*.yaml)")->required()->check(CLI::ExistingDirectory);
   ts->add_option("--rig", test.rig_file, "rig configuration (default: the built-in rig/rig.yaml)")
       ->check(ReadableFile("a rig file (YAML, docs/operating.md)"));
@@ -148,23 +164,28 @@ int main(int argc, char** argv) {
 
   hil::rig::ReplayArgs replay;
   bool replay_no_progress = false;
-  auto* rp = app.add_subcommand("replay", "Play a recording (the MCAP file of hil-monitor --record, e.g. a run's "
-                                          "recording.mcap) back onto DDS at its recorded pace, and a CAN log onto a "
-                                          "CAN transport; prints the messages sent per topic");
+  auto* rp = app.add_subcommand("replay",
+                                "Play a recording (the MCAP file of hil-monitor --record, e.g. a run's "
+                                "recording.mcap) back onto DDS at its recorded pace, and a CAN log onto a "
+                                "CAN transport; prints the messages sent per topic");
   rp->add_option("file", replay.file, "the recording (MCAP)")->required();
   rp->add_option("--speed", replay.speed, "playback speed, times the recorded pace")
       ->default_val(1.0)
       ->check(Between(0.1, 1000.0, "a speed factor in [0.1, 1000]"));
-  rp->add_option("--domain", replay.domain, "DDS domain to publish on")->check(CLI::Range(0, 232))->capture_default_str();
+  rp->add_option("--domain", replay.domain, "DDS domain to publish on")
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str();
   rp->add_option("--dds-profile", replay.dds_profile, "Cyclone configuration: loopback, multihost or an XML file")
       ->capture_default_str();
   auto* rp_log = rp->add_option("--can-log", replay.can_log,
                                 "a candump -l log (e.g. the run's can.log) whose frames are sent with the messages, "
                                 "on the same time base");
-  auto* rp_can = rp->add_option("--can", replay.can_uri, "CAN transport for --can-log: virtual://, udp:// or socketcan://");
+  auto* rp_can =
+      rp->add_option("--can", replay.can_uri, "CAN transport for --can-log: virtual://, udp:// or socketcan://");
   rp_log->needs(rp_can);
   rp_can->needs(rp_log);
-  rp->add_option("--topics", replay.topics, "replay only these topics, comma-separated (e.g. hil/ground_truth,hil/alarm)")
+  rp->add_option("--topics", replay.topics,
+                 "replay only these topics, comma-separated (e.g. hil/ground_truth,hil/alarm)")
       ->delimiter(',');
   rp->add_option("--wait-readers", replay.wait_readers_s,
                  "before the first message, wait at most this long (s) for every topic to have a reader")
@@ -196,8 +217,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (d->parsed()) {
-      dive.dive.controller = controller == "pid" ? hil::rig::SpeedControllerKind::kPid
-                                                 : hil::rig::SpeedControllerKind::kArbfnnBsmc;
+      dive.dive.controller =
+          controller == "pid" ? hil::rig::SpeedControllerKind::kPid : hil::rig::SpeedControllerKind::kArbfnnBsmc;
       dive.dive.sync = sync == "on";
       return hil::rig::RunDiveCommand(dive);
     }

@@ -11,10 +11,21 @@ namespace hil::rig {
 namespace fs = std::filesystem;
 
 const std::vector<std::string>& RunOutputFiles() {
-  static const std::vector<std::string> files{
-      "summary.json",    "junit.xml",       "report.html", "depth.png",  "attitude.png",
-      "winch_speeds.png", "sync_errors.png", "attitude.csv", "series.csv", "recording.mcap",
-      "recording.mcap.counts.json", "can.log", "scenario.yaml", "commands.txt", "panel.json"};
+  static const std::vector<std::string> files{"summary.json",
+                                              "junit.xml",
+                                              "report.html",
+                                              "depth.png",
+                                              "attitude.png",
+                                              "winch_speeds.png",
+                                              "sync_errors.png",
+                                              "attitude.csv",
+                                              "series.csv",
+                                              "recording.mcap",
+                                              "recording.mcap.counts.json",
+                                              "can.log",
+                                              "scenario.yaml",
+                                              "commands.txt",
+                                              "panel.json"};
   return files;
 }
 

@@ -15,9 +15,9 @@ namespace hil::rig {
 
 /// How a child ended.
 struct ExitStatus {
-  bool exited = false;   ///< exited normally with `code`
+  bool exited = false;  ///< exited normally with `code`
   int code = 0;
-  bool signaled = false; ///< killed by `signal`
+  bool signaled = false;  ///< killed by `signal`
   int signal = 0;
   /// "exit code 1", "killed by signal 9 (Killed)".
   std::string ToString() const;

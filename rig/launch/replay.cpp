@@ -2,9 +2,9 @@
 
 #include "rig/launch/format.hpp"
 
-#include <nlohmann/json.hpp>
 #include <signal.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <array>
@@ -109,7 +109,7 @@ static_assert(kTopicCount == static_cast<std::size_t>(record::RecordedTopic::kCo
 /// The topics a recording holds (rig/record/topic_recorder.hpp), in its channel order.
 const std::array<TopicEntry, kTopicCount>& Topics() {
   static const std::array<TopicEntry, kTopicCount> t{
-      Entry<hil_SensorReadings>(), Entry<hil_GroundTruth>(),   Entry<hil_WinchSpeedInstructions>(),
+      Entry<hil_SensorReadings>(), Entry<hil_GroundTruth>(),    Entry<hil_WinchSpeedInstructions>(),
       Entry<hil_WinchStates>(),    Entry<hil_MissionCommand>(), Entry<hil_MissionAck>(),
       Entry<hil_MissionStatus>(),  Entry<hil_Alarm>(),          Entry<hil_NodeHealth>(),
       Entry<hil_Verdict>(),        Entry<hil_CanBusLoad>()};
@@ -144,7 +144,8 @@ class CanLog {
       if (line_.find_first_not_of(" \t\r") == std::string::npos) continue;
       if (!can::ParseCandumpLine(line_, f)) {
         std::string shown = line_.substr(0, 60);
-        BadInput("'" + path_ + "' line " + std::to_string(line_no_) + ": '" + shown + (line_.size() > 60 ? "...'" : "'") +
+        BadInput("'" + path_ + "' line " + std::to_string(line_no_) + ": '" + shown +
+                 (line_.size() > 60 ? "...'" : "'") +
                  " is not a candump -l line; expected e.g. '(1700000000.123456) vcan0 123#DEADBEEF'");
       }
       if (f.error) {
@@ -237,8 +238,8 @@ class Replay {
       (void)dds::ProfileXml(dds_config_);  // validates, and reads a profile file
     } catch (const std::invalid_argument& e) {
       std::string m = e.what();
-      for (const auto& [key, flag] : {std::pair<std::string, std::string>{"dds.profile", "--dds-profile"},
-                                      {"dds.domain_id", "--domain"}})
+      for (const auto& [key, flag] :
+           {std::pair<std::string, std::string>{"dds.profile", "--dds-profile"}, {"dds.domain_id", "--domain"}})
         if (m.rfind(key, 0) == 0) m = flag + m.substr(key.size());
       BadInput(m);
     }
@@ -248,8 +249,8 @@ class Replay {
       for (const std::string& name : a_.topics) {
         const int i = TopicIndex(name);
         if (i < 0)
-          BadInput("--topics: '" + name + "' is not a recorded rig topic; expected a comma-separated list of: " +
-                   TopicList());
+          BadInput("--topics: '" + name +
+                   "' is not a recorded rig topic; expected a comma-separated list of: " + TopicList());
         topics_[static_cast<std::size_t>(i)].selected = true;
       }
     }
@@ -339,8 +340,9 @@ class Replay {
       else ++j;
     }
     for (std::size_t k = 0; k < jumps_.size() && k < 5; ++k)
-      std::printf("note: no message for %.1f s after log time %.1f s (a jump of the time base?): played without the gap\n",
-                  (jumps_[k].to - jumps_[k].from) * 1e-9, (jumps_[k].from - t0_) * 1e-9);
+      std::printf(
+          "note: no message for %.1f s after log time %.1f s (a jump of the time base?): played without the gap\n",
+          (jumps_[k].to - jumps_[k].from) * 1e-9, (jumps_[k].from - t0_) * 1e-9);
     span_ = Effective(last);
   }
 
@@ -380,14 +382,16 @@ class Replay {
   void Announce() {
     std::size_t n_topics = 0;
     for (const TopicState& t : topics_) n_topics += t.in_file > 0;
-    std::printf("replaying '%s' (written by %s%s): %llu messages on %zu topics over %.1f s, at %sx onto DDS domain %d (%s)\n",
-                a_.file.c_str(), library_.empty() ? "an unnamed library" : library_.c_str(), truncated_ ? ", cut short" : "",
-                static_cast<unsigned long long>(messages_in_file_), n_topics, span_ * 1e-9,
-                FormatG(a_.speed).c_str(), a_.domain, a_.dds_profile.c_str());
+    std::printf(
+        "replaying '%s' (written by %s%s): %llu messages on %zu topics over %.1f s, at %sx onto DDS domain %d (%s)\n",
+        a_.file.c_str(), library_.empty() ? "an unnamed library" : library_.c_str(), truncated_ ? ", cut short" : "",
+        static_cast<unsigned long long>(messages_in_file_), n_topics, span_ * 1e-9, FormatG(a_.speed).c_str(),
+        a_.domain, a_.dds_profile.c_str());
     if (!a_.can_log.empty())
-      std::printf("  and %llu CAN frames of '%s' on %s%s\n", static_cast<unsigned long long>(frames_in_file_),
-                  a_.can_log.c_str(), a_.can_uri.c_str(),
-                  can_error_frames_ ? (" (" + std::to_string(can_error_frames_) + " error frames not sent)").c_str() : "");
+      std::printf(
+          "  and %llu CAN frames of '%s' on %s%s\n", static_cast<unsigned long long>(frames_in_file_),
+          a_.can_log.c_str(), a_.can_uri.c_str(),
+          can_error_frames_ ? (" (" + std::to_string(can_error_frames_) + " error frames not sent)").c_str() : "");
     for (const std::string& name : a_.topics)
       if (topics_[static_cast<std::size_t>(TopicIndex(name))].in_file == 0)
         std::printf("note: %s is not in the recording\n", name.c_str());
@@ -416,7 +420,8 @@ class Replay {
       if (topics_[i].out && topics_[i].out->MatchedReaders() == 0)
         missing += (missing.empty() ? "" : ", ") + std::string(Topics()[i].name);
     if (!missing.empty() && !Interrupted())
-      std::printf("no reader after %s s of: %s (starting anyway)\n", FormatG(a_.wait_readers_s).c_str(), missing.c_str());
+      std::printf("no reader after %s s of: %s (starting anyway)\n", FormatG(a_.wait_readers_s).c_str(),
+                  missing.c_str());
     std::fflush(stdout);
   }
 
@@ -468,17 +473,23 @@ class Replay {
         } catch (const dds::DdsError& e) {
           throw ReplayError(std::string(Topics()[static_cast<std::size_t>(topic)].name) + ": " + e.what(), 1);
         } catch (const std::exception& e) {  // the file changed since the scan
-          BadInput("'" + a_.file + "': the message at byte offset " + std::to_string(m.offset) + " does not decode: " +
-                   e.what());
+          BadInput("'" + a_.file + "': the message at byte offset " + std::to_string(m.offset) +
+                   " does not decode: " + e.what());
         }
         ++ts.sent;
         ++messages_sent_;
         have_m = NextMessage(r, m, topic);
       } else {
         switch (bus_->Send(f)) {
-          case can::SendResult::kOk: ++frames_sent_; break;
-          case can::SendResult::kDropped: ++frames_dropped_; break;
-          case can::SendResult::kError: ++frames_failed_; break;
+          case can::SendResult::kOk:
+            ++frames_sent_;
+            break;
+          case can::SendResult::kDropped:
+            ++frames_dropped_;
+            break;
+          case can::SendResult::kError:
+            ++frames_failed_;
+            break;
         }
         have_f = log->Next(f);
       }

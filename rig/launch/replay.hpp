@@ -30,15 +30,15 @@
 namespace hil::rig {
 
 struct ReplayArgs {
-  std::string file;                   ///< the MCAP recording
-  double speed = 1.0;                 ///< 0.1..1000, x the recorded pace
-  int domain = 0;                     ///< DDS domain to publish on
+  std::string file;    ///< the MCAP recording
+  double speed = 1.0;  ///< 0.1..1000, x the recorded pace
+  int domain = 0;      ///< DDS domain to publish on
   std::string dds_profile = "loopback";
-  std::string can_log;                ///< candump -l log to send ("": none); needs can_uri
-  std::string can_uri;                ///< CAN transport for the log's frames
-  std::vector<std::string> topics;    ///< replay only these topics (empty: every rig topic)
-  double wait_readers_s = 2.0;        ///< wait this long at most for readers before starting
-  bool progress = true;               ///< progress line on a terminal
+  std::string can_log;              ///< candump -l log to send ("": none); needs can_uri
+  std::string can_uri;              ///< CAN transport for the log's frames
+  std::vector<std::string> topics;  ///< replay only these topics (empty: every rig topic)
+  double wait_readers_s = 2.0;      ///< wait this long at most for readers before starting
+  bool progress = true;             ///< progress line on a terminal
 };
 
 /// Runs the replay; prints a summary (messages per topic). Returns 0 when everything was sent

@@ -108,20 +108,21 @@ double Seconds(const YAML::Node& n, const std::string& key, const std::string& f
 bool IsNodeName(std::string_view s) {
   if (s.empty() || s.size() > 63 || s.front() == '.') return false;
   return std::all_of(s.begin(), s.end(), [](char ch) {
-    return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_' ||
-           ch == '-' || ch == '.';
+    return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_' || ch == '-' ||
+           ch == '.';
   });
 }
 
 const std::vector<std::string>& RoleKeys() {
-  static const std::vector<std::string> keys{"name",           "exec",     "args", "wrap", "lockstep_cpus",
-                                             "lockstep_sched", "external", "lockstep"};
+  static const std::vector<std::string> keys{"name",          "exec",           "args",     "wrap",
+                                             "lockstep_cpus", "lockstep_sched", "external", "lockstep"};
   return keys;
 }
 
 RigConfig ParseRigConfig(const std::string& yaml_text, const std::string& file) {
   const YAML::Node root = config::ParseYamlDocument(yaml_text, file);
-  if (!root || !root.IsMap()) throw ConfigError(file, "", Text(root), "is not a mapping", "a rig configuration (docs/operating.md)");
+  if (!root || !root.IsMap())
+    throw ConfigError(file, "", Text(root), "is not a mapping", "a rig configuration (docs/operating.md)");
   OnlyKeys(root, "", {"dds", "can", "truth_period_s", "ready_timeout_s", "stop_timeout_s", "roles"}, file);
   RigConfig c;
   c.source = file;
@@ -144,7 +145,8 @@ RigConfig ParseRigConfig(const std::string& yaml_text, const std::string& file) 
       c.can.simulator_uri = Scalar(n["simulator"], "can.simulator", file);
       c.can.controllers_uri = Scalar(n["controllers"], "can.controllers", file);
     } else {
-      throw ConfigError(file, "can", Text(n), "is not a CAN wiring", "udp, a URI, or {simulator: URI, controllers: URI}");
+      throw ConfigError(file, "can", Text(n), "is not a CAN wiring",
+                        "udp, a URI, or {simulator: URI, controllers: URI}");
     }
   }
   c.ready_timeout_s = Seconds(root["ready_timeout_s"], "ready_timeout_s", file, c.ready_timeout_s);
@@ -153,26 +155,32 @@ RigConfig ParseRigConfig(const std::string& yaml_text, const std::string& file) 
     try {
       d = t.as<double>();
     } catch (const YAML::Exception&) {
-      throw ConfigError(file, "truth_period_s", Text(t), "is not a number", "seconds in [0.005, 1], a multiple of the SYNC period");
+      throw ConfigError(file, "truth_period_s", Text(t), "is not a number",
+                        "seconds in [0.005, 1], a multiple of the SYNC period");
     }
     if (!(d >= 0.005 && d <= 1.0))
-      throw ConfigError(file, "truth_period_s", Text(t), "is out of range", "seconds in [0.005, 1], a multiple of the SYNC period");
+      throw ConfigError(file, "truth_period_s", Text(t), "is out of range",
+                        "seconds in [0.005, 1], a multiple of the SYNC period");
     c.truth_period_s = d;
   }
   c.stop_timeout_s = Seconds(root["stop_timeout_s"], "stop_timeout_s", file, c.stop_timeout_s);
   const YAML::Node roles = root["roles"];
-  if (!roles || !roles.IsMap()) throw ConfigError(file, "roles", Text(roles), roles ? "is not a mapping" : "is missing", "the four roles");
+  if (!roles || !roles.IsMap())
+    throw ConfigError(file, "roles", Text(roles), roles ? "is not a mapping" : "is missing", "the four roles");
   static const std::vector<std::string> kRoles{"simulator", "master", "speed_controller", "monitor"};
   OnlyKeys(roles, "roles", {kRoles.begin(), kRoles.end()}, file);
   for (const std::string& r : kRoles) {
     const std::string key = "roles." + r;
     const YAML::Node n = roles[r];
-    if (!n) throw ConfigError(file, key, std::string(config::kMissingValue), "is missing", "every role: simulator, master, speed_controller, monitor");
+    if (!n)
+      throw ConfigError(file, key, std::string(config::kMissingValue), "is missing",
+                        "every role: simulator, master, speed_controller, monitor");
     if (!n.IsMap()) throw ConfigError(file, key, Text(n), "is not a mapping", "{exec: ..., args: [...]}");
     OnlyKeys(n, key, {RoleKeys().begin(), RoleKeys().end()}, file);
     RoleConfig rc;
     rc.role = r;
-    rc.name = n["name"] ? Scalar(n["name"], key + ".name", file) : "hil-" + (r == "speed_controller" ? std::string("speed-controller") : r);
+    rc.name = n["name"] ? Scalar(n["name"], key + ".name", file)
+                        : "hil-" + (r == "speed_controller" ? std::string("speed-controller") : r);
     rc.external = Bool(n["external"], key + ".external", file, false);
     if (!rc.external) rc.exec = Scalar(n["exec"], key + ".exec", file);
     rc.args = StringList(n["args"], key + ".args", file);
@@ -186,8 +194,7 @@ RigConfig ParseRigConfig(const std::string& yaml_text, const std::string& file) 
       rc.lockstep_batch = v == "batch";
     }
     if (rc.name.size() > 63) throw ConfigError(file, key + ".name", rc.name, "is too long", "at most 63 characters");
-    if (!IsNodeName(rc.name))
-      throw ConfigError(file, key + ".name", rc.name, "is not a node name", kNodeNameForm);
+    if (!IsNodeName(rc.name)) throw ConfigError(file, key + ".name", rc.name, "is not a node name", kNodeNameForm);
     for (const RoleConfig& other : c.roles)
       if (other.name == rc.name)
         throw ConfigError(file, key + ".name", rc.name, "is the name of roles." + other.role + " too",
@@ -196,7 +203,8 @@ RigConfig ParseRigConfig(const std::string& yaml_text, const std::string& file) 
     c.roles.push_back(rc);
   }
   if (!FindRole(c, "simulator")->lockstep)
-    throw ConfigError(file, "roles.simulator.lockstep", "false", "is not allowed", "true: the simulator is the lockstep time master");
+    throw ConfigError(file, "roles.simulator.lockstep", "false", "is not allowed",
+                      "true: the simulator is the lockstep time master");
   return c;
 }
 

@@ -11,11 +11,11 @@ namespace hil::rig {
 
 /// One role of the rig (simulator, master, speed_controller, monitor).
 struct RoleConfig {
-  std::string role;                ///< the key under `roles`
-  std::string name;                ///< node name (its NodeHealth key); default "hil-<role>"
-  std::string exec;                ///< executable: a path, or a name looked up next to hil-rig, then in PATH
-  std::vector<std::string> args;   ///< with {placeholders}
-  std::vector<std::string> wrap;   ///< prefix command (e.g. [ip, netns, exec, hostA])
+  std::string role;               ///< the key under `roles`
+  std::string name;               ///< node name (its NodeHealth key); default "hil-<role>"
+  std::string exec;               ///< executable: a path, or a name looked up next to hil-rig, then in PATH
+  std::vector<std::string> args;  ///< with {placeholders}
+  std::vector<std::string> wrap;  ///< prefix command (e.g. [ip, netns, exec, hostA])
   /// Lockstep runs only: CPUs the process is pinned to (sched_setaffinity before exec); empty:
   /// not pinned. CPUs this host does not offer are left out at start; if none is left, the role
   /// is not pinned. Real-time runs are never pinned (docs/operating.md, "The rig file").
@@ -26,24 +26,24 @@ struct RoleConfig {
   /// other runs: one context switch per hand-off instead of two or three (docs/operating.md,
   /// "The rig file"). Real-time runs never change the policy.
   bool lockstep_batch = false;
-  bool external = false;           ///< already running elsewhere: not started, waited for
-  bool lockstep = true;            ///< takes part in lockstep
+  bool external = false;  ///< already running elsewhere: not started, waited for
+  bool lockstep = true;   ///< takes part in lockstep
 };
 
 /// How the CAN side is wired.
 struct CanConfig {
-  std::string kind = "udp";        ///< "udp" (the rig allocates a loopback UDP pair) or "uri"
-  std::string simulator_uri;       ///< kind "uri": the simulator's side
-  std::string controllers_uri;     ///< kind "uri": the speed controller's side
+  std::string kind = "udp";     ///< "udp" (the rig allocates a loopback UDP pair) or "uri"
+  std::string simulator_uri;    ///< kind "uri": the simulator's side
+  std::string controllers_uri;  ///< kind "uri": the speed controller's side
 };
 
 struct RigConfig {
   std::string dds_profile = "loopback";
   CanConfig can;
-  double truth_period_s = 0.1;     ///< the simulator's ground-truth period (lockstep cadence of rig and monitor)
+  double truth_period_s = 0.1;  ///< the simulator's ground-truth period (lockstep cadence of rig and monitor)
   double ready_timeout_s = 30.0;
   double stop_timeout_s = 5.0;
-  std::vector<RoleConfig> roles;   ///< in start order: simulator first
+  std::vector<RoleConfig> roles;  ///< in start order: simulator first
   std::string source;
 };
 
@@ -51,8 +51,7 @@ struct RigConfig {
 /// also its log file's name under --out, so it can hold no '/' and cannot be "." or "..".
 bool IsNodeName(std::string_view s);
 /// The form IsNodeName accepts, for messages.
-inline constexpr const char* kNodeNameForm =
-    "1..63 of letters, digits, '_', '-' and '.', not starting with '.'";
+inline constexpr const char* kNodeNameForm = "1..63 of letters, digits, '_', '-' and '.', not starting with '.'";
 
 /// The keys a role of the rig file may have (roles.X.KEY), as the parser accepts them.
 const std::vector<std::string>& RoleKeys();

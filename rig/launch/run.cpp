@@ -2,9 +2,9 @@
 
 #include "rig/launch/format.hpp"
 
-#include <nlohmann/json.hpp>
 #include <signal.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <atomic>
 #include <cmath>
@@ -31,10 +31,10 @@
 #include "interfaces/time/step_clock.hpp"
 #include "rig/launch/junit.hpp"
 #include "rig/launch/output.hpp"
-#include "rig/report/run_report.hpp"
 #include "rig/launch/process.hpp"
 #include "rig/launch/rig_config.hpp"
 #include "rig/monitor/verdict_channel.hpp"
+#include "rig/report/run_report.hpp"
 
 namespace hil::rig {
 namespace {
@@ -127,13 +127,15 @@ class Run {
     for (const RoleConfig& r : rig_.roles)
       if (lockstep_mode_ && !r.lockstep)
         throw RunError("role " + r.role + " (" + r.name +
-                           ") does not take part in lockstep; run the scenario with --mode realtime", 2);
+                           ") does not take part in lockstep; run the scenario with --mode realtime",
+                       2);
     step_period_ = Ns(params_.rates.speed_period_s);
     truth_every_ = std::llround(rig_.truth_period_s / params_.rates.speed_period_s);
     if (truth_every_ < 1 || std::abs(truth_every_ * params_.rates.speed_period_s - rig_.truth_period_s) > 1e-9)
       throw RunError(rig_.source + ": key 'truth_period_s': value '" + FormatG(rig_.truth_period_s) +
                          "' is not a multiple of rates.speed_period_s; expected a multiple of " +
-                         FormatG(params_.rates.speed_period_s) + " s", 2);
+                         FormatG(params_.rates.speed_period_s) + " s",
+                     2);
     if (a_.domain >= 0) {
       domain_ = a_.domain;
     } else {  // a domain no other run or test on this host holds, kept until the run ends
@@ -172,22 +174,29 @@ class Run {
     for (const RoleConfig& r : rig_.roles) {
       Node n;
       n.cfg = r;
-      const std::map<std::string, std::string> vars{
-          {"name", r.name}, {"mode", lockstep_mode_ ? "lockstep" : "realtime"}, {"domain", std::to_string(domain_)},
-          {"dds_profile", rig_.dds_profile}, {"can", r.role == "simulator" ? can_sim_ : can_ctrl_},
-          {"scenario", scenario_path_}, {"participants", participants}, {"out", fs::absolute(out_).string()},
-          {"truth_period", FormatG(rig_.truth_period_s)}, {"panel_port", std::to_string(a_.panel_port)}};
+      const std::map<std::string, std::string> vars{{"name", r.name},
+                                                    {"mode", lockstep_mode_ ? "lockstep" : "realtime"},
+                                                    {"domain", std::to_string(domain_)},
+                                                    {"dds_profile", rig_.dds_profile},
+                                                    {"can", r.role == "simulator" ? can_sim_ : can_ctrl_},
+                                                    {"scenario", scenario_path_},
+                                                    {"participants", participants},
+                                                    {"out", fs::absolute(out_).string()},
+                                                    {"truth_period", FormatG(rig_.truth_period_s)},
+                                                    {"panel_port", std::to_string(a_.panel_port)}};
       if (!r.external) {
         const std::string exe = FindProgram(r.exec);
         if (exe.empty())
           throw RunError(rig_.source + ": key 'roles." + r.role + ".exec': value '" + r.exec +
-                             "' is not an executable; expected a path, or a program next to hil-rig or in PATH", 2);
+                             "' is not an executable; expected a path, or a program next to hil-rig or in PATH",
+                         2);
         for (const std::string& w : r.wrap) n.argv.push_back(Expand(w, vars));
         if (!n.argv.empty()) {
           const std::string w0 = FindProgram(n.argv[0]);
           if (w0.empty())
             throw RunError(rig_.source + ": key 'roles." + r.role + ".wrap': value '" + n.argv[0] +
-                               "' is not an executable; expected a program in PATH", 2);
+                               "' is not an executable; expected a program in PATH",
+                           2);
           n.argv[0] = w0;
         }
         n.argv.push_back(exe);
@@ -212,7 +221,8 @@ class Run {
     } catch (const std::exception& e) {
       throw RunError(rig_.source + ": key 'dds.profile': value '" + rig_.dds_profile +
                          "' does not start a DDS participant (" + e.what() +
-                         "); expected loopback, multihost or a Cyclone XML file (docs/operating.md)", 2);
+                         "); expected loopback, multihost or a Cyclone XML file (docs/operating.md)",
+                     2);
     }
     ws_.emplace(*part_);
     t_health_.emplace(*part_);
@@ -227,8 +237,10 @@ class Run {
     r_ack_.emplace(*part_, *t_ack_);
     if (!verdict_channel_) {
       r_verdict_.emplace(*part_, *t_verdict_);
-      std::printf("the monitor is external: its verdict comes over DDS (hil/verdict), which any participant "
-                  "of domain %d can write\n", domain_);
+      std::printf(
+          "the monitor is external: its verdict comes over DDS (hil/verdict), which any participant "
+          "of domain %d can write\n",
+          domain_);
     }
     r_alarm_.emplace(*part_, *t_alarm_);
     // Validated here (BadTruth), not by the reader: the awaited step's own ground truth out of
@@ -267,18 +279,19 @@ class Run {
                                 "is not the CAN network's SYNC period",
                                 config::FormatNumber(sync_s) + " s (interfaces/can/hil.dbc)");
     if (std::llround(params_.rates.sync_period_s * 1e9) != can::kSyncPeriodNs)
-      throw config::ConfigError(file, "rates.sync_period_s", config::FormatNumber(params_.rates.sync_period_s),
-                                "differs from rates.speed_period_s",
-                                config::FormatNumber(sync_s) +
-                                    " s: on the rig layer 2 runs once per SYNC period, with layer 3");
+      throw config::ConfigError(
+          file, "rates.sync_period_s", config::FormatNumber(params_.rates.sync_period_s),
+          "differs from rates.speed_period_s",
+          config::FormatNumber(sync_s) + " s: on the rig layer 2 runs once per SYNC period, with layer 3");
   }
 
   // A CAN URI both rig processes can open: well formed, and not the in-process virtual:// bus.
   static void CheckCanUri(const std::string& uri, const std::string& where) {
     if (const std::string why = can::CheckBusUri(uri); !why.empty()) throw RunError(where + ": " + why, 2);
     if (uri.rfind("virtual://", 0) == 0)
-      throw RunError(where + " is an in-process bus, which the rig's nodes (separate processes) cannot share; "
-                                 "expected udp://LOCAL_PORT@REMOTE_HOST:REMOTE_PORT or socketcan://IFACE",
+      throw RunError(where +
+                         " is an in-process bus, which the rig's nodes (separate processes) cannot share; "
+                         "expected udp://LOCAL_PORT@REMOTE_HOST:REMOTE_PORT or socketcan://IFACE",
                      2);
   }
 
@@ -310,8 +323,8 @@ class Run {
         std::string wanted;
         for (const int c : n.cfg.lockstep_cpus) wanted += (wanted.empty() ? "" : ",") + std::to_string(c);
         placement = ", not pinned (roles." + n.cfg.role + ".lockstep_cpus" +
-                    (a_.cpu_slot > 0 ? " of CPU slot " + std::to_string(a_.cpu_slot) : std::string()) + ": CPU " + wanted +
-                    ", none of them here)";
+                    (a_.cpu_slot > 0 ? " of CPU slot " + std::to_string(a_.cpu_slot) : std::string()) + ": CPU " +
+                    wanted + ", none of them here)";
       }
       // Scheduling policy (roles.X.lockstep_sched), in lockstep only.
       const bool batch = lockstep_mode_ && n.cfg.lockstep_batch;
@@ -360,8 +373,8 @@ class Run {
                " s with its lockstep watchdog: " + (it != stuck_.end() ? it->second : std::string("(no alarm came)")) +
                "; its log: " + log.string());
         } else {
-          Fail("node " + n.cfg.name + " (role " + n.cfg.role + ") died: " + st->ToString() + " at t = " +
-               FormatG(sim_time_s_) + " s; its log: " + log.string());
+          Fail("node " + n.cfg.name + " (role " + n.cfg.role + ") died: " + st->ToString() +
+               " at t = " + FormatG(sim_time_s_) + " s; its log: " + log.string());
         }
       }
     }
@@ -405,8 +418,11 @@ class Run {
     while (r_ack_->TakeOne(ack)) {
       if (std::strcmp(ack.issuer, kRigNodeName) == 0) acks_[ack.command_id] = ack;
       if (acted_on_.size() < kMaxActedOn)
-        acted_on_.push_back({{"t_s", ack.sample_time_ns * 1e-9}, {"issuer", ack.issuer}, {"command_id", ack.command_id},
-                             {"accepted", static_cast<bool>(ack.accepted)}, {"reason", ack.reason}});
+        acted_on_.push_back({{"t_s", ack.sample_time_ns * 1e-9},
+                             {"issuer", ack.issuer},
+                             {"command_id", ack.command_id},
+                             {"accepted", static_cast<bool>(ack.accepted)},
+                             {"reason", ack.reason}});
       ++acks_seen_;
     }
     if (verdict_channel_ && verdict_channel_->Poll()) {
@@ -471,7 +487,8 @@ class Run {
       }
       if (watchdog.Expired())
         throw RunError("waited " + FormatG(timeout_s) + " s (simulated time standing at " + FormatG(sim_time_s_) +
-                           " s) for " + what, 1);
+                           " s) for " + what,
+                       1);
       ws_->Wait(std::chrono::milliseconds(50));
       Progress(false);
     }
@@ -492,7 +509,8 @@ class Run {
       CheckChildren();
       if (ready_by.Expired())
         throw RunError("not ready after " + FormatG(rig_.ready_timeout_s) + " s: " + missing +
-                           " never reported its health on hil/node_health", 1);
+                           " never reported its health on hil/node_health",
+                       1);
       ws_->Wait(std::chrono::milliseconds(50));
     }
     if (!w_cmd_->WaitForReaders(1, Ns(rig_.ready_timeout_s)))
@@ -559,18 +577,19 @@ class Run {
       const nanoseconds t = time::StepTime(want, step_period_);
       // The step's ground truth, by its time; one out of its documented range (the plant
       // left them) stands for the step: hil-monitor raises the alarm that fails the run.
-      WaitFor([&] {
-                if (bad_truth_) {
-                  bad_truth_ = false;
-                  Fail("hil/ground_truth of t = " + FormatG(t.count() * 1e-9) + " s out of its range: " + bad_truth_why_);
-                  sim_time_s_ = t.count() * 1e-9;
-                  return true;
-                }
-                if (!awaited_truth_) return false;
-                sim_time_s_ = t.count() * 1e-9;
-                return true;
-              },
-              "hil/ground_truth of step " + std::to_string(want) + " (t = " + FormatG(t.count() * 1e-9) + " s)", 60.0);
+      WaitFor(
+          [&] {
+            if (bad_truth_) {
+              bad_truth_ = false;
+              Fail("hil/ground_truth of t = " + FormatG(t.count() * 1e-9) + " s out of its range: " + bad_truth_why_);
+              sim_time_s_ = t.count() * 1e-9;
+              return true;
+            }
+            if (!awaited_truth_) return false;
+            sim_time_s_ = t.count() * 1e-9;
+            return true;
+          },
+          "hil/ground_truth of step " + std::to_string(want) + " (t = " + FormatG(t.count() * 1e-9) + " s)", 60.0);
       while (next_event < scenario_.mission.size() && EventStep(scenario_.mission[next_event]) <= want) {
         Command(scenario_.mission[next_event], t);
         ++next_event;
@@ -621,7 +640,8 @@ class Run {
     const bool tty = a_.progress && ::isatty(STDOUT_FILENO);
     progress_tty_ = tty;
     const nanoseconds now = mono_.Now();
-    if (!final && now - last_progress_ < (tty ? std::chrono::milliseconds(250) : std::chrono::milliseconds(10000))) return;
+    if (!final && now - last_progress_ < (tty ? std::chrono::milliseconds(250) : std::chrono::milliseconds(10000)))
+      return;
     if (!final && !tty && !a_.progress) return;
     last_progress_ = now;
     const double total = scenario_.duration_s;
@@ -629,8 +649,8 @@ class Run {
     const double left = sim_time_s_ > 1.0 ? elapsed * (total - sim_time_s_) / sim_time_s_ : 0.0;
     char line[256];
     std::snprintf(line, sizeof line, "t = %7.1f / %.0f s | depth %6.2f m | %s | %5.1fx real time | %4.0f s left",
-                  sim_time_s_, total, have_truth_ ? truth_.depth_m : 0.0,
-                  control_state_name(), elapsed > 0 ? sim_time_s_ / elapsed : 0.0, final ? 0.0 : left);
+                  sim_time_s_, total, have_truth_ ? truth_.depth_m : 0.0, control_state_name(),
+                  elapsed > 0 ? sim_time_s_ / elapsed : 0.0, final ? 0.0 : left);
     if (tty) std::printf("\r\033[K%s%s", line, final ? "\n" : "");
     else std::printf("%s\n", line);
     std::fflush(stdout);
@@ -692,8 +712,11 @@ class Run {
     if (have) {
       for (std::uint32_t i = 0; i < verdict_.criteria_count && i < 8; ++i) {
         const hil_Criterion& c = verdict_.criteria[i];
-        criteria.push_back({{"name", c.name}, {"value", c.value}, {"limit", c.limit},
-                            {"evaluated", static_cast<bool>(c.evaluated)}, {"passed", static_cast<bool>(c.passed)}});
+        criteria.push_back({{"name", c.name},
+                            {"value", c.value},
+                            {"limit", c.limit},
+                            {"evaluated", static_cast<bool>(c.evaluated)},
+                            {"passed", static_cast<bool>(c.passed)}});
       }
     } else {
       Fail(verdict_channel_ ? "no verdict from hil-monitor (on its verdict channel)" : "no verdict from hil-monitor");
@@ -759,7 +782,8 @@ class Run {
       JUnitCase tc{c["name"].get<std::string>(), "", 0.0};
       if (!c["evaluated"].get<bool>()) tc.failure = "not evaluated (not enough data)";
       else if (!c["passed"].get<bool>())
-        tc.failure = "value " + FormatG(c["value"].get<double>()) + " against limit " + FormatG(c["limit"].get<double>());
+        tc.failure =
+            "value " + FormatG(c["value"].get<double>()) + " against limit " + FormatG(c["limit"].get<double>());
       suite.cases.push_back(tc);
     }
     JUnitCase run_case{"run", "", wall_s_};
@@ -769,7 +793,8 @@ class Run {
     // and takes the report with it (so that no file in the folder claims a pass).
     bool written = true;
     try {
-      file::WriteFileAtomically(fs::path(out_) / "summary.json", j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n");
+      file::WriteFileAtomically(fs::path(out_) / "summary.json",
+                                j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n");
       WriteJUnit(fs::path(out_) / "junit.xml", {suite});
     } catch (const file::WriteError& e) {
       Fail(e.what());
@@ -790,13 +815,16 @@ class Run {
       Json ports = Json::array();
       for (std::uint32_t i = 0; i < h.input_port_count && i < 6; ++i) {
         const hil_PortInput& p = h.input_ports[i];
-        ports.push_back({{"port", p.port}, {"foreign", p.foreign}, {"malformed", p.malformed}, {"extra", p.extra},
+        ports.push_back({{"port", p.port},
+                         {"foreign", p.foreign},
+                         {"malformed", p.malformed},
+                         {"extra", p.extra},
                          {"lost", p.lost}});
       }
       all[name] = ports;
     }
-    all[kRigNodeName] = Json::array({{{"port", "hil/ground_truth"}, {"foreign", 0}, {"malformed", malformed_truth_},
-                                      {"extra", 0}, {"lost", 0}}});
+    all[kRigNodeName] = Json::array(
+        {{{"port", "hil/ground_truth"}, {"foreign", 0}, {"malformed", malformed_truth_}, {"extra", 0}, {"lost", 0}}});
     return all;
   }
 
@@ -935,11 +963,11 @@ class Run {
   std::uint64_t command_id_ = 0;
   std::vector<std::string> failures_;
   bool death_seen_ = false, config_error_ = false, progress_tty_ = false;
-  bool started_ = false;                 ///< every node reported ready
-  bool refused_configuration_ = false;   ///< a node exited with code 2 before that
+  bool started_ = false;                ///< every node reported ready
+  bool refused_configuration_ = false;  ///< a node exited with code 2 before that
   double sim_time_s_ = 0.0, wall_s_ = 0.0;
-  nanoseconds last_progress_{0};               ///< on mono_: the last progress line
-  time::Stopwatch progress_watch_{mono_};     ///< wall time since the run began, for the rate
+  nanoseconds last_progress_{0};           ///< on mono_: the last progress line
+  time::Stopwatch progress_watch_{mono_};  ///< wall time since the run began, for the rate
 };
 
 void InstallRigSignals() {

@@ -8,29 +8,29 @@
 namespace hil::rig {
 
 struct RunArgs {
-  std::string scenario_file;   ///< empty: the built-in default scenario
-  std::string rig_file;        ///< empty: the built-in rig/rig.yaml
+  std::string scenario_file;  ///< empty: the built-in default scenario
+  std::string rig_file;       ///< empty: the built-in rig/rig.yaml
   std::string out_dir = "out/run";
-  std::string mode;            ///< "", "lockstep" or "realtime": overrides the scenario's
-  int domain = -1;             ///< DDS domain; -1: a free one, leased (interfaces/dds/domain_lease.hpp)
-  std::string can_uri;         ///< overrides the rig file's CAN wiring (both sides)
-  int udp_port_base = 0;       ///< 0: derived from the domain
-  std::string params_file;     ///< passed to every node as --params
-  bool progress = true;        ///< progress line on a terminal
-  double drain_s = 1.0;        ///< after a node dies, let the others run this long (wall)
-  int panel_port = 0;          ///< hil-monitor's web panel port ({panel_port}); 0: any free port
-  int cpu_slot = 0;            ///< lockstep pinning: the rig's CPU set shifted this many widths (ShiftLockstepCpus)
+  std::string mode;         ///< "", "lockstep" or "realtime": overrides the scenario's
+  int domain = -1;          ///< DDS domain; -1: a free one, leased (interfaces/dds/domain_lease.hpp)
+  std::string can_uri;      ///< overrides the rig file's CAN wiring (both sides)
+  int udp_port_base = 0;    ///< 0: derived from the domain
+  std::string params_file;  ///< passed to every node as --params
+  bool progress = true;     ///< progress line on a terminal
+  double drain_s = 1.0;     ///< after a node dies, let the others run this long (wall)
+  int panel_port = 0;       ///< hil-monitor's web panel port ({panel_port}); 0: any free port
+  int cpu_slot = 0;         ///< lockstep pinning: the rig's CPU set shifted this many widths (ShiftLockstepCpus)
 };
 
 /// Runs one scenario; returns 0 on pass, 1 on fail, 2 on bad configuration.
 int RunScenarioCommand(const RunArgs& a);
 
 struct TestArgs {
-  std::string dir;             ///< folder of scenario files (*.yaml)
+  std::string dir;  ///< folder of scenario files (*.yaml)
   std::string rig_file;
   std::string out_dir = "out/test";
-  unsigned jobs = 0;           ///< 0: one run per two cores
-  int domain_base = -1;        ///< DDS domain of the first scenario, the others following; -1: each leases one
+  unsigned jobs = 0;     ///< 0: one run per two cores
+  int domain_base = -1;  ///< DDS domain of the first scenario, the others following; -1: each leases one
   std::string mode;
 };
 

@@ -1,7 +1,7 @@
 // `hil-rig test DIR`: every scenario of a folder, each as its own `hil-rig run` (its own DDS
 // domain and CAN channel), several at once, and one aggregate report.
-#include <nlohmann/json.hpp>
 #include <signal.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cstdio>
@@ -16,9 +16,9 @@
 #include "interfaces/time/deadline.hpp"
 #include "rig/launch/junit.hpp"
 #include "rig/launch/output.hpp"
-#include "rig/report/run_report.hpp"
 #include "rig/launch/process.hpp"
 #include "rig/launch/run.hpp"
+#include "rig/report/run_report.hpp"
 
 namespace hil::rig {
 namespace {
@@ -32,7 +32,8 @@ int RunTestCommand(const TestArgs& a) {
     if (e.is_regular_file() && (e.path().extension() == ".yaml" || e.path().extension() == ".yml"))
       files.push_back(e.path());
   if (ec) {
-    std::fprintf(stderr, "hil-rig test: %s: %s; expected a folder of scenario files\n", a.dir.c_str(), ec.message().c_str());
+    std::fprintf(stderr, "hil-rig test: %s: %s; expected a folder of scenario files\n", a.dir.c_str(),
+                 ec.message().c_str());
     return 2;
   }
   if (files.empty()) {
@@ -50,11 +51,12 @@ int RunTestCommand(const TestArgs& a) {
     std::fprintf(stderr, "hil-rig test: --out: %s\n", e.what());
     return 2;
   }
-  std::printf("%zu scenarios from %s, %u at a time; output in %s\n", files.size(), a.dir.c_str(), jobs, a.out_dir.c_str());
+  std::printf("%zu scenarios from %s, %u at a time; output in %s\n", files.size(), a.dir.c_str(), jobs,
+              a.out_dir.c_str());
 
   struct Slot {
     std::size_t index;
-    unsigned cpu_slot;  ///< the copy of the rig's lockstep CPUs this run is pinned to (--cpu-slot)
+    unsigned cpu_slot;                      ///< the copy of the rig's lockstep CPUs this run is pinned to (--cpu-slot)
     std::optional<dds::DomainLease> lease;  ///< the run's domain, held here while it runs (no --domain-base)
     std::optional<ChildProcess> proc;
   };
@@ -85,8 +87,16 @@ int RunTestCommand(const TestArgs& a) {
         }
       }
       const int domain = lease ? lease->first() : a.domain_base + static_cast<int>(next);
-      std::vector<std::string> argv{self, "run", files[next].string(), "--out", out.string(), "--domain",
-                                    std::to_string(domain), "--no-progress", "--cpu-slot", std::to_string(cpu_slot)};
+      std::vector<std::string> argv{self,
+                                    "run",
+                                    files[next].string(),
+                                    "--out",
+                                    out.string(),
+                                    "--domain",
+                                    std::to_string(domain),
+                                    "--no-progress",
+                                    "--cpu-slot",
+                                    std::to_string(cpu_slot)};
       if (!a.rig_file.empty()) argv.insert(argv.end(), {"--rig", a.rig_file});
       if (!a.mode.empty()) argv.insert(argv.end(), {"--mode", a.mode});
       Slot s{next, cpu_slot, std::move(lease), std::nullopt};
@@ -137,28 +147,32 @@ int RunTestCommand(const TestArgs& a) {
       s.time_s = j.value("wall_time_s", 0.0);
       for (const auto& c : j["criteria"]) {
         JUnitCase tc{c["name"].get<std::string>(), "", 0.0};
-        if (!c["passed"].get<bool>() || !c["evaluated"].get<bool>()) tc.failure = "value " + c["value"].dump() + " against limit " + c["limit"].dump();
+        if (!c["passed"].get<bool>() || !c["evaluated"].get<bool>())
+          tc.failure = "value " + c["value"].dump() + " against limit " + c["limit"].dump();
         s.cases.push_back(tc);
       }
     }
-    JUnitCase run{"run", ok ? "" : "hil-rig run: " + (results[i] ? results[i]->ToString() : std::string("not run")) +
-                                         " (see " + (fs::path(a.out_dir) / name / "hil-rig.log").string() + ")", s.time_s};
+    JUnitCase run{"run",
+                  ok ? ""
+                     : "hil-rig run: " + (results[i] ? results[i]->ToString() : std::string("not run")) + " (see " +
+                           (fs::path(a.out_dir) / name / "hil-rig.log").string() + ")",
+                  s.time_s};
     s.cases.push_back(run);
     suites.push_back(s);
-    agg.push_back({{"scenario", name}, {"file", files[i].string()}, {"passed", ok},
+    agg.push_back({{"scenario", name},
+                   {"file", files[i].string()},
+                   {"passed", ok},
                    {"summary", (fs::path(name) / "summary.json").string()}});
     std::string failing;
     if (j.is_object() && j.contains("failing"))
       for (const auto& f : j["failing"]) failing += (failing.empty() ? "" : ", ") + f.get<std::string>();
-    else if (!ok)
-      failing = "no summary";
+    else if (!ok) failing = "no summary";
     index.push_back({name, ok, fs::path(name) / "report.html", failing});
   }
   // The aggregate verdict, each file whole or not at all; one that cannot be written fails the test.
   bool written = true;
   try {
-    const fs::path page = report::WriteIndex(index, fs::path(a.out_dir) / "index.html",
-                                             "hil-rig test " + a.dir);
+    const fs::path page = report::WriteIndex(index, fs::path(a.out_dir) / "index.html", "hil-rig test " + a.dir);
     std::printf("reports: %s\n", page.c_str());
     WriteJUnit(fs::path(a.out_dir) / "junit.xml", suites);
     const nlohmann::ordered_json sum{{"passed", passed == files.size()}, {"scenarios", agg}, {"wall_time_s", wall}};
@@ -170,7 +184,8 @@ int RunTestCommand(const TestArgs& a) {
     std::error_code rm;
     for (const std::string& f : TestOutputFiles()) fs::remove(fs::path(a.out_dir) / f, rm);
   }
-  std::printf("%zu of %zu scenarios passed in %.0f s; JUnit: %s/junit.xml\n", passed, files.size(), wall, a.out_dir.c_str());
+  std::printf("%zu of %zu scenarios passed in %.0f s; JUnit: %s/junit.xml\n", passed, files.size(), wall,
+              a.out_dir.c_str());
   return written && passed == files.size() ? 0 : 1;
 }
 

@@ -18,7 +18,8 @@ LivenessWatch::HealthNews LivenessWatch::Take(const hil_NodeHealth& h, std::chro
   if (n.seen && h.overruns > n.overruns) {
     char text[sizeof(hil_Alarm::text)];
     std::snprintf(text, sizeof text, "%s overran its loop %llu times (total %llu)", h.node_name,
-                  static_cast<unsigned long long>(h.overruns - n.overruns), static_cast<unsigned long long>(h.overruns));
+                  static_cast<unsigned long long>(h.overruns - n.overruns),
+                  static_cast<unsigned long long>(h.overruns));
     news.alarm = MonitorAlarm{hil_SEVERITY_WARNING, kAlarmOverrun, text};
   }
   news.back = n.lost;

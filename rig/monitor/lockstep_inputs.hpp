@@ -29,9 +29,9 @@ class LockstepInputs {
 
   /// The inputs of one step.
   struct Step {
-    std::int64_t t_ns;                 ///< the step's time
-    const hil_GroundTruth* truth;      ///< nullptr: its ground truth was out of range
-    const hil_MissionStatus* status;   ///< the mission status of its instant (with `truth`)
+    std::int64_t t_ns;                ///< the step's time
+    const hil_GroundTruth* truth;     ///< nullptr: its ground truth was out of range
+    const hil_MissionStatus* status;  ///< the mission status of its instant (with `truth`)
   };
   /// Step `k`'s inputs once they are in; nothing while one is missing.
   std::optional<Step> Due(std::int64_t k) const;

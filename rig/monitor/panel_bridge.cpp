@@ -13,7 +13,6 @@
 namespace hil::rig {
 namespace {
 
-
 /// `v` rounded to 0.001 (degrees from radians, for display).
 double Round3(double v) { return std::round(v * 1000.0) / 1000.0; }
 
@@ -91,17 +90,16 @@ void PanelBridge::Handle(const PanelInbound& m, std::chrono::nanoseconds now, st
     constexpr const char* kWhy = "not authorised: enter the operator token";
     spdlog::warn("panel {}: refused {} ({})", issuer, r.type, kWhy);
     if (std::holds_alternative<web::AlarmAcknowledgement>(*r.message))
-      out_.SendTo(m.client,
-                  web::AckResultJson(r.request_id, std::get<web::AlarmAcknowledgement>(*r.message).alarm_id, false, kWhy));
-    else
-      out_.SendTo(m.client, web::CommandResultJson(r.request_id, 0, false, "panel", kWhy));
+      out_.SendTo(m.client, web::AckResultJson(r.request_id, std::get<web::AlarmAcknowledgement>(*r.message).alarm_id,
+                                               false, kWhy));
+    else out_.SendTo(m.client, web::CommandResultJson(r.request_id, 0, false, "panel", kWhy));
     return;
   }
   if (const auto* a = std::get_if<web::AlarmAcknowledgement>(&*r.message)) {
     const bool ok = alarms_.Acknowledge(a->alarm_id, issuer);
     spdlog::info("panel {}: alarm {} acknowledged: {}", issuer, a->alarm_id, ok ? "yes" : "no such open alarm");
-    out_.SendTo(m.client,
-                web::AckResultJson(a->request_id, a->alarm_id, ok, ok ? "acknowledged" : "no unacknowledged alarm with that id"));
+    out_.SendTo(m.client, web::AckResultJson(a->request_id, a->alarm_id, ok,
+                                             ok ? "acknowledged" : "no unacknowledged alarm with that id"));
     if (ok) out_.Retain("alarms", alarms_.Json(std::max<std::int64_t>(t0_ns_, 0)));
     return;
   }
@@ -117,7 +115,8 @@ void PanelBridge::Handle(const PanelInbound& m, std::chrono::nanoseconds now, st
   pending_[mc.command_id] = {m.client, c.request_id, now};
   commands_.AddSent(mc.command_id, issuer, c);
   out_.Retain("commands", commands_.Json());
-  spdlog::info("panel {}: command {} ({}{}) sent to hil-master", issuer, mc.command_id, web::PanelCommandKindName(c.kind),
+  spdlog::info("panel {}: command {} ({}{}) sent to hil-master", issuer, mc.command_id,
+               web::PanelCommandKindName(c.kind),
                c.kind == web::PanelCommandKind::kStart
                    ? fmt::format(" to {:.2f} m at {:.2f} m/min", c.target_depth_m, c.speed_m_per_min)
                    : std::string());
@@ -127,9 +126,10 @@ void PanelBridge::TakeAck(const hil_MissionAck& a) {
   if (std::strncmp(a.issuer, issuer_prefix_.c_str(), issuer_prefix_.size()) != 0) return;
   const auto it = pending_.find(a.command_id);
   if (it == pending_.end()) return;
-  spdlog::info("panel {}: command {} {} by hil-master ({})", a.issuer, a.command_id, a.accepted ? "accepted" : "refused",
-               a.reason);
-  out_.SendTo(it->second.client, web::CommandResultJson(it->second.request_id, a.command_id, a.accepted, "master", a.reason));
+  spdlog::info("panel {}: command {} {} by hil-master ({})", a.issuer, a.command_id,
+               a.accepted ? "accepted" : "refused", a.reason);
+  out_.SendTo(it->second.client,
+              web::CommandResultJson(it->second.request_id, a.command_id, a.accepted, "master", a.reason));
   commands_.Resolve(a.command_id, a.accepted, a.reason);
   out_.Retain("commands", commands_.Json());
   pending_.erase(it);
@@ -148,16 +148,19 @@ bool PanelBridge::SnapshotDue(std::chrono::nanoseconds now) {
 
 std::string PanelHelloJson(std::string_view scenario, std::string_view mode, double update_hz,
                            const web::PanelLimits& limits, const config::DivePlannerParams& planner) {
-  const nlohmann::json hello = {
-      {"scenario", std::string(scenario)},
-      {"mode", std::string(mode)},
-      {"update_hz", update_hz},
-      {"panel_limits",
-       {{"min_depth_m", limits.min_depth_m}, {"max_depth_m", limits.max_depth_m},
-        {"min_speed_m_per_min", limits.min_speed_m_per_min}, {"max_speed_m_per_min", limits.max_speed_m_per_min}}},
-      {"attitude_limits_deg",
-       {{"safe_heel", Round3(planner.safe_heel_rad * kDegPerRad)}, {"safe_trim", Round3(planner.safe_trim_rad * kDegPerRad)},
-        {"limit_heel", Round3(planner.limit_heel_rad * kDegPerRad)}, {"limit_trim", Round3(planner.limit_trim_rad * kDegPerRad)}}}};
+  const nlohmann::json hello = {{"scenario", std::string(scenario)},
+                                {"mode", std::string(mode)},
+                                {"update_hz", update_hz},
+                                {"panel_limits",
+                                 {{"min_depth_m", limits.min_depth_m},
+                                  {"max_depth_m", limits.max_depth_m},
+                                  {"min_speed_m_per_min", limits.min_speed_m_per_min},
+                                  {"max_speed_m_per_min", limits.max_speed_m_per_min}}},
+                                {"attitude_limits_deg",
+                                 {{"safe_heel", Round3(planner.safe_heel_rad * kDegPerRad)},
+                                  {"safe_trim", Round3(planner.safe_trim_rad * kDegPerRad)},
+                                  {"limit_heel", Round3(planner.limit_heel_rad * kDegPerRad)},
+                                  {"limit_trim", Round3(planner.limit_trim_rad * kDegPerRad)}}}};
   return hello.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 

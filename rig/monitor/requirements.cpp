@@ -5,8 +5,7 @@
 #include <cmath>
 
 namespace hil::rig {
-namespace {
-}
+namespace {}
 
 void AbsStatistics::Add(double x) {
   const double a = std::abs(x);
@@ -46,16 +45,22 @@ void RequirementsMonitor::Add(const RequirementSample& s) {
 
 std::array<CriterionResult, RequirementsMonitor::kCriteria> RequirementsMonitor::Criteria() const {
   std::array<CriterionResult, kCriteria> r{};
-  r[0] = {"final_depth_error_m", final_error_, c_.final_depth_error_m, true, mission_seen_,
-          mission_seen_ && final_error_ < c_.final_depth_error_m};
+  r[0] = {"final_depth_error_m",  final_error_,
+          c_.final_depth_error_m, true,
+          mission_seen_,          mission_seen_ && final_error_ < c_.final_depth_error_m};
   const bool cruise = speed_pct_.count > 0;
-  r[1] = {"speed_error_avg_pct", speed_pct_.avg(), c_.speed_error_avg_pct, true, cruise || !c_.require_cruise,
-          cruise ? speed_pct_.avg() < c_.speed_error_avg_pct : !c_.require_cruise};
-  r[2] = {"heel_max_deg", heel_.max * kDegPerRad, c_.heel_max_deg, true, samples_ > 0,
-          samples_ > 0 && heel_.max * kDegPerRad <= c_.heel_max_deg + 1e-9};
-  r[3] = {"trim_max_deg", trim_.max * kDegPerRad, c_.trim_max_deg, true, samples_ > 0,
-          samples_ > 0 && trim_.max * kDegPerRad <= c_.trim_max_deg + 1e-9};
-  r[4] = {"critical_alarms", static_cast<double>(critical_alarms_), 0.0, true, true,
+  r[1] = {"speed_error_avg_pct",        speed_pct_.avg(),
+          c_.speed_error_avg_pct,       true,
+          cruise || !c_.require_cruise, cruise ? speed_pct_.avg() < c_.speed_error_avg_pct : !c_.require_cruise};
+  r[2] = {"heel_max_deg", heel_.max * kDegPerRad, c_.heel_max_deg,
+          true,           samples_ > 0,           samples_ > 0 && heel_.max * kDegPerRad <= c_.heel_max_deg + 1e-9};
+  r[3] = {"trim_max_deg", trim_.max * kDegPerRad, c_.trim_max_deg,
+          true,           samples_ > 0,           samples_ > 0 && trim_.max * kDegPerRad <= c_.trim_max_deg + 1e-9};
+  r[4] = {"critical_alarms",
+          static_cast<double>(critical_alarms_),
+          0.0,
+          true,
+          true,
           !c_.no_critical_alarms || critical_alarms_ == 0};
   return r;
 }

@@ -17,12 +17,12 @@ namespace hil::rig {
 /// One evaluation instant: what the monitor knows at a ground-truth sample.
 struct RequirementSample {
   double t_s = 0.0;
-  double measured_depth_m = 0.0;   ///< d_0, the mean of the depth meters
-  double planned_depth_m = 0.0;    ///< z_d (layer 1)
+  double measured_depth_m = 0.0;  ///< d_0, the mean of the depth meters
+  double planned_depth_m = 0.0;   ///< z_d (layer 1)
   control::DivePhase phase = control::DivePhase::kIdle;
   control::MissionState state = control::MissionState::kIdle;
   double target_depth_m = 0.0;
-  double speed_m_per_min = 0.0;    ///< commanded magnitude
+  double speed_m_per_min = 0.0;  ///< commanded magnitude
   double true_depth_rate_m_per_s = 0.0;
   double true_heel_rad = 0.0, true_trim_rad = 0.0;
 };

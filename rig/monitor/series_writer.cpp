@@ -3,12 +3,11 @@
 #include <cerrno>
 #include <cstring>
 
-#include "rig/web/panel_protocol.hpp"
 #include "config/units.hpp"
+#include "rig/web/panel_protocol.hpp"
 
 namespace hil::rig {
-namespace {
-}  // namespace
+namespace {}  // namespace
 
 SeriesWriter::SeriesWriter(const std::string& path, std::int64_t step_period_ns, bool lockstep)
     : path_(path), step_period_ns_(step_period_ns), lockstep_(lockstep), file_(std::fopen(path.c_str(), "w")) {
@@ -68,8 +67,8 @@ std::optional<std::string> SeriesWriter::Flush(bool all) {
       if (!(instr_at_t && states_at_t)) ++rows_incomplete_;
     }
     std::FILE* f = file_.get();
-    std::fprintf(f, "%.3f,%.4f,%.4f,%.4f,%.5f,%.5f", r.t_s, r.status.depth_m, r.status.planned_depth_m,
-                 r.truth.depth_m, r.truth.heel_rad * kDegPerRad, r.truth.trim_rad * kDegPerRad);
+    std::fprintf(f, "%.3f,%.4f,%.4f,%.4f,%.5f,%.5f", r.t_s, r.status.depth_m, r.status.planned_depth_m, r.truth.depth_m,
+                 r.truth.heel_rad * kDegPerRad, r.truth.trim_rad * kDegPerRad);
     for (double v : in->speed_m_per_min) std::fprintf(f, ",%.5f", v);
     for (double v : st->speed_m_per_min) std::fprintf(f, ",%.5f", v);
     std::fprintf(f, ",%.5f,%.5f", web::SyncErrorMPerMin(*st, 0), web::SyncErrorMPerMin(*st, 4));

@@ -93,8 +93,9 @@ Status McapReader::Open(const std::string& path) {
   struct stat st {};
   if (::fstat(::fileno(file_), &st) != 0 || !S_ISREG(st.st_mode)) {
     Close();
-    return status_ = Status::Error("cannot open '" + path + "': " +
-                                   (S_ISDIR(st.st_mode) ? std::string("it is a directory") : std::string("not a regular file")));
+    return status_ = Status::Error(
+               "cannot open '" + path +
+               "': " + (S_ISDIR(st.st_mode) ? std::string("it is a directory") : std::string("not a regular file")));
   }
   size_ = static_cast<std::uint64_t>(st.st_size);
   const auto not_mcap = [&](const std::string& why) {
@@ -128,10 +129,14 @@ Status McapReader::Open(const std::string& path) {
   std::uint64_t length = 0;
   const std::uint64_t at = offset_;
   switch (ReadRecordHeader(op, length)) {
-    case Read::kOk: break;
+    case Read::kOk:
+      break;
     case Read::kEnd:
-    case Read::kCut: Cut(); return status_;
-    case Read::kError: return status_;
+    case Read::kCut:
+      Cut();
+      return status_;
+    case Read::kError:
+      return status_;
   }
   if (op != kOpHeader) {
     Corrupt(at, "the first record has opcode " + Hex(op) + ", expected a Header (0x01)");
@@ -227,8 +232,8 @@ bool McapReader::ParseChannel(const std::string& body, std::uint64_t at) {
   Cursor c(body);
   McapChannel ch;
   std::uint32_t map_bytes = 0;
-  if (!c.U16(ch.id) || !c.U16(ch.schema_id) || !c.Str(ch.topic) || !c.Str(ch.message_encoding) ||
-      !c.U32(map_bytes) || map_bytes > c.left())
+  if (!c.U16(ch.id) || !c.U16(ch.schema_id) || !c.Str(ch.topic) || !c.Str(ch.message_encoding) || !c.U32(map_bytes) ||
+      map_bytes > c.left())
     return Corrupt(at, "a Channel record whose fields overrun it");
   const std::size_t map_end = c.at() + map_bytes;
   while (c.at() < map_end) {
@@ -251,10 +256,13 @@ bool McapReader::Next(McapMessage& out) {
     std::uint8_t op = 0;
     std::uint64_t length = 0;
     switch (ReadRecordHeader(op, length)) {
-      case Read::kOk: break;
+      case Read::kOk:
+        break;
       case Read::kEnd:  // the records end at a record boundary, but without Data End
-      case Read::kCut: return Cut();
-      case Read::kError: return false;
+      case Read::kCut:
+        return Cut();
+      case Read::kError:
+        return false;
     }
     switch (op) {
       case kOpMessage: {
@@ -285,10 +293,12 @@ bool McapReader::Next(McapMessage& out) {
         (void)Skip(length);
         ended_ = true;
         return false;
-      case kOpHeader: return Corrupt(at, "a second Header record");
+      case kOpHeader:
+        return Corrupt(at, "a second Header record");
       case kOpChunk:
-        return Corrupt(at, "a Chunk record: chunked (e.g. compressed) MCAP files are not supported, only the "
-                           "unchunked ones hil-monitor --record writes");
+        return Corrupt(at,
+                       "a Chunk record: chunked (e.g. compressed) MCAP files are not supported, only the "
+                       "unchunked ones hil-monitor --record writes");
       default:
         if (op == 0x00 || (op > kOpLastDefined && op < 0x80)) return Corrupt(at, "invalid opcode " + Hex(op));
         if (!Skip(length)) return false;  // indexes, attachments, metadata, private records

@@ -91,8 +91,7 @@ class Buf {
   std::vector<unsigned char>& b_;
 };
 
-void AppendSchema(Buf& b, std::uint16_t id, std::string_view name, std::string_view encoding,
-                  std::string_view data) {
+void AppendSchema(Buf& b, std::uint16_t id, std::string_view name, std::string_view encoding, std::string_view data) {
   const std::size_t r = b.Begin(kOpSchema);
   b.U16(id);
   b.Str(name);
@@ -102,8 +101,7 @@ void AppendSchema(Buf& b, std::uint16_t id, std::string_view name, std::string_v
 }
 
 void AppendChannel(Buf& b, std::uint16_t id, std::uint16_t schema_id, std::string_view topic,
-                   std::string_view message_encoding,
-                   const std::map<std::string, std::string>& metadata) {
+                   std::string_view message_encoding, const std::map<std::string, std::string>& metadata) {
   const std::size_t r = b.Begin(kOpChannel);
   b.U16(id);
   b.U16(schema_id);
@@ -125,8 +123,7 @@ McapWriter::McapWriter(McapWriterOptions options) : options_(options) {}
 McapWriter::~McapWriter() { (void)Close(); }
 
 Status McapWriter::Fail(const char* what, int err) const {
-  return Status::Error(std::string("McapWriter: cannot ") + what + " '" + path_ +
-                       "': " + std::strerror(err));
+  return Status::Error(std::string("McapWriter: cannot ") + what + " '" + path_ + "': " + std::strerror(err));
 }
 
 Status McapWriter::WriteBytes(const void* data, std::size_t size) {
@@ -187,8 +184,7 @@ Status McapWriter::Open(const std::string& path) {
   path_ = path;
   file_ = std::fopen(path.c_str(), "wb");
   if (!file_) {
-    return Status::Error("McapWriter: cannot open '" + path +
-                         "' for writing: " + std::strerror(errno));
+    return Status::Error("McapWriter: cannot open '" + path + "' for writing: " + std::strerror(errno));
   }
   if (!stdio_buffer_) stdio_buffer_ = std::make_unique<char[]>(kStdioBufferBytes);
   std::setvbuf(file_, stdio_buffer_.get(), _IOFBF, kStdioBufferBytes);
@@ -207,10 +203,9 @@ Status McapWriter::Open(const std::string& path) {
   return st;
 }
 
-std::uint16_t McapWriter::AddSchema(std::string_view name, std::string_view encoding,
-                                    std::string_view data) {
-  if (!file_ || schemas_.size() >= kMaxIds || name.size() > kMaxU32 ||
-      encoding.size() > kMaxU32 || data.size() > kMaxU32) {
+std::uint16_t McapWriter::AddSchema(std::string_view name, std::string_view encoding, std::string_view data) {
+  if (!file_ || schemas_.size() >= kMaxIds || name.size() > kMaxU32 || encoding.size() > kMaxU32 ||
+      data.size() > kMaxU32) {
     return 0;
   }
   const auto id = static_cast<std::uint16_t>(schemas_.size() + 1);
@@ -222,11 +217,10 @@ std::uint16_t McapWriter::AddSchema(std::string_view name, std::string_view enco
   return id;
 }
 
-std::uint16_t McapWriter::AddChannel(std::uint16_t schema_id, std::string_view topic,
-                                     std::string_view message_encoding,
+std::uint16_t McapWriter::AddChannel(std::uint16_t schema_id, std::string_view topic, std::string_view message_encoding,
                                      const std::map<std::string, std::string>& metadata) {
-  if (!file_ || channels_.size() >= kMaxIds || schema_id > schemas_.size() ||
-      topic.size() > kMaxU32 || message_encoding.size() > kMaxU32) {
+  if (!file_ || channels_.size() >= kMaxIds || schema_id > schemas_.size() || topic.size() > kMaxU32 ||
+      message_encoding.size() > kMaxU32) {
     return 0;
   }
   std::uint64_t metadata_bytes = 0;
@@ -237,18 +231,15 @@ std::uint16_t McapWriter::AddChannel(std::uint16_t schema_id, std::string_view t
   Buf b(scratch_);
   AppendChannel(b, id, schema_id, topic, message_encoding, metadata);
   if (!WriteScratch()) return 0;
-  channels_.push_back(
-      {schema_id, std::string(topic), std::string(message_encoding), metadata, 0});
+  channels_.push_back({schema_id, std::string(topic), std::string(message_encoding), metadata, 0});
   return id;
 }
 
-Status McapWriter::Write(std::uint16_t channel_id, std::uint32_t sequence,
-                         std::int64_t log_time_ns, std::int64_t publish_time_ns,
-                         std::span<const std::byte> data) {
+Status McapWriter::Write(std::uint16_t channel_id, std::uint32_t sequence, std::int64_t log_time_ns,
+                         std::int64_t publish_time_ns, std::span<const std::byte> data) {
   if (!file_) return Status::Error("McapWriter::Write: no file open");
   if (channel_id == 0 || channel_id > channels_.size()) {
-    return Status::Error("McapWriter::Write: unknown channel " + std::to_string(channel_id) +
-                         " in '" + path_ + "'");
+    return Status::Error("McapWriter::Write: unknown channel " + std::to_string(channel_id) + " in '" + path_ + "'");
   }
   std::uint64_t log_time = ToTimestamp(log_time_ns);
   if (total_messages_ > 0 && log_time < last_log_time_) log_time = last_log_time_;
@@ -281,9 +272,8 @@ Status McapWriter::Write(std::uint16_t channel_id, std::uint32_t sequence,
   return {};
 }
 
-Status McapWriter::Write(std::uint16_t channel_id, std::uint32_t sequence,
-                         std::int64_t log_time_ns, std::int64_t publish_time_ns,
-                         std::string_view data) {
+Status McapWriter::Write(std::uint16_t channel_id, std::uint32_t sequence, std::int64_t log_time_ns,
+                         std::int64_t publish_time_ns, std::string_view data) {
   return Write(channel_id, sequence, log_time_ns, publish_time_ns,
                std::as_bytes(std::span<const char>(data.data(), data.size())));
 }
@@ -345,8 +335,7 @@ Status McapWriter::Close() {
   begin = b.size();
   for (std::size_t i = 0; i < channels_.size(); ++i) {
     const ChannelInfo& c = channels_[i];
-    AppendChannel(b, static_cast<std::uint16_t>(i + 1), c.schema_id, c.topic, c.message_encoding,
-                  c.metadata);
+    AppendChannel(b, static_cast<std::uint16_t>(i + 1), c.schema_id, c.topic, c.message_encoding, c.metadata);
   }
   group(kOpChannel, begin);
   begin = b.size();

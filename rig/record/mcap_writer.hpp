@@ -92,17 +92,16 @@ class McapWriter {
   /// Writes a Channel record; returns its ID (>= 1), or 0 if no file is open, `schema_id` is
   /// neither 0 (no schema) nor an ID returned by AddSchema, or the write failed.
   /// `message_encoding` is e.g. "json"; `metadata` goes into the record's map.
-  std::uint16_t AddChannel(std::uint16_t schema_id, std::string_view topic,
-                           std::string_view message_encoding,
+  std::uint16_t AddChannel(std::uint16_t schema_id, std::string_view topic, std::string_view message_encoding,
                            const std::map<std::string, std::string>& metadata = {});
 
   /// Writes a Message record on `channel_id`. Fails, writing nothing, if no file is open or the
   /// channel was not added; fails if stdio reports a write error. May fflush (see the class).
-  Status Write(std::uint16_t channel_id, std::uint32_t sequence, std::int64_t log_time_ns,
-               std::int64_t publish_time_ns, std::span<const std::byte> data);
+  Status Write(std::uint16_t channel_id, std::uint32_t sequence, std::int64_t log_time_ns, std::int64_t publish_time_ns,
+               std::span<const std::byte> data);
   /// As above, with the message bytes as a string (e.g. JSON text).
-  Status Write(std::uint16_t channel_id, std::uint32_t sequence, std::int64_t log_time_ns,
-               std::int64_t publish_time_ns, std::string_view data);
+  Status Write(std::uint16_t channel_id, std::uint32_t sequence, std::int64_t log_time_ns, std::int64_t publish_time_ns,
+               std::string_view data);
 
   /// fflush()es the file (and fdatasync()s it if options.sync_on_flush). Ok if no file is open.
   Status Flush();
@@ -133,29 +132,29 @@ class McapWriter {
 
   Status WriteBytes(const void* data, std::size_t size);
   Status Reserve(std::uint64_t upcoming);  // keeps kReserveLowBytes allocated beyond the next `upcoming` bytes
-  Status Broken(Status st);      // the first failure: every later call returns it
-  Status WriteScratch();  // writes scratch_ and clears it
+  Status Broken(Status st);                // the first failure: every later call returns it
+  Status WriteScratch();                   // writes scratch_ and clears it
   Status Fail(const char* what, int err) const;
 
   McapWriterOptions options_;
   std::FILE* file_ = nullptr;
   std::unique_ptr<char[]> stdio_buffer_;  ///< file_'s buffer (outlives it; kept across Open)
   std::string path_;
-  std::uint64_t offset_ = 0;  // bytes written so far = file offset of the next record
-  std::uint64_t durable_offset_ = 0;  // offset_ at the last successful flush (a record boundary)
-  std::uint64_t reserved_end_ = 0;    // the file is allocated up to here (beyond its size)
-  bool reserving_ = true;   // false where the file system cannot allocate ahead
-  bool failed_ = false;     // a write, flush or reservation failed: the recording has ended
-  bool write_failed_ = false;  // a write or flush failed (not the reservation): cut back at Close
-  bool closing_ = false;    // in Close(): writes go into the space kept
-  std::string failure_;     // the first failure's message
+  std::uint64_t offset_ = 0;           // bytes written so far = file offset of the next record
+  std::uint64_t durable_offset_ = 0;   // offset_ at the last successful flush (a record boundary)
+  std::uint64_t reserved_end_ = 0;     // the file is allocated up to here (beyond its size)
+  bool reserving_ = true;              // false where the file system cannot allocate ahead
+  bool failed_ = false;                // a write, flush or reservation failed: the recording has ended
+  bool write_failed_ = false;          // a write or flush failed (not the reservation): cut back at Close
+  bool closing_ = false;               // in Close(): writes go into the space kept
+  std::string failure_;                // the first failure's message
   std::vector<SchemaInfo> schemas_;    // schemas_[id - 1]
   std::vector<ChannelInfo> channels_;  // channels_[id - 1]
   std::uint64_t total_messages_ = 0;
   std::uint64_t first_log_time_ = 0;
   std::uint64_t last_log_time_ = 0;
   std::uint64_t last_flush_log_time_ = 0;
-  std::vector<unsigned char> scratch_;  // Schema / Channel records and the summary
+  std::vector<unsigned char> scratch_;     // Schema / Channel records and the summary
   unsigned char message_header_[31] = {};  // opcode, length, channel, sequence, two times
 };
 

@@ -20,8 +20,18 @@ namespace hil::record {
 
 /// The topics a TopicRecorder writes, in channel order.
 enum class RecordedTopic : std::uint8_t {
-  kSensorReadings, kGroundTruth, kWinchSpeedInstructions, kWinchStates, kMissionCommand,
-  kMissionAck, kMissionStatus, kAlarm, kNodeHealth, kVerdict, kCanBusLoad, kCount
+  kSensorReadings,
+  kGroundTruth,
+  kWinchSpeedInstructions,
+  kWinchStates,
+  kMissionCommand,
+  kMissionAck,
+  kMissionStatus,
+  kAlarm,
+  kNodeHealth,
+  kVerdict,
+  kCanBusLoad,
+  kCount
 };
 
 /// One MCAP file of DDS samples. Not thread-safe; the caller takes the samples.
@@ -44,9 +54,8 @@ class TopicRecorder {
     to_json(doc, sample);  // in place: the topic's document from the previous sample
     text_.clear();
     text_out_ << doc;  // into text_, whose capacity stays (the same text as doc.dump())
-    return writer_.Write(channel_[static_cast<std::size_t>(topic)],
-                         static_cast<std::uint32_t>(sample.seq), sample.sample_time_ns,
-                         sample.publish_time_ns, text_);
+    return writer_.Write(channel_[static_cast<std::size_t>(topic)], static_cast<std::uint32_t>(sample.seq),
+                         sample.sample_time_ns, sample.publish_time_ns, text_);
   }
 
   /// Writes the summary and footer.

@@ -51,7 +51,6 @@ bool GnuplotAvailable();
 /// available columns), if gnuplot is not found ("gnuplot not found: install the Debian package
 /// gnuplot-nox"), if gnuplot exits non-zero (the message includes its stderr; any old or
 /// partial png is removed), or if no png was written. gnuplot is run without a shell.
-void RenderPng(const Figure& figure, const std::filesystem::path& csv,
-               const std::filesystem::path& png);
+void RenderPng(const Figure& figure, const std::filesystem::path& csv, const std::filesystem::path& png);
 
 }  // namespace hil::report

@@ -32,8 +32,7 @@ namespace {
 std::string ReadBinary(const fs::path& path, std::string_view who) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    throw std::runtime_error(
-        fmt::format("{}: cannot open '{}': {}", who, path.string(), std::strerror(errno)));
+    throw std::runtime_error(fmt::format("{}: cannot open '{}': {}", who, path.string(), std::strerror(errno)));
   }
   std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   if (in.bad()) throw std::runtime_error(fmt::format("{}: cannot read '{}'", who, path.string()));
@@ -55,10 +54,9 @@ void CreateDirectory(const fs::path& dir, std::string_view who, const fs::path& 
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) {
-    throw std::runtime_error(fmt::format(
-        "{}: cannot create directory '{}'{}: {}", who, dir.string(),
-        for_file.empty() ? std::string() : fmt::format(" for '{}'", for_file.string()),
-        ec ? ec.message() : std::string("not a directory")));
+    throw std::runtime_error(fmt::format("{}: cannot create directory '{}'{}: {}", who, dir.string(),
+                                         for_file.empty() ? std::string() : fmt::format(" for '{}'", for_file.string()),
+                                         ec ? ec.message() : std::string("not a directory")));
   }
 }
 
@@ -87,8 +85,7 @@ struct Csv {
 
 Csv ReadSeries(const fs::path& path) {
   if (!fs::is_regular_file(path)) {
-    throw std::runtime_error(
-        fmt::format("{}: series CSV '{}' is not a regular file", kWho, path.string()));
+    throw std::runtime_error(fmt::format("{}: series CSV '{}' is not a regular file", kWho, path.string()));
   }
   std::istringstream text(ReadBinary(path, kWho));
   Csv csv;
@@ -97,16 +94,14 @@ Csv ReadSeries(const fs::path& path) {
     if (!line.empty()) csv.lines.push_back(std::move(line));
   }
   if (csv.lines.empty()) {
-    throw std::runtime_error(
-        fmt::format("{}: series CSV '{}' is empty (no header line)", kWho, path.string()));
+    throw std::runtime_error(fmt::format("{}: series CSV '{}' is empty (no header line)", kWho, path.string()));
   }
   for (const auto f : SplitFields(csv.lines[0])) csv.header.emplace_back(f);
   return csv;
 }
 
 std::vector<std::string> RequiredColumns() {
-  std::vector<std::string> c = {"t_s",          "depth_m",  "planned_depth_m",
-                                "true_depth_m", "heel_deg", "trim_deg"};
+  std::vector<std::string> c = {"t_s", "depth_m", "planned_depth_m", "true_depth_m", "heel_deg", "trim_deg"};
   for (int i = 1; i <= 8; ++i) c.push_back(fmt::format("instr{}_m_per_min", i));
   for (int i = 1; i <= 8; ++i) c.push_back(fmt::format("speed{}_m_per_min", i));
   c.emplace_back("sync_error_tension_m_per_min");
@@ -122,14 +117,13 @@ void CheckColumns(const Csv& csv, const fs::path& path) {
     }
   }
   if (!missing.empty()) {
-    throw std::runtime_error(fmt::format("{}: series CSV '{}' lacks column(s) {}", kWho,
-                                         path.string(), fmt::join(missing, ", ")));
+    throw std::runtime_error(
+        fmt::format("{}: series CSV '{}' lacks column(s) {}", kWho, path.string(), fmt::join(missing, ", ")));
   }
 }
 
 std::size_t ColumnIndex(const Csv& csv, std::string_view name) {
-  return static_cast<std::size_t>(
-      std::find(csv.header.begin(), csv.header.end(), name) - csv.header.begin());
+  return static_cast<std::size_t>(std::find(csv.header.begin(), csv.header.end(), name) - csv.header.begin());
 }
 
 // The limits drawn on the attitude figure, as constant columns of attitude.csv.
@@ -141,15 +135,12 @@ constexpr Limit kHeelLimits[] = {{"heel_safe_max_deg", "1.5"},
                                  {"heel_safe_min_deg", "-1.5"},
                                  {"heel_hard_max_deg", "3"},
                                  {"heel_hard_min_deg", "-3"}};
-constexpr Limit kTrimLimits[] = {{"trim_safe_max_deg", "1"},
-                                 {"trim_safe_min_deg", "-1"},
-                                 {"trim_hard_max_deg", "2"},
-                                 {"trim_hard_min_deg", "-2"}};
+constexpr Limit kTrimLimits[] = {
+    {"trim_safe_max_deg", "1"}, {"trim_safe_min_deg", "-1"}, {"trim_hard_max_deg", "2"}, {"trim_hard_min_deg", "-2"}};
 
 // Writes t_s, heel_deg, trim_deg (copied verbatim) and the limit columns.
 void WriteAttitudeCsv(const Csv& csv, const fs::path& series, const fs::path& out) {
-  const std::size_t idx[] = {ColumnIndex(csv, "t_s"), ColumnIndex(csv, "heel_deg"),
-                             ColumnIndex(csv, "trim_deg")};
+  const std::size_t idx[] = {ColumnIndex(csv, "t_s"), ColumnIndex(csv, "heel_deg"), ColumnIndex(csv, "trim_deg")};
   const std::size_t need = *std::max_element(std::begin(idx), std::end(idx)) + 1;
   std::string constants;
   std::string text = "t_s,heel_deg,trim_deg";
@@ -165,13 +156,12 @@ void WriteAttitudeCsv(const Csv& csv, const fs::path& series, const fs::path& ou
   for (std::size_t n = 1; n < csv.lines.size(); ++n) {
     const auto fields = SplitFields(csv.lines[n]);
     if (fields.size() < need) {
-      throw std::runtime_error(fmt::format("{}: series CSV '{}' line {} has {} field(s), the "
-                                           "header {}",
-                                           kWho, series.string(), n + 1, fields.size(),
-                                           csv.header.size()));
+      throw std::runtime_error(
+          fmt::format("{}: series CSV '{}' line {} has {} field(s), the "
+                      "header {}",
+                      kWho, series.string(), n + 1, fields.size(), csv.header.size()));
     }
-    fmt::format_to(std::back_inserter(text), "{},{},{}{}\n", fields[idx[0]], fields[idx[1]],
-                   fields[idx[2]], constants);
+    fmt::format_to(std::back_inserter(text), "{},{},{}{}\n", fields[idx[0]], fields[idx[1]], fields[idx[2]], constants);
   }
   WriteText(out, text, kWho);
 }
@@ -199,14 +189,10 @@ Figure DepthFigure() {
 
 Panel AttitudePanel(const char* what, const char* column, const Limit (&limits)[4]) {
   Panel p{fmt::format("{} (°)", what), {Curve{column, what, "lines lw 2 lc rgb '#0072b2'"}}};
-  p.curves.push_back(Curve{limits[0].column, fmt::format("safety range +{}°", limits[0].value),
-                           kSafetyStyle});
-  p.curves.push_back(Curve{limits[1].column, fmt::format("safety range {}°", limits[1].value),
-                           kSafetyStyle});
-  p.curves.push_back(
-      Curve{limits[2].column, fmt::format("hard limit +{}°", limits[2].value), kHardStyle});
-  p.curves.push_back(
-      Curve{limits[3].column, fmt::format("hard limit {}°", limits[3].value), kHardStyle});
+  p.curves.push_back(Curve{limits[0].column, fmt::format("safety range +{}°", limits[0].value), kSafetyStyle});
+  p.curves.push_back(Curve{limits[1].column, fmt::format("safety range {}°", limits[1].value), kSafetyStyle});
+  p.curves.push_back(Curve{limits[2].column, fmt::format("hard limit +{}°", limits[2].value), kHardStyle});
+  p.curves.push_back(Curve{limits[3].column, fmt::format("hard limit {}°", limits[3].value), kHardStyle});
   return p;
 }
 
@@ -215,8 +201,7 @@ Figure AttitudeFigure() {
   f.title = "Attitude";
   f.xcolumn = "t_s";
   f.xlabel = "time (s)";
-  f.panels = {AttitudePanel("heel", "heel_deg", kHeelLimits),
-              AttitudePanel("trim", "trim_deg", kTrimLimits)};
+  f.panels = {AttitudePanel("heel", "heel_deg", kHeelLimits), AttitudePanel("trim", "trim_deg", kTrimLimits)};
   return f;
 }
 
@@ -225,11 +210,9 @@ Panel WinchPanel(const char* ylabel, const char* prefix, int first) {
   for (int k = 0; k < 4; ++k) {
     const int w = first + k;
     const char* colour = kWinchColours[k];
-    p.curves.push_back(Curve{fmt::format("instr{}_m_per_min", w),
-                             fmt::format("{}{} instructed", prefix, k + 1),
+    p.curves.push_back(Curve{fmt::format("instr{}_m_per_min", w), fmt::format("{}{} instructed", prefix, k + 1),
                              fmt::format("lines lw 1 dt 2 lc rgb '{}'", colour)});
-    p.curves.push_back(Curve{fmt::format("speed{}_m_per_min", w),
-                             fmt::format("{}{} measured", prefix, k + 1),
+    p.curves.push_back(Curve{fmt::format("speed{}_m_per_min", w), fmt::format("{}{} measured", prefix, k + 1),
                              fmt::format("lines lw 2 lc rgb '{}'", colour)});
   }
   return p;
@@ -241,8 +224,7 @@ Figure WinchFigure() {
   f.xcolumn = "t_s";
   f.xlabel = "time (s)";
   f.height_px_per_panel = 320;
-  f.panels = {WinchPanel("tension winches (m/min)", "T", 1),
-              WinchPanel("mooring winches (m/min)", "M", 5)};
+  f.panels = {WinchPanel("tension winches (m/min)", "T", 1), WinchPanel("mooring winches (m/min)", "M", 5)};
   return f;
 }
 
@@ -259,10 +241,10 @@ Figure SyncFigure() {
 
 // One figure slot of the page: its image, or the note shown instead.
 struct FigureSlot {
-  std::string file;     // e.g. "depth.png"
+  std::string file;  // e.g. "depth.png"
   std::string caption;
-  fs::path png;         // empty if not drawn
-  std::string note;     // shown if not drawn
+  fs::path png;      // empty if not drawn
+  std::string note;  // shown if not drawn
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -290,8 +272,7 @@ std::string G(double v) { return fmt::format("{:.6g}", v); }
 void Head(std::string& h, std::string_view title) {
   h += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
   h += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
-  fmt::format_to(std::back_inserter(h), "<title>{}</title>\n<style>{}</style>\n</head>\n<body>\n",
-                 Esc(title), kCss);
+  fmt::format_to(std::back_inserter(h), "<title>{}</title>\n<style>{}</style>\n</head>\n<body>\n", Esc(title), kCss);
 }
 
 void CriteriaTable(std::string& h, const std::vector<ReportCriterion>& criteria) {
@@ -331,10 +312,9 @@ void NodeTable(std::string& h, const std::vector<ReportNode>& nodes) {
                    "<td class=\"num\">{:.1f}</td><td class=\"num\">{}</td>"
                    "<td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>"
                    "</tr>\n",
-                   bad ? "node bad" : "node", Esc(n.name), Esc(n.state),
-                   n.alive ? "ok" : "bad", n.alive ? "yes" : "NO", G(n.period_ms),
-                   n.latency_p99_us, n.latency_max_us, n.overruns, n.messages_received,
-                   n.messages_sent, n.errors);
+                   bad ? "node bad" : "node", Esc(n.name), Esc(n.state), n.alive ? "ok" : "bad", n.alive ? "yes" : "NO",
+                   G(n.period_ms), n.latency_p99_us, n.latency_max_us, n.overruns, n.messages_received, n.messages_sent,
+                   n.errors);
   }
   h += "</table>\n";
 }
@@ -351,8 +331,7 @@ void AlarmTable(std::string& h, const std::vector<ReportAlarm>& alarms) {
     fmt::format_to(std::back_inserter(h),
                    "<tr class=\"alarm\"><td class=\"num\">{:.3f}</td><td>{}</td><td>{}</td>"
                    "<td class=\"num\">{}</td><td>{}</td><td>{}</td></tr>\n",
-                   a.t_s, Esc(a.source), Esc(a.severity), a.code, Esc(a.text),
-                   a.acknowledged ? "yes" : "no");
+                   a.t_s, Esc(a.source), Esc(a.severity), a.code, Esc(a.text), a.acknowledged ? "yes" : "no");
   }
   h += "</table>\n";
 }
@@ -361,16 +340,14 @@ void Figures(std::string& h, const std::vector<FigureSlot>& slots) {
   h += "<h2>Figures</h2>\n";
   for (const auto& s : slots) {
     if (s.png.empty()) {
-      fmt::format_to(std::back_inserter(h),
-                     "<p class=\"note figure-missing\">{}: figure not drawn. {}</p>\n",
+      fmt::format_to(std::back_inserter(h), "<p class=\"note figure-missing\">{}: figure not drawn. {}</p>\n",
                      Esc(s.caption), Esc(s.note));
       continue;
     }
     fmt::format_to(std::back_inserter(h),
                    "<figure><img alt=\"{}\" src=\"data:image/png;base64,{}\">"
                    "<figcaption>{} ({})</figcaption></figure>\n",
-                   Esc(s.caption), Base64Encode(ReadBinary(s.png, kWho)), Esc(s.caption),
-                   Esc(s.file));
+                   Esc(s.caption), Base64Encode(ReadBinary(s.png, kWho)), Esc(s.caption), Esc(s.file));
   }
 }
 
@@ -379,8 +356,8 @@ std::string UrlPath(std::string_view path) {
   std::string out;
   for (const char ch : path) {
     const auto c = static_cast<unsigned char>(ch);
-    if ((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
-        c == '-' || c == '.' || c == '_' || c == '~' || c == '/') {
+    if ((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' || c == '.' ||
+        c == '_' || c == '~' || c == '/') {
       out += ch;
     } else {
       fmt::format_to(std::back_inserter(out), "%{:02X}", c);
@@ -398,20 +375,30 @@ std::string HtmlEscape(std::string_view text) {
   out.reserve(text.size());
   for (const char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
 }
 
 std::string Base64Encode(std::string_view data) {
-  static constexpr char kAlphabet[] =
-      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
   out.reserve((data.size() + 2) / 3 * 4);
   std::size_t i = 0;
@@ -449,8 +436,7 @@ RunReportFiles WriteRunReport(const RunReportInput& in, const fs::path& out_dir)
   if (in.series_csv.empty()) {
     missing_note = "The time series is missing: no series CSV was given.";
   } else if (!fs::exists(in.series_csv)) {
-    missing_note =
-        fmt::format("The time series is missing: '{}' does not exist.", in.series_csv.string());
+    missing_note = fmt::format("The time series is missing: '{}' does not exist.", in.series_csv.string());
   }
 
   RunReportFiles files;
@@ -487,18 +473,16 @@ RunReportFiles WriteRunReport(const RunReportInput& in, const fs::path& out_dir)
   std::string h;
   Head(h, in.scenario_name);
   fmt::format_to(std::back_inserter(h), "<h1>{}</h1>\n", Esc(in.scenario_name));
-  fmt::format_to(std::back_inserter(h), "<p class=\"banner {}\">{}</p>\n",
-                 in.passed ? "pass" : "fail", in.passed ? "PASS" : "FAIL");
-  const std::string rtf =
-      in.wall_s > 0 ? fmt::format("{:.2f}", in.simulated_s / in.wall_s) : std::string("n/a");
+  fmt::format_to(std::back_inserter(h), "<p class=\"banner {}\">{}</p>\n", in.passed ? "pass" : "fail",
+                 in.passed ? "PASS" : "FAIL");
+  const std::string rtf = in.wall_s > 0 ? fmt::format("{:.2f}", in.simulated_s / in.wall_s) : std::string("n/a");
   fmt::format_to(std::back_inserter(h),
                  "<dl class=\"meta\"><dt>scenario file</dt><dd>{}</dd><dt>mode</dt><dd>{}</dd>"
                  "<dt>simulated time</dt><dd>{:.3f} s</dd><dt>wall time</dt><dd>{:.3f} s</dd>"
                  "<dt>real-time factor</dt><dd class=\"rtf\">{}</dd></dl>\n",
                  Esc(in.scenario_file), Esc(in.mode), in.simulated_s, in.wall_s, rtf);
   if (!missing_note.empty()) {
-    fmt::format_to(std::back_inserter(h), "<p class=\"note series-missing\">{}</p>\n",
-                   Esc(missing_note));
+    fmt::format_to(std::back_inserter(h), "<p class=\"note series-missing\">{}</p>\n", Esc(missing_note));
   }
   CriteriaTable(h, in.criteria);
   Figures(h, slots);
@@ -509,18 +493,18 @@ RunReportFiles WriteRunReport(const RunReportInput& in, const fs::path& out_dir)
   return files;
 }
 
-fs::path WriteIndex(const std::vector<IndexEntry>& runs, const fs::path& index_html,
-                    const std::string& title) {
+fs::path WriteIndex(const std::vector<IndexEntry>& runs, const fs::path& index_html, const std::string& title) {
   constexpr const char* who = "WriteIndex";
   CreateDirectory(index_html.parent_path(), who, index_html);
   const fs::path base = fs::absolute(index_html).parent_path();
-  const auto passed = static_cast<std::size_t>(
-      std::count_if(runs.begin(), runs.end(), [](const IndexEntry& e) { return e.passed; }));
+  const auto passed =
+      static_cast<std::size_t>(std::count_if(runs.begin(), runs.end(), [](const IndexEntry& e) { return e.passed; }));
 
   std::string h;
   Head(h, title);
   fmt::format_to(std::back_inserter(h), "<h1>{}</h1>\n", Esc(title));
-  fmt::format_to(std::back_inserter(h), "<p class=\"banner {}\"><span class=\"count\">{} of {} "
+  fmt::format_to(std::back_inserter(h),
+                 "<p class=\"banner {}\"><span class=\"count\">{} of {} "
                  "runs passed</span></p>\n",
                  passed == runs.size() ? "pass" : "fail", passed, runs.size());
   h += "<table class=\"runs\">\n<tr><th>run</th><th>result</th><th>failing criteria</th></tr>\n";
@@ -533,9 +517,8 @@ fs::path WriteIndex(const std::vector<IndexEntry>& runs, const fs::path& index_h
     fmt::format_to(std::back_inserter(h),
                    "<tr class=\"{}\"><td><a href=\"{}\">{}</a></td><td class=\"{}\">{}</td>"
                    "<td>{}</td></tr>\n",
-                   r.passed ? "run" : "run bad", Esc(UrlPath(link.generic_string())),
-                   Esc(r.name), r.passed ? "ok" : "bad", r.passed ? "PASS" : "FAIL",
-                   Esc(r.failing));
+                   r.passed ? "run" : "run bad", Esc(UrlPath(link.generic_string())), Esc(r.name),
+                   r.passed ? "ok" : "bad", r.passed ? "PASS" : "FAIL", Esc(r.failing));
   }
   h += "</table>\n</body>\n</html>\n";
   WriteText(index_html, h, who);

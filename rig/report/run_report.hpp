@@ -36,9 +36,9 @@ struct ReportNode {
 
 /// One alarm raised during the run.
 struct ReportAlarm {
-  double t_s = 0;        ///< simulated time it was raised
-  std::string source;    ///< node or component that raised it
-  std::string severity;  ///< e.g. "warning", "critical"
+  double t_s = 0;          ///< simulated time it was raised
+  std::string source;      ///< node or component that raised it
+  std::string severity;    ///< e.g. "warning", "critical"
   std::uint32_t code = 0;  ///< the source's alarm code (docs/icd.md)
   std::string text;
   bool acknowledged = false;
@@ -48,10 +48,10 @@ struct ReportAlarm {
 struct RunReportInput {
   std::string scenario_name;  ///< page title
   std::string scenario_file;
-  std::string mode;           ///< e.g. "lockstep", "realtime"
-  bool passed = false;        ///< the overall verdict (banner)
+  std::string mode;     ///< e.g. "lockstep", "realtime"
+  bool passed = false;  ///< the overall verdict (banner)
   double simulated_s = 0;
-  double wall_s = 0;          ///< real-time factor = simulated_s / wall_s ("n/a" if wall_s <= 0)
+  double wall_s = 0;  ///< real-time factor = simulated_s / wall_s ("n/a" if wall_s <= 0)
   std::vector<ReportCriterion> criteria;
   std::vector<ReportNode> nodes;
   std::vector<ReportAlarm> alarms;
@@ -104,8 +104,7 @@ struct IndexEntry {
 /// and a table of the runs in the given order with the name linked to its report, PASS/FAIL
 /// and the failing criteria. Strings are HTML-escaped, links percent-encoded. Returns
 /// index_html. Throws std::runtime_error naming the path if it cannot be written.
-std::filesystem::path WriteIndex(const std::vector<IndexEntry>& runs,
-                                 const std::filesystem::path& index_html,
+std::filesystem::path WriteIndex(const std::vector<IndexEntry>& runs, const std::filesystem::path& index_html,
                                  const std::string& title);
 
 /// `text` with & < > " ' replaced by &amp; &lt; &gt; &quot; &#39;, safe in HTML text and in

@@ -49,17 +49,16 @@ ComparisonTable::ComparisonTable(std::string title, std::vector<std::string> hea
 
 void ComparisonTable::AddRow(std::vector<Cell> cells) {
   if (cells.size() != headers_.size()) {
-    throw std::invalid_argument(fmt::format(
-        "ComparisonTable '{}': row has {} cells, expected {}", title_, cells.size(),
-        headers_.size()));
+    throw std::invalid_argument(
+        fmt::format("ComparisonTable '{}': row has {} cells, expected {}", title_, cells.size(), headers_.size()));
   }
   rows_.push_back(std::move(cells));
 }
 
 void ComparisonTable::SetPrecision(std::size_t column, int precision) {
   if (column >= headers_.size()) {
-    throw std::out_of_range(fmt::format("ComparisonTable '{}': no column {} (has {})", title_,
-                                        column, headers_.size()));
+    throw std::out_of_range(
+        fmt::format("ComparisonTable '{}': no column {} (has {})", title_, column, headers_.size()));
   }
   CheckPrecision(precision);
   precision_[column] = precision;
@@ -68,8 +67,7 @@ void ComparisonTable::SetPrecision(std::size_t column, int precision) {
 void ComparisonTable::SetPrecision(std::string_view header, int precision) {
   const auto it = std::find(headers_.begin(), headers_.end(), header);
   if (it == headers_.end()) {
-    throw std::invalid_argument(
-        fmt::format("ComparisonTable '{}': no column headed '{}'", title_, header));
+    throw std::invalid_argument(fmt::format("ComparisonTable '{}': no column headed '{}'", title_, header));
   }
   SetPrecision(static_cast<std::size_t>(it - headers_.begin()), precision);
 }

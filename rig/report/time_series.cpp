@@ -19,8 +19,7 @@ namespace {
 void ValidateName(const std::string& name) {
   if (name.empty()) throw std::invalid_argument("TimeSeries: empty column name");
   if (name.find_first_of(",\"\r\n") != std::string::npos) {
-    throw std::invalid_argument(
-        fmt::format("TimeSeries: column name '{}' contains ',', '\"' or a line break", name));
+    throw std::invalid_argument(fmt::format("TimeSeries: column name '{}' contains ',', '\"' or a line break", name));
   }
 }
 
@@ -29,21 +28,18 @@ struct FileCloser {
 };
 
 [[noreturn]] void ThrowIo(const char* what, const std::filesystem::path& path, int err) {
-  throw std::runtime_error(
-      fmt::format("WriteCsv: cannot {} '{}': {}", what, path.string(), std::strerror(err)));
+  throw std::runtime_error(fmt::format("WriteCsv: cannot {} '{}': {}", what, path.string(), std::strerror(err)));
 }
 
 }  // namespace
 
-TimeSeries::TimeSeries(std::vector<std::string> columns, std::size_t reserve_rows)
-    : names_(std::move(columns)) {
+TimeSeries::TimeSeries(std::vector<std::string> columns, std::size_t reserve_rows) : names_(std::move(columns)) {
   if (names_.empty()) throw std::invalid_argument("TimeSeries: no columns");
   for (std::size_t i = 0; i < names_.size(); ++i) {
     ValidateName(names_[i]);
     for (std::size_t j = 0; j < i; ++j) {
       if (names_[j] == names_[i]) {
-        throw std::invalid_argument(
-            fmt::format("TimeSeries: column name '{}' given twice", names_[i]));
+        throw std::invalid_argument(fmt::format("TimeSeries: column name '{}' given twice", names_[i]));
       }
     }
   }
@@ -54,8 +50,8 @@ TimeSeries::TimeSeries(std::vector<std::string> columns, std::size_t reserve_row
 
 void TimeSeries::Append(std::span<const double> row) {
   if (row.size() != names_.size()) {
-    throw std::invalid_argument(fmt::format("TimeSeries::Append: row has {} values, expected {}",
-                                            row.size(), names_.size()));
+    throw std::invalid_argument(
+        fmt::format("TimeSeries::Append: row has {} values, expected {}", row.size(), names_.size()));
   }
   if (rows_ == capacity_) {
     // About to grow: reserve every column first so a bad_alloc cannot leave columns of
@@ -72,8 +68,8 @@ std::size_t TimeSeries::ColumnIndex(std::string_view name) const {
   for (std::size_t i = 0; i < names_.size(); ++i) {
     if (names_[i] == name) return i;
   }
-  throw std::invalid_argument(fmt::format("TimeSeries: no column named '{}' (columns: {})", name,
-                                          fmt::join(names_, ", ")));
+  throw std::invalid_argument(
+      fmt::format("TimeSeries: no column named '{}' (columns: {})", name, fmt::join(names_, ", ")));
 }
 
 bool TimeSeries::HasColumn(std::string_view name) const noexcept {
@@ -83,13 +79,9 @@ bool TimeSeries::HasColumn(std::string_view name) const noexcept {
   return false;
 }
 
-std::span<const double> TimeSeries::Column(std::string_view name) const {
-  return data_[ColumnIndex(name)];
-}
+std::span<const double> TimeSeries::Column(std::string_view name) const { return data_[ColumnIndex(name)]; }
 
-void WriteCsv(const TimeSeries& series, const std::filesystem::path& path) {
-  WriteCsv(series, path, 1);
-}
+void WriteCsv(const TimeSeries& series, const std::filesystem::path& path) { WriteCsv(series, path, 1); }
 
 void WriteCsv(const TimeSeries& series, const std::filesystem::path& path, std::size_t every_nth) {
   if (every_nth == 0) throw std::invalid_argument("WriteCsv: every_nth must be >= 1");
@@ -102,8 +94,7 @@ void WriteCsv(const TimeSeries& series, const std::filesystem::path& path, std::
   constexpr std::size_t kFlushAt = 1 << 16;
   buffer.reserve(kFlushAt + 1024);
   auto flush = [&] {
-    if (!buffer.empty() &&
-        std::fwrite(buffer.data(), 1, buffer.size(), file.get()) != buffer.size()) {
+    if (!buffer.empty() && std::fwrite(buffer.data(), 1, buffer.size(), file.get()) != buffer.size()) {
       ThrowIo("write", path, errno);
     }
     buffer.clear();

@@ -4,23 +4,22 @@
 #include <cmath>
 #include <numbers>
 
+#include "config/units.hpp"
 #include "controller/speed/arbfnn_bsmc.hpp"
 #include "controller/speed/pid_speed.hpp"
 #include "controller/sync/relative_coupling.hpp"
 #include "interfaces/platform/winch_units.hpp"
 #include "simulator/model/winch_test_stand.hpp"
-#include "config/units.hpp"
 
 namespace hil::rig {
 namespace {
-
 
 std::int64_t StepsPer(double period, double dt) { return std::max<std::int64_t>(1, std::llround(period / dt)); }
 
 // Table 9's p_L with D_m, n and R fixes the nominal cable tension F = D_m p_L n / R.
 double NominalTension(const config::WinchParams& w) {
-  return w.displacement_m3_per_rev / (2.0 * std::numbers::pi) * w.nominal_load_pressure_pa *
-         w.reduction_ratio / w.drum_radius_m;
+  return w.displacement_m3_per_rev / (2.0 * std::numbers::pi) * w.nominal_load_pressure_pa * w.reduction_ratio /
+         w.drum_radius_m;
 }
 
 // A speed controller of either kind behind one interface, for the benches.
@@ -71,9 +70,12 @@ class AbsAccumulator {
 
 const char* CurveName(Curve c) {
   switch (c) {
-    case Curve::kSinusoidal: return "sinusoidal";
-    case Curve::kRamp: return "ramp";
-    case Curve::kDiving: return "diving";
+    case Curve::kSinusoidal:
+      return "sinusoidal";
+    case Curve::kRamp:
+      return "ramp";
+    case Curve::kDiving:
+      return "diving";
   }
   return "?";
 }
@@ -87,8 +89,7 @@ CurvePoint EvaluateCurve(const config::CurveParams& p, Curve c, double t) {
     case Curve::kSinusoidal: {
       const double w = 2.0 * std::numbers::pi / p.sine_period_s;
       const double a = p.sine_amplitude_m_per_min;
-      return {p.sine_base_m_per_min + a * std::sin(w * t), a * w * std::cos(w * t),
-              -a * w * w * std::sin(w * t)};
+      return {p.sine_base_m_per_min + a * std::sin(w * t), a * w * std::cos(w * t), -a * w * w * std::sin(w * t)};
     }
     case Curve::kRamp:
       return {p.ramp_start_m_per_min + p.ramp_slope_m_per_min_per_s * t, p.ramp_slope_m_per_min_per_s, 0.0};
@@ -122,8 +123,10 @@ SpeedBenchResult RunSpeedBench(const config::Params& p, const config::ReproduceP
   const auto n = static_cast<std::int64_t>(std::llround(sp.duration_s / dt));
   const auto ref0 = ToReference(EvaluateCurve(r.curves, c, 0.0), p.winch);
   model::WinchState x = stand.Balanced(ref0.speed_rad_s);
-  SpeedBenchResult out{{}, report::TimeSeries({"t_s", "reference_m_per_min", "speed_m_per_min", "error_m_per_min", "valve_v"},
-                                              static_cast<std::size_t>(n / every + 2))};
+  SpeedBenchResult out{
+      {},
+      report::TimeSeries({"t_s", "reference_m_per_min", "speed_m_per_min", "error_m_per_min", "valve_v"},
+                         static_cast<std::size_t>(n / every + 2))};
   double u = 0.0;
   const double dm = stand.Winch().Displacement();
   SpeedMetrics& m = out.metrics;
@@ -172,15 +175,13 @@ SpeedBenchResult RunSpeedBench(const config::Params& p, const config::ReproduceP
   return out;
 }
 
-SyncBenchResult RunSyncBench(const config::Params& p, const config::ReproduceParams& r, SyncCase sc,
-                             bool sync) {
+SyncBenchResult RunSyncBench(const config::Params& p, const config::ReproduceParams& r, SyncCase sc, bool sync) {
   const auto& sb = r.sync;
   const double tension = NominalTension(p.winch);
-  std::array<model::WinchTestStand, 4> stands{
-      model::WinchTestStand(p.winch, model::ValveModel::kLinearized, tension),
-      model::WinchTestStand(p.winch, model::ValveModel::kLinearized, tension),
-      model::WinchTestStand(p.winch, model::ValveModel::kLinearized, tension),
-      model::WinchTestStand(p.winch, model::ValveModel::kLinearized, tension)};
+  std::array<model::WinchTestStand, 4> stands{model::WinchTestStand(p.winch, model::ValveModel::kLinearized, tension),
+                                              model::WinchTestStand(p.winch, model::ValveModel::kLinearized, tension),
+                                              model::WinchTestStand(p.winch, model::ValveModel::kLinearized, tension),
+                                              model::WinchTestStand(p.winch, model::ValveModel::kLinearized, tension)};
   for (int i = 0; i < 4; ++i) {
     model::CompoundUncertainty un;
     if (sc == SyncCase::kLongTerm) {
@@ -194,10 +195,9 @@ SyncBenchResult RunSyncBench(const config::Params& p, const config::ReproducePar
     un.lambda2 = {r.speed.lambda2_regular, r.speed.lambda2_regular, 0.0};
     stands[static_cast<std::size_t>(i)].SetUncertainty(un);
   }
-  std::array<AnySpeedController, 4> ctrl{AnySpeedController(p, SpeedControllerKind::kArbfnnBsmc),
-                                         AnySpeedController(p, SpeedControllerKind::kArbfnnBsmc),
-                                         AnySpeedController(p, SpeedControllerKind::kArbfnnBsmc),
-                                         AnySpeedController(p, SpeedControllerKind::kArbfnnBsmc)};
+  std::array<AnySpeedController, 4> ctrl{
+      AnySpeedController(p, SpeedControllerKind::kArbfnnBsmc), AnySpeedController(p, SpeedControllerKind::kArbfnnBsmc),
+      AnySpeedController(p, SpeedControllerKind::kArbfnnBsmc), AnySpeedController(p, SpeedControllerKind::kArbfnnBsmc)};
   control::RelativeCoupling coupling(p.sync.tension_gain, p.sync.min_speed_m_per_min);
   const double dt = p.rates.plant_step_s;
   const std::int64_t every = StepsPer(p.rates.speed_period_s, dt);
@@ -207,10 +207,12 @@ SyncBenchResult RunSyncBench(const config::Params& p, const config::ReproducePar
   std::array<model::WinchState, 4> x{};
   const CurvePoint c0 = EvaluateCurve(r.curves, Curve::kDiving, 0.0);
   for (std::size_t i = 0; i < 4; ++i) x[i] = stands[i].Balanced(ToReference(c0, p.winch).speed_rad_s);
-  SyncBenchResult out{{}, {}, 0.0,
-                      report::TimeSeries({"t_s", "reference_m_per_min", "v1_m_per_min", "v2_m_per_min",
-                                          "v3_m_per_min", "v4_m_per_min"},
-                                         static_cast<std::size_t>(n / every + 2))};
+  SyncBenchResult out{
+      {},
+      {},
+      0.0,
+      report::TimeSeries({"t_s", "reference_m_per_min", "v1_m_per_min", "v2_m_per_min", "v3_m_per_min", "v4_m_per_min"},
+                         static_cast<std::size_t>(n / every + 2))};
   std::array<double, 4> u{}, instruction{};
   const double dm = stands[0].Winch().Displacement();
   std::size_t avg_n = 0;
@@ -255,8 +257,8 @@ SyncBenchResult RunSyncBench(const config::Params& p, const config::ReproducePar
   return out;
 }
 
-AttitudeBenchResult RunAttitudeBench(const config::Params& base, const config::ReproduceParams& r,
-                                     double heel0_deg, double trim0_deg, double epsilon_m) {
+AttitudeBenchResult RunAttitudeBench(const config::Params& base, const config::ReproduceParams& r, double heel0_deg,
+                                     double trim0_deg, double epsilon_m) {
   config::Params p = base;
   p.planner.epsilon_m = epsilon_m;
   const auto& ab = r.attitude;
@@ -264,7 +266,11 @@ AttitudeBenchResult RunAttitudeBench(const config::Params& base, const config::R
   o.initial_pose = {ab.start_depth_m, heel0_deg / kDegPerRad, trim0_deg / kDegPerRad};
   ClosedLoop loop(p, o);
   loop.StartMission({ab.target_depth_m, ab.speed_m_per_min});
-  AttitudeBenchResult out{heel0_deg, trim0_deg, epsilon_m, -1.0, 0.0,
+  AttitudeBenchResult out{heel0_deg,
+                          trim0_deg,
+                          epsilon_m,
+                          -1.0,
+                          0.0,
                           report::TimeSeries({"t_s", "depth_m", "heel_deg", "trim_deg", "adjusting"},
                                              static_cast<std::size_t>(ab.max_time_s * 10 + 2))};
   const double sh = heel0_deg >= 0 ? 1.0 : -1.0, st = trim0_deg >= 0 ? 1.0 : -1.0;
@@ -273,7 +279,8 @@ AttitudeBenchResult RunAttitudeBench(const config::Params& base, const config::R
     const LoopSnapshot& s = loop.Snapshot();
     const double a = s.plant.pose.heel_rad, b = s.plant.pose.trim_rad;
     if (k % every == 0) {
-      const double row[] = {s.t_s, s.plant.pose.depth_m, a * kDegPerRad, b * kDegPerRad, s.planner.adjusting_attitude ? 1.0 : 0.0};
+      const double row[] = {s.t_s, s.plant.pose.depth_m, a * kDegPerRad, b * kDegPerRad,
+                            s.planner.adjusting_attitude ? 1.0 : 0.0};
       out.series.Append(row);
     }
     out.overshoot_deg = std::max({out.overshoot_deg, -sh * a * kDegPerRad, -st * b * kDegPerRad});
@@ -305,9 +312,9 @@ DiveResult RunDive(const config::Params& p, const DiveOptions& o) {
   DiveResult out;
   out.options = o;
   out.series = report::TimeSeries(
-      {"t_s", "planned_depth_m", "depth_m", "true_depth_m", "planned_speed_m_per_min", "speed_m_per_min",
-       "heel_deg", "trim_deg", "winch1_m_per_min", "winch2_m_per_min", "winch3_m_per_min", "winch4_m_per_min",
-       "tension1_kn", "mooring1_kn", "load_pressure1_mpa", "valve1_v"},
+      {"t_s", "planned_depth_m", "depth_m", "true_depth_m", "planned_speed_m_per_min", "speed_m_per_min", "heel_deg",
+       "trim_deg", "winch1_m_per_min", "winch2_m_per_min", "winch3_m_per_min", "winch4_m_per_min", "tension1_kn",
+       "mooring1_kn", "load_pressure1_mpa", "valve1_v"},
       static_cast<std::size_t>(end * 10 + 2));
   AbsAccumulator depth_err, vel_err, vel_pct, heel, trim;
   const std::int64_t every = loop.PlannerEvery();
@@ -320,13 +327,21 @@ DiveResult RunDive(const config::Params& p, const DiveOptions& o) {
       const auto tr = loop.PlantModel().Observe(s.plant);
       const double a = s.plant.pose.heel_rad * kDegPerRad, b = s.plant.pose.trim_rad * kDegPerRad;
       const double d0 = model::Sensors::PlatformDepth(s.sensors);
-      const double row[] = {t, s.planner.planned_depth_m, d0, s.plant.pose.depth_m,
-                            std::abs(s.planner.planned_speed_m_per_min), speed, a, b,
+      const double row[] = {t,
+                            s.planner.planned_depth_m,
+                            d0,
+                            s.plant.pose.depth_m,
+                            std::abs(s.planner.planned_speed_m_per_min),
+                            speed,
+                            a,
+                            b,
                             model::RadPerSecToMPerMin(s.plant.winch[0].speed_rad_s, p.winch),
                             model::RadPerSecToMPerMin(s.plant.winch[1].speed_rad_s, p.winch),
                             model::RadPerSecToMPerMin(s.plant.winch[2].speed_rad_s, p.winch),
                             model::RadPerSecToMPerMin(s.plant.winch[3].speed_rad_s, p.winch),
-                            tr.tension_n[0] / 1e3, tr.tension_n[4] / 1e3, tr.load_pressure_pa[0] / 1e6,
+                            tr.tension_n[0] / 1e3,
+                            tr.tension_n[4] / 1e3,
+                            tr.load_pressure_pa[0] / 1e6,
                             s.valve_v[0]};
       out.series.Append(row);
       if (t > 0.0 && t <= profile_end) {

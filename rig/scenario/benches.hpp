@@ -57,8 +57,7 @@ struct SyncBenchResult {
 };
 
 /// Section IV.C: four tension winches with different uncertainties, with or without layer 2.
-SyncBenchResult RunSyncBench(const config::Params& p, const config::ReproduceParams& r, SyncCase c,
-                             bool sync);
+SyncBenchResult RunSyncBench(const config::Params& p, const config::ReproduceParams& r, SyncCase c, bool sync);
 
 /// One run of Figs. 17-21.
 struct AttitudeBenchResult {
@@ -69,8 +68,8 @@ struct AttitudeBenchResult {
 };
 
 /// Section IV.D: the full plant and all three layers from an unsatisfactory attitude.
-AttitudeBenchResult RunAttitudeBench(const config::Params& p, const config::ReproduceParams& r,
-                                     double heel0_deg, double trim0_deg, double epsilon_m);
+AttitudeBenchResult RunAttitudeBench(const config::Params& p, const config::ReproduceParams& r, double heel0_deg,
+                                     double trim0_deg, double epsilon_m);
 
 /// |x| statistics over a run.
 struct AbsStats {

@@ -65,7 +65,8 @@ bool ClosedLoop::Step() {
   if (speed_due) {
     const double h = static_cast<double>(speed_every_) * dt_;
     for (std::size_t i = 0; i < 8; ++i) {
-      const control::WinchSpeedInput in{snap_.instruction_m_per_min[i], {s.speed_rad_s[i], s.load_pressure_pa[i]}, true};
+      const control::WinchSpeedInput in{
+          snap_.instruction_m_per_min[i], {s.speed_rad_s[i], s.load_pressure_pa[i]}, true};
       input_.valve_v[i] = speed_.Step(in, speed_state_[i], t, h).valve_v;
     }
     snap_.valve_v = input_.valve_v;

@@ -22,10 +22,10 @@ using SpeedControllerKind = control::SpeedLaw;
 /// Options of one closed-loop run.
 struct ClosedLoopOptions {
   SpeedControllerKind controller = SpeedControllerKind::kArbfnnBsmc;
-  bool sync = true;                 ///< layer 2 on or off
-  std::uint64_t seed = 1;           ///< sensor noise seed
+  bool sync = true;        ///< layer 2 on or off
+  std::uint64_t seed = 1;  ///< sensor noise seed
   model::Pose initial_pose{10.0, 0.0, 0.0};
-  config::PlantDeviation plant;     ///< how the plant differs from the controllers' model (p)
+  config::PlantDeviation plant;  ///< how the plant differs from the controllers' model (p)
 };
 
 /// A snapshot of the loop for recording.

@@ -35,12 +35,12 @@ std::size_t Utf8CharLength(std::string_view s, std::size_t& bad_prefix) {
   if (b0 >= 0xC2 && b0 <= 0xDF) len = 2;
   else if (b0 >= 0xE0 && b0 <= 0xEF) {
     len = 3;
-    if (b0 == 0xE0) lo = 0xA0;   // no overlong form
-    if (b0 == 0xED) hi = 0x9F;   // no surrogate
+    if (b0 == 0xE0) lo = 0xA0;  // no overlong form
+    if (b0 == 0xED) hi = 0x9F;  // no surrogate
   } else if (b0 >= 0xF0 && b0 <= 0xF4) {
     len = 4;
-    if (b0 == 0xF0) lo = 0x90;   // no overlong form
-    if (b0 == 0xF4) hi = 0x8F;   // nothing above U+10FFFF
+    if (b0 == 0xF0) lo = 0x90;  // no overlong form
+    if (b0 == 0xF4) hi = 0x8F;  // nothing above U+10FFFF
   } else {
     bad_prefix = 1;
     return 0;
@@ -106,28 +106,39 @@ json Array8(const double (&a)[8]) {
 
 double SyncErrorMPerMin(const hil_WinchStates& s, int first) {
   double lo = s.speed_m_per_min[first], hi = lo;
-  for (int i = first; i < first + 4; ++i) lo = std::min(lo, s.speed_m_per_min[i]), hi = std::max(hi, s.speed_m_per_min[i]);
+  for (int i = first; i < first + 4; ++i)
+    lo = std::min(lo, s.speed_m_per_min[i]), hi = std::max(hi, s.speed_m_per_min[i]);
   return hi - lo;
 }
 
 const char* PanelCommandKindName(PanelCommandKind k) {
   switch (k) {
-    case PanelCommandKind::kStart: return "start";
-    case PanelCommandKind::kHold: return "hold";
-    case PanelCommandKind::kResume: return "resume";
-    case PanelCommandKind::kAbort: return "abort";
-    case PanelCommandKind::kEmergencyStop: return "emergency_stop";
+    case PanelCommandKind::kStart:
+      return "start";
+    case PanelCommandKind::kHold:
+      return "hold";
+    case PanelCommandKind::kResume:
+      return "resume";
+    case PanelCommandKind::kAbort:
+      return "abort";
+    case PanelCommandKind::kEmergencyStop:
+      return "emergency_stop";
   }
   return "unknown";
 }
 
 hil_CommandKind ToIdl(PanelCommandKind k) {
   switch (k) {
-    case PanelCommandKind::kStart: return hil_COMMAND_START;
-    case PanelCommandKind::kHold: return hil_COMMAND_HOLD;
-    case PanelCommandKind::kResume: return hil_COMMAND_RESUME;
-    case PanelCommandKind::kAbort: return hil_COMMAND_ABORT;
-    case PanelCommandKind::kEmergencyStop: return hil_COMMAND_EMERGENCY_STOP;
+    case PanelCommandKind::kStart:
+      return hil_COMMAND_START;
+    case PanelCommandKind::kHold:
+      return hil_COMMAND_HOLD;
+    case PanelCommandKind::kResume:
+      return hil_COMMAND_RESUME;
+    case PanelCommandKind::kAbort:
+      return hil_COMMAND_ABORT;
+    case PanelCommandKind::kEmergencyStop:
+      return hil_COMMAND_EMERGENCY_STOP;
   }
   return hil_COMMAND_EMERGENCY_STOP;  // unreachable: every kind is listed
 }
@@ -248,8 +259,12 @@ ParseResult ParseClientMessage(std::string_view text, const PanelLimits& limits)
 
 std::string CommandResultJson(std::string_view request_id, std::uint64_t command_id, bool accepted,
                               std::string_view stage, std::string_view reason) {
-  return Dump(json{{"type", "command_result"}, {"request_id", request_id}, {"command_id", command_id},
-              {"accepted", accepted},     {"stage", stage},           {"reason", reason}});
+  return Dump(json{{"type", "command_result"},
+                   {"request_id", request_id},
+                   {"command_id", command_id},
+                   {"accepted", accepted},
+                   {"stage", stage},
+                   {"reason", reason}});
 }
 
 std::string ErrorJson(std::string_view reason) { return Dump(json{{"type", "error"}, {"reason", reason}}); }
@@ -259,62 +274,90 @@ std::string AuthResultJson(bool ok, std::string_view reason) {
 }
 
 std::string AckResultJson(std::string_view request_id, std::uint64_t alarm_id, bool ok, std::string_view reason) {
-  return Dump(json{{"type", "ack_result"}, {"request_id", request_id}, {"id", alarm_id}, {"ok", ok}, {"reason", reason}});
+  return Dump(
+      json{{"type", "ack_result"}, {"request_id", request_id}, {"id", alarm_id}, {"ok", ok}, {"reason", reason}});
 }
 
 const char* MissionStateText(hil_MissionState s) {
   switch (s) {
-    case hil_MISSION_IDLE: return "idle";
-    case hil_MISSION_READY: return "ready";
-    case hil_MISSION_DIVING: return "diving";
-    case hil_MISSION_HOLDING: return "holding";
-    case hil_MISSION_SURFACING: return "surfacing";
-    case hil_MISSION_ABORTED: return "aborted";
-    case hil_MISSION_EMERGENCY_STOP: return "emergency_stop";
+    case hil_MISSION_IDLE:
+      return "idle";
+    case hil_MISSION_READY:
+      return "ready";
+    case hil_MISSION_DIVING:
+      return "diving";
+    case hil_MISSION_HOLDING:
+      return "holding";
+    case hil_MISSION_SURFACING:
+      return "surfacing";
+    case hil_MISSION_ABORTED:
+      return "aborted";
+    case hil_MISSION_EMERGENCY_STOP:
+      return "emergency_stop";
   }
   return "unknown";
 }
 
 const char* DivePhaseText(hil_DivePhase p) {
   switch (p) {
-    case hil_DIVE_PHASE_IDLE: return "idle";
-    case hil_DIVE_PHASE_ACCELERATING: return "accelerating";
-    case hil_DIVE_PHASE_CRUISING: return "cruising";
-    case hil_DIVE_PHASE_DECELERATING: return "decelerating";
-    case hil_DIVE_PHASE_ARRIVED: return "arrived";
+    case hil_DIVE_PHASE_IDLE:
+      return "idle";
+    case hil_DIVE_PHASE_ACCELERATING:
+      return "accelerating";
+    case hil_DIVE_PHASE_CRUISING:
+      return "cruising";
+    case hil_DIVE_PHASE_DECELERATING:
+      return "decelerating";
+    case hil_DIVE_PHASE_ARRIVED:
+      return "arrived";
   }
   return "unknown";
 }
 
 const char* SeverityText(hil_Severity s) {
   switch (s) {
-    case hil_SEVERITY_INFO: return "info";
-    case hil_SEVERITY_WARNING: return "warning";
-    case hil_SEVERITY_ERROR: return "error";
-    case hil_SEVERITY_CRITICAL: return "critical";
+    case hil_SEVERITY_INFO:
+      return "info";
+    case hil_SEVERITY_WARNING:
+      return "warning";
+    case hil_SEVERITY_ERROR:
+      return "error";
+    case hil_SEVERITY_CRITICAL:
+      return "critical";
   }
   return "unknown";
 }
 
 const char* RoleText(hil_NodeRole r) {
   switch (r) {
-    case hil_ROLE_SIMULATOR: return "simulator";
-    case hil_ROLE_MASTER: return "master";
-    case hil_ROLE_SPEED_CONTROLLER: return "speed_controller";
-    case hil_ROLE_MONITOR: return "monitor";
-    case hil_ROLE_RIG: return "rig";
-    case hil_ROLE_OTHER: return "other";
+    case hil_ROLE_SIMULATOR:
+      return "simulator";
+    case hil_ROLE_MASTER:
+      return "master";
+    case hil_ROLE_SPEED_CONTROLLER:
+      return "speed_controller";
+    case hil_ROLE_MONITOR:
+      return "monitor";
+    case hil_ROLE_RIG:
+      return "rig";
+    case hil_ROLE_OTHER:
+      return "other";
   }
   return "unknown";
 }
 
 const char* NodeStateText(hil_NodeState s) {
   switch (s) {
-    case hil_NODE_STARTING: return "starting";
-    case hil_NODE_RUNNING: return "running";
-    case hil_NODE_DEGRADED: return "degraded";
-    case hil_NODE_STOPPING: return "stopping";
-    case hil_NODE_FAILED: return "failed";
+    case hil_NODE_STARTING:
+      return "starting";
+    case hil_NODE_RUNNING:
+      return "running";
+    case hil_NODE_DEGRADED:
+      return "degraded";
+    case hil_NODE_STOPPING:
+      return "stopping";
+    case hil_NODE_FAILED:
+      return "failed";
   }
   return "unknown";
 }
@@ -419,7 +462,7 @@ std::string AlarmList::Json(std::int64_t t0_ns) const {
 
 void CommandLog::AddSent(std::uint64_t command_id, std::string_view issuer, const PanelCommand& c) {
   if (entries_.size() == kMaxCommands) entries_.pop_front();
-  json e = {{"command_id", command_id}, {"issuer", issuer}, {"kind", PanelCommandKindName(c.kind)},
+  json e = {{"command_id", command_id}, {"issuer", issuer},  {"kind", PanelCommandKindName(c.kind)},
             {"outcome", "pending"},     {"stage", "master"}, {"reason", "sent to hil-master"}};
   if (c.kind == PanelCommandKind::kStart) {
     e["target_depth_m"] = c.target_depth_m;
@@ -430,8 +473,12 @@ void CommandLog::AddSent(std::uint64_t command_id, std::string_view issuer, cons
 
 void CommandLog::AddRefused(std::string_view issuer, std::string_view kind, std::string_view reason) {
   if (entries_.size() == kMaxCommands) entries_.pop_front();
-  entries_.push_back({{"command_id", 0},      {"issuer", issuer}, {"kind", kind},
-                      {"outcome", "refused"}, {"stage", "panel"}, {"reason", reason}});
+  entries_.push_back({{"command_id", 0},
+                      {"issuer", issuer},
+                      {"kind", kind},
+                      {"outcome", "refused"},
+                      {"stage", "panel"},
+                      {"reason", reason}});
 }
 
 bool CommandLog::Resolve(std::uint64_t command_id, bool accepted, std::string_view reason) {

@@ -1,12 +1,12 @@
 #include "rig/web/panel_server.hpp"
 
+#include <spdlog/spdlog.h>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/post.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
 #include <nlohmann/json.hpp>
-#include <spdlog/spdlog.h>
 
 #include <deque>
 #include <map>
@@ -26,7 +26,7 @@ using Message = std::shared_ptr<const std::string>;  // one buffer shared by eve
 namespace {
 std::string_view Sv(beast::string_view s) { return {s.data(), s.size()}; }
 constexpr std::size_t kMaxHeaderBytes = 8192;
-constexpr std::size_t kMaxQueuedMessages = 64;  ///< per client; beyond it, new messages are dropped
+constexpr std::size_t kMaxQueuedMessages = 64;        ///< per client; beyond it, new messages are dropped
 constexpr std::size_t kMaxMessageBytesOnWire = 4096;  ///< a larger WebSocket message closes the connection
 constexpr auto kHttpTimeout = std::chrono::seconds(30);
 /// The WebSocket's opening handshake (and Beast's wait for the peer's close frame).
@@ -112,7 +112,7 @@ struct PanelServer::Impl {
   std::uint64_t next_http = 1;
   std::map<std::string, Message> retained;
   std::uint64_t next_client = 1;
-  std::size_t viewers = 0;      ///< sessions in Slot::kViewer
+  std::size_t viewers = 0;       ///< sessions in Slot::kViewer
   std::size_t on_probation = 0;  ///< sessions in Slot::kProbation
   // Read by any thread.
   std::atomic<std::size_t> clients{0};    ///< slots held (viewers, on probation, operators)
@@ -255,9 +255,10 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     if (ec || closing_ || closed_) return Close();
     open_ = true;
     spdlog::info("panel client {} connected from {}{}", id_, peer_,
-                 slot_ == Slot::kProbation ? fmt::format(" (every viewer slot taken: it must authenticate within {} ms)",
-                                                         Ms(server_.cfg.auth_deadline_ms))
-                                           : std::string());
+                 slot_ == Slot::kProbation
+                     ? fmt::format(" (every viewer slot taken: it must authenticate within {} ms)",
+                                   Ms(server_.cfg.auth_deadline_ms))
+                     : std::string());
     nlohmann::json hello = nlohmann::json::parse(server_.cfg.hello_json, nullptr, false);
     if (!hello.is_object()) hello = nlohmann::json::object();
     hello["type"] = "hello";
@@ -336,18 +337,21 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
         server_.Move(from, Slot::kOperator);
       }
       spdlog::info("panel client {} ({}): token accepted: may command", id_, peer_);
-      Send(std::make_shared<const std::string>(Dump({{"type", "auth_result"}, {"ok", true}, {"reason", "authorised"}})));
+      Send(
+          std::make_shared<const std::string>(Dump({{"type", "auth_result"}, {"ok", true}, {"reason", "authorised"}})));
       return false;
     }
     ++server_.counters.auth_failures;
     if (slot_ == Slot::kOperator) {  // already authorised: a typo is no attack, and it must not delay a command
       spdlog::info("panel client {} ({}): a wrong token (the session stays authorised)", id_, peer_);
-      Send(std::make_shared<const std::string>(Dump({{"type", "auth_result"}, {"ok", false}, {"reason", "wrong token"}})));
+      Send(std::make_shared<const std::string>(
+          Dump({{"type", "auth_result"}, {"ok", false}, {"reason", "wrong token"}})));
       return false;
     }
     ++auth_failures_;
     const std::size_t allowed = std::max<std::size_t>(cfg.max_auth_failures, 1);
-    spdlog::warn("panel client {} ({}): token refused ({} of {} on this connection)", id_, peer_, auth_failures_, allowed);
+    spdlog::warn("panel client {} ({}): token refused ({} of {} on this connection)", id_, peer_, auth_failures_,
+                 allowed);
     const std::string reason = fmt::format("wrong token ({} of {} tries on this connection)", auth_failures_, allowed);
     Send(std::make_shared<const std::string>(Dump({{"type", "auth_result"}, {"ok", false}, {"reason", reason}})));
     if (auth_failures_ >= allowed) {
@@ -371,7 +375,8 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       if (ec || !self || self->slot_ != Slot::kProbation) return;
       if (self->server_.viewers < self->server_.ViewerSlots()) return self->BecomeViewer();
       self->Shut(self->server_.counters.closed_auth_deadline,
-                 fmt::format("no token within {} ms while every viewer slot is taken", Ms(self->server_.cfg.auth_deadline_ms)));
+                 fmt::format("no token within {} ms while every viewer slot is taken",
+                             Ms(self->server_.cfg.auth_deadline_ms)));
     });
   }
 
@@ -404,9 +409,9 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   beast::flat_buffer buffer_;
   std::deque<Message> queue_;
   std::size_t auth_failures_ = 0;  ///< wrong tokens while not authorised
-  bool open_ = false;     ///< the opening handshake is done
-  bool closing_ = false;  ///< shut: its close frame is sent or queued
-  bool closed_ = false;   ///< the socket is closed
+  bool open_ = false;              ///< the opening handshake is done
+  bool closing_ = false;           ///< shut: its close frame is sent or queued
+  bool closed_ = false;            ///< the socket is closed
 };
 
 std::shared_ptr<WsSession> PanelServer::Impl::Oldest(Slot slot) {
@@ -423,7 +428,8 @@ std::optional<Slot> PanelServer::Impl::Admit() {
     std::shared_ptr<WsSession> victim = Oldest(Slot::kProbation);
     if (!victim) victim = Oldest(Slot::kViewer);
     if (!victim) return std::nullopt;  // every slot is an operator's
-    victim->Shut(counters.evicted, "every panel slot is taken: this session without the token made room for a new connection");
+    victim->Shut(counters.evicted,
+                 "every panel slot is taken: this session without the token made room for a new connection");
   }
   const Slot slot = viewers < ViewerSlots() ? Slot::kViewer : Slot::kProbation;
   Move(Slot::kNone, slot);
@@ -432,10 +438,17 @@ std::optional<Slot> PanelServer::Impl::Admit() {
 
 void PanelServer::Impl::Count(Slot s, bool in) {
   switch (s) {
-    case Slot::kNone: return;
-    case Slot::kViewer: in ? ++viewers : --viewers; break;
-    case Slot::kProbation: in ? ++on_probation : --on_probation; break;
-    case Slot::kOperator: in ? ++operators : --operators; break;
+    case Slot::kNone:
+      return;
+    case Slot::kViewer:
+      in ? ++viewers : --viewers;
+      break;
+    case Slot::kProbation:
+      in ? ++on_probation : --on_probation;
+      break;
+    case Slot::kOperator:
+      in ? ++operators : --operators;
+      break;
   }
   in ? ++clients : --clients;
 }
@@ -530,11 +543,13 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     const std::optional<Slot> slot = server_.Admit();
     if (!slot) {
       ++server_.counters.refused_full;
-      spdlog::warn("panel: refused a WebSocket from {}: all {} slots are held by operators", peer, server_.cfg.max_clients);
+      spdlog::warn("panel: refused a WebSocket from {}: all {} slots are held by operators", peer,
+                   server_.cfg.max_clients);
       return Reply(req, http::status::service_unavailable, "too many panel clients\n");
     }
     stream_.expires_never();
-    std::make_shared<WsSession>(stream_.release_socket(), server_, server_.next_client++, peer, *slot)->Start(std::move(req));
+    std::make_shared<WsSession>(stream_.release_socket(), server_, server_.next_client++, peer, *slot)
+        ->Start(std::move(req));
   }
 
   static bool IsWsTarget(std::string_view target) {

@@ -40,13 +40,13 @@ namespace hil::web {
 
 /// Where and how the server listens, and how it guards its slots against idle or hostile clients.
 struct PanelServerConfig {
-  std::string address = "127.0.0.1";        ///< listen address (IPv4 or IPv6 literal)
+  std::string address = "127.0.0.1";         ///< listen address (IPv4 or IPv6 literal)
   std::uint16_t port = 8080;                 ///< 0: any free port (see PanelServer::port())
   std::filesystem::path web_root;            ///< the panel's files (index.html, app.js, vendor/, ...)
   std::string token;                         ///< the operator token that authorises commands
   std::vector<std::string> allowed_origins;  ///< Origins accepted besides http://{127.0.0.1,localhost,address}:port
   std::string hello_json = "{}";             ///< sent to every new client, with "client_id" added
-  std::size_t max_clients = 64;              ///< WebSocket sessions at once; more are refused (503) only when all are authorised
+  std::size_t max_clients = 64;  ///< WebSocket sessions at once; more are refused (503) only when all are authorised
   /// Of max_clients, the slots a session without the token cannot keep: a connection that finds
   /// the other slots taken by viewers is on probation and must authenticate within auth_deadline_ms.
   std::size_t reserved_operator_slots = 8;

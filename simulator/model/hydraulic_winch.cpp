@@ -26,8 +26,7 @@ double CompoundUncertainty::Eval(const UncertaintyChannel& c, double t, double x
 double CompoundUncertainty::Lambda1(double t, double x1) const { return Eval(lambda1, t, x1); }
 double CompoundUncertainty::Lambda2(double t, double x2) const { return Eval(lambda2, t, x2); }
 
-HydraulicWinch::HydraulicWinch(const config::WinchParams& p, ValveModel valve)
-    : p_(p), valve_(valve) {
+HydraulicWinch::HydraulicWinch(const config::WinchParams& p, ValveModel valve) : p_(p), valve_(valve) {
   RequirePositive(p.drum_radius_m, "drum_radius_m");
   RequirePositive(p.reduction_ratio, "reduction_ratio");
   RequirePositive(p.displacement_m3_per_rev, "displacement_m3_per_rev");
@@ -40,8 +39,7 @@ HydraulicWinch::HydraulicWinch(const config::WinchParams& p, ValveModel valve)
   ratio_ = p.reduction_ratio;
   // Table 9 gives B_m in N s/m: a linear damping at the cable, referred here to the motor.
   damping_rot_ = p.damping_n_s_per_m * (radius_ / ratio_) * (radius_ / ratio_);
-  valve_gain_ = p.flow_coefficient * p.area_gradient_m * p.valve_gain_m_per_v /
-                std::sqrt(p.oil_density_kg_m3);
+  valve_gain_ = p.flow_coefficient * p.area_gradient_m * p.valve_gain_m_per_v / std::sqrt(p.oil_density_kg_m3);
   stiffness_ = 4.0 * p.bulk_modulus_pa / p.volume_m3;
   inv_inertia_ = 1.0 / p.inertia_kg_m2;
   inv_displacement_ = 1.0 / displacement_;
@@ -58,18 +56,17 @@ double HydraulicWinch::ValveFlow(double u, double p_load) const {
   return valve_gain_ * u * Sgn(dp) * std::sqrt(std::abs(dp));
 }
 
-WinchState HydraulicWinch::Derivative(const WinchState& x, double u, double tension,
-                                      double lambda1, double lambda2) const {
+WinchState HydraulicWinch::Derivative(const WinchState& x, double u, double tension, double lambda1,
+                                      double lambda2) const {
   WinchState d;
   d.angle_rad = x.speed_rad_s;
   // (16) with G_m = 0: J x1' = T_s - B x1 - T_L.
-  d.speed_rad_s = (x.torque_n_m - damping_rot_ * x.speed_rad_s - LoadTorque(tension)) *
-                      inv_inertia_ + lambda1;
+  d.speed_rad_s = (x.torque_n_m - damping_rot_ * x.speed_rad_s - LoadTorque(tension)) * inv_inertia_ + lambda1;
   // (15) times D_m: T_s' = 4 beta_e D_m / V_m (Q_L - D_m x1 - C_lm p_L).
   const double p_load = x.torque_n_m * inv_displacement_;
   d.torque_n_m = stiffness_ * displacement_ *
-                     (ValveFlow(u, p_load) - displacement_ * x.speed_rad_s -
-                      p_.leakage_m5_per_n_s * p_load) + lambda2;
+                     (ValveFlow(u, p_load) - displacement_ * x.speed_rad_s - p_.leakage_m5_per_n_s * p_load) +
+                 lambda2;
   return d;
 }
 

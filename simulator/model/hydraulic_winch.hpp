@@ -14,9 +14,9 @@ namespace hil::model {
 
 /// Motor angle, speed and torque of one winch.
 struct WinchState {
-  double angle_rad = 0.0;   ///< theta_m
-  double speed_rad_s = 0.0; ///< x1
-  double torque_n_m = 0.0;  ///< x2 = T_s = D_m p_L
+  double angle_rad = 0.0;    ///< theta_m
+  double speed_rad_s = 0.0;  ///< x1
+  double torque_n_m = 0.0;   ///< x2 = T_s = D_m p_L
 };
 
 /// How the valve flow (14) is evaluated.
@@ -57,8 +57,8 @@ class HydraulicWinch {
   HydraulicWinch(const config::WinchParams& p, ValveModel valve);
 
   /// d/dt of the state, (13)-(16) with the uncertainties added as in (26).
-  WinchState Derivative(const WinchState& x, double valve_v, double cable_tension_n,
-                        double lambda1, double lambda2) const;
+  WinchState Derivative(const WinchState& x, double valve_v, double cable_tension_n, double lambda1,
+                        double lambda2) const;
 
   /// Valve load flow Q_L (m^3/s) of (14) for voltage u at load pressure p_L.
   double ValveFlow(double valve_v, double load_pressure_pa) const;
@@ -79,11 +79,11 @@ class HydraulicWinch {
  private:
   config::WinchParams p_;
   ValveModel valve_;
-  double displacement_;    // m^3/rad
+  double displacement_;  // m^3/rad
   double radius_, ratio_;
-  double damping_rot_;     // B_m referred to the motor shaft, N m s/rad
-  double valve_gain_;      // C_d * omega * K / sqrt(rho)
-  double stiffness_;       // 4 beta_e / V_m
+  double damping_rot_;  // B_m referred to the motor shaft, N m s/rad
+  double valve_gain_;   // C_d * omega * K / sqrt(rho)
+  double stiffness_;    // 4 beta_e / V_m
   double inv_inertia_, inv_displacement_, linear_root_;
 };
 

@@ -19,9 +19,7 @@ Generalized UnitForce(const CableState& c, const Pose& pose, const Attitude& att
   return {e.z, tau.x * att.cb - tau.z * att.sb, tau.y};
 }
 
-Generalized UnitForce(const CableState& c, const Pose& pose) {
-  return UnitForce(c, pose, Attitude::Of(pose));
-}
+Generalized UnitForce(const CableState& c, const Pose& pose) { return UnitForce(c, pose, Attitude::Of(pose)); }
 
 bool AllFinite(const auto& v) {
   for (double d : v)
@@ -46,7 +44,9 @@ std::array<Vec3, kCorners> AnchorOffsets(const config::PlantDeviation& d) {
 }  // namespace
 
 Plant::Plant(const config::Params& p, ValveModel valve, const config::PlantDeviation& deviation)
-    : p_(Deviated(p, deviation)), winch_(p.winch, valve), geo_(MakeCableGeometry(p.geometry, AnchorOffsets(deviation))) {
+    : p_(Deviated(p, deviation)),
+      winch_(p.winch, valve),
+      geo_(MakeCableGeometry(p.geometry, AnchorOffsets(deviation))) {
   for (std::size_t i = 0; i < kCables; ++i) {
     fair_x_[i] = geo_.fairlead_body[i].x;
     fair_y_[i] = geo_.fairlead_body[i].y;
@@ -66,9 +66,8 @@ Plant::Plant(const config::Params& p, ValveModel valve, const config::PlantDevia
     throw std::invalid_argument("anchors must lie below the fairleads");
 }
 
-void Plant::ComputeCables(const Pose& pose, const Attitude& att, const PoseRate& rate,
-                          const CableArray& angle, const CableArray& speed, const CableArray& rest0,
-                          CableForces& out) const {
+void Plant::ComputeCables(const Pose& pose, const Attitude& att, const PoseRate& rate, const CableArray& angle,
+                          const CableArray& speed, const CableArray& rest0, CableForces& out) const {
   const double ratio = p_.winch.drum_radius_m / p_.winch.reduction_ratio;
   const double ea = p_.cable.axial_stiffness_n, tau = p_.cable.damping_time_s;
   // Angular velocity of R = Ry(beta) Rx(alpha): beta_dot * Y + alpha_dot * Ry(beta) X.
@@ -122,16 +121,16 @@ void Plant::Unpack(const Vector& v, PlantState& x) const {
   for (std::size_t i = 0; i < kCables; ++i) x.winch[i] = {v[6 + 3 * i], v[7 + 3 * i], v[8 + 3 * i]};
 }
 
-void Plant::Derivative(const Vector& v, const Attitude& att, const PlantState& fixed,
-                       const PlantInput& in, double t, Vector& dv) const {
+void Plant::Derivative(const Vector& v, const Attitude& att, const PlantState& fixed, const PlantInput& in, double t,
+                       Vector& dv) const {
   const Pose pose{v[0], v[1], v[2]};
   const PoseRate rate{v[3], v[4], v[5]};
   const auto& pl = p_.platform;
   // (11): G - F_b at rest is -net_buoyancy; F_d = 0.5 C_d rho v^2 A opposes the heave.
-  double qz = -pl.net_buoyancy_n -
-              0.5 * pl.drag_coefficient * pl.water_density_kg_m3 * pl.drag_area_m2 *
-                  rate.depth_m_s * std::abs(rate.depth_m_s) -
-              pl.heave_damping_n_s_per_m * rate.depth_m_s;
+  double qz =
+      -pl.net_buoyancy_n -
+      0.5 * pl.drag_coefficient * pl.water_density_kg_m3 * pl.drag_area_m2 * rate.depth_m_s * std::abs(rate.depth_m_s) -
+      pl.heave_damping_n_s_per_m * rate.depth_m_s;
   double qa = -pl.roll_damping_n_m_s_per_rad * rate.heel_rad_s;
   double qb = -pl.pitch_damping_n_m_s_per_rad * rate.trim_rad_s;
   CableArray angle, speed;
@@ -148,10 +147,9 @@ void Plant::Derivative(const Vector& v, const Attitude& att, const PlantState& f
     const WinchState w{v[6 + 3 * i], v[7 + 3 * i], v[8 + 3 * i]};
     const double f = cf.tension[i];
     const CompoundUncertainty& un = uncertainty_[i];
-    const WinchState d =
-        uncertain_[i] ? winch_.Derivative(w, in.valve_v[i], f, un.Lambda1(t, w.speed_rad_s),
-                                          un.Lambda2(t, w.torque_n_m))
-                      : winch_.Derivative(w, in.valve_v[i], f, 0.0, 0.0);
+    const WinchState d = uncertain_[i] ? winch_.Derivative(w, in.valve_v[i], f, un.Lambda1(t, w.speed_rad_s),
+                                                           un.Lambda2(t, w.torque_n_m))
+                                       : winch_.Derivative(w, in.valve_v[i], f, 0.0, 0.0);
     dv[6 + 3 * i] = d.angle_rad;
     dv[7 + 3 * i] = d.speed_rad_s;
     dv[8 + 3 * i] = d.torque_n_m;
@@ -247,8 +245,7 @@ PlantState Plant::Equilibrium(const Pose& pose) const {
   const double rhs[3] = {p_.platform.net_buoyancy_n, 0.0, 0.0};
   // Cramer's rule on the 3x3 system.
   auto det3 = [](const double m[3][3]) {
-    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
-           m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
            m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
   };
   const double d = det3(a);

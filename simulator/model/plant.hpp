@@ -12,8 +12,8 @@
 
 #include "config/params.hpp"
 #include "config/scenario.hpp"
-#include "simulator/model/hydraulic_winch.hpp"
 #include "interfaces/platform/kinematics.hpp"
+#include "simulator/model/hydraulic_winch.hpp"
 
 namespace hil::model {
 
@@ -35,8 +35,8 @@ struct PlantInput {
 /// Derived quantities of a state, for sensors and monitoring (ground truth).
 struct PlantTruth {
   std::array<double, kCables> tension_n{};
-  std::array<double, kCables> length_m{};       ///< geometric cable length
-  std::array<double, kCables> paid_out_m{};     ///< unstretched length on the water side
+  std::array<double, kCables> length_m{};    ///< geometric cable length
+  std::array<double, kCables> paid_out_m{};  ///< unstretched length on the water side
   std::array<double, kCables> load_pressure_pa{};
   std::array<double, kCorners> mooring_sigma_rad{};  ///< angle of M1..M4 from the vertical
   std::array<double, kCorners> corner_depth_m{};     ///< depth at the depth meters
@@ -101,17 +101,16 @@ class Plant {
 
   void Pack(const PlantState& x, Vector& v) const;
   void Unpack(const Vector& v, PlantState& x) const;
-  void Derivative(const Vector& v, const Attitude& att, const PlantState& fixed,
-                  const PlantInput& in, double t, Vector& dv) const;
+  void Derivative(const Vector& v, const Attitude& att, const PlantState& fixed, const PlantInput& in, double t,
+                  Vector& dv) const;
   /// Tension and generalised force of every cable at one state, as structure-of-arrays loops
   /// (independent cables overlap in the pipeline; one division per cable).
   using CableArray = Eigen::Array<double, kCables, 1>;
   struct CableForces {
     CableArray tension, length, heave, heel, trim;
   };
-  void ComputeCables(const Pose& pose, const Attitude& att, const PoseRate& rate,
-                     const CableArray& angle, const CableArray& speed, const CableArray& rest0,
-                     CableForces& out) const;
+  void ComputeCables(const Pose& pose, const Attitude& att, const PoseRate& rate, const CableArray& angle,
+                     const CableArray& speed, const CableArray& rest0, CableForces& out) const;
 
   config::Params p_;
   HydraulicWinch winch_;

@@ -16,12 +16,12 @@ namespace hil::model {
 
 /// One sample of every sensor, in SI units; what the controllers see of the plant.
 struct SensorReadings {
-  std::array<double, kCorners> depth_m{};         ///< depth meters 1..4
-  double heel_rad = 0.0;                          ///< inclinometer alpha
-  double trim_rad = 0.0;                          ///< inclinometer beta
-  std::array<double, kCables> speed_rad_s{};      ///< motor speed, positive hauling in
-  std::array<double, kCables> load_pressure_pa{}; ///< p_L
-  std::uint32_t out_of_range = 0;  ///< bit i: depth meter i clipped; bit 4: inclinometer clipped
+  std::array<double, kCorners> depth_m{};          ///< depth meters 1..4
+  double heel_rad = 0.0;                           ///< inclinometer alpha
+  double trim_rad = 0.0;                           ///< inclinometer beta
+  std::array<double, kCables> speed_rad_s{};       ///< motor speed, positive hauling in
+  std::array<double, kCables> load_pressure_pa{};  ///< p_L
+  std::uint32_t out_of_range = 0;                  ///< bit i: depth meter i clipped; bit 4: inclinometer clipped
 };
 
 /// Samples the sensors from the plant's state. Not thread-safe (owns its noise generator).

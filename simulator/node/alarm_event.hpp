@@ -13,9 +13,9 @@ namespace hil::sim {
 /// One alarm: what hil/alarm carries apart from the source.
 struct AlarmEvent {
   hil_Severity severity = hil_SEVERITY_INFO;
-  std::uint32_t code = 0;                       ///< docs/icd.md, "Alarms"
-  std::chrono::nanoseconds sample_time{0};      ///< the plant's time it refers to
-  std::string text;                             ///< at most hil_Alarm.text's size is published
+  std::uint32_t code = 0;                   ///< docs/icd.md, "Alarms"
+  std::chrono::nanoseconds sample_time{0};  ///< the plant's time it refers to
+  std::string text;                         ///< at most hil_Alarm.text's size is published
 };
 
 }  // namespace hil::sim

@@ -2,15 +2,12 @@
 
 #include <cstdio>
 
+#include "config/units.hpp"
 #include "interfaces/platform/winch_units.hpp"
 #include "interfaces/time/clock.hpp"
-#include "config/units.hpp"
 
 namespace hil::sim {
-namespace {
-
-
-}  // namespace
+namespace {}  // namespace
 
 SimulatedPlant::SimulatedPlant(const config::Params& p, const config::Scenario& sc)
     : winch_(p.winch), plant_(p, model::ValveModel::kNonlinear, sc.plant), sensors_(p.sensors, sc.seed) {

@@ -28,11 +28,14 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->capture_default_str();
   app.add_option("--sensor-period", o.sensor_period_s, "hil/sensor_readings period, s")
-      ->check(node::NumberIn(0.001, 1.0, "seconds in [0.001, 1]"))->capture_default_str();
+      ->check(node::NumberIn(0.001, 1.0, "seconds in [0.001, 1]"))
+      ->capture_default_str();
   app.add_option("--truth-period", o.truth_period_s, "hil/ground_truth period, s")
-      ->check(node::NumberIn(0.001, 1.0, "seconds in [0.001, 1]"))->capture_default_str();
+      ->check(node::NumberIn(0.001, 1.0, "seconds in [0.001, 1]"))
+      ->capture_default_str();
   app.add_option("--run-for", o.run_for_s, "real time: stop after this many seconds (0: until SIGTERM)")
-      ->check(node::NumberIn(0.0, 86400.0, "seconds in [0, 86400]"))->capture_default_str();
+      ->check(node::NumberIn(0.0, 86400.0, "seconds in [0, 86400]"))
+      ->capture_default_str();
   app.add_option("--can-log", o.can_log,
                  "log every CAN frame of the drives here (candump -l format, canplayer replays it)");
   app.add_option("--latency-out", o.latency_out,

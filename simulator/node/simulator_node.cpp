@@ -3,8 +3,8 @@
 #include "interfaces/time/step_clock.hpp"
 
 #include <fmt/ranges.h>
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -18,7 +18,6 @@ namespace {
 using std::chrono::nanoseconds;
 
 enum Token : dds_attach_t { kDone = 1 };
-
 
 }  // namespace
 
@@ -179,8 +178,7 @@ int SimulatorNode::RunLockstep() {
   // ... and what they sent on joining (the speed controller's NMT start and first SYNC) is in.
   for (;;) {
     DrainCan();
-    if (coordinator_->AllJoined() && coordinator_->StepComplete(-1, drives_.processed(), drives_.synced_step()))
-      break;
+    if (coordinator_->AllJoined() && coordinator_->StepComplete(-1, drives_.processed(), drives_.synced_step())) break;
     if (node::StopRequested()) return Stop();
     if (mono_.Now() - wait_start > time::FromSeconds(o_.watchdog_s * 6)) return Stuck(-1);
     WaitForDoneOrFrames(-1);

@@ -15,8 +15,8 @@
 #include "config/scenario.hpp"
 #include "interfaces/can/bus.hpp"
 #include "interfaces/dds/dds.hpp"
-#include "interfaces/node/can_thread.hpp"
 #include "interfaces/node/alarm.hpp"
+#include "interfaces/node/can_thread.hpp"
 #include "interfaces/node/health.hpp"
 #include "interfaces/node/lockstep.hpp"
 #include "interfaces/node/node.hpp"
@@ -37,7 +37,7 @@ struct SimulatorOptions : node::NodeOptions {
   double truth_period_s = 0.1;   ///< hil/ground_truth's period
   double run_for_s = 0.0;        ///< real time: stop after this long (0: until a stop is requested)
   std::string latency_out;       ///< real time: the latency report's path ("": none)
-  std::string can_log;  ///< candump -l log of every frame the drives receive and send ("": none)
+  std::string can_log;           ///< candump -l log of every frame the drives receive and send ("": none)
 };
 
 /// The simulator node; Run() returns the process's exit code.
@@ -75,7 +75,7 @@ class SimulatorNode {
 
   SimulatorOptions o_;
   config::Params p_;
-  time::Clock& mono_;  ///< wall time, handed in
+  time::Clock& mono_;     ///< wall time, handed in
   time::WallClock wall_;  ///< the latency probe's: frames are stamped in CLOCK_REALTIME
   SimulatedPlant plant_;
   std::unique_ptr<can::CanBus> bus_;

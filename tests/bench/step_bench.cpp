@@ -51,8 +51,7 @@ void BM_ArbfnnStep(benchmark::State& state) {
   double t = 0.0;
   for (auto _ : state) {
     const double w = kWobble[k++ % kWobble.size()];
-    const control::ValveCommand c =
-        ctl.Step({17.0, 0.1, 0.0}, {17.0 + w, 1.1e7 * (1.0 + w)}, x, t, h);
+    const control::ValveCommand c = ctl.Step({17.0, 0.1, 0.0}, {17.0 + w, 1.1e7 * (1.0 + w)}, x, t, h);
     benchmark::DoNotOptimize(c);
     t += h;
   }
@@ -146,8 +145,8 @@ void BM_ClosedLoopSimSecond(benchmark::State& state) {
   }
   if (!ok) state.SkipWithError("the plant diverged");
   // Simulated seconds per wall second: 1 s per iteration, divided by the time per iteration.
-  state.counters["real_time_factor"] = benchmark::Counter(
-      static_cast<double>(steps) * p.rates.plant_step_s, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["real_time_factor"] = benchmark::Counter(static_cast<double>(steps) * p.rates.plant_step_s,
+                                                          benchmark::Counter::kIsIterationInvariantRate);
   state.counters["sim_time_s"] = loop.Time();
 }
 BENCHMARK(BM_ClosedLoopSimSecond)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -27,9 +27,15 @@ void CheckRoundTrip(const CanFrame& f, const Message& m) {
   CanFrame e;
   Status s = Status::kOk;
   switch (m.kind) {
-    case MessageKind::kNmt: s = Encode(m.nmt, e); break;
-    case MessageKind::kSync: s = Encode(m.sync, e); break;
-    case MessageKind::kEmcy: s = Encode(m.emcy, e); break;
+    case MessageKind::kNmt:
+      s = Encode(m.nmt, e);
+      break;
+    case MessageKind::kSync:
+      s = Encode(m.sync, e);
+      break;
+    case MessageKind::kEmcy:
+      s = Encode(m.emcy, e);
+      break;
     case MessageKind::kRpdo1:
       FUZZ_CHECK(std::isfinite(m.rpdo1.valve_v) && m.rpdo1.valve_v >= kValveMin && m.rpdo1.valve_v <= kValveMax);
       s = Encode(m.rpdo1, e);
@@ -41,13 +47,18 @@ void CheckRoundTrip(const CanFrame& f, const Message& m) {
                  m.tpdo1.pressure_pa <= kPressureMax);
       s = Encode(m.tpdo1, e);
       break;
-    case MessageKind::kHeartbeat: s = Encode(m.heartbeat, e); break;
+    case MessageKind::kHeartbeat:
+      s = Encode(m.heartbeat, e);
+      break;
     case MessageKind::kTime:
       FUZZ_CHECK(m.time.ms_after_midnight < kMsPerDay);
-      FUZZ_CHECK(NsOfTime(m.time) / 1'000'000 == static_cast<std::int64_t>(m.time.days) * kMsPerDay + m.time.ms_after_midnight);
+      FUZZ_CHECK(NsOfTime(m.time) / 1'000'000 ==
+                 static_cast<std::int64_t>(m.time.days) * kMsPerDay + m.time.ms_after_midnight);
       s = Encode(m.time, e);
       break;
-    case MessageKind::kNone: FUZZ_CHECK(!"a decoded frame has a kind"); break;
+    case MessageKind::kNone:
+      FUZZ_CHECK(!"a decoded frame has a kind");
+      break;
   }
   FUZZ_CHECK(s == Status::kOk);
   FUZZ_CHECK(SamePayload(f, e));

@@ -4,8 +4,8 @@
 //
 // Invariants: a parsed frame has DLC <= 8, a time >= 0 and no RTR flag on an error frame; the
 // same line parses the same with and without the interface; a parsed frame written back with
-// FormatCandumpLine (its interface name without NUL) parses to the same frame (same id, flags, payload, time to the microsecond
-// the format keeps), so a log the rig reads is a log it could have written.
+// FormatCandumpLine (its interface name without NUL) parses to the same frame (same id, flags, payload, time to the
+// microsecond the format keeps), so a log the rig reads is a log it could have written.
 #include <cstring>
 #include <string>
 #include <string_view>

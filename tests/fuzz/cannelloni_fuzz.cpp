@@ -24,7 +24,8 @@ bool Same(const CanFrame& a, const CanFrame& b) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::vector<CanFrame> frames;
   const char* reason = nullptr;
-  const int n = UnpackCannelloni(data, size, [&](const CanFrame& f) { frames.push_back(f); }, &reason);
+  const int n = UnpackCannelloni(
+      data, size, [&](const CanFrame& f) { frames.push_back(f); }, &reason);
   FUZZ_CHECK(reason != nullptr);
   for (const CanFrame& f : frames) FUZZ_CHECK(f.dlc <= 8);
   if (n < 0) {
@@ -43,7 +44,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   FUZZ_CHECK(len > 0 || frames.empty());
   if (len == 0) return 0;
   std::vector<CanFrame> again;
-  const int m = UnpackCannelloni(packed.data(), len, [&](const CanFrame& f) { again.push_back(f); }, &reason);
+  const int m = UnpackCannelloni(
+      packed.data(), len, [&](const CanFrame& f) { again.push_back(f); }, &reason);
   FUZZ_CHECK(m == n && again.size() == frames.size());
   for (std::size_t i = 0; i < frames.size(); ++i) {
     CanFrame a = again[i];

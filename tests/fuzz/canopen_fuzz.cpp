@@ -69,8 +69,7 @@ struct Bus {
       const double v = d.valve_command();
       FUZZ_CHECK(std::isfinite(v) && v >= kValveMin && v <= kValveMax);
       if (v != 0.0) FUZZ_CHECK(d.state() == NmtState::kOperational && !d.master_lost());
-      if (d.status_word() & kStatusEnabled)
-        FUZZ_CHECK(d.state() == NmtState::kOperational && !d.master_lost());
+      if (d.status_word() & kStatusEnabled) FUZZ_CHECK(d.state() == NmtState::kOperational && !d.master_lost());
     }
     for (int n = 1; n <= kNumDrives; ++n) {
       bool stale = false;

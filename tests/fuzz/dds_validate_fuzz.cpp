@@ -27,12 +27,9 @@ struct Fill {
   void operator()(double& v) { v = in.Double(); }
   void operator()(bool& v) { v = in.Bool(); }
   template <typename T>
-    requires(std::is_integral_v<T> && !std::is_same_v<T, bool>)
-  void operator()(T& v) {
-    v = in.Int<T>();
-  }
+  requires(std::is_integral_v<T> && !std::is_same_v<T, bool>) void operator()(T& v) { v = in.Int<T>(); }
   template <typename E>
-    requires std::is_enum_v<E>
+  requires std::is_enum_v<E>
   void operator()(E& v) {  // any 32-bit pattern, stored without loading it as the enum
     const auto raw = in.Int<std::int32_t>();
     static_assert(sizeof(E) == sizeof raw);
@@ -48,8 +45,7 @@ struct Fill {
 struct CheckPassed {
   void operator()(const double& v) const { FUZZ_CHECK(std::isfinite(v)); }
   template <typename T>
-    requires(std::is_integral_v<T> || std::is_enum_v<T>)
-  void operator()(const T&) const {}
+  requires(std::is_integral_v<T> || std::is_enum_v<T>) void operator()(const T&) const {}
   template <std::size_t N>
   void operator()(const char (&s)[N]) const {
     FUZZ_CHECK(std::memchr(s, '\0', N) != nullptr);
@@ -153,19 +149,45 @@ void Run(Input& in) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   Input in(data, size);
   switch (in.U8() % 13) {
-    case 0: Run<hil_SensorReadings>(in); break;
-    case 1: Run<hil_GroundTruth>(in); break;
-    case 2: Run<hil_WinchSpeedInstructions>(in); break;
-    case 3: Run<hil_WinchStates>(in); break;
-    case 4: Run<hil_MissionCommand>(in); break;
-    case 5: Run<hil_MissionAck>(in); break;
-    case 6: Run<hil_MissionStatus>(in); break;
-    case 7: Run<hil_Alarm>(in); break;
-    case 8: Run<hil_NodeHealth>(in); break;
-    case 9: Run<hil_CanBusLoad>(in); break;
-    case 10: Run<hil_LockstepTick>(in); break;
-    case 11: Run<hil_LockstepDone>(in); break;
-    case 12: Run<hil_Verdict>(in); break;
+    case 0:
+      Run<hil_SensorReadings>(in);
+      break;
+    case 1:
+      Run<hil_GroundTruth>(in);
+      break;
+    case 2:
+      Run<hil_WinchSpeedInstructions>(in);
+      break;
+    case 3:
+      Run<hil_WinchStates>(in);
+      break;
+    case 4:
+      Run<hil_MissionCommand>(in);
+      break;
+    case 5:
+      Run<hil_MissionAck>(in);
+      break;
+    case 6:
+      Run<hil_MissionStatus>(in);
+      break;
+    case 7:
+      Run<hil_Alarm>(in);
+      break;
+    case 8:
+      Run<hil_NodeHealth>(in);
+      break;
+    case 9:
+      Run<hil_CanBusLoad>(in);
+      break;
+    case 10:
+      Run<hil_LockstepTick>(in);
+      break;
+    case 11:
+      Run<hil_LockstepDone>(in);
+      break;
+    case 12:
+      Run<hil_Verdict>(in);
+      break;
   }
   return 0;
 }

@@ -21,7 +21,9 @@ inline void CheckRefusal(const config::ConfigError& e) {
   for (const char c : what) {
     if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) {
       std::fprintf(stderr, "refusal with a raw control character 0x%02X: ", static_cast<unsigned char>(c));
-      for (const char d : what) std::fprintf(stderr, static_cast<unsigned char>(d) < 0x20 || d == 0x7F ? "\\x%02X" : "%c", static_cast<unsigned char>(d));
+      for (const char d : what)
+        std::fprintf(stderr, static_cast<unsigned char>(d) < 0x20 || d == 0x7F ? "\\x%02X" : "%c",
+                     static_cast<unsigned char>(d));
       std::fprintf(stderr, "\n");
     }
     FUZZ_CHECK(static_cast<unsigned char>(c) >= 0x20 && c != 0x7F);

@@ -46,7 +46,8 @@ int main(int argc, char** argv) {
       if (!schema_of.count(id)) schema_of[id] = out.AddSchema(s.name, s.encoding, s.data);
     for (const auto& [id, c] : in.channels())
       if (!channel_of.count(id))
-        channel_of[id] = out.AddChannel(c.schema_id ? schema_of[c.schema_id] : 0, c.topic, c.message_encoding, c.metadata);
+        channel_of[id] =
+            out.AddChannel(c.schema_id ? schema_of[c.schema_id] : 0, c.topic, c.message_encoding, c.metadata);
     if (written[m.channel_id]++ >= per_channel) continue;
     if (const auto st = out.Write(channel_of[m.channel_id], m.sequence, static_cast<std::int64_t>(m.log_time_ns),
                                   static_cast<std::int64_t>(m.publish_time_ns), std::string_view(m.data));

@@ -25,7 +25,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   FUZZ_CHECK(!s.name.empty() && s.name.size() <= 63);
   FUZZ_CHECK(std::isfinite(s.duration_s) && s.duration_s > 0);
-  FUZZ_CHECK(std::isfinite(s.initial_depth_m) && std::isfinite(s.initial_heel_deg) && std::isfinite(s.initial_trim_deg));
+  FUZZ_CHECK(std::isfinite(s.initial_depth_m) && std::isfinite(s.initial_heel_deg) &&
+             std::isfinite(s.initial_trim_deg));
   double last = -INFINITY;
   for (const hil::config::MissionStep& m : s.mission) {
     FUZZ_CHECK(std::isfinite(m.at_s) && m.at_s >= last);

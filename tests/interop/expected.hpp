@@ -10,7 +10,7 @@ namespace hil::interop {
 // binary floating point.
 constexpr double Elem(double base, int i) { return base + 0.25 * i; }
 
-constexpr std::uint64_t kSeq = 4000000000ULL + 17;    // above 2^31: exercises 64-bit seq
+constexpr std::uint64_t kSeq = 4000000000ULL + 17;  // above 2^31: exercises 64-bit seq
 constexpr std::int64_t kSampleTimeNs = 1234567890123LL;
 constexpr std::int64_t kPublishTimeNs = 2234567890123LL;
 
@@ -56,10 +56,9 @@ constexpr const char* kAlText = "winch 3: valve saturated for 2.0 s";
 // NodeHealth
 constexpr const char* kNhName = "hil-master";
 constexpr int kNhRole = 1, kNhState = 1;  // ROLE_MASTER, NODE_RUNNING
-constexpr std::int64_t kNhPeriod = 5000000, kNhJMin = 1200, kNhJMean = 15000, kNhJP99 = 70000,
-                       kNhJMax = 390000;
-constexpr std::uint64_t kNhOverruns = 3, kNhSent = 100001, kNhReceived = 200002,
-                        kNhRejected = 4, kNhDeadline = 5, kNhErrors = 6;
+constexpr std::int64_t kNhPeriod = 5000000, kNhJMin = 1200, kNhJMean = 15000, kNhJP99 = 70000, kNhJMax = 390000;
+constexpr std::uint64_t kNhOverruns = 3, kNhSent = 100001, kNhReceived = 200002, kNhRejected = 4, kNhDeadline = 5,
+                        kNhErrors = 6;
 // CanBusLoad: one second of the drive network's cyclic traffic (docs/icd.md, "Bus load")
 constexpr const char* kClName = "hil-simulator";
 constexpr const char* kClBus = "udp://20800@127.0.0.1:20801";

@@ -8,6 +8,8 @@
 //       publishes a MissionCommand (kPeerCmd*) every 50 ms until a MissionAck with its
 //       command_id arrives (exit 0) or the timeout (exit 2).
 // Exit 3: bad arguments or a Fast DDS entity could not be created.
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
@@ -17,8 +19,6 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastrtps/utils/IPLocator.h>
 
 #include <chrono>
 #include <cstdio>
@@ -50,8 +50,7 @@ void Eq(const char* topic, const std::string& field, const A& got, const B& want
   if (!(got == static_cast<A>(want))) {
     if constexpr (std::is_arithmetic_v<A> || std::is_enum_v<A>)
       Mismatch(topic, field, std::to_string(static_cast<long double>(got)));
-    else
-      Mismatch(topic, field, "?");
+    else Mismatch(topic, field, "?");
   }
 }
 void EqStr(const char* topic, const char* field, const char* got, const char* want) {
@@ -319,8 +318,7 @@ int SendCommand(DomainParticipant* p, double timeout_s) {
         }
     }
   }
-  std::fprintf(stderr, "TIMEOUT: no MissionAck for command %llu\n",
-               static_cast<unsigned long long>(x::kPeerCmdId));
+  std::fprintf(stderr, "TIMEOUT: no MissionAck for command %llu\n", static_cast<unsigned long long>(x::kPeerCmdId));
   return 2;
 }
 

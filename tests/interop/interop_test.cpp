@@ -15,8 +15,8 @@
 #include "interfaces/dds/dds.hpp"
 #include "interfaces/time/clock.hpp"
 #include "interfaces/time/deadline.hpp"
-#include "tests/unit/test_domain.hpp"
 #include "tests/interop/samples.hpp"
+#include "tests/unit/test_domain.hpp"
 
 extern char** environ;
 
@@ -37,8 +37,7 @@ class Peer {
     const std::string domain_text = std::to_string(domain);
     const std::string timeout_text = std::to_string(std::chrono::seconds(kPeerTimeout).count());
     const char* argv[] = {HIL_FASTDDS_PEER, mode, domain_text.c_str(), timeout_text.c_str(), nullptr};
-    if (posix_spawn(&pid_, HIL_FASTDDS_PEER, nullptr, nullptr, const_cast<char**>(argv), environ) != 0)
-      pid_ = -1;
+    if (posix_spawn(&pid_, HIL_FASTDDS_PEER, nullptr, nullptr, const_cast<char**>(argv), environ) != 0) pid_ = -1;
   }
   ~Peer() {
     if (pid_ > 0 && !exited_) {
@@ -130,9 +129,7 @@ TEST(Interop, FastDdsReceivesEveryTopicFromCyclone) {
 }
 
 // The peer's checks have teeth: one wrong value in one array element fails it.
-TEST(Interop, FastDdsPeerDetectsAWrongField) {
-  EXPECT_EQ(PublishAllToPeer(hil::testing::TestDomain(), true), 1);
-}
+TEST(Interop, FastDdsPeerDetectsAWrongField) { EXPECT_EQ(PublishAllToPeer(hil::testing::TestDomain(), true), 1); }
 
 TEST(Interop, CycloneReceivesAMissionCommandFromFastDds) {
   const int kDomain = hil::testing::TestDomain();

@@ -154,16 +154,47 @@ inline hil_CanBusLoad MakeCanBusLoad() {
 }
 
 // Make<T>() for typed tests.
-template <typename T> T Make();
-template <> inline hil_SensorReadings Make() { return MakeSensorReadings(); }
-template <> inline hil_GroundTruth Make() { return MakeGroundTruth(); }
-template <> inline hil_WinchSpeedInstructions Make() { return MakeWinchSpeedInstructions(); }
-template <> inline hil_WinchStates Make() { return MakeWinchStates(); }
-template <> inline hil_MissionCommand Make() { return MakeMissionCommand(); }
-template <> inline hil_MissionAck Make() { return MakeMissionAck(); }
-template <> inline hil_MissionStatus Make() { return MakeMissionStatus(); }
-template <> inline hil_Alarm Make() { return MakeAlarm(); }
-template <> inline hil_NodeHealth Make() { return MakeNodeHealth(); }
-template <> inline hil_CanBusLoad Make() { return MakeCanBusLoad(); }
+template <typename T>
+T Make();
+template <>
+inline hil_SensorReadings Make() {
+  return MakeSensorReadings();
+}
+template <>
+inline hil_GroundTruth Make() {
+  return MakeGroundTruth();
+}
+template <>
+inline hil_WinchSpeedInstructions Make() {
+  return MakeWinchSpeedInstructions();
+}
+template <>
+inline hil_WinchStates Make() {
+  return MakeWinchStates();
+}
+template <>
+inline hil_MissionCommand Make() {
+  return MakeMissionCommand();
+}
+template <>
+inline hil_MissionAck Make() {
+  return MakeMissionAck();
+}
+template <>
+inline hil_MissionStatus Make() {
+  return MakeMissionStatus();
+}
+template <>
+inline hil_Alarm Make() {
+  return MakeAlarm();
+}
+template <>
+inline hil_NodeHealth Make() {
+  return MakeNodeHealth();
+}
+template <>
+inline hil_CanBusLoad Make() {
+  return MakeCanBusLoad();
+}
 
 }  // namespace hil::interop

@@ -39,8 +39,8 @@ int Forge(const Args& a, Fill fill) {
   dds::Writer<T> w(p, t);
   const std::chrono::milliseconds wait(static_cast<long long>(a.wait_readers_s * 1000));
   if (!w.WaitForReaders(a.readers, wait))
-    std::fprintf(stderr, "forge_sample: fewer than %u readers of %s within %.1f s; writing anyway\n", a.readers, t.name(),
-                 a.wait_readers_s);
+    std::fprintf(stderr, "forge_sample: fewer than %u readers of %s within %.1f s; writing anyway\n", a.readers,
+                 t.name(), a.wait_readers_s);
   time::MonotonicClock clock;
   for (int i = 0; i < a.count; ++i) {
     T s{};
@@ -50,7 +50,8 @@ int Forge(const Args& a, Fill fill) {
     // Paced on the wall clock: the point is traffic from outside while the rig runs.
     std::this_thread::sleep_for(std::chrono::milliseconds(a.period_ms));
   }
-  if (!w.WaitForAcks(wait)) std::fprintf(stderr, "forge_sample: not every reader acknowledged within %.1f s\n", a.wait_readers_s);
+  if (!w.WaitForAcks(wait))
+    std::fprintf(stderr, "forge_sample: not every reader acknowledged within %.1f s\n", a.wait_readers_s);
   std::printf("forge_sample: wrote %d samples of %s on domain %d\n", a.count, t.name(), a.domain);
   return 0;
 }
@@ -68,7 +69,8 @@ int main(int argc, char** argv) {
   app.add_option("--period-ms", a.period_ms, "wall-clock ms between samples")->check(CLI::Range(0, 60000));
   app.add_option("--time-ns", a.time_ns, "sample_time_ns of the first sample");
   app.add_option("--time-step-ns", a.time_step_ns, "sample_time_ns step between samples");
-  app.add_option("--wait-readers-s", a.wait_readers_s, "wait this long for a reader first, s")->check(CLI::Range(0.0, 600.0));
+  app.add_option("--wait-readers-s", a.wait_readers_s, "wait this long for a reader first, s")
+      ->check(CLI::Range(0.0, 600.0));
   app.add_option("--readers", a.readers, "readers to wait for")->check(CLI::Range(1u, 64u));
   CLI11_PARSE(app, argc, argv);
   try {

@@ -81,10 +81,11 @@ TEST(RigDefaultScenario, TheFullRigAndTheInProcessLoopAgree) {
   EXPECT_NEAR(v(rig), v(dive), 0.1) << "cruise-average speed error, percentage points";
   for (const char* a : {"alpha_deg", "beta_deg"})
     EXPECT_NEAR(rig[a]["max"].get<double>(), dive[a]["max"].get<double>(), 0.01) << "largest " << a;
-  std::printf("final depth error %.4f / %.4f m, speed error %.4f / %.4f %%, heel %.4f / %.4f deg, trim %.4f / %.4f deg "
-              "(rig / in-process)\n",
-              d(rig), d(dive), v(rig), v(dive), rig["alpha_deg"]["max"].get<double>(), dive["alpha_deg"]["max"].get<double>(),
-              rig["beta_deg"]["max"].get<double>(), dive["beta_deg"]["max"].get<double>());
+  std::printf(
+      "final depth error %.4f / %.4f m, speed error %.4f / %.4f %%, heel %.4f / %.4f deg, trim %.4f / %.4f deg "
+      "(rig / in-process)\n",
+      d(rig), d(dive), v(rig), v(dive), rig["alpha_deg"]["max"].get<double>(), dive["alpha_deg"]["max"].get<double>(),
+      rig["beta_deg"]["max"].get<double>(), dive["beta_deg"]["max"].get<double>());
 }
 
 // The controllers' model is params.yaml's platform; the plant's anchor 1 lies 0.5 m off and its

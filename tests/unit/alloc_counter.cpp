@@ -37,16 +37,13 @@ void* OrThrow(void* p) {
 
 }  // namespace
 
-
 void* operator new(std::size_t n) { return OrThrow(Allocate(n)); }
 void* operator new[](std::size_t n) { return OrThrow(Allocate(n)); }
 void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return Allocate(n); }
 void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return Allocate(n); }
 void* operator new(std::size_t n, std::align_val_t a) { return OrThrow(AllocateAligned(n, a)); }
 void* operator new[](std::size_t n, std::align_val_t a) { return OrThrow(AllocateAligned(n, a)); }
-void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
-  return AllocateAligned(n, a);
-}
+void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept { return AllocateAligned(n, a); }
 void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
   return AllocateAligned(n, a);
 }

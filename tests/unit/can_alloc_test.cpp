@@ -15,7 +15,6 @@
 #include "interfaces/can/canopen.hpp"
 #include "tests/unit/alloc_counter.hpp"
 
-
 namespace hil::can {
 namespace {
 
@@ -25,9 +24,8 @@ using namespace std::chrono_literals;
 struct Loop {
   std::unique_ptr<CanBus> mbus, dbus;
   Master master{Master::Config{}};
-  std::array<DriveNode, kNumDrives> drives{
-      DriveNode{{1}}, DriveNode{{2}}, DriveNode{{3}}, DriveNode{{4}},
-      DriveNode{{5}}, DriveNode{{6}}, DriveNode{{7}}, DriveNode{{8}}};
+  std::array<DriveNode, kNumDrives> drives{DriveNode{{1}}, DriveNode{{2}}, DriveNode{{3}}, DriveNode{{4}},
+                                           DriveNode{{5}}, DriveNode{{6}}, DriveNode{{7}}, DriveNode{{8}}};
   std::int64_t now = 0;
   std::uint64_t frames = 0;
 

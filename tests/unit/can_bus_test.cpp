@@ -32,16 +32,14 @@ CanFrame Frame(std::uint32_t id, std::initializer_list<std::uint8_t> bytes) {
 }
 
 TEST(CanBusUri, RejectsBadUrisNamingTheUriAndTheForms) {
-  for (const char* uri : {"", "vcan0", "virtual://", "virtual://a b", "udp://", "udp://x@h:1",
-                          "udp://1234", "udp://1234@host", "udp://1234@:99", "udp://70000@h:1",
-                          "udp://1234@127.0.0.1:0", "socketcan://", "socketcan://waytoolongname16c",
-                          "tcp://x", "socketcan://vcan0/x"}) {
+  for (const char* uri : {"", "vcan0", "virtual://", "virtual://a b", "udp://", "udp://x@h:1", "udp://1234",
+                          "udp://1234@host", "udp://1234@:99", "udp://70000@h:1", "udp://1234@127.0.0.1:0",
+                          "socketcan://", "socketcan://waytoolongname16c", "tcp://x", "socketcan://vcan0/x"}) {
     const OpenResult r = OpenBus(uri);
     EXPECT_EQ(r.bus, nullptr) << uri;
     EXPECT_NE(r.error.find(std::string("\"") + uri + "\""), std::string::npos) << r.error;
     EXPECT_NE(r.error.find("virtual://NAME"), std::string::npos) << r.error;
-    EXPECT_NE(r.error.find("udp://LOCAL_PORT@REMOTE_HOST:REMOTE_PORT"), std::string::npos)
-        << r.error;
+    EXPECT_NE(r.error.find("udp://LOCAL_PORT@REMOTE_HOST:REMOTE_PORT"), std::string::npos) << r.error;
     EXPECT_NE(r.error.find("socketcan://IFACE"), std::string::npos) << r.error;
   }
 }
@@ -49,13 +47,12 @@ TEST(CanBusUri, RejectsBadUrisNamingTheUriAndTheForms) {
 // CheckBusUri judges a URI as OpenBus does, opening nothing (hil-rig checks the rig's URIs
 // before it starts a node).
 TEST(CanBusUri, CheckBusUriAgreesWithOpenBusAndOpensNothing) {
-  for (const char* uri : {"", "vcan0", "virtual://", "virtual://a b", "udp://", "udp://x@h:1",
-                          "udp://1234", "udp://1234@host", "udp://1234@:99", "udp://70000@h:1",
-                          "udp://1234@127.0.0.1:0", "socketcan://", "socketcan://waytoolongname16c",
-                          "tcp://x", "socketcan://vcan0/x"})
+  for (const char* uri : {"", "vcan0", "virtual://", "virtual://a b", "udp://", "udp://x@h:1", "udp://1234",
+                          "udp://1234@host", "udp://1234@:99", "udp://70000@h:1", "udp://1234@127.0.0.1:0",
+                          "socketcan://", "socketcan://waytoolongname16c", "tcp://x", "socketcan://vcan0/x"})
     EXPECT_EQ(CheckBusUri(uri), OpenBus(uri).error) << uri;
-  for (const char* uri : {"virtual://rig", "udp://20000@127.0.0.1:20001", "udp://1@no-such-host.invalid:2",
-                          "socketcan://vcan0"})
+  for (const char* uri :
+       {"virtual://rig", "udp://20000@127.0.0.1:20001", "udp://1@no-such-host.invalid:2", "socketcan://vcan0"})
     EXPECT_EQ(CheckBusUri(uri), "") << uri;  // well formed; opening may still fail (no AF_CAN, no host)
 }
 
@@ -69,15 +66,13 @@ TEST(CanBusSocketCan, FailsClearlyWithoutAfCan) {
   ASSERT_EQ(err, EAFNOSUPPORT);
   const OpenResult r = OpenBus("socketcan://vcan0");
   ASSERT_EQ(r.bus, nullptr);
-  EXPECT_NE(r.error.find("socketcan://vcan0: this kernel has no SocketCAN (AF_CAN): "),
-            std::string::npos)
-      << r.error;
+  EXPECT_NE(r.error.find("socketcan://vcan0: this kernel has no SocketCAN (AF_CAN): "), std::string::npos) << r.error;
   EXPECT_NE(r.error.find("EAFNOSUPPORT"), std::string::npos) << r.error;
 }
 
 TEST(CanBusVirtual, EveryBusOfTheSameNameSeesTheOthersFrames) {
-  OpenResult a = OpenBus("virtual://net1"), b = OpenBus("virtual://net1"),
-             c = OpenBus("virtual://net1"), other = OpenBus("virtual://net2");
+  OpenResult a = OpenBus("virtual://net1"), b = OpenBus("virtual://net1"), c = OpenBus("virtual://net1"),
+             other = OpenBus("virtual://net2");
   ASSERT_TRUE(a.bus && b.bus && c.bus && other.bus) << a.error;
   EXPECT_EQ(a.bus->name(), "net1");
   ASSERT_EQ(a.bus->Send(Frame(0x181, {1, 2, 3})), SendResult::kOk);
@@ -135,12 +130,11 @@ TEST(CanBusVirtual, CallbackOnIoContext) {
 }
 
 TEST(CanCannelloni, PacksTheDocumentedFormat) {
-  CanFrame frames[3] = {Frame(0x181, {0xAA, 0xBB}), Frame(kEffFlag | 0x12345678, {1}),
-                        Frame(kRtrFlag | 0x701, {})};
+  CanFrame frames[3] = {Frame(0x181, {0xAA, 0xBB}), Frame(kEffFlag | 0x12345678, {1}), Frame(kRtrFlag | 0x701, {})};
   frames[2].dlc = 1;
   std::uint8_t buf[64];
   const std::size_t n = PackCannelloni(frames, 42, buf, sizeof buf);
-  const std::uint8_t want[] = {2, 0, 42, 0, 3,                       // version, DATA, seq, count
+  const std::uint8_t want[] = {2,    0,    42,   0,    3,              // version, DATA, seq, count
                                0x00, 0x00, 0x01, 0x81, 2, 0xAA, 0xBB,  // SFF
                                0x92, 0x34, 0x56, 0x78, 1, 0x01,        // EFF flag
                                0x40, 0x00, 0x07, 0x01, 1};             // RTR: no data bytes
@@ -148,21 +142,31 @@ TEST(CanCannelloni, PacksTheDocumentedFormat) {
   EXPECT_EQ(std::memcmp(buf, want, n), 0);
   std::vector<CanFrame> out;
   const char* reason = nullptr;
-  ASSERT_EQ(UnpackCannelloni(buf, n, [&](const CanFrame& f) { out.push_back(f); }, &reason), 3);
+  ASSERT_EQ(UnpackCannelloni(
+                buf, n, [&](const CanFrame& f) { out.push_back(f); }, &reason),
+            3);
   EXPECT_EQ(out[1].id, kEffFlag | 0x12345678u);
   EXPECT_EQ(out[2].id, kRtrFlag | 0x701u);
   // Malformed packets.
-  EXPECT_EQ(UnpackCannelloni(buf, 3, [](const CanFrame&) {}, &reason), -1);
+  EXPECT_EQ(UnpackCannelloni(
+                buf, 3, [](const CanFrame&) {}, &reason),
+            -1);
   EXPECT_STREQ(reason, "cannelloni: packet shorter than its header");
-  EXPECT_EQ(UnpackCannelloni(buf, n - 2, [](const CanFrame&) {}, &reason), -1);
+  EXPECT_EQ(UnpackCannelloni(
+                buf, n - 2, [](const CanFrame&) {}, &reason),
+            -1);
   std::uint8_t bad[64];
   std::memcpy(bad, buf, n);
   bad[0] = 9;
-  EXPECT_EQ(UnpackCannelloni(bad, n, [](const CanFrame&) {}, &reason), -1);
+  EXPECT_EQ(UnpackCannelloni(
+                bad, n, [](const CanFrame&) {}, &reason),
+            -1);
   EXPECT_STREQ(reason, "cannelloni: unsupported version");
   std::memcpy(bad, buf, n);
   bad[9] = 12;
-  EXPECT_EQ(UnpackCannelloni(bad, n, [](const CanFrame&) {}, &reason), -1);
+  EXPECT_EQ(UnpackCannelloni(
+                bad, n, [](const CanFrame&) {}, &reason),
+            -1);
 }
 
 // UDP ports of this process (ctest runs each test in its own), above those of the rig's CAN
@@ -197,7 +201,7 @@ TEST(CanBusUdp, AFrameCarriesTheKernelsReceiveTimeNotTheTimeItWasRead) {
   ASSERT_TRUE(stamping) << "no kernel receive stamps within 1 s";
   const std::int64_t before = RealtimeNowNs();
   const CanFrame two[] = {Frame(0x181, {1}), Frame(0x182, {2})};
-  ASSERT_EQ(a.bus->SendBatch(two), 2u);  // one datagram, one stamp
+  ASSERT_EQ(a.bus->SendBatch(two), 2u);        // one datagram, one stamp
   const std::int64_t after = RealtimeNowNs();  // loopback: the datagram is queued by now
   std::this_thread::sleep_for(20ms);
   ASSERT_TRUE(b.bus->Receive(f, 1s));

@@ -167,8 +167,7 @@ TEST(CanOpen, DriveZeroesValveAndSendsEmcyWhenMasterHeartbeatStops) {
   // Each drive fell back to pre-operational (heartbeat 0x7F) when it lost the master.
   int preop = 0;
   for (std::size_t i = first; i < net.log.size(); ++i)
-    if ((net.log[i].id & 0x780) == 0x700 && net.log[i].id != 0x710 && net.log[i].data[0] == 0x7F)
-      ++preop;
+    if ((net.log[i].id & 0x780) == 0x700 && net.log[i].id != 0x710 && net.log[i].data[0] == 0x7F) ++preop;
   EXPECT_GE(preop, kNumDrives);
   int emcy = 0;
   for (std::size_t i = first; i < net.log.size(); ++i) {

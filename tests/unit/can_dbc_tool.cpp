@@ -54,8 +54,7 @@ std::vector<Named> Signals(const Message& m) {
     }
     case MessageKind::kRpdo1: {
       const std::string n = NodeName(m.rpdo1.node_id);
-      s = {{"ValveCmd_" + n, m.rpdo1.valve_v},
-           {"ControlWord_" + n, static_cast<double>(m.rpdo1.control_word)}};
+      s = {{"ValveCmd_" + n, m.rpdo1.valve_v}, {"ControlWord_" + n, static_cast<double>(m.rpdo1.control_word)}};
       break;
     }
     case MessageKind::kTpdo1: {
@@ -74,7 +73,8 @@ std::vector<Named> Signals(const Message& m) {
       s = {{"TIME_Milliseconds", static_cast<double>(m.time.ms_after_midnight)},
            {"TIME_Days", static_cast<double>(m.time.days)}};
       break;
-    default: break;
+    default:
+      break;
   }
   return s;
 }
@@ -112,9 +112,8 @@ int EncodeAll(const char* path) {
   std::FILE* out = std::fopen(path, "w");
   if (!out) return 2;
   int n = 0;
-  for (auto cs : {NmtCommandSpecifier::kStart, NmtCommandSpecifier::kStop,
-                  NmtCommandSpecifier::kEnterPreOperational, NmtCommandSpecifier::kResetNode,
-                  NmtCommandSpecifier::kResetCommunication})
+  for (auto cs : {NmtCommandSpecifier::kStart, NmtCommandSpecifier::kStop, NmtCommandSpecifier::kEnterPreOperational,
+                  NmtCommandSpecifier::kResetNode, NmtCommandSpecifier::kResetCommunication})
     for (std::uint8_t node : {0, 1, 8, 127}) Emit(out, NmtCommand{cs, node}, n);
   for (std::uint8_t c : {1, 2, 120, 240}) Emit(out, Sync{true, c}, n);
   for (std::int64_t t_ns : {0LL, 5'000'000LL, 1'380'000'000'000LL, 86'399'999'000'000LL, 86'400'000'000'000LL,
@@ -130,12 +129,10 @@ int EncodeAll(const char* path) {
     Emit(out, Emcy{node, 0, 0, 0, 0}, n);
     Emit(out, Emcy{node, 65535, 255, 255, 4294967295u}, n);
     Emit(out, Emcy{node, kEmcyHeartbeatLost, 0x11, 3, 0x10}, n);
-    for (auto st : {NmtState::kBootUp, NmtState::kStopped, NmtState::kOperational,
-                    NmtState::kPreOperational})
+    for (auto st : {NmtState::kBootUp, NmtState::kStopped, NmtState::kOperational, NmtState::kPreOperational})
       Emit(out, Heartbeat{node, st}, n);
   }
-  for (auto st : {NmtState::kBootUp, NmtState::kOperational})
-    Emit(out, Heartbeat{kMasterNodeId, st}, n);
+  for (auto st : {NmtState::kBootUp, NmtState::kOperational}) Emit(out, Heartbeat{kMasterNodeId, st}, n);
   std::fclose(out);
   std::printf("encoded %d frames\n", n);
   return 0;
@@ -230,8 +227,8 @@ int WriteLog(const char* path) {
     std::printf("%08X %u ", x.id, x.dlc);
     for (int i = 0; i < x.dlc; ++i) std::printf("%02X", x.data[i]);
     if (x.dlc == 0) std::printf("-");
-    std::printf(" %s%s%s %" PRId64 "\n", (x.id & kEffFlag) ? "E" : "-",
-                (x.id & kRtrFlag) ? "R" : "-", x.error ? "X" : "-", x.stamp_ns);
+    std::printf(" %s%s%s %" PRId64 "\n", (x.id & kEffFlag) ? "E" : "-", (x.id & kRtrFlag) ? "R" : "-",
+                x.error ? "X" : "-", x.stamp_ns);
   }
   return 0;
 }
@@ -263,7 +260,6 @@ int Listen(const char* uri, const char* file, long n, long seconds) {
 }
 
 }  // namespace
-
 
 int main(int argc, char** argv) {
   if (argc == 6 && std::string(argv[1]) == "listen")

@@ -157,7 +157,8 @@ TEST(StepFrames, AnEarlierStepSentAgainIsDroppedAndTheAwaitedOneTaken) {
 TEST(StepFrames, FramesFromOutsideAndBadTimesAreCounted) {
   StepFrames s;
   s.Await(kStepNs);
-  for (const CanFrame& f : {Rpdo(1, 1), SyncOf(1), Of(kCobNmt, {2, 0}), Of(0x300, {1}), Of(kCobHeartbeat + kMasterNodeId, {5})})
+  for (const CanFrame& f :
+       {Rpdo(1, 1), SyncOf(1), Of(kCobNmt, {2, 0}), Of(0x300, {1}), Of(kCobHeartbeat + kMasterNodeId, {5})})
     EXPECT_EQ(s.Add(f), S::kDropped);
   EXPECT_EQ(s.counts().foreign, 5u);
   CanFrame reserved = TimeAt(kStepNs);

@@ -159,24 +159,23 @@ TEST(SocketCan, ReportsInjectedBadFramesAndSurvives) {
     std::fflush(stdout);
   }
   EXPECT_TRUE(wrong_dlc) << "no frame with a wrong DLC (e.g. cansend " << Iface() << " 181#0102)";
-  EXPECT_TRUE(unknown_id) << "no frame with an unknown id (e.g. cansend " << Iface()
-                          << " 123#DEADBEEF)";
+  EXPECT_TRUE(unknown_id) << "no frame with an unknown id (e.g. cansend " << Iface() << " 123#DEADBEEF)";
   EXPECT_TRUE(error_frame) << "no error frame (set HIL_CAN_EXPECT_ERROR_FRAME=0 if the kernel "
                               "refuses to send one)"
-                           << " (e.g. cansend " << Iface()
-                           << " 20000004#0004000000000000)";
+                           << " (e.g. cansend " << Iface() << " 20000004#0004000000000000)";
   const BusCounters c = r.bus->counters();
   EXPECT_GE(c.errors, expect_error_frame ? 1u : 0u);
   // Survives: the bus still sends and decodes.
   CanFrame f;
   ASSERT_EQ(Encode(Heartbeat{kMasterNodeId, NmtState::kOperational}, f), Status::kOk);
   EXPECT_EQ(r.bus->Send(f), SendResult::kOk);
-  std::printf("SURVIVED received=%llu errors=%llu wrong_dlc=%llu unknown_id=%llu "
-              "error_frames=%llu\n",
-              static_cast<unsigned long long>(c.received), static_cast<unsigned long long>(c.errors),
-              static_cast<unsigned long long>(dec.counters().wrong_dlc),
-              static_cast<unsigned long long>(dec.counters().unknown_id),
-              static_cast<unsigned long long>(dec.counters().error_frames));
+  std::printf(
+      "SURVIVED received=%llu errors=%llu wrong_dlc=%llu unknown_id=%llu "
+      "error_frames=%llu\n",
+      static_cast<unsigned long long>(c.received), static_cast<unsigned long long>(c.errors),
+      static_cast<unsigned long long>(dec.counters().wrong_dlc),
+      static_cast<unsigned long long>(dec.counters().unknown_id),
+      static_cast<unsigned long long>(dec.counters().error_frames));
   std::fflush(stdout);
 }
 

@@ -73,9 +73,7 @@ TEST(ClosedLoop, NoHeapAllocationInSteadyStateArbfnn) {
   ExpectNoAllocationInSteadyState(SpeedControllerKind::kArbfnnBsmc);
 }
 
-TEST(ClosedLoop, NoHeapAllocationInSteadyStatePid) {
-  ExpectNoAllocationInSteadyState(SpeedControllerKind::kPid);
-}
+TEST(ClosedLoop, NoHeapAllocationInSteadyStatePid) { ExpectNoAllocationInSteadyState(SpeedControllerKind::kPid); }
 
 // ---------------------------------------------------------------------------------------------
 // Determinism

@@ -65,9 +65,9 @@ TEST(WinchSpeedLoop, ANonFiniteCommandIsNeverPassedOn) {
   for (SpeedLaw law : {SpeedLaw::kArbfnnBsmc, SpeedLaw::kPid}) {
     WinchSpeedLoop loop(p, law);
     WinchSpeedState x = loop.InitialState();
-    for (const WinchSpeedInput in : {WinchSpeedInput{kNaN, {0.0, 1.1e7}, true},
-                                     WinchSpeedInput{1.5, {kNaN, 1.1e7}, true},
-                                     WinchSpeedInput{1.5, {0.0, std::numeric_limits<double>::infinity()}, true}}) {
+    for (const WinchSpeedInput in :
+         {WinchSpeedInput{kNaN, {0.0, 1.1e7}, true}, WinchSpeedInput{1.5, {kNaN, 1.1e7}, true},
+          WinchSpeedInput{1.5, {0.0, std::numeric_limits<double>::infinity()}, true}}) {
       const WinchSpeedOutput out = loop.Step(in, x, 0.0, kH);
       EXPECT_TRUE(std::isfinite(out.valve_v));
       if (!out.enabled) {
@@ -133,8 +133,8 @@ TEST(DivingController, ANaNPlanGivesZeroInstructions) {
   bad.ideal_speed_m_per_min = 1.0;
   bad.mooring_ideal_m_per_min = 1.0;
   c.SetPlan(bad);
-  for (const WinchInstructions& v : {c.PlanInstructions(), c.StepSync({1, 1, 1, 1, 1, 1, 1, 1}),
-                                     c.StepSync({kNaN, 1, 1, 1, 1, 1, 1, 1})})
+  for (const WinchInstructions& v :
+       {c.PlanInstructions(), c.StepSync({1, 1, 1, 1, 1, 1, 1, 1}), c.StepSync({kNaN, 1, 1, 1, 1, 1, 1, 1})})
     for (double x : v) EXPECT_TRUE(std::isfinite(x));
   EXPECT_EQ(c.PlanInstructions()[0], 0.0);
   EXPECT_EQ(c.PlanInstructions()[5], 0.0);

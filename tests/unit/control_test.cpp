@@ -45,10 +45,9 @@ bool Same(const std::array<double, N>& a, const std::array<double, N>& b) {
 
 bool Same(const ArbfnnState& a, const ArbfnnState& b) {
   return Same(a.w1, b.w1) && Same(a.xi1, b.xi1) && Same(a.w2, b.w2) && Same(a.xi2, b.xi2) &&
-         Same(a.delta_hat1, b.delta_hat1) && Same(a.phi_hat2, b.phi_hat2) &&
-         Same(a.z2_integral, b.z2_integral) && Same(a.last_valve_v, b.last_valve_v) &&
-         Same(a.z1, b.z1) && Same(a.z2, b.z2) && Same(a.s, b.s) && Same(a.x2d, b.x2d) &&
-         Same(a.lambda_e1, b.lambda_e1) && Same(a.lambda_e2, b.lambda_e2);
+         Same(a.delta_hat1, b.delta_hat1) && Same(a.phi_hat2, b.phi_hat2) && Same(a.z2_integral, b.z2_integral) &&
+         Same(a.last_valve_v, b.last_valve_v) && Same(a.z1, b.z1) && Same(a.z2, b.z2) && Same(a.s, b.s) &&
+         Same(a.x2d, b.x2d) && Same(a.lambda_e1, b.lambda_e1) && Same(a.lambda_e2, b.lambda_e2);
 }
 
 bool Same(const PidState& a, const PidState& b) {
@@ -62,9 +61,8 @@ bool Same(const ReferenceFilterState& a, const ReferenceFilterState& b) {
 
 bool Same(const PlannerState& a, const PlannerState& b) {
   return Same(a.mission.target_depth_m, b.mission.target_depth_m) &&
-         Same(a.mission.speed_m_per_min, b.mission.speed_m_per_min) &&
-         Same(a.start_depth_m, b.start_depth_m) && Same(a.start_time_s, b.start_time_s) &&
-         a.active == b.active && a.phase == b.phase;
+         Same(a.mission.speed_m_per_min, b.mission.speed_m_per_min) && Same(a.start_depth_m, b.start_depth_m) &&
+         Same(a.start_time_s, b.start_time_s) && a.active == b.active && a.phase == b.phase;
 }
 
 // A speed-loop input with one field replaced.
@@ -123,8 +121,8 @@ TEST(ArbfnnBsmc, NonFiniteInputsAreRejected) {
   for (double bad : kBad) {
     for (int which = 0; which < 2; ++which) {
       const ArbfnnState before = x;
-      const ValveCommand c = ctl.Step({17.0, 0.0, 0.0}, {16.5, 1.1e7}, x, which == 0 ? bad : 0.2,
-                                      which == 1 ? bad : 0.005);
+      const ValveCommand c =
+          ctl.Step({17.0, 0.0, 0.0}, {16.5, 1.1e7}, x, which == 0 ? bad : 0.2, which == 1 ? bad : 0.005);
       ++expected_faults;
       EXPECT_EQ(c.status, StepStatus::kRejectedInput) << (which ? "dt" : "t") << " = " << Name(bad);
       EXPECT_EQ(c.valve_v, 0.0);
@@ -147,8 +145,7 @@ double WorstTrackingError(model::ValveModel valve, NominalWinchModel::B3 b3, dou
   double worst = 0.0;
   for (int k = 0; k < 2000; ++k) {  // 10 s
     const double t = k * h;
-    const ValveCommand cmd =
-        ctl.Step({target, 0.0, 0.0}, {x.speed_rad_s, x.torque_n_m / dm}, s, t, h);
+    const ValveCommand cmd = ctl.Step({target, 0.0, 0.0}, {x.speed_rad_s, x.torque_n_m / dm}, s, t, h);
     if (cmd.status != StepStatus::kOk) {
       ADD_FAILURE() << "rejected at step " << k;
       return std::numeric_limits<double>::infinity();
@@ -165,16 +162,12 @@ TEST(ArbfnnBsmc, TracksConstantSpeedOnLinearizedTestStand) {
   const config::WinchParams wp;
   EXPECT_NEAR(NominalTension(wp), 183e3, 1e3);  // Table 9: D_m p_L n / R ~ 183 kN
   // Section IV's plant: b3 frozen at Table 9's p_L, and the law's model to match.
-  EXPECT_LT(WorstTrackingError(model::ValveModel::kLinearized, NominalWinchModel::B3::kNominalPressure,
-                               17.0),
-            0.05);
+  EXPECT_LT(WorstTrackingError(model::ValveModel::kLinearized, NominalWinchModel::B3::kNominalPressure, 17.0), 0.05);
 }
 
 TEST(ArbfnnBsmc, TracksConstantSpeedOnNonlinearTestStand) {
   // The physical valve (23), with b3 at the measured load pressure (the default).
-  EXPECT_LT(WorstTrackingError(model::ValveModel::kNonlinear, NominalWinchModel::B3::kMeasuredPressure,
-                               17.0),
-            0.05);
+  EXPECT_LT(WorstTrackingError(model::ValveModel::kNonlinear, NominalWinchModel::B3::kMeasuredPressure, 17.0), 0.05);
 }
 
 // (45) with leakage: under a constant speed error delta_hat1 does not integrate without end; it
@@ -198,7 +191,7 @@ double DeltaHat1After(double leakage_per_s, double seconds) {
 TEST(ArbfnnBsmc, LeakageBoundsTheAdaptiveEstimates) {
   const config::ArbfnnParams p;
   ASSERT_GT(p.leakage_per_s, 0.0) << "the default has leakage";
-  const double leakage = 0.01;                        // 1/s: 100 s memory, settled after 1000 s
+  const double leakage = 0.01;                      // 1/s: 100 s memory, settled after 1000 s
   const double equilibrium = p.r1 * 0.1 / leakage;  // 2.0
   EXPECT_NEAR(DeltaHat1After(leakage, 2000.0), equilibrium, 0.01 * equilibrium);
   EXPECT_NEAR(DeltaHat1After(leakage, 1000.0), DeltaHat1After(leakage, 2000.0), 0.01 * equilibrium);
@@ -392,8 +385,7 @@ TEST(RelativeCoupling, NonFiniteInputsAreRejected) {
       EXPECT_EQ(out.status, StepStatus::kRejectedInput) << name << " = " << Name(bad);
       EXPECT_FALSE(out.active) << name;
       // The documented safe output: the instructions unchanged if finite, else zero.
-      const std::array<double, 4> expected =
-          field < 4 ? std::array<double, 4>{} : good.instruction_m_per_min;
+      const std::array<double, 4> expected = field < 4 ? std::array<double, 4>{} : good.instruction_m_per_min;
       EXPECT_EQ(out.instruction_m_per_min, expected) << name << " = " << Name(bad);
       EXPECT_EQ(out.compensation_m_per_min, (std::array<double, 4>{})) << name;
       EXPECT_EQ(sync.Faults().rejected_inputs, expected_faults) << name << " = " << Name(bad);
@@ -628,9 +620,9 @@ struct AttitudeCase {
 
 TEST(DivePlanner, AttitudeOutsideSafetyRangeSlowsDeeperCornersWhenDiving) {
   DivePlanner planner(config::DivePlannerParams{}, config::GeometryParams{});
-  for (const AttitudeCase ac : {AttitudeCase{2.0 * kDeg, 0.0}, AttitudeCase{-2.0 * kDeg, 0.0},
-                                AttitudeCase{0.0, 1.5 * kDeg}, AttitudeCase{0.0, -1.5 * kDeg},
-                                AttitudeCase{3.0 * kDeg, 2.0 * kDeg}}) {
+  for (const AttitudeCase ac :
+       {AttitudeCase{2.0 * kDeg, 0.0}, AttitudeCase{-2.0 * kDeg, 0.0}, AttitudeCase{0.0, 1.5 * kDeg},
+        AttitudeCase{0.0, -1.5 * kDeg}, AttitudeCase{3.0 * kDeg, 2.0 * kDeg}}) {
     PlannerState x = planner.Start({40.0, 1.5}, 10.0, 0.0);
     const double t = 300.0;
     const model::Pose pose{planner.Profile(x, t)[0], ac.heel, ac.trim};
@@ -643,8 +635,8 @@ TEST(DivePlanner, AttitudeOutsideSafetyRangeSlowsDeeperCornersWhenDiving) {
       for (int j = 0; j < 4; ++j) {
         if (in.depth_m[i] > in.depth_m[j] + 1e-6) {
           EXPECT_LT(out.tension_m_per_min[i], out.tension_m_per_min[j])
-              << "corner " << i << " is deeper than " << j << " (heel " << ac.heel / kDeg
-              << " deg, trim " << ac.trim / kDeg << " deg)";
+              << "corner " << i << " is deeper than " << j << " (heel " << ac.heel / kDeg << " deg, trim "
+              << ac.trim / kDeg << " deg)";
         }
       }
     }
@@ -671,8 +663,8 @@ TEST(DivePlanner, AttitudeOutsideSafetyRangeOnAscentFollows29) {
 
 TEST(DivePlanner, AttitudeInsideSafetyRangeGivesEqualInstructions) {
   DivePlanner planner(config::DivePlannerParams{}, config::GeometryParams{});
-  for (const AttitudeCase ac : {AttitudeCase{0.0, 0.0}, AttitudeCase{1.0 * kDeg, 0.0},
-                                AttitudeCase{0.0, -0.8 * kDeg}, AttitudeCase{-1.2 * kDeg, 0.6 * kDeg}}) {
+  for (const AttitudeCase ac : {AttitudeCase{0.0, 0.0}, AttitudeCase{1.0 * kDeg, 0.0}, AttitudeCase{0.0, -0.8 * kDeg},
+                                AttitudeCase{-1.2 * kDeg, 0.6 * kDeg}}) {
     PlannerState x = planner.Start({40.0, 1.5}, 10.0, 0.0);
     const double t = 300.0;
     const PlannerInput in = InputAt({planner.Profile(x, t)[0], ac.heel, ac.trim});

@@ -12,8 +12,8 @@
 #include "interfaces/dds/dds.hpp"
 #include "interfaces/dds/domain_lease.hpp"
 #include "interfaces/time/clock.hpp"
-#include "tests/unit/alloc_counter.hpp"
 #include "tests/interop/samples.hpp"
+#include "tests/unit/alloc_counter.hpp"
 
 namespace {
 

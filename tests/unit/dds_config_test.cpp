@@ -42,8 +42,9 @@ TEST(DdsConfigTest, BadDomainIdNamesKeyValueAndExpected) {
 
 TEST(DdsConfigTest, BadProfileNamesKeyValueAndExpected) {
   const std::string m = ErrorOf([] { ParseDdsConfig("3", "loopbak"); });
-  EXPECT_EQ(m, "dds.profile: 'loopbak' is not valid: expected \"loopback\", \"multihost\" or the "
-               "path of a Cyclone XML file");
+  EXPECT_EQ(m,
+            "dds.profile: 'loopbak' is not valid: expected \"loopback\", \"multihost\" or the "
+            "path of a Cyclone XML file");
   EXPECT_NE(ErrorOf([] { ParseDdsConfig("3", ""); }).find("dds.profile: ''"), std::string::npos);
 }
 
@@ -56,8 +57,8 @@ TEST(DdsConfigTest, ParticipantRejectsABadDomainId) {
 TEST(DdsConfigTest, ParticipantRejectsAMissingProfileFile) {
   DdsConfig c{84, "/nonexistent/cyclone.xml"};
   const std::string m = ErrorOf([&] { Participant p(c); });
-  EXPECT_NE(m.find("dds.profile: '/nonexistent/cyclone.xml' is not valid: expected a readable"),
-            std::string::npos) << m;
+  EXPECT_NE(m.find("dds.profile: '/nonexistent/cyclone.xml' is not valid: expected a readable"), std::string::npos)
+      << m;
 }
 
 TEST(DdsConfigTest, ParticipantRejectsAnInvalidXml) {

@@ -1,8 +1,8 @@
 // DDS domain leases: two holders never get the same id, a block is consecutive, a released id
 // is free again, a full range is refused with a message naming it, and a lease ends with the
 // process that held it. Each test leases in a folder of its own, apart from every real lease.
-#include <gtest/gtest.h>
 #include <arpa/inet.h>
+#include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <sys/wait.h>

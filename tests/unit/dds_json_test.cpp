@@ -273,7 +273,8 @@ void Fill(hil_Verdict& s) {
   s.final_depth_error_m = D(4);
   s.critical_alarms = 32;
   s.criteria_count = 5;
-  const char* names[] = {"final_depth_error_m", "speed_error_avg_pct", "heel_max_deg", "trim_max_deg", "critical_alarms"};
+  const char* names[] = {"final_depth_error_m", "speed_error_avg_pct", "heel_max_deg", "trim_max_deg",
+                         "critical_alarms"};
   for (int i = 0; i < 5; ++i) {
     Fill(s.criteria[i].name, names[i]);
     s.criteria[i].value = D(i + 50);
@@ -443,7 +444,8 @@ TEST(DdsJson, NodeHealthWithoutInputPortsReadsBackWithNone) {
   j["input_ports"] = json::array({{{"port", "p"}, {"foreign", -1}, {"malformed", 0}, {"extra", 0}, {"lost", 0}}});
   EXPECT_NE(FromJsonError<hil_NodeHealth>(j).find("input_ports[0].foreign"), std::string::npos);
   j["input_ports"] = json::array();
-  for (int i = 0; i < 7; ++i) j["input_ports"].push_back({{"port", "p"}, {"foreign", 0}, {"malformed", 0}, {"extra", 0}, {"lost", 0}});
+  for (int i = 0; i < 7; ++i)
+    j["input_ports"].push_back({{"port", "p"}, {"foreign", 0}, {"malformed", 0}, {"extra", 0}, {"lost", 0}});
   EXPECT_NE(FromJsonError<hil_NodeHealth>(j).find("expected an array of 0..6 ports"), std::string::npos);
 }
 
@@ -507,7 +509,8 @@ TEST(DdsJson, FromJsonChecksTypesAndIntegerRanges) {
   EXPECT_NE(FromJsonError<hil_SensorReadings>(s).find("hil::SensorReadings.seq: value -1 is out of range"),
             std::string::npos);
   s["seq"] = 1.5;
-  EXPECT_NE(FromJsonError<hil_SensorReadings>(s).find("hil::SensorReadings.seq: expected an integer"), std::string::npos);
+  EXPECT_NE(FromJsonError<hil_SensorReadings>(s).find("hil::SensorReadings.seq: expected an integer"),
+            std::string::npos);
   s["seq"] = 1;
   s["out_of_range_flags"] = 4294967296ull;  // uint32 + 1
   EXPECT_NE(FromJsonError<hil_SensorReadings>(s).find("out_of_range_flags: value 4294967296 is out of range"),
@@ -549,8 +552,9 @@ TEST(DdsJson, FromJsonRejectsAMalformedCanBusLoad) {
   EXPECT_NE(FromJsonError<hil_CanBusLoad>(j).find("hil::CanBusLoad.bus: expected a string"), std::string::npos);
   j = good;
   j["window_ns"] = 9223372036854775808ull;  // int64 + 1
-  EXPECT_NE(FromJsonError<hil_CanBusLoad>(j).find("hil::CanBusLoad.window_ns: value 9223372036854775808 is out of range"),
-            std::string::npos);
+  EXPECT_NE(
+      FromJsonError<hil_CanBusLoad>(j).find("hil::CanBusLoad.window_ns: value 9223372036854775808 is out of range"),
+      std::string::npos);
   EXPECT_NE(FromJsonError<hil_CanBusLoad>(json::array()).find("hil::CanBusLoad: expected an object"),
             std::string::npos);
 }

@@ -31,16 +31,14 @@ void SetRaw(E& e, std::int32_t v) {
   std::memcpy(&e, &v, sizeof v);
 }
 
-
 using namespace std::chrono_literals;
 
 DdsConfig Loopback() { return DdsConfig{hil::testing::TestDomain(), "loopback"}; }
 
 template <typename T>
 class RoundTrip : public ::testing::Test {};
-using AllTypes = ::testing::Types<hil_SensorReadings, hil_GroundTruth, hil_WinchSpeedInstructions,
-                                  hil_WinchStates, hil_MissionCommand, hil_MissionAck,
-                                  hil_MissionStatus, hil_Alarm, hil_NodeHealth>;
+using AllTypes = ::testing::Types<hil_SensorReadings, hil_GroundTruth, hil_WinchSpeedInstructions, hil_WinchStates,
+                                  hil_MissionCommand, hil_MissionAck, hil_MissionStatus, hil_Alarm, hil_NodeHealth>;
 TYPED_TEST_SUITE(RoundTrip, AllTypes);
 
 TYPED_TEST(RoundTrip, EveryFieldArrivesIntact) {
@@ -152,10 +150,8 @@ TEST(Keys, DisposeOfOneNodeLeavesTheOthers) {
   // Both instances' last data; a's is marked disposed, b's alive.
   ASSERT_EQ(n, 2u);
   for (std::size_t i = 0; i < n; ++i) {
-    if (std::strcmp(got[i].node_name, a.node_name) == 0)
-      EXPECT_EQ(infos[i].instance_state, DDS_IST_NOT_ALIVE_DISPOSED);
-    else
-      EXPECT_EQ(infos[i].instance_state, DDS_IST_ALIVE) << got[i].node_name;
+    if (std::strcmp(got[i].node_name, a.node_name) == 0) EXPECT_EQ(infos[i].instance_state, DDS_IST_NOT_ALIVE_DISPOSED);
+    else EXPECT_EQ(infos[i].instance_state, DDS_IST_ALIVE) << got[i].node_name;
   }
 }
 

@@ -12,9 +12,9 @@
 
 #include "interfaces/dds/reader_thread.hpp"
 #include "interfaces/time/deadline.hpp"
-#include "tests/unit/test_domain.hpp"
 #include "tests/interop/samples.hpp"
 #include "tests/unit/malloc_counter.hpp"
+#include "tests/unit/test_domain.hpp"
 
 namespace hil::dds {
 namespace {
@@ -46,7 +46,11 @@ Qos Deep() { return WithHistory(TopicKind::kStreamReliable, 64); }
 /// A QueuedReader of `capacity` offloaded to a started ReaderThread, and a writer it matches.
 struct Offloaded {
   explicit Offloaded(std::size_t capacity)
-      : p(Loopback()), topic(p), r(p, topic, Deep(), capacity), thread(p), w(p, topic, Qos(TopicKind::kStreamReliable)) {
+      : p(Loopback()),
+        topic(p),
+        r(p, topic, Deep(), capacity),
+        thread(p),
+        w(p, topic, Qos(TopicKind::kStreamReliable)) {
     r.OffloadTo(thread);
     EXPECT_TRUE(w.WaitForReaders(1, 5s));
     thread.Start();

@@ -20,7 +20,6 @@ void SetRaw(E& e, std::int32_t v) {
   std::memcpy(&e, &v, sizeof v);
 }
 
-
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 

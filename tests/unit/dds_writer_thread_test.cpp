@@ -13,9 +13,9 @@
 
 #include "interfaces/dds/writer_thread.hpp"
 #include "interfaces/time/deadline.hpp"
-#include "tests/unit/test_domain.hpp"
 #include "tests/interop/samples.hpp"
 #include "tests/unit/malloc_counter.hpp"
+#include "tests/unit/test_domain.hpp"
 
 namespace hil::dds {
 namespace {

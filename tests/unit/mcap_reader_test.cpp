@@ -28,8 +28,8 @@ class TempDir {
  public:
   TempDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() / (std::string("hil_mcap_reader_") + info->name() + "_" +
-                                         std::to_string(::getpid()));
+    path_ =
+        fs::temp_directory_path() / (std::string("hil_mcap_reader_") + info->name() + "_" + std::to_string(::getpid()));
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
@@ -48,7 +48,8 @@ std::string ReadAll(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 void WriteAll(const std::string& path, std::string_view bytes) {
-  std::ofstream(path, std::ios::binary | std::ios::trunc).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
 }
 
 // Little-endian record building, for files McapWriter would not write.
@@ -311,8 +312,9 @@ TEST(McapReader, RejectsInvalidRecords) {
     if (open.ok()) ReadAllMessages(r);
     EXPECT_FALSE(r.status().ok()) << c.expect;
     EXPECT_NE(r.status().message().find(c.expect), std::string::npos) << r.status().message();
-    EXPECT_NE(r.status().message().find("byte offset " + std::to_string(c.expect == "expected a Header" ? 8 : head.size())),
-              std::string::npos)
+    EXPECT_NE(
+        r.status().message().find("byte offset " + std::to_string(c.expect == "expected a Header" ? 8 : head.size())),
+        std::string::npos)
         << r.status().message();
   }
 }

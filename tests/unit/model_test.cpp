@@ -11,8 +11,8 @@
 
 #include "config/params.hpp"
 #include "controller/speed/winch_model.hpp"
-#include "simulator/model/hydraulic_winch.hpp"
 #include "interfaces/platform/kinematics.hpp"
+#include "simulator/model/hydraulic_winch.hpp"
 #include "simulator/model/plant.hpp"
 #include "simulator/model/sensors.hpp"
 
@@ -27,9 +27,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 ::testing::AssertionResult RelNear(double actual, double expected, double tol) {
   const double err = std::abs(actual - expected);
   if (std::isfinite(actual) && err <= tol * std::abs(expected)) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "actual " << actual << " expected " << expected
-                                       << " relative error " << err / std::abs(expected)
-                                       << " > " << tol;
+  return ::testing::AssertionFailure() << "actual " << actual << " expected " << expected << " relative error "
+                                       << err / std::abs(expected) << " > " << tol;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -117,8 +116,7 @@ TEST(Kinematics, MooringLengthEq8MatchesEq1) {
       const auto off = MooringOffsets(geo, j);
       // The mooring cables do run at an angle: the offsets are not both zero.
       EXPECT_GT(std::hypot(off[0], off[1]), 1.0) << "mooring " << j;
-      EXPECT_NEAR(MooringLengthEq8(run, off[0], off[1]), c.length_m, 1e-9)
-          << "mooring " << j << " depth " << depth;
+      EXPECT_NEAR(MooringLengthEq8(run, off[0], off[1]), c.length_m, 1e-9) << "mooring " << j << " depth " << depth;
       EXPECT_NEAR(MooringCosSigma(run, off[0], off[1]), c.unit.z, 1e-12) << "mooring " << j;
     }
   }
@@ -128,10 +126,7 @@ TEST(Kinematics, LengthRateMatchesCentralDifference) {
   const config::GeometryParams g;
   const CableGeometry geo = MakeCableGeometry(g);
   const Pose poses[] = {{20.0, 0.0, 0.0}, {20.0, 2.0 * kDeg, -1.5 * kDeg}, {63.0, -3.0 * kDeg, 2.0 * kDeg}};
-  const PoseRate rates[] = {{0.025, 0.0, 0.0},
-                            {0.0, 0.004, 0.0},
-                            {0.0, 0.0, -0.003},
-                            {0.03, -0.002, 0.0015}};
+  const PoseRate rates[] = {{0.025, 0.0, 0.0}, {0.0, 0.004, 0.0}, {0.0, 0.0, -0.003}, {0.03, -0.002, 0.0015}};
   const double h = 1e-3;  // s along the pose rate
   for (const Pose& pose : poses) {
     for (const PoseRate& rate : rates) {
@@ -142,14 +137,13 @@ TEST(Kinematics, LengthRateMatchesCentralDifference) {
       for (std::size_t i = 0; i < kCables; ++i) {
         const double analytic = Cable(geo, i, pose, rate).length_rate_m_s;
         const double fd =
-            (Cable(geo, i, plus, PoseRate{}).length_m - Cable(geo, i, minus, PoseRate{}).length_m) /
-            (2.0 * h);
+            (Cable(geo, i, plus, PoseRate{}).length_m - Cable(geo, i, minus, PoseRate{}).length_m) / (2.0 * h);
         // Relative to the rate's own size, but never tighter than 1e-6 of a 1 mm/s rate (some
         // cables are nearly insensitive to a pure heel or trim rate at zero attitude).
         const double scale = std::max(std::abs(fd), 1e-3);
         EXPECT_LE(std::abs(analytic - fd), 1e-6 * scale)
-            << "cable " << i << " analytic " << analytic << " fd " << fd << " pose ("
-            << pose.depth_m << ", " << pose.heel_rad << ", " << pose.trim_rad << ")";
+            << "cable " << i << " analytic " << analytic << " fd " << fd << " pose (" << pose.depth_m << ", "
+            << pose.heel_rad << ", " << pose.trim_rad << ")";
       }
     }
   }
@@ -188,8 +182,7 @@ TEST(HydraulicWinch, BalancedStateIsStationary) {
       EXPECT_GT(u, 0.0);
       const WinchState d = w.Derivative(x, u, tension, 0.0, 0.0);
       // Scale of the torque rate: the leakage term alone.
-      const double leak_rate = 4.0 * p.bulk_modulus_pa / p.volume_m3 * p.leakage_m5_per_n_s *
-                               x.torque_n_m;
+      const double leak_rate = 4.0 * p.bulk_modulus_pa / p.volume_m3 * p.leakage_m5_per_n_s * x.torque_n_m;
       EXPECT_NEAR(d.angle_rad, 0.0, 1e-15);
       EXPECT_NEAR(d.speed_rad_s, 0.0, 1e-12);
       EXPECT_NEAR(d.torque_n_m, 0.0, 1e-9 * leak_rate);
@@ -210,13 +203,11 @@ TEST(HydraulicWinch, NominalModelCoefficientsMatchFiniteDifferences) {
   ASSERT_DOUBLE_EQ(m.Displacement(), w.Displacement());
 
   // The nominal load: T_L = D_m p_L, i.e. a tension D_m p_L n / R.
-  const double tension = w.Displacement() * p.nominal_load_pressure_pa * p.reduction_ratio /
-                         p.drum_radius_m;
+  const double tension = w.Displacement() * p.nominal_load_pressure_pa * p.reduction_ratio / p.drum_radius_m;
   const WinchState x0{0.0, 5.0, 0.9 * m.NominalLoadTorque()};
   const double u0 = 0.02;
   auto der = [&](double dx1, double dx2, double du) {
-    return w.Derivative({x0.angle_rad, x0.speed_rad_s + dx1, x0.torque_n_m + dx2}, u0 + du,
-                        tension, 0.0, 0.0);
+    return w.Derivative({x0.angle_rad, x0.speed_rad_s + dx1, x0.torque_n_m + dx2}, u0 + du, tension, 0.0, 0.0);
   };
   const double h1 = 0.1, h2 = 5.0, hu = 1e-3;
   const WinchState p1 = der(h1, 0, 0), m1 = der(-h1, 0, 0);
@@ -252,9 +243,8 @@ TEST(HydraulicWinch, FrozenB3MatchesLinearizedValveAtAnyPressure) {
   for (double p_load : {2.0e6, 1.1e7, 1.3e7}) {
     const WinchState x{0.0, 3.0, p_load * w.Displacement()};
     const double u0 = 0.05, hu = 1e-3;
-    const double fd = (w.Derivative(x, u0 + hu, 1e5, 0, 0).torque_n_m -
-                       w.Derivative(x, u0 - hu, 1e5, 0, 0).torque_n_m) /
-                      (2 * hu);
+    const double fd =
+        (w.Derivative(x, u0 + hu, 1e5, 0, 0).torque_n_m - w.Derivative(x, u0 - hu, 1e5, 0, 0).torque_n_m) / (2 * hu);
     EXPECT_TRUE(RelNear(m.At(p_load, 1.0).b3, fd, 1e-6)) << "p_L " << p_load;
     EXPECT_TRUE(RelNear(m.At(p_load, -1.0).b3, fd, 1e-6)) << "p_L " << p_load;
   }
@@ -267,9 +257,8 @@ TEST(HydraulicWinch, NominalB3MatchesNonlinearValveAtMeasuredPressure) {
   for (double p_load : {2.0e6, 8.0e6, 1.2e7}) {
     const WinchState x{0.0, 3.0, p_load * w.Displacement()};
     const double u0 = 0.05, hu = 1e-3;
-    const double fd = (w.Derivative(x, u0 + hu, 1e5, 0, 0).torque_n_m -
-                       w.Derivative(x, u0 - hu, 1e5, 0, 0).torque_n_m) /
-                      (2 * hu);
+    const double fd =
+        (w.Derivative(x, u0 + hu, 1e5, 0, 0).torque_n_m - w.Derivative(x, u0 - hu, 1e5, 0, 0).torque_n_m) / (2 * hu);
     EXPECT_TRUE(RelNear(m.At(p_load, 1.0).b3, fd, 1e-6)) << "p_L " << p_load;
   }
 }
@@ -340,19 +329,14 @@ void ExpectStaysAtRest(const RestCase& rc) {
   EXPECT_LT(std::abs(x.rate.trim_rad_s), rc.tol);
   for (std::size_t i = 0; i < kCables; ++i) {
     EXPECT_LT(std::abs(x.winch[i].speed_rad_s), rc.tol) << "winch " << i;
-    EXPECT_LT(std::abs(x.winch[i].torque_n_m - x0.winch[i].torque_n_m),
-              1e-6 * std::abs(x0.winch[i].torque_n_m))
+    EXPECT_LT(std::abs(x.winch[i].torque_n_m - x0.winch[i].torque_n_m), 1e-6 * std::abs(x0.winch[i].torque_n_m))
         << "winch " << i;
   }
 }
 
-TEST(Plant, EquilibriumAtZeroAttitudeStaysAtRest) {
-  ExpectStaysAtRest({{20.0, 0.0, 0.0}, 1e-6, 1e-9});
-}
+TEST(Plant, EquilibriumAtZeroAttitudeStaysAtRest) { ExpectStaysAtRest({{20.0, 0.0, 0.0}, 1e-6, 1e-9}); }
 
-TEST(Plant, EquilibriumHeeledAndTrimmedStaysAtRest) {
-  ExpectStaysAtRest({{20.0, 3.0 * kDeg, 2.0 * kDeg}, 1e-5, 1e-5});
-}
+TEST(Plant, EquilibriumHeeledAndTrimmedStaysAtRest) { ExpectStaysAtRest({{20.0, 3.0 * kDeg, 2.0 * kDeg}, 1e-5, 1e-5}); }
 
 TEST(Plant, EquilibriumTensionsBalanceBuoyancy) {
   const config::Params p;
@@ -412,9 +396,7 @@ TEST(Plant, StepHalvingConverges) {
     return s;
   };
   double worst = 0.0;
-  auto track = [&](double va, double vb, double scale) {
-    worst = std::max(worst, std::abs(va - vb) / scale);
-  };
+  auto track = [&](double va, double vb, double scale) { worst = std::max(worst, std::abs(va - vb) / scale); };
   const double depth_scale = scale_of({a.pose.depth_m}, 1.0);
   const double att_scale = scale_of({a.pose.heel_rad, a.pose.trim_rad}, 1e-3);
   const double rate_scale = scale_of({a.rate.depth_m_s}, 1e-3);
@@ -446,12 +428,11 @@ TEST(Plant, NonFiniteValveIsRejectedAndTreatedAsClosed) {
     in.valve_v[3] = bad;
     PlantState x = start;
     EXPECT_EQ(plant.Step(in, x, 0.0, 0.001), PlantStatus::kRejectedInput);
-    EXPECT_TRUE(std::isfinite(x.pose.depth_m) && std::isfinite(x.pose.heel_rad) &&
-                std::isfinite(x.pose.trim_rad) && std::isfinite(x.rate.depth_m_s) &&
-                std::isfinite(x.rate.heel_rad_s) && std::isfinite(x.rate.trim_rad_s));
+    EXPECT_TRUE(std::isfinite(x.pose.depth_m) && std::isfinite(x.pose.heel_rad) && std::isfinite(x.pose.trim_rad) &&
+                std::isfinite(x.rate.depth_m_s) && std::isfinite(x.rate.heel_rad_s) &&
+                std::isfinite(x.rate.trim_rad_s));
     for (const WinchState& w : x.winch)
-      EXPECT_TRUE(std::isfinite(w.angle_rad) && std::isfinite(w.speed_rad_s) &&
-                  std::isfinite(w.torque_n_m));
+      EXPECT_TRUE(std::isfinite(w.angle_rad) && std::isfinite(w.speed_rad_s) && std::isfinite(w.torque_n_m));
     // The documented treatment: the step ran with that valve closed.
     PlantInput closed = in;
     closed.valve_v[3] = 0.0;
@@ -491,8 +472,7 @@ TEST(Plant, PayingOutMakesCableSlackNeverNegative) {
   y.winch[5].speed_rad_s = -30.0;
   const PlantTruth ty = plant.Observe(y);
   EXPECT_EQ(ty.tension_n[5], 0.0);
-  EXPECT_NEAR(ty.paid_out_m[5] - plant.Observe(plant.Equilibrium({20.0, 0.0, 0.0})).paid_out_m[5],
-              10.0, 1e-9);
+  EXPECT_NEAR(ty.paid_out_m[5] - plant.Observe(plant.Equilibrium({20.0, 0.0, 0.0})).paid_out_m[5], 10.0, 1e-9);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -517,8 +497,7 @@ TEST(Sensors, QuantisedToResolution) {
   Sensors sensors(p.sensors, 7);
   EXPECT_NEAR(p.sensors.depth_resolution_m, 0.01, 1e-15);
   EXPECT_NEAR(p.sensors.inclinometer_resolution_rad, 0.01 * kDeg, 1e-9);
-  const Pose poses[] = {{20.123456, 0.0123456, -0.00654321}, {37.777, -2.345 * kDeg, 1.234 * kDeg},
-                        {0.5, 0.0, 0.0}};
+  const Pose poses[] = {{20.123456, 0.0123456, -0.00654321}, {37.777, -2.345 * kDeg, 1.234 * kDeg}, {0.5, 0.0, 0.0}};
   for (const Pose& pose : poses) {
     const PlantState x = StateAt(plant, pose);
     const SensorReadings r = sensors.Sample(plant, x);
@@ -602,8 +581,7 @@ TEST(Sensors, ClippingSetsOutOfRangeBits) {
 
 bool SameReadings(const SensorReadings& a, const SensorReadings& b) {
   return a.depth_m == b.depth_m && a.heel_rad == b.heel_rad && a.trim_rad == b.trim_rad &&
-         a.speed_rad_s == b.speed_rad_s && a.load_pressure_pa == b.load_pressure_pa &&
-         a.out_of_range == b.out_of_range;
+         a.speed_rad_s == b.speed_rad_s && a.load_pressure_pa == b.load_pressure_pa && a.out_of_range == b.out_of_range;
 }
 
 TEST(Sensors, NoiseIsSeeded) {
@@ -649,8 +627,9 @@ TEST(PlantObserve, AgreesWithCableKinematics) {
   for (std::size_t i = 0; i < kCables; ++i) {
     const CableState c = Cable(plant.Geometry(), i, x.pose, x.rate);
     EXPECT_NEAR(o.length_m[i], c.length_m, 1e-9 * c.length_m) << "cable " << i;
-    if (i >= kCorners)
+    if (i >= kCorners) {
       EXPECT_NEAR(o.mooring_sigma_rad[i - kCorners], std::acos(std::abs(c.unit.z)), 1e-12) << "cable " << i;
+    }
   }
 }
 

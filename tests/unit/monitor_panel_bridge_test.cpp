@@ -38,7 +38,9 @@ class PanelBridgeTest : public ::testing::Test {
   RecordedOutput out_;
   std::vector<hil_MissionCommand> commands_;
 
-  void Serve(std::vector<PanelInbound> in, nanoseconds now, std::int64_t t = 7) { bridge_.Serve(std::move(in), now, t); }
+  void Serve(std::vector<PanelInbound> in, nanoseconds now, std::int64_t t = 7) {
+    bridge_.Serve(std::move(in), now, t);
+  }
 
   static hil_MissionAck Ack(std::uint64_t id, bool accepted, const char* issuer = "hil-monitor/panel/c1") {
     hil_MissionAck a{};
@@ -50,7 +52,8 @@ class PanelBridgeTest : public ::testing::Test {
   }
 };
 
-constexpr const char* kStart = R"({"type":"command","request_id":"r1","kind":"start","target_depth_m":60,"speed_m_per_min":2.0})";
+constexpr const char* kStart =
+    R"({"type":"command","request_id":"r1","kind":"start","target_depth_m":60,"speed_m_per_min":2.0})";
 
 TEST_F(PanelBridgeTest, StartShowsTheEmptyAlarmListAndCommandLog) {
   bridge_.Start();
@@ -114,7 +117,8 @@ TEST_F(PanelBridgeTest, AnUnauthorisedCommandIsRefusedAndNothingIsSent) {
 }
 
 TEST_F(PanelBridgeTest, ACommandOutOfTheLimitsIsRefusedByThePanelAndLogged) {
-  Serve({{"c1", true, R"({"type":"command","request_id":"r9","kind":"start","target_depth_m":60,"speed_m_per_min":3.0})"}},
+  Serve({{"c1", true,
+          R"({"type":"command","request_id":"r9","kind":"start","target_depth_m":60,"speed_m_per_min":3.0})"}},
         seconds(1));
   EXPECT_TRUE(commands_.empty());
   ASSERT_EQ(out_.sent.size(), 1u);

@@ -79,7 +79,10 @@ class SeriesWriterTest : public ::testing::Test {
 };
 
 TEST_F(SeriesWriterTest, TheHeaderNamesEveryColumn) {
-  { SeriesWriter w(path_, kStep, true); ASSERT_FALSE(w.Close()); }
+  {
+    SeriesWriter w(path_, kStep, true);
+    ASSERT_FALSE(w.Close());
+  }
   const auto lines = Lines(path_);
   ASSERT_EQ(lines.size(), 1u);
   std::string expected = "t_s,depth_m,planned_depth_m,true_depth_m,heel_deg,trim_deg";

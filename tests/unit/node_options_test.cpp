@@ -2,8 +2,8 @@
 // option refuses what is not a finite number in its range, naming the value.
 #include "interfaces/node/node.hpp"
 
-#include <CLI/CLI.hpp>
 #include <gtest/gtest.h>
+#include <CLI/CLI.hpp>
 
 #include <string>
 #include <vector>

@@ -64,7 +64,8 @@ TEST(AlarmPublisher, EachAlarmIsOneSampleWithTheNodesNameCodeAndText) {
   ASSERT_TRUE(alarms.Raise(hil_SEVERITY_CRITICAL, hil_ALARM_DRIVE1_LOST + 2, milliseconds(1500),
                            "drive %d lost (no heartbeat for %d ms)", 3, 250));
   const std::string long_text(300, 'x');
-  ASSERT_TRUE(alarms.Raise(hil_SEVERITY_INFO, hil_ALARM_INSTRUCTIONS_BACK, milliseconds(1505), "%s", long_text.c_str()));
+  ASSERT_TRUE(
+      alarms.Raise(hil_SEVERITY_INFO, hil_ALARM_INSTRUCTIONS_BACK, milliseconds(1505), "%s", long_text.c_str()));
   EXPECT_EQ(alarms.raised(), 2u);
   EXPECT_EQ(alarms.dropped(), 0u);
 

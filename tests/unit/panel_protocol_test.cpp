@@ -66,7 +66,8 @@ std::vector<json> MonitorReplies(const std::string& text) {
 const char* const kWideCharacters[] = {"\u00e9", "\u20ac", "\u4e2d\u6587", "\U0001d11e", "\U0001f600"};
 
 TEST(PanelProtocol, ParsesAValidStart) {
-  const ParseResult r = Parse(R"({"type":"command","request_id":"r1","kind":"start","target_depth_m":60,"speed_m_per_min":2.0})");
+  const ParseResult r =
+      Parse(R"({"type":"command","request_id":"r1","kind":"start","target_depth_m":60,"speed_m_per_min":2.0})");
   ASSERT_TRUE(r.message) << r.error;
   const auto& c = std::get<PanelCommand>(*r.message);
   EXPECT_EQ(c.kind, PanelCommandKind::kStart);
@@ -77,9 +78,10 @@ TEST(PanelProtocol, ParsesAValidStart) {
 }
 
 TEST(PanelProtocol, ParsesEveryOtherKindWithoutNumbers) {
-  const std::pair<const char*, hil_CommandKind> kinds[] = {
-      {"hold", hil_COMMAND_HOLD}, {"resume", hil_COMMAND_RESUME}, {"abort", hil_COMMAND_ABORT},
-      {"emergency_stop", hil_COMMAND_EMERGENCY_STOP}};
+  const std::pair<const char*, hil_CommandKind> kinds[] = {{"hold", hil_COMMAND_HOLD},
+                                                           {"resume", hil_COMMAND_RESUME},
+                                                           {"abort", hil_COMMAND_ABORT},
+                                                           {"emergency_stop", hil_COMMAND_EMERGENCY_STOP}};
   for (const auto& [name, idl] : kinds) {
     const ParseResult r = Parse(std::string(R"({"type":"command","kind":")") + name + "\"}");
     ASSERT_TRUE(r.message) << name << ": " << r.error;
@@ -89,7 +91,8 @@ TEST(PanelProtocol, ParsesEveryOtherKindWithoutNumbers) {
 }
 
 TEST(PanelProtocol, RefusesASpeedOutsideThePanelLimitsNamingIt) {
-  const ParseResult r = Parse(R"({"type":"command","request_id":"r2","kind":"start","target_depth_m":60,"speed_m_per_min":3.0})");
+  const ParseResult r =
+      Parse(R"({"type":"command","request_id":"r2","kind":"start","target_depth_m":60,"speed_m_per_min":3.0})");
   EXPECT_FALSE(r.message);
   EXPECT_EQ(r.error, "speed 3.00 m/min outside 1.50..2.50 m/min");
   EXPECT_EQ(r.request_id, "r2");  // the refusal reaches the right line of the panel
@@ -99,7 +102,8 @@ TEST(PanelProtocol, RefusesASpeedOutsideThePanelLimitsNamingIt) {
 
 TEST(PanelProtocol, RefusesADepthOutsideThePanelLimits) {
   for (double d : {39.99, 100.01, -5.0, 0.0}) {
-    const ParseResult r = Parse(json{{"type", "command"}, {"kind", "start"}, {"target_depth_m", d}, {"speed_m_per_min", 2.0}}.dump());
+    const ParseResult r =
+        Parse(json{{"type", "command"}, {"kind", "start"}, {"target_depth_m", d}, {"speed_m_per_min", 2.0}}.dump());
     EXPECT_FALSE(r.message) << d;
     EXPECT_NE(r.error.find("target depth"), std::string::npos) << r.error;
   }
@@ -238,7 +242,7 @@ TEST(PanelProtocol, AlarmListKeepsIdsAndAcknowledgementsAndIsBounded) {
   EXPECT_EQ(l.unacknowledged(), 2u);
   EXPECT_TRUE(l.Acknowledge(2, "monitor/panel/c1"));
   EXPECT_FALSE(l.Acknowledge(2, "monitor/panel/c1"));  // already
-  EXPECT_FALSE(l.Acknowledge(99, "x"));               // no such alarm
+  EXPECT_FALSE(l.Acknowledge(99, "x"));                // no such alarm
   EXPECT_EQ(l.unacknowledged(), 1u);
   json j = json::parse(l.Json());
   EXPECT_EQ(j["alarms"][1]["acknowledged_by"], "monitor/panel/c1");
@@ -319,8 +323,15 @@ TEST(PanelProtocol, AQuotedKindIsCutAtACharacterBoundary) {
 // hil-monitor's loop builds replies from ParseResult's fields and hil-master's reasons: any
 // bytes at all must give valid JSON, with U+FFFD for what is not UTF-8.
 TEST(PanelProtocol, RepliesAreValidJsonWhateverTheBytes) {
-  const std::string bad[] = {"\xff", "\xe2\x82", "a\xc3", "\xed\xa0\x80", "\xf4\x90\x80\x80", "\xc0\xaf",
-                             std::string("nul\0inside", 11), "\x80\x80\x80", "ok"};
+  const std::string bad[] = {"\xff",
+                             "\xe2\x82",
+                             "a\xc3",
+                             "\xed\xa0\x80",
+                             "\xf4\x90\x80\x80",
+                             "\xc0\xaf",
+                             std::string("nul\0inside", 11),
+                             "\x80\x80\x80",
+                             "ok"};
   for (const std::string& b : bad) {
     std::string c, e, a, k;
     ASSERT_NO_THROW(c = CommandResultJson(b, 3, false, b, b)) << b;
@@ -370,11 +381,11 @@ TEST(PanelProtocol, EchoTextKeepsWholeCharactersAndReplacesTheRest) {
   EXPECT_EQ(EchoText(std::string(31, 'a') + "\u20ac"), std::string(31, 'a'));  // no half euro sign
   EXPECT_EQ(EchoText(std::string(29, 'a') + "\u20ac"), std::string(29, 'a') + "\u20ac");
   EXPECT_EQ(EchoText("\xff"), "\ufffd");
-  EXPECT_EQ(EchoText("a\nb\x7f"), "a\ufffdb\ufffd");       // no line break into the log
-  EXPECT_EQ(EchoText("\xe2\x82"), "\ufffd");            // a truncated character: one replacement
+  EXPECT_EQ(EchoText("a\nb\x7f"), "a\ufffdb\ufffd");          // no line break into the log
+  EXPECT_EQ(EchoText("\xe2\x82"), "\ufffd");                  // a truncated character: one replacement
   EXPECT_EQ(EchoText("\xed\xa0\x80"), "\ufffd\ufffd\ufffd");  // a surrogate is not UTF-8
-  EXPECT_EQ(EchoText("\xc0\xaf"), "\ufffd\ufffd");         // nor an overlong form
-  EXPECT_EQ(EchoText("\U0001f600", 3), "");               // a 4-byte character does not fit in 3
+  EXPECT_EQ(EchoText("\xc0\xaf"), "\ufffd\ufffd");            // nor an overlong form
+  EXPECT_EQ(EchoText("\U0001f600", 3), "");                   // a 4-byte character does not fit in 3
   EXPECT_EQ(EchoText("\u00e9\u4e2d\U0001f600"), "\u00e9\u4e2d\U0001f600");
   EXPECT_EQ(EchoText(""), "");
   EXPECT_TRUE(CleanUtf8(EchoText(std::string("\0\x01\xc2\x80\xc2\x9f", 6))));  // C0 and C1 controls
@@ -385,10 +396,28 @@ TEST(PanelProtocol, EchoTextKeepsWholeCharactersAndReplacesTheRest) {
 TEST(PanelProtocol, EveryFieldWithEveryKindOfValueIsCheckedWithoutThrowing) {
   std::string deep = "1";
   for (int i = 0; i < 1000; ++i) deep = "[" + deep + "]";
-  const std::string values[] = {"null", "true", "false", "0", "-1", "1.5", "-0.0", "1e308", "-1e308",
-                                "18446744073709551615", "-9223372036854775808", "\"\"", "\"x\"",
-                                "\"" + std::string(3000, 'y') + "\"", "[]", "{}", "[1,\"a\"]", "{\"a\":{\"b\":[]}}",
-                                "\"\\u0000\"", "\"\\ud83d\\ude00\"", "\"\\u20ac\\u20ac\"", deep};
+  const std::string values[] = {"null",
+                                "true",
+                                "false",
+                                "0",
+                                "-1",
+                                "1.5",
+                                "-0.0",
+                                "1e308",
+                                "-1e308",
+                                "18446744073709551615",
+                                "-9223372036854775808",
+                                "\"\"",
+                                "\"x\"",
+                                "\"" + std::string(3000, 'y') + "\"",
+                                "[]",
+                                "{}",
+                                "[1,\"a\"]",
+                                "{\"a\":{\"b\":[]}}",
+                                "\"\\u0000\"",
+                                "\"\\ud83d\\ude00\"",
+                                "\"\\u20ac\\u20ac\"",
+                                deep};
   const std::vector<std::pair<std::string, std::vector<std::string>>> messages = {
       {"auth", {"type", "token", "request_id"}},
       {"ack_alarm", {"type", "id", "request_id"}},
@@ -402,7 +431,8 @@ TEST(PanelProtocol, EveryFieldWithEveryKindOfValueIsCheckedWithoutThrowing) {
         if (what == "auth") base = {{"type", "auth"}, {"token", "t"}};
         if (what == "ack_alarm") base = {{"type", "ack_alarm"}, {"id", 1}};
         if (what == "command") base = {{"type", "command"}, {"kind", "hold"}};
-        if (what == "start") base = {{"type", "command"}, {"kind", "start"}, {"target_depth_m", 60}, {"speed_m_per_min", 2}};
+        if (what == "start")
+          base = {{"type", "command"}, {"kind", "start"}, {"target_depth_m", 60}, {"speed_m_per_min", 2}};
         base["request_id"] = "r1";
         base.erase(field);
         std::string text = base.dump();
@@ -430,8 +460,9 @@ TEST(PanelProtocol, TruncatedNestedAndRandomTextIsRefusedWithoutThrowing) {
                                    nested.substr(0, kMaxMessageBytes - 100)));
   }
   std::mt19937 rng(16);  // fixed: the same inputs on every run
-  const std::string pieces[] = {"{", "}", "[", "]", ":", ",", "\"", "\\u", "type", "command", "kind", "start",
-                                "auth", "token", "request_id", "id", "1", "-", "e9", "\xe2\x82\xac", "\xff", "\xc3"};
+  const std::string pieces[] = {
+      "{",     "}",    "[",     "]",          ":",  ",", "\"", "\\u", "type",         "command", "kind",
+      "start", "auth", "token", "request_id", "id", "1", "-",  "e9",  "\xe2\x82\xac", "\xff",    "\xc3"};
   for (int i = 0; i < 20000; ++i) {
     std::string text;
     const int n = static_cast<int>(rng() % 40);

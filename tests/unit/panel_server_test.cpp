@@ -6,21 +6,21 @@
 #include "rig/web/panel_server.hpp"
 #include "interfaces/time/deadline.hpp"
 
+#include <gtest/gtest.h>
 #include <boost/asio/connect.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
 #include <chrono>
 #include <condition_variable>
 #include <fstream>
 #include <functional>
 #include <mutex>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace hil::web {
 namespace {
@@ -75,9 +75,9 @@ using Ws = websocket::stream<tcp::socket>;
 /// What a client read until the server closed the connection, or until a deadline.
 struct ReadOutcome {
   std::vector<json> messages;
-  bool closed = false;                ///< the server ended the connection (close frame, EOF or reset)
-  websocket::close_reason reason;     ///< the close frame's code and reason, if one came
-  hil::time::Nanoseconds after{};      ///< when it closed, from the start of the read
+  bool closed = false;             ///< the server ended the connection (close frame, EOF or reset)
+  websocket::close_reason reason;  ///< the close frame's code and reason, if one came
+  hil::time::Nanoseconds after{};  ///< when it closed, from the start of the read
 };
 
 /// How long the handlers of cancelled reads get to run (they are due at once).
@@ -138,7 +138,8 @@ bool StaysOpen(net::io_context& ioc, Ws& ws, PanelServer& s, std::chrono::millis
 }
 
 /// Waits until `condition` holds, up to `deadline`, running `ioc` meanwhile (clients' reads).
-bool WaitUntil(net::io_context& ioc, const std::function<bool()>& condition, std::chrono::milliseconds deadline = 5000ms) {
+bool WaitUntil(net::io_context& ioc, const std::function<bool()>& condition,
+               std::chrono::milliseconds deadline = 5000ms) {
   const hil::time::Deadline end(deadline);
   while (!condition()) {
     if (end.Expired()) return false;
@@ -332,7 +333,8 @@ TEST_F(PanelServerTest, RefusesABadAddressABusyPortAndAMissingWebRoot) {
     FAIL() << "two servers on one port";
   } catch (const PanelServerError& e) {
     EXPECT_EQ(e.setting(), PanelServerError::Setting::kPort);
-    EXPECT_NE(std::string(e.what()).find("cannot listen on 127.0.0.1:" + std::to_string(first.port())), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("cannot listen on 127.0.0.1:" + std::to_string(first.port())),
+              std::string::npos)
         << e.what();
   }
   c = Config();
@@ -368,14 +370,32 @@ TEST_F(PanelServerTest, HostileMessagesNeverEndTheSessionOrTheServer) {
   Next(*ws);  // hello
   std::string deep;
   while (deep.size() < 4000) deep += "[";
-  const std::string passed_on[] = {
-      R"({"type":5})", R"({"type":null})", R"({"type":true})", R"({"type":1.5})", R"({"type":[]})",
-      R"({"type":{}})", R"({"type":-1})", R"({"type":18446744073709551615})", R"({"kind":"hold"})",
-      "[]", "5", "null", "\"auth\"", "", "{", R"({"type":"au)", deep, R"({"type":"command","kind":5})",
-      "{\"type\":\"" + std::string(31, 'a') + "\u20ac\"}", R"({"type":"\u0000"})"};
-  const std::string auth_refused[] = {R"({"type":"auth"})", R"({"type":"auth","token":5})",
-                                      R"({"type":"auth","token":null})", R"({"type":"auth","token":[]})",
-                                      R"({"type":"auth","token":{"a":1}})", R"({"type":"auth","token":"\u0000"})",
+  const std::string passed_on[] = {R"({"type":5})",
+                                   R"({"type":null})",
+                                   R"({"type":true})",
+                                   R"({"type":1.5})",
+                                   R"({"type":[]})",
+                                   R"({"type":{}})",
+                                   R"({"type":-1})",
+                                   R"({"type":18446744073709551615})",
+                                   R"({"kind":"hold"})",
+                                   "[]",
+                                   "5",
+                                   "null",
+                                   "\"auth\"",
+                                   "",
+                                   "{",
+                                   R"({"type":"au)",
+                                   deep,
+                                   R"({"type":"command","kind":5})",
+                                   "{\"type\":\"" + std::string(31, 'a') + "\u20ac\"}",
+                                   R"({"type":"\u0000"})"};
+  const std::string auth_refused[] = {R"({"type":"auth"})",
+                                      R"({"type":"auth","token":5})",
+                                      R"({"type":"auth","token":null})",
+                                      R"({"type":"auth","token":[]})",
+                                      R"({"type":"auth","token":{"a":1}})",
+                                      R"({"type":"auth","token":"\u0000"})",
                                       R"({"type":"auth","token":true})"};
   for (const std::string& m : passed_on) SendText(*ws, m);
   for (const std::string& m : auth_refused) {
@@ -551,7 +571,8 @@ TEST_F(PanelServerTest, ASilentConnectionIsClosedAndOneThatAnswersPingsStays) {
   Next(*op);
   ASSERT_TRUE(Authenticate(*op, "s3cret-token"));
   int pings = 0;
-  watcher->control_callback([&](websocket::frame_type k, beast::string_view) { pings += k == websocket::frame_type::ping; });
+  watcher->control_callback(
+      [&](websocket::frame_type k, beast::string_view) { pings += k == websocket::frame_type::ping; });
   op->control_callback([&](websocket::frame_type k, beast::string_view) { pings += k == websocket::frame_type::ping; });
   // Both readers answer pings while reading; run until the silent one is gone and each of the
   // other two has been pinged at least three times (longer than two idle timeouts).
@@ -574,7 +595,9 @@ TEST_F(PanelServerTest, ASilentConnectionIsClosedAndOneThatAnswersPingsStays) {
   };
   rw();
   ro();
-  ASSERT_TRUE(WaitUntil(ioc_, [&] { return s.counters().closed_idle >= 1 && pings >= 6; }, 10000ms)) << pings << " pings";
+  ASSERT_TRUE(WaitUntil(
+      ioc_, [&] { return s.counters().closed_idle >= 1 && pings >= 6; }, 10000ms))
+      << pings << " pings";
   EXPECT_EQ(s.counters().closed_idle, 1u);
   EXPECT_FALSE(ew) << ew.message();
   EXPECT_FALSE(eo) << eo.message();

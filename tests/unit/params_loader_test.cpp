@@ -54,8 +54,8 @@ std::string WithLineInSection(const std::string& section, const std::string& lin
 
 // Runs `f`, requires a ConfigError, and checks that its message names the file, the key and the
 // value and says what was expected; returns it for further checks.
-ConfigError ExpectError(const std::function<void()>& f, const std::string& file,
-                        const std::string& key, const std::string& value) {
+ConfigError ExpectError(const std::function<void()>& f, const std::string& file, const std::string& key,
+                        const std::string& value) {
   try {
     f();
   } catch (const ConfigError& e) {
@@ -100,8 +100,7 @@ TEST(ParamsLoader, BindingTableCoversEveryMemberOnceAndDefaultsAreInRange) {
   std::set<std::string> keys;
   for (const auto& e : entries) {
     EXPECT_TRUE(keys.insert(e.key).second) << "bound twice: " << e.key;
-    EXPECT_TRUE(e.range.Contains(e.value)) << e.key << " = " << e.value << " is not "
-                                           << e.range.Describe();
+    EXPECT_TRUE(e.range.Contains(e.value)) << e.key << " = " << e.value << " is not " << e.range.Describe();
   }
 }
 
@@ -123,8 +122,7 @@ TEST(ParamsLoader, ParsedValueReachesTheRightMember) {
 // ---- rejected input: every message names file, key, value and the expectation --------------
 
 TEST(ParamsLoader, NegativeValueIsOutOfRange) {
-  const ConfigError e = ExpectParseError(WithValue("winch", "inertia_kg_m2", "-3"),
-                                         "winch.inertia_kg_m2", "-3");
+  const ConfigError e = ExpectParseError(WithValue("winch", "inertia_kg_m2", "-3"), "winch.inertia_kg_m2", "-3");
   EXPECT_STREQ(e.what(),
                "params.yaml: key 'winch.inertia_kg_m2': value '-3' is out of range; "
                "expected a number > 0");
@@ -132,28 +130,24 @@ TEST(ParamsLoader, NegativeValueIsOutOfRange) {
 }
 
 TEST(ParamsLoader, MissingKey) {
-  const ConfigError e = ExpectParseError(WithoutKey("cable", "damping_time_s"), "cable.damping_time_s",
-                                         "<missing>");
+  const ConfigError e = ExpectParseError(WithoutKey("cable", "damping_time_s"), "cable.damping_time_s", "<missing>");
   EXPECT_STREQ(e.what(),
                "params.yaml: key 'cable.damping_time_s': value '<missing>' is missing; "
                "expected a number >= 0");
 }
 
 TEST(ParamsLoader, NonNumericValue) {
-  const ConfigError e = ExpectParseError(WithValue("platform", "mass_kg", "heavy"),
-                                         "platform.mass_kg", "heavy");
+  const ConfigError e = ExpectParseError(WithValue("platform", "mass_kg", "heavy"), "platform.mass_kg", "heavy");
   EXPECT_NE(std::string(e.what()).find("is not a number"), std::string::npos) << e.what();
 }
 
 TEST(ParamsLoader, QuotedNumberIsNotANumber) {
-  const ConfigError e = ExpectParseError(WithValue("platform", "mass_kg", "\"5\""),
-                                         "platform.mass_kg", "5");
+  const ConfigError e = ExpectParseError(WithValue("platform", "mass_kg", "\"5\""), "platform.mass_kg", "5");
   EXPECT_EQ(e.problem(), "is quoted text, not a number");
 }
 
 TEST(ParamsLoader, UnknownKeyListsTheSectionKeys) {
-  const ConfigError e = ExpectParseError(WithLineInSection("sync", "  tension_gian: 1"),
-                                         "sync.tension_gian", "1");
+  const ConfigError e = ExpectParseError(WithLineInSection("sync", "  tension_gian: 1"), "sync.tension_gian", "1");
   EXPECT_STREQ(e.what(),
                "params.yaml: key 'sync.tension_gian': value '1' is not a known parameter; "
                "expected one of: tension_gain, mooring_gain, min_speed_m_per_min");
@@ -183,8 +177,8 @@ TEST(ParamsLoader, NanAndInfAreNotFinite) {
 }
 
 TEST(ParamsLoader, DuplicateKey) {
-  const ConfigError e = ExpectParseError(WithLineInSection("rates", "  plant_step_s: 0.001"),
-                                         "rates.plant_step_s", "0.001");
+  const ConfigError e =
+      ExpectParseError(WithLineInSection("rates", "  plant_step_s: 0.001"), "rates.plant_step_s", "0.001");
   EXPECT_EQ(e.problem(), "is a second value for this key");
 }
 
@@ -195,8 +189,7 @@ TEST(ParamsLoader, EmptyValue) {
 
 TEST(ParamsLoader, MalformedYamlNamesLineAndColumn) {
   // An unclosed flow sequence: yaml-cpp notices at the next line.
-  const ConfigError e = ExpectParseError(WithValue("winch", "inertia_kg_m2", "[1, 2"), "",
-                                         "damping_n_s_per_m: 800.0");
+  const ConfigError e = ExpectParseError(WithValue("winch", "inertia_kg_m2", "[1, 2"), "", "damping_n_s_per_m: 800.0");
   const std::string what = e.what();
   EXPECT_NE(what.find("is not valid YAML (yaml-cpp: error at line "), std::string::npos) << what;
   EXPECT_NE(what.find(", column "), std::string::npos) << what;
@@ -206,8 +199,8 @@ TEST(ParamsLoader, MalformedYamlNamesLineAndColumn) {
 // Found by tests/fuzz (params): yaml-cpp's message quotes a bad escape's character raw ("unknown
 // escape character: \x0C") and a DEL in a value was not escaped, so what() was not one clean line.
 TEST(ParamsLoader, MessageHasNoRawControlCharacters) {
-  for (const std::string& yaml : {WithValue("winch", "inertia_kg_m2", "\"\\\x0c\""),
-                                  WithValue("winch", "inertia_kg_m2", "2.0 \x7f")}) {
+  for (const std::string& yaml :
+       {WithValue("winch", "inertia_kg_m2", "\"\\\x0c\""), WithValue("winch", "inertia_kg_m2", "2.0 \x7f")}) {
     try {
       ParseParams(yaml, "params.yaml");
       ADD_FAILURE() << "accepted";
@@ -220,20 +213,18 @@ TEST(ParamsLoader, MessageHasNoRawControlCharacters) {
 }
 
 TEST(ParamsLoader, PlantStepAboveOneMillisecond) {
-  const ConfigError e = ExpectParseError(WithValue("rates", "plant_step_s", "0.002"),
-                                         "rates.plant_step_s", "0.002");
+  const ConfigError e = ExpectParseError(WithValue("rates", "plant_step_s", "0.002"), "rates.plant_step_s", "0.002");
   EXPECT_EQ(e.expected(), "a number in (0, 0.001]");
 }
 
 TEST(ParamsLoader, ControllerPeriodNotAMultipleOfThePlantStep) {
-  const ConfigError e = ExpectParseError(WithValue("rates", "sync_period_s", "0.0055"),
-                                         "rates.sync_period_s", "0.0055");
+  const ConfigError e =
+      ExpectParseError(WithValue("rates", "sync_period_s", "0.0055"), "rates.sync_period_s", "0.0055");
   EXPECT_STREQ(e.what(),
                "params.yaml: key 'rates.sync_period_s': value '0.0055' is not an integer multiple "
                "of rates.plant_step_s = 0.001; expected a multiple of 0.001 such as 0.005 or 0.006");
   // A period shorter than the step is no multiple either.
-  ExpectParseError(WithValue("rates", "planner_period_s", "0.0005"), "rates.planner_period_s",
-                   "0.0005");
+  ExpectParseError(WithValue("rates", "planner_period_s", "0.0005"), "rates.planner_period_s", "0.0005");
 }
 
 TEST(ParamsLoader, PeriodsThatAreMultiplesAreAccepted) {
@@ -244,8 +235,7 @@ TEST(ParamsLoader, PeriodsThatAreMultiplesAreAccepted) {
 }
 
 TEST(ParamsLoader, NominalLoadPressureMustBeBelowSupply) {
-  ExpectParseError(WithValue("winch", "nominal_load_pressure_pa", "2e7"),
-                   "winch.nominal_load_pressure_pa", "20000000");
+  ExpectParseError(WithValue("winch", "nominal_load_pressure_pa", "2e7"), "winch.nominal_load_pressure_pa", "20000000");
 }
 
 // The panel's limits are Section II.E's, inside what hil-master accepts, and ordered.
@@ -265,8 +255,7 @@ TEST(ParamsLoader, PanelLimitsAreSectionIIEAndOrdered) {
 TEST(ParamsLoader, CanBitRateIsAClassicCanRate) {
   EXPECT_EQ(DefaultParams().can.bitrate_bps, 1e6);
   EXPECT_EQ(ParseParams(WithValue("can", "bitrate_bps", "125000"), "params.yaml").can.bitrate_bps, 125000.0);
-  const ConfigError e = ExpectParseError(WithValue("can", "bitrate_bps", "2000000"), "can.bitrate_bps",
-                                         "2000000");
+  const ConfigError e = ExpectParseError(WithValue("can", "bitrate_bps", "2000000"), "can.bitrate_bps", "2000000");
   EXPECT_STREQ(e.what(),
                "params.yaml: key 'can.bitrate_bps': value '2000000' is out of range; "
                "expected a number in [10000, 1000000]");
@@ -285,9 +274,7 @@ TEST(ParamsLoader, EmptyTextReportsTheFirstMissingSection) {
   ExpectParseError("# nothing but a comment\n", "platform", "<missing>");
 }
 
-TEST(ParamsLoader, TopLevelMustBeAMapping) {
-  ExpectParseError("- 1\n- 2\n", "", "[1, 2]");
-}
+TEST(ParamsLoader, TopLevelMustBeAMapping) { ExpectParseError("- 1\n- 2\n", "", "[1, 2]"); }
 
 TEST(ParamsLoader, SecondDocumentIsRejected) {
   const std::string yaml = std::string(DefaultParamsYaml()) + "---\nplatform: {}\n";
@@ -322,9 +309,8 @@ TEST(StrictSection, RejectsNonNumbers) {
   StrictSection s("n");
   s.Bind("a", &a, Range::Closed(-10.0, 10.0));
   for (const std::string text : {"+-1", "1,5", "0x10", "1e", "--1", "1_000", "yes", "nan(1)"}) {
-    const ConfigError e = ExpectError(
-        [&] { s.Read(ParseYamlDocument("a: " + text + "\n", "n.yaml"), "n.yaml"); }, "n.yaml", "n.a",
-        text);
+    const ConfigError e =
+        ExpectError([&] { s.Read(ParseYamlDocument("a: " + text + "\n", "n.yaml"), "n.yaml"); }, "n.yaml", "n.a", text);
     EXPECT_EQ(e.problem(), "is not a number") << text;
   }
 }
@@ -333,9 +319,8 @@ TEST(StrictSection, UnnamedSectionUsesBareKeys) {
   double a = 0.0;
   StrictSection s("");
   s.Bind("gain", &a, Range::Closed(0.0, 2.0));
-  const ConfigError e = ExpectError(
-      [&] { s.Read(ParseYamlDocument("gain: 3\n", "scenario.yaml"), "scenario.yaml"); },
-      "scenario.yaml", "gain", "3");
+  const ConfigError e = ExpectError([&] { s.Read(ParseYamlDocument("gain: 3\n", "scenario.yaml"), "scenario.yaml"); },
+                                    "scenario.yaml", "gain", "3");
   EXPECT_STREQ(e.what(), "scenario.yaml: key 'gain': value '3' is out of range; expected a number in [0, 2]");
 }
 
@@ -343,8 +328,7 @@ TEST(StrictSection, SequenceValueIsNotANumber) {
   double a = 0.0;
   StrictSection s("demo");
   s.Bind("a", &a, Range::Positive());
-  ExpectError([&] { s.Read(ParseYamlDocument("a: [1, 2]\n", "d.yaml"), "d.yaml"); }, "d.yaml",
-              "demo.a", "[1, 2]");
+  ExpectError([&] { s.Read(ParseYamlDocument("a: [1, 2]\n", "d.yaml"), "d.yaml"); }, "d.yaml", "demo.a", "[1, 2]");
 }
 
 TEST(StrictDocument, ReusableForOtherFiles) {
@@ -355,8 +339,8 @@ TEST(StrictDocument, ReusableForOtherFiles) {
   doc.Read("mission: {speed_m_per_min: 1.5}\ntarget:\n  depth_m: 60\n", "mission.yaml");
   EXPECT_EQ(speed, 1.5);
   EXPECT_EQ(depth, 60.0);
-  ExpectError([&] { doc.Read("mission: {speed_m_per_min: 1.5}\n", "mission.yaml"); },
-              "mission.yaml", "target", "<missing>");
+  ExpectError([&] { doc.Read("mission: {speed_m_per_min: 1.5}\n", "mission.yaml"); }, "mission.yaml", "target",
+              "<missing>");
 }
 
 TEST(Range, Describe) {

@@ -36,9 +36,8 @@ class TempDir {
  public:
   TempDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            (std::string("hil_record_") + info->test_suite_name() + "_" + info->name() + "_" +
-             std::to_string(::getpid()));
+    path_ = fs::temp_directory_path() / (std::string("hil_record_") + info->test_suite_name() + "_" + info->name() +
+                                         "_" + std::to_string(::getpid()));
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
@@ -284,8 +283,7 @@ std::uint32_t Crc32(std::string_view s) {
 // ---------------------------------------------------------------------------------------------
 // The reference recording: 2 schemas, 3 channels, 300 messages.
 
-constexpr char kPoseSchema[] =
-    R"({"type":"object","properties":{"x":{"type":"number"},"v":{"type":"number"}}})";
+constexpr char kPoseSchema[] = R"({"type":"object","properties":{"x":{"type":"number"},"v":{"type":"number"}}})";
 constexpr char kCanSchema[] = R"({"type":"object","properties":{"id":{"type":"integer"}}})";
 constexpr int kMessages = 300;
 
@@ -302,8 +300,8 @@ std::vector<Expected> ReferenceMessages() {
   for (int i = 0; i < kMessages; ++i) {
     const auto ch = static_cast<std::uint16_t>(1 + i % 3);
     const std::int64_t log = kT0 + i * 5 * kMs;
-    v.push_back({ch, seq[ch]++, log, log - 1000,
-                 R"({"i":)" + std::to_string(i) + R"(,"x":)" + std::to_string(i * 0.5) + "}"});
+    v.push_back(
+        {ch, seq[ch]++, log, log - 1000, R"({"i":)" + std::to_string(i) + R"(,"x":)" + std::to_string(i * 0.5) + "}"});
   }
   return v;
 }
@@ -365,8 +363,7 @@ TEST(McapWriter, RoundTripThroughIndependentReader) {
   EXPECT_EQ(f.channels[0].encoding, "json");
   EXPECT_TRUE(f.channels[0].metadata.empty());
   EXPECT_EQ(f.channels[1].topic, "/plant/pose_ref");
-  EXPECT_EQ(f.channels[1].metadata,
-            (std::map<std::string, std::string>{{"node", "planner"}, {"unit", "m"}}));
+  EXPECT_EQ(f.channels[1].metadata, (std::map<std::string, std::string>{{"node", "planner"}, {"unit", "m"}}));
   EXPECT_EQ(f.channels[2].id, 3);
   EXPECT_EQ(f.channels[2].schema_id, 2);
   EXPECT_EQ(f.channels[2].topic, "/can/frames");
@@ -403,8 +400,7 @@ TEST(McapWriter, RoundTripThroughIndependentReader) {
   EXPECT_EQ(s.chunk_count, 0u);
   EXPECT_EQ(s.start, static_cast<std::uint64_t>(expected.front().log));
   EXPECT_EQ(s.end, static_cast<std::uint64_t>(expected.back().log));
-  EXPECT_EQ(s.channel_counts,
-            (std::map<std::uint16_t, std::uint64_t>{{1, 100}, {2, 100}, {3, 100}}));
+  EXPECT_EQ(s.channel_counts, (std::map<std::uint16_t, std::uint64_t>{{1, 100}, {2, 100}, {3, 100}}));
 
   // Summary Offset records point at each group; summary_offset_start at the first of them.
   EXPECT_EQ(f.summary_offset_start, f.summary[6].offset);
@@ -425,8 +421,7 @@ TEST(McapWriter, RoundTripThroughIndependentReader) {
 
   // summary_crc: from the summary start through the footer's summary_offset_start field.
   const std::uint64_t crc_end = f.footer_offset + 1 + 8 + 8 + 8;
-  EXPECT_EQ(f.summary_crc, Crc32(std::string_view(bytes).substr(f.summary_start,
-                                                                crc_end - f.summary_start)));
+  EXPECT_EQ(f.summary_crc, Crc32(std::string_view(bytes).substr(f.summary_start, crc_end - f.summary_start)));
   EXPECT_EQ(bytes.size(), f.footer_offset + 9 + 20 + 8);
 }
 
@@ -440,14 +435,14 @@ TEST(McapWriter, TruncatedFileYieldsEveryCompleteMessage) {
   const auto& m = full.messages;
 
   const std::uint64_t cuts[] = {
-      m[0].offset - 3,      // inside the last Channel record: no message
-      m[0].offset,          // just before the first message
-      m[10].end,            // exactly at a record boundary
-      m[10].end + 1,        // just the next opcode
-      m[50].offset + 5,     // inside the length field
-      m[100].offset + 20,   // inside the fixed fields
-      m[150].end - 1,       // one byte short of complete
-      m[299].end,           // every message, no Data End
+      m[0].offset - 3,           // inside the last Channel record: no message
+      m[0].offset,               // just before the first message
+      m[10].end,                 // exactly at a record boundary
+      m[10].end + 1,             // just the next opcode
+      m[50].offset + 5,          // inside the length field
+      m[100].offset + 20,        // inside the fixed fields
+      m[150].end - 1,            // one byte short of complete
+      m[299].end,                // every message, no Data End
       full.data_end_offset + 4,  // inside Data End
   };
   for (const std::uint64_t cut : cuts) {

@@ -11,9 +11,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <limits>
-#include <iostream>
 #include <new>
 #include <optional>
 #include <random>
@@ -57,8 +57,7 @@ class ReportTest : public ::testing::Test {
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     std::random_device rd;
-    dir_ = fs::temp_directory_path() /
-           ("hil_report_test_" + std::string(info->name()) + "_" + std::to_string(rd()));
+    dir_ = fs::temp_directory_path() / ("hil_report_test_" + std::string(info->name()) + "_" + std::to_string(rd()));
     fs::create_directories(dir_);
   }
   void TearDown() override {
@@ -140,8 +139,7 @@ TEST(TimeSeries, WrongRowWidthThrowsAndLeavesSeriesUnchanged) {
 
 TEST(TimeSeries, UnknownColumnThrowsNamingIt) {
   TimeSeries ts({"t", "x"}, 1);
-  ExpectThrowContaining<std::invalid_argument>([&] { (void)ts.Column("depth"); },
-                                               {"depth", "t, x"});
+  ExpectThrowContaining<std::invalid_argument>([&] { (void)ts.Column("depth"); }, {"depth", "t, x"});
   EXPECT_THROW((void)ts.ColumnIndex("X"), std::invalid_argument);  // names are case-sensitive
 }
 
@@ -269,8 +267,7 @@ void WriteDemoCsv(const fs::path& csv) {
     const double ref = t < 10 ? 0.0 : 2.0 + 0.5 * std::sin(0.2 * (t - 10));
     const double lag = t < 10 ? 0.0 : 1.0 - std::exp(-(t - 10) / 3.0);
     const double depth = ref * lag;
-    ts.Append(std::array{t, ref, depth, ref - depth, 4.0 * (ref - depth),
-                         3.0 * (ref - depth) + 0.2 * std::sin(t)});
+    ts.Append(std::array{t, ref, depth, ref - depth, 4.0 * (ref - depth), 3.0 * (ref - depth) + 0.2 * std::sin(t)});
   }
   WriteCsv(ts, csv);
 }
@@ -282,8 +279,7 @@ Figure DemoFigure() {
   f.xlabel = "time (s)";
   f.panels = {
       Panel{"depth (m)",
-            {Curve{"depth_ref", "reference d_r", "lines lw 2 dt 2"},
-             Curve{"depth", "ARBFNN-BSMC", "lines lw 2"}}},
+            {Curve{"depth_ref", "reference d_r", "lines lw 2 dt 2"}, Curve{"depth", "ARBFNN-BSMC", "lines lw 2"}}},
       Panel{"input (V)", {Curve{"u_1", "u_1", "lines lw 1.5"}, Curve{"u_2", "", ""}}},
   };
   return f;
@@ -334,21 +330,18 @@ TEST_F(ReportTest, RenderPngUnknownColumnIsAClearError) {
   WriteDemoCsv(csv);
   Figure f = DemoFigure();
   f.panels[1].curves.push_back(Curve{"pitch_rate", "q", "lines"});
-  ExpectThrowContaining<std::runtime_error>(
-      [&] { RenderPng(f, csv, dir_ / "fig.png"); },
-      {"pitch_rate", csv.string(), "t, depth_ref, depth"});
+  ExpectThrowContaining<std::runtime_error>([&] { RenderPng(f, csv, dir_ / "fig.png"); },
+                                            {"pitch_rate", csv.string(), "t, depth_ref, depth"});
   EXPECT_FALSE(fs::exists(dir_ / "fig.png"));
 
   f = DemoFigure();
   f.xcolumn = "time";
-  ExpectThrowContaining<std::runtime_error>([&] { RenderPng(f, csv, dir_ / "fig.png"); },
-                                            {"'time'"});
+  ExpectThrowContaining<std::runtime_error>([&] { RenderPng(f, csv, dir_ / "fig.png"); }, {"'time'"});
 }
 
 TEST_F(ReportTest, RenderPngMissingCsvNamesIt) {
   const fs::path csv = dir_ / "missing.csv";
-  ExpectThrowContaining<std::runtime_error>([&] { RenderPng(DemoFigure(), csv, dir_ / "x.png"); },
-                                            {csv.string()});
+  ExpectThrowContaining<std::runtime_error>([&] { RenderPng(DemoFigure(), csv, dir_ / "x.png"); }, {csv.string()});
 }
 
 TEST_F(ReportTest, RenderPngRejectsEmptyFigure) {
@@ -383,9 +376,8 @@ TEST_F(ReportTest, MissingGnuplotGivesInstallHint) {
   WriteDemoCsv(csv);
   EnvOverride path("PATH", (dir_ / "empty_bin").c_str());
   EXPECT_FALSE(GnuplotAvailable());
-  ExpectThrowContaining<std::runtime_error>(
-      [&] { RenderPng(DemoFigure(), csv, dir_ / "fig.png"); },
-      {"gnuplot not found: install the Debian package gnuplot-nox"});
+  ExpectThrowContaining<std::runtime_error>([&] { RenderPng(DemoFigure(), csv, dir_ / "fig.png"); },
+                                            {"gnuplot not found: install the Debian package gnuplot-nox"});
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -437,8 +429,7 @@ TEST(ComparisonTable, LongCellWidensItsColumn) {
   wide.AddRow({"step", long_label, 1.0, 2.0, 3.0, 4.0});
   const auto n = PrintedLines(narrow);
   const auto w = PrintedLines(wide);
-  EXPECT_EQ(DisplayWidth(w[1]), DisplayWidth(n[1]) + DisplayWidth(long_label) -
-                                    DisplayWidth("avg |e| (m/min)"));
+  EXPECT_EQ(DisplayWidth(w[1]), DisplayWidth(n[1]) + DisplayWidth(long_label) - DisplayWidth("avg |e| (m/min)"));
   for (std::size_t i = 2; i < w.size(); ++i) EXPECT_EQ(DisplayWidth(w[i]), DisplayWidth(w[1]));
   // The columns after it moved right together: "paper ABSMC" starts after the long cell.
   const std::size_t header_col = w[1].find("paper ABSMC");

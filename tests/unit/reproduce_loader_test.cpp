@@ -8,9 +8,7 @@
 namespace hil::config {
 namespace {
 
-TEST(ReproduceLoader, BuiltInYamlEqualsStructDefaults) {
-  EXPECT_TRUE(DefaultReproduceParams() == ReproduceParams{});
-}
+TEST(ReproduceLoader, BuiltInYamlEqualsStructDefaults) { EXPECT_TRUE(DefaultReproduceParams() == ReproduceParams{}); }
 
 std::string Replace(std::string s, const std::string& from, const std::string& to) {
   const auto pos = s.find(from);

@@ -3,8 +3,8 @@
 #include "rig/launch/rig_config.hpp"
 
 #include <gtest/gtest.h>
-#include <sstream>
 #include <fstream>
+#include <sstream>
 
 #include <algorithm>
 #include <string>
@@ -23,7 +23,9 @@ std::string Config(const std::string& extra = "", const std::string& master_extr
   return extra +
          "roles:\n"
          "  simulator: {exec: sim}\n"
-         "  master: {exec: mst" + master_extra + "}\n"
+         "  master: {exec: mst" +
+         master_extra +
+         "}\n"
          "  speed_controller: {exec: spd}\n"
          "  monitor: {exec: mon}\n";
 }
@@ -94,10 +96,10 @@ TEST(RigConfig, RolesInAnyFileOrderComeOutInStartOrder) {
 }
 
 TEST(RigConfig, EveryTopLevelKey) {
-  const RigConfig c = ParseRigConfig(
-      Config("dds: {profile: multihost}\ncan: udp\ntruth_period_s: 0.02\nready_timeout_s: 12.5\n"
-             "stop_timeout_s: 0.5\n"),
-      kFile);
+  const RigConfig c =
+      ParseRigConfig(Config("dds: {profile: multihost}\ncan: udp\ntruth_period_s: 0.02\nready_timeout_s: 12.5\n"
+                            "stop_timeout_s: 0.5\n"),
+                     kFile);
   EXPECT_EQ(c.dds_profile, "multihost");
   EXPECT_DOUBLE_EQ(c.truth_period_s, 0.02);
   EXPECT_DOUBLE_EQ(c.ready_timeout_s, 12.5);
@@ -149,8 +151,7 @@ TEST(RigConfig, ExternalRoleNeedsNoExecAndIsNotInLockstep) {
 }
 
 TEST(RigConfig, WrapAndArgs) {
-  const RigConfig c =
-      ParseRigConfig(Config("", ", wrap: [ip, netns, exec, hostA], args: [--name, '{name}']"), kFile);
+  const RigConfig c = ParseRigConfig(Config("", ", wrap: [ip, netns, exec, hostA], args: [--name, '{name}']"), kFile);
   const RoleConfig* m = FindRole(c, "master");
   ASSERT_NE(m, nullptr);
   EXPECT_EQ(m->wrap, (std::vector<std::string>{"ip", "netns", "exec", "hostA"}));
@@ -194,7 +195,8 @@ TEST(RigConfig, TheOperatingGuideDocumentsEveryRoleKey) {
   const std::size_t to = doc.find("\n## ", from + 1);
   const std::string section = doc.substr(from, to == std::string::npos ? std::string::npos : to - from);
   for (const std::string& key : RoleKeys())
-    EXPECT_TRUE(section.find("`" + key + "`") != std::string::npos || section.find("`" + key + ":") != std::string::npos)
+    EXPECT_TRUE(section.find("`" + key + "`") != std::string::npos ||
+                section.find("`" + key + ":") != std::string::npos)
         << "docs/operating.md, 'The rig file', does not explain roles.X." << key;
 }
 
@@ -245,10 +247,10 @@ TEST(RigConfigErrors, ExternalSimulatorIsRejectedUnlessInLockstep) {
       "roles:\n  simulator: {external: true}\n  master: {exec: mst}\n"
       "  speed_controller: {exec: spd}\n  monitor: {exec: mon}\n");
   EXPECT_EQ(e.key(), "roles.simulator.lockstep");
-  EXPECT_NO_THROW(ParseRigConfig(
-      "roles:\n  simulator: {external: true, lockstep: true}\n  master: {exec: mst}\n"
-      "  speed_controller: {exec: spd}\n  monitor: {exec: mon}\n",
-      kFile));
+  EXPECT_NO_THROW(
+      ParseRigConfig("roles:\n  simulator: {external: true, lockstep: true}\n  master: {exec: mst}\n"
+                     "  speed_controller: {exec: spd}\n  monitor: {exec: mon}\n",
+                     kFile));
 }
 
 struct BadRig {
@@ -281,76 +283,67 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadRig{"unknown_role", Config() + "  logger: {exec: log}\n", "roles.logger", "{exec: log}",
                "is an unknown key"},
-        BadRig{"missing_role", "roles:\n" + kSim + kMst + kMon, "roles.speed_controller", "<missing>",
-               "is missing"},
+        BadRig{"missing_role", "roles:\n" + kSim + kMst + kMon, "roles.speed_controller", "<missing>", "is missing"},
         BadRig{"missing_roles", "can: udp\n", "roles", "<missing>", "is missing"},
         BadRig{"roles_not_a_map", "roles: [simulator]\n", "roles", "[simulator]", "is not a mapping"},
         BadRig{"role_not_a_map", "roles:\n" + kSim + "  master: hil-master\n" + kSpd + kMon, "roles.master",
                "hil-master", "is not a mapping"},
-        BadRig{"role_without_exec", "roles:\n" + kSim + "  master: {name: m}\n" + kSpd + kMon,
-               "roles.master.exec", "<missing>", "is missing"},
-        BadRig{"role_with_empty_exec", "roles:\n" + kSim + "  master: {exec: ''}\n" + kSpd + kMon,
-               "roles.master.exec", "", "is not a non-empty string"},
-        BadRig{"role_exec_list", "roles:\n" + kSim + "  master: {exec: [a, b]}\n" + kSpd + kMon,
-               "roles.master.exec", "[a, b]", "is not a non-empty string"},
+        BadRig{"role_without_exec", "roles:\n" + kSim + "  master: {name: m}\n" + kSpd + kMon, "roles.master.exec",
+               "<missing>", "is missing"},
+        BadRig{"role_with_empty_exec", "roles:\n" + kSim + "  master: {exec: ''}\n" + kSpd + kMon, "roles.master.exec",
+               "", "is not a non-empty string"},
+        BadRig{"role_exec_list", "roles:\n" + kSim + "  master: {exec: [a, b]}\n" + kSpd + kMon, "roles.master.exec",
+               "[a, b]", "is not a non-empty string"},
         BadRig{"unknown_role_key", Config("", ", restart: always"), "roles.master.restart", "always",
                "is an unknown key"},
         BadRig{"external_not_bool", Config("", ", external: sometimes"), "roles.master.external", "sometimes",
                "is not a boolean"},
-        BadRig{"lockstep_not_bool", Config("", ", lockstep: 2"), "roles.master.lockstep", "2",
-               "is not a boolean"},
-        BadRig{"args_not_a_list", Config("", ", args: --verbose"), "roles.master.args", "--verbose",
-               "is not a list"},
-        BadRig{"args_nested_list", Config("", ", args: [a, [b]]"), "roles.master.args[1]", "[b]",
-               "is not a string"},
+        BadRig{"lockstep_not_bool", Config("", ", lockstep: 2"), "roles.master.lockstep", "2", "is not a boolean"},
+        BadRig{"args_not_a_list", Config("", ", args: --verbose"), "roles.master.args", "--verbose", "is not a list"},
+        BadRig{"args_nested_list", Config("", ", args: [a, [b]]"), "roles.master.args[1]", "[b]", "is not a string"},
         BadRig{"wrap_not_a_list", Config("", ", wrap: sudo"), "roles.master.wrap", "sudo", "is not a list"},
         BadRig{"cpus_not_a_list", Config("", ", lockstep_cpus: 0"), "roles.master.lockstep_cpus", "0", "is not a list"},
-        BadRig{"cpus_negative", Config("", ", lockstep_cpus: [0, -1]"), "roles.master.lockstep_cpus[1]", "-1", "is out of range"},
-        BadRig{"cpus_too_big", Config("", ", lockstep_cpus: [1024]"), "roles.master.lockstep_cpus[0]", "1024", "is out of range"},
+        BadRig{"cpus_negative", Config("", ", lockstep_cpus: [0, -1]"), "roles.master.lockstep_cpus[1]", "-1",
+               "is out of range"},
+        BadRig{"cpus_too_big", Config("", ", lockstep_cpus: [1024]"), "roles.master.lockstep_cpus[0]", "1024",
+               "is out of range"},
         BadRig{"sched_unknown", Config("", ", lockstep_sched: fifo"), "roles.master.lockstep_sched", "fifo",
                "is not a scheduling policy"},
         BadRig{"sched_list", Config("", ", lockstep_sched: [batch]"), "roles.master.lockstep_sched", "[batch]",
                "is not a scheduling policy"},
         BadRig{"sched_capitals", Config("", ", lockstep_sched: BATCH"), "roles.master.lockstep_sched", "BATCH",
                "is not a scheduling policy"},
-        BadRig{"cpus_text", Config("", ", lockstep_cpus: [first]"), "roles.master.lockstep_cpus[0]", "first", "is not an integer"},
-        BadRig{"cpus_fraction", Config("", ", lockstep_cpus: [0.5]"), "roles.master.lockstep_cpus[0]", "0.5", "is not an integer"},
-        BadRig{"cpus_nested", Config("", ", lockstep_cpus: [[0]]"), "roles.master.lockstep_cpus[0]", "[0]", "is not an integer"},
+        BadRig{"cpus_text", Config("", ", lockstep_cpus: [first]"), "roles.master.lockstep_cpus[0]", "first",
+               "is not an integer"},
+        BadRig{"cpus_fraction", Config("", ", lockstep_cpus: [0.5]"), "roles.master.lockstep_cpus[0]", "0.5",
+               "is not an integer"},
+        BadRig{"cpus_nested", Config("", ", lockstep_cpus: [[0]]"), "roles.master.lockstep_cpus[0]", "[0]",
+               "is not an integer"},
         BadRig{"name_too_long", Config("", ", name: " + std::string(64, 'x')), "roles.master.name",
                std::string(64, 'x'), "is too long"},
         BadRig{"name_empty", Config("", ", name: ''"), "roles.master.name", "", "is not a non-empty string"},
-        BadRig{"simulator_lockstep_false",
-               "roles:\n  simulator: {exec: sim, lockstep: false}\n" + kMst + kSpd + kMon,
+        BadRig{"simulator_lockstep_false", "roles:\n  simulator: {exec: sim, lockstep: false}\n" + kMst + kSpd + kMon,
                "roles.simulator.lockstep", "false", "is not allowed"},
         BadRig{"truth_period_zero", Config("truth_period_s: 0\n"), "truth_period_s", "0", "is out of range"},
-        BadRig{"truth_period_small", Config("truth_period_s: 0.001\n"), "truth_period_s", "0.001",
-               "is out of range"},
+        BadRig{"truth_period_small", Config("truth_period_s: 0.001\n"), "truth_period_s", "0.001", "is out of range"},
         BadRig{"truth_period_big", Config("truth_period_s: 2\n"), "truth_period_s", "2", "is out of range"},
-        BadRig{"truth_period_nan", Config("truth_period_s: .nan\n"), "truth_period_s", ".nan",
-               "is out of range"},
-        BadRig{"truth_period_text", Config("truth_period_s: fast\n"), "truth_period_s", "fast",
-               "is not a number"},
+        BadRig{"truth_period_nan", Config("truth_period_s: .nan\n"), "truth_period_s", ".nan", "is out of range"},
+        BadRig{"truth_period_text", Config("truth_period_s: fast\n"), "truth_period_s", "fast", "is not a number"},
         BadRig{"ready_timeout_zero", Config("ready_timeout_s: 0\n"), "ready_timeout_s", "0", "is out of range"},
-        BadRig{"ready_timeout_negative", Config("ready_timeout_s: -5\n"), "ready_timeout_s", "-5",
-               "is out of range"},
-        BadRig{"ready_timeout_big", Config("ready_timeout_s: 3601\n"), "ready_timeout_s", "3601",
-               "is out of range"},
-        BadRig{"ready_timeout_text", Config("ready_timeout_s: soon\n"), "ready_timeout_s", "soon",
-               "is not a number"},
-        BadRig{"ready_timeout_list", Config("ready_timeout_s: [30]\n"), "ready_timeout_s", "[30]",
-               "is not a number"},
-        BadRig{"stop_timeout_inf", Config("stop_timeout_s: .inf\n"), "stop_timeout_s", ".inf",
-               "is out of range"},
+        BadRig{"ready_timeout_negative", Config("ready_timeout_s: -5\n"), "ready_timeout_s", "-5", "is out of range"},
+        BadRig{"ready_timeout_big", Config("ready_timeout_s: 3601\n"), "ready_timeout_s", "3601", "is out of range"},
+        BadRig{"ready_timeout_text", Config("ready_timeout_s: soon\n"), "ready_timeout_s", "soon", "is not a number"},
+        BadRig{"ready_timeout_list", Config("ready_timeout_s: [30]\n"), "ready_timeout_s", "[30]", "is not a number"},
+        BadRig{"stop_timeout_inf", Config("stop_timeout_s: .inf\n"), "stop_timeout_s", ".inf", "is out of range"},
         BadRig{"dds_not_a_map", Config("dds: loopback\n"), "dds", "loopback", "is not a mapping"},
         BadRig{"dds_unknown_key", Config("dds: {profile: loopback, domain: 3}\n"), "dds.domain", "3",
                "is an unknown key"},
-        BadRig{"dds_empty_profile", Config("dds: {profile: ''}\n"), "dds.profile", "",
-               "is not a non-empty string"},
+        BadRig{"dds_empty_profile", Config("dds: {profile: ''}\n"), "dds.profile", "", "is not a non-empty string"},
         BadRig{"can_list", Config("can: [udp]\n"), "can", "[udp]", "is not a CAN wiring"},
         BadRig{"can_unknown_side", Config("can: {simulator: a, controller: b}\n"), "can.controller", "b",
                "is an unknown key"},
-        BadRig{"can_missing_side", Config("can: {simulator: socketcan://vcan0}\n"), "can.controllers",
-               "<missing>", "is missing"},
+        BadRig{"can_missing_side", Config("can: {simulator: socketcan://vcan0}\n"), "can.controllers", "<missing>",
+               "is missing"},
         BadRig{"root_not_a_map", "[roles]\n", "", "[roles]", "is not a mapping"},
         // A key given twice: yaml-cpp keeps both and the first won (a second master ignored).
         BadRig{"role_twice", Config() + "  master: {exec: other-master}\n", "roles.master", "{exec: other-master}",

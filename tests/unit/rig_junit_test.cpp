@@ -53,7 +53,10 @@ TEST(XmlEscape, PlainTextAndUtf8PassThrough) {
 }
 
 TEST(XmlEscape, ControlCharactersBecomeSpaces) {
-  EXPECT_EQ(XmlEscape(std::string("a\x01" "b", 3)), "a b");
+  EXPECT_EQ(XmlEscape(std::string("a\x01"
+                                  "b",
+                                  3)),
+            "a b");
   EXPECT_EQ(XmlEscape(std::string("\x00", 1)), " ");
   EXPECT_EQ(XmlEscape("x\x1fy\x1bz"), "x y z");
   EXPECT_EQ(XmlEscape("cr\rlf"), "cr lf");
@@ -76,14 +79,12 @@ TEST(WriteJUnit, CountsTestsAndFailures) {
   const std::string x = ReadAll(file);
   EXPECT_EQ(x.rfind("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n", 0), 0u) << x;
   EXPECT_NE(x.find("<testsuites name=\"hil-rig\" tests=\"5\" failures=\"3\">"), std::string::npos) << x;
-  EXPECT_NE(x.find("<testsuite name=\"default\" tests=\"3\" failures=\"1\" time=\"12.346\">"), std::string::npos)
-      << x;
+  EXPECT_NE(x.find("<testsuite name=\"default\" tests=\"3\" failures=\"1\" time=\"12.346\">"), std::string::npos) << x;
   EXPECT_NE(x.find("<testsuite name=\"fast\" tests=\"2\" failures=\"2\" time=\"1.000\">"), std::string::npos) << x;
   EXPECT_EQ(Count(x, "<testsuite "), 2u);
   EXPECT_EQ(Count(x, "<testcase "), 5u);
   EXPECT_EQ(Count(x, "<failure "), 3u);
-  EXPECT_NE(x.find("<testcase classname=\"default\" name=\"final_depth_error_m\" time=\"0.000\"/>"),
-            std::string::npos)
+  EXPECT_NE(x.find("<testcase classname=\"default\" name=\"final_depth_error_m\" time=\"0.000\"/>"), std::string::npos)
       << x;
   EXPECT_NE(x.find("<failure message=\"exit code 1\"/>"), std::string::npos) << x;
   EXPECT_EQ(Count(x, "</testsuite>"), 2u);
@@ -97,11 +98,9 @@ TEST(WriteJUnit, FailureMessageAndNamesAreEscaped) {
   suites[0].cases = {{"heel 'max'", "value 3.5 > 3 & <limit> \"deg\"\x01", 0.25}};
   WriteJUnit(file, suites);
   const std::string x = ReadAll(file);
-  EXPECT_NE(x.find("<failure message=\"value 3.5 &gt; 3 &amp; &lt;limit&gt; &quot;deg&quot; \"/>"),
-            std::string::npos)
+  EXPECT_NE(x.find("<failure message=\"value 3.5 &gt; 3 &amp; &lt;limit&gt; &quot;deg&quot; \"/>"), std::string::npos)
       << x;
-  EXPECT_NE(x.find("<testsuite name=\"a&lt;b&gt;&amp;&quot;c&quot;\" tests=\"1\" failures=\"1\""),
-            std::string::npos)
+  EXPECT_NE(x.find("<testsuite name=\"a&lt;b&gt;&amp;&quot;c&quot;\" tests=\"1\" failures=\"1\""), std::string::npos)
       << x;
   EXPECT_NE(x.find("classname=\"a&lt;b&gt;&amp;&quot;c&quot;\" name=\"heel &apos;max&apos;\" time=\"0.250\">"),
             std::string::npos)

@@ -115,9 +115,8 @@ TEST(Lockstep, StepZeroCompletesOnlyWhenBothAreDone) {
   EXPECT_EQ(ta.step_period_ns, kPeriod.count());
   r.a.Done(ta, 1, 0, g_clock.Now());
   EXPECT_EQ(r.a.next_step(), 1);
-  ASSERT_TRUE(r.Until([&] {
-    return !r.c().StepComplete(0, 0) && r.c().Waiting(0, 0) == "b (done with step -1)";
-  })) << r.c().Waiting(0, 0);
+  ASSERT_TRUE(r.Until([&] { return !r.c().StepComplete(0, 0) && r.c().Waiting(0, 0) == "b (done with step -1)"; }))
+      << r.c().Waiting(0, 0);
   EXPECT_FALSE(r.c().StepComplete(0, 0));
 
   ASSERT_TRUE(WaitUntil(r.ws_b, [&] { return r.b.PollTick(tb); }));
@@ -154,9 +153,8 @@ TEST(Lockstep, AParticipantDueAtStepThreeIsWaitedForOnlyThere) {
 
   // At step 3 a is due again: b alone does not complete it.
   r.b.DoneAt(3, Rig::T(3), 4, 0, g_clock.Now());
-  ASSERT_TRUE(r.Until([&] {
-    return !r.c().StepComplete(3, 0) && r.c().Waiting(3, 0) == "a (done with step 0)";
-  })) << r.c().Waiting(3, 0);
+  ASSERT_TRUE(r.Until([&] { return !r.c().StepComplete(3, 0) && r.c().Waiting(3, 0) == "a (done with step 0)"; }))
+      << r.c().Waiting(3, 0);
   EXPECT_FALSE(r.c().StepComplete(3, 0));
   r.a.DoneAt(3, Rig::T(3), 4, 0, g_clock.Now());
   ASSERT_TRUE(r.Until([&] { return r.c().StepComplete(3, 0); })) << r.c().Waiting(3, 0);
@@ -208,8 +206,7 @@ TEST(Lockstep, AParticipantPacedBySyncIsDoneWithStepKAtItsSyncOfStepKPlus1) {
   Rig r;
   r.a.Join(g_clock.Now());
   r.b.JoinPacedBySync(g_clock.Now(), 3);  // NMT start, heartbeat, SYNC of step 0
-  ASSERT_TRUE(r.Until([&] { return r.c().AllJoined() && !r.c().StepComplete(-1, 2, 0); }))
-      << r.c().Waiting(-1, 2, 0);
+  ASSERT_TRUE(r.Until([&] { return r.c().AllJoined() && !r.c().StepComplete(-1, 2, 0); })) << r.c().Waiting(-1, 2, 0);
   EXPECT_EQ(r.c().Waiting(-1, 2, 0), "CAN frames (2 of 3 received)");
   EXPECT_FALSE(r.c().StepComplete(-1, 3, -1)) << "joined, but its SYNC of step 0 is not in";
   EXPECT_EQ(r.c().Waiting(-1, 3, -1), "b (its SYNC of step 0, counter 1; the latest received: step -1)");
@@ -247,7 +244,6 @@ TEST(Lockstep, DoneReportsOfOthersChangeNothingAndAreCounted) {
   EXPECT_EQ(r.c().Waiting(0, 0), "a (done with step -1), b (done with step -1)");
   EXPECT_EQ(r.c().foreign_reports(), 1u);
 }
-
 
 TEST(Lockstep, ParticipantTakesOnlyTicksFromItsNextStep) {
   Rig r;
@@ -349,8 +345,7 @@ TEST(Lockstep, BadNamesAndPeriodsAreRejected) {
     EXPECT_NE(std::string(e.what()).find(std::string(70, 'x')), std::string::npos) << e.what();
   }
   EXPECT_THROW(LockstepCoordinator(p, ws, kCoordToken, {"a"}, std::chrono::nanoseconds(0)), std::invalid_argument);
-  EXPECT_THROW(LockstepCoordinator(p, ws, kCoordToken, {"a"}, std::chrono::nanoseconds(-10)),
-               std::invalid_argument);
+  EXPECT_THROW(LockstepCoordinator(p, ws, kCoordToken, {"a"}, std::chrono::nanoseconds(-10)), std::invalid_argument);
 }
 
 // node_name is string<64>: 64 characters fit, 65 do not, and the message says so.

@@ -178,8 +178,8 @@ TEST_F(Mission, HoldAndResume) {
 
 TEST_F(Mission, ArrivalGoesFromDivingToHolding) {
   StartDive();
-  for (const DivePhase p : {DivePhase::kIdle, DivePhase::kAccelerating, DivePhase::kCruising,
-                            DivePhase::kDecelerating}) {
+  for (const DivePhase p :
+       {DivePhase::kIdle, DivePhase::kAccelerating, DivePhase::kCruising, DivePhase::kDecelerating}) {
     m_.Update(Phase(p));
     EXPECT_EQ(m_.state(), MissionState::kDiving);
   }
@@ -263,8 +263,8 @@ TEST_P(EmergencyStopFrom, LatchesAndRefusesEverythingAfter) {
   EXPECT_TRUE(m_.outputs_zero());
   EXPECT_FALSE(m_.planner_state().active);
   EXPECT_STREQ(MissionStateName(m_.state()), "emergency stop");
-  for (const MissionCommandKind k : {MissionCommandKind::kHold, MissionCommandKind::kResume,
-                                     MissionCommandKind::kAbort, MissionCommandKind::kEmergencyStop}) {
+  for (const MissionCommandKind k : {MissionCommandKind::kHold, MissionCommandKind::kResume, MissionCommandKind::kAbort,
+                                     MissionCommandKind::kEmergencyStop}) {
     ExpectRefused(Cmd(k), "emergency stop is latched", 20.0);
   }
   ExpectRefused(Start(30.0, 1.0), "emergency stop is latched", 20.0);
@@ -277,8 +277,7 @@ TEST_P(EmergencyStopFrom, LatchesAndRefusesEverythingAfter) {
 
 INSTANTIATE_TEST_SUITE_P(AnyState, EmergencyStopFrom,
                          ::testing::Values(MissionState::kIdle, MissionState::kReady, MissionState::kDiving,
-                                           MissionState::kHolding, MissionState::kSurfacing,
-                                           MissionState::kAborted),
+                                           MissionState::kHolding, MissionState::kSurfacing, MissionState::kAborted),
                          [](const ::testing::TestParamInfo<MissionState>& i) {
                            std::string n = MissionStateName(i.param);
                            for (char& c : n)

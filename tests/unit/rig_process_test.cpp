@@ -1,8 +1,8 @@
 // Unit tests of rig/launch/process: ChildProcess start, exit status, Stop (SIGTERM, then SIGKILL
 // after the grace), start errors, the log file; ExitStatus texts; FindProgram. Waits poll the
 // child with a deadline; nothing sleeps a fixed time and expects the child to be done.
-#include "rig/launch/process.hpp"
 #include "interfaces/time/deadline.hpp"
+#include "rig/launch/process.hpp"
 
 #include <gtest/gtest.h>
 #include <sched.h>

@@ -77,7 +77,7 @@ std::vector<RequirementSample> Samples(const Dive& d) {
 }
 
 RequirementsMonitor Monitor(const Dive& d, const config::Criteria& c = Defaults(),
-                        const std::function<void(RequirementsMonitor&)>& also = {}) {
+                            const std::function<void(RequirementsMonitor&)>& also = {}) {
   RequirementsMonitor m(c);
   for (const RequirementSample& s : Samples(d)) m.Add(s);
   if (also) also(m);

@@ -190,9 +190,9 @@ TEST(ScenarioParse, RangeBoundsAreInclusive) {
   EXPECT_EQ(s.mission[0].at_s, 1.0);
   EXPECT_EQ(s.mission[0].target_depth_m, 1.0);
   EXPECT_EQ(s.mission[0].speed_m_per_min, 3.5);
-  EXPECT_NO_THROW(Parse(
-      "name: b\nduration_s: 86400\ninitial: {depth_m: 1}\n"
-      "mission:\n  - {at_s: 86400, command: start, target_depth_m: 100, speed_m_per_min: 0.1}\n"));
+  EXPECT_NO_THROW(
+      Parse("name: b\nduration_s: 86400\ninitial: {depth_m: 1}\n"
+            "mission:\n  - {at_s: 86400, command: start, target_depth_m: 100, speed_m_per_min: 0.1}\n"));
 }
 
 TEST(ScenarioParse, NullFaultsAndUncertaintiesAreAccepted) {
@@ -339,44 +339,40 @@ INSTANTIATE_TEST_SUITE_P(
                 "uncertainties[0].lambda1.regula", "1", "is an unknown key"},
         BadCase{"unknown_nested_uncertainty", Minimal("uncertainties:\n  - {winch: T2, sudden_s: 1}\n"),
                 "uncertainties[0].sudden_s", "1", "is an unknown key"},
-        BadCase{"unknown_nested_step",
-                kHead + "mission:\n  - {at_s: 0, command: hold, target_depth_m: 30}\n",
+        BadCase{"unknown_nested_step", kHead + "mission:\n  - {at_s: 0, command: hold, target_depth_m: 30}\n",
                 "mission[0].target_depth_m", "30", "is an unknown key"},
-        BadCase{"missing_name", "duration_s: 100\ninitial: {depth_m: 10}\n" + kStep, "name", "<missing>",
-                "is missing"},
+        BadCase{"missing_name", "duration_s: 100\ninitial: {depth_m: 10}\n" + kStep, "name", "<missing>", "is missing"},
         BadCase{"empty_name", "name: ''\nduration_s: 100\ninitial: {depth_m: 10}\n" + kStep, "name", "",
                 "has the wrong length"},
         BadCase{"long_name", "name: " + std::string(64, 'n') + "\nduration_s: 100\ninitial: {depth_m: 10}\n" + kStep,
                 "name", std::string(64, 'n'), "has the wrong length"},
-        BadCase{"name_is_a_list", "name: [a, b]\nduration_s: 100\ninitial: {depth_m: 10}\n" + kStep, "name",
-                "[a, b]", "is not a string"},
+        BadCase{"name_is_a_list", "name: [a, b]\nduration_s: 100\ninitial: {depth_m: 10}\n" + kStep, "name", "[a, b]",
+                "is not a string"},
         BadCase{"missing_duration", "name: m\ninitial: {depth_m: 10}\n" + kStep, "duration_s", "<missing>",
                 "is missing"},
         BadCase{"duration_zero", "name: m\nduration_s: 0\ninitial: {depth_m: 10}\n" + kStep, "duration_s", "0",
                 "is out of range"},
-        BadCase{"duration_nan", "name: m\nduration_s: .nan\ninitial: {depth_m: 10}\n" + kStep, "duration_s",
-                ".nan", "is out of range"},
-        BadCase{"duration_inf", "name: m\nduration_s: .inf\ninitial: {depth_m: 10}\n" + kStep, "duration_s",
-                ".inf", "is out of range"},
-        BadCase{"duration_not_numeric", "name: m\nduration_s: long\ninitial: {depth_m: 10}\n" + kStep,
-                "duration_s", "long", "is not a number"},
-        BadCase{"duration_quoted", "name: m\nduration_s: \"100\"\ninitial: {depth_m: 10}\n" + kStep,
-                "duration_s", "100", "is not a number"},
-        BadCase{"duration_list", "name: m\nduration_s: [100]\ninitial: {depth_m: 10}\n" + kStep, "duration_s",
-                "[100]", "is not a number"},
-        BadCase{"missing_initial", "name: m\nduration_s: 100\n" + kStep, "initial.depth_m", "<missing>",
-                "is missing"},
+        BadCase{"duration_nan", "name: m\nduration_s: .nan\ninitial: {depth_m: 10}\n" + kStep, "duration_s", ".nan",
+                "is out of range"},
+        BadCase{"duration_inf", "name: m\nduration_s: .inf\ninitial: {depth_m: 10}\n" + kStep, "duration_s", ".inf",
+                "is out of range"},
+        BadCase{"duration_not_numeric", "name: m\nduration_s: long\ninitial: {depth_m: 10}\n" + kStep, "duration_s",
+                "long", "is not a number"},
+        BadCase{"duration_quoted", "name: m\nduration_s: \"100\"\ninitial: {depth_m: 10}\n" + kStep, "duration_s",
+                "100", "is not a number"},
+        BadCase{"duration_list", "name: m\nduration_s: [100]\ninitial: {depth_m: 10}\n" + kStep, "duration_s", "[100]",
+                "is not a number"},
+        BadCase{"missing_initial", "name: m\nduration_s: 100\n" + kStep, "initial.depth_m", "<missing>", "is missing"},
         BadCase{"initial_not_a_map", "name: m\nduration_s: 100\ninitial: 10\n" + kStep, "initial", "10",
                 "is not a mapping"},
-        BadCase{"depth_101", "name: m\nduration_s: 100\ninitial: {depth_m: 101}\n" + kStep, "initial.depth_m",
-                "101", "is out of range"},
-        BadCase{"heel_6", "name: m\nduration_s: 100\ninitial: {depth_m: 10, heel_deg: 6}\n" + kStep,
-                "initial.heel_deg", "6", "is out of range"},
+        BadCase{"depth_101", "name: m\nduration_s: 100\ninitial: {depth_m: 101}\n" + kStep, "initial.depth_m", "101",
+                "is out of range"},
+        BadCase{"heel_6", "name: m\nduration_s: 100\ninitial: {depth_m: 10, heel_deg: 6}\n" + kStep, "initial.heel_deg",
+                "6", "is out of range"},
         BadCase{"trim_minus_6", "name: m\nduration_s: 100\ninitial: {depth_m: 10, trim_deg: -6}\n" + kStep,
                 "initial.trim_deg", "-6", "is out of range"},
         BadCase{"missing_mission", kHead, "mission", "<missing>", "is not a list of steps"},
-        BadCase{"mission_not_a_list", kHead + "mission: {at_s: 0}\n", "mission", "{at_s: 0}",
-                "is not a list of steps"},
+        BadCase{"mission_not_a_list", kHead + "mission: {at_s: 0}\n", "mission", "{at_s: 0}", "is not a list of steps"},
         BadCase{"step_not_a_map", kHead + "mission: [5]\n", "mission[0]", "5", "is not a mapping"},
         BadCase{"target_depth_0",
                 kHead + "mission:\n  - {at_s: 0, command: start, target_depth_m: 0, speed_m_per_min: 1}\n",
@@ -404,14 +400,14 @@ INSTANTIATE_TEST_SUITE_P(
                 "mission[1].at_s", "101", "is out of range"},
         BadCase{"at_negative", kHead + "mission:\n  - {at_s: -1, command: hold}\n", "mission[0].at_s", "-1",
                 "is out of range"},
-        BadCase{"at_not_numeric", kHead + "mission:\n  - {at_s: soon, command: hold}\n", "mission[0].at_s",
-                "soon", "is not a number"},
+        BadCase{"at_not_numeric", kHead + "mission:\n  - {at_s: soon, command: hold}\n", "mission[0].at_s", "soon",
+                "is not a number"},
         BadCase{"back_in_time",
                 kHead + "mission:\n  - {at_s: 50, command: start, target_depth_m: 40, speed_m_per_min: 1}\n"
                         "  - {at_s: 60, command: hold}\n  - {at_s: 59.5, command: resume}\n",
                 "mission[2].at_s", "59.5", "goes back in time"},
-        BadCase{"unknown_command", kHead + "mission:\n  - {at_s: 0, command: dive}\n", "mission[0].command",
-                "dive", "is not a command"},
+        BadCase{"unknown_command", kHead + "mission:\n  - {at_s: 0, command: dive}\n", "mission[0].command", "dive",
+                "is not a command"},
         BadCase{"command_case", kHead + "mission:\n  - {at_s: 0, command: HOLD}\n", "mission[0].command", "HOLD",
                 "is not a command"},
         BadCase{"unknown_mode", "mode: fast\n" + Minimal(), "mode", "fast", "is not a mode"},
@@ -421,8 +417,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "is not a winch"},
         BadCase{"winch_index", Minimal("uncertainties:\n  - {winch: 0}\n"), "uncertainties[0].winch", "0",
                 "is not a winch"},
-        BadCase{"uncertainties_not_a_list", Minimal("uncertainties: {winch: T1}\n"), "uncertainties",
-                "{winch: T1}", "is not a list"},
+        BadCase{"uncertainties_not_a_list", Minimal("uncertainties: {winch: T1}\n"), "uncertainties", "{winch: T1}",
+                "is not a list"},
         BadCase{"lambda1_too_big", Minimal("uncertainties:\n  - {winch: T1, lambda1: {regular: 1001}}\n"),
                 "uncertainties[0].lambda1.regular", "1001", "is out of range"},
         BadCase{"lambda2_too_small", Minimal("uncertainties:\n  - {winch: T1, lambda2: {offset: -1000001}}\n"),
@@ -431,19 +427,18 @@ INSTANTIATE_TEST_SUITE_P(
                 "uncertainties[0].lambda1.sudden", "big", "is not a number"},
         BadCase{"sudden_start_negative", Minimal("uncertainties:\n  - {winch: T1, sudden_start_s: -1}\n"),
                 "uncertainties[0].sudden_start_s", "-1", "is out of range"},
-        BadCase{"criteria_negative", Minimal("criteria: {final_depth_error_m: -0.1}\n"),
-                "criteria.final_depth_error_m", "-0.1", "is out of range"},
+        BadCase{"criteria_negative", Minimal("criteria: {final_depth_error_m: -0.1}\n"), "criteria.final_depth_error_m",
+                "-0.1", "is out of range"},
         BadCase{"criteria_pct_over_100", Minimal("criteria: {speed_error_avg_pct: 101}\n"),
                 "criteria.speed_error_avg_pct", "101", "is out of range"},
         BadCase{"criteria_heel_over_90", Minimal("criteria: {heel_max_deg: 91}\n"), "criteria.heel_max_deg", "91",
                 "is out of range"},
-        BadCase{"criteria_not_numeric", Minimal("criteria: {trim_max_deg: two}\n"), "criteria.trim_max_deg",
-                "two", "is not a number"},
-        BadCase{"criteria_not_bool", Minimal("criteria: {require_cruise: maybe}\n"), "criteria.require_cruise",
-                "maybe", "is not a boolean"},
+        BadCase{"criteria_not_numeric", Minimal("criteria: {trim_max_deg: two}\n"), "criteria.trim_max_deg", "two",
+                "is not a number"},
+        BadCase{"criteria_not_bool", Minimal("criteria: {require_cruise: maybe}\n"), "criteria.require_cruise", "maybe",
+                "is not a boolean"},
         BadCase{"criteria_not_a_map", Minimal("criteria: strict\n"), "criteria", "strict", "is not a mapping"},
-        BadCase{"faults_mapping", Minimal("faults: {drive: 1}\n"), "faults", "{drive: 1}",
-                "is not supported yet"},
+        BadCase{"faults_mapping", Minimal("faults: {drive: 1}\n"), "faults", "{drive: 1}", "is not supported yet"},
         BadCase{"faults_scalar", Minimal("faults: none\n"), "faults", "none", "is not supported yet"},
         BadCase{"root_is_a_list", "[{name: m}]\n", "", "[{name: m}]", "is not a mapping"},
         BadCase{"plant_buoyancy_out_of_range", Minimal("plant: {net_buoyancy_error_pct: 60}\n"),
@@ -466,10 +461,10 @@ INSTANTIATE_TEST_SUITE_P(
                 "plant.anchor_offsets[0].x_m", ".nan", "is out of range"}));
 
 TEST(ScenarioParse, APlantSectionGivesThePlantsDeviationFromTheModel) {
-  const Scenario s = ParseScenario(
-      Minimal("plant:\n  net_buoyancy_error_pct: 5\n  anchor_offsets:\n    - {anchor: 1, x_m: 0.5}\n"
-              "    - {anchor: 4, y_m: -0.25, z_m: 1}\n"),
-      kFile, Criteria{});
+  const Scenario s =
+      ParseScenario(Minimal("plant:\n  net_buoyancy_error_pct: 5\n  anchor_offsets:\n    - {anchor: 1, x_m: 0.5}\n"
+                            "    - {anchor: 4, y_m: -0.25, z_m: 1}\n"),
+                    kFile, Criteria{});
   EXPECT_DOUBLE_EQ(s.plant.net_buoyancy_error_pct, 5.0);
   EXPECT_DOUBLE_EQ(s.plant.anchor_offset_m[0][0], 0.5);
   EXPECT_DOUBLE_EQ(s.plant.anchor_offset_m[0][1], 0.0);
@@ -534,8 +529,7 @@ TEST(ScenarioErrors, SecondYamlDocumentIsRejected) {
 
 TEST(ScenarioErrors, MissingInitialDepthMessage) {
   const ConfigError e = ErrorOf("name: m\nduration_s: 100\ninitial: {heel_deg: 1}\n" + kStep);
-  EXPECT_STREQ(e.what(),
-               "t.yaml: key 'initial.depth_m': value '<missing>' is missing; expected a depth in [1, 100] m");
+  EXPECT_STREQ(e.what(), "t.yaml: key 'initial.depth_m': value '<missing>' is missing; expected a depth in [1, 100] m");
 }
 
 // Was a bug (fixed): `seed` is documented (by its own error text) as "an integer 0..4294967295", but a
@@ -568,9 +562,9 @@ TEST(ScenarioErrors, DuplicateKeyIsRejected) {
 // as it is: control characters, NUL and bytes that are not UTF-8 are refused, naming the key.
 TEST(ScenarioErrors, ANameThatIsNotPrintableTextIsRejected) {
   const std::string minimal = Minimal();
-  for (const std::string& name : {std::string("\"bell\\a\""), std::string("\"nul\\0here\""),
-                                   std::string("\"esc\\e[31mred\""), std::string("\"del\\x7f\""),
-                                   std::string("\"c1 \\x85\""), std::string("\"tab\\tname\"")}) {
+  for (const std::string& name :
+       {std::string("\"bell\\a\""), std::string("\"nul\\0here\""), std::string("\"esc\\e[31mred\""),
+        std::string("\"del\\x7f\""), std::string("\"c1 \\x85\""), std::string("\"tab\\tname\"")}) {
     std::string text = minimal;
     text.replace(text.find("name: m"), 7, "name: " + name);
     const ConfigError e = ErrorOf(text);
@@ -603,16 +597,16 @@ TEST(ScenarioErrors, ADirectoryGivenAsTheFileIsNamedAsOne) {
 
 TEST(PrintableText, IsValidUtf8WithoutControlCharacters) {
   EXPECT_TRUE(IsPrintableText("plain"));
-  EXPECT_TRUE(IsPrintableText("\xe2\x82\xac 40 m"));      // the euro sign
-  EXPECT_TRUE(IsPrintableText("\xf0\x9f\x8c\x8a"));       // U+1F30A
+  EXPECT_TRUE(IsPrintableText("\xe2\x82\xac 40 m"));  // the euro sign
+  EXPECT_TRUE(IsPrintableText("\xf0\x9f\x8c\x8a"));   // U+1F30A
   EXPECT_FALSE(IsPrintableText(std::string("a\0b", 3)));
   EXPECT_FALSE(IsPrintableText("a\x1b[0m"));
   EXPECT_FALSE(IsPrintableText("\x7f"));
-  EXPECT_FALSE(IsPrintableText("\xc2\x85"));               // U+0085, a C1 control
-  EXPECT_FALSE(IsPrintableText("\xe2\x82"));               // cut in the middle of a character
-  EXPECT_FALSE(IsPrintableText("\xc0\xaf"));               // an overlong '/'
-  EXPECT_FALSE(IsPrintableText("\xed\xa0\x80"));           // a surrogate
-  EXPECT_FALSE(IsPrintableText("\xf4\x90\x80\x80"));       // above U+10FFFF
+  EXPECT_FALSE(IsPrintableText("\xc2\x85"));          // U+0085, a C1 control
+  EXPECT_FALSE(IsPrintableText("\xe2\x82"));          // cut in the middle of a character
+  EXPECT_FALSE(IsPrintableText("\xc0\xaf"));          // an overlong '/'
+  EXPECT_FALSE(IsPrintableText("\xed\xa0\x80"));      // a surrogate
+  EXPECT_FALSE(IsPrintableText("\xf4\x90\x80\x80"));  // above U+10FFFF
   EXPECT_FALSE(IsPrintableText("\x80"));
 }
 

@@ -35,8 +35,8 @@ class Fixture : public ::testing::Test {
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     std::random_device rd;
-    dir_ = fs::temp_directory_path() / ("hil_run_report_test_" + std::string(info->name()) +
-                                        "_" + std::to_string(rd()));
+    dir_ =
+        fs::temp_directory_path() / ("hil_run_report_test_" + std::string(info->name()) + "_" + std::to_string(rd()));
     fs::create_directories(dir_);
   }
   void TearDown() override {
@@ -63,9 +63,7 @@ std::size_t Count(const std::string& text, std::string_view what) {
   return n;
 }
 
-bool Contains(const std::string& text, std::string_view what) {
-  return text.find(what) != std::string::npos;
-}
+bool Contains(const std::string& text, std::string_view what) { return text.find(what) != std::string::npos; }
 
 template <typename E, typename Fn>
 void ExpectThrowContaining(Fn fn, const std::vector<std::string>& parts) {
@@ -87,8 +85,7 @@ bool StartsWithPngSignature(const fs::path& png) {
 
 // A synthetic run: 400 rows at 10 Hz, with every column of the series CSV.
 std::vector<std::string> SeriesColumns() {
-  std::vector<std::string> c = {"t_s",          "depth_m",  "planned_depth_m",
-                                "true_depth_m", "heel_deg", "trim_deg"};
+  std::vector<std::string> c = {"t_s", "depth_m", "planned_depth_m", "true_depth_m", "heel_deg", "trim_deg"};
   for (int i = 1; i <= 8; ++i) c.push_back("instr" + std::to_string(i) + "_m_per_min");
   for (int i = 1; i <= 8; ++i) c.push_back("speed" + std::to_string(i) + "_m_per_min");
   c.emplace_back("sync_error_tension_m_per_min");
@@ -164,7 +161,8 @@ TEST_F(RunReport, WritesFiguresAndEveryRow) {
   const std::string attitude = ReadAll(out / "attitude.csv");
   EXPECT_EQ(attitude.rfind("t_s,heel_deg,trim_deg,heel_safe_max_deg,heel_safe_min_deg,"
                            "heel_hard_max_deg,heel_hard_min_deg,trim_safe_max_deg,"
-                           "trim_safe_min_deg,trim_hard_max_deg,trim_hard_min_deg\n", 0),
+                           "trim_safe_min_deg,trim_hard_max_deg,trim_hard_min_deg\n",
+                           0),
             0u);
   EXPECT_EQ(Count(attitude, ",1.5,-1.5,3,-3,1,-1,2,-2\n"), 400u);
 
@@ -216,7 +214,7 @@ TEST_F(RunReport, PassBannerAndNoWallTime) {
 
 TEST_F(RunReport, Base64KnownVectors) {
   EXPECT_EQ(Base64Encode(""), "");
-  EXPECT_EQ(Base64Encode("M"), "TQ==");  // 1-byte tail
+  EXPECT_EQ(Base64Encode("M"), "TQ==");   // 1-byte tail
   EXPECT_EQ(Base64Encode("Ma"), "TWE=");  // 2-byte tail
   EXPECT_EQ(Base64Encode("Man"), "TWFu");
   // RFC 4648, section 10.
@@ -233,8 +231,7 @@ TEST_F(RunReport, Base64KnownVectors) {
 
 // Decodes standard padded base64 (test-side reference for the round trip).
 std::optional<std::string> Base64Decode(std::string_view s) {
-  constexpr std::string_view kAlphabet =
-      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  constexpr std::string_view kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   if (s.size() % 4 != 0) return std::nullopt;
   std::string out;
   for (std::size_t i = 0; i < s.size(); i += 4) {
@@ -295,8 +292,7 @@ TEST_F(RunReport, EscapesEveryInputString) {
   EXPECT_FALSE(Contains(html, "<script"));
   EXPECT_FALSE(Contains(html, "alert(\"x\")"));
   EXPECT_EQ(Count(html, escaped), 1u);
-  for (const auto* raw : {"<b>", "<here>", "<i>", "heel < 1.5", "node \"a\"", "<1>", "<active>",
-                          "<src>", "<sev>"}) {
+  for (const auto* raw : {"<b>", "<here>", "<i>", "heel < 1.5", "node \"a\"", "<1>", "<active>", "<src>", "<sev>"}) {
     EXPECT_FALSE(Contains(html, raw)) << raw;
   }
   EXPECT_TRUE(Contains(html, "<title>&lt;b&gt;dive&lt;/b&gt; &amp; &quot;co&quot;</title>"));
@@ -357,16 +353,14 @@ TEST_F(RunReport, WithoutGnuplotWritesNoteInsteadOfFigures) {
 TEST_F(RunReport, UncreatableOutDirThrowsNamingIt) {
   std::ofstream(dir_ / "a_file") << "x";
   const fs::path out = dir_ / "a_file" / "run";
-  ExpectThrowContaining<std::runtime_error>([&] { WriteRunReport(SampleInput(), out); },
-                                            {out.string()});
+  ExpectThrowContaining<std::runtime_error>([&] { WriteRunReport(SampleInput(), out); }, {out.string()});
 }
 
 TEST_F(RunReport, UnreadableSeriesThrowsNamingIt) {
   RunReportInput in = SampleInput();
   in.series_csv = dir_ / "a_dir.csv";  // exists, but is not a file
   fs::create_directories(in.series_csv);
-  ExpectThrowContaining<std::runtime_error>([&] { WriteRunReport(in, dir_ / "out"); },
-                                            {in.series_csv.string()});
+  ExpectThrowContaining<std::runtime_error>([&] { WriteRunReport(in, dir_ / "out"); }, {in.series_csv.string()});
   in.series_csv = dir_ / "empty.csv";
   std::ofstream(in.series_csv).close();
   ExpectThrowContaining<std::runtime_error>([&] { WriteRunReport(in, dir_ / "out"); },
@@ -377,9 +371,8 @@ TEST_F(RunReport, SeriesLackingAColumnThrowsNamingIt) {
   RunReportInput in = SampleInput();
   in.series_csv = dir_ / "short.csv";
   std::ofstream(in.series_csv) << "t_s,depth_m\n0,1\n";
-  ExpectThrowContaining<std::runtime_error>(
-      [&] { WriteRunReport(in, dir_ / "out"); },
-      {in.series_csv.string(), "heel_deg", "sync_error_mooring_m_per_min"});
+  ExpectThrowContaining<std::runtime_error>([&] { WriteRunReport(in, dir_ / "out"); },
+                                            {in.series_csv.string(), "heel_deg", "sync_error_mooring_m_per_min"});
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -422,13 +415,11 @@ TEST_F(RunReportIndex, LinksCountsAndEscapes) {
 TEST_F(RunReportIndex, UnwritablePathThrowsNamingIt) {
   std::ofstream(dir_ / "a_file") << "x";
   const fs::path index = dir_ / "a_file" / "index.html";  // a file in place of the directory
-  ExpectThrowContaining<std::runtime_error>([&] { WriteIndex({}, index, "t"); },
-                                            {index.string()});
+  ExpectThrowContaining<std::runtime_error>([&] { WriteIndex({}, index, "t"); }, {index.string()});
   // A directory in place of the page.
   const fs::path dir_index = dir_ / "index.html";
   fs::create_directories(dir_index);
-  ExpectThrowContaining<std::runtime_error>([&] { WriteIndex({}, dir_index, "t"); },
-                                            {dir_index.string()});
+  ExpectThrowContaining<std::runtime_error>([&] { WriteIndex({}, dir_index, "t"); }, {dir_index.string()});
 }
 
 }  // namespace

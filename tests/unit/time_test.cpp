@@ -39,7 +39,7 @@ TEST(PeriodicSchedule, DeadlinesAreAbsoluteAndOverrunsCounted) {
   EXPECT_EQ(s.WaitNext(), 1ms);
   EXPECT_EQ(s.NextDeadline(), 15ms);
   EXPECT_EQ(s.Overruns(), 0u);
-  c.Set(27ms);  // slept for 15, woke at 27: 15 and 20 skipped (overruns), 25 served late
+  c.Set(27ms);                    // slept for 15, woke at 27: 15 and 20 skipped (overruns), 25 served late
   EXPECT_EQ(s.WaitNext(), 12ms);  // the lateness against the deadline slept for
   EXPECT_EQ(s.Overruns(), 2u);
   EXPECT_EQ(s.NextDeadline(), 30ms);
@@ -57,15 +57,15 @@ class StallingClock final : public Clock {
 TEST(PeriodicSchedule, TheLoopsOwnWorkIsMeasuredApartFromLateWakeUps) {
   StallingClock c;
   PeriodicSchedule s(c, 5ms);
-  s.WaitNext();  // wakes at 5
+  s.WaitNext();                  // wakes at 5
   EXPECT_EQ(s.LastWork(), 0ms);  // no cycle before the first wake-up
-  c.now += 1ms;  // 1 ms of work
+  c.now += 1ms;                  // 1 ms of work
   c.stall = 12ms;
   EXPECT_EQ(s.WaitNext(), 12ms);  // slept for 10, woke at 22: 10 and 15 missed by the kernel
   EXPECT_EQ(s.LastWork(), 1ms);
   EXPECT_EQ(s.Overruns(), 2u);
   EXPECT_EQ(s.WorkOverruns(), 0u);  // not the loop's doing
-  c.now += 8ms;  // 8 ms of work, longer than the period: at 30, the deadline 25 has passed
+  c.now += 8ms;                     // 8 ms of work, longer than the period: at 30, the deadline 25 has passed
   c.stall = 0ms;
   EXPECT_EQ(s.WaitNext(), 5ms);
   EXPECT_EQ(s.LastWork(), 8ms);
@@ -100,15 +100,15 @@ TEST(LoopStats, MinMeanMaxAndQuantiles) {
   LoopStats s;
   EXPECT_EQ(s.Quantile(0.99), 0ns);
   for (int i = 0; i < 98; ++i) s.Record(10us);  // bucket [8, 16) us
-  s.Record(300us);                                // bucket [256, 512) us
-  s.Record(-5us);                                 // early counts as on time
+  s.Record(300us);                              // bucket [256, 512) us
+  s.Record(-5us);                               // early counts as on time
   EXPECT_EQ(s.Count(), 100u);
   EXPECT_EQ(s.Min(), 0ns);
   EXPECT_EQ(s.Max(), 300us);
-  EXPECT_EQ(s.Mean(), 12800ns);  // (98 * 10 us + 300 us + 0) / 100
-  EXPECT_EQ(s.Quantile(0.5), 16us);    // upper edge of the 10 us bucket
+  EXPECT_EQ(s.Mean(), 12800ns);      // (98 * 10 us + 300 us + 0) / 100
+  EXPECT_EQ(s.Quantile(0.5), 16us);  // upper edge of the 10 us bucket
   EXPECT_EQ(s.Quantile(0.99), 16us);
-  EXPECT_EQ(s.Quantile(1.0), 300us);   // never above the largest seen
+  EXPECT_EQ(s.Quantile(1.0), 300us);  // never above the largest seen
   s.RecordOverrun();
   EXPECT_EQ(s.Overruns(), 1u);
 }

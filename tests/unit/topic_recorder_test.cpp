@@ -115,7 +115,8 @@ TEST(TopicRecorder, ASteadyStreamRecordsWithTwoAllocationsPerSampleWhereDumpingM
   }
   EXPECT_LE(allocations, 2 * kSamples + 8);  // and now and then the writer's buffer
   EXPECT_GT(fresh, 20 * kSamples) << "recorded: " << allocations;
-  std::printf("allocations per sample: recorded %.2f, fresh document and dump %.2f\n", double(allocations) / kSamples, double(fresh) / kSamples);
+  std::printf("allocations per sample: recorded %.2f, fresh document and dump %.2f\n", double(allocations) / kSamples,
+              double(fresh) / kSamples);
   EXPECT_EQ(rec.Counts().at("hil/winch_states"), 20 + kSamples);
   ASSERT_TRUE(rec.Close().ok());
 }

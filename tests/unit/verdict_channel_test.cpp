@@ -22,7 +22,10 @@ VerdictReport Sample(std::int64_t t_ns, bool passed) {
   r.verdict.sample_time_ns = t_ns;
   r.verdict.passed = passed;
   r.verdict.samples = 42;
-  std::strncpy(r.verdict.scenario, "s\xc3\xbc" "d", sizeof r.verdict.scenario - 1);
+  std::strncpy(r.verdict.scenario,
+               "s\xc3\xbc"
+               "d",
+               sizeof r.verdict.scenario - 1);
   r.verdict.criteria_count = 1;
   std::strncpy(r.verdict.criteria[0].name, "final_depth_error_m", sizeof r.verdict.criteria[0].name - 1);
   r.verdict.criteria[0].value = 0.25;
@@ -116,7 +119,7 @@ TEST(VerdictChannel, AFullPipeNeverBlocksTheMonitorAndTheNewestGoesOnceThereIsRo
   EXPECT_EQ(writer.sent(), 0u);
   EXPECT_EQ(writer.errors(), 0u);
   EXPECT_FALSE(writer.Finish(milliseconds(20)));  // no room within the timeout
-  reader.Poll();                                   // drains (empty lines are garbage)
+  reader.Poll();                                  // drains (empty lines are garbage)
   EXPECT_TRUE(writer.Finish(milliseconds(1000)));
   ASSERT_TRUE(reader.Poll());
   EXPECT_EQ(reader.latest()->verdict.sample_time_ns, 5'000'000'000);

@@ -28,7 +28,8 @@ TEST(WinchUnits, TheTwoConversionsAreInverse) {
   config::WinchParams p;
   for (double r : {0.5, 0.768, 2.0}) {
     p.drum_radius_m = r;
-    for (double v : {-3.5, -0.05, 0.0, 1.5, 2.5}) EXPECT_NEAR(RadPerSecToMPerMin(MPerMinToRadPerSec(v, p), p), v, 1e-12);
+    for (double v : {-3.5, -0.05, 0.0, 1.5, 2.5})
+      EXPECT_NEAR(RadPerSecToMPerMin(MPerMinToRadPerSec(v, p), p), v, 1e-12);
   }
 }
 

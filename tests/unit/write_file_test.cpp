@@ -20,7 +20,8 @@ namespace fs = std::filesystem;
 
 fs::path Dir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  fs::path p = fs::temp_directory_path() / (std::string("hil_write_file_") + info->name() + "_" + std::to_string(::getpid()));
+  fs::path p =
+      fs::temp_directory_path() / (std::string("hil_write_file_") + info->name() + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   fs::create_directories(p);
   return p;

@@ -19,26 +19,34 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", o.scenario_path, "scenario file: name and pass criteria (default: built in)")
       ->check(CLI::ExistingFile);
   app.add_option("--truth-period", o.truth_period_s, "hil/ground_truth period of the simulator, s")
-      ->check(node::NumberIn(0.001, 1.0, "seconds in [0.001, 1]"))->capture_default_str();
+      ->check(node::NumberIn(0.001, 1.0, "seconds in [0.001, 1]"))
+      ->capture_default_str();
   app.add_option("--status-period", o.status_period_s, "seconds between status lines")
-      ->check(node::NumberIn(0.1, 3600.0, "seconds in [0.1, 3600]"))->capture_default_str();
+      ->check(node::NumberIn(0.1, 3600.0, "seconds in [0.1, 3600]"))
+      ->capture_default_str();
   app.add_option("--record", o.record_path, "record every topic into this MCAP file (JSON with JSON Schemas)");
-  app.add_option("--series", o.series_path, "write the run report's time series (CSV, one row per ground-truth sample)");
+  app.add_option("--series", o.series_path,
+                 "write the run report's time series (CSV, one row per ground-truth sample)");
   app.add_option("--node-timeout", o.node_timeout_s, "a node silent for this long (s) is reported stopped")
-      ->check(node::NumberIn(0.5, 60.0, "seconds in [0.5, 60]"))->capture_default_str();
+      ->check(node::NumberIn(0.5, 60.0, "seconds in [0.5, 60]"))
+      ->capture_default_str();
   app.add_flag("!--no-panel", o.panel, "do not serve the web panel");
   app.add_option("--http-address", o.http_address, "the panel's listen address (IP)")->capture_default_str();
   app.add_option("--http-port", o.http_port, "the panel's TCP port (0: any free port, see --panel-file)")
-      ->check(CLI::Range(0, 65535))->capture_default_str();
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
   app.add_option("--web-root", o.web_root, "the panel's files")->check(CLI::ExistingDirectory)->capture_default_str();
   app.add_option("--token", o.token, "the operator token that authorises commands (default: a random one, printed)");
-  app.add_option("--allow-origin", o.allowed_origins, "another Origin the panel's WebSocket accepts (e.g. http://host:8080)");
+  app.add_option("--allow-origin", o.allowed_origins,
+                 "another Origin the panel's WebSocket accepts (e.g. http://host:8080)");
   app.add_option("--panel-file", o.panel_file, "write the panel's URL, port and token here as JSON (mode 0600)");
-  app.add_option("--verdict-fd", o.verdict_fd,
-                 "report the verdict on this inherited pipe (hil-rig passes it; hil/verdict on DDS stays the live view)")
+  app.add_option(
+         "--verdict-fd", o.verdict_fd,
+         "report the verdict on this inherited pipe (hil-rig passes it; hil/verdict on DDS stays the live view)")
       ->check(CLI::Range(3, 65535));
   app.add_option("--panel-update-hz", o.panel_update_hz, "live-view updates per second to each browser")
-      ->check(node::NumberIn(1.0, 50.0, "updates per second in [1, 50]"))->capture_default_str();
+      ->check(node::NumberIn(1.0, 50.0, "updates per second in [1, 50]"))
+      ->capture_default_str();
   time::MonotonicClock wall;
   return node::RunMain(app, argc, argv, [&] {
     const node::NodeConfig c = node::StartNode(o, o.scenario_path);

@@ -11,9 +11,9 @@
 #include <random>
 #include <stdexcept>
 
-#include "rig/monitor/verdict.hpp"
 #include "config/units.hpp"
 #include "interfaces/time/step_clock.hpp"
+#include "rig/monitor/verdict.hpp"
 
 namespace hil::rig {
 namespace {
@@ -41,10 +41,7 @@ std::string RandomToken() {
   return t;
 }
 
-
-const char* MissionName(hil_MissionState s) {
-  return control::MissionStateName(static_cast<control::MissionState>(s));
-}
+const char* MissionName(hil_MissionState s) { return control::MissionStateName(static_cast<control::MissionState>(s)); }
 
 }  // namespace
 
@@ -72,8 +69,17 @@ MonitorNode::MonitorNode(const MonitorOptions& o, const config::Params& p, const
       mono_(wall),
       part_(o.dds),
       ws_(part_),
-      t_truth_(part_), t_sensors_(part_), t_instr_(part_), t_status_(part_), t_states_(part_), t_alarm_(part_),
-      t_health_(part_), t_verdict_(part_), t_cmd_(part_), t_ack_(part_), t_busload_(part_),
+      t_truth_(part_),
+      t_sensors_(part_),
+      t_instr_(part_),
+      t_status_(part_),
+      t_states_(part_),
+      t_alarm_(part_),
+      t_health_(part_),
+      t_verdict_(part_),
+      t_cmd_(part_),
+      t_ack_(part_),
+      t_busload_(part_),
       // Validated here, not by the reader: a ground truth out of its documented range that is
       // the step's own ends the step with a critical alarm, one of another time is counted.
       r_truth_(part_, t_truth_, dds::Qos(StreamKind()), dds::ReaderOptions{false}),
@@ -158,7 +164,8 @@ int MonitorNode::Run() {
     const auto keep_alive = [this] { PublishHealth(nanoseconds(0)); };
     node::WaitForPrimeBeforeJoining(r_truth_, "hil/ground_truth", kJoinMatchTimeout, keep_alive);
     node::WaitForPrimeBeforeJoining(r_status_, "hil/mission_status", kJoinMatchTimeout, keep_alive);
-    if (r_instr_) node::WaitForPrimeBeforeJoining(*r_instr_, "hil/winch_speed_instructions", kJoinMatchTimeout, keep_alive);
+    if (r_instr_)
+      node::WaitForPrimeBeforeJoining(*r_instr_, "hil/winch_speed_instructions", kJoinMatchTimeout, keep_alive);
     if (r_states_) node::WaitForPrimeBeforeJoining(*r_states_, "hil/winch_states", kJoinMatchTimeout, keep_alive);
     if (r_sensors_) node::WaitForPrimeBeforeJoining(*r_sensors_, "hil/sensor_readings", kJoinMatchTimeout, keep_alive);
     lockstep_->Join(Now());
@@ -218,10 +225,11 @@ void MonitorNode::Finish() {
   health_.Leave();
   if (panel_) {
     const web::PanelServerCounters pc = panel_->counters();
-    spdlog::info("panel: {} wrong tokens ({} connections closed for them), {} closed without a token in time, {} idle, "
-                 "{} closed to make room, {} refused (503), {} messages that raised an error",
-                 pc.auth_failures, pc.closed_auth_failures, pc.closed_auth_deadline, pc.closed_idle, pc.evicted,
-                 pc.refused_full, pc.bad_messages);
+    spdlog::info(
+        "panel: {} wrong tokens ({} connections closed for them), {} closed without a token in time, {} idle, "
+        "{} closed to make room, {} refused (503), {} messages that raised an error",
+        pc.auth_failures, pc.closed_auth_failures, pc.closed_auth_deadline, pc.closed_idle, pc.evicted, pc.refused_full,
+        pc.bad_messages);
   }
   panel_.reset();
   spdlog::info("stopped");
@@ -276,14 +284,16 @@ bool MonitorNode::StepLockstep() {
 // A ground truth that fails validation: the step's own is the plant out of its documented
 // ranges (a critical alarm; in lockstep it stands for its step); any other is counted.
 void MonitorNode::BadTruth(const hil_GroundTruth& g, const dds::Validation& v) {
-  const bool the_steps = !Lockstep() || g.sample_time_ns == time::StepTime(lockstep_->next_step(), step_period_).count();
+  const bool the_steps =
+      !Lockstep() || g.sample_time_ns == time::StepTime(lockstep_->next_step(), step_period_).count();
   if (!the_steps) {
     ++counters_.inputs[port_truth_].malformed;
     return;
   }
   if (Lockstep()) steps_.MarkTruthOutOfRange(g.sample_time_ns);
   req_.AddCriticalAlarm();
-  Raise({hil_SEVERITY_CRITICAL, hil_ALARM_TRUTH_OUT_OF_RANGE, "ground truth out of its documented range: " + v.ToString()});
+  Raise({hil_SEVERITY_CRITICAL, hil_ALARM_TRUTH_OUT_OF_RANGE,
+         "ground truth out of its documented range: " + v.ToString()});
 }
 
 void MonitorNode::TakeTruth(const hil_GroundTruth& g) {
@@ -403,14 +413,16 @@ void MonitorNode::StartPanel() {
   c.allowed_origins = o_.allowed_origins;
   c.hello_json = PanelHelloJson(sc_.name, node::ModeName(o_.mode), o_.panel_update_hz, limits, p_.planner);
   try {
-    panel_ = std::make_unique<web::PanelServer>(c, [this](const std::string& client, bool authorised, std::string text) {
-      inbox_.Post(client, authorised, std::move(text));
-      ws_.Wake();
-    });
+    panel_ =
+        std::make_unique<web::PanelServer>(c, [this](const std::string& client, bool authorised, std::string text) {
+          inbox_.Post(client, authorised, std::move(text));
+          ws_.Wake();
+        });
   } catch (const web::PanelServerError& e) {
     using S = web::PanelServerError::Setting;
-    const char* flag = e.setting() == S::kWebRoot ? "--web-root" : e.setting() == S::kAddress ? "--http-address"
-                                                                                             : "--http-port";
+    const char* flag = e.setting() == S::kWebRoot   ? "--web-root"
+                       : e.setting() == S::kAddress ? "--http-address"
+                                                    : "--http-port";
     throw node::ConfigurationError(std::string(flag) + ": " + e.what() + " (or --no-panel)");
   }
   panel_out_ = std::make_unique<ServerOutput>(*panel_);
@@ -477,7 +489,8 @@ void MonitorNode::Record(const T& sample) {
     // rig/record/mcap_writer.hpp); the run goes on, and fails for it.
     ++counters_.errors;
     OutputFailed("recording", st.message());
-    if (const record::Status c = rec_.Close(); !c && c.message() != st.message()) OutputFailed("recording", c.message());
+    if (const record::Status c = rec_.Close(); !c && c.message() != st.message())
+      OutputFailed("recording", c.message());
   }
 }
 

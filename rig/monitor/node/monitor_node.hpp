@@ -151,8 +151,8 @@ class MonitorNode {
   time::LoopStats stats_;
   node::HealthCounters counters_;
   record::TopicRecorder rec_;
-  std::vector<std::string> output_errors_;  ///< files that could not be written ("recording: ...")
-  std::uint64_t foreign_verdicts_ = 0;      ///< hil/verdict samples of other participants
+  std::vector<std::string> output_errors_;           ///< files that could not be written ("recording: ...")
+  std::uint64_t foreign_verdicts_ = 0;               ///< hil/verdict samples of other participants
   std::optional<VerdictChannelWriter> verdict_out_;  ///< hil-rig's verdict channel
   std::optional<SeriesWriter> series_;
   /// Rig time's origin for people (series, panel, status lines), ns: 0 in lockstep, the first

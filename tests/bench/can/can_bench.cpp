@@ -21,8 +21,7 @@ void BM_EncodeDecodeFullCycle(benchmark::State& state) {
     int k = 0;
     Encode(Sync{true, counter}, frames[k++]);
     counter = static_cast<std::uint8_t>(counter == 240 ? 1 : counter + 1);
-    for (std::uint8_t n = 1; n <= kNumDrives; ++n)
-      Encode(Tpdo1{n, 12.3 + n, 4.5e6 - n, 3}, frames[k++]);
+    for (std::uint8_t n = 1; n <= kNumDrives; ++n) Encode(Tpdo1{n, 12.3 + n, 4.5e6 - n, 3}, frames[k++]);
     for (std::uint8_t n = 1; n <= kNumDrives; ++n) Encode(Rpdo1{n, v * n, 1}, frames[k++]);
     double sum = 0;
     for (const CanFrame& f : frames) {
@@ -53,9 +52,8 @@ BENCHMARK(BM_VirtualBusSendReceive);
 
 void BM_MasterAndDrivesOneCycle(benchmark::State& state) {
   Master master{Master::Config{}};
-  std::array<DriveNode, kNumDrives> drives{DriveNode{{1}}, DriveNode{{2}}, DriveNode{{3}},
-                                           DriveNode{{4}}, DriveNode{{5}}, DriveNode{{6}},
-                                           DriveNode{{7}}, DriveNode{{8}}};
+  std::array<DriveNode, kNumDrives> drives{DriveNode{{1}}, DriveNode{{2}}, DriveNode{{3}}, DriveNode{{4}},
+                                           DriveNode{{5}}, DriveNode{{6}}, DriveNode{{7}}, DriveNode{{8}}};
   std::int64_t now = 0;
   FrameOut boot;
   for (auto& d : drives) d.PowerOn(now, boot);

@@ -22,7 +22,6 @@
 using namespace std::chrono_literals;
 using namespace hil::dds;
 
-
 // The benchmark's clock (the DDS layer reads none of its own).
 static hil::time::MonotonicClock g_clock;
 namespace {
@@ -37,7 +36,8 @@ int Pong(int domain, double duration_s) {
   ws.Attach(in, 1);
   std::array<hil_SensorReadings, 4> s{};
   hil_WinchSpeedInstructions r{};
-  const hil::time::Deadline deadline(std::chrono::duration_cast<hil::time::Nanoseconds>(std::chrono::duration<double>(duration_s)));
+  const hil::time::Deadline deadline(
+      std::chrono::duration_cast<hil::time::Nanoseconds>(std::chrono::duration<double>(duration_s)));
   while (!deadline.Expired()) {
     if (ws.Wait(100ms).empty()) continue;
     const std::size_t n = in.Take(s);  // one take per wake-up, as ddsperf does
@@ -103,9 +103,9 @@ int Ping(int domain, long roundtrips) {
   std::sort(sorted.begin(), sorted.end());
   double sum = 0;
   for (double v : sorted) sum += v;
-  std::printf("wrapper cnt %zu lost %ld mean %.3fus 50%% %.3fus 90%% %.3fus 99%% %.3fus max %.3fus\n",
-              sorted.size(), lost, sum / static_cast<double>(sorted.size()), Percentile(sorted, 0.5),
-              Percentile(sorted, 0.9), Percentile(sorted, 0.99), sorted.back());
+  std::printf("wrapper cnt %zu lost %ld mean %.3fus 50%% %.3fus 90%% %.3fus 99%% %.3fus max %.3fus\n", sorted.size(),
+              lost, sum / static_cast<double>(sorted.size()), Percentile(sorted, 0.5), Percentile(sorted, 0.9),
+              Percentile(sorted, 0.99), sorted.back());
   return 0;
 }
 

@@ -55,24 +55,24 @@ namespace {
 const char* const kProgram = "pid-speed-controller";
 
 // The controller cabinet's own parameters of the winches.
-constexpr double kDrumRadiusM = 0.768;      // R: drum radius, m
-constexpr double kReductionRatio = 536.0;   // n: reducer ratio motor : drum, 1
-constexpr double kValveLimitV = 10.0;       // valve command saturation, V
+constexpr double kDrumRadiusM = 0.768;         // R: drum radius, m
+constexpr double kReductionRatio = 536.0;      // n: reducer ratio motor : drum, 1
+constexpr double kValveLimitV = 10.0;          // valve command saturation, V
 constexpr double kDefaultKpVPerRadS = 0.0476;  // proportional gain, V/(rad/s)
 constexpr double kDefaultKiVPerRad = 0.143;    // integral gain, V/rad
 
 // Timing.
 constexpr std::int64_t kMs = 1000000;
-constexpr std::int64_t kPeriodNs = 5 * kMs;                 // SYNC and layer-3 period, ns
-constexpr double kPeriodS = 0.005;                           // the same, s
-constexpr std::int64_t kHeartbeatPeriodNs = 100 * kMs;      // our heartbeat, ns
-constexpr std::int64_t kHealthPeriodNs = 1000 * kMs;        // hil/node_health, real time, ns
-constexpr std::int64_t kHealthEverySteps = 200;              // hil/node_health, lockstep, steps
-constexpr std::int64_t kWatchdogNs = 10000 * kMs;           // lockstep: longest wait of a step, ns
-constexpr std::int64_t kInstructionTimeoutNs = 100 * kMs;   // real time: instructions lost, ns
-constexpr std::int64_t kDriveTimeoutNs = 100 * kMs;         // real time: TPDO1 lost, ns
-constexpr std::int64_t kTpdoWaitNs = kPeriodNs / 2;         // real time: wait for the TPDO1s, ns
-constexpr std::int64_t kPollSliceNs = 50 * kMs;             // longest single blocking wait, ns
+constexpr std::int64_t kPeriodNs = 5 * kMs;                // SYNC and layer-3 period, ns
+constexpr double kPeriodS = 0.005;                         // the same, s
+constexpr std::int64_t kHeartbeatPeriodNs = 100 * kMs;     // our heartbeat, ns
+constexpr std::int64_t kHealthPeriodNs = 1000 * kMs;       // hil/node_health, real time, ns
+constexpr std::int64_t kHealthEverySteps = 200;            // hil/node_health, lockstep, steps
+constexpr std::int64_t kWatchdogNs = 10000 * kMs;          // lockstep: longest wait of a step, ns
+constexpr std::int64_t kInstructionTimeoutNs = 100 * kMs;  // real time: instructions lost, ns
+constexpr std::int64_t kDriveTimeoutNs = 100 * kMs;        // real time: TPDO1 lost, ns
+constexpr std::int64_t kTpdoWaitNs = kPeriodNs / 2;        // real time: wait for the TPDO1s, ns
+constexpr std::int64_t kPollSliceNs = 50 * kMs;            // longest single blocking wait, ns
 constexpr int kInstructionDepth = 4;  // lockstep: instructions kept, by step (reader history and ring)
 
 // CANopen bits not in the DBC (CiA 408-like drive profile of the rig).
@@ -462,7 +462,8 @@ Options ParseArgs(int argc, char** argv) {
       has_value = true;
     }
     static const char* const kKnown[] = {"--name", "--mode", "--domain", "--can", "--dds-xml", "--kp", "--ki"};
-    if (std::find_if(std::begin(kKnown), std::end(kKnown), [&](const char* k) { return flag == k; }) == std::end(kKnown))
+    if (std::find_if(std::begin(kKnown), std::end(kKnown), [&](const char* k) { return flag == k; }) ==
+        std::end(kKnown))
       Usage(2, "unknown flag '" + flag + "'" + (has_value ? " (value '" + value + "')" : std::string()));
     if (!has_value) {
       if (i + 1 >= argc) Usage(2, flag + ": missing value");
@@ -491,12 +492,10 @@ Options ParseArgs(int argc, char** argv) {
       ss << in.rdbuf();
       o.dds_xml = value;
       o.dds_xml_text = ss.str();
-      if (o.dds_xml_text.find("<") == std::string::npos)
-        Usage(2, Quote(flag, value, "a Cyclone DDS XML file"));
+      if (o.dds_xml_text.find("<") == std::string::npos) Usage(2, Quote(flag, value, "a Cyclone DDS XML file"));
     } else if (flag == "--kp" || flag == "--ki") {
       double g = 0;
-      if (!ParseDouble(value, g) || g < 0.0 || g > 100.0)
-        Usage(2, Quote(flag, value, "a number in [0, 100]"));
+      if (!ParseDouble(value, g) || g < 0.0 || g > 100.0) Usage(2, Quote(flag, value, "a number in [0, 100]"));
       (flag == "--kp" ? o.kp : o.ki) = g;
     }
   }
@@ -570,7 +569,7 @@ struct DriveView {
   double speed_rad_s = 0.0;
   double pressure_pa = 0.0;
   std::uint16_t status_word = 0;
-  int nmt_state = -1;             // last heartbeat, -1: none yet
+  int nmt_state = -1;  // last heartbeat, -1: none yet
 };
 
 struct PidState {
@@ -583,7 +582,8 @@ class Node {
     std::string err;
     can_ = OpenCan(o.can, err);
     if (!can_) Usage(2, "--can: value '" + o.can + "': " + err);
-    for (int i = 0; i < kN; ++i) drive_node_id_[i] = static_cast<std::uint8_t>(hil_dbc::kHeartbeatId[i] - kCobHeartbeatBase);
+    for (int i = 0; i < kN; ++i)
+      drive_node_id_[i] = static_cast<std::uint8_t>(hil_dbc::kHeartbeatId[i] - kCobHeartbeatBase);
     SetUpDds();
   }
 
@@ -600,12 +600,13 @@ class Node {
     if (!o_.dds_xml_text.empty()) {
       domain_ = dds_create_domain(dom, o_.dds_xml_text.c_str());
       if (domain_ < 0)
-        Usage(2, "--dds-xml: value '" + o_.dds_xml + "' was rejected by dds_create_domain (" +
-                     dds_strretcode(domain_) + "); expected a valid Cyclone DDS XML configuration");
+        Usage(2, "--dds-xml: value '" + o_.dds_xml + "' was rejected by dds_create_domain (" + dds_strretcode(domain_) +
+                     "); expected a valid Cyclone DDS XML configuration");
     }
     participant_ = Check(dds_create_participant(dom, nullptr, nullptr), "dds_create_participant");
     t_instr_ = Check(dds_create_topic(participant_, &hil_WinchSpeedInstructions_desc, "hil/winch_speed_instructions",
-                                      nullptr, nullptr), "dds_create_topic(hil/winch_speed_instructions)");
+                                      nullptr, nullptr),
+                     "dds_create_topic(hil/winch_speed_instructions)");
     t_states_ = Check(dds_create_topic(participant_, &hil_WinchStates_desc, "hil/winch_states", nullptr, nullptr),
                       "dds_create_topic(hil/winch_states)");
     t_health_ = Check(dds_create_topic(participant_, &hil_NodeHealth_desc, "hil/node_health", nullptr, nullptr),
@@ -614,7 +615,8 @@ class Node {
       // Keep-last 4: in lockstep the instruction of step k (t_k) may already be in when this
       // node, at step k, needs that of t_k-1.
       dds_qos_t* q = BaseQos(kInstructionDepth);
-      r_instr_ = Check(dds_create_reader(participant_, t_instr_, q, nullptr), "dds_create_reader(hil/winch_speed_instructions)");
+      r_instr_ = Check(dds_create_reader(participant_, t_instr_, q, nullptr),
+                       "dds_create_reader(hil/winch_speed_instructions)");
       dds_delete_qos(q);
     }
     {
@@ -838,7 +840,7 @@ class Node {
       st.speed_m_per_min[i] = RadPerSToMPerMin(w);
       st.load_pressure_pa[i] = std::isfinite(d.pressure_pa) ? d.pressure_pa : 0.0;
       st.valve_v[i] = u;
-      st.drive_state[i] = !d.tpdo_seen ? hil_DRIVE_STATE_OFF
+      st.drive_state[i] = !d.tpdo_seen                           ? hil_DRIVE_STATE_OFF
                           : (d.status_word & kStatusWordEnabled) ? hil_DRIVE_STATE_RUNNING
                                                                  : hil_DRIVE_STATE_READY;
       st.fault_flags[i] = 0;
@@ -903,10 +905,12 @@ class Node {
     for (; !g_stop; ++k) {
       const std::int64_t t = k * kPeriodNs;
       // The TPDO1s answering the SYNC sent at the end of step k-1 (on joining for k = 0).
-      if (!WaitFor([&] {
-            TakeInstructions();  // keep the reader drained while the drives are awaited
-            return AllFresh();
-          }, WaitOn::kCan, "TPDO1 of every drive (CAN, from hil-simulator)", k))
+      if (!WaitFor(
+              [&] {
+                TakeInstructions();  // keep the reader drained while the drives are awaited
+                return AllFresh();
+              },
+              WaitOn::kCan, "TPDO1 of every drive (CAN, from hil-simulator)", k))
         break;
       for (DriveView& d : drive_) d.tpdo_fresh = false;
       // Layer 2's instruction of the previous step: hil-master computes step k while this node
@@ -915,10 +919,12 @@ class Node {
         instr_ = hil_WinchSpeedInstructions{};  // no instruction yet: every reference 0
       } else {
         const std::int64_t t_prev = t - kPeriodNs;
-        if (!WaitFor([&] {
-              TakeInstructions();
-              return InstructionAt(t_prev) != nullptr;
-            }, WaitOn::kDds, "hil/winch_speed_instructions from hil-master", k))
+        if (!WaitFor(
+                [&] {
+                  TakeInstructions();
+                  return InstructionAt(t_prev) != nullptr;
+                },
+                WaitOn::kDds, "hil/winch_speed_instructions from hil-master", k))
           break;
         instr_ = *InstructionAt(t_prev);
       }
@@ -932,15 +938,15 @@ class Node {
       if (k % kHealthEverySteps == 0) PublishHealth(t);
       PublishDone(k, k + 1, t);
     }
-    std::fprintf(stderr, "%s: stopped after step %lld, %llu CAN frames sent\n", kProgram,
-                 static_cast<long long>(k - 1), static_cast<unsigned long long>(frames_sent_));
+    std::fprintf(stderr, "%s: stopped after step %lld, %llu CAN frames sent\n", kProgram, static_cast<long long>(k - 1),
+                 static_cast<unsigned long long>(frames_sent_));
     return 0;
   }
 
   // --- real time ---------------------------------------------------------------------------------
   int RunRealTime() {
-    std::fprintf(stderr, "%s: %s running in real time (domain %ld, CAN %s, Kp %g V/(rad/s), Ki %g V/rad)\n",
-                 kProgram, o_.name.c_str(), o_.domain, o_.can.c_str(), o_.kp, o_.ki);
+    std::fprintf(stderr, "%s: %s running in real time (domain %ld, CAN %s, Kp %g V/(rad/s), Ki %g V/rad)\n", kProgram,
+                 o_.name.c_str(), o_.domain, o_.can.c_str(), o_.kp, o_.ki);
     std::int64_t next = MonoNs();
     PublishHealth(next);
     std::int64_t next_health = next + kHealthPeriodNs;
@@ -1008,7 +1014,8 @@ class Node {
         next += missed * kPeriodNs;
       }
     }
-    std::fprintf(stderr, "%s: stopped, %llu CAN frames sent\n", kProgram, static_cast<unsigned long long>(frames_sent_));
+    std::fprintf(stderr, "%s: stopped, %llu CAN frames sent\n", kProgram,
+                 static_cast<unsigned long long>(frames_sent_));
     return 0;
   }
 
