@@ -62,6 +62,11 @@ add_test(NAME no_narrative COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/system/no_narrative.cmake)
 set_tests_properties(no_narrative PROPERTIES LABELS unit)
 
+# Every tracked C++ file is formatted as .clang-format says (clang-format-14 --dry-run -Werror);
+# the failure lists the files and how to format them.
+add_test(NAME format_check COMMAND bash ${PROJECT_SOURCE_DIR}/tests/format_check.sh)
+set_tests_properties(format_check PROPERTIES LABELS unit)
+
 # The controller contains no simulator code (includes and links).
 add_test(NAME controller_links_no_simulator COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/system/controller_links_no_simulator.cmake)
