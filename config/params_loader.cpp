@@ -643,4 +643,14 @@ Params LoadParams(const std::string& path) { return ParseParams(ReadTextFile(pat
 
 Params DefaultParams() { return ParseParams(DefaultParamsYaml(), "built-in params.yaml"); }
 
+std::string YamlText(const YAML::Node& v) {
+  if (!v || v.IsNull()) return std::string(kMissingValue);
+  if (v.IsScalar()) return v.Scalar();
+  YAML::Node c = YAML::Clone(v);  // a parsed node keeps its block style: show it in one line
+  c.SetStyle(YAML::EmitterStyle::Flow);
+  YAML::Emitter e;
+  e << c;
+  return e.c_str();
+}
+
 }  // namespace hil::config

@@ -107,6 +107,10 @@ class StrictDocument {
 /// ConfigError with key '', the offending line as value and yaml-cpp's line/column message.
 YAML::Node ParseYamlDocument(std::string_view yaml_text, std::string_view source_name);
 
+/// A YAML value as an error message quotes it: kMissingValue when absent or null, a scalar as
+/// written, a collection on one line in flow style (the scenario and rig files' loaders).
+std::string YamlText(const YAML::Node& v);
+
 /// True if `s` is valid UTF-8 with no control character (U+0000..U+001F, U+007F): text that
 /// may be printed on a terminal and written into JSON and XML as it is (names, titles).
 bool IsPrintableText(std::string_view s);

@@ -80,15 +80,7 @@ class Map {
         throw ConfigError(file_, Key(k), Text(kv.second), "is an unknown key", "one of the keys in docs/scenarios.md");
     }
   }
-  static std::string Text(const YAML::Node& v) {
-    if (!v || v.IsNull()) return std::string(kMissingValue);
-    if (v.IsScalar()) return v.Scalar();
-    YAML::Node c = YAML::Clone(v);  // a parsed node keeps its block style: show it in one line
-    c.SetStyle(YAML::EmitterStyle::Flow);
-    YAML::Emitter e;
-    e << c;
-    return e.c_str();
-  }
+  static std::string Text(const YAML::Node& v) { return YamlText(v); }
 
  private:
   YAML::Node n_;

@@ -17,15 +17,7 @@ namespace {
 
 using config::ConfigError;
 
-std::string Text(const YAML::Node& v) {
-  if (!v || v.IsNull()) return std::string(config::kMissingValue);
-  if (v.IsScalar()) return v.Scalar();
-  YAML::Node c = YAML::Clone(v);  // a parsed node keeps its block style: show it in one line
-  c.SetStyle(YAML::EmitterStyle::Flow);
-  YAML::Emitter e;
-  e << c;
-  return e.c_str();
-}
+std::string Text(const YAML::Node& v) { return config::YamlText(v); }
 
 // Rejects keys not in `keys`, and a key given twice (yaml-cpp keeps both and `n[k]` finds the
 // first: a second `master:` role would be silently ignored).

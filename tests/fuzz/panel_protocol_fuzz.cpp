@@ -1,7 +1,7 @@
 // Fuzz target panel_protocol: rig/web/panel_protocol.hpp's ParseClientMessage, which checks every
 // WebSocket text message a browser sends to hil-monitor, on the input as one message, followed
-// by the replies hil-monitor builds from the outcome (rig/monitor/monitor_main.cpp,
-// HandlePanelMessage: ErrorJson or CommandResultJson for a refusal and CommandLog::AddRefused,
+// by the replies hil-monitor builds from the outcome (rig/monitor/panel_bridge.cpp,
+// PanelBridge::Handle: ErrorJson or CommandResultJson for a refusal and CommandLog::AddRefused,
 // AckResultJson, CommandLog::AddSent and Resolve for an accepted message).
 //
 // Invariants: nothing throws (an exception escaping the monitor's read handler ends the run);

@@ -29,7 +29,7 @@ bool CleanUtf8(const std::string& s) {
   }
 }
 
-/// What hil-monitor's loop does with a message (rig/monitor/monitor_main.cpp, HandlePanelMessage):
+/// What hil-monitor's panel bridge does with a message (rig/monitor/panel_bridge.cpp, Handle):
 /// parse it and build every reply that can follow from its fields. Each reply must parse back
 /// as strict JSON (valid UTF-8); returns the replies.
 std::vector<json> MonitorReplies(const std::string& text) {
