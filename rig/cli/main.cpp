@@ -159,7 +159,7 @@ int main(int argc, char** argv) {
   ts->add_option("--jobs", test.jobs, "scenarios at once (default: one per two cores)")->check(CLI::Range(1u, 64u));
   ts->add_option("--domain-base", test.domain_base,
                  "DDS domain of the first scenario, the others following (default: each a free one, leased)")
-      ->check(CLI::Range(0, 200));
+      ->check(CLI::Range(0, 232));
   ts->add_option("--mode", test.mode, "override every scenario's mode")->check(CLI::IsMember({"lockstep", "realtime"}));
 
   hil::rig::ReplayArgs replay;

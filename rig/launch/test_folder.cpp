@@ -22,8 +22,10 @@
 
 namespace hil::rig {
 namespace {
+
+constexpr int kMaxDomain = 232;  ///< the highest DDS domain of Cyclone's default port mapping
 namespace fs = std::filesystem;
-}
+}  // namespace
 
 int RunTestCommand(const TestArgs& a) {
   std::vector<fs::path> files;
@@ -49,6 +51,16 @@ int RunTestCommand(const TestArgs& a) {
     PrepareOutputFolder(a.out_dir, TestOutputFiles(), /*logs=*/false);
   } catch (const OutputError& e) {
     std::fprintf(stderr, "hil-rig test: --out: %s\n", e.what());
+    return 2;
+  }
+  // Cyclone's default port mapping admits domains 0..232: the last scenario's must be one.
+  if (a.domain_base >= 0 && a.domain_base + static_cast<long long>(files.size()) - 1 > kMaxDomain) {
+    std::fprintf(
+        stderr,
+        "hil-rig test: --domain-base: %d with %zu scenarios gives domains up to %lld; expected a base of at most "
+        "%lld (domains 0..%d)\n",
+        a.domain_base, files.size(), a.domain_base + static_cast<long long>(files.size()) - 1,
+        kMaxDomain - static_cast<long long>(files.size()) + 1, kMaxDomain);
     return 2;
   }
   std::printf("%zu scenarios from %s, %u at a time; output in %s\n", files.size(), a.dir.c_str(), jobs,

@@ -79,6 +79,9 @@ string(REPLACE "ready_timeout_s: 30" "ready_timeout_s: 3" silent "${silent}")
 file(WRITE ${BADRIG}/silent_master.yaml "${silent}")
 hil_bad_input(rig_bad_scenario_range "too_deep.yaml;mission\\[0\\].target_depth_m;140.0;expected a depth in \\[1, 100\\] m"
               ${HIL_RIG} run ${BADRIG}/too_deep.yaml --out ${BADRIG}/out)
+# A --domain-base whose last scenario would get a domain past Cyclone's 232.
+hil_bad_input(rig_bad_domain_base "--domain-base: 231 with;expected a base of at most"
+              ${HIL_RIG} test ${PROJECT_SOURCE_DIR}/rig/scenarios --domain-base 231 --out ${BADRIG}/out-domain-base)
 hil_bad_input(rig_bad_scenario_faults "faults.yaml;key 'faults';not supported yet" ${HIL_RIG} run ${BADRIG}/faults.yaml --out ${BADRIG}/out)
 hil_bad_input(rig_bad_scenario_unknown_key "typo.yaml;duraton_s;unknown key" ${HIL_RIG} run ${BADRIG}/typo.yaml --out ${BADRIG}/out)
 hil_bad_input(rig_bad_exec "no_exec.yaml;roles.master.exec;no-such-master;expected" ${HIL_RIG} run --rig ${BADRIG}/no_exec.yaml --out ${BADRIG}/out)
