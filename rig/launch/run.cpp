@@ -20,6 +20,7 @@
 
 #include "config/params_loader.hpp"
 #include "config/scenario.hpp"
+#include "config/units.hpp"
 #include "interfaces/can/bus.hpp"
 #include "interfaces/dds/dds.hpp"
 #include "interfaces/dds/domain_lease.hpp"
@@ -42,7 +43,6 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 using std::chrono::nanoseconds;
-constexpr double kDeg = 180.0 / 3.14159265358979323846;
 constexpr const char* kRigNodeName = "hil-rig";
 
 std::atomic<int> g_signal{0};
@@ -53,8 +53,6 @@ struct RunError : std::runtime_error {
   RunError(const std::string& m, int code) : std::runtime_error(m), exit_code(code) {}
   int exit_code;
 };
-
-nanoseconds Ns(double s) { return nanoseconds(std::llround(s * 1e9)); }
 
 std::string Expand(std::string s, const std::map<std::string, std::string>& vars) {
   for (const auto& [k, v] : vars) {
@@ -129,7 +127,7 @@ class Run {
         throw RunError("role " + r.role + " (" + r.name +
                            ") does not take part in lockstep; run the scenario with --mode realtime",
                        2);
-    step_period_ = Ns(params_.rates.speed_period_s);
+    step_period_ = time::FromSeconds(params_.rates.speed_period_s);
     truth_every_ = std::llround(rig_.truth_period_s / params_.rates.speed_period_s);
     if (truth_every_ < 1 || std::abs(truth_every_ * params_.rates.speed_period_s - rig_.truth_period_s) > 1e-9)
       throw RunError(rig_.source + ": key 'truth_period_s': value '" + FormatG(rig_.truth_period_s) +
@@ -475,7 +473,7 @@ class Run {
   /// simulated time moving on (a long lockstep run is not a stuck one).
   template <typename Ready>
   void WaitFor(Ready ready, const std::string& what, double timeout_s) {
-    time::Deadline watchdog(mono_, Ns(timeout_s));
+    time::Deadline watchdog(mono_, time::FromSeconds(timeout_s));
     double seen = sim_time_s_;
     for (;;) {
       PollAll();
@@ -483,7 +481,7 @@ class Run {
       CheckChildren();
       if (sim_time_s_ != seen) {
         seen = sim_time_s_;
-        watchdog.Restart(Ns(timeout_s));
+        watchdog.Restart(time::FromSeconds(timeout_s));
       }
       if (watchdog.Expired())
         throw RunError("waited " + FormatG(timeout_s) + " s (simulated time standing at " + FormatG(sim_time_s_) +
@@ -502,7 +500,7 @@ class Run {
         if (!n.ready) missing += (missing.empty() ? "" : ", ") + n.cfg.name + " (" + n.cfg.role + ")";
       return missing.empty();
     };
-    const time::Deadline ready_by(mono_, Ns(rig_.ready_timeout_s));
+    const time::Deadline ready_by(mono_, time::FromSeconds(rig_.ready_timeout_s));
     for (;;) {
       PollAll();
       if (all()) break;
@@ -513,7 +511,7 @@ class Run {
                        1);
       ws_->Wait(std::chrono::milliseconds(50));
     }
-    if (!w_cmd_->WaitForReaders(1, Ns(rig_.ready_timeout_s)))
+    if (!w_cmd_->WaitForReaders(1, time::FromSeconds(rig_.ready_timeout_s)))
       throw RunError("no reader of hil/mission_command (is the master running?)", 1);
     started_ = true;
     std::printf("every node is ready\n");
@@ -614,13 +612,14 @@ class Run {
   void PlayRealTime() {
     const nanoseconds t0 = mono_.Now();
     std::size_t next_event = 0;
-    final_time_ = Ns(scenario_.duration_s);
+    final_time_ = time::FromSeconds(scenario_.duration_s);
     for (;;) {
       PollAll();
       CheckChildren();
       const nanoseconds now = mono_.Now();
       sim_time_s_ = (now - t0).count() * 1e-9;
-      while (next_event < scenario_.mission.size() && now - t0 >= Ns(scenario_.mission[next_event].at_s)) {
+      while (next_event < scenario_.mission.size() &&
+             now - t0 >= time::FromSeconds(scenario_.mission[next_event].at_s)) {
         Command(scenario_.mission[next_event], now);
         ++next_event;
       }
@@ -630,7 +629,7 @@ class Run {
     }
     // The verdict of the last ground-truth sample.
     const std::int64_t end = mono_.Now().count();
-    WaitFor([&] { return have_verdict_ && verdict_.sample_time_ns >= end - Ns(1.0).count(); },
+    WaitFor([&] { return have_verdict_ && verdict_.sample_time_ns >= end - time::FromSeconds(1.0).count(); },
             "hil-monitor's verdict at the end", 10.0);
     sim_time_s_ = scenario_.duration_s;
     Progress(true);
@@ -664,7 +663,7 @@ class Run {
   // --- the end -------------------------------------------------------------------------------
   void Drain() {
     // Let the surviving nodes run a little (a drive's heartbeat timeout, the simulator's report).
-    const time::Deadline until(mono_, Ns(a_.drain_s));
+    const time::Deadline until(mono_, time::FromSeconds(a_.drain_s));
     while (!until.Expired()) {
       PollAll();
       ws_->Wait(std::chrono::milliseconds(50));
@@ -745,8 +744,8 @@ class Run {
     j["depth_error_m"] = Stats(verdict_.depth_error_m);
     j["velocity_error_m_per_min"] = Stats(verdict_.speed_error_m_per_min);
     j["velocity_error_pct"] = Stats(verdict_.speed_error_pct);
-    j["alpha_deg"] = Stats(verdict_.heel_rad, kDeg);
-    j["beta_deg"] = Stats(verdict_.trim_rad, kDeg);
+    j["alpha_deg"] = Stats(verdict_.heel_rad, kDegPerRad);
+    j["beta_deg"] = Stats(verdict_.trim_rad, kDegPerRad);
     j["final_depth_error_m"] = verdict_.final_depth_error_m;
     const auto crit = [&](const char* name) {
       for (std::uint32_t i = 0; i < verdict_.criteria_count && i < 8; ++i)

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "config/params.hpp"
+#include "config/units.hpp"
 #include "controller/dive/dive_planner.hpp"
 #include "controller/speed/arbfnn_bsmc.hpp"
 #include "controller/speed/pid_speed.hpp"
@@ -26,7 +27,6 @@
 namespace hil::control {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kBad[] = {kNaN, kInf, -kInf};
@@ -470,7 +470,7 @@ PlannerInput InputAt(const model::Pose& pose) {
 TEST(DivePlanner, NonFiniteInputsStopEveryWinch) {
   DivePlanner planner(config::DivePlannerParams{}, config::GeometryParams{});
   PlannerState x = planner.Start({40.0, 1.5}, 10.0, 0.0);
-  const PlannerInput good = InputAt({10.5, 0.3 * kDeg, 0.2 * kDeg});
+  const PlannerInput good = InputAt({10.5, 0.3 * kRadPerDeg, 0.2 * kRadPerDeg});
   // A valid step first: it gives non-zero instructions, so the zeros below are the safe output.
   const PlannerOutput ok = planner.Step(good, x, 30.0);
   ASSERT_EQ(ok.status, StepStatus::kOk);
@@ -621,8 +621,8 @@ struct AttitudeCase {
 TEST(DivePlanner, AttitudeOutsideSafetyRangeSlowsDeeperCornersWhenDiving) {
   DivePlanner planner(config::DivePlannerParams{}, config::GeometryParams{});
   for (const AttitudeCase ac :
-       {AttitudeCase{2.0 * kDeg, 0.0}, AttitudeCase{-2.0 * kDeg, 0.0}, AttitudeCase{0.0, 1.5 * kDeg},
-        AttitudeCase{0.0, -1.5 * kDeg}, AttitudeCase{3.0 * kDeg, 2.0 * kDeg}}) {
+       {AttitudeCase{2.0 * kRadPerDeg, 0.0}, AttitudeCase{-2.0 * kRadPerDeg, 0.0}, AttitudeCase{0.0, 1.5 * kRadPerDeg},
+        AttitudeCase{0.0, -1.5 * kRadPerDeg}, AttitudeCase{3.0 * kRadPerDeg, 2.0 * kRadPerDeg}}) {
     PlannerState x = planner.Start({40.0, 1.5}, 10.0, 0.0);
     const double t = 300.0;
     const model::Pose pose{planner.Profile(x, t)[0], ac.heel, ac.trim};
@@ -635,8 +635,8 @@ TEST(DivePlanner, AttitudeOutsideSafetyRangeSlowsDeeperCornersWhenDiving) {
       for (int j = 0; j < 4; ++j) {
         if (in.depth_m[i] > in.depth_m[j] + 1e-6) {
           EXPECT_LT(out.tension_m_per_min[i], out.tension_m_per_min[j])
-              << "corner " << i << " is deeper than " << j << " (heel " << ac.heel / kDeg << " deg, trim "
-              << ac.trim / kDeg << " deg)";
+              << "corner " << i << " is deeper than " << j << " (heel " << ac.heel / kRadPerDeg << " deg, trim "
+              << ac.trim / kRadPerDeg << " deg)";
         }
       }
     }
@@ -649,7 +649,7 @@ TEST(DivePlanner, AttitudeOutsideSafetyRangeOnAscentFollows29) {
   DivePlanner planner(config::DivePlannerParams{}, config::GeometryParams{});
   PlannerState x = planner.Start({10.0, 1.5}, 40.0, 0.0);
   const double t = 300.0;
-  const model::Pose pose{planner.Profile(x, t)[0], 2.0 * kDeg, 0.0};
+  const model::Pose pose{planner.Profile(x, t)[0], 2.0 * kRadPerDeg, 0.0};
   const PlannerInput in = InputAt(pose);
   const PlannerOutput out = planner.Step(in, x, t);
   ASSERT_EQ(out.status, StepStatus::kOk);
@@ -663,8 +663,9 @@ TEST(DivePlanner, AttitudeOutsideSafetyRangeOnAscentFollows29) {
 
 TEST(DivePlanner, AttitudeInsideSafetyRangeGivesEqualInstructions) {
   DivePlanner planner(config::DivePlannerParams{}, config::GeometryParams{});
-  for (const AttitudeCase ac : {AttitudeCase{0.0, 0.0}, AttitudeCase{1.0 * kDeg, 0.0}, AttitudeCase{0.0, -0.8 * kDeg},
-                                AttitudeCase{-1.2 * kDeg, 0.6 * kDeg}}) {
+  for (const AttitudeCase ac :
+       {AttitudeCase{0.0, 0.0}, AttitudeCase{1.0 * kRadPerDeg, 0.0}, AttitudeCase{0.0, -0.8 * kRadPerDeg},
+        AttitudeCase{-1.2 * kRadPerDeg, 0.6 * kRadPerDeg}}) {
     PlannerState x = planner.Start({40.0, 1.5}, 10.0, 0.0);
     const double t = 300.0;
     const PlannerInput in = InputAt({planner.Profile(x, t)[0], ac.heel, ac.trim});
@@ -675,7 +676,7 @@ TEST(DivePlanner, AttitudeInsideSafetyRangeGivesEqualInstructions) {
     // (31) would change them by V/epsilon * Delta d ~ 1e-3 m/min: equal to far better than that.
     for (int i = 1; i < 4; ++i)
       EXPECT_NEAR(out.tension_m_per_min[i], out.tension_m_per_min[0], 1e-6)
-          << "corner " << i << " heel " << ac.heel / kDeg << " trim " << ac.trim / kDeg;
+          << "corner " << i << " heel " << ac.heel / kRadPerDeg << " trim " << ac.trim / kRadPerDeg;
   }
 }
 

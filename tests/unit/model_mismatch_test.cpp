@@ -11,12 +11,11 @@
 
 #include "config/params.hpp"
 #include "config/scenario.hpp"
+#include "config/units.hpp"
 #include "rig/scenario/closed_loop.hpp"
 
 namespace hil::rig {
 namespace {
-
-constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
 
 struct DiveResult {
   double final_depth_m = 0.0;

@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "config/params.hpp"
+#include "config/units.hpp"
 #include "controller/speed/winch_model.hpp"
 #include "interfaces/platform/kinematics.hpp"
 #include "simulator/model/hydraulic_winch.hpp"
@@ -19,7 +20,6 @@
 namespace hil::model {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -59,7 +59,7 @@ TEST(Kinematics, HeelLowersStarboardCornersBySine) {
   const config::GeometryParams g;
   const CableGeometry geo = MakeCableGeometry(g);
   int starboard = 0, port = 0;
-  for (double alpha : {0.5 * kDeg, 3.0 * kDeg, -2.0 * kDeg, 10.0 * kDeg}) {
+  for (double alpha : {0.5 * kRadPerDeg, 3.0 * kRadPerDeg, -2.0 * kRadPerDeg, 10.0 * kRadPerDeg}) {
     const Pose level{20.0, 0.0, 0.0};
     const Pose heeled{20.0, alpha, 0.0};
     for (std::size_t i = 0; i < kCorners; ++i) {
@@ -85,7 +85,7 @@ TEST(Kinematics, TrimLowersSternCornersBySine) {
   const config::GeometryParams g;
   const CableGeometry geo = MakeCableGeometry(g);
   int stern = 0, bow = 0;
-  for (double beta : {0.5 * kDeg, 2.0 * kDeg, -1.5 * kDeg, 8.0 * kDeg}) {
+  for (double beta : {0.5 * kRadPerDeg, 2.0 * kRadPerDeg, -1.5 * kRadPerDeg, 8.0 * kRadPerDeg}) {
     const Pose level{20.0, 0.0, 0.0};
     const Pose trimmed{20.0, 0.0, beta};
     for (std::size_t i = 0; i < kCorners; ++i) {
@@ -125,7 +125,8 @@ TEST(Kinematics, MooringLengthEq8MatchesEq1) {
 TEST(Kinematics, LengthRateMatchesCentralDifference) {
   const config::GeometryParams g;
   const CableGeometry geo = MakeCableGeometry(g);
-  const Pose poses[] = {{20.0, 0.0, 0.0}, {20.0, 2.0 * kDeg, -1.5 * kDeg}, {63.0, -3.0 * kDeg, 2.0 * kDeg}};
+  const Pose poses[] = {
+      {20.0, 0.0, 0.0}, {20.0, 2.0 * kRadPerDeg, -1.5 * kRadPerDeg}, {63.0, -3.0 * kRadPerDeg, 2.0 * kRadPerDeg}};
   const PoseRate rates[] = {{0.025, 0.0, 0.0}, {0.0, 0.004, 0.0}, {0.0, 0.0, -0.003}, {0.03, -0.002, 0.0015}};
   const double h = 1e-3;  // s along the pose rate
   for (const Pose& pose : poses) {
@@ -336,7 +337,9 @@ void ExpectStaysAtRest(const RestCase& rc) {
 
 TEST(Plant, EquilibriumAtZeroAttitudeStaysAtRest) { ExpectStaysAtRest({{20.0, 0.0, 0.0}, 1e-6, 1e-9}); }
 
-TEST(Plant, EquilibriumHeeledAndTrimmedStaysAtRest) { ExpectStaysAtRest({{20.0, 3.0 * kDeg, 2.0 * kDeg}, 1e-5, 1e-5}); }
+TEST(Plant, EquilibriumHeeledAndTrimmedStaysAtRest) {
+  ExpectStaysAtRest({{20.0, 3.0 * kRadPerDeg, 2.0 * kRadPerDeg}, 1e-5, 1e-5});
+}
 
 TEST(Plant, EquilibriumTensionsBalanceBuoyancy) {
   const config::Params p;
@@ -383,7 +386,7 @@ PlantState RunSmoothInput(const Plant& plant, const PlantState& start, int subst
 TEST(Plant, StepHalvingConverges) {
   const config::Params p;
   const Plant plant(p);
-  const PlantState start = plant.Equilibrium({20.0, 1.0 * kDeg, -0.5 * kDeg});
+  const PlantState start = plant.Equilibrium({20.0, 1.0 * kRadPerDeg, -0.5 * kRadPerDeg});
   const PlantState a = RunSmoothInput(plant, start, 1);
   const PlantState b = RunSmoothInput(plant, start, 2);
   // The input did move the platform (the comparison is not trivially between rest states).
@@ -496,8 +499,9 @@ TEST(Sensors, QuantisedToResolution) {
   const Plant plant(p);
   Sensors sensors(p.sensors, 7);
   EXPECT_NEAR(p.sensors.depth_resolution_m, 0.01, 1e-15);
-  EXPECT_NEAR(p.sensors.inclinometer_resolution_rad, 0.01 * kDeg, 1e-9);
-  const Pose poses[] = {{20.123456, 0.0123456, -0.00654321}, {37.777, -2.345 * kDeg, 1.234 * kDeg}, {0.5, 0.0, 0.0}};
+  EXPECT_NEAR(p.sensors.inclinometer_resolution_rad, 0.01 * kRadPerDeg, 1e-9);
+  const Pose poses[] = {
+      {20.123456, 0.0123456, -0.00654321}, {37.777, -2.345 * kRadPerDeg, 1.234 * kRadPerDeg}, {0.5, 0.0, 0.0}};
   for (const Pose& pose : poses) {
     const PlantState x = StateAt(plant, pose);
     const SensorReadings r = sensors.Sample(plant, x);
@@ -520,7 +524,7 @@ TEST(Sensors, ZeroNoiseGivesExactQuantisedTruth) {
   ASSERT_EQ(p.sensors.depth_noise_std_m, 0.0);
   const Plant plant(p);
   Sensors sensors(p.sensors, 123);
-  const Pose pose{25.4321, 1.2345 * kDeg, -0.4321 * kDeg};
+  const Pose pose{25.4321, 1.2345 * kRadPerDeg, -0.4321 * kRadPerDeg};
   const PlantState x = StateAt(plant, pose);
   for (int rep = 0; rep < 3; ++rep) {
     const SensorReadings r = sensors.Sample(plant, x);
@@ -554,7 +558,7 @@ TEST(Sensors, ClippingSetsOutOfRangeBits) {
   }
   {
     // Heeled 3 deg at 99.8 m: only the starboard meters (y > 0) pass 100 m.
-    const Pose pose{99.8, 3.0 * kDeg, 0.0};
+    const Pose pose{99.8, 3.0 * kRadPerDeg, 0.0};
     const SensorReadings r = sensors.Sample(plant, StateAt(plant, pose));
     std::uint32_t expected = 0;
     for (std::size_t i = 0; i < kCorners; ++i)
@@ -562,19 +566,19 @@ TEST(Sensors, ClippingSetsOutOfRangeBits) {
     EXPECT_EQ(r.out_of_range, expected);
   }
   {
-    const SensorReadings r = sensors.Sample(plant, StateAt(plant, {20.0, 15.0 * kDeg, 0.0}));
+    const SensorReadings r = sensors.Sample(plant, StateAt(plant, {20.0, 15.0 * kRadPerDeg, 0.0}));
     EXPECT_EQ(r.out_of_range, 1u << 4);
     EXPECT_NEAR(r.heel_rad, p.sensors.inclinometer_range_rad, p.sensors.inclinometer_resolution_rad);
     EXPECT_LE(r.heel_rad, p.sensors.inclinometer_range_rad + 0.5 * p.sensors.inclinometer_resolution_rad);
   }
   {
-    const SensorReadings r = sensors.Sample(plant, StateAt(plant, {20.0, 0.0, -12.0 * kDeg}));
+    const SensorReadings r = sensors.Sample(plant, StateAt(plant, {20.0, 0.0, -12.0 * kRadPerDeg}));
     EXPECT_EQ(r.out_of_range & (1u << 4), 1u << 4);
     EXPECT_NEAR(r.trim_rad, -p.sensors.inclinometer_range_rad, p.sensors.inclinometer_resolution_rad);
   }
   {
     // Just inside the range: nothing clipped.
-    const SensorReadings r = sensors.Sample(plant, StateAt(plant, {20.0, 9.9 * kDeg, -9.9 * kDeg}));
+    const SensorReadings r = sensors.Sample(plant, StateAt(plant, {20.0, 9.9 * kRadPerDeg, -9.9 * kRadPerDeg}));
     EXPECT_EQ(r.out_of_range & (1u << 4), 0u);
   }
 }
@@ -591,7 +595,7 @@ TEST(Sensors, NoiseIsSeeded) {
   p.sensors.speed_noise_std_rad_s = 0.1;
   p.sensors.pressure_noise_std_pa = 1e4;
   const Plant plant(p);
-  const PlantState x = StateAt(plant, {30.0, 0.5 * kDeg, -0.3 * kDeg});
+  const PlantState x = StateAt(plant, {30.0, 0.5 * kRadPerDeg, -0.3 * kRadPerDeg});
   Sensors a(p.sensors, 42), b(p.sensors, 42), c(p.sensors, 43);
   Sensors quiet(config::SensorParams{}, 42);
   const SensorReadings truth = quiet.Sample(plant, x);
