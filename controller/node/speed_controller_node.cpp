@@ -56,8 +56,8 @@ class SpeedControllerNode {
     port_can_ = counters_.inputs.AddPort("can " + bus_->uri());
     port_instr_ = counters_.inputs.AddPort("hil/winch_speed_instructions");
     if (period_.count() != can::kSyncPeriodNs)
-      throw node::ConfigurationError("rates.speed_period_s must equal the DBC's SYNC period (0.005 s), not " +
-                                     config::FormatNumber(p.rates.speed_period_s));
+      throw config::ConfigError("rates.speed_period_s must equal the DBC's SYNC period (0.005 s), not " +
+                                config::FormatNumber(p.rates.speed_period_s));
     for (auto& s : loop_state_) s = loop_.InitialState();
     if (o.mode == node::Mode::kLockstep) {
       ws_.Attach(r_instr_.reader(), kInstructions);

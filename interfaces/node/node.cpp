@@ -75,7 +75,7 @@ void ValidateCommonOptions(const NodeOptions& o) {
   try {
     dds::ValidateDdsConfig(o.dds);
   } catch (const std::invalid_argument& e) {
-    throw ConfigurationError(e.what());
+    throw config::ConfigError(e.what());
   }
 }
 

@@ -133,7 +133,4 @@ std::uint64_t ResidentBytes();
 /// with one line on stderr, other exceptions into exit code 1, and returns `body()`'s code.
 int RunMain(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 
-/// An error in the node's configuration (exit code 2): the rig's one configuration-error type.
-using ConfigurationError = config::ConfigError;
-
 }  // namespace hil::node

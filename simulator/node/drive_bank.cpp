@@ -131,7 +131,7 @@ std::int64_t DriveBank::synced_step() const {
 void DriveBank::EnableLog(const std::string& path) {
   std::lock_guard<std::mutex> l(m_);
   std::string error;
-  if (!log_.Open(path, error)) throw node::ConfigurationError("--can-log: " + error);
+  if (!log_.Open(path, error)) throw config::ConfigError("--can-log: " + error);
 }
 std::string DriveBank::CloseLog() {
   std::lock_guard<std::mutex> l(m_);

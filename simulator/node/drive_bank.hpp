@@ -85,7 +85,7 @@ class DriveBank {
 
   /// Logs every frame the drives receive and send to `path` in candump's -l format, stamped
   /// with the plant's time (simulated in lockstep), on interface vcan0 (canplayer's default);
-  /// flushed every second of that time. Throws node::ConfigurationError naming the path.
+  /// flushed every second of that time. Throws config::ConfigError naming the path.
   void EnableLog(const std::string& path);
   /// Closes the log (flushes what is buffered); the first write failure since it was opened
   /// ("" if none: a full disk, say, names the file and the reason).

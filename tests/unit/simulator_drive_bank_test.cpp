@@ -236,7 +236,7 @@ TEST(DriveBank, ALogThatCannotBeOpenedIsAConfigurationErrorNamingThePath) {
   try {
     bank.EnableLog("/nonexistent-dir/can.log");
     FAIL() << "no error";
-  } catch (const node::ConfigurationError& e) {
+  } catch (const config::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("--can-log"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("/nonexistent-dir/can.log"), std::string::npos) << e.what();
   }

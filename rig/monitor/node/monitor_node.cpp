@@ -122,18 +122,17 @@ MonitorNode::MonitorNode(const MonitorOptions& o, const config::Params& p, const
     try {
       verdict_out_.emplace(o.verdict_fd);
     } catch (const std::invalid_argument& e) {
-      throw node::ConfigurationError(e.what());
+      throw config::ConfigError(e.what());
     }
   }
   if (!o.record_path.empty()) {
-    if (const record::Status st = rec_.Open(o.record_path); !st)
-      throw node::ConfigurationError("--record: " + st.message());
+    if (const record::Status st = rec_.Open(o.record_path); !st) throw config::ConfigError("--record: " + st.message());
   }
   if (!o.series_path.empty()) {
     try {
       series_.emplace(o.series_path, step_period_.count(), Lockstep());
     } catch (const SeriesOpenError& e) {
-      throw node::ConfigurationError(std::string("--series: ") + e.what());
+      throw config::ConfigError(std::string("--series: ") + e.what());
     }
   }
   // Last: the files named on the command line are checked before the port is taken.
@@ -423,7 +422,7 @@ void MonitorNode::StartPanel() {
     const char* flag = e.setting() == S::kWebRoot   ? "--web-root"
                        : e.setting() == S::kAddress ? "--http-address"
                                                     : "--http-port";
-    throw node::ConfigurationError(std::string(flag) + ": " + e.what() + " (or --no-panel)");
+    throw config::ConfigError(std::string(flag) + ": " + e.what() + " (or --no-panel)");
   }
   panel_out_ = std::make_unique<ServerOutput>(*panel_);
   bridge_.emplace(*panel_out_, limits, o_.name + "/panel/", o_.panel_update_hz, [this](hil_MissionCommand& mc) {
@@ -433,7 +432,7 @@ void MonitorNode::StartPanel() {
   spdlog::info("panel: {} (operator token: {})", panel_->url(), o_.token);
   if (!o_.panel_file.empty()) {
     std::ofstream f(o_.panel_file, std::ios::trunc);
-    if (!f) throw node::ConfigurationError("--panel-file: cannot open '" + o_.panel_file + "' for writing");
+    if (!f) throw config::ConfigError("--panel-file: cannot open '" + o_.panel_file + "' for writing");
     ::chmod(o_.panel_file.c_str(), S_IRUSR | S_IWUSR);
     f << nlohmann::json{{"url", panel_->url()}, {"port", panel_->port()}, {"token", o_.token}}.dump() << "\n";
   }

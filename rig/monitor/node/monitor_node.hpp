@@ -55,7 +55,7 @@ struct MonitorOptions : node::NodeOptions {
 /// lockstep it takes part at every ground-truth sample, so the verdict is the same in every run.
 class MonitorNode {
  public:
-  /// Opens the output files and the panel; node::ConfigurationError names the option at fault.
+  /// Opens the output files and the panel; config::ConfigError names the option at fault.
   /// `wall` is the node's wall time (publish stamps, liveness in real time, the panel's pace).
   MonitorNode(const MonitorOptions& o, const config::Params& p, const config::Scenario& sc, time::Clock& wall);
   ~MonitorNode();
