@@ -169,7 +169,8 @@ void SimulatorNode::Leave() {
 int SimulatorNode::RunLockstep() {
   const std::int64_t sub = sync_period_ / dt_;
   const PublicationSchedule due(o_.sensor_period_s, o_.truth_period_s, o_.health_period_s, sync_period_);
-  nanoseconds next_health_wall = mono_.Now() + time::FromSeconds(o_.health_period_s);
+  node::HealthCadence health_due(time::FromSeconds(o_.health_period_s));
+  health_due.Start(mono_.Now());
   PublishHealth(nanoseconds(0));
   spdlog::info("lockstep time master: step {} ms, waiting for {}", sync_period_.count() / 1e6,
                fmt::join(o_.participants, ", "));
@@ -194,12 +195,7 @@ int SimulatorNode::RunLockstep() {
     drives_.Advance(t, sample.speed_rad_s, sample.load_pressure_pa);
     if (due.SensorsDue(k)) PublishSensors(t);
     if (due.TruthDue(k)) PublishTruth(t);
-    // Every health period of simulated time, and at least every one of wall time: a slow
-    // lockstep run (a VM) must not look like a node that stopped to hil-monitor.
-    if (due.HealthDue(k) || mono_.Now() >= next_health_wall) {
-      PublishHealth(t);
-      next_health_wall = mono_.Now() + time::FromSeconds(o_.health_period_s);
-    }
+    if (health_due.DueAtStep(k, sync_period_, mono_.Now())) PublishHealth(t);
     coordinator_->PublishTick(k, mono_.Now());
     wait_start = mono_.Now();
     for (;;) {
@@ -278,7 +274,7 @@ int SimulatorNode::RunRealTime() {
   drives_.PowerOn(nanoseconds(load_start_ns_));
   time::PeriodicSchedule sched(mono_, dt_);
   const nanoseconds start = sched.NextDeadline();
-  nanoseconds next_health = start;
+  node::HealthCadence health_due(time::FromSeconds(o_.health_period_s));
   spdlog::info("running in real time: plant step {} ms", dt_.count() / 1e6);
   std::int64_t k = 0;
   for (; !node::StopRequested(); ++k) {
@@ -289,15 +285,12 @@ int SimulatorNode::RunRealTime() {
     if (k > 0 && work.size() < work.capacity()) work.push_back(sched.LastWork().count());
     overruns_ = sched.Overruns();
     const nanoseconds now = mono_.Now();
-    if (!StepPlant(k * dt_)) return 1;
+    if (!StepPlant(time::StepTime(k, dt_))) return 1;
     const model::SensorReadings& sample = plant_.SampleSensors();
     drives_.Advance(now, sample.speed_rad_s, sample.load_pressure_pa);
     if (due.SensorsDue(k)) PublishSensors(now);
     if (due.TruthDue(k)) PublishTruth(now);
-    if (now >= next_health) {
-      PublishHealth(now);
-      next_health = now + time::FromSeconds(o_.health_period_s);
-    }
+    if (health_due.Due(now)) PublishHealth(now);
     if (o_.run_for_s > 0 && now - start >= time::FromSeconds(o_.run_for_s)) break;
   }
   spdlog::info("stopped after {} steps: wake-up latency mean {} us, p99 <= {} us, max {} us, {} overruns", k,

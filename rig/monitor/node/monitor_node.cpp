@@ -171,7 +171,7 @@ int MonitorNode::Run() {
   }
   spdlog::info("monitoring scenario '{}' ({})", sc_.name, node::ModeName(o_.mode));
   nanoseconds next_status = Now() + time::FromSeconds(o_.status_period_s);
-  nanoseconds next_health = Now();
+  node::HealthCadence health_due(time::FromSeconds(o_.health_period_s));
   while (!node::StopRequested()) {
     PollAll();
     if (Lockstep() ? StepLockstep() : EvaluatePending()) continue;
@@ -180,10 +180,9 @@ int MonitorNode::Run() {
       StatusLine();
       next_status = now + time::FromSeconds(o_.status_period_s);
     }
-    if (now >= next_health) {
+    if (health_due.Due(now)) {
       CheckNodes(now);
       PublishHealth(nanoseconds(truth_.sample_time_ns));
-      next_health = now + time::FromSeconds(o_.health_period_s);
     }
     WatchForeignVerdicts();
     if (verdict_out_) verdict_out_->Poll(now);
