@@ -28,11 +28,6 @@ using std::chrono::nanoseconds;
 
 enum Token : dds_attach_t { kTick = 1, kSensors, kStates, kCommands };
 
-struct Alarms {
-  std::uint32_t code = 0;
-  bool active = false;
-};
-
 class MasterNode {
  public:
   MasterNode(const MasterOptions& o, const config::Params& p, time::Clock& wall)
