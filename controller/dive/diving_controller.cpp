@@ -4,9 +4,14 @@
 
 namespace hil::control {
 namespace {
-void ZeroNonFinite(WinchInstructions& v) {
-  for (double& x : v)
-    if (!std::isfinite(x)) x = 0.0;  // never pass on a NaN: the safe instruction is 0
+// T1..T4 then M1..M4, a non-finite one as 0 (never pass on a NaN: the safe instruction is 0).
+WinchInstructions Join(const std::array<double, 4>& tension, const std::array<double, 4>& mooring) {
+  WinchInstructions out;
+  for (std::size_t i = 0; i < 4; ++i) {
+    out[i] = std::isfinite(tension[i]) ? tension[i] : 0.0;
+    out[4 + i] = std::isfinite(mooring[i]) ? mooring[i] : 0.0;
+  }
+  return out;
 }
 }  // namespace
 
@@ -41,23 +46,11 @@ WinchInstructions DivingController::StepSync(const WinchInstructions& measured_m
   ti.criterion_m_per_min = plan_.ideal_speed_m_per_min;
   mi.criterion_m_per_min = plan_.mooring_ideal_m_per_min;
   const SyncOutput to = sync_tension_.Step(ti), mo = sync_mooring_.Step(mi);
-  WinchInstructions out;
-  for (std::size_t i = 0; i < 4; ++i) {
-    out[i] = to.instruction_m_per_min[i];
-    out[4 + i] = mo.instruction_m_per_min[i];
-  }
-  ZeroNonFinite(out);
-  return out;
+  return Join(to.instruction_m_per_min, mo.instruction_m_per_min);
 }
 
 WinchInstructions DivingController::PlanInstructions() const {
-  WinchInstructions out;
-  for (std::size_t i = 0; i < 4; ++i) {
-    out[i] = plan_.tension_m_per_min[i];
-    out[4 + i] = plan_.mooring_m_per_min[i];
-  }
-  ZeroNonFinite(out);
-  return out;
+  return Join(plan_.tension_m_per_min, plan_.mooring_m_per_min);
 }
 
 }  // namespace hil::control
