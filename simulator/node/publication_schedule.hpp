@@ -11,21 +11,18 @@ namespace hil::sim {
 /// Steps of `step` in `period_s` seconds, rounded, at least 1.
 std::int64_t StepsPerPeriod(double period_s, std::chrono::nanoseconds step);
 
-/// The sensor, ground-truth and health periods in steps of one loop.
+/// The sensor and ground-truth periods in steps of one loop (health: node::HealthCadence).
 class PublicationSchedule {
  public:
   /// Periods in seconds; `step` is the loop's step.
-  PublicationSchedule(double sensor_period_s, double truth_period_s, double health_period_s,
-                      std::chrono::nanoseconds step);
+  PublicationSchedule(double sensor_period_s, double truth_period_s, std::chrono::nanoseconds step);
   /// hil/sensor_readings is due at step k.
   bool SensorsDue(std::int64_t k) const { return k % sensors_ == 0; }
   /// hil/ground_truth is due at step k.
   bool TruthDue(std::int64_t k) const { return k % truth_ == 0; }
-  /// hil/node_health (and the bus load with it) is due at step k.
-  bool HealthDue(std::int64_t k) const { return k % health_ == 0; }
 
  private:
-  std::int64_t sensors_, truth_, health_;
+  std::int64_t sensors_, truth_;
 };
 
 }  // namespace hil::sim

@@ -168,7 +168,7 @@ void SimulatorNode::Leave() {
 
 int SimulatorNode::RunLockstep() {
   const std::int64_t sub = sync_period_ / dt_;
-  const PublicationSchedule due(o_.sensor_period_s, o_.truth_period_s, o_.health_period_s, sync_period_);
+  const PublicationSchedule due(o_.sensor_period_s, o_.truth_period_s, sync_period_);
   node::HealthCadence health_due(time::FromSeconds(o_.health_period_s));
   health_due.Start(mono_.Now());
   PublishHealth(nanoseconds(0));
@@ -258,8 +258,8 @@ int SimulatorNode::Stop() {
 
 int SimulatorNode::RunRealTime() {
   const time::RealTimeResult rt = node::RealTimeStatus();
-  // Health: every health period of the monotonic clock (next_health below).
-  const PublicationSchedule due(o_.sensor_period_s, o_.truth_period_s, o_.health_period_s, dt_);
+  // Health: every health period of the monotonic clock (node::HealthCadence below).
+  const PublicationSchedule due(o_.sensor_period_s, o_.truth_period_s, dt_);
   // Raw latencies for the benchmark: room for --run-for, or 10 minutes, allocated up front.
   const double record_s = o_.run_for_s > 0 ? o_.run_for_s : 600.0;
   const std::size_t cap = static_cast<std::size_t>(record_s / p_.rates.plant_step_s) + 16;

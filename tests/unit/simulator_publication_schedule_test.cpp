@@ -17,11 +17,10 @@ TEST(PublicationSchedule, APeriodIsARoundedWholeNumberOfStepsAtLeastOne) {
 }
 
 TEST(PublicationSchedule, EachPublicationIsDueAtStepZeroAndEveryPeriodAfter) {
-  const PublicationSchedule s(0.1, 0.05, 1.0, milliseconds(5));
+  const PublicationSchedule s(0.1, 0.05, milliseconds(5));
   for (std::int64_t k = 0; k < 1000; ++k) {
     EXPECT_EQ(s.SensorsDue(k), k % 20 == 0) << k;
     EXPECT_EQ(s.TruthDue(k), k % 10 == 0) << k;
-    EXPECT_EQ(s.HealthDue(k), k % 200 == 0) << k;
   }
 }
 
