@@ -40,8 +40,12 @@ target_link_libraries(hil_params_loader PUBLIC hil_params yaml-cpp)
 add_library(hil_reproduce_loader STATIC reproduce_loader.cpp ${HIL_REPRODUCE_YAML_CPP})
 target_link_libraries(hil_reproduce_loader PUBLIC hil_params_loader)
 
+# The world a plant lives in (lake or ideal) from the parameters.
+add_library(hil_world STATIC world.cpp)
+target_link_libraries(hil_world PUBLIC hil_params)
+
 # Scenario files (docs/scenarios.md); the default scenario is compiled in.
 set(HIL_SCENARIO_YAML_CPP ${CMAKE_CURRENT_BINARY_DIR}/scenario_yaml_embedded.cpp)
 hil_embed_yaml(${PROJECT_SOURCE_DIR}/rig/scenarios/default.yaml DefaultScenarioYaml ${HIL_SCENARIO_YAML_CPP})
 add_library(hil_scenario STATIC scenario.cpp ${HIL_SCENARIO_YAML_CPP})
-target_link_libraries(hil_scenario PUBLIC hil_params_loader)
+target_link_libraries(hil_scenario PUBLIC hil_params_loader hil_world)

@@ -71,34 +71,64 @@ struct WinchParams {
 struct SensorParams {
   double depth_range_max_m = 100.0;
   double depth_resolution_m = 0.01;
-  double depth_noise_std_m = 0.0;
+  double depth_noise_std_m = 0.005;                 ///< Table 5's +-0.01 m as 2 sigma
+  double depth_sample_period_s = 0.1;               ///< each depth meter updates at 10 Hz, held between
   double inclinometer_range_rad = 0.174533;         ///< +-10 deg
   double inclinometer_resolution_rad = 1.74533e-4;  ///< 0.01 deg
-  double inclinometer_noise_std_rad = 0.0;
-  double speed_noise_std_rad_s = 0.0;
-  double pressure_noise_std_pa = 0.0;
+  double inclinometer_noise_std_rad = 8.72665e-5;   ///< Table 5's +-0.01 deg as 2 sigma
+  double inclinometer_sample_period_s = 0.05;       ///< 20 Hz, held between
+  double speed_noise_std_rad_s = 0.02;              ///< sin/cos encoder, differenced over a speed period
+  double speed_resolution_rad_s = 3.0e-4;           ///< 2^22 counts/rev over 5 ms
+  double pressure_noise_std_pa = 3.0e4;             ///< two 400 bar transducers, 0.05 % FS each
+  double pressure_resolution_pa = 1.0e4;            ///< 12-bit on 400 bar
+};
+
+/// What the lake adds to the model and the controllers do not know (docs/model.md, "The
+/// world"). Every part is seeded by the scenario's seed; a scenario's `world: ideal` zeroes it.
+struct WorldParams {
+  double current_speed_m_s = 0.257;                ///< mean lake current, 0.5 kn (Section V)
+  double current_speed_variation = 0.3;            ///< slow variation of the speed, fraction of the mean
+  double current_direction_rad = 0.5236;           ///< mean direction, from X1 towards Y1
+  double current_direction_variation_rad = 0.349;  ///< slow swing of the direction, amplitude
+  double current_period_s = 900.0;                 ///< time scale of the slow variation
+  double current_drag_coefficient = 1.2;           ///< C_d of the hull's side and end faces
+  double current_lift_slope_per_rad = 0.57;        ///< dC_L/d(angle of attack) of the flat hull
+  double current_centre_height_m = 1.0;            ///< centre of pressure above the fairleads' plane
+  double cog_offset_x_m = 0.02;                    ///< centre of gravity off the centre of buoyancy, X1
+  double cog_offset_y_m = 0.01;                    ///< the same along Y1
+  double winch_spread_pct = 3.0;                   ///< std of each winch's valve gain, leakage, friction
 };
 
 /// Layer 1: dive planning and general monitoring (Section III.B; eqs. (28)-(31)).
 struct DivePlannerParams {
-  double safe_heel_rad = 0.0261799;    ///< |alpha| < 1.5 deg
-  double safe_trim_rad = 0.0174533;    ///< |beta| < 1 deg
-  double limit_heel_rad = 0.0523599;   ///< Section II.E requirement |alpha| <= 3 deg
-  double limit_trim_rad = 0.0349066;   ///< Section II.E requirement |beta| <= 2 deg
-  double limit_depth_error_m = 0.5;    ///< Section II.E: final depth error < 0.5 m
-  double limit_speed_error_pct = 5.0;  ///< Section II.E: steady speed error < 5 %
-  double epsilon_m = 80.0;             ///< epsilon_i of (30), a length (docs/controller.md)
-  double accel_time_s = 60.0;          ///< ramp of the ideal speed from rest to the dive speed
-  double depth_gain_per_s = 0.01;      ///< feedback of the depth error onto the ideal speed
-  double max_speed_m_per_min = 3.5;    ///< clamp of every instruction (MRH750: 400 rpm = 3.6 m/min)
-  double arrival_tolerance_m = 0.05;   ///< mission complete when within this of the target
+  double safe_heel_rad = 0.0261799;          ///< |alpha| < 1.5 deg
+  double safe_trim_rad = 0.0174533;          ///< |beta| < 1 deg
+  double limit_heel_rad = 0.0523599;         ///< Section II.E requirement |alpha| <= 3 deg
+  double limit_trim_rad = 0.0349066;         ///< Section II.E requirement |beta| <= 2 deg
+  double limit_depth_error_m = 0.5;          ///< Section II.E: final depth error < 0.5 m
+  double limit_speed_error_pct = 5.0;        ///< Section II.E: steady speed error < 5 %
+  double epsilon_m = 80.0;                   ///< epsilon_i of (30), a length (docs/controller.md)
+  double accel_time_s = 60.0;                ///< ramp of the ideal speed from rest to the dive speed
+  double max_accel_m_per_min_per_s = 0.025;  ///< the ramp is longer than accel_time_s where it would exceed this
+  double depth_gain_per_s = 0.01;            ///< feedback of the depth error onto the ideal speed
+  double max_speed_m_per_min = 3.5;          ///< clamp of every instruction (MRH750: 400 rpm = 3.6 m/min)
+  double min_speed_m_per_min = 0.5;          ///< slowest dive speed layer 1 accepts (docs/controller.md)
+  double arrival_tolerance_m = 0.05;         ///< mission complete when within this of the target
+  double hold_deadband_m = 0.05;             ///< at rest (arrived, held): corrects a depth error beyond this
+  double hold_settle_m = 0.02;               ///< ... until it is within this (then 0: the brakes hold)
+  double hold_speed_m_per_min = 0.1;         ///< the depth-hold correction's speed
+  double attitude_gain_per_s = 0.002;        ///< added to V_ii / epsilon in (30): corrects at rest too
+  double attitude_release_fraction = 0.5;    ///< adjusting stops inside this fraction of the safety range
+  double tension_alarm_fraction = 0.9;       ///< alarm when a cable's tension passes this of its winch's hold
 };
 
 /// Layer 2: improved relative coupling synchronous control (Section III.C; eqs. (32)-(35)).
 struct SyncParams {
-  double tension_gain = 1.0;          ///< K_ij for the tension synchronizer
-  double mooring_gain = 1.0;          ///< K_ij for the mooring synchronizer
-  double min_speed_m_per_min = 0.05;  ///< below this |V_s| the quantisation (32) is not defined: off
+  double load_sharing_gain_m_per_min_per_kn = 0.002;  ///< mooring correction per kN of load imbalance
+  double load_sharing_time_s = 5.0;                   ///< low-pass of the imbalance the load sharing acts on
+  double tension_gain = 1.0;                          ///< K_ij for the tension synchronizer
+  double mooring_gain = 1.0;                          ///< K_ij for the mooring synchronizer
+  double min_speed_m_per_min = 0.05;                  ///< below this |V_s| the quantisation (32) is not defined: off
 };
 
 /// Layer 3: ARBFNN-BSMC (Section III.D; eqs. (37)-(55), (69)), defaults of Section IV.B.
@@ -115,13 +145,18 @@ struct ArbfnnParams {
   double mu12 = 0.05;
   double mu21 = 0.1;
   double mu22 = 0.1;
-  double rbf_width_1_rad_s = 1.0;    ///< b_phi of (42) for network 1 (input z1, rad/s)
-  double rbf_spacing_1_rad_s = 1.0;  ///< network 1's initial centres at -s, 0, +s
-  double rbf_width_2_n_m = 50.0;     ///< b_phi for network 2 (input z2, N m)
-  double rbf_spacing_2_n_m = 50.0;   ///< network 2's initial centres at -s, 0, +s
-  double adaptation_limit = 1e3;     ///< projection bound on |W|, |xi|, delta_hat, phi_hat
-  double tau1_floor = 0.1;           ///< lower bound of tau1 e^(-a t) in (44): a boundary layer
-  double leakage_per_s = 0.001;      ///< sigma-modification of (43), (45), (53), (69), 1/s
+  double rbf_width_1_rad_s = 1.0;     ///< b_phi of (42) for network 1 (input z1, rad/s)
+  double rbf_spacing_1_rad_s = 1.0;   ///< network 1's initial centres at -s, 0, +s
+  double rbf_width_2_n_m = 50.0;      ///< b_phi for network 2 (input z2, N m)
+  double rbf_spacing_2_n_m = 50.0;    ///< network 2's initial centres at -s, 0, +s
+  double adaptation_limit = 1e3;      ///< projection bound on |W|, |xi|, delta_hat, phi_hat
+  double tau1_floor = 0.1;            ///< lower bound of tau1 e^(-a t) in (44): a boundary layer
+  double leakage_per_s = 0.001;       ///< sigma-modification of (43), (45), (53), (69), 1/s
+  double command_filter_hz = 10.0;    ///< natural frequency of the critically damped command filter
+                                      ///< that gives x2d and dx2d/dt to step 2 (0: backward difference)
+  double dead_zone_z1_rad_s = 0.05;   ///< |z1| below this does not adapt (43), (45): the noise band
+  double dead_zone_s_n_m = 5.0;       ///< |s| below this does not adapt (53), (69): the noise band
+  double max_torque_fraction = 0.95;  ///< x2d is clamped to this fraction of D_m p_s (a reachable torque)
 };
 
 /// What every speed controller (ARBFNN-BSMC or PID) shares.
@@ -130,6 +165,9 @@ struct SpeedLoopParams {
                                      ///< into x1d and its two derivatives
   double max_accel_rad_s2 = 0.6;     ///< bound on x1d', the motor's acceleration the reference
                                      ///< asks for (0: none); docs/controller.md
+  double brake_delay_s = 2.0;        ///< an instruction of 0 with x1d at rest this long: the drive
+                                     ///< is disabled and its spring-applied brake holds the drum
+  double brake_speed_rad_s = 0.05;   ///< |x1d| below this is at rest, for brake_delay_s
 };
 
 /// PID speed controller, the paper's baseline (docs/controller.md: tuning).
@@ -173,6 +211,7 @@ struct Params {
   CableParams cable;
   WinchParams winch;
   SensorParams sensors;
+  WorldParams world;
   DivePlannerParams planner;
   SyncParams sync;
   ArbfnnParams arbfnn;

@@ -61,16 +61,37 @@ winch:
   nominal_load_pressure_pa: 1.1e7       # p_L: linearisation point of b3, Pa (Table 9)
   valve_limit_v: 10.0                   # |u| saturation of the valve amplifier, V (not in the paper: see docs/model.md)
 
-# Sensors as installed in Section V.
+# Sensors as installed in Section V, with the noise and sampling of real devices (the paper's
+# Table 5 gives the precisions; docs/model.md, "Sensors", names the devices). A scenario's
+# `world: ideal` zeroes every noise, the speed and pressure resolutions and the sample periods.
 sensors:
   depth_range_max_m: 100.0              # full scale of the depth gauges, m (Section V)
   depth_resolution_m: 0.01              # depth gauge resolution (0: none), m (Section V)
-  depth_noise_std_m: 0.0                # depth noise standard deviation, m (not in the paper: see docs/model.md)
+  depth_noise_std_m: 0.005              # depth noise standard deviation: Table 5's +-0.01 m as 2 sigma, m (see docs/model.md)
+  depth_sample_period_s: 0.1            # each depth meter updates at 10 Hz and holds between (0: every sample), s (see docs/model.md)
   inclinometer_range_rad: 0.174533      # inclinometer range +-10 deg, rad (Section V)
   inclinometer_resolution_rad: 1.74533e-4  # inclinometer resolution 0.01 deg (0: none), rad (Section V)
-  inclinometer_noise_std_rad: 0.0       # inclinometer noise standard deviation, rad (not in the paper: see docs/model.md)
-  speed_noise_std_rad_s: 0.0            # motor speed noise standard deviation, rad/s (not in the paper: see docs/model.md)
-  pressure_noise_std_pa: 0.0            # load pressure noise standard deviation, Pa (not in the paper: see docs/model.md)
+  inclinometer_noise_std_rad: 8.72665e-5   # inclinometer noise standard deviation: Table 5's +-0.01 deg as 2 sigma, rad (see docs/model.md)
+  inclinometer_sample_period_s: 0.05    # the inclinometer updates at 20 Hz and holds between (0: every sample), s (see docs/model.md)
+  speed_noise_std_rad_s: 0.02           # motor speed noise: a sin/cos encoder's interpolation error differenced over 5 ms, rad/s (see docs/model.md)
+  speed_resolution_rad_s: 3.0e-4        # motor speed resolution: 2^22 counts per revolution over 5 ms (0: none), rad/s (see docs/model.md)
+  pressure_noise_std_pa: 3.0e4          # load pressure noise: two 400 bar transducers at 0.05 % FS each, Pa (see docs/model.md)
+  pressure_resolution_pa: 1.0e4         # load pressure resolution: 12 bits on 400 bar (0: none), Pa (see docs/model.md)
+
+# The lake of Section V as the plant meets it and the controllers do not model it (docs/model.md,
+# "The world"). Seeded by the scenario's seed; a scenario's `world: ideal` zeroes all of it.
+world:
+  current_speed_m_s: 0.257              # mean lake current, 0.5 kn, m/s (Section V; see docs/model.md)
+  current_speed_variation: 0.3          # slow variation of the current's speed, fraction of the mean, 1 (see docs/model.md)
+  current_direction_rad: 0.5236         # mean direction of the current, from X1 towards Y1, rad (30 deg; see docs/model.md)
+  current_direction_variation_rad: 0.349  # amplitude of the direction's slow swing, rad (20 deg; see docs/model.md)
+  current_period_s: 900.0               # time scale of the slow variation, s (see docs/model.md)
+  current_drag_coefficient: 1.2         # C_d of the hull's side and end faces, 1 (see docs/model.md)
+  current_lift_slope_per_rad: 0.57      # dC_L/d(angle of attack) of the flat hull, pi AR / 2 at AR = 0.36, 1/rad (see docs/model.md)
+  current_centre_height_m: 1.0          # centre of pressure above the fairleads' plane (mid-height of the hull), m (see docs/model.md)
+  cog_offset_x_m: 0.02                  # centre of gravity off the centre of buoyancy along X1, m (see docs/model.md)
+  cog_offset_y_m: 0.01                  # the same along Y1, m (see docs/model.md)
+  winch_spread_pct: 3.0                 # standard deviation of each winch's valve gain, leakage and friction, percent (see docs/model.md)
 
 # Layer 1: dive planning and general monitoring (Section III.B; eqs. (28)-(31)).
 planner:
@@ -82,12 +103,22 @@ planner:
   limit_speed_error_pct: 5.0            # required steady speed error < 5 %, percent (Section II.E)
   epsilon_m: 80.0                       # epsilon_i of eq. (30), a length, m (Section III.B; value: docs/controller.md)
   accel_time_s: 60.0                    # ramp of the ideal speed from rest to the dive speed, s (not in the paper: see docs/controller.md)
+  max_accel_m_per_min_per_s: 0.025      # the ramp takes longer than accel_time_s where it would ask more of the platform than this (1.5 m/min in 60 s), m/min/s (not in the paper: see docs/controller.md)
   depth_gain_per_s: 0.01                # feedback of the depth error onto the ideal speed, 1/s (not in the paper: see docs/controller.md)
   max_speed_m_per_min: 3.5              # clamp of every speed instruction (rated speed), m/min (not in the paper: see docs/controller.md)
+  min_speed_m_per_min: 0.5              # slowest dive speed a mission may ask: below it the platform's heave oscillation alone exceeds Section II.E's 5 % of the speed, m/min (not in the paper: see docs/controller.md)
   arrival_tolerance_m: 0.05             # mission complete within this of the target depth, m (not in the paper: see docs/controller.md)
+  hold_deadband_m: 0.05                 # at rest (arrived or held), a depth error beyond this is corrected, m (not in the paper: see docs/controller.md)
+  hold_settle_m: 0.02                   # ... until it is within this; then every instruction is 0 and the brakes hold, m (not in the paper: see docs/controller.md)
+  hold_speed_m_per_min: 0.1             # speed of the depth-hold correction, m/min (not in the paper: see docs/controller.md)
+  attitude_gain_per_s: 0.002            # added to V_ii / epsilon in (30), so that (31) corrects at rest and faster than the dive's V / epsilon, 1/s (not in the paper: see docs/controller.md)
+  attitude_release_fraction: 0.5        # once adjusting, (31) goes on until both angles are inside this fraction of the safety range, 1 (not in the paper: see docs/controller.md)
+  tension_alarm_fraction: 0.9           # alarm when a cable's tension (from its load pressure) passes this fraction of what its winch holds at p_s, 1 (not in the paper: see docs/controller.md)
 
 # Layer 2: improved relative coupling synchronous control (Section III.C; eqs. (32)-(35)).
 sync:
+  load_sharing_gain_m_per_min_per_kn: 0.002  # each mooring winch hauls in this much faster per kN its tension winch carries above the mooring ratio, m/min/kN (not in the paper: see docs/controller.md)
+  load_sharing_time_s: 5.0              # the load sharing acts on the imbalance low-passed over this (the load pressure also carries the motors' acceleration torque), s (not in the paper: see docs/controller.md)
   tension_gain: 1.0                     # K_ij of the tension-cable synchronizer, 1 (Section III.C)
   mooring_gain: 1.0                     # K_ij of the mooring-cable synchronizer, 1 (Section III.C)
   min_speed_m_per_min: 0.05             # below this |V_s| the quantisation (32) is undefined: off, m/min (not in the paper: see docs/controller.md)
@@ -113,6 +144,10 @@ arbfnn:
   adaptation_limit: 1e3                 # projection bound on |W|, |xi|, delta_hat, phi_hat, 1 (not in the paper: see docs/controller.md)
   tau1_floor: 0.1                       # lower bound of tau_1 e^(-a t) in (44), a boundary layer, unit as tau_1 (not in the paper: see docs/controller.md)
   leakage_per_s: 0.001                  # sigma-modification: every adaptive state of (43), (45), (53), (69) forgets at this rate, 1/s (not in the paper: see docs/controller.md)
+  command_filter_hz: 10.0               # command filter of x2d: step 2 takes x2d and dx2d/dt from a critically damped 2nd-order filter, not a backward difference (0), Hz (not in the paper: see docs/controller.md)
+  dead_zone_z1_rad_s: 0.05              # adaptation dead zone: (43), (45) learn only from |z1| above this, rad/s (not in the paper: see docs/controller.md)
+  max_torque_fraction: 0.95             # x2d is clamped to this fraction of D_m p_s: near p_s the valve has no pressure drop left to make flow, 1 (not in the paper: see docs/controller.md)
+  dead_zone_s_n_m: 5.0                  # adaptation dead zone: (53), (69) learn only from |s| above this, N m (not in the paper: see docs/controller.md)
 
 # PID speed controller, the paper's baseline (tuning: docs/controller.md).
 pid:
@@ -125,6 +160,8 @@ pid:
 speed_loop:
   reference_filter_hz: 1.0              # 2nd-order prefilter turning stepwise instructions into x1d and its derivatives, Hz (not in the paper: see docs/controller.md)
   max_accel_rad_s2: 0.6                 # bound on the filtered reference's acceleration x1d' at the motor (0: none), rad/s^2 (not in the paper: see docs/controller.md)
+  brake_delay_s: 2.0                    # not commanded: an instruction of 0 with x1d at rest this long disables the drive, whose spring-applied brake then holds the drum, s (see docs/controller.md)
+  brake_speed_rad_s: 0.05               # |x1d| below this counts as at rest for brake_delay_s, rad/s (see docs/controller.md)
 
 # Loop periods: the plant integrates at plant_step_s (at most 1 ms); every layer period must be
 # an integer multiple of it.

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <span>
 #include <sstream>
 #include <system_error>
@@ -95,7 +96,15 @@ constexpr Range kRightAngle = Range::OpenClosed(0.0, 1.5707963267948966);    // 
 constexpr Range kSafeAngle = Range::OpenClosed(0.0, 0.5235987755982988);     // (0, 30 deg]
 constexpr Range kResolutionAngle = Range::Closed(0.0, 0.17453292519943295);  // [0, 10 deg]
 constexpr Range kMooringRatio = Range::Closed(0.0, 10.0);
-constexpr Range kPlantStep = Range::OpenClosed(0.0, 0.001);  // the plant step: at most 1 ms
+constexpr Range kSamplePeriod = Range::Closed(0.0, 1.0);  // s, 0: every sample
+constexpr Range kCurrentSpeed = Range::Closed(0.0, 2.0);  // m/s (4 kn)
+constexpr Range kUnitFraction = Range::Closed(0.0, 1.0);
+constexpr Range kDirection = Range::Closed(-3.141592653589793, 3.141592653589793);
+constexpr Range kDirectionSwing = Range::Closed(0.0, 3.141592653589793);
+constexpr Range kLiftSlope = Range::Closed(0.0, 6.283185307179586);  // at most a 2-D plate's 2 pi
+constexpr Range kOffset = Range::Closed(-5.0, 5.0);                  // m, within the hull
+constexpr Range kSpread = Range::Closed(0.0, 30.0);                  // percent; 3 sigma stays > 0
+constexpr Range kPlantStep = Range::OpenClosed(0.0, 0.001);          // the plant step: at most 1 ms
 // Classic CAN's bit rates, 10 kbit/s..1 Mbit/s (CiA 301).
 constexpr Range kCanBitRate = Range::Closed(CanParams::kMinBitRate_bps, CanParams::kMaxBitRate_bps);
 
@@ -163,11 +172,29 @@ constexpr Field<SensorParams> kSensors[] = {
     HIL_FIELD(SensorParams, depth_range_max_m, kPos),
     HIL_FIELD(SensorParams, depth_resolution_m, kNonNeg),  // 0: no quantisation
     HIL_FIELD(SensorParams, depth_noise_std_m, kNonNeg),
+    HIL_FIELD(SensorParams, depth_sample_period_s, kSamplePeriod),  // 0: every sample
     HIL_FIELD(SensorParams, inclinometer_range_rad, kRightAngle),
     HIL_FIELD(SensorParams, inclinometer_resolution_rad, kResolutionAngle),
     HIL_FIELD(SensorParams, inclinometer_noise_std_rad, kNonNeg),
+    HIL_FIELD(SensorParams, inclinometer_sample_period_s, kSamplePeriod),
     HIL_FIELD(SensorParams, speed_noise_std_rad_s, kNonNeg),
+    HIL_FIELD(SensorParams, speed_resolution_rad_s, kNonNeg),
     HIL_FIELD(SensorParams, pressure_noise_std_pa, kNonNeg),
+    HIL_FIELD(SensorParams, pressure_resolution_pa, kNonNeg),
+};
+
+constexpr Field<WorldParams> kWorld[] = {
+    HIL_FIELD(WorldParams, current_speed_m_s, kCurrentSpeed),
+    HIL_FIELD(WorldParams, current_speed_variation, kUnitFraction),
+    HIL_FIELD(WorldParams, current_direction_rad, kDirection),
+    HIL_FIELD(WorldParams, current_direction_variation_rad, kDirectionSwing),
+    HIL_FIELD(WorldParams, current_period_s, kPos),
+    HIL_FIELD(WorldParams, current_drag_coefficient, kNonNeg),
+    HIL_FIELD(WorldParams, current_lift_slope_per_rad, kLiftSlope),
+    HIL_FIELD(WorldParams, current_centre_height_m, kOffset),
+    HIL_FIELD(WorldParams, cog_offset_x_m, kOffset),
+    HIL_FIELD(WorldParams, cog_offset_y_m, kOffset),
+    HIL_FIELD(WorldParams, winch_spread_pct, kSpread),
 };
 
 constexpr Field<DivePlannerParams> kPlanner[] = {
@@ -179,12 +206,22 @@ constexpr Field<DivePlannerParams> kPlanner[] = {
     HIL_FIELD(DivePlannerParams, limit_speed_error_pct, kPos),
     HIL_FIELD(DivePlannerParams, epsilon_m, kPos),
     HIL_FIELD(DivePlannerParams, accel_time_s, kPos),
+    HIL_FIELD(DivePlannerParams, max_accel_m_per_min_per_s, kPos),
     HIL_FIELD(DivePlannerParams, depth_gain_per_s, kNonNeg),
     HIL_FIELD(DivePlannerParams, max_speed_m_per_min, kPos),
+    HIL_FIELD(DivePlannerParams, min_speed_m_per_min, kPos),
     HIL_FIELD(DivePlannerParams, arrival_tolerance_m, kPos),
+    HIL_FIELD(DivePlannerParams, hold_deadband_m, kPos),
+    HIL_FIELD(DivePlannerParams, hold_settle_m, kPos),
+    HIL_FIELD(DivePlannerParams, hold_speed_m_per_min, kPos),
+    HIL_FIELD(DivePlannerParams, attitude_gain_per_s, kNonNeg),
+    HIL_FIELD(DivePlannerParams, attitude_release_fraction, kFraction),
+    HIL_FIELD(DivePlannerParams, tension_alarm_fraction, kFraction),
 };
 
 constexpr Field<SyncParams> kSync[] = {
+    HIL_FIELD(SyncParams, load_sharing_gain_m_per_min_per_kn, kNonNeg),
+    HIL_FIELD(SyncParams, load_sharing_time_s, kPos),
     HIL_FIELD(SyncParams, tension_gain, kNonNeg),
     HIL_FIELD(SyncParams, mooring_gain, kNonNeg),
     HIL_FIELD(SyncParams, min_speed_m_per_min, kPos),
@@ -210,6 +247,10 @@ constexpr Field<ArbfnnParams> kArbfnn[] = {
     HIL_FIELD(ArbfnnParams, adaptation_limit, kPos),
     HIL_FIELD(ArbfnnParams, tau1_floor, kNonNeg),
     HIL_FIELD(ArbfnnParams, leakage_per_s, kNonNeg),
+    HIL_FIELD(ArbfnnParams, command_filter_hz, kNonNeg),
+    HIL_FIELD(ArbfnnParams, dead_zone_z1_rad_s, kNonNeg),
+    HIL_FIELD(ArbfnnParams, dead_zone_s_n_m, kNonNeg),
+    HIL_FIELD(ArbfnnParams, max_torque_fraction, kFraction),
 };
 
 constexpr Field<PidParams> kPid[] = {
@@ -220,6 +261,8 @@ constexpr Field<PidParams> kPid[] = {
 constexpr Field<SpeedLoopParams> kSpeedLoop[] = {
     HIL_FIELD(SpeedLoopParams, reference_filter_hz, kPos),
     HIL_FIELD(SpeedLoopParams, max_accel_rad_s2, kNonNeg),  // 0: unbounded
+    HIL_FIELD(SpeedLoopParams, brake_delay_s, kPos),
+    HIL_FIELD(SpeedLoopParams, brake_speed_rad_s, kNonNeg),
 };
 
 constexpr Field<RateParams> kRates[] = {
@@ -261,6 +304,7 @@ static_assert(CoversEachMemberOnce(kGeometry), "kGeometry must bind every Geomet
 static_assert(CoversEachMemberOnce(kCable), "kCable must bind every CableParams member");
 static_assert(CoversEachMemberOnce(kWinch), "kWinch must bind every WinchParams member");
 static_assert(CoversEachMemberOnce(kSensors), "kSensors must bind every SensorParams member");
+static_assert(CoversEachMemberOnce(kWorld), "kWorld must bind every WorldParams member");
 static_assert(CoversEachMemberOnce(kPlanner), "kPlanner must bind every DivePlannerParams member");
 static_assert(CoversEachMemberOnce(kSync), "kSync must bind every SyncParams member");
 static_assert(CoversEachMemberOnce(kArbfnn), "kArbfnn must bind every ArbfnnParams member");
@@ -280,6 +324,7 @@ constexpr void ForEachSection(F&& f) {
   HIL_SECTION(cable, kCable);
   HIL_SECTION(winch, kWinch);
   HIL_SECTION(sensors, kSensors);
+  HIL_SECTION(world, kWorld);
   HIL_SECTION(planner, kPlanner);
   HIL_SECTION(sync, kSync);
   HIL_SECTION(arbfnn, kArbfnn);
@@ -321,6 +366,13 @@ void CheckCrossKeys(const Params& p, std::string_view source) {
   RequireMultipleOfStep(r.speed_period_s, "speed_period_s", r.plant_step_s, source);
   RequireMultipleOfStep(r.sync_period_s, "sync_period_s", r.plant_step_s, source);
   RequireMultipleOfStep(r.planner_period_s, "planner_period_s", r.plant_step_s, source);
+  // The command filter of ARBFNN-BSMC is a semi-implicit Euler at the layer-3 period.
+  const double w_dt = 2.0 * std::numbers::pi * p.arbfnn.command_filter_hz * r.speed_period_s;
+  if (w_dt > 1.0)
+    throw ConfigError(
+        std::string(source), "arbfnn.command_filter_hz", FormatNumber(p.arbfnn.command_filter_hz),
+        "is too fast for rates.speed_period_s = " + FormatNumber(r.speed_period_s) + " (2 pi f T must be at most 1)",
+        "a frequency in [0, " + FormatNumber(1.0 / (2.0 * std::numbers::pi * r.speed_period_s)) + "] Hz");
   const PanelParams& pn = p.panel;
   if (!(pn.min_target_depth_m <= pn.max_target_depth_m))
     throw ConfigError(std::string(source), "panel.min_target_depth_m", FormatNumber(pn.min_target_depth_m),

@@ -244,6 +244,28 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file, co
     pl.Finish();
   }
   {
+    // world: lake (the default) | ideal | a mapping that starts from the lake and turns parts off.
+    const YAML::Node w = top.Child("world");
+    if (w && !w.IsNull()) {
+      if (w.IsScalar()) {
+        const std::string name = w.Scalar();
+        if (name == "lake") s.world = WorldSpec::Lake();
+        else if (name == "ideal") s.world = WorldSpec::Ideal();
+        else throw ConfigError(file, "world", Map::Text(w), "is not a world", "lake, ideal or a mapping of its parts");
+      } else {
+        Map m(w, "world", file);
+        WorldSpec& ws = s.world;
+        ws.noise_scale = m.Number("noise_scale", 0.0, 100.0, "a factor in [0, 100]", 1.0);
+        ws.current = m.Bool("current", true);
+        ws.asymmetry = m.Bool("asymmetry", true);
+        ws.winch_spread = m.Bool("winch_spread", true);
+        ws.sample_and_hold = m.Bool("sample_and_hold", true);
+        ws.sensor_resolution = m.Bool("sensor_resolution", true);
+        m.Finish();
+      }
+    }
+  }
+  {
     Map c(top.Child("criteria"), "criteria", file);
     Criteria& k = s.criteria;
     k = defaults;

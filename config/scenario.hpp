@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "config/params.hpp"
+#include "config/world.hpp"
 
 namespace hil::config {
 
@@ -77,6 +78,7 @@ struct Scenario {
   std::vector<WinchUncertainty> uncertainties;
   Criteria criteria;
   PlantDeviation plant;  ///< the plant against the controllers' model of it
+  WorldSpec world;       ///< the world the plant lives in (lake unless the file says otherwise)
   std::string source;    ///< the file it came from
 };
 

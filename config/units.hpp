@@ -11,3 +11,10 @@ inline constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 inline constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
 }  // namespace hil
+
+namespace hil {
+
+/// Standard gravity, m/s^2 (the weight of the platform's mass).
+inline constexpr double kStandardGravity = 9.80665;
+
+}  // namespace hil

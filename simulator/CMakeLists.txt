@@ -3,8 +3,11 @@ add_library(hil_winch model/hydraulic_winch.cpp)
 target_include_directories(hil_winch PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hil_winch PUBLIC hil_params)
 
+add_library(hil_world_model model/world.cpp)
+target_link_libraries(hil_world_model PUBLIC hil_kinematics hil_params)
+
 add_library(hil_plant model/plant.cpp)
-target_link_libraries(hil_plant PUBLIC hil_kinematics hil_winch Eigen3::Eigen)
+target_link_libraries(hil_plant PUBLIC hil_kinematics hil_winch hil_world_model Eigen3::Eigen)
 
 add_library(hil_sensors model/sensors.cpp)
 target_link_libraries(hil_sensors PUBLIC hil_plant)

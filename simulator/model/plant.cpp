@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace hil::model {
 namespace {
@@ -43,9 +44,20 @@ std::array<Vec3, kCorners> AnchorOffsets(const config::PlantDeviation& d) {
 }
 }  // namespace
 
-Plant::Plant(const config::Params& p, ValveModel valve, const config::PlantDeviation& deviation)
+std::array<HydraulicWinch, kCables> Plant::MakeWinches(const config::WinchParams& nominal, ValveModel valve,
+                                                       const model::World& world) {
+  return [&]<std::size_t... I>(std::index_sequence<I...>) {
+    return std::array<HydraulicWinch, kCables>{HydraulicWinch(world.WinchParams(nominal, I), valve)...};
+  }
+  (std::make_index_sequence<kCables>{});
+}
+
+Plant::Plant(const config::Params& p, ValveModel valve, const config::PlantDeviation& deviation,
+             const model::World& world)
     : p_(Deviated(p, deviation)),
       winch_(p.winch, valve),
+      world_(world),
+      winches_(MakeWinches(p.winch, valve, world)),
       geo_(MakeCableGeometry(p.geometry, AnchorOffsets(deviation))) {
   for (std::size_t i = 0; i < kCables; ++i) {
     fair_x_[i] = geo_.fairlead_body[i].x;
@@ -143,15 +155,22 @@ void Plant::Derivative(const Vector& v, const Attitude& att, const PlantState& f
   qz += (cf.tension * cf.heave).sum();
   qa += (cf.tension * cf.heel).sum();
   qb += (cf.tension * cf.trim).sum();
+  const WorldLoad wl = world_.Load(t, pose);
+  qz += wl.heave_n;
+  qa += wl.heel_n_m;
+  qb += wl.trim_n_m;
   for (std::size_t i = 0; i < kCables; ++i) {
     const WinchState w{v[6 + 3 * i], v[7 + 3 * i], v[8 + 3 * i]};
     const double f = cf.tension[i];
     const CompoundUncertainty& un = uncertainty_[i];
-    const WinchState d = uncertain_[i] ? winch_.Derivative(w, in.valve_v[i], f, un.Lambda1(t, w.speed_rad_s),
-                                                           un.Lambda2(t, w.torque_n_m))
-                                       : winch_.Derivative(w, in.valve_v[i], f, 0.0, 0.0);
-    dv[6 + 3 * i] = d.angle_rad;
-    dv[7 + 3 * i] = d.speed_rad_s;
+    const HydraulicWinch& winch = winches_[i];
+    const WinchState d =
+        uncertain_[i] ? winch.Derivative(w, in.valve_v[i], f, un.Lambda1(t, w.speed_rad_s), un.Lambda2(t, w.torque_n_m))
+                      : winch.Derivative(w, in.valve_v[i], f, 0.0, 0.0);
+    // A braked drum stands: the brake takes whatever the motor and the cable do not balance.
+    const bool held = fixed.braked[i];
+    dv[6 + 3 * i] = held ? 0.0 : d.angle_rad;
+    dv[7 + 3 * i] = held ? 0.0 : d.speed_rad_s;
     dv[8 + 3 * i] = d.torque_n_m;
   }
   dv[0] = rate.depth_m_s;
@@ -173,20 +192,31 @@ PlantStatus Plant::Step(const PlantInput& in_raw, PlantState& x, double t, doubl
     }
     u = u > lim ? lim : (u < -lim ? -lim : u);
   }
+  // The brakes: one coming on holds the winch's present valve voltage and stops its drum.
+  PlantState start = x;
+  for (std::size_t i = 0; i < kCables; ++i) {
+    if (in.brake[i] && !start.braked[i]) {
+      start.brake_valve_v[i] = HoldingVoltage(start, i);
+      start.winch[i].speed_rad_s = 0.0;
+    }
+    start.braked[i] = in.brake[i];
+    if (in.brake[i]) in.valve_v[i] = start.brake_valve_v[i];
+  }
   Vector y, k1, k2, k3, k4, tmp;
-  Pack(x, y);
+  Pack(start, y);
   // The trigonometry of the attitude once per step; the stages advance it by angle addition.
   const Attitude att = Attitude::Of(x.pose);
   auto stage_att = [&](const Vector& s) { return att.Advanced(x.pose, s[1] - y[1], s[2] - y[2]); };
-  Derivative(y, att, x, in, t, k1);
+  Derivative(y, att, start, in, t, k1);
   for (std::size_t j = 0; j < kN; ++j) tmp[j] = y[j] + 0.5 * dt * k1[j];
-  Derivative(tmp, stage_att(tmp), x, in, t + 0.5 * dt, k2);
+  Derivative(tmp, stage_att(tmp), start, in, t + 0.5 * dt, k2);
   for (std::size_t j = 0; j < kN; ++j) tmp[j] = y[j] + 0.5 * dt * k2[j];
-  Derivative(tmp, stage_att(tmp), x, in, t + 0.5 * dt, k3);
+  Derivative(tmp, stage_att(tmp), start, in, t + 0.5 * dt, k3);
   for (std::size_t j = 0; j < kN; ++j) tmp[j] = y[j] + dt * k3[j];
-  Derivative(tmp, stage_att(tmp), x, in, t + dt, k4);
+  Derivative(tmp, stage_att(tmp), start, in, t + dt, k4);
   for (std::size_t j = 0; j < kN; ++j) tmp[j] = y[j] + dt / 6.0 * (k1[j] + 2 * k2[j] + 2 * k3[j] + k4[j]);
   if (!AllFinite(tmp)) return PlantStatus::kDiverged;
+  x = start;
   Unpack(tmp, x);
   return status;
 }
@@ -215,14 +245,17 @@ PlantTruth Plant::Observe(const PlantState& x) const {
   return o;
 }
 
+double Plant::HoldingVoltage(const PlantState& x, std::size_t i) const {
+  const HydraulicWinch& w = winches_[i];
+  const double p_load = x.winch[i].torque_n_m / w.Displacement();
+  const double leak = w.Params().leakage_m5_per_n_s * p_load;
+  const double per_volt = w.ValveFlow(1.0, p_load);
+  return per_volt != 0.0 ? leak / per_volt : 0.0;
+}
+
 PlantInput Plant::HoldingInput(const PlantState& x) const {
   PlantInput in;
-  for (std::size_t i = 0; i < kCables; ++i) {
-    const double p_load = x.winch[i].torque_n_m / winch_.Displacement();
-    const double leak = p_.winch.leakage_m5_per_n_s * p_load;
-    const double per_volt = winch_.ValveFlow(1.0, p_load);
-    in.valve_v[i] = per_volt != 0.0 ? leak / per_volt : 0.0;
-  }
+  for (std::size_t i = 0; i < kCables; ++i) in.valve_v[i] = HoldingVoltage(x, i);
   return in;
 }
 
@@ -242,7 +275,9 @@ PlantState Plant::Equilibrium(const Pose& pose) const {
     for (int m = 0; m < 3; ++m)
       for (int n = 0; n < 3; ++n) a[m][n] += row[m] * basis[n];
   }
-  const double rhs[3] = {p_.platform.net_buoyancy_n, 0.0, 0.0};
+  // The cables balance the net buoyancy and the world's load at t = 0 (weight offset, current).
+  const WorldLoad wl = world_.Load(0.0, pose);
+  const double rhs[3] = {p_.platform.net_buoyancy_n - wl.heave_n, -wl.heel_n_m, -wl.trim_n_m};
   // Cramer's rule on the 3x3 system.
   auto det3 = [](const double m[3][3]) {
     return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +

@@ -14,6 +14,7 @@
 #include "config/scenario.hpp"
 #include "interfaces/platform/kinematics.hpp"
 #include "simulator/model/hydraulic_winch.hpp"
+#include "simulator/model/world.hpp"
 
 namespace hil::model {
 
@@ -25,11 +26,16 @@ struct PlantState {
   /// Unstretched cable length when the winch angle is zero; the length paid out at angle
   /// theta_m is rest_length0 - R theta_m / n (hauling in shortens it).
   std::array<double, kCables> rest_length0_m{};
+  /// Winch i's brake is on: its drum is held (speed 0) and its valve stays at brake_valve_v[i],
+  /// the voltage that held the winch when the brake came on.
+  std::array<bool, kCables> braked{};
+  std::array<double, kCables> brake_valve_v{};
 };
 
-/// The plant's inputs for one step: the eight valve voltages.
+/// The plant's inputs for one step: the eight valve voltages and the drives' brakes.
 struct PlantInput {
   std::array<double, kCables> valve_v{};
+  std::array<bool, kCables> brake{};  ///< true: the drive brakes winch i (spring-applied, holds the drum)
 };
 
 /// Derived quantities of a state, for sensors and monitoring (ground truth).
@@ -53,10 +59,11 @@ enum class PlantStatus : std::uint8_t {
 class Plant {
  public:
   /// The plant of the parameters `p`, deviating from them by `deviation` (the controllers keep
-  /// `p` as their model: a model mismatch). Throws std::invalid_argument on inconsistent
-  /// parameters.
+  /// `p` as their model: a model mismatch), in `world` (its winches' spread, the current and
+  /// the weight's offset; the default is the ideal world). Throws std::invalid_argument on
+  /// inconsistent parameters.
   Plant(const config::Params& p, ValveModel valve = ValveModel::kNonlinear,
-        const config::PlantDeviation& deviation = {});
+        const config::PlantDeviation& deviation = {}, const model::World& world = {});
 
   /// The state at rest in static equilibrium at the given pose: every tension cable carries
   /// the same tension, the mooring cables mooring_tension_ratio of it, trimmed per corner so
@@ -64,12 +71,15 @@ class Plant {
   PlantState Equilibrium(const Pose& pose) const;
 
   /// One RK4 step of dt seconds from time t. NaN or infinite valve voltages are treated as 0
-  /// (valve closed) and reported; a non-finite result leaves the state unchanged.
+  /// (valve closed) and reported; a non-finite result leaves the state unchanged. A winch whose
+  /// brake comes on keeps the valve voltage that holds it then, and its drum stops.
   PlantStatus Step(const PlantInput& in, PlantState& x, double t, double dt) const;
 
   /// Valve voltages that hold every winch of x at rest: the flow that makes up the leakage
   /// C_lm p_L at the winch's present load pressure.
   PlantInput HoldingInput(const PlantState& x) const;
+  /// The voltage of HoldingInput for winch i alone.
+  double HoldingVoltage(const PlantState& x, std::size_t i) const;
 
   /// Tensions, lengths, pressures and corner depths of a state.
   PlantTruth Observe(const PlantState& x) const;
@@ -88,8 +98,12 @@ class Plant {
     uncertain_ = {};
   }
 
-  /// The winch physics shared by the eight winches.
+  /// The nominal winch (the parameter file's: the one the controllers model).
   const HydraulicWinch& Winch() const { return winch_; }
+  /// Winch i (0..7) as the world made it.
+  const HydraulicWinch& Winch(std::size_t i) const { return winches_.at(i); }
+  /// The world the plant lives in.
+  const model::World& Environment() const { return world_; }
   /// The cable attachment points.
   const CableGeometry& Geometry() const { return geo_; }
   /// The parameters.
@@ -103,6 +117,8 @@ class Plant {
   void Unpack(const Vector& v, PlantState& x) const;
   void Derivative(const Vector& v, const Attitude& att, const PlantState& fixed, const PlantInput& in, double t,
                   Vector& dv) const;
+  static std::array<HydraulicWinch, kCables> MakeWinches(const config::WinchParams& nominal, ValveModel valve,
+                                                         const model::World& world);
   /// Tension and generalised force of every cable at one state, as structure-of-arrays loops
   /// (independent cables overlap in the pipeline; one division per cable).
   using CableArray = Eigen::Array<double, kCables, 1>;
@@ -114,6 +130,8 @@ class Plant {
 
   config::Params p_;
   HydraulicWinch winch_;
+  model::World world_;
+  std::array<HydraulicWinch, kCables> winches_;
   CableGeometry geo_;
   // The geometry as structure of arrays, for ComputeCables.
   CableArray fair_x_, fair_y_, fair_z_, anchor_x_, anchor_y_, anchor_z_;

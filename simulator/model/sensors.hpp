@@ -1,7 +1,10 @@
 // The plant's sensors as Section V installs them: four depth meters near the tension cables'
 // action points A_i (range 0-100 m, resolution 0.01 m), an inclinometer at the centre of the
 // top surface (range +-10 deg, resolution 0.01 deg), and each winch's motor speed and load
-// pressure. Noise is optional, seeded, and off by default.
+// pressure. Each has the noise (seeded), resolution and sample rate of params.yaml's `sensors`:
+// the depth meters and the inclinometer update at their own rates and hold their last reading
+// in between; the speed and pressure signals are fresh at every sample (the drives sample them
+// at each SYNC).
 #pragma once
 
 #include <array>
@@ -30,8 +33,9 @@ class Sensors {
   /// seed fixes the noise sequence; noise is drawn only where a std is > 0.
   Sensors(const config::SensorParams& p, std::uint64_t seed);
 
-  /// Samples every sensor. Does not allocate.
-  SensorReadings Sample(const Plant& plant, const PlantState& x);
+  /// Samples every sensor at time t (s): a sensor whose sample period has not elapsed since its
+  /// last update repeats that reading. Does not allocate.
+  SensorReadings Sample(const Plant& plant, const PlantState& x, double t);
 
   /// Mean of the four depth meters: the platform depth d_0 of Section III.B.
   static double PlatformDepth(const SensorReadings& r);
@@ -42,6 +46,9 @@ class Sensors {
 
   config::SensorParams p_;
   std::mt19937_64 rng_;
+  SensorReadings held_{};  ///< the last readings, for sample-and-hold
+  double next_depth_s_ = 0.0, next_incline_s_ = 0.0;
+  bool sampled_ = false;
   std::normal_distribution<double> normal_{0.0, 1.0};
 };
 

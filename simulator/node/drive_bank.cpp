@@ -93,7 +93,7 @@ DriveOutputs DriveBank::Outputs() const {
   DriveOutputs o;
   for (std::size_t i = 0; i < drives_.size(); ++i) {
     o.valve_v[i] = drives_[i]->valve_command();
-    o.brake[i] = (drives_[i]->status_word() & can::kStatusEnabled) == 0;
+    o.brake[i] = (drives_[i]->status_word() & can::kStatusBrakeEngaged) != 0;
   }
   return o;
 }

@@ -10,7 +10,10 @@ namespace hil::sim {
 namespace {}  // namespace
 
 SimulatedPlant::SimulatedPlant(const config::Params& p, const config::Scenario& sc)
-    : winch_(p.winch), plant_(p, model::ValveModel::kNonlinear, sc.plant), sensors_(p.sensors, sc.seed) {
+    : winch_(p.winch),
+      plant_p_(config::PlantParams(p, sc.world)),
+      plant_(plant_p_, model::ValveModel::kNonlinear, sc.plant, model::World(plant_p_.world, p.platform, sc.seed)),
+      sensors_(plant_p_.sensors, sc.seed) {
   x_ = plant_.Equilibrium({sc.initial_depth_m, sc.initial_heel_deg / kDegPerRad, sc.initial_trim_deg / kDegPerRad});
   for (const config::WinchUncertainty& u : sc.uncertainties) {
     model::CompoundUncertainty cu;
@@ -21,30 +24,24 @@ SimulatedPlant::SimulatedPlant(const config::Params& p, const config::Scenario& 
     cu.offset_start_s = u.offset_start_s;
     plant_.SetUncertainty(static_cast<std::size_t>(u.winch), cu);
   }
-  hold_ = plant_.HoldingInput(x_);
-  sample_ = sensors_.Sample(plant_, x_);
+  sample_ = sensors_.Sample(plant_, x_, 0.0);
 }
 
 std::optional<AlarmEvent> SimulatedPlant::Step(const DriveOutputs& drives, std::chrono::nanoseconds t,
                                                std::chrono::nanoseconds dt) {
   const double t_s = time::ToSeconds(t);
   model::PlantInput in;
-  for (std::size_t i = 0; i < braked_.size(); ++i) {
-    if (drives.brake[i] && !braked_[i]) hold_.valve_v[i] = plant_.HoldingInput(x_).valve_v[i];
-    in.valve_v[i] = drives.brake[i] ? hold_.valve_v[i] : drives.valve_v[i];
-    braked_[i] = drives.brake[i];
-  }
+  in.valve_v = drives.valve_v;
+  in.brake = drives.brake;
   const model::PlantStatus st = plant_.Step(in, x_, t_s, time::ToSeconds(dt));
-  for (std::size_t i = 0; i < braked_.size(); ++i)
-    if (drives.brake[i]) x_.winch[i].speed_rad_s = 0.0;
   if (st != model::PlantStatus::kDiverged) return std::nullopt;
   char text[96];
   std::snprintf(text, sizeof(text), "the plant diverged at t = %.3f s", t_s);
   return AlarmEvent{hil_SEVERITY_CRITICAL, kAlarmPlantDiverged, std::chrono::nanoseconds(0), text};
 }
 
-const model::SensorReadings& SimulatedPlant::SampleSensors() {
-  sample_ = sensors_.Sample(plant_, x_);
+const model::SensorReadings& SimulatedPlant::SampleSensors(std::chrono::nanoseconds t) {
+  sample_ = sensors_.Sample(plant_, x_, time::ToSeconds(t));
   return sample_;
 }
 

@@ -1,7 +1,7 @@
 // The plant as the simulator node runs it: the platform, its cables and eight hydraulic winches
 // (model::Plant) with the scenario's initial rest state and winch uncertainties, its sensors
-// (model::Sensors, seeded by the scenario), and the drives' brakes: a braked winch holds its
-// drum (speed 0) on the valve voltage that held it when the brake came on. Packs what the
+// (model::Sensors, seeded by the scenario), in the scenario's world (config::WorldSpec), and the
+// drives' brakes (model::PlantInput::brake: a braked winch holds its drum). Packs what the
 // controllers may see (hil/sensor_readings) and what only monitoring may see (hil/ground_truth).
 // Reads no clock, does no I/O and does not allocate in a step: time is an argument.
 #pragma once
@@ -33,8 +33,9 @@ class SimulatedPlant {
   /// One plant step from `t` to `t + dt` with the drives' outputs; a braked winch is held. An
   /// alarm (critical, kAlarmPlantDiverged) if the state diverged: the plant must stop then.
   std::optional<AlarmEvent> Step(const DriveOutputs& drives, std::chrono::nanoseconds t, std::chrono::nanoseconds dt);
-  /// Samples the sensors at the current state (draws their noise); Sample() returns it.
-  const model::SensorReadings& SampleSensors();
+  /// Samples the sensors at the current state at time `t` (draws their noise; a sensor between
+  /// its samples holds its reading); Sample() returns it.
+  const model::SensorReadings& SampleSensors(std::chrono::nanoseconds t);
   /// The last sensor sample.
   const model::SensorReadings& Sample() const { return sample_; }
   /// The last sensor sample as hil/sensor_readings at `sample_time`.
@@ -46,11 +47,10 @@ class SimulatedPlant {
 
  private:
   config::WinchParams winch_;
+  config::Params plant_p_;  ///< the parameters in the scenario's world
   model::Plant plant_;
   model::Sensors sensors_;
   model::PlantState x_;
-  model::PlantInput hold_{};
-  std::array<bool, model::kCables> braked_{};
   model::SensorReadings sample_{};
 };
 

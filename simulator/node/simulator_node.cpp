@@ -191,7 +191,7 @@ int SimulatorNode::RunLockstep() {
   spdlog::info("every participant joined: stepping");
   for (std::int64_t k = 0;; ++k) {
     const nanoseconds t = time::StepTime(k, sync_period_);
-    const model::SensorReadings& sample = plant_.SampleSensors();
+    const model::SensorReadings& sample = plant_.SampleSensors(t);
     drives_.Advance(t, sample.speed_rad_s, sample.load_pressure_pa);
     if (due.SensorsDue(k)) PublishSensors(t);
     if (due.TruthDue(k)) PublishTruth(t);
@@ -286,7 +286,7 @@ int SimulatorNode::RunRealTime() {
     overruns_ = sched.Overruns();
     const nanoseconds now = mono_.Now();
     if (!StepPlant(time::StepTime(k, dt_))) return 1;
-    const model::SensorReadings& sample = plant_.SampleSensors();
+    const model::SensorReadings& sample = plant_.SampleSensors(time::StepTime(k + 1, dt_));
     drives_.Advance(now, sample.speed_rad_s, sample.load_pressure_pa);
     if (due.SensorsDue(k)) PublishSensors(now);
     if (due.TruthDue(k)) PublishTruth(now);
