@@ -24,7 +24,8 @@ std::array<double, 2> DivePlanner::Profile(const PlannerState& x, double t) cons
   const double dir = dist >= 0.0 ? 1.0 : -1.0;
   const double d = std::abs(dist);
   double v = std::abs(x.mission.speed_m_per_min) / 60.0;
-  double ta = p_.accel_time_s;
+  // The ramp takes accel_time_s, or longer where that would accelerate faster than the bound.
+  double ta = std::max(p_.accel_time_s, v * 60.0 / p_.max_accel_m_per_min_per_s);
   // Nothing to travel (a hold at the depth reached): already there. The triangular profile
   // below would divide 0 by 0.
   if (!(d > 0.0) || !(v > 0.0)) return {x.mission.target_depth_m, 0.0};
@@ -113,14 +114,36 @@ PlannerOutput DivePlanner::Step(const PlannerInput& in, PlannerState& x, double 
   // Step 1: ideal speed = planned heave rate plus feedback of the depth error, mapped to each
   // tension cable by the inverse kinematics (the tension cables are vertical: dL_i/dz = -1,
   // evaluated from (1)-(5) at the measured attitude).
+  // At rest (arrived, or held and the stop's deceleration over), the depth hold: a depth error
+  // past hold_deadband_m is corrected at hold_speed_m_per_min until it is inside hold_settle_m;
+  // in between every instruction is 0 and the drives' brakes hold the platform.
+  const bool at_rest = vd == 0.0 && (x.phase == DivePhase::kArrived || t > x.stop_time_s);
   double ideal = 0.0;
-  if (x.phase != DivePhase::kArrived) ideal = std::clamp(vd + p_.depth_gain_per_s * 60.0 * (zd - d0), -vmax, vmax);
+  if (at_rest) {
+    const double err = zd - d0;
+    if (std::abs(err) > p_.hold_deadband_m) x.hold_correcting = true;
+    else if (std::abs(err) < p_.hold_settle_m) x.hold_correcting = false;
+    ideal = x.hold_correcting ? std::copysign(p_.hold_speed_m_per_min, err) : 0.0;
+  } else {
+    x.hold_correcting = false;
+    ideal = std::clamp(vd + p_.depth_gain_per_s * 60.0 * (zd - d0), -vmax, vmax);
+  }
   out.ideal_speed_m_per_min = ideal;
   const model::Pose pose{d0, in.heel_rad, in.trim_rad};
   const double h = 0.01;  // m, finite-difference step of the inverse kinematics
   const model::Pose deeper{d0 + h, in.heel_rad, in.trim_rad};
   // Step 2: attitude monitoring and adjustment (28)-(31).
-  out.adjusting_attitude = std::abs(in.heel_rad) >= p_.safe_heel_rad || std::abs(in.trim_rad) >= p_.safe_trim_rad;
+  // Adjusting starts when the attitude leaves the safety range and goes on until both angles are
+  // inside attitude_release_fraction of it (hysteresis: it levels the platform rather than
+  // leaving it at the range's edge), at rest as well as while diving.
+  const double ah = std::abs(in.heel_rad), ab = std::abs(in.trim_rad);
+  const double rf = p_.attitude_release_fraction;
+  if (ah >= p_.safe_heel_rad || ab >= p_.safe_trim_rad) x.adjusting_attitude = true;
+  else if (ah < rf * p_.safe_heel_rad && ab < rf * p_.safe_trim_rad) x.adjusting_attitude = false;
+  out.adjusting_attitude = x.adjusting_attitude;
+  // (30) with |V_ii| / epsilon plus attitude_gain_per_s: the paper's term alone corrects with
+  // the time constant epsilon / V (40 min at 2 m/min) and not at all at rest.
+  const double att_gain_per_min = p_.attitude_gain_per_s * 60.0;
   double mooring_sum = 0.0;
   for (int i = 0; i < 4; ++i) {
     const double dl_dz = -(model::Cable(geo_, i, deeper, {}).length_m - model::Cable(geo_, i, pose, {}).length_m) / h;
@@ -128,7 +151,7 @@ PlannerOutput DivePlanner::Step(const PlannerInput& in, PlannerState& x, double 
     const double delta_d = in.depth_m[i] - d0;  // Delta d_li
     // (30) with |V_ii|: as printed, V_ii / eps * Delta d breaks (29) on an ascent (V_ii < 0),
     // where it would slow the deeper corner's rise instead of speeding it.
-    const double f = out.adjusting_attitude ? std::abs(vii) / p_.epsilon_m * delta_d : 0.0;
+    const double f = out.adjusting_attitude ? (std::abs(vii) / p_.epsilon_m + att_gain_per_min) * delta_d : 0.0;
     out.tension_m_per_min[i] = std::clamp(vii - f, -vmax, vmax);  // (31)
     // Step 3: mooring j follows the tension winch of its own corner, scaled by dL'/dL of (8):
     // the vertical run of (8) is measured at this corner, the horizontal offsets a_Delta and

@@ -42,6 +42,8 @@ struct PlannerState {
   DivePhase phase = DivePhase::kIdle;
   /// A hold: from this time on the profile decelerates to rest at its own rate (infinity: none).
   double stop_time_s = std::numeric_limits<double>::infinity();
+  bool hold_correcting = false;     ///< at rest, correcting a depth error past hold_deadband_m
+  bool adjusting_attitude = false;  ///< (31) active: left the safety range, not yet back well inside
 };
 
 /// Layer 1's outputs, speeds in m/min, positive hauling in (diving).

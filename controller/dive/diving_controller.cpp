@@ -1,6 +1,8 @@
 #include "controller/dive/diving_controller.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace hil::control {
 namespace {
@@ -16,11 +18,50 @@ WinchInstructions Join(const std::array<double, 4>& tension, const std::array<do
 }  // namespace
 
 DivingController::DivingController(const config::DivePlannerParams& planner, const config::GeometryParams& geometry,
-                                   const config::SyncParams& sync)
+                                   const config::SyncParams& sync, const config::WinchParams& winch)
     : p_(planner),
       planner_(planner, geometry),
       sync_tension_(sync.tension_gain, sync.min_speed_m_per_min),
-      sync_mooring_(sync.mooring_gain, sync.min_speed_m_per_min) {}
+      sync_mooring_(sync.mooring_gain, sync.min_speed_m_per_min) {
+  // T_s = D_m p_L balances T_L = R F / n at rest: F = p_L D_m n / R.
+  const double dm = winch.displacement_m3_per_rev / (2.0 * std::numbers::pi);
+  newton_per_pa_ = dm * winch.reduction_ratio / winch.drum_radius_m;
+  hold_n_ = newton_per_pa_ * winch.supply_pressure_pa;
+  share_gain_per_n_ = sync.load_sharing_gain_m_per_min_per_kn / 1e3;
+  share_time_s_ = sync.load_sharing_time_s;
+}
+
+TensionEvents DivingController::StepLoads(const std::array<double, 8>& load_pressure_pa, double ratio, double dt) {
+  TensionEvents ev;
+  std::uint8_t high = 0;
+  for (std::size_t i = 0; i < 8; ++i) {
+    const double f = std::isfinite(load_pressure_pa[i]) ? load_pressure_pa[i] * newton_per_pa_ : 0.0;
+    ev.tension_n[i] = f;
+    // Hysteresis of 5 % of the threshold, so that noise at the threshold raises it once.
+    const double on = p_.tension_alarm_fraction * hold_n_, off = 0.95 * on;
+    const bool was = (high_ >> i) & 1u;
+    if (f > on || (was && f > off)) high |= static_cast<std::uint8_t>(1u << i);
+  }
+  ev.entered_high = static_cast<std::uint8_t>(high & ~high_);
+  high_ = high;
+  // The load pressure carries the motor's acceleration torque as well (J_m x1' is tens of kN of
+  // apparent tension while the winches speed up): the sharing acts on the imbalance low-passed
+  // over sync.load_sharing_time_s.
+  const double a = std::clamp(dt / share_time_s_, 0.0, 1.0);
+  for (std::size_t j = 0; j < 4; ++j) {
+    const bool moving = plan_.tension_m_per_min[j] != 0.0;
+    const bool seen = std::isfinite(load_pressure_pa[j]) && std::isfinite(load_pressure_pa[4 + j]);
+    if (!moving || !seen) {
+      imbalance_n_[j] = 0.0;
+      share_[j] = 0.0;
+      continue;
+    }
+    imbalance_n_[j] += a * (ratio * ev.tension_n[j] - ev.tension_n[4 + j] - imbalance_n_[j]);
+    // The mooring winch hauls in faster while the tension cable carries more than its share.
+    share_[j] = share_gain_per_n_ * imbalance_n_[j];
+  }
+  return ev;
+}
 
 AttitudeEvents DivingController::StepPlanner(const PlannerInput& in, PlannerState& state, double t) {
   // Section II.E's watch: entering the unsafe range and passing the hard limits, once each per
@@ -46,11 +87,17 @@ WinchInstructions DivingController::StepSync(const WinchInstructions& measured_m
   ti.criterion_m_per_min = plan_.ideal_speed_m_per_min;
   mi.criterion_m_per_min = plan_.mooring_ideal_m_per_min;
   const SyncOutput to = sync_tension_.Step(ti), mo = sync_mooring_.Step(mi);
-  return Join(to.instruction_m_per_min, mo.instruction_m_per_min);
+  // The load sharing goes on after layer 2: inside it, a correction that is not proportional to
+  // the plan would change the ratios (32) normalises by and the synchronizer would fight it.
+  std::array<double, 4> mooring = mo.instruction_m_per_min;
+  for (std::size_t i = 0; i < 4; ++i) mooring[i] += share_[i];
+  return Join(to.instruction_m_per_min, mooring);
 }
 
 WinchInstructions DivingController::PlanInstructions() const {
-  return Join(plan_.tension_m_per_min, plan_.mooring_m_per_min);
+  std::array<double, 4> mooring = plan_.mooring_m_per_min;
+  for (std::size_t i = 0; i < 4; ++i) mooring[i] += share_[i];
+  return Join(plan_.tension_m_per_min, mooring);
 }
 
 }  // namespace hil::control

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 
 #include "config/params.hpp"
 #include "controller/dive/dive_planner.hpp"
@@ -23,11 +24,21 @@ struct AttitudeEvents {
 /// Instructions of the eight winches, T1..T4 then M1..M4, m/min.
 using WinchInstructions = std::array<double, 8>;
 
+/// What the load watch saw at one step: bit i (T1..T4, M1..M4) set on the step winch i's cable
+/// tension passed planner.tension_alarm_fraction of what the winch holds at p_s (once per
+/// excursion).
+struct TensionEvents {
+  std::uint8_t entered_high = 0;
+  std::array<double, 8> tension_n{};  ///< each cable's tension as the load pressure gives it, N
+};
+
 /// Layer 1 and layer 2 of one platform.
 class DivingController {
  public:
+  /// `winch` gives the tension a load pressure means (F = p_L D_m n / R) and what a winch holds
+  /// (D_m p_s n / R).
   DivingController(const config::DivePlannerParams& planner, const config::GeometryParams& geometry,
-                   const config::SyncParams& sync);
+                   const config::SyncParams& sync, const config::WinchParams& winch);
 
   /// Layer 1's planner (mission management starts and stops its profile).
   const DivePlanner& planner() const { return planner_; }
@@ -48,12 +59,27 @@ class DivingController {
   /// The last plan's instructions without synchronization (layer 2 off), non-finite ones as 0.
   WinchInstructions PlanInstructions() const;
 
+  /// The load watch and the load sharing, on the measured load pressures (T1..T4, M1..M4, Pa;
+  /// a non-finite one is left out): each cable's tension against the alarm threshold, and per
+  /// corner the correction of the mooring winch's instruction that keeps its tension at
+  /// cable.mooring_tension_ratio times the tension winch's (sync.load_sharing_gain_*, on the
+  /// imbalance low-passed over sync.load_sharing_time_s; dt is the time since the last call),
+  /// added by the next StepSync (after layer 2) and PlanInstructions while the corner's tension
+  /// winch is instructed to move.
+  TensionEvents StepLoads(const std::array<double, 8>& load_pressure_pa, double mooring_tension_ratio, double dt);
+  /// The mooring winches' load-sharing corrections, m/min.
+  const std::array<double, 4>& LoadSharing() const { return share_; }
+
  private:
   config::DivePlannerParams p_;
   DivePlanner planner_;
   RelativeCoupling sync_tension_, sync_mooring_;
   PlannerOutput plan_{};
   bool unsafe_ = false, beyond_ = false;  ///< the watch's last state
+  double newton_per_pa_, hold_n_, share_gain_per_n_, share_time_s_;
+  std::array<double, 4> imbalance_n_{};  ///< low-passed ratio F_T - F_M per corner, N
+  std::array<double, 4> share_{};        ///< load-sharing correction of M1..M4, m/min
+  std::uint8_t high_ = 0;                ///< winches above the alarm threshold
 };
 
 }  // namespace hil::control

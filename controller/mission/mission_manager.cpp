@@ -44,7 +44,7 @@ MissionDecision MissionManager::Apply(const MissionRequest& r, double d0, double
         return {false, "target depth out of range"};
       if (!std::isfinite(r.speed_m_per_min) || r.speed_m_per_min < limits_.min_speed_m_per_min ||
           r.speed_m_per_min > limits_.max_speed_m_per_min)
-        return {false, "speed out of range"};
+        return {false, kSpeedOutOfRange};
       if (state_ == MissionState::kIdle) return {false, "not ready: plant not seen yet"};
       if (state_ == MissionState::kDiving || state_ == MissionState::kSurfacing)
         return {false, "a mission is in progress"};

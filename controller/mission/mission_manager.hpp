@@ -28,6 +28,11 @@ struct MissionRequest {
   double speed_m_per_min = 0.0;  ///< start only
 };
 
+/// The refusal of a start whose speed is outside the limits, and why the limits are where they are.
+inline constexpr const char* kSpeedOutOfRange =
+    "speed out of range: below planner.min_speed_m_per_min the platform's heave oscillation alone exceeds "
+    "Section II.E's 5 % of the speed; above planner.max_speed_m_per_min the winches' rated speed";
+
 /// The answer to a command: accepted, or refused with a reason (a static string).
 struct MissionDecision {
   bool accepted = false;

@@ -28,6 +28,9 @@ using std::chrono::nanoseconds;
 
 enum Token : dds_attach_t { kTick = 1, kSensors, kStates, kCommands };
 
+// The cables' names, T1..T4 then M1..M4 (docs/icd.md).
+constexpr std::array<const char*, 8> kWinchNames{"T1", "T2", "T3", "T4", "M1", "M2", "M3", "M4"};
+
 class MasterNode {
  public:
   MasterNode(const MasterOptions& o, const config::Params& p, time::Clock& wall)
@@ -36,8 +39,9 @@ class MasterNode {
         mono_(wall),
         part_(o.dds),
         ws_(part_),
-        diving_(p.planner, p.geometry, p.sync),
-        mission_(diving_.planner(), {1.0, 100.0, 0.1, p.planner.max_speed_m_per_min}),
+        diving_(p.planner, p.geometry, p.sync, p.winch),
+        mission_(diving_.planner(),
+                 {1.0, p.sensors.depth_range_max_m, p.planner.min_speed_m_per_min, p.planner.max_speed_m_per_min}),
         t_sensors_(part_),
         t_states_(part_),
         t_cmd_(part_),
@@ -248,6 +252,17 @@ class MasterNode {
     if (!mission_.outputs_zero() && have_sensors_) {
       control::WinchInstructions measured;
       for (std::size_t i = 0; i < 8; ++i) measured[i] = have_states_ ? states_.speed_m_per_min[i] : 0.0;
+      if (have_states_) {
+        std::array<double, 8> pressure{};
+        for (std::size_t i = 0; i < 8; ++i) pressure[i] = states_.load_pressure_pa[i];
+        const control::TensionEvents te =
+            diving_.StepLoads(pressure, p_.cable.mooring_tension_ratio, time::ToSeconds(period_));
+        for (std::size_t i = 0; i < 8; ++i)
+          if ((te.entered_high >> i) & 1u)
+            alarms_.Raise(hil_SEVERITY_WARNING, hil_ALARM_TENSION_HIGH, now_,
+                          "cable %s tension %.0f kN: past %.0f %% of what its winch holds at the supply pressure",
+                          kWinchNames[i], te.tension_n[i] / 1e3, 100.0 * p_.planner.tension_alarm_fraction);
+      }
       const control::WinchInstructions v = diving_.StepSync(measured);
       for (std::size_t i = 0; i < 8; ++i) out.speed_m_per_min[i] = v[i];
       out.ideal_speed_m_per_min = plan_.ideal_speed_m_per_min;

@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace hil::control {
 namespace {
 double Sgn(double v) { return (v > 0.0) - (v < 0.0); }
 double Clamp(double v, double lim) { return std::clamp(v, -lim, lim); }
+// v with a band of half-width w around 0 taken out: 0 inside, v -+ w outside.
+double DeadZone(double v, double w) { return v > w ? v - w : (v < -w ? v + w : 0.0); }
 }  // namespace
 
 ArbfnnBsmc::ArbfnnBsmc(const config::ArbfnnParams& p, const config::WinchParams& winch, NominalWinchModel::B3 b3)
@@ -50,24 +53,44 @@ ValveCommand ArbfnnBsmc::Step(const SpeedReference& ref, const WinchFeedback& fb
   const double ls1 = x.delta_hat1 * x.delta_hat1 * z1 / (x.delta_hat1 * std::abs(z1) + decay);  // (44)
   const double les1 = le1 + ls1;
   const double x2d_raw = (-c.a1 * x1 - c.a3 + ref.accel_rad_s2 - les1 - p_.k1 * z1) / c.a2;  // (40)
-  // The motor cannot make more than D_m p_s: past it the virtual control is saturated and the
-  // sliding surface's integral is held (anti-windup).
-  const double t_max = model_.MaxTorque();
+  // The motor cannot make more than D_m p_s, and close to it the valve has no pressure drop
+  // left to make the flow the motor needs: the virtual control is clamped below it.
+  const double t_max = p_.max_torque_fraction * model_.MaxTorque();
   const double x2d = std::clamp(x2d_raw, -t_max, t_max);
-  const bool saturated = x2d != x2d_raw;
-  // dx2d/dt of (46): the backward difference of x2d, so that a disturbance seen in the
-  // measured speed acts at once; on the first step, the model's own estimate of dx1/dt.
-  double x2d_dot;
-  if (x.primed) {
-    x2d_dot = (x2d - x.last_x2d) / dt;
-  } else {
+  // dx2d/dt of (46). x2d carries k1 J_m z1, so a backward difference of it is k1 J_m / dt
+  // (4.6e5 N m s/rad at 5 ms) times the speed sensor's noise. The command filter instead passes
+  // x2d through a critically damped 2nd-order filter at command_filter_hz and hands step 2 the
+  // filter's output and its derivative (command-filtered backstepping, docs/controller.md). On
+  // the first step the filter starts at x2d with the model's own estimate of dx2d/dt.
+  double x2d_ref, x2d_dot;
+  if (!x.primed) {
     const double x1_dot = c.a1 * x1 + c.a2 * x2 + c.a3 + les1;
-    x2d_dot = (-c.a1 * x1_dot + ref.jerk_rad_s3 - p_.k1 * (x1_dot - ref.accel_rad_s2)) / c.a2;
+    x.x2d_c = x2d;
+    x.x2d_c_dot = (-c.a1 * x1_dot + ref.jerk_rad_s3 - p_.k1 * (x1_dot - ref.accel_rad_s2)) / c.a2;
+    x2d_ref = x.x2d_c;
+    x2d_dot = x.x2d_c_dot;
+  } else if (p_.command_filter_hz > 0.0) {
+    const double w = 2.0 * std::numbers::pi * p_.command_filter_hz;
+    // Semi-implicit Euler, stable for w dt < 2 (the loader keeps w dt <= 1).
+    x.x2d_c_dot += dt * (w * w * (x2d - x.x2d_c) - 2.0 * w * x.x2d_c_dot);
+    x.x2d_c += dt * x.x2d_c_dot;
+    x2d_ref = x.x2d_c;
+    x2d_dot = x.x2d_c_dot;
+  } else {
+    x2d_ref = x2d;
+    x2d_dot = (x2d - x.last_x2d) / dt;
   }
 
   // Step 2, (46)-(55): integral sliding surface, exponential reaching law.
-  const double z2 = x2 - x2d;
-  const double z2_integral = saturated ? x.z2_integral : x.z2_integral + z2 * dt;
+  const double z2 = x2 - x2d_ref;
+  // Anti-windup: the sliding surface's integral is held while the valve is at its limit and
+  // z2 would wind it further that way (the actuator, not the clamp of x2d, is what cannot
+  // follow). With x2d at D_m p_s the integral must go on: it is what makes up a winch whose
+  // leakage or valve gain differs from the model's (a few percent of C_lm p_L is several
+  // hundred N m/s, as much as the feedback terms give).
+  const double u_lim = model_.ValveLimit();
+  const bool winding = (x.last_valve_v >= u_lim && z2 < 0.0) || (x.last_valve_v <= -u_lim && z2 > 0.0);
+  const double z2_integral = winding ? x.z2_integral : x.z2_integral + z2 * dt;
   const double s = z2 + p_.lambda_s * z2_integral;  // (47)
   double le2 = 0.0;
   for (int j = 0; j < n; ++j) {
@@ -86,18 +109,23 @@ ValveCommand ArbfnnBsmc::Step(const SpeedReference& ref, const WinchFeedback& fb
   // vanishes (chatter, delay, quantisation) cannot integrate them up to the bound.
   const double lim = p_.adaptation_limit;
   const double forget = dt * p_.leakage_per_s;
+  // Dead zones: inside the band the sensors' noise keeps z1 and s in, the laws learn nothing
+  // (a noise that is never zero would otherwise integrate delta_hat1 and phi_hat2 up, and with
+  // them the gains that amplify the noise); outside it they learn from the excess.
+  const double z1a = DeadZone(z1, p_.dead_zone_z1_rad_s);
+  const double sa = DeadZone(s, p_.dead_zone_s_n_m);
   for (int j = 0; j < n; ++j) {
     const double dphi1 = phi1[j] * (z1 - x.xi1[j]) / (p_.rbf_width_1_rad_s * p_.rbf_width_1_rad_s);
     const double dphi2 = phi2[j] * (z2 - x.xi2[j]) / (p_.rbf_width_2_n_m * p_.rbf_width_2_n_m);
     const double w1 = x.w1[j], w2 = x.w2[j];
     const double xi1_0 = (j - 1) * p_.rbf_spacing_1_rad_s, xi2_0 = (j - 1) * p_.rbf_spacing_2_n_m;
-    x.w1[j] = Clamp(w1 + dt * p_.mu11 * phi1[j] * z1 - forget * w1, lim);
-    x.xi1[j] = Clamp(x.xi1[j] + dt * p_.mu12 * z1 * w1 * dphi1 - forget * (x.xi1[j] - xi1_0), lim);
-    x.w2[j] = Clamp(w2 + dt * p_.mu21 * phi2[j] * s - forget * w2, lim);
-    x.xi2[j] = Clamp(x.xi2[j] + dt * p_.mu22 * s * w2 * dphi2 - forget * (x.xi2[j] - xi2_0), lim);
+    x.w1[j] = Clamp(w1 + dt * p_.mu11 * phi1[j] * z1a - forget * w1, lim);
+    x.xi1[j] = Clamp(x.xi1[j] + dt * p_.mu12 * z1a * w1 * dphi1 - forget * (x.xi1[j] - xi1_0), lim);
+    x.w2[j] = Clamp(w2 + dt * p_.mu21 * phi2[j] * sa - forget * w2, lim);
+    x.xi2[j] = Clamp(x.xi2[j] + dt * p_.mu22 * sa * w2 * dphi2 - forget * (x.xi2[j] - xi2_0), lim);
   }
-  x.delta_hat1 = std::min(x.delta_hat1 + dt * p_.r1 * std::abs(z1) - forget * x.delta_hat1, lim);
-  x.phi_hat2 = std::min(x.phi_hat2 + dt * p_.r2 * std::abs(s) - forget * x.phi_hat2, lim);
+  x.delta_hat1 = std::min(x.delta_hat1 + dt * p_.r1 * std::abs(z1a) - forget * x.delta_hat1, lim);
+  x.phi_hat2 = std::min(x.phi_hat2 + dt * p_.r2 * std::abs(sa) - forget * x.phi_hat2, lim);
   x.z2_integral = z2_integral;
   x.last_valve_v = u;
   x.last_x2d = x2d;

@@ -20,6 +20,8 @@ struct ArbfnnState {
   double z2_integral = 0.0;                ///< int z2 dt of the sliding surface (47)
   double last_valve_v = 0.0;               ///< for sgn(u) in b3
   double last_x2d = 0.0;                   ///< x2d of the previous step, for dx2d/dt
+  double x2d_c = 0.0;                      ///< the command filter's x2d (step 2's reference)
+  double x2d_c_dot = 0.0;                  ///< the command filter's dx2d/dt
   bool primed = false;                     ///< a previous step exists
   // Diagnostics of the last step.
   double z1 = 0.0, z2 = 0.0, s = 0.0, x2d = 0.0, lambda_e1 = 0.0, lambda_e2 = 0.0;

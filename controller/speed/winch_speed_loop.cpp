@@ -11,7 +11,9 @@ WinchSpeedLoop::WinchSpeedLoop(const config::Params& p, SpeedLaw law)
       law_(law),
       arbfnn_(p.arbfnn, p.winch),
       pid_(p.pid, p.winch.valve_limit_v),
-      filter_(p.speed_loop) {}
+      filter_(p.speed_loop),
+      brake_delay_s_(p.speed_loop.brake_delay_s),
+      brake_speed_rad_s_(p.speed_loop.brake_speed_rad_s) {}
 
 WinchSpeedState WinchSpeedLoop::InitialState() const {
   WinchSpeedState x;
@@ -26,6 +28,21 @@ WinchSpeedOutput WinchSpeedLoop::Step(const WinchSpeedInput& in, WinchSpeedState
     out.status = StepStatus::kInputsLost;
     return out;
   }
+  // Not commanded: the instruction is 0 and the reference has come to rest for brake_delay_s.
+  // The drive is disabled (its brake holds the drum) and the law starts clean on release.
+  const bool idle = in.instruction_m_per_min == 0.0 && std::abs(x.filter.speed_rad_s) < brake_speed_rad_s_;
+  x.idle_s = idle ? x.idle_s + h : 0.0;
+  if (x.idle_s >= brake_delay_s_) {
+    if (!x.braked) {
+      const double idle_s = x.idle_s;
+      Reset(x);
+      x.idle_s = idle_s;
+      x.braked = true;
+    }
+    out.status = StepStatus::kOk;
+    return out;
+  }
+  x.braked = false;
   const double r = model::MPerMinToRadPerSec(in.instruction_m_per_min, winch_);
   const SpeedReference ref = filter_.Step(r, x.filter, h);
   const ValveCommand cmd =

@@ -22,6 +22,8 @@ struct WinchSpeedState {
   ReferenceFilterState filter{};
   ArbfnnState arbfnn{};
   PidState pid{};
+  double idle_s = 0.0;  ///< how long the instruction has been 0 with x1d at rest
+  bool braked = false;  ///< not commanded: the drive is disabled and brakes
 };
 
 /// One cycle's inputs.
@@ -55,7 +57,9 @@ class WinchSpeedLoop {
 
   /// One cycle at time t (s) with period h (s). Lost inputs: the safe output (0 V, not
   /// enabled) and `x` reset, so that the loop starts clean when they come back. A non-finite
-  /// command is never passed on: the safe output instead.
+  /// command is never passed on: the safe output instead. Not commanded (an instruction of 0
+  /// for speed_loop.brake_delay_s with the reference at rest): not enabled, so that the drive's
+  /// brake holds the winch, and the law reset; the next non-zero instruction enables it again.
   WinchSpeedOutput Step(const WinchSpeedInput& in, WinchSpeedState& x, double t, double h);
 
   /// The law this loop runs.
@@ -67,6 +71,7 @@ class WinchSpeedLoop {
   ArbfnnBsmc arbfnn_;
   PidSpeed pid_;
   ReferenceFilter filter_;
+  double brake_delay_s_, brake_speed_rad_s_;
 };
 
 }  // namespace hil::control

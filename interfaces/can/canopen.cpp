@@ -60,6 +60,7 @@ std::uint16_t DriveNode::status_word() const {
   std::uint16_t s = 0;
   if (powered_) s |= kStatusReady;
   if (state_ == NmtState::kOperational && !master_lost_ && (pending_control_ & kControlEnable)) s |= kStatusEnabled;
+  if ((s & kStatusEnabled) == 0) s |= kStatusBrakeEngaged;
   if (fault_ || measurement_bad_) s |= kStatusFault;
   if (master_lost_) s |= kStatusMasterLost;
   return s;

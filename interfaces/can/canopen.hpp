@@ -47,6 +47,9 @@ inline constexpr std::uint16_t kStatusReady = 0x0001;       ///< drive powered a
 inline constexpr std::uint16_t kStatusEnabled = 0x0002;     ///< operational, valve follows RPDO
 inline constexpr std::uint16_t kStatusFault = 0x0008;       ///< an EMCY is active
 inline constexpr std::uint16_t kStatusMasterLost = 0x0010;  ///< master heartbeat timed out
+/// The spring-applied brake holds the drum: the drive is not enabled (not operational, master
+/// lost, or disabled by the controller's control word).
+inline constexpr std::uint16_t kStatusBrakeEngaged = 0x0020;
 // Control word bits of RPDO1.
 inline constexpr std::uint16_t kControlEnable = 0x0001;  ///< valve follows the command
 inline constexpr std::uint16_t kControlFaultReset = 0x0080;
