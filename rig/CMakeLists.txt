@@ -4,7 +4,7 @@ add_subdirectory(web)
 
 add_library(hil_closed_loop scenario/closed_loop.cpp)
 target_include_directories(hil_closed_loop PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hil_closed_loop PUBLIC hil_plant hil_sensors hil_diving_controller hil_winch_speed_loop
+target_link_libraries(hil_closed_loop PUBLIC hil_world hil_plant hil_sensors hil_diving_controller hil_winch_speed_loop
                       hil_winch_units)
 
 add_library(hil_benches scenario/benches.cpp)

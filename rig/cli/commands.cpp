@@ -49,6 +49,16 @@ Json DiveJson(const DiveResult& r, double wall_s) {
               {"velocity_error_pct", Stats(r.velocity_error_pct)},
               {"alpha_deg", Stats(r.heel_deg)},
               {"beta_deg", Stats(r.trim_deg)},
+              {"alpha_signed_deg", Stats(r.heel_signed_deg)},
+              {"beta_signed_deg", Stats(r.trim_signed_deg)},
+              {"max_tension_kn", r.max_tension_kn},
+              {"final_alpha_deg", r.final_heel_deg},
+              {"final_beta_deg", r.final_trim_deg},
+              {"ends_in_safety_range", r.ends_in_safety_range},
+              {"world", r.options.world.ideal ? "ideal" : "lake"},
+              {"noise_scale", r.options.world.noise_scale},
+              {"seed", r.options.seed},
+              {"controller", ControllerName(r.options.controller)},
               {"final_depth_error_m", r.final_depth_error_m},
               {"requirements", {{"depth", r.req_depth}, {"speed", r.req_speed}, {"attitude", r.req_attitude}}},
               {"sim_time_s", r.sim_time_s},
@@ -110,14 +120,29 @@ void WriteDiveFigure(const DiveResult& r, const fs::path& dir, const std::string
 
 int RunDiveCommand(const DiveArgs& a) {
   const config::Params p = LoadParamsArg(a.params_file);
-  std::fprintf(stderr, "dive %.1f m -> %.1f m at %.2f m/min (%s, sync %s)...\n", a.dive.from_m, a.dive.to_m,
-               a.dive.speed_m_per_min, ControllerName(a.dive.controller), a.dive.sync ? "on" : "off");
+  const double vmin = p.planner.min_speed_m_per_min, vmax = p.planner.max_speed_m_per_min;
+  if (!(a.dive.speed_m_per_min >= vmin && a.dive.speed_m_per_min <= vmax)) {
+    std::fprintf(stderr,
+                 "hil-rig dive: --speed %g m/min is outside the speeds layer 1 accepts; expected %g..%g m/min "
+                 "(planner.min_speed_m_per_min, planner.max_speed_m_per_min): slower, the platform's heave "
+                 "oscillation alone exceeds Section II.E's 5 %% of the speed; faster, the winches' rated speed "
+                 "(docs/controller.md)\n",
+                 a.dive.speed_m_per_min, vmin, vmax);
+    return 2;
+  }
+  std::fprintf(stderr, "dive %.1f m -> %.1f m at %.2f m/min (%s, sync %s, %s world, noise x%g, seed %llu)...\n",
+               a.dive.from_m, a.dive.to_m, a.dive.speed_m_per_min, ControllerName(a.dive.controller),
+               a.dive.sync ? "on" : "off", a.dive.world.ideal ? "ideal" : "lake", a.dive.world.noise_scale,
+               static_cast<unsigned long long>(a.dive.seed));
   Stopwatch sw;
   const DiveResult r = RunDive(p, a.dive);
   const double wall = sw.Seconds();
   PrintDiveTable(r, nullptr,
                  "Dive " + report::Format(a.dive.from_m, 1) + " m to " + report::Format(a.dive.to_m, 1) + " m at " +
                      report::Format(a.dive.speed_m_per_min, 2) + " m/min");
+  std::printf("heel alpha %.3f..%.3f deg, trim beta %.3f..%.3f deg; largest cable tension %.1f kN\n",
+              r.heel_signed_deg.min, r.heel_signed_deg.max, r.trim_signed_deg.min, r.trim_signed_deg.max,
+              r.max_tension_kn);
   std::printf("simulated %.1f s in %.3f s of wall time (%.0fx real time)\n", r.sim_time_s, wall, r.sim_time_s / wall);
   if (!a.json_file.empty()) WriteJson(DiveJson(r, wall), a.json_file);
   if (!a.out_dir.empty()) WriteDiveFigure(r, a.out_dir, "dive", "Dive (cf. Figs. 22-23)");

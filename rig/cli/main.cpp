@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "hil-rig 0.1.0");
 
   hil::rig::DiveArgs dive;
-  std::string controller = "arbfnn-bsmc", sync = "on";
+  std::string controller = "arbfnn-bsmc", sync = "on", world = "lake";
   auto* d = app.add_subcommand("dive",
                                "One closed-loop dive of the full plant with all three layers, in "
                                "simulated time; prints a Table 6/7-style summary and the Section II.E verdict");
@@ -82,7 +82,9 @@ int main(int argc, char** argv) {
       ->check(Between(1.0, 100.0, "a depth in [1, 100] m"));
   d->add_option("--speed", dive.dive.speed_m_per_min, "dive speed (m/min)")
       ->default_val(1.5)
-      ->check(Between(0.1, 3.5, "a speed in [0.1, 3.5] m/min"));
+      ->check(Between(0.0, 10.0,
+                      "a speed in m/min, inside the parameters' planner.min_speed_m_per_min.."
+                      "max_speed_m_per_min (0.5..3.5 by default)"));
   d->add_option("--alpha0", dive.dive.heel0_deg, "initial heel alpha (deg)")
       ->default_val(0.0)
       ->check(Between(-5.0, 5.0, "an angle in [-5, 5] deg"));
@@ -93,7 +95,13 @@ int main(int argc, char** argv) {
       ->default_val("arbfnn-bsmc")
       ->check(CLI::IsMember({"arbfnn-bsmc", "pid"}));
   d->add_option("--sync", sync, "layer-2 synchronous control")->default_val("on")->check(CLI::IsMember({"on", "off"}));
-  d->add_option("--seed", dive.dive.seed, "sensor noise seed")->default_val(1);
+  d->add_option("--seed", dive.dive.seed, "seed of the world: sensor noise, current, winch spread")->default_val(1);
+  d->add_option("--world", world, "the plant's world: lake (Section V: noise, current, asymmetry) or ideal")
+      ->default_val("lake")
+      ->check(CLI::IsMember({"lake", "ideal"}));
+  d->add_option("--noise-scale", dive.dive.world.noise_scale, "multiplies every sensor's noise (0: noiseless)")
+      ->default_val(1.0)
+      ->check(Between(0.0, 100.0, "a factor in [0, 100]"));
   d->add_option("--params", dive.params_file, "parameter file (default: the built-in config/params.yaml)")
       ->check(ReadableFile("a parameter file (YAML)"));
   d->add_option("--out", dive.out_dir, "write the time series (CSV) and figures (PNG) here");
@@ -220,6 +228,7 @@ int main(int argc, char** argv) {
       dive.dive.controller =
           controller == "pid" ? hil::rig::SpeedControllerKind::kPid : hil::rig::SpeedControllerKind::kArbfnnBsmc;
       dive.dive.sync = sync == "on";
+      if (world == "ideal") dive.dive.world = hil::config::WorldSpec::Ideal();
       return hil::rig::RunDiveCommand(dive);
     }
     if (rn->parsed()) {

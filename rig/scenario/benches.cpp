@@ -49,10 +49,12 @@ control::SpeedReference ToReference(const CurvePoint& c, const config::WinchPara
 }
 
 // Average, maximum and minimum of |x| over the samples added.
-class AbsAccumulator {
+// min, mean and max of a signal (signed, or of its magnitude).
+template <bool kMagnitude>
+class StatsAccumulator {
  public:
   void Add(double v) {
-    v = std::abs(v);
+    if constexpr (kMagnitude) v = std::abs(v);
     max_ = n_ == 0 ? v : std::max(max_, v);
     min_ = n_ == 0 ? v : std::min(min_, v);
     sum_ += v;
@@ -65,6 +67,8 @@ class AbsAccumulator {
   double sum_ = 0, max_ = 0, min_ = 0;
   std::size_t n_ = 0;
 };
+using AbsAccumulator = StatsAccumulator<true>;
+using SignedAccumulator = StatsAccumulator<false>;
 
 }  // namespace
 
@@ -263,6 +267,7 @@ AttitudeBenchResult RunAttitudeBench(const config::Params& base, const config::R
   p.planner.epsilon_m = epsilon_m;
   const auto& ab = r.attitude;
   ClosedLoopOptions o;
+  o.world = config::WorldSpec::Ideal();  // Section IV: the paper's perfect plant
   o.initial_pose = {ab.start_depth_m, heel0_deg / kDegPerRad, trim0_deg / kDegPerRad};
   ClosedLoop loop(p, o);
   loop.StartMission({ab.target_depth_m, ab.speed_m_per_min});
@@ -300,6 +305,7 @@ DiveResult RunDive(const config::Params& p, const DiveOptions& o) {
   lo.controller = o.controller;
   lo.sync = o.sync;
   lo.seed = o.seed;
+  lo.world = o.world;
   lo.initial_pose = {o.from_m, o.heel0_deg / kDegPerRad, o.trim0_deg / kDegPerRad};
   ClosedLoop loop(p, lo);
   loop.StartMission({o.to_m, o.speed_m_per_min});
@@ -317,6 +323,7 @@ DiveResult RunDive(const config::Params& p, const DiveOptions& o) {
        "mooring1_kn", "load_pressure1_mpa", "valve1_v"},
       static_cast<std::size_t>(end * 10 + 2));
   AbsAccumulator depth_err, vel_err, vel_pct, heel, trim;
+  SignedAccumulator heel_signed, trim_signed;
   const std::int64_t every = loop.PlannerEvery();
   const double vabs = std::abs(o.speed_m_per_min);
   for (std::int64_t k = 0;; ++k) {
@@ -353,7 +360,14 @@ DiveResult RunDive(const config::Params& p, const DiveOptions& o) {
       }
       heel.Add(a);
       trim.Add(b);
+      heel_signed.Add(a);
+      trim_signed.Add(b);
+      for (double f : tr.tension_n) out.max_tension_kn = std::max(out.max_tension_kn, f / 1e3);
       out.final_depth_error_m = std::abs(d0 - o.to_m);
+      out.final_heel_deg = a;
+      out.final_trim_deg = b;
+      out.ends_in_safety_range = std::abs(s.sensors.heel_rad) < p.planner.safe_heel_rad &&
+                                 std::abs(s.sensors.trim_rad) < p.planner.safe_trim_rad;
     }
     if (s.t_s >= end) break;
     if (!loop.Step()) break;
@@ -363,12 +377,22 @@ DiveResult RunDive(const config::Params& p, const DiveOptions& o) {
   out.velocity_error_pct = vel_pct.Stats();
   out.heel_deg = heel.Stats();
   out.trim_deg = trim.Stats();
+  out.heel_signed_deg = heel_signed.Stats();
+  out.trim_signed_deg = trim_signed.Stats();
   out.sim_time_s = loop.Time();
   // Section II.E.
   out.req_depth = out.final_depth_error_m < p.planner.limit_depth_error_m;
   out.req_speed = vel_pct.Count() > 0 && out.velocity_error_pct.avg < p.planner.limit_speed_error_pct;
-  out.req_attitude = out.heel_deg.max <= p.planner.limit_heel_rad * kDegPerRad + 1e-9 &&
-                     out.trim_deg.max <= p.planner.limit_trim_rad * kDegPerRad + 1e-9;
+  // A dive that starts at or past a limit (Section IV.D's unsatisfactory attitudes) meets it
+  // if the attitude never grows past where it started (to within the inclinometer's
+  // resolution) and ends inside layer 1's safety range.
+  const double res_deg = p.sensors.inclinometer_resolution_rad * kDegPerRad;
+  const double heel_lim = p.planner.limit_heel_rad * kDegPerRad, trim_lim = p.planner.limit_trim_rad * kDegPerRad;
+  const bool starts_beyond = std::abs(o.heel0_deg) >= heel_lim - res_deg || std::abs(o.trim0_deg) >= trim_lim - res_deg;
+  out.req_attitude = starts_beyond ? out.heel_deg.max <= std::max(heel_lim, std::abs(o.heel0_deg)) + res_deg &&
+                                         out.trim_deg.max <= std::max(trim_lim, std::abs(o.trim0_deg)) + res_deg &&
+                                         out.ends_in_safety_range
+                                   : out.heel_deg.max <= heel_lim + 1e-9 && out.trim_deg.max <= trim_lim + 1e-9;
   return out;
 }
 

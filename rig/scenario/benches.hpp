@@ -82,13 +82,19 @@ struct DiveOptions {
   SpeedControllerKind controller = SpeedControllerKind::kArbfnnBsmc;
   bool sync = true;
   std::uint64_t seed = 1;
-  double settle_s = 120;  ///< simulated after the planned profile ends
+  double settle_s = 120;    ///< simulated after the planned profile ends
+  config::WorldSpec world;  ///< the plant's world (the lake by default)
 };
 
 /// Tables 6-7 and Section II.E's verdict for one dive.
 struct DiveResult {
   DiveOptions options;
   AbsStats depth_error_m, velocity_error_m_per_min, velocity_error_pct, heel_deg, trim_deg;
+  /// Signed heel and trim over the run: min, avg, max (AbsStats' fields hold them as they are).
+  AbsStats heel_signed_deg, trim_signed_deg;
+  double max_tension_kn = 0;                      ///< the largest cable tension over the run, any of the eight
+  double final_heel_deg = 0, final_trim_deg = 0;  ///< the true attitude at the end
+  bool ends_in_safety_range = false;              ///< the inclinometer reads inside layer 1's safety range at the end
   double final_depth_error_m = 0;
   bool req_depth = false, req_speed = false, req_attitude = false;
   double sim_time_s = 0;

@@ -1,5 +1,6 @@
 #include "rig/scenario/closed_loop.hpp"
 
+#include <bit>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -20,9 +21,10 @@ std::int64_t Every(double period, double dt, const char* name) {
 ClosedLoop::ClosedLoop(const config::Params& p, const ClosedLoopOptions& o)
     : p_(p),
       o_(o),
-      plant_(p, model::ValveModel::kNonlinear, o.plant),
-      sensors_(p.sensors, o.seed),
-      diving_(p.planner, p.geometry, p.sync),
+      plant_p_(config::PlantParams(p, o.world)),
+      plant_(plant_p_, model::ValveModel::kNonlinear, o.plant, model::World(plant_p_.world, p.platform, o.seed)),
+      sensors_(plant_p_.sensors, o.seed),
+      diving_(p.planner, p.geometry, p.sync, p.winch),
       speed_(p, o.controller),
       dt_(p.rates.plant_step_s),
       planner_every_(Every(p.rates.planner_period_s, p.rates.plant_step_s, "planner_period_s")),
@@ -31,7 +33,7 @@ ClosedLoop::ClosedLoop(const config::Params& p, const ClosedLoopOptions& o)
   snap_.plant = plant_.Equilibrium(o.initial_pose);
   input_ = plant_.HoldingInput(snap_.plant);
   for (auto& s : speed_state_) s = speed_.InitialState();
-  snap_.sensors = sensors_.Sample(plant_, snap_.plant);
+  snap_.sensors = sensors_.Sample(plant_, snap_.plant, 0.0);
   planner_state_.start_depth_m = model::Sensors::PlatformDepth(snap_.sensors);
 }
 
@@ -49,12 +51,18 @@ bool ClosedLoop::Step() {
   const double t = Time();
   const auto& wp = p_.winch;
   const bool speed_due = speed_phase_ == 0;
-  if (speed_due) snap_.sensors = sensors_.Sample(plant_, snap_.plant);
+  if (speed_due) snap_.sensors = sensors_.Sample(plant_, snap_.plant, t);
   const model::SensorReadings& s = snap_.sensors;
   if (planner_phase_ == 0) {
     const control::AttitudeEvents ev = diving_.StepPlanner({s.depth_m, s.heel_rad, s.trim_rad}, planner_state_, t);
     attitude_alarms_ += static_cast<std::uint64_t>(ev.entered_unsafe) + static_cast<std::uint64_t>(ev.entered_beyond);
     snap_.planner = diving_.plan();
+    if (!o_.sync) snap_.instruction_m_per_min = diving_.PlanInstructions();
+  }
+  if (sync_phase_ == 0) {
+    const control::TensionEvents te =
+        diving_.StepLoads(s.load_pressure_pa, p_.cable.mooring_tension_ratio, static_cast<double>(sync_every_) * dt_);
+    tension_alarms_ += static_cast<std::uint64_t>(std::popcount(te.entered_high));
     if (!o_.sync) snap_.instruction_m_per_min = diving_.PlanInstructions();
   }
   if (o_.sync && sync_phase_ == 0) {
@@ -67,7 +75,9 @@ bool ClosedLoop::Step() {
     for (std::size_t i = 0; i < 8; ++i) {
       const control::WinchSpeedInput in{
           snap_.instruction_m_per_min[i], {s.speed_rad_s[i], s.load_pressure_pa[i]}, true};
-      input_.valve_v[i] = speed_.Step(in, speed_state_[i], t, h).valve_v;
+      const control::WinchSpeedOutput out = speed_.Step(in, speed_state_[i], t, h);
+      input_.valve_v[i] = out.valve_v;
+      input_.brake[i] = !out.enabled;  // a drive that is not enabled brakes its winch
     }
     snap_.valve_v = input_.valve_v;
   }

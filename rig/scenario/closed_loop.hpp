@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "config/params.hpp"
+#include "config/world.hpp"
 #include "controller/dive/diving_controller.hpp"
 #include "controller/speed/winch_speed_loop.hpp"
 #include "simulator/model/plant.hpp"
@@ -26,6 +27,7 @@ struct ClosedLoopOptions {
   std::uint64_t seed = 1;  ///< sensor noise seed
   model::Pose initial_pose{10.0, 0.0, 0.0};
   config::PlantDeviation plant;  ///< how the plant differs from the controllers' model (p)
+  config::WorldSpec world;       ///< the world the plant lives in (the lake by default)
 };
 
 /// A snapshot of the loop for recording.
@@ -46,6 +48,8 @@ class ClosedLoop {
 
   /// Starts a mission now.
   void StartMission(const control::DiveMission& m);
+  /// A hold command now: the profile decelerates to rest and layer 1 holds the depth it stops at.
+  void Hold() { diving_.planner().Stop(planner_state_, Time()); }
 
   /// Advances one plant step (rates.plant_step_s), running each layer when its period is due.
   /// Returns false if the plant diverged (a broken invariant).
@@ -61,19 +65,24 @@ class ClosedLoop {
   const control::PlannerState& Planner() const { return planner_state_; }
   /// Alarms of the attitude watch so far: entries into the unsafe range and beyond the limits.
   std::uint64_t AttitudeAlarms() const { return attitude_alarms_; }
+  /// Winch i's layer-3 state (0..7).
+  const control::WinchSpeedState& SpeedState(std::size_t i) const { return speed_state_.at(i); }
+  /// Alarms of the load watch so far: a cable's tension passing planner.tension_alarm_fraction.
+  std::uint64_t TensionAlarms() const { return tension_alarms_; }
   /// Plant steps per layer-1 period.
   std::int64_t PlannerEvery() const { return planner_every_; }
 
  private:
   config::Params p_;
   ClosedLoopOptions o_;
+  config::Params plant_p_;  ///< the plant's parameters: p_ in the options' world
   model::Plant plant_;
   model::Sensors sensors_;
   control::DivingController diving_;
   control::WinchSpeedLoop speed_;
   control::PlannerState planner_state_;
   std::array<control::WinchSpeedState, 8> speed_state_{};
-  std::uint64_t attitude_alarms_ = 0;
+  std::uint64_t attitude_alarms_ = 0, tension_alarms_ = 0;
   model::PlantInput input_{};
   LoopSnapshot snap_{};
   double dt_;

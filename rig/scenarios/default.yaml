@@ -5,6 +5,7 @@ description: 10 m to 40 m at 1.5 m/min from rest at zero attitude, then 120 s of
 mode: lockstep
 seed: 1
 duration_s: 1380            # the 1260 s profile (60 s ramps) plus 120 s of holding, s
+world: lake                 # the lake of Section V: sensor noise, current, asymmetry, winch spread
 initial:
   depth_m: 10.0
   heel_deg: 0.0

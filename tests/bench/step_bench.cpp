@@ -124,8 +124,10 @@ void BM_SensorsSample(benchmark::State& state) {
   const model::Plant plant(p);
   model::Sensors sensors(p.sensors, 1);
   const model::PlantState x = plant.Equilibrium({20.0, 0.01, -0.005});
+  double t = 0.0;
   for (auto _ : state) {
-    const model::SensorReadings r = sensors.Sample(plant, x);
+    const model::SensorReadings r = sensors.Sample(plant, x, t);
+    t += p.rates.speed_period_s;
     benchmark::DoNotOptimize(r);
   }
 }

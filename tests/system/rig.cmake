@@ -19,19 +19,26 @@ set_tests_properties(rig_default_run rig_default_run_again PROPERTIES LABELS sys
 # The same default dive in one process (hil-rig dive: the control libraries stepped by
 # rig/scenario/closed_loop), for RigDefaultScenario.TheFullRigAndTheInProcessLoopAgree.
 add_test(NAME rig_dive_default COMMAND hil-rig dive --json ${HIL_RIG_RUNS}/dive-default/dive.json)
-set_tests_properties(rig_dive_default PROPERTIES LABELS system FIXTURES_SETUP rig_dive FIXTURES_REQUIRED rig_clean)
+add_test(NAME rig_dive_ideal COMMAND hil-rig dive --world ideal --json ${HIL_RIG_RUNS}/dive-ideal/dive.json)
+set_tests_properties(rig_dive_default rig_dive_ideal PROPERTIES LABELS system FIXTURES_SETUP rig_default
+                     FIXTURES_REQUIRED rig_clean)
+# The default dive in the ideal world on the full rig, for the same comparison without noise.
+add_test(NAME rig_default_ideal COMMAND hil-rig run ${CMAKE_CURRENT_SOURCE_DIR}/system/scenarios/default_ideal.yaml
+                                        --out ${HIL_RIG_RUNS}/default-ideal --no-progress)
+set_tests_properties(rig_default_ideal PROPERTIES LABELS system TIMEOUT 600 FIXTURES_SETUP rig_default
+                     FIXTURES_REQUIRED rig_clean)
 
 # Model mismatch on the full rig: the controllers keep params.yaml's platform, the simulator's
 # plant has anchor 1 0.5 m off and 5 % more net buoyancy (scenarios/model_mismatch.yaml).
 add_test(NAME rig_model_mismatch COMMAND hil-rig run ${CMAKE_CURRENT_SOURCE_DIR}/system/scenarios/model_mismatch.yaml
                                          --out ${HIL_RIG_RUNS}/model-mismatch --no-progress)
-set_tests_properties(rig_model_mismatch PROPERTIES LABELS system TIMEOUT 300 FIXTURES_SETUP rig_mismatch
+set_tests_properties(rig_model_mismatch PROPERTIES LABELS system TIMEOUT 300 FIXTURES_SETUP rig_default
                      FIXTURES_REQUIRED rig_clean)
 
 add_executable(rig_acceptance_test system/rig_acceptance_test.cpp)
 target_link_libraries(rig_acceptance_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 gtest_discover_tests(rig_acceptance_test
-  PROPERTIES FIXTURES_REQUIRED "rig_default;rig_dive;rig_mismatch" LABELS system ENVIRONMENT "HIL_RIG_RUNS=${HIL_RIG_RUNS}")
+  PROPERTIES FIXTURES_REQUIRED rig_default LABELS system ENVIRONMENT "HIL_RIG_RUNS=${HIL_RIG_RUNS}")
 
 set(HIL_SHORT_DIVE ${CMAKE_CURRENT_SOURCE_DIR}/system/scenarios/short_dive.yaml)
 add_test(NAME rig_kill_speed_controller

@@ -67,30 +67,40 @@ TEST(RigDefaultScenario, SummaryHasTheDiveKeysAndSectionIIEVerdict) {
 // One wiring of the control loop: the nodes (every layer its own process, on DDS and CAN) and
 // the in-process loop of `hil-rig dive` step the same loop objects (control::DivingController,
 // control::WinchSpeedLoop), so the default dive comes out the same both ways, up to what only
-// the rig has: the CAN frames' resolution and layer 3's one-period lag behind layer 2.
-TEST(RigDefaultScenario, TheFullRigAndTheInProcessLoopAgree) {
-  const Json rig = Load("default-1");
+// the rig has: the CAN frames' resolution and layer 3's one-period lag behind layer 2. In the
+// ideal world that is all; in the lake both draw the same noise (same seed, same sampling), but
+// the CAN frame quantises the noisy speed and the lag shifts what the noise meets, so the cruise
+// speed error, which the heave oscillation dominates, agrees only to half a percentage point.
+void ExpectAgree(const std::string& rig_run, const std::string& dive_run, double speed_pp) {
+  const Json rig = Load(rig_run);
   const char* dir = std::getenv("HIL_RIG_RUNS");
-  std::ifstream f(std::string(dir ? dir : ".") + "/dive-default/dive.json");
-  ASSERT_TRUE(f.good()) << "no dive.json of test rig_dive_default";
+  std::ifstream f(std::string(dir ? dir : ".") + "/" + dive_run + "/dive.json");
+  ASSERT_TRUE(f.good()) << "no dive.json of " << dive_run;
   Json dive;
   f >> dive;
   const auto d = [](const Json& j) { return j["final_depth_error_m"].get<double>(); };
   EXPECT_NEAR(d(rig), d(dive), 0.01) << "final depth error, m";
   const auto v = [](const Json& j) { return j["velocity_error_pct"]["avg"].get<double>(); };
-  EXPECT_NEAR(v(rig), v(dive), 0.1) << "cruise-average speed error, percentage points";
+  EXPECT_NEAR(v(rig), v(dive), speed_pp) << "cruise-average speed error, percentage points";
   for (const char* a : {"alpha_deg", "beta_deg"})
     EXPECT_NEAR(rig[a]["max"].get<double>(), dive[a]["max"].get<double>(), 0.01) << "largest " << a;
   std::printf(
-      "final depth error %.4f / %.4f m, speed error %.4f / %.4f %%, heel %.4f / %.4f deg, trim %.4f / %.4f deg "
+      "%s: final depth error %.4f / %.4f m, speed error %.4f / %.4f %%, heel %.4f / %.4f deg, trim %.4f / %.4f deg "
       "(rig / in-process)\n",
-      d(rig), d(dive), v(rig), v(dive), rig["alpha_deg"]["max"].get<double>(), dive["alpha_deg"]["max"].get<double>(),
-      rig["beta_deg"]["max"].get<double>(), dive["beta_deg"]["max"].get<double>());
+      rig_run.c_str(), d(rig), d(dive), v(rig), v(dive), rig["alpha_deg"]["max"].get<double>(),
+      dive["alpha_deg"]["max"].get<double>(), rig["beta_deg"]["max"].get<double>(),
+      dive["beta_deg"]["max"].get<double>());
+}
+
+TEST(RigDefaultScenario, TheFullRigAndTheInProcessLoopAgree) {
+  ExpectAgree("default-ideal", "dive-ideal", 0.1);
+  ExpectAgree("default-1", "dive-default", 0.5);
 }
 
 // The controllers' model is params.yaml's platform; the plant's anchor 1 lies 0.5 m off and its
-// net buoyancy is 5 % higher (tests/system/scenarios/model_mismatch.yaml). The dive passes, and
-// the mismatch shows: the symmetric default dive never heels, this one does.
+// net buoyancy is 5 % higher (tests/system/scenarios/model_mismatch.yaml), in the ideal world.
+// The dive passes, and the mismatch shows: an ideal, matched plant never heels (the symmetric
+// plant of the unit tests), this one does.
 TEST(RigModelMismatch, PassesOnAPlantThatIsNotTheControllersModel) {
   const Json j = Load("model-mismatch");
   ASSERT_TRUE(j.is_object());
@@ -98,7 +108,6 @@ TEST(RigModelMismatch, PassesOnAPlantThatIsNotTheControllersModel) {
   EXPECT_TRUE(j["passed"].get<bool>()) << j["failing"].dump();
   EXPECT_LT(j["final_depth_error_m"].get<double>(), 0.5);
   EXPECT_GT(j["alpha_deg"]["max"].get<double>(), 1e-3) << "the plant heels: the anchor is off";
-  EXPECT_EQ(Load("default-1")["alpha_deg"]["max"].get<double>(), 0.0) << "the matched plant does not";
 }
 
 std::string Slurp(const std::string& run, const std::string& file) {

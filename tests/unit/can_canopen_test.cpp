@@ -100,6 +100,7 @@ TEST(CanOpen, SyncDrivesPdoExchangeAndRpdoIsAppliedAtNextSync) {
   EXPECT_NEAR(t.speed_rad_s, 6.0, 0.002);
   EXPECT_NEAR(t.pressure_pa, 4e6, 1);
   EXPECT_TRUE(t.status_word & kStatusEnabled);
+  EXPECT_FALSE(t.status_word & kStatusBrakeEngaged) << "an enabled drive has its brake released";
   // SYNC every 5 ms: 21 ms -> 5 SYNCs (t = 1, 6, 11, 16, 21 ms).
   EXPECT_EQ(net.master.counters().syncs, 5u);
   EXPECT_EQ(net.master.counters().tpdos, 5u * kNumDrives);
@@ -222,6 +223,8 @@ TEST(CanOpen, NmtStopAndResetAndPreOperational) {
   net.Deliver(out, -1);
   EXPECT_EQ(net.drives[1].state(), NmtState::kStopped);
   EXPECT_EQ(net.drives[1].valve_command(), 0.0);
+  EXPECT_TRUE(net.drives[1].status_word() & kStatusBrakeEngaged) << "a stopped drive brakes its winch";
+  EXPECT_FALSE(net.drives[0].status_word() & kStatusBrakeEngaged);
   EXPECT_EQ(net.drives[0].state(), NmtState::kOperational);
   const auto tpdos = net.drives[1].counters().tpdos;
   for (int k = 0; k < 20; ++k) net.Step(Valves(0.05));  // 20 ms (a step is 1 ms): before its next heartbeat

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "config/params.hpp"
 #include "controller/dive/diving_controller.hpp"
@@ -16,6 +17,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kH = 0.005;
+constexpr double kRadPerDegTest = std::numbers::pi / 180.0;
 
 // Steps a loop towards 1.5 m/min from rest against a winch that follows its reference at half
 // the speed.
@@ -94,7 +96,7 @@ PlannerInput Level(double depth, double heel = 0.0, double trim = 0.0) {
 
 TEST(DivingController, TheAttitudeWatchReportsEachExcursionOnce) {
   const config::Params p;
-  DivingController c(p.planner, p.geometry, p.sync);
+  DivingController c(p.planner, p.geometry, p.sync, p.winch);
   PlannerState s = c.planner().Start({40.0, 1.5}, 10.0, 0.0);
   const double unsafe = 1.2 * p.planner.safe_heel_rad, beyond = 1.2 * p.planner.limit_heel_rad;
   EXPECT_FALSE(c.StepPlanner(Level(10.0), s, 0.0).entered_unsafe);
@@ -111,7 +113,7 @@ TEST(DivingController, TheAttitudeWatchReportsEachExcursionOnce) {
 
 TEST(DivingController, SyncCorrectsTheSlowWinchAndPlanInstructionsAreThePlans) {
   const config::Params p;
-  DivingController c(p.planner, p.geometry, p.sync);
+  DivingController c(p.planner, p.geometry, p.sync, p.winch);
   PlannerState s = c.planner().Start({40.0, 1.5}, 10.0, 0.0);
   for (int k = 0; k <= 700; ++k) c.StepPlanner(Level(10.0 + 1.5 * k * 0.1 / 60.0), s, k * 0.1);
   const WinchInstructions plan = c.PlanInstructions();
@@ -126,7 +128,7 @@ TEST(DivingController, SyncCorrectsTheSlowWinchAndPlanInstructionsAreThePlans) {
 
 TEST(DivingController, ANaNPlanGivesZeroInstructions) {
   const config::Params p;
-  DivingController c(p.planner, p.geometry, p.sync);
+  DivingController c(p.planner, p.geometry, p.sync, p.winch);
   PlannerOutput bad;
   bad.tension_m_per_min = {kNaN, 1.0, 1.0, 1.0};
   bad.mooring_m_per_min = {1.0, kNaN, 1.0, 1.0};
@@ -140,5 +142,112 @@ TEST(DivingController, ANaNPlanGivesZeroInstructions) {
   EXPECT_EQ(c.PlanInstructions()[5], 0.0);
 }
 
+// Not commanded: an instruction of 0 with the reference at rest for brake_delay_s disables the
+// drive (its brake holds the winch); the next non-zero instruction enables it at once.
+TEST(WinchSpeedLoop, ANotCommandedDriveIsDisabledAfterTheBrakeDelayAndReleasedByAnInstruction) {
+  const config::Params p;
+  WinchSpeedLoop loop(p, SpeedLaw::kArbfnnBsmc);
+  WinchSpeedState x = loop.InitialState();
+  const int delay_cycles = static_cast<int>(std::ceil(p.speed_loop.brake_delay_s / kH));
+  int enabled_cycles = 0;
+  for (int k = 0; k < delay_cycles + 10; ++k) {
+    const WinchSpeedOutput out = loop.Step({0.0, {0.0, 1.1e7}, true}, x, k * kH, kH);
+    EXPECT_EQ(out.status, StepStatus::kOk);
+    if (out.enabled) ++enabled_cycles;
+    if (!out.enabled) EXPECT_EQ(out.valve_v, 0.0);
+  }
+  EXPECT_GE(enabled_cycles, delay_cycles - 1) << "enabled while the delay runs";
+  EXPECT_LE(enabled_cycles, delay_cycles + 1);
+  EXPECT_TRUE(x.braked);
+  const WinchSpeedOutput out = loop.Step({1.5, {0.0, 1.1e7}, true}, x, 10.0, kH);
+  EXPECT_TRUE(out.enabled) << "an instruction releases the brake";
+  EXPECT_FALSE(x.braked);
+}
+
+TEST(WinchSpeedLoop, AZeroInstructionWhileTheReferenceStillMovesKeepsTheDriveEnabled) {
+  const config::Params p;
+  WinchSpeedLoop loop(p, SpeedLaw::kPid);
+  WinchSpeedState x = loop.InitialState();
+  RunFor(loop, x, 2000);  // the reference is at 1.5 m/min
+  // Stopping: the reference decelerates over seconds; the brake waits for it to come to rest.
+  const WinchSpeedOutput out = loop.Step({0.0, {x.filter.speed_rad_s, 1.1e7}, true}, x, 10.0, kH);
+  EXPECT_TRUE(out.enabled);
+  EXPECT_EQ(x.idle_s, 0.0);
+}
+
+// Layer 1 at rest: the depth hold corrects an error past hold_deadband_m at hold_speed_m_per_min
+// until it is inside hold_settle_m, and gives 0 in between.
+TEST(DivePlanner, AtRestTheDepthHoldCorrectsOnlyPastItsDeadBand) {
+  const config::Params p;
+  DivePlanner planner(p.planner, p.geometry);
+  PlannerState x = planner.Start({40.0, 2.0}, 39.99, 0.0);
+  const auto at = [&](double d0, double t) { return planner.Step({{d0, d0, d0, d0}, 0.0, 0.0}, x, t); };
+  // A start 1 cm from the target: the short profile is over within a minute; then arrived.
+  PlannerOutput out = at(40.0, 200.0);
+  ASSERT_EQ(out.phase, DivePhase::kArrived);
+  EXPECT_EQ(out.ideal_speed_m_per_min, 0.0);
+  for (double v : out.tension_m_per_min) EXPECT_EQ(v, 0.0) << "inside the dead band: 0, the brakes hold";
+  out = at(40.0 - 0.04, 201.0);
+  EXPECT_EQ(out.ideal_speed_m_per_min, 0.0) << "4 cm: still inside the 5 cm dead band";
+  out = at(40.0 - 0.06, 202.0);
+  EXPECT_EQ(out.ideal_speed_m_per_min, p.planner.hold_speed_m_per_min) << "6 cm shallow: dive back";
+  out = at(40.0 - 0.03, 203.0);
+  EXPECT_EQ(out.ideal_speed_m_per_min, p.planner.hold_speed_m_per_min) << "until inside 2 cm";
+  out = at(40.0 - 0.01, 204.0);
+  EXPECT_EQ(out.ideal_speed_m_per_min, 0.0);
+  out = at(40.0 + 0.07, 205.0);
+  EXPECT_EQ(out.ideal_speed_m_per_min, -p.planner.hold_speed_m_per_min) << "too deep: haul up";
+}
+
+// Layer 1 keeps correcting the attitude at rest, and goes on until the attitude is inside
+// attitude_release_fraction of the safety range (hysteresis).
+TEST(DivePlanner, AtRestAnAttitudeOutsideTheSafetyRangeIsCorrectedUntilWellInside) {
+  const config::Params p;
+  DivePlanner planner(p.planner, p.geometry);
+  PlannerState x = planner.Start({40.0, 2.0}, 40.0, 0.0);
+  const double heel = 2.0 * kRadPerDegTest;  // outside the 1.5 deg safety range
+  const auto at = [&](double heel_rad, double t) {
+    const double dy = 7.5 * std::sin(heel_rad);  // corner depth offsets of a heel
+    return planner.Step({{40.0 + dy, 40.0 + dy, 40.0 - dy, 40.0 - dy}, heel_rad, 0.0}, x, t);
+  };
+  PlannerOutput out = at(heel, 100.0);
+  ASSERT_EQ(out.phase, DivePhase::kArrived);
+  EXPECT_TRUE(out.adjusting_attitude);
+  EXPECT_NE(out.tension_m_per_min[0], 0.0) << "corrects at rest";
+  EXPECT_LT(out.tension_m_per_min[0] * out.tension_m_per_min[2], 0.0) << "the two sides move apart";
+  out = at(1.0 * kRadPerDegTest, 101.0);
+  EXPECT_TRUE(out.adjusting_attitude) << "1 deg: inside the safety range, but not yet well inside";
+  out = at(0.5 * kRadPerDegTest, 102.0);
+  EXPECT_FALSE(out.adjusting_attitude) << "0.5 deg: inside half the range";
+  for (double v : out.tension_m_per_min) EXPECT_EQ(v, 0.0);
+}
+
+// The load watch: a tension past planner.tension_alarm_fraction of what the winch holds is
+// reported once per excursion; the load sharing hauls a mooring winch in faster while its
+// tension winch carries more than its share, and only while the corner moves.
+TEST(DivingController, TheLoadWatchAlarmsOnceAndTheLoadSharingTakesLoadOffTheTensionCable) {
+  const config::Params p;
+  DivingController c(p.planner, p.geometry, p.sync, p.winch);
+  const double dm = p.winch.displacement_m3_per_rev / (2.0 * std::numbers::pi);
+  const double pa_per_n = p.winch.drum_radius_m / (dm * p.winch.reduction_ratio);
+  std::array<double, 8> pressure{};
+  pressure.fill(180e3 * pa_per_n);
+  EXPECT_EQ(c.StepLoads(pressure, 1.0, 1e3).entered_high, 0u);
+  pressure[1] = 240e3 * pa_per_n;  // T2 at 240 kN: past 90 % of 250 kN
+  TensionEvents ev = c.StepLoads(pressure, 1.0, 1e3);
+  EXPECT_EQ(ev.entered_high, 1u << 1);
+  EXPECT_NEAR(ev.tension_n[1], 240e3, 1.0);
+  EXPECT_EQ(c.StepLoads(pressure, 1.0, 1e3).entered_high, 0u) << "once per excursion";
+  // No plan yet (instructions 0): no load sharing.
+  EXPECT_EQ(c.LoadSharing()[1], 0.0);
+  PlannerState ps = c.planner().Start({60.0, 2.0}, 20.0, 0.0);
+  c.StepPlanner({{20.0, 20.0, 20.0, 20.0}, 0.0, 0.0}, ps, 30.0);
+  ASSERT_GT(c.plan().tension_m_per_min[1], 0.0);
+  c.StepLoads(pressure, 1.0, 1e3);
+  EXPECT_NEAR(c.LoadSharing()[1], p.sync.load_sharing_gain_m_per_min_per_kn * 60.0, 1e-9)
+      << "T2 carries 60 kN more than M2: M2 hauls in faster";
+  EXPECT_EQ(c.LoadSharing()[0], 0.0);
+  EXPECT_NEAR(c.PlanInstructions()[5], c.plan().mooring_m_per_min[1] + c.LoadSharing()[1], 1e-12);
+}
 }  // namespace
 }  // namespace hil::control

@@ -172,9 +172,10 @@ TEST(ArbfnnBsmc, TracksConstantSpeedOnNonlinearTestStand) {
 
 // (45) with leakage: under a constant speed error delta_hat1 does not integrate without end; it
 // settles at r1 |z1| / leakage. Without leakage (the paper's law) it grows as r1 |z1| t.
-double DeltaHat1After(double leakage_per_s, double seconds) {
+double DeltaHat1After(double leakage_per_s, double seconds, double dead_zone_rad_s = 0.0) {
   config::ArbfnnParams p;
   p.leakage_per_s = leakage_per_s;
+  p.dead_zone_z1_rad_s = dead_zone_rad_s;
   p.adaptation_limit = 1e6;
   const config::WinchParams wp;
   ArbfnnBsmc ctl(p, wp);
@@ -199,6 +200,15 @@ TEST(ArbfnnBsmc, LeakageBoundsTheAdaptiveEstimates) {
   EXPECT_LT(DeltaHat1After(p.leakage_per_s, 2000.0), p.r1 * 0.1 / p.leakage_per_s);
   // The paper's pure integrator: r1 |z1| t = 40 after 2000 s, twice the value after 1000 s.
   EXPECT_NEAR(DeltaHat1After(0.0, 2000.0), p.r1 * 0.1 * 2000.0, 0.01);
+}
+
+// The dead zone: a speed error inside it (the sensor noise's band) teaches (45) nothing; outside
+// it, (45) learns from the excess only.
+TEST(ArbfnnBsmc, TheDeadZoneKeepsNoiseOutOfTheRobustTerm) {
+  const config::ArbfnnParams p;
+  ASSERT_GT(p.dead_zone_z1_rad_s, 0.0) << "the default has a dead zone";
+  EXPECT_EQ(DeltaHat1After(0.0, 100.0, 0.2), 0.0) << "|z1| = 0.1 rad/s inside a 0.2 rad/s band";
+  EXPECT_NEAR(DeltaHat1After(0.0, 100.0, 0.05), p.r1 * (0.1 - 0.05) * 100.0, 1e-3);
 }
 
 // (44) with a floor on tau1 e^(-a t): long after the start, a speed error that changes sign by

@@ -1,7 +1,7 @@
 # Unit tests of the plant model, the control laws and the in-process closed loop.
 add_executable(model_test ${CMAKE_CURRENT_LIST_DIR}/model_test.cpp)
 target_link_libraries(model_test PRIVATE hil_kinematics hil_winch hil_plant hil_sensors
-                      hil_winch_test_stand hil_speed_control GTest::gtest_main)
+                      hil_winch_test_stand hil_speed_control hil_world GTest::gtest_main)
 gtest_discover_tests(model_test PROPERTIES LABELS unit)
 
 add_executable(control_test ${CMAKE_CURRENT_LIST_DIR}/control_test.cpp)
@@ -31,3 +31,7 @@ gtest_discover_tests(control_loops_test PROPERTIES LABELS unit)
 add_executable(winch_units_test ${CMAKE_CURRENT_LIST_DIR}/winch_units_test.cpp)
 target_link_libraries(winch_units_test PRIVATE hil_winch_units GTest::gtest_main)
 gtest_discover_tests(winch_units_test PROPERTIES LABELS unit)
+
+add_executable(world_test ${CMAKE_CURRENT_LIST_DIR}/world_test.cpp)
+target_link_libraries(world_test PRIVATE hil_closed_loop hil_scenario hil_world hil_world_model hil_plant GTest::gtest_main)
+gtest_discover_tests(world_test PROPERTIES LABELS unit)

@@ -11,6 +11,7 @@
 
 #include "config/params.hpp"
 #include "config/units.hpp"
+#include "config/world.hpp"
 #include "controller/speed/winch_model.hpp"
 #include "interfaces/platform/kinematics.hpp"
 #include "simulator/model/hydraulic_winch.hpp"
@@ -494,8 +495,11 @@ bool IsMultiple(double v, double res) {
   return std::abs(q - std::round(q)) < 1e-6;
 }
 
+// The ideal world's sensors: noiseless, sampled fresh every time.
+config::Params IdealWorld() { return config::PlantParams(config::Params{}, config::WorldSpec::Ideal()); }
+
 TEST(Sensors, QuantisedToResolution) {
-  const config::Params p;
+  const config::Params p = IdealWorld();
   const Plant plant(p);
   Sensors sensors(p.sensors, 7);
   EXPECT_NEAR(p.sensors.depth_resolution_m, 0.01, 1e-15);
@@ -504,7 +508,7 @@ TEST(Sensors, QuantisedToResolution) {
       {20.123456, 0.0123456, -0.00654321}, {37.777, -2.345 * kRadPerDeg, 1.234 * kRadPerDeg}, {0.5, 0.0, 0.0}};
   for (const Pose& pose : poses) {
     const PlantState x = StateAt(plant, pose);
-    const SensorReadings r = sensors.Sample(plant, x);
+    const SensorReadings r = sensors.Sample(plant, x, 0.0);
     EXPECT_EQ(r.out_of_range, 0u);
     for (std::size_t i = 0; i < kCorners; ++i) {
       const double truth = PointDepth(pose, plant.Geometry().depth_meter_body[i]);
@@ -520,14 +524,15 @@ TEST(Sensors, QuantisedToResolution) {
 }
 
 TEST(Sensors, ZeroNoiseGivesExactQuantisedTruth) {
-  const config::Params p;
+  const config::Params p = IdealWorld();
   ASSERT_EQ(p.sensors.depth_noise_std_m, 0.0);
+  ASSERT_EQ(p.sensors.depth_sample_period_s, 0.0);
   const Plant plant(p);
   Sensors sensors(p.sensors, 123);
   const Pose pose{25.4321, 1.2345 * kRadPerDeg, -0.4321 * kRadPerDeg};
   const PlantState x = StateAt(plant, pose);
   for (int rep = 0; rep < 3; ++rep) {
-    const SensorReadings r = sensors.Sample(plant, x);
+    const SensorReadings r = sensors.Sample(plant, x, 0.0);
     for (std::size_t i = 0; i < kCorners; ++i) {
       const double truth = PointDepth(pose, plant.Geometry().depth_meter_body[i]);
       EXPECT_DOUBLE_EQ(r.depth_m[i], std::round(truth / 0.01) * 0.01);
@@ -543,42 +548,42 @@ TEST(Sensors, ZeroNoiseGivesExactQuantisedTruth) {
 }
 
 TEST(Sensors, ClippingSetsOutOfRangeBits) {
-  const config::Params p;
+  const config::Params p = IdealWorld();
   const Plant plant(p);
   Sensors sensors(p.sensors, 1);
   {
-    const SensorReadings r = sensors.Sample(plant, StateAt(plant, {120.0, 0.0, 0.0}));
+    const SensorReadings r = sensors.Sample(plant, StateAt(plant, {120.0, 0.0, 0.0}), 0.0);
     EXPECT_EQ(r.out_of_range, 0x0Fu);
     for (double d : r.depth_m) EXPECT_DOUBLE_EQ(d, p.sensors.depth_range_max_m);
   }
   {
-    const SensorReadings r = sensors.Sample(plant, StateAt(plant, {-1.0, 0.0, 0.0}));
+    const SensorReadings r = sensors.Sample(plant, StateAt(plant, {-1.0, 0.0, 0.0}), 0.0);
     EXPECT_EQ(r.out_of_range, 0x0Fu);
     for (double d : r.depth_m) EXPECT_DOUBLE_EQ(d, 0.0);
   }
   {
     // Heeled 3 deg at 99.8 m: only the starboard meters (y > 0) pass 100 m.
     const Pose pose{99.8, 3.0 * kRadPerDeg, 0.0};
-    const SensorReadings r = sensors.Sample(plant, StateAt(plant, pose));
+    const SensorReadings r = sensors.Sample(plant, StateAt(plant, pose), 0.0);
     std::uint32_t expected = 0;
     for (std::size_t i = 0; i < kCorners; ++i)
       if (plant.Geometry().depth_meter_body[i].y > 0.0) expected |= 1u << i;
     EXPECT_EQ(r.out_of_range, expected);
   }
   {
-    const SensorReadings r = sensors.Sample(plant, StateAt(plant, {20.0, 15.0 * kRadPerDeg, 0.0}));
+    const SensorReadings r = sensors.Sample(plant, StateAt(plant, {20.0, 15.0 * kRadPerDeg, 0.0}), 0.0);
     EXPECT_EQ(r.out_of_range, 1u << 4);
     EXPECT_NEAR(r.heel_rad, p.sensors.inclinometer_range_rad, p.sensors.inclinometer_resolution_rad);
     EXPECT_LE(r.heel_rad, p.sensors.inclinometer_range_rad + 0.5 * p.sensors.inclinometer_resolution_rad);
   }
   {
-    const SensorReadings r = sensors.Sample(plant, StateAt(plant, {20.0, 0.0, -12.0 * kRadPerDeg}));
+    const SensorReadings r = sensors.Sample(plant, StateAt(plant, {20.0, 0.0, -12.0 * kRadPerDeg}), 0.0);
     EXPECT_EQ(r.out_of_range & (1u << 4), 1u << 4);
     EXPECT_NEAR(r.trim_rad, -p.sensors.inclinometer_range_rad, p.sensors.inclinometer_resolution_rad);
   }
   {
     // Just inside the range: nothing clipped.
-    const SensorReadings r = sensors.Sample(plant, StateAt(plant, {20.0, 9.9 * kRadPerDeg, -9.9 * kRadPerDeg}));
+    const SensorReadings r = sensors.Sample(plant, StateAt(plant, {20.0, 9.9 * kRadPerDeg, -9.9 * kRadPerDeg}), 0.0);
     EXPECT_EQ(r.out_of_range & (1u << 4), 0u);
   }
 }
@@ -589,7 +594,7 @@ bool SameReadings(const SensorReadings& a, const SensorReadings& b) {
 }
 
 TEST(Sensors, NoiseIsSeeded) {
-  config::Params p;
+  config::Params p = IdealWorld();
   p.sensors.depth_noise_std_m = 0.02;
   p.sensors.inclinometer_noise_std_rad = 1e-3;
   p.sensors.speed_noise_std_rad_s = 0.1;
@@ -597,13 +602,13 @@ TEST(Sensors, NoiseIsSeeded) {
   const Plant plant(p);
   const PlantState x = StateAt(plant, {30.0, 0.5 * kRadPerDeg, -0.3 * kRadPerDeg});
   Sensors a(p.sensors, 42), b(p.sensors, 42), c(p.sensors, 43);
-  Sensors quiet(config::SensorParams{}, 42);
-  const SensorReadings truth = quiet.Sample(plant, x);
+  Sensors quiet(IdealWorld().sensors, 42);
+  const SensorReadings truth = quiet.Sample(plant, x, 0.0);
   int differ_seed = 0, differ_truth = 0;
   for (int k = 0; k < 50; ++k) {
-    const SensorReadings ra = a.Sample(plant, x);
-    const SensorReadings rb = b.Sample(plant, x);
-    const SensorReadings rc = c.Sample(plant, x);
+    const SensorReadings ra = a.Sample(plant, x, 0.005 * k);
+    const SensorReadings rb = b.Sample(plant, x, 0.005 * k);
+    const SensorReadings rc = c.Sample(plant, x, 0.005 * k);
     EXPECT_TRUE(SameReadings(ra, rb)) << "sample " << k;
     if (!SameReadings(ra, rc)) ++differ_seed;
     if (!SameReadings(ra, truth)) ++differ_truth;
@@ -612,6 +617,29 @@ TEST(Sensors, NoiseIsSeeded) {
   }
   EXPECT_EQ(differ_seed, 50);
   EXPECT_EQ(differ_truth, 50);
+}
+
+TEST(Sensors, DefaultsAreTheLakesNoisyHeldSensors) {
+  // The default parameters are the lake's: every sensor noisy, depth and attitude held between
+  // their samples at 10 Hz and 20 Hz, speed and pressure fresh at every sample.
+  const config::Params p;
+  EXPECT_GT(p.sensors.depth_noise_std_m, 0.0);
+  EXPECT_GT(p.sensors.speed_noise_std_rad_s, 0.0);
+  const Plant plant(p);
+  Sensors sensors(p.sensors, 5);
+  const PlantState x = StateAt(plant, {30.0, 0.4 * kRadPerDeg, -0.2 * kRadPerDeg});
+  const SensorReadings first = sensors.Sample(plant, x, 0.0);
+  int depth_changes = 0, speed_changes = 0;
+  SensorReadings last = first;
+  for (int k = 1; k <= 40; ++k) {  // 200 ms at the 5 ms speed period
+    const SensorReadings r = sensors.Sample(plant, x, 0.005 * k);
+    if (r.depth_m != last.depth_m) ++depth_changes;
+    if (r.speed_rad_s != last.speed_rad_s) ++speed_changes;
+    if (k < 20) EXPECT_EQ(r.depth_m, first.depth_m) << "held until 100 ms, at " << 5 * k << " ms";
+    last = r;
+  }
+  EXPECT_LE(depth_changes, 2) << "a new depth sample at 100 ms and 200 ms only";
+  EXPECT_EQ(speed_changes, 40) << "the speed is sampled every time";
 }
 
 }  // namespace

@@ -150,14 +150,15 @@ TEST(ParamsLoader, UnknownKeyListsTheSectionKeys) {
   const ConfigError e = ExpectParseError(WithLineInSection("sync", "  tension_gian: 1"), "sync.tension_gian", "1");
   EXPECT_STREQ(e.what(),
                "params.yaml: key 'sync.tension_gian': value '1' is not a known parameter; "
-               "expected one of: tension_gain, mooring_gain, min_speed_m_per_min");
+               "expected one of: load_sharing_gain_m_per_min_per_kn, load_sharing_time_s, tension_gain, mooring_gain, "
+               "min_speed_m_per_min");
 }
 
 TEST(ParamsLoader, UnknownSection) {
   const std::string yaml = std::string(DefaultParamsYaml()) + "winches:\n  inertia_kg_m2: 1\n";
   const ConfigError e = ExpectParseError(yaml, "winches", "{inertia_kg_m2: 1}");
   EXPECT_EQ(e.expected(),
-            "one of: platform, geometry, cable, winch, sensors, planner, sync, arbfnn, pid, "
+            "one of: platform, geometry, cable, winch, sensors, world, planner, sync, arbfnn, pid, "
             "speed_loop, rates, can, panel");
 }
 
@@ -166,7 +167,8 @@ TEST(ParamsLoader, MissingSection) {
   const std::size_t sec = yaml.find("\nspeed_loop:\n");
   yaml.erase(sec + 1, yaml.find("\n\n", sec + 1) - sec);
   const ConfigError e = ExpectParseError(yaml, "speed_loop", "<missing>");
-  EXPECT_EQ(e.expected(), "a mapping with keys reference_filter_hz, max_accel_rad_s2");
+  EXPECT_EQ(e.expected(),
+            "a mapping with keys reference_filter_hz, max_accel_rad_s2, brake_delay_s, brake_speed_rad_s");
 }
 
 TEST(ParamsLoader, NanAndInfAreNotFinite) {
@@ -225,6 +227,14 @@ TEST(ParamsLoader, ControllerPeriodNotAMultipleOfThePlantStep) {
                "of rates.plant_step_s = 0.001; expected a multiple of 0.001 such as 0.005 or 0.006");
   // A period shorter than the step is no multiple either.
   ExpectParseError(WithValue("rates", "planner_period_s", "0.0005"), "rates.planner_period_s", "0.0005");
+}
+
+TEST(ParamsLoader, ACommandFilterTooFastForTheSpeedPeriodIsRefused) {
+  const ConfigError e =
+      ExpectParseError(WithValue("arbfnn", "command_filter_hz", "40"), "arbfnn.command_filter_hz", "40");
+  EXPECT_EQ(e.problem(), "is too fast for rates.speed_period_s = 0.005 (2 pi f T must be at most 1)");
+  // 30 Hz at 5 ms is 2 pi f T = 0.94: accepted.
+  EXPECT_EQ(ParseParams(WithValue("arbfnn", "command_filter_hz", "30"), "params.yaml").arbfnn.command_filter_hz, 30.0);
 }
 
 TEST(ParamsLoader, PeriodsThatAreMultiplesAreAccepted) {

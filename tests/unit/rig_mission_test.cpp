@@ -120,7 +120,7 @@ TEST_F(Mission, OutOfRangeStartsAreRefusedWithTheirReason) {
   }
   for (const double speed : {0.0, 0.099, 3.51, 3.6, -1.5, kNaN, kInf}) {
     SCOPED_TRACE(speed);
-    ExpectRefused(Start(40.0, speed), "speed out of range");
+    ExpectRefused(Start(40.0, speed), kSpeedOutOfRange);
   }
   EXPECT_EQ(m_.state(), MissionState::kReady);
   // The bounds themselves are allowed.
@@ -133,7 +133,7 @@ TEST_F(Mission, OutOfRangeStartsAreRefusedWithTheirReason) {
 TEST_F(Mission, OutOfRangeStartWhileDivingKeepsTheDive) {
   StartDive(40.0, 1.5);
   ExpectRefused(Start(kNaN, 1.5), "target depth out of range");
-  ExpectRefused(Start(40.0, 9.0), "speed out of range");
+  ExpectRefused(Start(40.0, 9.0), kSpeedOutOfRange);
   EXPECT_EQ(m_.target_depth_m(), 40.0);
 }
 
@@ -142,8 +142,8 @@ TEST_F(Mission, CustomLimitsAreEnforced) {
   m.SetPlantSeen(true);
   EXPECT_STREQ(m.Apply(Start(60.0, 1.0), 10.0, 0.0).reason, "target depth out of range");
   EXPECT_STREQ(m.Apply(Start(4.0, 1.0), 10.0, 0.0).reason, "target depth out of range");
-  EXPECT_STREQ(m.Apply(Start(40.0, 2.5), 10.0, 0.0).reason, "speed out of range");
-  EXPECT_STREQ(m.Apply(Start(40.0, 0.4), 10.0, 0.0).reason, "speed out of range");
+  EXPECT_STREQ(m.Apply(Start(40.0, 2.5), 10.0, 0.0).reason, kSpeedOutOfRange);
+  EXPECT_STREQ(m.Apply(Start(40.0, 0.4), 10.0, 0.0).reason, kSpeedOutOfRange);
   EXPECT_EQ(m.state(), MissionState::kReady);
   EXPECT_TRUE(m.Apply(Start(50.0, 2.0), 10.0, 0.0).accepted);
 }

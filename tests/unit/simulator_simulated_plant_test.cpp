@@ -63,7 +63,7 @@ TEST(SimulatedPlant, AnOpenValveMovesItsWinch) {
 TEST(SimulatedPlant, SensorMessageCarriesTheLastSampleAtItsTime) {
   Inputs s;
   SimulatedPlant plant(s.p, s.sc);
-  const model::SensorReadings& r = plant.SampleSensors();
+  const model::SensorReadings& r = plant.SampleSensors(milliseconds(300));
   const hil_SensorReadings m = plant.SensorMessage(milliseconds(300));
   EXPECT_EQ(m.sample_time_ns, 300'000'000);
   for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(m.depth_m[i], r.depth_m[i]);
@@ -76,8 +76,8 @@ TEST(SimulatedPlant, TheSameScenarioGivesTheSameSamples) {
   Inputs s;
   SimulatedPlant a(s.p, s.sc), b(s.p, s.sc);
   for (int k = 0; k < 20; ++k) {
-    const model::SensorReadings& ra = a.SampleSensors();
-    const model::SensorReadings& rb = b.SampleSensors();
+    const model::SensorReadings& ra = a.SampleSensors(k * milliseconds(5));
+    const model::SensorReadings& rb = b.SampleSensors(k * milliseconds(5));
     for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(ra.depth_m[i], rb.depth_m[i]);
   }
 }
