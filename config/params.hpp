@@ -120,6 +120,7 @@ struct DivePlannerParams {
   double attitude_gain_per_s = 0.002;        ///< added to V_ii / epsilon in (30): corrects at rest too
   double attitude_release_fraction = 0.5;    ///< adjusting stops inside this fraction of the safety range
   double tension_alarm_fraction = 0.9;       ///< alarm when a cable's tension passes this of its winch's hold
+  double alarm_persistence_s = 1.0;          ///< an attitude excursion is an alarm once it lasts this long
 };
 
 /// Layer 2: improved relative coupling synchronous control (Section III.C; eqs. (32)-(35)).

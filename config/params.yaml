@@ -114,6 +114,7 @@ planner:
   attitude_gain_per_s: 0.002            # added to V_ii / epsilon in (30), so that (31) corrects at rest and faster than the dive's V / epsilon, 1/s (not in the paper: see docs/controller.md)
   attitude_release_fraction: 0.5        # once adjusting, (31) goes on until both angles are inside this fraction of the safety range, 1 (not in the paper: see docs/controller.md)
   tension_alarm_fraction: 0.9           # alarm when a cable's tension (from its load pressure) passes this fraction of what its winch holds at p_s, 1 (not in the paper: see docs/controller.md)
+  alarm_persistence_s: 1.0              # an attitude outside the safety range or past Section II.E's limits is an alarm once the readings have stayed out this long (0: at once), s (not in the paper: see docs/controller.md)
 
 # Layer 2: improved relative coupling synchronous control (Section III.C; eqs. (32)-(35)).
 sync:

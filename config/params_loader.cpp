@@ -217,6 +217,7 @@ constexpr Field<DivePlannerParams> kPlanner[] = {
     HIL_FIELD(DivePlannerParams, attitude_gain_per_s, kNonNeg),
     HIL_FIELD(DivePlannerParams, attitude_release_fraction, kFraction),
     HIL_FIELD(DivePlannerParams, tension_alarm_fraction, kFraction),
+    HIL_FIELD(DivePlannerParams, alarm_persistence_s, kNonNeg),
 };
 
 constexpr Field<SyncParams> kSync[] = {

@@ -69,9 +69,21 @@ AttitudeEvents DivingController::StepPlanner(const PlannerInput& in, PlannerStat
   const double a = std::abs(in.heel_rad), b = std::abs(in.trim_rad);
   const bool unsafe = a > p_.safe_heel_rad || b > p_.safe_trim_rad;
   const bool beyond = a > p_.limit_heel_rad || b > p_.limit_trim_rad;
-  const AttitudeEvents ev{unsafe && !unsafe_, beyond && !beyond_};
-  unsafe_ = unsafe;
-  beyond_ = beyond;
+  // An excursion counts once the readings have stayed out for planner.alarm_persistence_s: an
+  // attitude at a limit, read through the inclinometer's noise and 0.01 deg steps, would
+  // otherwise raise an alarm at every other sample.
+  const auto persisted = [&](bool out, double& since, bool& reported) {
+    if (!out) {
+      since = -1.0;
+      reported = false;
+      return false;
+    }
+    if (since < 0.0) since = t;
+    if (reported || t - since < p_.alarm_persistence_s - 1e-9) return false;
+    reported = true;
+    return true;
+  };
+  const AttitudeEvents ev{persisted(unsafe, unsafe_since_, unsafe_), persisted(beyond, beyond_since_, beyond_)};
   plan_ = planner_.Step(in, state, t);
   return ev;
 }

@@ -15,7 +15,7 @@
 namespace hil::control {
 
 /// What the attitude watch saw at one layer-1 step: each flag is set once per excursion, on
-/// the step that enters it.
+/// the step at which the readings have been out for planner.alarm_persistence_s.
 struct AttitudeEvents {
   bool entered_unsafe = false;  ///< |alpha| or |beta| left the safety range (planner.safe_*)
   bool entered_beyond = false;  ///< |alpha| or |beta| passed Section II.E's limits (planner.limit_*)
@@ -75,7 +75,8 @@ class DivingController {
   DivePlanner planner_;
   RelativeCoupling sync_tension_, sync_mooring_;
   PlannerOutput plan_{};
-  bool unsafe_ = false, beyond_ = false;  ///< the watch's last state
+  bool unsafe_ = false, beyond_ = false;              ///< the watch reported the present excursion
+  double unsafe_since_ = -1.0, beyond_since_ = -1.0;  ///< when the present excursion began (-1: none)
   double newton_per_pa_, hold_n_, share_gain_per_n_, share_time_s_;
   std::array<double, 4> imbalance_n_{};  ///< low-passed ratio F_T - F_M per corner, N
   std::array<double, 4> share_{};        ///< load-sharing correction of M1..M4, m/min

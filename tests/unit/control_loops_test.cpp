@@ -94,21 +94,30 @@ PlannerInput Level(double depth, double heel = 0.0, double trim = 0.0) {
   return {{depth, depth, depth, depth}, heel, trim};
 }
 
-TEST(DivingController, TheAttitudeWatchReportsEachExcursionOnce) {
+TEST(DivingController, TheAttitudeWatchReportsEachExcursionOnceWhenItPersists) {
   const config::Params p;
   DivingController c(p.planner, p.geometry, p.sync, p.winch);
   PlannerState s = c.planner().Start({40.0, 1.5}, 10.0, 0.0);
   const double unsafe = 1.2 * p.planner.safe_heel_rad, beyond = 1.2 * p.planner.limit_heel_rad;
+  const double hold = p.planner.alarm_persistence_s;
+  ASSERT_GT(hold, 0.1);
   EXPECT_FALSE(c.StepPlanner(Level(10.0), s, 0.0).entered_unsafe);
-  AttitudeEvents e = c.StepPlanner(Level(10.0, unsafe), s, 0.1);
+  EXPECT_FALSE(c.StepPlanner(Level(10.0, unsafe), s, 0.1).entered_unsafe) << "not yet: it must persist";
+  // A reading that flickers out and back (noise at the edge) never persists.
+  EXPECT_FALSE(c.StepPlanner(Level(10.0), s, 0.2).entered_unsafe);
+  EXPECT_FALSE(c.StepPlanner(Level(10.0, unsafe), s, 0.3).entered_unsafe);
+  AttitudeEvents e = c.StepPlanner(Level(10.0, unsafe), s, 0.3 + hold);
   EXPECT_TRUE(e.entered_unsafe);
   EXPECT_FALSE(e.entered_beyond);
-  EXPECT_FALSE(c.StepPlanner(Level(10.0, unsafe), s, 0.2).entered_unsafe) << "once per excursion";
-  e = c.StepPlanner(Level(10.0, 0.0, beyond), s, 0.3);
+  EXPECT_FALSE(c.StepPlanner(Level(10.0, unsafe), s, 0.4 + hold).entered_unsafe) << "once per excursion";
+  const double t = 0.5 + hold;
+  EXPECT_FALSE(c.StepPlanner(Level(10.0, 0.0, beyond), s, t).entered_beyond);
+  e = c.StepPlanner(Level(10.0, 0.0, beyond), s, t + hold);
   EXPECT_TRUE(e.entered_beyond);
-  EXPECT_FALSE(e.entered_unsafe) << "still in the unsafe range";
-  EXPECT_FALSE(c.StepPlanner(Level(10.0), s, 0.4).entered_unsafe);
-  EXPECT_TRUE(c.StepPlanner(Level(10.0, -unsafe), s, 0.5).entered_unsafe) << "a new excursion";
+  EXPECT_FALSE(e.entered_unsafe) << "still in the same unsafe excursion";
+  EXPECT_FALSE(c.StepPlanner(Level(10.0), s, t + hold + 0.1).entered_unsafe);
+  c.StepPlanner(Level(10.0, -unsafe), s, t + hold + 0.2);
+  EXPECT_TRUE(c.StepPlanner(Level(10.0, -unsafe), s, t + 2 * hold + 0.2).entered_unsafe) << "a new excursion";
 }
 
 TEST(DivingController, SyncCorrectsTheSlowWinchAndPlanInstructionsAreThePlans) {

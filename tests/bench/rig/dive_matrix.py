@@ -21,7 +21,7 @@ DIVES = [
     (30, 100, 2.0, 0, 0),
     (20, 50, 3.5, 0, 0),
     (60, 10, 2.0, 0, 0),
-    (20, 50, 0.3, 0, 0),    # the slowest speed hil-rig dive accepts
+    (20, 50, 0.5, 0, 0),    # the slowest speed layer 1 accepts (planner.min_speed_m_per_min)
     (10, 40, 1.5, 3, -2),
     (10, 40, 1.5, -3, 2),
     (10, 40, 1.5, 3, 2),
@@ -35,7 +35,9 @@ def run(rig, dive, controller, noise, seed, tmp):
     cmd = [rig, "dive", "--from", str(f), "--to", str(t), "--speed", str(v), "--alpha0", str(a0),
            "--beta0", str(b0), "--controller", controller, "--noise-scale", str(noise),
            "--seed", str(seed), "--json", out]
-    subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False)
+    done = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, check=False)
+    if not os.path.exists(out):
+        sys.exit(f"hil-rig dive refused {' '.join(cmd[2:])}: {done.stderr.strip()}")
     with open(out) as fh:
         return dive, controller, noise, seed, json.load(fh)
 
