@@ -21,22 +21,26 @@ ReproduceParams ParseReproduceParams(std::string_view yaml_text, std::string_vie
   doc.AddSection("speed")
       .Bind("duration_s", &s.duration_s, pos)
       .Bind("adjusting_period_s", &s.adjusting_period_s, nonneg)
-      .Bind("lambda1_regular", &s.lambda1_regular, any)
-      .Bind("lambda2_regular", &s.lambda2_regular, any)
-      .Bind("lambda1_sudden", &s.lambda1_sudden, any)
-      .Bind("lambda2_sudden", &s.lambda2_sudden, any)
       .Bind("sudden_start_s", &s.sudden_start_s, nonneg)
-      .Bind("sudden_duration_s", &s.sudden_duration_s, nonneg)
       .Bind("settle_band_fraction", &s.settle_band_fraction, Range::OpenClosed(0.0, 1.0));
   SyncBenchParams& y = r.sync;
   doc.AddSection("sync")
       .Bind("duration_s", &y.duration_s, pos)
+      .Bind("speed_m_per_min", &y.speed_m_per_min, pos)
       .Bind("offset_start_s", &y.offset_start_s, nonneg)
-      .Bind("offset_step", &y.offset_step, any)
-      .Bind("transient_start_s", &y.transient_start_s, nonneg)
-      .Bind("transient_duration_s", &y.transient_duration_s, nonneg)
-      .Bind("transient_step", &y.transient_step, any)
-      .Bind("transient_base", &y.transient_base, any);
+      .Bind("transient_start_s", &y.transient_start_s, nonneg);
+  for (auto [name, f] : {std::pair{"cable_units", &r.cable_units}, std::pair{"motor_units", &r.motor_units}}) {
+    doc.AddSection(name)
+        .Bind("lambda1_regular", &f->lambda1_regular, any)
+        .Bind("lambda2_regular", &f->lambda2_regular, any)
+        .Bind("lambda1_sudden", &f->lambda1_sudden, any)
+        .Bind("lambda2_sudden", &f->lambda2_sudden, any)
+        .Bind("sudden_duration_s", &f->sudden_duration_s, nonneg)
+        .Bind("offset_step", &f->offset_step, any)
+        .Bind("transient_base", &f->transient_base, any)
+        .Bind("transient_step", &f->transient_step, any)
+        .Bind("transient_duration_s", &f->transient_duration_s, nonneg);
+  }
   AttitudeBenchParams& a = r.attitude;
   doc.AddSection("attitude")
       .Bind("start_depth_m", &a.start_depth_m, Range::Closed(1.0, 100.0))

@@ -21,32 +21,42 @@ struct CurveParams {
   bool operator==(const CurveParams&) const = default;
 };
 
-/// Layer-3 simulations (Tables 1 and 2).
+/// Layer-3 simulations (Tables 1 and 2): what both readings of the units share.
 struct SpeedBenchParams {
   double duration_s = 20.0;
-  double adjusting_period_s = 2.0;  ///< Table 1: before this, overshoot; after, steady state
-  double lambda1_regular = 0.02;    ///< lambda_1 = c cos(x1^2), rad/s^2
-  double lambda2_regular = 20.0;    ///< lambda_2 = c cos(x2^2), N m/s
-  double lambda1_sudden = 20.0;     ///< at t = 12 s
-  double lambda2_sudden = 20000.0;
-  double sudden_start_s = 12.0;
-  double sudden_duration_s = 0.1;     ///< "t = 12 s" read as a 100 ms window
+  double adjusting_period_s = 2.0;    ///< Table 1: before this, overshoot; after, steady state
+  double sudden_start_s = 12.0;       ///< the sudden change of Table 2 ("t = 12 s")
   double settle_band_fraction = 0.1;  ///< Table 2: band = this fraction of the own peak error
 
   bool operator==(const SpeedBenchParams&) const = default;
 };
 
-/// Layer-2 simulations (Tables 3-4, Fig. 15): four tension winches.
+/// Layer-2 simulations (Tables 3-4, Fig. 15), four tension winches: what both readings share.
 struct SyncBenchParams {
   double duration_s = 20.0;
+  double speed_m_per_min = 2.0;     ///< the four instructions, constant (Table 3's V_i at zero offset)
   double offset_start_s = 7.5;      ///< long-term different uncertainties after 7.5 s
-  double offset_step = -2.0;        ///< winch i gets offset i * step: -2, -4, -6, -8 rad/s^2
   double transient_start_s = 10.0;  ///< Fig. 15: transient different uncertainties at 10 s
-  double transient_duration_s = 0.1;
-  double transient_step = 20.0;  ///< winch i: 10 + (i-1) * 20 = 10, 30, 50, 70
-  double transient_base = 10.0;
 
   bool operator==(const SyncBenchParams&) const = default;
+};
+
+/// The compound uncertainties of Section IV.B-C in one reading of their units
+/// (docs/reproduce.md, "Units of Section IV"): lambda_1's amplitudes and offsets are
+/// accelerations of x1 (m/min/s of the cable speed, or rad/s^2 of the motor speed), lambda_2's
+/// are N m/s of the motor torque x2 = T_s in both readings.
+struct UncertaintyForms {
+  double lambda1_regular = 0.02;      ///< Section IV.B: lambda_1 = c cos(x1^2)
+  double lambda2_regular = 20.0;      ///< Section IV.B: lambda_2 = c cos(x2^2), N m/s
+  double lambda1_sudden = 20.0;       ///< lambda_1's amplitude at t = 12 s
+  double lambda2_sudden = 20000.0;    ///< lambda_2's amplitude at t = 12 s, N m/s
+  double sudden_duration_s = 0.1;     ///< "t = 12 s" read as a window this long
+  double offset_step = -2.0;          ///< Section IV.C: winch i gets the offset i * step
+  double transient_base = 10.0;       ///< Fig. 15: winch i gets base + (i-1) * step ...
+  double transient_step = 20.0;       ///< ... = 10, 30, 50, 70
+  double transient_duration_s = 0.1;  ///< "at 10 s" read as a window this long
+
+  bool operator==(const UncertaintyForms&) const = default;
 };
 
 /// Layer-1 simulations (Figs. 17-21).
@@ -79,6 +89,8 @@ struct ReproduceParams {
   CurveParams curves;
   SpeedBenchParams speed;
   SyncBenchParams sync;
+  UncertaintyForms cable_units;  ///< x1 the cable speed in m/min: the units of the paper's figures
+  UncertaintyForms motor_units;  ///< x1 the motor speed in rad/s
   AttitudeBenchParams attitude;
   LakeDiveParams dive1;
   LakeDiveParams dive2{20.0, 50.0, 2.0, 0.476, 0.119};

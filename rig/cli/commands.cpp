@@ -106,6 +106,169 @@ void WriteDiveFigure(const DiveResult& r, const fs::path& dir, const std::string
   report::RenderPng(f, csv, dir / (stem + ".png"));
 }
 
+// The layer-3 and layer-2 benches of Section IV (Tables 1-4, Figs. 13-16) in one reading of the
+// units of their uncertainty forms.
+struct SectionIvRuns {
+  SectionIvUnits units = SectionIvUnits::kCable;
+  std::vector<SpeedBenchResult> regular, sudden;  ///< Tables 1, 2: index curve * 2 + controller
+  std::vector<SyncBenchResult> sync;              ///< long-term off, on; transient off, on
+};
+
+constexpr std::array<Curve, 3> kCurves{Curve::kSinusoidal, Curve::kRamp, Curve::kDiving};
+constexpr std::array<SpeedControllerKind, 2> kKinds{SpeedControllerKind::kArbfnnBsmc, SpeedControllerKind::kPid};
+constexpr std::array<std::pair<SyncCase, bool>, 4> kSyncCases{{{SyncCase::kLongTerm, false},
+                                                               {SyncCase::kLongTerm, true},
+                                                               {SyncCase::kTransient, false},
+                                                               {SyncCase::kTransient, true}}};
+
+// The label of a reading in the printed titles.
+std::string UnitsLabel(SectionIvUnits u) {
+  return u == SectionIvUnits::kCable ? "[cable units: x1 = cable speed in m/min, lambda_1 in m/min/s]"
+                                     : "[motor units: x1 = motor speed in rad/s, lambda_1 in rad/s^2]";
+}
+
+// What each state and uncertainty of (36) is measured in, for the JSON.
+Json UnitsJson(SectionIvUnits u) {
+  const bool cable = u == SectionIvUnits::kCable;
+  return Json{{"x1", cable ? "cable speed, m/min" : "motor speed, rad/s"},
+              {"lambda1", cable ? "m/min/s" : "rad/s^2"},
+              {"x2", "motor torque T_s, N m"},
+              {"lambda2", "N m/s"}};
+}
+
+// Prints Tables 1-4 and Fig. 15's figure of one reading and returns them as JSON.
+Json PrintSectionIv(const SectionIvRuns& r) {
+  const std::string label = UnitsLabel(r.units);
+  report::ComparisonTable t1("Table 1 " + label + ": speed control under regularly changed uncertainties (m/min)",
+                             {"curve", "parameter", "paper ABSMC", "rig ARBFNN-BSMC", "paper PID", "rig PID"});
+  report::ComparisonTable t2("Table 2 " + label + ": adjusting period after the sudden change at 12 s",
+                             {"curve", "parameter", "paper ABSMC", "rig ARBFNN-BSMC", "paper PID", "rig PID"});
+  Json j1 = Json::array(), j2 = Json::array();
+  for (std::size_t ci = 0; ci < kCurves.size(); ++ci) {
+    const SpeedMetrics& a1 = r.regular[ci * 2].metrics;
+    const SpeedMetrics& p1 = r.regular[ci * 2 + 1].metrics;
+    const SpeedMetrics& a2 = r.sudden[ci * 2].metrics;
+    const SpeedMetrics& p2 = r.sudden[ci * 2 + 1].metrics;
+    const auto& pa = paper::kTable1Absmc[ci];
+    const auto& pp = paper::kTable1Pid[ci];
+    const char* cn = CurveName(kCurves[ci]);
+    t1.AddRow({cn, "average |steady-state error|", pa[0], a1.avg_steady_error, pp[0], p1.avg_steady_error});
+    t1.AddRow({"", "maximum |steady-state error|", pa[1], a1.max_steady_error, pp[1], p1.max_steady_error});
+    t1.AddRow({"", "maximum overshoot (adjusting)", pa[2], a1.max_overshoot, pp[2], p1.max_overshoot});
+    const auto& qa = paper::kTable2Absmc[ci];
+    const auto& qp = paper::kTable2Pid[ci];
+    t2.AddRow({cn, "maximum |error| (m/min)", qa[0], a2.max_abs_error, qp[0], p2.max_abs_error});
+    t2.AddRow({"", "adjustment period (s)", qa[1], a2.adjustment_period_s, qp[1], p2.adjustment_period_s});
+    auto count = [](double v) { return std::to_string(static_cast<int>(v)); };
+    t2.AddRow({"", "oscillation times", count(qa[2]), count(a2.oscillation_times), count(qp[2]),
+               count(p2.oscillation_times)});
+    for (std::size_t ki = 0; ki < kKinds.size(); ++ki) {
+      const SpeedMetrics& m1 = r.regular[ci * 2 + ki].metrics;
+      const SpeedMetrics& m2 = r.sudden[ci * 2 + ki].metrics;
+      j1.push_back({{"curve", cn},
+                    {"controller", ControllerName(kKinds[ki])},
+                    {"avg_abs_steady_state_error_m_per_min", m1.avg_steady_error},
+                    {"max_abs_steady_state_error_m_per_min", m1.max_steady_error},
+                    {"max_overshoot_m_per_min", m1.max_overshoot}});
+      j2.push_back({{"curve", cn},
+                    {"controller", ControllerName(kKinds[ki])},
+                    {"max_abs_error_m_per_min", m2.max_abs_error},
+                    {"adjustment_period_s", m2.adjustment_period_s},
+                    {"oscillation_times", m2.oscillation_times}});
+    }
+  }
+  for (std::size_t col = 2; col < 6; ++col) {
+    t1.SetPrecision(col, 6);  // the motor reading's steady-state errors are ~1e-4 m/min
+    t2.SetPrecision(col, 5);
+  }
+  t1.Print(std::cout);
+  std::cout << '\n';
+  t2.Print(std::cout);
+  std::cout << '\n';
+
+  report::ComparisonTable t34(
+      "Tables 3-4 " + label + ": four tension winches, long-term different uncertainties after 7.5 s (m/min)",
+      {"quantity", "paper no sync", "rig no sync", "paper sync", "rig sync"});
+  const SyncBenchResult& s3 = r.sync[0];
+  const SyncBenchResult& s4 = r.sync[1];
+  for (std::size_t i = 0; i < 4; ++i)
+    t34.AddRow({"V" + std::to_string(i + 1), paper::kTable3Speeds[i], s3.speeds_m_per_min[i], paper::kTable4Speeds[i],
+                s4.speeds_m_per_min[i]});
+  for (std::size_t i = 1; i < 4; ++i)
+    t34.AddRow(
+        {"e1" + std::to_string(i + 1), paper::kTable3E1[i - 1], s3.e[0][i], paper::kTable4E1[i - 1], s4.e[0][i]});
+  t34.Print(std::cout);
+  std::printf(
+      "Fig. 15 %s (transient uncertainties at 10 s): largest |e_1i| %.4g m/min without sync, %.4g with; its mean "
+      "from 10 s %.4g m/min without sync, %.4g with\n\n",
+      label.c_str(), r.sync[2].max_abs_e1_m_per_min, r.sync[3].max_abs_e1_m_per_min, r.sync[2].mean_abs_e1_m_per_min,
+      r.sync[3].mean_abs_e1_m_per_min);
+  auto sync_json = [](const SyncBenchResult& s) {
+    Json e = Json::array();
+    for (const auto& row : s.e) e.push_back(row);
+    return Json{{"speeds_m_per_min", s.speeds_m_per_min}, {"e", e}};
+  };
+  return Json{{"units", UnitsJson(r.units)},
+              {"table1", j1},
+              {"table2", j2},
+              {"table3", sync_json(s3)},
+              {"table4", sync_json(s4)},
+              {"fig15",
+               {{"max_abs_e1_no_sync_m_per_min", r.sync[2].max_abs_e1_m_per_min},
+                {"max_abs_e1_sync_m_per_min", r.sync[3].max_abs_e1_m_per_min},
+                {"mean_abs_e1_no_sync_m_per_min", r.sync[2].mean_abs_e1_m_per_min},
+                {"mean_abs_e1_sync_m_per_min", r.sync[3].mean_abs_e1_m_per_min}}}};
+}
+
+// Figs. 13-16 of one reading as CSV series and PNGs in dir.
+void WriteSectionIvFigures(const SectionIvRuns& r, const fs::path& dir) {
+  fs::create_directories(dir);
+  const std::string label = UnitsLabel(r.units);
+  // Figs. 13-14: both controllers on one curve, as the paper draws them.
+  for (std::size_t ci = 0; ci < kCurves.size(); ++ci)
+    for (int sd = 0; sd < 2; ++sd) {
+      const std::string stem = std::string(sd ? "fig14_" : "fig13_") + CurveName(kCurves[ci]);
+      const auto& ar = (sd ? r.sudden : r.regular)[ci * 2].series;
+      const auto& pr = (sd ? r.sudden : r.regular)[ci * 2 + 1].series;
+      report::TimeSeries both({"t_s", "reference_m_per_min", "arbfnn_m_per_min", "pid_m_per_min",
+                               "arbfnn_error_m_per_min", "pid_error_m_per_min"},
+                              ar.Rows());
+      const auto t = ar.Column("t_s"), ref = ar.Column("reference_m_per_min");
+      const auto va = ar.Column("speed_m_per_min"), vp = pr.Column("speed_m_per_min");
+      const auto ea = ar.Column("error_m_per_min"), ep = pr.Column("error_m_per_min");
+      for (std::size_t k = 0; k < ar.Rows() && k < pr.Rows(); ++k) {
+        const double row[] = {t[k], ref[k], va[k], vp[k], ea[k], ep[k]};
+        both.Append(row);
+      }
+      const fs::path csv = dir / (stem + ".csv");
+      report::WriteCsv(both, csv);
+      report::RenderPng(
+          {stem + (sd ? ": sudden change at 12 s (Table 2) " : ": regular uncertainties (Table 1) ") + label,
+           "t_s",
+           "time (s)",
+           {{"speed (m/min)",
+             {{"reference_m_per_min", "reference", "lines dt 2 lw 2"},
+              {"arbfnn_m_per_min", "ARBFNN-BSMC", ""},
+              {"pid_m_per_min", "PID", ""}}},
+            {"error (m/min)", {{"arbfnn_error_m_per_min", "ARBFNN-BSMC", ""}, {"pid_error_m_per_min", "PID", ""}}}}},
+          csv, dir / (stem + ".png"));
+    }
+  const std::array<const char*, 4> sync_names{"fig16a_no_sync", "fig16b_sync", "fig15a_no_sync", "fig15b_sync"};
+  for (std::size_t i = 0; i < sync_names.size(); ++i) {
+    const fs::path csv = dir / (std::string(sync_names[i]) + ".csv");
+    report::WriteCsv(r.sync[i].series, csv);
+    report::RenderPng({std::string(sync_names[i]) + " " + label,
+                       "t_s",
+                       "time (s)",
+                       {{"speed (m/min)",
+                         {{"v1_m_per_min", "winch 1", ""},
+                          {"v2_m_per_min", "winch 2", ""},
+                          {"v3_m_per_min", "winch 3", ""},
+                          {"v4_m_per_min", "winch 4", ""}}}}},
+                      csv, dir / (std::string(sync_names[i]) + ".png"));
+  }
+}
+
 }  // namespace
 
 int RunDiveCommand(const DiveArgs& a) {
@@ -128,31 +291,32 @@ int RunReproduceCommand(const ReproduceArgs& a) {
   const config::Params p = LoadParamsArg(a.params_file);
   const config::ReproduceParams rp =
       a.reproduce_file.empty() ? config::DefaultReproduceParams() : config::LoadReproduceParams(a.reproduce_file);
-  const std::array<Curve, 3> curves{Curve::kSinusoidal, Curve::kRamp, Curve::kDiving};
-  const std::array<SpeedControllerKind, 2> kinds{SpeedControllerKind::kArbfnnBsmc, SpeedControllerKind::kPid};
 
   // Every experiment is independent: run them on a small pool, store results by index so the
   // output does not depend on the order they finish in.
-  std::vector<SpeedBenchResult> regular, sudden;
-  std::vector<SyncBenchResult> sync_runs;
+  std::array<SectionIvRuns, 2> section4;
+  section4[0].units = SectionIvUnits::kCable;
+  section4[1].units = SectionIvUnits::kMotor;
   std::vector<AttitudeBenchResult> attitude;
   std::vector<DiveResult> dives;
   std::vector<std::function<void()>> tasks;
-  regular.resize(curves.size() * kinds.size(), SpeedBenchResult{{}, {{"t_s"}, 0}});
-  sudden.resize(curves.size() * kinds.size(), SpeedBenchResult{{}, {{"t_s"}, 0}});
-  for (std::size_t ci = 0; ci < 3; ++ci)
-    for (std::size_t ki = 0; ki < 2; ++ki) {
-      const std::size_t idx = ci * 2 + ki;
-      tasks.push_back([&, ci, ki, idx] { regular[idx] = RunSpeedBench(p, rp, curves[ci], kinds[ki], false); });
-      tasks.push_back([&, ci, ki, idx] { sudden[idx] = RunSpeedBench(p, rp, curves[ci], kinds[ki], true); });
-    }
-  sync_runs.resize(4, SyncBenchResult{{}, {}, 0, {{"t_s"}, 0}});
-  const std::array<std::pair<SyncCase, bool>, 4> sync_cases{{{SyncCase::kLongTerm, false},
-                                                             {SyncCase::kLongTerm, true},
-                                                             {SyncCase::kTransient, false},
-                                                             {SyncCase::kTransient, true}}};
-  for (std::size_t i = 0; i < 4; ++i)
-    tasks.push_back([&, i] { sync_runs[i] = RunSyncBench(p, rp, sync_cases[i].first, sync_cases[i].second); });
+  for (SectionIvRuns& runs : section4) {
+    SectionIvRuns* const v = &runs;  // captured by value: the loop's reference ends with the loop
+    v->regular.resize(kCurves.size() * kKinds.size(), SpeedBenchResult{{}, {{"t_s"}, 0}});
+    v->sudden.resize(kCurves.size() * kKinds.size(), SpeedBenchResult{{}, {{"t_s"}, 0}});
+    for (std::size_t ci = 0; ci < kCurves.size(); ++ci)
+      for (std::size_t ki = 0; ki < kKinds.size(); ++ki) {
+        const std::size_t idx = ci * 2 + ki;
+        tasks.push_back(
+            [&, v, ci, ki, idx] { v->regular[idx] = RunSpeedBench(p, rp, v->units, kCurves[ci], kKinds[ki], false); });
+        tasks.push_back(
+            [&, v, ci, ki, idx] { v->sudden[idx] = RunSpeedBench(p, rp, v->units, kCurves[ci], kKinds[ki], true); });
+      }
+    v->sync.resize(kSyncCases.size(), SyncBenchResult{{}, {}, 0, 0, {{"t_s"}, 0}});
+    for (std::size_t i = 0; i < kSyncCases.size(); ++i)
+      tasks.push_back(
+          [&, v, i] { v->sync[i] = RunSyncBench(p, rp, v->units, kSyncCases[i].first, kSyncCases[i].second); });
+  }
   const double h0 = rp.attitude.heel0_deg, t0 = rp.attitude.trim0_deg;
   const std::array<std::array<double, 3>, 6> att_cases{
       {{h0, t0, 80}, {h0, -t0, 80}, {-h0, t0, 80}, {-h0, -t0, 80}, {h0, t0, 60}, {h0, t0, 100}}};
@@ -197,79 +361,9 @@ int RunReproduceCommand(const ReproduceArgs& a) {
   std::fprintf(stderr, "\n");
 
   Json j;
-  // Table 1 and Table 2.
-  report::ComparisonTable t1("Table 1: speed control under regularly changed uncertainties (m/min)",
-                             {"curve", "parameter", "paper ABSMC", "rig ARBFNN-BSMC", "paper PID", "rig PID"});
-  report::ComparisonTable t2("Table 2: adjusting period after the sudden change at 12 s",
-                             {"curve", "parameter", "paper ABSMC", "rig ARBFNN-BSMC", "paper PID", "rig PID"});
-  Json j1 = Json::array(), j2 = Json::array();
-  for (std::size_t ci = 0; ci < 3; ++ci) {
-    const SpeedMetrics& a1 = regular[ci * 2].metrics;
-    const SpeedMetrics& p1 = regular[ci * 2 + 1].metrics;
-    const SpeedMetrics& a2 = sudden[ci * 2].metrics;
-    const SpeedMetrics& p2 = sudden[ci * 2 + 1].metrics;
-    const auto& pa = paper::kTable1Absmc[ci];
-    const auto& pp = paper::kTable1Pid[ci];
-    const char* cn = CurveName(curves[ci]);
-    t1.AddRow({cn, "average |steady-state error|", pa[0], a1.avg_steady_error, pp[0], p1.avg_steady_error});
-    t1.AddRow({"", "maximum |steady-state error|", pa[1], a1.max_steady_error, pp[1], p1.max_steady_error});
-    t1.AddRow({"", "maximum overshoot (adjusting)", pa[2], a1.max_overshoot, pp[2], p1.max_overshoot});
-    const auto& qa = paper::kTable2Absmc[ci];
-    const auto& qp = paper::kTable2Pid[ci];
-    t2.AddRow({cn, "maximum |error| (m/min)", qa[0], a2.max_abs_error, qp[0], p2.max_abs_error});
-    t2.AddRow({"", "adjustment period (s)", qa[1], a2.adjustment_period_s, qp[1], p2.adjustment_period_s});
-    auto count = [](double v) { return std::to_string(static_cast<int>(v)); };
-    t2.AddRow({"", "oscillation times", count(qa[2]), count(a2.oscillation_times), count(qp[2]),
-               count(p2.oscillation_times)});
-    for (std::size_t ki = 0; ki < 2; ++ki) {
-      const SpeedMetrics& m1 = regular[ci * 2 + ki].metrics;
-      const SpeedMetrics& m2 = sudden[ci * 2 + ki].metrics;
-      j1.push_back({{"curve", cn},
-                    {"controller", ControllerName(kinds[ki])},
-                    {"avg_abs_steady_state_error_m_per_min", m1.avg_steady_error},
-                    {"max_abs_steady_state_error_m_per_min", m1.max_steady_error},
-                    {"max_overshoot_m_per_min", m1.max_overshoot}});
-      j2.push_back({{"curve", cn},
-                    {"controller", ControllerName(kinds[ki])},
-                    {"max_abs_error_m_per_min", m2.max_abs_error},
-                    {"adjustment_period_s", m2.adjustment_period_s},
-                    {"oscillation_times", m2.oscillation_times}});
-    }
-  }
-  for (std::size_t col = 2; col < 6; ++col) {
-    t1.SetPrecision(col, 6);  // the rig's steady-state errors are ~1e-4 m/min
-    t2.SetPrecision(col, 5);
-  }
-  t1.Print(std::cout);
-  std::cout << '\n';
-  t2.Print(std::cout);
-  std::cout << '\n';
-  j["table1"] = j1;
-  j["table2"] = j2;
-
-  // Tables 3 and 4.
-  report::ComparisonTable t34("Tables 3-4: four tension winches, long-term different uncertainties after 7.5 s (m/min)",
-                              {"quantity", "paper no sync", "rig no sync", "paper sync", "rig sync"});
-  const SyncBenchResult& s3 = sync_runs[0];
-  const SyncBenchResult& s4 = sync_runs[1];
-  for (std::size_t i = 0; i < 4; ++i)
-    t34.AddRow({"V" + std::to_string(i + 1), paper::kTable3Speeds[i], s3.speeds_m_per_min[i], paper::kTable4Speeds[i],
-                s4.speeds_m_per_min[i]});
-  for (std::size_t i = 1; i < 4; ++i)
-    t34.AddRow(
-        {"e1" + std::to_string(i + 1), paper::kTable3E1[i - 1], s3.e[0][i], paper::kTable4E1[i - 1], s4.e[0][i]});
-  t34.Print(std::cout);
-  std::printf("Fig. 15 (transient uncertainties at 10 s): largest |e_1i| %.4f m/min without sync, %.4f with\n\n",
-              sync_runs[2].max_abs_e1_m_per_min, sync_runs[3].max_abs_e1_m_per_min);
-  auto sync_json = [](const SyncBenchResult& s) {
-    Json e = Json::array();
-    for (const auto& row : s.e) e.push_back(row);
-    return Json{{"speeds_m_per_min", s.speeds_m_per_min}, {"e", e}};
-  };
-  j["table3"] = sync_json(s3);
-  j["table4"] = sync_json(s4);
-  j["fig15"] = {{"max_abs_e1_no_sync_m_per_min", sync_runs[2].max_abs_e1_m_per_min},
-                {"max_abs_e1_sync_m_per_min", sync_runs[3].max_abs_e1_m_per_min}};
+  // Tables 1-4 and Fig. 15, in the paper's units and in the motor's.
+  j["variants"] = Json::object();
+  for (const SectionIvRuns& v : section4) j["variants"][UnitsName(v.units)] = PrintSectionIv(v);
 
   // Layer 1.
   report::ComparisonTable tl("Figs. 17-21: attitude adjustment by layer 1 (dive at 2 m/min)",
@@ -300,49 +394,9 @@ int RunReproduceCommand(const ReproduceArgs& a) {
   if (!a.out_dir.empty()) {
     const fs::path dir = a.out_dir;
     fs::create_directories(dir);
-    // Figs. 13-14: both controllers on one curve, as the paper draws them.
-    for (std::size_t ci = 0; ci < 3; ++ci)
-      for (int sd = 0; sd < 2; ++sd) {
-        const std::string stem = std::string(sd ? "fig14_" : "fig13_") + CurveName(curves[ci]);
-        const auto& ar = (sd ? sudden : regular)[ci * 2].series;
-        const auto& pr = (sd ? sudden : regular)[ci * 2 + 1].series;
-        report::TimeSeries both({"t_s", "reference_m_per_min", "arbfnn_m_per_min", "pid_m_per_min",
-                                 "arbfnn_error_m_per_min", "pid_error_m_per_min"},
-                                ar.Rows());
-        const auto t = ar.Column("t_s"), ref = ar.Column("reference_m_per_min");
-        const auto va = ar.Column("speed_m_per_min"), vp = pr.Column("speed_m_per_min");
-        const auto ea = ar.Column("error_m_per_min"), ep = pr.Column("error_m_per_min");
-        for (std::size_t k = 0; k < ar.Rows() && k < pr.Rows(); ++k) {
-          const double row[] = {t[k], ref[k], va[k], vp[k], ea[k], ep[k]};
-          both.Append(row);
-        }
-        const fs::path csv = dir / (stem + ".csv");
-        report::WriteCsv(both, csv);
-        report::RenderPng(
-            {stem + (sd ? ": sudden change at 12 s (Table 2)" : ": regular uncertainties (Table 1)"),
-             "t_s",
-             "time (s)",
-             {{"speed (m/min)",
-               {{"reference_m_per_min", "reference", "lines dt 2 lw 2"},
-                {"arbfnn_m_per_min", "ARBFNN-BSMC", ""},
-                {"pid_m_per_min", "PID", ""}}},
-              {"error (m/min)", {{"arbfnn_error_m_per_min", "ARBFNN-BSMC", ""}, {"pid_error_m_per_min", "PID", ""}}}}},
-            csv, dir / (stem + ".png"));
-      }
-    const std::array<const char*, 4> sync_names{"fig16a_no_sync", "fig16b_sync", "fig15a_no_sync", "fig15b_sync"};
-    for (std::size_t i = 0; i < 4; ++i) {
-      const fs::path csv = dir / (std::string(sync_names[i]) + ".csv");
-      report::WriteCsv(sync_runs[i].series, csv);
-      report::RenderPng({sync_names[i],
-                         "t_s",
-                         "time (s)",
-                         {{"speed (m/min)",
-                           {{"v1_m_per_min", "winch 1", ""},
-                            {"v2_m_per_min", "winch 2", ""},
-                            {"v3_m_per_min", "winch 3", ""},
-                            {"v4_m_per_min", "winch 4", ""}}}}},
-                        csv, dir / (std::string(sync_names[i]) + ".png"));
-    }
+    // Figs. 13-16 in the paper's units here, in the motor's in a folder of their own.
+    WriteSectionIvFigures(section4[0], dir);
+    WriteSectionIvFigures(section4[1], dir / UnitsName(section4[1].units));
     const std::array<const char*, 6> att_names{"fig17", "fig18", "fig19", "fig20", "fig21a_eps60", "fig21c_eps100"};
     for (std::size_t i = 0; i < 6; ++i) {
       const fs::path csv = dir / (std::string(att_names[i]) + ".csv");

@@ -9,7 +9,7 @@
 #include "controller/speed/pid_speed.hpp"
 #include "controller/sync/relative_coupling.hpp"
 #include "interfaces/platform/winch_units.hpp"
-#include "simulator/model/winch_test_stand.hpp"
+#include "simulator/model/hydraulic_winch.hpp"
 
 namespace hil::rig {
 namespace {
@@ -41,6 +41,56 @@ class AnySpeedController {
   control::PidSpeed pid_;
   control::ArbfnnState arbfnn_state_;
   control::PidState pid_state_;
+};
+
+// The test stand of Section IV.B-C: one winch on the linearised model (27) hauling against a
+// constant tension, integrated by RK4 with the voltage held, as model::WinchTestStand does, but
+// with lambda_1 of (27) read in either unit of SectionIvUnits. With k the motor speed per cable
+// speed (n / (60 R) rad/s per m/min) in the cable reading and 1 in the motor reading,
+// lambda_1 = k c cos((x1 / k)^2) + k offset: c cos(v^2) in m/min/s at the cable, turned into
+// rad/s^2 at the motor. lambda_2 acts on the motor torque x2 (N m/s) in both.
+class SectionIvStand {
+ public:
+  SectionIvStand(const config::WinchParams& w, SectionIvUnits units, const model::CompoundUncertainty& un)
+      : winch_(w, model::ValveModel::kLinearized),
+        tension_(NominalTension(w)),
+        un_(un),
+        k_(units == SectionIvUnits::kCable ? model::MPerMinToRadPerSec(1.0, w) : 1.0) {}
+
+  // The state at motor speed w holding the load (T_s = T_L).
+  model::WinchState Balanced(double speed_rad_s) const { return {0.0, speed_rad_s, winch_.LoadTorque(tension_)}; }
+
+  // One RK4 step of dt from t with valve voltage u, clamped to the valve limit (a non-finite u
+  // is taken as 0).
+  void Step(double u, model::WinchState& x, double t, double dt) const {
+    const double lim = winch_.ValveLimit();
+    u = std::isfinite(u) ? std::clamp(u, -lim, lim) : 0.0;
+    auto add = [](const model::WinchState& a, const model::WinchState& d, double h) {
+      return model::WinchState{a.angle_rad + h * d.angle_rad, a.speed_rad_s + h * d.speed_rad_s,
+                               a.torque_n_m + h * d.torque_n_m};
+    };
+    const model::WinchState k1 = Derivative(x, u, t);
+    const model::WinchState k2 = Derivative(add(x, k1, 0.5 * dt), u, t + 0.5 * dt);
+    const model::WinchState k3 = Derivative(add(x, k2, 0.5 * dt), u, t + 0.5 * dt);
+    const model::WinchState k4 = Derivative(add(x, k3, dt), u, t + dt);
+    x.angle_rad += dt / 6.0 * (k1.angle_rad + 2 * k2.angle_rad + 2 * k3.angle_rad + k4.angle_rad);
+    x.speed_rad_s += dt / 6.0 * (k1.speed_rad_s + 2 * k2.speed_rad_s + 2 * k3.speed_rad_s + k4.speed_rad_s);
+    x.torque_n_m += dt / 6.0 * (k1.torque_n_m + 2 * k2.torque_n_m + 2 * k3.torque_n_m + k4.torque_n_m);
+  }
+
+  // D_m in m^3/rad.
+  double Displacement() const { return winch_.Displacement(); }
+
+ private:
+  // (27) with the uncertainties of Section IV.
+  model::WinchState Derivative(const model::WinchState& x, double u, double t) const {
+    return winch_.Derivative(x, u, tension_, k_ * un_.Lambda1(t, x.speed_rad_s / k_), un_.Lambda2(t, x.torque_n_m));
+  }
+
+  model::HydraulicWinch winch_;
+  double tension_;
+  model::CompoundUncertainty un_;
+  double k_;  // rad/s of x1 per unit of the speed the uncertainty is read in
 };
 
 control::SpeedReference ToReference(const CurvePoint& c, const config::WinchParams& w) {
@@ -80,6 +130,12 @@ const char* CurveName(Curve c) {
   return "?";
 }
 
+const char* UnitsName(SectionIvUnits u) { return u == SectionIvUnits::kCable ? "cable_m_per_min" : "motor_rad_s"; }
+
+const config::UncertaintyForms& Forms(const config::ReproduceParams& r, SectionIvUnits u) {
+  return u == SectionIvUnits::kCable ? r.cable_units : r.motor_units;
+}
+
 const char* ControllerName(SpeedControllerKind k) {
   return k == SpeedControllerKind::kArbfnnBsmc ? "arbfnn-bsmc" : "pid";
 }
@@ -106,16 +162,16 @@ CurvePoint EvaluateCurve(const config::CurveParams& p, Curve c, double t) {
   return {};
 }
 
-SpeedBenchResult RunSpeedBench(const config::Params& p, const config::ReproduceParams& r, Curve c,
+SpeedBenchResult RunSpeedBench(const config::Params& p, const config::ReproduceParams& r, SectionIvUnits units, Curve c,
                                SpeedControllerKind k, bool sudden) {
   const auto& sp = r.speed;
-  model::WinchTestStand stand(p.winch, model::ValveModel::kLinearized, NominalTension(p.winch));
+  const config::UncertaintyForms& f = Forms(r, units);
   model::CompoundUncertainty un;
-  un.lambda1 = {sp.lambda1_regular, sudden ? sp.lambda1_sudden : sp.lambda1_regular, 0.0};
-  un.lambda2 = {sp.lambda2_regular, sudden ? sp.lambda2_sudden : sp.lambda2_regular, 0.0};
+  un.lambda1 = {f.lambda1_regular, sudden ? f.lambda1_sudden : f.lambda1_regular, 0.0};
+  un.lambda2 = {f.lambda2_regular, sudden ? f.lambda2_sudden : f.lambda2_regular, 0.0};
   un.sudden_start_s = sp.sudden_start_s;
-  un.sudden_duration_s = sp.sudden_duration_s;
-  stand.SetUncertainty(un);
+  un.sudden_duration_s = f.sudden_duration_s;
+  const SectionIvStand stand(p.winch, units, un);
   AnySpeedController ctrl(p, k);
   const double dt = p.rates.plant_step_s;
   const std::int64_t every = StepsPer(p.rates.speed_period_s, dt);
@@ -128,7 +184,7 @@ SpeedBenchResult RunSpeedBench(const config::Params& p, const config::ReproduceP
       report::TimeSeries({"t_s", "reference_m_per_min", "speed_m_per_min", "error_m_per_min", "valve_v"},
                          static_cast<std::size_t>(n / every + 2))};
   double u = 0.0;
-  const double dm = stand.Winch().Displacement();
+  const double dm = stand.Displacement();
   SpeedMetrics& m = out.metrics;
   std::size_t steady_n = 0;
   double pre_max = 0.0;
@@ -175,26 +231,26 @@ SpeedBenchResult RunSpeedBench(const config::Params& p, const config::ReproduceP
   return out;
 }
 
-SyncBenchResult RunSyncBench(const config::Params& p, const config::ReproduceParams& r, SyncCase sc, bool sync) {
+SyncBenchResult RunSyncBench(const config::Params& p, const config::ReproduceParams& r, SectionIvUnits units,
+                             SyncCase sc, bool sync) {
   const auto& sb = r.sync;
-  const double tension = NominalTension(p.winch);
-  std::array<model::WinchTestStand, 4> stands{model::WinchTestStand(p.winch, model::ValveModel::kLinearized, tension),
-                                              model::WinchTestStand(p.winch, model::ValveModel::kLinearized, tension),
-                                              model::WinchTestStand(p.winch, model::ValveModel::kLinearized, tension),
-                                              model::WinchTestStand(p.winch, model::ValveModel::kLinearized, tension)};
-  for (int i = 0; i < 4; ++i) {
-    model::CompoundUncertainty un;
+  const config::UncertaintyForms& f = Forms(r, units);
+  std::array<model::CompoundUncertainty, 4> un{};
+  for (std::size_t i = 0; i < 4; ++i) {
+    const double n = static_cast<double>(i);
     if (sc == SyncCase::kLongTerm) {
-      un.lambda1 = {r.speed.lambda1_regular, r.speed.lambda1_regular, sb.offset_step * (i + 1)};
-      un.offset_start_s = sb.offset_start_s;
+      un[i].lambda1 = {f.lambda1_regular, f.lambda1_regular, f.offset_step * (n + 1)};
+      un[i].offset_start_s = sb.offset_start_s;
     } else {
-      un.lambda1 = {r.speed.lambda1_regular, sb.transient_base + sb.transient_step * i, 0.0};
-      un.sudden_start_s = sb.transient_start_s;
-      un.sudden_duration_s = sb.transient_duration_s;
+      un[i].lambda1 = {f.lambda1_regular, f.transient_base + f.transient_step * n, 0.0};
+      un[i].sudden_start_s = sb.transient_start_s;
+      un[i].sudden_duration_s = f.transient_duration_s;
     }
-    un.lambda2 = {r.speed.lambda2_regular, r.speed.lambda2_regular, 0.0};
-    stands[static_cast<std::size_t>(i)].SetUncertainty(un);
+    un[i].lambda2 = {f.lambda2_regular, f.lambda2_regular, 0.0};
   }
+  const std::array<SectionIvStand, 4> stands{
+      SectionIvStand(p.winch, units, un[0]), SectionIvStand(p.winch, units, un[1]),
+      SectionIvStand(p.winch, units, un[2]), SectionIvStand(p.winch, units, un[3])};
   std::array<AnySpeedController, 4> ctrl{
       AnySpeedController(p, SpeedControllerKind::kArbfnnBsmc), AnySpeedController(p, SpeedControllerKind::kArbfnnBsmc),
       AnySpeedController(p, SpeedControllerKind::kArbfnnBsmc), AnySpeedController(p, SpeedControllerKind::kArbfnnBsmc)};
@@ -204,21 +260,23 @@ SyncBenchResult RunSyncBench(const config::Params& p, const config::ReproducePar
   const std::int64_t sync_every = StepsPer(p.rates.sync_period_s, dt);
   const double h = static_cast<double>(every) * dt;
   const auto n = static_cast<std::int64_t>(std::llround(sb.duration_s / dt));
+  // Every winch's instruction is the constant speed, and so is the criterion V_s of (32).
+  const CurvePoint cp{sb.speed_m_per_min, 0.0, 0.0};
+  const double onset_s = sc == SyncCase::kLongTerm ? sb.offset_start_s : sb.transient_start_s;
   std::array<model::WinchState, 4> x{};
-  const CurvePoint c0 = EvaluateCurve(r.curves, Curve::kDiving, 0.0);
-  for (std::size_t i = 0; i < 4; ++i) x[i] = stands[i].Balanced(ToReference(c0, p.winch).speed_rad_s);
+  for (std::size_t i = 0; i < 4; ++i) x[i] = stands[i].Balanced(ToReference(cp, p.winch).speed_rad_s);
   SyncBenchResult out{
       {},
       {},
       0.0,
+      0.0,
       report::TimeSeries({"t_s", "reference_m_per_min", "v1_m_per_min", "v2_m_per_min", "v3_m_per_min", "v4_m_per_min"},
                          static_cast<std::size_t>(n / every + 2))};
   std::array<double, 4> u{}, instruction{};
-  const double dm = stands[0].Winch().Displacement();
-  std::size_t avg_n = 0;
+  const double dm = stands[0].Displacement();
+  std::size_t avg_n = 0, onset_n = 0;
   for (std::int64_t k = 0; k <= n; ++k) {
     const double t = static_cast<double>(k) * dt;
-    const CurvePoint cp = EvaluateCurve(r.curves, Curve::kDiving, t);
     std::array<double, 4> v{};
     for (std::size_t i = 0; i < 4; ++i) v[i] = model::RadPerSecToMPerMin(x[i].speed_rad_s, p.winch);
     if (k % sync_every == 0) {
@@ -236,8 +294,13 @@ SyncBenchResult RunSyncBench(const config::Params& p, const config::ReproducePar
       }
       const double row[] = {t, cp.v, v[0], v[1], v[2], v[3]};
       out.series.Append(row);
-      for (std::size_t j = 1; j < 4; ++j)
-        out.max_abs_e1_m_per_min = std::max(out.max_abs_e1_m_per_min, std::abs(v[0] - v[j]));
+      double e1 = 0.0;  // the largest |e_1j| of (33) at this sample
+      for (std::size_t j = 1; j < 4; ++j) e1 = std::max(e1, std::abs(v[0] - v[j]));
+      out.max_abs_e1_m_per_min = std::max(out.max_abs_e1_m_per_min, e1);
+      if (t >= onset_s) {
+        out.mean_abs_e1_m_per_min += e1;
+        ++onset_n;
+      }
       if (t >= sb.offset_start_s) {
         for (std::size_t i = 0; i < 4; ++i) {
           out.speeds_m_per_min[i] += v[i];
@@ -249,6 +312,7 @@ SyncBenchResult RunSyncBench(const config::Params& p, const config::ReproducePar
     if (k < n)
       for (std::size_t i = 0; i < 4; ++i) stands[i].Step(u[i], x[i], t, dt);
   }
+  out.mean_abs_e1_m_per_min /= static_cast<double>(std::max<std::size_t>(1, onset_n));
   const double inv = 1.0 / static_cast<double>(std::max<std::size_t>(1, avg_n));
   for (std::size_t i = 0; i < 4; ++i) {
     out.speeds_m_per_min[i] *= inv;

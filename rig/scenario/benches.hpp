@@ -20,6 +20,16 @@ const char* CurveName(Curve c);
 /// "arbfnn-bsmc" or "pid".
 const char* ControllerName(SpeedControllerKind k);
 
+/// The two readings of the units of Section IV's uncertainty forms (docs/reproduce.md).
+enum class SectionIvUnits {
+  kCable,  ///< x1 the cable speed v in m/min, lambda_1 = c cos(v^2) in m/min/s: the paper's figures
+  kMotor,  ///< x1 the motor speed in rad/s, lambda_1 = c cos(x1^2) in rad/s^2
+};
+/// "cable_m_per_min" or "motor_rad_s".
+const char* UnitsName(SectionIvUnits u);
+/// The uncertainty forms of config/reproduce.yaml for a reading.
+const config::UncertaintyForms& Forms(const config::ReproduceParams& r, SectionIvUnits u);
+
 /// A speed reference and its derivatives, m/min, m/min/s, m/min/s^2.
 struct CurvePoint {
   double v = 0, dv = 0, ddv = 0;
@@ -41,8 +51,9 @@ struct SpeedBenchResult {
 };
 
 /// Section IV.B: one winch on the test stand (the linearised model (27), Table 9's load),
-/// tracking a curve under the regular uncertainties, or with the sudden change if sudden.
-SpeedBenchResult RunSpeedBench(const config::Params& p, const config::ReproduceParams& r, Curve c,
+/// tracking a curve under the regular uncertainties, or with the sudden change if sudden, the
+/// uncertainties read in units u.
+SpeedBenchResult RunSpeedBench(const config::Params& p, const config::ReproduceParams& r, SectionIvUnits u, Curve c,
                                SpeedControllerKind k, bool sudden);
 
 /// Which uncertainty case of Section IV.C.
@@ -52,12 +63,15 @@ enum class SyncCase { kLongTerm, kTransient };
 struct SyncBenchResult {
   std::array<double, 4> speeds_m_per_min{};
   std::array<std::array<double, 4>, 4> e{};
-  double max_abs_e1_m_per_min = 0;  ///< largest |e_1i| over the run (the transient case)
+  double max_abs_e1_m_per_min = 0;   ///< largest |e_1i| over the run (the transient case)
+  double mean_abs_e1_m_per_min = 0;  ///< mean over the samples from the onset of max_i |e_1i|
   report::TimeSeries series;
 };
 
-/// Section IV.C: four tension winches with different uncertainties, with or without layer 2.
-SyncBenchResult RunSyncBench(const config::Params& p, const config::ReproduceParams& r, SyncCase c, bool sync);
+/// Section IV.C: four tension winches at a constant instruction with different uncertainties
+/// (read in units u), with or without layer 2.
+SyncBenchResult RunSyncBench(const config::Params& p, const config::ReproduceParams& r, SectionIvUnits u, SyncCase c,
+                             bool sync);
 
 /// One run of Figs. 17-21.
 struct AttitudeBenchResult {

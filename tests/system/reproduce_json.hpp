@@ -21,6 +21,12 @@ inline Json Load(int n = 1) {
   return Json::parse(f);
 }
 
+/// Tables 1-4 and Fig. 15 of one reading of Section IV's units: "cable_m_per_min" (the paper's
+/// figures) or "motor_rad_s".
+inline const Json& Variant(const Json& reproduce, const std::string& units) {
+  return reproduce.at("variants").at(units);
+}
+
 /// The row of table1/table2 for a curve and controller.
 inline const Json& Row(const Json& table, const std::string& curve, const std::string& controller) {
   for (const auto& r : table)

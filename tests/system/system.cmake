@@ -15,7 +15,7 @@ set_tests_properties(reproduce_run reproduce_run_again PROPERTIES FIXTURES_SETUP
 
 add_executable(reproduce_acceptance_test system/reproduce_acceptance_test.cpp)
 target_include_directories(reproduce_acceptance_test PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(reproduce_acceptance_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(reproduce_acceptance_test PRIVATE hil_reproduce_loader GTest::gtest_main nlohmann_json::nlohmann_json)
 gtest_discover_tests(reproduce_acceptance_test
   PROPERTIES FIXTURES_REQUIRED reproduce LABELS system
              ENVIRONMENT "HIL_REPRODUCE_DIR=${CMAKE_CURRENT_BINARY_DIR}")

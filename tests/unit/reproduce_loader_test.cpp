@@ -38,5 +38,20 @@ TEST(ReproduceLoader, RejectsNegativeMissingUnknownAndNonNumeric) {
               "curves.dive_rise_time_s", "<missing>");
 }
 
+// The two readings of Section IV's units have a section each; a value lands in its own.
+TEST(ReproduceLoader, UnitSectionsAreReadIntoTheirOwnForms) {
+  const std::string y(DefaultReproduceYaml());
+  const std::string cable = "\ncable_units:\n  lambda1_regular: 0.02";
+  const ReproduceParams r = ParseReproduceParams(Replace(y, cable, "\ncable_units:\n  lambda1_regular: 0.5"), "r.yaml");
+  EXPECT_EQ(r.cable_units.lambda1_regular, 0.5);
+  EXPECT_EQ(r.motor_units, ReproduceParams{}.motor_units);
+  const std::string motor = "\nmotor_units:\n  lambda1_regular: 0.02";
+  const ReproduceParams m = ParseReproduceParams(Replace(y, motor, "\nmotor_units:\n  lambda1_regular: 0.5"), "r.yaml");
+  EXPECT_EQ(m.motor_units.lambda1_regular, 0.5);
+  EXPECT_EQ(m.cable_units, ReproduceParams{}.cable_units);
+  ExpectError(Replace(y, "  transient_duration_s: 0.1", "  transient_duration_s: -0.1"),
+              "cable_units.transient_duration_s", "-0.1");
+}
+
 }  // namespace
 }  // namespace hil::config
