@@ -40,11 +40,11 @@ motor_units:
   lambda2_regular: 20.0                 # lambda_2 = c cos(x2^2), N m/s (Section IV.B)
   lambda1_sudden: 20.0                  # lambda_1 amplitude at t = 12 s, rad/s^2
   lambda2_sudden: 20000.0               # lambda_2 amplitude at t = 12 s, N m/s
-  sudden_duration_s: 0.1                # "t = 12 s" read as a 100 ms window, s
+  sudden_duration_s: 0.1                # "t = 12 s" read as a window this long, s
   offset_step: -2.0                     # winch i gets i * step: -2, -4, -6, -8 rad/s^2 (Section IV.C)
   transient_base: 10.0                  # Fig. 15: winch i gets base + (i-1) step = 10, 30, 50, 70 rad/s^2
   transient_step: 20.0                  # rad/s^2
-  transient_duration_s: 0.1             # their window, s
+  transient_duration_s: 0.1             # "at 10 s" read as a window this long, s
 attitude:                               # Figs. 17-21 (Section IV.D)
   start_depth_m: 10.0                   # dive start, m
   target_depth_m: 100.0                 # dive target, m
