@@ -57,13 +57,13 @@ dive1:                                  # Table 6: first lake experiment
   from_m: 10.0
   to_m: 40.0
   speed_m_per_min: 1.5
-  heel0_deg: 0.569                      # the lake platform's average heel (Table 6), deg
-  trim0_deg: 0.314                      # its average trim (Table 6), deg
+  heel0_deg: 0.0                        # level: in the lake world the attitude is the rig's result (Table 6 reports 0.569 deg average), deg
+  trim0_deg: 0.0                        # level (Table 6 reports 0.314 deg average), deg
 dive2:                                  # Table 7: second lake experiment
   from_m: 20.0
   to_m: 50.0
   speed_m_per_min: 2.0
-  heel0_deg: 0.476                      # Table 7, deg
-  trim0_deg: 0.119                      # Table 7, deg
+  heel0_deg: 0.0                        # level (Table 7 reports 0.476 deg average), deg
+  trim0_deg: 0.0                        # level (Table 7 reports 0.119 deg average), deg
 dives:
   settle_s: 120.0                       # simulated after each dive's profile ends, s

@@ -72,14 +72,14 @@ struct AttitudeBenchParams {
   bool operator==(const AttitudeBenchParams&) const = default;
 };
 
-/// The two lake dives (Tables 6-7), from and to depths at speeds, with the attitude the
-/// platform had in the lake (the tables' averages) as the initial attitude.
+/// The two lake dives (Tables 6-7), from and to depths at speeds, and the initial attitude
+/// (level: in the lake world the attitude over the dive is the rig's result).
 struct LakeDiveParams {
   double from_m = 10.0;
   double to_m = 40.0;
   double speed_m_per_min = 1.5;
-  double heel0_deg = 0.569;
-  double trim0_deg = 0.314;
+  double heel0_deg = 0.0;
+  double trim0_deg = 0.0;
 
   bool operator==(const LakeDiveParams&) const = default;
 };
@@ -93,7 +93,7 @@ struct ReproduceParams {
   UncertaintyForms motor_units;  ///< x1 the motor speed in rad/s
   AttitudeBenchParams attitude;
   LakeDiveParams dive1;
-  LakeDiveParams dive2{20.0, 50.0, 2.0, 0.476, 0.119};
+  LakeDiveParams dive2{20.0, 50.0, 2.0, 0.0, 0.0};
   double dive_settle_s = 120.0;  ///< simulated after the profile ends, for the final error
 
   bool operator==(const ReproduceParams&) const = default;
