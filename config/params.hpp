@@ -11,6 +11,10 @@
 
 namespace hil::config {
 
+/// The eight cables and their winches by index: tension cables T1..T4, then mooring cables M1..M4
+/// (docs/icd.md; the CANopen node ids are the index plus one).
+inline constexpr std::array<const char*, 8> kCableNames{"T1", "T2", "T3", "T4", "M1", "M2", "M3", "M4"};
+
 /// Platform body and hydrodynamics (Table 8; eq. (11)).
 struct PlatformParams {
   double length_m = 50.4;                    ///< a_0

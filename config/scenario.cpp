@@ -90,10 +90,9 @@ class Map {
 };
 
 int WinchIndex(const YAML::Node& v, const std::string& key, const std::string& file) {
-  static const char* names[] = {"T1", "T2", "T3", "T4", "M1", "M2", "M3", "M4"};
   if (v && v.IsScalar())
     for (int i = 0; i < 8; ++i)
-      if (v.Scalar() == names[i]) return i;
+      if (v.Scalar() == kCableNames[static_cast<std::size_t>(i)]) return i;
   throw ConfigError(file, key, Map::Text(v), "is not a winch", "one of T1, T2, T3, T4, M1, M2, M3, M4");
 }
 

@@ -28,9 +28,6 @@ using std::chrono::nanoseconds;
 
 enum Token : dds_attach_t { kTick = 1, kSensors, kStates, kCommands };
 
-// The cables' names, T1..T4 then M1..M4 (docs/icd.md).
-constexpr std::array<const char*, 8> kWinchNames{"T1", "T2", "T3", "T4", "M1", "M2", "M3", "M4"};
-
 class MasterNode {
  public:
   MasterNode(const MasterOptions& o, const config::Params& p, time::Clock& wall)
@@ -261,7 +258,7 @@ class MasterNode {
           if ((te.entered_high >> i) & 1u)
             alarms_.Raise(hil_SEVERITY_WARNING, hil_ALARM_TENSION_HIGH, now_,
                           "cable %s tension %.0f kN: past %.0f %% of what its winch holds at the supply pressure",
-                          kWinchNames[i], te.tension_n[i] / 1e3, 100.0 * p_.planner.tension_alarm_fraction);
+                          config::kCableNames[i], te.tension_n[i] / 1e3, 100.0 * p_.planner.tension_alarm_fraction);
       }
       const control::WinchInstructions v = diving_.StepSync(measured);
       for (std::size_t i = 0; i < 8; ++i) out.speed_m_per_min[i] = v[i];

@@ -1,6 +1,8 @@
 // Codec of hil.dbc: see codec.hpp. All signals are little-endian (Intel), as in CANopen.
 #include "interfaces/can/codec.hpp"
 
+#include "config/params.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -64,8 +66,7 @@ void FromLinuxId(std::uint32_t can_id, CanFrame& f) {
 }
 
 const char* NodeName(std::uint8_t node_id) {
-  static const char* const kNames[] = {"T1", "T2", "T3", "T4", "M1", "M2", "M3", "M4"};
-  if (ValidDrive(node_id)) return kNames[node_id - 1];
+  if (ValidDrive(node_id)) return config::kCableNames[node_id - 1u];
   if (node_id == kMasterNodeId) return "SPEED_CTRL";
   return "?";
 }

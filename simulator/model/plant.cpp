@@ -155,7 +155,7 @@ void Plant::Derivative(const Vector& v, const Attitude& att, const PlantState& f
   qz += (cf.tension * cf.heave).sum();
   qa += (cf.tension * cf.heel).sum();
   qb += (cf.tension * cf.trim).sum();
-  const WorldLoad wl = world_.Load(t, pose);
+  const WorldLoad wl = world_.Load(t, pose, att);
   qz += wl.heave_n;
   qa += wl.heel_n_m;
   qb += wl.trim_n_m;
@@ -276,7 +276,7 @@ PlantState Plant::Equilibrium(const Pose& pose) const {
       for (int n = 0; n < 3; ++n) a[m][n] += row[m] * basis[n];
   }
   // The cables balance the net buoyancy and the world's load at t = 0 (weight offset, current).
-  const WorldLoad wl = world_.Load(0.0, pose);
+  const WorldLoad wl = world_.Load(0.0, pose, Attitude::Of(pose));
   const double rhs[3] = {p_.platform.net_buoyancy_n - wl.heave_n, -wl.heel_n_m, -wl.trim_n_m};
   // Cramer's rule on the 3x3 system.
   auto det3 = [](const double m[3][3]) {

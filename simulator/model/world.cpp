@@ -62,10 +62,9 @@ CurrentSample World::Current(double t) const {
   return {std::max(0.0, v), dir};
 }
 
-WorldLoad World::Load(double t, const Pose& pose) const {
+WorldLoad World::Load(double t, const Pose& pose, const Attitude& att) const {
   WorldLoad out;
-  const double ca = std::cos(pose.heel_rad), sa = std::sin(pose.heel_rad);
-  const double cb = std::cos(pose.trim_rad), sb = std::sin(pose.trim_rad);
+  const double ca = att.ca, sa = att.sa, cb = att.cb, sb = att.sb;
   // The weight at the centre of gravity (z positive down), the buoyancy at the centre: the
   // moment r x (0, 0, m g) of the rotated offset r = R (x_g, y_g, 0), on the heel and trim
   // axes as the cables' moments are taken (plant.cpp).

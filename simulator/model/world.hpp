@@ -45,7 +45,8 @@ class World {
   /// the weight m g at (cog_offset_x, cog_offset_y) in the body frame, the current's drag on
   /// the hull's side and end faces as a couple about the fairleads' plane (the cables take the
   /// horizontal force), and its lift on the tilted hull.
-  WorldLoad Load(double t, const Pose& pose) const;
+  /// `att` is the trigonometry of `pose` (the plant has it at hand in every stage).
+  WorldLoad Load(double t, const Pose& pose, const Attitude& att) const;
   /// The winches' nominal parameters with deviation i applied.
   config::WinchParams WinchParams(const config::WinchParams& nominal, std::size_t i) const;
 

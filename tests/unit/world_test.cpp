@@ -82,13 +82,13 @@ TEST(World, TheWeightsOffsetGivesItsMomentAndTheIdealWorldNone) {
   config::WorldParams wp = p.world;
   wp.current_speed_m_s = 0.0;
   const model::World w(wp, p.platform, 1);
-  const model::WorldLoad l = w.Load(0.0, {30.0, 0.0, 0.0});
+  const model::WorldLoad l = w.Load(0.0, {30.0, 0.0, 0.0}, model::Attitude::Of({30.0, 0.0, 0.0}));
   const double weight = p.platform.mass_kg * kStandardGravity;
   EXPECT_NEAR(l.heel_n_m, weight * wp.cog_offset_y_m, 1e-6 * weight);
   EXPECT_NEAR(l.trim_n_m, -weight * wp.cog_offset_x_m, 1e-6 * weight);
   EXPECT_EQ(l.heave_n, 0.0);
   const model::World ideal;
-  const model::WorldLoad z = ideal.Load(100.0, {30.0, 0.01, 0.01});
+  const model::WorldLoad z = ideal.Load(100.0, {30.0, 0.01, 0.01}, model::Attitude::Of({30.0, 0.01, 0.01}));
   EXPECT_EQ(z.heel_n_m, 0.0);
   EXPECT_EQ(z.trim_n_m, 0.0);
   EXPECT_EQ(ideal.Winch(3).valve_gain, 1.0);
