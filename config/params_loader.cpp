@@ -367,13 +367,19 @@ void CheckCrossKeys(const Params& p, std::string_view source) {
   RequireMultipleOfStep(r.speed_period_s, "speed_period_s", r.plant_step_s, source);
   RequireMultipleOfStep(r.sync_period_s, "sync_period_s", r.plant_step_s, source);
   RequireMultipleOfStep(r.planner_period_s, "planner_period_s", r.plant_step_s, source);
-  // The command filter of ARBFNN-BSMC is a semi-implicit Euler at the layer-3 period.
+  // The command filter of ARBFNN-BSMC is a semi-implicit Euler at the layer-3 period. With
+  // a = 2 pi f T its poles are the roots of z^2 - (2 - 2a - a^2) z + (1 - 2a); Jury's test puts
+  // both inside the unit circle only for a < 2 (sqrt 2 - 1) = 0.828 (at a = 0.94, 30 Hz at 5 ms,
+  // one pole is at -1.39 and the filter diverges).
   const double w_dt = 2.0 * std::numbers::pi * p.arbfnn.command_filter_hz * r.speed_period_s;
-  if (w_dt > 1.0)
+  const double w_dt_max = 2.0 * (std::numbers::sqrt2 - 1.0);
+  if (!(w_dt < w_dt_max))
     throw ConfigError(
         std::string(source), "arbfnn.command_filter_hz", FormatNumber(p.arbfnn.command_filter_hz),
-        "is too fast for rates.speed_period_s = " + FormatNumber(r.speed_period_s) + " (2 pi f T must be at most 1)",
-        "a frequency in [0, " + FormatNumber(1.0 / (2.0 * std::numbers::pi * r.speed_period_s)) + "] Hz");
+        "is too fast for rates.speed_period_s = " + FormatNumber(r.speed_period_s) +
+            " (the filter is stable only for 2 pi f T < 2 (sqrt 2 - 1) = 0.828)",
+        "a frequency in [0, " +
+            FormatNumber(std::floor(10.0 * w_dt_max / (2.0 * std::numbers::pi * r.speed_period_s)) / 10.0) + "] Hz");
   const PanelParams& pn = p.panel;
   if (!(pn.min_target_depth_m <= pn.max_target_depth_m))
     throw ConfigError(std::string(source), "panel.min_target_depth_m", FormatNumber(pn.min_target_depth_m),

@@ -11,7 +11,7 @@
 # at 1.5 m/min, and T4, whose 61 N m leave 16 N m, runs at that limit in the acceleration ramp
 # (0.29 rad/s^2, 44 N m more): there the other three must wait for it, which is layer 2's work.
 # With layer 2, T4 falls at most 0.075 m/min behind T1 in the ramp and the largest trim is
-# 0.025 deg (heel 0.058 deg); with sync.tension_gain 0 (hil-rig run --params) T4 falls
+# 0.025 deg (heel 0.060 deg); with sync.tension_gain 0 (hil-rig run --params) T4 falls
 # 0.161 m/min behind and the trim reaches 0.095 deg (heel 0.060 deg). At half these offsets each
 # speed loop rejects its own (c / k1 = 0.0011 m/min on T4) and layer 2 changes the attitude by
 # less than 0.01 deg.

@@ -230,11 +230,16 @@ TEST(ParamsLoader, ControllerPeriodNotAMultipleOfThePlantStep) {
 }
 
 TEST(ParamsLoader, ACommandFilterTooFastForTheSpeedPeriodIsRefused) {
+  // 30 Hz at 5 ms is 2 pi f T = 0.94, past the semi-implicit Euler's stability bound 0.828.
   const ConfigError e =
-      ExpectParseError(WithValue("arbfnn", "command_filter_hz", "40"), "arbfnn.command_filter_hz", "40");
-  EXPECT_EQ(e.problem(), "is too fast for rates.speed_period_s = 0.005 (2 pi f T must be at most 1)");
-  // 30 Hz at 5 ms is 2 pi f T = 0.94: accepted.
-  EXPECT_EQ(ParseParams(WithValue("arbfnn", "command_filter_hz", "30"), "params.yaml").arbfnn.command_filter_hz, 30.0);
+      ExpectParseError(WithValue("arbfnn", "command_filter_hz", "30"), "arbfnn.command_filter_hz", "30");
+  EXPECT_EQ(e.problem(),
+            "is too fast for rates.speed_period_s = 0.005 (the filter is stable only for 2 pi f T < 2 (sqrt 2 - 1) "
+            "= 0.828)");
+  EXPECT_NE(e.expected().find("a frequency in [0, 26.3"), std::string::npos) << e.expected();
+  ExpectParseError(WithValue("arbfnn", "command_filter_hz", "40"), "arbfnn.command_filter_hz", "40");
+  // 26 Hz is 0.817: accepted.
+  EXPECT_EQ(ParseParams(WithValue("arbfnn", "command_filter_hz", "26"), "params.yaml").arbfnn.command_filter_hz, 26.0);
 }
 
 TEST(ParamsLoader, PeriodsThatAreMultiplesAreAccepted) {

@@ -4,6 +4,7 @@ noise scale 1 and 5, for three seeds, with `hil-rig dive` (lake world). Prints o
 per run and a summary line; exits 1 if any ARBFNN-BSMC run fails Section II.E.
 
   python3 tests/bench/rig/dive_matrix.py [--rig build/rig/hil-rig] [--jobs 2] [--seeds 1 2 3]
+      [--noise 1 5] [--controllers arbfnn-bsmc pid] [--params FILE]
 """
 import argparse
 import concurrent.futures
@@ -29,12 +30,12 @@ DIVES = [
 ]
 
 
-def run(rig, dive, controller, noise, seed, tmp):
+def run(rig, dive, controller, noise, seed, tmp, params):
     f, t, v, a0, b0 = dive
     out = os.path.join(tmp, f"{f}-{t}-{v}-{a0}-{b0}-{controller}-{noise}-{seed}.json")
     cmd = [rig, "dive", "--from", str(f), "--to", str(t), "--speed", str(v), "--alpha0", str(a0),
            "--beta0", str(b0), "--controller", controller, "--noise-scale", str(noise),
-           "--seed", str(seed), "--json", out]
+           "--seed", str(seed), "--json", out] + (["--params", params] if params else [])
     done = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, check=False)
     if not os.path.exists(out):
         sys.exit(f"hil-rig dive refused {' '.join(cmd[2:])}: {done.stderr.strip()}")
@@ -49,11 +50,12 @@ def main():
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
     ap.add_argument("--noise", type=float, nargs="+", default=[1, 5])
     ap.add_argument("--controllers", nargs="+", default=["arbfnn-bsmc", "pid"])
+    ap.add_argument("--params", default=None, help="parameter file passed to every dive (default: the built-in)")
     args = ap.parse_args()
     jobs = [(d, c, n, s) for d in DIVES for c in args.controllers for n in args.noise for s in args.seeds]
     rows, fails = [], 0
     with tempfile.TemporaryDirectory() as tmp, concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
-        futures = [pool.submit(run, args.rig, d, c, n, s, tmp) for d, c, n, s in jobs]
+        futures = [pool.submit(run, args.rig, d, c, n, s, tmp, args.params) for d, c, n, s in jobs]
         for i, fu in enumerate(futures):
             rows.append(fu.result())
             print(f"\r{i + 1}/{len(jobs)} dives", end="", file=sys.stderr, flush=True)
