@@ -8,6 +8,7 @@
 
 #include "config/params_loader.hpp"
 #include "config/units.hpp"
+#include "hil_alarm_names.hpp"
 
 namespace hil::config {
 namespace {
@@ -94,6 +95,312 @@ int WinchIndex(const YAML::Node& v, const std::string& key, const std::string& f
     for (int i = 0; i < 8; ++i)
       if (v.Scalar() == kCableNames[static_cast<std::size_t>(i)]) return i;
   throw ConfigError(file, key, Map::Text(v), "is not a winch", "one of T1, T2, T3, T4, M1, M2, M3, M4");
+}
+
+// --- faults ---------------------------------------------------------------------------------
+
+struct KindInfo {
+  const char* name;
+  FaultKind kind;
+  enum Target : std::uint8_t { kSignal, kWinch, kCable, kPlatform, kLake } target;
+};
+constexpr KindInfo kKinds[] = {
+    {"sensor_bias", FaultKind::kSensorBias, KindInfo::kSignal},
+    {"sensor_drift", FaultKind::kSensorDrift, KindInfo::kSignal},
+    {"sensor_gain", FaultKind::kSensorGain, KindInfo::kSignal},
+    {"sensor_noise", FaultKind::kSensorNoise, KindInfo::kSignal},
+    {"sensor_stuck", FaultKind::kSensorStuck, KindInfo::kSignal},
+    {"sensor_frozen", FaultKind::kSensorFrozen, KindInfo::kSignal},
+    {"sensor_spikes", FaultKind::kSensorSpikes, KindInfo::kSignal},
+    {"sensor_dropout", FaultKind::kSensorDropout, KindInfo::kSignal},
+    {"valve_stuck", FaultKind::kValveStuck, KindInfo::kWinch},
+    {"valve_inverted", FaultKind::kValveInverted, KindInfo::kWinch},
+    {"valve_gain", FaultKind::kValveGain, KindInfo::kWinch},
+    {"leakage", FaultKind::kLeakage, KindInfo::kWinch},
+    {"supply_pressure", FaultKind::kSupplyPressure, KindInfo::kWinch},
+    {"brake_stuck_on", FaultKind::kBrakeStuckOn, KindInfo::kWinch},
+    {"brake_fails", FaultKind::kBrakeFails, KindInfo::kWinch},
+    {"cable_snap", FaultKind::kCableSnap, KindInfo::kCable},
+    {"buoyancy_change", FaultKind::kBuoyancyChange, KindInfo::kPlatform},
+    {"current_gust", FaultKind::kCurrentGust, KindInfo::kLake},
+};
+
+std::string KindList() {
+  std::string out;
+  for (const KindInfo& k : kKinds) out += (out.empty() ? "" : ", ") + std::string(k.name);
+  return out;
+}
+
+// A signal's range and unit in the plan (docs/scenarios.md, "Faults").
+struct SignalRange {
+  double max;       // |value| limit
+  double max_rate;  // |drift| limit per second
+  const char* unit;
+};
+SignalRange RangeOf(FaultSignal sig) {
+  switch (sig) {
+    case FaultSignal::kDepth:
+      return {100.0, 1.0, "m"};
+    case FaultSignal::kHeel:
+    case FaultSignal::kTrim:
+      return {10.0, 1.0, "deg"};
+    case FaultSignal::kSpeed:
+      return {100.0, 10.0, "rad/s"};
+    case FaultSignal::kPressure:
+      return {4e7, 1e6, "Pa"};
+    default:
+      return {0.0, 0.0, ""};
+  }
+}
+
+constexpr const char* kSignalTargets =
+    "depth1..depth4, heel, trim, speed_T1..speed_M4, pressure_T1..pressure_M4 (sensor_dropout: sensor_readings)";
+
+void ParseSignal(const std::string& t, FaultSpec& f) {
+  f.signal = FaultSignal::kNone;
+  if (t.size() == 6 && t.compare(0, 5, "depth") == 0 && t[5] >= '1' && t[5] <= '4') {
+    f.signal = FaultSignal::kDepth;
+    f.index = t[5] - '1';
+  } else if (t == "heel") {
+    f.signal = FaultSignal::kHeel;
+  } else if (t == "trim") {
+    f.signal = FaultSignal::kTrim;
+  } else if (t == "sensor_readings") {
+    f.signal = FaultSignal::kSensorReadings;
+  } else {
+    for (const char* prefix : {"speed_", "pressure_"}) {
+      const std::string pre(prefix);
+      if (t.compare(0, pre.size(), pre) != 0) continue;
+      for (int i = 0; i < 8; ++i)
+        if (t.substr(pre.size()) == kCableNames[static_cast<std::size_t>(i)]) {
+          f.signal = pre == "speed_" ? FaultSignal::kSpeed : FaultSignal::kPressure;
+          f.index = i;
+        }
+    }
+  }
+}
+
+// Two faults that cannot act on one thing at once: the same signal, or the same winch's valve,
+// brake, leakage or supply, the same cable, the platform's buoyancy, the lake's current.
+std::string SlotOf(const FaultSpec& f) {
+  switch (f.kind) {
+    case FaultKind::kValveStuck:
+    case FaultKind::kValveInverted:
+    case FaultKind::kValveGain:
+      return "the valve of " + f.target;
+    case FaultKind::kBrakeStuckOn:
+    case FaultKind::kBrakeFails:
+      return "the brake of " + f.target;
+    case FaultKind::kLeakage:
+      return "the leakage of " + f.target;
+    case FaultKind::kSupplyPressure:
+      return "the supply of " + f.target;
+    case FaultKind::kCableSnap:
+      return "cable " + f.target;
+    case FaultKind::kBuoyancyChange:
+      return "the buoyancy";
+    case FaultKind::kCurrentGust:
+      return "the current";
+    default:
+      return "signal " + f.target;
+  }
+}
+
+void ParseFaults(const YAML::Node& list, Scenario& s, const std::string& file) {
+  if (!list || list.IsNull()) return;
+  if (!list.IsSequence())
+    throw ConfigError(file, "faults", Map::Text(list), "is not a list", "a list of faults (docs/scenarios.md)");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string key = "faults[" + std::to_string(i) + "]";
+    Map m(list[i], key, file);
+    FaultSpec f;
+    const std::string kind = m.String("kind");
+    const KindInfo* info = nullptr;
+    for (const KindInfo& k : kKinds)
+      if (kind == k.name) info = &k;
+    if (!info) throw ConfigError(file, key + ".kind", kind, "is not a fault kind", "one of " + KindList());
+    f.kind = info->kind;
+    f.start_s = m.Number("at_s", 0.0, 86400.0, "a time in [0, duration_s) s");
+    if (f.start_s >= s.duration_s)
+      throw ConfigError(file, key + ".at_s", FormatNumber(f.start_s), "is past the scenario's end",
+                        "a time in [0, " + FormatNumber(s.duration_s) + ") s (duration_s)");
+    if (m.Has("duration_s")) {
+      if (f.kind == FaultKind::kCableSnap || f.kind == FaultKind::kBuoyancyChange)
+        throw ConfigError(file, key + ".duration_s", Map::Text(m.Child("duration_s")), "is given for " + kind,
+                          "no duration: " + kind + " lasts until the end");
+      const double d = m.Number("duration_s", 0.0, 86400.0, "a duration in (0, 86400] s");
+      if (!(d > 0.0))
+        throw ConfigError(file, key + ".duration_s", FormatNumber(d), "is not positive", "a duration > 0 s");
+      f.end_s = f.start_s + d;
+      if (f.end_s > s.duration_s + 1e-9)
+        throw ConfigError(file, key + ".duration_s", FormatNumber(d), "ends past the scenario's end",
+                          "at most " + FormatNumber(s.duration_s - f.start_s) + " s (or no duration_s: until the end)");
+    }
+    const std::string tkey = key + ".target";
+    switch (info->target) {
+      case KindInfo::kSignal: {
+        f.target = m.String("target");
+        ParseSignal(f.target, f);
+        const bool dropout = f.kind == FaultKind::kSensorDropout;
+        if (f.signal == FaultSignal::kNone || (f.signal == FaultSignal::kSensorReadings) != dropout)
+          throw ConfigError(file, tkey, f.target, "is not a signal " + kind + " acts on",
+                            dropout ? "sensor_readings (the depth meters' and inclinometer's samples)"
+                                    : std::string("one of ") + kSignalTargets);
+        break;
+      }
+      case KindInfo::kWinch:
+      case KindInfo::kCable:
+        f.target = m.String("target");
+        f.index = WinchIndex(m.Child("target"), tkey, file);
+        break;
+      case KindInfo::kPlatform:
+        f.target = m.String("target", std::string("platform"));
+        if (f.target != "platform") throw ConfigError(file, tkey, f.target, "is not a target of " + kind, "platform");
+        break;
+      case KindInfo::kLake:
+        f.target = m.String("target", std::string("lake"));
+        if (f.target != "lake") throw ConfigError(file, tkey, f.target, "is not a target of " + kind, "lake");
+        break;
+    }
+    const SignalRange r = RangeOf(f.signal);
+    const auto signed_range = [&](double lim, const char* unit) {
+      return "a number in [-" + FormatNumber(lim) + ", " + FormatNumber(lim) + "] " + unit;
+    };
+    switch (f.kind) {
+      case FaultKind::kSensorBias:
+      case FaultKind::kSensorStuck:
+        f.value = m.Number("value", -r.max, r.max, signed_range(r.max, r.unit));
+        break;
+      case FaultKind::kSensorDrift:
+        f.rate =
+            m.Number("rate", -r.max_rate, r.max_rate, signed_range(r.max_rate, (std::string(r.unit) + "/s").c_str()));
+        break;
+      case FaultKind::kSensorGain:
+        f.factor = m.Number("factor", -10.0, 10.0, "a factor in [-10, 10]");
+        break;
+      case FaultKind::kSensorNoise:
+        f.std_dev = m.Number("std", 0.0, r.max, "a standard deviation in [0, " + FormatNumber(r.max) + "] " + r.unit);
+        break;
+      case FaultKind::kSensorSpikes:
+        f.amplitude = m.Number("amplitude", -r.max, r.max, signed_range(r.max, r.unit));
+        f.rate_hz = m.Number("rate_hz", 0.001, 100.0, "a rate in [0.001, 100] Hz");
+        break;
+      case FaultKind::kValveStuck:
+        if (m.Has("value")) {
+          f.value = m.Number("value", -10.0, 10.0, "a voltage in [-10, 10] V");
+          f.has_value = true;
+        }
+        break;
+      case FaultKind::kValveGain:
+        f.factor = m.Number("factor", 0.0, 1.0, "a factor in [0, 1]");
+        break;
+      case FaultKind::kLeakage:
+        f.factor = m.Number("factor", 1.0, 100.0, "a factor in [1, 100]");
+        break;
+      case FaultKind::kSupplyPressure:
+        f.factor = m.Number("factor", 0.0, 1.0, "a factor in [0, 1]");
+        break;
+      case FaultKind::kBuoyancyChange:
+        f.value = m.Number("value", -50.0, 50.0, "a percentage in [-50, 50] of platform.net_buoyancy_n");
+        break;
+      case FaultKind::kCurrentGust:
+        f.value = m.Number("value", 0.0, 5.0, "a speed in [0, 5] m/s");
+        f.direction_deg = m.Number("direction_deg", -180.0, 180.0, "an angle in [-180, 180] deg", 0.0);
+        break;
+      default:
+        break;  // no parameters
+    }
+    m.Finish();
+    const std::string slot = SlotOf(f);
+    for (std::size_t j = 0; j < s.faults.size(); ++j) {
+      const FaultSpec& o = s.faults[j];
+      if (SlotOf(o) != slot) continue;
+      if (f.start_s < o.end_s && o.start_s < f.end_s)
+        throw ConfigError(file, key, kind + " on " + f.target + " from " + FormatNumber(f.start_s) + " s",
+                          "overlaps faults[" + std::to_string(j) + "] (" + std::string(FaultKindName(o.kind)) +
+                              " from " + FormatNumber(o.start_s) + " s) on " + slot,
+                          "one fault on " + slot + " at a time");
+    }
+    s.faults.push_back(f);
+  }
+}
+
+// --- reactions ------------------------------------------------------------------------------
+
+constexpr const char* kStateNames[] = {"idle", "ready", "diving", "holding", "surfacing", "aborted", "emergency_stop"};
+
+void ParseReactions(const YAML::Node& list, Scenario& s, const std::string& file) {
+  if (!list || list.IsNull()) return;
+  if (!list.IsSequence())
+    throw ConfigError(file, "reactions", Map::Text(list), "is not a list",
+                      "a list of expected reactions (docs/scenarios.md)");
+  // The verdict carries 24 criteria: Section II.E's five and at most 19 reactions.
+  constexpr std::size_t kMaxReactions = 19;
+  if (list.size() > kMaxReactions)
+    throw ConfigError(
+        file, "reactions", std::to_string(list.size()) + " reactions", "are too many",
+        "at most " + std::to_string(kMaxReactions) + " reactions (the verdict's 24 criteria less Section II.E's 5)");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string key = "reactions[" + std::to_string(i) + "]";
+    Map m(list[i], key, file);
+    ReactionSpec r;
+    const char* kinds[] = {"alarm", "no_alarm", "mission_state", "no_critical_before"};
+    int given = 0;
+    for (const char* k : kinds) given += m.Has(k) ? 1 : 0;
+    if (given != 1)
+      throw ConfigError(file, key, Map::Text(list[i]), given ? "names more than one reaction" : "names no reaction",
+                        "exactly one of alarm, no_alarm, mission_state, no_critical_before");
+    const auto alarm_code = [&](const std::string& k) {
+      const std::string name = m.String(k);
+      for (const AlarmName& a : kAlarmNames)
+        if (name == a.name) {
+          r.alarm_name = name;
+          return a.code;
+        }
+      throw ConfigError(
+          file, key + "." + k, name, "is not an alarm",
+          "an alarm of idl/hil.idl without ALARM_, in lower case (depth_meter_disagree, ...; docs/icd.md)");
+    };
+    if (m.Has("alarm")) {
+      r.kind = ReactionKind::kAlarm;
+      r.alarm = alarm_code("alarm");
+    } else if (m.Has("no_alarm")) {
+      r.kind = ReactionKind::kNoAlarm;
+      r.alarm = alarm_code("no_alarm");
+    } else if (m.Has("mission_state")) {
+      r.kind = ReactionKind::kMissionState;
+      r.state_name = m.String("mission_state");
+      bool found = false;
+      for (std::size_t k = 0; k < std::size(kStateNames); ++k)
+        if (r.state_name == kStateNames[k]) {
+          r.state = static_cast<std::uint8_t>(k);
+          found = true;
+        }
+      if (!found)
+        throw ConfigError(file, key + ".mission_state", r.state_name, "is not a mission state",
+                          "idle, ready, diving, holding, surfacing, aborted or emergency_stop");
+    } else {
+      r.kind = ReactionKind::kNoCriticalBefore;
+      if (!m.Bool("no_critical_before", false))
+        throw ConfigError(file, key + ".no_critical_before", "false", "asks for nothing", "true");
+    }
+    const bool timed = r.kind == ReactionKind::kAlarm || r.kind == ReactionKind::kMissionState;
+    if (timed) r.within_s = m.Number("within_s", 0.0, 86400.0, "a time in [0, 86400] s");
+    const bool needs_fault = r.kind != ReactionKind::kNoAlarm;
+    if (needs_fault) {
+      if (s.faults.empty())
+        throw ConfigError(file, key, Map::Text(list[i]), "refers to a fault, but the plan has none",
+                          "a faults list before the reactions");
+      const double n = m.Number("fault", 0.0, static_cast<double>(s.faults.size() - 1),
+                                "a fault index in [0, " + std::to_string(s.faults.size() - 1) + "]", 0.0);
+      if (n != std::floor(n))
+        throw ConfigError(file, key + ".fault", FormatNumber(n), "is not an integer",
+                          "a fault index in [0, " + std::to_string(s.faults.size() - 1) + "]");
+      r.fault = static_cast<int>(n);
+    }
+    m.Finish();
+    s.reactions.push_back(r);
+  }
 }
 
 }  // namespace
@@ -278,10 +585,8 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file, co
     k.no_critical_alarms = c.Bool("no_critical_alarms", defaults.no_critical_alarms);
     c.Finish();
   }
-  const YAML::Node faults = top.Child("faults");
-  if (faults && !faults.IsNull() && !(faults.IsSequence() && faults.size() == 0))
-    throw ConfigError(file, "faults", Map::Text(faults), "is not supported yet",
-                      "an empty list (fault injection comes in a later issue)");
+  ParseFaults(top.Child("faults"), s, file);
+  ParseReactions(top.Child("reactions"), s, file);
   top.Finish();
   return s;
 }

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "config/fault_plan.hpp"
 #include "config/params.hpp"
 #include "config/world.hpp"
 
@@ -77,9 +78,11 @@ struct Scenario {
   std::vector<MissionStep> mission;
   std::vector<WinchUncertainty> uncertainties;
   Criteria criteria;
-  PlantDeviation plant;  ///< the plant against the controllers' model of it
-  WorldSpec world;       ///< the world the plant lives in (lake unless the file says otherwise)
-  std::string source;    ///< the file it came from
+  PlantDeviation plant;                 ///< the plant against the controllers' model of it
+  WorldSpec world;                      ///< the world the plant lives in (lake unless the file says otherwise)
+  std::vector<FaultSpec> faults;        ///< the fault plan, in the file's order
+  std::vector<ReactionSpec> reactions;  ///< what the controllers must do about the faults
+  std::string source;                   ///< the file it came from
 };
 
 /// Section II.E's criteria from the parameters (planner.limit_*).

@@ -36,8 +36,13 @@ add_library(hil_series_writer monitor/series_writer.cpp)
 target_include_directories(hil_series_writer PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hil_series_writer PUBLIC hil_idl PRIVATE hil_panel_protocol)
 
+# The controllers' reactions to a scenario's faults, judged as the run goes.
+add_library(hil_reactions monitor/reactions.cpp)
+target_include_directories(hil_reactions PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hil_reactions PUBLIC hil_requirements hil_scenario)
+
 add_library(hil_verdict monitor/verdict.cpp)
-target_link_libraries(hil_verdict PUBLIC hil_requirements hil_idl)
+target_link_libraries(hil_verdict PUBLIC hil_requirements hil_reactions hil_idl)
 
 add_library(hil_lockstep_inputs monitor/lockstep_inputs.cpp)
 target_link_libraries(hil_lockstep_inputs PUBLIC hil_node hil_idl)

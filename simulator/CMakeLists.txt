@@ -15,4 +15,9 @@ target_link_libraries(hil_sensors PUBLIC hil_plant)
 add_library(hil_winch_test_stand model/winch_test_stand.cpp)
 target_link_libraries(hil_winch_test_stand PUBLIC hil_winch)
 
+
+# What a fault insertion unit does to the plant, its sensors and drives (a scenario's faults).
+add_library(hil_fault_injector faults/fault_injector.cpp)
+target_link_libraries(hil_fault_injector PUBLIC hil_plant hil_sensors hil_scenario)
+
 add_subdirectory(node)

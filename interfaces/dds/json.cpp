@@ -150,6 +150,15 @@ void to_json(json& j, const hil_Alarm& s) {
   SetStr(j, "text", s.text);
 }
 
+void to_json(json& j, const hil_FaultEvent& s) {
+  SetHead(j, s);
+  SetStr(j, "source", s.source);
+  Set(j, "fault_index", s.fault_index);
+  SetStr(j, "kind", s.kind);
+  SetStr(j, "target", s.target);
+  Set(j, "active", s.active);
+}
+
 void to_json(json& j, const hil_NodeHealth& s) {
   SetHead(j, s);
   SetStr(j, "node_name", s.node_name);
@@ -491,6 +500,16 @@ void from_json(const json& j, hil_Alarm& s) {
   in.Str("source", s.source);
   in.Int("code", s.code);
   in.Str("text", s.text);
+}
+
+void from_json(const json& j, hil_FaultEvent& s) {
+  const In in(j, "hil::FaultEvent");
+  HIL_FROM_HEAD(in, s);
+  in.Str("source", s.source);
+  in.Int("fault_index", s.fault_index);
+  in.Str("kind", s.kind);
+  in.Str("target", s.target);
+  in.Bool("active", s.active);
 }
 
 void from_json(const json& j, hil_NodeHealth& s) {

@@ -202,6 +202,15 @@ Validation Validate(const hil_Alarm& s) noexcept {
   return c.result();
 }
 
+Validation Validate(const hil_FaultEvent& s) noexcept {
+  Checker c;
+  c.Stamp(s.sample_time_ns, s.publish_time_ns)
+      .Text("source", s.source, true)
+      .Text("kind", s.kind, true)
+      .Text("target", s.target, true);
+  return c.result();
+}
+
 Validation Validate(const hil_NodeHealth& s) noexcept {
   Checker c;
   c.Stamp(s.sample_time_ns, s.publish_time_ns)
@@ -261,8 +270,8 @@ Validation Validate(const hil_Verdict& s) noexcept {
   Checker c;
   c.Stamp(s.sample_time_ns, s.publish_time_ns)
       .Text("scenario", s.scenario, false)
-      .Int("criteria_count", static_cast<double>(s.criteria_count), s.criteria_count <= 8, "0..8");
-  for (unsigned i = 0; i < s.criteria_count && i < 8; ++i) {
+      .Int("criteria_count", static_cast<double>(s.criteria_count), s.criteria_count <= std::size(s.criteria), "0..24");
+  for (unsigned i = 0; i < s.criteria_count && i < std::size(s.criteria); ++i) {
     c.Text("criteria.name", s.criteria[i].name, true);
     if (s.criteria[i].evaluated)
       c.Range("criteria.value", s.criteria[i].value, -1e12, 1e12, "finite", static_cast<int>(i));

@@ -50,6 +50,7 @@ Validation Validate(const hil_MissionCommand& s) noexcept;
 Validation Validate(const hil_MissionAck& s) noexcept;
 Validation Validate(const hil_MissionStatus& s) noexcept;
 Validation Validate(const hil_Alarm& s) noexcept;
+Validation Validate(const hil_FaultEvent& s) noexcept;
 Validation Validate(const hil_NodeHealth& s) noexcept;
 /// CanBusLoad: names non-empty, window_ns > 0, bitrate_bps a classic CAN rate, load_pct finite,
 /// >= 0 (no upper bound: an emulated bus has no physical limit) and equal to

@@ -103,7 +103,7 @@ TopicEntry Entry() {
           }};
 }
 
-constexpr std::size_t kTopicCount = 11;
+constexpr std::size_t kTopicCount = 12;
 static_assert(kTopicCount == static_cast<std::size_t>(record::RecordedTopic::kCount),
               "replay every topic a recording holds");
 /// The topics a recording holds (rig/record/topic_recorder.hpp), in its channel order.
@@ -112,7 +112,7 @@ const std::array<TopicEntry, kTopicCount>& Topics() {
       Entry<hil_SensorReadings>(), Entry<hil_GroundTruth>(),    Entry<hil_WinchSpeedInstructions>(),
       Entry<hil_WinchStates>(),    Entry<hil_MissionCommand>(), Entry<hil_MissionAck>(),
       Entry<hil_MissionStatus>(),  Entry<hil_Alarm>(),          Entry<hil_NodeHealth>(),
-      Entry<hil_Verdict>(),        Entry<hil_CanBusLoad>()};
+      Entry<hil_Verdict>(),        Entry<hil_CanBusLoad>(),     Entry<hil_FaultEvent>()};
   return t;
 }
 

@@ -228,6 +228,7 @@ class Run {
     t_ack_.emplace(*part_);
     t_verdict_.emplace(*part_);
     t_alarm_.emplace(*part_);
+    t_fault_.emplace(*part_);
     t_truth_.emplace(*part_);
     t_cmd_.emplace(*part_);
     r_health_.emplace(*part_, *t_health_);
@@ -241,6 +242,7 @@ class Run {
           domain_);
     }
     r_alarm_.emplace(*part_, *t_alarm_);
+    r_fault_.emplace(*part_, *t_fault_);
     // Validated here (BadTruth), not by the reader: the awaited step's own ground truth out of
     // range ends the step; another one is only counted.
     r_truth_.emplace(*part_, *t_truth_,
@@ -432,6 +434,9 @@ class Run {
       verdict_ = v;
       have_verdict_ = true;
     }
+    hil_FaultEvent fe;
+    while (r_fault_->TakeOne(fe))
+      if (fault_events_.size() < kMaxFaultEvents) fault_events_.push_back(fe);
     hil_Alarm al;
     while (r_alarm_->TakeOne(al)) {
       if (alarms_.size() < kMaxAlarms) alarms_.push_back(al);
@@ -698,6 +703,39 @@ class Run {
     return Json{{"avg", s.avg * scale}, {"max", s.max * scale}, {"min", s.min * scale}};
   }
 
+  // summary.json's "faults": each fault of the plan, when it began and ended as hil-simulator
+  // published it (null: not seen), and the reactions the scenario expects of it as judged.
+  Json FaultsJson(const Json& criteria) const {
+    Json out = Json::array();
+    for (std::size_t i = 0; i < scenario_.faults.size(); ++i) {
+      const config::FaultSpec& f = scenario_.faults[i];
+      Json began = nullptr, ended = nullptr;
+      for (const hil_FaultEvent& e : fault_events_) {
+        if (e.fault_index != i) continue;
+        if (e.active && began.is_null()) began = e.sample_time_ns * 1e-9;
+        if (!e.active && ended.is_null()) ended = e.sample_time_ns * 1e-9;
+      }
+      Json reactions = Json::array();
+      for (std::size_t r = 0; r < scenario_.reactions.size(); ++r) {
+        if (static_cast<std::size_t>(scenario_.reactions[r].fault) != i &&
+            scenario_.reactions[r].kind != config::ReactionKind::kNoAlarm)
+          continue;
+        const std::string name = scenario_.reactions[r].Name(r);
+        for (const Json& c : criteria)
+          if (c["name"] == name) reactions.push_back(c);
+      }
+      out.push_back({{"index", i},
+                     {"kind", std::string(config::FaultKindName(f.kind))},
+                     {"target", f.target},
+                     {"at_s", f.start_s},
+                     {"until_s", std::isinf(f.end_s) ? Json(nullptr) : Json(f.end_s)},
+                     {"began_s", began},
+                     {"ended_s", ended},
+                     {"reactions", reactions}});
+    }
+    return out;
+  }
+
   int Report() {
     // What the monitor could not write (its recording, its series) fails the run like any
     // other failure; hil/verdict samples from elsewhere were ignored, and are counted.
@@ -709,7 +747,7 @@ class Run {
     const bool have = have_verdict_;
     Json criteria = Json::array();
     if (have) {
-      for (std::uint32_t i = 0; i < verdict_.criteria_count && i < 8; ++i) {
+      for (std::uint32_t i = 0; i < verdict_.criteria_count && i < std::size(verdict_.criteria); ++i) {
         const hil_Criterion& c = verdict_.criteria[i];
         criteria.push_back({{"name", c.name},
                             {"value", c.value},
@@ -748,7 +786,7 @@ class Run {
     j["beta_deg"] = Stats(verdict_.trim_rad, kDegPerRad);
     j["final_depth_error_m"] = verdict_.final_depth_error_m;
     const auto crit = [&](const char* name) {
-      for (std::uint32_t i = 0; i < verdict_.criteria_count && i < 8; ++i)
+      for (std::uint32_t i = 0; i < verdict_.criteria_count && i < std::size(verdict_.criteria); ++i)
         if (std::strcmp(verdict_.criteria[i].name, name) == 0)
           return verdict_.criteria[i].evaluated && verdict_.criteria[i].passed;
       return false;
@@ -759,6 +797,7 @@ class Run {
     j["criteria"] = criteria;
     j["samples"] = verdict_.samples;
     j["critical_alarms"] = verdict_.critical_alarms;
+    j["faults"] = FaultsJson(criteria);
     j["commands"] = commands_log_;
     j["commands_acted_on"] = acted_on_;  // hil-master's answer to every command it saw, whoever issued it
     j["commands_acted_on_count"] = acks_seen_;
@@ -841,11 +880,15 @@ class Run {
     if (have) {
       std::printf("\nverdict of '%s' at t = %.1f s (hil-monitor, %llu samples):\n", scenario_.name.c_str(),
                   verdict_.sample_time_ns * 1e-9, static_cast<unsigned long long>(verdict_.samples));
-      std::printf("  %-22s %14s %12s  %s\n", "criterion", "value", "limit", "result");
-      for (std::uint32_t i = 0; i < verdict_.criteria_count && i < 8; ++i) {
+      const std::uint32_t n = std::min<std::uint32_t>(verdict_.criteria_count, std::size(verdict_.criteria));
+      int width = 22;  // the widest name (a reaction's is longer than Section II.E's)
+      for (std::uint32_t i = 0; i < n; ++i)
+        width = std::max(width, static_cast<int>(std::strlen(verdict_.criteria[i].name)));
+      std::printf("  %-*s %14s %12s  %s\n", width, "criterion", "value", "limit", "result");
+      for (std::uint32_t i = 0; i < n; ++i) {
         const hil_Criterion& c = verdict_.criteria[i];
         const char* res = !c.evaluated ? "not evaluated" : c.passed ? "pass" : "FAIL";
-        std::printf("  %-22s %14.6g %12.6g  %s\n", c.name, c.value, c.limit, res);
+        std::printf("  %-*s %14.6g %12.6g  %s\n", width, c.name, c.value, c.limit, res);
       }
     }
     std::printf("%s: %s\n", scenario_.name.c_str(), passed ? "PASSED" : "FAILED");
@@ -927,6 +970,7 @@ class Run {
   std::optional<dds::Topic<hil_MissionAck>> t_ack_;
   std::optional<dds::Topic<hil_Verdict>> t_verdict_;
   std::optional<dds::Topic<hil_Alarm>> t_alarm_;
+  std::optional<dds::Topic<hil_FaultEvent>> t_fault_;
   std::optional<dds::Topic<hil_GroundTruth>> t_truth_;
   std::optional<dds::Topic<hil_MissionCommand>> t_cmd_;
   std::optional<dds::Reader<hil_NodeHealth>> r_health_;
@@ -934,6 +978,7 @@ class Run {
   std::optional<dds::Reader<hil_MissionAck>> r_ack_;
   std::optional<dds::Reader<hil_Verdict>> r_verdict_;
   std::optional<dds::Reader<hil_Alarm>> r_alarm_;
+  std::optional<dds::Reader<hil_FaultEvent>> r_fault_;
   std::optional<dds::Reader<hil_GroundTruth>> r_truth_;
   std::optional<dds::Writer<hil_MissionCommand>> w_cmd_;
   std::optional<node::LockstepParticipant> lockstep_;
@@ -950,7 +995,9 @@ class Run {
   std::string bad_truth_why_;
   std::uint64_t malformed_truth_ = 0;
   std::map<std::uint64_t, hil_MissionAck> acks_;
-  static constexpr std::size_t kMaxAlarms = 10000;  ///< kept for the report; the rest are counted by hil-monitor
+  static constexpr std::size_t kMaxAlarms = 10000;      ///< kept for the report; the rest are counted by hil-monitor
+  static constexpr std::size_t kMaxFaultEvents = 1000;  ///< two per fault of the plan (at most 64)
+  std::vector<hil_FaultEvent> fault_events_;
   std::vector<hil_Alarm> alarms_;
   std::map<std::string, hil_NodeHealth> last_health_;
   static constexpr std::size_t kMaxActedOn = 1000;  ///< answers kept for the summary (all are counted)

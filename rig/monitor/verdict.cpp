@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <iterator>
 
 namespace hil::rig {
 namespace {
@@ -15,9 +16,9 @@ void Fill(hil_AbsStats& o, const AbsStatistics& s) {
 
 }  // namespace
 
-void PackVerdict(const RequirementsMonitor& req, std::int64_t t_ns, hil_Verdict& v) {
+void PackVerdict(const RequirementsMonitor& req, std::int64_t t_ns, hil_Verdict& v, const ReactionMonitor* reactions) {
   v.sample_time_ns = t_ns;
-  v.passed = req.Passed();
+  v.passed = req.Passed() && (!reactions || reactions->Passed());
   v.samples = req.samples();
   v.start_depth_m = req.start_depth_m();
   v.target_depth_m = req.target_depth_m();
@@ -40,6 +41,21 @@ void PackVerdict(const RequirementsMonitor& req, std::int64_t t_ns, hil_Verdict&
     c.upper_bound = crit[i].upper_bound;
     c.evaluated = crit[i].evaluated;
     c.passed = crit[i].passed;
+  }
+  if (!reactions) return;
+  for (const ReactionResult& r : reactions->Results()) {
+    if (v.criteria_count >= std::size(v.criteria)) {
+      v.passed = false;  // more reactions than the verdict carries: the loader refuses them
+      break;
+    }
+    hil_Criterion& c = v.criteria[v.criteria_count++];
+    std::memset(c.name, 0, sizeof c.name);
+    std::strncpy(c.name, r.name.c_str(), sizeof(c.name) - 1);
+    c.value = std::isfinite(r.value) ? r.value : 0.0;
+    c.limit = r.limit;
+    c.upper_bound = true;
+    c.evaluated = r.evaluated;
+    c.passed = r.passed;
   }
 }
 

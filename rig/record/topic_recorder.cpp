@@ -37,6 +37,8 @@ const char* TopicRecorder::TopicName(RecordedTopic t) {
       return dds::TopicTraits<hil_Verdict>::kName;
     case RecordedTopic::kCanBusLoad:
       return dds::TopicTraits<hil_CanBusLoad>::kName;
+    case RecordedTopic::kFaultEvent:
+      return dds::TopicTraits<hil_FaultEvent>::kName;
     case RecordedTopic::kCount:
       break;
   }
@@ -60,7 +62,8 @@ Status TopicRecorder::Open(const std::string& path) {
         AddTopic<hil_Alarm>(writer_, "hil::Alarm", at(R::kAlarm)),
         AddTopic<hil_NodeHealth>(writer_, "hil::NodeHealth", at(R::kNodeHealth)),
         AddTopic<hil_Verdict>(writer_, "hil::Verdict", at(R::kVerdict)),
-        AddTopic<hil_CanBusLoad>(writer_, "hil::CanBusLoad", at(R::kCanBusLoad))})
+        AddTopic<hil_CanBusLoad>(writer_, "hil::CanBusLoad", at(R::kCanBusLoad)),
+        AddTopic<hil_FaultEvent>(writer_, "hil::FaultEvent", at(R::kFaultEvent))})
     if (!s) return Status::Error(path + ": " + s.message());
   return writer_.Flush();
 }

@@ -31,6 +31,7 @@ enum class RecordedTopic : std::uint8_t {
   kNodeHealth,
   kVerdict,
   kCanBusLoad,
+  kFaultEvent,
   kCount
 };
 
@@ -80,6 +81,7 @@ class TopicRecorder {
     else if constexpr (std::is_same_v<T, hil_Alarm>) return RecordedTopic::kAlarm;
     else if constexpr (std::is_same_v<T, hil_NodeHealth>) return RecordedTopic::kNodeHealth;
     else if constexpr (std::is_same_v<T, hil_CanBusLoad>) return RecordedTopic::kCanBusLoad;
+    else if constexpr (std::is_same_v<T, hil_FaultEvent>) return RecordedTopic::kFaultEvent;
     else {
       static_assert(std::is_same_v<T, hil_Verdict>, "not a recorded topic");
       return RecordedTopic::kVerdict;

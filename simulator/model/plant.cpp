@@ -55,6 +55,7 @@ std::array<HydraulicWinch, kCables> Plant::MakeWinches(const config::WinchParams
 Plant::Plant(const config::Params& p, ValveModel valve, const config::PlantDeviation& deviation,
              const model::World& world)
     : p_(Deviated(p, deviation)),
+      valve_(valve),
       winch_(p.winch, valve),
       world_(world),
       winches_(MakeWinches(p.winch, valve, world)),
@@ -76,6 +77,14 @@ Plant::Plant(const config::Params& p, ValveModel valve, const config::PlantDevia
   if (!(p.cable.axial_stiffness_n > 0)) throw std::invalid_argument("cable EA must be > 0");
   if (!(p.geometry.anchor_depth_m > p.geometry.fairlead_depth_m))
     throw std::invalid_argument("anchors must lie below the fairleads");
+}
+
+void Plant::SetWinchFault(std::size_t i, double valve_gain, double leakage, double supply_pressure) {
+  config::WinchParams w = world_.WinchParams(winch_.Params(), i);
+  w.valve_gain_m_per_v *= valve_gain;
+  w.leakage_m5_per_n_s *= leakage;
+  w.supply_pressure_pa *= supply_pressure;
+  winches_.at(i) = HydraulicWinch(w, valve_);
 }
 
 void Plant::ComputeCables(const Pose& pose, const Attitude& att, const PoseRate& rate, const CableArray& angle,
@@ -104,8 +113,8 @@ void Plant::ComputeCables(const Pose& pose, const Attitude& att, const PoseRate&
   const CableArray k = ea * len * q;  // EA / L0
   const CableArray stretch = len - rest;
   const CableArray f = k * stretch + tau * k * (len_rate + ratio * speed);
-  // A cable carries tension only when taut.
-  out.tension = (stretch > 0.0 && rest > 0.0 && f > 0.0).select(f, 0.0);
+  // A cable carries tension only when taut (and not snapped).
+  out.tension = (stretch > 0.0 && rest > 0.0 && f > 0.0).select(f * intact_, 0.0);
   out.length = len;
   // Generalised force of a unit tension: heave component and (r x e) on the heel/trim axes.
   out.heave = ez;
@@ -140,7 +149,7 @@ void Plant::Derivative(const Vector& v, const Attitude& att, const PlantState& f
   const auto& pl = p_.platform;
   // (11): G - F_b at rest is -net_buoyancy; F_d = 0.5 C_d rho v^2 A opposes the heave.
   double qz =
-      -pl.net_buoyancy_n -
+      -pl.net_buoyancy_n * (1.0 + buoyancy_change_) -
       0.5 * pl.drag_coefficient * pl.water_density_kg_m3 * pl.drag_area_m2 * rate.depth_m_s * std::abs(rate.depth_m_s) -
       pl.heave_damping_n_s_per_m * rate.depth_m_s;
   double qa = -pl.roll_damping_n_m_s_per_rad * rate.heel_rad_s;

@@ -98,6 +98,23 @@ class Plant {
     uncertain_ = {};
   }
 
+  // Faults of a fault insertion unit (simulator/faults, docs/scenarios.md "Faults"), set
+  // between steps when a fault begins or ends; none allocates.
+  /// Winch i's valve gain, internal leakage and supply pressure as factors of the world's
+  /// winch i (1, 1, 1: no fault).
+  void SetWinchFault(std::size_t i, double valve_gain, double leakage, double supply_pressure);
+  /// Cable i (0..7) snapped: it carries no tension from now on (false: intact again).
+  void SetCableSnapped(std::size_t i, bool snapped) {
+    if (i >= kCables) throw std::out_of_range("Plant::SetCableSnapped: no cable " + std::to_string(i));
+    intact_[static_cast<Eigen::Index>(i)] = snapped ? 0.0 : 1.0;
+  }
+  /// True if cable i is snapped.
+  bool CableSnapped(std::size_t i) const { return intact_[static_cast<Eigen::Index>(i)] == 0.0; }
+  /// The net buoyancy changed by `fraction` of the parameter's (0: none).
+  void SetBuoyancyChange(double fraction) { buoyancy_change_ = fraction; }
+  /// A gust of `speed_m_s` more current from `direction_rad` on top of the world's (0: none).
+  void SetCurrentGust(double speed_m_s, double direction_rad) { world_.SetGust(speed_m_s, direction_rad); }
+
   /// The nominal winch (the parameter file's: the one the controllers model).
   const HydraulicWinch& Winch() const { return winch_; }
   /// Winch i (0..7) as the world made it.
@@ -129,6 +146,7 @@ class Plant {
                      const CableArray& speed, const CableArray& rest0, CableForces& out) const;
 
   config::Params p_;
+  ValveModel valve_;
   HydraulicWinch winch_;
   model::World world_;
   std::array<HydraulicWinch, kCables> winches_;
@@ -136,7 +154,9 @@ class Plant {
   // The geometry as structure of arrays, for ComputeCables.
   CableArray fair_x_, fair_y_, fair_z_, anchor_x_, anchor_y_, anchor_z_;
   std::array<CompoundUncertainty, kCables> uncertainty_{};
-  std::array<bool, kCables> uncertain_{};  ///< winch i has a non-zero uncertainty
+  std::array<bool, kCables> uncertain_{};   ///< winch i has a non-zero uncertainty
+  CableArray intact_ = CableArray::Ones();  ///< 0 for a snapped cable
+  double buoyancy_change_ = 0.0;            ///< fraction of net_buoyancy_n added by a fault
   double heave_mass_, roll_inertia_, pitch_inertia_;
 };
 

@@ -54,12 +54,18 @@ World::World(const config::WorldParams& p, const config::PlatformParams& platfor
 }
 
 CurrentSample World::Current(double t) const {
-  if (!current_) return {};
-  const double v =
-      p_.current_speed_m_s * (1.0 + p_.current_speed_variation * Mode(speed_phase_, t, p_.current_period_s));
-  const double dir =
-      p_.current_direction_rad + p_.current_direction_variation_rad * Mode(direction_phase_, t, p_.current_period_s);
-  return {std::max(0.0, v), dir};
+  CurrentSample c;
+  if (current_) {
+    const double v =
+        p_.current_speed_m_s * (1.0 + p_.current_speed_variation * Mode(speed_phase_, t, p_.current_period_s));
+    c = {std::max(0.0, v), p_.current_direction_rad +
+                               p_.current_direction_variation_rad * Mode(direction_phase_, t, p_.current_period_s)};
+  }
+  if (gust_speed_m_s_ == 0.0) return c;
+  // The vector sum of the slow current and the gust.
+  const double x = c.speed_m_s * std::cos(c.direction_rad) + gust_speed_m_s_ * std::cos(gust_direction_rad_);
+  const double y = c.speed_m_s * std::sin(c.direction_rad) + gust_speed_m_s_ * std::sin(gust_direction_rad_);
+  return {std::hypot(x, y), std::atan2(y, x)};
 }
 
 WorldLoad World::Load(double t, const Pose& pose, const Attitude& att) const {
@@ -72,7 +78,7 @@ WorldLoad World::Load(double t, const Pose& pose, const Attitude& att) const {
   const double ry = ca * p_.cog_offset_y_m;
   out.heel_n_m += ry * weight_n_ * cb;
   out.trim_n_m += -rx * weight_n_;
-  if (current_) {
+  if (current_ || gust_speed_m_s_ != 0.0) {
     const CurrentSample c = Current(t);
     const double q = 0.5 * water_density_ * c.speed_m_s * c.speed_m_s;
     const double cd = std::cos(c.direction_rad), sd = std::sin(c.direction_rad);

@@ -47,6 +47,12 @@ class World {
   /// horizontal force), and its lift on the tilted hull.
   /// `att` is the trigonometry of `pose` (the plant has it at hand in every stage).
   WorldLoad Load(double t, const Pose& pose, const Attitude& att) const;
+  /// A gust on top of the slow current: `speed_m_s` more from `direction_rad` (0: none), the
+  /// vector sum of the two acting in Current and Load.
+  void SetGust(double speed_m_s, double direction_rad) {
+    gust_speed_m_s_ = speed_m_s;
+    gust_direction_rad_ = direction_rad;
+  }
   /// The winches' nominal parameters with deviation i applied.
   config::WinchParams WinchParams(const config::WinchParams& nominal, std::size_t i) const;
 
@@ -58,6 +64,7 @@ class World {
   std::array<WinchDeviation, kCables> winch_{};
   std::array<double, kModes> speed_phase_{}, direction_phase_{};
   bool current_ = false;
+  double gust_speed_m_s_ = 0.0, gust_direction_rad_ = 0.0;
 };
 
 }  // namespace hil::model

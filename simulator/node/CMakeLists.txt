@@ -12,7 +12,7 @@ target_link_libraries(hil_latency_probe PUBLIC hil_can_codec nlohmann_json::nloh
 # The plant, its sensors and the winch brakes as the node steps them; its DDS samples.
 add_library(hil_simulated_plant STATIC simulated_plant.cpp)
 target_include_directories(hil_simulated_plant PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hil_simulated_plant PUBLIC hil_plant hil_sensors hil_winch_units hil_scenario hil_idl
+target_link_libraries(hil_simulated_plant PUBLIC hil_plant hil_sensors hil_fault_injector hil_winch_units hil_scenario hil_idl
                       hil_drive_bank hil_clock)
 
 # Which periodic publications fall due at a step of the loop.

@@ -13,7 +13,8 @@ SimulatedPlant::SimulatedPlant(const config::Params& p, const config::Scenario& 
     : winch_(p.winch),
       plant_p_(config::PlantParams(p, sc.world)),
       plant_(plant_p_, model::ValveModel::kNonlinear, sc.plant, model::World(plant_p_.world, p.platform, sc.seed)),
-      sensors_(plant_p_.sensors, sc.seed) {
+      sensors_(plant_p_.sensors, sc.seed),
+      faults_(sc.faults, sc.seed) {
   x_ = plant_.Equilibrium({sc.initial_depth_m, sc.initial_heel_deg / kDegPerRad, sc.initial_trim_deg / kDegPerRad});
   for (const config::WinchUncertainty& u : sc.uncertainties) {
     model::CompoundUncertainty cu;
@@ -33,6 +34,8 @@ std::optional<AlarmEvent> SimulatedPlant::Step(const DriveOutputs& drives, std::
   model::PlantInput in;
   in.valve_v = drives.valve_v;
   in.brake = drives.brake;
+  faults_.ApplyToInput(in);
+  last_input_ = in;
   const model::PlantStatus st = plant_.Step(in, x_, t_s, time::ToSeconds(dt));
   if (st != model::PlantStatus::kDiverged) return std::nullopt;
   char text[96];
@@ -40,8 +43,13 @@ std::optional<AlarmEvent> SimulatedPlant::Step(const DriveOutputs& drives, std::
   return AlarmEvent{hil_SEVERITY_CRITICAL, kAlarmPlantDiverged, std::chrono::nanoseconds(0), text};
 }
 
+std::size_t SimulatedPlant::AdvanceFaults(std::chrono::nanoseconds t) {
+  return faults_.Advance(time::ToSeconds(t), plant_, last_input_, transitions_);
+}
+
 const model::SensorReadings& SimulatedPlant::SampleSensors(std::chrono::nanoseconds t) {
   sample_ = sensors_.Sample(plant_, x_, time::ToSeconds(t));
+  sensors_dropped_ = !faults_.ApplyToSensors(sample_, time::ToSeconds(t));
   return sample_;
 }
 

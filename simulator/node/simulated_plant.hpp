@@ -13,6 +13,7 @@
 #include "config/params.hpp"
 #include "config/scenario.hpp"
 #include "hil.h"
+#include "simulator/faults/fault_injector.hpp"
 #include "simulator/model/plant.hpp"
 #include "simulator/model/sensors.hpp"
 #include "simulator/node/alarm_event.hpp"
@@ -30,7 +31,20 @@ class SimulatedPlant {
   /// sensors are sampled once (Sample()).
   SimulatedPlant(const config::Params& p, const config::Scenario& sc);
 
-  /// One plant step from `t` to `t + dt` with the drives' outputs; a braked winch is held. An
+  /// The scenario's faults move on to time `t` (call before the step and the sample of `t`):
+  /// the plant takes the hydraulic, cable, buoyancy and current faults now acting; the faults
+  /// that began or ended are in Transitions() (their number is returned).
+  std::size_t AdvanceFaults(std::chrono::nanoseconds t);
+  /// The faults that began or ended at the last AdvanceFaults.
+  const std::array<FaultTransition, FaultInjector::kMaxFaults>& Transitions() const { return transitions_; }
+  /// The fault plan.
+  const std::vector<config::FaultSpec>& FaultPlan() const { return faults_.plan(); }
+  /// True if the layer-1 sensors gave no sample at the last SampleSensors (a dropout fault):
+  /// hil/sensor_readings is not published then.
+  bool SensorsDropped() const { return sensors_dropped_; }
+
+  /// One plant step from `t` to `t + dt` with the drives' outputs (as the valve and brake
+  /// faults make them); a braked winch is held. An
   /// alarm (critical, kAlarmPlantDiverged) if the state diverged: the plant must stop then.
   std::optional<AlarmEvent> Step(const DriveOutputs& drives, std::chrono::nanoseconds t, std::chrono::nanoseconds dt);
   /// Samples the sensors at the current state at time `t` (draws their noise; a sensor between
@@ -52,6 +66,10 @@ class SimulatedPlant {
   model::Sensors sensors_;
   model::PlantState x_;
   model::SensorReadings sample_{};
+  FaultInjector faults_;
+  model::PlantInput last_input_{};  ///< what the drives applied last (a valve stuck where it was)
+  std::array<FaultTransition, FaultInjector::kMaxFaults> transitions_{};
+  bool sensors_dropped_ = false;
 };
 
 }  // namespace hil::sim

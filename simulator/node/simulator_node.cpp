@@ -33,10 +33,12 @@ SimulatorNode::SimulatorNode(const SimulatorOptions& o, const config::Params& p,
       t_sensors_(part_),
       t_truth_(part_),
       t_load_(part_),
+      t_fault_(part_),
       w_sensors_(part_, t_sensors_, dds::Qos(dds::TopicKind::kStreamReliable)),
       w_truth_(part_, t_truth_, dds::Qos(dds::TopicKind::kStreamReliable)),
       alarms_(part_, o.name, wall),
       w_load_(part_, t_load_),  // status QoS, like hil/node_health
+      w_fault_(part_, t_fault_),
       health_(part_, o.name, hil_ROLE_SIMULATOR, time::FromSeconds(p.rates.plant_step_s)),
       drives_(*bus_, o.mode == node::Mode::kLockstep, p.can.bitrate_bps),
       dt_(time::FromSeconds(p.rates.plant_step_s)),
@@ -69,6 +71,7 @@ SimulatorNode::SimulatorNode(const SimulatorOptions& o, const config::Params& p,
     w_truth_.OffloadTo(writer_thread_);
     alarms_.OffloadTo(writer_thread_);
     w_load_.OffloadTo(writer_thread_);
+    w_fault_.OffloadTo(writer_thread_);
     health_.OffloadTo(writer_thread_);
   }
   spdlog::info("plant at rest at {:.2f} m, heel {:.3f} deg, trim {:.3f} deg; {} uncertain winches; CAN {}",
@@ -83,7 +86,31 @@ bool SimulatorNode::StepPlant(nanoseconds t) {
   return false;
 }
 
+// The plan's faults at plant time `t`: each that began or ended is published on
+// hil/fault_event stamped `stamp` (lockstep: t; real time: the node's clock) and logged.
+void SimulatorNode::AdvanceFaults(nanoseconds t, nanoseconds stamp) {
+  const std::size_t n = plant_.AdvanceFaults(t);
+  for (std::size_t k = 0; k < n; ++k) {
+    const FaultTransition& tr = plant_.Transitions()[k];
+    const config::FaultSpec& f = plant_.FaultPlan()[tr.fault];
+    hil_FaultEvent e{};
+    e.seq = ++fault_seq_;
+    e.sample_time_ns = stamp.count();
+    std::strncpy(e.source, o_.name.c_str(), sizeof(e.source) - 1);
+    e.fault_index = static_cast<std::uint32_t>(tr.fault);
+    const std::string_view kind = config::FaultKindName(f.kind);
+    std::strncpy(e.kind, std::string(kind).c_str(), sizeof(e.kind) - 1);
+    std::strncpy(e.target, f.target.c_str(), sizeof(e.target) - 1);
+    e.active = tr.active;
+    w_fault_.Publish(e, mono_.Now());
+    ++counters_.messages_sent;
+    spdlog::info("fault {} ({} on {}) {} at t = {:.3f} s", tr.fault, kind, f.target, tr.active ? "begins" : "ends",
+                 time::ToSeconds(t));
+  }
+}
+
 void SimulatorNode::PublishSensors(nanoseconds sample_time) {
+  if (plant_.SensorsDropped()) return;  // a dropout fault: no sample
   hil_SensorReadings s = plant_.SensorMessage(sample_time);
   w_sensors_.Publish(s, mono_.Now());
   ++counters_.messages_sent;
@@ -191,6 +218,7 @@ int SimulatorNode::RunLockstep() {
   spdlog::info("every participant joined: stepping");
   for (std::int64_t k = 0;; ++k) {
     const nanoseconds t = time::StepTime(k, sync_period_);
+    AdvanceFaults(t, t);
     const model::SensorReadings& sample = plant_.SampleSensors(t);
     drives_.Advance(t, sample.speed_rad_s, sample.load_pressure_pa);
     if (due.SensorsDue(k)) PublishSensors(t);
@@ -285,6 +313,7 @@ int SimulatorNode::RunRealTime() {
     if (k > 0 && work.size() < work.capacity()) work.push_back(sched.LastWork().count());
     overruns_ = sched.Overruns();
     const nanoseconds now = mono_.Now();
+    AdvanceFaults(time::StepTime(k, dt_), now);
     if (!StepPlant(time::StepTime(k, dt_))) return 1;
     const model::SensorReadings& sample = plant_.SampleSensors(time::StepTime(k + 1, dt_));
     drives_.Advance(now, sample.speed_rad_s, sample.load_pressure_pa);

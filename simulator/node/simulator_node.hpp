@@ -57,6 +57,7 @@ class SimulatorNode {
   bool StepPlant(std::chrono::nanoseconds t);
   void PublishSensors(std::chrono::nanoseconds sample_time);
   void PublishTruth(std::chrono::nanoseconds sample_time);
+  void AdvanceFaults(std::chrono::nanoseconds t, std::chrono::nanoseconds stamp);
   void Alarm(const AlarmEvent& e);
   void CheckLog(std::chrono::nanoseconds t, const std::string& error);
   void CountInputs();
@@ -84,10 +85,13 @@ class SimulatorNode {
   dds::Topic<hil_SensorReadings> t_sensors_;
   dds::Topic<hil_GroundTruth> t_truth_;
   dds::Topic<hil_CanBusLoad> t_load_;
+  dds::Topic<hil_FaultEvent> t_fault_;
   dds::QueuedWriter<hil_SensorReadings> w_sensors_;
   dds::QueuedWriter<hil_GroundTruth> w_truth_;
   node::AlarmPublisher alarms_;
   dds::QueuedWriter<hil_CanBusLoad> w_load_;
+  dds::QueuedWriter<hil_FaultEvent> w_fault_;
+  std::uint64_t fault_seq_ = 0;
   hil_CanBusLoad load_{};           ///< the node's instance; the counts of each window
   std::int64_t load_start_ns_ = 0;  ///< start of the bus-load window (lockstep: simulated 0)
   std::uint64_t load_errors_ = 0;   ///< TransportErrors() at that start

@@ -64,8 +64,9 @@ TEST(DdsJson, VerdictListsOnlyItsValidCriteria) {
   ASSERT_EQ(j.at("criteria").size(), 2u);
   EXPECT_EQ(j.at("criteria")[1].at("name"), "critical_alarms");
   EXPECT_TRUE(j.at("criteria")[1].at("passed").get<bool>());
-  v.criteria_count = 1000;  // out of range: at most the array's 8
-  EXPECT_EQ(json(v).at("criteria").size(), 8u);
+  v.criteria_count = 1000;  // out of range: at most the array's 24
+  EXPECT_EQ(json(v).at("criteria").size(), std::size(v.criteria));
+  EXPECT_EQ(std::size(v.criteria), 24u);
 }
 
 TEST(DdsJson, SchemaDescribesTheSampleTypes) {
@@ -465,8 +466,8 @@ TEST(DdsJson, FromJsonRejectsAnArrayOfTheWrongLength) {
   EXPECT_NE(FromJsonError<hil_NodeHealth>(h).find("hil::NodeHealth.jitter_histogram: expected an array of 24"),
             std::string::npos);
   json v = hil_Verdict{};
-  for (int i = 0; i < 8; ++i) v["criteria"].push_back(v["criteria"][0]);  // 9 criteria
-  EXPECT_NE(FromJsonError<hil_Verdict>(v).find("hil::Verdict.criteria: expected an array of 0..8"), std::string::npos);
+  for (int i = 0; i < 24; ++i) v["criteria"].push_back(v["criteria"][0]);  // 25 criteria
+  EXPECT_NE(FromJsonError<hil_Verdict>(v).find("hil::Verdict.criteria: expected an array of 0..24"), std::string::npos);
 }
 
 TEST(DdsJson, FromJsonRejectsAnEnumOutOfTheIdlRange) {

@@ -293,11 +293,10 @@ TEST(ScenarioErrors, UnknownWinchMessage) {
                "T3, T4, M1, M2, M3, M4");
 }
 
-TEST(ScenarioErrors, NonEmptyFaultsMessage) {
+TEST(ScenarioErrors, AFaultThatIsNotAMappingIsRefused) {
   const ConfigError e = ErrorOf(Minimal("faults: [drive_loss]\n"));
   EXPECT_STREQ(e.what(),
-               "t.yaml: key 'faults': value '[drive_loss]' is not supported yet; expected an empty list "
-               "(fault injection comes in a later issue)");
+               "t.yaml: key 'faults[0]': value 'drive_loss' is not a mapping; expected a mapping of keys to values");
 }
 
 // ---- bad input: key, value and problem ------------------------------------------------------
@@ -438,8 +437,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"criteria_not_bool", Minimal("criteria: {require_cruise: maybe}\n"), "criteria.require_cruise", "maybe",
                 "is not a boolean"},
         BadCase{"criteria_not_a_map", Minimal("criteria: strict\n"), "criteria", "strict", "is not a mapping"},
-        BadCase{"faults_mapping", Minimal("faults: {drive: 1}\n"), "faults", "{drive: 1}", "is not supported yet"},
-        BadCase{"faults_scalar", Minimal("faults: none\n"), "faults", "none", "is not supported yet"},
+        BadCase{"faults_mapping", Minimal("faults: {drive: 1}\n"), "faults", "{drive: 1}", "is not a list"},
+        BadCase{"faults_scalar", Minimal("faults: none\n"), "faults", "none", "is not a list"},
         BadCase{"root_is_a_list", "[{name: m}]\n", "", "[{name: m}]", "is not a mapping"},
         BadCase{"plant_buoyancy_out_of_range", Minimal("plant: {net_buoyancy_error_pct: 60}\n"),
                 "plant.net_buoyancy_error_pct", "60", "is out of range"},
@@ -505,9 +504,9 @@ TEST(ScenarioErrors, MissingWinchIsReportedAsMissing) {
 // "- x\n- y" (two lines, escaped in what()) rather than "[x, y]". params_loader's Describe
 // clones the node and sets the flow style for exactly this reason.
 TEST(ScenarioErrors, BlockCollectionsAreShownInFlowStyle) {
-  const ConfigError e = ErrorOf(Minimal("faults:\n  - x\n  - y\n"));
-  EXPECT_EQ(e.key(), "faults");
-  EXPECT_EQ(e.problem(), "is not supported yet");
+  const ConfigError e = ErrorOf("name: m\nduration_s: 100\ninitial:\n  - x\n  - y\nmission: []\n");
+  EXPECT_EQ(e.key(), "initial");
+  EXPECT_EQ(e.problem(), "is not a mapping");
   EXPECT_EQ(e.value(), "[x, y]") << e.what();
 }
 

@@ -66,6 +66,7 @@ MonitorNode::MonitorNode(const MonitorOptions& o, const config::Params& p, const
       p_(p),
       sc_(sc),
       req_(sc.criteria),
+      reactions_(sc.reactions, sc.faults.size()),
       mono_(wall),
       part_(o.dds),
       ws_(part_),
@@ -75,6 +76,7 @@ MonitorNode::MonitorNode(const MonitorOptions& o, const config::Params& p, const
       t_status_(part_),
       t_states_(part_),
       t_alarm_(part_),
+      t_fault_(part_),
       t_health_(part_),
       t_verdict_(part_),
       t_cmd_(part_),
@@ -85,6 +87,7 @@ MonitorNode::MonitorNode(const MonitorOptions& o, const config::Params& p, const
       r_truth_(part_, t_truth_, dds::Qos(StreamKind()), dds::ReaderOptions{false}),
       r_status_(part_, t_status_),
       r_alarm_(part_, t_alarm_),
+      r_fault_(part_, t_fault_),
       r_health_(part_, t_health_),
       r_busload_(part_, t_busload_),
       r_verdict_(part_, t_verdict_, ForeignOnly(dds::Qos(dds::TopicKind::kStatus))),
@@ -340,6 +343,7 @@ void MonitorNode::PollAll() {
     ++counters_.messages_received;
     // Lockstep: kept by its step for the verdict of that instant (StepLockstep takes it).
     if (Lockstep() && steps_.PutStatus(st) != node::StepAdmission::kAccepted) continue;
+    reactions_.TakeState(static_cast<std::uint8_t>(st.state), st.sample_time_ns * 1e-9);
     if (have_status_ && st.state != last_state_) {
       spdlog::info("mission: {} at t = {:.1f} s", MissionName(st.state), RigSeconds(st.sample_time_ns));
       if (bridge_) bridge_->ShowSoon();  // a new state is shown at once
@@ -379,8 +383,17 @@ void MonitorNode::PollAll() {
     ++counters_.messages_received;
     Record(a);
     if (a.severity == hil_SEVERITY_CRITICAL) req_.AddCriticalAlarm();
+    reactions_.TakeAlarm(a.code, static_cast<int>(a.severity), a.sample_time_ns * 1e-9);
     spdlog::info("alarm from {} (code {}, severity {}): {}", a.source, a.code, static_cast<int>(a.severity), a.text);
     if (bridge_) bridge_->TakeAlarm(a);
+  }
+  hil_FaultEvent fe;
+  while (r_fault_.TakeOne(fe)) {
+    ++counters_.messages_received;
+    Record(fe);
+    reactions_.TakeFault(fe.fault_index, fe.active, fe.sample_time_ns * 1e-9);
+    spdlog::info("fault {} ({} on {}) {} at t = {:.3f} s", fe.fault_index, fe.kind, fe.target,
+                 fe.active ? "began" : "ended", RigSeconds(fe.sample_time_ns));
   }
   hil_CanBusLoad bl;
   while (r_busload_.TakeOne(bl)) {
@@ -475,6 +488,7 @@ void MonitorNode::Evaluate(const hil_GroundTruth& g) {
   s.true_heel_rad = g.heel_rad;
   s.true_trim_rad = g.trim_rad;
   req_.Add(s);
+  reactions_.Advance(s.t_s);
   PublishVerdict(g.sample_time_ns);
   AddRow(g);
 }
@@ -532,7 +546,7 @@ void MonitorNode::OfferVerdict() {
 }
 
 void MonitorNode::PublishVerdict(std::int64_t t) {
-  PackVerdict(req_, t, verdict_);
+  PackVerdict(req_, t, verdict_, &reactions_);
   w_verdict_.Publish(verdict_, Now());
   ++counters_.messages_sent;
   Record(verdict_);

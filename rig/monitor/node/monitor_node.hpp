@@ -20,6 +20,7 @@
 #include "rig/monitor/lockstep_inputs.hpp"
 #include "rig/monitor/monitor_alarm.hpp"
 #include "rig/monitor/panel_bridge.hpp"
+#include "rig/monitor/reactions.hpp"
 #include "rig/monitor/requirements.hpp"
 #include "rig/monitor/sequence_gaps.hpp"
 #include "rig/monitor/series_writer.hpp"
@@ -99,7 +100,8 @@ class MonitorNode {
   config::Params p_;
   config::Scenario sc_;
   RequirementsMonitor req_;
-  time::Clock& mono_;  ///< wall time, handed in
+  ReactionMonitor reactions_;  ///< the scenario's reactions to its faults
+  time::Clock& mono_;          ///< wall time, handed in
   dds::Participant part_;
   dds::WaitSet ws_;
   dds::Topic<hil_GroundTruth> t_truth_;
@@ -108,6 +110,7 @@ class MonitorNode {
   dds::Topic<hil_MissionStatus> t_status_;
   dds::Topic<hil_WinchStates> t_states_;
   dds::Topic<hil_Alarm> t_alarm_;
+  dds::Topic<hil_FaultEvent> t_fault_;
   dds::Topic<hil_NodeHealth> t_health_;
   dds::Topic<hil_Verdict> t_verdict_;
   dds::Topic<hil_MissionCommand> t_cmd_;
@@ -121,6 +124,7 @@ class MonitorNode {
   dds::Reader<hil_MissionStatus> r_status_;
   std::optional<dds::Reader<hil_WinchStates>> r_states_;
   dds::Reader<hil_Alarm> r_alarm_;
+  dds::Reader<hil_FaultEvent> r_fault_;
   std::optional<dds::Reader<hil_MissionCommand>> r_cmd_;  ///< recording only
   std::optional<dds::Reader<hil_MissionAck>> r_ack_;      ///< recording or the panel
   dds::Reader<hil_NodeHealth> r_health_;

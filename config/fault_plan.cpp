@@ -1,0 +1,77 @@
+#include "config/fault_plan.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace hil::config {
+
+std::string_view FaultKindName(FaultKind k) {
+  switch (k) {
+    case FaultKind::kSensorBias:
+      return "sensor_bias";
+    case FaultKind::kSensorDrift:
+      return "sensor_drift";
+    case FaultKind::kSensorGain:
+      return "sensor_gain";
+    case FaultKind::kSensorNoise:
+      return "sensor_noise";
+    case FaultKind::kSensorStuck:
+      return "sensor_stuck";
+    case FaultKind::kSensorFrozen:
+      return "sensor_frozen";
+    case FaultKind::kSensorSpikes:
+      return "sensor_spikes";
+    case FaultKind::kSensorDropout:
+      return "sensor_dropout";
+    case FaultKind::kValveStuck:
+      return "valve_stuck";
+    case FaultKind::kValveInverted:
+      return "valve_inverted";
+    case FaultKind::kValveGain:
+      return "valve_gain";
+    case FaultKind::kLeakage:
+      return "leakage";
+    case FaultKind::kSupplyPressure:
+      return "supply_pressure";
+    case FaultKind::kBrakeStuckOn:
+      return "brake_stuck_on";
+    case FaultKind::kBrakeFails:
+      return "brake_fails";
+    case FaultKind::kCableSnap:
+      return "cable_snap";
+    case FaultKind::kBuoyancyChange:
+      return "buoyancy_change";
+    case FaultKind::kCurrentGust:
+      return "current_gust";
+  }
+  return "?";
+}
+
+const std::vector<FaultKind>& AllFaultKinds() {
+  static const std::vector<FaultKind> kinds = {
+      FaultKind::kSensorBias,     FaultKind::kSensorDrift,   FaultKind::kSensorGain,   FaultKind::kSensorNoise,
+      FaultKind::kSensorStuck,    FaultKind::kSensorFrozen,  FaultKind::kSensorSpikes, FaultKind::kSensorDropout,
+      FaultKind::kValveStuck,     FaultKind::kValveInverted, FaultKind::kValveGain,    FaultKind::kLeakage,
+      FaultKind::kSupplyPressure, FaultKind::kBrakeStuckOn,  FaultKind::kBrakeFails,   FaultKind::kCableSnap,
+      FaultKind::kBuoyancyChange, FaultKind::kCurrentGust};
+  return kinds;
+}
+
+std::string ReactionSpec::Name(std::size_t i) const {
+  char within[32];
+  std::snprintf(within, sizeof(within), "%g", within_s);
+  const std::string head = "reaction[" + std::to_string(i) + "] ";
+  switch (kind) {
+    case ReactionKind::kAlarm:
+      return head + "alarm " + alarm_name + " within " + within + " s";
+    case ReactionKind::kNoAlarm:
+      return head + "no alarm " + alarm_name;
+    case ReactionKind::kMissionState:
+      return head + "mission " + state_name + " within " + within + " s";
+    case ReactionKind::kNoCriticalBefore:
+      return head + "no critical alarm before fault " + std::to_string(fault);
+  }
+  return head;
+}
+
+}  // namespace hil::config

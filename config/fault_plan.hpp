@@ -1,0 +1,104 @@
+// A scenario's fault plan and the reactions it expects (docs/scenarios.md, "Faults" and
+// "Reactions"): what a fault insertion unit does to the simulated plant, its sensors and its
+// drives, when, for how long, and what the controllers must do about it. Read strictly by
+// ParseScenario: an unknown kind, a target that does not exist, a time past the end or two
+// faults on one signal at once are errors naming the file, the key, the value and what was
+// expected.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace hil::config {
+
+/// What a fault does. Sensor faults act on one signal; winch faults on one winch's drive,
+/// valve, brake or hydraulics; the others on the cables, the platform or the lake.
+enum class FaultKind : std::uint8_t {
+  // Sensors (target: a signal, FaultSignal).
+  kSensorBias,     ///< reading + value
+  kSensorDrift,    ///< reading + rate (t - start)
+  kSensorGain,     ///< reading x factor
+  kSensorNoise,    ///< reading + N(0, std^2), seeded
+  kSensorStuck,    ///< reading = value
+  kSensorFrozen,   ///< reading = the reading at the fault's start
+  kSensorSpikes,   ///< reading + amplitude at random samples, rate_hz on average, seeded
+  kSensorDropout,  ///< no samples: hil/sensor_readings is not published (target sensor_readings)
+  // Winches (target: a winch T1..M4).
+  kValveStuck,      ///< the valve stays at `value` V (or where it was at the start)
+  kValveInverted,   ///< the valve acts with the opposite sign (a swapped coil)
+  kValveGain,       ///< the valve's flow gain x factor (0..1: a clogged or worn spool)
+  kLeakage,         ///< the motor's internal leakage x factor (>= 1: a worn motor)
+  kSupplyPressure,  ///< the supply pressure x factor (0..1: a failing pump)
+  kBrakeStuckOn,    ///< the brake does not release: the drum stays held
+  kBrakeFails,      ///< the brake does not engage when the drive asks for it
+  // Cables, platform, lake.
+  kCableSnap,       ///< the cable's tension is zero from the start on (target: a cable T1..M4)
+  kBuoyancyChange,  ///< the net buoyancy changes by `value` percent, at once
+  kCurrentGust,     ///< `value` m/s more current, from `direction_deg`
+};
+
+/// The signal a sensor fault acts on.
+enum class FaultSignal : std::uint8_t {
+  kNone,            ///< not a sensor fault
+  kDepth,           ///< depth meter `index` (0..3), m
+  kHeel,            ///< the inclinometer's alpha, deg in the plan (rad inside)
+  kTrim,            ///< the inclinometer's beta, deg in the plan
+  kSpeed,           ///< winch `index`'s motor speed signal, rad/s
+  kPressure,        ///< winch `index`'s load pressure signal, Pa
+  kSensorReadings,  ///< the whole hil/sensor_readings sample (dropout only)
+};
+
+/// Seconds for "until the end".
+inline constexpr double kUntilTheEnd = std::numeric_limits<double>::infinity();
+
+/// One fault of the plan. Values are in the signal's unit (m, deg, rad/s, Pa) as the plan
+/// gives them; the simulator converts deg to rad.
+struct FaultSpec {
+  FaultKind kind = FaultKind::kSensorBias;
+  FaultSignal signal = FaultSignal::kNone;
+  int index = -1;               ///< depth meter 0..3 or winch/cable 0..7 (T1..T4, M1..M4); -1: none
+  std::string target;           ///< as written ("depth2", "T3", "speed_T1", "platform", "lake")
+  double start_s = 0.0;         ///< when it begins (simulated time)
+  double end_s = kUntilTheEnd;  ///< when it ends
+  double value = 0.0;           ///< bias, stuck value, valve voltage, percent, gust speed
+  double rate = 0.0;            ///< drift per second
+  double factor = 1.0;          ///< gain, leakage, supply pressure factor
+  double std_dev = 0.0;         ///< noise
+  double amplitude = 0.0;       ///< spikes
+  double rate_hz = 0.0;         ///< spikes per second
+  double direction_deg = 0.0;   ///< gust: where it comes from, deg from the bow (X) towards starboard (Y)
+  bool has_value = false;       ///< valve_stuck: `value` given (else the valve stays where it was)
+  /// True while the fault acts at time t.
+  bool ActiveAt(double t) const { return t >= start_s && t < end_s; }
+};
+
+/// What a reaction asks for.
+enum class ReactionKind : std::uint8_t {
+  kAlarm,             ///< an alarm with `alarm` code raised within `within_s` of the fault's start
+  kNoAlarm,           ///< that alarm never raised during the run
+  kMissionState,      ///< the mission in `state` within `within_s` of the fault's start
+  kNoCriticalBefore,  ///< no critical alarm before the fault's start
+};
+
+/// One expected reaction of the controllers to a fault of the plan.
+struct ReactionSpec {
+  ReactionKind kind = ReactionKind::kAlarm;
+  int fault = 0;            ///< index into the plan: its start is the reaction's time origin
+  std::uint32_t alarm = 0;  ///< hil/alarm code (kAlarm, kNoAlarm)
+  std::string alarm_name;   ///< as written ("depth_meter_disagree")
+  std::uint8_t state = 0;   ///< hil MissionState value (kMissionState)
+  std::string state_name;   ///< as written ("emergency_stop")
+  double within_s = 0.0;
+  /// The name reported in the verdict: "reaction[i] alarm depth_meter_disagree within 2 s".
+  std::string Name(std::size_t i) const;
+};
+
+/// The plan's kind names ("sensor_bias", ...), for errors and reports.
+std::string_view FaultKindName(FaultKind k);
+/// The fault kinds, in the order of docs/scenarios.md's table.
+const std::vector<FaultKind>& AllFaultKinds();
+
+}  // namespace hil::config

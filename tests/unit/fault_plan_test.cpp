@@ -1,0 +1,217 @@
+// Unit tests of a scenario's fault plan and reactions (config/scenario.cpp, config/fault_plan):
+// every kind with its parameters, and every bad plan (unknown kind, a time past the end, a
+// winch or signal that does not exist, two faults on one signal at once, a reaction that names
+// no alarm or no fault) refused with the file, key, value and what was expected.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "config/params_loader.hpp"
+#include "config/scenario.hpp"
+#include "hil.h"
+#include "hil_alarm_names.hpp"
+
+namespace hil::config {
+namespace {
+
+constexpr const char* kFile = "f.yaml";
+
+std::string With(const std::string& faults, const std::string& reactions = "") {
+  return "name: f\nduration_s: 300\ninitial: {depth_m: 20}\n"
+         "mission:\n  - {at_s: 0, command: start, target_depth_m: 25, speed_m_per_min: 1.5}\n"
+         "faults:\n" +
+         faults + (reactions.empty() ? "" : "reactions:\n" + reactions);
+}
+
+Scenario Parse(const std::string& text) { return ParseScenario(text, kFile, DefaultCriteria(DefaultParams())); }
+
+ConfigError ErrorOf(const std::string& text) {
+  try {
+    Parse(text);
+  } catch (const ConfigError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no ConfigError for:\n" << text;
+  return ConfigError("", "", "", "no error", "");
+}
+
+TEST(FaultPlan, EveryKindParsesWithItsParameters) {
+  const Scenario s =
+      Parse(With("  - {kind: sensor_bias, target: depth2, at_s: 10, duration_s: 20, value: 0.2}\n"
+                 "  - {kind: sensor_drift, target: heel, at_s: 10, rate: 0.01}\n"
+                 "  - {kind: sensor_gain, target: speed_T3, at_s: 10, factor: 0.9}\n"
+                 "  - {kind: sensor_noise, target: pressure_M1, at_s: 10, std: 1e5}\n"
+                 "  - {kind: sensor_stuck, target: depth1, at_s: 10, value: 21}\n"
+                 "  - {kind: sensor_frozen, target: depth3, at_s: 10}\n"
+                 "  - {kind: sensor_spikes, target: trim, at_s: 10, amplitude: 2, rate_hz: 0.5}\n"
+                 "  - {kind: sensor_dropout, target: sensor_readings, at_s: 100, duration_s: 5}\n"
+                 "  - {kind: valve_stuck, target: T1, at_s: 10}\n"
+                 "  - {kind: valve_inverted, target: T2, at_s: 10}\n"
+                 "  - {kind: valve_gain, target: T3, at_s: 10, factor: 0.5}\n"
+                 "  - {kind: leakage, target: T4, at_s: 10, factor: 3}\n"
+                 "  - {kind: supply_pressure, target: M1, at_s: 10, factor: 0.8}\n"
+                 "  - {kind: brake_stuck_on, target: M2, at_s: 10}\n"
+                 "  - {kind: brake_fails, target: M3, at_s: 10}\n"
+                 "  - {kind: cable_snap, target: M4, at_s: 200}\n"
+                 "  - {kind: buoyancy_change, at_s: 50, value: -5}\n"
+                 "  - {kind: current_gust, at_s: 50, duration_s: 30, value: 0.5, direction_deg: 90}\n"));
+  ASSERT_EQ(s.faults.size(), AllFaultKinds().size());
+  for (std::size_t i = 0; i < s.faults.size(); ++i) EXPECT_EQ(s.faults[i].kind, AllFaultKinds()[i]) << i;
+  const FaultSpec& bias = s.faults[0];
+  EXPECT_EQ(bias.signal, FaultSignal::kDepth);
+  EXPECT_EQ(bias.index, 1);
+  EXPECT_EQ(bias.start_s, 10.0);
+  EXPECT_EQ(bias.end_s, 30.0);
+  EXPECT_EQ(bias.value, 0.2);
+  EXPECT_TRUE(std::isinf(s.faults[1].end_s));  // no duration: until the end
+  EXPECT_EQ(s.faults[2].signal, FaultSignal::kSpeed);
+  EXPECT_EQ(s.faults[2].index, 2);
+  EXPECT_EQ(s.faults[3].signal, FaultSignal::kPressure);
+  EXPECT_EQ(s.faults[3].index, 4);
+  EXPECT_EQ(s.faults[7].signal, FaultSignal::kSensorReadings);
+  EXPECT_FALSE(s.faults[8].has_value);
+  EXPECT_EQ(s.faults[15].index, 7);
+  EXPECT_EQ(s.faults[16].target, "platform");
+  EXPECT_EQ(s.faults[17].target, "lake");
+  EXPECT_EQ(s.faults[17].direction_deg, 90.0);
+  for (FaultKind k : AllFaultKinds()) EXPECT_NE(FaultKindName(k), "?");
+}
+
+TEST(FaultPlan, ReactionsParseAndNameTheirCriteria) {
+  const Scenario s = Parse(With("  - {kind: sensor_bias, target: depth2, at_s: 60, value: 0.2}\n",
+                                "  - {alarm: depth_meter_disagree, within_s: 2}\n"
+                                "  - {no_alarm: depth_lost}\n"
+                                "  - {mission_state: emergency_stop, within_s: 1, fault: 0}\n"
+                                "  - {no_critical_before: true}\n"));
+  ASSERT_EQ(s.reactions.size(), 4u);
+  EXPECT_EQ(s.reactions[0].kind, ReactionKind::kAlarm);
+  EXPECT_EQ(s.reactions[0].alarm, static_cast<std::uint32_t>(hil_ALARM_DEPTH_METER_DISAGREE));
+  EXPECT_EQ(s.reactions[0].Name(0), "reaction[0] alarm depth_meter_disagree within 2 s");
+  EXPECT_EQ(s.reactions[1].alarm, static_cast<std::uint32_t>(hil_ALARM_DEPTH_LOST));
+  EXPECT_EQ(s.reactions[2].state, static_cast<std::uint8_t>(hil_MISSION_EMERGENCY_STOP));
+  EXPECT_EQ(s.reactions[3].Name(3), "reaction[3] no critical alarm before fault 0");
+  // Every name fits the verdict's criterion name.
+  for (std::size_t i = 0; i < s.reactions.size(); ++i)
+    EXPECT_LT(s.reactions[i].Name(i).size(), sizeof(hil_Criterion{}.name)) << i;
+}
+
+// The alarm names are generated from idl/hil.idl: spot checks against the generated C.
+TEST(FaultPlan, AlarmNamesAreTheContractsCodes) {
+  const auto code = [](const std::string& name) -> long {
+    for (const AlarmName& a : kAlarmNames)
+      if (name == a.name) return a.code;
+    return -1;
+  };
+  EXPECT_EQ(code("emergency_stop"), hil_ALARM_EMERGENCY_STOP);
+  EXPECT_EQ(code("depth_meter_disagree"), hil_ALARM_DEPTH_METER_DISAGREE);
+  EXPECT_EQ(code("drive8_lost"), hil_ALARM_DRIVE8_LOST);
+  EXPECT_EQ(code("instructions_lost"), hil_ALARM_INSTRUCTIONS_LOST);
+  EXPECT_EQ(code("plant_diverged"), hil_ALARM_PLANT_DIVERGED);
+  EXPECT_EQ(code("no_such_alarm"), -1);
+}
+
+struct BadPlan {
+  const char* name;
+  std::string text;
+  const char* key;
+  const char* value;
+  const char* problem;
+};
+
+class FaultPlanErrors : public ::testing::TestWithParam<BadPlan> {};
+
+TEST_P(FaultPlanErrors, NameTheKeyValueAndProblem) {
+  const BadPlan& b = GetParam();
+  const ConfigError e = ErrorOf(b.text);
+  EXPECT_EQ(e.file(), kFile);
+  EXPECT_EQ(e.key(), b.key) << e.what();
+  EXPECT_EQ(e.value(), b.value) << e.what();
+  EXPECT_EQ(e.problem(), b.problem) << e.what();
+  EXPECT_FALSE(e.expected().empty()) << e.what();
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Bad, FaultPlanErrors,
+    ::testing::Values(
+        BadPlan{"unknown_kind", With("  - {kind: gremlin, target: T1, at_s: 10}\n"), "faults[0].kind", "gremlin",
+                "is not a fault kind"},
+        BadPlan{"past_the_end", With("  - {kind: valve_inverted, target: T1, at_s: 300}\n"), "faults[0].at_s", "300",
+                "is past the scenario's end"},
+        BadPlan{"ends_past_the_end", With("  - {kind: valve_inverted, target: T1, at_s: 200, duration_s: 101}\n"),
+                "faults[0].duration_s", "101", "ends past the scenario's end"},
+        BadPlan{"no_such_winch", With("  - {kind: valve_inverted, target: T5, at_s: 10}\n"), "faults[0].target", "T5",
+                "is not a winch"},
+        BadPlan{"no_such_meter", With("  - {kind: sensor_bias, target: depth5, at_s: 10, value: 1}\n"),
+                "faults[0].target", "depth5", "is not a signal sensor_bias acts on"},
+        BadPlan{"dropout_of_one_meter", With("  - {kind: sensor_dropout, target: depth1, at_s: 10}\n"),
+                "faults[0].target", "depth1", "is not a signal sensor_dropout acts on"},
+        BadPlan{"bias_out_of_range", With("  - {kind: sensor_bias, target: heel, at_s: 10, value: 20}\n"),
+                "faults[0].value", "20", "is out of range"},
+        BadPlan{"missing_parameter", With("  - {kind: valve_gain, target: T1, at_s: 10}\n"), "faults[0].factor",
+                "<missing>", "is missing"},
+        BadPlan{"unknown_parameter", With("  - {kind: valve_inverted, target: T1, at_s: 10, value: 1}\n"),
+                "faults[0].value", "1", "is an unknown key"},
+        BadPlan{"snap_with_duration", With("  - {kind: cable_snap, target: T1, at_s: 10, duration_s: 5}\n"),
+                "faults[0].duration_s", "5", "is given for cable_snap"},
+        BadPlan{"two_on_one_signal",
+                With("  - {kind: sensor_bias, target: depth2, at_s: 10, duration_s: 50, value: 0.2}\n"
+                     "  - {kind: sensor_frozen, target: depth2, at_s: 40}\n"),
+                "faults[1]", "sensor_frozen on depth2 from 40 s",
+                "overlaps faults[0] (sensor_bias from 10 s) on signal depth2"},
+        BadPlan{"stuck_and_inverted_valve",
+                With("  - {kind: valve_stuck, target: T3, at_s: 10}\n"
+                     "  - {kind: valve_inverted, target: T3, at_s: 100}\n"),
+                "faults[1]", "valve_inverted on T3 from 100 s",
+                "overlaps faults[0] (valve_stuck from 10 s) on the valve of T3"},
+        BadPlan{"brake_on_and_failing",
+                With("  - {kind: brake_stuck_on, target: M1, at_s: 10, duration_s: 20}\n"
+                     "  - {kind: brake_fails, target: M1, at_s: 29}\n"),
+                "faults[1]", "brake_fails on M1 from 29 s",
+                "overlaps faults[0] (brake_stuck_on from 10 s) on the brake of M1"},
+        BadPlan{"unknown_alarm",
+                With("  - {kind: sensor_bias, target: depth2, at_s: 10, value: 0.2}\n",
+                     "  - {alarm: gremlins, within_s: 2}\n"),
+                "reactions[0].alarm", "gremlins", "is not an alarm"},
+        BadPlan{"no_such_fault",
+                With("  - {kind: sensor_bias, target: depth2, at_s: 10, value: 0.2}\n",
+                     "  - {alarm: depth_lost, within_s: 2, fault: 1}\n"),
+                "reactions[0].fault", "1", "is out of range"},
+        BadPlan{"two_reactions_in_one",
+                With("  - {kind: sensor_bias, target: depth2, at_s: 10, value: 0.2}\n",
+                     "  - {alarm: depth_lost, no_alarm: depth_lost, within_s: 2}\n"),
+                "reactions[0]", "{alarm: depth_lost, no_alarm: depth_lost, within_s: 2}",
+                "names more than one reaction"},
+        BadPlan{"unknown_state",
+                With("  - {kind: sensor_bias, target: depth2, at_s: 10, value: 0.2}\n",
+                     "  - {mission_state: panic, within_s: 2}\n"),
+                "reactions[0].mission_state", "panic", "is not a mission state"},
+        BadPlan{"timed_reaction_without_time",
+                With("  - {kind: sensor_bias, target: depth2, at_s: 10, value: 0.2}\n", "  - {alarm: depth_lost}\n"),
+                "reactions[0].within_s", "<missing>", "is missing"}),
+    [](const ::testing::TestParamInfo<BadPlan>& i) { return std::string(i.param.name); });
+
+TEST(FaultPlan, AReactionWithoutAFaultIsRefused) {
+  const ConfigError e = ErrorOf(
+      "name: f\nduration_s: 300\ninitial: {depth_m: 20}\nmission: []\n"
+      "reactions:\n  - {alarm: depth_lost, within_s: 2}\n");
+  EXPECT_EQ(e.key(), "reactions[0]");
+  EXPECT_EQ(e.problem(), "refers to a fault, but the plan has none");
+}
+
+TEST(FaultPlan, ConsecutiveFaultsOnOneSignalAreAccepted) {
+  const Scenario s =
+      Parse(With("  - {kind: sensor_bias, target: depth2, at_s: 10, duration_s: 30, value: 0.2}\n"
+                 "  - {kind: sensor_frozen, target: depth2, at_s: 40}\n"));
+  EXPECT_EQ(s.faults.size(), 2u);
+}
+
+TEST(FaultPlan, TheWholeMessageIsOneLine) {
+  const ConfigError e = ErrorOf(With("  - {kind: valve_inverted, target: T5, at_s: 10}\n"));
+  EXPECT_STREQ(e.what(),
+               "f.yaml: key 'faults[0].target': value 'T5' is not a winch; expected one of T1, T2, T3, T4, M1, M2, M3, "
+               "M4");
+}
+
+}  // namespace
+}  // namespace hil::config
