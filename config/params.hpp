@@ -127,6 +127,18 @@ struct DivePlannerParams {
   double alarm_persistence_s = 1.0;          ///< an attitude excursion is an alarm once it lasts this long
 };
 
+/// Layer 1's plausibility checks and voting over the four depth meters and the inclinometer
+/// (controller/dive/sensor_voter.hpp; docs/controller.md, "Sensor voting"). Not in the paper.
+struct SensorVotingParams {
+  double disagree_threshold_m = 0.05;         ///< a meter's depth of O1 this far off the others' median disagrees
+  double disagree_time_s = 0.5;               ///< a meter that has disagreed this long is excluded (0: at once)
+  double frozen_time_s = 3.0;                 ///< a reading bit-identical this long ...
+  double frozen_motion_m = 0.03;              ///< ... while the others' depth at its corner moved this far: frozen
+  double agree_time_s = 5.0;                  ///< an excluded sensor is used again once it has agreed this long
+  double inclinometer_threshold_rad = 0.005;  ///< heel or trim this far off the meters' attitude disagrees
+  double inclinometer_time_s = 1.0;           ///< an inclinometer that has disagreed this long is excluded
+};
+
 /// Layer 2: improved relative coupling synchronous control (Section III.C; eqs. (32)-(35)).
 struct SyncParams {
   double load_sharing_gain_m_per_min_per_kn = 0.002;  ///< mooring correction per kN of load imbalance
@@ -218,6 +230,7 @@ struct Params {
   SensorParams sensors;
   WorldParams world;
   DivePlannerParams planner;
+  SensorVotingParams sensor_voting;
   SyncParams sync;
   ArbfnnParams arbfnn;
   PidParams pid;

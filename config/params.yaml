@@ -116,6 +116,18 @@ planner:
   tension_alarm_fraction: 0.9           # alarm when a cable's tension (from its load pressure) passes this fraction of what its winch holds at p_s, 1 (not in the paper: see docs/controller.md)
   alarm_persistence_s: 1.0              # an attitude outside the safety range or past Section II.E's limits is an alarm once the readings have stayed out this long (0: at once), s (not in the paper: see docs/controller.md)
 
+# Layer 1's plausibility checks and voting over the four depth meters and the inclinometer
+# (controller/dive/sensor_voter.hpp; thresholds against the sensors' noise: docs/controller.md,
+# "Sensor voting").
+sensor_voting:
+  disagree_threshold_m: 0.05            # a depth meter whose depth of O1 is this far off the other meters' median disagrees, m (not in the paper: see docs/controller.md)
+  disagree_time_s: 0.5                  # a meter that has disagreed this long is excluded and replaced by the others' depth at its corner (0: at once), s (not in the paper: see docs/controller.md)
+  frozen_time_s: 3.0                    # a meter whose reading stayed bit-identical this long ..., s (not in the paper: see docs/controller.md)
+  frozen_motion_m: 0.03                 # ... while the others' depth at its corner moved this far is frozen: excluded, m (not in the paper: see docs/controller.md)
+  agree_time_s: 5.0                     # an excluded meter or inclinometer is used again once it has agreed this long (0: at once), s (not in the paper: see docs/controller.md)
+  inclinometer_threshold_rad: 0.005     # the inclinometer disagrees when its heel or trim is this far off the meters' attitude (0.29 deg), rad (not in the paper: see docs/controller.md)
+  inclinometer_time_s: 1.0              # an inclinometer that has disagreed this long is excluded and the meters' attitude used (0: at once), s (not in the paper: see docs/controller.md)
+
 # Layer 2: improved relative coupling synchronous control (Section III.C; eqs. (32)-(35)).
 sync:
   load_sharing_gain_m_per_min_per_kn: 0.002  # each mooring winch hauls in this much faster per kN its tension winch carries above the mooring ratio, m/min/kN (not in the paper: see docs/controller.md)

@@ -220,6 +220,16 @@ constexpr Field<DivePlannerParams> kPlanner[] = {
     HIL_FIELD(DivePlannerParams, alarm_persistence_s, kNonNeg),
 };
 
+constexpr Field<SensorVotingParams> kSensorVoting[] = {
+    HIL_FIELD(SensorVotingParams, disagree_threshold_m, kPos),  // 0 would exclude every meter at its noise
+    HIL_FIELD(SensorVotingParams, disagree_time_s, kNonNeg),    // 0: at once
+    HIL_FIELD(SensorVotingParams, frozen_time_s, kPos),         // > 0: a held reading repeats between samples
+    HIL_FIELD(SensorVotingParams, frozen_motion_m, kPos),       // > 0: a still platform is not a frozen meter
+    HIL_FIELD(SensorVotingParams, agree_time_s, kNonNeg),       // 0: back at the first agreeing sample
+    HIL_FIELD(SensorVotingParams, inclinometer_threshold_rad, kSafeAngle),
+    HIL_FIELD(SensorVotingParams, inclinometer_time_s, kNonNeg),
+};
+
 constexpr Field<SyncParams> kSync[] = {
     HIL_FIELD(SyncParams, load_sharing_gain_m_per_min_per_kn, kNonNeg),
     HIL_FIELD(SyncParams, load_sharing_time_s, kPos),
@@ -307,6 +317,7 @@ static_assert(CoversEachMemberOnce(kWinch), "kWinch must bind every WinchParams 
 static_assert(CoversEachMemberOnce(kSensors), "kSensors must bind every SensorParams member");
 static_assert(CoversEachMemberOnce(kWorld), "kWorld must bind every WorldParams member");
 static_assert(CoversEachMemberOnce(kPlanner), "kPlanner must bind every DivePlannerParams member");
+static_assert(CoversEachMemberOnce(kSensorVoting), "kSensorVoting must bind every SensorVotingParams member");
 static_assert(CoversEachMemberOnce(kSync), "kSync must bind every SyncParams member");
 static_assert(CoversEachMemberOnce(kArbfnn), "kArbfnn must bind every ArbfnnParams member");
 static_assert(CoversEachMemberOnce(kPid), "kPid must bind every PidParams member");
@@ -327,6 +338,7 @@ constexpr void ForEachSection(F&& f) {
   HIL_SECTION(sensors, kSensors);
   HIL_SECTION(world, kWorld);
   HIL_SECTION(planner, kPlanner);
+  HIL_SECTION(sensor_voting, kSensorVoting);
   HIL_SECTION(sync, kSync);
   HIL_SECTION(arbfnn, kArbfnn);
   HIL_SECTION(pid, kPid);

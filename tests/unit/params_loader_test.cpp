@@ -158,7 +158,7 @@ TEST(ParamsLoader, UnknownSection) {
   const std::string yaml = std::string(DefaultParamsYaml()) + "winches:\n  inertia_kg_m2: 1\n";
   const ConfigError e = ExpectParseError(yaml, "winches", "{inertia_kg_m2: 1}");
   EXPECT_EQ(e.expected(),
-            "one of: platform, geometry, cable, winch, sensors, world, planner, sync, arbfnn, pid, "
+            "one of: platform, geometry, cable, winch, sensors, world, planner, sensor_voting, sync, arbfnn, pid, "
             "speed_loop, rates, can, panel");
 }
 
@@ -265,6 +265,34 @@ TEST(ParamsLoader, PanelLimitsAreSectionIIEAndOrdered) {
   ExpectParseError(WithValue("panel", "min_target_depth_m", "100.5"), "panel.min_target_depth_m", "100.5");
   ExpectParseError(WithValue("panel", "min_speed_m_per_min", "3"), "panel.min_speed_m_per_min", "3");
   ExpectParseError(WithoutKey("panel", "max_speed_m_per_min"), "panel.max_speed_m_per_min", "<missing>");
+}
+
+// The voter's thresholds: a missing key, a negative or zero threshold, an inclinometer threshold
+// past 30 deg, each named with its file, key and value.
+TEST(ParamsLoader, SensorVotingKeysAreRequiredAndInRange) {
+  const SensorVotingParams& v = DefaultParams().sensor_voting;
+  EXPECT_EQ(v.disagree_threshold_m, 0.05);
+  EXPECT_EQ(v.inclinometer_threshold_rad, 0.005);
+  ConfigError e =
+      ExpectParseError(WithoutKey("sensor_voting", "agree_time_s"), "sensor_voting.agree_time_s", "<missing>");
+  EXPECT_STREQ(e.what(),
+               "params.yaml: key 'sensor_voting.agree_time_s': value '<missing>' is missing; "
+               "expected a number >= 0");
+  e = ExpectParseError(WithValue("sensor_voting", "disagree_threshold_m", "-0.05"),
+                       "sensor_voting.disagree_threshold_m", "-0.05");
+  EXPECT_STREQ(e.what(),
+               "params.yaml: key 'sensor_voting.disagree_threshold_m': value '-0.05' is out of range; "
+               "expected a number > 0");
+  ExpectParseError(WithValue("sensor_voting", "frozen_motion_m", "0"), "sensor_voting.frozen_motion_m", "0");
+  ExpectParseError(WithValue("sensor_voting", "frozen_time_s", "-3"), "sensor_voting.frozen_time_s", "-3");
+  ExpectParseError(WithValue("sensor_voting", "disagree_time_s", "-0.5"), "sensor_voting.disagree_time_s", "-0.5");
+  e = ExpectParseError(WithValue("sensor_voting", "inclinometer_threshold_rad", "0.6"),
+                       "sensor_voting.inclinometer_threshold_rad", "0.6");
+  EXPECT_EQ(e.expected(), "a number in (0, 5.235987755982988e-1]");  // (0, 30 deg], as for planner.safe_heel_rad
+  ExpectParseError(WithValue("sensor_voting", "inclinometer_time_s", ".nan"), "sensor_voting.inclinometer_time_s",
+                   ".nan");
+  const Params p = ParseParams(WithValue("sensor_voting", "agree_time_s", "0"), "params.yaml");
+  EXPECT_EQ(p.sensor_voting.agree_time_s, 0.0);
 }
 
 TEST(ParamsLoader, CanBitRateIsAClassicCanRate) {
