@@ -15,6 +15,10 @@ target_link_libraries(hil_sync_control PUBLIC hil_params)
 add_library(hil_dive_planner dive/dive_planner.cpp)
 target_link_libraries(hil_dive_planner PUBLIC hil_kinematics)
 
+# Plausibility checks and voting over layer 1's depth meters and inclinometer.
+add_library(hil_sensor_voter dive/sensor_voter.cpp)
+target_link_libraries(hil_sensor_voter PUBLIC hil_kinematics)
+
 # Layers 1 and 2 as hil-master and the in-process loop step them.
 add_library(hil_diving_controller dive/diving_controller.cpp)
 target_link_libraries(hil_diving_controller PUBLIC hil_dive_planner hil_sync_control)

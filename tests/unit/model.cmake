@@ -18,6 +18,11 @@ add_executable(closed_loop_test ${CMAKE_CURRENT_LIST_DIR}/closed_loop_test.cpp)
 target_link_libraries(closed_loop_test PRIVATE hil_closed_loop hil_test_alloc_counter GTest::gtest_main)
 gtest_discover_tests(closed_loop_test PROPERTIES LABELS unit)
 
+# Layer 1's sensor voting against simulated lake sensors and their faults.
+add_executable(sensor_voter_test ${CMAKE_CURRENT_LIST_DIR}/sensor_voter_test.cpp)
+target_link_libraries(sensor_voter_test PRIVATE hil_sensor_voter hil_test_alloc_counter GTest::gtest_main)
+gtest_discover_tests(sensor_voter_test PROPERTIES LABELS unit)
+
 # The controllers' model of the platform against a plant that differs from it.
 add_executable(model_mismatch_test ${CMAKE_CURRENT_LIST_DIR}/model_mismatch_test.cpp)
 target_link_libraries(model_mismatch_test PRIVATE hil_closed_loop GTest::gtest_main)
