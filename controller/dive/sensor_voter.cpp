@@ -112,10 +112,7 @@ SensorVoter::SensorVoter(const config::SensorVotingParams& p, const config::Geom
 }
 
 VoterState SensorVoter::InitialState() const {
-  VoterState x;
-  x.meter.fill(MeterStatus::kOk);
-  x.disagree_since_s.fill(-1.0);
-  x.agree_since_s.fill(-1.0);
+  VoterState x;  // every meter kOk, no timer running; the first step records the readings
   x.others_at_change_m.fill(kNaN);
   return x;
 }

@@ -58,15 +58,15 @@ struct VoterOutput {
   double trim_error_rad = 0.0;             ///< inclinometer's trim minus the meters'
 };
 
-/// The voter's memory between samples.
+/// The voter's memory between samples. A default-constructed state behaves as InitialState()'s.
 struct VoterState {
   std::array<MeterStatus, 4> meter{};
   std::array<double, 4> last_reading_m{};      ///< each meter's previous reading
   std::array<double, 4> unchanged_since_s{};   ///< when its reading last changed
   std::array<double, 4> others_at_change_m{};  ///< the others' depth at its corner then (their median
                                                ///< depth of O1 plus its corner's offset; NaN: none)
-  std::array<double, 4> disagree_since_s{};    ///< start of its current disagreement (< 0: none)
-  std::array<double, 4> agree_since_s{};       ///< start of its agreement while excluded (< 0: none)
+  std::array<double, 4> disagree_since_s{-1.0, -1.0, -1.0, -1.0};  ///< start of its current disagreement (< 0: none)
+  std::array<double, 4> agree_since_s{-1.0, -1.0, -1.0, -1.0};  ///< start of its agreement while excluded (< 0: none)
   double incl_disagree_since_s = -1.0, incl_agree_since_s = -1.0;
   bool inclinometer_ok = true;
   bool depth_lost = false;

@@ -582,6 +582,27 @@ TEST_F(SensorVoterTest, StepDoesNotAllocate) {
   EXPECT_GT(events, 4);  // the faults were seen
 }
 
+// A state the node default-constructs behaves as InitialState()'s: no timer is running, so a
+// meter biased from the first sample, at a time far from 0, is still given disagree_time_s.
+TEST_F(SensorVoterTest, ADefaultStateIsTheInitialState) {
+  LakeSensors lake(params_.sensors, params_.geometry, 3);
+  const Motion dive = Dive(10.0, 1.5, 1.0 * kDeg);
+  VoterState a = voter_.InitialState(), b{};
+  constexpr double kT0 = 1000.0;
+  for (int k = 0; k < 100; ++k) {
+    const double t = kT0 + k * kStep;
+    VoterInput in = lake.Sample(dive, t);
+    in.depth_m[0] += 0.2;
+    const VoterOutput oa = voter_.Step(in, a, t), ob = voter_.Step(in, b, t);
+    ASSERT_EQ(oa.meters_excluded, ob.meters_excluded) << k;
+    ASSERT_EQ(oa.meter, ob.meter) << k;
+    if (k < 5) {
+      ASSERT_EQ(ob.meter[0], MeterStatus::kOk) << k;
+    }
+  }
+  EXPECT_EQ(b.meter[0], MeterStatus::kDisagrees);
+}
+
 TEST(SensorVoter, StatusNames) {
   EXPECT_STREQ(MeterStatusName(MeterStatus::kOk), "ok");
   EXPECT_STREQ(MeterStatusName(MeterStatus::kDisagrees), "disagrees");
