@@ -124,6 +124,9 @@ struct DivePlannerParams {
   double attitude_gain_per_s = 0.002;        ///< added to V_ii / epsilon in (30): corrects at rest too
   double attitude_release_fraction = 0.5;    ///< adjusting stops inside this fraction of the safety range
   double tension_alarm_fraction = 0.9;       ///< alarm when a cable's tension passes this of its winch's hold
+  double slack_tension_n = 5.0e4;            ///< a cable whose tension (from its load pressure) ...
+  double slack_time_s = 2.0;                 ///< ... low-passed over this falls below slack_tension_n is broken
+  double slack_follow_m_per_min = 0.1;       ///< ... judged only while its winch runs within this of its instruction
   double alarm_persistence_s = 1.0;          ///< an attitude excursion is an alarm once it lasts this long
 };
 
@@ -178,13 +181,16 @@ struct ArbfnnParams {
 
 /// What every speed controller (ARBFNN-BSMC or PID) shares.
 struct SpeedLoopParams {
-  double reference_filter_hz = 1.0;  ///< 2nd-order prefilter that turns stepwise instructions
-                                     ///< into x1d and its two derivatives
-  double max_accel_rad_s2 = 0.6;     ///< bound on x1d', the motor's acceleration the reference
-                                     ///< asks for (0: none); docs/controller.md
-  double brake_delay_s = 2.0;        ///< an instruction of 0 with x1d at rest this long: the drive
-                                     ///< is disabled and its spring-applied brake holds the drum
-  double brake_speed_rad_s = 0.05;   ///< |x1d| below this is at rest, for brake_delay_s
+  double reference_filter_hz = 1.0;    ///< 2nd-order prefilter that turns stepwise instructions
+                                       ///< into x1d and its two derivatives
+  double max_accel_rad_s2 = 0.6;       ///< bound on x1d', the motor's acceleration the reference
+                                       ///< asks for (0: none); docs/controller.md
+  double brake_delay_s = 2.0;          ///< an instruction of 0 with x1d at rest this long: the drive
+                                       ///< is disabled and its spring-applied brake holds the drum
+  double brake_speed_rad_s = 0.05;     ///< |x1d| below this is at rest, for brake_delay_s
+  double supervise_error_rad_s = 3.0;  ///< a winch off its reference x1d by more than this ...
+  double supervise_time_s = 1.0;       ///< ... for this long is faulted: runaway or stalled
+  double stall_speed_rad_s = 0.5;      ///< ... stalled if it moves slower than this, else runaway
 };
 
 /// PID speed controller, the paper's baseline (docs/controller.md: tuning).

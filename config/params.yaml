@@ -114,6 +114,9 @@ planner:
   attitude_gain_per_s: 0.002            # added to V_ii / epsilon in (30), so that (31) corrects at rest and faster than the dive's V / epsilon, 1/s (not in the paper: see docs/controller.md)
   attitude_release_fraction: 0.5        # once adjusting, (31) goes on until both angles are inside this fraction of the safety range, 1 (not in the paper: see docs/controller.md)
   tension_alarm_fraction: 0.9           # alarm when a cable's tension (from its load pressure) passes this fraction of what its winch holds at p_s, 1 (not in the paper: see docs/controller.md)
+  slack_tension_n: 5.0e4                # a cable whose tension (from its load pressure, while its drive reports) ..., N (not in the paper: see docs/controller.md)
+  slack_time_s: 2.0                     # ... low-passed over this falls below slack_tension_n is slack or broken: critical alarm, emergency stop, s (not in the paper: see docs/controller.md)
+  slack_follow_m_per_min: 0.1           # ... judged only while its drive runs and its winch is within this of its instruction, m/min (not in the paper: see docs/controller.md)
   alarm_persistence_s: 1.0              # an attitude outside the safety range or past Section II.E's limits is an alarm once the readings have stayed out this long (0: at once), s (not in the paper: see docs/controller.md)
 
 # Layer 1's plausibility checks and voting over the four depth meters and the inclinometer
@@ -175,6 +178,9 @@ speed_loop:
   max_accel_rad_s2: 0.6                 # bound on the filtered reference's acceleration x1d' at the motor (0: none), rad/s^2 (not in the paper: see docs/controller.md)
   brake_delay_s: 2.0                    # not commanded: an instruction of 0 with x1d at rest this long disables the drive, whose spring-applied brake then holds the drum, s (see docs/controller.md)
   brake_speed_rad_s: 0.05               # |x1d| below this counts as at rest for brake_delay_s, rad/s (see docs/controller.md)
+  supervise_error_rad_s: 3.0            # a winch off its reference x1d by more than this (0.26 m/min of cable) ..., rad/s (see docs/controller.md)
+  supervise_time_s: 1.0                 # ... for this long is faulted, its drive disabled and braked, s (see docs/controller.md)
+  stall_speed_rad_s: 0.5                # ... as stalled if it turns slower than this, else as running away, rad/s (see docs/controller.md)
 
 # Loop periods: the plant integrates at plant_step_s (at most 1 ms); every layer period must be
 # an integer multiple of it.

@@ -217,6 +217,9 @@ constexpr Field<DivePlannerParams> kPlanner[] = {
     HIL_FIELD(DivePlannerParams, attitude_gain_per_s, kNonNeg),
     HIL_FIELD(DivePlannerParams, attitude_release_fraction, kFraction),
     HIL_FIELD(DivePlannerParams, tension_alarm_fraction, kFraction),
+    HIL_FIELD(DivePlannerParams, slack_tension_n, kPos),
+    HIL_FIELD(DivePlannerParams, slack_time_s, kPos),
+    HIL_FIELD(DivePlannerParams, slack_follow_m_per_min, kPos),
     HIL_FIELD(DivePlannerParams, alarm_persistence_s, kNonNeg),
 };
 
@@ -274,6 +277,9 @@ constexpr Field<SpeedLoopParams> kSpeedLoop[] = {
     HIL_FIELD(SpeedLoopParams, max_accel_rad_s2, kNonNeg),  // 0: unbounded
     HIL_FIELD(SpeedLoopParams, brake_delay_s, kPos),
     HIL_FIELD(SpeedLoopParams, brake_speed_rad_s, kNonNeg),
+    HIL_FIELD(SpeedLoopParams, supervise_error_rad_s, kPos),
+    HIL_FIELD(SpeedLoopParams, supervise_time_s, kPos),
+    HIL_FIELD(SpeedLoopParams, stall_speed_rad_s, kPos),
 };
 
 constexpr Field<RateParams> kRates[] = {

@@ -4,6 +4,11 @@ add_library(hil_speed_control speed/winch_model.cpp speed/arbfnn_bsmc.cpp speed/
 target_include_directories(hil_speed_control PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hil_speed_control PUBLIC hil_params)
 
+# Layer 3's supervision of a winch that does not follow its reference (runaway, stall).
+add_library(hil_winch_supervisor speed/winch_supervisor.cpp)
+target_include_directories(hil_winch_supervisor PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hil_winch_supervisor PUBLIC hil_params)
+
 # Layer 3 for one winch as the node and the in-process loop step it: filter, law, guards.
 add_library(hil_winch_speed_loop speed/winch_speed_loop.cpp)
 target_link_libraries(hil_winch_speed_loop PUBLIC hil_speed_control hil_winch_units)

@@ -31,6 +31,37 @@ DivingController::DivingController(const config::DivePlannerParams& planner, con
   share_time_s_ = sync.load_sharing_time_s;
 }
 
+std::uint8_t DivingController::WatchSlack(const std::array<double, 8>& load_pressure_pa, std::uint8_t reporting,
+                                          double t) {
+  // The load pressure chatters by several MPa about its mean (the hydraulic mode of the motor
+  // and drum, docs/controller.md "Fault reactions"): the tension is low-passed over
+  // planner.slack_time_s before it is compared.
+  const double dt = last_slack_t_s_ < 0.0 ? 0.0 : std::max(0.0, t - last_slack_t_s_);
+  last_slack_t_s_ = t;
+  const double a = std::clamp(dt / p_.slack_time_s, 0.0, 1.0);
+  std::uint8_t entered = 0;
+  for (std::size_t i = 0; i < 8; ++i) {
+    const auto bit = static_cast<std::uint8_t>(1u << i);
+    const bool seen = (reporting & bit) && std::isfinite(load_pressure_pa[i]);
+    if (!seen) {
+      slack_filtered_n_[i] = -1.0;  // starts again from the next sample
+      slack_ &= static_cast<std::uint8_t>(~bit);
+      continue;
+    }
+    const double f = load_pressure_pa[i] * newton_per_pa_;
+    // The filter starts no lower than the threshold: one chattering sample is not a slack cable.
+    slack_filtered_n_[i] = slack_filtered_n_[i] < 0.0 ? std::max(f, p_.slack_tension_n)
+                                                      : slack_filtered_n_[i] + a * (f - slack_filtered_n_[i]);
+    if (slack_filtered_n_[i] >= p_.slack_tension_n) {
+      slack_ &= static_cast<std::uint8_t>(~bit);
+    } else if (!(slack_ & bit)) {
+      slack_ |= bit;
+      entered |= bit;
+    }
+  }
+  return entered;
+}
+
 TensionEvents DivingController::StepLoads(const std::array<double, 8>& load_pressure_pa, double ratio, double dt) {
   TensionEvents ev;
   std::uint8_t high = 0;

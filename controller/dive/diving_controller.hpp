@@ -67,6 +67,13 @@ class DivingController {
   /// added by the next StepSync (after layer 2) and PlanInstructions while the corner's tension
   /// winch is instructed to move.
   TensionEvents StepLoads(const std::array<double, 8>& load_pressure_pa, double mooring_tension_ratio, double dt);
+  /// Slack or broken cables: each cable whose tension (its load pressure times D_m n / R),
+  /// low-passed over planner.slack_time_s, falls below planner.slack_tension_n while its drive
+  /// reports (bit i of `reporting`; a non-finite pressure is not reporting). Returns the cables
+  /// that became slack at time t (s), each once until it is taut again.
+  std::uint8_t WatchSlack(const std::array<double, 8>& load_pressure_pa, std::uint8_t reporting, double t);
+  /// A cable's tension per pascal of its winch's load pressure, D_m n / R (N/Pa).
+  double NewtonPerPascal() const { return newton_per_pa_; }
   /// The mooring winches' load-sharing corrections, m/min.
   const std::array<double, 4>& LoadSharing() const { return share_; }
 
@@ -81,6 +88,9 @@ class DivingController {
   std::array<double, 4> imbalance_n_{};  ///< low-passed ratio F_T - F_M per corner, N
   std::array<double, 4> share_{};        ///< load-sharing correction of M1..M4, m/min
   std::uint8_t high_ = 0;                ///< winches above the alarm threshold
+  std::uint8_t slack_ = 0;               ///< cables found slack
+  std::array<double, 8> slack_filtered_n_{-1.0, -1.0, -1.0, -1.0, -1.0, -1.0, -1.0, -1.0};  ///< < 0: none yet
+  double last_slack_t_s_ = -1.0;
 };
 
 }  // namespace hil::control

@@ -10,6 +10,7 @@
 
 #include "config/units.hpp"
 #include "controller/dive/diving_controller.hpp"
+#include "controller/dive/sensor_voter.hpp"
 #include "controller/mission/mission_manager.hpp"
 #include "controller/node/contract_enums.hpp"
 #include "interfaces/dds/dds.hpp"
@@ -37,6 +38,8 @@ class MasterNode {
         part_(o.dds),
         ws_(part_),
         diving_(p.planner, p.geometry, p.sync, p.winch),
+        voter_(p.sensor_voting, p.geometry),
+        voter_state_(voter_.InitialState()),
         mission_(diving_.planner(),
                  {1.0, p.sensors.depth_range_max_m, p.planner.min_speed_m_per_min, p.planner.max_speed_m_per_min}),
         t_sensors_(part_),
@@ -197,8 +200,97 @@ class MasterNode {
     ++counters_.messages_sent;
   }
 
+  // d_0: the mean of the four depth meters as the voter last gave them (an excluded meter's
+  // reading replaced by the others' estimate), or as read before the first vote.
   double Depth() const {
-    return 0.25 * (sensors_.depth_m[0] + sensors_.depth_m[1] + sensors_.depth_m[2] + sensors_.depth_m[3]);
+    const auto& d = voted_once_ ? voted_.depth_m
+                                : std::array<double, 4>{sensors_.depth_m[0], sensors_.depth_m[1], sensors_.depth_m[2],
+                                                        sensors_.depth_m[3]};
+    return 0.25 * (d[0] + d[1] + d[2] + d[3]);
+  }
+
+  // A winch that layer 3 reports stalled or running away (hil/winch_states fault_flags; its
+  // drive is already disabled and braked): the platform cannot be moved as planned, so the
+  // mission stops (emergency stop: every instruction 0, every drive brakes), once.
+  void WatchWinchFaults(nanoseconds now) {
+    if (!have_states_ || winch_fault_stopped_) return;
+    // A cable slack or broken (its tension from the load pressure of a drive that reports).
+    std::uint8_t reporting = 0;
+    std::array<double, 8> pressure{};
+    for (std::size_t i = 0; i < 8; ++i) {
+      pressure[i] = states_.load_pressure_pa[i];
+      const bool up =
+          states_.drive_state[i] == hil_DRIVE_STATE_RUNNING || states_.drive_state[i] == hil_DRIVE_STATE_READY;
+      if (up && !(states_.fault_flags[i] & hil_WINCH_FAULT_COMM_TIMEOUT))
+        reporting |= static_cast<std::uint8_t>(1u << i);
+    }
+    if (const std::uint8_t slack = diving_.WatchSlack(pressure, reporting, time::ToSeconds(now))) {
+      for (std::size_t i = 0; i < 8; ++i)
+        if ((slack >> i) & 1u)
+          alarms_.Raise(hil_SEVERITY_CRITICAL, hil_ALARM_CABLE_SLACK, now_,
+                        "cable %s slack or broken: its tension low-passed over %.1f s below %.0f kN; emergency stop",
+                        config::kCableNames[i], p_.planner.slack_time_s, p_.planner.slack_tension_n / 1e3);
+      winch_fault_stopped_ = true;
+      EmergencyStop(now, "a cable slack or broken");
+      return;
+    }
+    for (std::size_t i = 0; i < 8; ++i) {
+      const std::uint32_t f = states_.fault_flags[i] & (hil_WINCH_FAULT_STALLED | hil_WINCH_FAULT_RUNAWAY);
+      if (f == 0) continue;
+      winch_fault_stopped_ = true;
+      alarms_.Raise(hil_SEVERITY_CRITICAL, hil_ALARM_WINCH_FAULT_STOP, now_, "winch %s %s: emergency stop",
+                    config::kCableNames[i], (f & hil_WINCH_FAULT_STALLED) ? "stalled" : "running away");
+      EmergencyStop(now, "a winch faulted");
+      return;
+    }
+  }
+
+  // The mission to EMERGENCY_STOP for a fault the controllers found (every instruction 0: the
+  // drives brake once at rest).
+  void EmergencyStop(nanoseconds now, const char* why) {
+    control::MissionRequest r;
+    r.kind = control::MissionCommandKind::kEmergencyStop;
+    const control::MissionDecision d = mission_.Apply(r, Depth(), time::ToSeconds(now));
+    spdlog::error("{} at t = {:.3f} s: emergency stop {} ({}); state {}", why, time::ToSeconds(now),
+                  d.accepted ? "accepted" : "refused", d.reason, control::MissionStateName(mission_.state()));
+    if (!Lockstep()) PublishStatus(now);
+  }
+
+  // Plausibility and voting over layer 1's sensors (controller/dive/sensor_voter.hpp,
+  // docs/controller.md "Sensor voting"): an alarm for each meter or inclinometer excluded or
+  // back; fewer than two agreeing meters leave no depth to control on: a critical alarm and an
+  // emergency stop (every instruction 0, the drives brake).
+  void VoteSensors(nanoseconds now) {
+    control::VoterInput vi;
+    for (std::size_t i = 0; i < 4; ++i) vi.depth_m[i] = sensors_.depth_m[i];
+    vi.heel_rad = sensors_.heel_rad;
+    vi.trim_rad = sensors_.trim_rad;
+    voted_ = voter_.Step(vi, voter_state_, time::ToSeconds(now));
+    voted_once_ = true;
+    for (int i = 0; i < 4; ++i) {
+      const auto bit = static_cast<std::uint8_t>(1u << i);
+      const std::size_t u = static_cast<std::size_t>(i);
+      if (voted_.meters_excluded & bit) {
+        const bool frozen = voted_.meter[u] == control::MeterStatus::kFrozen;
+        alarms_.Raise(hil_SEVERITY_ERROR, frozen ? hil_ALARM_DEPTH_METER_FROZEN : hil_ALARM_DEPTH_METER_DISAGREE, now_,
+                      frozen ? "depth meter %d froze at %.3f m while the others moved: excluded"
+                             : "depth meter %d reads %.3f m, off the others by %.3f m: excluded",
+                      i + 1, sensors_.depth_m[i], voted_.disagreement_m[u]);
+      }
+      if (voted_.meters_back & bit)
+        alarms_.Raise(hil_SEVERITY_INFO, hil_ALARM_DEPTH_METER_BACK, now_, "depth meter %d agrees again: used", i + 1);
+    }
+    if (voted_.inclinometer_excluded)
+      alarms_.Raise(hil_SEVERITY_ERROR, hil_ALARM_INCLINOMETER_DISAGREE, now_,
+                    "inclinometer off the depth meters' attitude by %.2f deg heel, %.2f deg trim: excluded",
+                    voted_.heel_error_rad * kDegPerRad, voted_.trim_error_rad * kDegPerRad);
+    if (voted_.inclinometer_back)
+      alarms_.Raise(hil_SEVERITY_INFO, hil_ALARM_INCLINOMETER_BACK, now_, "inclinometer agrees again: used");
+    if (voted_.depth_lost_entered) {
+      alarms_.Raise(hil_SEVERITY_CRITICAL, hil_ALARM_DEPTH_LOST, now_,
+                    "only %d depth meter(s) agree: no depth to control on, emergency stop", voted_.meters_used);
+      EmergencyStop(now, "depth lost");
+    }
   }
 
   // Sensors missing (real time: none for sensor_timeout) or implausible (samples the reader
@@ -227,10 +319,11 @@ class MasterNode {
     // Ready once the plant's sensors are seen (layer 2 takes unmeasured winch speeds as 0).
     mission_.SetPlantSeen(have_sensors_);
     if (k % planner_every_ == 0 && have_sensors_) {
+      VoteSensors(now);
       control::PlannerInput in;
-      for (int i = 0; i < 4; ++i) in.depth_m[static_cast<std::size_t>(i)] = sensors_.depth_m[i];
-      in.heel_rad = sensors_.heel_rad;
-      in.trim_rad = sensors_.trim_rad;
+      in.depth_m = voted_.depth_m;
+      in.heel_rad = voted_.heel_rad;
+      in.trim_rad = voted_.trim_rad;
       const control::AttitudeEvents ev = diving_.StepPlanner(in, mission_.planner_state(), time::ToSeconds(now));
       if (ev.entered_unsafe)
         alarms_.Raise(hil_SEVERITY_WARNING, hil_ALARM_ATTITUDE_UNSAFE, now_,
@@ -244,6 +337,7 @@ class MasterNode {
       mission_.Update(plan_);
       plan_pending_ = false;
     }
+    WatchWinchFaults(now);
     hil_WinchSpeedInstructions out{};
     out.sample_time_ns = now.count();
     if (!mission_.outputs_zero() && have_sensors_) {
@@ -419,6 +513,8 @@ class MasterNode {
   dds::Participant part_;
   dds::WaitSet ws_;
   control::DivingController diving_;
+  control::SensorVoter voter_;  ///< layer 1's sensors voted before it plans
+  control::VoterState voter_state_;
   control::MissionManager mission_;
   dds::Topic<hil_SensorReadings> t_sensors_;
   dds::Topic<hil_WinchStates> t_states_;
@@ -453,6 +549,9 @@ class MasterNode {
   bool sensors_missing_ = false;
   std::uint64_t reported_rejected_ = 0;
   control::PlannerOutput plan_{};
+  control::VoterOutput voted_{};
+  bool voted_once_ = false;
+  bool winch_fault_stopped_ = false;  ///< a winch fault stopped the mission (alarmed once)
   std::deque<hil_MissionCommand> pending_;
   static constexpr std::size_t kMaxAlarmedIssuers = 16;
   std::vector<std::string> alarmed_issuers_;                       ///< issuers refused so far (alarmed once each)

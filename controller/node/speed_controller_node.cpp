@@ -10,6 +10,7 @@
 
 #include "config/params_loader.hpp"
 #include "controller/speed/winch_speed_loop.hpp"
+#include "controller/speed/winch_supervisor.hpp"
 #include "interfaces/can/bus.hpp"
 #include "interfaces/can/canopen.hpp"
 #include "interfaces/can/lockstep_frames.hpp"
@@ -45,6 +46,7 @@ class SpeedControllerNode {
         part_(o.dds),
         ws_(part_),
         loop_(p, o.law == "pid" ? control::SpeedLaw::kPid : control::SpeedLaw::kArbfnnBsmc),
+        supervisor_(p.speed_loop),
         master_(can::Master::Config{}),
         t_instr_(part_),
         t_states_(part_),
@@ -155,6 +157,22 @@ class SpeedControllerNode {
       const control::WinchSpeedInput in{
           instr_.speed_m_per_min[i], {m.speed_rad_s, m.pressure_pa}, instructions_ok && drive_ok};
       const control::WinchSpeedOutput u = loop_.Step(in, loop_state_[i], t, h);
+      // A winch that does not follow its reference is faulted for good: its drive disabled (the
+      // valve closed, the brake on) and the fault reported to hil-master in hil/winch_states.
+      const control::WinchFault wf =
+          supervisor_.Step(loop_state_[i].filter.speed_rad_s, m.speed_rad_s, u.enabled, supervised_[i], t);
+      if (wf != control::WinchFault::kNone) {
+        const bool stalled = wf == control::WinchFault::kStalled;
+        st.fault_flags[i] |= stalled ? hil_WINCH_FAULT_STALLED : hil_WINCH_FAULT_RUNAWAY;
+        if (!((reported_faulted_ >> i) & 1u)) {
+          alarms_.Raise(hil_SEVERITY_CRITICAL, stalled ? hil_ALARM_WINCH_STALLED : hil_ALARM_WINCH_RUNAWAY, now,
+                        "winch %s %s: %.2f rad/s against its reference %.2f rad/s; drive disabled, braked",
+                        config::kCableNames[i], control::WinchFaultName(wf), m.speed_rad_s,
+                        loop_state_[i].filter.speed_rad_s);
+          reported_faulted_ |= static_cast<std::uint8_t>(1u << i);
+        }
+        continue;
+      }
       if (!u.enabled) continue;
       valve[i] = u.valve_v;
       enable |= static_cast<std::uint8_t>(1u << i);
@@ -372,7 +390,10 @@ class SpeedControllerNode {
   time::Clock& mono_;  ///< wall time (CLOCK_MONOTONIC in the nodes, handed in)
   dds::Participant part_;
   dds::WaitSet ws_;
-  control::WinchSpeedLoop loop_;                                        ///< layer 3 of one winch
+  control::WinchSpeedLoop loop_;         ///< layer 3 of one winch
+  control::WinchSupervisor supervisor_;  ///< runaway and stall of each winch
+  std::array<control::WinchSupervisorState, can::kNumDrives> supervised_{};
+  std::uint8_t reported_faulted_ = 0;                                   ///< bit i: winch i's fault alarmed
   std::array<control::WinchSpeedState, can::kNumDrives> loop_state_{};  ///< each drive's
   can::Master master_;
   dds::Topic<hil_WinchSpeedInstructions> t_instr_;

@@ -8,9 +8,11 @@
 #include <filesystem>
 #include <fstream>
 #include <list>
+#include <map>
 #include <optional>
 #include <thread>
 
+#include "config/fault_plan.hpp"
 #include "interfaces/dds/domain_lease.hpp"
 #include "interfaces/file/write_file.hpp"
 #include "interfaces/time/deadline.hpp"
@@ -181,13 +183,55 @@ int RunTestCommand(const TestArgs& a) {
     else if (!ok) failing = "no summary";
     index.push_back({name, ok, fs::path(name) / "report.html", failing});
   }
+  // The fault coverage: each kind of docs/scenarios.md, the scenarios whose plan has it (from
+  // their summary.json), passed or failed. Printed when a scenario of the folder has faults.
+  std::map<std::string, std::vector<std::pair<std::string, bool>>> covered;
+  bool any_faults = false;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const std::string name = files[i].stem().string();
+    std::ifstream in(fs::path(a.out_dir) / name / "summary.json");
+    nlohmann::json j;
+    try {
+      if (in) in >> j;
+    } catch (const std::exception&) {
+      j = nullptr;
+    }
+    if (!j.is_object() || !j.contains("faults")) continue;
+    const bool ok = results[i] && results[i]->exited && results[i]->code == 0;
+    std::vector<std::string> kinds;
+    for (const auto& f : j["faults"]) kinds.push_back(f.value("kind", ""));
+    std::sort(kinds.begin(), kinds.end());
+    kinds.erase(std::unique(kinds.begin(), kinds.end()), kinds.end());
+    for (const std::string& k : kinds) {
+      covered[k].emplace_back(name, ok);
+      any_faults = true;
+    }
+  }
+  nlohmann::ordered_json coverage = nlohmann::ordered_json::object();
+  if (any_faults) {
+    std::size_t exercised = 0;
+    for (config::FaultKind k : config::AllFaultKinds()) exercised += covered.count(std::string(FaultKindName(k)));
+    std::printf("fault coverage: %zu of %zu kinds exercised\n", exercised, config::AllFaultKinds().size());
+    for (config::FaultKind k : config::AllFaultKinds()) {
+      const std::string kind(FaultKindName(k));
+      nlohmann::ordered_json list = nlohmann::ordered_json::array();
+      std::string line;
+      for (const auto& [scenario, ok] : covered[kind]) {
+        list.push_back({{"scenario", scenario}, {"passed", ok}});
+        line += (line.empty() ? "" : ", ") + scenario + (ok ? "" : " (FAILED)");
+      }
+      coverage[kind] = list;
+      std::printf("  %-16s %s\n", kind.c_str(), line.empty() ? "none" : line.c_str());
+    }
+  }
   // The aggregate verdict, each file whole or not at all; one that cannot be written fails the test.
   bool written = true;
   try {
     const fs::path page = report::WriteIndex(index, fs::path(a.out_dir) / "index.html", "hil-rig test " + a.dir);
     std::printf("reports: %s\n", page.c_str());
     WriteJUnit(fs::path(a.out_dir) / "junit.xml", suites);
-    const nlohmann::ordered_json sum{{"passed", passed == files.size()}, {"scenarios", agg}, {"wall_time_s", wall}};
+    nlohmann::ordered_json sum{{"passed", passed == files.size()}, {"scenarios", agg}, {"wall_time_s", wall}};
+    if (any_faults) sum["fault_coverage"] = coverage;
     file::WriteFileAtomically(fs::path(a.out_dir) / "summary.json",
                               sum.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n");
   } catch (const std::exception& e) {

@@ -1,6 +1,7 @@
 #include "simulator/faults/fault_injector.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numbers>
 #include <stdexcept>
 
@@ -16,8 +17,11 @@ bool IsSensorFault(FaultKind k) { return k <= FaultKind::kSensorDropout; }
 
 }  // namespace
 
-FaultInjector::FaultInjector(const std::vector<config::FaultSpec>& plan, std::uint64_t seed)
+FaultInjector::FaultInjector(const std::vector<config::FaultSpec>& plan, std::uint64_t seed,
+                             const config::SensorParams& sensors)
     : plan_(plan),
+      depth_max_m_(sensors.depth_range_max_m),
+      incline_max_rad_(sensors.inclinometer_range_rad),
       active_(plan.size(), false),
       done_(plan.size(), false),
       frozen_(plan.size(), 0.0),
@@ -137,6 +141,20 @@ bool FaultInjector::ApplyToSensors(model::SensorReadings& r, double t) {
         break;
       case FaultSignal::kNone:
         break;
+    }
+  }
+  // A faulty sensor still gives a reading within its range (bits as model::Sensors sets them).
+  for (std::size_t i = 0; i < r.depth_m.size(); ++i) {
+    double& d = r.depth_m[i];
+    if (d < 0.0 || d > depth_max_m_ || !std::isfinite(d)) {
+      r.out_of_range |= 1u << i;
+      d = std::isfinite(d) ? std::clamp(d, 0.0, depth_max_m_) : depth_max_m_;
+    }
+  }
+  for (double* a : {&r.heel_rad, &r.trim_rad}) {
+    if (std::abs(*a) > incline_max_rad_ || !std::isfinite(*a)) {
+      r.out_of_range |= 1u << 4;
+      *a = std::isfinite(*a) ? std::clamp(*a, -incline_max_rad_, incline_max_rad_) : incline_max_rad_;
     }
   }
   return sample;

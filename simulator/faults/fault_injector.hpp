@@ -30,8 +30,11 @@ class FaultInjector {
  public:
   /// At most this many faults in one plan.
   static constexpr std::size_t kMaxFaults = 64;
-  /// Throws std::invalid_argument for more than kMaxFaults faults.
-  FaultInjector(const std::vector<config::FaultSpec>& plan, std::uint64_t seed);
+  /// Throws std::invalid_argument for more than kMaxFaults faults. A faulty depth meter or
+  /// inclinometer still reads within the range of `sensors` (it saturates there and flags it, as
+  /// model::Sensors does).
+  FaultInjector(const std::vector<config::FaultSpec>& plan, std::uint64_t seed,
+                const config::SensorParams& sensors = {});
 
   /// The plan.
   const std::vector<config::FaultSpec>& plan() const { return plan_; }
@@ -46,8 +49,9 @@ class FaultInjector {
   /// brake stuck on or failing).
   void ApplyToInput(model::PlantInput& in) const;
   /// A sensor sample as the faulty sensors give it (SI units; heel and trim faults are given in
-  /// degrees in the plan). Returns false if the layer-1 sensors give no sample now (dropout):
-  /// hil/sensor_readings is not published.
+  /// degrees in the plan), clipped to the depth meters' and the inclinometer's ranges with
+  /// their out-of-range bits set where a fault pushed a reading past them. Returns false if the layer-1 sensors give no
+  /// sample now (dropout): hil/sensor_readings is not published.
   bool ApplyToSensors(model::SensorReadings& r, double t);
 
   /// True if a fault of the plan is acting.
@@ -59,6 +63,7 @@ class FaultInjector {
   void Apply(const config::FaultSpec& f, std::size_t i, double& v, double t);
 
   std::vector<config::FaultSpec> plan_;
+  double depth_max_m_, incline_max_rad_;
   std::vector<bool> active_, done_;
   std::vector<double> frozen_, stuck_valve_v_, last_sample_t_;
   std::vector<bool> frozen_taken_;

@@ -14,7 +14,7 @@ SimulatedPlant::SimulatedPlant(const config::Params& p, const config::Scenario& 
       plant_p_(config::PlantParams(p, sc.world)),
       plant_(plant_p_, model::ValveModel::kNonlinear, sc.plant, model::World(plant_p_.world, p.platform, sc.seed)),
       sensors_(plant_p_.sensors, sc.seed),
-      faults_(sc.faults, sc.seed) {
+      faults_(sc.faults, sc.seed, plant_p_.sensors) {
   x_ = plant_.Equilibrium({sc.initial_depth_m, sc.initial_heel_deg / kDegPerRad, sc.initial_trim_deg / kDegPerRad});
   for (const config::WinchUncertainty& u : sc.uncertainties) {
     model::CompoundUncertainty cu;

@@ -258,5 +258,38 @@ TEST(DivingController, TheLoadWatchAlarmsOnceAndTheLoadSharingTakesLoadOffTheTen
   EXPECT_EQ(c.LoadSharing()[0], 0.0);
   EXPECT_NEAR(c.PlanInstructions()[5], c.plan().mooring_m_per_min[1] + c.LoadSharing()[1], 1e-12);
 }
+
+// A slack or broken cable: its tension low-passed over planner.slack_time_s below
+// planner.slack_tension_n, while its drive reports; once per excursion; not while the pressure
+// chatters about a loaded mean, nor for a drive that does not report.
+TEST(DivingController, ASlackCableIsFoundOnItsLowPassedTensionOnce) {
+  const config::Params p;
+  DivingController c(p.planner, p.geometry, p.sync, p.winch);
+  const double pa_per_n = 1.0 / c.NewtonPerPascal();
+  std::array<double, 8> pressure{};
+  double t = 0.0;
+  const auto run = [&](double seconds, double m2_n, std::uint8_t reporting) {
+    std::uint8_t found = 0;
+    for (int k = 0; k < static_cast<int>(seconds / 0.005); ++k, t += 0.005) {
+      // A loaded cable's pressure chatters by +-6 MPa about its mean, as in the lake.
+      for (std::size_t i = 0; i < 8; ++i) pressure[i] = 180e3 * pa_per_n + ((k % 2) ? 6e6 : -6e6);
+      pressure[5] = m2_n * pa_per_n + ((k % 2) ? 6e6 : -6e6);
+      found |= c.WatchSlack(pressure, reporting, t);
+    }
+    return found;
+  };
+  EXPECT_EQ(run(5.0, 180e3, 0xFF), 0u) << "loaded, chattering: nothing";
+  // M2 snaps: its drum's inertia leaves about 10 kN; from 180 kN the low-pass passes 50 kN after
+  // ln(170 / 40) = 1.45 time constants.
+  const double tau = p.planner.slack_time_s;
+  EXPECT_EQ(run(1.3 * tau, 10e3, 0xFF), 0u) << "the low-pass still above 50 kN";
+  EXPECT_EQ(run(0.4 * tau, 10e3, 0xFF), 1u << 5) << "found, once";
+  EXPECT_EQ(run(3.0, 10e3, 0xFF), 0u) << "not again while it stays slack";
+  EXPECT_EQ(run(3.0, 10e3, static_cast<std::uint8_t>(~(1u << 5))), 0u) << "a drive that does not report is not judged";
+  // One chattering first sample of a drive that begins to report is not a slack cable.
+  DivingController fresh(p.planner, p.geometry, p.sync, p.winch);
+  pressure.fill(180e3 * pa_per_n - 6e6);
+  EXPECT_EQ(fresh.WatchSlack(pressure, 0xFF, 0.0), 0u);
+}
 }  // namespace
 }  // namespace hil::control

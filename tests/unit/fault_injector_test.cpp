@@ -243,6 +243,25 @@ TEST_F(FaultInjectorTest, ABuoyancyChangeMovesThePlatformAndAGustAddsCurrent) {
   EXPECT_EQ(plant_.Environment().Current(1.5).speed_m_s, 0.0);
 }
 
+// A drifting or stuck sensor saturates at its range, as the device would, and says so.
+TEST_F(FaultInjectorTest, AFaultySensorSaturatesAtItsRangeAndFlagsIt) {
+  FaultSpec deep = Sensor(FaultKind::kSensorStuck, FaultSignal::kDepth, 3, 0.0);
+  deep.value = 100.0;
+  FaultSpec drift = Sensor(FaultKind::kSensorDrift, FaultSignal::kTrim, -1, 0.0);
+  drift.rate = 1.0;  // deg/s: 20 deg after 20 s, past the inclinometer's 10
+  FaultSpec shallow = Sensor(FaultKind::kSensorBias, FaultSignal::kDepth, 0, 0.0);
+  shallow.value = -30.0;
+  FaultInjector inj({deep, drift, shallow}, 1, p_.sensors);
+  inj.Advance(0.0, plant_, input_, tr_);
+  model::SensorReadings r = Readings();
+  inj.ApplyToSensors(r, 20.0);
+  EXPECT_EQ(r.depth_m[3], 100.0);  // at the range's end, not past it: not flagged
+  EXPECT_EQ(r.depth_m[0], 0.0);
+  EXPECT_NEAR(r.trim_rad, p_.sensors.inclinometer_range_rad, 1e-15);
+  EXPECT_EQ(r.out_of_range, (1u << 0) | (1u << 4));
+  EXPECT_EQ(r.depth_m[1], Readings().depth_m[1]);
+}
+
 TEST(FaultInjector, APlanOfMoreThanItsCapacityIsRefused) {
   EXPECT_THROW(FaultInjector(std::vector<FaultSpec>(FaultInjector::kMaxFaults + 1), 1), std::invalid_argument);
 }

@@ -168,7 +168,8 @@ TEST(ParamsLoader, MissingSection) {
   yaml.erase(sec + 1, yaml.find("\n\n", sec + 1) - sec);
   const ConfigError e = ExpectParseError(yaml, "speed_loop", "<missing>");
   EXPECT_EQ(e.expected(),
-            "a mapping with keys reference_filter_hz, max_accel_rad_s2, brake_delay_s, brake_speed_rad_s");
+            "a mapping with keys reference_filter_hz, max_accel_rad_s2, brake_delay_s, brake_speed_rad_s, "
+            "supervise_error_rad_s, supervise_time_s, stall_speed_rad_s");
 }
 
 TEST(ParamsLoader, NanAndInfAreNotFinite) {

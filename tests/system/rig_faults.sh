@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# The fault library (rig/scenarios/faults, docs/scenarios.md "Faults"): every scenario passes
+# in lockstep with its expected reactions, and a faulty scenario run twice gives byte-identical
+# outputs (series, CAN log, the summary apart from its wall-clock fields and the UDP ports).
+# Usage: rig_faults.sh HIL_RIG FAULT_DIR OUT DOMAIN (the two repeated runs' leased domain)
+set -u
+rig=$1 dir=$2 out=$3 base=$4
+rm -rf "$out" && mkdir -p "$out"
+fail() { echo "FAIL: $*"; exit 1; }
+
+# Each scenario leases a free DDS domain of its own (no --domain-base).
+"$rig" test "$dir" --out "$out/library" --jobs 2 >"$out/test.out" 2>&1
+rc=$?
+cat "$out/test.out"
+[[ $rc -eq 0 ]] || fail "hil-rig test $dir exit code $rc: a fault scenario failed (above)"
+
+# Seeded noise on a depth meter, excluded and used again: twice, the same run.
+for k in 1 2; do
+  "$rig" run "$dir/depth_meter_noise.yaml" --out "$out/noise-$k" --domain "$base" --no-progress \
+    >"$out/noise-$k.out" 2>&1 || { cat "$out/noise-$k.out"; fail "depth_meter_noise run $k failed"; }
+done
+cmp "$out/noise-1/series.csv" "$out/noise-2/series.csv" || fail "two runs of depth_meter_noise: series.csv differ"
+cmp "$out/noise-1/can.log" "$out/noise-2/can.log" || fail "two runs of depth_meter_noise: can.log differ"
+python3 - "$out/noise-1/summary.json" "$out/noise-2/summary.json" <<'PY' || fail "the summaries differ (above)"
+import json, sys
+def load(p):
+    j = json.load(open(p))
+    for k in ("wall_time_s", "wall"):
+        j.pop(k, None)
+    for node, ports in j.get("inputs", {}).items():
+        for port in ports:
+            if port.get("port", "").startswith("can udp://"):
+                port["port"] = "can udp"
+    return j
+a, b = load(sys.argv[1]), load(sys.argv[2])
+assert a == b, "summary.json differs between the two runs"
+f = a["faults"]
+assert len(f) == 1 and f[0]["kind"] == "sensor_noise" and f[0]["target"] == "depth2", f
+assert abs(f[0]["began_s"] - 60.0) < 1e-6 and abs(f[0]["ended_s"] - 180.0) < 1e-6, f
+assert all(r["passed"] for r in f[0]["reactions"]), f[0]["reactions"]
+print("two runs of depth_meter_noise: identical; fault began", f[0]["began_s"], "ended", f[0]["ended_s"])
+PY
+echo "PASS"
