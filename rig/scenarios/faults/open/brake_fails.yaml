@@ -1,9 +1,9 @@
-# Open defect (run by the ctest label open, not by CI): unbraked, T3 creeps and its load moves
-# to the corner's mooring winch M3, which is then dragged out against its instruction (-0.75
-# against 2.40 rad/s): layer 3 faults M3 as running away and hil-master stops the mission, with
-# T3 still unbraked at 0 V. The reaction a cabinet needs: the drive's brake-engaged bit
-# (TPDO1 status bit 5) checked against the brake asked for, and a drive whose brake failed kept
-# enabled, holding its winch on the valve.
+# Open defect (run by the ctest label open, not by CI): unbraked, T3 creeps at 0 V; the depth
+# hold takes it back, and hil-master then stops the mission on T3's low load pressure (alarm
+# cable_slack, a critical alarm the scenario does not expect), with T3's brake still failed.
+# The reaction a cabinet needs: the drive's brake-engaged bit (TPDO1 status bit 5) checked
+# against the brake asked for, and a drive whose brake failed kept enabled, holding its winch on
+# the valve.
 # T3's brake does not engage from 150 s on, after the 20 m -> 22 m dive has arrived and the
 # drives have braked. Unbraked, the loaded winch creeps at 0 V; the depth-hold loop commands it
 # back when the platform leaves its depth by 0.05 m, and the platform stays within 0.1 m.
