@@ -6,7 +6,7 @@ description: "M1's brake does not release, so M1 cannot pay out; layer 3 finds i
 duration_s: 60
 initial: {depth_m: 20.0}
 mission:
-  - {at_s: 0.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
+  - {at_s: 1.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
 faults:
   - {kind: brake_stuck_on, target: M1, at_s: 0.0}
 reactions:

@@ -9,7 +9,7 @@ description: mooring cable M2 snaps at 100 s during 20 m to 25 m; found slack, t
 duration_s: 130
 initial: {depth_m: 20.0}
 mission:
-  - {at_s: 0.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
+  - {at_s: 1.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
 faults:
   - {kind: cable_snap, target: M2, at_s: 100.0}
 reactions:

@@ -5,7 +5,7 @@ description: a 1 m/s gust from starboard for 60 s from 60 s; the platform stays 
 duration_s: 360
 initial: {depth_m: 20.0}
 mission:
-  - {at_s: 0.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
+  - {at_s: 1.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
 faults:
   - {kind: current_gust, at_s: 60.0, duration_s: 60.0, value: 1.0, direction_deg: 90.0}
 reactions:

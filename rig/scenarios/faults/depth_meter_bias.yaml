@@ -6,7 +6,7 @@ description: depth meter 2 biased by +0.2 m from 60 s during 20 m to 25 m at 1.5
 duration_s: 360
 initial: {depth_m: 20.0}
 mission:
-  - {at_s: 0.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
+  - {at_s: 1.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
 faults:
   - {kind: sensor_bias, target: depth2, at_s: 60.0, value: 0.2}
 reactions:

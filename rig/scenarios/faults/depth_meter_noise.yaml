@@ -5,7 +5,7 @@ description: depth meter 2 gets 0.2 m of noise from 60 s for 120 s; excluded, th
 duration_s: 360
 initial: {depth_m: 20.0}
 mission:
-  - {at_s: 0.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
+  - {at_s: 1.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
 faults:
   - {kind: sensor_noise, target: depth2, at_s: 60.0, duration_s: 120.0, std: 0.2}
 reactions:

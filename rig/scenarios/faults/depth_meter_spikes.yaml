@@ -6,7 +6,7 @@ description: depth meter 1 spikes by 1 m, 0.5 times a second on average, from 60
 duration_s: 360
 initial: {depth_m: 20.0}
 mission:
-  - {at_s: 0.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
+  - {at_s: 1.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
 faults:
   - {kind: sensor_spikes, target: depth1, at_s: 60.0, amplitude: 1.0, rate_hz: 0.5}
 reactions:

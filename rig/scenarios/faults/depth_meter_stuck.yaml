@@ -5,7 +5,7 @@ description: depth meter 4 reads 0 m from 60 s (a dead transmitter) during 20 m 
 duration_s: 360
 initial: {depth_m: 20.0}
 mission:
-  - {at_s: 0.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
+  - {at_s: 1.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
 faults:
   - {kind: sensor_stuck, target: depth4, at_s: 60.0, value: 0.0}
 reactions:

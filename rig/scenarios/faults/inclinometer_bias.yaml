@@ -5,7 +5,7 @@ description: the inclinometer reads 1 deg more heel from 60 s during 20 m to 25 
 duration_s: 360
 initial: {depth_m: 20.0}
 mission:
-  - {at_s: 0.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
+  - {at_s: 1.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
 faults:
   - {kind: sensor_bias, target: heel, at_s: 60.0, value: 1.0}
 reactions:

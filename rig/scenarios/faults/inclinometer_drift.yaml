@@ -5,7 +5,7 @@ description: the inclinometer's trim drifts 0.1 deg/s from 60 s; excluded once 0
 duration_s: 360
 initial: {depth_m: 20.0}
 mission:
-  - {at_s: 0.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
+  - {at_s: 1.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
 faults:
   - {kind: sensor_drift, target: trim, at_s: 60.0, rate: 0.1}
 reactions:

@@ -5,7 +5,7 @@ description: M2's motor leaks five times as much from 60 s (a worn motor); layer
 duration_s: 360
 initial: {depth_m: 20.0}
 mission:
-  - {at_s: 0.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
+  - {at_s: 1.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
 faults:
   - {kind: leakage, target: M2, at_s: 60.0, factor: 5.0}
 reactions:

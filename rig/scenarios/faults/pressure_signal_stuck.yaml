@@ -6,7 +6,7 @@ description: T2's load pressure signal sticks at 5 MPa from 60 s; the dive goes 
 duration_s: 360
 initial: {depth_m: 20.0}
 mission:
-  - {at_s: 0.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
+  - {at_s: 1.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
 faults:
   - {kind: sensor_stuck, target: pressure_T2, at_s: 60.0, value: 5.0e6}
 reactions:

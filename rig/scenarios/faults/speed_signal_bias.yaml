@@ -6,7 +6,7 @@ description: T1's motor speed signal reads 1 rad/s high from 60 s; layers 1 and 
 duration_s: 360
 initial: {depth_m: 20.0}
 mission:
-  - {at_s: 0.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
+  - {at_s: 1.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
 faults:
   - {kind: sensor_bias, target: speed_T1, at_s: 60.0, value: 1.0}
 reactions:

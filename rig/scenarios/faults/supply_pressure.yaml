@@ -5,7 +5,7 @@ description: T4's supply pressure falls to 90 % from 60 s (a failing pump); the 
 duration_s: 360
 initial: {depth_m: 20.0}
 mission:
-  - {at_s: 0.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
+  - {at_s: 1.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
 faults:
   - {kind: supply_pressure, target: T4, at_s: 60.0, factor: 0.9}
 reactions:

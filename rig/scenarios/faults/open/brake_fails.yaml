@@ -12,7 +12,7 @@ description: T3's brake does not engage in the hold after a 20 m to 22 m dive; t
 duration_s: 420
 initial: {depth_m: 20.0}
 mission:
-  - {at_s: 0.0, command: start, target_depth_m: 22.0, speed_m_per_min: 1.5}
+  - {at_s: 1.0, command: start, target_depth_m: 22.0, speed_m_per_min: 1.5}
 faults:
   - {kind: brake_fails, target: T3, at_s: 150.0}
 reactions:

@@ -11,7 +11,7 @@ description: the net buoyancy falls by 5 % at 60 s (a flooded compartment); the 
 duration_s: 360
 initial: {depth_m: 20.0}
 mission:
-  - {at_s: 0.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
+  - {at_s: 1.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
 faults:
   - {kind: buoyancy_change, at_s: 60.0, value: -5.0}
 reactions:

@@ -10,7 +10,7 @@ description: T3's valve gives half its flow from 60 s (a clogged spool); layer 3
 duration_s: 360
 initial: {depth_m: 20.0}
 mission:
-  - {at_s: 0.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
+  - {at_s: 1.0, command: start, target_depth_m: 25.0, speed_m_per_min: 1.5}
 faults:
   - {kind: valve_gain, target: T3, at_s: 60.0, factor: 0.5}
 reactions:
