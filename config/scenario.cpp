@@ -99,35 +99,19 @@ int WinchIndex(const YAML::Node& v, const std::string& key, const std::string& f
 
 // --- faults ---------------------------------------------------------------------------------
 
-struct KindInfo {
-  const char* name;
-  FaultKind kind;
-  enum Target : std::uint8_t { kSignal, kWinch, kCable, kPlatform, kLake } target;
-};
-constexpr KindInfo kKinds[] = {
-    {"sensor_bias", FaultKind::kSensorBias, KindInfo::kSignal},
-    {"sensor_drift", FaultKind::kSensorDrift, KindInfo::kSignal},
-    {"sensor_gain", FaultKind::kSensorGain, KindInfo::kSignal},
-    {"sensor_noise", FaultKind::kSensorNoise, KindInfo::kSignal},
-    {"sensor_stuck", FaultKind::kSensorStuck, KindInfo::kSignal},
-    {"sensor_frozen", FaultKind::kSensorFrozen, KindInfo::kSignal},
-    {"sensor_spikes", FaultKind::kSensorSpikes, KindInfo::kSignal},
-    {"sensor_dropout", FaultKind::kSensorDropout, KindInfo::kSignal},
-    {"valve_stuck", FaultKind::kValveStuck, KindInfo::kWinch},
-    {"valve_inverted", FaultKind::kValveInverted, KindInfo::kWinch},
-    {"valve_gain", FaultKind::kValveGain, KindInfo::kWinch},
-    {"leakage", FaultKind::kLeakage, KindInfo::kWinch},
-    {"supply_pressure", FaultKind::kSupplyPressure, KindInfo::kWinch},
-    {"brake_stuck_on", FaultKind::kBrakeStuckOn, KindInfo::kWinch},
-    {"brake_fails", FaultKind::kBrakeFails, KindInfo::kWinch},
-    {"cable_snap", FaultKind::kCableSnap, KindInfo::kCable},
-    {"buoyancy_change", FaultKind::kBuoyancyChange, KindInfo::kPlatform},
-    {"current_gust", FaultKind::kCurrentGust, KindInfo::kLake},
-};
+// What a kind of fault acts on (its names are config::FaultKindName's, its order
+// config::AllFaultKinds's: one list of each).
+enum class FaultTarget : std::uint8_t { kSignal, kWinch, kCable, kPlatform, kLake };
+FaultTarget TargetOf(FaultKind k) {
+  if (k <= FaultKind::kSensorDropout) return FaultTarget::kSignal;
+  if (k <= FaultKind::kBrakeFails) return FaultTarget::kWinch;
+  if (k == FaultKind::kCableSnap) return FaultTarget::kCable;
+  return k == FaultKind::kBuoyancyChange ? FaultTarget::kPlatform : FaultTarget::kLake;
+}
 
 std::string KindList() {
   std::string out;
-  for (const KindInfo& k : kKinds) out += (out.empty() ? "" : ", ") + std::string(k.name);
+  for (FaultKind k : AllFaultKinds()) out += (out.empty() ? "" : ", ") + std::string(FaultKindName(k));
   return out;
 }
 
@@ -215,11 +199,13 @@ void ParseFaults(const YAML::Node& list, Scenario& s, const std::string& file) {
     Map m(list[i], key, file);
     FaultSpec f;
     const std::string kind = m.String("kind");
-    const KindInfo* info = nullptr;
-    for (const KindInfo& k : kKinds)
-      if (kind == k.name) info = &k;
-    if (!info) throw ConfigError(file, key + ".kind", kind, "is not a fault kind", "one of " + KindList());
-    f.kind = info->kind;
+    bool known = false;
+    for (FaultKind k : AllFaultKinds())
+      if (kind == FaultKindName(k)) {
+        f.kind = k;
+        known = true;
+      }
+    if (!known) throw ConfigError(file, key + ".kind", kind, "is not a fault kind", "one of " + KindList());
     f.start_s = m.Number("at_s", 0.0, 86400.0, "a time in [0, duration_s) s");
     if (f.start_s >= s.duration_s)
       throw ConfigError(file, key + ".at_s", FormatNumber(f.start_s), "is past the scenario's end",
@@ -237,8 +223,8 @@ void ParseFaults(const YAML::Node& list, Scenario& s, const std::string& file) {
                           "at most " + FormatNumber(s.duration_s - f.start_s) + " s (or no duration_s: until the end)");
     }
     const std::string tkey = key + ".target";
-    switch (info->target) {
-      case KindInfo::kSignal: {
+    switch (TargetOf(f.kind)) {
+      case FaultTarget::kSignal: {
         f.target = m.String("target");
         ParseSignal(f.target, f);
         const bool dropout = f.kind == FaultKind::kSensorDropout;
@@ -248,16 +234,16 @@ void ParseFaults(const YAML::Node& list, Scenario& s, const std::string& file) {
                                     : std::string("one of ") + kSignalTargets);
         break;
       }
-      case KindInfo::kWinch:
-      case KindInfo::kCable:
+      case FaultTarget::kWinch:
+      case FaultTarget::kCable:
         f.target = m.String("target");
         f.index = WinchIndex(m.Child("target"), tkey, file);
         break;
-      case KindInfo::kPlatform:
+      case FaultTarget::kPlatform:
         f.target = m.String("target", std::string("platform"));
         if (f.target != "platform") throw ConfigError(file, tkey, f.target, "is not a target of " + kind, "platform");
         break;
-      case KindInfo::kLake:
+      case FaultTarget::kLake:
         f.target = m.String("target", std::string("lake"));
         if (f.target != "lake") throw ConfigError(file, tkey, f.target, "is not a target of " + kind, "lake");
         break;
