@@ -99,7 +99,7 @@ hil_bad_input(rig_bad_scenario_range "too_deep.yaml;mission\\[0\\].target_depth_
 # A --domain-base whose last scenario would get a domain past Cyclone's 232.
 hil_bad_input(rig_bad_domain_base "--domain-base: 231 with;expected a base of at most"
               ${HIL_RIG} test ${PROJECT_SOURCE_DIR}/rig/scenarios --domain-base 231 --out ${BADRIG}/out-domain-base)
-hil_bad_input(rig_bad_scenario_faults "faults.yaml;key 'faults';not supported yet" ${HIL_RIG} run ${BADRIG}/faults.yaml --out ${BADRIG}/out)
+hil_bad_input(rig_bad_scenario_faults "faults.yaml;key 'faults\\[0\\].kind';value 'stuck' is not a fault kind;expected one of sensor_bias" ${HIL_RIG} run ${BADRIG}/faults.yaml --out ${BADRIG}/out)
 hil_bad_input(rig_bad_scenario_unknown_key "typo.yaml;duraton_s;unknown key" ${HIL_RIG} run ${BADRIG}/typo.yaml --out ${BADRIG}/out)
 hil_bad_input(rig_bad_exec "no_exec.yaml;roles.master.exec;no-such-master;expected" ${HIL_RIG} run --rig ${BADRIG}/no_exec.yaml --out ${BADRIG}/out)
 hil_bad_input(rig_bad_role "unknown_role.yaml;roles.recorder;unknown key" ${HIL_RIG} run --rig ${BADRIG}/unknown_role.yaml --out ${BADRIG}/out)
