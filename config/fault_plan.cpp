@@ -37,6 +37,12 @@ std::string_view FaultKindName(FaultKind k) {
       return "brake_stuck_on";
     case FaultKind::kBrakeFails:
       return "brake_fails";
+    case FaultKind::kDriveEmcy:
+      return "drive_emcy";
+    case FaultKind::kDriveHeartbeatStop:
+      return "drive_heartbeat_stop";
+    case FaultKind::kDriveReboot:
+      return "drive_reboot";
     case FaultKind::kCableSnap:
       return "cable_snap";
     case FaultKind::kBuoyancyChange:
@@ -49,11 +55,12 @@ std::string_view FaultKindName(FaultKind k) {
 
 const std::vector<FaultKind>& AllFaultKinds() {
   static const std::vector<FaultKind> kinds = {
-      FaultKind::kSensorBias,     FaultKind::kSensorDrift,   FaultKind::kSensorGain,   FaultKind::kSensorNoise,
-      FaultKind::kSensorStuck,    FaultKind::kSensorFrozen,  FaultKind::kSensorSpikes, FaultKind::kSensorDropout,
-      FaultKind::kValveStuck,     FaultKind::kValveInverted, FaultKind::kValveGain,    FaultKind::kLeakage,
-      FaultKind::kSupplyPressure, FaultKind::kBrakeStuckOn,  FaultKind::kBrakeFails,   FaultKind::kCableSnap,
-      FaultKind::kBuoyancyChange, FaultKind::kCurrentGust};
+      FaultKind::kSensorBias,         FaultKind::kSensorDrift,   FaultKind::kSensorGain,   FaultKind::kSensorNoise,
+      FaultKind::kSensorStuck,        FaultKind::kSensorFrozen,  FaultKind::kSensorSpikes, FaultKind::kSensorDropout,
+      FaultKind::kValveStuck,         FaultKind::kValveInverted, FaultKind::kValveGain,    FaultKind::kLeakage,
+      FaultKind::kSupplyPressure,     FaultKind::kBrakeStuckOn,  FaultKind::kBrakeFails,   FaultKind::kDriveEmcy,
+      FaultKind::kDriveHeartbeatStop, FaultKind::kDriveReboot,   FaultKind::kCableSnap,    FaultKind::kBuoyancyChange,
+      FaultKind::kCurrentGust};
   return kinds;
 }
 

@@ -34,6 +34,10 @@ enum class FaultKind : std::uint8_t {
   kSupplyPressure,  ///< the supply pressure x factor (0..1: a failing pump)
   kBrakeStuckOn,    ///< the brake does not release: the drum stays held
   kBrakeFails,      ///< the brake does not engage when the drive asks for it
+  // Drives (target: a winch T1..M4): the CANopen drive itself, as the bus sees it.
+  kDriveEmcy,           ///< the drive sends EMCY 0x5000 (device hardware) and goes to fault: valve 0 V, brake on
+  kDriveHeartbeatStop,  ///< the drive stops its heartbeat (it still answers SYNCs)
+  kDriveReboot,         ///< the drive is off for the fault's duration, then boots (boot-up, pre-operational)
   // Cables, platform, lake.
   kCableSnap,       ///< the cable's tension is zero from the start on (target: a cable T1..M4)
   kBuoyancyChange,  ///< the net buoyancy changes by `value` percent, at once

@@ -104,7 +104,7 @@ int WinchIndex(const YAML::Node& v, const std::string& key, const std::string& f
 enum class FaultTarget : std::uint8_t { kSignal, kWinch, kCable, kPlatform, kLake };
 FaultTarget TargetOf(FaultKind k) {
   if (k <= FaultKind::kSensorDropout) return FaultTarget::kSignal;
-  if (k <= FaultKind::kBrakeFails) return FaultTarget::kWinch;
+  if (k <= FaultKind::kDriveReboot) return FaultTarget::kWinch;
   if (k == FaultKind::kCableSnap) return FaultTarget::kCable;
   return k == FaultKind::kBuoyancyChange ? FaultTarget::kPlatform : FaultTarget::kLake;
 }
@@ -179,6 +179,10 @@ std::string SlotOf(const FaultSpec& f) {
       return "the leakage of " + f.target;
     case FaultKind::kSupplyPressure:
       return "the supply of " + f.target;
+    case FaultKind::kDriveEmcy:
+    case FaultKind::kDriveHeartbeatStop:
+    case FaultKind::kDriveReboot:
+      return "the drive of " + f.target;
     case FaultKind::kCableSnap:
       return "cable " + f.target;
     case FaultKind::kBuoyancyChange:

@@ -209,9 +209,10 @@ class MasterNode {
     return 0.25 * (d[0] + d[1] + d[2] + d[3]);
   }
 
-  // A winch that layer 3 reports stalled or running away (hil/winch_states fault_flags; its
-  // drive is already disabled and braked): the platform cannot be moved as planned, so the
-  // mission stops (emergency stop: every instruction 0, every drive brakes), once.
+  // A winch that layer 3 reports stalled or running away, or whose drive is lost, faulted or
+  // restarted (hil/winch_states; its drive is already disabled and braked): the platform cannot
+  // be moved as planned, so the mission stops (emergency stop: every instruction 0, every drive
+  // brakes), once.
   void WatchWinchFaults(nanoseconds now) {
     if (!have_states_ || winch_fault_stopped_) return;
     // A cable slack or broken (its tension from the load pressure of a drive that reports).
@@ -234,12 +235,20 @@ class MasterNode {
       EmergencyStop(now, "a cable slack or broken");
       return;
     }
+    // A winch layer 3 faulted (stalled, running away), or whose drive is lost, faulted or
+    // restarted (drive_state FAULT): it does not follow its instruction.
     for (std::size_t i = 0; i < 8; ++i) {
-      const std::uint32_t f = states_.fault_flags[i] & (hil_WINCH_FAULT_STALLED | hil_WINCH_FAULT_RUNAWAY);
-      if (f == 0) continue;
+      const std::uint32_t f = states_.fault_flags[i];
+      const char* what = (f & hil_WINCH_FAULT_STALLED)                     ? "stalled"
+                         : (f & hil_WINCH_FAULT_RUNAWAY)                   ? "running away"
+                         : (f & hil_WINCH_FAULT_DRIVE_FAULT)               ? "with its drive faulted"
+                         : (f & hil_WINCH_FAULT_DRIVE_RESTARTED)           ? "with its drive restarted"
+                         : states_.drive_state[i] == hil_DRIVE_STATE_FAULT ? "with its drive lost"
+                                                                           : nullptr;
+      if (what == nullptr) continue;
       winch_fault_stopped_ = true;
       alarms_.Raise(hil_SEVERITY_CRITICAL, hil_ALARM_WINCH_FAULT_STOP, now_, "winch %s %s: emergency stop",
-                    config::kCableNames[i], (f & hil_WINCH_FAULT_STALLED) ? "stalled" : "running away");
+                    config::kCableNames[i], what);
       EmergencyStop(now, "a winch faulted");
       return;
     }

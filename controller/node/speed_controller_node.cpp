@@ -143,15 +143,22 @@ class SpeedControllerNode {
     for (std::size_t i = 0; i < can::kNumDrives; ++i) {
       bool stale = true;
       const can::Tpdo1 m = master_.Measurement(static_cast<int>(i) + 1, now.count(), stale);
-      const bool drive_ok = !stale && !((lost >> i) & 1u) && (m.status_word & can::kStatusFault) == 0;
+      const auto bit = static_cast<std::uint8_t>(1u << i);
+      const bool is_lost = (lost & bit) != 0;
+      const bool faulted = !stale && (m.status_word & can::kStatusFault) != 0;
+      WatchDrive(i, faulted, is_lost || stale, instructions_ok, now);
+      const bool held = (held_ & bit) != 0;
+      const bool drive_ok = !stale && !is_lost && !faulted && !held;
       st.speed_rad_per_s[i] = stale ? 0.0 : m.speed_rad_s;
       st.speed_m_per_min[i] = model::RadPerSecToMPerMin(st.speed_rad_per_s[i], p_.winch);
       st.load_pressure_pa[i] = stale ? 0.0 : m.pressure_pa;
-      st.drive_state[i] = (lost >> i) & 1u                        ? hil_DRIVE_STATE_FAULT
+      st.drive_state[i] = is_lost || faulted || held              ? hil_DRIVE_STATE_FAULT
                           : stale                                 ? hil_DRIVE_STATE_OFF
                           : (m.status_word & can::kStatusEnabled) ? hil_DRIVE_STATE_RUNNING
                                                                   : hil_DRIVE_STATE_READY;
-      if (stale || ((lost >> i) & 1u)) st.fault_flags[i] |= hil_WINCH_FAULT_COMM_TIMEOUT;
+      if (stale || is_lost) st.fault_flags[i] |= hil_WINCH_FAULT_COMM_TIMEOUT;
+      if (faulted) st.fault_flags[i] |= hil_WINCH_FAULT_DRIVE_FAULT;
+      if (held) st.fault_flags[i] |= hil_WINCH_FAULT_DRIVE_RESTARTED;
       // Lost inputs: the safe output (valve closed, drive disabled) and the law's state reset,
       // so that it starts clean when they come back; a NaN from the law is never passed on.
       const control::WinchSpeedInput in{
@@ -206,6 +213,34 @@ class SpeedControllerNode {
       else spdlog::info("first speed instructions at t = {:.3f} s", time::ToSeconds(now));
       instructions_reported_ok_ = instructions_ok;
       instructions_seen_ = instructions_seen_ || instructions_ok;
+    }
+  }
+
+  // A drive's own faults (docs/controller.md, "Drive faults"): an alarm when it starts to
+  // report a fault (its EMCY's code); a drive that rebooted (a boot-up message after it was
+  // seen) is held, disabled and braked, until its winch is asked to rest (instruction 0, or
+  // none) while the drive answers: only then may it move again.
+  void WatchDrive(std::size_t i, bool faulted, bool silent, bool instructions_ok, nanoseconds now) {
+    const auto bit = static_cast<std::uint8_t>(1u << i);
+    const can::DriveView& d = master_.drive(static_cast<int>(i) + 1);
+    if (faulted && !(reported_drive_fault_ & bit))
+      alarms_.Raise(hil_SEVERITY_CRITICAL, hil_ALARM_DRIVE_FAULT, now,
+                    "drive %zu (%s) reports a fault, EMCY 0x%04X: valve 0 V, disabled", i + 1, config::kCableNames[i],
+                    static_cast<unsigned>(d.last_emcy.error_code));
+    reported_drive_fault_ =
+        static_cast<std::uint8_t>(faulted ? reported_drive_fault_ | bit : reported_drive_fault_ & ~bit);
+    if (d.reboots != reboots_seen_[i]) {
+      reboots_seen_[i] = d.reboots;
+      held_ |= bit;
+      alarms_.Raise(hil_SEVERITY_WARNING, hil_ALARM_DRIVE_RESTARTED, now,
+                    "drive %zu (%s) rebooted: kept disabled and braked until its winch is asked to rest", i + 1,
+                    config::kCableNames[i]);
+    }
+    const bool rest_asked = !instructions_ok || instr_.speed_m_per_min[i] == 0.0;
+    if ((held_ & bit) && rest_asked && !silent && !faulted) {
+      held_ = static_cast<std::uint8_t>(held_ & ~bit);
+      spdlog::info("drive {} ({}): its winch asked to rest: released at t = {:.3f} s", i + 1, config::kCableNames[i],
+                   time::ToSeconds(now));
     }
   }
 
@@ -394,6 +429,9 @@ class SpeedControllerNode {
   control::WinchSupervisor supervisor_;  ///< runaway and stall of each winch
   std::array<control::WinchSupervisorState, can::kNumDrives> supervised_{};
   std::uint8_t reported_faulted_ = 0;                                   ///< bit i: winch i's fault alarmed
+  std::uint8_t reported_drive_fault_ = 0;                               ///< bit i: drive i+1's fault alarmed
+  std::uint8_t held_ = 0;                                               ///< bit i: drive i+1 rebooted, held
+  std::array<std::uint32_t, can::kNumDrives> reboots_seen_{};           ///< DriveView::reboots taken
   std::array<control::WinchSpeedState, can::kNumDrives> loop_state_{};  ///< each drive's
   can::Master master_;
   dds::Topic<hil_WinchSpeedInstructions> t_instr_;

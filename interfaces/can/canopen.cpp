@@ -42,7 +42,7 @@ void DriveNode::PowerOn(std::int64_t now_ns, FrameOut& out) {
   powered_ = true;
   master_seen_ = false;
   master_lost_ = false;
-  fault_ = false;
+  fault_ = device_fault_;  // a fault of the hardware outlives a reset
   last_emcy_ns_ = INT64_MIN;
   ZeroValve();
   SendHeartbeat(NmtState::kBootUp, out);  // boot-up message
@@ -59,7 +59,8 @@ void DriveNode::SetMeasurement(double speed_rad_s, double pressure_pa) {
 std::uint16_t DriveNode::status_word() const {
   std::uint16_t s = 0;
   if (powered_) s |= kStatusReady;
-  if (state_ == NmtState::kOperational && !master_lost_ && (pending_control_ & kControlEnable)) s |= kStatusEnabled;
+  if (state_ == NmtState::kOperational && !master_lost_ && !device_fault_ && (pending_control_ & kControlEnable))
+    s |= kStatusEnabled;
   if ((s & kStatusEnabled) == 0) s |= kStatusBrakeEngaged;
   if (fault_ || measurement_bad_) s |= kStatusFault;
   if (master_lost_) s |= kStatusMasterLost;
@@ -81,6 +82,21 @@ void DriveNode::RaiseFault(std::uint16_t code, std::uint8_t vendor_code, std::ui
   PushEncoded(Encode(Emcy{cfg_.node_id, code, reg, vendor_code, vendor_data}, f), f, out);
   last_emcy_ns_ = now_ns;
   ++counters_.emcys;
+}
+
+void DriveNode::SetDeviceFault(bool on, std::uint16_t code, std::int64_t now_ns, FrameOut& out) {
+  if (on == device_fault_) return;
+  device_fault_ = on;
+  if (!on) return;  // the fault bit stays until a fault reset
+  ZeroValve();
+  last_emcy_ns_ = INT64_MIN;  // a new fault's EMCY is never inhibited
+  RaiseFault(code, 0, 0, now_ns, out);
+}
+
+void DriveNode::PowerOff() {
+  powered_ = false;
+  ZeroValve();
+  state_ = NmtState::kBootUp;
 }
 
 void DriveNode::OnFrame(const CanFrame& frame, std::int64_t now_ns, FrameOut& out) {
@@ -125,7 +141,8 @@ void DriveNode::OnFrame(const CanFrame& frame, std::int64_t now_ns, FrameOut& ou
       ++counters_.syncs;
       if (state_ != NmtState::kOperational) return;
       // Synchronous RPDO: the command received in the last cycle is actuated now.
-      if (have_pending_ && !master_lost_ && (pending_control_ & kControlEnable)) applied_valve_ = pending_valve_;
+      if (have_pending_ && !master_lost_ && !device_fault_ && (pending_control_ & kControlEnable))
+        applied_valve_ = pending_valve_;
       else applied_valve_ = 0.0;
       CanFrame f;
       const Status s = Encode(Tpdo1{cfg_.node_id, speed_, pressure_, status_word()}, f);
@@ -144,7 +161,7 @@ void DriveNode::OnFrame(const CanFrame& frame, std::int64_t now_ns, FrameOut& ou
       pending_valve_ = m.rpdo1.valve_v;
       pending_control_ = m.rpdo1.control_word;
       have_pending_ = true;
-      if (pending_control_ & kControlFaultReset) fault_ = false;
+      if ((pending_control_ & kControlFaultReset) && !device_fault_) fault_ = false;
       return;
     }
     case MessageKind::kHeartbeat: {
@@ -156,8 +173,8 @@ void DriveNode::OnFrame(const CanFrame& frame, std::int64_t now_ns, FrameOut& ou
       master_last_ns_ = now_ns;
       if (master_lost_) {
         master_lost_ = false;
-        fault_ = false;
-        if (state_ != NmtState::kStopped) {
+        fault_ = device_fault_;
+        if (state_ != NmtState::kStopped && !device_fault_) {
           CanFrame f;
           PushEncoded(Encode(Emcy{cfg_.node_id, kEmcyErrorReset, 0, 0, 0}, f), f, out);
           ++counters_.emcys;
@@ -174,7 +191,7 @@ void DriveNode::OnFrame(const CanFrame& frame, std::int64_t now_ns, FrameOut& ou
 void DriveNode::Tick(std::int64_t now_ns, FrameOut& out) {
   if (!powered_) return;
   if (now_ns >= next_heartbeat_ns_) {
-    SendHeartbeat(state_, out);
+    if (!heartbeat_silenced_) SendHeartbeat(state_, out);
     next_heartbeat_ns_ += cfg_.heartbeat_period_ns;
     if (next_heartbeat_ns_ <= now_ns) next_heartbeat_ns_ = now_ns + cfg_.heartbeat_period_ns;
   }
@@ -253,6 +270,7 @@ void Master::OnFrame(const CanFrame& frame, std::int64_t now_ns, FrameOut& out) 
       const std::uint8_t n = m.heartbeat.node_id;
       if (n < 1 || n > kNumDrives) return;
       DriveView& d = drives_[n - 1];
+      if (d.heartbeat_seen && m.heartbeat.state == NmtState::kBootUp) ++d.reboots;
       d.heartbeat_seen = true;
       d.lost = false;
       d.state = m.heartbeat.state;

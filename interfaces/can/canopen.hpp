@@ -88,6 +88,15 @@ class DriveNode {
   /// Raise an EMCY (subject to the inhibit time) and set the fault bit.
   void RaiseFault(std::uint16_t code, std::uint8_t vendor_code, std::uint32_t vendor_data, std::int64_t now_ns,
                   FrameOut& out);
+  /// A fault of the drive's own hardware (`on`): EMCY `code`, the fault bit set, the valve
+  /// closed and the drive not enabled (its brake on) while the cause lasts; when it ends
+  /// (`on` false) the fault bit stays until a control word with fault reset clears it.
+  void SetDeviceFault(bool on, std::uint16_t code, std::int64_t now_ns, FrameOut& out);
+  /// Power lost: the drive is silent, its valve closed, its brake on, until PowerOn.
+  void PowerOff();
+  /// While `silenced`, the heartbeat producer sends nothing (the rest works as before).
+  void SetHeartbeatSilenced(bool silenced) { heartbeat_silenced_ = silenced; }
+  bool powered() const { return powered_; }
 
   NmtState state() const { return state_; }
   /// The valve command actually applied (V): 0 unless operational, enabled and master alive.
@@ -123,6 +132,8 @@ class DriveNode {
   double speed_ = 0.0;
   double pressure_ = 0.0;
   bool measurement_bad_ = false;
+  bool device_fault_ = false;
+  bool heartbeat_silenced_ = false;
 };
 
 struct MasterCounters {
@@ -147,6 +158,8 @@ struct DriveView {
   std::int64_t tpdo_ns = 0;
   Emcy last_emcy;
   bool emcy_active = false;
+  /// Boot-up messages after the first heartbeat seen: how often the drive rebooted.
+  std::uint32_t reboots = 0;
 };
 
 class Master {

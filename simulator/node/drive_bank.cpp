@@ -47,6 +47,7 @@ void DriveBank::Advance(std::chrono::nanoseconds now, const std::array<double, c
     }
   }
   if (out_.size() > can::FrameOut::kCapacity - 16) SendLocked(), out_.Clear();
+  ApplyDriveFaultsLocked();
   for (auto& d : drives_) d->Tick(now_ns_, out_);
   if (deferred_) {
     can::CanFrame t;
@@ -86,6 +87,37 @@ bool DriveBank::ResendIfAsked() {
   for (std::size_t i = 0; i < n; ++i) load_.Add(step_frames_[i]);
   ++resends_;
   return true;
+}
+
+void DriveBank::SetDriveFault(std::size_t drive, config::FaultKind kind, bool active) {
+  std::lock_guard<std::mutex> l(m_);
+  if (drive >= drives_.size() || pending_faults_n_ >= pending_faults_.size()) return;
+  pending_faults_[pending_faults_n_++] = {drive, kind, active};
+}
+
+// EMCY 0x5000: "device hardware" (CiA 301 error code table), the drive's own electronics.
+constexpr std::uint16_t kEmcyDeviceHardware = 0x5000;
+
+void DriveBank::ApplyDriveFaultsLocked() {
+  for (std::size_t k = 0; k < pending_faults_n_; ++k) {
+    const DriveFault& f = pending_faults_[k];
+    can::DriveNode& d = *drives_[f.drive];
+    switch (f.kind) {
+      case config::FaultKind::kDriveEmcy:
+        d.SetDeviceFault(f.active, kEmcyDeviceHardware, now_ns_, out_);
+        break;
+      case config::FaultKind::kDriveHeartbeatStop:
+        d.SetHeartbeatSilenced(f.active);
+        break;
+      case config::FaultKind::kDriveReboot:
+        if (f.active) d.PowerOff();
+        else d.PowerOn(now_ns_, out_);
+        break;
+      default:
+        break;
+    }
+  }
+  pending_faults_n_ = 0;
 }
 
 DriveOutputs DriveBank::Outputs() const {

@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 
+#include "config/fault_plan.hpp"
 #include "interfaces/can/bus.hpp"
 #include "interfaces/can/bus_load.hpp"
 #include "interfaces/can/candump_log.hpp"
@@ -59,6 +60,13 @@ class DriveBank {
   /// Lockstep: sends this step's frames once more if the controller asked for them (a SYNC of
   /// the step already begun came in); true if it did.
   bool ResendIfAsked();
+  /// A drive fault of the plan (drive_emcy, drive_heartbeat_stop, drive_reboot) begins
+  /// (`active`) or ends on drive `drive` (0..7): it acts at the next Advance, after the frames
+  /// of the last step and before the heartbeats. drive_emcy: EMCY 0x5000 and the drive faulted
+  /// (valve closed, brake on); drive_heartbeat_stop: no heartbeats; drive_reboot: the drive off
+  /// (silent, braked), then at its end a boot-up message and pre-operational. Other kinds and
+  /// drives past 7 are ignored.
+  void SetDriveFault(std::size_t drive, config::FaultKind kind, bool active);
   /// Valve voltages the drives apply and which winches they brake.
   DriveOutputs Outputs() const;
   /// The frames received and sent since the last call, as the load of a window `window` long.
@@ -97,6 +105,7 @@ class DriveBank {
   void SendLocked();
   void LogLocked(const can::CanFrame& f);
   void ReportChangesLocked();
+  void ApplyDriveFaultsLocked();
 
   can::CanBus& bus_;
   bool deferred_;
@@ -118,6 +127,13 @@ class DriveBank {
   std::size_t step_frames_n_ = 0;
   bool resend_asked_ = false;
   std::uint64_t foreign_ids_ = 0, resends_ = 0;
+  struct DriveFault {
+    std::size_t drive;
+    config::FaultKind kind;
+    bool active;
+  };
+  std::array<DriveFault, 3 * can::kNumDrives> pending_faults_{};  ///< SetDriveFault's, for the next Advance
+  std::size_t pending_faults_n_ = 0;
 };
 
 }  // namespace hil::sim

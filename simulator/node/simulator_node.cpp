@@ -102,6 +102,7 @@ void SimulatorNode::AdvanceFaults(nanoseconds t, nanoseconds stamp) {
     std::strncpy(e.kind, std::string(kind).c_str(), sizeof(e.kind) - 1);
     std::strncpy(e.target, f.target.c_str(), sizeof(e.target) - 1);
     e.active = tr.active;
+    if (f.index >= 0) drives_.SetDriveFault(static_cast<std::size_t>(f.index), f.kind, tr.active);  // drive kinds only
     w_fault_.Publish(e, mono_.Now());
     ++counters_.messages_sent;
     spdlog::info("fault {} ({} on {}) {} at t = {:.3f} s", tr.fault, kind, f.target, tr.active ? "begins" : "ends",

@@ -214,6 +214,74 @@ TEST(CanOpen, MasterReportsALostDriveAndFlagsItsTpdoStale) {
   EXPECT_TRUE(stale) << "a bad node id is stale, not a crash";
 }
 
+// A fault of the drive's hardware: one EMCY, the fault bit, the valve closed and the brake on
+// while it lasts; after it ends the fault bit stays until a fault reset.
+TEST(CanOpen, ADeviceFaultSendsEmcyAndDisablesTheDriveUntilReset) {
+  Network net;
+  net.PowerOn();
+  for (int k = 0; k < 20; ++k) net.Step(Valves(0.03));
+  ASSERT_NEAR(net.drives[1].valve_command(), 0.03, 1e-5);
+  const std::size_t before = net.log.size();
+  FrameOut out;
+  net.drives[1].SetDeviceFault(true, 0x5000, net.now, out);
+  ASSERT_EQ(out.size(), 1);
+  EXPECT_EQ(out[0].id, 0x080u + 2);  // EMCY of node 2
+  EXPECT_EQ(out[0].data[0], 0x00);
+  EXPECT_EQ(out[0].data[1], 0x50);
+  net.Deliver(out, 1);
+  EXPECT_GT(net.log.size(), before);
+  for (int k = 0; k < 20; ++k) net.Step(Valves(0.03));
+  EXPECT_EQ(net.drives[1].valve_command(), 0.0) << "a faulted drive closes its valve";
+  EXPECT_TRUE(net.drives[1].status_word() & kStatusFault);
+  EXPECT_TRUE(net.drives[1].status_word() & kStatusBrakeEngaged);
+  EXPECT_FALSE(net.drives[1].status_word() & kStatusEnabled);
+  EXPECT_TRUE(net.master.drive(2).emcy_active);
+  EXPECT_EQ(net.master.drive(2).last_emcy.error_code, 0x5000);
+  EXPECT_NEAR(net.drives[0].valve_command(), 0.03, 1e-5) << "the others go on";
+  // A fault reset while the cause lasts does not clear it.
+  FrameOut none;
+  CanFrame reset;
+  ASSERT_EQ(Encode(Rpdo1{2, 0.0, kControlFaultReset}, reset), Status::kOk);
+  net.drives[1].OnFrame(reset, net.now, none);
+  EXPECT_TRUE(net.drives[1].status_word() & kStatusFault);
+  net.drives[1].SetDeviceFault(false, 0x5000, net.now, none);
+  EXPECT_EQ(none.size(), 0);
+  EXPECT_TRUE(net.drives[1].status_word() & kStatusFault) << "the fault bit waits for a reset";
+  net.drives[1].OnFrame(reset, net.now, none);
+  EXPECT_FALSE(net.drives[1].status_word() & kStatusFault);
+}
+
+// A drive without heartbeats is found lost by the master; one that reboots is counted, and
+// started again by the master from its boot-up message.
+TEST(CanOpen, ASilentHeartbeatIsALostDriveAndARebootIsCounted) {
+  Network net;
+  net.PowerOn();
+  for (int k = 0; k < 300; ++k) net.Step(Valves(0.0));
+  EXPECT_EQ(net.master.drive(5).reboots, 0u) << "the first boot-up is not a reboot";
+  net.drives[4].SetHeartbeatSilenced(true);
+  for (int k = 0; k < 400; ++k) net.Step(Valves(0.0));
+  EXPECT_EQ(net.master.lost_drives(), 1u << 4);
+  bool stale = true;
+  net.master.Measurement(5, net.now, stale);
+  EXPECT_FALSE(stale) << "it still answers SYNCs";
+  net.drives[4].SetHeartbeatSilenced(false);
+  for (int k = 0; k < 200; ++k) net.Step(Valves(0.0));
+  EXPECT_EQ(net.master.lost_drives(), 0u);
+
+  net.drives[6].PowerOff();
+  EXPECT_FALSE(net.drives[6].powered());
+  EXPECT_TRUE(net.drives[6].status_word() & kStatusBrakeEngaged);
+  const std::uint64_t tpdos = net.drives[6].counters().tpdos;
+  for (int k = 0; k < 100; ++k) net.Step(Valves(0.0));
+  EXPECT_EQ(net.drives[6].counters().tpdos, tpdos) << "an unpowered drive is silent";
+  FrameOut out;
+  net.drives[6].PowerOn(net.now, out);
+  net.Deliver(out, 6);
+  EXPECT_EQ(net.master.drive(7).reboots, 1u);
+  for (int k = 0; k < 10; ++k) net.Step(Valves(0.0));
+  EXPECT_EQ(net.drives[6].state(), NmtState::kOperational) << "the master started it again";
+}
+
 TEST(CanOpen, NmtStopAndResetAndPreOperational) {
   Network net;
   net.PowerOn();

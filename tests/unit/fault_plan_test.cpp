@@ -53,6 +53,9 @@ TEST(FaultPlan, EveryKindParsesWithItsParameters) {
                  "  - {kind: supply_pressure, target: M1, at_s: 10, factor: 0.8}\n"
                  "  - {kind: brake_stuck_on, target: M2, at_s: 10}\n"
                  "  - {kind: brake_fails, target: M3, at_s: 10}\n"
+                 "  - {kind: drive_emcy, target: T1, at_s: 10}\n"
+                 "  - {kind: drive_heartbeat_stop, target: T2, at_s: 10}\n"
+                 "  - {kind: drive_reboot, target: T3, at_s: 10, duration_s: 0.1}\n"
                  "  - {kind: cable_snap, target: M4, at_s: 200}\n"
                  "  - {kind: buoyancy_change, at_s: 50, value: -5}\n"
                  "  - {kind: current_gust, at_s: 50, duration_s: 30, value: 0.5, direction_deg: 90}\n"));
@@ -71,10 +74,12 @@ TEST(FaultPlan, EveryKindParsesWithItsParameters) {
   EXPECT_EQ(s.faults[3].index, 4);
   EXPECT_EQ(s.faults[7].signal, FaultSignal::kSensorReadings);
   EXPECT_FALSE(s.faults[8].has_value);
-  EXPECT_EQ(s.faults[15].index, 7);
-  EXPECT_EQ(s.faults[16].target, "platform");
-  EXPECT_EQ(s.faults[17].target, "lake");
-  EXPECT_EQ(s.faults[17].direction_deg, 90.0);
+  EXPECT_EQ(s.faults[15].index, 0);
+  EXPECT_DOUBLE_EQ(s.faults[17].end_s, 10.1);
+  EXPECT_EQ(s.faults[18].index, 7);
+  EXPECT_EQ(s.faults[19].target, "platform");
+  EXPECT_EQ(s.faults[20].target, "lake");
+  EXPECT_EQ(s.faults[20].direction_deg, 90.0);
   for (FaultKind k : AllFaultKinds()) EXPECT_NE(FaultKindName(k), "?");
 }
 
