@@ -49,6 +49,26 @@ std::string_view FaultKindName(FaultKind k) {
       return "buoyancy_change";
     case FaultKind::kCurrentGust:
       return "current_gust";
+    case FaultKind::kCanLoss:
+      return "can_loss";
+    case FaultKind::kCanDelay:
+      return "can_delay";
+    case FaultKind::kCanDuplicate:
+      return "can_duplicate";
+    case FaultKind::kCanReorder:
+      return "can_reorder";
+    case FaultKind::kCanCorrupt:
+      return "can_corrupt";
+    case FaultKind::kCanHold:
+      return "can_hold";
+    case FaultKind::kCanBusOff:
+      return "can_bus_off";
+    case FaultKind::kCanInject:
+      return "can_inject";
+    case FaultKind::kCanBabble:
+      return "can_babble";
+    case FaultKind::kCanBusLoad:
+      return "can_bus_load";
   }
   return "?";
 }
@@ -60,7 +80,9 @@ const std::vector<FaultKind>& AllFaultKinds() {
       FaultKind::kValveStuck,         FaultKind::kValveInverted, FaultKind::kValveGain,    FaultKind::kLeakage,
       FaultKind::kSupplyPressure,     FaultKind::kBrakeStuckOn,  FaultKind::kBrakeFails,   FaultKind::kDriveEmcy,
       FaultKind::kDriveHeartbeatStop, FaultKind::kDriveReboot,   FaultKind::kCableSnap,    FaultKind::kBuoyancyChange,
-      FaultKind::kCurrentGust};
+      FaultKind::kCurrentGust,        FaultKind::kCanLoss,       FaultKind::kCanDelay,     FaultKind::kCanDuplicate,
+      FaultKind::kCanReorder,         FaultKind::kCanCorrupt,    FaultKind::kCanHold,      FaultKind::kCanBusOff,
+      FaultKind::kCanInject,          FaultKind::kCanBabble,     FaultKind::kCanBusLoad};
   return kinds;
 }
 

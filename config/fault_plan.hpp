@@ -42,6 +42,29 @@ enum class FaultKind : std::uint8_t {
   kCableSnap,       ///< the cable's tension is zero from the start on (target: a cable T1..M4)
   kBuoyancyChange,  ///< the net buoyancy changes by `value` percent, at once
   kCurrentGust,     ///< `value` m/s more current, from `direction_deg`
+  // The CAN bus between the cabinet and the plant, acted out by hil-faultbox (target: frames
+  // from one side or of one node, FaultBusTarget; injections: the side they go to).
+  kCanLoss,       ///< frames lost: a `share` of them at random (seeded), or every `every_nth`
+  kCanDelay,      ///< frames delayed by `delay_s` + U(0, `jitter_s`) (seeded)
+  kCanDuplicate,  ///< a `share` of the frames sent twice
+  kCanReorder,    ///< a `share` of the frames held back behind the next frame of their side
+  kCanCorrupt,    ///< a `share` of the frames with one data bit flipped (seeded)
+  kCanHold,       ///< frames held back while the fault lasts, then sent in order
+  kCanBusOff,     ///< a node's frames gone while the fault lasts (it is bus-off), back after
+  kCanInject,     ///< a foreign frame (`can_id`, `data`) sent `rate_hz` times a second
+  kCanBabble,     ///< a babbling node: frames of one `can_id` at `rate_hz`
+  kCanBusLoad,    ///< filler frames (the lowest-priority extended id) raising the load by `value` percent
+};
+
+/// What a CAN fault acts on: the frames of one side or one node, or where injected frames go.
+enum class FaultBusTarget : std::uint8_t {
+  kNone,         ///< not a CAN fault
+  kFromCabinet,  ///< frames the controller cabinet sends (NMT, SYNC, RPDO1s, its heartbeat)
+  kFromPlant,    ///< frames the drives send (TPDO1s, heartbeats, EMCYs; lockstep: TIME)
+  kBus,          ///< frames of both sides; injections: to both
+  kNode,         ///< one node's frames (`index`: drive 0..7, 8: the speed controller, whose are all the cabinet's)
+  kToCabinet,    ///< injections: to the cabinet
+  kToPlant,      ///< injections: to the drives
 };
 
 /// The signal a sensor fault acts on.
@@ -75,6 +98,15 @@ struct FaultSpec {
   double rate_hz = 0.0;         ///< spikes per second
   double direction_deg = 0.0;   ///< gust: where it comes from, deg from the bow (X) towards starboard (Y)
   bool has_value = false;       ///< valve_stuck: `value` given (else the valve stays where it was)
+  // CAN faults.
+  FaultBusTarget bus = FaultBusTarget::kNone;
+  double share = 1.0;           ///< loss, duplicate, reorder, corrupt: the share of frames hit, (0, 1]
+  std::uint32_t every_nth = 0;  ///< loss: every n-th frame (0: by `share`)
+  double delay_s = 0.0;         ///< delay
+  double jitter_s = 0.0;        ///< delay: uniform extra, s
+  std::uint32_t can_id = 0;     ///< inject, babble: the frame's id (11 bits)
+  std::uint8_t dlc = 0;         ///< inject: data length
+  std::uint8_t data[8] = {0, 0, 0, 0, 0, 0, 0, 0};  ///< inject: data
   /// True while the fault acts at time t.
   bool ActiveAt(double t) const { return t >= start_s && t < end_s; }
 };
@@ -99,6 +131,9 @@ struct ReactionSpec {
   /// The name reported in the verdict: "reaction[i] alarm depth_meter_disagree within 2 s".
   std::string Name(std::size_t i) const;
 };
+
+/// True for the kinds hil-faultbox acts out (kCanLoss..kCanBusLoad).
+inline constexpr bool IsBusFault(FaultKind k) { return k >= FaultKind::kCanLoss; }
 
 /// The plan's kind names ("sensor_bias", ...), for errors and reports.
 std::string_view FaultKindName(FaultKind k);

@@ -101,8 +101,9 @@ int WinchIndex(const YAML::Node& v, const std::string& key, const std::string& f
 
 // What a kind of fault acts on (its names are config::FaultKindName's, its order
 // config::AllFaultKinds's: one list of each).
-enum class FaultTarget : std::uint8_t { kSignal, kWinch, kCable, kPlatform, kLake };
+enum class FaultTarget : std::uint8_t { kSignal, kWinch, kCable, kPlatform, kLake, kBus };
 FaultTarget TargetOf(FaultKind k) {
+  if (IsBusFault(k)) return FaultTarget::kBus;
   if (k <= FaultKind::kSensorDropout) return FaultTarget::kSignal;
   if (k <= FaultKind::kDriveReboot) return FaultTarget::kWinch;
   if (k == FaultKind::kCableSnap) return FaultTarget::kCable;
@@ -189,8 +190,133 @@ std::string SlotOf(const FaultSpec& f) {
       return "the buoyancy";
     case FaultKind::kCurrentGust:
       return "the current";
+    case FaultKind::kCanLoss:
+    case FaultKind::kCanDelay:
+    case FaultKind::kCanDuplicate:
+    case FaultKind::kCanReorder:
+    case FaultKind::kCanCorrupt:
+    case FaultKind::kCanHold:
+    case FaultKind::kCanBusOff:
+    case FaultKind::kCanInject:
+    case FaultKind::kCanBabble:
+    case FaultKind::kCanBusLoad:
+      return std::string(FaultKindName(f.kind)) + " of " + f.target;
     default:
       return "signal " + f.target;
+  }
+}
+
+// Two faults on one slot (SlotOf) at once are contradictory.
+void CheckOverlap(const Scenario& s, const FaultSpec& f, const std::string& key, const std::string& kind,
+                  const std::string& file) {
+  const std::string slot = SlotOf(f);
+  for (std::size_t j = 0; j < s.faults.size(); ++j) {
+    const FaultSpec& o = s.faults[j];
+    if (SlotOf(o) != slot) continue;
+    if (f.start_s < o.end_s && o.start_s < f.end_s)
+      throw ConfigError(file, key, kind + " on " + f.target + " from " + FormatNumber(f.start_s) + " s",
+                        "overlaps faults[" + std::to_string(j) + "] (" + std::string(FaultKindName(o.kind)) + " from " +
+                            FormatNumber(o.start_s) + " s) on " + slot,
+                        "one fault on " + slot + " at a time");
+  }
+}
+
+// A CAN fault (hil-faultbox, docs/scenarios.md "CAN faults"): its target and parameters.
+void ParseBusFault(Map& m, FaultSpec& f, const std::string& key, const std::string& kind, const std::string& file) {
+  const std::string tkey = key + ".target";
+  const bool injects =
+      f.kind == FaultKind::kCanInject || f.kind == FaultKind::kCanBabble || f.kind == FaultKind::kCanBusLoad;
+  const bool node_only = f.kind == FaultKind::kCanBusOff;
+  f.target = m.String("target", std::string(injects ? "bus" : ""));
+  const std::string& t = f.target;
+  if (t == "bus") f.bus = FaultBusTarget::kBus;
+  else if (injects && t == "to_cabinet") f.bus = FaultBusTarget::kToCabinet;
+  else if (injects && t == "to_plant") f.bus = FaultBusTarget::kToPlant;
+  else if (!injects && t == "from_cabinet") f.bus = FaultBusTarget::kFromCabinet;
+  else if (!injects && t == "from_plant") f.bus = FaultBusTarget::kFromPlant;
+  else if (!injects && t == "speed_controller") f.bus = FaultBusTarget::kNode, f.index = 8;
+  else if (!injects)
+    for (int i = 0; i < 8; ++i)
+      if (t == kCableNames[static_cast<std::size_t>(i)]) f.bus = FaultBusTarget::kNode, f.index = i;
+  if (node_only && f.bus != FaultBusTarget::kNode) f.bus = FaultBusTarget::kNone;
+  if (f.bus == FaultBusTarget::kNone)
+    throw ConfigError(file, tkey, t.empty() ? std::string(kMissingValue) : t, "is not a target of " + kind,
+                      injects     ? "bus (the default), to_cabinet or to_plant: where the frames go"
+                      : node_only ? "a node: T1..M4 (a drive) or speed_controller"
+                                  : "from_cabinet, from_plant, bus, a drive T1..M4 or speed_controller");
+  if (f.start_s <= 0.0)
+    throw ConfigError(file, key + ".at_s", FormatNumber(f.start_s), "is not after the start for " + kind,
+                      "a time > 0 s (the nodes' frames of joining pass the fault box untouched)");
+  const auto share = [&] { f.share = m.Number("share", 1e-6, 1.0, "a share of the frames in (0, 1]", 1.0); };
+  switch (f.kind) {
+    case FaultKind::kCanLoss:
+      if (m.Has("every_nth") == m.Has("share"))
+        throw ConfigError(file, key, kind, "needs exactly one of share and every_nth",
+                          "share: a share in (0, 1] lost at random, or every_nth: an integer in [1, 1000000]");
+      if (m.Has("share")) {
+        share();
+      } else {
+        const double n = m.Number("every_nth", 1.0, 1e6, "an integer in [1, 1000000]");
+        if (n != std::floor(n))
+          throw ConfigError(file, key + ".every_nth", FormatNumber(n), "is not an integer",
+                            "an integer in [1, 1000000]");
+        f.every_nth = static_cast<std::uint32_t>(n);
+      }
+      break;
+    case FaultKind::kCanDelay:
+      f.delay_s = m.Number("delay_s", 0.0, 1.0, "a delay in [0, 1] s");
+      f.jitter_s = m.Number("jitter_s", 0.0, 1.0, "a jitter in [0, 1] s", 0.0);
+      if (!(f.delay_s + f.jitter_s > 0.0))
+        throw ConfigError(file, key + ".delay_s", FormatNumber(f.delay_s), "with no jitter delays nothing",
+                          "delay_s or jitter_s > 0 s");
+      break;
+    case FaultKind::kCanDuplicate:
+    case FaultKind::kCanReorder:
+    case FaultKind::kCanCorrupt:
+      share();
+      break;
+    case FaultKind::kCanInject:
+    case FaultKind::kCanBabble: {
+      // An identifier as CAN people write it: 0x201 or 513.
+      const YAML::Node idn = m.Child("can_id");
+      long long id = -1;
+      try {
+        if (idn && idn.IsScalar()) id = idn.as<long long>();
+      } catch (const YAML::Exception&) {
+      }
+      if (id < 0 || id > 0x7FF)
+        throw ConfigError(file, key + ".can_id", idn ? Map::Text(idn) : std::string(kMissingValue),
+                          idn ? "is not an 11-bit identifier" : "is missing",
+                          "an integer in [0, 0x7FF] (hex as 0x201)");
+      f.can_id = static_cast<std::uint32_t>(id);
+      f.rate_hz = m.Number("rate_hz", 0.1, 20000.0, "a rate in [0.1, 20000] frames a second");
+      if (f.kind == FaultKind::kCanBabble) {
+        f.dlc = 8;
+        break;
+      }
+      const YAML::Node d = m.Child("data");
+      if (d && (!d.IsSequence() || d.size() > 8))
+        throw ConfigError(file, key + ".data", Map::Text(d), "is not a list of at most 8 bytes",
+                          "a list of 0..8 integers in [0, 255]");
+      for (std::size_t b = 0; d && b < d.size(); ++b) {
+        long long v = -1;
+        try {
+          if (d[b].IsScalar()) v = d[b].as<long long>();
+        } catch (const YAML::Exception&) {
+        }
+        if (v < 0 || v > 255)
+          throw ConfigError(file, key + ".data[" + std::to_string(b) + "]", Map::Text(d[b]), "is not a byte",
+                            "an integer in [0, 255]");
+        f.data[b] = static_cast<std::uint8_t>(v);
+      }
+      f.dlc = static_cast<std::uint8_t>(d ? d.size() : 0);
+      break;
+    }
+    case FaultKind::kCanBusLoad:
+      f.value = m.Number("percent", 0.1, 100.0, "a bus load in (0, 100] percent");
+      break;
+    default:
+      break;  // hold, bus-off: no parameters
   }
 }
 
@@ -252,6 +378,13 @@ void ParseFaults(const YAML::Node& list, Scenario& s, const std::string& file) {
         if (f.target != "lake") throw ConfigError(file, tkey, f.target, "is not a target of " + kind, "lake");
         break;
     }
+    if (TargetOf(f.kind) == FaultTarget::kBus) {
+      ParseBusFault(m, f, key, kind, file);
+      m.Finish();
+      CheckOverlap(s, f, key, kind, file);
+      s.faults.push_back(f);
+      continue;
+    }
     const SignalRange r = RangeOf(f.signal);
     const auto signed_range = [&](double lim, const char* unit) {
       return "a number in [-" + FormatNumber(lim) + ", " + FormatNumber(lim) + "] " + unit;
@@ -301,16 +434,7 @@ void ParseFaults(const YAML::Node& list, Scenario& s, const std::string& file) {
         break;  // no parameters
     }
     m.Finish();
-    const std::string slot = SlotOf(f);
-    for (std::size_t j = 0; j < s.faults.size(); ++j) {
-      const FaultSpec& o = s.faults[j];
-      if (SlotOf(o) != slot) continue;
-      if (f.start_s < o.end_s && o.start_s < f.end_s)
-        throw ConfigError(file, key, kind + " on " + f.target + " from " + FormatNumber(f.start_s) + " s",
-                          "overlaps faults[" + std::to_string(j) + "] (" + std::string(FaultKindName(o.kind)) +
-                              " from " + FormatNumber(o.start_s) + " s) on " + slot,
-                          "one fault on " + slot + " at a time");
-    }
+    CheckOverlap(s, f, key, kind, file);
     s.faults.push_back(f);
   }
 }

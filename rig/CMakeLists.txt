@@ -1,6 +1,7 @@
 add_subdirectory(report)
 add_subdirectory(record)
 add_subdirectory(web)
+add_subdirectory(faultbox)
 
 add_library(hil_closed_loop scenario/closed_loop.cpp)
 target_include_directories(hil_closed_loop PUBLIC ${PROJECT_SOURCE_DIR})

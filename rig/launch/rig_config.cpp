@@ -159,14 +159,16 @@ RigConfig ParseRigConfig(const std::string& yaml_text, const std::string& file) 
   const YAML::Node roles = root["roles"];
   if (!roles || !roles.IsMap())
     throw ConfigError(file, "roles", Text(roles), roles ? "is not a mapping" : "is missing", "the four roles");
-  static const std::vector<std::string> kRoles{"simulator", "master", "speed_controller", "monitor"};
+  static const std::vector<std::string> kRoles{"simulator", "master", "speed_controller", "monitor", "faultbox"};
   OnlyKeys(roles, "roles", {kRoles.begin(), kRoles.end()}, file);
   for (const std::string& r : kRoles) {
     const std::string key = "roles." + r;
     const YAML::Node n = roles[r];
+    const bool optional = r == "faultbox";
+    if (!n && optional) continue;
     if (!n)
       throw ConfigError(file, key, std::string(config::kMissingValue), "is missing",
-                        "every role: simulator, master, speed_controller, monitor");
+                        "every role: simulator, master, speed_controller, monitor (faultbox: optional)");
     if (!n.IsMap()) throw ConfigError(file, key, Text(n), "is not a mapping", "{exec: ..., args: [...]}");
     OnlyKeys(n, key, {RoleKeys().begin(), RoleKeys().end()}, file);
     RoleConfig rc;
@@ -192,6 +194,13 @@ RigConfig ParseRigConfig(const std::string& yaml_text, const std::string& file) 
         throw ConfigError(file, key + ".name", rc.name, "is the name of roles." + other.role + " too",
                           "a name of its own for every role (it is the node's health key, lockstep participant "
                           "name and log file)");
+    if (optional) {
+      if (rc.external)
+        throw ConfigError(file, key + ".external", "true", "is not allowed", "false: hil-rig starts the fault box");
+      rc.lockstep = false;  // it forwards frames; it takes no step
+      c.faultbox = rc;
+      continue;
+    }
     c.roles.push_back(rc);
   }
   if (!FindRole(c, "simulator")->lockstep)

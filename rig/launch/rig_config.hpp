@@ -3,6 +3,7 @@
 // the nodes meet (DDS profile, CAN transport).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -44,6 +45,9 @@ struct RigConfig {
   double ready_timeout_s = 30.0;
   double stop_timeout_s = 5.0;
   std::vector<RoleConfig> roles;  ///< in start order: simulator first
+  /// roles.faultbox, optional: hil-faultbox on the CAN wire, started only for a scenario with
+  /// CAN faults (docs/operating.md, "The fault box"); it takes no part in lockstep's steps.
+  std::optional<RoleConfig> faultbox;
   std::string source;
 };
 

@@ -146,19 +146,51 @@ class Run {
     }
     out_ = a_.out_dir;
     scenario_path_ = fs::absolute(fs::path(out_) / "scenario.yaml").string();
-    // CAN wiring: the nodes are separate processes, so an in-process bus cannot join them.
+    // CAN wiring: the nodes are separate processes, so an in-process bus cannot join them. A
+    // scenario with CAN faults puts hil-faultbox between the simulator's link and the speed
+    // controller's: two UDP pairs, or the rig file's two interfaces.
+    const config::FaultSpec* bus_fault = nullptr;
+    for (const config::FaultSpec& f : scenario_.faults)
+      if (config::IsBusFault(f.kind) && bus_fault == nullptr) bus_fault = &f;
+    if (bus_fault != nullptr && !rig_.faultbox)
+      throw RunError(rig_.source + ": key 'roles.faultbox' is missing; the scenario's CAN fault (" +
+                         std::string(config::FaultKindName(bus_fault->kind)) +
+                         ") needs hil-faultbox on the wire (docs/operating.md, \"The fault box\")",
+                     2);
     if (!a_.can_uri.empty()) {
       CheckCanUri(a_.can_uri, "--can: value '" + a_.can_uri + "'");
+      if (bus_fault != nullptr)
+        throw RunError("--can: value '" + a_.can_uri +
+                           "' puts both sides on one bus; the scenario's CAN faults need two links with hil-faultbox "
+                           "between them (the rig file's can: udp, or {simulator: URI, controllers: URI})",
+                       2);
       can_sim_ = can_ctrl_ = a_.can_uri;
     } else if (rig_.can.kind == "udp") {
       const int base = a_.udp_port_base > 0 ? a_.udp_port_base : 20000 + 4 * domain_;
-      can_sim_ = "udp://" + std::to_string(base) + "@127.0.0.1:" + std::to_string(base + 1);
-      can_ctrl_ = "udp://" + std::to_string(base + 1) + "@127.0.0.1:" + std::to_string(base);
+      const auto link = [](int local, int remote) {
+        return "udp://" + std::to_string(local) + "@127.0.0.1:" + std::to_string(remote);
+      };
+      can_sim_ = link(base, base + 1);
+      if (bus_fault != nullptr) {  // simulator <-> faultbox (plant side), faultbox (cabinet side) <-> controllers
+        can_plant_ = link(base + 1, base);
+        can_cabinet_ = link(base + 2, base + 3);
+        can_ctrl_ = link(base + 3, base + 2);
+      } else {
+        can_ctrl_ = link(base + 1, base);
+      }
     } else {
       can_sim_ = rig_.can.simulator_uri;
       can_ctrl_ = rig_.can.controllers_uri;
       CheckCanUri(can_sim_, rig_.source + ": key 'can' (the simulator's side): value '" + can_sim_ + "'");
       CheckCanUri(can_ctrl_, rig_.source + ": key 'can' (the controllers' side): value '" + can_ctrl_ + "'");
+      if (bus_fault != nullptr) {  // the fault box bridges the two interfaces
+        if (can_sim_ == can_ctrl_)
+          throw RunError(rig_.source + ": key 'can': both sides on '" + can_sim_ +
+                             "'; the scenario's CAN faults need two links with hil-faultbox between them",
+                         2);
+        can_plant_ = can_sim_;
+        can_cabinet_ = can_ctrl_;
+      }
     }
     try {
       dds::ValidateDdsConfig(dds::DdsConfig{domain_, rig_.dds_profile});
@@ -169,7 +201,11 @@ class Run {
     for (const RoleConfig& r : rig_.roles)
       if (r.role != "simulator" && r.lockstep) participants += r.name + ",";
     participants += kRigNodeName;
-    for (const RoleConfig& r : rig_.roles) {
+    // The fault box first: its links are open before the others' first frames.
+    std::vector<RoleConfig> started;
+    if (bus_fault != nullptr) started.push_back(*rig_.faultbox);
+    started.insert(started.end(), rig_.roles.begin(), rig_.roles.end());
+    for (const RoleConfig& r : started) {
       Node n;
       n.cfg = r;
       const std::map<std::string, std::string> vars{{"name", r.name},
@@ -177,6 +213,8 @@ class Run {
                                                     {"domain", std::to_string(domain_)},
                                                     {"dds_profile", rig_.dds_profile},
                                                     {"can", r.role == "simulator" ? can_sim_ : can_ctrl_},
+                                                    {"can_plant", can_plant_},
+                                                    {"can_cabinet", can_cabinet_},
                                                     {"scenario", scenario_path_},
                                                     {"participants", participants},
                                                     {"out", fs::absolute(out_).string()},
@@ -959,6 +997,7 @@ class Run {
   int domain_ = 0;
   std::optional<dds::DomainLease> domain_lease_;  ///< held while the run lasts when no --domain was given
   std::string out_, scenario_path_, scenario_text_, can_sim_, can_ctrl_;
+  std::string can_plant_, can_cabinet_;  ///< hil-faultbox's links (a scenario with CAN faults)
   std::vector<Node> nodes_;
   time::MonotonicClock mono_;
   static constexpr nanoseconds kRssSamplePeriod{200'000'000};  ///< VmHWM sampling, wall time

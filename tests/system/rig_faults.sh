@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The fault library (rig/scenarios/faults, docs/scenarios.md "Faults"): every scenario passes
 # in lockstep with its expected reactions, and a faulty scenario run twice gives byte-identical
-# outputs (series, CAN log, the summary apart from its wall-clock fields and the UDP ports).
+# outputs (series, CAN log, the summary apart from its wall-clock fields and the UDP ports), with
+# a sensor fault and with a CAN fault acted out by hil-faultbox.
 # Usage: rig_faults.sh HIL_RIG FAULT_DIR OUT DOMAIN (the two repeated runs' leased domain)
 set -u
 rig=$1 dir=$2 out=$3 base=$4
@@ -14,14 +15,16 @@ rc=$?
 cat "$out/test.out"
 [[ $rc -eq 0 ]] || fail "hil-rig test $dir exit code $rc: a fault scenario failed (above)"
 
-# Seeded noise on a depth meter, excluded and used again: twice, the same run.
-for k in 1 2; do
-  "$rig" run "$dir/depth_meter_noise.yaml" --out "$out/noise-$k" --domain "$base" --no-progress \
-    >"$out/noise-$k.out" 2>&1 || { cat "$out/noise-$k.out"; fail "depth_meter_noise run $k failed"; }
-done
-cmp "$out/noise-1/series.csv" "$out/noise-2/series.csv" || fail "two runs of depth_meter_noise: series.csv differ"
-cmp "$out/noise-1/can.log" "$out/noise-2/can.log" || fail "two runs of depth_meter_noise: can.log differ"
-python3 - "$out/noise-1/summary.json" "$out/noise-2/summary.json" <<'PY' || fail "the summaries differ (above)"
+# Seeded noise on a depth meter, excluded and used again, and seeded bit flips on the CAN wire
+# (through hil-faultbox): each twice, the same run.
+for scn in depth_meter_noise can_corrupt; do
+  for k in 1 2; do
+    "$rig" run "$dir/$scn.yaml" --out "$out/$scn-$k" --domain "$base" --no-progress \
+      >"$out/$scn-$k.out" 2>&1 || { cat "$out/$scn-$k.out"; fail "$scn run $k failed"; }
+  done
+  cmp "$out/$scn-1/series.csv" "$out/$scn-2/series.csv" || fail "two runs of $scn: series.csv differ"
+  cmp "$out/$scn-1/can.log" "$out/$scn-2/can.log" || fail "two runs of $scn: can.log differ"
+  python3 - "$out/$scn-1/summary.json" "$out/$scn-2/summary.json" "$scn" <<'PY' || fail "the summaries of $scn differ (above)"
 import json, sys
 def load(p):
     j = json.load(open(p))
@@ -35,9 +38,14 @@ def load(p):
 a, b = load(sys.argv[1]), load(sys.argv[2])
 assert a == b, "summary.json differs between the two runs"
 f = a["faults"]
-assert len(f) == 1 and f[0]["kind"] == "sensor_noise" and f[0]["target"] == "depth2", f
-assert abs(f[0]["began_s"] - 60.0) < 1e-6 and abs(f[0]["ended_s"] - 180.0) < 1e-6, f
+assert len(f) == 1, f
+if sys.argv[3] == "depth_meter_noise":
+    assert f[0]["kind"] == "sensor_noise" and f[0]["target"] == "depth2", f
+    assert abs(f[0]["began_s"] - 60.0) < 1e-6 and abs(f[0]["ended_s"] - 180.0) < 1e-6, f
+else:
+    assert f[0]["kind"] == "can_corrupt" and f[0]["target"] == "from_cabinet", f
 assert all(r["passed"] for r in f[0]["reactions"]), f[0]["reactions"]
-print("two runs of depth_meter_noise: identical; fault began", f[0]["began_s"], "ended", f[0]["ended_s"])
+print("two runs of", sys.argv[3] + ": identical; fault began", f[0]["began_s"], "ended", f[0]["ended_s"])
 PY
+done
 echo "PASS"

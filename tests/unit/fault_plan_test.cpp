@@ -58,7 +58,17 @@ TEST(FaultPlan, EveryKindParsesWithItsParameters) {
                  "  - {kind: drive_reboot, target: T3, at_s: 10, duration_s: 0.1}\n"
                  "  - {kind: cable_snap, target: M4, at_s: 200}\n"
                  "  - {kind: buoyancy_change, at_s: 50, value: -5}\n"
-                 "  - {kind: current_gust, at_s: 50, duration_s: 30, value: 0.5, direction_deg: 90}\n"));
+                 "  - {kind: current_gust, at_s: 50, duration_s: 30, value: 0.5, direction_deg: 90}\n"
+                 "  - {kind: can_loss, target: from_plant, at_s: 10, every_nth: 20}\n"
+                 "  - {kind: can_delay, target: from_cabinet, at_s: 10, delay_s: 0.005, jitter_s: 0.002}\n"
+                 "  - {kind: can_duplicate, target: bus, at_s: 10, share: 0.1}\n"
+                 "  - {kind: can_reorder, target: T1, at_s: 10}\n"
+                 "  - {kind: can_corrupt, target: speed_controller, at_s: 10, share: 0.001}\n"
+                 "  - {kind: can_hold, target: T3, at_s: 10, duration_s: 1}\n"
+                 "  - {kind: can_bus_off, target: M4, at_s: 20, duration_s: 1}\n"
+                 "  - {kind: can_inject, target: to_plant, at_s: 10, can_id: 0x201, data: [0, 1, 255], rate_hz: 50}\n"
+                 "  - {kind: can_babble, at_s: 10, can_id: 1, rate_hz: 5000}\n"
+                 "  - {kind: can_bus_load, at_s: 10, percent: 60}\n"));
   ASSERT_EQ(s.faults.size(), AllFaultKinds().size());
   for (std::size_t i = 0; i < s.faults.size(); ++i) EXPECT_EQ(s.faults[i].kind, AllFaultKinds()[i]) << i;
   const FaultSpec& bias = s.faults[0];
@@ -80,7 +90,45 @@ TEST(FaultPlan, EveryKindParsesWithItsParameters) {
   EXPECT_EQ(s.faults[19].target, "platform");
   EXPECT_EQ(s.faults[20].target, "lake");
   EXPECT_EQ(s.faults[20].direction_deg, 90.0);
+  EXPECT_EQ(s.faults[21].bus, FaultBusTarget::kFromPlant);
+  EXPECT_EQ(s.faults[21].every_nth, 20u);
+  EXPECT_EQ(s.faults[22].delay_s, 0.005);
+  EXPECT_EQ(s.faults[24].bus, FaultBusTarget::kNode);
+  EXPECT_EQ(s.faults[24].index, 0);
+  EXPECT_EQ(s.faults[25].index, 8) << "the speed controller";
+  EXPECT_EQ(s.faults[28].can_id, 0x201u);
+  EXPECT_EQ(s.faults[28].dlc, 3);
+  EXPECT_EQ(s.faults[28].data[2], 255);
+  EXPECT_EQ(s.faults[29].bus, FaultBusTarget::kBus) << "injections go to both sides by default";
+  EXPECT_EQ(s.faults[30].value, 60.0);
   for (FaultKind k : AllFaultKinds()) EXPECT_NE(FaultKindName(k), "?");
+}
+
+TEST(FaultPlan, BadCanFaultsAreRefusedWithTheKey) {
+  EXPECT_EQ(ErrorOf(With("  - {kind: can_loss, target: from_plant, at_s: 10}\n")).key(), "faults[0]")
+      << "neither share nor every_nth";
+  EXPECT_EQ(ErrorOf(With("  - {kind: can_loss, target: from_plant, at_s: 10, share: 0.1, every_nth: 3}\n")).key(),
+            "faults[0]");
+  EXPECT_EQ(ErrorOf(With("  - {kind: can_loss, target: to_plant, at_s: 10, share: 0.1}\n")).key(), "faults[0].target");
+  EXPECT_EQ(ErrorOf(With("  - {kind: can_bus_off, target: from_plant, at_s: 10}\n")).key(), "faults[0].target")
+      << "bus-off is of a node";
+  EXPECT_EQ(ErrorOf(With("  - {kind: can_inject, target: T1, at_s: 10, can_id: 1, rate_hz: 1}\n")).key(),
+            "faults[0].target");
+  EXPECT_EQ(ErrorOf(With("  - {kind: can_inject, at_s: 10, can_id: 0x800, rate_hz: 1}\n")).key(), "faults[0].can_id");
+  EXPECT_EQ(ErrorOf(With("  - {kind: can_inject, at_s: 10, can_id: 1, rate_hz: 1, data: [1, 256]}\n")).key(),
+            "faults[0].data[1]");
+  EXPECT_EQ(ErrorOf(With("  - {kind: can_inject, at_s: 10, can_id: 1, rate_hz: 1, data: [0,0,0,0,0,0,0,0,0]}\n")).key(),
+            "faults[0].data");
+  EXPECT_EQ(ErrorOf(With("  - {kind: can_delay, target: bus, at_s: 10, delay_s: 0}\n")).key(), "faults[0].delay_s");
+  EXPECT_EQ(ErrorOf(With("  - {kind: can_hold, target: T1, at_s: 0}\n")).key(), "faults[0].at_s")
+      << "the frames of joining pass";
+  EXPECT_EQ(ErrorOf(With("  - {kind: can_loss, target: bus, at_s: 10, every_nth: 2.5}\n")).key(),
+            "faults[0].every_nth");
+  EXPECT_EQ(ErrorOf(With("  - {kind: can_hold, target: T1, at_s: 10, duration_s: 5}\n"
+                         "  - {kind: can_hold, target: T1, at_s: 12}\n"))
+                .key(),
+            "faults[1]")
+      << "two holds of one node at once";
 }
 
 TEST(FaultPlan, ReactionsParseAndNameTheirCriteria) {

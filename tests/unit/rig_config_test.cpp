@@ -67,6 +67,22 @@ TEST(RigConfig, DefaultHasTheFourRolesInStartOrder) {
   EXPECT_NE(std::find(a.begin(), a.end(), "{participants}"), a.end());
 }
 
+// roles.faultbox: optional, never a lockstep participant, never external.
+TEST(RigConfig, TheFaultBoxIsAnOptionalRoleOfItsOwn) {
+  const RigConfig d = DefaultRigConfig();
+  ASSERT_TRUE(d.faultbox.has_value()) << "the built-in rig has one";
+  EXPECT_EQ(d.faultbox->name, "hil-faultbox");
+  EXPECT_EQ(d.faultbox->exec, "hil-faultbox");
+  EXPECT_FALSE(d.faultbox->lockstep);
+  const auto& a = d.faultbox->args;
+  EXPECT_NE(std::find(a.begin(), a.end(), "{can_plant}"), a.end());
+  EXPECT_NE(std::find(a.begin(), a.end(), "{can_cabinet}"), a.end());
+  EXPECT_EQ(FindRole(d, "faultbox"), nullptr) << "not among the roles that step";
+  EXPECT_FALSE(ParseRigConfig(Config(), kFile).faultbox.has_value());
+  EXPECT_EQ(ErrorOf(Config() + "  faultbox: {exec: fb, external: true}\n").key(), "roles.faultbox.external");
+  EXPECT_EQ(ErrorOf(Config() + "  faultbox: {exec: fb, name: hil-master}\n").key(), "roles.faultbox.name");
+}
+
 TEST(RigConfig, MinimalConfigTakesTheDefaults) {
   const RigConfig c = ParseRigConfig(Config(), kFile);
   EXPECT_EQ(c.source, kFile);
