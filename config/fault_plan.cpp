@@ -69,6 +69,12 @@ std::string_view FaultKindName(FaultKind k) {
       return "can_babble";
     case FaultKind::kCanBusLoad:
       return "can_bus_load";
+    case FaultKind::kNodeKill:
+      return "node_kill";
+    case FaultKind::kNodeStop:
+      return "node_stop";
+    case FaultKind::kNodeRestart:
+      return "node_restart";
   }
   return "?";
 }
@@ -82,7 +88,8 @@ const std::vector<FaultKind>& AllFaultKinds() {
       FaultKind::kDriveHeartbeatStop, FaultKind::kDriveReboot,   FaultKind::kCableSnap,    FaultKind::kBuoyancyChange,
       FaultKind::kCurrentGust,        FaultKind::kCanLoss,       FaultKind::kCanDelay,     FaultKind::kCanDuplicate,
       FaultKind::kCanReorder,         FaultKind::kCanCorrupt,    FaultKind::kCanHold,      FaultKind::kCanBusOff,
-      FaultKind::kCanInject,          FaultKind::kCanBabble,     FaultKind::kCanBusLoad};
+      FaultKind::kCanInject,          FaultKind::kCanBabble,     FaultKind::kCanBusLoad,   FaultKind::kNodeKill,
+      FaultKind::kNodeStop,           FaultKind::kNodeRestart};
   return kinds;
 }
 
@@ -99,6 +106,8 @@ std::string ReactionSpec::Name(std::size_t i) const {
       return head + "mission " + state_name + " within " + within + " s";
     case ReactionKind::kNoCriticalBefore:
       return head + "no critical alarm before fault " + std::to_string(fault);
+    case ReactionKind::kWinchesHeld:
+      return head + "winches held within " + within + " s";
   }
   return head;
 }

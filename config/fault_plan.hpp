@@ -54,6 +54,11 @@ enum class FaultKind : std::uint8_t {
   kCanInject,     ///< a foreign frame (`can_id`, `data`) sent `rate_hz` times a second
   kCanBabble,     ///< a babbling node: frames of one `can_id` at `rate_hz`
   kCanBusLoad,    ///< filler frames (the lowest-priority extended id) raising the load by `value` percent
+  // The cabinet's nodes, acted out by hil-rig on their processes (target: master or
+  // speed_controller; real time only).
+  kNodeKill,     ///< SIGKILL at the start; it stays dead
+  kNodeStop,     ///< SIGSTOP at the start, SIGCONT at the end (a hung process)
+  kNodeRestart,  ///< SIGKILL at the start, started again at the end
 };
 
 /// What a CAN fault acts on: the frames of one side or one node, or where injected frames go.
@@ -117,6 +122,7 @@ enum class ReactionKind : std::uint8_t {
   kNoAlarm,           ///< that alarm never raised during the run
   kMissionState,      ///< the mission in `state` within `within_s` of the fault's start
   kNoCriticalBefore,  ///< no critical alarm before the fault's start
+  kWinchesHeld,       ///< every winch's true speed below `below_m_per_min` within `within_s`, to the end
 };
 
 /// One expected reaction of the controllers to a fault of the plan.
@@ -128,12 +134,15 @@ struct ReactionSpec {
   std::uint8_t state = 0;   ///< hil MissionState value (kMissionState)
   std::string state_name;   ///< as written ("emergency_stop")
   double within_s = 0.0;
+  double below_m_per_min = 0.05;  ///< kWinchesHeld: the speed a held (braked) winch stays under
   /// The name reported in the verdict: "reaction[i] alarm depth_meter_disagree within 2 s".
   std::string Name(std::size_t i) const;
 };
 
 /// True for the kinds hil-faultbox acts out (kCanLoss..kCanBusLoad).
-inline constexpr bool IsBusFault(FaultKind k) { return k >= FaultKind::kCanLoss; }
+inline constexpr bool IsBusFault(FaultKind k) { return k >= FaultKind::kCanLoss && k <= FaultKind::kCanBusLoad; }
+/// True for the kinds hil-rig acts out on a node's process (kNodeKill..kNodeRestart).
+inline constexpr bool IsNodeFault(FaultKind k) { return k >= FaultKind::kNodeKill; }
 
 /// The plan's kind names ("sensor_bias", ...), for errors and reports.
 std::string_view FaultKindName(FaultKind k);

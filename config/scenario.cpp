@@ -101,9 +101,10 @@ int WinchIndex(const YAML::Node& v, const std::string& key, const std::string& f
 
 // What a kind of fault acts on (its names are config::FaultKindName's, its order
 // config::AllFaultKinds's: one list of each).
-enum class FaultTarget : std::uint8_t { kSignal, kWinch, kCable, kPlatform, kLake, kBus };
+enum class FaultTarget : std::uint8_t { kSignal, kWinch, kCable, kPlatform, kLake, kBus, kNode };
 FaultTarget TargetOf(FaultKind k) {
   if (IsBusFault(k)) return FaultTarget::kBus;
+  if (IsNodeFault(k)) return FaultTarget::kNode;
   if (k <= FaultKind::kSensorDropout) return FaultTarget::kSignal;
   if (k <= FaultKind::kDriveReboot) return FaultTarget::kWinch;
   if (k == FaultKind::kCableSnap) return FaultTarget::kCable;
@@ -201,6 +202,10 @@ std::string SlotOf(const FaultSpec& f) {
     case FaultKind::kCanBabble:
     case FaultKind::kCanBusLoad:
       return std::string(FaultKindName(f.kind)) + " of " + f.target;
+    case FaultKind::kNodeKill:
+    case FaultKind::kNodeStop:
+    case FaultKind::kNodeRestart:
+      return "the process of " + f.target;
     default:
       return "signal " + f.target;
   }
@@ -378,6 +383,29 @@ void ParseFaults(const YAML::Node& list, Scenario& s, const std::string& file) {
         if (f.target != "lake") throw ConfigError(file, tkey, f.target, "is not a target of " + kind, "lake");
         break;
     }
+    if (TargetOf(f.kind) == FaultTarget::kNode) {
+      // A node of the cabinet: its process, which hil-rig started (real time only: in lockstep
+      // the rig's time stops with a node that stops).
+      f.target = m.String("target");
+      if (f.target != "master" && f.target != "speed_controller")
+        throw ConfigError(file, key + ".target", f.target, "is not a node " + kind + " acts on",
+                          "master or speed_controller (a role of the rig file)");
+      const bool timed = f.kind != FaultKind::kNodeKill;
+      if (timed && std::isinf(f.end_s))
+        throw ConfigError(file, key + ".duration_s", std::string(kMissingValue), "is missing",
+                          f.kind == FaultKind::kNodeStop ? "how long the node stays stopped, s"
+                                                         : "how long the node stays down before it starts again, s");
+      if (!timed && m.Has("duration_s"))
+        throw ConfigError(file, key + ".duration_s", Map::Text(m.Child("duration_s")), "is given for node_kill",
+                          "no duration: a killed node stays dead (node_restart starts it again)");
+      if (s.mode == ScenarioMode::kLockstep)
+        throw ConfigError(file, key + ".kind", kind, "needs real time",
+                          "mode: realtime (in lockstep the rig's time stops with a node that stops)");
+      m.Finish();
+      CheckOverlap(s, f, key, kind, file);
+      s.faults.push_back(f);
+      continue;
+    }
     if (TargetOf(f.kind) == FaultTarget::kBus) {
       ParseBusFault(m, f, key, kind, file);
       m.Finish();
@@ -458,12 +486,12 @@ void ParseReactions(const YAML::Node& list, Scenario& s, const std::string& file
     const std::string key = "reactions[" + std::to_string(i) + "]";
     Map m(list[i], key, file);
     ReactionSpec r;
-    const char* kinds[] = {"alarm", "no_alarm", "mission_state", "no_critical_before"};
+    const char* kinds[] = {"alarm", "no_alarm", "mission_state", "no_critical_before", "winches_held"};
     int given = 0;
     for (const char* k : kinds) given += m.Has(k) ? 1 : 0;
     if (given != 1)
       throw ConfigError(file, key, Map::Text(list[i]), given ? "names more than one reaction" : "names no reaction",
-                        "exactly one of alarm, no_alarm, mission_state, no_critical_before");
+                        "exactly one of alarm, no_alarm, mission_state, no_critical_before, winches_held");
     const auto alarm_code = [&](const std::string& k) {
       const std::string name = m.String(k);
       for (const AlarmName& a : kAlarmNames)
@@ -493,12 +521,18 @@ void ParseReactions(const YAML::Node& list, Scenario& s, const std::string& file
       if (!found)
         throw ConfigError(file, key + ".mission_state", r.state_name, "is not a mission state",
                           "idle, ready, diving, holding, surfacing, aborted or emergency_stop");
+    } else if (m.Has("winches_held")) {
+      r.kind = ReactionKind::kWinchesHeld;
+      if (!m.Bool("winches_held", false))
+        throw ConfigError(file, key + ".winches_held", "false", "asks for nothing", "true");
+      r.below_m_per_min = m.Number("below_m_per_min", 0.001, 1.0, "a speed in [0.001, 1] m/min", 0.05);
     } else {
       r.kind = ReactionKind::kNoCriticalBefore;
       if (!m.Bool("no_critical_before", false))
         throw ConfigError(file, key + ".no_critical_before", "false", "asks for nothing", "true");
     }
-    const bool timed = r.kind == ReactionKind::kAlarm || r.kind == ReactionKind::kMissionState;
+    const bool timed =
+        r.kind == ReactionKind::kAlarm || r.kind == ReactionKind::kMissionState || r.kind == ReactionKind::kWinchesHeld;
     if (timed) r.within_s = m.Number("within_s", 0.0, 86400.0, "a time in [0, 86400] s");
     const bool needs_fault = r.kind != ReactionKind::kNoAlarm;
     if (needs_fault) {

@@ -126,6 +126,7 @@ class MasterNode {
       } else {
         states_ = s;
         have_states_ = true;
+        states_arrived_ = true;
       }
     }
   }
@@ -322,6 +323,25 @@ class MasterNode {
     }
   }
 
+  // Real time: layer 3 silent (no hil/winch_states for kLayer3Timeout of this loop's own
+  // cycles, once they were heard) while the platform moves: the speed controller is gone or
+  // hung, the drives brake on their own once its heartbeat stops; the mission stops (emergency
+  // stop), once. A cycle counts for at most two periods, so that this node's own stall (a hung
+  // hil-master continued) is not taken for the speed controller's.
+  void WatchLayer3(nanoseconds wall) {
+    const nanoseconds step = std::min<nanoseconds>(wall - last_watch_, 2 * period_);
+    last_watch_ = wall;
+    if (states_arrived_) layer3_silent_ = nanoseconds(0);
+    else layer3_silent_ += step;
+    states_arrived_ = false;
+    if (!have_states_ || layer3_lost_ || layer3_silent_ <= kLayer3Timeout) return;
+    layer3_lost_ = true;
+    alarms_.Raise(hil_SEVERITY_CRITICAL, hil_ALARM_SPEED_CONTROLLER_LOST, wall,
+                  "no winch states from the speed controller for %.2f s: emergency stop",
+                  std::chrono::duration<double>(layer3_silent_).count());
+    EmergencyStop(wall, "the speed controller lost");
+  }
+
   // --- one control cycle (k: cycle number, now: its time) ----------------------------------
   void Cycle(std::int64_t k, nanoseconds now) {
     now_ = now;
@@ -433,6 +453,7 @@ class MasterNode {
       TakeCommands();
       ApplyCommands(now);
       if (k % planner_every_ == 0) WatchSensors(now);
+      WatchLayer3(now);
       Cycle(k, now);
       if (health_due.Due(now)) PublishHealth(now, hil_NODE_RUNNING);
     }
@@ -555,6 +576,12 @@ class MasterNode {
   static constexpr nanoseconds kSensorTimeout{500'000'000};  ///< 5 layer-1 periods
   std::uint32_t reported_flags_ = 0;
   nanoseconds last_sensors_{0};
+  nanoseconds last_watch_{0};     ///< real time: WatchLayer3's last cycle
+  nanoseconds layer3_silent_{0};  ///< real time: this loop's time without winch states
+  bool states_arrived_ = false, layer3_lost_ = false;
+  /// Real time: layer 3 publishes its winch states every 5 ms; 50 periods without one is a
+  /// speed controller gone or hung (the drives' own heartbeat timeout is 250 ms).
+  static constexpr nanoseconds kLayer3Timeout{std::chrono::milliseconds(250)};
   bool sensors_missing_ = false;
   std::uint64_t reported_rejected_ = 0;
   control::PlannerOutput plan_{};

@@ -72,6 +72,7 @@ struct Node {
   bool ready = false;
   std::optional<ExitStatus> exit;
   std::uint64_t peak_rss = 0;
+  bool down_by_plan = false;  ///< killed by a node fault of the plan: its end is not a failure
 };
 
 enum Token : dds_attach_t { kHealth = 1, kStatus, kAck, kVerdict, kAlarm, kTruth };
@@ -122,6 +123,13 @@ class Run {
     ShiftLockstepCpus(rig_, a_.cpu_slot);
     if (a_.mode.empty()) lockstep_mode_ = scenario_.mode == config::ScenarioMode::kLockstep;
     else lockstep_mode_ = a_.mode == "lockstep";
+    for (std::size_t i = 0; i < scenario_.faults.size(); ++i)
+      if (lockstep_mode_ && config::IsNodeFault(scenario_.faults[i].kind))
+        throw RunError("faults[" + std::to_string(i) + "] (" +
+                           std::string(config::FaultKindName(scenario_.faults[i].kind)) +
+                           ") needs real time: in lockstep the rig's time stops with a node that stops; run it with "
+                           "--mode realtime",
+                       2);
     for (const RoleConfig& r : rig_.roles)
       if (lockstep_mode_ && !r.lockstep)
         throw RunError("role " + r.role + " (" + r.name +
@@ -288,6 +296,7 @@ class Run {
                      dds::ReaderOptions{false});
 
     w_cmd_.emplace(*part_, *t_cmd_);
+    w_fault_.emplace(*part_, *t_fault_);
     ws_->Attach(*r_health_, kHealth);
     ws_->Attach(*r_status_, kStatus);
     ws_->Attach(*r_ack_, kAck);
@@ -395,6 +404,7 @@ class Run {
       if (sample_rss) n.peak_rss = std::max(n.peak_rss, n.proc->PeakResidentBytes());
       if (auto st = n.proc->Poll()) {
         n.exit = st;
+        if (n.down_by_plan) continue;  // the plan killed it (a node fault)
         death_seen_ = true;
         const fs::path log = fs::path(out_) / "logs" / (n.cfg.name + ".log");
         // Exit code 2 before the run began: the node refused what it was given (docs/operating.md,
@@ -652,6 +662,63 @@ class Run {
     awaited_truth_.reset();
   }
 
+  // Node faults (real time only): at a fault's start hil-rig kills or stops the node's process,
+  // at its end continues it or starts it again, and publishes each change on hil/fault_event.
+  void ActOnNodes(double t_s) {
+    node_fault_state_.resize(scenario_.faults.size(), 0);
+    for (std::size_t i = 0; i < scenario_.faults.size(); ++i) {
+      const config::FaultSpec& f = scenario_.faults[i];
+      int& state = node_fault_state_[i];
+      if (!config::IsNodeFault(f.kind) || state == 2) continue;
+      Node* n = nullptr;
+      for (Node& x : nodes_)
+        if (x.cfg.role == f.target) n = &x;
+      if (n == nullptr || !n->proc) continue;  // external: nothing of it to act on
+      if (state == 0 && t_s >= f.start_s) {
+        if (f.kind == config::FaultKind::kNodeStop) {
+          n->proc->Signal(SIGSTOP);
+        } else {
+          n->down_by_plan = true;
+          n->proc->Signal(SIGKILL);
+        }
+        state = f.kind == config::FaultKind::kNodeKill ? 2 : 1;
+        PublishFaultEvent(i, true);
+      } else if (state == 1 && t_s >= f.end_s) {
+        if (f.kind == config::FaultKind::kNodeStop) {
+          n->proc->Signal(SIGCONT);
+        } else {
+          if (!n->exit) n->exit = n->proc->Stop(std::chrono::milliseconds(1000));  // reaped
+          const std::string log = (fs::path(out_) / "logs" / (n->cfg.name + ".log")).string();
+          n->proc.emplace(n->argv, log, std::vector<int>{}, false, n->pass_fds);
+          n->exit.reset();
+          n->down_by_plan = false;
+        }
+        state = 2;
+        PublishFaultEvent(i, false);
+      }
+    }
+  }
+
+  void PublishFaultEvent(std::size_t i, bool active) {
+    const config::FaultSpec& f = scenario_.faults[i];
+    hil_FaultEvent e{};
+    e.seq = ++fault_seq_;
+    e.sample_time_ns = mono_.Now().count();
+    std::strncpy(e.source, kRigNodeName, sizeof(e.source) - 1);
+    e.fault_index = static_cast<std::uint32_t>(i);
+    std::strncpy(e.kind, std::string(config::FaultKindName(f.kind)).c_str(), sizeof(e.kind) - 1);
+    std::strncpy(e.target, f.target.c_str(), sizeof(e.target) - 1);
+    e.active = active;
+    w_fault_->Publish(e, mono_.Now());
+    const char* what = f.kind == config::FaultKind::kNodeStop ? (active ? "stopped" : "continued")
+                       : active                               ? "killed"
+                                                              : "started again";
+    if (progress_tty_) std::printf("\r\033[K");
+    std::printf("fault %zu (%s): %s %s at t = %s s\n", i, std::string(config::FaultKindName(f.kind)).c_str(),
+                f.target.c_str(), what, FormatG(sim_time_s_).c_str());
+    std::fflush(stdout);
+  }
+
   void PlayRealTime() {
     const nanoseconds t0 = mono_.Now();
     std::size_t next_event = 0;
@@ -666,6 +733,7 @@ class Run {
         Command(scenario_.mission[next_event], now);
         ++next_event;
       }
+      ActOnNodes(time::ToSeconds(now - t0));
       if (now - t0 >= final_time_) break;
       ws_->Wait(std::chrono::milliseconds(50));
       Progress(false);
@@ -1020,6 +1088,9 @@ class Run {
   std::optional<dds::Reader<hil_FaultEvent>> r_fault_;
   std::optional<dds::Reader<hil_GroundTruth>> r_truth_;
   std::optional<dds::Writer<hil_MissionCommand>> w_cmd_;
+  std::optional<dds::Writer<hil_FaultEvent>> w_fault_;  ///< node faults: hil-rig says when it acted
+  std::vector<int> node_fault_state_;                   ///< per fault: 0 to come, 1 acting, 2 done
+  std::uint64_t fault_seq_ = 0;
   std::optional<node::LockstepParticipant> lockstep_;
   std::optional<VerdictChannelReader> verdict_channel_;  ///< the monitor this run started reports here
   hil_MissionStatus status_{};

@@ -1,6 +1,7 @@
 #include "rig/monitor/reactions.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace hil::rig {
 namespace {
@@ -18,7 +19,8 @@ ReactionMonitor::ReactionMonitor(const std::vector<config::ReactionSpec>& reacti
       results_(reactions.size()),
       fault_start_s_(faults, -1.0),
       met_at_s_(reactions.size(), -1.0),
-      count_(reactions.size(), 0) {
+      count_(reactions.size(), 0),
+      held_since_s_(reactions.size(), -1.0) {
   alarms_.reserve(kMaxAlarms);
   for (std::size_t i = 0; i < spec_.size(); ++i) {
     results_[i].name = spec_[i].Name(i);
@@ -83,6 +85,17 @@ void ReactionMonitor::TakeState(std::uint8_t state, double t_s) {
   }
 }
 
+void ReactionMonitor::TakeWinchSpeeds(const double (&m_per_min)[8], double t_s) {
+  for (std::size_t i = 0; i < spec_.size(); ++i) {
+    if (spec_[i].kind != config::ReactionKind::kWinchesHeld) continue;
+    bool held = true;
+    for (double v : m_per_min) held = held && std::abs(v) < spec_[i].below_m_per_min;  // NaN: not held
+    if (!held) held_since_s_[i] = -1.0;
+    else if (held_since_s_[i] < 0.0) held_since_s_[i] = t_s;
+  }
+  Advance(t_s);
+}
+
 void ReactionMonitor::Advance(double t_s) {
   now_s_ = std::max(now_s_, t_s);
   for (std::size_t i = 0; i < spec_.size(); ++i) Judge(i);
@@ -118,6 +131,23 @@ void ReactionMonitor::Judge(std::size_t i) {
       out.value = count_[i];
       out.evaluated = start >= 0.0;
       out.passed = count_[i] == 0;
+      break;
+    case config::ReactionKind::kWinchesHeld:
+      // Held now, since `held_since`: the time from the fault's start (0 if held before it).
+      // Not held now: open until its time is over, failed after (a winch that moves again
+      // fails it again, to the end).
+      if (start < 0.0) {
+        out.evaluated = out.passed = false;
+        out.value = 0.0;
+      } else if (held_since_s_[i] >= 0.0) {
+        out.value = std::max(0.0, held_since_s_[i] - start);
+        out.evaluated = true;
+        out.passed = out.value <= r.within_s + 1e-9;
+      } else {
+        out.value = std::max(0.0, now_s_ - start);
+        out.evaluated = now_s_ > start + r.within_s;
+        out.passed = false;
+      }
       break;
   }
 }

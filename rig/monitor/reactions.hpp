@@ -1,6 +1,7 @@
 // The controllers' reactions to a scenario's faults, judged as a run goes (docs/scenarios.md,
 // "Reactions"): an alarm raised within a time of a fault's start, an alarm never raised, the
-// mission in a state within a time, no critical alarm before the fault. Each reaction is one
+// mission in a state within a time, no critical alarm before the fault, the winches held (every
+// true winch speed under a limit) within a time and to the end. Each reaction is one
 // criterion of the verdict, after Section II.E's. Pure: events come in as arguments with their
 // sample times; no clock, no I/O, no allocation after construction.
 #pragma once
@@ -36,6 +37,8 @@ class ReactionMonitor {
   void TakeAlarm(std::uint32_t code, int severity, double t_s);
   /// The mission's state (hil MissionState value) at `t_s`.
   void TakeState(std::uint8_t state, double t_s);
+  /// The winches' true speeds (hil/ground_truth winch_speed_m_per_min) at `t_s`.
+  void TakeWinchSpeeds(const double (&m_per_min)[8], double t_s);
   /// The run's time has reached `t_s` (a reaction whose time is over is judged).
   void Advance(double t_s);
 
@@ -53,6 +56,7 @@ class ReactionMonitor {
   std::vector<double> fault_start_s_;  ///< < 0: not begun
   std::vector<double> met_at_s_;       ///< when the reaction was seen (< 0: not yet)
   std::vector<std::uint32_t> count_;   ///< no_alarm, no_critical_before: how many
+  std::vector<double> held_since_s_;   ///< winches_held: since when every winch is below (< 0: not now)
   /// The alarms seen so far (code, time), for a fault event that arrives after the alarms it
   /// caused (two writers' samples are not ordered); the first kMaxAlarms are kept.
   static constexpr std::size_t kMaxAlarms = 512;

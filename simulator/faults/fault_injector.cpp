@@ -38,6 +38,7 @@ std::size_t FaultInjector::Advance(double t, model::Plant& plant, const model::P
   std::size_t n = 0;
   for (std::size_t i = 0; i < plan_.size(); ++i) {
     const config::FaultSpec& f = plan_[i];
+    if (config::IsNodeFault(f.kind)) continue;  // hil-rig acts on the node and says when
     const bool now = f.ActiveAt(t);
     if (now == active_[i] || (now && done_[i])) continue;
     active_[i] = now;

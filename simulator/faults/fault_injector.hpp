@@ -41,7 +41,9 @@ class FaultInjector {
 
   /// Moves the faults' time on to `t`: faults that begin or end at or before `t` change state,
   /// and the plant gets the hydraulic, cable, buoyancy and current faults now acting (plant
-  /// setters). Writes the changes into `out` (in plan order) and returns how many there were.
+  /// setters). Writes the changes into `out` (in plan order) and returns how many there were;
+  /// the CAN faults are there too (hil-faultbox acts them out on the same time), node faults not
+  /// (hil-rig acts on the process and publishes their events).
   /// `last_input` is what the drives applied last: a valve stuck without a value stays there.
   std::size_t Advance(double t, model::Plant& plant, const model::PlantInput& last_input,
                       std::array<FaultTransition, kMaxFaults>& out);

@@ -64,6 +64,13 @@ add_test(NAME rig_faults
          COMMAND ${HIL_LEASE} bash ${CMAKE_CURRENT_SOURCE_DIR}/system/rig_faults.sh $<TARGET_FILE:hil-rig>
                  ${PROJECT_SOURCE_DIR}/rig/scenarios/faults ${HIL_RIG_RUNS}/faults {domain})
 set_tests_properties(rig_faults PROPERTIES LABELS system TIMEOUT 1200 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean)
+# The real-time selection (rig/scenarios/faults/realtime): node faults (a killed, hung and
+# restarted controller node) and real-time copies of library scenarios, one at a time (RUN_SERIAL:
+# their reaction times are wall time).
+add_test(NAME rig_faults_realtime
+         COMMAND hil-rig test ${PROJECT_SOURCE_DIR}/rig/scenarios/faults/realtime --out ${HIL_RIG_RUNS}/faults-realtime
+                 --jobs 1)
+set_tests_properties(rig_faults_realtime PROPERTIES LABELS system TIMEOUT 600 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean)
 add_test(NAME rig_faults_open
          COMMAND hil-rig test ${PROJECT_SOURCE_DIR}/rig/scenarios/faults/open --out ${HIL_RIG_RUNS}/faults-open)
 set_tests_properties(rig_faults_open PROPERTIES LABELS open TIMEOUT 600 FIXTURES_REQUIRED rig_clean)
@@ -100,6 +107,10 @@ hil_bad_input(rig_bad_scenario_range "too_deep.yaml;mission\\[0\\].target_depth_
 hil_bad_input(rig_bad_domain_base "--domain-base: 231 with;expected a base of at most"
               ${HIL_RIG} test ${PROJECT_SOURCE_DIR}/rig/scenarios --domain-base 231 --out ${BADRIG}/out-domain-base)
 hil_bad_input(rig_bad_scenario_faults "faults.yaml;key 'faults\\[0\\].kind';value 'stuck' is not a fault kind;expected one of sensor_bias" ${HIL_RIG} run ${BADRIG}/faults.yaml --out ${BADRIG}/out)
+hil_bad_input(rig_faultbox_one_bus "--can;socketcan://vcan0;one bus;hil-faultbox" ${HIL_RIG} run
+              ${PROJECT_SOURCE_DIR}/rig/scenarios/faults/can_hold.yaml --can socketcan://vcan0 --out ${BADRIG}/out)
+hil_bad_input(rig_node_fault_lockstep "faults\\[0\\];node_kill;needs real time" ${HIL_RIG} run
+              ${PROJECT_SOURCE_DIR}/rig/scenarios/faults/realtime/node_kill.yaml --mode lockstep --out ${BADRIG}/out)
 hil_bad_input(rig_bad_scenario_unknown_key "typo.yaml;duraton_s;unknown key" ${HIL_RIG} run ${BADRIG}/typo.yaml --out ${BADRIG}/out)
 hil_bad_input(rig_bad_exec "no_exec.yaml;roles.master.exec;no-such-master;expected" ${HIL_RIG} run --rig ${BADRIG}/no_exec.yaml --out ${BADRIG}/out)
 hil_bad_input(rig_bad_role "unknown_role.yaml;roles.recorder;unknown key" ${HIL_RIG} run --rig ${BADRIG}/unknown_role.yaml --out ${BADRIG}/out)
@@ -110,7 +121,7 @@ add_test(NAME rig_node_never_ready COMMAND ${CMAKE_COMMAND}
          -DCODE=1 "-DMATCH=not ready after 3 s: hil-master \\(master\\) never reported its health"
          -P ${CMAKE_CURRENT_SOURCE_DIR}/system/expect_exit.cmake)
 set_tests_properties(rig_node_never_ready PROPERTIES LABELS system TIMEOUT 60 RUN_SERIAL TRUE)
-foreach(node hil-simulator hil-master hil-speed-controller hil-monitor)
+foreach(node hil-simulator hil-master hil-speed-controller hil-monitor hil-faultbox)
   add_test(NAME node_help_${node} COMMAND ${node} --help)
   set_tests_properties(node_help_${node} PROPERTIES LABELS system PASS_REGULAR_EXPRESSION "--config")
 endforeach()
@@ -119,4 +130,8 @@ hil_bad_input(node_bad_domain_hil-speed-controller "--domain;500" $<TARGET_FILE:
 hil_bad_input(node_bad_domain_hil-master "--domain;500" $<TARGET_FILE:hil-master> --domain 500)
 hil_bad_input(node_bad_domain_hil-monitor "--domain;500" $<TARGET_FILE:hil-monitor> --domain 500)
 hil_bad_input(node_bad_can_uri "--can;tcp://x;expected" $<TARGET_FILE:hil-simulator> --can tcp://x)
+hil_bad_input(node_bad_domain_hil-faultbox "--domain;500" $<TARGET_FILE:hil-faultbox> --domain 500
+              --cabinet udp://1@127.0.0.1:2 --plant udp://3@127.0.0.1:4)
+hil_bad_input(faultbox_bad_link "--plant;tcp://x;expected" $<TARGET_FILE:hil-faultbox> --cabinet udp://1@127.0.0.1:2
+              --plant tcp://x)
 hil_bad_input(node_bad_params "--params;/nonexistent" $<TARGET_FILE:hil-master> --params /nonexistent)

@@ -4,6 +4,8 @@
 // no alarm or no fault) refused with the file, key, value and what was expected.
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include <cmath>
 #include <string>
 
@@ -69,8 +71,12 @@ TEST(FaultPlan, EveryKindParsesWithItsParameters) {
                  "  - {kind: can_inject, target: to_plant, at_s: 10, can_id: 0x201, data: [0, 1, 255], rate_hz: 50}\n"
                  "  - {kind: can_babble, at_s: 10, can_id: 1, rate_hz: 5000}\n"
                  "  - {kind: can_bus_load, at_s: 10, percent: 60}\n"));
-  ASSERT_EQ(s.faults.size(), AllFaultKinds().size());
-  for (std::size_t i = 0; i < s.faults.size(); ++i) EXPECT_EQ(s.faults[i].kind, AllFaultKinds()[i]) << i;
+  // Every kind but the node faults, which need real time (below).
+  std::vector<FaultKind> lockstep_kinds;
+  for (FaultKind k : AllFaultKinds())
+    if (!IsNodeFault(k)) lockstep_kinds.push_back(k);
+  ASSERT_EQ(s.faults.size(), lockstep_kinds.size());
+  for (std::size_t i = 0; i < s.faults.size(); ++i) EXPECT_EQ(s.faults[i].kind, lockstep_kinds[i]) << i;
   const FaultSpec& bias = s.faults[0];
   EXPECT_EQ(bias.signal, FaultSignal::kDepth);
   EXPECT_EQ(bias.index, 1);
@@ -102,6 +108,30 @@ TEST(FaultPlan, EveryKindParsesWithItsParameters) {
   EXPECT_EQ(s.faults[29].bus, FaultBusTarget::kBus) << "injections go to both sides by default";
   EXPECT_EQ(s.faults[30].value, 60.0);
   for (FaultKind k : AllFaultKinds()) EXPECT_NE(FaultKindName(k), "?");
+}
+
+TEST(FaultPlan, NodeFaultsNeedRealTimeAndTheirDurations) {
+  const std::string rt = "name: f\nmode: realtime\nduration_s: 60\ninitial: {depth_m: 20}\nmission: []\nfaults:\n";
+  const Scenario s = Parse(rt +
+                           "  - {kind: node_kill, target: speed_controller, at_s: 10}\n"
+                           "  - {kind: node_stop, target: master, at_s: 20, duration_s: 1}\n"
+                           "  - {kind: node_restart, target: master, at_s: 30, duration_s: 2}\n");
+  ASSERT_EQ(s.faults.size(), 3u);
+  EXPECT_EQ(s.faults[0].kind, FaultKind::kNodeKill);
+  EXPECT_TRUE(std::isinf(s.faults[0].end_s));
+  EXPECT_EQ(s.faults[1].target, "master");
+  EXPECT_DOUBLE_EQ(s.faults[2].end_s, 32.0);
+  EXPECT_EQ(ErrorOf(With("  - {kind: node_kill, target: speed_controller, at_s: 10}\n")).key(), "faults[0].kind")
+      << "lockstep refuses node faults";
+  EXPECT_EQ(ErrorOf(rt + "  - {kind: node_stop, target: master, at_s: 10}\n").key(), "faults[0].duration_s");
+  EXPECT_EQ(ErrorOf(rt + "  - {kind: node_kill, target: master, at_s: 10, duration_s: 3}\n").key(),
+            "faults[0].duration_s");
+  EXPECT_EQ(ErrorOf(rt + "  - {kind: node_kill, target: simulator, at_s: 10}\n").key(), "faults[0].target");
+  EXPECT_EQ(ErrorOf(rt + "  - {kind: node_stop, target: master, at_s: 10, duration_s: 5}\n"
+                         "  - {kind: node_restart, target: master, at_s: 12, duration_s: 1}\n")
+                .key(),
+            "faults[1]")
+      << "one fault on a node's process at a time";
 }
 
 TEST(FaultPlan, BadCanFaultsAreRefusedWithTheKey) {

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "hil.h"
 
 namespace hil::rig {
@@ -116,6 +118,42 @@ TEST(ReactionMonitor, NoCriticalAlarmBeforeTheFault) {
   // Not evaluated until the fault begins.
   ReactionMonitor open({r}, 1);
   EXPECT_FALSE(open.Results()[0].evaluated);
+}
+
+// winches_held: every winch under its limit within the time, and still at the end.
+TEST(ReactionMonitor, TheWinchesHeldWithinTheirTimeAndToTheEnd) {
+  ReactionSpec r;
+  r.kind = ReactionKind::kWinchesHeld;
+  r.within_s = 2.0;
+  r.below_m_per_min = 0.05;
+  const double moving[8] = {1.5, 1.5, 1.5, 1.5, 1.4, 1.4, 1.4, 1.4};
+  const double held[8] = {0.0, 0.01, -0.02, 0.0, 0.0, 0.0, 0.049, 0.0};
+  const double one_creeps[8] = {0.0, 0.0, 0.0, 0.3, 0.0, 0.0, 0.0, 0.0};
+  const double nan_speed[8] = {0.0, 0.0, 0.0, std::nan(""), 0.0, 0.0, 0.0, 0.0};
+  ReactionMonitor m({r}, 1);
+  m.TakeWinchSpeeds(held, 10.0);
+  EXPECT_FALSE(m.Results()[0].evaluated) << "no fault yet";
+  m.TakeFault(0, true, 60.0);
+  m.TakeWinchSpeeds(moving, 60.0);
+  m.TakeWinchSpeeds(moving, 61.0);
+  EXPECT_FALSE(m.Results()[0].evaluated) << "open within its 2 s";
+  m.TakeWinchSpeeds(held, 61.5);
+  m.TakeWinchSpeeds(held, 70.0);
+  EXPECT_TRUE(m.Results()[0].passed);
+  EXPECT_DOUBLE_EQ(m.Results()[0].value, 1.5);
+  m.TakeWinchSpeeds(one_creeps, 80.0);
+  EXPECT_TRUE(m.Results()[0].evaluated);
+  EXPECT_FALSE(m.Results()[0].passed) << "a winch that moves again fails it";
+  m.TakeWinchSpeeds(held, 81.0);
+  EXPECT_FALSE(m.Results()[0].passed) << "held again 21 s after the fault: too late";
+  EXPECT_DOUBLE_EQ(m.Results()[0].value, 21.0);
+
+  ReactionMonitor n({r}, 1);
+  n.TakeFault(0, true, 60.0);
+  n.TakeWinchSpeeds(nan_speed, 60.5);
+  n.TakeWinchSpeeds(nan_speed, 63.0);
+  EXPECT_TRUE(n.Results()[0].evaluated);
+  EXPECT_FALSE(n.Results()[0].passed) << "a NaN speed is not held";
 }
 
 }  // namespace

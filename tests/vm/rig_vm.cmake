@@ -12,15 +12,14 @@
 #           <build>/vm-results/rig.
 #
 # Under qemu's software emulation (no KVM, 2 vCPUs with multi-threaded TCG) the rig ran the
-# full default scenario (1380 s simulated) in 1313 s, 1.05x real time, on the 2-core machine
-# with nothing else running (the whole VM 1326 s; the latest measurement on this machine type).
+# full default scenario (1380 s simulated) in 962 s, 1.4x real time, on the 2-core machine.
 # Each system call is dear under TCG, and the factor drops to a small fraction while other jobs
-# load both cores: the test is RUN_SERIAL. So vm_rig runs the full default scenario with a
-# ctest TIMEOUT of 3600 s.
-# -DHIL_VM_RIG_DURATION=180 runs it shortened to that many simulated seconds (the 60 s ramp and
-# 120 s of cruise at 1.5 m/min) for a quick check: guest_rig.sh writes a copy of
-# rig/scenarios/default.yaml with that duration_s (hil-rig has no duration flag) and
-# final_depth_error_m relaxed to 30 m (a shortened dive cannot reach 40 m).
+# load both cores: the test is RUN_SERIAL, with a ctest TIMEOUT of 3600 s.
+# By default (HIL_VM_RIG_DURATION=180) it runs the default scenario shortened to 180 simulated
+# seconds (the 60 s ramp and 120 s of cruise at 1.5 m/min), which is what its checks need (the
+# rig's frames on vcan0, the replay); -DHIL_VM_RIG_DURATION= (empty) runs it whole. Shortened,
+# guest_rig.sh writes a copy of rig/scenarios/default.yaml with that duration_s (hil-rig has no
+# duration flag) and final_depth_error_m relaxed to 30 m (a shortened dive cannot reach 40 m).
 #
 # The run uses a copy of rig/rig.yaml whose hil-monitor gets --node-timeout 60 (guest_rig.sh;
 # the most hil-monitor accepts):
@@ -30,7 +29,7 @@
 #
 # HIL_VM_RIG_BUILD: the build tree whose hil-rig and nodes run in the guest (default this one;
 # another tree's binaries can be used without building them here).
-set(HIL_VM_RIG_DURATION "" CACHE STRING
+set(HIL_VM_RIG_DURATION "180" CACHE STRING
     "vm_rig: empty runs the full default scenario; N runs it shortened to N simulated seconds")
 set(HIL_VM_RIG_TIMEOUT 3600 CACHE STRING "vm_rig: ctest TIMEOUT, s")
 set(HIL_VM_RIG_BUILD "" CACHE PATH "vm_rig: build tree with rig/hil-rig and bin/ (empty: this one)")
@@ -65,3 +64,18 @@ add_test(NAME vm_rig
          WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 set_tests_properties(vm_rig PROPERTIES LABELS vm TIMEOUT ${HIL_VM_RIG_TIMEOUT} RUN_SERIAL TRUE
                      FIXTURES_REQUIRED vm_guest)
+
+# vm_faultbox: a CAN fault through hil-faultbox between vcan0 (the simulator's drives) and vcan1
+# (the speed controller), lockstep, with candump on both interfaces: the frames missing on one
+# side are the frames the fault box reports lost (tests/vm/guest_faultbox.sh, docs/vm.md).
+add_test(NAME vm_faultbox
+         COMMAND ${CMAKE_COMMAND} -E env
+                 HIL_VM_CACHE=${CMAKE_BINARY_DIR}/vm-cache
+                 HIL_VM_RESULTS=${CMAKE_BINARY_DIR}/vm-results/faultbox
+                 HIL_VM_TIMEOUT=880
+                 HIL_VM_MEM=2048
+                 HIL_VM_SMP=2
+                 bash ${CMAKE_CURRENT_LIST_DIR}/run_in_vm.sh ${CMAKE_CURRENT_LIST_DIR}/guest_faultbox.sh
+                 --build ${_hil_vm_rig_build}
+         WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+set_tests_properties(vm_faultbox PROPERTIES LABELS vm TIMEOUT 900 RUN_SERIAL TRUE FIXTURES_REQUIRED vm_guest)

@@ -488,7 +488,7 @@ void MonitorNode::Evaluate(const hil_GroundTruth& g) {
   s.true_heel_rad = g.heel_rad;
   s.true_trim_rad = g.trim_rad;
   req_.Add(s);
-  reactions_.Advance(s.t_s);
+  reactions_.TakeWinchSpeeds(g.winch_speed_m_per_min, s.t_s);
   PublishVerdict(g.sample_time_ns);
   AddRow(g);
 }
