@@ -102,9 +102,12 @@ class MasterNode {
     hil_SensorReadings s;
     while (r_sensors_.TakeOne(s)) {
       ++counters_.messages_received;
-      if (Lockstep()) sensors_window_.Put(s);
-      else UseSensors(s);
-      last_sensors_ = mono_.Now();
+      if (Lockstep()) {
+        sensors_window_.Put(s);  // its step takes it, and notes the time (simulated)
+      } else {
+        UseSensors(s);
+        last_sensors_ = mono_.Now();
+      }
     }
   }
   void UseSensors(const hil_SensorReadings& s) {
@@ -303,10 +306,10 @@ class MasterNode {
     }
   }
 
-  // Sensors missing (real time: none for sensor_timeout) or implausible (samples the reader
+  // Sensors missing (none for kSensorTimeout of the node's time) or implausible (samples the reader
   // rejected: NaN, out of the documented range): one alarm per change.
   void WatchSensors(nanoseconds wall) {
-    if (!Lockstep()) {
+    {  // `wall` and last_sensors_: the node's clock (simulated in lockstep)
       const bool missing = wall - last_sensors_ > kSensorTimeout;
       if (missing && !sensors_missing_)
         alarms_.Raise(hil_SEVERITY_CRITICAL, hil_ALARM_SENSORS_MISSING, now_,
@@ -512,11 +515,17 @@ class MasterNode {
       // Data of this step: the sensor readings of t_k when layer 1 runs, the winch states of
       // the previous step (layer 3 publishes them right after it reports that step done, so
       // they may still be on their way).
-      if (k % planner_every_ == 0) {
+      // A step whose tick says the simulator published no sensor readings (a dropout) goes on
+      // without, as in real time: layer 1 keeps the last readings, and after kSensorTimeout of
+      // simulated time ALARM_SENSORS_MISSING.
+      if (k % planner_every_ == 0 && tick.sensors_published) {
         if (!WaitFor([&] { return sensors_window_.At(k) != nullptr; }, "hil/sensor_readings from hil-simulator", k))
           break;
         UseSensors(*sensors_window_.At(k));
         sensors_window_.Release(k + 1);
+        last_sensors_ = now;
+      } else if (k % planner_every_ == 0) {
+        sensors_window_.Release(k + 1);  // the window moves on past the step without a sample
       }
       if (k > 0) {
         if (!WaitFor([&] { return states_window_.At(k - 1) != nullptr; }, "hil/winch_states from the speed controller",

@@ -161,8 +161,20 @@ class SpeedControllerNode {
       if (held) st.fault_flags[i] |= hil_WINCH_FAULT_DRIVE_RESTARTED;
       // Lost inputs: the safe output (valve closed, drive disabled) and the law's state reset,
       // so that it starts clean when they come back; a NaN from the law is never passed on.
-      const control::WinchSpeedInput in{
+      // A brake that does not hold: the winch turns while its drive reports the brake on. The
+      // winch is then held at rest on its valve instead of braked (docs/controller.md, "Brake
+      // check").
+      const bool brake_on = !stale && !is_lost && (m.status_word & can::kStatusBrakeEngaged) != 0;
+      if (supervisor_.BrakeFailed(brake_on, m.speed_rad_s, supervised_[i], t) && !(brake_failed_ & bit)) {
+        brake_failed_ |= bit;
+        alarms_.Raise(hil_SEVERITY_ERROR, hil_ALARM_BRAKE_FAILED, now,
+                      "winch %s turns at %.2f rad/s with its brake on: the brake does not hold; held on its valve",
+                      config::kCableNames[i], m.speed_rad_s);
+      }
+      if (brake_failed_ & bit) st.fault_flags[i] |= hil_WINCH_FAULT_BRAKE_FAILED;
+      control::WinchSpeedInput in{
           instr_.speed_m_per_min[i], {m.speed_rad_s, m.pressure_pa}, instructions_ok && drive_ok};
+      in.brake_usable = !(brake_failed_ & bit);
       const control::WinchSpeedOutput u = loop_.Step(in, loop_state_[i], t, h);
       // A winch that does not follow its reference is faulted for good: its drive disabled (the
       // valve closed, the brake on) and the fault reported to hil-master in hil/winch_states.
@@ -431,6 +443,7 @@ class SpeedControllerNode {
   std::uint8_t reported_faulted_ = 0;                                   ///< bit i: winch i's fault alarmed
   std::uint8_t reported_drive_fault_ = 0;                               ///< bit i: drive i+1's fault alarmed
   std::uint8_t held_ = 0;                                               ///< bit i: drive i+1 rebooted, held
+  std::uint8_t brake_failed_ = 0;                                       ///< bit i: winch i's brake does not hold
   std::array<std::uint32_t, can::kNumDrives> reboots_seen_{};           ///< DriveView::reboots taken
   std::array<control::WinchSpeedState, can::kNumDrives> loop_state_{};  ///< each drive's
   can::Master master_;

@@ -29,10 +29,11 @@ WinchSpeedOutput WinchSpeedLoop::Step(const WinchSpeedInput& in, WinchSpeedState
     return out;
   }
   // Not commanded: the instruction is 0 and the reference has come to rest for brake_delay_s.
-  // The drive is disabled (its brake holds the drum) and the law starts clean on release.
+  // The drive is disabled (its brake holds the drum) and the law starts clean on release; with
+  // a brake that does not hold, the law holds the winch at rest on the valve.
   const bool idle = in.instruction_m_per_min == 0.0 && std::abs(x.filter.speed_rad_s) < brake_speed_rad_s_;
   x.idle_s = idle ? x.idle_s + h : 0.0;
-  if (x.idle_s >= brake_delay_s_) {
+  if (x.idle_s >= brake_delay_s_ && in.brake_usable) {
     if (!x.braked) {
       const double idle_s = x.idle_s;
       Reset(x);

@@ -33,6 +33,9 @@ struct WinchSpeedInput {
   /// False when the instruction or the drive's feedback is lost (or the drive faulted): the
   /// safe output is given and the state reset.
   bool inputs_ok = true;
+  /// False when the drive's brake does not hold (found slipping): the loop never disables the
+  /// drive to brake, it holds the winch on its valve instead.
+  bool brake_usable = true;
 };
 
 /// What the loop gives the valve.

@@ -30,6 +30,18 @@ WinchFault WinchSupervisor::Step(double reference_rad_s, double speed_rad_s, boo
   return x.fault;
 }
 
+bool WinchSupervisor::BrakeFailed(bool brake_on, double speed_rad_s, WinchSupervisorState& x, double t) const {
+  if (x.brake_failed) return true;
+  const bool slips = brake_on && std::isfinite(speed_rad_s) && std::abs(speed_rad_s) > p_.stall_speed_rad_s;
+  if (!slips) {
+    x.slipping_since_s = -1.0;
+    return false;
+  }
+  if (x.slipping_since_s < 0.0) x.slipping_since_s = t;
+  x.brake_failed = t - x.slipping_since_s >= p_.supervise_time_s;
+  return x.brake_failed;
+}
+
 const char* WinchFaultName(WinchFault f) {
   switch (f) {
     case WinchFault::kStalled:

@@ -22,6 +22,8 @@ struct WinchSupervisorState {
   double off_since_s = -1.0;      ///< since when the winch is beyond the error bound without progress (< 0: not beyond)
   double best_error_rad_s = 0.0;  ///< |x1 - x1d| then: progress is the error kProgressRadS below it
   WinchFault fault = WinchFault::kNone;  ///< latched
+  double slipping_since_s = -1.0;        ///< since when the winch turns while braked (< 0: not)
+  bool brake_failed = false;             ///< latched: its brake does not hold
 };
 
 /// The supervisor of speed_loop's bounds. A winch beyond `supervise_error_rad_s` of its
@@ -39,6 +41,10 @@ class WinchSupervisor {
   /// enabled drive (one the loop commands) is judged. Returns the latched fault; a new one is
   /// the return value differing from the state's before the call.
   WinchFault Step(double reference_rad_s, double speed_rad_s, bool enabled, WinchSupervisorState& x, double t) const;
+  /// One cycle at time t (s) of the brake check: a winch that turns faster than
+  /// `stall_speed_rad_s` for `supervise_time_s` while its drive reports its brake on (TPDO1
+  /// status bit 5) has a brake that does not hold. Returns the latched finding.
+  bool BrakeFailed(bool brake_on, double speed_rad_s, WinchSupervisorState& x, double t) const;
 
  private:
   config::SpeedLoopParams p_;

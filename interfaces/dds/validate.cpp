@@ -157,7 +157,7 @@ Validation Validate(const hil_WinchStates& s) noexcept {
       .Ranges("valve_v", s.valve_v, -kValveMax_v, kValveMax_v, kValve);
   for (int i = 0; i < 8; ++i)
     c.Enum("drive_state", Raw(s.drive_state[i]), hil_DRIVE_STATE_FAULT, "a DriveState (0..3)", i);
-  for (int i = 0; i < 8; ++i) c.Int("fault_flags", s.fault_flags[i], s.fault_flags[i] < 256u, "bits 0..7 only", i);
+  for (int i = 0; i < 8; ++i) c.Int("fault_flags", s.fault_flags[i], s.fault_flags[i] < 512u, "bits 0..8 only", i);
   return c.result();
 }
 

@@ -118,7 +118,8 @@ bool LockstepCoordinator::AllJoined() {
   return true;
 }
 
-void LockstepCoordinator::PublishTick(std::int64_t step, time::Nanoseconds publish_time) {
+void LockstepCoordinator::PublishTick(std::int64_t step, time::Nanoseconds publish_time, bool sensors_published) {
+  tick_.sensors_published = sensors_published;
   tick_.step = step;
   tick_.step_period_ns = period_.count();
   tick_.sample_time_ns = time::StepTime(step, period_).count();

@@ -122,7 +122,7 @@ class LockstepCoordinator {
   /// Takes pending done reports; true once every participant has joined.
   bool AllJoined();
   /// Publishes the tick of step k (time k * period).
-  void PublishTick(std::int64_t step, time::Nanoseconds publish_time);
+  void PublishTick(std::int64_t step, time::Nanoseconds publish_time, bool sensors_published = false);
   /// Takes pending done reports; true when every participant due at `step` has finished it,
   /// `frames_received` (CAN frames the drives have received) covers what they sent, and, for a
   /// participant paced by its SYNCs, `synced_step` (the latest step whose SYNC the drives have

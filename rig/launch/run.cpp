@@ -518,6 +518,7 @@ class Run {
       if (lockstep_mode_ && awaited_truth_) continue;  // a second one of that time
       if (lockstep_mode_) awaited_truth_ = g;
       truth_ = g;
+      if (!have_truth_) first_truth_ns_ = g.sample_time_ns;
       have_truth_ = true;
     }
   }
@@ -1045,6 +1046,23 @@ class Run {
       in.alarms.push_back({al.sample_time_ns * 1e-9, al.source, sv < std::size(kSeverities) ? kSeverities[sv] : "?",
                            al.code, al.text, false});
     }
+    // Faults on the series' time axis: simulated in lockstep, since the first ground truth in
+    // real time (the stamps are the nodes' CLOCK_MONOTONIC there).
+    const auto series_s = [&](std::int64_t t_ns) {
+      return lockstep_mode_ ? t_ns * 1e-9 : static_cast<double>(t_ns - first_truth_ns_) * 1e-9;
+    };
+    for (std::size_t i = 0; i < scenario_.faults.size(); ++i) {
+      report::ReportFault rf;
+      rf.index = i;
+      rf.kind = std::string(config::FaultKindName(scenario_.faults[i].kind));
+      rf.target = scenario_.faults[i].target;
+      for (const hil_FaultEvent& e : fault_events_) {
+        if (e.fault_index != i) continue;
+        if (e.active && std::isnan(rf.began_s)) rf.began_s = series_s(e.sample_time_ns);
+        if (!e.active && std::isnan(rf.ended_s)) rf.ended_s = series_s(e.sample_time_ns);
+      }
+      in.faults.push_back(rf);
+    }
     in.series_csv = fs::path(out_) / "series.csv";
     try {
       const report::RunReportFiles f = report::WriteRunReport(in, out_);
@@ -1097,6 +1115,8 @@ class Run {
   hil_Verdict verdict_{};
   hil_GroundTruth truth_{};
   bool have_verdict_ = false, have_truth_ = false;
+  /// The first ground truth's time: in real time the origin of the series (hil-monitor's too).
+  std::int64_t first_truth_ns_ = 0;
   /// Lockstep: the time of the ground truth awaited, that one once in, one of that time out of
   /// range (and why), and bad ones of other times (counted).
   std::int64_t awaited_truth_ns_ = -1;

@@ -140,6 +140,11 @@ void PanelBridge::TakeAlarm(const hil_Alarm& a) {
   out_.Retain("alarms", alarms_.Json(std::max<std::int64_t>(t0_ns_, 0)));
 }
 
+void PanelBridge::TakeFault(const hil_FaultEvent& e) {
+  faults_.Add(e);
+  out_.Retain("faults", faults_.Json(std::max<std::int64_t>(t0_ns_, 0)));
+}
+
 bool PanelBridge::SnapshotDue(std::chrono::nanoseconds now) {
   if (now < next_snapshot_) return false;
   next_snapshot_ = now + update_period_;

@@ -82,6 +82,8 @@ class PanelBridge {
 
   /// An alarm of the rig, shown in the list.
   void TakeAlarm(const hil_Alarm& a);
+  /// A fault began or ended: shown in the fault list and as marks on the charts.
+  void TakeFault(const hil_FaultEvent& e);
 
   /// The live view is due at `now` (then the next is one update period later).
   bool SnapshotDue(std::chrono::nanoseconds now);
@@ -106,6 +108,7 @@ class PanelBridge {
   std::chrono::nanoseconds update_period_;
   CommandSink send_;
   web::AlarmList alarms_;
+  web::FaultList faults_;
   web::CommandLog commands_;
   std::map<std::uint64_t, PendingCommand> pending_;
   std::uint64_t next_command_id_ = 1;

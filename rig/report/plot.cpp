@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -209,6 +210,18 @@ std::string BuildScript(const Figure& f, const std::filesystem::path& csv, const
   line(fmt::format("stats data using {} name 'X' nooutput", Quote(f.xcolumn)));
   line("if (X_max > X_min) { set xrange [X_min:X_max] }");
   line("");
+  // Event marks: a dashed line on every panel, its label on the top one.
+  int tag = 0;
+  for (const Mark& m : f.marks) {
+    if (!std::isfinite(m.x)) continue;
+    ++tag;
+    line(fmt::format("set arrow {} from {:.6g}, graph 0 to {:.6g}, graph 1 nohead lc rgb '#c00000' dt 2 lw 1 front",
+                     tag, m.x, m.x));
+    line(
+        fmt::format("set label {} {} at {:.6g}, graph 0.97 right rotate by 90 offset -0.4,0 tc rgb '#c00000' "
+                    "font 'sans,8' front",
+                    tag, Quote(m.label), m.x));
+  }
   std::string layout = fmt::format("set multiplot layout {},1 margins {:.4f},{:.4f},{:.4f},{:.4f} spacing 0,{:.4f}", n,
                                    l, r, b, t, spacing);
   if (!f.title.empty()) layout += " title " + Quote(f.title) + " font 'sans,11'";
@@ -236,6 +249,7 @@ std::string BuildScript(const Figure& f, const std::filesystem::path& csv, const
                           Quote(c.label.empty() ? c.column : c.label));
     }
     line(plot);
+    if (i == 0 && tag > 0) line("unset label");  // the marks' labels on the top panel only
   }
   line("");
   line("unset multiplot");

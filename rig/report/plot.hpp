@@ -22,6 +22,13 @@ struct Panel {
   std::vector<Curve> curves;
 };
 
+/// A vertical line across every panel at `x` (an event: a fault's begin or end), labelled in
+/// the top panel.
+struct Mark {
+  double x = 0.0;
+  std::string label;
+};
+
 /// Panels stacked vertically (first on top) sharing one x axis; x tic labels and the x label
 /// are drawn under the bottom panel only. Labels and titles are drawn literally (gnuplot's
 /// "enhanced" markup is off, so '_' and '^' are not sub/superscripts); UTF-8 is fine and a
@@ -31,6 +38,7 @@ struct Figure {
   std::string xcolumn;  ///< CSV column for the x axis, e.g. "t"
   std::string xlabel;
   std::vector<Panel> panels;
+  std::vector<Mark> marks;  ///< drawn as dashed red lines; a mark whose x is not finite is left out
   int width_px = 1000;
   int height_px_per_panel = 260;
 };

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -336,6 +337,35 @@ void AlarmTable(std::string& h, const std::vector<ReportAlarm>& alarms) {
   h += "</table>\n";
 }
 
+void FaultTable(std::string& h, const std::vector<ReportFault>& faults) {
+  if (faults.empty()) return;
+  fmt::format_to(std::back_inserter(h), "<h2>Faults ({})</h2>\n", faults.size());
+  h += "<table class=\"faults\">\n<tr><th>#</th><th>kind</th><th>target</th><th>began (s)</th>"
+       "<th>ended (s)</th></tr>\n";
+  const auto when = [](double t) { return std::isfinite(t) ? fmt::format("{:.3f}", t) : std::string("-"); };
+  for (const auto& f : faults)
+    fmt::format_to(std::back_inserter(h),
+                   "<tr class=\"fault\"><td class=\"num\">{}</td><td>{}</td><td>{}</td><td class=\"num\">{}</td>"
+                   "<td class=\"num\">{}</td></tr>\n",
+                   f.index, Esc(f.kind), Esc(f.target), when(f.began_s), when(f.ended_s));
+  h += "</table>\n";
+}
+
+// Each fault's begin and end as marks on a figure; a fault shorter than 2 % of the run is one
+// mark (with its duration), so that its two labels do not overlap.
+void MarkFaults(Figure& fig, const std::vector<ReportFault>& faults, double run_s) {
+  for (const ReportFault& f : faults) {
+    const std::string what = fmt::format("fault {} {} {}", f.index, f.kind, f.target);
+    const double d = f.ended_s - f.began_s;
+    if (std::isfinite(d) && d < 0.02 * run_s) {
+      fig.marks.push_back({f.began_s, fmt::format("{} ({:g} s)", what, d)});
+      continue;
+    }
+    fig.marks.push_back({f.began_s, what});
+    fig.marks.push_back({f.ended_s, what + " ends"});
+  }
+}
+
 void Figures(std::string& h, const std::vector<FigureSlot>& slots) {
   h += "<h2>Figures</h2>\n";
   for (const auto& s : slots) {
@@ -451,7 +481,8 @@ RunReportFiles WriteRunReport(const RunReportInput& in, const fs::path& out_dir)
     } else {
       const fs::path attitude_csv = out_dir / "attitude.csv";
       WriteAttitudeCsv(csv, in.series_csv, attitude_csv);
-      const Figure figures[] = {DepthFigure(), AttitudeFigure(), WinchFigure(), SyncFigure()};
+      Figure figures[] = {DepthFigure(), AttitudeFigure(), WinchFigure(), SyncFigure()};
+      for (Figure& fig : figures) MarkFaults(fig, in.faults, in.simulated_s);
       const fs::path sources[] = {in.series_csv, attitude_csv, in.series_csv, in.series_csv};
       for (std::size_t i = 0; i < slots.size(); ++i) {
         const fs::path png = out_dir / slots[i].file;
@@ -485,6 +516,7 @@ RunReportFiles WriteRunReport(const RunReportInput& in, const fs::path& out_dir)
     fmt::format_to(std::back_inserter(h), "<p class=\"note series-missing\">{}</p>\n", Esc(missing_note));
   }
   CriteriaTable(h, in.criteria);
+  FaultTable(h, in.faults);
   Figures(h, slots);
   NodeTable(h, in.nodes);
   AlarmTable(h, in.alarms);

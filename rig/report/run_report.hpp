@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -44,6 +45,15 @@ struct ReportAlarm {
   bool acknowledged = false;
 };
 
+/// One fault of the scenario's plan, as the run saw it (its events on hil/fault_event).
+struct ReportFault {
+  std::size_t index = 0;
+  std::string kind;                                           ///< "sensor_bias", "can_loss", ...
+  std::string target;                                         ///< "depth2", "T3", "from_plant", ...
+  double began_s = std::numeric_limits<double>::quiet_NaN();  ///< the series' time; NaN: not seen
+  double ended_s = std::numeric_limits<double>::quiet_NaN();  ///< NaN: not seen (or until the end)
+};
+
 /// Everything the report of one run shows. Strings are UTF-8 and are HTML-escaped when written.
 struct RunReportInput {
   std::string scenario_name;  ///< page title
@@ -55,6 +65,7 @@ struct RunReportInput {
   std::vector<ReportCriterion> criteria;
   std::vector<ReportNode> nodes;
   std::vector<ReportAlarm> alarms;
+  std::vector<ReportFault> faults;  ///< marked on every figure, and listed
   /// The run's time series as CSV (header line first) with the columns t_s, depth_m,
   /// planned_depth_m, true_depth_m, heel_deg, trim_deg, instr1_m_per_min .. instr8_m_per_min,
   /// speed1_m_per_min .. speed8_m_per_min, sync_error_tension_m_per_min,
@@ -78,7 +89,8 @@ struct RunReportFiles {
 ///    attitude.png is drawn from;
 ///  - report.html, one self-contained page (inline CSS, figures embedded as data: URIs) with
 ///    the scenario name, the PASS/FAIL banner, mode, simulated and wall time, the real-time
-///    factor, the verdict table, the four figures, the node-health table and the alarm list.
+///    factor, the verdict table, the faults (when and on what; each begin and end also a
+///    dashed line on every figure), the four figures, the node-health table and the alarm list.
 /// Overwrites these files; any old figure not redrawn is removed.
 ///
 /// If the series is missing (see RunReportInput::series_csv), or gnuplot is not on PATH, the

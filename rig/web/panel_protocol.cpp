@@ -1,4 +1,6 @@
 #include "rig/web/panel_protocol.hpp"
+
+#include <algorithm>
 #include "config/units.hpp"
 
 #include <cmath>
@@ -458,6 +460,35 @@ std::string AlarmList::Json(std::int64_t t0_ns) const {
                     {"acknowledged_by", e.by}});
   }
   return Dump(json{{"type", "alarms"}, {"alarms", std::move(list)}});
+}
+
+void FaultList::Add(const hil_FaultEvent& e) {
+  Entry* f = nullptr;
+  for (Entry& x : faults_)
+    if (x.index == e.fault_index) f = &x;
+  if (f == nullptr) {
+    if (faults_.size() >= kMaxFaults) return;
+    faults_.push_back({e.fault_index, std::string(FixedText(e.kind)), std::string(FixedText(e.target))});
+    std::sort(faults_.begin(), faults_.end(), [](const Entry& a, const Entry& b) { return a.index < b.index; });
+    for (Entry& x : faults_)
+      if (x.index == e.fault_index) f = &x;
+  }
+  if (e.active && f->began_ns < 0) f->began_ns = e.sample_time_ns;
+  if (!e.active && f->ended_ns < 0) f->ended_ns = e.sample_time_ns;
+}
+
+std::string FaultList::Json(std::int64_t t0_ns) const {
+  const auto when = [t0_ns](std::int64_t t) {
+    return t < 0 ? json(nullptr) : json(std::max<std::int64_t>(0, t - t0_ns) * 1e-9);
+  };
+  json list = json::array();
+  for (const Entry& f : faults_)
+    list.push_back({{"index", f.index},
+                    {"kind", f.kind},
+                    {"target", f.target},
+                    {"began_s", when(f.began_ns)},
+                    {"ended_s", when(f.ended_ns)}});
+  return Dump(json{{"type", "faults"}, {"faults", std::move(list)}});
 }
 
 void CommandLog::AddSent(std::uint64_t command_id, std::string_view issuer, const PanelCommand& c) {

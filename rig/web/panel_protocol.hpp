@@ -14,6 +14,7 @@
 #include <string>
 #include <string_view>
 #include <variant>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -172,6 +173,28 @@ class AlarmList {
   };
   std::deque<Entry> alarms_;
   std::uint64_t next_id_ = 1;
+};
+
+/// The faults of the run as hil/fault_event announced them: each fault's kind, target and when it
+/// began and ended (the first kMaxFaults).
+class FaultList {
+ public:
+  static constexpr std::size_t kMaxFaults = 64;
+  /// A fault event: a fault began (`active`) or ended.
+  void Add(const hil_FaultEvent& e);
+  /// `{"type":"faults","faults":[{"index","kind","target","began_s","ended_s"},...]}` in plan
+  /// order; times in s since `t0_ns` (null: not yet); kind and target not UTF-8 have their bad
+  /// bytes replaced by U+FFFD.
+  std::string Json(std::int64_t t0_ns = 0) const;
+  std::size_t size() const { return faults_.size(); }
+
+ private:
+  struct Entry {
+    std::uint32_t index;
+    std::string kind, target;
+    std::int64_t began_ns = -1, ended_ns = -1;
+  };
+  std::vector<Entry> faults_;
 };
 
 /// The command log: every command from the panel, with its outcome (the last kMaxCommands).

@@ -110,11 +110,12 @@ void SimulatorNode::AdvanceFaults(nanoseconds t, nanoseconds stamp) {
   }
 }
 
-void SimulatorNode::PublishSensors(nanoseconds sample_time) {
-  if (plant_.SensorsDropped()) return;  // a dropout fault: no sample
+bool SimulatorNode::PublishSensors(nanoseconds sample_time) {
+  if (plant_.SensorsDropped()) return false;  // a dropout fault: no sample
   hil_SensorReadings s = plant_.SensorMessage(sample_time);
   w_sensors_.Publish(s, mono_.Now());
   ++counters_.messages_sent;
+  return true;
 }
 
 void SimulatorNode::PublishTruth(nanoseconds sample_time) {
@@ -222,10 +223,10 @@ int SimulatorNode::RunLockstep() {
     AdvanceFaults(t, t);
     const model::SensorReadings& sample = plant_.SampleSensors(t);
     drives_.Advance(t, sample.speed_rad_s, sample.load_pressure_pa);
-    if (due.SensorsDue(k)) PublishSensors(t);
+    const bool sensors = due.SensorsDue(k) && PublishSensors(t);
     if (due.TruthDue(k)) PublishTruth(t);
     if (health_due.DueAtStep(k, sync_period_, mono_.Now())) PublishHealth(t);
-    coordinator_->PublishTick(k, mono_.Now());
+    coordinator_->PublishTick(k, mono_.Now(), sensors);
     wait_start = mono_.Now();
     for (;;) {
       DrainCan();

@@ -55,7 +55,7 @@ class SimulatorNode {
 
  private:
   bool StepPlant(std::chrono::nanoseconds t);
-  void PublishSensors(std::chrono::nanoseconds sample_time);
+  bool PublishSensors(std::chrono::nanoseconds sample_time);  ///< false: none published (a dropout fault)
   void PublishTruth(std::chrono::nanoseconds sample_time);
   void AdvanceFaults(std::chrono::nanoseconds t, std::chrono::nanoseconds stamp);
   void Alarm(const AlarmEvent& e);

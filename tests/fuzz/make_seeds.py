@@ -187,7 +187,7 @@ def dds_seeds(dump):
         write("dds_validate", f"{typ}_{seen.get(typ, 0)}.bin", data)
         seen[typ] = seen.get(typ, 0) + 1
     # The lockstep types are not recorded: one of each, as the simulator and a node send them.
-    write("dds_validate", "LockstepTick.bin", bytes([10]) + struct.pack("<QqqqQ", 7, 35_000_000, 1, 7, 5_000_000))
+    write("dds_validate", "LockstepTick.bin", bytes([10]) + struct.pack("<QqqqQ?", 7, 35_000_000, 1, 7, 5_000_000, True))
     write("dds_validate", "LockstepDone.bin", bytes([11]) + struct.pack("<Qqq", 7, 35_000_000, 1) + b"\x0ahil-master" +
           struct.pack("<qqQ", 7, 8, 120))
 

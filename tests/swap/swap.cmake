@@ -6,6 +6,7 @@
 #   swap_bad_flag              an unknown flag: exit code 2, one line naming it
 #   swap_bad_value             a bad value: exit code 2, one line naming the flag and the value
 #   swap_pid_speed_controller  hil-rig runs the default scenario with the swapped-in controller
+#   swap_faults                a subset of the fault library with the swapped-in controller
 set(HIL_SWAP_SRC ${CMAKE_CURRENT_LIST_DIR}/pid_speed_controller)
 set(HIL_SWAP_BUILD ${CMAKE_BINARY_DIR}/swap-build)
 set(HIL_SWAP_BIN ${HIL_SWAP_BUILD}/pid-speed-controller)
@@ -44,3 +45,9 @@ add_test(NAME swap_pid_speed_controller
          COMMAND $<TARGET_FILE:hil-rig> run --rig ${HIL_SWAP_RIG} --out ${HIL_SWAP_RUN} --no-progress)
 set_tests_properties(swap_pid_speed_controller PROPERTIES LABELS system TIMEOUT 300 RUN_SERIAL TRUE
                      FIXTURES_REQUIRED swap_bin)
+
+# A subset of the fault library with the swapped-in controller (swap_faults.sh says which).
+add_test(NAME swap_faults
+         COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/swap_faults.sh $<TARGET_FILE:hil-rig> ${HIL_SWAP_RIG}
+                 ${PROJECT_SOURCE_DIR}/rig/scenarios/faults ${CMAKE_BINARY_DIR}/swap-faults)
+set_tests_properties(swap_faults PROPERTIES LABELS system TIMEOUT 900 RUN_SERIAL TRUE FIXTURES_REQUIRED swap_bin)

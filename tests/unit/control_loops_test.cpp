@@ -173,6 +173,24 @@ TEST(WinchSpeedLoop, ANotCommandedDriveIsDisabledAfterTheBrakeDelayAndReleasedBy
   EXPECT_FALSE(x.braked);
 }
 
+// A brake that does not hold: the loop never disables the drive to brake, it holds the winch at
+// rest on its valve (a creeping winch is driven back towards 0).
+TEST(WinchSpeedLoop, WithoutAUsableBrakeTheWinchIsHeldOnItsValve) {
+  const config::Params p;
+  WinchSpeedLoop loop(p, SpeedLaw::kArbfnnBsmc);
+  WinchSpeedState x = loop.InitialState();
+  const int delay_cycles = static_cast<int>(std::ceil(p.speed_loop.brake_delay_s / kH));
+  WinchSpeedInput in{0.0, {-5.0, 1.1e7}, true};
+  in.brake_usable = false;
+  WinchSpeedOutput out;
+  for (int k = 0; k < delay_cycles + 100; ++k) {
+    out = loop.Step(in, x, k * kH, kH);
+    ASSERT_TRUE(out.enabled) << "cycle " << k;
+  }
+  EXPECT_FALSE(x.braked);
+  EXPECT_GT(out.valve_v, 0.0) << "a winch creeping out (-5 rad/s) is driven back";
+}
+
 TEST(WinchSpeedLoop, AZeroInstructionWhileTheReferenceStillMovesKeepsTheDriveEnabled) {
   const config::Params p;
   WinchSpeedLoop loop(p, SpeedLaw::kPid);

@@ -105,7 +105,7 @@ TEST(Validate, WinchStates) {
   ExpectRejected<T>([](T& s) { s.valve_v[1] = 12.0; }, "valve_v", 1);
   ExpectRejected<T>([](T& s) { s.load_pressure_pa[0] = -kInf; }, "load_pressure_pa", 0);
   ExpectRejected<T>([](T& s) { SetRaw(s.drive_state[3], 4); }, "drive_state", 3);
-  ExpectRejected<T>([](T& s) { s.fault_flags[2] = 0x100; }, "fault_flags", 2);  // bits 0..7 only
+  ExpectRejected<T>([](T& s) { s.fault_flags[2] = 0x200; }, "fault_flags", 2);  // bits 0..8 only
 }
 
 TEST(Validate, MissionCommand) {

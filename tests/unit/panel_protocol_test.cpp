@@ -253,6 +253,43 @@ TEST(PanelProtocol, AlarmListKeepsIdsAndAcknowledgementsAndIsBounded) {
   EXPECT_EQ(j["alarms"][0]["id"], 13);  // the oldest went
 }
 
+// The fault list: one entry per fault of the plan, in plan order, its begin and end (null until
+// seen), times from the panel's origin; bounded; bad bytes of a name do not break the JSON.
+TEST(PanelProtocol, FaultListKeepsEachFaultsBeginAndEnd) {
+  FaultList l;
+  hil_FaultEvent e{};
+  e.fault_index = 1;
+  std::strcpy(e.kind, "can_hold");
+  std::strcpy(e.target, "T3");
+  e.active = true;
+  e.sample_time_ns = 70'000'000'000;
+  l.Add(e);
+  e.fault_index = 0;
+  std::strcpy(e.kind, "sensor_bias");
+  e.target[0] = static_cast<char>(0xFF);  // not UTF-8
+  e.target[1] = '\0';
+  e.sample_time_ns = 60'000'000'000;
+  l.Add(e);
+  e.fault_index = 1;
+  e.active = false;
+  e.sample_time_ns = 71'000'000'000;
+  l.Add(e);
+  l.Add(e);  // a repeat changes nothing
+  json j = json::parse(l.Json(10'000'000'000));
+  EXPECT_EQ(j["type"], "faults");
+  ASSERT_EQ(j["faults"].size(), 2u);
+  EXPECT_EQ(j["faults"][0]["index"], 0);
+  EXPECT_TRUE(j["faults"][0]["ended_s"].is_null());
+  EXPECT_DOUBLE_EQ(j["faults"][0]["began_s"].get<double>(), 50.0);
+  EXPECT_EQ(j["faults"][1]["kind"], "can_hold");
+  EXPECT_DOUBLE_EQ(j["faults"][1]["ended_s"].get<double>(), 61.0);
+  for (std::uint32_t i = 2; i < FaultList::kMaxFaults + 10; ++i) {
+    e.fault_index = i;
+    l.Add(e);
+  }
+  EXPECT_EQ(l.size(), FaultList::kMaxFaults);
+}
+
 TEST(PanelProtocol, CommandLogRecordsOutcomes) {
   CommandLog log;
   PanelCommand c;

@@ -201,6 +201,34 @@ TEST_F(RunReport, WritesFiguresAndEveryRow) {
   EXPECT_TRUE(Contains(html, "12.500"));
 }
 
+// The faults: a table, and each begin and end a dashed line on every figure (one mark for a
+// fault too short to show two); a fault not seen has no mark.
+TEST_F(RunReport, FaultsAreListedAndMarkedOnEveryFigure) {
+  ASSERT_TRUE(GnuplotAvailable()) << "gnuplot not found: install the Debian package gnuplot-nox";
+  RunReportInput in = SampleInput();
+  in.series_csv = dir_ / "series.csv";
+  WriteSeriesCsv(in.series_csv);
+  ReportFault a, b, c;
+  a = {0, "sensor_bias", "depth2", 10.0, 30.0};
+  b = {1, "drive_reboot", "T4", 20.0, 20.1};
+  c.index = 2;
+  c.kind = "cable_snap";
+  c.target = "M2";  // never seen: no mark
+  in.faults = {a, b, c};
+  const fs::path out = dir_ / "faults";
+  const std::string html = ReadAll(WriteRunReport(in, out).html);
+  EXPECT_EQ(Count(html, "<tr class=\"fault\">"), 3u);
+  EXPECT_TRUE(Contains(html, "<td>drive_reboot</td><td>T4</td><td class=\"num\">20.000</td>"));
+  EXPECT_TRUE(Contains(html, "<td>cable_snap</td><td>M2</td><td class=\"num\">-</td>"));
+  for (const char* gp : {"depth.gp", "attitude.gp", "winch_speeds.gp", "sync_errors.gp"}) {
+    const std::string script = ReadAll(out / gp);
+    EXPECT_EQ(Count(script, "set arrow "), 3u) << gp;
+    EXPECT_TRUE(Contains(script, "'fault 0 sensor_bias depth2 ends'")) << gp;
+    EXPECT_TRUE(Contains(script, "'fault 1 drive_reboot T4 (0.1 s)'")) << gp;
+    EXPECT_FALSE(Contains(script, "cable_snap")) << gp;
+  }
+}
+
 TEST_F(RunReport, PassBannerAndNoWallTime) {
   RunReportInput in = SampleInput();
   in.passed = true;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 namespace hil::control {
@@ -86,6 +87,24 @@ TEST_F(WinchSupervisorTest, ADisabledDriveOrANonFiniteSampleIsNotJudged) {
   EXPECT_EQ(x_.off_since_s, -1.0);
   EXPECT_STREQ(WinchFaultName(WinchFault::kRunaway), "running away");
   EXPECT_STREQ(WinchFaultName(WinchFault::kStalled), "stalled");
+}
+
+// The brake check: a winch that turns while its brake is on has a brake that does not hold;
+// a braked winch at rest, noise under the stall speed, or a turning winch without its brake on
+// does not.
+TEST_F(WinchSupervisorTest, AWinchTurningWhileBrakedHasAFailedBrake) {
+  double t = 0.0;
+  for (; t < 5.0; t += kH) EXPECT_FALSE(sup_.BrakeFailed(true, 0.01 * std::sin(t), x_, t));
+  for (; t < 10.0; t += kH) EXPECT_FALSE(sup_.BrakeFailed(false, 15.0, x_, t)) << "turning unbraked";
+  for (; t < 10.0 + p_.supervise_time_s - 0.01; t += kH) EXPECT_FALSE(sup_.BrakeFailed(true, -8.7, x_, t));
+  double found = -1.0;
+  for (; t < 12.0 && found < 0.0; t += kH)
+    if (sup_.BrakeFailed(true, -8.7, x_, t)) found = t;
+  EXPECT_NEAR(found, 10.0 + p_.supervise_time_s, 2 * kH);
+  EXPECT_TRUE(sup_.BrakeFailed(true, 0.0, x_, 13.0)) << "latched";
+  WinchSupervisorState y{};
+  EXPECT_FALSE(sup_.BrakeFailed(true, std::nan(""), y, 0.0));
+  EXPECT_FALSE(sup_.BrakeFailed(true, std::nan(""), y, 5.0)) << "a NaN speed is not a slip";
 }
 
 }  // namespace

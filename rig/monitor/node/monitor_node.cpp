@@ -392,6 +392,7 @@ void MonitorNode::PollAll() {
     ++counters_.messages_received;
     Record(fe);
     reactions_.TakeFault(fe.fault_index, fe.active, fe.sample_time_ns * 1e-9);
+    if (bridge_) bridge_->TakeFault(fe);
     spdlog::info("fault {} ({} on {}) {} at t = {:.3f} s", fe.fault_index, fe.kind, fe.target,
                  fe.active ? "began" : "ended", RigSeconds(fe.sample_time_ns));
   }

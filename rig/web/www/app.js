@@ -148,6 +148,7 @@ const state = {
   framePending: false,
   lastDraw: 0,
   charts: [],               // {def, keys, plot} once uPlot is there
+  faults: [],               // the run's faults (hil/fault_event): listed, and marked on the charts
   confirmResolve: null,
 };
 
@@ -168,6 +169,28 @@ function attitudeLimits() {
 }
 
 /** Draws the safety range (dashed) and the hard limits (solid) of heel and trim. */
+/** Each fault's begin and end (hil/fault_event) as a dashed red line across a chart. */
+function drawFaults(u) {
+  const { ctx } = u;
+  const { top, height, left, width } = u.bbox;
+  ctx.save();
+  ctx.strokeStyle = '#c00000';
+  ctx.lineWidth = devicePixelRatio;
+  ctx.setLineDash([4 * devicePixelRatio, 3 * devicePixelRatio]);
+  for (const f of state.faults) {
+    for (const t of [f.began_s, f.ended_s]) {
+      if (typeof t !== 'number' || !Number.isFinite(t)) continue;
+      const px = Math.round(u.valToPos(t, 'x', true));
+      if (px < left || px > left + width) continue;
+      ctx.beginPath();
+      ctx.moveTo(px, top);
+      ctx.lineTo(px, top + height);
+      ctx.stroke();
+    }
+  }
+  ctx.restore();
+}
+
 function drawLimits(u) {
   const lim = attitudeLimits();
   if (!lim) return;
@@ -241,7 +264,7 @@ function chartOptions(def, width) {
         points: { show: false }, value: legendValue(2),
       })),
     ],
-    hooks: def.limits ? { draw: [drawLimits] } : {},
+    hooks: { draw: def.limits ? [drawLimits, drawFaults] : [drawFaults] },
   };
 }
 
@@ -390,6 +413,20 @@ function renderAlarms(alarms) {
   $('alarms').replaceChildren(...items);
 }
 
+/** Shows the faults of the run in plan order, and marks them on the charts. */
+function renderFaults(faults) {
+  state.faults = Array.isArray(faults) ? faults : [];
+  const items = state.faults.map((f) => {
+    const li = el('li', typeof f.ended_s === 'number' ? 'fault ended' : 'fault active');
+    const span = typeof f.ended_s === 'number'
+      ? `${fmt(f.began_s, 1, 's')} to ${fmt(f.ended_s, 1, 's')}` : `since ${fmt(f.began_s, 1, 's')}`;
+    li.append(el('span', 'when', span), el('span', 'kind', `#${f.index} ${f.kind}`), el('span', 'target', f.target));
+    return li;
+  });
+  $('faults').replaceChildren(...items);
+  for (const c of state.charts) c.plot.redraw(false);
+}
+
 /** Shows the command log, newest first. */
 function renderCommands(commands) {
   const rows = [...(commands ?? [])].reverse().map((c) => {
@@ -488,6 +525,7 @@ function onMessage(msg) {
       break;
     case 'snapshot': onSnapshot(msg); break;
     case 'alarms': renderAlarms(msg.alarms); break;
+    case 'faults': renderFaults(msg.faults); break;
     case 'commands': renderCommands(msg.commands); break;
     case 'auth_result': onAuthResult(msg); break;
     case 'command_result': onCommandResult(msg); break;
