@@ -45,6 +45,8 @@ std::string_view FaultKindName(FaultKind k) {
       return "drive_reboot";
     case FaultKind::kCableSnap:
       return "cable_snap";
+    case FaultKind::kAnchorDrag:
+      return "anchor_drag";
     case FaultKind::kBuoyancyChange:
       return "buoyancy_change";
     case FaultKind::kCurrentGust:
@@ -85,11 +87,11 @@ const std::vector<FaultKind>& AllFaultKinds() {
       FaultKind::kSensorStuck,        FaultKind::kSensorFrozen,  FaultKind::kSensorSpikes, FaultKind::kSensorDropout,
       FaultKind::kValveStuck,         FaultKind::kValveInverted, FaultKind::kValveGain,    FaultKind::kLeakage,
       FaultKind::kSupplyPressure,     FaultKind::kBrakeStuckOn,  FaultKind::kBrakeFails,   FaultKind::kDriveEmcy,
-      FaultKind::kDriveHeartbeatStop, FaultKind::kDriveReboot,   FaultKind::kCableSnap,    FaultKind::kBuoyancyChange,
-      FaultKind::kCurrentGust,        FaultKind::kCanLoss,       FaultKind::kCanDelay,     FaultKind::kCanDuplicate,
-      FaultKind::kCanReorder,         FaultKind::kCanCorrupt,    FaultKind::kCanHold,      FaultKind::kCanBusOff,
-      FaultKind::kCanInject,          FaultKind::kCanBabble,     FaultKind::kCanBusLoad,   FaultKind::kNodeKill,
-      FaultKind::kNodeStop,           FaultKind::kNodeRestart};
+      FaultKind::kDriveHeartbeatStop, FaultKind::kDriveReboot,   FaultKind::kCableSnap,    FaultKind::kAnchorDrag,
+      FaultKind::kBuoyancyChange,     FaultKind::kCurrentGust,   FaultKind::kCanLoss,      FaultKind::kCanDelay,
+      FaultKind::kCanDuplicate,       FaultKind::kCanReorder,    FaultKind::kCanCorrupt,   FaultKind::kCanHold,
+      FaultKind::kCanBusOff,          FaultKind::kCanInject,     FaultKind::kCanBabble,    FaultKind::kCanBusLoad,
+      FaultKind::kNodeKill,           FaultKind::kNodeStop,      FaultKind::kNodeRestart};
   return kinds;
 }
 

@@ -40,6 +40,7 @@ enum class FaultKind : std::uint8_t {
   kDriveReboot,         ///< the drive is off for the fault's duration, then boots (boot-up, pre-operational)
   // Cables, platform, lake.
   kCableSnap,       ///< the cable's tension is zero from the start on (target: a cable T1..M4)
+  kAnchorDrag,      ///< the cable's anchor drags: its length grows at `rate` m/min while the fault acts
   kBuoyancyChange,  ///< the net buoyancy changes by `value` percent, at once
   kCurrentGust,     ///< `value` m/s more current, from `direction_deg`
   // The CAN bus between the cabinet and the plant, acted out by hil-faultbox (target: frames
@@ -96,7 +97,7 @@ struct FaultSpec {
   double start_s = 0.0;         ///< when it begins (simulated time)
   double end_s = kUntilTheEnd;  ///< when it ends
   double value = 0.0;           ///< bias, stuck value, valve voltage, percent, gust speed
-  double rate = 0.0;            ///< drift per second
+  double rate = 0.0;            ///< drift per second; anchor_drag: m/min
   double factor = 1.0;          ///< gain, leakage, supply pressure factor
   double std_dev = 0.0;         ///< noise
   double amplitude = 0.0;       ///< spikes

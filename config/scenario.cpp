@@ -107,7 +107,7 @@ FaultTarget TargetOf(FaultKind k) {
   if (IsNodeFault(k)) return FaultTarget::kNode;
   if (k <= FaultKind::kSensorDropout) return FaultTarget::kSignal;
   if (k <= FaultKind::kDriveReboot) return FaultTarget::kWinch;
-  if (k == FaultKind::kCableSnap) return FaultTarget::kCable;
+  if (k == FaultKind::kCableSnap || k == FaultKind::kAnchorDrag) return FaultTarget::kCable;
   return k == FaultKind::kBuoyancyChange ? FaultTarget::kPlatform : FaultTarget::kLake;
 }
 
@@ -186,6 +186,7 @@ std::string SlotOf(const FaultSpec& f) {
     case FaultKind::kDriveReboot:
       return "the drive of " + f.target;
     case FaultKind::kCableSnap:
+    case FaultKind::kAnchorDrag:
       return "cable " + f.target;
     case FaultKind::kBuoyancyChange:
       return "the buoyancy";
@@ -450,6 +451,9 @@ void ParseFaults(const YAML::Node& list, Scenario& s, const std::string& file) {
         break;
       case FaultKind::kSupplyPressure:
         f.factor = m.Number("factor", 0.0, 1.0, "a factor in [0, 1]");
+        break;
+      case FaultKind::kAnchorDrag:
+        f.rate = m.Number("rate", 0.001, 10.0, "a speed in [0.001, 10] m/min");
         break;
       case FaultKind::kBuoyancyChange:
         f.value = m.Number("value", -50.0, 50.0, "a percentage in [-50, 50] of platform.net_buoyancy_n");

@@ -172,8 +172,13 @@ class SpeedControllerNode {
                       config::kCableNames[i], m.speed_rad_s);
       }
       if (brake_failed_ & bit) st.fault_flags[i] |= hil_WINCH_FAULT_BRAKE_FAILED;
-      control::WinchSpeedInput in{
-          instr_.speed_m_per_min[i], {m.speed_rad_s, m.pressure_pa}, instructions_ok && drive_ok};
+      // Instructions lost after they came: each winch is asked to rest (instruction 0), so that
+      // the reference filter ramps it down and it brakes once at rest; before the first
+      // instruction, and for a drive that is lost or faulted, the safe output at once.
+      const bool ramp_down = !instructions_ok && instructions_seen_;
+      control::WinchSpeedInput in{ramp_down ? 0.0 : instr_.speed_m_per_min[i],
+                                  {m.speed_rad_s, m.pressure_pa},
+                                  (instructions_ok || ramp_down) && drive_ok};
       in.brake_usable = !(brake_failed_ & bit);
       const control::WinchSpeedOutput u = loop_.Step(in, loop_state_[i], t, h);
       // A winch that does not follow its reference is faulted for good: its drive disabled (the
@@ -219,7 +224,7 @@ class SpeedControllerNode {
     if (instructions_ok != instructions_reported_ok_) {
       if (!instructions_ok)
         alarms_.Raise(hil_SEVERITY_CRITICAL, hil_ALARM_INSTRUCTIONS_LOST, now,
-                      "speed instructions lost: every valve 0 V, drives disabled");
+                      "speed instructions lost: every winch ramps to rest and brakes");
       else if (instructions_seen_)
         alarms_.Raise(hil_SEVERITY_INFO, hil_ALARM_INSTRUCTIONS_BACK, now, "speed instructions back");
       else spdlog::info("first speed instructions at t = {:.3f} s", time::ToSeconds(now));

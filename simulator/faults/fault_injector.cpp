@@ -51,6 +51,14 @@ std::size_t FaultInjector::Advance(double t, model::Plant& plant, const model::P
     }
     out[n++] = {i, now, now ? f.start_s : f.end_s};
   }
+  // A dragging anchor moves on with time: its lengthening so far, up to the fault's end (where
+  // the anchor then stays).
+  for (std::size_t i = 0; i < plan_.size(); ++i) {
+    const config::FaultSpec& f = plan_[i];
+    if (f.kind != FaultKind::kAnchorDrag || t < f.start_s) continue;
+    const double moved_s = std::min(t, f.end_s) - f.start_s;
+    plant.SetAnchorDrag(static_cast<std::size_t>(f.index), f.rate / 60.0 * moved_s);
+  }
   if (n == 0) return 0;
   // The plant-side faults now acting, as a whole (faults on one thing never overlap).
   std::array<double, model::kCables> gain{}, leak{}, supply{};

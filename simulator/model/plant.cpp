@@ -102,7 +102,8 @@ void Plant::ComputeCables(const Pose& pose, const Attitude& att, const PoseRate&
   const CableArray rz = -att.sb * fair_x_ + att.cb * z1;
   const CableArray dx = anchor_x_ - rx, dy = anchor_y_ - ry, dz = anchor_z_ - (rz + pose.depth_m);
   const CableArray len = (dx.square() + dy.square() + dz.square()).sqrt();
-  const CableArray rest = rest0 - ratio * angle;  // paid out: hauling in shortens it
+  // Paid out: hauling in shortens it; an anchor that drags lengthens it.
+  const CableArray rest = rest0 + anchor_drag_m_ - ratio * angle;
   // One division per cable gives both 1/L and 1/L0 (rest <= 0 is slack below).
   const CableArray q = (len * rest.max(1e-9)).inverse();
   const CableArray ex = dx * rest * q, ey = dy * rest * q, ez = dz * rest * q;
@@ -244,7 +245,7 @@ PlantTruth Plant::Observe(const PlantState& x) const {
   for (std::size_t i = 0; i < kCables; ++i) {
     o.tension_n[i] = cf.tension[i];
     o.length_m[i] = cf.length[i];
-    o.paid_out_m[i] = x.rest_length0_m[i] - ratio * x.winch[i].angle_rad;
+    o.paid_out_m[i] = x.rest_length0_m[i] + anchor_drag_m_[static_cast<Eigen::Index>(i)] - ratio * x.winch[i].angle_rad;
     o.load_pressure_pa[i] = x.winch[i].torque_n_m / winch_.Displacement();
   }
   for (std::size_t j = 0; j < kCorners; ++j) {

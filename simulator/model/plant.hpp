@@ -108,6 +108,12 @@ class Plant {
     if (i >= kCables) throw std::out_of_range("Plant::SetCableSnapped: no cable " + std::to_string(i));
     intact_[static_cast<Eigen::Index>(i)] = snapped ? 0.0 : 1.0;
   }
+  /// Cable i's anchor has dragged `meters` towards the platform: its unstretched length is that
+  /// much longer (0: in place).
+  void SetAnchorDrag(std::size_t i, double meters) {
+    if (i >= kCables) throw std::out_of_range("Plant::SetAnchorDrag: no cable " + std::to_string(i));
+    anchor_drag_m_[static_cast<Eigen::Index>(i)] = meters;
+  }
   /// True if cable i is snapped.
   bool CableSnapped(std::size_t i) const { return intact_[static_cast<Eigen::Index>(i)] == 0.0; }
   /// The net buoyancy changed by `fraction` of the parameter's (0: none).
@@ -154,9 +160,10 @@ class Plant {
   // The geometry as structure of arrays, for ComputeCables.
   CableArray fair_x_, fair_y_, fair_z_, anchor_x_, anchor_y_, anchor_z_;
   std::array<CompoundUncertainty, kCables> uncertainty_{};
-  std::array<bool, kCables> uncertain_{};   ///< winch i has a non-zero uncertainty
-  CableArray intact_ = CableArray::Ones();  ///< 0 for a snapped cable
-  double buoyancy_change_ = 0.0;            ///< fraction of net_buoyancy_n added by a fault
+  std::array<bool, kCables> uncertain_{};          ///< winch i has a non-zero uncertainty
+  CableArray intact_ = CableArray::Ones();         ///< 0 for a snapped cable
+  CableArray anchor_drag_m_ = CableArray::Zero();  ///< a dragged anchor's lengthening, m
+  double buoyancy_change_ = 0.0;                   ///< fraction of net_buoyancy_n added by a fault
   double heave_mass_, roll_inertia_, pitch_inertia_;
 };
 

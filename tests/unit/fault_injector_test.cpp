@@ -211,6 +211,24 @@ TEST_F(FaultInjectorTest, ASnappedCableCarriesNoTension) {
   EXPECT_GT(plant_.Observe(x).tension_n[5], 1e4);
 }
 
+// A dragging anchor lengthens its cable at its rate while the fault acts, and stays where it
+// dragged to: the cable slackens (less tension), the others keep theirs.
+TEST_F(FaultInjectorTest, ADraggingAnchorLengthensItsCableAndStays) {
+  const model::PlantState x = plant_.Equilibrium({20.0, 0.0, 0.0});
+  const model::PlantTruth before = plant_.Observe(x);
+  FaultSpec drag = Winch(FaultKind::kAnchorDrag, 5, 10.0);
+  drag.end_s = 70.0;
+  drag.rate = 0.5;  // m/min
+  FaultInjector inj({drag}, 1);
+  inj.Advance(40.0, plant_, input_, tr_);
+  EXPECT_NEAR(plant_.Observe(x).paid_out_m[5] - before.paid_out_m[5], 0.25, 1e-9);
+  inj.Advance(100.0, plant_, input_, tr_);
+  const model::PlantTruth after = plant_.Observe(x);
+  EXPECT_NEAR(after.paid_out_m[5] - before.paid_out_m[5], 0.5, 1e-9) << "60 s at 0.5 m/min, then it stays";
+  EXPECT_LT(after.tension_n[5], before.tension_n[5]);
+  EXPECT_EQ(after.tension_n[4], before.tension_n[4]);
+}
+
 TEST_F(FaultInjectorTest, ABuoyancyChangeMovesThePlatformAndAGustAddsCurrent) {
   model::PlantState x = plant_.Equilibrium({20.0, 0.0, 0.0});
   FaultSpec lighter;

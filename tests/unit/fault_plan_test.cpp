@@ -59,6 +59,7 @@ TEST(FaultPlan, EveryKindParsesWithItsParameters) {
                  "  - {kind: drive_heartbeat_stop, target: T2, at_s: 10}\n"
                  "  - {kind: drive_reboot, target: T3, at_s: 10, duration_s: 0.1}\n"
                  "  - {kind: cable_snap, target: M4, at_s: 200}\n"
+                 "  - {kind: anchor_drag, target: M1, at_s: 100, duration_s: 60, rate: 0.5}\n"
                  "  - {kind: buoyancy_change, at_s: 50, value: -5}\n"
                  "  - {kind: current_gust, at_s: 50, duration_s: 30, value: 0.5, direction_deg: 90}\n"
                  "  - {kind: can_loss, target: from_plant, at_s: 10, every_nth: 20}\n"
@@ -93,20 +94,22 @@ TEST(FaultPlan, EveryKindParsesWithItsParameters) {
   EXPECT_EQ(s.faults[15].index, 0);
   EXPECT_DOUBLE_EQ(s.faults[17].end_s, 10.1);
   EXPECT_EQ(s.faults[18].index, 7);
-  EXPECT_EQ(s.faults[19].target, "platform");
-  EXPECT_EQ(s.faults[20].target, "lake");
-  EXPECT_EQ(s.faults[20].direction_deg, 90.0);
-  EXPECT_EQ(s.faults[21].bus, FaultBusTarget::kFromPlant);
-  EXPECT_EQ(s.faults[21].every_nth, 20u);
-  EXPECT_EQ(s.faults[22].delay_s, 0.005);
-  EXPECT_EQ(s.faults[24].bus, FaultBusTarget::kNode);
-  EXPECT_EQ(s.faults[24].index, 0);
-  EXPECT_EQ(s.faults[25].index, 8) << "the speed controller";
-  EXPECT_EQ(s.faults[28].can_id, 0x201u);
-  EXPECT_EQ(s.faults[28].dlc, 3);
-  EXPECT_EQ(s.faults[28].data[2], 255);
-  EXPECT_EQ(s.faults[29].bus, FaultBusTarget::kBus) << "injections go to both sides by default";
-  EXPECT_EQ(s.faults[30].value, 60.0);
+  EXPECT_EQ(s.faults[19].index, 4);
+  EXPECT_EQ(s.faults[19].rate, 0.5);
+  EXPECT_EQ(s.faults[20].target, "platform");
+  EXPECT_EQ(s.faults[21].target, "lake");
+  EXPECT_EQ(s.faults[21].direction_deg, 90.0);
+  EXPECT_EQ(s.faults[22].bus, FaultBusTarget::kFromPlant);
+  EXPECT_EQ(s.faults[22].every_nth, 20u);
+  EXPECT_EQ(s.faults[23].delay_s, 0.005);
+  EXPECT_EQ(s.faults[25].bus, FaultBusTarget::kNode);
+  EXPECT_EQ(s.faults[25].index, 0);
+  EXPECT_EQ(s.faults[26].index, 8) << "the speed controller";
+  EXPECT_EQ(s.faults[29].can_id, 0x201u);
+  EXPECT_EQ(s.faults[29].dlc, 3);
+  EXPECT_EQ(s.faults[29].data[2], 255);
+  EXPECT_EQ(s.faults[30].bus, FaultBusTarget::kBus) << "injections go to both sides by default";
+  EXPECT_EQ(s.faults[31].value, 60.0);
   for (FaultKind k : AllFaultKinds()) EXPECT_NE(FaultKindName(k), "?");
 }
 

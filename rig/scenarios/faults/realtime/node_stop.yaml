@@ -1,8 +1,9 @@
 # Real time: hil-master hangs for 1 s at 10 s (SIGSTOP, then SIGCONT): its instructions stop.
-# After --instruction-timeout (0.1 s) hil-speed-controller takes them as lost (every valve 0 V,
-# the drives disabled: braked) and picks them up again when they come back; the dive goes on.
+# After --instruction-timeout (0.1 s) hil-speed-controller takes them as lost (every winch asked
+# to rest: ramped down, braked once at rest) and picks them up again when they come back; the
+# dive goes on.
 name: fault-node-stop
-description: hil-master stopped for 1 s at 10 s; the winches brake, then the dive goes on
+description: hil-master stopped for 1 s at 10 s; the winches ramp down, then the dive goes on
 mode: realtime
 duration_s: 25
 initial: {depth_m: 20.0}
