@@ -108,20 +108,25 @@ void ReactionMonitor::Judge(std::size_t i) {
   switch (r.kind) {
     case config::ReactionKind::kAlarm:
     case config::ReactionKind::kMissionState:
+    case config::ReactionKind::kWinchesHeld: {
+      // When it was met: the alarm or the state seen; the winches held since (now, to the end:
+      // held before the fault counts as 0). Not met yet: open until its time is over, failed
+      // after (winches that move again fail it again).
+      const double met = r.kind == config::ReactionKind::kWinchesHeld ? held_since_s_[i] : met_at_s_[i];
       if (start < 0.0) {
         out.evaluated = out.passed = false;
         out.value = 0.0;
-      } else if (met_at_s_[i] >= 0.0) {
-        out.value = met_at_s_[i] - start;
+      } else if (met >= 0.0) {
+        out.value = std::max(0.0, met - start);
         out.evaluated = true;
         out.passed = out.value <= r.within_s + 1e-9;
       } else {
-        // Not seen yet: failed once its time is over; until then open.
         out.value = std::max(0.0, now_s_ - start);
         out.evaluated = now_s_ > start + r.within_s;
         out.passed = false;
       }
       break;
+    }
     case config::ReactionKind::kNoAlarm:
       out.value = count_[i];
       out.evaluated = true;
@@ -131,23 +136,6 @@ void ReactionMonitor::Judge(std::size_t i) {
       out.value = count_[i];
       out.evaluated = start >= 0.0;
       out.passed = count_[i] == 0;
-      break;
-    case config::ReactionKind::kWinchesHeld:
-      // Held now, since `held_since`: the time from the fault's start (0 if held before it).
-      // Not held now: open until its time is over, failed after (a winch that moves again
-      // fails it again, to the end).
-      if (start < 0.0) {
-        out.evaluated = out.passed = false;
-        out.value = 0.0;
-      } else if (held_since_s_[i] >= 0.0) {
-        out.value = std::max(0.0, held_since_s_[i] - start);
-        out.evaluated = true;
-        out.passed = out.value <= r.within_s + 1e-9;
-      } else {
-        out.value = std::max(0.0, now_s_ - start);
-        out.evaluated = now_s_ > start + r.within_s;
-        out.passed = false;
-      }
       break;
   }
 }
