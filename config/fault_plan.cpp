@@ -71,6 +71,16 @@ std::string_view FaultKindName(FaultKind k) {
       return "can_babble";
     case FaultKind::kCanBusLoad:
       return "can_bus_load";
+    case FaultKind::kCanErrorFrames:
+      return "can_error_frames";
+    case FaultKind::kDdsLoss:
+      return "dds_loss";
+    case FaultKind::kDdsDelay:
+      return "dds_delay";
+    case FaultKind::kDdsStale:
+      return "dds_stale";
+    case FaultKind::kDdsOutOfRange:
+      return "dds_out_of_range";
     case FaultKind::kNodeKill:
       return "node_kill";
     case FaultKind::kNodeStop:
@@ -91,7 +101,8 @@ const std::vector<FaultKind>& AllFaultKinds() {
       FaultKind::kBuoyancyChange,     FaultKind::kCurrentGust,   FaultKind::kCanLoss,      FaultKind::kCanDelay,
       FaultKind::kCanDuplicate,       FaultKind::kCanReorder,    FaultKind::kCanCorrupt,   FaultKind::kCanHold,
       FaultKind::kCanBusOff,          FaultKind::kCanInject,     FaultKind::kCanBabble,    FaultKind::kCanBusLoad,
-      FaultKind::kNodeKill,           FaultKind::kNodeStop,      FaultKind::kNodeRestart};
+      FaultKind::kCanErrorFrames,     FaultKind::kDdsLoss,       FaultKind::kDdsDelay,     FaultKind::kDdsStale,
+      FaultKind::kDdsOutOfRange,      FaultKind::kNodeKill,      FaultKind::kNodeStop,     FaultKind::kNodeRestart};
   return kinds;
 }
 

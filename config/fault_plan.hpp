@@ -45,16 +45,23 @@ enum class FaultKind : std::uint8_t {
   kCurrentGust,     ///< `value` m/s more current, from `direction_deg`
   // The CAN bus between the cabinet and the plant, acted out by hil-faultbox (target: frames
   // from one side or of one node, FaultBusTarget; injections: the side they go to).
-  kCanLoss,       ///< frames lost: a `share` of them at random (seeded), or every `every_nth`
-  kCanDelay,      ///< frames delayed by `delay_s` + U(0, `jitter_s`) (seeded)
-  kCanDuplicate,  ///< a `share` of the frames sent twice
-  kCanReorder,    ///< a `share` of the frames held back behind the next frame of their side
-  kCanCorrupt,    ///< a `share` of the frames with one data bit flipped (seeded)
-  kCanHold,       ///< frames held back while the fault lasts, then sent in order
-  kCanBusOff,     ///< a node's frames gone while the fault lasts (it is bus-off), back after
-  kCanInject,     ///< a foreign frame (`can_id`, `data`) sent `rate_hz` times a second
-  kCanBabble,     ///< a babbling node: frames of one `can_id` at `rate_hz`
-  kCanBusLoad,    ///< filler frames (the lowest-priority extended id) raising the load by `value` percent
+  kCanLoss,         ///< frames lost: a `share` of them at random (seeded), or every `every_nth`
+  kCanDelay,        ///< frames delayed by `delay_s` + U(0, `jitter_s`) (seeded)
+  kCanDuplicate,    ///< a `share` of the frames sent twice
+  kCanReorder,      ///< a `share` of the frames held back behind the next frame of their side
+  kCanCorrupt,      ///< a `share` of the frames with one data bit flipped (seeded)
+  kCanHold,         ///< frames held back while the fault lasts, then sent in order
+  kCanBusOff,       ///< a node's frames gone while the fault lasts (it is bus-off), back after
+  kCanInject,       ///< a foreign frame (`can_id`, `data`) sent `rate_hz` times a second
+  kCanBabble,       ///< a babbling node: frames of one `can_id` at `rate_hz`
+  kCanBusLoad,      ///< filler frames (the lowest-priority extended id) raising the load by `value` percent
+  kCanErrorFrames,  ///< error frames (a bus error: a bit or stuff error seen) at `rate_hz`
+  // The DDS samples between the plant and the cabinet, acted out by hil-faultbox's bridge
+  // between their two domains (target: the topic, hil/sensor_readings).
+  kDdsLoss,        ///< samples lost: a `share` of them at random (seeded), or every `every_nth`
+  kDdsDelay,       ///< samples delivered `delay_s` late (real time only)
+  kDdsStale,       ///< the sample of `age_s` ago sent again in place of each new one (real time only)
+  kDdsOutOfRange,  ///< one field (`signal`, `index`) of every sample set to `value`, out of its range
   // The cabinet's nodes, acted out by hil-rig on their processes (target: master or
   // speed_controller; real time only).
   kNodeKill,     ///< SIGKILL at the start; it stays dead
@@ -110,6 +117,7 @@ struct FaultSpec {
   std::uint32_t every_nth = 0;  ///< loss: every n-th frame (0: by `share`)
   double delay_s = 0.0;         ///< delay
   double jitter_s = 0.0;        ///< delay: uniform extra, s
+  double age_s = 0.0;           ///< dds_stale: how old the replayed samples are, s
   std::uint32_t can_id = 0;     ///< inject, babble: the frame's id (11 bits)
   std::uint8_t dlc = 0;         ///< inject: data length
   std::uint8_t data[8] = {0, 0, 0, 0, 0, 0, 0, 0};  ///< inject: data
@@ -140,8 +148,10 @@ struct ReactionSpec {
   std::string Name(std::size_t i) const;
 };
 
-/// True for the kinds hil-faultbox acts out (kCanLoss..kCanBusLoad).
-inline constexpr bool IsBusFault(FaultKind k) { return k >= FaultKind::kCanLoss && k <= FaultKind::kCanBusLoad; }
+/// True for the kinds hil-faultbox acts out on the CAN wire (kCanLoss..kCanErrorFrames).
+inline constexpr bool IsBusFault(FaultKind k) { return k >= FaultKind::kCanLoss && k <= FaultKind::kCanErrorFrames; }
+/// True for the kinds hil-faultbox acts out on the DDS samples it bridges (kDdsLoss..kDdsOutOfRange).
+inline constexpr bool IsDdsFault(FaultKind k) { return k >= FaultKind::kDdsLoss && k <= FaultKind::kDdsOutOfRange; }
 /// True for the kinds hil-rig acts out on a node's process (kNodeKill..kNodeRestart).
 inline constexpr bool IsNodeFault(FaultKind k) { return k >= FaultKind::kNodeKill; }
 

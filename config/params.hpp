@@ -128,6 +128,7 @@ struct DivePlannerParams {
   double slack_time_s = 2.0;                 ///< ... low-passed over this falls below slack_tension_n is broken
   double slack_follow_m_per_min = 0.1;       ///< ... judged only while its winch runs within this of its instruction
   double alarm_persistence_s = 1.0;          ///< an attitude excursion is an alarm once it lasts this long
+  double sensor_max_age_s = 0.25;            ///< real time: sensor readings older than this are stale
 };
 
 /// Layer 1's plausibility checks and voting over the four depth meters and the inclinometer

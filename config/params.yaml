@@ -118,6 +118,7 @@ planner:
   slack_time_s: 2.0                     # ... low-passed over this falls below slack_tension_n is slack or broken: critical alarm, emergency stop, s (not in the paper: see docs/controller.md)
   slack_follow_m_per_min: 0.1           # ... judged only while its drive runs and its winch is within this of its instruction, m/min (not in the paper: see docs/controller.md)
   alarm_persistence_s: 1.0              # an attitude outside the safety range or past Section II.E's limits is an alarm once the readings have stayed out this long (0: at once), s (not in the paper: see docs/controller.md)
+  sensor_max_age_s: 0.25                # real time: sensor readings older than this (now - sample_time_ns) are stale, not used: alarm sensors_stale, s (not in the paper: see docs/controller.md)
 
 # Layer 1's plausibility checks and voting over the four depth meters and the inclinometer
 # (controller/dive/sensor_voter.hpp; thresholds against the sensors' noise: docs/controller.md,

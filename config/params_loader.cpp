@@ -221,6 +221,7 @@ constexpr Field<DivePlannerParams> kPlanner[] = {
     HIL_FIELD(DivePlannerParams, slack_time_s, kPos),
     HIL_FIELD(DivePlannerParams, slack_follow_m_per_min, kPos),
     HIL_FIELD(DivePlannerParams, alarm_persistence_s, kNonNeg),
+    HIL_FIELD(DivePlannerParams, sensor_max_age_s, kPos),
 };
 
 constexpr Field<SensorVotingParams> kSensorVoting[] = {

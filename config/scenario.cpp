@@ -101,9 +101,10 @@ int WinchIndex(const YAML::Node& v, const std::string& key, const std::string& f
 
 // What a kind of fault acts on (its names are config::FaultKindName's, its order
 // config::AllFaultKinds's: one list of each).
-enum class FaultTarget : std::uint8_t { kSignal, kWinch, kCable, kPlatform, kLake, kBus, kNode };
+enum class FaultTarget : std::uint8_t { kSignal, kWinch, kCable, kPlatform, kLake, kBus, kDds, kNode };
 FaultTarget TargetOf(FaultKind k) {
   if (IsBusFault(k)) return FaultTarget::kBus;
+  if (IsDdsFault(k)) return FaultTarget::kDds;
   if (IsNodeFault(k)) return FaultTarget::kNode;
   if (k <= FaultKind::kSensorDropout) return FaultTarget::kSignal;
   if (k <= FaultKind::kDriveReboot) return FaultTarget::kWinch;
@@ -202,7 +203,13 @@ std::string SlotOf(const FaultSpec& f) {
     case FaultKind::kCanInject:
     case FaultKind::kCanBabble:
     case FaultKind::kCanBusLoad:
+    case FaultKind::kCanErrorFrames:
       return std::string(FaultKindName(f.kind)) + " of " + f.target;
+    case FaultKind::kDdsLoss:
+    case FaultKind::kDdsDelay:
+    case FaultKind::kDdsStale:
+    case FaultKind::kDdsOutOfRange:
+      return "the samples of " + f.target;  // one bridge fault per topic at a time
     case FaultKind::kNodeKill:
     case FaultKind::kNodeStop:
     case FaultKind::kNodeRestart:
@@ -230,8 +237,8 @@ void CheckOverlap(const Scenario& s, const FaultSpec& f, const std::string& key,
 // A CAN fault (hil-faultbox, docs/scenarios.md "CAN faults"): its target and parameters.
 void ParseBusFault(Map& m, FaultSpec& f, const std::string& key, const std::string& kind, const std::string& file) {
   const std::string tkey = key + ".target";
-  const bool injects =
-      f.kind == FaultKind::kCanInject || f.kind == FaultKind::kCanBabble || f.kind == FaultKind::kCanBusLoad;
+  const bool injects = f.kind == FaultKind::kCanInject || f.kind == FaultKind::kCanBabble ||
+                       f.kind == FaultKind::kCanBusLoad || f.kind == FaultKind::kCanErrorFrames;
   const bool node_only = f.kind == FaultKind::kCanBusOff;
   f.target = m.String("target", std::string(injects ? "bus" : ""));
   const std::string& t = f.target;
@@ -321,8 +328,68 @@ void ParseBusFault(Map& m, FaultSpec& f, const std::string& key, const std::stri
     case FaultKind::kCanBusLoad:
       f.value = m.Number("percent", 0.1, 100.0, "a bus load in (0, 100] percent");
       break;
+    case FaultKind::kCanErrorFrames:
+      f.rate_hz = m.Number("rate_hz", 0.1, 10000.0, "a rate in [0.1, 10000] error frames a second");
+      break;
     default:
       break;  // hold, bus-off: no parameters
+  }
+}
+
+// The topics hil-faultbox's bridge carries from one domain to the other and acts on (docs/scenarios.md,
+// "DDS faults"): the plant's signals to the cabinet.
+constexpr const char* kBridgedTopics = "hil/sensor_readings";
+constexpr const char* kOutOfRangeFields = "depth1..depth4, heel or trim (a field of hil/sensor_readings)";
+
+// A DDS fault (hil-faultbox's bridge, docs/scenarios.md "DDS faults"): its topic and parameters.
+void ParseDdsFault(Map& m, FaultSpec& f, const Scenario& s, const std::string& key, const std::string& kind,
+                   const std::string& file) {
+  f.target = m.String("target");
+  if (f.target != kBridgedTopics)
+    throw ConfigError(file, key + ".target", f.target, "is not a topic " + kind + " acts on",
+                      std::string(kBridgedTopics) + " (the topic the fault box bridges from the plant to the cabinet)");
+  if (f.start_s <= 0.0)
+    throw ConfigError(file, key + ".at_s", FormatNumber(f.start_s), "is not after the start for " + kind,
+                      "a time > 0 s (the nodes' first samples pass the fault box untouched)");
+  const bool realtime_only = f.kind == FaultKind::kDdsDelay || f.kind == FaultKind::kDdsStale;
+  if (realtime_only && s.mode == ScenarioMode::kLockstep)
+    throw ConfigError(
+        file, key + ".kind", kind, "needs real time",
+        "mode: realtime (in lockstep hil-master takes each step's sensor readings of that step, so a late "
+        "or replayed sample would hold the step up, not arrive late)");
+  switch (f.kind) {
+    case FaultKind::kDdsLoss:
+      if (m.Has("every_nth") == m.Has("share"))
+        throw ConfigError(file, key, kind, "needs exactly one of share and every_nth",
+                          "share: a share in (0, 1] lost at random, or every_nth: an integer in [1, 1000000]");
+      if (m.Has("share")) {
+        f.share = m.Number("share", 1e-6, 1.0, "a share of the samples in (0, 1]");
+      } else {
+        const double n = m.Number("every_nth", 1.0, 1e6, "an integer in [1, 1000000]");
+        if (n != std::floor(n))
+          throw ConfigError(file, key + ".every_nth", FormatNumber(n), "is not an integer",
+                            "an integer in [1, 1000000]");
+        f.every_nth = static_cast<std::uint32_t>(n);
+      }
+      break;
+    case FaultKind::kDdsDelay:
+      f.delay_s = m.Number("delay_s", 0.001, 10.0, "a delay in [0.001, 10] s");
+      break;
+    case FaultKind::kDdsStale:
+      f.age_s = m.Number("age_s", 0.1, 10.0, "an age in [0.1, 10] s (the fault box keeps 10 s of samples)");
+      break;
+    case FaultKind::kDdsOutOfRange: {
+      const YAML::Node fn = m.Child("field");
+      const std::string field = fn && fn.IsScalar() ? fn.Scalar() : std::string(kMissingValue);
+      ParseSignal(field, f);
+      if (f.signal != FaultSignal::kDepth && f.signal != FaultSignal::kHeel && f.signal != FaultSignal::kTrim)
+        throw ConfigError(file, key + ".field", field, fn ? "is not a field " + kind + " acts on" : "is missing",
+                          kOutOfRangeFields);
+      f.value = m.Number("value", -1e6, 1e6, "a number in [-1e6, 1e6] (m for a depth, deg for heel and trim)");
+      break;
+    }
+    default:
+      break;
   }
 }
 
@@ -383,6 +450,10 @@ void ParseFaults(const YAML::Node& list, Scenario& s, const std::string& file) {
         f.target = m.String("target", std::string("lake"));
         if (f.target != "lake") throw ConfigError(file, tkey, f.target, "is not a target of " + kind, "lake");
         break;
+      case FaultTarget::kBus:
+      case FaultTarget::kDds:
+      case FaultTarget::kNode:
+        break;  // below, each with its own parameters
     }
     if (TargetOf(f.kind) == FaultTarget::kNode) {
       // A node of the cabinet: its process, which hil-rig started (real time only: in lockstep
@@ -402,6 +473,13 @@ void ParseFaults(const YAML::Node& list, Scenario& s, const std::string& file) {
       if (s.mode == ScenarioMode::kLockstep)
         throw ConfigError(file, key + ".kind", kind, "needs real time",
                           "mode: realtime (in lockstep the rig's time stops with a node that stops)");
+      m.Finish();
+      CheckOverlap(s, f, key, kind, file);
+      s.faults.push_back(f);
+      continue;
+    }
+    if (TargetOf(f.kind) == FaultTarget::kDds) {
+      ParseDdsFault(m, f, s, key, kind, file);
       m.Finish();
       CheckOverlap(s, f, key, kind, file);
       s.faults.push_back(f);

@@ -10,10 +10,12 @@
 # `lockstep_sched: batch` starts a role under SCHED_BATCH in lockstep runs (default `normal`): a
 # woken batch thread does not preempt the one running on its core, so each hand-off of a step
 # is one context switch, not two or three; 10-25 % faster on these VMs (docs/operating.md).
-# `faultbox` (optional) is hil-faultbox, started only for a scenario with CAN faults, between
-# the simulator's CAN link ({can_plant}) and the speed controller's ({can_cabinet}); it takes no
+# `faultbox` (optional) is hil-faultbox, started only for a scenario with CAN or DDS faults:
+# between the simulator's CAN link ({can_plant}) and the speed controller's ({can_cabinet}) for
+# CAN faults (empty otherwise), and between the plant's DDS domain ({plant_domain}, the one after
+# {domain}, which the simulator's {domain} then is) and the cabinet's for DDS faults; it takes no
 # part in lockstep's steps (docs/operating.md, "The fault box").
-# In `args`, {name} {mode} {domain} {dds_profile} {can} {can_plant} {can_cabinet} {scenario}
+# In `args`, {name} {mode} {domain} {plant_domain} {dds_profile} {can} {can_plant} {can_cabinet} {scenario}
 # {participants} {out}, {truth_period} and {panel_port} are replaced by the run's values; `hil-rig run --params FILE` appends
 # `--params FILE` to every role it starts.
 dds:
@@ -53,4 +55,5 @@ roles:
   faultbox:
     exec: hil-faultbox
     args: [--name, "{name}", --mode, "{mode}", --domain, "{domain}", --dds-profile, "{dds_profile}",
-           --scenario, "{scenario}", --plant, "{can_plant}", --cabinet, "{can_cabinet}"]
+           --scenario, "{scenario}", --plant, "{can_plant}", --cabinet, "{can_cabinet}",
+           --plant-domain, "{plant_domain}"]

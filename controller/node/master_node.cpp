@@ -105,10 +105,35 @@ class MasterNode {
       if (Lockstep()) {
         sensors_window_.Put(s);  // its step takes it, and notes the time (simulated)
       } else {
+        const nanoseconds arrived = mono_.Now();
+        if (Stale(s, arrived)) continue;
         UseSensors(s);
-        last_sensors_ = mono_.Now();
+        last_sensors_ = arrived;
       }
     }
+  }
+  // Real time: a reading not newer than the last one used (an old sample replayed, or one out of
+  // order) or older than planner.sensor_max_age_s when it arrives (late on its way) is stale: not
+  // used, counted (extra), alarmed once until a fresh one comes. Its sample time is the plant's
+  // CLOCK_MONOTONIC: on one host the same clock as this node's; across hosts it needs the clocks
+  // synchronised (docs/controller.md, "Stale sensor readings").
+  bool Stale(const hil_SensorReadings& s, nanoseconds arrived) {
+    const bool replayed = have_sensors_ && s.sample_time_ns <= sensors_.sample_time_ns;
+    const double age_s = static_cast<double>(arrived.count() - s.sample_time_ns) * 1e-9;
+    const bool late = age_s > p_.planner.sensor_max_age_s;
+    if (!replayed && !late) {
+      sensors_stale_ = false;
+      return false;
+    }
+    ++stale_readings_;
+    if (!sensors_stale_)
+      alarms_.Raise(hil_SEVERITY_ERROR, hil_ALARM_SENSORS_STALE, arrived,  // when it was found, not the last cycle
+                    replayed ? "stale sensor reading (of %.3f s, the last used is of %.3f s): not used"
+                             : "stale sensor reading (%.3f s old, more than %.3f s): not used",
+                    replayed ? static_cast<double>(s.sample_time_ns) * 1e-9 : age_s,
+                    replayed ? static_cast<double>(sensors_.sample_time_ns) * 1e-9 : p_.planner.sensor_max_age_s);
+    sensors_stale_ = true;
+    return true;
   }
   void UseSensors(const hil_SensorReadings& s) {
     sensors_ = s;
@@ -422,7 +447,7 @@ class MasterNode {
   void CountInputs() {
     node::PortInputCounts& sensors = counters_.inputs[port_sensors_];
     sensors.malformed = r_sensors_.reader().rejected();
-    sensors.extra = sensors_window_.refused();
+    sensors.extra = sensors_window_.refused() + stale_readings_;
     node::PortInputCounts& states = counters_.inputs[port_states_];
     states.malformed = r_states_.reader().rejected();
     states.extra = states_window_.refused();
@@ -518,12 +543,20 @@ class MasterNode {
       // A step whose tick says the simulator published no sensor readings (a dropout) goes on
       // without, as in real time: layer 1 keeps the last readings, and after kSensorTimeout of
       // simulated time ALARM_SENSORS_MISSING.
+      // A step whose sample the reader rejected (it failed validation: out of range, NaN) goes on
+      // without it too, as in real time: each rejected sample stands for one step's.
       if (k % planner_every_ == 0 && tick.sensors_published) {
-        if (!WaitFor([&] { return sensors_window_.At(k) != nullptr; }, "hil/sensor_readings from hil-simulator", k))
+        if (!WaitFor(
+                [&] { return sensors_window_.At(k) != nullptr || r_sensors_.reader().rejected() > rejected_steps_; },
+                "hil/sensor_readings from hil-simulator", k))
           break;
-        UseSensors(*sensors_window_.At(k));
+        if (sensors_window_.At(k) != nullptr) {
+          UseSensors(*sensors_window_.At(k));
+          last_sensors_ = now;
+        } else {
+          ++rejected_steps_;
+        }
         sensors_window_.Release(k + 1);
-        last_sensors_ = now;
       } else if (k % planner_every_ == 0) {
         sensors_window_.Release(k + 1);  // the window moves on past the step without a sample
       }
@@ -592,6 +625,9 @@ class MasterNode {
   /// speed controller gone or hung (the drives' own heartbeat timeout is 250 ms).
   static constexpr nanoseconds kLayer3Timeout{std::chrono::milliseconds(250)};
   bool sensors_missing_ = false;
+  bool sensors_stale_ = false;        ///< real time: the last reading was stale (alarmed)
+  std::uint64_t stale_readings_ = 0;  ///< real time: readings not used as stale
+  std::uint64_t rejected_steps_ = 0;  ///< lockstep: steps that went on without their rejected sample
   std::uint64_t reported_rejected_ = 0;
   control::PlannerOutput plan_{};
   control::VoterOutput voted_{};

@@ -228,8 +228,11 @@ class UdpBus final : public FdBus {
   UdpBus(int fd, sockaddr_storage remote, socklen_t remote_len, std::string uri, std::string name)
       : FdBus(fd, std::move(uri), std::move(name)), remote_(remote), remote_len_(remote_len) {}
 
+  // An error frame goes too (CAN_ERR_FLAG in its id, as cannelloni carries it): on this
+  // point-to-point link the sender plays the bus, e.g. hil-faultbox reporting bus errors to both
+  // sides as their controllers would.
   SendResult Send(const CanFrame& f) override {
-    if (f.error || f.dlc > 8) {
+    if (f.dlc > 8) {
       ++errors_;
       return SendResult::kError;
     }

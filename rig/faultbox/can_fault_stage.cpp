@@ -15,6 +15,8 @@ using config::FaultKind;
 constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
 /// The filler frames of can_bus_load: the lowest-priority extended identifier.
 constexpr std::uint32_t kFillerId = can::kEffFlag | can::kEffMask;
+/// data[2] of a protocol violation: a bit-stuffing error (linux/can/error.h, CAN_ERR_PROT_STUFF).
+constexpr std::uint8_t kErrProtStuff = 0x04;
 
 std::int64_t Ns(double s) { return std::isinf(s) ? kNever : std::llround(s * 1e9); }
 std::size_t Index(Side s) { return s == Side::kToPlant ? 0 : 1; }
@@ -190,11 +192,21 @@ void CanFaultStage::Release(std::int64_t t, Side only, bool any_side, ForwardOut
 void CanFaultStage::Inject(std::int64_t t, Side only, bool any_side, ForwardOut& out) {
   for (Fault& x : faults_) {
     const config::FaultSpec& s = x.spec;
-    if (s.kind != FaultKind::kCanInject && s.kind != FaultKind::kCanBabble && s.kind != FaultKind::kCanBusLoad)
+    if (s.kind != FaultKind::kCanInject && s.kind != FaultKind::kCanBabble && s.kind != FaultKind::kCanBusLoad &&
+        s.kind != FaultKind::kCanErrorFrames)
       continue;
     double rate_hz = s.rate_hz;
     can::CanFrame f;
-    if (s.kind == FaultKind::kCanBusLoad) {
+    if (s.kind == FaultKind::kCanErrorFrames) {
+      // A bus error as a Linux controller reports it: a protocol violation (a stuff error) seen
+      // while receiving, with error counters that grow by one per error, as a receiver's do.
+      f.error = true;
+      f.id = can::kErrProt | can::kErrBusError;
+      f.dlc = 8;
+      f.data[2] = kErrProtStuff;
+      const std::uint64_t n = x.injected[0] + x.injected[1];
+      f.data[7] = static_cast<std::uint8_t>(std::min<std::uint64_t>(n, 127));
+    } else if (s.kind == FaultKind::kCanBusLoad) {
       f.id = kFillerId;
       f.dlc = 8;
       rate_hz = s.value / 100.0 * bitrate_bps_ / can::WorstCaseFrameBits(8, true);

@@ -142,16 +142,36 @@ class Run {
                          "' is not a multiple of rates.speed_period_s; expected a multiple of " +
                          FormatG(params_.rates.speed_period_s) + " s",
                      2);
+    // A scenario with DDS faults puts the plant (hil-simulator) on a DDS domain of its own, the one
+    // after the cabinet's, with hil-faultbox's bridge between the two.
+    const config::FaultSpec* dds_fault = nullptr;
+    for (const config::FaultSpec& f : scenario_.faults)
+      if (config::IsDdsFault(f.kind) && dds_fault == nullptr) dds_fault = &f;
+    if (dds_fault != nullptr && !rig_.faultbox)
+      throw RunError(rig_.source + ": key 'roles.faultbox' is missing; the scenario's DDS fault (" +
+                         std::string(config::FaultKindName(dds_fault->kind)) +
+                         ") needs hil-faultbox's bridge between the plant's domain and the cabinet's "
+                         "(docs/operating.md, \"The fault box\")",
+                     2);
     if (a_.domain >= 0) {
       domain_ = a_.domain;
-    } else {  // a domain no other run or test on this host holds, kept until the run ends
+      if (dds_fault != nullptr && domain_ + 1 > dds::kMaxDomainId)
+        throw RunError("--domain: value '" + std::to_string(domain_) +
+                           "' leaves no domain for the plant; the scenario's DDS faults need --domain and the one "
+                           "after it, expected 0.." +
+                           std::to_string(dds::kMaxDomainId - 1),
+                       2);
+    } else {  // domains no other run or test on this host holds, kept until the run ends
       try {
-        domain_lease_.emplace(dds::DomainLease::Acquire());
+        dds::DomainLeaseOptions lease;
+        lease.count = dds_fault != nullptr ? 2 : 1;
+        domain_lease_.emplace(dds::DomainLease::Acquire(lease));
       } catch (const std::exception& e) {
         throw RunError(std::string("--domain not given and none free: ") + e.what(), 2);
       }
       domain_ = domain_lease_->first();
     }
+    plant_domain_ = dds_fault != nullptr ? domain_ + 1 : domain_;
     out_ = a_.out_dir;
     scenario_path_ = fs::absolute(fs::path(out_) / "scenario.yaml").string();
     // CAN wiring: the nodes are separate processes, so an in-process bus cannot join them. A
@@ -211,23 +231,25 @@ class Run {
     participants += kRigNodeName;
     // The fault box first: its links are open before the others' first frames.
     std::vector<RoleConfig> started;
-    if (bus_fault != nullptr) started.push_back(*rig_.faultbox);
+    if (bus_fault != nullptr || dds_fault != nullptr) started.push_back(*rig_.faultbox);
     started.insert(started.end(), rig_.roles.begin(), rig_.roles.end());
     for (const RoleConfig& r : started) {
       Node n;
       n.cfg = r;
-      const std::map<std::string, std::string> vars{{"name", r.name},
-                                                    {"mode", lockstep_mode_ ? "lockstep" : "realtime"},
-                                                    {"domain", std::to_string(domain_)},
-                                                    {"dds_profile", rig_.dds_profile},
-                                                    {"can", r.role == "simulator" ? can_sim_ : can_ctrl_},
-                                                    {"can_plant", can_plant_},
-                                                    {"can_cabinet", can_cabinet_},
-                                                    {"scenario", scenario_path_},
-                                                    {"participants", participants},
-                                                    {"out", fs::absolute(out_).string()},
-                                                    {"truth_period", FormatG(rig_.truth_period_s)},
-                                                    {"panel_port", std::to_string(a_.panel_port)}};
+      const std::map<std::string, std::string> vars{
+          {"name", r.name},
+          {"mode", lockstep_mode_ ? "lockstep" : "realtime"},
+          {"domain", std::to_string(r.role == "simulator" ? plant_domain_ : domain_)},
+          {"plant_domain", std::to_string(plant_domain_)},
+          {"dds_profile", rig_.dds_profile},
+          {"can", r.role == "simulator" ? can_sim_ : can_ctrl_},
+          {"can_plant", can_plant_},
+          {"can_cabinet", can_cabinet_},
+          {"scenario", scenario_path_},
+          {"participants", participants},
+          {"out", fs::absolute(out_).string()},
+          {"truth_period", FormatG(rig_.truth_period_s)},
+          {"panel_port", std::to_string(a_.panel_port)}};
       if (!r.external) {
         const std::string exe = FindProgram(r.exec);
         if (exe.empty())
@@ -311,9 +333,12 @@ class Run {
     } catch (const std::exception& e) {
       throw RunError(std::string("--out: ") + e.what(), 2);
     }
-    std::printf("scenario '%s' (%s), %s mode, DDS domain %d (%s), CAN %s | %s; output in %s\n", scenario_.name.c_str(),
-                scenario_.source.c_str(), lockstep_mode_ ? "lockstep" : "real-time", domain_, rig_.dds_profile.c_str(),
-                can_sim_.c_str(), can_ctrl_.c_str(), out_.c_str());
+    const std::string plant_domain =
+        plant_domain_ != domain_ ? " (the plant on " + std::to_string(plant_domain_) + ", bridged by hil-faultbox)"
+                                 : "";
+    std::printf("scenario '%s' (%s), %s mode, DDS domain %d%s (%s), CAN %s | %s; output in %s\n",
+                scenario_.name.c_str(), scenario_.source.c_str(), lockstep_mode_ ? "lockstep" : "real-time", domain_,
+                plant_domain.c_str(), rig_.dds_profile.c_str(), can_sim_.c_str(), can_ctrl_.c_str(), out_.c_str());
   }
 
   // The rig's nodes step layer 2 and layer 3 together (one lockstep step per SYNC period): the
@@ -1080,7 +1105,8 @@ class Run {
   bool lockstep_mode_ = true;
   nanoseconds step_period_{0}, final_time_{0};
   std::int64_t truth_every_ = 20;
-  int domain_ = 0;
+  int domain_ = 0;        ///< the cabinet's (and hil-rig's, hil-monitor's) DDS domain
+  int plant_domain_ = 0;  ///< hil-simulator's: domain_, or the next one with hil-faultbox's bridge between
   std::optional<dds::DomainLease> domain_lease_;  ///< held while the run lasts when no --domain was given
   std::string out_, scenario_path_, scenario_text_, can_sim_, can_ctrl_;
   std::string can_plant_, can_cabinet_;  ///< hil-faultbox's links (a scenario with CAN faults)

@@ -58,10 +58,10 @@ add_test(NAME rig_test_folder
                  ${HIL_RIG_RUNS}/test-folder {domain})
 set_tests_properties(rig_test_folder PROPERTIES LABELS system TIMEOUT 180 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean)
 # The fault library in lockstep, every scenario with its expected reactions, and two runs of a
-# faulty scenario byte-identical. The scenarios whose defects are still open
+# faulty scenario byte-identical (two leased domains: a DDS fault's plant takes the second). The scenarios whose defects are still open
 # (rig/scenarios/faults/open) run under the label open.
 add_test(NAME rig_faults
-         COMMAND ${HIL_LEASE} bash ${CMAKE_CURRENT_SOURCE_DIR}/system/rig_faults.sh $<TARGET_FILE:hil-rig>
+         COMMAND ${HIL_LEASE} --count 2 bash ${CMAKE_CURRENT_SOURCE_DIR}/system/rig_faults.sh $<TARGET_FILE:hil-rig>
                  ${PROJECT_SOURCE_DIR}/rig/scenarios/faults ${HIL_RIG_RUNS}/faults {domain})
 set_tests_properties(rig_faults PROPERTIES LABELS system TIMEOUT 1200 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean)
 # The real-time selection (rig/scenarios/faults/realtime): node faults (a killed, hung and

@@ -2,8 +2,9 @@
 # The fault library (rig/scenarios/faults, docs/scenarios.md "Faults"): every scenario passes
 # in lockstep with its expected reactions, and a faulty scenario run twice gives byte-identical
 # outputs (series, CAN log, the summary apart from its wall-clock fields and the UDP ports), with
-# a sensor fault and with a CAN fault acted out by hil-faultbox.
-# Usage: rig_faults.sh HIL_RIG FAULT_DIR OUT DOMAIN (the two repeated runs' leased domain)
+# a sensor fault, with a CAN fault acted out by hil-faultbox and with a DDS fault on its bridge.
+# Usage: rig_faults.sh HIL_RIG FAULT_DIR OUT DOMAIN (the first of the two leased domains the
+# repeated runs take)
 set -u
 rig=$1 dir=$2 out=$3 base=$4
 rm -rf "$out" && mkdir -p "$out"
@@ -16,8 +17,9 @@ cat "$out/test.out"
 [[ $rc -eq 0 ]] || fail "hil-rig test $dir exit code $rc: a fault scenario failed (above)"
 
 # Seeded noise on a depth meter, excluded and used again, and seeded bit flips on the CAN wire
-# (through hil-faultbox): each twice, the same run.
-for scn in depth_meter_noise can_corrupt; do
+# (through hil-faultbox), and every other sensor reading lost on the fault box's DDS bridge (the
+# plant on DOMAIN + 1): each twice, the same run.
+for scn in depth_meter_noise can_corrupt dds_loss; do
   for k in 1 2; do
     "$rig" run "$dir/$scn.yaml" --out "$out/$scn-$k" --domain "$base" --no-progress \
       >"$out/$scn-$k.out" 2>&1 || { cat "$out/$scn-$k.out"; fail "$scn run $k failed"; }
@@ -42,6 +44,8 @@ assert len(f) == 1, f
 if sys.argv[3] == "depth_meter_noise":
     assert f[0]["kind"] == "sensor_noise" and f[0]["target"] == "depth2", f
     assert abs(f[0]["began_s"] - 60.0) < 1e-6 and abs(f[0]["ended_s"] - 180.0) < 1e-6, f
+elif sys.argv[3] == "dds_loss":
+    assert f[0]["kind"] == "dds_loss" and f[0]["target"] == "hil/sensor_readings", f
 else:
     assert f[0]["kind"] == "can_corrupt" and f[0]["target"] == "from_cabinet", f
 assert all(r["passed"] for r in f[0]["reactions"]), f[0]["reactions"]

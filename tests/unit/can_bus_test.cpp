@@ -171,7 +171,9 @@ TEST(CanCannelloni, PacksTheDocumentedFormat) {
 
 // UDP ports of this process (ctest runs each test in its own), above those of the rig's CAN
 // links (20000 + 4 x domain and the next, up to 20929).
-int PortBase() { return 21000 + (::getpid() % 20000); }
+// 16 ports of its own per test process (each test case runs in a process of its own under ctest,
+// so processes with neighbouring pids run at once: their blocks must not overlap).
+int PortBase() { return 21000 + 16 * (::getpid() % 2500); }
 
 namespace {
 // CLOCK_REALTIME, the clock of the kernel's receive stamps.
@@ -314,6 +316,30 @@ TEST(CanBusUdp, TwoEndsExchangeFramesOverLoopback) {
   OpenResult c = OpenBus("udp://" + std::to_string(pa) + "@127.0.0.1:9");
   EXPECT_EQ(c.bus, nullptr);
   EXPECT_NE(c.error.find("cannot bind UDP port"), std::string::npos) << c.error;
+}
+
+// An error frame crosses the link (CAN_ERR_FLAG in cannelloni's id, as the fault box reports bus
+// errors to both sides) and the receiver counts it as an error, bus-off as such.
+TEST(CanBusUdp, ErrorFramesCrossAndAreCounted) {
+  const int pa = PortBase() + 12, pb = pa + 1;
+  OpenResult a = OpenBus("udp://" + std::to_string(pa) + "@127.0.0.1:" + std::to_string(pb));
+  OpenResult b = OpenBus("udp://" + std::to_string(pb) + "@127.0.0.1:" + std::to_string(pa));
+  ASSERT_TRUE(a.bus && b.bus) << a.error << b.error;
+  CanFrame e;
+  e.error = true;
+  e.id = kErrProt | kErrBusError | kErrBusOff;
+  e.dlc = 8;
+  e.data[2] = 0x04;
+  e.data[7] = 9;
+  ASSERT_EQ(a.bus->Send(e), SendResult::kOk);
+  CanFrame f;
+  ASSERT_TRUE(b.bus->Receive(f, 1s));
+  EXPECT_TRUE(f.error);
+  EXPECT_EQ(f.id, e.id);
+  EXPECT_EQ(f.data[2], 0x04);
+  EXPECT_EQ(f.data[7], 9);
+  EXPECT_EQ(b.bus->counters().errors, 1u);
+  EXPECT_EQ(b.bus->counters().bus_off, 1u);
 }
 
 }  // namespace

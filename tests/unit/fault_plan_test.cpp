@@ -71,11 +71,14 @@ TEST(FaultPlan, EveryKindParsesWithItsParameters) {
                  "  - {kind: can_bus_off, target: M4, at_s: 20, duration_s: 1}\n"
                  "  - {kind: can_inject, target: to_plant, at_s: 10, can_id: 0x201, data: [0, 1, 255], rate_hz: 50}\n"
                  "  - {kind: can_babble, at_s: 10, can_id: 1, rate_hz: 5000}\n"
-                 "  - {kind: can_bus_load, at_s: 10, percent: 60}\n"));
-  // Every kind but the node faults, which need real time (below).
+                 "  - {kind: can_bus_load, at_s: 10, percent: 60}\n"
+                 "  - {kind: can_error_frames, target: to_cabinet, at_s: 10, rate_hz: 100}\n"
+                 "  - {kind: dds_loss, target: hil/sensor_readings, at_s: 10, duration_s: 5, share: 0.5}\n"
+                 "  - {kind: dds_out_of_range, target: hil/sensor_readings, at_s: 20, field: heel, value: 20}\n"));
+  // Every kind but the node faults and the DDS delays and replays, which need real time (below).
   std::vector<FaultKind> lockstep_kinds;
   for (FaultKind k : AllFaultKinds())
-    if (!IsNodeFault(k)) lockstep_kinds.push_back(k);
+    if (!IsNodeFault(k) && k != FaultKind::kDdsDelay && k != FaultKind::kDdsStale) lockstep_kinds.push_back(k);
   ASSERT_EQ(s.faults.size(), lockstep_kinds.size());
   for (std::size_t i = 0; i < s.faults.size(); ++i) EXPECT_EQ(s.faults[i].kind, lockstep_kinds[i]) << i;
   const FaultSpec& bias = s.faults[0];
@@ -110,6 +113,13 @@ TEST(FaultPlan, EveryKindParsesWithItsParameters) {
   EXPECT_EQ(s.faults[29].data[2], 255);
   EXPECT_EQ(s.faults[30].bus, FaultBusTarget::kBus) << "injections go to both sides by default";
   EXPECT_EQ(s.faults[31].value, 60.0);
+  EXPECT_EQ(s.faults[32].bus, FaultBusTarget::kToCabinet);
+  EXPECT_EQ(s.faults[32].rate_hz, 100.0);
+  EXPECT_TRUE(IsBusFault(s.faults[32].kind));
+  EXPECT_EQ(s.faults[33].share, 0.5);
+  EXPECT_TRUE(IsDdsFault(s.faults[33].kind));
+  EXPECT_EQ(s.faults[34].signal, FaultSignal::kHeel);
+  EXPECT_EQ(s.faults[34].value, 20.0);
   for (FaultKind k : AllFaultKinds()) EXPECT_NE(FaultKindName(k), "?");
 }
 
@@ -135,6 +145,46 @@ TEST(FaultPlan, NodeFaultsNeedRealTimeAndTheirDurations) {
                 .key(),
             "faults[1]")
       << "one fault on a node's process at a time";
+}
+
+TEST(FaultPlan, DdsDelaysAndReplaysNeedRealTime) {
+  const std::string rt = "name: f\nmode: realtime\nduration_s: 60\ninitial: {depth_m: 20}\nmission: []\nfaults:\n";
+  const Scenario s = Parse(rt +
+                           "  - {kind: dds_delay, target: hil/sensor_readings, at_s: 10, duration_s: 3, delay_s: 0.5}\n"
+                           "  - {kind: dds_stale, target: hil/sensor_readings, at_s: 20, duration_s: 3, age_s: 2}\n");
+  ASSERT_EQ(s.faults.size(), 2u);
+  EXPECT_EQ(s.faults[0].delay_s, 0.5);
+  EXPECT_EQ(s.faults[1].age_s, 2.0);
+  EXPECT_EQ(ErrorOf(With("  - {kind: dds_delay, target: hil/sensor_readings, at_s: 10, delay_s: 0.5}\n")).key(),
+            "faults[0].kind")
+      << "lockstep refuses a delay";
+  EXPECT_EQ(ErrorOf(With("  - {kind: dds_stale, target: hil/sensor_readings, at_s: 10, age_s: 1}\n")).key(),
+            "faults[0].kind");
+}
+
+TEST(FaultPlan, BadDdsFaultsAreRefusedWithTheKey) {
+  EXPECT_EQ(ErrorOf(With("  - {kind: dds_loss, target: hil/ground_truth, at_s: 10, share: 0.5}\n")).key(),
+            "faults[0].target")
+      << "only the plant's sensor readings cross the bridge";
+  EXPECT_EQ(ErrorOf(With("  - {kind: dds_loss, target: hil/sensor_readings, at_s: 10}\n")).key(), "faults[0]");
+  EXPECT_EQ(ErrorOf(With("  - {kind: dds_loss, target: hil/sensor_readings, at_s: 0, share: 1}\n")).key(),
+            "faults[0].at_s");
+  EXPECT_EQ(ErrorOf(With("  - {kind: dds_out_of_range, target: hil/sensor_readings, at_s: 10, value: 1}\n")).key(),
+            "faults[0].field");
+  EXPECT_EQ(ErrorOf(With("  - {kind: dds_out_of_range, target: hil/sensor_readings, at_s: 10, field: speed_T1, "
+                         "value: 1}\n"))
+                .key(),
+            "faults[0].field")
+      << "a winch's speed is on CAN, not in the sensor readings";
+  EXPECT_EQ(ErrorOf(With("  - {kind: dds_loss, target: hil/sensor_readings, at_s: 10, duration_s: 5, share: 1}\n"
+                         "  - {kind: dds_out_of_range, target: hil/sensor_readings, at_s: 12, field: depth1, "
+                         "value: 150}\n"))
+                .key(),
+            "faults[1]")
+      << "one bridge fault on a topic at a time";
+  EXPECT_EQ(ErrorOf(With("  - {kind: can_error_frames, target: T1, at_s: 10, rate_hz: 10}\n")).key(),
+            "faults[0].target")
+      << "error frames go to a side, not from a node";
 }
 
 TEST(FaultPlan, BadCanFaultsAreRefusedWithTheKey) {
