@@ -165,8 +165,9 @@ int main(int argc, char** argv) {
       ->check(ReadableFile("a rig file (YAML, docs/operating.md)"));
   ts->add_option("--out", test.out_dir, "output folder")->check(OutputFolder())->capture_default_str();
   ts->add_option("--jobs", test.jobs, "scenarios at once (default: one per two cores)")->check(CLI::Range(1u, 64u));
-  ts->add_option("--domain-base", test.domain_base,
-                 "DDS domain of the first scenario, the others following (default: each a free one, leased)")
+  ts->add_option(
+        "--domain-base", test.domain_base,
+        "DDS domain of the first scenario, the others following two apart (default: each two free ones, leased)")
       ->check(CLI::Range(0, 232));
   ts->add_option("--mode", test.mode, "override every scenario's mode")->check(CLI::IsMember({"lockstep", "realtime"}));
 

@@ -26,6 +26,8 @@ namespace hil::rig {
 namespace {
 
 constexpr int kMaxDomain = 232;  ///< the highest DDS domain of Cyclone's default port mapping
+/// A scenario's domains: the run's, and the plant's when it has DDS faults (docs/operating.md).
+constexpr int kDomainsPerScenario = 2;
 namespace fs = std::filesystem;
 }  // namespace
 
@@ -55,14 +57,15 @@ int RunTestCommand(const TestArgs& a) {
     std::fprintf(stderr, "hil-rig test: --out: %s\n", e.what());
     return 2;
   }
-  // Cyclone's default port mapping admits domains 0..232: the last scenario's must be one.
-  if (a.domain_base >= 0 && a.domain_base + static_cast<long long>(files.size()) - 1 > kMaxDomain) {
-    std::fprintf(
-        stderr,
-        "hil-rig test: --domain-base: %d with %zu scenarios gives domains up to %lld; expected a base of at most "
-        "%lld (domains 0..%d)\n",
-        a.domain_base, files.size(), a.domain_base + static_cast<long long>(files.size()) - 1,
-        kMaxDomain - static_cast<long long>(files.size()) + 1, kMaxDomain);
+  // Two domains per scenario: its own, and the next for the plant of a scenario with DDS faults
+  // (hil-faultbox's bridge between them). Cyclone's default port mapping admits domains 0..232: the
+  // last scenario's second must be one.
+  const long long span = kDomainsPerScenario * static_cast<long long>(files.size());
+  if (a.domain_base >= 0 && a.domain_base + span - 1 > kMaxDomain) {
+    std::fprintf(stderr,
+                 "hil-rig test: --domain-base: %d with %zu scenarios (two domains each) gives domains up to %lld; "
+                 "expected a base of at most %lld (domains 0..%d)\n",
+                 a.domain_base, files.size(), a.domain_base + span - 1, kMaxDomain - span + 1, kMaxDomain);
     return 2;
   }
   std::printf("%zu scenarios from %s, %u at a time; output in %s\n", files.size(), a.dir.c_str(), jobs,
@@ -71,7 +74,7 @@ int RunTestCommand(const TestArgs& a) {
   struct Slot {
     std::size_t index;
     unsigned cpu_slot;                      ///< the copy of the rig's lockstep CPUs this run is pinned to (--cpu-slot)
-    std::optional<dds::DomainLease> lease;  ///< the run's domain, held here while it runs (no --domain-base)
+    std::optional<dds::DomainLease> lease;  ///< the run's two domains, held here while it runs (no --domain-base)
     std::optional<ChildProcess> proc;
   };
   std::vector<bool> cpu_slot_busy(jobs, false);
@@ -94,13 +97,15 @@ int RunTestCommand(const TestArgs& a) {
       std::optional<dds::DomainLease> lease;
       if (a.domain_base < 0) {
         try {
-          lease.emplace(dds::DomainLease::Acquire());
+          dds::DomainLeaseOptions o;
+          o.count = kDomainsPerScenario;
+          lease.emplace(dds::DomainLease::Acquire(o));
         } catch (const std::exception& e) {
           std::fprintf(stderr, "hil-rig test: no DDS domain for %s: %s\n", name.c_str(), e.what());
           return 2;
         }
       }
-      const int domain = lease ? lease->first() : a.domain_base + static_cast<int>(next);
+      const int domain = lease ? lease->first() : a.domain_base + kDomainsPerScenario * static_cast<int>(next);
       std::vector<std::string> argv{self,
                                     "run",
                                     files[next].string(),

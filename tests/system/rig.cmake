@@ -54,7 +54,7 @@ set_tests_properties(rig_kill_speed_controller rig_kill_speed_controller_lockste
                      LABELS system TIMEOUT 180 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean)
 # hil-rig test: a folder of two scenarios at once, one failing; the aggregate reports.
 add_test(NAME rig_test_folder
-         COMMAND ${HIL_LEASE} --count 2 bash ${CMAKE_CURRENT_SOURCE_DIR}/system/rig_test_folder.sh $<TARGET_FILE:hil-rig>
+         COMMAND ${HIL_LEASE} --count 4 bash ${CMAKE_CURRENT_SOURCE_DIR}/system/rig_test_folder.sh $<TARGET_FILE:hil-rig>
                  ${HIL_RIG_RUNS}/test-folder {domain})
 set_tests_properties(rig_test_folder PROPERTIES LABELS system TIMEOUT 180 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean)
 # The fault library in lockstep, every scenario with its expected reactions, and two runs of a

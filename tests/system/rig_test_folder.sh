@@ -2,7 +2,7 @@
 # hil-rig test DIR: a folder of two short lockstep scenarios, one that passes and one
 # whose final-depth limit it cannot meet, run two at a time. Checks:
 #   - exit code 1 (not every scenario passed), and a line per scenario naming PASSED/FAILED;
-#   - each scenario ran in its own DDS domain (base, base + 1) and has its own summary.json;
+#   - each scenario ran in its own DDS domains (base, base + 2: two apart) and has its own summary.json;
 #   - the aggregate junit.xml: one testsuite per scenario, the failing criterion a <failure>,
 #     the passing scenario none; the aggregate summary.json says passed: false;
 #   - no process of either run is left.
@@ -11,7 +11,7 @@ set -u
 rig=$1 out=$2 base=$3
 rm -rf "$out" && mkdir -p "$out/scenarios"
 fail() { echo "FAIL: $*"; echo "--- hil-rig test output"; cat "$out/test.out"; exit 1; }
-left() { pgrep -f -- "--domain ($base|$((base + 1)))( |\$)" | grep -v "^$$\$" || true; }
+left() { pgrep -f -- "--domain ($base|$((base + 1))|$((base + 2))|$((base + 3)))( |\$)" | grep -v "^$$\$" || true; }
 common='mode: lockstep
 seed: 1
 duration_s: 6
@@ -31,7 +31,7 @@ echo "hil-rig test exit code $rc"
 grep -Eq "PASSED +a_reaches" "$out/test.out" || fail "a_reaches is not reported PASSED"
 grep -Eq "FAILED +b_misses" "$out/test.out" || fail "b_misses is not reported FAILED"
 grep -q "started a_reaches .*(domain $base)" "$out/test.out" || fail "a_reaches did not run in domain $base"
-grep -q "started b_misses .*(domain $((base + 1)))" "$out/test.out" || fail "b_misses did not run in domain $((base + 1))"
+grep -q "started b_misses .*(domain $((base + 2)))" "$out/test.out" || fail "b_misses did not run in domain $((base + 2))"
 grep -q "1 of 2 scenarios passed" "$out/test.out" || fail "no '1 of 2 scenarios passed' line"
 python3 - "$out/runs" <<'PY' || fail "the reports do not say what ran (above)"
 import json, sys, xml.etree.ElementTree as ET

@@ -884,6 +884,27 @@ class Node {
     }
   }
 
+  /// True once a reader matches the done writer (the simulator's), false at the timeout.
+  bool WaitForCoordinator(dds_duration_t timeout_ns) {
+    Check(dds_set_status_mask(w_done_, DDS_PUBLICATION_MATCHED_STATUS), "dds_set_status_mask");
+    const dds_entity_t ws = Check(dds_create_waitset(participant_), "dds_create_waitset");
+    Check(dds_waitset_attach(ws, w_done_, 0), "dds_waitset_attach");
+    const dds_time_t until = dds_time() + timeout_ns;
+    bool matched = false;
+    for (;;) {
+      dds_publication_matched_status_t st;
+      Check(dds_get_publication_matched_status(w_done_, &st), "dds_get_publication_matched_status");
+      if (st.current_count > 0) {
+        matched = true;
+        break;
+      }
+      if (dds_time() >= until) break;
+      dds_waitset_wait_until(ws, nullptr, 0, until);
+    }
+    dds_delete(ws);
+    return matched;
+  }
+
   /// Lockstep (the drives' "deferred" mode: every frame sent during step k reaches them at
   /// t_k+1). No ticks are read: t_k = k * 5 ms. On joining: NMT start-all, our heartbeat and the
   /// SYNC of step 0, then the join report with that frame count. Step k: the eight TPDO1s
@@ -891,6 +912,13 @@ class Node {
   /// every reference 0); the PID; the RPDO1s; the SYNC of step k+1 (and our heartbeat every
   /// 100 ms of t_k+1); hil/winch_states at t_k; hil/lockstep_done with the frames sent so far.
   int RunLockstep() {
+    // The time master's reader of done reports first (docs/icd.md, "Lockstep", join): the
+    // simulator opens its CAN link before it, so the frames of joining below are not sent into a
+    // port nobody has bound yet.
+    if (!WaitForCoordinator(30'000'000'000LL)) {
+      std::fprintf(stderr, "%s: no reader of hil/lockstep_done (hil-simulator) within 30 s; exiting\n", kProgram);
+      return 3;
+    }
     for (DriveView& d : drive_) d.tpdo_fresh = false;
     tx_.push_back(NmtStart(0));
     tx_.push_back(Heartbeat());
