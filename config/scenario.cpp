@@ -234,6 +234,23 @@ void CheckOverlap(const Scenario& s, const FaultSpec& f, const std::string& key,
   }
 }
 
+// A loss (can_loss, dds_loss): exactly one of `share` (of the `what` lost at random) and
+// `every_nth`.
+void ParseLoss(Map& m, FaultSpec& f, const std::string& key, const std::string& kind, const std::string& file,
+               const std::string& what) {
+  if (m.Has("every_nth") == m.Has("share"))
+    throw ConfigError(file, key, kind, "needs exactly one of share and every_nth",
+                      "share: a share in (0, 1] lost at random, or every_nth: an integer in [1, 1000000]");
+  if (m.Has("share")) {
+    f.share = m.Number("share", 1e-6, 1.0, "a share of the " + what + " in (0, 1]");
+    return;
+  }
+  const double n = m.Number("every_nth", 1.0, 1e6, "an integer in [1, 1000000]");
+  if (n != std::floor(n))
+    throw ConfigError(file, key + ".every_nth", FormatNumber(n), "is not an integer", "an integer in [1, 1000000]");
+  f.every_nth = static_cast<std::uint32_t>(n);
+}
+
 // A CAN fault (hil-faultbox, docs/scenarios.md "CAN faults"): its target and parameters.
 void ParseBusFault(Map& m, FaultSpec& f, const std::string& key, const std::string& kind, const std::string& file) {
   const std::string tkey = key + ".target";
@@ -263,18 +280,7 @@ void ParseBusFault(Map& m, FaultSpec& f, const std::string& key, const std::stri
   const auto share = [&] { f.share = m.Number("share", 1e-6, 1.0, "a share of the frames in (0, 1]", 1.0); };
   switch (f.kind) {
     case FaultKind::kCanLoss:
-      if (m.Has("every_nth") == m.Has("share"))
-        throw ConfigError(file, key, kind, "needs exactly one of share and every_nth",
-                          "share: a share in (0, 1] lost at random, or every_nth: an integer in [1, 1000000]");
-      if (m.Has("share")) {
-        share();
-      } else {
-        const double n = m.Number("every_nth", 1.0, 1e6, "an integer in [1, 1000000]");
-        if (n != std::floor(n))
-          throw ConfigError(file, key + ".every_nth", FormatNumber(n), "is not an integer",
-                            "an integer in [1, 1000000]");
-        f.every_nth = static_cast<std::uint32_t>(n);
-      }
+      ParseLoss(m, f, key, kind, file, "frames");
       break;
     case FaultKind::kCanDelay:
       f.delay_s = m.Number("delay_s", 0.0, 1.0, "a delay in [0, 1] s");
@@ -359,18 +365,7 @@ void ParseDdsFault(Map& m, FaultSpec& f, const Scenario& s, const std::string& k
         "or replayed sample would hold the step up, not arrive late)");
   switch (f.kind) {
     case FaultKind::kDdsLoss:
-      if (m.Has("every_nth") == m.Has("share"))
-        throw ConfigError(file, key, kind, "needs exactly one of share and every_nth",
-                          "share: a share in (0, 1] lost at random, or every_nth: an integer in [1, 1000000]");
-      if (m.Has("share")) {
-        f.share = m.Number("share", 1e-6, 1.0, "a share of the samples in (0, 1]");
-      } else {
-        const double n = m.Number("every_nth", 1.0, 1e6, "an integer in [1, 1000000]");
-        if (n != std::floor(n))
-          throw ConfigError(file, key + ".every_nth", FormatNumber(n), "is not an integer",
-                            "an integer in [1, 1000000]");
-        f.every_nth = static_cast<std::uint32_t>(n);
-      }
+      ParseLoss(m, f, key, kind, file, "samples");
       break;
     case FaultKind::kDdsDelay:
       f.delay_s = m.Number("delay_s", 0.001, 10.0, "a delay in [0.001, 10] s");
