@@ -129,7 +129,7 @@ void Run(Input& in) {
     if constexpr (std::is_same_v<T, hil_Verdict>) {
       // A verdict's statistics are the monitor's own report, not checked; its criteria are.
       check(s.scenario);
-      FUZZ_CHECK(s.criteria_count <= 8);
+      FUZZ_CHECK(s.criteria_count <= std::size(s.criteria));  // the IDL's bound (24)
       for (std::uint32_t i = 0; i < s.criteria_count; ++i) {
         check(s.criteria[i].name), check(s.criteria[i].limit);
         if (s.criteria[i].evaluated) check(s.criteria[i].value);
