@@ -105,6 +105,8 @@ planner:
   accel_time_s: 60.0                    # ramp of the ideal speed from rest to the dive speed, s (not in the paper: see docs/controller.md)
   max_accel_m_per_min_per_s: 0.025      # the ramp takes longer than accel_time_s where it would ask more of the platform than this (1.5 m/min in 60 s), m/min/s (not in the paper: see docs/controller.md)
   depth_gain_per_s: 0.01                # feedback of the depth error onto the ideal speed, 1/s (not in the paper: see docs/controller.md)
+  heave_damping_gain_per_s: 0.15        # feedback of the depth error's swing about its recent mean, which damps the platform's heave on its cables (0: off), 1/s (not in the paper: see docs/controller.md)
+  heave_damping_washout_s: 3.0          # ... that mean: the depth error low-passed over this, s (not in the paper: see docs/controller.md)
   max_speed_m_per_min: 3.5              # clamp of every speed instruction (rated speed), m/min (not in the paper: see docs/controller.md)
   min_speed_m_per_min: 0.5              # slowest dive speed a mission may ask: below it the platform's heave oscillation alone exceeds Section II.E's 5 % of the speed, m/min (not in the paper: see docs/controller.md)
   arrival_tolerance_m: 0.05             # mission complete within this of the target depth, m (not in the paper: see docs/controller.md)

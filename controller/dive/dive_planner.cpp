@@ -71,6 +71,24 @@ std::array<double, 2> DivePlanner::Profile(const PlannerState& x, double t) cons
   return {x.start_depth_m + dir * s, dir * sd * 60.0};
 }
 
+double DivePlanner::HeaveDamping(double error_m, PlannerState& x, double t) const {
+  // The winches are speed sources: the platform rides on its elastic cables as a mass on a
+  // spring whose end moves at the winches' speed, a heave mode of about 14 s (docs/model.md)
+  // that only the cables' material damping (1 % of critical) damps. The depth feedback above
+  // (haul in slower when deeper, gain K) takes K / 2 of damping off the mode: at 0.01 1/s all of
+  // it. Hauling in faster while the depth error is above its recent mean (gain G, the mean
+  // over a washout of T_w) adds G / 2 less the washout's share (docs/controller.md, "Heave
+  // damping"); below 1 / T_w it fades and the depth feedback alone acts.
+  if (!std::isfinite(x.heave_error_mean_m)) {
+    x.heave_error_mean_m = error_m;
+    x.heave_last_t_s = t;
+  }
+  const double a = std::clamp((t - x.heave_last_t_s) / p_.heave_damping_washout_s, 0.0, 1.0);
+  x.heave_last_t_s = t;
+  x.heave_error_mean_m += a * (error_m - x.heave_error_mean_m);
+  return p_.heave_damping_gain_per_s * 60.0 * (error_m - x.heave_error_mean_m);
+}
+
 void DivePlanner::Stop(PlannerState& x, double t) const {
   if (x.active && t < x.stop_time_s) x.stop_time_s = t;
 }
@@ -124,9 +142,10 @@ PlannerOutput DivePlanner::Step(const PlannerInput& in, PlannerState& x, double 
     if (std::abs(err) > p_.hold_deadband_m) x.hold_correcting = true;
     else if (std::abs(err) < p_.hold_settle_m) x.hold_correcting = false;
     ideal = x.hold_correcting ? std::copysign(p_.hold_speed_m_per_min, err) : 0.0;
+    x.heave_error_mean_m = std::numeric_limits<double>::quiet_NaN();  // the brakes hold: no heave damping
   } else {
     x.hold_correcting = false;
-    ideal = std::clamp(vd + p_.depth_gain_per_s * 60.0 * (zd - d0), -vmax, vmax);
+    ideal = std::clamp(vd + p_.depth_gain_per_s * 60.0 * (zd - d0) + HeaveDamping(d0 - zd, x, t), -vmax, vmax);
   }
   out.ideal_speed_m_per_min = ideal;
   const model::Pose pose{d0, in.heel_rad, in.trim_rad};

@@ -44,6 +44,10 @@ struct PlannerState {
   double stop_time_s = std::numeric_limits<double>::infinity();
   bool hold_correcting = false;     ///< at rest, correcting a depth error past hold_deadband_m
   bool adjusting_attitude = false;  ///< (31) active: left the safety range, not yet back well inside
+  /// The heave damping's recent mean of the depth error d_0 - z_d, m (NaN: none yet, starts
+  /// from the next error), and the time of its last update, s.
+  double heave_error_mean_m = std::numeric_limits<double>::quiet_NaN();
+  double heave_last_t_s = 0.0;
 };
 
 /// Layer 1's outputs, speeds in m/min, positive hauling in (diving).
@@ -84,6 +88,11 @@ class DivePlanner {
   const FaultCounters& Faults() const { return faults_; }
 
  private:
+  /// The heave damping's term of the ideal speed (m/min) for the depth error d_0 - z_d (m) at
+  /// time t (s): planner.heave_damping_gain_per_s times the error's swing about its mean over
+  /// planner.heave_damping_washout_s, the mean kept in x.
+  double HeaveDamping(double error_m, PlannerState& x, double t) const;
+
   config::DivePlannerParams p_;
   config::GeometryParams g_;
   model::CableGeometry geo_;

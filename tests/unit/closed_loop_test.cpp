@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "config/params.hpp"
+#include "rig/scenario/benches.hpp"
 #include "rig/scenario/closed_loop.hpp"
 #include "tests/unit/alloc_counter.hpp"
 
@@ -193,6 +194,25 @@ TEST(ClosedLoop, DifferentNoiseSeedsDiverge) {
   double moved = 0.0;
   RunLoops(p, oa, ob, fa, fb, moved);
   EXPECT_NE(fa, fb);
+}
+
+// The platform rides on its elastic cables, a heave mode of about 14 s that the lake's noise
+// keeps ringing while the winches hold their speeds; layer 1's heave damping takes it out
+// (docs/controller.md, "Heave damping").
+TEST(ClosedLoop, HeaveDampingQuietsTheCruiseInTheLake) {
+  DiveOptions o;
+  o.from_m = 20.0;
+  o.to_m = 32.0;
+  o.speed_m_per_min = 2.0;
+  o.settle_s = 10.0;
+  config::Params on;
+  config::Params off = on;
+  off.planner.heave_damping_gain_per_s = 0.0;
+  const DiveResult with = RunDive(on, o), without = RunDive(off, o);
+  EXPECT_LT(with.velocity_error_pct.avg, 0.5 * without.velocity_error_pct.avg)
+      << "cruise speed error with the heave damping " << with.velocity_error_pct.avg << " %, without "
+      << without.velocity_error_pct.avg << " %";
+  EXPECT_LT(with.final_depth_error_m, 0.1);
 }
 
 }  // namespace

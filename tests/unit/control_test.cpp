@@ -624,6 +624,39 @@ TEST(DivePlanner, CruisingInstructionMatchesMissionSpeed) {
   }
 }
 
+TEST(DivePlanner, HeaveDampingAddsTheDepthErrorsSwingAboutItsRecentMean) {
+  config::DivePlannerParams pp;
+  DivePlanner planner(pp, config::GeometryParams{});
+  PlannerState x = planner.Start({40.0, 1.5}, 10.0, 0.0);
+  const double dt = 0.1;
+  double t = 300.0;  // cruising at 1.5 m/min
+  auto step_with_error = [&](double error_m) {
+    const auto prof = planner.Profile(x, t);
+    const PlannerOutput out = planner.Step(InputAt({prof[0] + error_m, 0.0, 0.0}), x, t);
+    t += dt;
+    return out.ideal_speed_m_per_min;
+  };
+  // On the plan the term is 0 and the ideal speed is the mission's.
+  for (int k = 0; k < 10; ++k) EXPECT_NEAR(step_with_error(0.0), 1.5, 1e-9);
+  // 2 cm deeper than planned: the depth feedback slows the winches by K e, the heave damping
+  // hauls in faster by G (e - mean), the mean moving dt / T_w of the way to e.
+  const double e = 0.02, a = dt / pp.heave_damping_washout_s;
+  const double expected = 1.5 - pp.depth_gain_per_s * 60.0 * e + pp.heave_damping_gain_per_s * 60.0 * (1.0 - a) * e;
+  EXPECT_NEAR(step_with_error(e), expected, 1e-6);
+  EXPECT_GT(expected, 1.5) << "the swing outweighs the slow depth feedback";
+  // A depth error that stays: the mean catches up and the depth feedback alone is left.
+  double v = 0.0;
+  for (int k = 0; k < 400; ++k) v = step_with_error(e);
+  EXPECT_NEAR(v, 1.5 - pp.depth_gain_per_s * 60.0 * e, 1e-6);
+  // Off (gain 0): the depth feedback alone from the first step.
+  pp.heave_damping_gain_per_s = 0.0;
+  DivePlanner off(pp, config::GeometryParams{});
+  PlannerState y = off.Start({40.0, 1.5}, 10.0, 0.0);
+  const auto prof = off.Profile(y, 300.0);
+  EXPECT_NEAR(off.Step(InputAt({prof[0] + e, 0.0, 0.0}), y, 300.0).ideal_speed_m_per_min,
+              1.5 - pp.depth_gain_per_s * 60.0 * e, 1e-6);
+}
+
 struct AttitudeCase {
   double heel, trim;
 };

@@ -15,7 +15,7 @@ add_library(hil_test_alloc_counter OBJECT ${CMAKE_CURRENT_LIST_DIR}/alloc_counte
 target_include_directories(hil_test_alloc_counter PUBLIC ${PROJECT_SOURCE_DIR})
 
 add_executable(closed_loop_test ${CMAKE_CURRENT_LIST_DIR}/closed_loop_test.cpp)
-target_link_libraries(closed_loop_test PRIVATE hil_closed_loop hil_test_alloc_counter GTest::gtest_main)
+target_link_libraries(closed_loop_test PRIVATE hil_closed_loop hil_benches hil_test_alloc_counter GTest::gtest_main)
 gtest_discover_tests(closed_loop_test PROPERTIES LABELS unit)
 
 # Layer 1's sensor voting against simulated lake sensors and their faults.
