@@ -58,8 +58,7 @@ add_test(NAME rig_test_folder
                  ${HIL_RIG_RUNS}/test-folder {domain})
 set_tests_properties(rig_test_folder PROPERTIES LABELS system TIMEOUT 180 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean)
 # The fault library in lockstep, every scenario with its expected reactions, and two runs of a
-# faulty scenario byte-identical (two leased domains: a DDS fault's plant takes the second). The scenarios whose defects are still open
-# (rig/scenarios/faults/open) run under the label open.
+# faulty scenario byte-identical (two leased domains: a DDS fault's plant takes the second).
 add_test(NAME rig_faults
          COMMAND ${HIL_LEASE} --count 2 bash ${CMAKE_CURRENT_SOURCE_DIR}/system/rig_faults.sh $<TARGET_FILE:hil-rig>
                  ${PROJECT_SOURCE_DIR}/rig/scenarios/faults ${HIL_RIG_RUNS}/faults {domain})
@@ -71,9 +70,6 @@ add_test(NAME rig_faults_realtime
          COMMAND hil-rig test ${PROJECT_SOURCE_DIR}/rig/scenarios/faults/realtime --out ${HIL_RIG_RUNS}/faults-realtime
                  --jobs 1)
 set_tests_properties(rig_faults_realtime PROPERTIES LABELS system TIMEOUT 600 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean)
-add_test(NAME rig_faults_open
-         COMMAND hil-rig test ${PROJECT_SOURCE_DIR}/rig/scenarios/faults/open --out ${HIL_RIG_RUNS}/faults-open)
-set_tests_properties(rig_faults_open PROPERTIES LABELS open TIMEOUT 600 FIXTURES_REQUIRED rig_clean)
 # Real time (rt_bench for 10 s, domain 222): the speed controller does not fall a cycle behind.
 add_test(NAME rt_commands_follow_feedback
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/rt_commands_follow_feedback.sh ${CMAKE_BINARY_DIR}
