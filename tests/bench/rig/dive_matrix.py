@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The dive matrix of docs/controller.md, "The lake": every dive for ARBFNN-BSMC and PID, at
+"""The dive matrix of docs/controller.md, "The dive matrix": every dive for ARBFNN-BSMC and PID, at
 noise scale 1 and 5, for three seeds, with `hil-rig dive` (lake world). Prints one Markdown row
 per run and a summary line; exits 1 if any ARBFNN-BSMC run fails Section II.E.
 
