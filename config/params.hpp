@@ -118,13 +118,15 @@ struct DivePlannerParams {
   double heave_damping_gain_per_s =
       0.15;                              ///< feedback of the depth error's swing about its recent mean (heave damping)
   double heave_damping_washout_s = 3.0;  ///< the depth error's recent mean: low-passed over this
-  double max_speed_m_per_min = 3.5;      ///< clamp of every instruction (MRH750: 400 rpm = 3.6 m/min)
-  double min_speed_m_per_min = 0.5;      ///< slowest dive speed layer 1 accepts (docs/controller.md)
-  double arrival_tolerance_m = 0.05;     ///< mission complete when within this of the target
-  double hold_deadband_m = 0.05;         ///< at rest (arrived, held): corrects a depth error beyond this
-  double hold_settle_m = 0.02;           ///< ... until it is within this (then 0: the brakes hold)
-  double hold_speed_m_per_min = 0.1;     ///< the depth-hold correction's speed
-  double attitude_gain_per_s = 0.002;    ///< added to V_ii / epsilon in (30): corrects at rest too
+  double heave_damping_filter_s =
+      1.0;                            ///< the depth error low-passed over this before the heave damping (meters' noise)
+  double max_speed_m_per_min = 3.5;   ///< clamp of every instruction (MRH750: 400 rpm = 3.6 m/min)
+  double min_speed_m_per_min = 0.5;   ///< slowest dive speed layer 1 accepts (docs/controller.md)
+  double arrival_tolerance_m = 0.05;  ///< mission complete when within this of the target
+  double hold_deadband_m = 0.05;      ///< at rest (arrived, held): corrects a depth error beyond this
+  double hold_settle_m = 0.02;        ///< ... until it is within this (then 0: the brakes hold)
+  double hold_speed_m_per_min = 0.1;  ///< the depth-hold correction's speed
+  double attitude_gain_per_s = 0.002;      ///< added to V_ii / epsilon in (30): corrects at rest too
   double attitude_release_fraction = 0.5;  ///< adjusting stops inside this fraction of the safety range
   double tension_alarm_fraction = 0.9;     ///< alarm when a cable's tension passes this of its winch's hold
   double slack_tension_n = 5.0e4;          ///< a cable whose tension (from its load pressure) ...

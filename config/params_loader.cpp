@@ -210,6 +210,7 @@ constexpr Field<DivePlannerParams> kPlanner[] = {
     HIL_FIELD(DivePlannerParams, depth_gain_per_s, kNonNeg),
     HIL_FIELD(DivePlannerParams, heave_damping_gain_per_s, kNonNeg),  // 0: off
     HIL_FIELD(DivePlannerParams, heave_damping_washout_s, kPos),
+    HIL_FIELD(DivePlannerParams, heave_damping_filter_s, kNonNeg),  // 0: unfiltered
     HIL_FIELD(DivePlannerParams, max_speed_m_per_min, kPos),
     HIL_FIELD(DivePlannerParams, min_speed_m_per_min, kPos),
     HIL_FIELD(DivePlannerParams, arrival_tolerance_m, kPos),

@@ -79,14 +79,21 @@ double DivePlanner::HeaveDamping(double error_m, PlannerState& x, double t) cons
   // it. Hauling in faster while the depth error is above its recent mean (gain G, the mean
   // over a washout of T_w) adds G / 2 less the washout's share (docs/controller.md, "Heave
   // damping"); below 1 / T_w it fades and the depth feedback alone acts.
+  // The error is first low-passed over planner.heave_damping_filter_s (13 deg at the mode): the
+  // meters' noise and their 10 Hz steps, through the gain, would otherwise step the instructions
+  // at every sample, and a speed loop without a command filter turns such steps into pressure
+  // spikes of the drum's inertia.
   if (!std::isfinite(x.heave_error_mean_m)) {
-    x.heave_error_mean_m = error_m;
+    x.heave_error_mean_m = x.heave_error_filtered_m = error_m;
     x.heave_last_t_s = t;
   }
-  const double a = std::clamp((t - x.heave_last_t_s) / p_.heave_damping_washout_s, 0.0, 1.0);
+  const double dt = t - x.heave_last_t_s;
   x.heave_last_t_s = t;
-  x.heave_error_mean_m += a * (error_m - x.heave_error_mean_m);
-  return p_.heave_damping_gain_per_s * 60.0 * (error_m - x.heave_error_mean_m);
+  const double f = p_.heave_damping_filter_s > 0.0 ? std::clamp(dt / p_.heave_damping_filter_s, 0.0, 1.0) : 1.0;
+  x.heave_error_filtered_m += f * (error_m - x.heave_error_filtered_m);
+  const double a = std::clamp(dt / p_.heave_damping_washout_s, 0.0, 1.0);
+  x.heave_error_mean_m += a * (x.heave_error_filtered_m - x.heave_error_mean_m);
+  return p_.heave_damping_gain_per_s * 60.0 * (x.heave_error_filtered_m - x.heave_error_mean_m);
 }
 
 void DivePlanner::Stop(PlannerState& x, double t) const {

@@ -47,6 +47,7 @@ struct PlannerState {
   /// The heave damping's recent mean of the depth error d_0 - z_d, m (NaN: none yet, starts
   /// from the next error), and the time of its last update, s.
   double heave_error_mean_m = std::numeric_limits<double>::quiet_NaN();
+  double heave_error_filtered_m = 0.0;  ///< d_0 - z_d low-passed over planner.heave_damping_filter_s, m
   double heave_last_t_s = 0.0;
 };
 

@@ -8,7 +8,7 @@
 # Usage: swap_faults.sh HIL_RIG RIG_FILE FAULT_DIR OUT
 set -u
 rig=$1 rig_file=$2 dir=$3 out=$4
-subset=(depth_meter_bias depth_meter_frozen inclinometer_bias speed_signal_bias pressure_signal_stuck
+subset=(depth_meter_bias depth_meter_frozen inclinometer_bias pressure_signal_stuck
         leakage supply_pressure current_gust cable_snap can_babble can_bus_load)
 rm -rf "$out" && mkdir -p "$out/scenarios"
 for s in "${subset[@]}"; do

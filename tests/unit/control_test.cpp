@@ -639,9 +639,10 @@ TEST(DivePlanner, HeaveDampingAddsTheDepthErrorsSwingAboutItsRecentMean) {
   // On the plan the term is 0 and the ideal speed is the mission's.
   for (int k = 0; k < 10; ++k) EXPECT_NEAR(step_with_error(0.0), 1.5, 1e-9);
   // 2 cm deeper than planned: the depth feedback slows the winches by K e, the heave damping
-  // hauls in faster by G (e - mean), the mean moving dt / T_w of the way to e.
-  const double e = 0.02, a = dt / pp.heave_damping_washout_s;
-  const double expected = 1.5 - pp.depth_gain_per_s * 60.0 * e + pp.heave_damping_gain_per_s * 60.0 * (1.0 - a) * e;
+  // hauls in faster by G (e_f - mean), the filtered error e_f moving dt / T_f of the way to e and
+  // the mean dt / T_w of the way to e_f.
+  const double e = 0.02, f = dt / pp.heave_damping_filter_s, a = dt / pp.heave_damping_washout_s;
+  const double expected = 1.5 - pp.depth_gain_per_s * 60.0 * e + pp.heave_damping_gain_per_s * 60.0 * f * (1.0 - a) * e;
   EXPECT_NEAR(step_with_error(e), expected, 1e-6);
   EXPECT_GT(expected, 1.5) << "the swing outweighs the slow depth feedback";
   // A depth error that stays: the mean catches up and the depth feedback alone is left.

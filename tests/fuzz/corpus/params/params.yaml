@@ -107,6 +107,7 @@ planner:
   depth_gain_per_s: 0.01                # feedback of the depth error onto the ideal speed, 1/s (not in the paper: see docs/controller.md)
   heave_damping_gain_per_s: 0.15        # feedback of the depth error's swing about its recent mean, which damps the platform's heave on its cables (0: off), 1/s (not in the paper: see docs/controller.md)
   heave_damping_washout_s: 3.0          # ... that mean: the depth error low-passed over this, s (not in the paper: see docs/controller.md)
+  heave_damping_filter_s: 1.0           # ... the depth error first low-passed over this, so that the meters' noise and 10 Hz steps do not reach the winches as steps (0: unfiltered), s (not in the paper: see docs/controller.md)
   max_speed_m_per_min: 3.5              # clamp of every speed instruction (rated speed), m/min (not in the paper: see docs/controller.md)
   min_speed_m_per_min: 0.5              # slowest dive speed a mission may ask: below it the platform's heave oscillation alone exceeds Section II.E's 5 % of the speed, m/min (not in the paper: see docs/controller.md)
   arrival_tolerance_m: 0.05             # mission complete within this of the target depth, m (not in the paper: see docs/controller.md)
