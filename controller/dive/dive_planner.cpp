@@ -74,7 +74,7 @@ std::array<double, 2> DivePlanner::Profile(const PlannerState& x, double t) cons
 double DivePlanner::HeaveDamping(double error_m, PlannerState& x, double t) const {
   // The winches are speed sources: the platform rides on its elastic cables as a mass on a
   // spring whose end moves at the winches' speed, a heave mode of about 14 s (docs/model.md)
-  // that only the cables' material damping (1 % of critical) damps. The depth feedback above
+  // that only the cables' material damping (1.25 % of critical) damps. The depth feedback above
   // (haul in slower when deeper, gain K) takes K / 2 of damping off the mode: at 0.01 1/s all of
   // it. Hauling in faster while the depth error is above its recent mean (gain G, the mean
   // over a washout of T_w) adds G / 2 less the washout's share (docs/controller.md, "Heave

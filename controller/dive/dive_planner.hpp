@@ -90,8 +90,9 @@ class DivePlanner {
 
  private:
   /// The heave damping's term of the ideal speed (m/min) for the depth error d_0 - z_d (m) at
-  /// time t (s): planner.heave_damping_gain_per_s times the error's swing about its mean over
-  /// planner.heave_damping_washout_s, the mean kept in x.
+  /// time t (s): planner.heave_damping_gain_per_s times the swing of the error, low-passed over
+  /// planner.heave_damping_filter_s, about its mean over planner.heave_damping_washout_s; both
+  /// filters kept in x.
   double HeaveDamping(double error_m, PlannerState& x, double t) const;
 
   config::DivePlannerParams p_;
