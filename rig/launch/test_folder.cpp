@@ -29,6 +29,34 @@ constexpr int kMaxDomain = 232;  ///< the highest DDS domain of Cyclone's defaul
 /// A scenario's domains: the run's, and the plant's when it has DDS faults (docs/operating.md).
 constexpr int kDomainsPerScenario = 2;
 namespace fs = std::filesystem;
+/// The lines of a failed run's hil-rig.log that `hil-rig test` prints under its FAILED line.
+constexpr std::size_t kFailedLogTailLines = 12;
+
+/// Why the run in `out` failed, for the console: the criteria its summary.json names as failing,
+/// or, with no summary (a refused start, a node that died), the last lines of its hil-rig.log.
+std::string FailureDetail(const fs::path& out) {
+  std::ifstream in(out / "summary.json");
+  nlohmann::json j;
+  try {
+    if (in) in >> j;
+  } catch (const std::exception&) {
+    j = nullptr;
+  }
+  std::string text;
+  if (j.is_object() && j.contains("failing") && j["failing"].is_array() && !j["failing"].empty()) {
+    for (const auto& f : j["failing"])
+      if (f.is_string()) text += "    failing: " + f.get<std::string>() + "\n";
+    return text;
+  }
+  std::ifstream log(out / "hil-rig.log");
+  std::list<std::string> tail;
+  for (std::string line; std::getline(log, line);) {
+    tail.push_back(line);
+    if (tail.size() > kFailedLogTailLines) tail.pop_front();
+  }
+  for (const auto& line : tail) text += "    | " + line + "\n";
+  return text.empty() ? "    (no summary.json and an empty hil-rig.log)\n" : text;
+}
 }  // namespace
 
 int RunTestCommand(const TestArgs& a) {
@@ -132,6 +160,7 @@ int RunTestCommand(const TestArgs& a) {
         const bool ok = st->exited && st->code == 0;
         std::printf("  %-8s %-32s %s\n", ok ? "PASSED" : "FAILED", files[it->index].stem().c_str(),
                     ok ? "" : st->ToString().c_str());
+        if (!ok) std::fputs(FailureDetail(fs::path(a.out_dir) / files[it->index].stem()).c_str(), stdout);
         std::fflush(stdout);
         it = running.erase(it);
       } else {

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # hil-rig test DIR: a folder of two short lockstep scenarios, one that passes and one
 # whose final-depth limit it cannot meet, run two at a time. Checks:
-#   - exit code 1 (not every scenario passed), and a line per scenario naming PASSED/FAILED;
+#   - exit code 1 (not every scenario passed), and a line per scenario naming PASSED/FAILED,
+#     the failed one followed by the criterion that failed;
 #   - each scenario ran in its own DDS domains (base, base + 2: two apart) and has its own summary.json;
 #   - the aggregate junit.xml: one testsuite per scenario, the failing criterion a <failure>,
 #     the passing scenario none; the aggregate summary.json says passed: false;
@@ -30,6 +31,8 @@ echo "hil-rig test exit code $rc"
 [[ $rc -eq 1 ]] || fail "exit code $rc, expected 1 (one of two scenarios fails)"
 grep -Eq "PASSED +a_reaches" "$out/test.out" || fail "a_reaches is not reported PASSED"
 grep -Eq "FAILED +b_misses" "$out/test.out" || fail "b_misses is not reported FAILED"
+grep -A3 -E "FAILED +b_misses" "$out/test.out" | grep -Eq "^ +failing: .*depth" ||
+  fail "the FAILED line of b_misses is not followed by its failing depth criterion"
 grep -q "started a_reaches .*(domain $base)" "$out/test.out" || fail "a_reaches did not run in domain $base"
 grep -q "started b_misses .*(domain $((base + 2)))" "$out/test.out" || fail "b_misses did not run in domain $((base + 2))"
 grep -q "1 of 2 scenarios passed" "$out/test.out" || fail "no '1 of 2 scenarios passed' line"
