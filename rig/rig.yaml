@@ -10,6 +10,11 @@
 # `lockstep_sched: batch` starts a role under SCHED_BATCH in lockstep runs (default `normal`): a
 # woken batch thread does not preempt the one running on its core, so each hand-off of a step
 # is one context switch, not two or three; 10-25 % faster on these VMs (docs/operating.md).
+# `realtime_args` are appended to `args` in real-time runs only: here each node's SCHED_FIFO
+# priority (--rt-priority; a node the host refuses it warns and runs without), the plant's loop
+# highest, then the wire (the fault box), the cabinet's layer 3 and layer 1-2, the monitor lowest.
+# Without them a busy host (a build beside the run) starved a node for 250 ms at start: a drive's
+# heartbeat or the speed instructions missed their timeout before any fault.
 # `faultbox` (optional) is hil-faultbox, started only for a scenario with CAN or DDS faults:
 # between the simulator's CAN link ({can_plant}) and the speed controller's ({can_cabinet}) for
 # CAN faults (empty otherwise), and between the plant's DDS domain ({plant_domain}, the one after
@@ -33,17 +38,20 @@ roles:
     args: [--name, "{name}", --mode, "{mode}", --domain, "{domain}", --dds-profile, "{dds_profile}",
            --can, "{can}", --scenario, "{scenario}", --participants, "{participants}",
            --truth-period, "{truth_period}", --can-log, "{out}/can.log"]
+    realtime_args: [--rt-priority, "80"]
   master:
     lockstep_cpus: [0]
     lockstep_sched: batch
     exec: hil-master
     args: [--name, "{name}", --mode, "{mode}", --domain, "{domain}", --dds-profile, "{dds_profile}"]
+    realtime_args: [--rt-priority, "60"]
   speed_controller:
     lockstep_cpus: [1]
     lockstep_sched: batch
     exec: hil-speed-controller
     args: [--name, "{name}", --mode, "{mode}", --domain, "{domain}", --dds-profile, "{dds_profile}",
            --can, "{can}"]
+    realtime_args: [--rt-priority, "70"]
   monitor:
     lockstep_cpus: [1]
     lockstep_sched: batch
@@ -52,8 +60,10 @@ roles:
            --scenario, "{scenario}", --truth-period, "{truth_period}",
            --record, "{out}/recording.mcap", --series, "{out}/series.csv",
            --http-port, "{panel_port}", --panel-file, "{out}/panel.json"]
+    realtime_args: [--rt-priority, "40"]
   faultbox:
     exec: hil-faultbox
     args: [--name, "{name}", --mode, "{mode}", --domain, "{domain}", --dds-profile, "{dds_profile}",
            --scenario, "{scenario}", --plant, "{can_plant}", --cabinet, "{can_cabinet}",
            --plant-domain, "{plant_domain}"]
+    realtime_args: [--rt-priority, "75"]

@@ -106,7 +106,7 @@ bool IsNodeName(std::string_view s) {
 }
 
 const std::vector<std::string>& RoleKeys() {
-  static const std::vector<std::string> keys{"name",          "exec",           "args",     "wrap",
+  static const std::vector<std::string> keys{"name",          "exec",           "args",     "realtime_args", "wrap",
                                              "lockstep_cpus", "lockstep_sched", "external", "lockstep"};
   return keys;
 }
@@ -178,6 +178,7 @@ RigConfig ParseRigConfig(const std::string& yaml_text, const std::string& file) 
     rc.external = Bool(n["external"], key + ".external", file, false);
     if (!rc.external) rc.exec = Scalar(n["exec"], key + ".exec", file);
     rc.args = StringList(n["args"], key + ".args", file);
+    rc.realtime_args = StringList(n["realtime_args"], key + ".realtime_args", file);
     rc.wrap = StringList(n["wrap"], key + ".wrap", file);
     rc.lockstep_cpus = CpuList(n["lockstep_cpus"], key + ".lockstep_cpus", file);
     rc.lockstep = Bool(n["lockstep"], key + ".lockstep", file, !rc.external);

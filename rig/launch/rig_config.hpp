@@ -16,6 +16,9 @@ struct RoleConfig {
   std::string name;               ///< node name (its NodeHealth key); default "hil-<role>"
   std::string exec;               ///< executable: a path, or a name looked up next to hil-rig, then in PATH
   std::vector<std::string> args;  ///< with {placeholders}
+  /// Real-time runs only: appended to args (e.g. [--rt-priority, "80"]: SCHED_FIFO where the
+  /// host allows it; a node that is refused says so and runs on without).
+  std::vector<std::string> realtime_args;
   std::vector<std::string> wrap;  ///< prefix command (e.g. [ip, netns, exec, hostA])
   /// Lockstep runs only: CPUs the process is pinned to (sched_setaffinity before exec); empty:
   /// not pinned. CPUs this host does not offer are left out at start; if none is left, the role

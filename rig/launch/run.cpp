@@ -267,6 +267,8 @@ class Run {
         }
         n.argv.push_back(exe);
         for (const std::string& x : r.args) n.argv.push_back(Expand(x, vars));
+        if (!lockstep_mode_)
+          for (const std::string& x : r.realtime_args) n.argv.push_back(Expand(x, vars));
         if (!a_.params_file.empty()) {
           n.argv.push_back("--params");
           n.argv.push_back(fs::absolute(a_.params_file).string());

@@ -198,6 +198,19 @@ TEST(RigConfig, LockstepSchedChoosesBatchPerRole) {
   for (const RoleConfig& r : d.roles) EXPECT_TRUE(r.lockstep_batch) << r.role;
 }
 
+TEST(RigConfig, RealtimeArgsArePerRoleAndTheBuiltInFileGivesEveryNodeAFifoPriority) {
+  const RigConfig c = ParseRigConfig(Config("", ", realtime_args: [--rt-priority, '50']"), kFile);
+  EXPECT_EQ(FindRole(c, "master")->realtime_args, (std::vector<std::string>{"--rt-priority", "50"}));
+  EXPECT_TRUE(FindRole(c, "simulator")->realtime_args.empty());
+  // The built-in file: every node its SCHED_FIFO priority in real time, the plant's loop highest.
+  const RigConfig d = DefaultRigConfig();
+  for (const RoleConfig& r : d.roles) {
+    ASSERT_EQ(r.realtime_args.size(), 2u) << r.role;
+    EXPECT_EQ(r.realtime_args[0], "--rt-priority") << r.role;
+  }
+  EXPECT_EQ(FindRole(d, "simulator")->realtime_args[1], "80");
+}
+
 // docs/operating.md, "The rig file", explains every key a role may have (as `key` or `key:`),
 // so a key added to the parser without its documentation fails here.
 TEST(RigConfig, TheOperatingGuideDocumentsEveryRoleKey) {
@@ -323,6 +336,8 @@ INSTANTIATE_TEST_SUITE_P(
                "is out of range"},
         BadRig{"cpus_too_big", Config("", ", lockstep_cpus: [1024]"), "roles.master.lockstep_cpus[0]", "1024",
                "is out of range"},
+        BadRig{"realtime_args_scalar", Config("", ", realtime_args: --rt-priority"), "roles.master.realtime_args",
+               "--rt-priority", "is not"},
         BadRig{"sched_unknown", Config("", ", lockstep_sched: fifo"), "roles.master.lockstep_sched", "fifo",
                "is not a scheduling policy"},
         BadRig{"sched_list", Config("", ", lockstep_sched: [batch]"), "roles.master.lockstep_sched", "[batch]",
