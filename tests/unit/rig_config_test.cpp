@@ -337,7 +337,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadRig{"cpus_too_big", Config("", ", lockstep_cpus: [1024]"), "roles.master.lockstep_cpus[0]", "1024",
                "is out of range"},
         BadRig{"realtime_args_scalar", Config("", ", realtime_args: --rt-priority"), "roles.master.realtime_args",
-               "--rt-priority", "is not"},
+               "--rt-priority", "is not a list"},
         BadRig{"sched_unknown", Config("", ", lockstep_sched: fifo"), "roles.master.lockstep_sched", "fifo",
                "is not a scheduling policy"},
         BadRig{"sched_list", Config("", ", lockstep_sched: [batch]"), "roles.master.lockstep_sched", "[batch]",
