@@ -59,7 +59,7 @@ target_link_libraries(hil_panel_bridge PUBLIC hil_panel_protocol hil_params hil_
 add_executable(hil-monitor monitor/node/monitor_main.cpp monitor/node/monitor_node.cpp)
 target_link_libraries(hil-monitor PRIVATE hil_node hil_requirements hil_idl hil_topic_recorder hil_verdict_channel
                       hil_panel_protocol hil_panel_server hil_sequence_gaps hil_series_writer hil_verdict
-                      hil_liveness_watch hil_panel_bridge hil_lockstep_inputs)
+                      hil_liveness_watch hil_panel_bridge hil_lockstep_inputs hil_digest hil_build_info)
 add_dependencies(hil-monitor hil_panel_www)
 target_compile_definitions(hil-monitor PRIVATE HIL_WEB_ROOT="${HIL_WEB_ROOT}")
 
@@ -70,7 +70,7 @@ add_library(hil_launch launch/rig_config.cpp launch/process.cpp launch/junit.cpp
             launch/test_folder.cpp launch/replay.cpp ${HIL_RIG_YAML_CPP})
 target_include_directories(hil_launch PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hil_launch PUBLIC hil_node hil_file hil_verdict_channel hil_scenario hil_idl hil_run_report nlohmann_json::nlohmann_json
-                      hil_record hil_dds_json hil_domain_lease)
+                      hil_record hil_topic_recorder hil_dds_cdr hil_dds_json hil_domain_lease)
 target_link_libraries(hil-rig PRIVATE hil_launch)
 
 # Every node next to the others, where hil-rig looks for them (build/bin).

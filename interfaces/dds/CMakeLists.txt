@@ -21,6 +21,10 @@ target_include_directories(hil_dds PUBLIC $<TARGET_PROPERTY:hil_idl,INTERFACE_IN
 add_library(hil_dds_json STATIC json.cpp)
 target_link_libraries(hil_dds_json PUBLIC hil_dds nlohmann_json::nlohmann_json)
 
+# Samples as the CDR bytes DDS carries, and back (recordings, replay, the Foxglove live view).
+add_library(hil_dds_cdr STATIC cdr.cpp)
+target_link_libraries(hil_dds_cdr PUBLIC hil_dds)
+
 # The helper threads' start: own name and scheduling policy (policy_thread.hpp).
 find_package(Threads REQUIRED)
 add_library(hil_dds_policy_thread STATIC policy_thread.cpp)

@@ -4,7 +4,6 @@
 
 #include <signal.h>
 #include <unistd.h>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <array>
@@ -22,8 +21,8 @@
 
 #include "interfaces/can/bus.hpp"
 #include "interfaces/can/candump_log.hpp"
+#include "interfaces/dds/cdr.hpp"
 #include "interfaces/dds/dds.hpp"
-#include "interfaces/dds/json.hpp"
 #include "interfaces/time/clock.hpp"
 #include "rig/record/mcap_reader.hpp"
 #include "rig/record/topic_recorder.hpp"
@@ -31,7 +30,6 @@
 namespace hil::rig {
 namespace {
 
-using nlohmann::json;
 using time::Nanoseconds;
 using namespace std::chrono_literals;
 
@@ -60,8 +58,10 @@ struct ReplayError : std::runtime_error {
 class TopicOut {
  public:
   virtual ~TopicOut() = default;
-  /// Decodes a recorded message, stamps publish_time_ns and writes it (seq as recorded).
-  virtual void Publish(const json& j, Nanoseconds publish_time) = 0;
+  /// Decodes a recorded message (its CDR) and writes the sample as recorded: seq, sample and
+  /// publish times and every field unchanged, so that the wire carries the recorded bytes.
+  /// Throws std::invalid_argument if the bytes are not a sample of the topic's type.
+  virtual void Publish(std::span<const std::byte> cdr) = 0;
   virtual std::uint32_t MatchedReaders() const = 0;
   virtual bool WaitForReaders(std::chrono::nanoseconds timeout) = 0;
   virtual dds_entity_t writer() const = 0;
@@ -72,9 +72,9 @@ class TypedOut final : public TopicOut {
  public:
   // The writer's QoS is dds::Writer's default for the topic's kind: what the nodes use.
   explicit TypedOut(const dds::Participant& p) : topic_(p), writer_(p, topic_) {}
-  void Publish(const json& j, Nanoseconds publish_time) override {
-    from_json(j, sample_);
-    sample_.publish_time_ns = time::ToWire(publish_time);
+  void Publish(std::span<const std::byte> cdr) override {
+    std::string why;
+    if (!dds::ReadCdr(cdr, sample_, &why)) throw std::invalid_argument(why);
     writer_.Write(sample_);
   }
   std::uint32_t MatchedReaders() const override { return writer_.MatchedReaders(); }
@@ -90,16 +90,16 @@ class TypedOut final : public TopicOut {
 struct TopicEntry {
   const char* name;
   std::unique_ptr<TopicOut> (*make)(const dds::Participant&);
-  void (*check)(const json&);  ///< throws what from_json throws
+  bool (*check)(std::span<const std::byte>, std::string*);  ///< decodes as the topic's type
 };
 
 template <typename T>
 TopicEntry Entry() {
   return {dds::TopicTraits<T>::kName,
           [](const dds::Participant& p) -> std::unique_ptr<TopicOut> { return std::make_unique<TypedOut<T>>(p); },
-          [](const json& j) {
+          [](std::span<const std::byte> cdr, std::string* why) {
             T s;
-            from_json(j, s);
+            return dds::ReadCdr(cdr, s, why);
           }};
 }
 
@@ -114,6 +114,10 @@ const std::array<TopicEntry, kTopicCount>& Topics() {
       Entry<hil_MissionStatus>(),  Entry<hil_Alarm>(),          Entry<hil_NodeHealth>(),
       Entry<hil_Verdict>(),        Entry<hil_CanBusLoad>(),     Entry<hil_FaultEvent>()};
   return t;
+}
+
+std::span<const std::byte> Bytes(const record::McapMessage& m) {
+  return std::as_bytes(std::span<const char>(m.data.data(), m.data.size()));
 }
 
 int TopicIndex(const std::string& name) {
@@ -267,9 +271,9 @@ class Replay {
                   ch.topic.c_str());
     } else if (!topics_[static_cast<std::size_t>(t)].selected) {
       t = -1;
-    } else if (ch.message_encoding != "json") {
+    } else if (ch.message_encoding != "cdr") {
       BadInput("'" + a_.file + "': channel " + std::to_string(ch.id) + " ('" + ch.topic + "') has message encoding '" +
-               ch.message_encoding + "'; expected json (as hil-monitor --record writes)");
+               ch.message_encoding + "'; expected cdr (as hil-monitor --record writes)");
     }
     channel_topic_[id] = t;
     return t;
@@ -284,12 +288,10 @@ class Replay {
     while (!Interrupted() && r.Next(m)) {
       const int t = ChannelTopic(r, m.channel_id);
       if (t < 0) continue;
-      try {
-        Topics()[static_cast<std::size_t>(t)].check(json::parse(m.data));
-      } catch (const std::exception& e) {
+      if (std::string why; !Topics()[static_cast<std::size_t>(t)].check(Bytes(m), &why))
         BadInput("'" + a_.file + "': the message at byte offset " + std::to_string(m.offset) + " (" +
-                 Topics()[static_cast<std::size_t>(t)].name + ") does not decode: " + e.what());
-      }
+                 Topics()[static_cast<std::size_t>(t)].name + ", sequence " + std::to_string(m.sequence) +
+                 ") does not decode: " + why);
       ++topics_[static_cast<std::size_t>(t)].in_file;
       mcap_.Add(LogTime(m));
       ++messages_in_file_;
@@ -469,7 +471,7 @@ class Replay {
       if (take_m) {
         TopicState& ts = topics_[static_cast<std::size_t>(topic)];
         try {
-          ts.out->Publish(json::parse(m.data), clock_.Now());
+          ts.out->Publish(Bytes(m));
         } catch (const dds::DdsError& e) {
           throw ReplayError(std::string(Topics()[static_cast<std::size_t>(topic)].name) + ": " + e.what(), 1);
         } catch (const std::exception& e) {  // the file changed since the scan

@@ -2,8 +2,12 @@
 
 #include "rig/record/mcap_format.hpp"
 
+#include <lz4frame.h>
 #include <sys/stat.h>
+#include <zlib.h>
+#include <zstd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -33,6 +37,12 @@ class Cursor {
   explicit Cursor(const std::string& s) : p_(reinterpret_cast<const unsigned char*>(s.data())), n_(s.size()) {}
   bool U16(std::uint16_t& v) { return Int(v, 2); }
   bool U32(std::uint32_t& v) { return Int(v, 4); }
+  bool U64(std::uint64_t& v) { return Int(v, 8); }
+  bool Skip(std::size_t n) {
+    if (n > n_ - at_) return false;
+    at_ += n;
+    return true;
+  }
   bool Str(std::string& out) {  // uint32 byte length + bytes (String and Bytes)
     std::uint32_t len = 0;
     if (!U32(len) || len > n_ - at_) return false;
@@ -58,7 +68,10 @@ class Cursor {
 
 }  // namespace
 
-McapReader::~McapReader() { Close(); }
+McapReader::~McapReader() {
+  Close();
+  ZSTD_freeDCtx(static_cast<ZSTD_DCtx*>(zstd_));
+}
 
 void McapReader::Close() {
   if (file_) std::fclose(file_);
@@ -87,6 +100,10 @@ Status McapReader::Open(const std::string& path) {
   library_.clear();
   schemas_.clear();
   channels_.clear();
+  chunk_.clear();
+  chunk_messages_.clear();
+  chunk_next_ = 0;
+  chunks_ = 0;
 
   file_ = std::fopen(path.c_str(), "rb");
   if (!file_) return status_ = Status::Error("cannot open '" + path + "': " + std::strerror(errno));
@@ -249,8 +266,122 @@ bool McapReader::ParseChannel(const std::string& body, std::uint64_t at) {
   return true;
 }
 
+bool McapReader::OpenChunk(std::uint64_t at) {
+  Cursor c(body_);
+  std::uint64_t start = 0, end = 0, size = 0, records = 0;
+  std::uint32_t crc = 0;
+  std::string compression;
+  if (!c.U64(start) || !c.U64(end) || !c.U64(size) || !c.U32(crc) || !c.Str(compression) || !c.U64(records) ||
+      records != c.left())
+    return Corrupt(at, "a Chunk record whose fields overrun it");
+  if (size > kMaxChunkBytes)
+    return Corrupt(at, "a Chunk of " + std::to_string(size) + " uncompressed bytes (at most " +
+                           std::to_string(kMaxChunkBytes) + ")");
+  const char* in = body_.data() + c.at();
+  const auto in_size = static_cast<std::size_t>(records);
+  chunk_.resize(static_cast<std::size_t>(size));
+  if (compression.empty()) {
+    if (records != size)
+      return Corrupt(at, "an uncompressed Chunk of " + std::to_string(records) + " bytes that says it has " +
+                             std::to_string(size));
+    std::memcpy(chunk_.data(), in, in_size);
+  } else if (compression == "zstd") {
+    if (!zstd_) zstd_ = ZSTD_createDCtx();
+    const std::size_t n =
+        ZSTD_decompressDCtx(static_cast<ZSTD_DCtx*>(zstd_), chunk_.data(), chunk_.size(), in, in_size);
+    if (ZSTD_isError(n))
+      return Corrupt(at, std::string("a zstd Chunk that does not decompress: ") + ZSTD_getErrorName(n));
+    if (n != size)
+      return Corrupt(at, "a zstd Chunk of " + std::to_string(n) + " bytes that says it has " + std::to_string(size));
+  } else if (compression == "lz4") {
+    LZ4F_dctx* d = nullptr;
+    if (LZ4F_isError(LZ4F_createDecompressionContext(&d, LZ4F_VERSION)))
+      return Corrupt(at, "no lz4 decompression context");
+    std::size_t out_at = 0, in_at = 0;
+    std::size_t hint = 1;
+    while (hint != 0 && in_at < in_size) {
+      std::size_t out_n = chunk_.size() - out_at, in_n = in_size - in_at;
+      hint = LZ4F_decompress(d, chunk_.data() + out_at, &out_n, in + in_at, &in_n, nullptr);
+      if (LZ4F_isError(hint)) {
+        const std::string why = LZ4F_getErrorName(hint);
+        LZ4F_freeDecompressionContext(d);
+        return Corrupt(at, "an lz4 Chunk that does not decompress: " + why);
+      }
+      out_at += out_n;
+      in_at += in_n;
+      if (out_n == 0 && in_n == 0) break;  // no progress: the output is full
+    }
+    LZ4F_freeDecompressionContext(d);
+    if (out_at != size || hint != 0)
+      return Corrupt(
+          at, "an lz4 Chunk of at least " + std::to_string(out_at) + " bytes that says it has " + std::to_string(size));
+  } else {
+    return Corrupt(at, "a Chunk compressed with '" + compression + "' (this reader knows zstd, lz4 and none)");
+  }
+  if (crc != 0) {
+    const auto got = static_cast<std::uint32_t>(
+        ::crc32(0, reinterpret_cast<const Bytef*>(chunk_.data()), static_cast<uInt>(chunk_.size())));
+    if (got != crc) return Corrupt(at, "a Chunk whose records fail their CRC");
+  }
+  // Its records: schemas and channels now, messages indexed for NextInChunk.
+  chunk_messages_.clear();
+  chunk_next_ = 0;
+  chunk_offset_ = at;
+  ++chunks_;
+  std::size_t pos = 0;
+  while (pos < chunk_.size()) {
+    if (chunk_.size() - pos < kRecordHeaderBytes) return Corrupt(at, "a Chunk whose last record is cut");
+    const auto* p = reinterpret_cast<const unsigned char*>(chunk_.data() + pos);
+    const std::uint8_t op = p[0];
+    const std::uint64_t length = GetLe(p + 1, 8);
+    if (length > chunk_.size() - pos - kRecordHeaderBytes)
+      return Corrupt(at, "a record in a Chunk (opcode " + Hex(op) + ") that runs past the chunk");
+    const std::size_t content = pos + kRecordHeaderBytes;
+    switch (op) {
+      case kOpMessage: {
+        if (length < kMessageFixedBytes)
+          return Corrupt(at, "a Message record in a Chunk of " + std::to_string(length) + " bytes (at least 22)");
+        const auto channel = static_cast<std::uint16_t>(GetLe(p + 9, 2));
+        if (channels_.find(channel) == channels_.end())
+          return Corrupt(at, "a Message in a Chunk on channel " + std::to_string(channel) +
+                                 ", which no Channel record before it defines");
+        chunk_messages_.push_back({GetLe(p + 15, 8), content, length});
+        break;
+      }
+      case kOpSchema:
+        if (!ParseSchema(chunk_.substr(content, static_cast<std::size_t>(length)), at)) return false;
+        break;
+      case kOpChannel:
+        if (!ParseChannel(chunk_.substr(content, static_cast<std::size_t>(length)), at)) return false;
+        break;
+      default:
+        if (op == 0x00 || (op > kOpLastDefined && op < 0x80))
+          return Corrupt(at, "invalid opcode " + Hex(op) + " in a Chunk");
+        break;  // another record in a chunk: skipped by its length
+    }
+    pos = content + static_cast<std::size_t>(length);
+  }
+  std::stable_sort(chunk_messages_.begin(), chunk_messages_.end(),
+                   [](const ChunkMessage& a, const ChunkMessage& b) { return a.log_time < b.log_time; });
+  return true;
+}
+
+bool McapReader::NextInChunk(McapMessage& out) {
+  if (chunk_next_ >= chunk_messages_.size()) return false;
+  const ChunkMessage& m = chunk_messages_[chunk_next_++];
+  const auto* f = reinterpret_cast<const unsigned char*>(chunk_.data() + m.at);
+  out.channel_id = static_cast<std::uint16_t>(GetLe(f, 2));
+  out.sequence = static_cast<std::uint32_t>(GetLe(f + 2, 4));
+  out.log_time_ns = GetLe(f + 6, 8);
+  out.publish_time_ns = GetLe(f + 14, 8);
+  out.offset = chunk_offset_;
+  out.data.assign(chunk_.data() + m.at + kMessageFixedBytes, static_cast<std::size_t>(m.length - kMessageFixedBytes));
+  return true;
+}
+
 bool McapReader::Next(McapMessage& out) {
   if (ended_ || !file_) return false;
+  if (NextInChunk(out)) return true;
   for (;;) {
     const std::uint64_t at = offset_;
     std::uint8_t op = 0;
@@ -296,9 +427,9 @@ bool McapReader::Next(McapMessage& out) {
       case kOpHeader:
         return Corrupt(at, "a second Header record");
       case kOpChunk:
-        return Corrupt(at,
-                       "a Chunk record: chunked (e.g. compressed) MCAP files are not supported, only the "
-                       "unchunked ones hil-monitor --record writes");
+        if (!ReadBody(length, body_) || !OpenChunk(at)) return false;
+        if (NextInChunk(out)) return true;
+        break;
       default:
         if (op == 0x00 || (op > kOpLastDefined && op < 0x80)) return Corrupt(at, "invalid opcode " + Hex(op));
         if (!Skip(length)) return false;  // indexes, attachments, metadata, private records

@@ -1,18 +1,19 @@
-// An MCAP reader (https://mcap.dev/spec) for the files McapWriter writes: the magic, the Header,
-// then unchunked Schema, Channel and Message records up to Data End (the summary after it is not
-// needed and not read).
+// An MCAP reader (https://mcap.dev/spec) for any valid MCAP file: the magic, the Header, then
+// the data section's records in file order, up to Data End (the summary after it is not needed
+// and not read). Messages come unchunked or in Chunk records, compressed with zstd or lz4 (a
+// frame, as MCAP writers write it) or not at all; each chunk's CRC is checked where it has one,
+// and a chunk's messages are handed out in log-time order (stable: equal times keep their order).
 //
-// - A file cut short (its writer was killed) reads back up to its last whole record; the reader
-//   then reports truncated(). A cut is a record that runs past the end of a file that has no
-//   closing magic, or a file that ends without a Data End record.
+// - A file cut short (its writer was killed) reads back up to its last whole record (a chunk cut
+//   in two is lost whole); the reader then reports truncated(). A cut is a record that runs past
+//   the end of a file that has no closing magic, or a file that ends without a Data End record.
 // - Records it does not need (Metadata, Attachment, indexes, private opcodes 0x80..0xFF) are
-//   skipped by their length. A Chunk record (compressed or chunked files of other writers) is an
-//   error: its messages would be lost silently.
+//   skipped by their length.
 // - Every length is checked against the bytes the file still has before anything is allocated,
-//   so a corrupt file gives an error naming the file and the byte offset of the bad record (see
-//   status()), never a crash or a huge allocation. A record that claims more bytes than remain
-//   is a cut in a file without the closing magic if it claims at most kMaxCutRecordBytes, and
-//   corruption otherwise.
+//   and a chunk's uncompressed size against kMaxChunkBytes, so a corrupt file gives an error
+//   naming the file and the byte offset of the bad record (see status()), never a crash or a
+//   huge allocation. A record that claims more bytes than remain is a cut in a file without the
+//   closing magic if it claims at most kMaxCutRecordBytes, and corruption otherwise.
 #pragma once
 
 #include <cstdint>
@@ -46,12 +47,14 @@ struct McapMessage {
   std::uint64_t log_time_ns = 0;
   std::uint64_t publish_time_ns = 0;
   std::string data;
-  std::uint64_t offset = 0;  ///< byte offset of the record in the file (for messages)
+  std::uint64_t offset = 0;  ///< byte offset in the file of the record, or of the Chunk that holds it
 };
 
 /// A record that runs past the end of a file without the closing magic is taken as the cut of a
 /// killed writer if it claims at most this many bytes; a larger claim is corruption.
 inline constexpr std::uint64_t kMaxCutRecordBytes = 256ull << 20;
+/// The largest uncompressed chunk the reader accepts (larger is taken as corruption).
+inline constexpr std::uint64_t kMaxChunkBytes = 1ull << 30;
 
 /// Reads one MCAP file sequentially. Not thread-safe.
 class McapReader {
@@ -86,6 +89,8 @@ class McapReader {
   /// Bytes consumed so far, and the file's size (for a fraction done).
   std::uint64_t offset() const noexcept { return offset_; }
   std::uint64_t size() const noexcept { return size_; }
+  /// Chunks read so far.
+  std::uint64_t chunks() const noexcept { return chunks_; }
   /// The Header's library (e.g. "hil-rig") and profile.
   const std::string& library() const noexcept { return library_; }
   const std::string& profile() const noexcept { return profile_; }
@@ -104,6 +109,13 @@ class McapReader {
   bool ParseHeader(const std::string& body, std::uint64_t at);
   bool ParseSchema(const std::string& body, std::uint64_t at);
   bool ParseChannel(const std::string& body, std::uint64_t at);
+  bool OpenChunk(std::uint64_t at);  // body_ holds a Chunk record: decompress, index its messages
+  bool NextInChunk(McapMessage& out);
+
+  /// A message of the open chunk: its log time, where its record's content starts and its length.
+  struct ChunkMessage {
+    std::uint64_t log_time, at, length;
+  };
 
   std::FILE* file_ = nullptr;
   std::string path_;
@@ -117,6 +129,12 @@ class McapReader {
   std::map<std::uint16_t, McapSchema> schemas_;
   std::map<std::uint16_t, McapChannel> channels_;
   std::string body_;
+  std::string chunk_;                         // the open chunk's records, uncompressed
+  std::vector<ChunkMessage> chunk_messages_;  // its messages, in log-time order
+  std::size_t chunk_next_ = 0;                // the next of chunk_messages_ to hand out
+  std::uint64_t chunk_offset_ = 0;            // the open chunk's byte offset in the file
+  std::uint64_t chunks_ = 0;
+  void* zstd_ = nullptr;  // ZSTD_DCtx, kept across chunks
 };
 
 }  // namespace hil::record

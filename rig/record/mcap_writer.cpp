@@ -5,8 +5,10 @@
 #include <fcntl.h>
 #include <stdio_ext.h>
 #include <unistd.h>
+#include <zlib.h>
+#include <zstd.h>
 
-#include <array>
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -31,22 +33,28 @@ constexpr std::uint64_t kReserveLowBytes = 384 * 1024;
 constexpr std::uint64_t kMaxU32 = 0xFFFFFFFFu;
 constexpr std::size_t kMaxIds = 0xFFFF;  // IDs are uint16 and 0 is not handed out
 
-// CRC-32 (IEEE 802.3, reflected, as zlib's crc32) for the footer's summary_crc.
-constexpr std::array<std::uint32_t, 256> kCrcTable = [] {
-  std::array<std::uint32_t, 256> t{};
-  for (std::uint32_t i = 0; i < 256; ++i) {
-    std::uint32_t c = i;
-    for (int k = 0; k < 8; ++k) c = (c & 1u) ? (0xEDB88320u ^ (c >> 1)) : (c >> 1);
-    t[i] = c;
+// CRC-32 (IEEE 802.3, as MCAP's CRCs): zlib's.
+std::uint32_t Crc32(const unsigned char* p, std::size_t n, std::uint32_t crc = 0) {
+  while (n > 0) {
+    const auto step = static_cast<uInt>(std::min<std::size_t>(n, 1u << 30));
+    crc = static_cast<std::uint32_t>(::crc32(crc, p, step));
+    p += step;
+    n -= step;
   }
-  return t;
-}();
-
-std::uint32_t Crc32(const unsigned char* p, std::size_t n) {
-  std::uint32_t c = 0xFFFFFFFFu;
-  for (std::size_t i = 0; i < n; ++i) c = kCrcTable[(c ^ p[i]) & 0xFFu] ^ (c >> 8);
-  return c ^ 0xFFFFFFFFu;
+  return crc;
 }
+
+// Room the summary takes per record kept for it beyond its strings (Chunk Index: 9 + 4 * 8 + 4
+// + 8 + 4 + "zstd" + 2 * 8; per message index offset 10).
+constexpr std::uint64_t kChunkIndexBytes = 96;
+constexpr std::uint64_t kIndexOffsetBytes = 10;
+constexpr std::uint64_t kRecordIndexBytes = 64;
+// Chunk index entries reserved at a time, so that a chunk's Write does not allocate.
+constexpr std::size_t kChunksReservedAtOnce = 4096;
+// Message index entries reserved per channel when it is added.
+constexpr std::size_t kIndexEntriesReserved = 4096;
+// Per chunk record: opcode, length, start, end, uncompressed size, CRC, compression, records' length.
+constexpr std::size_t kChunkHeaderBytes = 1 + 8 + 8 + 8 + 8 + 4 + 4 + 4 + 8;
 
 void PutLe(unsigned char* p, std::uint64_t v, int bytes) {
   for (int i = 0; i < bytes; ++i) p[i] = static_cast<unsigned char>(v >> (8 * i));
@@ -100,6 +108,15 @@ void AppendSchema(Buf& b, std::uint16_t id, std::string_view name, std::string_v
   b.End(r);
 }
 
+void AppendMap(Buf& b, const std::map<std::string, std::string>& m) {
+  const std::size_t at = b.BeginLength();
+  for (const auto& [key, value] : m) {
+    b.Str(key);
+    b.Str(value);
+  }
+  b.EndLength(at);
+}
+
 void AppendChannel(Buf& b, std::uint16_t id, std::uint16_t schema_id, std::string_view topic,
                    std::string_view message_encoding, const std::map<std::string, std::string>& metadata) {
   const std::size_t r = b.Begin(kOpChannel);
@@ -107,20 +124,20 @@ void AppendChannel(Buf& b, std::uint16_t id, std::uint16_t schema_id, std::strin
   b.U16(schema_id);
   b.Str(topic);
   b.Str(message_encoding);
-  const std::size_t m = b.BeginLength();
-  for (const auto& [key, value] : metadata) {
-    b.Str(key);
-    b.Str(value);
-  }
-  b.EndLength(m);
+  AppendMap(b, metadata);
   b.End(r);
 }
+
+const char* CompressionName(McapCompression c) { return c == McapCompression::kZstd ? "zstd" : ""; }
 
 }  // namespace
 
 McapWriter::McapWriter(McapWriterOptions options) : options_(options) {}
 
-McapWriter::~McapWriter() { (void)Close(); }
+McapWriter::~McapWriter() {
+  (void)Close();
+  ZSTD_freeCCtx(static_cast<ZSTD_CCtx*>(zstd_));
+}
 
 Status McapWriter::Fail(const char* what, int err) const {
   return Status::Error(std::string("McapWriter: cannot ") + what + " '" + path_ + "': " + std::strerror(err));
@@ -139,10 +156,11 @@ Status McapWriter::WriteBytes(const void* data, std::size_t size) {
 Status McapWriter::Reserve(std::uint64_t upcoming) {
   if (failed_) return Status::Error(failure_);
   const std::uint64_t end = offset_ + upcoming;
-  if (!reserving_ || closing_ || (reserved_end_ > end && reserved_end_ - end >= kReserveLowBytes)) return {};
+  const std::uint64_t low = kReserveLowBytes + summary_bytes_;
+  if (!reserving_ || closing_ || (reserved_end_ > end && reserved_end_ - end >= low)) return {};
   const int fd = ::fileno(file_);
   const auto start = static_cast<off_t>(std::max(reserved_end_, offset_));
-  const std::uint64_t step = std::max(kReserveStepBytes, end + kReserveLowBytes - static_cast<std::uint64_t>(start));
+  const std::uint64_t step = std::max(kReserveStepBytes, end + low - static_cast<std::uint64_t>(start));
   if (::fallocate(fd, FALLOC_FL_KEEP_SIZE, start, static_cast<off_t>(step)) == 0) {
     reserved_end_ = static_cast<std::uint64_t>(start) + step;
     return {};
@@ -176,12 +194,30 @@ Status McapWriter::Open(const std::string& path) {
   if (file_) (void)Close();
   schemas_.clear();
   channels_.clear();
+  durable_channel_messages_.clear();
+  chunk_index_.clear();
+  chunks_.clear();
+  index_offsets_.clear();
+  metadata_.clear();
+  attachments_.clear();
+  chunk_.clear();
+  chunk_messages_ = 0;
+  durable_ = {};
   total_messages_ = first_log_time_ = last_log_time_ = last_flush_log_time_ = 0;
-  offset_ = durable_offset_ = reserved_end_ = 0;
+  offset_ = durable_offset_ = reserved_end_ = summary_bytes_ = 0;
   failed_ = closing_ = write_failed_ = false;
   reserving_ = true;
   failure_.clear();
   path_ = path;
+  if (chunked()) {
+    if (options_.compression == McapCompression::kZstd && !zstd_) zstd_ = ZSTD_createCCtx();
+    if (options_.compression == McapCompression::kZstd && !zstd_)
+      return Status::Error("McapWriter: cannot create a zstd compression context for '" + path + "'");
+    chunk_.reserve(options_.chunk_bytes + kStdioBufferBytes);
+    compressed_.resize(ZSTD_compressBound(chunk_.capacity()));
+    chunks_.reserve(kChunksReservedAtOnce);
+    index_offsets_.reserve(kChunksReservedAtOnce * 4);
+  }
   file_ = std::fopen(path.c_str(), "wb");
   if (!file_) {
     return Status::Error("McapWriter: cannot open '" + path + "' for writing: " + std::strerror(errno));
@@ -192,7 +228,7 @@ Status McapWriter::Open(const std::string& path) {
   Buf b(scratch_);
   b.Raw(std::string_view(reinterpret_cast<const char*>(kMagic), sizeof kMagic));
   const std::size_t r = b.Begin(kOpHeader);
-  b.Str("");  // profile
+  b.Str(options_.profile);
   b.Str(kLibrary);
   b.End(r);
   Status st = WriteScratch();
@@ -212,7 +248,9 @@ std::uint16_t McapWriter::AddSchema(std::string_view name, std::string_view enco
   scratch_.clear();
   Buf b(scratch_);
   AppendSchema(b, id, name, encoding, data);
+  const std::uint64_t record = scratch_.size();
   if (!WriteScratch()) return 0;
+  summary_bytes_ += record;
   schemas_.push_back({std::string(name), std::string(encoding), std::string(data)});
   return id;
 }
@@ -230,9 +268,127 @@ std::uint16_t McapWriter::AddChannel(std::uint16_t schema_id, std::string_view t
   scratch_.clear();
   Buf b(scratch_);
   AppendChannel(b, id, schema_id, topic, message_encoding, metadata);
+  const std::uint64_t record = scratch_.size();
   if (!WriteScratch()) return 0;
+  summary_bytes_ += record + 2 + 8 + kIndexOffsetBytes;  // its record, its statistics count
   channels_.push_back({schema_id, std::string(topic), std::string(message_encoding), metadata, 0});
+  durable_channel_messages_.push_back(0);
+  if (chunked()) {
+    chunk_index_.emplace_back();
+    chunk_index_.back().reserve(kIndexEntriesReserved);
+  }
   return id;
+}
+
+Status McapWriter::AddMetadata(std::string_view name, const std::map<std::string, std::string>& metadata) {
+  if (!file_) return Status::Error("McapWriter::AddMetadata: no file open");
+  if (failed_) return Status::Error(failure_);
+  std::uint64_t bytes = name.size();
+  for (const auto& [key, value] : metadata) bytes += 8 + key.size() + value.size();
+  if (bytes > kMaxU32) return Status::Error("McapWriter::AddMetadata: '" + std::string(name) + "' is over 4 GiB");
+  scratch_.clear();
+  Buf b(scratch_);
+  const std::size_t r = b.Begin(kOpMetadata);
+  b.Str(name);
+  AppendMap(b, metadata);
+  b.End(r);
+  RecordInfo info{offset_, scratch_.size(), 0, 0, 0, std::string(name), {}};
+  if (Status st = WriteScratch(); !st) return st;
+  summary_bytes_ += kRecordIndexBytes + name.size();
+  metadata_.push_back(std::move(info));
+  return {};
+}
+
+Status McapWriter::AddAttachment(std::string_view name, std::string_view media_type, std::string_view data,
+                                 std::int64_t log_time_ns, std::int64_t create_time_ns) {
+  if (!file_) return Status::Error("McapWriter::AddAttachment: no file open");
+  if (failed_) return Status::Error(failure_);
+  if (name.size() > kMaxU32 || media_type.size() > kMaxU32)
+    return Status::Error("McapWriter::AddAttachment: a name or media type over 4 GiB");
+  scratch_.clear();
+  Buf b(scratch_);
+  const std::size_t r = b.Begin(kOpAttachment);
+  b.U64(ToTimestamp(log_time_ns));
+  b.U64(ToTimestamp(create_time_ns));
+  b.Str(name);
+  b.Str(media_type);
+  b.U64(data.size());
+  b.Raw(data);
+  b.U32(Crc32(scratch_.data() + r + 9, scratch_.size() - r - 9));  // over the fields before it
+  b.End(r);
+  RecordInfo info{offset_,     scratch_.size(),   ToTimestamp(log_time_ns), ToTimestamp(create_time_ns),
+                  data.size(), std::string(name), std::string(media_type)};
+  if (Status st = WriteScratch(); !st) return st;
+  summary_bytes_ += kRecordIndexBytes + name.size() + media_type.size();
+  attachments_.push_back(std::move(info));
+  return {};
+}
+
+std::uint64_t McapWriter::OpenChunkBound() const noexcept {
+  if (chunk_messages_ == 0) return 0;
+  return kChunkHeaderBytes + ZSTD_compressBound(chunk_.size()) + 16 * chunk_messages_ + (9 + 2 + 4) * channels_.size();
+}
+
+Status McapWriter::WriteChunk() {
+  if (chunk_messages_ == 0) return {};
+  const unsigned char* records = chunk_.data();
+  std::size_t records_size = chunk_.size();
+  if (options_.compression == McapCompression::kZstd) {
+    const std::size_t bound = ZSTD_compressBound(chunk_.size());
+    if (compressed_.size() < bound) compressed_.resize(bound);  // a message larger than a chunk
+    const std::size_t n = ZSTD_compressCCtx(static_cast<ZSTD_CCtx*>(zstd_), compressed_.data(), compressed_.size(),
+                                            chunk_.data(), chunk_.size(), options_.zstd_level);
+    if (ZSTD_isError(n))
+      return Broken(Status::Error("McapWriter: cannot compress a chunk of '" + path_ + "': " + ZSTD_getErrorName(n)));
+    records = compressed_.data();
+    records_size = n;
+  }
+  const std::string_view compression = CompressionName(options_.compression);
+  unsigned char h[kChunkHeaderBytes];
+  const std::size_t header_size = kChunkHeaderBytes - 4 + compression.size();
+  const std::uint64_t content = header_size - 9 + records_size;
+  unsigned char* p = h;
+  *p++ = kOpChunk;
+  PutLe(p, content, 8), p += 8;
+  PutLe(p, chunk_start_time_, 8), p += 8;
+  PutLe(p, chunk_end_time_, 8), p += 8;
+  PutLe(p, chunk_.size(), 8), p += 8;
+  PutLe(p, Crc32(chunk_.data(), chunk_.size()), 4), p += 4;
+  PutLe(p, compression.size(), 4), p += 4;
+  std::memcpy(p, compression.data(), compression.size()), p += compression.size();
+  PutLe(p, records_size, 8);
+
+  // The Message Index records, one per channel with messages in the chunk, after it.
+  const std::uint64_t chunk_offset = offset_;
+  const std::uint64_t chunk_length = header_size + records_size;
+  const std::size_t first_index_offset = index_offsets_.size();
+  index_records_.clear();
+  Buf b(index_records_);
+  for (std::size_t c = 0; c < chunk_index_.size(); ++c) {
+    std::vector<IndexEntry>& entries = chunk_index_[c];
+    if (entries.empty()) continue;
+    if (index_offsets_.size() == index_offsets_.capacity()) index_offsets_.reserve(2 * index_offsets_.capacity());
+    index_offsets_.push_back({static_cast<std::uint16_t>(c + 1), chunk_offset + chunk_length + b.size()});
+    const std::size_t r = b.Begin(kOpMessageIndex);
+    b.U16(static_cast<std::uint16_t>(c + 1));
+    b.U32(static_cast<std::uint32_t>(16 * entries.size()));
+    for (const IndexEntry& e : entries) {
+      b.U64(e.log_time);
+      b.U64(e.offset);
+    }
+    b.End(r);
+    entries.clear();
+  }
+  if (Status st = WriteBytes(h, header_size); !st) return st;
+  if (Status st = WriteBytes(records, records_size); !st) return st;
+  if (Status st = WriteBytes(index_records_.data(), index_records_.size()); !st) return st;
+  if (chunks_.size() == chunks_.capacity()) chunks_.reserve(chunks_.size() + kChunksReservedAtOnce);
+  chunks_.push_back({chunk_start_time_, chunk_end_time_, chunk_offset, chunk_length, index_records_.size(),
+                     records_size, chunk_.size(), first_index_offset, index_offsets_.size() - first_index_offset});
+  summary_bytes_ += kChunkIndexBytes + kIndexOffsetBytes * (index_offsets_.size() - first_index_offset);
+  chunk_.clear();
+  chunk_messages_ = 0;
+  return {};
 }
 
 Status McapWriter::Write(std::uint16_t channel_id, std::uint32_t sequence, std::int64_t log_time_ns,
@@ -241,6 +397,7 @@ Status McapWriter::Write(std::uint16_t channel_id, std::uint32_t sequence, std::
   if (channel_id == 0 || channel_id > channels_.size()) {
     return Status::Error("McapWriter::Write: unknown channel " + std::to_string(channel_id) + " in '" + path_ + "'");
   }
+  if (failed_) return Status::Error(failure_);
   std::uint64_t log_time = ToTimestamp(log_time_ns);
   if (total_messages_ > 0 && log_time < last_log_time_) log_time = last_log_time_;
 
@@ -251,10 +408,24 @@ Status McapWriter::Write(std::uint16_t channel_id, std::uint32_t sequence, std::
   PutLe(h + 11, sequence, 4);
   PutLe(h + 15, log_time, 8);
   PutLe(h + 23, ToTimestamp(publish_time_ns), 8);
-  // Room first, so that a full disk never cuts a record in two.
-  if (Status st = Reserve(sizeof message_header_ + data.size()); !st) return st;
-  if (Status st = WriteBytes(h, sizeof message_header_); !st) return st;
-  if (Status st = WriteBytes(data.data(), data.size()); !st) return st;
+  const std::uint64_t record = sizeof message_header_ + data.size();
+  if (chunked()) {
+    // Room first: the open chunk with this message, and the summary, must fit in what is kept.
+    if (Status st = Reserve(OpenChunkBound() + ZSTD_compressBound(record) + 16 + kChunkHeaderBytes); !st) return st;
+    if (chunk_messages_ == 0) chunk_start_time_ = log_time;
+    chunk_end_time_ = log_time;
+    std::vector<IndexEntry>& entries = chunk_index_[channel_id - 1];
+    entries.push_back({log_time, chunk_.size()});
+    const auto* bytes = reinterpret_cast<const unsigned char*>(data.data());
+    chunk_.insert(chunk_.end(), h, h + sizeof message_header_);
+    chunk_.insert(chunk_.end(), bytes, bytes + data.size());
+    ++chunk_messages_;
+  } else {
+    // Room first, so that a full disk never cuts a record in two.
+    if (Status st = Reserve(record); !st) return st;
+    if (Status st = WriteBytes(h, sizeof message_header_); !st) return st;
+    if (Status st = WriteBytes(data.data(), data.size()); !st) return st;
+  }
 
   if (total_messages_ == 0) {
     first_log_time_ = log_time;
@@ -264,7 +435,8 @@ Status McapWriter::Write(std::uint16_t channel_id, std::uint32_t sequence, std::
   ++total_messages_;
   ++channels_[channel_id - 1].messages;
 
-  if (options_.flush_period_ns <= 0 ||
+  const bool chunk_full = chunked() && chunk_.size() >= options_.chunk_bytes;
+  if (options_.flush_period_ns <= 0 || chunk_full ||
       log_time - last_flush_log_time_ >= static_cast<std::uint64_t>(options_.flush_period_ns)) {
     last_flush_log_time_ = log_time;
     return Flush();
@@ -281,12 +453,16 @@ Status McapWriter::Write(std::uint16_t channel_id, std::uint32_t sequence, std::
 Status McapWriter::Flush() {
   if (!file_) return {};
   if (failed_) return Status::Error(failure_);
+  if (Status st = WriteChunk(); !st) return st;
   if (std::fflush(file_) != 0) {
     write_failed_ = true;
     return Broken(Fail("flush", errno));
   }
   if (options_.sync_on_flush && ::fdatasync(::fileno(file_)) != 0) return Broken(Fail("fdatasync", errno));
   durable_offset_ = offset_;
+  durable_ = {total_messages_,  first_log_time_,     last_log_time_,       chunks_.size(),
+              metadata_.size(), attachments_.size(), index_offsets_.size()};
+  for (std::size_t i = 0; i < channels_.size(); ++i) durable_channel_messages_[i] = channels_[i].messages;
   return {};
 }
 
@@ -297,31 +473,49 @@ Status McapWriter::Close() {
   if (write_failed_) {
     // A write failed although space was kept (a file system that cannot allocate ahead, a file
     // size limit): what stdio still holds is dropped and the file cut back to the last flush,
-    // a record boundary, before the summary.
+    // a record boundary, before the summary; the counters go back to what that flush saw.
     __fpurge(file_);
     offset_ = durable_offset_;
+    total_messages_ = durable_.total;
+    first_log_time_ = durable_.first_log_time;
+    last_log_time_ = durable_.last_log_time;
+    chunks_.resize(durable_.chunks);
+    metadata_.resize(durable_.metadata);
+    attachments_.resize(durable_.attachments);
+    index_offsets_.resize(durable_.index_offsets);
+    for (std::size_t i = 0; i < channels_.size(); ++i) channels_[i].messages = durable_channel_messages_[i];
+    chunk_.clear();
+    chunk_messages_ = 0;
     if (::ftruncate(::fileno(file_), static_cast<off_t>(offset_)) != 0 ||
         ::fseeko(file_, static_cast<off_t>(offset_), SEEK_SET) != 0) {
       std::fclose(file_);
       file_ = nullptr;
+      closing_ = false;
       return first_failure;
     }
   }
-  failed_ = false;  // the summary and footer go into the space kept
+  failed_ = false;  // the open chunk, the summary and footer go into the space kept
+  Status st = WriteChunk();
+  if (!st) {  // the open chunk is lost: its messages leave the counts
+    total_messages_ = durable_.total;
+    last_log_time_ = durable_.last_log_time;
+    for (std::size_t i = 0; i < channels_.size(); ++i) channels_[i].messages = durable_channel_messages_[i];
+    failed_ = false;
+  }
   scratch_.clear();
   Buf b(scratch_);
   std::size_t r = b.Begin(kOpDataEnd);
   b.U32(0);  // data_section_crc: not computed
   b.End(r);
-  Status st = WriteScratch();
+  if (Status s = WriteScratch(); st && !s) st = std::move(s);
 
-  // Summary section: records grouped by opcode (Schema, Channel, Statistics).
+  // Summary section: records grouped by opcode.
   const std::uint64_t summary_start = offset_;
   struct Group {
     std::uint8_t op;
     std::uint64_t start, length;
   };
-  Group groups[3];
+  Group groups[6];
   int n_groups = 0;
   auto group = [&](std::uint8_t op, std::size_t begin) {
     if (b.size() > begin) groups[n_groups++] = {op, summary_start + begin, b.size() - begin};
@@ -343,9 +537,9 @@ Status McapWriter::Close() {
   b.U64(total_messages_);
   b.U16(static_cast<std::uint16_t>(schemas_.size()));
   b.U32(static_cast<std::uint32_t>(channels_.size()));
-  b.U32(0);  // attachment_count
-  b.U32(0);  // metadata_count
-  b.U32(0);  // chunk_count
+  b.U32(static_cast<std::uint32_t>(attachments_.size()));
+  b.U32(static_cast<std::uint32_t>(metadata_.size()));
+  b.U32(static_cast<std::uint32_t>(chunks_.size()));
   b.U64(total_messages_ ? first_log_time_ : 0);
   b.U64(total_messages_ ? last_log_time_ : 0);
   const std::size_t counts = b.BeginLength();
@@ -357,6 +551,48 @@ Status McapWriter::Close() {
   b.EndLength(counts);
   b.End(r);
   group(kOpStatistics, begin);
+  begin = b.size();
+  for (const ChunkInfo& c : chunks_) {
+    r = b.Begin(kOpChunkIndex);
+    b.U64(c.start_time);
+    b.U64(c.end_time);
+    b.U64(c.offset);
+    b.U64(c.length);
+    const std::size_t m = b.BeginLength();
+    for (std::size_t k = c.first_index_offset; k < c.first_index_offset + c.index_offset_count; ++k) {
+      b.U16(index_offsets_[k].channel);
+      b.U64(index_offsets_[k].offset);
+    }
+    b.EndLength(m);
+    b.U64(c.index_length);
+    b.Str(CompressionName(options_.compression));
+    b.U64(c.compressed_size);
+    b.U64(c.uncompressed_size);
+    b.End(r);
+  }
+  group(kOpChunkIndex, begin);
+  begin = b.size();
+  for (const RecordInfo& a : attachments_) {
+    r = b.Begin(kOpAttachmentIndex);
+    b.U64(a.offset);
+    b.U64(a.length);
+    b.U64(a.log_time);
+    b.U64(a.create_time);
+    b.U64(a.data_size);
+    b.Str(a.name);
+    b.Str(a.media_type);
+    b.End(r);
+  }
+  group(kOpAttachmentIndex, begin);
+  begin = b.size();
+  for (const RecordInfo& m : metadata_) {
+    r = b.Begin(kOpMetadataIndex);
+    b.U64(m.offset);
+    b.U64(m.length);
+    b.Str(m.name);
+    b.End(r);
+  }
+  group(kOpMetadataIndex, begin);
 
   // Summary Offset section, then the Footer (its CRC covers everything from summary_start up to
   // and including summary_offset_start) and the magic.

@@ -1,13 +1,15 @@
 #include "rig/record/topic_recorder.hpp"
 
+#include "hil_idl_text.hpp"
+
 namespace hil::record {
 namespace {
 template <typename T>
 Status AddTopic(McapWriter& w, const char* type_name, std::uint16_t& channel) {
   const std::string topic = dds::TopicTraits<T>::kName;
-  const std::uint16_t schema = w.AddSchema(type_name, "jsonschema", dds::SchemaOf<T>(type_name).dump());
+  const std::uint16_t schema = w.AddSchema(type_name, "omgidl", kHilIdlText);
   if (schema == 0) return Status::Error("cannot write the schema of " + topic);
-  channel = w.AddChannel(schema, topic, "json");
+  channel = w.AddChannel(schema, topic, "cdr");
   if (channel == 0) return Status::Error("cannot write the channel of " + topic);
   return {};
 }
@@ -45,25 +47,53 @@ const char* TopicRecorder::TopicName(RecordedTopic t) {
   return "?";
 }
 
+const char* TopicRecorder::TypeName(RecordedTopic t) {
+  switch (t) {
+    case RecordedTopic::kSensorReadings:
+      return "hil::SensorReadings";
+    case RecordedTopic::kGroundTruth:
+      return "hil::GroundTruth";
+    case RecordedTopic::kWinchSpeedInstructions:
+      return "hil::WinchSpeedInstructions";
+    case RecordedTopic::kWinchStates:
+      return "hil::WinchStates";
+    case RecordedTopic::kMissionCommand:
+      return "hil::MissionCommand";
+    case RecordedTopic::kMissionAck:
+      return "hil::MissionAck";
+    case RecordedTopic::kMissionStatus:
+      return "hil::MissionStatus";
+    case RecordedTopic::kAlarm:
+      return "hil::Alarm";
+    case RecordedTopic::kNodeHealth:
+      return "hil::NodeHealth";
+    case RecordedTopic::kVerdict:
+      return "hil::Verdict";
+    case RecordedTopic::kCanBusLoad:
+      return "hil::CanBusLoad";
+    case RecordedTopic::kFaultEvent:
+      return "hil::FaultEvent";
+    case RecordedTopic::kCount:
+      break;
+  }
+  return "?";
+}
+
 Status TopicRecorder::Open(const std::string& path) {
   received_ = {};
   if (Status s = writer_.Open(path); !s) return s;
   auto& c = channel_;
   using R = RecordedTopic;
   auto at = [&c](R t) -> std::uint16_t& { return c[static_cast<std::size_t>(t)]; };
+  auto add = [&]<typename T>(R t) { return AddTopic<T>(writer_, TypeName(t), at(t)); };
   for (Status s :
-       {AddTopic<hil_SensorReadings>(writer_, "hil::SensorReadings", at(R::kSensorReadings)),
-        AddTopic<hil_GroundTruth>(writer_, "hil::GroundTruth", at(R::kGroundTruth)),
-        AddTopic<hil_WinchSpeedInstructions>(writer_, "hil::WinchSpeedInstructions", at(R::kWinchSpeedInstructions)),
-        AddTopic<hil_WinchStates>(writer_, "hil::WinchStates", at(R::kWinchStates)),
-        AddTopic<hil_MissionCommand>(writer_, "hil::MissionCommand", at(R::kMissionCommand)),
-        AddTopic<hil_MissionAck>(writer_, "hil::MissionAck", at(R::kMissionAck)),
-        AddTopic<hil_MissionStatus>(writer_, "hil::MissionStatus", at(R::kMissionStatus)),
-        AddTopic<hil_Alarm>(writer_, "hil::Alarm", at(R::kAlarm)),
-        AddTopic<hil_NodeHealth>(writer_, "hil::NodeHealth", at(R::kNodeHealth)),
-        AddTopic<hil_Verdict>(writer_, "hil::Verdict", at(R::kVerdict)),
-        AddTopic<hil_CanBusLoad>(writer_, "hil::CanBusLoad", at(R::kCanBusLoad)),
-        AddTopic<hil_FaultEvent>(writer_, "hil::FaultEvent", at(R::kFaultEvent))})
+       {add.operator()<hil_SensorReadings>(R::kSensorReadings), add.operator()<hil_GroundTruth>(R::kGroundTruth),
+        add.operator()<hil_WinchSpeedInstructions>(R::kWinchSpeedInstructions),
+        add.operator()<hil_WinchStates>(R::kWinchStates), add.operator()<hil_MissionCommand>(R::kMissionCommand),
+        add.operator()<hil_MissionAck>(R::kMissionAck), add.operator()<hil_MissionStatus>(R::kMissionStatus),
+        add.operator()<hil_Alarm>(R::kAlarm), add.operator()<hil_NodeHealth>(R::kNodeHealth),
+        add.operator()<hil_Verdict>(R::kVerdict), add.operator()<hil_CanBusLoad>(R::kCanBusLoad),
+        add.operator()<hil_FaultEvent>(R::kFaultEvent)})
     if (!s) return Status::Error(path + ": " + s.message());
   return writer_.Flush();
 }

@@ -1,18 +1,19 @@
 // Records DDS samples of the rig's topics into one MCAP file (McapWriter): one channel per
-// topic (named as on the wire, e.g. "hil/ground_truth"), JSON messages with a JSON Schema
-// derived from the IDL type (interfaces/dds/json.hpp), so that Foxglove Studio and
-// @mcap/core open it. Log time is the sample's sample_time_ns (simulated time in lockstep,
-// CLOCK_MONOTONIC in real time), publish time its publish_time_ns.
+// topic (named as on the wire, e.g. "hil/ground_truth"), each message the CDR bytes DDS carries
+// (interfaces/dds/cdr.hpp, message encoding "cdr"), each schema idl/hil.idl itself (encoding
+// "omgidl", named for its type, e.g. "hil::GroundTruth"), so that Foxglove and any OMG IDL tool
+// decode every field and enumerator by name. Log time is the sample's sample_time_ns (simulated
+// time in lockstep, CLOCK_MONOTONIC in real time), publish time its publish_time_ns.
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <map>
-#include <ostream>
-#include <streambuf>
 #include <string>
+#include <string_view>
+#include <utility>
 
-#include "interfaces/dds/json.hpp"
+#include "interfaces/dds/cdr.hpp"
 #include "interfaces/dds/topics.hpp"
 #include "rig/record/mcap_writer.hpp"
 
@@ -38,12 +39,21 @@ enum class RecordedTopic : std::uint8_t {
 /// One MCAP file of DDS samples. Not thread-safe; the caller takes the samples.
 class TopicRecorder {
  public:
-  /// A recorder with no file open; `flush_period_ns` of log time bounds what a SIGKILL loses.
-  explicit TopicRecorder(std::int64_t flush_period_ns = kDefaultFlushPeriodNs)
-      : writer_(McapWriterOptions{flush_period_ns, false}) {}
+  /// A recorder with no file open, writing with `options` (flush_period_ns of log time bounds
+  /// what a SIGKILL loses: the open chunk).
+  explicit TopicRecorder(McapWriterOptions options = {}) : writer_(std::move(options)) {}
 
   /// Opens `path` and writes a schema and a channel for every RecordedTopic.
   Status Open(const std::string& path);
+  /// Adds a Metadata record (see McapWriter::AddMetadata).
+  Status AddMetadata(std::string_view name, const std::map<std::string, std::string>& metadata) {
+    return writer_.AddMetadata(name, metadata);
+  }
+  /// Adds an Attachment record (see McapWriter::AddAttachment).
+  Status AddAttachment(std::string_view name, std::string_view media_type, std::string_view data,
+                       std::int64_t log_time_ns, std::int64_t create_time_ns) {
+    return writer_.AddAttachment(name, media_type, data, log_time_ns, create_time_ns);
+  }
 
   /// Records one sample (a no-op when not open). Returns the writer's status.
   template <typename T>
@@ -51,12 +61,8 @@ class TopicRecorder {
     if (!writer_.IsOpen()) return {};
     constexpr RecordedTopic topic = TopicOf<T>();
     ++received_[static_cast<std::size_t>(topic)];
-    nlohmann::json& doc = json_[static_cast<std::size_t>(topic)];
-    to_json(doc, sample);  // in place: the topic's document from the previous sample
-    text_.clear();
-    text_out_ << doc;  // into text_, whose capacity stays (the same text as doc.dump())
     return writer_.Write(channel_[static_cast<std::size_t>(topic)], static_cast<std::uint32_t>(sample.seq),
-                         sample.sample_time_ns, sample.publish_time_ns, text_);
+                         sample.sample_time_ns, sample.publish_time_ns, cdr_.Write(sample));
   }
 
   /// Writes the summary and footer.
@@ -67,6 +73,10 @@ class TopicRecorder {
   std::map<std::string, std::uint64_t> Counts() const;
   /// The wire name of a topic.
   static const char* TopicName(RecordedTopic t);
+  /// The IDL name of a topic's type (its schema's name), e.g. "hil::GroundTruth".
+  static const char* TypeName(RecordedTopic t);
+  /// The writer (for its counters).
+  const McapWriter& writer() const noexcept { return writer_; }
 
  private:
   template <typename T>
@@ -92,28 +102,7 @@ class TopicRecorder {
   McapWriter writer_;
   std::array<std::uint16_t, kTopics> channel_{};
   std::array<std::uint64_t, kTopics> received_{};
-  /// Appends what an ostream writes to a string the owner clears and reuses.
-  class AppendToString : public std::streambuf {
-   public:
-    explicit AppendToString(std::string& s) : s_(s) {}
-
-   protected:
-    int_type overflow(int_type c) override {
-      if (!traits_type::eq_int_type(c, traits_type::eof())) s_.push_back(traits_type::to_char_type(c));
-      return traits_type::not_eof(c);
-    }
-    std::streamsize xsputn(const char* p, std::streamsize n) override {
-      s_.append(p, static_cast<std::size_t>(n));
-      return n;
-    }
-
-   private:
-    std::string& s_;
-  };
-  std::array<nlohmann::json, kTopics> json_{};  ///< per topic: the last sample's document, refreshed in place
-  std::string text_;                            ///< the message text, reused
-  AppendToString text_buf_{text_};
-  std::ostream text_out_{&text_buf_};
+  dds::CdrWriter cdr_;  ///< the sample's CDR, in a reused buffer
 };
 
 }  // namespace hil::record

@@ -2,7 +2,9 @@
 #   record_default_mcap   the default run's MCAP read by @mcap/core: a channel and a schema per
 #                         topic, counts equal to hil-monitor's own, log times never go back
 #   record_kill_monitor   hil-monitor killed by SIGKILL mid-run: its file still reads back
-# Both need node and `npm ci --prefix tests/js` (rig/setup.sh test does it).
+#   record_foreign_mcap   hil-rig replay of a file @mcap/core wrote, with zstd and lz4 chunks
+# They need node and `npm ci --prefix tests/js` (rig/setup.sh test does it); record_foreign_mcap
+# also Debian's lz4 command.
 find_program(HIL_NODE_JS node)
 set(HIL_JS_DIR ${PROJECT_SOURCE_DIR}/tests/js)
 if(NOT HIL_NODE_JS)
@@ -18,6 +20,11 @@ add_test(NAME record_kill_monitor
                  ${HIL_SHORT_DIVE} ${HIL_RIG_RUNS}/kill-monitor {domain} ${HIL_JS_DIR})
 set_tests_properties(record_kill_monitor PROPERTIES LABELS system TIMEOUT 180 RUN_SERIAL TRUE
                      FIXTURES_REQUIRED rig_clean)
+
+add_test(NAME record_foreign_mcap
+         COMMAND ${HIL_LEASE} bash ${CMAKE_CURRENT_SOURCE_DIR}/system/record_foreign_mcap.sh $<TARGET_FILE:hil-rig>
+                 ${PROJECT_SOURCE_DIR}/idl/hil.idl ${HIL_JS_DIR} ${HIL_RIG_RUNS}/foreign-mcap {domain})
+set_tests_properties(record_foreign_mcap PROPERTIES LABELS system TIMEOUT 120 FIXTURES_REQUIRED rig_clean)
 
 # Bad input: a recording or log that cannot be written is bad configuration (exit 2, the path named).
 hil_bad_input(record_bad_mcap_path "--record;/nonexistent/dir/x.mcap;No such file"

@@ -2,7 +2,9 @@
 # Records a real-time run (hil-rig run: its hil-monitor writes recording.mcap), replays that file
 # at 5x onto another DDS domain while a second hil-monitor records there, and compares the
 # per-topic counts of the two recordings: every topic the replay published must be re-recorded
-# as often as it was recorded. Then replays the start of the run's can.log onto udp:// (step 6).
+# as often as it was recorded, and byte for byte: every re-recorded message of a replayed topic
+# is the CDR of a message of the original (the replay sends the recorded samples unchanged).
+# Then replays the start of the run's can.log onto udp:// (step 6).
 #
 # What is not compared, and why:
 # - hil/verdict is not replayed (--topics lists the other nine): hil-monitor records only the
@@ -24,6 +26,7 @@
 # Usage: replay_rerecords.sh HIL_RIG HIL_MONITOR SCENARIO OUT RUN_DOMAIN REPLAY_DOMAIN
 set -u
 rig=$1 monitor=$2 scenario=$3 out=$4 d_run=$5 d_replay=${6:-$((d_run + 1))}
+js=$(cd "$(dirname "$0")/../js" && pwd)  # mcap_dump.mjs reads the recordings (npm ci --prefix tests/js)
 name=replay-monitor
 rm -rf "$out" && mkdir -p "$out"
 mon_pid="" rx_pid=""
@@ -103,30 +106,22 @@ mon_pid=""
 
 # 5. Compare.
 python3 - "$out/run/recording.mcap" "$out/run/recording.mcap.counts.json" "$out/rerecord.mcap" \
-  "$out/rerecord.mcap.counts.json" "$out/replay.out" "$name" <<'EOF' || fail "the counts differ"
-import json, struct, sys
-orig_mcap, orig_counts, rerec, rerec_counts, replay_out, name = sys.argv[1:]
+  "$out/rerecord.mcap.counts.json" "$out/replay.out" "$name" "$js" <<'EOF' || fail "the counts differ"
+import json, subprocess, sys
+orig_mcap, orig_counts, rerec, rerec_counts, replay_out, name, js_dir = sys.argv[1:]
 
 def messages(path):
-    """(topic, log time, JSON) of every message of an unchunked MCAP file, in file order."""
-    b = open(path, "rb").read()
-    assert b[:8] == b"\x89MCAP0\r\n", path + ": not an MCAP file"
-    at, topic_of = 8, {}
-    while at + 9 <= len(b):
-        op, n = b[at], struct.unpack_from("<Q", b, at + 1)[0]
-        body = b[at + 9:at + 9 + n]
-        if op == 0x04:  # Channel: id, schema id, topic, ...
-            tl = struct.unpack_from("<I", body, 4)[0]
-            topic_of[struct.unpack_from("<H", body, 0)[0]] = body[8:8 + tl].decode()
-        elif op == 0x05:  # Message: channel, sequence, log time, publish time, JSON
-            yield topic_of[struct.unpack_from("<H", body, 0)[0]], struct.unpack_from("<Q", body, 6)[0], json.loads(body[22:])
-        elif op == 0x0F:  # Data End
-            return
-        at += 9 + n
+    """(topic, log time, decoded message) of every message, in file order: tests/js/mcap_dump.mjs,
+    which reads the file with @mcap/core and decodes it with its own OMG IDL schemas."""
+    p = subprocess.run(["node", "mcap_dump.mjs", path], cwd=js_dir, capture_output=True, text=True)
+    assert p.returncode == 0, path + ": mcap_dump.mjs: " + p.stderr
+    for line in p.stdout.splitlines():
+        r = json.loads(line)
+        yield r["topic"], r["log_time"], r["message"], r["cdr"]
 
 def count(path):
     c = {}
-    for t, _, _ in messages(path):
+    for t, _, _, _ in messages(path):
         c[t] = c.get(t, 0) + 1
     return c
 
@@ -138,8 +133,9 @@ def nonzero(path):
 orig = json.load(open(orig_counts))
 assert count(orig_mcap) == nonzero(orig_counts), "the original recording disagrees with its counts"
 keep_last_1 = {"hil/node_health": "node_name", "hil/mission_status": None, "hil/ground_truth": None}
-superseded, last = {}, {}
-for t, lt, m in messages(orig_mcap):
+superseded, last, orig_bytes = {}, {}, set()
+for t, lt, m, cdr in messages(orig_mcap):
+    orig_bytes.add((t, cdr))
     if t in keep_last_1:
         key = (t, m.get(keep_last_1[t]) if keep_last_1[t] else None)
         if last.get(key) == lt:
@@ -147,11 +143,13 @@ for t, lt, m in messages(orig_mcap):
         last[key] = lt
 
 # The re-recording, less the second monitor's own samples.
-total, own = {}, {}
-for t, _, m in messages(rerec):
+total, own, foreign_bytes = {}, {}, {}
+for t, _, m, cdr in messages(rerec):
     total[t] = total.get(t, 0) + 1
     if m.get("node_name") == name or m.get("source") == name:
         own[t] = own.get(t, 0) + 1
+    elif (t, cdr) not in orig_bytes:
+        foreign_bytes[t] = foreign_bytes.get(t, 0) + 1
 assert total == nonzero(rerec_counts), "the re-recording disagrees with its counts"
 
 # What the replay published: its summary lines "  <topic>  <sent> / <in the file>".
@@ -162,12 +160,13 @@ for line in open(replay_out):
         published[f[0]] = (int(f[1]), int(f[3]))
 
 ok = bool(published)
-print(f"{'topic':30} {'recorded':>9} {'replayed':>9} {'re-recorded':>12} {'its own':>8} {'superseded':>11}")
+print(f"{'topic':30} {'recorded':>9} {'replayed':>9} {'re-recorded':>12} {'its own':>8} {'superseded':>11} {'bytes differ':>13}")
 for t, (sent, in_file) in sorted(published.items()):
     again, sup, n = total.get(t, 0) - own.get(t, 0), superseded.get(t, 0), orig.get(t, 0)
-    good = sent == in_file == n and n - sup <= again <= n
+    differ = foreign_bytes.get(t, 0)
+    good = sent == in_file == n and n - sup <= again <= n and differ == 0
     ok &= good
-    print(f"{t:30} {n:9} {sent:9} {again:12} {own.get(t, 0):8} {sup:11}  {'ok' if good else 'DIFFERENT'}")
+    print(f"{t:30} {n:9} {sent:9} {again:12} {own.get(t, 0):8} {sup:11} {differ:13}  {'ok' if good else 'DIFFERENT'}")
 sys.exit(0 if ok else 1)
 EOF
 # 6. The CAN log onto a CAN transport: the first 3000 frames of the run's can.log (about the first

@@ -38,3 +38,9 @@ if(TARGET hil_dds_reader_thread)
                         GTest::gtest_main)
   gtest_discover_tests(dds_reader_thread_test PROPERTIES LABELS unit TIMEOUT 60 DISCOVERY_TIMEOUT 30)
 endif()
+
+# CDR as the wire carries it (interfaces/dds/cdr.hpp).
+add_executable(dds_cdr_test ${CMAKE_CURRENT_LIST_DIR}/dds_cdr_test.cpp)
+target_link_libraries(dds_cdr_test PRIVATE hil_dds_cdr hil_domain_lease hil_test_alloc_counter GTest::gtest_main)
+target_include_directories(dds_cdr_test PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(dds_cdr_test PROPERTIES LABELS unit)

@@ -12,6 +12,10 @@
 #include <string_view>
 #include <vector>
 
+#include <lz4frame.h>
+#include <zlib.h>
+#include <zstd.h>
+
 #include "rig/record/mcap_reader.hpp"
 #include "rig/record/mcap_writer.hpp"
 
@@ -99,6 +103,42 @@ std::string MessageRecord(std::uint16_t channel, std::uint32_t seq, std::uint64_
 }
 std::string DataEndRecord() { return Record(0x0F, std::string(4, '\0')); }
 
+// A Chunk record of `records` (compressed here with zstd or lz4's frame format, or not), its
+// CRC that of the records unless `bad_crc`; `raw_records`, if given, stands for the compressed
+// bytes (a chunk that does not decompress).
+std::string ChunkRecord(const std::string& compression, const std::string& records, const std::string& raw_records = "",
+                        bool bad_crc = false) {
+  std::string packed = records;
+  if (compression == "zstd") {
+    packed.resize(ZSTD_compressBound(records.size()));
+    packed.resize(ZSTD_compress(packed.data(), packed.size(), records.data(), records.size(), 3));
+  } else if (compression == "lz4") {
+    packed.resize(LZ4F_compressFrameBound(records.size(), nullptr));
+    packed.resize(LZ4F_compressFrame(packed.data(), packed.size(), records.data(), records.size(), nullptr));
+  }
+  if (!raw_records.empty()) packed = raw_records;
+  std::uint64_t start = ~0ull, end = 0;
+  for (std::size_t at = 0; at + 31 <= records.size();) {  // the messages' log times
+    std::uint64_t len = 0, t = 0;
+    for (int i = 7; i >= 0; --i) len = (len << 8) | static_cast<unsigned char>(records[at + 1 + i]);
+    for (int i = 7; i >= 0; --i) t = (t << 8) | static_cast<unsigned char>(records[at + 15 + i]);
+    start = std::min(start, t);
+    end = std::max(end, t);
+    at += 9 + len;
+  }
+  const auto crc = static_cast<std::uint32_t>(
+      ::crc32(0, reinterpret_cast<const Bytef*>(records.data()), static_cast<uInt>(records.size())));
+  std::string b;
+  Le(b, start == ~0ull ? 0 : start, 8);
+  Le(b, end, 8);
+  Le(b, records.size(), 8);
+  Le(b, bad_crc ? crc ^ 1u : crc, 4);
+  Str(b, compression);
+  Le(b, packed.size(), 8);
+  b += packed;
+  return Record(0x06, b);
+}
+
 // Reads every message; returns them (status and truncation through the reader).
 std::vector<McapMessage> ReadAllMessages(McapReader& r) {
   std::vector<McapMessage> out;
@@ -110,7 +150,7 @@ std::vector<McapMessage> ReadAllMessages(McapReader& r) {
 // A closed file of `n` messages alternating on two channels; returns the record offsets of the
 // messages.
 std::vector<std::uint64_t> WriteSample(const std::string& path, int n) {
-  McapWriter w;
+  McapWriter w(McapWriterOptions{.chunk_bytes = 0});  // unchunked: the offsets are the records'
   EXPECT_TRUE(w.Open(path).ok());
   const std::uint16_t s = w.AddSchema("hil::GroundTruth", "jsonschema", R"({"type":"object"})");
   const std::uint16_t a = w.AddChannel(s, "hil/ground_truth", "json", {{"k", "v"}, {"x", ""}});
@@ -299,7 +339,15 @@ TEST(McapReader, RejectsInvalidRecords) {
       {head + Record(0x20, "x"), "invalid opcode 0x20"},
       {head + MessageRecord(9, 1, 1, "{}"), "channel 9"},
       {head + Record(0x05, std::string(5, '\0')), "Message record of 5 bytes"},
-      {head + Record(0x06, std::string(40, '\0')), "Chunk"},
+      {head + Record(0x06, std::string(30, '\0')), "Chunk record whose fields overrun it"},
+      {head + ChunkRecord("brotli", MessageRecord(1, 1, 5, "{}")), "compressed with 'brotli'"},
+      {head + ChunkRecord("zstd", MessageRecord(1, 1, 5, "{}"), /*raw_records=*/"not zstd"), "does not decompress"},
+      {head + ChunkRecord("lz4", MessageRecord(1, 1, 5, "{}"), /*raw_records=*/"not lz4 at all"),
+       "does not decompress"},
+      {head + ChunkRecord("", MessageRecord(1, 1, 5, "{}"), "", /*bad_crc=*/true), "fail their CRC"},
+      {head + ChunkRecord("", MessageRecord(9, 1, 5, "{}")), "channel 9"},
+      {head + ChunkRecord("", Record(0x20, "x")), "invalid opcode 0x20 in a Chunk"},
+      {head + ChunkRecord("", MessageRecord(1, 1, 5, "{}").substr(0, 20)), "runs past the chunk"},
       {head + ChannelRecord(2, 7, "hil/x"), "schema 7"},
       {head + Record(0x04, std::string(3, '\0')), "Channel record"},
       {std::string(kMagic) + SchemaRecord(1), "expected a Header"},
@@ -317,6 +365,71 @@ TEST(McapReader, RejectsInvalidRecords) {
         std::string::npos)
         << r.status().message();
   }
+}
+
+// Chunks of every compression the reader knows, as other writers make them: zstd and lz4
+// frames, and uncompressed; the messages of a chunk handed out in log-time order.
+TEST(McapReader, ReadsZstdLz4AndUncompressedChunksInLogTimeOrder) {
+  TempDir dir;
+  const std::string path = dir / "chunks.mcap";
+  const std::string head = std::string(kMagic) + HeaderRecord() + SchemaRecord(1) + ChannelRecord(1, 1, "hil/alarm");
+  const std::string late_first = MessageRecord(1, 2, kT0 + 2 * kMs, "b") + MessageRecord(1, 1, kT0 + kMs, "a");
+  WriteAll(path,
+           head + ChunkRecord("zstd", late_first) + ChunkRecord("lz4", MessageRecord(1, 3, kT0 + 3 * kMs, "c")) +
+               ChunkRecord("", MessageRecord(1, 4, kT0 + 4 * kMs, "d") + MessageRecord(1, 5, kT0 + 5 * kMs, "e")) +
+               DataEndRecord());
+  McapReader r;
+  ASSERT_TRUE(r.Open(path).ok());
+  const std::vector<McapMessage> got = ReadAllMessages(r);
+  ASSERT_TRUE(r.status().ok()) << r.status().message();
+  ASSERT_EQ(got.size(), 5u);
+  const char* want = "abcde";
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].data, std::string(1, want[i])) << i;
+    EXPECT_EQ(got[i].sequence, i + 1);
+  }
+  EXPECT_EQ(r.chunks(), 3u);
+  EXPECT_FALSE(r.truncated());
+}
+
+// What McapWriter writes by default (zstd chunks) reads back whole, and cut short, up to the
+// last whole chunk before the cut.
+TEST(McapReader, ReadsMcapWritersZstdChunksWholeAndCut) {
+  TempDir dir;
+  const std::string path = dir / "w.mcap";
+  {
+    McapWriter w(McapWriterOptions{.chunk_bytes = 1024});
+    ASSERT_TRUE(w.Open(path).ok());
+    const std::uint16_t ch = w.AddChannel(0, "hil/alarm", "json");
+    for (int i = 0; i < 500; ++i)
+      ASSERT_TRUE(
+          w.Write(ch, static_cast<std::uint32_t>(i), kT0 + i * kMs, kT0, "{\"i\":" + std::to_string(i) + "}").ok());
+    ASSERT_TRUE(w.Close().ok());
+  }
+  McapReader r;
+  ASSERT_TRUE(r.Open(path).ok());
+  const std::vector<McapMessage> all = ReadAllMessages(r);
+  ASSERT_TRUE(r.status().ok()) << r.status().message();
+  ASSERT_EQ(all.size(), 500u);
+  for (std::size_t i = 0; i < all.size(); ++i) EXPECT_EQ(all[i].sequence, i);
+  EXPECT_GT(r.chunks(), 5u);
+  const std::string bytes = ReadAll(path);
+  std::size_t previous = 0;
+  for (std::size_t cut = 100; cut < bytes.size() - 200; cut += 211) {
+    WriteAll(path, bytes.substr(0, cut));
+    McapReader c;
+    ASSERT_TRUE(c.Open(path).ok());
+    const std::vector<McapMessage> got = ReadAllMessages(c);
+    EXPECT_TRUE(c.status().ok()) << c.status().message();
+    if (!c.truncated()) {  // cut in the summary, past Data End: the messages are all there
+      EXPECT_EQ(got.size(), all.size()) << cut;
+      break;
+    }
+    EXPECT_GE(got.size(), previous) << "a longer prefix reads fewer messages";
+    for (std::size_t i = 0; i < got.size(); ++i) EXPECT_EQ(got[i].sequence, i);
+    previous = got.size();
+  }
+  EXPECT_GT(previous, 400u) << "the cuts did not reach the last chunks";
 }
 
 TEST(McapReader, NotAnMcapFileFailsToOpen) {

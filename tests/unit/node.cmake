@@ -8,6 +8,7 @@
 #   rig_node_options_test  interfaces/node/node: the common options' number checks
 #   rig_step_window_test   interfaces/node/step_window (samples by step) and the input ledger
 #   rig_write_file_test    interfaces/file/write_file: whole or not at all, failures named
+#   file_digest_test       interfaces/file/digest: SHA-256 test vectors, a file read whole
 #   rig_verdict_channel_test  rig/monitor/verdict_channel: hil-rig's private verdict pipe
 set(HIL_RIG_UNIT_TMP ${CMAKE_CURRENT_BINARY_DIR}/rig_unit_tmp)
 
@@ -37,6 +38,7 @@ if(TARGET hil_launch)
 endif()
 
 hil_unit_test(rig_write_file write_file_test.cpp hil_file)
+hil_unit_test(file_digest digest_test.cpp hil_digest)
 hil_unit_test(rig_verdict_channel verdict_channel_test.cpp hil_verdict_channel)
 
 if(TARGET hil_node)

@@ -5,15 +5,15 @@ if(NOT TARGET GTest::gtest_main)
 endif()
 
 add_executable(record_test ${CMAKE_CURRENT_LIST_DIR}/record_test.cpp)
-target_link_libraries(record_test PRIVATE hil_record hil_test_alloc_counter GTest::gtest_main)
+target_link_libraries(record_test PRIVATE hil_record hil_test_alloc_counter zstd::libzstd_shared ZLIB::ZLIB GTest::gtest_main)
 gtest_discover_tests(record_test PROPERTIES LABELS unit)
 
 # McapReader (rig/record/mcap_reader.hpp): round trip with McapWriter, cut and corrupt files.
 add_executable(mcap_reader_test ${CMAKE_CURRENT_LIST_DIR}/mcap_reader_test.cpp)
-target_link_libraries(mcap_reader_test PRIVATE hil_record GTest::gtest_main)
+target_link_libraries(mcap_reader_test PRIVATE hil_record zstd::libzstd_shared PkgConfig::LZ4 ZLIB::ZLIB GTest::gtest_main)
 gtest_discover_tests(mcap_reader_test PROPERTIES LABELS unit)
 
-# TopicRecorder (rig/record/topic_recorder.hpp): the JSON channels of the rig's topics.
+# TopicRecorder (rig/record/topic_recorder.hpp): the CDR channels of the rig's topics.
 add_executable(topic_recorder_test ${CMAKE_CURRENT_LIST_DIR}/topic_recorder_test.cpp)
-target_link_libraries(topic_recorder_test PRIVATE hil_topic_recorder hil_test_alloc_counter GTest::gtest_main)
+target_link_libraries(topic_recorder_test PRIVATE hil_topic_recorder hil_idl_text hil_test_alloc_counter GTest::gtest_main)
 gtest_discover_tests(topic_recorder_test PROPERTIES LABELS unit)

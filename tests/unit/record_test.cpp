@@ -18,6 +18,9 @@
 #include <string_view>
 #include <vector>
 
+#include <zlib.h>
+#include <zstd.h>
+
 #include "rig/record/mcap_writer.hpp"
 #include "tests/unit/alloc_counter.hpp"
 
@@ -280,6 +283,14 @@ std::uint32_t Crc32(std::string_view s) {
   return ~c;
 }
 
+// The writer's options without chunks: the tests of the unchunked layout, which the minimal
+// reader above reads record by record.
+McapWriterOptions Unchunked() {
+  McapWriterOptions o;
+  o.chunk_bytes = 0;
+  return o;
+}
+
 // ---------------------------------------------------------------------------------------------
 // The reference recording: 2 schemas, 3 channels, 300 messages.
 
@@ -306,7 +317,7 @@ std::vector<Expected> ReferenceMessages() {
   return v;
 }
 
-void WriteReference(const fs::path& path, McapWriterOptions options = {}) {
+void WriteReference(const fs::path& path, McapWriterOptions options = Unchunked()) {
   McapWriter w(options);
   ASSERT_TRUE(w.Open(path.string()).ok());
   ASSERT_EQ(w.AddSchema("hil.Pose", "jsonschema", kPoseSchema), 1);
@@ -470,7 +481,7 @@ TEST(McapWriter, TruncatedFileYieldsEveryCompleteMessage) {
 TEST(McapWriter, FlushesEveryFlushPeriodOfLogTime) {
   TempDir dir;
   const fs::path path = dir / "live.mcap";
-  McapWriter w;  // default: 1 s of log time
+  McapWriter w(Unchunked());  // default: 1 s of log time
   ASSERT_TRUE(w.Open(path.string()).ok());
   const std::uint16_t ch = w.AddChannel(0, "/tick", "json");
   ASSERT_EQ(ch, 1);
@@ -501,7 +512,7 @@ TEST(McapWriter, FlushesEveryFlushPeriodOfLogTime) {
 TEST(McapWriter, FlushPeriodZeroFlushesEveryMessage) {
   TempDir dir;
   const fs::path path = dir / "live.mcap";
-  McapWriter w(McapWriterOptions{.flush_period_ns = 0, .sync_on_flush = true});
+  McapWriter w(McapWriterOptions{.flush_period_ns = 0, .sync_on_flush = true, .chunk_bytes = 0});
   ASSERT_TRUE(w.Open(path.string()).ok());
   const std::uint16_t ch = w.AddChannel(0, "/tick", "json");
   for (int i = 0; i < 5; ++i) {
@@ -514,7 +525,7 @@ TEST(McapWriter, ClampsLogTimeGoingBackwards) {
   TempDir dir;
   const fs::path path = dir / "clamp.mcap";
   {
-    McapWriter w;
+    McapWriter w(Unchunked());
     ASSERT_TRUE(w.Open(path.string()).ok());
     const std::uint16_t ch = w.AddChannel(0, "/t", "json");
     ASSERT_TRUE(w.Write(ch, 0, kT0 + 1000, kT0 + 1000, "a").ok());
@@ -540,7 +551,7 @@ TEST(McapWriter, ClampsLogTimeGoingBackwards) {
 TEST(McapWriter, UnknownChannelFailsAndWritesNothing) {
   TempDir dir;
   auto record = [&](const fs::path& path, bool with_bad_calls) {
-    McapWriter w;
+    McapWriter w(Unchunked());
     ASSERT_TRUE(w.Open(path.string()).ok());
     const std::uint16_t schema = w.AddSchema("s", "jsonschema", "{}");
     EXPECT_EQ(w.AddChannel(7, "/bad", "json"), 0) << "unknown schema";
@@ -572,7 +583,7 @@ TEST(McapWriter, UnknownChannelFailsAndWritesNothing) {
 TEST(McapWriter, OpenFailsNamingThePath) {
   TempDir dir;
   const std::string path = (dir / "no_such_dir" / "run.mcap").string();
-  McapWriter w;
+  McapWriter w(Unchunked());
   const Status st = w.Open(path);
   ASSERT_FALSE(st.ok());
   EXPECT_FALSE(w.IsOpen());
@@ -585,7 +596,7 @@ TEST(McapWriter, DestructorWritesSummaryAndFooter) {
   TempDir dir;
   const fs::path path = dir / "raii.mcap";
   {
-    McapWriter w;
+    McapWriter w(Unchunked());
     ASSERT_TRUE(w.Open(path.string()).ok());
     const std::uint16_t ch = w.AddChannel(0, "/t", "json");
     ASSERT_TRUE(w.Write(ch, 0, kT0, kT0, "{}").ok());
@@ -599,7 +610,7 @@ TEST(McapWriter, DestructorWritesSummaryAndFooter) {
 TEST(McapWriter, EmptyFileIsValid) {
   TempDir dir;
   const fs::path path = dir / "empty.mcap";
-  McapWriter w;
+  McapWriter w(Unchunked());
   ASSERT_TRUE(w.Open(path.string()).ok());
   ASSERT_TRUE(w.Close().ok());
   const McapFile f = ReadMcap(ReadAll(path));
@@ -615,7 +626,7 @@ TEST(McapWriter, EmptyFileIsValid) {
 
 TEST(McapWriter, WriteDoesNotAllocateInSteadyState) {
   TempDir dir;
-  McapWriter w;
+  McapWriter w(Unchunked());
   ASSERT_TRUE(w.Open((dir / "alloc.mcap").string()).ok());
   const std::uint16_t ch = w.AddChannel(0, "/t", "json");
   const std::string payload(200, 'x');
@@ -660,7 +671,7 @@ TEST(McapWriter, AFullDiskEndsTheRecordingAsAValidFileUpToItsLastMessage) {
   std::string failure, close_failure;
   {
     FileSizeLimit limit(kLimit);
-    McapWriter w;
+    McapWriter w(Unchunked());
     ASSERT_TRUE(w.Open(path.string()).ok());
     const std::uint16_t schema = w.AddSchema("s", "jsonschema", "{}");
     const std::uint16_t ch = w.AddChannel(schema, "/t", "json");
@@ -695,6 +706,202 @@ TEST(McapWriter, AFullDiskEndsTheRecordingAsAValidFileUpToItsLastMessage) {
   ASSERT_FALSE(f.summary.empty());
   // The space kept ahead was given back: the file ends where its footer does.
   EXPECT_EQ(fs::file_size(path), bytes.size());
+}
+
+// ---------------------------------------------------------------------------------------------
+// The chunked layout, checked by the minimal reader and zstd itself: every record of the data
+// section, each chunk decompressed and its records walked, each message index entry pointing
+// at its message, the summary's chunk, metadata and attachment indexes pointing at their records.
+
+struct ChunkedFile {
+  McapFile file;                     // the top-level records (ReadMcap)
+  std::vector<RawRecord> data;       // every data-section record, in order
+  std::vector<MessageRec> messages;  // from the chunks, in order
+  std::size_t chunks = 0;
+  std::size_t index_entries = 0;  // message index entries that point at their message
+};
+
+ChunkedFile ReadChunked(const std::string& bytes) {
+  ChunkedFile out;
+  out.file = ReadMcap(bytes);
+  std::uint64_t pos = 8;
+  while (pos + 9 <= out.file.data_end_offset) {
+    Fields h(bytes.substr(pos, 9));
+    RawRecord r;
+    r.offset = pos;
+    r.op = h.U8();
+    const std::uint64_t n = h.U64();
+    r.body = bytes.substr(pos + 9, n);
+    r.end = pos = pos + 9 + n;
+    out.data.push_back(r);
+  }
+  // chunk offset -> its records, to check the message indexes after it
+  std::string records;
+  std::uint64_t chunk_start = 0, chunk_end = 0;
+  for (const RawRecord& r : out.data) {
+    if (r.op == 0x06) {
+      Fields f(r.body);
+      const std::uint64_t start = f.U64(), end = f.U64(), size = f.U64();
+      const std::uint32_t crc = f.U32();
+      const std::string compression = f.Str();
+      const std::string compressed = f.Bytes(f.U64());
+      EXPECT_TRUE(f.ok() && f.AtEnd()) << "chunk at " << r.offset;
+      EXPECT_EQ(compression, "zstd");
+      records.assign(size, '\0');
+      const std::size_t got = ZSTD_decompress(records.data(), size, compressed.data(), compressed.size());
+      EXPECT_EQ(got, size) << "chunk at " << r.offset << ": " << ZSTD_getErrorName(got);
+      EXPECT_EQ(crc, static_cast<std::uint32_t>(::crc32(0, reinterpret_cast<const Bytef*>(records.data()),
+                                                        static_cast<uInt>(records.size()))));
+      chunk_start = start;
+      chunk_end = end;
+      std::size_t at = 0;
+      while (at + 9 <= records.size()) {
+        Fields rh(records.substr(at, 9));
+        const std::uint8_t op = rh.U8();
+        const std::uint64_t len = rh.U64();
+        EXPECT_EQ(op, 0x05) << "a chunk holds messages only";
+        Fields m(records.substr(at + 9, len));
+        MessageRec msg;
+        msg.channel = m.U16();
+        msg.sequence = m.U32();
+        msg.log_time = m.U64();
+        msg.publish_time = m.U64();
+        msg.data = m.Rest();
+        msg.offset = at;
+        EXPECT_GE(msg.log_time, chunk_start);
+        EXPECT_LE(msg.log_time, chunk_end);
+        out.messages.push_back(msg);
+        at += 9 + len;
+      }
+      EXPECT_EQ(at, records.size());
+      ++out.chunks;
+    } else if (r.op == 0x07) {
+      Fields f(r.body);
+      const std::uint16_t channel = f.U16();
+      Fields entries(f.Bytes(f.U32()));
+      while (entries.ok() && !entries.AtEnd()) {
+        const std::uint64_t log_time = entries.U64(), at = entries.U64();
+        Fields m(records.substr(at + 9, 14));
+        EXPECT_EQ(static_cast<std::uint8_t>(records[at]), 0x05);
+        EXPECT_EQ(m.U16(), channel);
+        (void)m.U32();
+        EXPECT_EQ(m.U64(), log_time);
+        ++out.index_entries;
+      }
+    }
+  }
+  return out;
+}
+
+TEST(McapWriter, ChunkedFileHasZstdChunksMessageIndexesAndASummaryThatPointsAtThem) {
+  TempDir dir;
+  const fs::path path = dir / "chunked.mcap";
+  McapWriterOptions o;
+  o.chunk_bytes = 4096;  // the reference's 300 messages over several chunks
+  {
+    McapWriter w(o);
+    ASSERT_TRUE(w.Open(path.string()).ok());
+    ASSERT_TRUE(w.AddMetadata("run", {{"scenario", "default"}, {"seed", "1"}}).ok());
+    ASSERT_TRUE(w.AddAttachment("scenario.yaml", "application/yaml", "name: x\n", kT0, kT0 + 1).ok());
+    const std::uint16_t schema = w.AddSchema("hil.Pose", "jsonschema", kPoseSchema);
+    const std::uint16_t a = w.AddChannel(schema, "/plant/pose", "json");
+    const std::uint16_t b = w.AddChannel(schema, "/plant/pose_ref", "json");
+    for (const Expected& e : ReferenceMessages())
+      ASSERT_TRUE(w.Write(e.channel == 1 ? a : b, e.sequence, e.log, e.pub, e.data).ok());
+    EXPECT_GT(w.ChunkCount(), 2u);
+    ASSERT_TRUE(w.Close().ok());
+  }
+  const std::string bytes = ReadAll(path);
+  const ChunkedFile f = ReadChunked(bytes);
+  ASSERT_TRUE(f.file.complete);
+  EXPECT_TRUE(f.file.messages.empty()) << "no message outside a chunk";
+  ASSERT_EQ(f.messages.size(), static_cast<std::size_t>(kMessages));
+  EXPECT_EQ(f.index_entries, f.messages.size());
+  const std::vector<Expected> want = ReferenceMessages();
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    EXPECT_EQ(f.messages[i].data, want[i].data) << i;
+    EXPECT_EQ(f.messages[i].log_time, static_cast<std::uint64_t>(want[i].log)) << i;
+  }
+  // The summary: Statistics counts the chunks, one Chunk Index per chunk pointing at it, the
+  // metadata and attachment indexes pointing at their records.
+  std::size_t chunk_indexes = 0, metadata_indexes = 0, attachment_indexes = 0;
+  for (const RawRecord& r : f.file.summary) {
+    Fields x(r.body);
+    if (r.op == 0x0B) {
+      const StatisticsRec st = ParseStatistics(r);
+      EXPECT_EQ(st.chunk_count, f.chunks);
+      EXPECT_EQ(st.metadata_count, 1u);
+      EXPECT_EQ(st.attachment_count, 1u);
+      EXPECT_EQ(st.message_count, static_cast<std::uint64_t>(kMessages));
+    } else if (r.op == 0x08) {
+      (void)x.U64();
+      (void)x.U64();
+      const std::uint64_t at = x.U64(), length = x.U64();
+      EXPECT_EQ(static_cast<std::uint8_t>(bytes[at]), 0x06) << "chunk index " << chunk_indexes;
+      Fields len(bytes.substr(at + 1, 8));
+      EXPECT_EQ(len.U64() + 9, length);
+      ++chunk_indexes;
+    } else if (r.op == 0x0D) {
+      const std::uint64_t at = x.U64();
+      (void)x.U64();
+      EXPECT_EQ(x.Str(), "run");
+      EXPECT_EQ(static_cast<std::uint8_t>(bytes[at]), 0x0C);
+      ++metadata_indexes;
+    } else if (r.op == 0x0A) {
+      const std::uint64_t at = x.U64(), length = x.U64();
+      EXPECT_EQ(static_cast<std::uint8_t>(bytes[at]), 0x09);
+      // The attachment's CRC covers its fields before it.
+      const std::string rec = bytes.substr(at + 9, length - 9);
+      Fields crc(rec.substr(rec.size() - 4));
+      EXPECT_EQ(crc.U32(), static_cast<std::uint32_t>(::crc32(0, reinterpret_cast<const Bytef*>(rec.data()),
+                                                              static_cast<uInt>(rec.size() - 4))));
+      ++attachment_indexes;
+    }
+  }
+  EXPECT_EQ(chunk_indexes, f.chunks);
+  EXPECT_EQ(metadata_indexes, 1u);
+  EXPECT_EQ(attachment_indexes, 1u);
+}
+
+TEST(McapWriter, ChunkedWriteDoesNotAllocateInSteadyState) {
+  TempDir dir;
+  McapWriter w;
+  ASSERT_TRUE(w.Open((dir / "alloc.mcap").string()).ok());
+  const std::uint16_t ch = w.AddChannel(0, "/t", "json");
+  const std::string payload(200, 'x');
+  for (int i = 0; i < 3000; ++i)  // 3 s of log time: the first chunks make the buffers grow
+    ASSERT_TRUE(w.Write(ch, static_cast<std::uint32_t>(i), kT0 + i * kMs, kT0, payload).ok());
+  hil::test::AllocationCounter counter;
+  for (int i = 3000; i < 8000; ++i) {  // 5 s more: five chunks compressed and written
+    if (!w.Write(ch, static_cast<std::uint32_t>(i), kT0 + i * kMs, kT0, payload).ok()) break;
+  }
+  EXPECT_EQ(counter.Stop(), 0u);
+  EXPECT_EQ(w.TotalMessages(), 8000u);
+  EXPECT_GE(w.ChunkCount(), 7u);
+}
+
+// A kill loses the open chunk only: a file cut anywhere holds every chunk written whole before
+// the cut (the independent reader's data records end at the last whole one).
+TEST(McapWriter, ChunkedFileCutAnywhereKeepsEveryWholeChunk) {
+  TempDir dir;
+  const fs::path path = dir / "cut.mcap";
+  McapWriterOptions o;
+  o.chunk_bytes = 2048;
+  WriteReference(path, o);
+  const std::string bytes = ReadAll(path);
+  const ChunkedFile whole = ReadChunked(bytes);
+  ASSERT_GT(whole.chunks, 3u);
+  for (std::size_t cut = 64; cut < bytes.size(); cut += 397) {
+    std::string prefix = bytes.substr(0, cut);
+    std::size_t chunks_before = 0;
+    for (const RawRecord& r : whole.data)
+      if (r.op == 0x06 && r.end <= cut) ++chunks_before;
+    const McapFile f = ReadMcap(prefix);
+    EXPECT_FALSE(f.complete);
+    std::size_t chunks = 0;
+    for (std::uint8_t op : f.data_ops) chunks += op == 0x06;
+    EXPECT_EQ(chunks, chunks_before) << "cut at " << cut;
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

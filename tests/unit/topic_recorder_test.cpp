@@ -1,6 +1,6 @@
 // TopicRecorder (rig/record/topic_recorder.hpp): one MCAP channel per topic, each message the
-// JSON of its sample (the same text as nlohmann's dump of a fresh document), log and publish
-// times from the sample, and a steady stream recorded without per-member allocation.
+// CDR of its sample with idl/hil.idl as its schema, log and publish times from the sample, and a
+// steady stream recorded without allocation.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -8,8 +8,10 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <span>
 #include <string>
 
+#include "hil_idl_text.hpp"
 #include "rig/record/mcap_reader.hpp"
 #include "rig/record/topic_recorder.hpp"
 #include "tests/unit/alloc_counter.hpp"
@@ -18,7 +20,6 @@ namespace hil::record {
 namespace {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
 
 fs::path TempFile(const char* name) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
@@ -51,19 +52,18 @@ hil_Alarm Alarm(std::uint64_t seq, const char* text) {
   return a;
 }
 
-TEST(TopicRecorder, EachSampleIsItsTopicsJsonWithItsTimes) {
+TEST(TopicRecorder, EachSampleIsItsTopicsCdrWithItsTimesAndTheIdlAsSchema) {
   const fs::path path = TempFile("r.mcap");
-  std::vector<std::pair<std::string, std::string>> expected;  // topic, text
+  std::vector<hil_WinchStates> states;
+  std::vector<hil_Alarm> alarms;
   {
     TopicRecorder rec;
     ASSERT_TRUE(rec.Open(path.string()).ok());
     for (std::uint64_t k = 1; k <= 3; ++k) {
-      const hil_WinchStates s = States(k);
-      ASSERT_TRUE(rec.Record(s).ok());
-      expected.emplace_back("hil/winch_states", json(s).dump());
-      const hil_Alarm a = Alarm(k, k == 2 ? "a longer alarm text than the others" : "short");
-      ASSERT_TRUE(rec.Record(a).ok());
-      expected.emplace_back("hil/alarm", json(a).dump());
+      states.push_back(States(k));
+      ASSERT_TRUE(rec.Record(states.back()).ok());
+      alarms.push_back(Alarm(k, k == 2 ? "a longer alarm text than the others" : "short"));
+      ASSERT_TRUE(rec.Record(alarms.back()).ok());
     }
     const auto counts = rec.Counts();
     EXPECT_EQ(counts.at("hil/winch_states"), 3u);
@@ -73,51 +73,59 @@ TEST(TopicRecorder, EachSampleIsItsTopicsJsonWithItsTimes) {
   McapReader r;
   ASSERT_TRUE(r.Open(path.string()).ok());
   McapMessage m;
-  std::size_t i = 0;
+  std::size_t n_states = 0, n_alarms = 0;
   while (r.Next(m)) {
-    ASSERT_LT(i, expected.size());
-    EXPECT_EQ(r.channels().at(m.channel_id).topic, expected[i].first) << i;
-    EXPECT_EQ(m.data, expected[i].second) << i;
-    const json j = json::parse(m.data);
-    EXPECT_EQ(m.sequence, j["seq"].get<std::uint32_t>());
-    EXPECT_EQ(m.log_time_ns, j["sample_time_ns"].get<std::uint64_t>());
-    EXPECT_EQ(m.publish_time_ns, j["publish_time_ns"].get<std::uint64_t>());
-    ++i;
+    const McapChannel& ch = r.channels().at(m.channel_id);
+    EXPECT_EQ(ch.message_encoding, "cdr");
+    const McapSchema& schema = r.schemas().at(ch.schema_id);
+    EXPECT_EQ(schema.encoding, "omgidl");
+    EXPECT_EQ(schema.data, kHilIdlText);
+    const auto bytes = std::as_bytes(std::span<const char>(m.data.data(), m.data.size()));
+    if (ch.topic == "hil/winch_states") {
+      EXPECT_EQ(schema.name, "hil::WinchStates");
+      hil_WinchStates got{};
+      ASSERT_TRUE(dds::ReadCdr(bytes, got));
+      ASSERT_LT(n_states, states.size());
+      EXPECT_EQ(0, std::memcmp(&got, &states[n_states], sizeof got)) << n_states;
+      EXPECT_EQ(m.sequence, got.seq);
+      EXPECT_EQ(m.log_time_ns, static_cast<std::uint64_t>(got.sample_time_ns));
+      EXPECT_EQ(m.publish_time_ns, static_cast<std::uint64_t>(got.publish_time_ns));
+      ++n_states;
+    } else {
+      EXPECT_EQ(ch.topic, "hil/alarm");
+      hil_Alarm got{};
+      ASSERT_TRUE(dds::ReadCdr(bytes, got));
+      ASSERT_LT(n_alarms, alarms.size());
+      EXPECT_STREQ(got.text, alarms[n_alarms].text);
+      EXPECT_EQ(got.severity, alarms[n_alarms].severity);
+      ++n_alarms;
+    }
   }
   EXPECT_TRUE(r.status().ok()) << r.status().message();
-  EXPECT_EQ(i, expected.size());
+  EXPECT_EQ(n_states, 3u);
+  EXPECT_EQ(n_alarms, 3u);
+  EXPECT_EQ(r.chunks(), 1u) << "three samples: one chunk, written at Close";
 }
 
-// hil-monitor records every 200 Hz topic: after the first sample of a topic, a sample costs the
-// two allocations nlohmann's stream output makes per document (its output adapter and its
-// indentation string), where a fresh document and dump() make dozens.
-TEST(TopicRecorder, ASteadyStreamRecordsWithTwoAllocationsPerSampleWhereDumpingMakesDozens) {
+// hil-monitor records every 200 Hz topic: after the first samples (buffers grow once) a sample
+// costs no allocation: its CDR and the chunk reuse their buffers.
+TEST(TopicRecorder, ASteadyStreamRecordsWithoutAllocating) {
   const fs::path path = TempFile("steady.mcap");
   TopicRecorder rec;
   ASSERT_TRUE(rec.Open(path.string()).ok());
-  for (std::uint64_t k = 1; k <= 20; ++k) ASSERT_TRUE(rec.Record(States(k)).ok());  // warm-up
-  constexpr std::uint64_t kSamples = 2000;
+  // Warm-up: more than a chunk's worth of log time (1 s at 5 ms), so every buffer has grown.
+  for (std::uint64_t k = 1; k <= 400; ++k) ASSERT_TRUE(rec.Record(States(k)).ok());
+  constexpr std::uint64_t kSamples = 2000;  // 10 s of log time: ten chunks
   std::uint64_t allocations = 0;
   {
     hil::test::AllocationCounter c;
-    for (std::uint64_t k = 21; k < 21 + kSamples; ++k)
+    for (std::uint64_t k = 401; k < 401 + kSamples; ++k)
       if (!rec.Record(States(k)).ok()) break;
     allocations = c.Stop();
   }
-  std::uint64_t fresh = 0;
-  {
-    hil::test::AllocationCounter c;
-    for (std::uint64_t k = 21; k < 21 + kSamples; ++k) {
-      const std::string text = json(States(k)).dump();  // the encoding before in-place documents
-      if (text.empty()) ADD_FAILURE();
-    }
-    fresh = c.Stop();
-  }
-  EXPECT_LE(allocations, 2 * kSamples + 8);  // and now and then the writer's buffer
-  EXPECT_GT(fresh, 20 * kSamples) << "recorded: " << allocations;
-  std::printf("allocations per sample: recorded %.2f, fresh document and dump %.2f\n", double(allocations) / kSamples,
-              double(fresh) / kSamples);
-  EXPECT_EQ(rec.Counts().at("hil/winch_states"), 20 + kSamples);
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(rec.Counts().at("hil/winch_states"), 400 + kSamples);
+  EXPECT_GE(rec.writer().ChunkCount(), 10u);
   ASSERT_TRUE(rec.Close().ok());
 }
 

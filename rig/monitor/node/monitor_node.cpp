@@ -11,7 +11,10 @@
 #include <random>
 #include <stdexcept>
 
+#include "config/params_loader.hpp"
 #include "config/units.hpp"
+#include "interfaces/file/digest.hpp"
+#include "interfaces/node/build_info.hpp"
 #include "interfaces/time/step_clock.hpp"
 #include "rig/monitor/verdict.hpp"
 
@@ -130,6 +133,7 @@ MonitorNode::MonitorNode(const MonitorOptions& o, const config::Params& p, const
   }
   if (!o.record_path.empty()) {
     if (const record::Status st = rec_.Open(o.record_path); !st) throw config::ConfigError("--record: " + st.message());
+    WriteRunMetadata(o, sc);
   }
   if (!o.series_path.empty()) {
     try {
@@ -151,6 +155,35 @@ MonitorNode::MonitorNode(const MonitorOptions& o, const config::Params& p, const
   if (r_ack_) ws_.Attach(*r_ack_, kAck);
   if (Lockstep()) lockstep_.emplace(part_, o.name);
   std::strncpy(verdict_.scenario, sc.name.c_str(), sizeof(verdict_.scenario) - 1);
+}
+
+// The recording says what ran: a Metadata record "run" (scenario, seed, mode, the parameters'
+// SHA-256, the rig's version and commit) and the scenario and parameter files as attachments,
+// built in or read from where the options point (StartNode has read both already).
+void MonitorNode::WriteRunMetadata(const MonitorOptions& o, const config::Scenario& sc) {
+  std::string params, scenario;
+  try {
+    params = o.params_path.empty() ? std::string(config::DefaultParamsYaml()) : file::ReadWholeFile(o.params_path);
+    scenario =
+        o.scenario_path.empty() ? std::string(config::DefaultScenarioYaml()) : file::ReadWholeFile(o.scenario_path);
+  } catch (const std::runtime_error& e) {
+    throw config::ConfigError(std::string("--record: the run's metadata: ") + e.what());
+  }
+  const std::map<std::string, std::string> run{
+      {"scenario", sc.name},
+      {"scenario_file", o.scenario_path.empty() ? "built-in default.yaml" : o.scenario_path},
+      {"seed", std::to_string(sc.seed)},
+      {"mode", Lockstep() ? "lockstep" : "realtime"},
+      {"params_file", o.params_path.empty() ? "built-in params.yaml" : o.params_path},
+      {"params_sha256", file::Sha256Hex(params)},
+      {"scenario_sha256", file::Sha256Hex(scenario)},
+      {"rig_version", build::Version()},
+      {"rig_commit", build::Commit()},
+      {"recorder", o.name}};
+  record::Status st = rec_.AddMetadata("run", run);
+  if (st) st = rec_.AddAttachment("scenario.yaml", "application/yaml", scenario, 0, 0);
+  if (st) st = rec_.AddAttachment("params.yaml", "application/yaml", params, 0, 0);
+  if (!st) throw config::ConfigError("--record: " + st.message());
 }
 
 MonitorNode::~MonitorNode() = default;

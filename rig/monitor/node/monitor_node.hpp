@@ -69,6 +69,7 @@ class MonitorNode {
   class ServerOutput;
 
   bool Lockstep() const { return o_.mode == node::Mode::kLockstep; }
+  void WriteRunMetadata(const MonitorOptions& o, const config::Scenario& sc);
   bool Recording() const { return !o_.record_path.empty() || !o_.series_path.empty(); }
   dds::TopicKind StreamKind() const;
   std::chrono::nanoseconds Now() const { return mono_.Now(); }
