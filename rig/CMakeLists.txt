@@ -59,7 +59,8 @@ target_link_libraries(hil_panel_bridge PUBLIC hil_panel_protocol hil_params hil_
 add_executable(hil-monitor monitor/node/monitor_main.cpp monitor/node/monitor_node.cpp)
 target_link_libraries(hil-monitor PRIVATE hil_node hil_requirements hil_idl hil_topic_recorder hil_verdict_channel
                       hil_panel_protocol hil_panel_server hil_sequence_gaps hil_series_writer hil_verdict
-                      hil_liveness_watch hil_panel_bridge hil_lockstep_inputs hil_digest hil_build_info)
+                      hil_liveness_watch hil_panel_bridge hil_lockstep_inputs hil_digest hil_build_info
+                      hil_foxglove_server hil_idl_text)
 add_dependencies(hil-monitor hil_panel_www)
 target_compile_definitions(hil-monitor PRIVATE HIL_WEB_ROOT="${HIL_WEB_ROOT}")
 

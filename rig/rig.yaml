@@ -21,7 +21,7 @@
 # {domain}, which the simulator's {domain} then is) and the cabinet's for DDS faults; it takes no
 # part in lockstep's steps (docs/operating.md, "The fault box").
 # In `args`, {name} {mode} {domain} {plant_domain} {dds_profile} {can} {can_plant} {can_cabinet} {scenario}
-# {participants} {out}, {truth_period} and {panel_port} are replaced by the run's values; `hil-rig run --params FILE` appends
+# {participants} {out}, {truth_period}, {panel_port} and {foxglove_port} are replaced by the run's values; `hil-rig run --params FILE` appends
 # `--params FILE` to every role it starts.
 dds:
   profile: loopback          # loopback, multihost or a Cyclone XML file
@@ -59,7 +59,7 @@ roles:
     args: [--name, "{name}", --mode, "{mode}", --domain, "{domain}", --dds-profile, "{dds_profile}",
            --scenario, "{scenario}", --truth-period, "{truth_period}",
            --record, "{out}/recording.mcap", --series, "{out}/series.csv",
-           --http-port, "{panel_port}", --panel-file, "{out}/panel.json"]
+           --http-port, "{panel_port}", --panel-file, "{out}/panel.json", --foxglove-port, "{foxglove_port}"]
     realtime_args: [--rt-priority, "40"]
   faultbox:
     exec: hil-faultbox

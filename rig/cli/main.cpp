@@ -141,6 +141,9 @@ int main(int argc, char** argv) {
   rn->add_option("--panel-port", run.panel_port,
                  "TCP port of the web panel on 127.0.0.1 (default: any free port, printed)")
       ->check(CLI::Range(0, 65535));
+  rn->add_option("--foxglove-port", run.foxglove_port,
+                 "TCP port of the Foxglove WebSocket on 127.0.0.1, e.g. 8765 (default: any free port, printed)")
+      ->check(CLI::Range(0, 65535));
   rn->add_option("--udp-port-base", run.udp_port_base,
                  "first of the two UDP ports of the CAN link (default: from the domain)")
       ->check(CLI::Range(1024, 65000));

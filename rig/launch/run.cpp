@@ -249,7 +249,8 @@ class Run {
           {"participants", participants},
           {"out", fs::absolute(out_).string()},
           {"truth_period", FormatG(rig_.truth_period_s)},
-          {"panel_port", std::to_string(a_.panel_port)}};
+          {"panel_port", std::to_string(a_.panel_port)},
+          {"foxglove_port", std::to_string(a_.foxglove_port)}};
       if (!r.external) {
         const std::string exe = FindProgram(r.exec);
         if (exe.empty())
@@ -608,6 +609,9 @@ class Run {
     const Json p = Json::parse(f, nullptr, false);
     if (p.is_object() && p.contains("url"))
       std::printf("panel: %s (operator token in %s)\n", p.value("url", "").c_str(), file.c_str());
+    if (p.is_object() && p.contains("foxglove_url"))
+      std::printf("foxglove: %s (Foxglove: Open connection, Foxglove WebSocket)\n",
+                  p.value("foxglove_url", "").c_str());
   }
 
   // --- the mission ---------------------------------------------------------------------------

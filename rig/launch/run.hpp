@@ -19,6 +19,7 @@ struct RunArgs {
   bool progress = true;     ///< progress line on a terminal
   double drain_s = 1.0;     ///< after a node dies, let the others run this long (wall)
   int panel_port = 0;       ///< hil-monitor's web panel port ({panel_port}); 0: any free port
+  int foxglove_port = 0;    ///< hil-monitor's Foxglove WebSocket port ({foxglove_port}); 0: any free port
   int cpu_slot = 0;         ///< lockstep pinning: the rig's CPU set shifted this many widths (ShiftLockstepCpus)
 };
 

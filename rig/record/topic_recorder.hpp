@@ -75,10 +75,7 @@ class TopicRecorder {
   static const char* TopicName(RecordedTopic t);
   /// The IDL name of a topic's type (its schema's name), e.g. "hil::GroundTruth".
   static const char* TypeName(RecordedTopic t);
-  /// The writer (for its counters).
-  const McapWriter& writer() const noexcept { return writer_; }
-
- private:
+  /// The topic of a sample type (a compile error for a type that is not recorded).
   template <typename T>
   static constexpr RecordedTopic TopicOf() {
     if constexpr (std::is_same_v<T, hil_SensorReadings>) return RecordedTopic::kSensorReadings;
@@ -98,6 +95,10 @@ class TopicRecorder {
     }
   }
 
+  /// The writer (for its counters).
+  const McapWriter& writer() const noexcept { return writer_; }
+
+ private:
   static constexpr std::size_t kTopics = static_cast<std::size_t>(RecordedTopic::kCount);
   McapWriter writer_;
   std::array<std::uint16_t, kTopics> channel_{};

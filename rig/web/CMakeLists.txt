@@ -14,6 +14,12 @@ target_include_directories(hil_panel_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hil_panel_server PUBLIC Boost::headers Threads::Threads nlohmann_json::nlohmann_json
                       PRIVATE spdlog::spdlog)
 
+# The Foxglove WebSocket (foxglove.websocket.v1) on a thread of its own: the live view for Foxglove.
+add_library(hil_foxglove_server STATIC foxglove_server.cpp)
+target_include_directories(hil_foxglove_server PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hil_foxglove_server PUBLIC Boost::headers Threads::Threads
+                      PRIVATE nlohmann_json::nlohmann_json spdlog::spdlog)
+
 # The web root hil-monitor serves by default: www/ and uPlot's files (npm ci --prefix rig/web,
 # which rig/setup.sh runs) under vendor/, copied into the build tree at every build.
 set(HIL_WEB_ROOT ${CMAKE_BINARY_DIR}/rig/web/www CACHE INTERNAL "the panel's web root in the build tree")

@@ -3,6 +3,8 @@
 #                         topic, counts equal to hil-monitor's own, log times never go back
 #   record_kill_monitor   hil-monitor killed by SIGKILL mid-run: its file still reads back
 #   record_foreign_mcap   hil-rig replay of a file @mcap/core wrote, with zstd and lz4 chunks
+#   foxglove_live         a @foxglove/ws-protocol client on hil-monitor's Foxglove WebSocket,
+#                         during a real-time and a lockstep run
 # They need node and `npm ci --prefix tests/js` (rig/setup.sh test does it); record_foreign_mcap
 # also Debian's lz4 command.
 find_program(HIL_NODE_JS node)
@@ -25,6 +27,11 @@ add_test(NAME record_foreign_mcap
          COMMAND ${HIL_LEASE} bash ${CMAKE_CURRENT_SOURCE_DIR}/system/record_foreign_mcap.sh $<TARGET_FILE:hil-rig>
                  ${PROJECT_SOURCE_DIR}/idl/hil.idl ${HIL_JS_DIR} ${HIL_RIG_RUNS}/foreign-mcap {domain})
 set_tests_properties(record_foreign_mcap PROPERTIES LABELS system TIMEOUT 120 FIXTURES_REQUIRED rig_clean)
+
+add_test(NAME foxglove_live
+         COMMAND ${HIL_LEASE} bash ${CMAKE_CURRENT_SOURCE_DIR}/system/foxglove_live.sh $<TARGET_FILE:hil-rig>
+                 ${HIL_SHORT_DIVE} ${HIL_JS_DIR} ${HIL_RIG_RUNS}/foxglove {domain})
+set_tests_properties(foxglove_live PROPERTIES LABELS system TIMEOUT 240 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean)
 
 # Bad input: a recording or log that cannot be written is bad configuration (exit 2, the path named).
 hil_bad_input(record_bad_mcap_path "--record;/nonexistent/dir/x.mcap;No such file"

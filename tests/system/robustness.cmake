@@ -28,6 +28,9 @@ file(MAKE_DIRECTORY ${BADCFG})
 # Writes ${BADCFG}/<name>: text with one occurrence of what replaced by with.
 function(hil_bad_variant name text what with)
   string(REPLACE "${what}" "${with}" _v "${text}")
+  if(_v STREQUAL text)  # the file it varies has changed: the variant would not be bad
+    message(FATAL_ERROR "hil_bad_variant(${name}): '${what}' is not in the text it varies")
+  endif()
   file(WRITE ${BADCFG}/${name} "${_v}")
 endfunction()
 file(READ ${PROJECT_SOURCE_DIR}/rig/rig.yaml _rig)
@@ -38,7 +41,7 @@ hil_bad_variant(bad_profile.yaml "${_rig}" "profile: loopback" "profile: no-such
 file(WRITE ${BADCFG}/broken.xml "<CycloneDDS><Domain><General><Nonsense/></General></Domain></CycloneDDS>\n")
 hil_bad_variant(broken_profile.yaml "${_rig}" "profile: loopback" "profile: ${BADCFG}/broken.xml")
 hil_bad_variant(bad_can.yaml "${_rig}" "can: udp" "can: tcp://somewhere")
-hil_bad_variant(bad_args.yaml "${_rig}" "--panel-file, \"{out}/panel.json\"]" "--panel-file, \"{out}/panel.json\", --node-timeout, nan]")
+hil_bad_variant(bad_args.yaml "${_rig}" "--foxglove-port, \"{foxglove_port}\"]" "--foxglove-port, \"{foxglove_port}\", --node-timeout, nan]")
 file(READ ${PROJECT_SOURCE_DIR}/config/params.yaml _params)
 string(REGEX REPLACE "sync_period_s: [0-9.]+" "sync_period_s: 0.01" _sync "${_params}")
 file(WRITE ${BADCFG}/sync_period.yaml "${_sync}")

@@ -11,3 +11,8 @@ gtest_discover_tests(panel_protocol_test PROPERTIES LABELS unit)
 add_executable(panel_server_test ${CMAKE_CURRENT_LIST_DIR}/panel_server_test.cpp)
 target_link_libraries(panel_server_test PRIVATE hil_panel_server hil_clock GTest::gtest_main)
 gtest_discover_tests(panel_server_test PROPERTIES LABELS unit)
+
+# The Foxglove WebSocket (rig/web/foxglove_server.hpp).
+add_executable(foxglove_server_test ${CMAKE_CURRENT_LIST_DIR}/foxglove_server_test.cpp)
+target_link_libraries(foxglove_server_test PRIVATE hil_foxglove_server hil_clock nlohmann_json::nlohmann_json GTest::gtest_main)
+gtest_discover_tests(foxglove_server_test PROPERTIES LABELS unit)

@@ -24,7 +24,8 @@ int main(int argc, char** argv) {
   app.add_option("--status-period", o.status_period_s, "seconds between status lines")
       ->check(node::NumberIn(0.1, 3600.0, "seconds in [0.1, 3600]"))
       ->capture_default_str();
-  app.add_option("--record", o.record_path, "record every topic into this MCAP file (JSON with JSON Schemas)");
+  app.add_option("--record", o.record_path,
+                 "record every topic into this MCAP file (zstd chunks, CDR messages, idl/hil.idl as schema)");
   app.add_option("--series", o.series_path,
                  "write the run report's time series (CSV, one row per ground-truth sample)");
   app.add_option("--node-timeout", o.node_timeout_s, "a node silent for this long (s) is reported stopped")
@@ -39,7 +40,13 @@ int main(int argc, char** argv) {
   app.add_option("--token", o.token, "the operator token that authorises commands (default: a random one, printed)");
   app.add_option("--allow-origin", o.allowed_origins,
                  "another Origin the panel's WebSocket accepts (e.g. http://host:8080)");
-  app.add_option("--panel-file", o.panel_file, "write the panel's URL, port and token here as JSON (mode 0600)");
+  app.add_option("--panel-file", o.panel_file,
+                 "write the panel's URL, port and token (and the Foxglove URL) here as JSON (mode 0600)");
+  app.add_flag("!--no-foxglove", o.foxglove, "do not serve the Foxglove WebSocket");
+  app.add_option("--foxglove-port", o.foxglove_port,
+                 "the Foxglove WebSocket's TCP port, on --http-address (0: any free port, see --panel-file)")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
   app.add_option(
          "--verdict-fd", o.verdict_fd,
          "report the verdict on this inherited pipe (hil-rig passes it; hil/verdict on DDS stays the live view)")

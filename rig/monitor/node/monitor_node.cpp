@@ -13,6 +13,7 @@
 
 #include "config/params_loader.hpp"
 #include "config/units.hpp"
+#include "hil_idl_text.hpp"
 #include "interfaces/file/digest.hpp"
 #include "interfaces/node/build_info.hpp"
 #include "interfaces/time/step_clock.hpp"
@@ -142,7 +143,8 @@ MonitorNode::MonitorNode(const MonitorOptions& o, const config::Params& p, const
       throw config::ConfigError(std::string("--series: ") + e.what());
     }
   }
-  // Last: the files named on the command line are checked before the port is taken.
+  // Last: the files named on the command line are checked before the ports are taken.
+  if (o.foxglove) StartFoxglove();
   if (o.panel) {
     if (!r_ack_) r_ack_.emplace(part_, t_ack_, dds::Qos(dds::TopicKind::kCommand));
     w_cmd_.emplace(part_, t_cmd_);
@@ -266,6 +268,9 @@ void MonitorNode::Finish() {
         pc.bad_messages);
   }
   panel_.reset();
+  if (foxglove_ && foxglove_->dropped() > 0)
+    spdlog::info("foxglove: {} messages not sent to clients too slow to take them", foxglove_->dropped());
+  foxglove_.reset();
   spdlog::info("stopped");
 }
 
@@ -332,6 +337,7 @@ void MonitorNode::BadTruth(const hil_GroundTruth& g, const dds::Validation& v) {
 
 void MonitorNode::TakeTruth(const hil_GroundTruth& g) {
   ++counters_.messages_received;
+  if (foxglove_ && g.sample_time_ns >= 0) foxglove_->PublishTime(static_cast<std::uint64_t>(g.sample_time_ns));
   if (const dds::Validation v = dds::Validate(g); !v.ok()) {
     BadTruth(g, v);
     return;
@@ -446,6 +452,24 @@ void MonitorNode::PollAll() {
   }
 }
 
+void MonitorNode::StartFoxglove() {
+  web::FoxgloveServerConfig c;
+  c.address = o_.http_address;
+  c.port = static_cast<std::uint16_t>(o_.foxglove_port);
+  c.name = o_.name;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(record::RecordedTopic::kCount); ++i) {
+    const auto t = static_cast<record::RecordedTopic>(i);
+    c.channels.push_back({static_cast<std::uint32_t>(i + 1), record::TopicRecorder::TopicName(t), "cdr",
+                          record::TopicRecorder::TypeName(t), kHilIdlText, "omgidl"});
+  }
+  try {
+    foxglove_ = std::make_unique<web::FoxgloveServer>(std::move(c));
+  } catch (const web::FoxgloveServerError& e) {
+    throw config::ConfigError(std::string("--foxglove-port: ") + e.what() + " (or --no-foxglove)");
+  }
+  spdlog::info("foxglove: {} (Foxglove: Open connection, Foxglove WebSocket)", foxglove_->url());
+}
+
 void MonitorNode::StartPanel() {
   if (o_.token.empty()) o_.token = RandomToken();
   const web::PanelLimits limits{p_.panel.min_target_depth_m, p_.panel.max_target_depth_m, p_.panel.min_speed_m_per_min,
@@ -480,7 +504,9 @@ void MonitorNode::StartPanel() {
     std::ofstream f(o_.panel_file, std::ios::trunc);
     if (!f) throw config::ConfigError("--panel-file: cannot open '" + o_.panel_file + "' for writing");
     ::chmod(o_.panel_file.c_str(), S_IRUSR | S_IWUSR);
-    f << nlohmann::json{{"url", panel_->url()}, {"port", panel_->port()}, {"token", o_.token}}.dump() << "\n";
+    nlohmann::json j{{"url", panel_->url()}, {"port", panel_->port()}, {"token", o_.token}};
+    if (foxglove_) j["foxglove_url"] = foxglove_->url();
+    f << j.dump() << "\n";
   }
   bridge_->Start();
 }
@@ -529,6 +555,12 @@ void MonitorNode::Evaluate(const hil_GroundTruth& g) {
 
 template <typename T>
 void MonitorNode::Record(const T& sample) {
+  if (foxglove_) {
+    const auto channel = static_cast<std::uint32_t>(record::TopicRecorder::TopicOf<T>()) + 1;
+    if (foxglove_->Subscribed(channel))
+      foxglove_->Publish(channel, static_cast<std::uint64_t>(std::max<std::int64_t>(0, sample.sample_time_ns)),
+                         live_cdr_.Write(sample));
+  }
   if (!rec_.IsOpen()) return;
   if (const record::Status st = rec_.Record(sample); !st) {
     // The recording ends here, closed as a valid file up to its last message (a full disk:

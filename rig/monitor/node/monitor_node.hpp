@@ -26,6 +26,7 @@
 #include "rig/monitor/series_writer.hpp"
 #include "rig/monitor/verdict_channel.hpp"
 #include "rig/record/topic_recorder.hpp"
+#include "rig/web/foxglove_server.hpp"
 #include "rig/web/panel_server.hpp"
 
 namespace hil::rig {
@@ -47,7 +48,10 @@ struct MonitorOptions : node::NodeOptions {
   std::vector<std::string> allowed_origins;
   std::string panel_file;         ///< write {"url","port","token"} here (mode 0600)
   double panel_update_hz = 20.0;  ///< live-view snapshots per second (wall clock)
-  int verdict_fd = -1;            ///< hil-rig's verdict channel (rig/monitor/verdict_channel.hpp); -1: none
+  // The Foxglove WebSocket (docs/operating.md, "Foxglove"), on the panel's address.
+  bool foxglove = true;
+  int foxglove_port = 0;  ///< 0: any free port (see --panel-file); Foxglove's own default is 8765
+  int verdict_fd = -1;    ///< hil-rig's verdict channel (rig/monitor/verdict_channel.hpp); -1: none
 };
 
 /// The monitoring center. Subscribes to every topic, shows a live status line, evaluates Section
@@ -168,7 +172,12 @@ class MonitorNode {
   PanelInbox inbox_;
   std::unique_ptr<ServerOutput> panel_out_;
   std::optional<PanelBridge> bridge_;
-  std::unique_ptr<web::PanelServer> panel_;  ///< last: its thread stops first
+  std::unique_ptr<web::PanelServer> panel_;  ///< its thread stops before the above go
+  // The Foxglove live view: every sample the monitor takes, as the CDR DDS carries, to the
+  // clients that subscribe to its topic.
+  void StartFoxglove();
+  dds::CdrWriter live_cdr_;
+  std::unique_ptr<web::FoxgloveServer> foxglove_;  ///< last: its thread stops first
 };
 
 }  // namespace hil::rig
