@@ -13,3 +13,7 @@ target_link_libraries(hil_record PRIVATE zstd::libzstd_shared PkgConfig::LZ4 ZLI
 # The rig's DDS topics as CDR channels of one MCAP file, idl/hil.idl their schema.
 add_library(hil_topic_recorder STATIC topic_recorder.cpp)
 target_link_libraries(hil_topic_recorder PUBLIC hil_record hil_dds_cdr PRIVATE hil_idl_text)
+
+# The CAN bus as channels of a recording (can/<bus>, idl/can_frames.idl), from candump logs.
+add_library(hil_can_channel STATIC can_channel.cpp)
+target_link_libraries(hil_can_channel PUBLIC hil_record hil_can_codec PRIVATE hil_dds_cdr hil_can_frames_idl hil_idl_text)

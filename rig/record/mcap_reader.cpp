@@ -100,6 +100,8 @@ Status McapReader::Open(const std::string& path) {
   library_.clear();
   schemas_.clear();
   channels_.clear();
+  metadata_.clear();
+  attachments_.clear();
   chunk_.clear();
   chunk_messages_.clear();
   chunk_next_ = 0;
@@ -266,6 +268,42 @@ bool McapReader::ParseChannel(const std::string& body, std::uint64_t at) {
   return true;
 }
 
+bool McapReader::ParseMetadata(const std::string& body, std::uint64_t at) {
+  Cursor c(body);
+  McapMetadata m;
+  std::uint32_t map_bytes = 0;
+  if (!c.Str(m.name) || !c.U32(map_bytes) || map_bytes > c.left())
+    return Corrupt(at, "a Metadata record whose fields overrun it");
+  const std::size_t map_end = c.at() + map_bytes;
+  while (c.at() < map_end) {
+    std::string k, v;
+    if (!c.Str(k) || !c.Str(v) || c.at() > map_end) return Corrupt(at, "a Metadata record whose map overruns it");
+    m.metadata[std::move(k)] = std::move(v);
+  }
+  metadata_.push_back(std::move(m));
+  return true;
+}
+
+bool McapReader::ParseAttachment(const std::string& body, std::uint64_t at) {
+  Cursor c(body);
+  McapAttachment a;
+  std::uint64_t size = 0;
+  if (!c.U64(a.log_time_ns) || !c.U64(a.create_time_ns) || !c.Str(a.name) || !c.Str(a.media_type) || !c.U64(size) ||
+      size > c.left() || c.left() - size != 4)
+    return Corrupt(at, "an Attachment record whose fields overrun it");
+  a.data.assign(body.data() + c.at(), static_cast<std::size_t>(size));
+  (void)c.Skip(static_cast<std::size_t>(size));
+  std::uint32_t crc = 0;
+  (void)c.U32(crc);
+  if (crc != 0) {
+    const auto got = static_cast<std::uint32_t>(
+        ::crc32(0, reinterpret_cast<const Bytef*>(body.data()), static_cast<uInt>(body.size() - 4)));
+    if (got != crc) return Corrupt(at, "an Attachment ('" + a.name + "') that fails its CRC");
+  }
+  attachments_.push_back(std::move(a));
+  return true;
+}
+
 bool McapReader::OpenChunk(std::uint64_t at) {
   Cursor c(body_);
   std::uint64_t start = 0, end = 0, size = 0, records = 0;
@@ -426,6 +464,12 @@ bool McapReader::Next(McapMessage& out) {
         return false;
       case kOpHeader:
         return Corrupt(at, "a second Header record");
+      case kOpMetadata:
+        if (!ReadBody(length, body_) || !ParseMetadata(body_, at)) return false;
+        break;
+      case kOpAttachment:
+        if (!ReadBody(length, body_) || !ParseAttachment(body_, at)) return false;
+        break;
       case kOpChunk:
         if (!ReadBody(length, body_) || !OpenChunk(at)) return false;
         if (NextInChunk(out)) return true;

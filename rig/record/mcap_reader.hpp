@@ -7,8 +7,8 @@
 // - A file cut short (its writer was killed) reads back up to its last whole record (a chunk cut
 //   in two is lost whole); the reader then reports truncated(). A cut is a record that runs past
 //   the end of a file that has no closing magic, or a file that ends without a Data End record.
-// - Records it does not need (Metadata, Attachment, indexes, private opcodes 0x80..0xFF) are
-//   skipped by their length.
+// - Metadata and Attachment records are kept (metadata(), attachments()); the records it does
+//   not need (indexes, private opcodes 0x80..0xFF) are skipped by their length.
 // - Every length is checked against the bytes the file still has before anything is allocated,
 //   and a chunk's uncompressed size against kMaxChunkBytes, so a corrupt file gives an error
 //   naming the file and the byte offset of the bad record (see status()), never a crash or a
@@ -50,6 +50,18 @@ struct McapMessage {
   std::uint64_t offset = 0;  ///< byte offset in the file of the record, or of the Chunk that holds it
 };
 
+/// A Metadata record.
+struct McapMetadata {
+  std::string name;
+  std::map<std::string, std::string> metadata;
+};
+
+/// An Attachment record.
+struct McapAttachment {
+  std::uint64_t log_time_ns = 0, create_time_ns = 0;
+  std::string name, media_type, data;
+};
+
 /// A record that runs past the end of a file without the closing magic is taken as the cut of a
 /// killed writer if it claims at most this many bytes; a larger claim is corruption.
 inline constexpr std::uint64_t kMaxCutRecordBytes = 256ull << 20;
@@ -74,6 +86,10 @@ class McapReader {
   /// schemas() and channels()). False at the end of the data section, at a cut (truncated())
   /// or at corruption (status() is then the error); every later call returns false too.
   bool Next(McapMessage& out);
+
+  /// Metadata and Attachment records read so far (of the data section), in file order.
+  const std::vector<McapMetadata>& metadata() const noexcept { return metadata_; }
+  const std::vector<McapAttachment>& attachments() const noexcept { return attachments_; }
 
   /// Schemas and channels read so far, by ID.
   const std::map<std::uint16_t, McapSchema>& schemas() const noexcept { return schemas_; }
@@ -109,6 +125,8 @@ class McapReader {
   bool ParseHeader(const std::string& body, std::uint64_t at);
   bool ParseSchema(const std::string& body, std::uint64_t at);
   bool ParseChannel(const std::string& body, std::uint64_t at);
+  bool ParseMetadata(const std::string& body, std::uint64_t at);
+  bool ParseAttachment(const std::string& body, std::uint64_t at);
   bool OpenChunk(std::uint64_t at);  // body_ holds a Chunk record: decompress, index its messages
   bool NextInChunk(McapMessage& out);
 
@@ -128,6 +146,8 @@ class McapReader {
   std::string profile_, library_;
   std::map<std::uint16_t, McapSchema> schemas_;
   std::map<std::uint16_t, McapChannel> channels_;
+  std::vector<McapMetadata> metadata_;
+  std::vector<McapAttachment> attachments_;
   std::string body_;
   std::string chunk_;                         // the open chunk's records, uncompressed
   std::vector<ChunkMessage> chunk_messages_;  // its messages, in log-time order

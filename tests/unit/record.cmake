@@ -17,3 +17,8 @@ gtest_discover_tests(mcap_reader_test PROPERTIES LABELS unit)
 add_executable(topic_recorder_test ${CMAKE_CURRENT_LIST_DIR}/topic_recorder_test.cpp)
 target_link_libraries(topic_recorder_test PRIVATE hil_topic_recorder hil_idl_text hil_test_alloc_counter GTest::gtest_main)
 gtest_discover_tests(topic_recorder_test PROPERTIES LABELS unit)
+
+# The CAN bus as channels of a recording (rig/record/can_channel.hpp).
+add_executable(can_channel_test ${CMAKE_CURRENT_LIST_DIR}/can_channel_test.cpp)
+target_link_libraries(can_channel_test PRIVATE hil_can_channel hil_dds_cdr hil_can_frames_idl GTest::gtest_main)
+gtest_discover_tests(can_channel_test PROPERTIES LABELS unit)
