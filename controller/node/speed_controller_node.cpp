@@ -499,7 +499,7 @@ int RunSpeedController(const SpeedControllerOptions& o, const config::Params& p,
 void AddSpeedControllerOptions(CLI::App& app, SpeedControllerOptions& o) {
   node::AddCommonOptions(app, o, "hil-speed-controller", true);
   app.add_option("--law", o.law, "speed law: arbfnn (ARBFNN-BSMC, the paper's) or pid (the baseline)")
-      ->check(CLI::IsMember({"arbfnn", "pid"}))
+      ->check(node::OneOf({"arbfnn", "pid"}))
       ->capture_default_str();
   app.add_option("--instruction-timeout", o.instruction_timeout_s,
                  "real time: instructions older than this are lost (valves 0 V), s")

@@ -1,6 +1,7 @@
 #include "interfaces/node/node.hpp"
 
 #include "config/params_loader.hpp"
+#include "interfaces/node/build_info.hpp"
 
 #include <pthread.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -9,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -37,16 +39,43 @@ CLI::Validator NumberIn(double lo, double hi, const std::string& what) {
       what);
 }
 
+CLI::Validator OneOf(const std::vector<std::string>& choices, bool ignore_case) {
+  std::string list = "{";
+  for (std::size_t i = 0; i < choices.size(); ++i) list += (i ? ", " : "") + choices[i];
+  list += "}";
+  const auto lower = [](std::string s) {
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return s;
+  };
+  return CLI::Validator(
+      [choices, ignore_case, list, lower](std::string& s) -> std::string {
+        for (const std::string& c : choices) {
+          if (s == c || (ignore_case && lower(s) == lower(c))) {
+            s = c;
+            return {};
+          }
+        }
+        return "value '" + s + "' is not one of " + list;
+      },
+      list);
+}
+
 const char* ModeName(Mode m) { return m == Mode::kLockstep ? "lockstep" : "realtime"; }
+
+std::string VersionLine(const std::string& binary) {
+  return binary + " " + build::Version() + " (" + build::Commit() + ")";
+}
 
 void AddCommonOptions(CLI::App& app, NodeOptions& o, const std::string& default_name, bool uses_can) {
   o.name = default_name;
+  app.set_version_flag("--version", VersionLine(app.get_name().empty() ? default_name : app.get_name()),
+                       "print the binary's name, version and commit, and exit");
   app.set_config("--config", "", "TOML file of these options (long names as keys); flags win");
   app.add_option("--name", o.name, "node name (health key, lockstep participant)")->capture_default_str();
   app.add_option_function<std::string>(
          "--mode", [&o](const std::string& m) { o.mode = m == "lockstep" ? Mode::kLockstep : Mode::kRealTime; },
          "realtime or lockstep")
-      ->transform(CLI::IsMember({"realtime", "lockstep"}, CLI::ignore_case))
+      ->transform(OneOf({"realtime", "lockstep"}, true))
       ->default_str("realtime");
   app.add_option("--domain", o.dds.domain_id, "DDS domain id")
       ->check(CLI::Range(0, dds::kMaxDomainId))
@@ -57,7 +86,7 @@ void AddCommonOptions(CLI::App& app, NodeOptions& o, const std::string& default_
   app.add_option("--params", o.params_path, "parameter file (default: the built-in params.yaml)")
       ->check(CLI::ExistingFile);
   app.add_option("--log-level", o.log_level, "trace, debug, info, warn or error")
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
+      ->check(OneOf({"trace", "debug", "info", "warn", "error"}))
       ->capture_default_str();
   app.add_option("--rt-priority", o.rt_priority,
                  "real-time mode: SCHED_FIFO priority and mlockall (0: ask for neither)")
@@ -189,6 +218,8 @@ int RunMain(CLI::App& app, int argc, char** argv, const std::function<int()>& bo
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "%s: %s\n", app.get_name().c_str(), e.what());

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "config/config_error.hpp"
 #include "config/params.hpp"
@@ -66,14 +67,24 @@ inline std::chrono::nanoseconds ParticipantWatchdog(const NodeOptions& o) {
   return std::chrono::nanoseconds(static_cast<std::int64_t>(3.0 * o.watchdog_s * 1e9));
 }
 
+/// "<binary> <version> (<commit>)", what `--version` prints (build_info.hpp).
+std::string VersionLine(const std::string& binary);
+
 /// Adds the common options to `app` (with `default_name` as --name's default), including
-/// `--config FILE`: a TOML file whose keys are these long option names (the command line wins).
+/// `--config FILE`: a TOML file whose keys are these long option names (the command line wins),
+/// and `--version`, which prints VersionLine(the app's name, else `default_name`) and exits 0.
 void AddCommonOptions(CLI::App& app, NodeOptions& o, const std::string& default_name, bool uses_can);
 
 /// A CLI11 check that an option's value is a number in [lo, hi]; its message names the value
 /// and `what` ("seconds in [0.1, 3600]"). CLI::Range lets "nan" through (every comparison with
 /// NaN is false); this refuses NaN and the infinities.
 CLI::Validator NumberIn(double lo, double hi, const std::string& what);
+
+/// A CLI11 check that an option's value is one of `choices`; with `ignore_case` any case is
+/// taken and the value becomes the choice as spelled here (use it with ->transform). --help
+/// shows the choices as "{a, b, c}" (CLI::IsMember's text is "{a,b,c}", and its text for a map
+/// or an enumeration is unreadable); the error names the value and the choices.
+CLI::Validator OneOf(const std::vector<std::string>& choices, bool ignore_case = false);
 
 /// Validates what CLI11 cannot (DDS domain and profile); throws std::invalid_argument naming
 /// the flag, the value and the expected form.

@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
       "hil-rig: hardware-in-the-loop rig for the cable-driven underwater parallel platform "
       "(Xia et al., IEEE Access 2018)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "hil-rig 0.1.0");
+  app.set_version_flag("--version", hil::node::VersionLine("hil-rig"), "print the version and commit, and exit");
 
   hil::rig::DiveArgs dive;
   std::string controller = "arbfnn-bsmc", sync = "on", world = "lake";
@@ -93,12 +93,14 @@ int main(int argc, char** argv) {
       ->check(Between(-5.0, 5.0, "an angle in [-5, 5] deg"));
   d->add_option("--controller", controller, "layer-3 speed controller")
       ->default_val("arbfnn-bsmc")
-      ->check(CLI::IsMember({"arbfnn-bsmc", "pid"}));
-  d->add_option("--sync", sync, "layer-2 synchronous control")->default_val("on")->check(CLI::IsMember({"on", "off"}));
+      ->check(hil::node::OneOf({"arbfnn-bsmc", "pid"}));
+  d->add_option("--sync", sync, "layer-2 synchronous control")
+      ->default_val("on")
+      ->check(hil::node::OneOf({"on", "off"}));
   d->add_option("--seed", dive.dive.seed, "seed of the world: sensor noise, current, winch spread")->default_val(1);
   d->add_option("--world", world, "the plant's world: lake (Section V: noise, current, asymmetry) or ideal")
       ->default_val("lake")
-      ->check(CLI::IsMember({"lake", "ideal"}));
+      ->check(hil::node::OneOf({"lake", "ideal"}));
   d->add_option("--noise-scale", dive.dive.world.noise_scale, "multiplies every sensor's noise (0: noiseless)")
       ->default_val(1.0)
       ->check(Between(0.0, 100.0, "a factor in [0, 100]"));
@@ -133,7 +135,7 @@ int main(int argc, char** argv) {
   rn->add_option("--out", run.out_dir, "output folder (logs, summary.json, junit.xml)")
       ->check(OutputFolder())
       ->capture_default_str();
-  rn->add_option("--mode", run.mode, "override the scenario's mode")->check(CLI::IsMember({"lockstep", "realtime"}));
+  rn->add_option("--mode", run.mode, "override the scenario's mode")->check(hil::node::OneOf({"lockstep", "realtime"}));
   rn->add_option("--domain", run.domain, "DDS domain (default: a free one, leased for the run)")
       ->check(CLI::Range(0, 232));
   rn->add_option("--can", run.can_uri,
@@ -169,7 +171,8 @@ int main(int argc, char** argv) {
         "--domain-base", test.domain_base,
         "DDS domain of the first scenario, the others following two apart (default: each two free ones, leased)")
       ->check(CLI::Range(0, 232));
-  ts->add_option("--mode", test.mode, "override every scenario's mode")->check(CLI::IsMember({"lockstep", "realtime"}));
+  ts->add_option("--mode", test.mode, "override every scenario's mode")
+      ->check(hil::node::OneOf({"lockstep", "realtime"}));
 
   hil::rig::ReplayArgs replay;
   bool replay_no_progress = false;

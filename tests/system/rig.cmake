@@ -120,6 +120,18 @@ set_tests_properties(rig_node_never_ready PROPERTIES LABELS system TIMEOUT 60 RU
 foreach(node hil-simulator hil-master hil-speed-controller hil-monitor hil-faultbox)
   add_test(NAME node_help_${node} COMMAND ${node} --help)
   set_tests_properties(node_help_${node} PROPERTIES LABELS system PASS_REGULAR_EXPRESSION "--config")
+  # The choices are listed as {a, b}: no CLI11 transformer text.
+  add_test(NAME node_help_choices_${node} COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:${node}>;--help" -DCODE=0
+           "-DMATCH=--mode TEXT:{realtime, lockstep}=realtime;--log-level TEXT:{trace, debug, info, warn, error}"
+           "-DNOMATCH=->;ENUM; OR {" -P ${CMAKE_CURRENT_SOURCE_DIR}/system/expect_stdout.cmake)
+  set_tests_properties(node_help_choices_${node} PROPERTIES LABELS system)
+endforeach()
+# Every binary answers --version with "<binary> <version> (<commit>)" and exits 0.
+foreach(node hil-simulator hil-master hil-speed-controller hil-monitor hil-faultbox hil-rig)
+  add_test(NAME node_version_${node} COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:${node}>;--version" -DCODE=0
+           "-DMATCH=^${node} ${PROJECT_VERSION} \\(([0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f](-dirty)?|unknown)\\)$"
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/system/expect_stdout.cmake)
+  set_tests_properties(node_version_${node} PROPERTIES LABELS system)
 endforeach()
 hil_bad_input(node_bad_domain_hil-simulator "--domain;500" $<TARGET_FILE:hil-simulator> --domain 500 --can udp://1@127.0.0.1:2)
 hil_bad_input(node_bad_domain_hil-speed-controller "--domain;500" $<TARGET_FILE:hil-speed-controller> --domain 500 --can udp://1@127.0.0.1:2)
