@@ -16,7 +16,8 @@
 # {domain}, which the simulator's {domain} then is) and the cabinet's for DDS faults; it takes no
 # part in lockstep's steps (docs/operating.md, "The fault box").
 # In `args`, {name} {mode} {domain} {plant_domain} {dds_profile} {can} {can_plant} {can_cabinet} {scenario}
-# {participants} {out}, {truth_period} and {panel_port} are replaced by the run's values; `hil-rig run --params FILE` appends
+# {participants} {out}, {truth_period}, {panel_port} and {start_ns} (the run's wall-clock start, ns since 1970)
+# are replaced by the run's values; `hil-rig run --params FILE` appends
 # `--params FILE` to every role it starts.
 dds:
   profile: loopback          # loopback, multihost or a Cyclone XML file
@@ -32,7 +33,7 @@ roles:
     exec: hil-simulator
     args: [--name, "{name}", --mode, "{mode}", --domain, "{domain}", --dds-profile, "{dds_profile}",
            --can, "{can}", --scenario, "{scenario}", --participants, "{participants}",
-           --truth-period, "{truth_period}", --can-log, "{out}/can.log"]
+           --truth-period, "{truth_period}", --can-log, "{out}/can.log", --can-log-start, "{start_ns}"]
   master:
     lockstep_cpus: [0]
     lockstep_sched: batch

@@ -83,6 +83,9 @@ class Run {
 
   int Execute() {
     const time::Stopwatch wall(mono_);
+    // The run's wall-clock start, read once: the CAN log's time 0 in lockstep (hil-simulator
+    // --can-log-start), the summary's and the report's date.
+    start_wall_ns_ = time::ToWire(time::WallClock{}.Now());
     Prepare();
     try {
       StartNodes();
@@ -249,7 +252,8 @@ class Run {
           {"participants", participants},
           {"out", fs::absolute(out_).string()},
           {"truth_period", FormatG(rig_.truth_period_s)},
-          {"panel_port", std::to_string(a_.panel_port)}};
+          {"panel_port", std::to_string(a_.panel_port)},
+          {"start_ns", std::to_string(start_wall_ns_)}};
       if (!r.external) {
         const std::string exe = FindProgram(r.exec);
         if (exe.empty())
@@ -943,7 +947,9 @@ class Run {
                            {"external", n.cfg.external},
                            {"exit", n.exit ? n.exit->ToString() : std::string("external")},
                            {"peak_rss_bytes", n.peak_rss}};
-    j["wall"] = {{"real_time_factor", wall_s_ > 0 ? sim_time_s_ / wall_s_ : 0.0}, {"nodes", nodes}};
+    j["wall"] = {{"real_time_factor", wall_s_ > 0 ? sim_time_s_ / wall_s_ : 0.0},
+                 {"start_unix_ns", start_wall_ns_},
+                 {"nodes", nodes}};
 
     JUnitSuite suite;
     suite.name = scenario_.name;
@@ -1162,6 +1168,8 @@ class Run {
   static constexpr std::uint32_t kAlarmLockstepStuck = 90;  ///< a node's lockstep watchdog (docs/icd.md, "Alarms")
   std::map<std::string, std::string> stuck_;                ///< per node: its watchdog alarm's text
   Json commands_log_ = Json::array();
+  std::vector<std::pair<std::int64_t, config::MissionStep>> commands_;  ///< sent: sample time (ns), the step
+  std::int64_t start_wall_ns_ = 0;                                      ///< the run's wall-clock start, ns since 1970
   std::uint64_t command_id_ = 0;
   std::vector<std::string> failures_;
   bool death_seen_ = false, config_error_ = false, progress_tty_ = false;

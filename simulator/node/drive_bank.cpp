@@ -160,8 +160,9 @@ std::int64_t DriveBank::synced_step() const {
   return groups_.synced_step();
 }
 
-void DriveBank::EnableLog(const std::string& path) {
+void DriveBank::EnableLog(const std::string& path, std::int64_t offset_ns) {
   std::lock_guard<std::mutex> l(m_);
+  log_offset_ns_ = offset_ns;
   std::string error;
   if (!log_.Open(path, error)) throw config::ConfigError("--can-log: " + error);
 }
@@ -195,7 +196,7 @@ void DriveBank::SendLocked() {
 void DriveBank::LogLocked(const can::CanFrame& f) {
   if (!log_.is_open()) return;
   can::CanFrame g = f;
-  g.stamp_ns = now_ns_;
+  g.stamp_ns = now_ns_ + log_offset_ns_;
   bool ok = log_.Write(g, kLogIface);
   if (ok && now_ns_ - log_flushed_ns_ >= kLogFlushNs) {
     ok = log_.Flush();

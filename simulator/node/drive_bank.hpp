@@ -92,9 +92,10 @@ class DriveBank {
   std::int64_t synced_step() const;
 
   /// Logs every frame the drives receive and send to `path` in candump's -l format, stamped
-  /// with the plant's time (simulated in lockstep), on interface vcan0 (canplayer's default);
-  /// flushed every second of that time. Throws config::ConfigError naming the path.
-  void EnableLog(const std::string& path);
+  /// with the plant's time (simulated in lockstep) plus `offset_ns` (the wall-clock time of the
+  /// plant's time 0), on interface vcan0 (canplayer's default); flushed every second of the
+  /// plant's time. Throws config::ConfigError naming the path.
+  void EnableLog(const std::string& path, std::int64_t offset_ns);
   /// Closes the log (flushes what is buffered); the first write failure since it was opened
   /// ("" if none: a full disk, say, names the file and the reason).
   std::string CloseLog();
@@ -114,6 +115,7 @@ class DriveBank {
   mutable std::mutex m_;
   can::CandumpLogger log_;
   std::int64_t log_flushed_ns_ = 0;
+  std::int64_t log_offset_ns_ = 0;  ///< added to the plant's time in the log's stamps
   std::array<std::optional<can::DriveNode>, can::kNumDrives> drives_;
   std::array<bool, can::kNumDrives> lost_{};
   can::FrameOut out_;

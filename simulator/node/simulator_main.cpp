@@ -38,6 +38,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--can-log", o.can_log,
                  "log every CAN frame of the drives here (candump -l format, canplayer replays it)");
+  app.add_option("--can-log-start", o.can_log_start_ns,
+                 "lockstep: the wall-clock time (ns since 1970) the CAN log's stamps count simulated time from "
+                 "(default: the node's start)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--latency-out", o.latency_out,
                  "real time: write wake-up and feedback-to-command latencies (JSON) here at exit");
   time::MonotonicClock wall;

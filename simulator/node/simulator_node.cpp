@@ -19,6 +19,15 @@ using std::chrono::nanoseconds;
 
 enum Token : dds_attach_t { kDone = 1 };
 
+// What the CAN log adds to the plant's time (docs/icd.md, "CAN log"): in lockstep the run's
+// wall-clock start (simulated time starts at 0); in real time the wall clock less the
+// monotonic one, both read once here, so that each frame has the wall-clock time it was handled.
+std::int64_t CanLogOffsetNs(const SimulatorOptions& o, const time::Clock& mono, const time::Clock& wall) {
+  if (o.mode == node::Mode::kLockstep) return o.can_log_start_ns >= 0 ? o.can_log_start_ns : time::ToWire(wall.Now());
+  const std::int64_t w = time::ToWire(wall.Now());
+  return w - time::ToWire(mono.Now());
+}
+
 }  // namespace
 
 SimulatorNode::SimulatorNode(const SimulatorOptions& o, const config::Params& p, const config::Scenario& sc,
@@ -57,7 +66,11 @@ SimulatorNode::SimulatorNode(const SimulatorOptions& o, const config::Params& p,
   }
   // Real time: frames are handled on a receive thread as they arrive (a SYNC is answered at
   // once). Lockstep: the plant loop reads the bus itself while it waits (no thread hand-off).
-  if (!o.can_log.empty()) drives_.EnableLog(o.can_log);
+  if (!o.can_log.empty()) {
+    const std::int64_t offset = CanLogOffsetNs(o, mono_, wall_);
+    drives_.EnableLog(o.can_log, offset);
+    spdlog::info("CAN log {}: stamped with the plant's time plus {} ns", o.can_log, offset);
+  }
   if (o.mode == node::Mode::kRealTime) {
     rx_.emplace(*bus_, [this](const can::CanFrame& f) {
       if (!probe_.enabled()) return drives_.OnFrame(f);

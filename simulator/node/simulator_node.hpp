@@ -38,6 +38,9 @@ struct SimulatorOptions : node::NodeOptions {
   double run_for_s = 0.0;        ///< real time: stop after this long (0: until a stop is requested)
   std::string latency_out;       ///< real time: the latency report's path ("": none)
   std::string can_log;           ///< candump -l log of every frame the drives receive and send ("": none)
+  /// Lockstep: the wall-clock time (ns since 1970) of simulated time 0 in the CAN log, the run's
+  /// start (hil-rig passes its own); negative: the wall clock read once at the node's start.
+  std::int64_t can_log_start_ns = -1;
 };
 
 /// The simulator node; Run() returns the process's exit code.

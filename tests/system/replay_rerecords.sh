@@ -173,7 +173,20 @@ EOF
 # 6. The CAN log onto a CAN transport: the first 3000 frames of the run's can.log (about the first
 #    second, with the mission command among the messages), sent on udp:// to a cannelloni
 #    listener here, which must get every frame, in order and intact.
-head -n 3000 "$out/run/can.log" >"$out/can_head.log"
+#    The run's can.log is stamped with the wall clock (the plant's time plus the offset
+#    hil-simulator logs); the replay wants the recording's time base, the plant's time.
+offset_ns=$(sed -n 's/.*CAN log .*: stamped with the plant.s time plus \(-\{0,1\}[0-9]*\) ns.*/\1/p' \
+  "$out/run/logs/hil-simulator.log" | head -n 1)
+[[ -n $offset_ns ]] || fail "hil-simulator's log names no CAN log offset"
+head -n 3000 "$out/run/can.log" | python3 -c '
+import sys
+off = int(sys.argv[1])
+for line in sys.stdin:
+    stamp, rest = line.split(" ", 1)
+    sec, usec = stamp.strip("()").split(".")
+    t = int(sec) * 1_000_000 + int(usec) - off // 1000
+    sys.stdout.write("(%010d.%06d) %s" % (t // 1_000_000, t % 1_000_000, rest))
+' "$offset_ns" >"$out/can_head.log"
 awk '{print $3}' "$out/can_head.log" >"$out/can_expected.txt"
 port_tx=$((20000 + 4 * d_replay)) port_rx=$((20001 + 4 * d_replay))  # the UDP pair of the replay domain, where no rig runs
 python3 - "$port_rx" "$out/can_received.txt" 3000 >"$out/can_listener.out" 2>&1 <<'EOF' &

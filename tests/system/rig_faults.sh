@@ -25,7 +25,20 @@ for scn in depth_meter_noise can_corrupt dds_loss; do
       >"$out/$scn-$k.out" 2>&1 || { cat "$out/$scn-$k.out"; fail "$scn run $k failed"; }
   done
   cmp "$out/$scn-1/series.csv" "$out/$scn-2/series.csv" || fail "two runs of $scn: series.csv differ"
-  cmp "$out/$scn-1/can.log" "$out/$scn-2/can.log" || fail "two runs of $scn: can.log differ"
+  # can.log: the run's wall-clock start (summary.json) plus simulated time; less the start, the same.
+  python3 - "$out/$scn-1" "$out/$scn-2" <<'PY' || fail "two runs of $scn: can.log differ (above)"
+import json, sys
+def frames(run):
+    start_us = json.load(open(run + "/summary.json"))["wall"]["start_unix_ns"] // 1000
+    for line in open(run + "/can.log"):
+        stamp, rest = line.split(")", 1)
+        sec, usec = stamp[1:].split(".")
+        yield int(sec) * 1_000_000 + int(usec) - start_us, rest
+a, b = list(frames(sys.argv[1])), list(frames(sys.argv[2]))
+if a != b:
+    first = next((i for i, (x, y) in enumerate(zip(a, b)) if x != y), min(len(a), len(b)))
+    sys.exit(f"{len(a)} and {len(b)} frames; the first difference at line {first + 1}")
+PY
   python3 - "$out/$scn-1/summary.json" "$out/$scn-2/summary.json" "$scn" <<'PY' || fail "the summaries of $scn differ (above)"
 import json, sys
 def load(p):

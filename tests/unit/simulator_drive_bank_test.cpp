@@ -205,13 +205,16 @@ TEST(DriveBank, LockstepDropsAFrameFromOutsideAndResendsAStepAskedForAgain) {
   EXPECT_FALSE(bank.ResendIfAsked());
 }
 
-TEST(DriveBank, LogsEveryFrameAtThePlantsTimeInCandumpFormat) {
+// The stamps are the plant's time plus the log's offset, the run's wall-clock start (here
+// 1 January 2024, 00:00:00.25 UTC).
+TEST(DriveBank, LogsEveryFrameAtThePlantsTimePlusTheOffsetInCandumpFormat) {
   Buses b;
   const std::filesystem::path path =
       std::filesystem::temp_directory_path() / ("drive_bank_" + std::to_string(::getpid()) + ".log");
+  constexpr std::int64_t kStartNs = 1'704'067'200'250'000'000;
   {
     DriveBank bank(*b.drives, true, kBitrate);
-    bank.EnableLog(path.string());
+    bank.EnableLog(path.string(), kStartNs);
     bank.PowerOn(nanoseconds(0));
     bank.OnFrame(StartAll());
     bank.OnFrame(SyncOfStep(0));
@@ -224,8 +227,8 @@ TEST(DriveBank, LogsEveryFrameAtThePlantsTimeInCandumpFormat) {
   std::getline(in, first);
   int lines = 1;
   while (std::getline(in, line)) last = line, ++lines;
-  EXPECT_EQ(first, "(0000000000.000000) vcan0 701#00");
-  EXPECT_EQ(last.rfind("(0000000000.005000) vcan0 100#", 0), 0u) << last;  // TIME, the step's last frame
+  EXPECT_EQ(first, "(1704067200.250000) vcan0 701#00");
+  EXPECT_EQ(last.rfind("(1704067200.255000) vcan0 100#", 0), 0u) << last;  // TIME, the step's last frame
   EXPECT_GE(lines, 8 + 2 + 8 + 1);
   std::filesystem::remove(path);
 }
@@ -234,7 +237,7 @@ TEST(DriveBank, ALogThatCannotBeOpenedIsAConfigurationErrorNamingThePath) {
   Buses b;
   DriveBank bank(*b.drives, false, kBitrate);
   try {
-    bank.EnableLog("/nonexistent-dir/can.log");
+    bank.EnableLog("/nonexistent-dir/can.log", 0);
     FAIL() << "no error";
   } catch (const config::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("--can-log"), std::string::npos) << e.what();
