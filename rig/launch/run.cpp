@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -25,6 +26,7 @@
 #include "interfaces/dds/dds.hpp"
 #include "interfaces/dds/domain_lease.hpp"
 #include "interfaces/file/write_file.hpp"
+#include "interfaces/node/build_info.hpp"
 #include "interfaces/node/lockstep.hpp"
 #include "interfaces/node/node.hpp"
 #include "interfaces/time/clock.hpp"
@@ -53,6 +55,15 @@ struct RunError : std::runtime_error {
   RunError(const std::string& m, int code) : std::runtime_error(m), exit_code(code) {}
   int exit_code;
 };
+
+// "YYYY-MM-DD hh:mm:ss UTC" of a wall-clock time in ns since 1970.
+std::string UtcDate(std::int64_t unix_ns) {
+  const std::time_t secs = static_cast<std::time_t>(unix_ns / 1'000'000'000);
+  std::tm tm{};
+  char text[32] = "unknown";
+  if (::gmtime_r(&secs, &tm) != nullptr) std::strftime(text, sizeof(text), "%Y-%m-%d %H:%M:%S UTC", &tm);
+  return text;
+}
 
 std::string Expand(std::string s, const std::map<std::string, std::string>& vars) {
   for (const auto& [k, v] : vars) {
@@ -630,6 +641,7 @@ class Run {
     if (progress_tty_) std::printf("\r\033[K");
     std::printf("%s\n", line.c_str());
     std::fflush(stdout);
+    commands_.push_back({sample_time.count(), m});
     commands_log_.push_back({{"command", config::MissionStepName(m.kind)},
                              {"t_s", sample_time.count() * 1e-9},
                              {"accepted", static_cast<bool>(a.accepted)},
@@ -1041,7 +1053,20 @@ class Run {
     report::RunReportInput in;
     in.scenario_name = scenario_.name;
     in.scenario_file = scenario_path_;
+    in.rig_version = build::Version();
+    in.rig_commit = build::Commit();
+    in.date = UtcDate(start_wall_ns_);
+    char host[256] = {};
+    in.host = ::gethostname(host, sizeof(host) - 1) == 0 ? host : "unknown";
+    in.seed = scenario_.seed;
     in.mode = lockstep_mode_ ? "lockstep" : "realtime";
+    const config::Criteria& crit = scenario_.criteria;
+    in.limits = {crit.final_depth_error_m,
+                 crit.speed_error_avg_pct,
+                 crit.heel_max_deg,
+                 crit.trim_max_deg,
+                 params_.planner.safe_heel_rad * kDegPerRad,
+                 params_.planner.safe_trim_rad * kDegPerRad};
     in.passed = passed;
     in.simulated_s = sim_time_s_;
     in.wall_s = wall_s_;
@@ -1093,6 +1118,13 @@ class Run {
         if (!e.active && std::isnan(rf.ended_s)) rf.ended_s = series_s(e.sample_time_ns);
       }
       in.faults.push_back(rf);
+    }
+    for (const auto& [t_ns, m] : commands_) {
+      std::string text = config::MissionStepName(m.kind);
+      if (m.kind == config::MissionStep::Kind::kStart)
+        text += " " + FormatG(m.target_depth_m) + " m at " + FormatG(m.speed_m_per_min) + " m/min";
+      const bool start = m.kind == config::MissionStep::Kind::kStart;
+      in.commands.push_back({series_s(t_ns), text, start ? m.speed_m_per_min : 0.0, start ? m.target_depth_m : 0.0});
     }
     in.series_csv = fs::path(out_) / "series.csv";
     try {

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -88,6 +89,13 @@ void Validate(const Figure& f) {
       }
     }
   }
+  for (const Mark& m : f.marks) {
+    const bool hex = m.colour.size() == 7 && m.colour[0] == '#' &&
+                     std::all_of(m.colour.begin() + 1, m.colour.end(), [](char c) { return std::isxdigit(c) != 0; });
+    if (!hex)
+      throw std::invalid_argument(
+          fmt::format("{}: mark '{}' has colour '{}'; expected #rrggbb", what, m.label, m.colour));
+  }
 }
 
 std::vector<std::string> ReadCsvHeader(const std::filesystem::path& csv) {
@@ -155,6 +163,20 @@ std::string Quote(std::string_view s) {
   return out;
 }
 
+// Characters (UTF-8 code points) of the longest line of `s`.
+std::size_t Width(std::string_view s) {
+  std::size_t widest = 0, n = 0;
+  for (const char c : s) {
+    if (c == '\n') {
+      widest = std::max(widest, n);
+      n = 0;
+    } else if ((static_cast<unsigned char>(c) & 0xC0) != 0x80) {
+      ++n;
+    }
+  }
+  return std::max(widest, n);
+}
+
 std::size_t LineCount(std::string_view s) {
   while (!s.empty() && s.back() == '\n') s.remove_suffix(1);
   return 1 + static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n'));
@@ -171,7 +193,13 @@ std::string BuildScript(const Figure& f, const std::filesystem::path& csv, const
   std::size_t ylabel_lines = 1;
   for (const auto& p : f.panels) ylabel_lines = std::max(ylabel_lines, LineCount(p.ylabel));
   const double left_px = 85 + 14.0 * static_cast<double>(ylabel_lines - 1);
-  const double right_px = 25, gap_px = 12;
+  // The legends sit right of the plot areas: room for the longest entry (up to 7 px a
+  // character at sans 10) after its line sample.
+  std::size_t label_chars = 0;
+  for (const auto& p : f.panels)
+    for (const auto& c : p.curves)
+      if (c.in_key) label_chars = std::max(label_chars, Width(c.label.empty() ? c.column : c.label));
+  const double right_px = 90 + 7.0 * static_cast<double>(label_chars), gap_px = 12;
   const double bottom_px = 55 + 14.0 * static_cast<double>(LineCount(f.xlabel) - 1);
   const double top_px = f.title.empty() ? 15 : 40 + 15.0 * static_cast<double>(LineCount(f.title) - 1);
   const double l = left_px / width, r = 1.0 - right_px / width;
@@ -200,9 +228,10 @@ std::string BuildScript(const Figure& f, const std::filesystem::path& csv, const
   line("set grid xtics ytics lt 1 lc rgb '#dddddd' lw 1");
   line("set border lw 1 lc rgb '#404040'");
   line("set tics nomirror out scale 0.6");
-  line(
-      "set key top right inside Left reverse opaque box lc rgb '#c0c0c0' samplen 3 "
-      "spacing 1.1 width 1");
+  // The legend right of the plot area, its samples a little off the border.
+  line("set key at graph 1.02, graph 1 left top vertical Left reverse noopaque nobox samplen 3 spacing 1.1");
+  // The marks' labels on half-transparent white: readable over the curves, which show through.
+  line("set style textbox opaque fillcolor rgb '#80ffffff' noborder");
   line("set autoscale yfix");
   line("set offsets 0, 0, graph 0.05, graph 0.05");
   line("");
@@ -215,12 +244,12 @@ std::string BuildScript(const Figure& f, const std::filesystem::path& csv, const
   for (const Mark& m : f.marks) {
     if (!std::isfinite(m.x)) continue;
     ++tag;
-    line(fmt::format("set arrow {} from {:.6g}, graph 0 to {:.6g}, graph 1 nohead lc rgb '#c00000' dt 2 lw 1 front",
-                     tag, m.x, m.x));
+    line(fmt::format("set arrow {} from {:.6g}, graph 0 to {:.6g}, graph 1 nohead lc rgb '{}' dt 2 lw 1 front", tag,
+                     m.x, m.x, m.colour));
     line(
-        fmt::format("set label {} {} at {:.6g}, graph 0.97 right rotate by 90 offset -0.4,0 tc rgb '#c00000' "
+        fmt::format("set label {} {} at {:.6g}, graph 0.98 right rotate by 90 offset 1.3,0 boxed tc rgb '{}' "
                     "font 'sans,8' front",
-                    tag, Quote(m.label), m.x));
+                    tag, Quote(m.label), m.x, m.colour));
   }
   std::string layout = fmt::format("set multiplot layout {},1 margins {:.4f},{:.4f},{:.4f},{:.4f} spacing 0,{:.4f}", n,
                                    l, r, b, t, spacing);
@@ -244,9 +273,9 @@ std::string BuildScript(const Figure& f, const std::filesystem::path& csv, const
     for (std::size_t k = 0; k < p.curves.size(); ++k) {
       const Curve& c = p.curves[k];
       plot += k == 0 ? " data" : ", \\\n     ''";
-      plot += fmt::format(" using {}:{} with {} title {}", Quote(f.xcolumn), Quote(c.column),
+      plot += fmt::format(" using {}:{} with {} {}", Quote(f.xcolumn), Quote(c.column),
                           c.style.empty() ? std::string("lines lw 2") : c.style,
-                          Quote(c.label.empty() ? c.column : c.label));
+                          c.in_key ? "title " + Quote(c.label.empty() ? c.column : c.label) : std::string("notitle"));
     }
     line(plot);
     if (i == 0 && tag > 0) line("unset label");  // the marks' labels on the top panel only

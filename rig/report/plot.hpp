@@ -14,6 +14,7 @@ struct Curve {
   std::string label;   ///< legend entry; empty -> the column name
   std::string style;   ///< gnuplot "with" clause, e.g. "lines lw 2", "lines dt 2";
                        ///< empty -> "lines lw 2"
+  bool in_key = true;  ///< false: no legend entry (e.g. the second line of a +- limit)
 };
 
 /// One plot area with its own y axis.
@@ -22,23 +23,26 @@ struct Panel {
   std::vector<Curve> curves;
 };
 
-/// A vertical line across every panel at `x` (an event: a fault's begin or end), labelled in
-/// the top panel.
+/// A vertical line across every panel at `x` (an event: an operator command, a fault's begin
+/// or end), labelled in the top panel: the label runs up along the line's right side, on a
+/// half-transparent white box.
 struct Mark {
   double x = 0.0;
   std::string label;
+  std::string colour = "#c00000";  ///< the line's and the label's colour, "#rrggbb"
 };
 
 /// Panels stacked vertically (first on top) sharing one x axis; x tic labels and the x label
-/// are drawn under the bottom panel only. Labels and titles are drawn literally (gnuplot's
-/// "enhanced" markup is off, so '_' and '^' are not sub/superscripts); UTF-8 is fine and a
+/// are drawn under the bottom panel only. Each panel's legend is outside its plot area, on the
+/// right (the right margin is as wide as the longest legend entry needs). Labels and titles are drawn literally
+/// (gnuplot's "enhanced" markup is off, so '_' and '^' are not sub/superscripts); UTF-8 is fine and a
 /// '\n' starts a new line.
 struct Figure {
   std::string title;
   std::string xcolumn;  ///< CSV column for the x axis, e.g. "t"
   std::string xlabel;
   std::vector<Panel> panels;
-  std::vector<Mark> marks;  ///< drawn as dashed red lines; a mark whose x is not finite is left out
+  std::vector<Mark> marks;  ///< drawn as dashed lines; a mark whose x is not finite is left out
   int width_px = 1000;
   int height_px_per_panel = 260;
 };
@@ -53,12 +57,12 @@ bool GnuplotAvailable();
 /// The image is width_px x (panels * height_px_per_panel) pixels.
 ///
 /// Throws std::invalid_argument if the figure has no panels, a panel has no curves, xcolumn or
-/// a curve's column is empty, a style holds a line break, ';' or '`', or a size is not
-/// positive. Throws std::runtime_error if the CSV cannot be read or its header lacks a column
-/// the figure names (checked before gnuplot runs; the message lists the missing and the
-/// available columns), if gnuplot is not found ("gnuplot not found: install the Debian package
-/// gnuplot-nox"), if gnuplot exits non-zero (the message includes its stderr; any old or
-/// partial png is removed), or if no png was written. gnuplot is run without a shell.
+/// a curve's column is empty, a style holds a line break, ';' or '`', a mark's colour is not
+/// "#rrggbb", or a size is not positive. Throws std::runtime_error if the CSV cannot be read or its header lacks a
+/// column the figure names (checked before gnuplot runs; the message lists the missing and the available columns), if
+/// gnuplot is not found ("gnuplot not found: install the Debian package gnuplot-nox"), if gnuplot exits non-zero (the
+/// message includes its stderr; any old or partial png is removed), or if no png was written. gnuplot is run without a
+/// shell.
 void RenderPng(const Figure& figure, const std::filesystem::path& csv, const std::filesystem::path& png);
 
 }  // namespace hil::report

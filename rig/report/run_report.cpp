@@ -3,11 +3,14 @@
 #include "interfaces/file/write_file.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -127,42 +130,118 @@ std::size_t ColumnIndex(const Csv& csv, std::string_view name) {
   return static_cast<std::size_t>(std::find(csv.header.begin(), csv.header.end(), name) - csv.header.begin());
 }
 
-// The limits drawn on the attitude figure, as constant columns of attitude.csv.
-struct Limit {
-  const char* column;
-  const char* value;
-};
-constexpr Limit kHeelLimits[] = {{"heel_safe_max_deg", "1.5"},
-                                 {"heel_safe_min_deg", "-1.5"},
-                                 {"heel_hard_max_deg", "3"},
-                                 {"heel_hard_min_deg", "-3"}};
-constexpr Limit kTrimLimits[] = {
-    {"trim_safe_max_deg", "1"}, {"trim_safe_min_deg", "-1"}, {"trim_hard_max_deg", "2"}, {"trim_hard_min_deg", "-2"}};
+// A number for the CSV files: %.6g, and NaN as an empty field (gnuplot leaves a gap there).
+std::string Num(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string(); }
 
-// Writes t_s, heel_deg, trim_deg (copied verbatim) and the limit columns.
-void WriteAttitudeCsv(const Csv& csv, const fs::path& series, const fs::path& out) {
-  const std::size_t idx[] = {ColumnIndex(csv, "t_s"), ColumnIndex(csv, "heel_deg"), ColumnIndex(csv, "trim_deg")};
-  const std::size_t need = *std::max_element(std::begin(idx), std::end(idx)) + 1;
-  std::string constants;
-  std::string text = "t_s,heel_deg,trim_deg";
-  for (const auto* limits : {kHeelLimits, kTrimLimits}) {
-    for (std::size_t i = 0; i < 4; ++i) {
-      text += ',';
-      text += limits[i].column;
-      constants += ',';
-      constants += limits[i].value;
-    }
-  }
-  text += '\n';
+// The series' numeric columns, parsed; a field that is not a number is NaN.
+struct Columns {
+  std::vector<double> t, depth, planned, truth, heel, trim;
+  std::array<std::vector<double>, 8> instr, speed;
+};
+
+double Parse(std::string_view f) {
+  double v = std::numeric_limits<double>::quiet_NaN();
+  const auto r = std::from_chars(f.data(), f.data() + f.size(), v);
+  return r.ec == std::errc() ? v : std::numeric_limits<double>::quiet_NaN();
+}
+
+Columns ParseColumns(const Csv& csv, const fs::path& series) {
+  std::vector<std::size_t> idx = {
+      ColumnIndex(csv, "t_s"),          ColumnIndex(csv, "depth_m"),  ColumnIndex(csv, "planned_depth_m"),
+      ColumnIndex(csv, "true_depth_m"), ColumnIndex(csv, "heel_deg"), ColumnIndex(csv, "trim_deg")};
+  for (int w = 1; w <= 8; ++w) idx.push_back(ColumnIndex(csv, fmt::format("instr{}_m_per_min", w)));
+  for (int w = 1; w <= 8; ++w) idx.push_back(ColumnIndex(csv, fmt::format("speed{}_m_per_min", w)));
+  const std::size_t need = *std::max_element(idx.begin(), idx.end()) + 1;
+  Columns c;
+  std::vector<double>* plain[] = {&c.t, &c.depth, &c.planned, &c.truth, &c.heel, &c.trim};
   for (std::size_t n = 1; n < csv.lines.size(); ++n) {
     const auto fields = SplitFields(csv.lines[n]);
     if (fields.size() < need) {
-      throw std::runtime_error(
-          fmt::format("{}: series CSV '{}' line {} has {} field(s), the "
-                      "header {}",
-                      kWho, series.string(), n + 1, fields.size(), csv.header.size()));
+      throw std::runtime_error(fmt::format("{}: series CSV '{}' line {} has {} field(s), the header {}", kWho,
+                                           series.string(), n + 1, fields.size(), csv.header.size()));
     }
-    fmt::format_to(std::back_inserter(text), "{},{},{}{}\n", fields[idx[0]], fields[idx[1]], fields[idx[2]], constants);
+    for (std::size_t k = 0; k < 6; ++k) plain[k]->push_back(Parse(fields[idx[k]]));
+    for (std::size_t w = 0; w < 8; ++w) {
+      c.instr[w].push_back(Parse(fields[idx[6 + w]]));
+      c.speed[w].push_back(Parse(fields[idx[14 + w]]));
+    }
+  }
+  return c;
+}
+
+// Writes t_s, heel_deg, trim_deg and the attitude limits as constant columns.
+void WriteAttitudeCsv(const Columns& c, const ReportLimits& lim, const fs::path& out) {
+  std::string text =
+      "t_s,heel_deg,trim_deg,heel_safe_max_deg,heel_safe_min_deg,heel_hard_max_deg,heel_hard_min_deg,"
+      "trim_safe_max_deg,trim_safe_min_deg,trim_hard_max_deg,trim_hard_min_deg\n";
+  const std::string constants = fmt::format(",{},{},{},{},{},{},{},{}", Num(lim.heel_safe_deg), Num(-lim.heel_safe_deg),
+                                            Num(lim.heel_max_deg), Num(-lim.heel_max_deg), Num(lim.trim_safe_deg),
+                                            Num(-lim.trim_safe_deg), Num(lim.trim_max_deg), Num(-lim.trim_max_deg));
+  for (std::size_t i = 0; i < c.t.size(); ++i)
+    fmt::format_to(std::back_inserter(text), "{},{},{}{}\n", Num(c.t[i]), Num(c.heel[i]), Num(c.trim[i]), constants);
+  WriteText(out, text, kWho);
+}
+
+// The depth rates are differences over this window: the series prints depths to 0.1 mm, which
+// over 2 s is 0.2 % of the slowest dive speed of Section II.E (1.5 m/min).
+constexpr double kRateWindowS = 2.0;
+// A row is in the cruise phase when the planned depth moves at the commanded speed, to this
+// fraction of it (the ramps of the planner's speed profile are left out).
+constexpr double kCruiseTolerance = 0.01;
+
+// The start in effect at t: the latest at or before t (nullptr before the first).
+const ReportCommand* StartAt(const std::vector<ReportCommand>& commands, double t) {
+  const ReportCommand* start = nullptr;
+  for (const ReportCommand& c : commands)
+    if (c.t_s <= t && c.speed_m_per_min > 0.0) start = &c;
+  return start;
+}
+
+// Writes figures.csv: t_s; the planned, measured and true depths (the planned one left out in
+// the leading rows where it reads 0 m and the measured depth does not: no plan yet);
+// the depth errors; the distance to the target and its limit; the speed error in the cruise phase, its running mean of
+// magnitudes and their limit; each winch's instructed and measured speeds and their difference.
+void WriteFiguresCsv(Columns c, const RunReportInput& in, const fs::path& out) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t i = 0; i < c.t.size() && c.planned[i] == 0.0 && c.depth[i] != 0.0; ++i) c.planned[i] = nan;
+  std::string text =
+      "t_s,planned_depth_m,depth_m,true_depth_m,depth_error_m,true_depth_error_m,target_error_m,"
+      "depth_limit_m,speed_error_pct,speed_error_mean_abs_pct,speed_limit_max_pct,speed_limit_min_pct";
+  for (int w = 1; w <= 8; ++w)
+    fmt::format_to(std::back_inserter(text), ",instr{0}_m_per_min,speed{0}_m_per_min,speed_error{0}_m_per_min", w);
+  text += '\n';
+  const double dlim = in.limits.final_depth_error_m > 0 ? in.limits.final_depth_error_m : nan;
+  const double vlim = in.limits.speed_error_avg_pct > 0 ? in.limits.speed_error_avg_pct : nan;
+  const std::size_t n = c.t.size();
+  double sum_abs = 0.0;
+  std::size_t cruise_rows = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    // The rows kRateWindowS / 2 before and after this one.
+    std::size_t a = i, b = i;
+    while (a > 0 && c.t[i] - c.t[a] < kRateWindowS / 2) --a;
+    while (b + 1 < n && c.t[b] - c.t[i] < kRateWindowS / 2) ++b;
+    double error_pct = nan;
+    const ReportCommand* start = StartAt(in.commands, c.t[i]);
+    const double dt = c.t[b] - c.t[a], speed = start != nullptr ? start->speed_m_per_min : 0.0;
+    const double target_error = start != nullptr ? std::abs(c.depth[i] - start->target_depth_m) : nan;
+    if (dt >= kRateWindowS * (1 - kCruiseTolerance) && speed > 0.0) {
+      const double planned_rate = (c.planned[b] - c.planned[a]) / dt * 60.0;  // m/min
+      const double true_rate = (c.truth[b] - c.truth[a]) / dt * 60.0;
+      if (std::abs(std::abs(planned_rate) - speed) <= kCruiseTolerance * speed) {
+        // Positive when faster than commanded, as the verdict's (towards the target).
+        error_pct = 100.0 * (true_rate * (planned_rate >= 0 ? 1.0 : -1.0) - speed) / speed;
+        sum_abs += std::abs(error_pct);
+        ++cruise_rows;
+      }
+    }
+    const double mean_abs = cruise_rows > 0 ? sum_abs / static_cast<double>(cruise_rows) : nan;
+    fmt::format_to(std::back_inserter(text), "{},{},{},{},{},{},{},{},{},{},{},{}", Num(c.t[i]), Num(c.planned[i]),
+                   Num(c.depth[i]), Num(c.truth[i]), Num(c.depth[i] - c.planned[i]), Num(c.truth[i] - c.planned[i]),
+                   Num(target_error), Num(dlim), Num(error_pct), Num(mean_abs), Num(vlim), Num(-vlim));
+    for (std::size_t w = 0; w < 8; ++w)
+      fmt::format_to(std::back_inserter(text), ",{},{},{}", Num(c.instr[w][i]), Num(c.speed[w][i]),
+                     Num(c.speed[w][i] - c.instr[w][i]));
+    text += '\n';
   }
   WriteText(out, text, kWho);
 }
@@ -174,69 +253,90 @@ void WriteAttitudeCsv(const Csv& csv, const fs::path& series, const fs::path& ou
 constexpr const char* kWinchColours[] = {"#0072b2", "#d55e00", "#009e73", "#cc79a7"};
 constexpr const char* kSafetyStyle = "lines lw 1.5 dt 2 lc rgb '#e69f00'";
 constexpr const char* kHardStyle = "lines lw 1.5 dt 4 lc rgb '#c00000'";
+constexpr const char* kFaultColour = "#c00000";
+constexpr const char* kCommandColour = "#006d2c";
 
-Figure DepthFigure() {
+Figure TimeFigure(const char* title) {
   Figure f;
-  f.title = "Depth";
+  f.title = title;
   f.xcolumn = "t_s";
   f.xlabel = "time (s)";
-  f.height_px_per_panel = 320;
-  f.panels = {Panel{"depth (m)",
-                    {Curve{"planned_depth_m", "planned", "lines lw 2 dt 2 lc rgb '#000000'"},
-                     Curve{"depth_m", "measured", "lines lw 2 lc rgb '#0072b2'"},
-                     Curve{"true_depth_m", "true (plant)", "lines lw 1.5 lc rgb '#d55e00'"}}}};
   return f;
 }
 
-Panel AttitudePanel(const char* what, const char* column, const Limit (&limits)[4]) {
+Figure DepthFigure(const ReportLimits& lim) {
+  Figure f = TimeFigure("Depth, its error, and the distance to the target against the final depth error's limit");
+  const std::string limit = fmt::format("limit {:g} m (at the end)", lim.final_depth_error_m);
+  f.panels = {Panel{"depth (m)",
+                    {Curve{"planned_depth_m", "planned", "lines lw 2 dt 2 lc rgb '#000000'"},
+                     Curve{"depth_m", "measured", "lines lw 1.5 lc rgb '#0072b2'"}}},
+              Panel{"depth error (m)",
+                    {Curve{"depth_error_m", "measured − planned", "lines lw 1.5 lc rgb '#0072b2'"},
+                     Curve{"true_depth_error_m", "true − planned", "lines lw 1.5 lc rgb '#d55e00'"}}},
+              Panel{"distance to the\ntarget (m)",
+                    {Curve{"target_error_m", "|measured − target|", "lines lw 1.5 lc rgb '#0072b2'"},
+                     Curve{"depth_limit_m", limit, kHardStyle}}}};
+  return f;
+}
+
+Figure SpeedErrorFigure(const ReportLimits& lim) {
+  Figure f = TimeFigure("Speed error in the cruise phase, against its limit");
+  f.height_px_per_panel = 360;
+  f.panels = {Panel{"speed error (%)",
+                    {Curve{"speed_error_pct", "error (rate over 2 s)", "lines lw 1 lc rgb '#0072b2'"},
+                     Curve{"speed_error_mean_abs_pct", "mean |error| (judged)", "lines lw 2.5 lc rgb '#000000'"},
+                     Curve{"speed_limit_max_pct", fmt::format("limit ±{:g} %", lim.speed_error_avg_pct), kHardStyle},
+                     Curve{"speed_limit_min_pct", "", kHardStyle, false}}}};
+  return f;
+}
+
+Panel AttitudePanel(const char* what, const char* column, const char* prefix, double safe, double hard) {
   Panel p{fmt::format("{} (°)", what), {Curve{column, what, "lines lw 2 lc rgb '#0072b2'"}}};
-  p.curves.push_back(Curve{limits[0].column, fmt::format("safety range +{}°", limits[0].value), kSafetyStyle});
-  p.curves.push_back(Curve{limits[1].column, fmt::format("safety range {}°", limits[1].value), kSafetyStyle});
-  p.curves.push_back(Curve{limits[2].column, fmt::format("hard limit +{}°", limits[2].value), kHardStyle});
-  p.curves.push_back(Curve{limits[3].column, fmt::format("hard limit {}°", limits[3].value), kHardStyle});
+  p.curves.push_back(
+      Curve{fmt::format("{}_safe_max_deg", prefix), fmt::format("safety range ±{:g}°", safe), kSafetyStyle});
+  p.curves.push_back(Curve{fmt::format("{}_safe_min_deg", prefix), "", kSafetyStyle, false});
+  p.curves.push_back(Curve{fmt::format("{}_hard_max_deg", prefix), fmt::format("hard limit ±{:g}°", hard), kHardStyle});
+  p.curves.push_back(Curve{fmt::format("{}_hard_min_deg", prefix), "", kHardStyle, false});
   return p;
 }
 
-Figure AttitudeFigure() {
-  Figure f;
-  f.title = "Attitude";
-  f.xcolumn = "t_s";
-  f.xlabel = "time (s)";
-  f.panels = {AttitudePanel("heel", "heel_deg", kHeelLimits), AttitudePanel("trim", "trim_deg", kTrimLimits)};
+Figure AttitudeFigure(const ReportLimits& lim) {
+  Figure f = TimeFigure("Attitude against the safety range and the hard limits");
+  f.panels = {AttitudePanel("heel", "heel_deg", "heel", lim.heel_safe_deg, lim.heel_max_deg),
+              AttitudePanel("trim", "trim_deg", "trim", lim.trim_safe_deg, lim.trim_max_deg)};
   return f;
 }
 
-Panel WinchPanel(const char* ylabel, const char* prefix, int first) {
-  Panel p{ylabel, {}};
+void WinchPanels(Figure& f, const char* group, const char* prefix, int first) {
+  Panel speeds{fmt::format("{} winches\nspeed (m/min)", group), {}};
+  Panel errors{fmt::format("{} winches\nmeasured − instructed\n(m/min)", group), {}};
   for (int k = 0; k < 4; ++k) {
     const int w = first + k;
     const char* colour = kWinchColours[k];
-    p.curves.push_back(Curve{fmt::format("instr{}_m_per_min", w), fmt::format("{}{} instructed", prefix, k + 1),
-                             fmt::format("lines lw 1 dt 2 lc rgb '{}'", colour)});
-    p.curves.push_back(Curve{fmt::format("speed{}_m_per_min", w), fmt::format("{}{} measured", prefix, k + 1),
-                             fmt::format("lines lw 2 lc rgb '{}'", colour)});
+    speeds.curves.push_back(Curve{fmt::format("instr{}_m_per_min", w), fmt::format("{}{} instructed", prefix, k + 1),
+                                  fmt::format("lines lw 1.5 dt 2 lc rgb '{}'", colour)});
+    speeds.curves.push_back(Curve{fmt::format("speed{}_m_per_min", w), fmt::format("{}{} measured", prefix, k + 1),
+                                  fmt::format("lines lw 1 lc rgb '{}'", colour)});
+    errors.curves.push_back(Curve{fmt::format("speed_error{}_m_per_min", w), fmt::format("{}{}", prefix, k + 1),
+                                  fmt::format("lines lw 1 lc rgb '{}'", colour)});
   }
-  return p;
+  f.panels.push_back(speeds);
+  f.panels.push_back(errors);
 }
 
 Figure WinchFigure() {
-  Figure f;
-  f.title = "Winch speeds, instructed (dashed) and measured";
-  f.xcolumn = "t_s";
-  f.xlabel = "time (s)";
-  f.height_px_per_panel = 320;
-  f.panels = {WinchPanel("tension winches (m/min)", "T", 1), WinchPanel("mooring winches (m/min)", "M", 5)};
+  Figure f = TimeFigure("Winch speeds: instructed (dashed) and measured, per group");
+  WinchPanels(f, "tension", "T", 1);
+  WinchPanels(f, "mooring", "M", 5);
   return f;
 }
 
 Figure SyncFigure() {
-  Figure f;
-  f.title = "Synchronisation errors";
-  f.xcolumn = "t_s";
-  f.xlabel = "time (s)";
+  Figure f = TimeFigure("Synchronisation errors");
+  f.height_px_per_panel = 360;
   f.panels = {Panel{"sync error (m/min)",
-                    {Curve{"sync_error_tension_m_per_min", "tension winches", ""},
-                     Curve{"sync_error_mooring_m_per_min", "mooring winches", ""}}}};
+                    {Curve{"sync_error_tension_m_per_min", "tension winches", "lines lw 1 lc rgb '#0072b2'"},
+                     Curve{"sync_error_mooring_m_per_min", "mooring winches", "lines lw 1 lc rgb '#d55e00'"}}}};
   return f;
 }
 
@@ -358,12 +458,16 @@ void MarkFaults(Figure& fig, const std::vector<ReportFault>& faults, double run_
     const std::string what = fmt::format("fault {} {} {}", f.index, f.kind, f.target);
     const double d = f.ended_s - f.began_s;
     if (std::isfinite(d) && d < 0.02 * run_s) {
-      fig.marks.push_back({f.began_s, fmt::format("{} ({:g} s)", what, d)});
+      fig.marks.push_back({f.began_s, fmt::format("{} ({:g} s)", what, d), kFaultColour});
       continue;
     }
-    fig.marks.push_back({f.began_s, what});
-    fig.marks.push_back({f.ended_s, what + " ends"});
+    fig.marks.push_back({f.began_s, what, kFaultColour});
+    fig.marks.push_back({f.ended_s, what + " ends", kFaultColour});
   }
+}
+
+void MarkCommands(Figure& fig, const std::vector<ReportCommand>& commands) {
+  for (const ReportCommand& c : commands) fig.marks.push_back({c.t_s, c.text, kCommandColour});
 }
 
 void Figures(std::string& h, const std::vector<FigureSlot>& slots) {
@@ -456,12 +560,17 @@ std::string Base64Encode(std::string_view data) {
 RunReportFiles WriteRunReport(const RunReportInput& in, const fs::path& out_dir) {
   CreateDirectory(out_dir, kWho);
 
-  std::vector<FigureSlot> slots = {
-      {"depth.png", "Depth: measured, planned and true", {}, {}},
-      {"attitude.png", "Heel and trim with safety range and hard limits", {}, {}},
-      {"winch_speeds.png", "Winch speeds, instructed vs measured", {}, {}},
-      {"sync_errors.png", "Synchronisation errors", {}, {}},
+  const char* captions[] = {
+      "Depth: planned and measured; the depth error; the distance to the target against the final depth error's "
+      "limit",
+      "Speed error in the cruise phase and its running mean of magnitudes (judged) against the limit",
+      "Heel and trim against the safety range and the hard limits",
+      "Winch speeds per group, instructed and measured, and their difference",
+      "Synchronisation errors",
   };
+  static_assert(std::size(captions) == std::size(kReportFigures));
+  std::vector<FigureSlot> slots;
+  for (std::size_t i = 0; i < std::size(kReportFigures); ++i) slots.push_back({kReportFigures[i], captions[i], {}, {}});
   std::string missing_note;
   if (in.series_csv.empty()) {
     missing_note = "The time series is missing: no series CSV was given.";
@@ -479,11 +588,18 @@ RunReportFiles WriteRunReport(const RunReportInput& in, const fs::path& out_dir)
         s.note = "gnuplot not found: install the Debian package gnuplot-nox.";
       }
     } else {
-      const fs::path attitude_csv = out_dir / "attitude.csv";
-      WriteAttitudeCsv(csv, in.series_csv, attitude_csv);
-      Figure figures[] = {DepthFigure(), AttitudeFigure(), WinchFigure(), SyncFigure()};
-      for (Figure& fig : figures) MarkFaults(fig, in.faults, in.simulated_s);
-      const fs::path sources[] = {in.series_csv, attitude_csv, in.series_csv, in.series_csv};
+      const Columns columns = ParseColumns(csv, in.series_csv);
+      const fs::path attitude_csv = out_dir / "attitude.csv", figures_csv = out_dir / "figures.csv";
+      WriteAttitudeCsv(columns, in.limits, attitude_csv);
+      WriteFiguresCsv(columns, in, figures_csv);
+      Figure figures[] = {DepthFigure(in.limits), SpeedErrorFigure(in.limits), AttitudeFigure(in.limits), WinchFigure(),
+                          SyncFigure()};
+      static_assert(std::size(figures) == std::size(kReportFigures));
+      for (Figure& fig : figures) {
+        MarkCommands(fig, in.commands);
+        MarkFaults(fig, in.faults, in.simulated_s);
+      }
+      const fs::path sources[] = {figures_csv, figures_csv, attitude_csv, figures_csv, in.series_csv};
       for (std::size_t i = 0; i < slots.size(); ++i) {
         const fs::path png = out_dir / slots[i].file;
         RenderPng(figures[i], sources[i], png);
@@ -508,10 +624,15 @@ RunReportFiles WriteRunReport(const RunReportInput& in, const fs::path& out_dir)
                  in.passed ? "PASS" : "FAIL");
   const std::string rtf = in.wall_s > 0 ? fmt::format("{:.2f}", in.simulated_s / in.wall_s) : std::string("n/a");
   fmt::format_to(std::back_inserter(h),
-                 "<dl class=\"meta\"><dt>scenario file</dt><dd>{}</dd><dt>mode</dt><dd>{}</dd>"
+                 "<dl class=\"meta\"><dt>rig</dt><dd class=\"version\">hil-rig {}</dd>"
+                 "<dt>commit</dt><dd class=\"commit\">{}</dd><dt>date</dt><dd class=\"date\">{}</dd>"
+                 "<dt>host</dt><dd class=\"host\">{}</dd><dt>scenario</dt><dd class=\"scenario\">{}</dd>"
+                 "<dt>scenario file</dt><dd>{}</dd><dt>seed</dt><dd class=\"seed\">{}</dd>"
+                 "<dt>mode</dt><dd class=\"mode\">{}</dd>"
                  "<dt>simulated time</dt><dd>{:.3f} s</dd><dt>wall time</dt><dd>{:.3f} s</dd>"
                  "<dt>real-time factor</dt><dd class=\"rtf\">{}</dd></dl>\n",
-                 Esc(in.scenario_file), Esc(in.mode), in.simulated_s, in.wall_s, rtf);
+                 Esc(in.rig_version), Esc(in.rig_commit), Esc(in.date), Esc(in.host), Esc(in.scenario_name),
+                 Esc(in.scenario_file), in.seed, Esc(in.mode), in.simulated_s, in.wall_s, rtf);
   if (!missing_note.empty()) {
     fmt::format_to(std::back_inserter(h), "<p class=\"note series-missing\">{}</p>\n", Esc(missing_note));
   }

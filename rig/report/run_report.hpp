@@ -54,18 +54,45 @@ struct ReportFault {
   double ended_s = std::numeric_limits<double>::quiet_NaN();  ///< NaN: not seen (or until the end)
 };
 
+/// One operator command of the run (the scenario's mission as played), marked on every figure.
+struct ReportCommand {
+  double t_s = 0;                ///< the series' time it was sent
+  std::string text;              ///< e.g. "start 40 m at 1.5 m/min", "hold"
+  double speed_m_per_min = 0.0;  ///< a start's commanded speed (the speed error's reference); 0 otherwise
+  double target_depth_m = 0.0;   ///< a start's target depth (the final depth error's reference); 0 otherwise
+};
+
+/// The limits the figures show: those the verdict judges against (the scenario's criteria,
+/// Section II.E's by default) and the planner's attitude safety range (params.yaml). The
+/// caller fills them; a limit that is not positive is not drawn.
+struct ReportLimits {
+  double final_depth_error_m = 0.0;  ///< |measured - target| at the end < this
+  double speed_error_avg_pct = 0.0;  ///< mean |speed error| in the cruise phase < this
+  double heel_max_deg = 0.0;         ///< hard limit, |heel| <= this
+  double trim_max_deg = 0.0;         ///< hard limit, |trim| <= this
+  double heel_safe_deg = 0.0;        ///< safety range, |heel| < this
+  double trim_safe_deg = 0.0;        ///< safety range, |trim| < this
+};
+
 /// Everything the report of one run shows. Strings are UTF-8 and are HTML-escaped when written.
 struct RunReportInput {
   std::string scenario_name;  ///< page title
   std::string scenario_file;
-  std::string mode;     ///< e.g. "lockstep", "realtime"
-  bool passed = false;  ///< the overall verdict (banner)
+  std::string rig_version;  ///< hil::build::Version()
+  std::string rig_commit;   ///< hil::build::Commit()
+  std::string date;         ///< the run's start, "YYYY-MM-DD hh:mm:ss UTC"
+  std::string host;         ///< the host the run ran on
+  std::uint64_t seed = 0;   ///< the scenario's seed
+  std::string mode;         ///< e.g. "lockstep", "realtime"
+  bool passed = false;      ///< the overall verdict (banner)
   double simulated_s = 0;
   double wall_s = 0;  ///< real-time factor = simulated_s / wall_s ("n/a" if wall_s <= 0)
   std::vector<ReportCriterion> criteria;
   std::vector<ReportNode> nodes;
   std::vector<ReportAlarm> alarms;
-  std::vector<ReportFault> faults;  ///< marked on every figure, and listed
+  std::vector<ReportFault> faults;      ///< marked on every figure, and listed
+  std::vector<ReportCommand> commands;  ///< marked on every figure
+  ReportLimits limits;
   /// The run's time series as CSV (header line first) with the columns t_s, depth_m,
   /// planned_depth_m, true_depth_m, heel_deg, trim_deg, instr1_m_per_min .. instr8_m_per_min,
   /// speed1_m_per_min .. speed8_m_per_min, sync_error_tension_m_per_min,
@@ -81,17 +108,39 @@ struct RunReportFiles {
   std::vector<std::filesystem::path> pngs;  ///< the figures drawn; empty if none was
 };
 
+/// The figures WriteRunReport draws, in the page's order.
+inline constexpr const char* kReportFigures[] = {"depth.png", "speed_error.png", "attitude.png", "winch_speeds.png",
+                                                 "sync_errors.png"};
+
 /// Writes the report of one run into `out_dir` (created if needed):
-///  - the figures depth.png, attitude.png, winch_speeds.png and sync_errors.png, drawn by
-///    RenderPng from in.series_csv (each with its gnuplot script, *.gp, next to it), and
-///    attitude.csv, the heel and trim columns plus the safety range (+-1.5 deg heel, +-1 deg
-///    trim) and hard limits (+-3 deg heel, +-2 deg trim) as constant columns, which
-///    attitude.png is drawn from;
+///  - the figures of kReportFigures, drawn by RenderPng (each with its gnuplot script, *.gp,
+///    next to it) from in.series_csv and two CSV files derived from it:
+///      depth.png: planned and measured depth; below, the depth error (measured - planned and
+///        true - planned); below that the distance to the target (|measured - target|, the
+///        quantity the verdict judges at the end) against limits.final_depth_error_m;
+///      speed_error.png: the speed error in the cruise phase (the true depth rate over 2 s
+///        against the commanded speed, %) and its running mean of magnitudes, the quantity the
+///        verdict judges, against +-limits.speed_error_avg_pct;
+///      attitude.png: heel and trim against the safety range and the hard limits;
+///      winch_speeds.png: per winch group (tension T1-T4, mooring M1-M4) the instructed and
+///        measured speeds, and below each the measured minus the instructed speed;
+///      sync_errors.png: the synchronisation errors of the two groups;
+///    figures.csv holds the columns these figures draw (the planned depth without the rows
+///    before hil-master's first plan, the depth, speed and winch speed errors, the
+///    limits as constant columns) and attitude.csv the heel and trim columns with the attitude
+///    limits;
+///    every operator command and every fault's begin and end is a dashed vertical line on
+///    every figure;
 ///  - report.html, one self-contained page (inline CSS, figures embedded as data: URIs) with
-///    the scenario name, the PASS/FAIL banner, mode, simulated and wall time, the real-time
-///    factor, the verdict table, the faults (when and on what; each begin and end also a
-///    dashed line on every figure), the four figures, the node-health table and the alarm list.
+///    the scenario name, the PASS/FAIL banner, a header (rig version and commit, date, host,
+///    scenario file, seed, mode, simulated and wall time, the real-time factor), the verdict
+///    table, the faults (when and on what), the figures, the node-health table and the alarm
+///    list.
 /// Overwrites these files; any old figure not redrawn is removed.
+///
+/// The leading rows whose planned depth reads 0 m while the measured depth does not have no
+/// plan yet (hil-master plans once it has taken the first command): their planned depth is left
+/// out.
 ///
 /// If the series is missing (see RunReportInput::series_csv), or gnuplot is not on PATH, the
 /// page shows a visible note in place of the figures and no PNG is written.

@@ -40,6 +40,20 @@ target_link_libraries(rig_acceptance_test PRIVATE GTest::gtest_main nlohmann_jso
 gtest_discover_tests(rig_acceptance_test
   PROPERTIES FIXTURES_REQUIRED rig_default LABELS system ENVIRONMENT "HIL_RIG_RUNS=${HIL_RIG_RUNS}")
 
+# What a run leaves for people and other tools (rig_report_test.cpp): a 3 s lockstep run's can.log
+# read by Debian's log2asc, and the report of a 150 s lockstep run with a fault (figures, header,
+# a chromium screenshot kept as rig-runs/report-fault/screenshot.png).
+add_test(NAME rig_can_log_run COMMAND hil-rig run ${CMAKE_CURRENT_SOURCE_DIR}/system/scenarios/can_log_short.yaml
+                                      --out ${HIL_RIG_RUNS}/can-log-short --no-progress)
+add_test(NAME rig_report_run COMMAND hil-rig run ${CMAKE_CURRENT_SOURCE_DIR}/system/scenarios/report_fault.yaml
+                                     --out ${HIL_RIG_RUNS}/report-fault --no-progress)
+set_tests_properties(rig_can_log_run rig_report_run PROPERTIES LABELS system TIMEOUT 300 FIXTURES_SETUP rig_report
+                     FIXTURES_REQUIRED rig_clean)
+add_executable(rig_report_test system/rig_report_test.cpp)
+target_link_libraries(rig_report_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json hil_build_info)
+gtest_discover_tests(rig_report_test TEST_PREFIX rig_report.
+  PROPERTIES FIXTURES_REQUIRED rig_report LABELS system TIMEOUT 120 ENVIRONMENT "HIL_RIG_RUNS=${HIL_RIG_RUNS}")
+
 set(HIL_SHORT_DIVE ${CMAKE_CURRENT_SOURCE_DIR}/system/scenarios/short_dive.yaml)
 add_test(NAME rig_kill_speed_controller
          COMMAND ${HIL_LEASE} bash ${CMAKE_CURRENT_SOURCE_DIR}/system/rig_kill.sh $<TARGET_FILE:hil-rig> ${HIL_SHORT_DIVE}

@@ -4,6 +4,7 @@
 // the wall-clock fields.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -11,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 
 namespace {
 
@@ -125,20 +127,33 @@ std::size_t Count(const std::string& text, const std::string& what) {
   return n;
 }
 
-// Every run leaves a self-contained HTML report with its four figures (also as PNG
+// A can.log line's stamp in microseconds since 1970, and the rest of the line.
+std::pair<std::int64_t, std::string> CanLine(const std::string& line) {
+  const std::size_t dot = line.find('.'), close = line.find(')');
+  if (line.empty() || line[0] != '(' || dot == std::string::npos || close == std::string::npos || close < dot)
+    return {-1, line};
+  return {std::stoll(line.substr(1, dot - 1)) * 1'000'000 + std::stoll(line.substr(dot + 1, close - dot - 1)),
+          line.substr(close + 1)};
+}
+
+// The run's wall-clock start (summary.json), in microseconds since 1970: the CAN log's time 0.
+std::int64_t StartUs(const std::string& run) { return Load(run)["wall"]["start_unix_ns"].get<std::int64_t>() / 1000; }
+
+// Every run leaves a self-contained HTML report with its five figures (also as PNG
 // files), the time series behind them, a candump log of the CAN bus and an MCAP recording.
 TEST(RigDefaultScenario, LeavesReportSeriesCanLogAndRecording) {
   const std::string html = Slurp("default-1", "report.html");
-  EXPECT_EQ(Count(html, "data:image/png;base64,"), 4u);
+  EXPECT_EQ(Count(html, "data:image/png;base64,"), 5u);
   EXPECT_NE(html.find("final_depth_error_m"), std::string::npos);
   EXPECT_EQ(Count(html, "src=\"http"), 0u) << "the report must not load anything";
-  for (const char* png : {"depth.png", "attitude.png", "winch_speeds.png", "sync_errors.png"})
+  for (const char* png : {"depth.png", "speed_error.png", "attitude.png", "winch_speeds.png", "sync_errors.png"})
     EXPECT_EQ(Slurp("default-1", png).substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << png;
   const std::string series = Slurp("default-1", "series.csv");
   EXPECT_EQ(series.rfind("t_s,depth_m,planned_depth_m,true_depth_m,heel_deg,trim_deg,instr1_m_per_min", 0), 0u);
   EXPECT_EQ(Count(series, "\n"), 13801u + 1u) << "a header and one row per 0.1 s of the 1380 s";
   const std::string can = Slurp("default-1", "can.log");
-  EXPECT_EQ(can.rfind("(0000000000.", 0), 0u) << can.substr(0, 80);
+  // Stamped with the run's wall-clock start plus simulated time: the first frames at time 0.
+  EXPECT_EQ(CanLine(can.substr(0, can.find('\n'))).first, StartUs("default-1")) << can.substr(0, 80);
   EXPECT_GT(Count(can, " vcan0 "), 1380u * 200u * 16u) << "8 TPDO1s and 8 RPDO1s every 5 ms at least";
   EXPECT_GT(Slurp("default-1", "recording.mcap").size(), 1000000u);
 }
@@ -150,14 +165,15 @@ TEST(RigDefaultScenario, TwoRunsGiveTheSameSeries) {
   EXPECT_TRUE(a == b) << "series.csv differs between two runs of the same scenario";
 }
 
-// The CAN log is stamped with simulated time, so it too is the same in every run, frame for
-// frame. (It once was not: the drives' boot-up messages reached the speed controller or not
-// depending on which process had started first.)
+// The CAN log is stamped with the run's wall-clock start plus simulated time, so less the start
+// it too is the same in every run, frame for frame. (It once was not: the drives' boot-up
+// messages reached the speed controller or not depending on which process had started first.)
 TEST(RigDefaultScenario, TwoRunsGiveTheSameCanLog) {
   const char* dir = std::getenv("HIL_RIG_RUNS");
   ASSERT_NE(dir, nullptr);
   std::ifstream a(std::string(dir) + "/default-1/can.log"), b(std::string(dir) + "/default-2/can.log");
   ASSERT_TRUE(a.good() && b.good());
+  const std::int64_t start_a = StartUs("default-1"), start_b = StartUs("default-2");
   std::string la, lb;
   std::size_t line = 0;
   for (;;) {
@@ -167,7 +183,11 @@ TEST(RigDefaultScenario, TwoRunsGiveTheSameCanLog) {
       break;
     }
     ++line;
-    ASSERT_EQ(la, lb) << "can.log differs at line " << line;
+    const auto [ta, ra] = CanLine(la);
+    const auto [tb, rb] = CanLine(lb);
+    ASSERT_TRUE(ta >= 0 && tb >= 0) << "not a candump -l line: " << la << " / " << lb;
+    ASSERT_EQ(ta - start_a, tb - start_b) << "can.log's times differ at line " << line << ": " << la << " / " << lb;
+    ASSERT_EQ(ra, rb) << "can.log differs at line " << line;
   }
   EXPECT_GT(line, 1380u * 200u * 16u);
 }

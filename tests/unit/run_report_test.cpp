@@ -134,6 +134,13 @@ RunReportInput SampleInput() {
               {"winch_ecu", "error", 10.0, 0.0, 0.0, 0, 100, 90, 3, false}};
   in.alarms = {{12.5, "plant", "warning", 0x2310, "heel beyond safety range", true},
                {20.0, "winch_ecu", "critical", 0x8130, "heartbeat lost", false}};
+  in.rig_version = "0.1.0";
+  in.rig_commit = "0123456789ab-dirty";
+  in.date = "1999-12-31 23:59:59 UTC";
+  in.host = "rig-host";
+  in.seed = 7;
+  in.commands = {{0.0, "start 10 m at 30 m/min", 30.0, 10.0}, {25.0, "hold", 0.0, 0.0}};
+  in.limits = {0.5, 5.0, 3.0, 2.0, 1.5, 1.0};
   return in;
 }
 
@@ -150,8 +157,8 @@ TEST_F(RunReport, WritesFiguresAndEveryRow) {
   const RunReportFiles files = WriteRunReport(in, out);
 
   EXPECT_EQ(files.html, out / "report.html");
-  ASSERT_EQ(files.pngs.size(), 4u);
-  for (const char* name : {"depth.png", "attitude.png", "winch_speeds.png", "sync_errors.png"}) {
+  ASSERT_EQ(files.pngs.size(), 5u);
+  for (const char* name : kReportFigures) {
     const fs::path png = out / name;
     EXPECT_NE(std::find(files.pngs.begin(), files.pngs.end(), png), files.pngs.end()) << name;
     ASSERT_TRUE(fs::exists(png)) << name;
@@ -167,7 +174,7 @@ TEST_F(RunReport, WritesFiguresAndEveryRow) {
   EXPECT_EQ(Count(attitude, ",1.5,-1.5,3,-3,1,-1,2,-2\n"), 400u);
 
   const std::string html = ReadAll(files.html);
-  EXPECT_EQ(Count(html, kImg), 4u);
+  EXPECT_EQ(Count(html, kImg), 5u);
   // The embedded image is the PNG file's content.
   const std::string depth_b64 = Base64Encode(ReadAll(out / "depth.png"));
   EXPECT_TRUE(Contains(html, std::string(kImg) + depth_b64 + "\""));
@@ -199,6 +206,90 @@ TEST_F(RunReport, WritesFiguresAndEveryRow) {
   for (const auto& a : in.alarms) EXPECT_TRUE(Contains(html, "<td>" + a.text + "</td>"));
   EXPECT_TRUE(Contains(html, "8976"));
   EXPECT_TRUE(Contains(html, "12.500"));
+  // The header.
+  for (const char* field :
+       {"<dd class=\"version\">hil-rig 0.1.0</dd>", "<dd class=\"commit\">0123456789ab-dirty</dd>",
+        "<dd class=\"date\">1999-12-31 23:59:59 UTC</dd>", "<dd class=\"host\">rig-host</dd>",
+        "<dd class=\"scenario\">Dive to 10 m</dd>", "<dd class=\"seed\">7</dd>", "<dd class=\"mode\">lockstep</dd>"})
+    EXPECT_TRUE(Contains(html, field)) << field;
+}
+
+// The figures' data (figures.csv): the planned depth, the errors and the limits. The synthetic
+// run's planner moves at 30 m/min (0.5 m/s) until 20 s: its cruise, where the true depth, 0.15 m
+// behind and closing, moves a little slower than commanded.
+TEST_F(RunReport, FiguresCsvHasTheErrorsAndTheLimits) {
+  ASSERT_TRUE(GnuplotAvailable()) << "gnuplot not found: install the Debian package gnuplot-nox";
+  RunReportInput in = SampleInput();
+  in.series_csv = dir_ / "series.csv";
+  WriteSeriesCsv(in.series_csv);
+  WriteRunReport(in, dir_ / "out");
+  std::ifstream f(dir_ / "out" / "figures.csv");
+  std::string header;
+  ASSERT_TRUE(std::getline(f, header));
+  EXPECT_EQ(header.rfind("t_s,planned_depth_m,depth_m,true_depth_m,depth_error_m,true_depth_error_m,target_error_m,"
+                         "depth_limit_m,speed_error_pct,speed_error_mean_abs_pct,speed_limit_max_pct,"
+                         "speed_limit_min_pct,instr1_m_per_min,speed1_m_per_min,speed_error1_m_per_min,",
+                         0),
+            0u)
+      << header;
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(f, line);) {
+    std::vector<std::string> fields;
+    std::size_t b = 0;
+    for (std::size_t e; (e = line.find(',', b)) != std::string::npos; b = e + 1)
+      fields.push_back(line.substr(b, e - b));
+    fields.push_back(line.substr(b));
+    rows.push_back(fields);
+  }
+  ASSERT_EQ(rows.size(), 400u);
+  // t = 5 s (row 50): planned 2.5 m, measured 0.2 (1 - e^-1) behind it.
+  const std::vector<std::string>& r = rows[50];
+  EXPECT_DOUBLE_EQ(std::stod(r[0]), 5.0);
+  EXPECT_NEAR(std::stod(r[4]), -0.2 * (1 - std::exp(-1.0)), 1e-4);
+  EXPECT_NEAR(std::stod(r[5]), -0.15 * (1 - std::exp(-1.0)), 1e-4);
+  EXPECT_NEAR(std::stod(r[6]), 10.0 - (2.5 - 0.2 * (1 - std::exp(-1.0))), 1e-4) << "|measured - target|";
+  EXPECT_EQ(r[7], "0.5");
+  EXPECT_EQ(r[10], "5");
+  EXPECT_EQ(r[11], "-5");
+  // The true rate over 4.0..6.0 s against 30 m/min: 0.15 m/5 s e^-(t/5) slower, about -1.0 %.
+  const double rate = (0.5 * 2.0 - 0.15 * (std::exp(-4.0 / 5) - std::exp(-6.0 / 5))) / 2.0 * 60.0;
+  EXPECT_NEAR(std::stod(r[8]), 100.0 * (rate - 30.0) / 30.0, 0.01);
+  EXPECT_FALSE(r[9].empty());
+  // Within the first second (no full window) and after 20 s (at rest) there is no cruise.
+  EXPECT_EQ(rows[5][8], "");
+  EXPECT_EQ(rows[300][8], "");
+  EXPECT_EQ(rows[300][9], rows[399][9]) << "the running mean stays when the cruise is over";
+  // Winch 1: measured minus instructed.
+  EXPECT_NEAR(std::stod(r[14]), std::stod(r[13]) - std::stod(r[12]), 1e-4);
+}
+
+// The leading rows whose planned depth reads 0 m while the measured depth does not (no plan
+// yet) have it left out, so the planned depth has no segment from 0 m; the measured depth is
+// kept.
+TEST_F(RunReport, PlannedDepthBeforeTheFirstStatusIsLeftOut) {
+  ASSERT_TRUE(GnuplotAvailable()) << "gnuplot not found: install the Debian package gnuplot-nox";
+  RunReportInput in = SampleInput();
+  in.commands = {{1.0, "start 20 m at 1.5 m/min", 1.5, 20.0}};
+  in.series_csv = dir_ / "series.csv";
+  std::ofstream csv(in.series_csv);
+  for (std::size_t i = 0; i < SeriesColumns().size(); ++i) csv << (i ? "," : "") << SeriesColumns()[i];
+  csv << "\n";
+  for (int i = 0; i < 30; ++i) {
+    const bool planned = i >= 3;
+    csv << 0.1 * i << ",10.0," << (planned ? 10.0 : 0.0) << ",10.0";
+    for (std::size_t k = 4; k < SeriesColumns().size(); ++k) csv << ",0";
+    csv << "\n";
+  }
+  csv.close();
+  WriteRunReport(in, dir_ / "out");
+  std::ifstream f(dir_ / "out" / "figures.csv");
+  std::string line;
+  std::getline(f, line);
+  for (int i = 0; i < 30; ++i) {
+    ASSERT_TRUE(std::getline(f, line));
+    const std::string expected = i >= 3 ? ",10,10,10," : ",,10,10,";
+    EXPECT_EQ(line.find(expected), line.find(',')) << line;
+  }
 }
 
 // The faults: a table, and each begin and end a dashed line on every figure (one mark for a
@@ -220,9 +311,11 @@ TEST_F(RunReport, FaultsAreListedAndMarkedOnEveryFigure) {
   EXPECT_EQ(Count(html, "<tr class=\"fault\">"), 3u);
   EXPECT_TRUE(Contains(html, "<td>drive_reboot</td><td>T4</td><td class=\"num\">20.000</td>"));
   EXPECT_TRUE(Contains(html, "<td>cable_snap</td><td>M2</td><td class=\"num\">-</td>"));
-  for (const char* gp : {"depth.gp", "attitude.gp", "winch_speeds.gp", "sync_errors.gp"}) {
+  for (const char* gp : {"depth.gp", "speed_error.gp", "attitude.gp", "winch_speeds.gp", "sync_errors.gp"}) {
     const std::string script = ReadAll(out / gp);
-    EXPECT_EQ(Count(script, "set arrow "), 3u) << gp;
+    EXPECT_EQ(Count(script, "set arrow "), 5u) << gp << ": two commands, three fault marks";
+    EXPECT_TRUE(Contains(script, "'start 10 m at 30 m/min'")) << gp;
+    EXPECT_TRUE(Contains(script, "'hold'")) << gp;
     EXPECT_TRUE(Contains(script, "'fault 0 sensor_bias depth2 ends'")) << gp;
     EXPECT_TRUE(Contains(script, "'fault 1 drive_reboot T4 (0.1 s)'")) << gp;
     EXPECT_FALSE(Contains(script, "cable_snap")) << gp;
@@ -337,7 +430,7 @@ TEST_F(RunReport, MissingSeriesWritesReportWithNote) {
   std::ofstream(dir_ / "depth.png") << "old";
   const RunReportFiles files = WriteRunReport(in, dir_);
   EXPECT_TRUE(files.pngs.empty());
-  for (const char* name : {"depth.png", "attitude.png", "winch_speeds.png", "sync_errors.png"}) {
+  for (const char* name : kReportFigures) {
     EXPECT_FALSE(fs::exists(dir_ / name)) << name;
   }
   const std::string html = ReadAll(files.html);
@@ -346,7 +439,7 @@ TEST_F(RunReport, MissingSeriesWritesReportWithNote) {
   EXPECT_TRUE(Contains(html, "class=\"note series-missing\""));
   EXPECT_TRUE(Contains(html, "The time series is missing"));
   EXPECT_TRUE(Contains(html, HtmlEscape(in.series_csv.string())));
-  EXPECT_EQ(Count(html, "figure not drawn"), 4u);
+  EXPECT_EQ(Count(html, "figure not drawn"), 5u);
   // The rest of the report is there.
   EXPECT_EQ(Count(html, "<tr class=\"criterion"), 3u);
   EXPECT_EQ(Count(html, "<tr class=\"node"), 3u);
@@ -372,8 +465,8 @@ TEST_F(RunReport, WithoutGnuplotWritesNoteInsteadOfFigures) {
   EXPECT_TRUE(files.pngs.empty());
   const std::string html = ReadAll(files.html);
   EXPECT_EQ(Count(html, kImg), 0u);
-  EXPECT_EQ(Count(html, "figure not drawn"), 4u);
-  EXPECT_EQ(Count(html, "gnuplot not found: install the Debian package gnuplot-nox"), 4u);
+  EXPECT_EQ(Count(html, "figure not drawn"), 5u);
+  EXPECT_EQ(Count(html, "gnuplot not found: install the Debian package gnuplot-nox"), 5u);
   EXPECT_FALSE(Contains(html, "series-missing"));
   EXPECT_FALSE(fs::exists(out / "depth.png"));
 }
