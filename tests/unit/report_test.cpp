@@ -8,6 +8,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -20,6 +21,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rig/report/plot.hpp"
@@ -356,6 +358,39 @@ TEST_F(ReportTest, RenderPngRejectsEmptyFigure) {
   f = DemoFigure();
   f.panels[0].curves[0].style = "lines; system 'true'";
   EXPECT_THROW(RenderPng(f, csv, dir_ / "x.png"), std::invalid_argument);
+}
+
+// The legend sits right of the plot area, whose right margin grows with the longest entry; a
+// curve out of the key has no entry; a mark has its own colour, and a colour that is not
+// #rrggbb is refused before anything is written.
+TEST_F(ReportTest, RenderPngPutsTheLegendRightOfTheDataAndColoursTheMarks) {
+  ASSERT_TRUE(GnuplotAvailable()) << "gnuplot not found: install the Debian package gnuplot-nox";
+  const fs::path csv = dir_ / "fig.csv";
+  WriteDemoCsv(csv);
+  const auto right_margin = [&](const Figure& f) {
+    RenderPng(f, csv, dir_ / "fig.png");
+    std::ifstream in(dir_ / "fig.gp");
+    const std::string gp{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    EXPECT_NE(gp.find("set key at graph 1.02, graph 1 left top"), std::string::npos) << gp;
+    const auto at = gp.find("margins ");
+    EXPECT_NE(at, std::string::npos) << gp;
+    double l = 0, r = 0;
+    std::sscanf(gp.c_str() + at, "margins %lf,%lf", &l, &r);
+    return std::pair{r, gp};
+  };
+  Figure f = DemoFigure();
+  f.marks = {{1.0, "a command", "#006d2c"}, {2.0, "a fault", "#c00000"}};
+  const auto [r_short, gp] = right_margin(f);
+  EXPECT_NE(gp.find("lc rgb '#006d2c' dt 2"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("tc rgb '#c00000'"), std::string::npos) << gp;
+  f.panels[1].curves[1].in_key = false;
+  EXPECT_NE(right_margin(f).second.find("'u_2' with lines lw 2 notitle"), std::string::npos);
+  f.panels[0].curves[0].label = "a much longer legend entry than the others";
+  EXPECT_LT(right_margin(f).first, r_short) << "the plot area ends further left";
+
+  f.marks[0].colour = "red";
+  EXPECT_THROW(RenderPng(f, csv, dir_ / "x.png"), std::invalid_argument);
+  EXPECT_FALSE(fs::exists(dir_ / "x.png"));
 }
 
 TEST_F(ReportTest, RenderPngReportsGnuplotErrors) {
