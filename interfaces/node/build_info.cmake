@@ -5,9 +5,17 @@
 set(commit "unknown")
 find_program(GIT_EXECUTABLE git)
 if(GIT_EXECUTABLE)
+  # The source tree's own checkout only: an unpacked archive inside another repository is
+  # "unknown", not that repository's commit.
+  execute_process(COMMAND ${GIT_EXECUTABLE} -C ${SOURCE_DIR} rev-parse --show-toplevel
+                  OUTPUT_VARIABLE top RESULT_VARIABLE top_rc OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
   execute_process(COMMAND ${GIT_EXECUTABLE} -C ${SOURCE_DIR} rev-parse --short=12 HEAD
                   OUTPUT_VARIABLE head RESULT_VARIABLE head_rc OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-  if(head_rc EQUAL 0 AND NOT head STREQUAL "")
+  file(REAL_PATH "${SOURCE_DIR}" source_real)
+  if(top_rc EQUAL 0)
+    file(REAL_PATH "${top}" top_real)
+  endif()
+  if(top_rc EQUAL 0 AND top_real STREQUAL source_real AND head_rc EQUAL 0 AND NOT head STREQUAL "")
     set(commit "${head}")
     # Tracked files only: the build tree and other untracked files do not make a tree dirty.
     execute_process(COMMAND ${GIT_EXECUTABLE} -C ${SOURCE_DIR} status --porcelain --untracked-files=no
