@@ -34,9 +34,9 @@ struct Mark {
 
 /// Panels stacked vertically (first on top) sharing one x axis; x tic labels and the x label
 /// are drawn under the bottom panel only. Each panel's legend is outside its plot area, on the
-/// right (the right margin is as wide as the longest legend entry needs). Labels and titles are drawn literally
-/// (gnuplot's "enhanced" markup is off, so '_' and '^' are not sub/superscripts); UTF-8 is fine and a
-/// '\n' starts a new line.
+/// right (the right margin is as wide as the longest legend entry needs). Labels and titles
+/// are drawn literally (gnuplot's "enhanced" markup is off, so '_' and '^' are not
+/// sub/superscripts); UTF-8 is fine and a '\n' starts a new line.
 struct Figure {
   std::string title;
   std::string xcolumn;  ///< CSV column for the x axis, e.g. "t"
@@ -58,11 +58,12 @@ bool GnuplotAvailable();
 ///
 /// Throws std::invalid_argument if the figure has no panels, a panel has no curves, xcolumn or
 /// a curve's column is empty, a style holds a line break, ';' or '`', a mark's colour is not
-/// "#rrggbb", or a size is not positive. Throws std::runtime_error if the CSV cannot be read or its header lacks a
-/// column the figure names (checked before gnuplot runs; the message lists the missing and the available columns), if
-/// gnuplot is not found ("gnuplot not found: install the Debian package gnuplot-nox"), if gnuplot exits non-zero (the
-/// message includes its stderr; any old or partial png is removed), or if no png was written. gnuplot is run without a
-/// shell.
+/// "#rrggbb", or a size is not positive. Throws std::runtime_error if the CSV cannot be read
+/// or its header lacks a column the figure names (checked before gnuplot runs; the message
+/// lists the missing and the available columns), if gnuplot is not found ("gnuplot not found:
+/// install the Debian package gnuplot-nox"), if gnuplot exits non-zero (the message includes
+/// its stderr; any old or partial png is removed), or if no png was written. gnuplot is run
+/// without a shell.
 void RenderPng(const Figure& figure, const std::filesystem::path& csv, const std::filesystem::path& png);
 
 }  // namespace hil::report

@@ -133,6 +133,9 @@ std::size_t ColumnIndex(const Csv& csv, std::string_view name) {
 // A number for the CSV files: %.6g, and NaN as an empty field (gnuplot leaves a gap there).
 std::string Num(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string(); }
 
+// A limit as drawn: NaN (no line) unless positive (ReportLimits).
+double Limit(double v) { return v > 0 ? v : std::numeric_limits<double>::quiet_NaN(); }
+
 // The series' numeric columns, parsed; a field that is not a number is NaN.
 struct Columns {
   std::vector<double> t, depth, planned, truth, heel, trim;
@@ -174,9 +177,10 @@ void WriteAttitudeCsv(const Columns& c, const ReportLimits& lim, const fs::path&
   std::string text =
       "t_s,heel_deg,trim_deg,heel_safe_max_deg,heel_safe_min_deg,heel_hard_max_deg,heel_hard_min_deg,"
       "trim_safe_max_deg,trim_safe_min_deg,trim_hard_max_deg,trim_hard_min_deg\n";
-  const std::string constants = fmt::format(",{},{},{},{},{},{},{},{}", Num(lim.heel_safe_deg), Num(-lim.heel_safe_deg),
-                                            Num(lim.heel_max_deg), Num(-lim.heel_max_deg), Num(lim.trim_safe_deg),
-                                            Num(-lim.trim_safe_deg), Num(lim.trim_max_deg), Num(-lim.trim_max_deg));
+  const std::string constants =
+      fmt::format(",{},{},{},{},{},{},{},{}", Num(Limit(lim.heel_safe_deg)), Num(-Limit(lim.heel_safe_deg)),
+                  Num(Limit(lim.heel_max_deg)), Num(-Limit(lim.heel_max_deg)), Num(Limit(lim.trim_safe_deg)),
+                  Num(-Limit(lim.trim_safe_deg)), Num(Limit(lim.trim_max_deg)), Num(-Limit(lim.trim_max_deg)));
   for (std::size_t i = 0; i < c.t.size(); ++i)
     fmt::format_to(std::back_inserter(text), "{},{},{}{}\n", Num(c.t[i]), Num(c.heel[i]), Num(c.trim[i]), constants);
   WriteText(out, text, kWho);
@@ -210,8 +214,7 @@ void WriteFiguresCsv(Columns c, const RunReportInput& in, const fs::path& out) {
   for (int w = 1; w <= 8; ++w)
     fmt::format_to(std::back_inserter(text), ",instr{0}_m_per_min,speed{0}_m_per_min,speed_error{0}_m_per_min", w);
   text += '\n';
-  const double dlim = in.limits.final_depth_error_m > 0 ? in.limits.final_depth_error_m : nan;
-  const double vlim = in.limits.speed_error_avg_pct > 0 ? in.limits.speed_error_avg_pct : nan;
+  const double dlim = Limit(in.limits.final_depth_error_m), vlim = Limit(in.limits.speed_error_avg_pct);
   const std::size_t n = c.t.size();
   double sum_abs = 0.0;
   std::size_t cruise_rows = 0;

@@ -263,6 +263,25 @@ TEST_F(RunReport, FiguresCsvHasTheErrorsAndTheLimits) {
   EXPECT_NEAR(std::stod(r[14]), std::stod(r[13]) - std::stod(r[12]), 1e-4);
 }
 
+// A limit that is not positive (not given) is no line: its constant columns are empty.
+TEST_F(RunReport, ALimitNotGivenIsNotDrawn) {
+  ASSERT_TRUE(GnuplotAvailable()) << "gnuplot not found: install the Debian package gnuplot-nox";
+  RunReportInput in = SampleInput();
+  in.limits = {};
+  in.series_csv = dir_ / "series.csv";
+  WriteSeriesCsv(in.series_csv);
+  WriteRunReport(in, dir_ / "out");
+  EXPECT_EQ(Count(ReadAll(dir_ / "out" / "attitude.csv"), ",,,,,,,,\n"), 400u);
+  std::ifstream f(dir_ / "out" / "figures.csv");
+  std::string line;
+  std::getline(f, line);
+  std::getline(f, line);
+  // t, planned, measured, true, two depth errors, the target's distance, then the empty limit.
+  std::size_t at = 0;
+  for (int k = 0; k < 7; ++k) at = line.find(',', at) + 1;
+  EXPECT_EQ(line[at], ',') << line;
+}
+
 // The leading rows whose planned depth reads 0 m while the measured depth does not (no plan
 // yet) have it left out, so the planned depth has no segment from 0 m; the measured depth is
 // kept.
