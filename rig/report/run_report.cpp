@@ -138,7 +138,7 @@ double Limit(double v) { return v > 0 ? v : std::numeric_limits<double>::quiet_N
 
 // The series' numeric columns, parsed; a field that is not a number is NaN.
 struct Columns {
-  std::vector<double> t, depth, planned, truth, heel, trim;
+  std::vector<double> t, depth, planned, truth, heel, trim, sync_tension, sync_mooring;
   std::array<std::vector<double>, 8> instr, speed;
 };
 
@@ -149,24 +149,31 @@ double Parse(std::string_view f) {
 }
 
 Columns ParseColumns(const Csv& csv, const fs::path& series) {
-  std::vector<std::size_t> idx = {
-      ColumnIndex(csv, "t_s"),          ColumnIndex(csv, "depth_m"),  ColumnIndex(csv, "planned_depth_m"),
-      ColumnIndex(csv, "true_depth_m"), ColumnIndex(csv, "heel_deg"), ColumnIndex(csv, "trim_deg")};
+  std::vector<std::size_t> idx = {ColumnIndex(csv, "t_s"),
+                                  ColumnIndex(csv, "depth_m"),
+                                  ColumnIndex(csv, "planned_depth_m"),
+                                  ColumnIndex(csv, "true_depth_m"),
+                                  ColumnIndex(csv, "heel_deg"),
+                                  ColumnIndex(csv, "trim_deg"),
+                                  ColumnIndex(csv, "sync_error_tension_m_per_min"),
+                                  ColumnIndex(csv, "sync_error_mooring_m_per_min")};
   for (int w = 1; w <= 8; ++w) idx.push_back(ColumnIndex(csv, fmt::format("instr{}_m_per_min", w)));
   for (int w = 1; w <= 8; ++w) idx.push_back(ColumnIndex(csv, fmt::format("speed{}_m_per_min", w)));
   const std::size_t need = *std::max_element(idx.begin(), idx.end()) + 1;
   Columns c;
-  std::vector<double>* plain[] = {&c.t, &c.depth, &c.planned, &c.truth, &c.heel, &c.trim};
+  std::vector<double>* plain[] = {&c.t,    &c.depth, &c.planned,      &c.truth,
+                                  &c.heel, &c.trim,  &c.sync_tension, &c.sync_mooring};
+  constexpr std::size_t kPlain = std::size(plain);
   for (std::size_t n = 1; n < csv.lines.size(); ++n) {
     const auto fields = SplitFields(csv.lines[n]);
     if (fields.size() < need) {
       throw std::runtime_error(fmt::format("{}: series CSV '{}' line {} has {} field(s), the header {}", kWho,
                                            series.string(), n + 1, fields.size(), csv.header.size()));
     }
-    for (std::size_t k = 0; k < 6; ++k) plain[k]->push_back(Parse(fields[idx[k]]));
+    for (std::size_t k = 0; k < kPlain; ++k) plain[k]->push_back(Parse(fields[idx[k]]));
     for (std::size_t w = 0; w < 8; ++w) {
-      c.instr[w].push_back(Parse(fields[idx[6 + w]]));
-      c.speed[w].push_back(Parse(fields[idx[14 + w]]));
+      c.instr[w].push_back(Parse(fields[idx[kPlain + w]]));
+      c.speed[w].push_back(Parse(fields[idx[kPlain + 8 + w]]));
     }
   }
   return c;
@@ -193,6 +200,34 @@ constexpr double kRateWindowS = 2.0;
 // fraction of it (the ramps of the planner's speed profile are left out).
 constexpr double kCruiseTolerance = 0.01;
 
+// Each winch's measured minus instructed speed is also drawn as its mean over a window this
+// fraction of the run: the raw differences of four winches fill a band at 10 rows a second,
+// their means are lines a reader can tell apart (about one every 4 px of a 1000 px figure).
+constexpr double kSmoothedPointsAcross = 250.0;
+
+// The window of those means, s: the run's span over kSmoothedPointsAcross.
+double SmoothingWindowS(const Columns& c) {
+  return c.t.size() < 2 ? 0.0 : (c.t.back() - c.t.front()) / kSmoothedPointsAcross;
+}
+
+// The mean of v over the rows within window_s / 2 of each row's time (non-finite values left
+// out; NaN where none is finite).
+std::vector<double> WindowMean(const std::vector<double>& t, const std::vector<double>& v, double window_s) {
+  const std::size_t n = t.size();
+  std::vector<double> sum(n + 1, 0.0), count(n + 1, 0.0), mean(n, std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool ok = std::isfinite(v[i]);
+    sum[i + 1] = sum[i] + (ok ? v[i] : 0.0);
+    count[i + 1] = count[i] + (ok ? 1.0 : 0.0);
+  }
+  for (std::size_t i = 0, a = 0, b = 0; i < n; ++i) {
+    while (t[i] - t[a] > window_s / 2) ++a;
+    while (b < n && t[b] - t[i] <= window_s / 2) ++b;
+    if (count[b] > count[a]) mean[i] = (sum[b] - sum[a]) / (count[b] - count[a]);
+  }
+  return mean;
+}
+
 // The start in effect at t: the latest at or before t (nullptr before the first).
 const ReportCommand* StartAt(const std::vector<ReportCommand>& commands, double t) {
   const ReportCommand* start = nullptr;
@@ -204,7 +239,8 @@ const ReportCommand* StartAt(const std::vector<ReportCommand>& commands, double 
 // Writes figures.csv: t_s; the planned, measured and true depths (the planned one left out in
 // the leading rows where it reads 0 m and the measured depth does not: no plan yet);
 // the depth errors; the distance to the target and its limit; the speed error in the cruise phase, its running mean of
-// magnitudes and their limit; each winch's instructed and measured speeds and their difference.
+// magnitudes and their limit; each winch's instructed and measured speeds, their difference and
+// its mean over SmoothingWindowS; the synchronisation errors and their means over it.
 void WriteFiguresCsv(Columns c, const RunReportInput& in, const fs::path& out) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (std::size_t i = 0; i < c.t.size() && c.planned[i] == 0.0 && c.depth[i] != 0.0; ++i) c.planned[i] = nan;
@@ -212,8 +248,19 @@ void WriteFiguresCsv(Columns c, const RunReportInput& in, const fs::path& out) {
       "t_s,planned_depth_m,depth_m,true_depth_m,depth_error_m,true_depth_error_m,target_error_m,"
       "depth_limit_m,speed_error_pct,speed_error_mean_abs_pct,speed_limit_max_pct,speed_limit_min_pct";
   for (int w = 1; w <= 8; ++w)
-    fmt::format_to(std::back_inserter(text), ",instr{0}_m_per_min,speed{0}_m_per_min,speed_error{0}_m_per_min", w);
-  text += '\n';
+    fmt::format_to(std::back_inserter(text),
+                   ",instr{0}_m_per_min,speed{0}_m_per_min,speed_error{0}_m_per_min,speed_error{0}_mean_m_per_min", w);
+  text +=
+      ",sync_error_tension_m_per_min,sync_error_tension_mean_m_per_min,sync_error_mooring_m_per_min,"
+      "sync_error_mooring_mean_m_per_min\n";
+  const double window_s = SmoothingWindowS(c);
+  const std::vector<double> sync_tension_mean = WindowMean(c.t, c.sync_tension, window_s),
+                            sync_mooring_mean = WindowMean(c.t, c.sync_mooring, window_s);
+  std::array<std::vector<double>, 8> winch_error, winch_mean;
+  for (std::size_t w = 0; w < 8; ++w) {
+    for (std::size_t i = 0; i < c.t.size(); ++i) winch_error[w].push_back(c.speed[w][i] - c.instr[w][i]);
+    winch_mean[w] = WindowMean(c.t, winch_error[w], window_s);
+  }
   const double dlim = Limit(in.limits.final_depth_error_m), vlim = Limit(in.limits.speed_error_avg_pct);
   const std::size_t n = c.t.size();
   double sum_abs = 0.0;
@@ -242,9 +289,10 @@ void WriteFiguresCsv(Columns c, const RunReportInput& in, const fs::path& out) {
                    Num(c.depth[i]), Num(c.truth[i]), Num(c.depth[i] - c.planned[i]), Num(c.truth[i] - c.planned[i]),
                    Num(target_error), Num(dlim), Num(error_pct), Num(mean_abs), Num(vlim), Num(-vlim));
     for (std::size_t w = 0; w < 8; ++w)
-      fmt::format_to(std::back_inserter(text), ",{},{},{}", Num(c.instr[w][i]), Num(c.speed[w][i]),
-                     Num(c.speed[w][i] - c.instr[w][i]));
-    text += '\n';
+      fmt::format_to(std::back_inserter(text), ",{},{},{},{}", Num(c.instr[w][i]), Num(c.speed[w][i]),
+                     Num(winch_error[w][i]), Num(winch_mean[w][i]));
+    fmt::format_to(std::back_inserter(text), ",{},{},{},{}\n", Num(c.sync_tension[i]), Num(sync_tension_mean[i]),
+                   Num(c.sync_mooring[i]), Num(sync_mooring_mean[i]));
   }
   WriteText(out, text, kWho);
 }
@@ -256,6 +304,7 @@ void WriteFiguresCsv(Columns c, const RunReportInput& in, const fs::path& out) {
 constexpr const char* kWinchColours[] = {"#0072b2", "#d55e00", "#009e73", "#cc79a7"};
 constexpr const char* kSafetyStyle = "lines lw 1.5 dt 2 lc rgb '#e69f00'";
 constexpr const char* kHardStyle = "lines lw 1.5 dt 4 lc rgb '#c00000'";
+constexpr const char* kSampleStyle = "lines lw 0.5 lc rgb '#b0b0b0'";
 constexpr const char* kFaultColour = "#c00000";
 constexpr const char* kCommandColour = "#006d2c";
 
@@ -293,8 +342,20 @@ Figure SpeedErrorFigure(const ReportLimits& lim) {
   return f;
 }
 
-Panel AttitudePanel(const char* what, const char* column, const char* prefix, double safe, double hard) {
-  Panel p{fmt::format("{} (°)", what), {Curve{column, what, "lines lw 2 lc rgb '#0072b2'"}}};
+// The largest magnitude of v (0 if none is finite).
+double MaxAbs(const std::vector<double>& v) {
+  double m = 0.0;
+  for (const double x : v)
+    if (std::isfinite(x)) m = std::max(m, std::abs(x));
+  return m;
+}
+
+// `max_abs`: the largest |value| over the run, named in the legend (the hard limit is judged
+// against it).
+Panel AttitudePanel(const char* what, const char* column, const char* prefix, double safe, double hard,
+                    double max_abs) {
+  Panel p{fmt::format("{} (°)", what),
+          {Curve{column, fmt::format("{} (max |{}| {:.3g}°)", what, what, max_abs), "lines lw 2 lc rgb '#0072b2'"}}};
   p.curves.push_back(
       Curve{fmt::format("{}_safe_max_deg", prefix), fmt::format("safety range ±{:g}°", safe), kSafetyStyle});
   p.curves.push_back(Curve{fmt::format("{}_safe_min_deg", prefix), "", kSafetyStyle, false});
@@ -303,14 +364,14 @@ Panel AttitudePanel(const char* what, const char* column, const char* prefix, do
   return p;
 }
 
-Figure AttitudeFigure(const ReportLimits& lim) {
+Figure AttitudeFigure(const ReportLimits& lim, const Columns& c) {
   Figure f = TimeFigure("Attitude against the safety range and the hard limits");
-  f.panels = {AttitudePanel("heel", "heel_deg", "heel", lim.heel_safe_deg, lim.heel_max_deg),
-              AttitudePanel("trim", "trim_deg", "trim", lim.trim_safe_deg, lim.trim_max_deg)};
+  f.panels = {AttitudePanel("heel", "heel_deg", "heel", lim.heel_safe_deg, lim.heel_max_deg, MaxAbs(c.heel)),
+              AttitudePanel("trim", "trim_deg", "trim", lim.trim_safe_deg, lim.trim_max_deg, MaxAbs(c.trim))};
   return f;
 }
 
-void WinchPanels(Figure& f, const char* group, const char* prefix, int first) {
+void WinchPanels(Figure& f, const char* group, const char* prefix, int first, double window_s) {
   Panel speeds{fmt::format("{} winches\nspeed (m/min)", group), {}};
   Panel errors{fmt::format("{} winches\nmeasured − instructed\n(m/min)", group), {}};
   for (int k = 0; k < 4; ++k) {
@@ -320,26 +381,35 @@ void WinchPanels(Figure& f, const char* group, const char* prefix, int first) {
                                   fmt::format("lines lw 1.5 dt 2 lc rgb '{}'", colour)});
     speeds.curves.push_back(Curve{fmt::format("speed{}_m_per_min", w), fmt::format("{}{} measured", prefix, k + 1),
                                   fmt::format("lines lw 1 lc rgb '{}'", colour)});
-    errors.curves.push_back(Curve{fmt::format("speed_error{}_m_per_min", w), fmt::format("{}{}", prefix, k + 1),
-                                  fmt::format("lines lw 1 lc rgb '{}'", colour)});
+    // Each sample grey, under the winches' means in their colours.
+    errors.curves.insert(errors.curves.begin() + k,
+                         Curve{fmt::format("speed_error{}_m_per_min", w), "each sample", kSampleStyle, k == 0});
+    errors.curves.push_back(Curve{fmt::format("speed_error{}_mean_m_per_min", w),
+                                  fmt::format("{}{}, mean over {:.2g} s", prefix, k + 1, window_s),
+                                  fmt::format("lines lw 1.5 lc rgb '{}'", colour)});
   }
   f.panels.push_back(speeds);
   f.panels.push_back(errors);
 }
 
-Figure WinchFigure() {
+Figure WinchFigure(double window_s) {
   Figure f = TimeFigure("Winch speeds: instructed (dashed) and measured, per group");
-  WinchPanels(f, "tension", "T", 1);
-  WinchPanels(f, "mooring", "M", 5);
+  WinchPanels(f, "tension", "T", 1, window_s);
+  WinchPanels(f, "mooring", "M", 5, window_s);
   return f;
 }
 
-Figure SyncFigure() {
-  Figure f = TimeFigure("Synchronisation errors");
-  f.height_px_per_panel = 360;
-  f.panels = {Panel{"sync error (m/min)",
-                    {Curve{"sync_error_tension_m_per_min", "tension winches", "lines lw 1 lc rgb '#0072b2'"},
-                     Curve{"sync_error_mooring_m_per_min", "mooring winches", "lines lw 1 lc rgb '#d55e00'"}}}};
+Panel SyncPanel(const char* group, const char* column, const char* colour, double window_s) {
+  return Panel{fmt::format("{} winches\nsync error (m/min)", group),
+               {Curve{fmt::format("sync_error_{}_m_per_min", column), "each sample", kSampleStyle},
+                Curve{fmt::format("sync_error_{}_mean_m_per_min", column), fmt::format("mean over {:.2g} s", window_s),
+                      fmt::format("lines lw 1.5 lc rgb '{}'", colour)}}};
+}
+
+Figure SyncFigure(double window_s) {
+  Figure f = TimeFigure("Synchronisation errors (the spread of each group's speeds)");
+  f.panels = {SyncPanel("tension", "tension", "#0072b2", window_s),
+              SyncPanel("mooring", "mooring", "#d55e00", window_s)};
   return f;
 }
 
@@ -595,14 +665,14 @@ RunReportFiles WriteRunReport(const RunReportInput& in, const fs::path& out_dir)
       const fs::path attitude_csv = out_dir / "attitude.csv", figures_csv = out_dir / "figures.csv";
       WriteAttitudeCsv(columns, in.limits, attitude_csv);
       WriteFiguresCsv(columns, in, figures_csv);
-      Figure figures[] = {DepthFigure(in.limits), SpeedErrorFigure(in.limits), AttitudeFigure(in.limits), WinchFigure(),
-                          SyncFigure()};
+      Figure figures[] = {DepthFigure(in.limits), SpeedErrorFigure(in.limits), AttitudeFigure(in.limits, columns),
+                          WinchFigure(SmoothingWindowS(columns)), SyncFigure(SmoothingWindowS(columns))};
       static_assert(std::size(figures) == std::size(kReportFigures));
       for (Figure& fig : figures) {
         MarkCommands(fig, in.commands);
         MarkFaults(fig, in.faults, in.simulated_s);
       }
-      const fs::path sources[] = {figures_csv, figures_csv, attitude_csv, figures_csv, in.series_csv};
+      const fs::path sources[] = {figures_csv, figures_csv, attitude_csv, figures_csv, figures_csv};
       for (std::size_t i = 0; i < slots.size(); ++i) {
         const fs::path png = out_dir / slots[i].file;
         RenderPng(figures[i], sources[i], png);

@@ -121,10 +121,13 @@ inline constexpr const char* kReportFigures[] = {"depth.png", "speed_error.png",
 ///      speed_error.png: the speed error in the cruise phase (the true depth rate over 2 s
 ///        against the commanded speed, %) and its running mean of magnitudes, the quantity the
 ///        verdict judges, against +-limits.speed_error_avg_pct;
-///      attitude.png: heel and trim against the safety range and the hard limits;
+///      attitude.png: heel and trim against the safety range and the hard limits, the legend
+///        naming their largest magnitude;
 ///      winch_speeds.png: per winch group (tension T1-T4, mooring M1-M4) the instructed and
-///        measured speeds, and below each the measured minus the instructed speed;
-///      sync_errors.png: the synchronisation errors of the two groups;
+///        measured speeds, and below each the measured minus the instructed speed (every
+///        sample grey, each winch's mean over 1/250 of the run in its colour);
+///      sync_errors.png: the synchronisation errors of the two groups, a panel each (every
+///        sample grey, the mean over the same window);
 ///    figures.csv holds the columns these figures draw (the planned depth without the rows
 ///    before hil-master's first plan, the depth, speed and winch speed errors, the
 ///    limits as constant columns) and attitude.csv the heel and trim columns with the attitude
