@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -25,6 +26,7 @@
 #include "interfaces/dds/dds.hpp"
 #include "interfaces/dds/domain_lease.hpp"
 #include "interfaces/file/write_file.hpp"
+#include "interfaces/node/build_info.hpp"
 #include "interfaces/node/lockstep.hpp"
 #include "interfaces/node/node.hpp"
 #include "interfaces/time/clock.hpp"
@@ -53,6 +55,15 @@ struct RunError : std::runtime_error {
   RunError(const std::string& m, int code) : std::runtime_error(m), exit_code(code) {}
   int exit_code;
 };
+
+// "YYYY-MM-DD hh:mm:ss UTC" of a wall-clock time in ns since 1970.
+std::string UtcDate(std::int64_t unix_ns) {
+  const std::time_t secs = static_cast<std::time_t>(unix_ns / 1'000'000'000);
+  std::tm tm{};
+  char text[32] = "unknown";
+  if (::gmtime_r(&secs, &tm) != nullptr) std::strftime(text, sizeof(text), "%Y-%m-%d %H:%M:%S UTC", &tm);
+  return text;
+}
 
 std::string Expand(std::string s, const std::map<std::string, std::string>& vars) {
   for (const auto& [k, v] : vars) {
@@ -83,6 +94,10 @@ class Run {
 
   int Execute() {
     const time::Stopwatch wall(mono_);
+    // The run's wall-clock start, read once with the monotonic clock beside it: the summary's and
+    // the report's date, and the wall-clock time of rig time 0 (Time0WallNs), the CAN log's.
+    start_wall_ns_ = time::ToWire(time::WallClock{}.Now());
+    start_mono_ns_ = time::ToWire(mono_.Now());
     Prepare();
     try {
       StartNodes();
@@ -250,7 +265,9 @@ class Run {
           {"out", fs::absolute(out_).string()},
           {"truth_period", FormatG(rig_.truth_period_s)},
           {"panel_port", std::to_string(a_.panel_port)},
-          {"foxglove_port", std::to_string(a_.foxglove_port)}};
+          {"foxglove_port", std::to_string(a_.foxglove_port)},
+          {"start_ns", std::to_string(start_wall_ns_)},
+          {"time0_wall_ns", std::to_string(Time0WallNs())}};
       if (!r.external) {
         const std::string exe = FindProgram(r.exec);
         if (exe.empty())
@@ -632,6 +649,7 @@ class Run {
     if (progress_tty_) std::printf("\r\033[K");
     std::printf("%s\n", line.c_str());
     std::fflush(stdout);
+    commands_.push_back({sample_time.count(), m});
     commands_log_.push_back({{"command", config::MissionStepName(m.kind)},
                              {"t_s", sample_time.count() * 1e-9},
                              {"accepted", static_cast<bool>(a.accepted)},
@@ -949,7 +967,10 @@ class Run {
                            {"external", n.cfg.external},
                            {"exit", n.exit ? n.exit->ToString() : std::string("external")},
                            {"peak_rss_bytes", n.peak_rss}};
-    j["wall"] = {{"real_time_factor", wall_s_ > 0 ? sim_time_s_ / wall_s_ : 0.0}, {"nodes", nodes}};
+    j["wall"] = {{"real_time_factor", wall_s_ > 0 ? sim_time_s_ / wall_s_ : 0.0},
+                 {"start_unix_ns", start_wall_ns_},
+                 {"time0_wall_ns", Time0WallNs()},
+                 {"nodes", nodes}};
 
     JUnitSuite suite;
     suite.name = scenario_.name;
@@ -1041,7 +1062,20 @@ class Run {
     report::RunReportInput in;
     in.scenario_name = scenario_.name;
     in.scenario_file = scenario_path_;
+    in.rig_version = build::Version();
+    in.rig_commit = build::Commit();
+    in.date = UtcDate(start_wall_ns_);
+    char host[256] = {};
+    in.host = ::gethostname(host, sizeof(host) - 1) == 0 ? host : "unknown";
+    in.seed = scenario_.seed;
     in.mode = lockstep_mode_ ? "lockstep" : "realtime";
+    const config::Criteria& crit = scenario_.criteria;
+    in.limits = {crit.final_depth_error_m,
+                 crit.speed_error_avg_pct,
+                 crit.heel_max_deg,
+                 crit.trim_max_deg,
+                 params_.planner.safe_heel_rad * kDegPerRad,
+                 params_.planner.safe_trim_rad * kDegPerRad};
     in.passed = passed;
     in.simulated_s = sim_time_s_;
     in.wall_s = wall_s_;
@@ -1093,6 +1127,13 @@ class Run {
         if (!e.active && std::isnan(rf.ended_s)) rf.ended_s = series_s(e.sample_time_ns);
       }
       in.faults.push_back(rf);
+    }
+    for (const auto& [t_ns, m] : commands_) {
+      std::string text = config::MissionStepName(m.kind);
+      if (m.kind == config::MissionStep::Kind::kStart)
+        text += " " + FormatG(m.target_depth_m) + " m at " + FormatG(m.speed_m_per_min) + " m/min";
+      const bool start = m.kind == config::MissionStep::Kind::kStart;
+      in.commands.push_back({series_s(t_ns), text, start ? m.speed_m_per_min : 0.0, start ? m.target_depth_m : 0.0});
     }
     in.series_csv = fs::path(out_) / "series.csv";
     try {
@@ -1168,6 +1209,13 @@ class Run {
   static constexpr std::uint32_t kAlarmLockstepStuck = 90;  ///< a node's lockstep watchdog (docs/icd.md, "Alarms")
   std::map<std::string, std::string> stuck_;                ///< per node: its watchdog alarm's text
   Json commands_log_ = Json::array();
+  std::vector<std::pair<std::int64_t, config::MissionStep>> commands_;  ///< sent: sample time (ns), the step
+  std::int64_t start_wall_ns_ = 0;                                      ///< the run's wall-clock start, ns since 1970
+  std::int64_t start_mono_ns_ = 0;  ///< CLOCK_MONOTONIC when start_wall_ns_ was read
+  /// The wall-clock time of rig time 0: the start in lockstep (simulated time starts at 0); in
+  /// real time, where rig time is CLOCK_MONOTONIC, the wall-clock time of its 0. can.log's
+  /// stamps are rig time plus this, and the recording's CAN channel takes it off again.
+  std::int64_t Time0WallNs() const { return lockstep_mode_ ? start_wall_ns_ : start_wall_ns_ - start_mono_ns_; }
   std::uint64_t command_id_ = 0;
   std::vector<std::string> failures_;
   bool death_seen_ = false, config_error_ = false, progress_tty_ = false;

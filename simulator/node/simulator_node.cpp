@@ -19,6 +19,17 @@ using std::chrono::nanoseconds;
 
 enum Token : dds_attach_t { kDone = 1 };
 
+// What the CAN log adds to the plant's time (docs/icd.md, "CAN log"): the wall-clock time of
+// rig time 0, as --can-log-start gives it (hil-rig passes its own reading, so that it can take
+// the offset off again); without it, read once here: in lockstep the node's start (simulated
+// time starts at 0), in real time the wall clock less the monotonic one.
+std::int64_t CanLogOffsetNs(const SimulatorOptions& o, const time::Clock& mono, const time::Clock& wall) {
+  if (o.can_log_start_ns >= 0) return o.can_log_start_ns;
+  if (o.mode == node::Mode::kLockstep) return time::ToWire(wall.Now());
+  const std::int64_t w = time::ToWire(wall.Now());
+  return w - time::ToWire(mono.Now());
+}
+
 }  // namespace
 
 SimulatorNode::SimulatorNode(const SimulatorOptions& o, const config::Params& p, const config::Scenario& sc,
@@ -57,7 +68,11 @@ SimulatorNode::SimulatorNode(const SimulatorOptions& o, const config::Params& p,
   }
   // Real time: frames are handled on a receive thread as they arrive (a SYNC is answered at
   // once). Lockstep: the plant loop reads the bus itself while it waits (no thread hand-off).
-  if (!o.can_log.empty()) drives_.EnableLog(o.can_log);
+  if (!o.can_log.empty()) {
+    const std::int64_t offset = CanLogOffsetNs(o, mono_, wall_);
+    drives_.EnableLog(o.can_log, offset);
+    spdlog::info("CAN log {}: stamped with the plant's time plus {} ns", o.can_log, offset);
+  }
   if (o.mode == node::Mode::kRealTime) {
     rx_.emplace(*bus_, [this](const can::CanFrame& f) {
       if (!probe_.enabled()) return drives_.OnFrame(f);
