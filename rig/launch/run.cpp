@@ -32,6 +32,7 @@
 #include "interfaces/time/clock.hpp"
 #include "interfaces/time/deadline.hpp"
 #include "interfaces/time/step_clock.hpp"
+#include "rig/record/can_channel.hpp"
 #include "rig/launch/junit.hpp"
 #include "rig/launch/output.hpp"
 #include "rig/launch/process.hpp"
@@ -117,7 +118,29 @@ class Run {
       have_verdict_ = true;
     }
     wall_s_ = wall.ElapsedSeconds();
+    AddCanToRecording();
     return Report();
+  }
+
+  // The CAN bus into the recording: the simulator's can.log as channel can/plant of the
+  // monitor's recording.mcap (rig/record/can_channel.hpp), its stamps less the wall-clock time of
+  // rig time 0 they were given. Both files are the built-in rig file's; a rig file that writes
+  // them elsewhere, or a run without them, keeps its recording as it is.
+  void AddCanToRecording() {
+    const fs::path mcap = fs::path(out_) / "recording.mcap", log = fs::path(out_) / "can.log";
+    std::error_code ec;
+    if (!fs::is_regular_file(mcap, ec) || !fs::is_regular_file(log, ec)) return;
+    const time::Stopwatch took(mono_);
+    record::CanChannelsResult r;
+    if (const record::Status st =
+            record::AddCanChannels(mcap.string(), {{log.string(), "plant", Time0WallNs()}}, can::kSyncPeriodNs, &r);
+        !st) {
+      Fail(st.message());
+      return;
+    }
+    std::printf("recording: %llu CAN frames of can.log added as channel can/plant (%llu messages) in %.1f s\n",
+                static_cast<unsigned long long>(r.frames), static_cast<unsigned long long>(r.batches),
+                took.ElapsedSeconds());
   }
 
  private:

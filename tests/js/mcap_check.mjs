@@ -222,7 +222,8 @@ if (canLog) {
   for (const [, batches] of decoded)
     for (const b of batches)
       for (const f of b.frames) {
-        const id = f.extended ? f.id.toString(16).toUpperCase().padStart(8, "0") : f.id.toString(16).toUpperCase().padStart(3, "0");
+        const wide = f.extended || f.error; // candump: 8 hex digits for 29-bit ids and error frames
+        const id = f.id.toString(16).toUpperCase().padStart(wide ? 8 : 3, "0");
         fromMcap.push(f.remote ? `${id}#R` : `${id}#${hex(f.data.slice(0, f.dlc))}`);
       }
   if (fromMcap.length !== fromLog.length) fail(`the CAN channels hold ${fromMcap.length} frames, ${canLog} ${fromLog.length}`);

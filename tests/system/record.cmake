@@ -1,6 +1,8 @@
 # Recordings (label system). Included from tests/CMakeLists.txt after rig.cmake.
-#   record_default_mcap   the default run's MCAP read by @mcap/core: a channel and a schema per
-#                         topic, counts equal to hil-monitor's own, log times never go back
+#   record_default_mcap   the default run's MCAP read by @mcap/core's streaming and indexed
+#                         readers, every message decoded by @foxglove/omgidl-serialization:
+#                         counts equal to hil-monitor's own, log times never go back, the
+#                         metadata and attachments, the can/plant channel equal to can.log
 #   record_kill_monitor   hil-monitor killed by SIGKILL mid-run: its file still reads back
 #   record_foreign_mcap   hil-rig replay of a file @mcap/core wrote, with zstd and lz4 chunks
 #   foxglove_live         a @foxglove/ws-protocol client on hil-monitor's Foxglove WebSocket,
@@ -15,6 +17,7 @@ endif()
 add_test(NAME record_default_mcap
          COMMAND ${HIL_NODE_JS} mcap_check.mjs ${HIL_RIG_RUNS}/default-1/recording.mcap
                  --counts ${HIL_RIG_RUNS}/default-1/recording.mcap.counts.json
+                 --can-log ${HIL_RIG_RUNS}/default-1/can.log
          WORKING_DIRECTORY ${HIL_JS_DIR})
 set_tests_properties(record_default_mcap PROPERTIES LABELS system FIXTURES_REQUIRED rig_default TIMEOUT 300)
 add_test(NAME record_kill_monitor
