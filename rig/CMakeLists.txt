@@ -71,7 +71,8 @@ add_library(hil_launch launch/rig_config.cpp launch/process.cpp launch/junit.cpp
             launch/test_folder.cpp launch/replay.cpp ${HIL_RIG_YAML_CPP})
 target_include_directories(hil_launch PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hil_launch PUBLIC hil_node hil_file hil_verdict_channel hil_scenario hil_idl hil_run_report nlohmann_json::nlohmann_json
-                      hil_record hil_topic_recorder hil_can_channel hil_dds_cdr hil_dds_json hil_domain_lease)
+                      hil_record hil_topic_recorder hil_can_channel hil_dds_cdr hil_dds_json hil_domain_lease
+                      hil_can_frames_idl)
 target_link_libraries(hil-rig PRIVATE hil_launch)
 
 # Every node next to the others, where hil-rig looks for them (build/bin).

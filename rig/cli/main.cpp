@@ -193,12 +193,12 @@ int main(int argc, char** argv) {
   rp->add_option("--dds-profile", replay.dds_profile, "Cyclone configuration: loopback, multihost or an XML file")
       ->capture_default_str();
   auto* rp_log = rp->add_option("--can-log", replay.can_log,
-                                "a candump -l log (e.g. the run's can.log) whose frames are sent with the messages, "
-                                "on the same time base");
-  auto* rp_can =
-      rp->add_option("--can", replay.can_uri, "CAN transport for --can-log: virtual://, udp:// or socketcan://");
+                                "send the frames of this candump -l log instead of the recording's can/ channel "
+                                "(on the recording's time base)");
+  auto* rp_can = rp->add_option("--can", replay.can_uri,
+                                "send the recording's CAN frames (its can/ channel, or --can-log's) here: "
+                                "virtual://, udp:// or socketcan://");
   rp_log->needs(rp_can);
-  rp_can->needs(rp_log);
   rp->add_option("--topics", replay.topics,
                  "replay only these topics, comma-separated (e.g. hil/ground_truth,hil/alarm)")
       ->delimiter(',');

@@ -19,8 +19,11 @@
 #include <stdexcept>
 #include <vector>
 
+#include <dds/dds.h>
 #include "interfaces/can/bus.hpp"
 #include "interfaces/can/candump_log.hpp"
+
+#include "can_frames.h"
 #include "interfaces/dds/cdr.hpp"
 #include "interfaces/dds/dds.hpp"
 #include "interfaces/time/clock.hpp"
@@ -134,15 +137,26 @@ std::string TopicList() {
 
 // --- the CAN log --------------------------------------------------------------------------------
 
-/// The frames of a candump -l log, line by line (blank lines and error frames skipped: a bus
-/// cannot send an error frame).
-class CanLog {
+/// Frames to send, in the order of their times (error frames skipped: a bus cannot send one).
+class FrameSource {
+ public:
+  virtual ~FrameSource() = default;
+  /// The next frame; false at the end. Throws bad input for a malformed frame.
+  virtual bool Next(can::CanFrame& f) = 0;
+  /// Error frames skipped so far.
+  std::uint64_t error_frames() const { return error_frames_; }
+
+ protected:
+  std::uint64_t error_frames_ = 0;
+};
+
+/// The frames of a candump -l log, line by line (blank lines skipped).
+class CanLog final : public FrameSource {
  public:
   explicit CanLog(const std::string& path) : path_(path), in_(path) {
     if (!in_) BadInput("--can-log: cannot open '" + path + "': " + std::strerror(errno));
   }
-  /// The next frame; false at the end. Throws bad input for a malformed line.
-  bool Next(can::CanFrame& f) {
+  bool Next(can::CanFrame& f) override {
     while (std::getline(in_, line_)) {
       ++line_no_;
       if (line_.find_first_not_of(" \t\r") == std::string::npos) continue;
@@ -161,14 +175,70 @@ class CanLog {
     if (in_.bad()) BadInput("'" + path_ + "': read error after line " + std::to_string(line_no_));
     return false;
   }
-  std::uint64_t error_frames() const { return error_frames_; }
 
  private:
   std::string path_;
   std::ifstream in_;
   std::string line_;
   std::uint64_t line_no_ = 0;
-  std::uint64_t error_frames_ = 0;
+};
+
+/// The frames of a recording's CAN channel (hil::CanFrames batches, rig/record/can_channel.hpp),
+/// each with its receive time as its time.
+class RecordedCan final : public FrameSource {
+ public:
+  RecordedCan(const std::string& path, std::uint16_t channel) : path_(path), channel_(channel) {
+    if (const record::Status st = r_.Open(path); !st) BadInput(st.message());
+  }
+  ~RecordedCan() override { Free(); }
+  RecordedCan(const RecordedCan&) = delete;
+  RecordedCan& operator=(const RecordedCan&) = delete;
+
+  bool Next(can::CanFrame& f) override {
+    for (;;) {
+      while (next_ < batch_.frames._length) {
+        const hil_CanFrame& c = batch_.frames._buffer[next_++];
+        if (c.error) {
+          ++error_frames_;
+          continue;
+        }
+        f = can::CanFrame{};
+        f.id = c.extended ? (c.id & can::kEffMask) | can::kEffFlag : (c.id & can::kSffMask);
+        if (c.remote) f.id |= can::kRtrFlag;
+        f.dlc = c.dlc > 8 ? 8 : c.dlc;
+        for (int i = 0; i < f.dlc; ++i) f.data[i] = c.data[i];
+        f.stamp_ns = c.receive_time_ns;
+        return true;
+      }
+      record::McapMessage m;
+      do {
+        if (!r_.Next(m)) {
+          if (!r_.status()) BadInput(r_.status().message());
+          return false;
+        }
+      } while (m.channel_id != channel_);
+      Free();
+      std::string why;
+      if (!dds::ReadCdr(Bytes(m), &batch_, &hil_CanFrames_desc, &why))
+        BadInput("'" + path_ + "': the CAN batch at byte offset " + std::to_string(m.offset) + " (sequence " +
+                 std::to_string(m.sequence) + ") does not decode: " + why);
+      decoded_ = true;
+      next_ = 0;
+    }
+  }
+
+ private:
+  void Free() {
+    if (decoded_) dds_sample_free(&batch_, &hil_CanFrames_desc, DDS_FREE_CONTENTS);
+    batch_ = hil_CanFrames{};
+    decoded_ = false;
+  }
+  std::string path_;
+  std::uint16_t channel_;
+  record::McapReader r_;
+  hil_CanFrames batch_{};
+  bool decoded_ = false;
+  std::uint32_t next_ = 0;
 };
 
 // --- the replay ---------------------------------------------------------------------------------
@@ -215,7 +285,7 @@ class Replay {
   int Execute() {
     CheckArguments();
     ScanRecording();
-    if (!a_.can_log.empty()) ScanCanLog();
+    if (!a_.can_uri.empty()) ScanCanLog();
     TimeBase();
     OpenOutputs();
     Announce();
@@ -234,9 +304,8 @@ class Replay {
       BadInput("--speed: value '" + FormatG(a_.speed) + "' is out of range; expected a speed factor in [0.1, 1000]");
     if (!(a_.wait_readers_s >= 0.0 && a_.wait_readers_s <= 60.0))
       BadInput("--wait-readers: value '" + FormatG(a_.wait_readers_s) + "' is out of range; expected 0..60 s");
-    if (a_.can_log.empty() != a_.can_uri.empty())
-      BadInput(a_.can_log.empty() ? "--can: '" + a_.can_uri + "' needs --can-log FILE (the frames to send)"
-                                  : "--can-log: '" + a_.can_log + "' needs --can URI (where to send its frames)");
+    if (!a_.can_log.empty() && a_.can_uri.empty())
+      BadInput("--can-log: '" + a_.can_log + "' needs --can URI (where to send its frames)");
     try {
       dds_config_ = dds::DdsConfig{a_.domain, a_.dds_profile};
       (void)dds::ProfileXml(dds_config_);  // validates, and reads a profile file
@@ -266,7 +335,10 @@ class Replay {
     if (it != channel_topic_.end()) return it->second;
     const record::McapChannel& ch = r.channels().at(id);
     int t = TopicIndex(ch.topic);
-    if (t < 0) {
+    if (IsCanChannel(r, ch)) {
+      if (can_channel_ == 0) can_channel_ = id;  // the first: its frames go to --can
+      t = -1;
+    } else if (t < 0) {
       std::printf("note: channel %u ('%s') is not one of the recorded rig topics: not replayed\n", ch.id,
                   ch.topic.c_str());
     } else if (!topics_[static_cast<std::size_t>(t)].selected) {
@@ -308,14 +380,32 @@ class Replay {
     }
   }
 
+  static bool IsCanChannel(const record::McapReader& r, const record::McapChannel& ch) {
+    const auto s = r.schemas().find(ch.schema_id);
+    return ch.topic.rfind("can/", 0) == 0 && ch.message_encoding == "cdr" && s != r.schemas().end() &&
+           s->second.name == "hil::CanFrames";
+  }
+
+  /// Where the frames come from: --can-log, or the recording's CAN channel.
+  std::unique_ptr<FrameSource> Frames() const {
+    if (!a_.can_log.empty()) return std::make_unique<CanLog>(a_.can_log);
+    return std::make_unique<RecordedCan>(a_.file, can_channel_);
+  }
+  std::string FramesName() const {
+    return a_.can_log.empty() ? "the recording's can/ channel" : "'" + a_.can_log + "'";
+  }
+
   void ScanCanLog() {
-    CanLog log(a_.can_log);
+    if (a_.can_log.empty() && can_channel_ == 0)
+      BadInput("--can: '" + a_.file +
+               "' has no CAN channel (can/<bus>, hil::CanFrames); give --can-log FILE for the frames to send");
+    const std::unique_ptr<FrameSource> log = Frames();
     can::CanFrame f;
-    while (!Interrupted() && log.Next(f)) {
+    while (!Interrupted() && log->Next(f)) {
       can_.Add(f.stamp_ns);
       ++frames_in_file_;
     }
-    can_error_frames_ = log.error_frames();
+    can_error_frames_ = log->error_frames();
   }
 
   /// The time line: t0 = the first time of either stream; a stretch of more than kMaxGapNs
@@ -374,7 +464,7 @@ class Replay {
         throw ReplayError(std::string("DDS: ") + e.what(), 1);
       }
     }
-    if (!a_.can_log.empty()) {
+    if (!a_.can_uri.empty()) {
       can::OpenResult r = can::OpenBus(a_.can_uri);
       if (!r.bus) BadInput("--can: " + r.error);
       bus_ = std::move(r.bus);
@@ -389,10 +479,10 @@ class Replay {
         a_.file.c_str(), library_.empty() ? "an unnamed library" : library_.c_str(), truncated_ ? ", cut short" : "",
         static_cast<unsigned long long>(messages_in_file_), n_topics, span_ * 1e-9, FormatG(a_.speed).c_str(),
         a_.domain, a_.dds_profile.c_str());
-    if (!a_.can_log.empty())
+    if (!a_.can_uri.empty())
       std::printf(
-          "  and %llu CAN frames of '%s' on %s%s\n", static_cast<unsigned long long>(frames_in_file_),
-          a_.can_log.c_str(), a_.can_uri.c_str(),
+          "  and %llu CAN frames of %s on %s%s\n", static_cast<unsigned long long>(frames_in_file_),
+          FramesName().c_str(), a_.can_uri.c_str(),
           can_error_frames_ ? (" (" + std::to_string(can_error_frames_) + " error frames not sent)").c_str() : "");
     for (const std::string& name : a_.topics)
       if (topics_[static_cast<std::size_t>(TopicIndex(name))].in_file == 0)
@@ -451,8 +541,8 @@ class Replay {
   void Play() {
     record::McapReader r;
     if (const record::Status st = r.Open(a_.file); !st) BadInput(st.message());
-    std::optional<CanLog> log;
-    if (bus_) log.emplace(a_.can_log);
+    std::unique_ptr<FrameSource> log;
+    if (bus_) log = Frames();
     record::McapMessage m;
     can::CanFrame f;
     int topic = -1;
@@ -574,6 +664,7 @@ class Replay {
   time::MonotonicClock clock_;
   Nanoseconds start_{0}, last_progress_{0};
   std::unique_ptr<can::CanBus> bus_;
+  std::uint16_t can_channel_ = 0;  ///< the recording's CAN channel (0: none)
 };
 
 }  // namespace

@@ -5,6 +5,7 @@
 #                         metadata and attachments, the can/plant channel equal to can.log
 #   record_kill_monitor   hil-monitor killed by SIGKILL mid-run: its file still reads back
 #   record_foreign_mcap   hil-rig replay of a file @mcap/core wrote, with zstd and lz4 chunks
+#   replay_recorded_can   hil-rig replay --can sends the recording's can/plant channel whole
 #   foxglove_live         a @foxglove/ws-protocol client on hil-monitor's Foxglove WebSocket,
 #                         during a real-time and a lockstep run
 # They need node and `npm ci --prefix tests/js` (rig/setup.sh test does it); record_foreign_mcap
@@ -31,6 +32,10 @@ add_test(NAME record_foreign_mcap
                  ${PROJECT_SOURCE_DIR}/idl/hil.idl ${HIL_JS_DIR} ${HIL_RIG_RUNS}/foreign-mcap {domain})
 set_tests_properties(record_foreign_mcap PROPERTIES LABELS system TIMEOUT 120 FIXTURES_REQUIRED rig_clean)
 
+add_test(NAME replay_recorded_can
+         COMMAND ${HIL_LEASE} bash ${CMAKE_CURRENT_SOURCE_DIR}/system/replay_recorded_can.sh $<TARGET_FILE:hil-rig>
+                 ${HIL_SHORT_DIVE} ${HIL_RIG_RUNS}/replay-can {domain})
+set_tests_properties(replay_recorded_can PROPERTIES LABELS system TIMEOUT 120 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean)
 add_test(NAME foxglove_live
          COMMAND ${HIL_LEASE} bash ${CMAKE_CURRENT_SOURCE_DIR}/system/foxglove_live.sh $<TARGET_FILE:hil-rig>
                  ${HIL_SHORT_DIVE} ${HIL_JS_DIR} ${HIL_RIG_RUNS}/foxglove {domain})
@@ -65,3 +70,6 @@ hil_bad_input(replay_unknown_topic "--topics;'hil/lockstep_tick';expected a comm
               ${HIL_RIG} replay ${HIL_SHORT_DIVE} --topics hil/ground_truth,hil/lockstep_tick)
 hil_bad_input(replay_can_log_without_can "--can-log;requires --can" ${HIL_RIG} replay ${HIL_SHORT_DIVE}
               --can-log ${HIL_SHORT_DIVE})
+hil_bad_input(replay_can_without_channel "foreign_zstd_lz4.mcap;has no CAN channel;--can-log"
+              ${HIL_RIG} replay ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/mcap_reader/foreign_zstd_lz4.mcap
+              --can udp://21890@127.0.0.1:21891)

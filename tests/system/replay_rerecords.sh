@@ -120,9 +120,11 @@ def messages(path):
         yield r["topic"], r["log_time"], r["message"], r["cdr"]
 
 def count(path):
+    """Messages per topic, less the CAN channel hil-rig adds after the run (not the monitor's)."""
     c = {}
     for t, _, _, _ in messages(path):
-        c[t] = c.get(t, 0) + 1
+        if not t.startswith("can/"):
+            c[t] = c.get(t, 0) + 1
     return c
 
 def nonzero(path):
@@ -188,32 +190,7 @@ for line in sys.stdin:
 ' "$offset_ns" >"$out/can_head.log"
 awk '{print $3}' "$out/can_head.log" >"$out/can_expected.txt"
 port_tx=$((20000 + 4 * d_replay)) port_rx=$((20001 + 4 * d_replay))  # the UDP pair of the replay domain, where no rig runs
-python3 - "$port_rx" "$out/can_received.txt" 3000 >"$out/can_listener.out" 2>&1 <<'EOF' &
-import socket, struct, sys, time
-port, path, want = int(sys.argv[1]), sys.argv[2], int(sys.argv[3])
-s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-s.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4 << 20)
-s.bind(("127.0.0.1", port))
-s.settimeout(0.5)
-print("listening", flush=True)
-frames, deadline = [], time.monotonic() + 60
-while len(frames) < want and time.monotonic() < deadline:
-    try:
-        d, _ = s.recvfrom(2048)
-    except socket.timeout:
-        continue
-    at = 5  # cannelloni: version, op code, sequence, count (u16 BE), then the frames
-    for _ in range(struct.unpack_from(">H", d, 3)[0]):
-        cid, n = struct.unpack_from(">IB", d, at)
-        at += 5
-        ident = "%08X" % (cid & 0x1FFFFFFF) if cid & 0x80000000 else "%03X" % (cid & 0x7FF)
-        if cid & 0x40000000:
-            frames.append(ident + "#R")
-        else:
-            frames.append(ident + "#" + d[at:at + n].hex().upper())
-            at += n
-open(path, "w").write("".join(f + "\n" for f in frames))
-EOF
+python3 "$(dirname "$0")/can_listener.py" "$port_rx" "$out/can_received.txt" 3000 >"$out/can_listener.out" 2>&1 &
 rx_pid=$!
 deadline=$((SECONDS + 30))
 until grep -q listening "$out/can_listener.out" 2>/dev/null; do
