@@ -131,6 +131,7 @@ class Run {
     std::error_code ec;
     if (!fs::is_regular_file(mcap, ec) || !fs::is_regular_file(log, ec)) return;
     const time::Stopwatch took(mono_);
+    const std::uintmax_t before = fs::file_size(mcap, ec);
     record::CanChannelsResult r;
     if (const record::Status st =
             record::AddCanChannels(mcap.string(), {{log.string(), "plant", Time0WallNs()}}, can::kSyncPeriodNs, &r);
@@ -138,9 +139,12 @@ class Run {
       Fail(st.message());
       return;
     }
-    std::printf("recording: %llu CAN frames of can.log added as channel can/plant (%llu messages) in %.1f s\n",
-                static_cast<unsigned long long>(r.frames), static_cast<unsigned long long>(r.batches),
-                took.ElapsedSeconds());
+    const std::uintmax_t after = fs::file_size(mcap, ec);
+    std::printf(
+        "recording: %llu CAN frames of can.log added as channel can/plant (%llu messages) in %.1f s: %.1f MB, "
+        "%.1f MB of them the monitor's\n",
+        static_cast<unsigned long long>(r.frames), static_cast<unsigned long long>(r.batches), took.ElapsedSeconds(),
+        static_cast<double>(after) * 1e-6, static_cast<double>(before) * 1e-6);
   }
 
  private:
