@@ -32,12 +32,12 @@
 #include "interfaces/time/clock.hpp"
 #include "interfaces/time/deadline.hpp"
 #include "interfaces/time/step_clock.hpp"
-#include "rig/record/can_channel.hpp"
 #include "rig/launch/junit.hpp"
 #include "rig/launch/output.hpp"
 #include "rig/launch/process.hpp"
 #include "rig/launch/rig_config.hpp"
 #include "rig/monitor/verdict_channel.hpp"
+#include "rig/record/can_channel.hpp"
 #include "rig/report/run_report.hpp"
 
 namespace hil::rig {

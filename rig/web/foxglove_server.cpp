@@ -333,7 +333,8 @@ FoxgloveServer::FoxgloveServer(FoxgloveServerConfig config) : impl_(std::make_un
   nlohmann::json channels = nlohmann::json::array();
   for (const FoxgloveChannel& c : m.cfg.channels) {
     if (!ids.insert(c.id).second)
-      throw FoxgloveServerError("Foxglove server: channel id " + std::to_string(c.id) + " given twice");
+      throw FoxgloveServerError(FoxgloveServerError::Setting::kChannels,
+                                "Foxglove server: channel id " + std::to_string(c.id) + " given twice");
     channels.push_back({{"id", c.id},
                         {"topic", c.topic},
                         {"encoding", c.encoding},
@@ -350,15 +351,18 @@ FoxgloveServer::FoxgloveServer(FoxgloveServerConfig config) : impl_(std::make_un
                         {"sessionId", std::to_string(::getpid())}});
   beast::error_code ec;
   const net::ip::address addr = net::ip::make_address(m.cfg.address, ec);
-  if (ec) throw FoxgloveServerError("'" + m.cfg.address + "' is not an IP address: " + ec.message());
+  if (ec)
+    throw FoxgloveServerError(FoxgloveServerError::Setting::kAddress,
+                              "'" + m.cfg.address + "' is not an IP address: " + ec.message());
   const tcp::endpoint ep(addr, m.cfg.port);
   m.acceptor.open(ep.protocol(), ec);
   if (!ec) m.acceptor.set_option(net::socket_base::reuse_address(true), ec);
   if (!ec) m.acceptor.bind(ep, ec);
   if (!ec) m.acceptor.listen(net::socket_base::max_listen_connections, ec);
   if (ec)
-    throw FoxgloveServerError("cannot listen on " + m.cfg.address + ":" + std::to_string(m.cfg.port) + ": " +
-                              ec.message());
+    throw FoxgloveServerError(
+        FoxgloveServerError::Setting::kPort,
+        "cannot listen on " + m.cfg.address + ":" + std::to_string(m.cfg.port) + ": " + ec.message());
   m.port = m.acceptor.local_endpoint().port();
   m.Accept();
   m.thread = std::thread([&m] { m.ioc.run(); });

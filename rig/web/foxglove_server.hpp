@@ -51,10 +51,15 @@ struct FoxgloveServerConfig {
   std::size_t queue_bytes = 16u << 20;  ///< frames queued per client before it loses them
 };
 
-/// Why a FoxgloveServer could not start (the address or port named).
+/// Why a FoxgloveServer could not start (the address or port named), and which setting was at fault.
 class FoxgloveServerError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  enum class Setting : std::uint8_t { kAddress, kPort, kChannels };
+  FoxgloveServerError(Setting s, const std::string& what) : std::runtime_error(what), setting_(s) {}
+  Setting setting() const { return setting_; }
+
+ private:
+  Setting setting_;
 };
 
 class FoxgloveServer {

@@ -46,10 +46,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   bool first = true;
   std::size_t count = 0;
   while (r.Next(m)) {
-    FUZZ_CHECK(first || m.offset > last);
+    // Offsets grow from record to record; the messages of one chunk share its offset, and their
+    // data (decompressed) may be larger than the file but never than a chunk may be.
+    FUZZ_CHECK(first || m.offset >= last);
     first = false;
     last = m.offset;
-    FUZZ_CHECK(m.offset < size && m.data.size() <= size - m.offset);
+    FUZZ_CHECK(m.offset < size && m.data.size() <= hil::record::kMaxChunkBytes);
     FUZZ_CHECK(r.channels().count(m.channel_id) == 1);
     FUZZ_CHECK(r.offset() <= size);
     ++count;

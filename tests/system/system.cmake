@@ -44,7 +44,7 @@ hil_bad_input(cli_flag_non_numeric "--speed;fast;expected" ${HIL_RIG} dive --spe
 hil_bad_input(cli_flag_out_of_range "--speed;9;expected" ${HIL_RIG} dive --speed 9)
 hil_bad_input(cli_flag_unknown "--sped;1.5;expected one of" ${HIL_RIG} dive --sped 1.5)
 hil_bad_input(cli_params_missing_file "--params;/nonexistent/params.yaml;does not exist. expected a parameter file" ${HIL_RIG} dive --params /nonexistent/params.yaml)
-hil_bad_input(cli_controller_bad "--controller;lqr;arbfnn-bsmc,pid" ${HIL_RIG} dive --controller lqr)
+hil_bad_input(cli_controller_bad "--controller;lqr;{arbfnn-bsmc, pid}" ${HIL_RIG} dive --controller lqr)
 
 add_test(NAME cli_help COMMAND hil-rig dive --help)
 set_tests_properties(cli_help PROPERTIES LABELS system PASS_REGULAR_EXPRESSION "--controller")

@@ -465,7 +465,9 @@ void MonitorNode::StartFoxglove() {
   try {
     foxglove_ = std::make_unique<web::FoxgloveServer>(std::move(c));
   } catch (const web::FoxgloveServerError& e) {
-    throw config::ConfigError(std::string("--foxglove-port: ") + e.what() + " (or --no-foxglove)");
+    const char* flag =
+        e.setting() == web::FoxgloveServerError::Setting::kAddress ? "--http-address" : "--foxglove-port";
+    throw config::ConfigError(std::string(flag) + ": " + e.what() + " (or --no-foxglove)");
   }
   spdlog::info("foxglove: {} (Foxglove: Open connection, Foxglove WebSocket)", foxglove_->url());
 }
