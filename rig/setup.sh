@@ -31,7 +31,8 @@ if ((${#missing[@]})); then
 fi
 
 # The panel's charting library (uPlot, rig/web/package-lock.json), copied into the build's web
-# root; and, for the tests, @mcap/core, playwright-core and ws (tests/js). From the npm registry.
+# root; and, for the tests, @mcap/core, @foxglove's MCAP, IDL, zstd, lz4 and WebSocket packages,
+# playwright-core and ws (tests/js). From the npm registry.
 npm ci --prefix rig/web --no-audit --no-fund
 [[ "$mode" == test ]] && npm ci --prefix tests/js --no-audit --no-fund
 

@@ -1,5 +1,7 @@
 #include "rig/web/foxglove_server.hpp"
 
+#include "rig/web/listen.hpp"
+
 #include <spdlog/spdlog.h>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/post.hpp>
@@ -349,20 +351,9 @@ FoxgloveServer::FoxgloveServer(FoxgloveServerConfig config) : impl_(std::make_un
                         {"supportedEncodings", nlohmann::json::array()},
                         {"metadata", nlohmann::json::object()},
                         {"sessionId", std::to_string(::getpid())}});
-  beast::error_code ec;
-  const net::ip::address addr = net::ip::make_address(m.cfg.address, ec);
-  if (ec)
-    throw FoxgloveServerError(FoxgloveServerError::Setting::kAddress,
-                              "'" + m.cfg.address + "' is not an IP address: " + ec.message());
-  const tcp::endpoint ep(addr, m.cfg.port);
-  m.acceptor.open(ep.protocol(), ec);
-  if (!ec) m.acceptor.set_option(net::socket_base::reuse_address(true), ec);
-  if (!ec) m.acceptor.bind(ep, ec);
-  if (!ec) m.acceptor.listen(net::socket_base::max_listen_connections, ec);
-  if (ec)
+  if (const std::optional<ListenError> e = Listen(m.acceptor, m.cfg.address, m.cfg.port))
     throw FoxgloveServerError(
-        FoxgloveServerError::Setting::kPort,
-        "cannot listen on " + m.cfg.address + ":" + std::to_string(m.cfg.port) + ": " + ec.message());
+        e->bad_address ? FoxgloveServerError::Setting::kAddress : FoxgloveServerError::Setting::kPort, e->message);
   m.port = m.acceptor.local_endpoint().port();
   m.Accept();
   m.thread = std::thread([&m] { m.ioc.run(); });

@@ -1,5 +1,7 @@
 #include "rig/web/panel_server.hpp"
 
+#include "rig/web/listen.hpp"
+
 #include <spdlog/spdlog.h>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/post.hpp>
@@ -623,19 +625,9 @@ PanelServer::PanelServer(PanelServerConfig config, PanelMessageHandler on_messag
   if (!std::filesystem::is_regular_file(m.cfg.web_root / "index.html", fec))
     throw PanelServerError(PanelServerError::Setting::kWebRoot,
                            "web root '" + m.cfg.web_root.string() + "' has no index.html");
-  beast::error_code ec;
-  const net::ip::address addr = net::ip::make_address(m.cfg.address, ec);
-  if (ec)
-    throw PanelServerError(PanelServerError::Setting::kAddress,
-                           "'" + m.cfg.address + "' is not an IP address: " + ec.message());
-  const tcp::endpoint ep(addr, m.cfg.port);
-  m.acceptor.open(ep.protocol(), ec);
-  if (!ec) m.acceptor.set_option(net::socket_base::reuse_address(true), ec);
-  if (!ec) m.acceptor.bind(ep, ec);
-  if (!ec) m.acceptor.listen(net::socket_base::max_listen_connections, ec);
-  if (ec)
-    throw PanelServerError(PanelServerError::Setting::kPort, "cannot listen on " + m.cfg.address + ":" +
-                                                                 std::to_string(m.cfg.port) + ": " + ec.message());
+  if (const std::optional<ListenError> e = Listen(m.acceptor, m.cfg.address, m.cfg.port))
+    throw PanelServerError(e->bad_address ? PanelServerError::Setting::kAddress : PanelServerError::Setting::kPort,
+                           e->message);
   m.port = m.acceptor.local_endpoint().port();
   const std::string p = std::to_string(m.port);
   m.origins = {"http://127.0.0.1:" + p, "http://localhost:" + p, "http://" + m.cfg.address + ":" + p,
