@@ -31,12 +31,14 @@ mission:
   - {at_s: 0.5, command: start, target_depth_m: 40.0, speed_m_per_min: 1.5}
 criteria: {final_depth_error_m: 100.0, require_cruise: false}
 YAML
-# The rig: the built-in one with SCHED_FIFO for the simulator and the controllers, and the
+# The rig: the built-in one with SCHED_FIFO for the simulator and the speed controller at the
+# priorities below (the built-in realtime_args, which give every node one, left out: this
+# benchmark compares the simulator's loop with cyclictest at the same priority), and the
 # simulator's latency record.
 python3 - "$here/rig/rig.yaml" "$out/rig.yaml" "$prio" "$out/simulator_latency.json" "$dur" <<'PY'
 import sys
 src, dst, prio, lat, dur = sys.argv[1:]
-text = open(src).read()
+text = "".join(l for l in open(src).read().splitlines(True) if not l.lstrip().startswith("realtime_args:"))
 def append_args(text, role, extra):
     """Appends `extra` to the end of a role's args list (the first ']' after its 'args:')."""
     at = text.index("args:", text.index(f"\n  {role}:"))
