@@ -45,7 +45,8 @@ YAML
 python3 - "$here/rig/rig.yaml" "$out/rig.yaml" "$prio" <<'PY'
 import sys
 src, dst, prio = sys.argv[1:]
-text = open(src).read()
+# The built-in realtime_args left out: this benchmark sets every role's priority itself.
+text = "".join(l for l in open(src).read().splitlines(True) if not l.lstrip().startswith("realtime_args:"))
 def append_args(text, role, extra):
     """Appends `extra` to the end of a role's args list (the first ']' after its 'args:')."""
     at = text.index("args:", text.index(f"\n  {role}:"))
