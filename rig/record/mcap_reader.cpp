@@ -317,6 +317,15 @@ bool McapReader::OpenChunk(std::uint64_t at) {
                            std::to_string(kMaxChunkBytes) + ")");
   const char* in = body_.data() + c.at();
   const auto in_size = static_cast<std::size_t>(records);
+  // Before the chunk's size is allocated: a frame that declares its content size (zstd and lz4
+  // writers do, this rig's and @mcap/core's) must declare the chunk's.
+  if (compression == "zstd") {
+    const unsigned long long declared = ZSTD_getFrameContentSize(in, in_size);
+    if (declared == ZSTD_CONTENTSIZE_ERROR) return Corrupt(at, "a zstd Chunk that is not a zstd frame");
+    if (declared != ZSTD_CONTENTSIZE_UNKNOWN && declared != size)
+      return Corrupt(at, "a zstd Chunk whose frame holds " + std::to_string(declared) + " bytes, not the " +
+                             std::to_string(size) + " it says");
+  }
   chunk_.resize(static_cast<std::size_t>(size));
   if (compression.empty()) {
     if (records != size)

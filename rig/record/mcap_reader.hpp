@@ -66,7 +66,7 @@ struct McapAttachment {
 /// killed writer if it claims at most this many bytes; a larger claim is corruption.
 inline constexpr std::uint64_t kMaxCutRecordBytes = 256ull << 20;
 /// The largest uncompressed chunk the reader accepts (larger is taken as corruption).
-inline constexpr std::uint64_t kMaxChunkBytes = 1ull << 30;
+inline constexpr std::uint64_t kMaxChunkBytes = 256ull << 20;
 
 /// Reads one MCAP file sequentially. Not thread-safe.
 class McapReader {

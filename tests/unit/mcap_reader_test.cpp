@@ -107,7 +107,7 @@ std::string DataEndRecord() { return Record(0x0F, std::string(4, '\0')); }
 // CRC that of the records unless `bad_crc`; `raw_records`, if given, stands for the compressed
 // bytes (a chunk that does not decompress).
 std::string ChunkRecord(const std::string& compression, const std::string& records, const std::string& raw_records = "",
-                        bool bad_crc = false) {
+                        bool bad_crc = false, std::uint64_t claimed_size = 0) {
   std::string packed = records;
   if (compression == "zstd") {
     packed.resize(ZSTD_compressBound(records.size()));
@@ -131,7 +131,7 @@ std::string ChunkRecord(const std::string& compression, const std::string& recor
   std::string b;
   Le(b, start == ~0ull ? 0 : start, 8);
   Le(b, end, 8);
-  Le(b, records.size(), 8);
+  Le(b, claimed_size ? claimed_size : records.size(), 8);
   Le(b, bad_crc ? crc ^ 1u : crc, 4);
   Str(b, compression);
   Le(b, packed.size(), 8);
@@ -341,7 +341,9 @@ TEST(McapReader, RejectsInvalidRecords) {
       {head + Record(0x05, std::string(5, '\0')), "Message record of 5 bytes"},
       {head + Record(0x06, std::string(30, '\0')), "Chunk record whose fields overrun it"},
       {head + ChunkRecord("brotli", MessageRecord(1, 1, 5, "{}")), "compressed with 'brotli'"},
-      {head + ChunkRecord("zstd", MessageRecord(1, 1, 5, "{}"), /*raw_records=*/"not zstd"), "does not decompress"},
+      {head + ChunkRecord("zstd", MessageRecord(1, 1, 5, "{}"), /*raw_records=*/"not zstd"), "is not a zstd frame"},
+      // A chunk that claims 200 MiB where its zstd frame holds 31 bytes: refused before allocating.
+      {head + ChunkRecord("zstd", MessageRecord(1, 1, 5, "{}"), "", false, 200ull << 20), "whose frame holds 33 bytes"},
       {head + ChunkRecord("lz4", MessageRecord(1, 1, 5, "{}"), /*raw_records=*/"not lz4 at all"),
        "does not decompress"},
       {head + ChunkRecord("", MessageRecord(1, 1, 5, "{}"), "", /*bad_crc=*/true), "fail their CRC"},
