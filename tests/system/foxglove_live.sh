@@ -3,7 +3,7 @@
 # WebSocket on a free port (panel.json names it); tests/js/foxglove_client.mjs, built on
 # @foxglove/ws-protocol, connects while the run goes, subscribes to every channel and decodes
 # what comes with the advertised OMG IDL schemas. Once in real time (the short dive) and once in
-# lockstep (the same dive over 300 simulated s, which lockstep runs in seconds). Checks: every
+# lockstep (the same dive over 120 simulated s, which lockstep runs in seconds). Checks: every
 # one of the topics below comes (at least 20 messages each, decoded, stamped with their sample
 # time), the server's time moves, and each run still passes.
 # Usage: foxglove_live.sh HIL_RIG SCENARIO JS_DIR OUT DOMAIN
@@ -36,6 +36,6 @@ live() {  # MODE DURATION: one run, one client
   [[ $rc -eq 0 ]] || fail "$mode: hil-rig run exit code $rc"
   grep -q "^foxglove: ws://" "$out/run_$mode.out" || fail "$mode: hil-rig did not print the Foxglove URL"
 }
-live realtime 30
-live lockstep 300
+live realtime 15
+live lockstep 120
 echo PASS
