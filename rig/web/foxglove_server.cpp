@@ -12,6 +12,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cstring>
@@ -197,6 +198,13 @@ class FoxgloveSession : public std::enable_shared_from_this<FoxgloveSession> {
         }
         if (subscriptions_.count(static_cast<std::uint32_t>(sub))) {
           Status("subscribe: subscription id " + std::to_string(sub) + " is in use");
+          continue;
+        }
+        // One subscription per channel and client: a client cannot have every message sent to
+        // it many times over (at most as many subscriptions as channels).
+        if (std::any_of(subscriptions_.begin(), subscriptions_.end(),
+                        [channel](const auto& e) { return e.second == channel; })) {
+          Status("subscribe: channel " + std::to_string(channel) + " is subscribed already");
           continue;
         }
         subscriptions_[static_cast<std::uint32_t>(sub)] = static_cast<std::uint32_t>(channel);

@@ -8,7 +8,8 @@
 //   IDL type's name, `idl/hil.idl` as the schema, schema encoding `omgidl`).
 // - A client `subscribe`s to channels with ids of its own and gets, per message, a binary frame:
 //   opcode 0x01, its subscription id (uint32 LE), the message's log time (uint64 LE, ns), the
-//   bytes. `unsubscribe` stops them. Other operations are answered with a `status` warning.
+//   bytes, one subscription per channel (a second one is refused). `unsubscribe` stops them.
+//   Other operations are answered with a `status` warning.
 // - Read only: no client publishing, no services, no parameters. It listens on 127.0.0.1 unless
 //   told otherwise (docs/operating.md, "Foxglove").
 // - Bounded: at most max_clients connections (one more is refused with 503), 64 KiB per
