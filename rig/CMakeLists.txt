@@ -2,6 +2,7 @@ add_subdirectory(report)
 add_subdirectory(record)
 add_subdirectory(web)
 add_subdirectory(faultbox)
+add_subdirectory(security)
 
 add_library(hil_closed_loop scenario/closed_loop.cpp)
 target_include_directories(hil_closed_loop PUBLIC ${PROJECT_SOURCE_DIR})
@@ -17,7 +18,7 @@ target_link_libraries(hil_rig_commands PUBLIC hil_benches hil_params_loader hil_
                       nlohmann_json::nlohmann_json)
 
 add_executable(hil-rig cli/main.cpp)
-target_link_libraries(hil-rig PRIVATE hil_rig_commands CLI11::CLI11)
+target_link_libraries(hil-rig PRIVATE hil_rig_commands hil_pki CLI11::CLI11)
 
 # hil-monitor: the monitoring center; its requirements evaluation is a pure library.
 add_library(hil_requirements monitor/requirements.cpp)
@@ -72,7 +73,7 @@ add_library(hil_launch launch/rig_config.cpp launch/process.cpp launch/junit.cpp
 target_include_directories(hil_launch PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hil_launch PUBLIC hil_node hil_file hil_verdict_channel hil_scenario hil_idl hil_run_report nlohmann_json::nlohmann_json
                       hil_record hil_topic_recorder hil_can_channel hil_dds_cdr hil_dds_json hil_domain_lease
-                      hil_can_frames_idl)
+                      hil_can_frames_idl hil_pki hil_dds_security)
 target_link_libraries(hil-rig PRIVATE hil_launch)
 
 # Every node next to the others, where hil-rig looks for them (build/bin).

@@ -12,7 +12,8 @@ packages=(build-essential cmake libeigen3-dev libyaml-cpp-dev libcli11-dev libsp
           nlohmann-json3-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
           libboost1.74-dev cyclonedds-dev cyclonedds-tools libfastrtps-dev fastddsgen
           can-utils python3 python3-can python3-canmatrix qemu-system-x86 busybox-static iproute2
-          xz-utils rt-tests procps nodejs libzstd-dev liblz4-dev zlib1g-dev pkg-config libssl-dev lz4)
+          xz-utils rt-tests procps nodejs libzstd-dev liblz4-dev zlib1g-dev pkg-config libssl-dev lz4
+          openssl)
 # The browser tests drive Debian's Chromium headless (playwright-core from npm, tests/js).
 [[ "$mode" == test ]] && packages+=(chromium)
 # The fuzz targets (tests/fuzz): clang-14 with its libFuzzer runtime; llvm-14 symbolizes findings.

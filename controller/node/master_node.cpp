@@ -335,11 +335,12 @@ class MasterNode {
   // rejected: NaN, out of the documented range): one alarm per change.
   void WatchSensors(nanoseconds wall) {
     {  // `wall` and last_sensors_: the node's clock (simulated in lockstep)
-      const bool missing = wall - last_sensors_ > kSensorTimeout;
+      const nanoseconds timeout = have_sensors_ ? kSensorTimeout : kFirstSensorsTimeout;
+      const bool missing = wall - last_sensors_ > timeout;
       if (missing && !sensors_missing_)
         alarms_.Raise(hil_SEVERITY_CRITICAL, hil_ALARM_SENSORS_MISSING, now_,
                       "no sensor readings for %.1f s: layer 1 holds its last plan",
-                      std::chrono::duration<double>(kSensorTimeout).count());
+                      std::chrono::duration<double>(timeout).count());
       if (!missing && sensors_missing_)
         alarms_.Raise(hil_SEVERITY_INFO, hil_ALARM_SENSORS_BACK, now_, "sensor readings back");
       sensors_missing_ = missing;
@@ -467,7 +468,7 @@ class MasterNode {
   int RunRealTime() {
     node::StartRealTimeLoop(o_, writer_thread_, &reader_thread_);
     time::PeriodicSchedule sched(mono_, period_);
-    last_sensors_ = mono_.Now();  // the simulator gets kSensorTimeout to appear
+    last_sensors_ = mono_.Now();  // the simulator gets kFirstSensorsTimeout to appear
     node::HealthCadence health_due(time::FromSeconds(o_.health_period_s));
     spdlog::info("running in real time: layer 2 every {} ms, layer 1 every {} cycles", period_.count() / 1e6,
                  planner_every_);
@@ -616,6 +617,11 @@ class MasterNode {
   node::StepWindow<hil_WinchStates, 4> states_window_{period_.count(), 1};
   bool have_sensors_ = false, have_states_ = false;
   static constexpr nanoseconds kSensorTimeout{500'000'000};  ///< 5 layer-1 periods
+  /// Before the first reading: the plant's time to appear. Discovery with DDS Security
+  /// authenticates every pair of participants first (a signed Diffie-Hellman handshake each),
+  /// which took 0.6 s on a busy 2-core host; without security the first reading comes in
+  /// milliseconds.
+  static constexpr nanoseconds kFirstSensorsTimeout{3'000'000'000};
   std::uint32_t reported_flags_ = 0;
   nanoseconds last_sensors_{0};
   nanoseconds last_watch_{0};     ///< real time: WatchLayer3's last cycle

@@ -9,8 +9,18 @@ configure_file(profiles.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/profiles.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              config/loopback.xml config/multihost.xml)
 
-add_library(hil_dds STATIC error.cpp config.cpp qos.cpp validate.cpp dds.cpp
-            ${CMAKE_CURRENT_BINARY_DIR}/profiles.cpp)
+# Cyclone's DDS Security plugins (security.hpp) are found beside libddsc (Debian: its
+# libddsc0debian folder); not found, a secured profile names them bare for the dynamic loader.
+get_target_property(HIL_DDSC_LIBRARY CycloneDDS::ddsc LOCATION)
+get_filename_component(HIL_DDSC_DIR ${HIL_DDSC_LIBRARY} DIRECTORY)
+find_path(HIL_DDS_SECURITY_PLUGIN_DIR libdds_security_auth.so
+          HINTS ${HIL_DDSC_DIR} ${HIL_DDSC_DIR}/libddsc0debian NO_DEFAULT_PATH)
+if(NOT HIL_DDS_SECURITY_PLUGIN_DIR)
+  set(HIL_DDS_SECURITY_PLUGIN_DIR "")
+endif()
+configure_file(security_plugins.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/security_plugins.cpp @ONLY)
+add_library(hil_dds STATIC error.cpp config.cpp qos.cpp validate.cpp dds.cpp security_profile.cpp
+            ${CMAKE_CURRENT_BINARY_DIR}/profiles.cpp ${CMAKE_CURRENT_BINARY_DIR}/security_plugins.cpp)
 target_include_directories(hil_dds PUBLIC ${PROJECT_SOURCE_DIR})
 # hil_idl is an INTERFACE library carrying the generated C: compile it here once (PRIVATE), and
 # give users its header directory; they get the descriptors from hil_dds.
@@ -46,3 +56,10 @@ target_include_directories(hil_domain_lease PUBLIC ${PROJECT_SOURCE_DIR})
 add_executable(hil-domain-lease domain_lease_main.cpp)
 target_link_libraries(hil-domain-lease PRIVATE hil_domain_lease)
 set_target_properties(hil-domain-lease PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# DDS Security's file checks (security.hpp, CheckSecurityFiles: OpenSSL); the identities and the
+# secured profile are in hil_dds.
+find_package(OpenSSL REQUIRED)
+add_library(hil_dds_security STATIC security.cpp)
+target_include_directories(hil_dds_security PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hil_dds_security PUBLIC hil_dds PRIVATE OpenSSL::Crypto)

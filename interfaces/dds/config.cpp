@@ -1,5 +1,7 @@
 #include "interfaces/dds/config.hpp"
 
+#include "interfaces/dds/security.hpp"
+
 #include <charconv>
 #include <fstream>
 #include <sstream>
@@ -45,8 +47,8 @@ void ValidateDdsConfig(const DdsConfig& c) {
   CheckProfile(c.profile);
 }
 
-std::string ProfileXml(const DdsConfig& c) {
-  ValidateDdsConfig(c);
+namespace {
+std::string BaseProfileXml(const DdsConfig& c) {
   if (auto builtin = BuiltinProfileXml(c.profile); !builtin.empty()) return std::string(builtin);
   std::ifstream in(c.profile);
   if (!in) Bad("dds.profile", c.profile, "a readable Cyclone XML file (cannot open it)");
@@ -56,6 +58,15 @@ std::string ProfileXml(const DdsConfig& c) {
   if (xml.find("<CycloneDDS") == std::string::npos)
     Bad("dds.profile", c.profile, "a Cyclone XML file (no <CycloneDDS> element in it)");
   return xml;
+}
+}  // namespace
+
+std::string ProfileXml(const DdsConfig& c) {
+  ValidateDdsConfig(c);
+  std::string xml = BaseProfileXml(c);
+  if (c.security_dir.empty()) return xml;
+  if (c.identity.empty()) Bad("dds identity", c.identity, "the name of an identity of the PKI directory");
+  return WithSecurity(xml, SecurityElement(FilesOf(c.security_dir, c.identity)));
 }
 
 }  // namespace hil::dds

@@ -20,7 +20,8 @@ std::map<int, DomainRef>& Domains() {
   return d;
 }
 
-void AcquireDomain(const DdsConfig& c) {
+// Returns true when the profile turns DDS Security on.
+bool AcquireDomain(const DdsConfig& c) {
   const std::string xml = ProfileXml(c);  // validates c
   std::lock_guard<std::mutex> lock(g_domains_mutex);
   DomainRef& ref = Domains()[c.domain_id];
@@ -33,6 +34,7 @@ void AcquireDomain(const DdsConfig& c) {
     ref.domain = d;
   }
   ++ref.users;
+  return xml.find("<Security>") != std::string::npos;
 }
 
 void ReleaseDomain(int domain_id) noexcept {
@@ -48,11 +50,16 @@ void ReleaseDomain(int domain_id) noexcept {
 }  // namespace
 
 Participant::Participant(const DdsConfig& config) {
-  AcquireDomain(config);
+  const bool secured = AcquireDomain(config);
   const dds_entity_t p = dds_create_participant(static_cast<dds_domainid_t>(config.domain_id), nullptr, nullptr);
   if (p < 0) {
     ReleaseDomain(config.domain_id);
-    throw DdsError("dds_create_participant", p, "domain " + std::to_string(config.domain_id));
+    throw DdsError("dds_create_participant", p,
+                   "domain " + std::to_string(config.domain_id) +
+                       (secured ? "; DDS Security refused the participant: Cyclone's line above names the file "
+                                  "(certificate, key, governance or permissions); `hil-rig pki profile DIR NAME` "
+                                  "checks them"
+                                : ""));
   }
   participant_ = Entity(p);
   domain_id_ = config.domain_id;

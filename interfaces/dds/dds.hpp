@@ -88,9 +88,9 @@ class Topic {
  public:
   explicit Topic(const Participant& p) {
     Qos qos(TopicTraits<T>::kKind);
-    topic_ =
-        Entity(Check(dds_create_topic(p.get(), TopicTraits<T>::descriptor(), TopicTraits<T>::kName, qos.get(), nullptr),
-                     "dds_create_topic"));
+    topic_ = Entity(
+        CheckOnTopic(dds_create_topic(p.get(), TopicTraits<T>::descriptor(), TopicTraits<T>::kName, qos.get(), nullptr),
+                     "dds_create_topic", TopicTraits<T>::kName));
   }
   dds_entity_t get() const noexcept { return topic_.get(); }
   static constexpr const char* name() { return TopicTraits<T>::kName; }
@@ -126,7 +126,8 @@ class Writer {
       : Writer(p, t,
                Qos(TopicTraits<T>::kKind == TopicKind::kStream ? TopicKind::kStreamReliable : TopicTraits<T>::kKind)) {}
   Writer(const Participant& p, const Topic<T>& t, const Qos& qos) : participant_(p.get()) {
-    writer_ = Entity(Check(dds_create_writer(p.get(), t.get(), qos.get(), nullptr), "dds_create_writer"));
+    writer_ = Entity(CheckOnTopic(dds_create_writer(p.get(), t.get(), qos.get(), nullptr), "dds_create_writer",
+                                  TopicTraits<T>::kName));
   }
 
   /// Writes the sample as it is.
@@ -237,7 +238,8 @@ class Reader {
   Reader(const Participant& p, const Topic<T>& t, ReaderOptions o = {}) : Reader(p, t, Qos(TopicTraits<T>::kKind), o) {}
   Reader(const Participant& p, const Topic<T>& t, const Qos& qos, ReaderOptions o = {})
       : participant_(p.get()), options_(o) {
-    reader_ = Entity(Check(dds_create_reader(p.get(), t.get(), qos.get(), nullptr), "dds_create_reader"));
+    reader_ = Entity(CheckOnTopic(dds_create_reader(p.get(), t.get(), qos.get(), nullptr), "dds_create_reader",
+                                  TopicTraits<T>::kName));
     condition_ = Entity(Check(dds_create_readcondition(reader_.get(), DDS_ANY_STATE), "dds_create_readcondition"));
   }
 

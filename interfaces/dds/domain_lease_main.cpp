@@ -21,19 +21,25 @@
 int main(int argc, char** argv) {
   hil::dds::DomainLeaseOptions o;
   int i = 1;
-  if (i + 1 < argc && std::strcmp(argv[i], "--count") == 0) {
+  // --count N (ids in the block, 1..16) and --highest H (the highest id leased, 1..232: a
+  // secured rig's PKI covers 0..230).
+  while (i + 1 < argc && (std::strcmp(argv[i], "--count") == 0 || std::strcmp(argv[i], "--highest") == 0)) {
+    const bool count = std::strcmp(argv[i], "--count") == 0;
     char* end = nullptr;
     const long n = std::strtol(argv[i + 1], &end, 10);
-    if (*argv[i + 1] == '\0' || *end != '\0' || n < 1 || n > 16) {
-      std::fprintf(stderr, "hil-domain-lease: --count: value '%s' is not valid: expected an integer 1..16\n",
-                   argv[i + 1]);
+    const long max = count ? 16 : 232;
+    if (*argv[i + 1] == '\0' || *end != '\0' || n < 1 || n > max) {
+      std::fprintf(stderr, "hil-domain-lease: %s: value '%s' is not valid: expected an integer 1..%ld\n", argv[i],
+                   argv[i + 1], max);
       return 2;
     }
-    o.count = static_cast<int>(n);
+    (count ? o.count : o.highest) = static_cast<int>(n);
     i += 2;
   }
   if (i >= argc) {
-    std::fprintf(stderr, "usage: hil-domain-lease [--count N] COMMAND [ARG...]  ({domain} in an ARG: the leased id)\n");
+    std::fprintf(
+        stderr,
+        "usage: hil-domain-lease [--count N] [--highest H] COMMAND [ARG...]  ({domain} in an ARG: the leased id)\n");
     return 2;
   }
   try {

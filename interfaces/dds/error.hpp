@@ -25,4 +25,14 @@ inline dds_return_t Check(dds_return_t rc, const char* call) {
   return rc;
 }
 
+/// Check for a call on one topic: a refusal names the topic, and when DDS Security refused it,
+/// says that the participant's permissions document does not allow it.
+inline dds_return_t CheckOnTopic(dds_return_t rc, const char* call, const char* topic) {
+  if (rc >= 0) return rc;
+  if (rc == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY)
+    throw DdsError(call, rc,
+                   std::string("topic ") + topic + ": the participant's permissions document does not allow it");
+  throw DdsError(call, rc, std::string("topic ") + topic);
+}
+
 }  // namespace hil::dds

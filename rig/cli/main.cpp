@@ -14,6 +14,7 @@
 #include "rig/cli/commands.hpp"
 #include "rig/launch/replay.hpp"
 #include "rig/launch/run.hpp"
+#include "rig/security/pki.hpp"
 
 namespace {
 
@@ -208,6 +209,52 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   rp->add_flag("--no-progress", replay_no_progress, "no progress line");
 
+  hil::rig::PkiOptions pki;
+  std::string pki_domains = "0-230", pki_protection = "encrypt";
+  auto* pk = app.add_subcommand("pki",
+                                "The public-key infrastructure of a secured rig (DDS Security, made with openssl; "
+                                "docs/operating.md, \"DDS Security\")");
+  pk->require_subcommand(1);
+  auto* pk_init = pk->add_subcommand(
+      "init",
+      "Make both CAs, the revocation list, the signed governance document and every node's certificate, key and "
+      "signed permissions in DIR (then set dds.security: DIR in a rig file)");
+  pk_init->add_option("dir", pki.dir, "the PKI directory (new or empty)")->required();
+  pk_init->add_option("--days", pki.days, "validity of the certificates and permissions, days")
+      ->check(CLI::Range(1, 36500))
+      ->capture_default_str();
+  pk_init->add_option("--ca-days", pki.ca_days, "validity of the two CAs, days")
+      ->check(CLI::Range(1, 36500))
+      ->capture_default_str();
+  pk_init->add_option("--domains", pki_domains, "the DDS domains the documents cover, MIN-MAX")->capture_default_str();
+  pk_init->add_option("--protection", pki_protection, "how every topic's data is protected")
+      ->check(hil::node::OneOf({"encrypt", "sign"}))
+      ->capture_default_str();
+  pk_init->add_flag("--force", pki.force, "replace the PKI in a non-empty DIR");
+  std::string pki_dir, pki_name, pki_role, pki_base = "loopback", pki_out;
+  int pki_days = 365;
+  auto* pk_issue = pk->add_subcommand(
+      "issue", "Issue one more identity in DIR with the permissions of a rig identity, e.g. a real controller cabinet");
+  pk_issue->add_option("dir", pki_dir, "the PKI directory")->required()->check(CLI::ExistingDirectory);
+  pk_issue->add_option("name", pki_name, "the identity's name (its folder and its certificate's CN)")->required();
+  pk_issue->add_option("--role", pki_role, "whose permissions it gets")
+      ->required()
+      ->check(hil::node::OneOf({"simulator", "master", "speed_controller", "monitor", "faultbox", "rig", "replay"}));
+  pk_issue->add_option("--days", pki_days, "validity, days")->check(CLI::Range(1, 36500))->capture_default_str();
+  auto* pk_revoke = pk->add_subcommand(
+      "revoke", "Revoke an identity's certificate: every participant refuses it from its next start");
+  pk_revoke->add_option("dir", pki_dir, "the PKI directory")->required()->check(CLI::ExistingDirectory);
+  pk_revoke->add_option("name", pki_name, "the identity")->required();
+  auto* pk_profile =
+      pk->add_subcommand("profile",
+                         "Print (or write) the Cyclone XML profile of one identity: give it to any Cyclone DDS program "
+                         "(CYCLONEDDS_URI=file://FILE, or a node's --dds-profile FILE)");
+  pk_profile->add_option("dir", pki_dir, "the PKI directory")->required()->check(CLI::ExistingDirectory);
+  pk_profile->add_option("name", pki_name, "the identity")->required();
+  pk_profile->add_option("--base", pki_base, "the profile to secure: loopback, multihost or a Cyclone XML file")
+      ->capture_default_str();
+  pk_profile->add_option("--out", pki_out, "write it here (default: standard output)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -217,12 +264,16 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ExtrasError& e) {
-    const CLI::App* sub = d->parsed()    ? d
-                          : r->parsed()  ? r
-                          : rn->parsed() ? rn
-                          : ts->parsed() ? ts
-                          : rp->parsed() ? rp
-                                         : &app;
+    const CLI::App* sub = d->parsed()            ? d
+                          : r->parsed()          ? r
+                          : rn->parsed()         ? rn
+                          : ts->parsed()         ? ts
+                          : rp->parsed()         ? rp
+                          : pk_init->parsed()    ? pk_init
+                          : pk_issue->parsed()   ? pk_issue
+                          : pk_revoke->parsed()  ? pk_revoke
+                          : pk_profile->parsed() ? pk_profile
+                                                 : &app;
     std::fprintf(stderr, "hil-rig: %s; expected one of: %s (see hil-rig %s --help)\n", e.what(),
                  OptionNames(*sub).c_str(), sub == &app ? "" : sub->get_name().c_str());
     return kUsageError;
@@ -243,6 +294,23 @@ int main(int argc, char** argv) {
       return hil::rig::RunScenarioCommand(run);
     }
     if (ts->parsed()) return hil::rig::RunTestCommand(test);
+    if (pk->parsed()) {
+      hil::rig::PkiCommand c;
+      c.init = pki;
+      c.domains = pki_domains;
+      c.protection = pki_protection;
+      c.action = pk_init->parsed()     ? hil::rig::PkiCommand::kInit
+                 : pk_issue->parsed()  ? hil::rig::PkiCommand::kIssue
+                 : pk_revoke->parsed() ? hil::rig::PkiCommand::kRevoke
+                                       : hil::rig::PkiCommand::kProfile;
+      c.dir = pki_dir;
+      c.name = pki_name;
+      c.role = pki_role;
+      c.days = pki_days;
+      c.base = pki_base;
+      c.out = pki_out;
+      return hil::rig::RunPkiCommand(c);
+    }
     if (rp->parsed()) {
       replay.progress = !replay_no_progress;
       return hil::rig::RunReplayCommand(replay);

@@ -1,5 +1,7 @@
 #include "rig/launch/rig_config.hpp"
 
+#include <filesystem>
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -120,8 +122,15 @@ RigConfig ParseRigConfig(const std::string& yaml_text, const std::string& file) 
   c.source = file;
   if (const YAML::Node d = root["dds"]) {
     if (!d.IsMap()) throw ConfigError(file, "dds", Text(d), "is not a mapping", "dds: {profile: ...}");
-    OnlyKeys(d, "dds", {"profile"}, file);
-    c.dds_profile = Scalar(d["profile"], "dds.profile", file);
+    OnlyKeys(d, "dds", {"profile", "security"}, file);
+    if (d["profile"]) c.dds_profile = Scalar(d["profile"], "dds.profile", file);
+    if (d["security"]) {
+      c.dds_security = Scalar(d["security"], "dds.security", file);
+      std::error_code ec;
+      if (c.dds_security.empty() || !std::filesystem::is_directory(c.dds_security, ec))
+        throw ConfigError(file, "dds.security", c.dds_security, "is not a directory",
+                          "a PKI directory made by hil-rig pki init (docs/operating.md, \"DDS Security\")");
+    }
   }
   if (const YAML::Node n = root["can"]) {
     if (n.IsScalar() && n.Scalar().empty()) {

@@ -43,6 +43,9 @@ struct CanConfig {
 
 struct RigConfig {
   std::string dds_profile = "loopback";
+  /// dds.security: a PKI directory (`hil-rig pki init`); empty: DDS Security off. Every node then
+  /// gets a profile with its own identity's <Security> section (docs/operating.md, "DDS Security").
+  std::string dds_security;
   CanConfig can;
   double truth_period_s = 0.1;  ///< the simulator's ground-truth period (lockstep cadence of rig and monitor)
   double ready_timeout_s = 30.0;

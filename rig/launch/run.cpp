@@ -25,6 +25,7 @@
 #include "interfaces/can/bus.hpp"
 #include "interfaces/dds/dds.hpp"
 #include "interfaces/dds/domain_lease.hpp"
+#include "interfaces/dds/security.hpp"
 #include "interfaces/file/write_file.hpp"
 #include "interfaces/node/build_info.hpp"
 #include "interfaces/node/lockstep.hpp"
@@ -39,6 +40,7 @@
 #include "rig/monitor/verdict_channel.hpp"
 #include "rig/record/can_channel.hpp"
 #include "rig/report/run_report.hpp"
+#include "rig/security/pki.hpp"
 
 namespace hil::rig {
 namespace {
@@ -207,6 +209,11 @@ class Run {
       try {
         dds::DomainLeaseOptions lease;
         lease.count = dds_fault != nullptr ? 2 : 1;
+        if (!rig_.dds_security.empty()) {  // within the PKI's documents' domains
+          const auto [lo, hi] = PkiDomains(rig_.dds_security);
+          lease.lowest = std::max(lease.lowest, lo);
+          lease.highest = std::min(lease.highest, hi);
+        }
         domain_lease_.emplace(dds::DomainLease::Acquire(lease));
       } catch (const std::exception& e) {
         throw RunError(std::string("--domain not given and none free: ") + e.what(), 2);
@@ -267,14 +274,15 @@ class Run {
     } catch (const std::invalid_argument& e) {
       throw RunError(rig_.source + ": " + e.what(), 2);  // names the key, the value and the forms
     }
+    std::vector<RoleConfig> started;
+    if (bus_fault != nullptr || dds_fault != nullptr) started.push_back(*rig_.faultbox);
+    started.insert(started.end(), rig_.roles.begin(), rig_.roles.end());
+    if (!rig_.dds_security.empty()) CheckSecurity(started);
     std::string participants;
     for (const RoleConfig& r : rig_.roles)
       if (r.role != "simulator" && r.lockstep) participants += r.name + ",";
     participants += kRigNodeName;
     // The fault box first: its links are open before the others' first frames.
-    std::vector<RoleConfig> started;
-    if (bus_fault != nullptr || dds_fault != nullptr) started.push_back(*rig_.faultbox);
-    started.insert(started.end(), rig_.roles.begin(), rig_.roles.end());
     for (const RoleConfig& r : started) {
       Node n;
       n.cfg = r;
@@ -283,7 +291,7 @@ class Run {
           {"mode", lockstep_mode_ ? "lockstep" : "realtime"},
           {"domain", std::to_string(r.role == "simulator" ? plant_domain_ : domain_)},
           {"plant_domain", std::to_string(plant_domain_)},
-          {"dds_profile", rig_.dds_profile},
+          {"dds_profile", rig_.dds_security.empty() ? rig_.dds_profile : SecuredProfilePath(r.role)},
           {"can", r.role == "simulator" ? can_sim_ : can_ctrl_},
           {"can_plant", can_plant_},
           {"can_cabinet", can_cabinet_},
@@ -330,7 +338,7 @@ class Run {
       nodes_.push_back(std::move(n));
     }
     try {
-      part_.emplace(dds::DdsConfig{domain_, rig_.dds_profile});
+      part_.emplace(dds::DdsConfig{domain_, rig_.dds_profile, security_dir_, rig_.dds_security.empty() ? "" : "rig"});
     } catch (const std::exception& e) {
       throw RunError(rig_.source + ": key 'dds.profile': value '" + rig_.dds_profile +
                          "' does not start a DDS participant (" + e.what() +
@@ -377,6 +385,10 @@ class Run {
     try {
       fs::create_directories(fs::path(out_) / "logs");
       file::WriteFileAtomically(scenario_path_, scenario_text_);
+      for (const auto& [path, xml] : secured_profiles_) {
+        fs::create_directories(fs::path(path).parent_path());
+        file::WriteFileAtomically(path, xml);
+      }
     } catch (const std::exception& e) {
       throw RunError(std::string("--out: ") + e.what(), 2);
     }
@@ -386,6 +398,38 @@ class Run {
     std::printf("scenario '%s' (%s), %s mode, DDS domain %d%s (%s), CAN %s | %s; output in %s\n",
                 scenario_.name.c_str(), scenario_.source.c_str(), lockstep_mode_ ? "lockstep" : "real-time", domain_,
                 plant_domain.c_str(), rig_.dds_profile.c_str(), can_sim_.c_str(), can_ctrl_.c_str(), out_.c_str());
+  }
+
+  // dds.security: every identity the run uses (each started role's and hil-rig's own) has its
+  // files in order (certificate, key, signed documents, validity), both DDS domains are within
+  // the PKI's documents, and each role's secured profile is made (written with the outputs).
+  void CheckSecurity(const std::vector<RoleConfig>& started) {
+    const std::string key = rig_.source + ": key 'dds.security': ";
+    security_dir_ = fs::absolute(rig_.dds_security).lexically_normal().string();
+    const auto now = std::chrono::system_clock::time_point(
+        std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::nanoseconds(start_wall_ns_)));
+    try {
+      const auto [lo, hi] = PkiDomains(security_dir_);
+      for (int d : {domain_, plant_domain_})
+        if (d < lo || d > hi)
+          throw std::invalid_argument("DDS domain " + std::to_string(d) + " is outside the PKI's domains " +
+                                      std::to_string(lo) + ".." + std::to_string(hi) +
+                                      " (hil-rig pki init --domains; or run on a domain within them, --domain)");
+      dds::CheckSecurityFiles(dds::FilesOf(security_dir_, "rig"), now);
+      const std::string base = dds::ProfileXml(dds::DdsConfig{domain_, rig_.dds_profile});
+      for (const RoleConfig& r : started) {
+        if (r.external) continue;  // configured where it runs
+        if (dds::FindIdentity(r.role) == nullptr)
+          throw std::invalid_argument("role '" + r.role + "' has no identity in the PKI");
+        dds::CheckSecurityFiles(dds::FilesOf(security_dir_, r.role), now);
+        secured_profiles_[SecuredProfilePath(r.role)] = SecuredProfile(security_dir_, r.role, base);
+      }
+    } catch (const std::invalid_argument& e) {
+      throw RunError(key + e.what(), 2);
+    }
+  }
+  std::string SecuredProfilePath(const std::string& role) const {
+    return (fs::absolute(out_) / "dds" / (role + ".xml")).string();
   }
 
   // The rig's nodes step layer 2 and layer 3 together (one lockstep step per SYNC period): the
@@ -1237,6 +1281,8 @@ class Run {
   std::map<std::string, std::string> stuck_;                ///< per node: its watchdog alarm's text
   Json commands_log_ = Json::array();
   std::vector<std::pair<std::int64_t, config::MissionStep>> commands_;  ///< sent: sample time (ns), the step
+  std::string security_dir_;                                            ///< dds.security, absolute ("" : off)
+  std::map<std::string, std::string> secured_profiles_;                 ///< file -> Cyclone XML of each role's identity
   std::int64_t start_wall_ns_ = 0;                                      ///< the run's wall-clock start, ns since 1970
   std::int64_t start_mono_ns_ = 0;  ///< CLOCK_MONOTONIC when start_wall_ns_ was read
   /// The wall-clock time of rig time 0: the start in lockstep (simulated time starts at 0); in

@@ -2,17 +2,24 @@
 // (tests/system/robustness.cmake). It publishes samples of one topic on a rig's DDS domain, as
 // any process on the domain can: a passing verdict, in-range sensor readings, a mission command.
 //
-//   forge_sample --domain D --topic verdict|sensor_readings|mission_command [--count N]
-//                [--period-ms P] [--time-ns T] [--time-step-ns S] [--wait-readers-s W] [--readers R]
+//   forge_sample --domain D --topic verdict|sensor_readings|mission_command|winch_speed_instructions
+//                [--count N] [--period-ms P] [--time-ns T] [--time-step-ns S] [--wait-readers-s W]
+//                [--readers R] [--dds-profile P] [--expect-ack]
 //
 // It waits up to W seconds for R readers of the topic, then writes N samples P ms apart (wall
 // clock), the first stamped T ns, each next S ns later, and waits up to W seconds for the
-// readers to acknowledge them. Exit 0 when every sample was written.
+// readers to acknowledge them. With a secured profile (`hil-rig pki profile`) it is a participant
+// with that identity. With --expect-ack (mission_command only) it waits W seconds for hil-master's
+// hil/mission_ack of its first command.
+// Exit 0 when every sample was written (and, with --expect-ack, acknowledged); 3 when no reader
+// matched within W (the topic was not discovered); 4 when DDS Security refused the writer; 5 when
+// no ack came; 1 on another error.
 #include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 #include <thread>
 
 #include "interfaces/dds/dds.hpp"
@@ -30,15 +37,39 @@ struct Args {
   long long time_step_ns = 0;
   double wait_readers_s = 10.0;
   unsigned readers = 1;
+  std::string profile = "loopback";
+  bool expect_ack = false;
 };
+
+constexpr int kNoReader = 3, kRefused = 4, kNoAck = 5;
 
 template <typename T, typename Fill>
 int Forge(const Args& a, Fill fill) {
-  dds::Participant p(dds::DdsConfig{a.domain, "loopback"});
-  dds::Topic<T> t(p);
-  dds::Writer<T> w(p, t);
+  dds::Participant p(dds::DdsConfig{a.domain, a.profile});
+  std::optional<dds::Topic<T>> t_opt;
+  std::optional<dds::Writer<T>> w_opt;
+  try {
+    t_opt.emplace(p);
+    w_opt.emplace(p, *t_opt);
+  } catch (const dds::DdsError& e) {
+    if (e.retcode() != DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) throw;
+    std::printf("forge_sample: DDS Security refused it: %s\n", e.what());
+    return kRefused;
+  }
+  dds::Topic<T>& t = *t_opt;
+  dds::Writer<T>& w = *w_opt;
   const std::chrono::milliseconds wait(static_cast<long long>(a.wait_readers_s * 1000));
-  if (!w.WaitForReaders(a.readers, wait))
+  // The ack reader first, matched before the command goes: an ack is not kept for a late reader.
+  std::optional<dds::Topic<hil_MissionAck>> t_ack;
+  std::optional<dds::Reader<hil_MissionAck>> r_ack;
+  if (a.expect_ack) {
+    t_ack.emplace(p);
+    r_ack.emplace(p, *t_ack);
+  }
+  bool matched = w.WaitForReaders(a.readers, wait);
+  if (matched && r_ack && !r_ack->WaitForWriters(1, wait))
+    std::fprintf(stderr, "forge_sample: no writer of hil/mission_ack within %.1f s\n", a.wait_readers_s);
+  if (!matched)
     std::fprintf(stderr, "forge_sample: fewer than %u readers of %s within %.1f s; writing anyway\n", a.readers,
                  t.name(), a.wait_readers_s);
   time::MonotonicClock clock;
@@ -53,7 +84,20 @@ int Forge(const Args& a, Fill fill) {
   if (!w.WaitForAcks(wait))
     std::fprintf(stderr, "forge_sample: not every reader acknowledged within %.1f s\n", a.wait_readers_s);
   std::printf("forge_sample: wrote %d samples of %s on domain %d\n", a.count, t.name(), a.domain);
-  return 0;
+  if (a.expect_ack) {
+    const auto deadline = std::chrono::steady_clock::now() + wait;
+    hil_MissionAck ack{};
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (r_ack->WaitForData(std::chrono::milliseconds(100)) && r_ack->TakeOne(ack)) {
+        std::printf("forge_sample: ack of command %llu: %s %s\n", static_cast<unsigned long long>(ack.command_id),
+                    ack.accepted ? "accepted" : "refused", ack.reason);
+        return 0;
+      }
+    }
+    std::printf("forge_sample: no hil/mission_ack within %.1f s\n", a.wait_readers_s);
+    return kNoAck;
+  }
+  return matched ? 0 : kNoReader;
 }
 
 }  // namespace
@@ -62,9 +106,11 @@ int main(int argc, char** argv) {
   CLI::App app{"forge_sample: publish samples of one rig topic from outside the rig (robustness tests)"};
   Args a;
   app.add_option("--domain", a.domain, "DDS domain")->required()->check(CLI::Range(0, 232));
-  app.add_option("--topic", a.topic, "verdict, sensor_readings or mission_command")
+  app.add_option("--topic", a.topic, "verdict, sensor_readings, mission_command or winch_speed_instructions")
       ->required()
-      ->check(CLI::IsMember({"verdict", "sensor_readings", "mission_command"}));
+      ->check(CLI::IsMember({"verdict", "sensor_readings", "mission_command", "winch_speed_instructions"}));
+  app.add_option("--dds-profile", a.profile, "Cyclone configuration: loopback, multihost or an XML file");
+  app.add_flag("--expect-ack", a.expect_ack, "mission_command: wait for hil-master's ack of the first command");
   app.add_option("--count", a.count, "samples to write")->check(CLI::Range(1, 1000000));
   app.add_option("--period-ms", a.period_ms, "wall-clock ms between samples")->check(CLI::Range(0, 60000));
   app.add_option("--time-ns", a.time_ns, "sample_time_ns of the first sample");
@@ -83,6 +129,10 @@ int main(int argc, char** argv) {
     if (a.topic == "sensor_readings")
       return Forge<hil_SensorReadings>(a, [](hil_SensorReadings& s, int) {
         for (double& d : s.depth_m) d = 11.0;  // in range: 0..100 m
+      });
+    if (a.topic == "winch_speed_instructions")
+      return Forge<hil_WinchSpeedInstructions>(a, [](hil_WinchSpeedInstructions& s, int) {
+        for (double& v : s.speed_m_per_min) v = 3.5;  // every winch at full speed
       });
     return Forge<hil_MissionCommand>(a, [](hil_MissionCommand& c, int i) {
       c.command_id = 1000 + static_cast<unsigned long long>(i);

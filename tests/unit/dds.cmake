@@ -44,3 +44,10 @@ add_executable(dds_cdr_test ${CMAKE_CURRENT_LIST_DIR}/dds_cdr_test.cpp)
 target_link_libraries(dds_cdr_test PRIVATE hil_dds_cdr hil_domain_lease hil_test_alloc_counter GTest::gtest_main)
 target_include_directories(dds_cdr_test PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(dds_cdr_test PROPERTIES LABELS unit)
+
+# DDS Security: the identities' permissions, the secured profile, the PKI (openssl) and its checks.
+if(TARGET hil_pki)
+  add_executable(dds_security_test ${CMAKE_CURRENT_LIST_DIR}/dds_security_test.cpp)
+  target_link_libraries(dds_security_test PRIVATE hil_pki hil_dds_security hil_dds GTest::gtest_main)
+  gtest_discover_tests(dds_security_test PROPERTIES LABELS unit TIMEOUT 60)
+endif()

@@ -1,0 +1,116 @@
+#!/usr/bin/env bash
+# DDS Security on the full rig (docs/operating.md, "DDS Security"):
+#  1. `hil-rig pki init` makes the PKI; with `dds.security` in the rig file the default scenario
+#     passes in lockstep, and SCENARIO_RT passes in real time;
+#  2. while the real-time run goes on, participants that do not belong try what a hostile tester
+#     did on an open rig, and fail:
+#     - without a certificate: its START to 100 m at 3.5 m/min finds no reader and gets no ack,
+#       its forged sensor readings find no reader;
+#     - with the monitor's certificate and permissions: it cannot publish winch instructions;
+#     - with the simulator's: it cannot publish mission commands;
+#     and, so that the test could fail, one with the monitor's identity does reach hil-master (its
+#     command is refused for its issuer, and acknowledged);
+#  3. a tampered and an expired permissions document are refused at start: hil-rig exits 2 naming
+#     the file, and hil-master given a profile with them does not start.
+# Usage: rig_secured.sh HIL_RIG FORGE HIL_MASTER RIG_YAML SCENARIO_RT OUT DOMAIN
+set -u
+rig=$1 forge=$2 master=$3 rig_yaml=$4 scenario_rt=$5 out=$6 domain=$7
+rm -rf "$out" && mkdir -p "$out"
+fail() {
+  echo "FAIL: $*"
+  for f in "$out"/*.out "$out"/*.err; do [[ -f $f ]] && { echo "--- $f"; tail -20 "$f"; }; done
+  exit 1
+}
+pki=$out/pki
+"$rig" pki init "$pki" >"$out/pki.out" 2>"$out/pki.err" || fail "hil-rig pki init failed"
+secured_rig() {  # rig file with dds.security: $1
+  sed "s|^  profile: loopback .*|  profile: loopback\n  security: $1|" "$rig_yaml" >"$2"
+  grep -q "security: $1" "$2" || fail "could not put dds.security in $2"
+}
+secured_rig "$pki" "$out/rig.yaml"
+
+# 1. Lockstep, the default scenario.
+"$rig" run --rig "$out/rig.yaml" --domain "$domain" --out "$out/lockstep" --no-progress \
+  >"$out/lockstep.out" 2>"$out/lockstep.err" || fail "the default scenario did not pass secured in lockstep"
+grep -q "PASSED" "$out/lockstep.out" || fail "no PASSED in lockstep"
+echo "lockstep: $(grep -E '^[a-z0-9-]+: PASSED' "$out/lockstep.out")"
+
+# 2. Real time, with the intruders.
+"$rig" run "$scenario_rt" --rig "$out/rig.yaml" --domain "$domain" --out "$out/realtime" --no-progress \
+  >"$out/realtime.out" 2>"$out/realtime.err" &
+run_pid=$!
+for _ in $(seq 1 600); do  # the monitor writes panel.json once the rig is up (60 s at most)
+  [[ -s "$out/realtime/panel.json" ]] && break
+  kill -0 "$run_pid" 2>/dev/null || break
+  sleep 0.1
+done
+[[ -s "$out/realtime/panel.json" ]] || fail "the secured real-time rig did not come up"
+profile() { "$rig" pki profile "$pki" "$1" --out "$out/$1.xml" >/dev/null || fail "pki profile $1"; }
+profile monitor
+profile simulator
+
+"$forge" --domain "$domain" --topic mission_command --count 1 --wait-readers-s 5 --expect-ack \
+  >"$out/no_cert_command.out" 2>&1
+rc=$?
+[[ $rc -eq 5 ]] || fail "an unauthenticated START: exit $rc, expected 5 (no ack)"
+grep -q "fewer than 1 readers" "$out/no_cert_command.out" || fail "an unauthenticated participant discovered hil-master"
+"$forge" --domain "$domain" --topic sensor_readings --count 5 --wait-readers-s 3 >"$out/no_cert_sensors.out" 2>&1
+rc=$?
+[[ $rc -eq 3 ]] || fail "unauthenticated sensor readings: exit $rc, expected 3 (no reader matched)"
+"$forge" --domain "$domain" --topic winch_speed_instructions --dds-profile "$out/monitor.xml" --count 1 \
+  --wait-readers-s 3 >"$out/monitor_instructions.out" 2>&1
+rc=$?
+[[ $rc -eq 4 ]] || fail "the monitor's identity publishing winch instructions: exit $rc, expected 4 (refused)"
+"$forge" --domain "$domain" --topic mission_command --dds-profile "$out/simulator.xml" --count 1 \
+  --wait-readers-s 3 >"$out/simulator_command.out" 2>&1
+rc=$?
+[[ $rc -eq 4 ]] || fail "the simulator's identity publishing a mission command: exit $rc, expected 4 (refused)"
+"$forge" --domain "$domain" --topic mission_command --dds-profile "$out/monitor.xml" --count 1 --readers 2 \
+  --wait-readers-s 10 --expect-ack >"$out/monitor_command.out" 2>&1
+rc=$?
+[[ $rc -eq 0 ]] || fail "the monitor's identity got no ack from hil-master (exit $rc): the test cannot tell"
+grep -q "refused issuer not accepted" "$out/monitor_command.out" || fail "hil-master did not refuse the issuer"
+
+wait "$run_pid"
+rc=$?
+[[ $rc -eq 0 ]] || fail "the secured real-time run did not pass (exit $rc)"
+n=$(grep -c "from 'intruder'.*refused" "$out/realtime/logs/hil-master.log")
+[[ $n -eq 1 ]] || fail "hil-master's log shows $n commands from 'intruder', expected 1 (the monitor identity's)"
+echo "realtime: $(grep -E '^[a-z0-9-]+: PASSED' "$out/realtime.out"); the intruders: no reader, no ack, refused writers"
+
+# 3. A tampered and an expired permissions document.
+cp -a "$pki" "$out/pki_tampered"
+sed -i 's|<topic>hil/winch_speed_instructions</topic>|<topic>hil/sensor_readings</topic>|' \
+  "$out/pki_tampered/master/permissions.p7s"
+secured_rig "$out/pki_tampered" "$out/rig_tampered.yaml"
+"$rig" run --rig "$out/rig_tampered.yaml" --domain "$domain" --out "$out/tampered" --no-progress \
+  >"$out/tampered.out" 2>"$out/tampered.err"
+rc=$?
+[[ $rc -eq 2 ]] || fail "a tampered permissions document: hil-rig exit $rc, expected 2"
+grep -q "pki_tampered/master/permissions.p7s: its signature does not verify" "$out/tampered.err" ||
+  fail "hil-rig's message does not name the tampered document"
+sed -i "s|$pki/master/permissions.p7s|$out/pki_tampered/master/permissions.p7s|" "$out/master_tampered.xml"
+timeout 20 "$master" --domain "$domain" --dds-profile "$out/master_tampered.xml" >"$out/master_tampered.out" 2>&1
+rc=$?
+[[ $rc -ne 0 && $rc -ne 124 ]] || fail "hil-master started with a tampered permissions document (exit $rc)"
+grep -q "DDS Security refused the participant" "$out/master_tampered.out" || fail "hil-master's message"
+
+cp -a "$pki" "$out/pki_expired"
+from=$(date -u -d '800 days ago' +%Y-%m-%dT%H:%M:%S) to=$(date -u -d '400 days ago' +%Y-%m-%dT%H:%M:%S)
+sed -i -e "s|<not_before>[^<]*</not_before>|<not_before>$from</not_before>|" \
+  -e "s|<not_after>[^<]*</not_after>|<not_after>$to</not_after>|" "$out/pki_expired/master/permissions.xml"
+openssl smime -sign -text -in "$out/pki_expired/master/permissions.xml" -out "$out/pki_expired/master/permissions.p7s" \
+  -signer "$pki/permissions_ca.pem" -inkey "$pki/permissions_ca.key" || fail "could not sign the expired document"
+secured_rig "$out/pki_expired" "$out/rig_expired.yaml"
+"$rig" run --rig "$out/rig_expired.yaml" --domain "$domain" --out "$out/expired" --no-progress \
+  >"$out/expired.out" 2>"$out/expired.err"
+rc=$?
+[[ $rc -eq 2 ]] || fail "an expired permissions document: hil-rig exit $rc, expected 2"
+grep -q "pki_expired/master/permissions.p7s: its grant expired at $to" "$out/expired.err" ||
+  fail "hil-rig's message does not name the expired document"
+"$rig" pki profile "$pki" master --out "$out/master_expired.xml" >/dev/null
+sed -i "s|$pki/master/permissions.p7s|$out/pki_expired/master/permissions.p7s|" "$out/master_expired.xml"
+timeout 20 "$master" --domain "$domain" --dds-profile "$out/master_expired.xml" >"$out/master_expired.out" 2>&1
+rc=$?
+[[ $rc -ne 0 && $rc -ne 124 ]] || fail "hil-master started with an expired permissions document (exit $rc)"
+echo "PASS: tampered and expired permissions refused at start: $(head -1 "$out/expired.err")"
