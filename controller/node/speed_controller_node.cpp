@@ -95,7 +95,8 @@ class SpeedControllerNode {
       const std::int64_t taken = mono_.Now().count();
       do {
         if (can::TakenByMaster(f)) master_.OnFrame(f, taken, out_);
-        else ++foreign_ids_;  // not the drives': from outside the rig
+        else if (can::TakenByDrives(f)) ++impostor_frames_;  // this node's own ids: another sender
+        else ++foreign_ids_;                                 // not the drives': from outside the rig
       } while (bus_->Receive(f, nanoseconds(0)));
     }
     Send(out_);
@@ -265,7 +266,7 @@ class SpeedControllerNode {
   void CountInputs() {
     const can::BusCounters b = bus_->counters();
     node::PortInputCounts& can = counters_.inputs[port_can_];
-    can.foreign = b.foreign + foreign_ids_ + step_frames_.counts().foreign;
+    can.foreign = b.foreign + foreign_ids_ + impostor_frames_ + step_frames_.counts().foreign;
     can.malformed = b.malformed + step_frames_.counts().malformed;
     can.extra = step_frames_.counts().extra;
     can.lost = b.kernel_dropped + b.dropped;
@@ -273,7 +274,28 @@ class SpeedControllerNode {
     instr.malformed = r_instr_.reader().rejected();
     instr.extra = window_.refused();
   }
+  // Frames from an unexpected source (docs/operating.md, "DDS Security", the CAN side): datagrams
+  // the UDP link dropped for not coming from its peer, and frames of the ids only this node
+  // sends (NMT, SYNC, RPDO1, its heartbeat: someone else commands the drives). An error alarm
+  // for each health period in which more came.
+  void WatchCanSources(nanoseconds t) {
+    const std::uint64_t foreign = bus_->counters().foreign;
+    if (foreign > alarmed_foreign_source_)
+      alarms_.Raise(hil_SEVERITY_ERROR, hil_ALARM_CAN_FOREIGN_SOURCE, t,
+                    "%llu CAN datagrams from another sender than the link's peer, dropped (%llu in all)",
+                    static_cast<unsigned long long>(foreign - alarmed_foreign_source_),
+                    static_cast<unsigned long long>(foreign));
+    alarmed_foreign_source_ = foreign;
+    if (impostor_frames_ > alarmed_impostor_)
+      alarms_.Raise(hil_SEVERITY_ERROR, hil_ALARM_CAN_IMPOSTOR, t,
+                    "%llu frames with the ids only this speed controller sends (NMT, SYNC, RPDO1) from another "
+                    "sender on the bus, ignored (%llu in all)",
+                    static_cast<unsigned long long>(impostor_frames_ - alarmed_impostor_),
+                    static_cast<unsigned long long>(impostor_frames_));
+    alarmed_impostor_ = impostor_frames_;
+  }
   void PublishHealth(nanoseconds t) {
+    WatchCanSources(t);
     CountInputs();
     counters_.rejected_samples = r_instr_.reader().rejected();
     node::HealthCounters c = counters_;
@@ -423,6 +445,10 @@ class SpeedControllerNode {
       }
       if (!bus_->Receive(f, std::min<nanoseconds>(kResendAfter - (wall - last_send), std::chrono::milliseconds(50))))
         continue;
+      if (can::TakenByDrives(f)) {  // this node's own ids: another sender on the bus
+        ++impostor_frames_;
+        continue;
+      }
       if (step_frames_.Add(f) != can::StepFrames::Result::kComplete) continue;
       out_.Clear();
       for (const can::CanFrame& g : step_frames_.frames()) master_.OnFrame(g, now.count(), out_);
@@ -481,7 +507,9 @@ class SpeedControllerNode {
   can::StepFrames step_frames_;
   can::FrameOut last_batch_;
   std::uint64_t resends_ = 0, foreign_ids_ = 0;  ///< real time: frames of ids the master does not take
-  std::size_t port_can_ = 0, port_instr_ = 0;    ///< counters_.inputs' ports
+  std::uint64_t impostor_frames_ = 0;            ///< frames of the ids only this node sends, received
+  std::uint64_t alarmed_foreign_source_ = 0, alarmed_impostor_ = 0;  ///< counts of the last alarms
+  std::size_t port_can_ = 0, port_instr_ = 0;                        ///< counters_.inputs' ports
   time::LoopStats stats_;
   std::uint64_t overruns_ = 0;
   node::HealthCounters counters_;

@@ -15,7 +15,7 @@ namespace hil::dds {
 namespace {
 
 [[noreturn]] void Bad(const std::filesystem::path& file, const std::string& what) {
-  throw std::invalid_argument("dds.security: " + file.string() + ": " + what);
+  throw std::invalid_argument(file.string() + ": " + what);
 }
 
 std::string OpensslError() {
@@ -165,8 +165,10 @@ void CheckSecurityFiles(const SecurityFiles& f, std::chrono::system_clock::time_
   if (now < not_before)
     Bad(f.permissions, "its grant is not valid before " + std::string(Element(grant, "not_before")) + " (UTC)");
   if (now > not_after)
-    Bad(f.permissions, "its grant expired at " + std::string(Element(grant, "not_after")) +
-                           " (UTC): issue a new one (hil-rig pki init, docs/operating.md)");
+    Bad(f.permissions,
+        "its grant expired at " + std::string(Element(grant, "not_after")) +
+            " (UTC): issue a new one (hil-rig pki init --force, or pki revoke and pki issue; docs/operating.md, "
+            "\"DDS Security\")");
   const std::string cn = CommonNameOf(cert.get());
   if (Element(grant, "subject_name").find("CN=" + cn) == std::string_view::npos)
     Bad(f.permissions, "its grant is for " + std::string(Element(grant, "subject_name")) +

@@ -168,7 +168,20 @@ void SimulatorNode::CountInputs() {
   }
 }
 
+// Datagrams the UDP link dropped for not coming from its peer (an RPDO from anywhere else would
+// command the drives): an error alarm for each health period in which more came.
+void SimulatorNode::WatchCanSources(nanoseconds t) {
+  const std::uint64_t foreign = bus_->counters().foreign;
+  if (foreign > alarmed_foreign_source_)
+    Alarm({hil_SEVERITY_ERROR, hil_ALARM_CAN_FOREIGN_SOURCE, t,
+           std::to_string(foreign - alarmed_foreign_source_) +
+               " CAN datagrams from another sender than the link's peer, dropped (" + std::to_string(foreign) +
+               " in all)"});
+  alarmed_foreign_source_ = foreign;
+}
+
 void SimulatorNode::PublishHealth(nanoseconds t) {
+  WatchCanSources(t);
   CheckLog(t, drives_.LogError());
   CountInputs();
   counters_.errors = TransportErrors() + writer_thread_.errors() + writer_thread_.dropped();

@@ -64,6 +64,7 @@ class SimulatorNode {
   void Alarm(const AlarmEvent& e);
   void CheckLog(std::chrono::nanoseconds t, const std::string& error);
   void CountInputs();
+  void WatchCanSources(std::chrono::nanoseconds t);
   void PublishHealth(std::chrono::nanoseconds t);
   std::uint64_t TransportErrors() const;
   void PublishBusLoad(std::chrono::nanoseconds t);
@@ -109,6 +110,7 @@ class SimulatorNode {
   std::uint64_t overruns_ = 0;
   node::HealthCounters counters_;
   bool output_failed_ = false, log_alarmed_ = false;  ///< the CAN log could not be written
+  std::uint64_t alarmed_foreign_source_ = 0;          ///< the foreign-datagram count of the last alarm
   std::size_t port_can_ = 0, port_done_ = 0;          ///< counters_.inputs' ports
   std::optional<node::CanReceiveThread> rx_;          // last: stopped first
 };

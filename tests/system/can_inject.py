@@ -9,6 +9,8 @@ MODE:
   flood        N datagrams of one such frame each, as fast as the socket sends them
   random       N datagrams of random bytes (1..200 of them), some well formed by chance
   nmt-stop     one NMT "stop all nodes" frame (id 0x000, data 02 00)
+  rpdo-zero    N RPDO1 frames to drive 1 (T1), 0 V and control word 0 (disabled), 5 ms apart: on
+               an open link they brake T1 again and again and heel the platform past 3 degrees
 
 It sends to 127.0.0.1 from a socket of its own (any port), as any process on the host can.
 """
@@ -17,6 +19,7 @@ import random
 import socket
 import struct
 import sys
+import time
 
 VERSION, OP_DATA = 2, 0
 
@@ -31,7 +34,7 @@ def datagram(frames, seq):
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("ports")
-    p.add_argument("mode", choices=["unknown-ids", "flood", "random", "nmt-stop"])
+    p.add_argument("mode", choices=["unknown-ids", "flood", "random", "nmt-stop", "rpdo-zero"])
     p.add_argument("--count", type=int, default=1400)
     p.add_argument("--seed", type=int, default=1)
     a = p.parse_args()
@@ -59,6 +62,11 @@ def main():
             for _ in range(a.count):
                 s.sendto(bytes(rng.getrandbits(8) for _ in range(rng.randint(1, 200))), addr)
                 sent += 1
+        elif a.mode == "rpdo-zero":
+            for i in range(a.count):
+                s.sendto(datagram([(0x201, [0] * 6)], i), addr)
+                sent += 1
+                time.sleep(0.005)
         else:
             s.sendto(datagram([(0x000, [0x02, 0x00])], 0), addr)
             sent += 1

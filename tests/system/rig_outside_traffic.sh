@@ -5,6 +5,9 @@
 #   flood        100000 datagrams to each CAN port (more than the kernel's buffer: some dropped)
 #   random       1000 datagrams of random bytes to each CAN port
 #   nmt-stop     an NMT "stop all nodes" to each CAN port
+#   rpdo-zero    400 RPDO1s of 0 V, disabled, to drive 1 (T1) over 2 s, to each CAN port
+# Every CAN mode's datagrams come from another sender than the link's peer: both nodes drop them
+# and raise ALARM_CAN_FOREIGN_SOURCE.
 #   sensors      hil/sensor_readings (in range) from another participant, off the step grid
 #   command      three STARTs to 100 m at 3.5 m/min from an issuer hil-master does not take: refused,
 #                logged and alarmed, and listed among the commands the master acted on
@@ -27,6 +30,7 @@ case "$mode" in
   flood) "$py" "$inject" "$base,$((base + 1))" flood --count 100000 >"$out/inject.out" 2>&1 ;;
   random) "$py" "$inject" "$base,$((base + 1))" random --count 1000 --seed 4 >"$out/inject.out" 2>&1 ;;
   nmt-stop) "$py" "$inject" "$base,$((base + 1))" nmt-stop >"$out/inject.out" 2>&1 ;;
+  rpdo-zero) "$py" "$inject" "$base,$((base + 1))" rpdo-zero --count 400 >"$out/inject.out" 2>&1 ;;
   sensors) "$forge" --domain "$domain" --topic sensor_readings --count 200 --period-ms 2 --time-ns 1 \
              --time-step-ns 7000001 --wait-readers-s 5 >"$out/inject.out" 2>&1 ;;
   command) "$forge" --domain "$domain" --topic mission_command --count 3 --period-ms 200 --time-ns 0 \
@@ -72,4 +76,11 @@ if [[ $mode == command ]]; then
     fail "no alarm named the refused issuer"
   grep -q "command .* from 'intruder' .*refused" "$out/run/logs/hil-master.log" || fail "hil-master did not log it"
 fi
+case "$mode" in
+  unknown-ids | flood | random | nmt-stop | rpdo-zero)
+    for node in hil-simulator hil-speed-controller; do
+      grep -q "alarm \[error\] $node: [0-9]* CAN datagrams from another sender than the link's peer" "$out/rig.err" ||
+        fail "$node raised no alarm for the datagrams from outside"
+    done ;;
+esac
 echo "PASS: $mode from outside: the run went on and passed, the traffic was counted"

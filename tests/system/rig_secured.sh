@@ -74,7 +74,7 @@ grep -q "refused issuer not accepted" "$out/monitor_command.out" || fail "hil-ma
 wait "$run_pid"
 rc=$?
 [[ $rc -eq 0 ]] || fail "the secured real-time run did not pass (exit $rc)"
-n=$(grep -c "from 'intruder'.*refused" "$out/realtime/logs/hil-master.log")
+n=$(grep -c -E "command [0-9]+ from 'intruder'" "$out/realtime/logs/hil-master.log")
 [[ $n -eq 1 ]] || fail "hil-master's log shows $n commands from 'intruder', expected 1 (the monitor identity's)"
 echo "realtime: $(grep -E '^[a-z0-9-]+: PASSED' "$out/realtime.out"); the intruders: no reader, no ack, refused writers"
 

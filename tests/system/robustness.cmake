@@ -94,7 +94,7 @@ set_tests_properties(rig_bad_out_empty PROPERTIES LABELS system)
 # Traffic from outside the rig during a lockstep run: the run goes on and passes, the traffic
 # is counted per node and port (rig_outside_traffic.sh).
 set(HIL_CAN_INJECT ${CMAKE_CURRENT_LIST_DIR}/can_inject.py)
-foreach(mode unknown-ids flood random nmt-stop sensors command)
+foreach(mode unknown-ids flood random nmt-stop rpdo-zero sensors command)
   add_test(NAME rig_outside_${mode}
            COMMAND ${HIL_LEASE} bash ${CMAKE_CURRENT_LIST_DIR}/rig_outside_traffic.sh ${mode} $<TARGET_FILE:hil-rig>
                    $<TARGET_FILE:forge_sample> ${HIL_CAN_INJECT} ${HIL_SHORT_LOCKSTEP} ${HIL_RIG_RUNS}/outside-${mode} {domain})

@@ -10,6 +10,7 @@
 #     thread took it (taken: arrival plus that thread's wake-up and lock);
 #   - each node's peak resident memory (VmHWM), from hil-rig's summary.
 # Usage: bash tests/bench/rig/rt_bench.sh BUILD_DIR [DURATION_S] [OUT_DIR]   (root, for SCHED_FIFO)
+# With HIL_BENCH_DDS_SECURITY=DIR (a PKI of hil-rig pki init) the rig runs with DDS Security.
 set -euo pipefail
 build=${1:-build}
 dur=${2:-60}
@@ -35,10 +36,13 @@ YAML
 # priorities below (the built-in realtime_args, which give every node one, left out: this
 # benchmark compares the simulator's loop with cyclictest at the same priority), and the
 # simulator's latency record.
-python3 - "$here/rig/rig.yaml" "$out/rig.yaml" "$prio" "$out/simulator_latency.json" "$dur" <<'PY'
+python3 - "$here/rig/rig.yaml" "$out/rig.yaml" "$prio" "$out/simulator_latency.json" "$dur" \
+  "${HIL_BENCH_DDS_SECURITY:-}" <<'PY'
 import sys
-src, dst, prio, lat, dur = sys.argv[1:]
+src, dst, prio, lat, dur, security = sys.argv[1:]
 text = "".join(l for l in open(src).read().splitlines(True) if not l.lstrip().startswith("realtime_args:"))
+if security:
+    text = text.replace("\ndds:\n", f"\ndds:\n  security: {security}\n", 1)
 def append_args(text, role, extra):
     """Appends `extra` to the end of a role's args list (the first ']' after its 'args:')."""
     at = text.index("args:", text.index(f"\n  {role}:"))
