@@ -27,6 +27,8 @@
 # `--params FILE` to every role it starts.
 dds:
   profile: loopback          # loopback, multihost or a Cyclone XML file
+  # security: pki/           # a PKI directory of `hil-rig pki init`: DDS Security on, each node
+                             # with its own identity (docs/operating.md, "DDS Security")
 can: udp                     # udp: a loopback UDP pair per run; or a URI both sides use
                              # (socketcan://vcan0); or {simulator: URI, controllers: URI}
 truth_period_s: 0.1          # hil/ground_truth period: the rig and the monitor act on its samples, s

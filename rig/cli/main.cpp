@@ -193,6 +193,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   rp->add_option("--dds-profile", replay.dds_profile, "Cyclone configuration: loopback, multihost or an XML file")
       ->capture_default_str();
+  rp->add_option("--dds-security", replay.dds_security,
+                 "publish with DDS Security, as the replay identity of this PKI directory (hil-rig pki init)")
+      ->check(CLI::ExistingDirectory);
   auto* rp_log = rp->add_option("--can-log", replay.can_log,
                                 "send the frames of this candump -l log instead of the recording's can/ channel "
                                 "(on the recording's time base)");

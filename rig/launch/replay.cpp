@@ -26,6 +26,7 @@
 #include "can_frames.h"
 #include "interfaces/dds/cdr.hpp"
 #include "interfaces/dds/dds.hpp"
+#include "interfaces/dds/security.hpp"
 #include "interfaces/time/clock.hpp"
 #include "rig/record/mcap_reader.hpp"
 #include "rig/record/topic_recorder.hpp"
@@ -306,8 +307,18 @@ class Replay {
       BadInput("--wait-readers: value '" + FormatG(a_.wait_readers_s) + "' is out of range; expected 0..60 s");
     if (!a_.can_log.empty() && a_.can_uri.empty())
       BadInput("--can-log: '" + a_.can_log + "' needs --can URI (where to send its frames)");
+    if (!a_.dds_security.empty()) {
+      try {
+        dds::CheckSecurityFiles(
+            dds::FilesOf(a_.dds_security, "replay"),
+            std::chrono::system_clock::time_point(
+                std::chrono::duration_cast<std::chrono::system_clock::duration>(time::WallClock{}.Now())));
+      } catch (const std::invalid_argument& e) {
+        BadInput(std::string("--dds-security: ") + e.what());
+      }
+    }
     try {
-      dds_config_ = dds::DdsConfig{a_.domain, a_.dds_profile};
+      dds_config_ = dds::DdsConfig{a_.domain, a_.dds_profile, a_.dds_security, a_.dds_security.empty() ? "" : "replay"};
       (void)dds::ProfileXml(dds_config_);  // validates, and reads a profile file
     } catch (const std::invalid_argument& e) {
       std::string m = e.what();

@@ -34,6 +34,7 @@ struct ReplayArgs {
   double speed = 1.0;  ///< 0.1..1000, x the recorded pace
   int domain = 0;      ///< DDS domain to publish on
   std::string dds_profile = "loopback";
+  std::string dds_security;         ///< a PKI directory: publish as its `replay` identity (DDS Security)
   std::string can_log;              ///< candump -l log to send ("": the recording's can/ channel); needs can_uri
   std::string can_uri;              ///< CAN transport for the frames ("": no CAN)
   std::vector<std::string> topics;  ///< replay only these topics (empty: every rig topic)

@@ -210,9 +210,14 @@ class Run {
         dds::DomainLeaseOptions lease;
         lease.count = dds_fault != nullptr ? 2 : 1;
         if (!rig_.dds_security.empty()) {  // within the PKI's documents' domains
-          const auto [lo, hi] = PkiDomains(rig_.dds_security);
-          lease.lowest = std::max(lease.lowest, lo);
-          lease.highest = std::min(lease.highest, hi);
+          std::pair<int, int> d;
+          try {
+            d = PkiDomains(rig_.dds_security);
+          } catch (const std::invalid_argument& e) {
+            throw RunError(rig_.source + ": key 'dds.security': " + e.what(), 2);
+          }
+          lease.lowest = std::max(lease.lowest, d.first);
+          lease.highest = std::min(lease.highest, d.second);
         }
         domain_lease_.emplace(dds::DomainLease::Acquire(lease));
       } catch (const std::exception& e) {

@@ -10,6 +10,7 @@
 #     - with the simulator's: it cannot publish mission commands;
 #     and, so that the test could fail, one with the monitor's identity does reach hil-master (its
 #     command is refused for its issuer, and acknowledged);
+#     hil-rig replay with the `replay` identity reaches a secured hil-master, without it nothing;
 #  3. a tampered and an expired permissions document are refused at start: hil-rig exits 2 naming
 #     the file, and hil-master given a profile with them does not start.
 # Usage: rig_secured.sh HIL_RIG FORGE HIL_MASTER RIG_YAML SCENARIO_RT OUT DOMAIN
@@ -77,6 +78,19 @@ rc=$?
 n=$(grep -c -E "command [0-9]+ from 'intruder'" "$out/realtime/logs/hil-master.log")
 [[ $n -eq 1 ]] || fail "hil-master's log shows $n commands from 'intruder', expected 1 (the monitor identity's)"
 echo "realtime: $(grep -E '^[a-z0-9-]+: PASSED' "$out/realtime.out"); the intruders: no reader, no ack, refused writers"
+
+# 2b. hil-rig replay with the replay identity reaches a secured hil-master; without it, nothing.
+"$rig" pki profile "$pki" master --out "$out/master.xml" >/dev/null || fail "pki profile master"
+"$master" --domain "$domain" --dds-profile "$out/master.xml" >"$out/replay_master.out" 2>&1 &
+master_pid=$!
+"$rig" replay "$out/realtime/recording.mcap" --domain "$domain" --dds-security "$pki" --topics hil/sensor_readings \
+  --speed 10 --wait-readers 15 --no-progress >"$out/replay_secured.out" 2>&1 || fail "the secured replay failed"
+! grep -q "no reader after" "$out/replay_secured.out" || fail "the secured replay found no reader in hil-master"
+"$rig" replay "$out/realtime/recording.mcap" --domain "$domain" --topics hil/sensor_readings --speed 10 \
+  --wait-readers 3 --no-progress >"$out/replay_open.out" 2>&1 || fail "the open replay failed"
+grep -q "no reader after" "$out/replay_open.out" || fail "an unsecured replay found a reader in the secured hil-master"
+kill "$master_pid"; wait "$master_pid" 2>/dev/null
+echo "replay: secured, it reached hil-master; unsecured, it found no reader"
 
 # 3. A tampered and an expired permissions document.
 cp -a "$pki" "$out/pki_tampered"

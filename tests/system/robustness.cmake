@@ -40,6 +40,8 @@ hil_bad_variant(name_path.yaml "${_rig}" "  master:\n" "  master:\n    name: ../
 hil_bad_variant(bad_profile.yaml "${_rig}" "profile: loopback" "profile: no-such-profile")
 file(WRITE ${BADCFG}/broken.xml "<CycloneDDS><Domain><General><Nonsense/></General></Domain></CycloneDDS>\n")
 hil_bad_variant(broken_profile.yaml "${_rig}" "profile: loopback" "profile: ${BADCFG}/broken.xml")
+hil_bad_variant(bad_security.yaml "${_rig}" "profile: loopback" "profile: loopback\n  security: /nonexistent/pki")
+hil_bad_variant(not_a_pki.yaml "${_rig}" "profile: loopback" "profile: loopback\n  security: ${BADCFG}")
 hil_bad_variant(bad_can.yaml "${_rig}" "can: udp" "can: tcp://somewhere")
 hil_bad_variant(bad_args.yaml "${_rig}" "--foxglove-port, \"{foxglove_port}\"]" "--foxglove-port, \"{foxglove_port}\", --node-timeout, nan]")
 file(READ ${PROJECT_SOURCE_DIR}/config/params.yaml _params)
@@ -60,6 +62,15 @@ hil_bad_input(rig_bad_same_name "same_name.yaml;roles.master.name;hil-simulator;
 hil_bad_input(rig_bad_name_path "name_path.yaml;roles.master.name;../../escaped;is not a node name"
               ${_run} --rig ${BADCFG}/name_path.yaml)
 hil_bad_input(rig_bad_dds_profile "bad_profile.yaml;dds.profile;no-such-profile" ${_run} --rig ${BADCFG}/bad_profile.yaml)
+hil_bad_input(rig_bad_dds_security "bad_security.yaml;dds.security;/nonexistent/pki;is not a directory"
+              ${_run} --rig ${BADCFG}/bad_security.yaml)
+hil_bad_input(rig_bad_dds_security_dir "not_a_pki.yaml;dds.security;not a PKI directory made by hil-rig pki init"
+              ${_run} --rig ${BADCFG}/not_a_pki.yaml)
+# hil-rig pki's bad input: exit 2, one line naming what is wrong, before openssl runs.
+hil_bad_input(pki_init_not_empty "pki init;${BADCFG};is not empty" ${HIL_RIG} pki init ${BADCFG})
+hil_bad_input(pki_init_bad_domains "--domains;0-300;expected MIN-MAX" ${HIL_RIG} pki init ${BADCFG}/new-pki --domains 0-300)
+hil_bad_input(pki_issue_bad_role "--role;intruder" ${HIL_RIG} pki issue ${BADCFG} cabinet --role intruder)
+hil_bad_input(pki_issue_not_a_pki "not a PKI directory" ${HIL_RIG} pki issue ${BADCFG} cabinet --role master)
 hil_bad_input(rig_bad_dds_profile_xml "broken_profile.yaml;dds.profile;does not start a DDS participant"
               ${_run} --rig ${BADCFG}/broken_profile.yaml)
 hil_bad_input(rig_bad_can_in_rig_file "bad_can.yaml;key 'can';tcp://somewhere;unknown scheme" ${_run} --rig ${BADCFG}/bad_can.yaml)
