@@ -103,6 +103,7 @@ rc=$?
 [[ $rc -eq 2 ]] || fail "a tampered permissions document: hil-rig exit $rc, expected 2"
 grep -q "pki_tampered/master/permissions.p7s: its signature does not verify" "$out/tampered.err" ||
   fail "hil-rig's message does not name the tampered document"
+"$rig" pki profile "$pki" master --out "$out/master_tampered.xml" >/dev/null || fail "pki profile master"
 sed -i "s|$pki/master/permissions.p7s|$out/pki_tampered/master/permissions.p7s|" "$out/master_tampered.xml"
 timeout 20 "$master" --domain "$domain" --dds-profile "$out/master_tampered.xml" >"$out/master_tampered.out" 2>&1
 rc=$?
@@ -122,7 +123,7 @@ rc=$?
 [[ $rc -eq 2 ]] || fail "an expired permissions document: hil-rig exit $rc, expected 2"
 grep -q "pki_expired/master/permissions.p7s: its grant expired at $to" "$out/expired.err" ||
   fail "hil-rig's message does not name the expired document"
-"$rig" pki profile "$pki" master --out "$out/master_expired.xml" >/dev/null
+"$rig" pki profile "$pki" master --out "$out/master_expired.xml" >/dev/null || fail "pki profile master"
 sed -i "s|$pki/master/permissions.p7s|$out/pki_expired/master/permissions.p7s|" "$out/master_expired.xml"
 timeout 20 "$master" --domain "$domain" --dds-profile "$out/master_expired.xml" >"$out/master_expired.out" 2>&1
 rc=$?
