@@ -18,10 +18,10 @@ double Round3(double v) { return std::round(v * 1000.0) / 1000.0; }
 
 }  // namespace
 
-bool PanelInbox::Post(std::string client, bool authorised, std::string text) {
+bool PanelInbox::Post(std::string client, std::string operator_name, std::string text) {
   const std::lock_guard<std::mutex> lock(mu_);
   if (messages_.size() >= kMax) return false;
-  messages_.push_back({std::move(client), authorised, std::move(text)});
+  messages_.push_back({std::move(client), std::move(operator_name), std::move(text)});
   return true;
 }
 
@@ -72,7 +72,9 @@ void PanelBridge::Serve(std::vector<PanelInbound> messages, std::chrono::nanosec
 }
 
 void PanelBridge::Handle(const PanelInbound& m, std::chrono::nanoseconds now, std::int64_t command_time_ns) {
-  const std::string issuer = issuer_prefix_ + m.client;
+  // Who sent it: the operator by name (the command's issuer, the log, the command log and the
+  // alarm list name them), or a viewer by its client id.
+  const std::string issuer = issuer_prefix_ + (m.operator_name.empty() ? "viewer-" + m.client : m.operator_name);
   const web::ParseResult r = web::ParseClientMessage(m.text, limits_);
   if (!r.message) {
     spdlog::warn("panel {}: refused a message: {}", issuer, r.error);
@@ -86,8 +88,8 @@ void PanelBridge::Handle(const PanelInbound& m, std::chrono::nanoseconds now, st
     return;
   }
   if (std::holds_alternative<web::AuthRequest>(*r.message)) return;  // answered by the server
-  if (!m.authorised) {
-    constexpr const char* kWhy = "not authorised: enter the operator token";
+  if (m.operator_name.empty()) {
+    constexpr const char* kWhy = "not authorised: enter an operator's token (viewers watch only)";
     spdlog::warn("panel {}: refused {} ({})", issuer, r.type, kWhy);
     if (std::holds_alternative<web::AlarmAcknowledgement>(*r.message))
       out_.SendTo(m.client, web::AckResultJson(r.request_id, std::get<web::AlarmAcknowledgement>(*r.message).alarm_id,

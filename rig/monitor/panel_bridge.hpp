@@ -33,8 +33,8 @@ class PanelOutput {
 
 /// A message from a browser, waiting for the node's loop.
 struct PanelInbound {
-  std::string client;
-  bool authorised;
+  std::string client;         ///< the panel server's client id ("c1", ...)
+  std::string operator_name;  ///< the operator whose token the session gave ("": a viewer)
   std::string text;
 };
 
@@ -44,7 +44,7 @@ class PanelInbox {
  public:
   static constexpr std::size_t kMax = 256;
   /// From any thread. False: the inbox was full and the message dropped.
-  bool Post(std::string client, bool authorised, std::string text);
+  bool Post(std::string client, std::string operator_name, std::string text);
   /// Every message waiting, oldest first; the inbox is then empty.
   std::vector<PanelInbound> TakeAll();
 
@@ -62,7 +62,9 @@ class PanelBridge {
   /// Sends a command to hil-master (hil/mission_command); the writer may stamp it.
   using CommandSink = std::function<void(hil_MissionCommand&)>;
 
-  /// `issuer_prefix`: the commands' issuer before the browser's client id ("hil-monitor/panel/");
+  /// `issuer_prefix`: the commands' issuer before the operator's name ("hil-monitor/panel/": a
+  /// command of alice's is "hil-monitor/panel/alice"; a viewer's refused message is logged under
+  /// the prefix and "viewer-" and its client id);
   /// `update_hz`: live-view updates per second.
   PanelBridge(PanelOutput& out, const web::PanelLimits& limits, std::string issuer_prefix, double update_hz,
               CommandSink send);

@@ -1,6 +1,7 @@
 #include "rig/web/foxglove_server.hpp"
 
 #include "rig/web/listen.hpp"
+#include "rig/web/tls.hpp"
 
 #include <spdlog/spdlog.h>
 #include <boost/asio/ip/tcp.hpp>
@@ -359,6 +360,9 @@ FoxgloveServer::FoxgloveServer(FoxgloveServerConfig config) : impl_(std::make_un
                         {"supportedEncodings", nlohmann::json::array()},
                         {"metadata", nlohmann::json::object()},
                         {"sessionId", std::to_string(::getpid())}});
+  if (IsLoopback(m.cfg.address) == false)
+    throw FoxgloveServerError(FoxgloveServerError::Setting::kInsecureAddress,
+                              "'" + m.cfg.address + "' is not a loopback address: the Foxglove WebSocket has no TLS");
   if (const std::optional<ListenError> e = Listen(m.acceptor, m.cfg.address, m.cfg.port))
     throw FoxgloveServerError(
         e->bad_address ? FoxgloveServerError::Setting::kAddress : FoxgloveServerError::Setting::kPort, e->message);

@@ -10,8 +10,8 @@
 //   opcode 0x01, its subscription id (uint32 LE), the message's log time (uint64 LE, ns), the
 //   bytes, one subscription per channel (a second one is refused). `unsubscribe` stops them.
 //   Other operations are answered with a `status` warning.
-// - Read only: no client publishing, no services, no parameters. It listens on 127.0.0.1 unless
-//   told otherwise (docs/operating.md, "Foxglove").
+// - Read only: no client publishing, no services, no parameters. It has no TLS, so it listens
+//   on a loopback address only (127.0.0.1 unless told otherwise; docs/operating.md, "Foxglove").
 // - Bounded: at most max_clients connections (one more is refused with 503), 64 KiB per
 //   client message, and queue_bytes of frames per client: a client too slow to keep up loses
 //   frames (counted in dropped()), never the monitor its pace.
@@ -44,7 +44,7 @@ struct FoxgloveChannel {
 
 /// Where the server listens and what it offers.
 struct FoxgloveServerConfig {
-  std::string address = "127.0.0.1";  ///< listen address (IPv4 or IPv6 literal)
+  std::string address = "127.0.0.1";  ///< listen address (IPv4 or IPv6 literal of the loopback)
   std::uint16_t port = 8765;          ///< Foxglove's default; 0: any free port (see port())
   std::string name = "hil-monitor";   ///< serverInfo's name
   std::vector<FoxgloveChannel> channels;
@@ -55,7 +55,8 @@ struct FoxgloveServerConfig {
 /// Why a FoxgloveServer could not start (the address or port named), and which setting was at fault.
 class FoxgloveServerError : public std::runtime_error {
  public:
-  enum class Setting : std::uint8_t { kAddress, kPort, kChannels };
+  /// kInsecureAddress: an address that is not the loopback's (the server has no TLS).
+  enum class Setting : std::uint8_t { kAddress, kPort, kChannels, kInsecureAddress };
   FoxgloveServerError(Setting s, const std::string& what) : std::runtime_error(what), setting_(s) {}
   Setting setting() const { return setting_; }
 
@@ -66,7 +67,7 @@ class FoxgloveServerError : public std::runtime_error {
 class FoxgloveServer {
  public:
   /// Binds and starts serving on its own thread; throws FoxgloveServerError naming the address
-  /// and port if it cannot listen, or a channel id given twice.
+  /// and port if it cannot listen (or may not: not the loopback's), or a channel id given twice.
   explicit FoxgloveServer(FoxgloveServerConfig config);
   /// Closes every connection and joins the thread.
   ~FoxgloveServer();

@@ -1,13 +1,18 @@
 #include "rig/web/panel_server.hpp"
 
+#include "interfaces/time/deadline.hpp"
 #include "rig/web/listen.hpp"
+#include "rig/web/panel_protocol.hpp"
 
 #include <spdlog/spdlog.h>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/post.hpp>
+#include <boost/asio/ssl.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
+#include <boost/beast/ssl.hpp>
 #include <boost/beast/websocket.hpp>
+#include <boost/beast/websocket/ssl.hpp>
 #include <nlohmann/json.hpp>
 
 #include <deque>
@@ -15,6 +20,7 @@
 #include <optional>
 #include <stdexcept>
 #include <thread>
+#include <type_traits>
 
 namespace hil::web {
 
@@ -23,7 +29,9 @@ namespace http = beast::http;
 namespace websocket = beast::websocket;
 namespace net = boost::asio;
 using tcp = net::ip::tcp;
-using Message = std::shared_ptr<const std::string>;  // one buffer shared by every client's queue
+using Message = std::shared_ptr<const std::string>;      // one buffer shared by every client's queue
+using PlainStream = beast::tcp_stream;                   // http and ws
+using TlsStream = beast::ssl_stream<beast::tcp_stream>;  // https and wss
 
 namespace {
 std::string_view Sv(beast::string_view s) { return {s.data(), s.size()}; }
@@ -51,6 +59,27 @@ std::string ErrorText(std::string_view reason) { return Dump({{"type", "error"},
 
 /// Milliseconds of a duration, for messages.
 long long Ms(std::chrono::milliseconds d) { return static_cast<long long>(d.count()); }
+
+/// A message's "type" ("" if it is not an object with a string type).
+std::string TypeOf(const nlohmann::json& j) {
+  if (!j.is_object()) return {};
+  const auto t = j.find("type");
+  return t != j.end() && t->is_string() ? t->get<std::string>() : std::string();
+}
+
+/// A string field of a message ("" if it is missing, not a string or longer than `max`).
+std::string StringField(const nlohmann::json& j, const char* key, std::size_t max) {
+  if (!j.is_object()) return {};
+  const auto f = j.find(key);
+  if (f == j.end() || !f->is_string() || f->get_ref<const std::string&>().size() > max) return {};
+  return f->get<std::string>();
+}
+
+/// True for the n-th event worth a log line when events may come by the thousand: 1, 10, 100, ...
+bool PowerOfTen(std::uint64_t n) {
+  while (n >= 10 && n % 10 == 0) n /= 10;
+  return n == 1;
+}
 
 /// A session's place among max_clients (PanelServerConfig).
 enum class Slot : std::uint8_t {
@@ -96,15 +125,45 @@ bool TokenMatches(std::string_view offered, std::string_view expected) {
   return diff == 0;
 }
 
-class WsSession;
-class HttpSession;
+/// A session kind's stream: TLS over TCP, or TCP.
+template <class Stream>
+constexpr bool kIsTls = std::is_same_v<Stream, TlsStream>;
+
+// What the server reaches of a WebSocket session, whatever its stream.
+class WsSession {
+ public:
+  virtual ~WsSession() = default;
+  /// Queues `m` for the client (dropped, and counted, when its queue is full).
+  virtual void Send(const Message& m) = 0;
+  /// Drops the connection at once.
+  virtual void Close() = 0;
+  /// Ends the session for `why` with a close frame (code 1008), counted in `counter`.
+  virtual void Shut(std::atomic<std::uint64_t>& counter, const std::string& why) = 0;
+  /// Ends a probation: the session now holds a viewer's slot.
+  virtual void BecomeViewer() = 0;
+  virtual Slot slot() const = 0;
+  virtual std::uint64_t serial() const = 0;
+};
+
+// What the server reaches of an HTTP connection (to close it at shutdown).
+class HttpSession {
+ public:
+  virtual ~HttpSession() = default;
+  /// Closes the connection: every pending operation ends with an error.
+  virtual void Close() = 0;
+};
 
 struct PanelServer::Impl {
-  Impl(PanelServerConfig c, PanelMessageHandler h) : cfg(std::move(c)), on_message(std::move(h)) {}
+  Impl(PanelServerConfig c, PanelMessageHandler h) : cfg(std::move(c)), on_message(std::move(h)) {
+    ops = cfg.operators;
+    if (!cfg.token.empty()) ops.push_back(OperatorWithToken(kDefaultOperatorName, cfg.token));
+  }
 
   PanelServerConfig cfg;
+  std::vector<Operator> ops;  ///< every operator: cfg.operators and cfg.token's
   PanelMessageHandler on_message;
-  net::io_context ioc{1};  // first: destroyed last, after everything that uses it
+  net::io_context ioc{1};                  // first: destroyed last, after everything that uses it
+  std::unique_ptr<net::ssl::context> tls;  ///< https and wss; none: http and ws
   tcp::acceptor acceptor{ioc};
   std::uint16_t port = 0;
   std::vector<std::string> origins;
@@ -122,7 +181,7 @@ struct PanelServer::Impl {
   std::atomic<std::uint64_t> dropped{0};
   struct AtomicCounters {
     std::atomic<std::uint64_t> auth_failures{0}, closed_auth_failures{0}, closed_auth_deadline{0}, closed_idle{0},
-        evicted{0}, refused_full{0}, bad_messages{0};
+        evicted{0}, refused_full{0}, bad_messages{0}, rate_limited{0};
   } counters;
   std::thread thread;
 
@@ -157,9 +216,12 @@ struct PanelServer::Impl {
 // weak references to reach it. Its deadline and close-grace timers hold weak references, so
 // that a pending deadline does not keep a finished session alive; the pause after a wrong token
 // holds a strong one (it is then the session's only operation).
-class WsSession : public std::enable_shared_from_this<WsSession> {
+template <class Stream>
+class WsSessionOn final : public WsSession, public std::enable_shared_from_this<WsSessionOn<Stream>> {
  public:
-  WsSession(tcp::socket&& s, PanelServer::Impl& server, std::uint64_t serial, std::string peer, Slot slot)
+  using Clock = std::chrono::steady_clock;
+
+  WsSessionOn(Stream&& s, PanelServer::Impl& server, std::uint64_t serial, std::string peer, Slot slot)
       : ws_(std::move(s)),
         deadline_(ws_.get_executor()),
         pause_(ws_.get_executor()),
@@ -168,11 +230,13 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
         serial_(serial),
         id_("c" + std::to_string(serial)),
         peer_(std::move(peer)),
-        slot_(slot) {}
+        slot_(slot),
+        bucket_(static_cast<double>(std::max<std::size_t>(server.cfg.message_burst, 1))),
+        bucket_time_(time::Monotonic().Now()) {}
 
   /// Registers with the server and answers the upgrade `req`.
   void Start(http::request<http::string_body> req) {
-    server_.sessions[id_] = weak_from_this();
+    server_.sessions[id_] = this->weak_from_this();
     websocket::stream_base::timeout t{};
     t.handshake_timeout = kWsHandshakeTimeout;
     t.idle_timeout = server_.cfg.idle_timeout_ms.count() > 0
@@ -184,10 +248,10 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
         [](websocket::response_type& r) { r.set(http::field::server, kServerName); }));
     ws_.read_message_max(kMaxMessageBytesOnWire);
     if (slot_ == Slot::kProbation) ArmDeadline();
-    ws_.async_accept(req, [self = shared_from_this()](beast::error_code ec) { self->OnAccept(ec); });
+    ws_.async_accept(req, [self = this->shared_from_this()](beast::error_code ec) { self->OnAccept(ec); });
   }
 
-  void Send(const Message& m) {
+  void Send(const Message& m) override {
     if (!open_ || closing_ || closed_) return;
     if (queue_.size() >= kMaxQueuedMessages) {
       ++server_.dropped;
@@ -198,7 +262,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   }
 
   /// Drops the connection at once: every pending operation ends with an error.
-  void Close() {
+  void Close() override {
     if (closed_) return;
     closed_ = true;
     ReleaseSlot();
@@ -213,7 +277,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   /// Ends the session for `why` (counted in `counter`): its slot is given back now, a close
   /// frame with code 1008 (policy) and `why` is sent, and the connection is dropped if the peer
   /// has not answered it within kCloseGrace.
-  void Shut(std::atomic<std::uint64_t>& counter, const std::string& why) {
+  void Shut(std::atomic<std::uint64_t>& counter, const std::string& why) override {
     if (closing_ || closed_) return;
     closing_ = true;
     ++counter;
@@ -223,11 +287,11 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     if (!open_) return Close();  // still in the opening handshake: nothing to say
     if (queue_.size() > 1) queue_.erase(queue_.begin() + 1, queue_.end());  // keep the one being written
     ws_.async_close(websocket::close_reason(websocket::close_code::policy_error, why.substr(0, kMaxCloseReasonBytes)),
-                    [w = weak_from_this()](beast::error_code ec) {
+                    [w = this->weak_from_this()](beast::error_code ec) {
                       if (auto self = w.lock(); self && ec) self->Close();
                     });
     grace_.expires_after(kCloseGrace);
-    grace_.async_wait([w = weak_from_this()](beast::error_code ec) {
+    grace_.async_wait([w = this->weak_from_this()](beast::error_code ec) {
       if (auto self = w.lock(); self && !ec) self->Close();
     });
     // A session paused after a wrong token reads again, to take the peer's close frame.
@@ -235,7 +299,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   }
 
   /// Ends a probation: the session now holds a viewer's slot (no deadline).
-  void BecomeViewer() {
+  void BecomeViewer() override {
     if (slot_ != Slot::kProbation) return;
     slot_ = Slot::kViewer;
     deadline_.cancel();
@@ -243,10 +307,10 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     spdlog::info("panel client {} ({}): a viewer's slot came free: no deadline to authenticate", id_, peer_);
   }
 
-  Slot slot() const { return slot_; }
-  std::uint64_t serial() const { return serial_; }
+  Slot slot() const override { return slot_; }
+  std::uint64_t serial() const override { return serial_; }
 
-  ~WsSession() {
+  ~WsSessionOn() override {
     ReleaseSlot();
     server_.sessions.erase(id_);
     if (open_) spdlog::info("panel client {} ({}) left", id_, peer_);
@@ -272,7 +336,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
 
   void Read() {
     if (closed_) return;
-    ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t) { self->OnRead(ec); });
+    ws_.async_read(buffer_, [self = this->shared_from_this()](beast::error_code ec, std::size_t) { self->OnRead(ec); });
   }
 
   void OnRead(beast::error_code ec) {
@@ -287,28 +351,73 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     std::string text = beast::buffers_to_string(buffer_.data());
     buffer_.consume(buffer_.size());
     if (closing_) return Read();  // waiting for the peer's close frame: nothing more is taken
-    const bool pause = Take(std::move(text));
-    if (pause && !closing_) return Pause();
+    const Clock::duration pause = Take(std::move(text));
+    if (pause > Clock::duration::zero() && !closing_) return Pause(pause);
     Read();
   }
 
-  // Handles one message; true when the session must wait auth_failure_delay_ms before the next.
-  // No exception leaves it: the message is then answered with an error.
-  bool Take(std::string text) {
+  // Handles one message; returns how long the session must wait before its next read (zero:
+  // it reads on at once). No exception leaves it: the message is then answered with an error.
+  Clock::duration Take(std::string text) {
     try {
-      if (!ws_.got_text()) {
+      const bool is_text = ws_.got_text();
+      const nlohmann::json j = is_text ? nlohmann::json::parse(text, nullptr, false) : nlohmann::json();
+      const std::string type = TypeOf(j);
+      // An operator's emergency stop always passes; it still takes from the bucket.
+      const bool estop =
+          slot_ == Slot::kOperator && type == "command" &&
+          StringField(j, "kind", kMaxEchoBytes) == PanelCommandKindName(PanelCommandKind::kEmergencyStop);
+      if (!TakeFromBucket() && !estop) return RefuseForRate(j, type);
+      if (!is_text) {
         Send(std::make_shared<const std::string>(ErrorText("binary messages are not understood")));
-        return false;
+        return Clock::duration::zero();
       }
-      if (const std::optional<std::string> token = AuthToken(text)) return Authenticate(*token);
-      server_.on_message(id_, slot_ == Slot::kOperator, std::move(text));
-      return false;
+      if (type == "auth") return Authenticate(StringField(j, "token", kMaxOperatorTokenBytes));
+      server_.on_message(id_, slot_ == Slot::kOperator ? operator_ : std::string(), std::move(text));
     } catch (const std::exception& e) {
       Refuse(e.what());
     } catch (...) {
       Refuse("unknown exception");
     }
-    return false;
+    return Clock::duration::zero();
+  }
+
+  // Refills the session's bucket for the time since the last message and takes one message
+  // from it; false when it was empty (the message is over the rate).
+  bool TakeFromBucket() {
+    const double rate = server_.cfg.messages_per_s;
+    if (rate <= 0.0) return true;
+    const double size = static_cast<double>(std::max<std::size_t>(server_.cfg.message_burst, 1));
+    const time::Nanoseconds now = time::Monotonic().Now();
+    bucket_ = std::min(size, bucket_ + time::ToSeconds(now - bucket_time_) * rate);
+    bucket_time_ = now;
+    if (bucket_ < 1.0) return false;
+    bucket_ -= 1.0;
+    return true;
+  }
+
+  // Refuses a message over the session's rate with the reason (a command_result for a command,
+  // an ack_result for an acknowledgement, else an error); the session is read again when its
+  // bucket holds a message.
+  Clock::duration RefuseForRate(const nlohmann::json& j, const std::string& type) {
+    ++server_.counters.rate_limited;
+    ++rate_refused_;
+    const double rate = server_.cfg.messages_per_s;
+    if (PowerOfTen(rate_refused_))
+      spdlog::warn("panel client {} ({}{}): {} message(s) refused so far: over {:g} a second", id_, peer_,
+                   operator_.empty() ? std::string() : ", operator " + operator_, rate_refused_, rate);
+    const std::string reason = fmt::format("too many messages: at most {:g} a second on one connection", rate);
+    const std::string rid = StringField(j, "request_id", kMaxRequestId);
+    if (type == "command") {
+      Send(std::make_shared<const std::string>(CommandResultJson(rid, 0, false, "panel", reason)));
+    } else if (type == "ack_alarm") {
+      const auto id = j.find("id");
+      const std::uint64_t alarm = id != j.end() && id->is_number_unsigned() ? id->get<std::uint64_t>() : 0;
+      Send(std::make_shared<const std::string>(AckResultJson(rid, alarm, false, reason)));
+    } else {
+      Send(std::make_shared<const std::string>(ErrorText(reason)));
+    }
+    return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>((1.0 - bucket_) / rate));
   }
 
   void Refuse(std::string_view what) {
@@ -317,38 +426,30 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     Send(std::make_shared<const std::string>(ErrorText("the server could not take this message")));
   }
 
-  // The token of an "auth" message ("" if it has none or it is not a string), or nothing for
-  // any other message (passed on).
-  static std::optional<std::string> AuthToken(const std::string& text) {
-    const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-    if (!j.is_object()) return std::nullopt;
-    const auto type = j.find("type");
-    if (type == j.end() || !type->is_string() || type->get_ref<const std::string&>() != "auth") return std::nullopt;
-    const auto tok = j.find("token");
-    return tok != j.end() && tok->is_string() ? tok->get<std::string>() : std::string();
-  }
-
-  // Answers an "auth" message here, where the session's mark lives; true to pause reading.
-  bool Authenticate(const std::string& token) {
+  // Answers an "auth" message here, where the session's mark lives; returns the pause before
+  // the next read.
+  Clock::duration Authenticate(const std::string& token) {
     const PanelServerConfig& cfg = server_.cfg;
-    if (TokenMatches(token, cfg.token)) {
+    if (const Operator* op = MatchOperator(server_.ops, token)) {
       if (slot_ != Slot::kOperator && slot_ != Slot::kNone) {
         const Slot from = slot_;
         slot_ = Slot::kOperator;
         deadline_.cancel();
         server_.Move(from, Slot::kOperator);
       }
-      spdlog::info("panel client {} ({}): token accepted: may command", id_, peer_);
-      Send(
-          std::make_shared<const std::string>(Dump({{"type", "auth_result"}, {"ok", true}, {"reason", "authorised"}})));
-      return false;
+      operator_ = op->name;
+      spdlog::info("panel client {} ({}): token accepted: operator {} may command", id_, peer_, operator_);
+      Send(std::make_shared<const std::string>(
+          Dump({{"type", "auth_result"}, {"ok", true}, {"reason", "authorised"}, {"operator", operator_}})));
+      return Clock::duration::zero();
     }
     ++server_.counters.auth_failures;
     if (slot_ == Slot::kOperator) {  // already authorised: a typo is no attack, and it must not delay a command
-      spdlog::info("panel client {} ({}): a wrong token (the session stays authorised)", id_, peer_);
+      spdlog::info("panel client {} ({}): a wrong token (the session stays authorised as operator {})", id_, peer_,
+                   operator_);
       Send(std::make_shared<const std::string>(
-          Dump({{"type", "auth_result"}, {"ok", false}, {"reason", "wrong token"}})));
-      return false;
+          Dump({{"type", "auth_result"}, {"ok", false}, {"reason", "wrong token"}, {"operator", operator_}})));
+      return Clock::duration::zero();
     }
     ++auth_failures_;
     const std::size_t allowed = std::max<std::size_t>(cfg.max_auth_failures, 1);
@@ -358,21 +459,21 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     Send(std::make_shared<const std::string>(Dump({{"type", "auth_result"}, {"ok", false}, {"reason", reason}})));
     if (auth_failures_ >= allowed) {
       Shut(server_.counters.closed_auth_failures, fmt::format("{} wrong tokens", auth_failures_));
-      return false;
+      return Clock::duration::zero();
     }
-    return cfg.auth_failure_delay_ms.count() > 0;
+    return cfg.auth_failure_delay_ms;
   }
 
-  // Reads again after auth_failure_delay_ms (at once if the session is shut meanwhile, to take
-  // the peer's close frame). The timer holds the session: no other operation may be pending.
-  void Pause() {
-    pause_.expires_after(server_.cfg.auth_failure_delay_ms);
-    pause_.async_wait([self = shared_from_this()](beast::error_code) { self->Read(); });
+  // Reads again after `d` (at once if the session is shut meanwhile, to take the peer's close
+  // frame). The timer holds the session: no other operation may be pending.
+  void Pause(Clock::duration d) {
+    pause_.expires_after(d);
+    pause_.async_wait([self = this->shared_from_this()](beast::error_code) { self->Read(); });
   }
 
   void ArmDeadline() {
     deadline_.expires_after(server_.cfg.auth_deadline_ms);
-    deadline_.async_wait([w = weak_from_this()](beast::error_code ec) {
+    deadline_.async_wait([w = this->weak_from_this()](beast::error_code ec) {
       auto self = w.lock();
       if (ec || !self || self->slot_ != Slot::kProbation) return;
       if (self->server_.viewers < self->server_.ViewerSlots()) return self->BecomeViewer();
@@ -390,7 +491,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
 
   void Write() {
     ws_.text(true);
-    ws_.async_write(net::buffer(*queue_.front()), [self = shared_from_this()](beast::error_code ec, std::size_t) {
+    ws_.async_write(net::buffer(*queue_.front()), [self = this->shared_from_this()](beast::error_code ec, std::size_t) {
       self->queue_.pop_front();
       if (ec) {
         self->queue_.clear();
@@ -400,7 +501,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     });
   }
 
-  websocket::stream<beast::tcp_stream> ws_;
+  websocket::stream<Stream> ws_;
   net::steady_timer deadline_;  ///< the end of a probation
   net::steady_timer pause_;     ///< the wait after a wrong token
   net::steady_timer grace_;     ///< the peer's time to answer the server's close frame
@@ -410,10 +511,14 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   Slot slot_;
   beast::flat_buffer buffer_;
   std::deque<Message> queue_;
-  std::size_t auth_failures_ = 0;  ///< wrong tokens while not authorised
-  bool open_ = false;              ///< the opening handshake is done
-  bool closing_ = false;           ///< shut: its close frame is sent or queued
-  bool closed_ = false;            ///< the socket is closed
+  std::size_t auth_failures_ = 0;   ///< wrong tokens while not authorised
+  std::string operator_;            ///< the operator whose token the session gave ("": none yet)
+  double bucket_;                   ///< messages the session may send now (the token bucket)
+  time::Nanoseconds bucket_time_;   ///< when bucket_ was last refilled
+  std::uint64_t rate_refused_ = 0;  ///< messages refused for the rate on this connection
+  bool open_ = false;               ///< the opening handshake is done
+  bool closing_ = false;            ///< shut: its close frame is sent or queued
+  bool closed_ = false;             ///< the socket is closed
 };
 
 std::shared_ptr<WsSession> PanelServer::Impl::Oldest(Slot slot) {
@@ -476,31 +581,45 @@ void PanelServer::Impl::Run() {
 }
 
 // One HTTP connection: static files, or the upgrade to a WebSocket at /ws.
-class HttpSession : public std::enable_shared_from_this<HttpSession> {
+// Over TLS, the connection's TLS handshake comes first (within kHttpTimeout); one that fails
+// (a plain http request, a client that does not trust the certificate) drops the connection.
+template <class Stream>
+class HttpSessionOn final : public HttpSession, public std::enable_shared_from_this<HttpSessionOn<Stream>> {
  public:
-  HttpSession(tcp::socket&& s, PanelServer::Impl& server)
+  HttpSessionOn(Stream&& s, PanelServer::Impl& server)
       : stream_(std::move(s)), server_(server), key_(server.next_http++) {}
-  ~HttpSession() { server_.http_sessions.erase(key_); }
+  ~HttpSessionOn() override { server_.http_sessions.erase(key_); }
 
-  /// Registers with the server (for Close at shutdown) and reads the first request.
+  /// Registers with the server (for Close at shutdown), then (TLS) shakes hands and reads the first request.
   void Start() {
-    server_.http_sessions[key_] = weak_from_this();
-    Read();
+    server_.http_sessions[key_] = this->weak_from_this();
+    if constexpr (kIsTls<Stream>) {
+      beast::get_lowest_layer(stream_).expires_after(kHttpTimeout);
+      stream_.async_handshake(net::ssl::stream_base::server, [self = this->shared_from_this()](beast::error_code ec) {
+        if (ec) {
+          spdlog::debug("panel: TLS handshake with {} failed: {}", self->Peer(), ec.message());
+          return;  // dropped
+        }
+        self->Read();
+      });
+    } else {
+      Read();
+    }
   }
 
-  /// Closes the connection: every pending operation ends with an error.
-  void Close() {
+  void Close() override {
+    if (upgraded_) return;  // the stream is the WebSocket session's now
     beast::error_code ec;
-    stream_.socket().close(ec);
+    beast::get_lowest_layer(stream_).socket().close(ec);
   }
 
   void Read() {
     parser_.emplace();
     parser_->header_limit(kMaxHeaderBytes);
     parser_->body_limit(kMaxHeaderBytes);
-    stream_.expires_after(kHttpTimeout);
+    beast::get_lowest_layer(stream_).expires_after(kHttpTimeout);
     http::async_read(stream_, buffer_, *parser_,
-                     [self = shared_from_this()](beast::error_code ec, std::size_t) { self->OnRead(ec); });
+                     [self = this->shared_from_this()](beast::error_code ec, std::size_t) { self->OnRead(ec); });
   }
 
  private:
@@ -527,7 +646,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
       head.content_length(size);
       return Send(std::move(head));
     }
-    http::async_write(stream_, *file_res_, [self = shared_from_this()](beast::error_code e, std::size_t) {
+    http::async_write(stream_, *file_res_, [self = this->shared_from_this()](beast::error_code e, std::size_t) {
       self->AfterWrite(e, self->file_res_->keep_alive());
     });
   }
@@ -549,8 +668,9 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
                    server_.cfg.max_clients);
       return Reply(req, http::status::service_unavailable, "too many panel clients\n");
     }
-    stream_.expires_never();
-    std::make_shared<WsSession>(stream_.release_socket(), server_, server_.next_client++, peer, *slot)
+    beast::get_lowest_layer(stream_).expires_never();
+    upgraded_ = true;
+    std::make_shared<WsSessionOn<Stream>>(std::move(stream_), server_, server_.next_client++, peer, *slot)
         ->Start(std::move(req));
   }
 
@@ -561,7 +681,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 
   std::string Peer() {
     beast::error_code ec;
-    const tcp::endpoint e = stream_.socket().remote_endpoint(ec);
+    const tcp::endpoint e = beast::get_lowest_layer(stream_).socket().remote_endpoint(ec);
     return ec ? std::string("?") : e.address().to_string() + ":" + std::to_string(e.port());
   }
 
@@ -586,7 +706,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   template <class Res>
   void Send(Res&& r) {
     auto res = std::make_shared<std::decay_t<Res>>(std::move(r));
-    http::async_write(stream_, *res, [self = shared_from_this(), res](beast::error_code e, std::size_t) {
+    http::async_write(stream_, *res, [self = this->shared_from_this(), res](beast::error_code e, std::size_t) {
       self->AfterWrite(e, res->keep_alive());
     });
   }
@@ -596,15 +716,16 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     if (ec) return;
     if (!keep_alive) {
       beast::error_code e;
-      stream_.socket().shutdown(tcp::socket::shutdown_send, e);
+      beast::get_lowest_layer(stream_).socket().shutdown(tcp::socket::shutdown_send, e);
       return;
     }
     Read();
   }
 
-  beast::tcp_stream stream_;
+  Stream stream_;
   PanelServer::Impl& server_;
   std::uint64_t key_;
+  bool upgraded_ = false;  ///< the stream went to a WebSocket session
   beast::flat_buffer buffer_;
   std::optional<http::request_parser<http::string_body>> parser_;
   std::optional<http::response<http::file_body>> file_res_;
@@ -613,7 +734,8 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 void PanelServer::Impl::Accept() {
   acceptor.async_accept([this](beast::error_code ec, tcp::socket s) {
     if (ec == net::error::operation_aborted || !acceptor.is_open()) return;
-    if (!ec) std::make_shared<HttpSession>(std::move(s), *this)->Start();
+    if (!ec && tls) std::make_shared<HttpSessionOn<TlsStream>>(TlsStream(std::move(s), *tls), *this)->Start();
+    else if (!ec) std::make_shared<HttpSessionOn<PlainStream>>(PlainStream(std::move(s)), *this)->Start();
     Accept();
   });
 }
@@ -625,13 +747,23 @@ PanelServer::PanelServer(PanelServerConfig config, PanelMessageHandler on_messag
   if (!std::filesystem::is_regular_file(m.cfg.web_root / "index.html", fec))
     throw PanelServerError(PanelServerError::Setting::kWebRoot,
                            "web root '" + m.cfg.web_root.string() + "' has no index.html");
+  if (m.cfg.tls.enabled()) {
+    if (const std::optional<TlsError> e = MakeServerTlsContext(m.cfg.tls, m.tls))
+      throw PanelServerError(e->key ? PanelServerError::Setting::kTlsKey : PanelServerError::Setting::kTlsCert,
+                             e->message);
+  } else if (IsLoopback(m.cfg.address) == false) {
+    throw PanelServerError(
+        PanelServerError::Setting::kInsecureAddress,
+        "'" + m.cfg.address + "' is not a loopback address: the panel is served to other machines over TLS only");
+  }
   if (const std::optional<ListenError> e = Listen(m.acceptor, m.cfg.address, m.cfg.port))
     throw PanelServerError(e->bad_address ? PanelServerError::Setting::kAddress : PanelServerError::Setting::kPort,
                            e->message);
   m.port = m.acceptor.local_endpoint().port();
   const std::string p = std::to_string(m.port);
-  m.origins = {"http://127.0.0.1:" + p, "http://localhost:" + p, "http://" + m.cfg.address + ":" + p,
-               "http://[" + m.cfg.address + "]:" + p};
+  const std::string scheme = m.tls ? "https://" : "http://";
+  m.origins = {scheme + "127.0.0.1:" + p, scheme + "localhost:" + p, scheme + m.cfg.address + ":" + p,
+               scheme + "[" + m.cfg.address + "]:" + p};
   for (const std::string& o : m.cfg.allowed_origins) m.origins.push_back(o);
   m.Accept();
   m.thread = std::thread([&m] { m.Run(); });
@@ -657,7 +789,8 @@ std::uint16_t PanelServer::port() const { return impl_->port; }
 std::string PanelServer::url() const {
   const std::string& a = impl_->cfg.address;
   const bool v6 = a.find(':') != std::string::npos;
-  return "http://" + (v6 ? "[" + a + "]" : a) + ":" + std::to_string(impl_->port) + "/";
+  return std::string(impl_->tls ? "https://" : "http://") + (v6 ? "[" + a + "]" : a) + ":" +
+         std::to_string(impl_->port) + "/";
 }
 
 void PanelServer::Broadcast(std::string json) {
@@ -697,6 +830,7 @@ PanelServerCounters PanelServer::counters() const {
   out.evicted = c.evicted.load();
   out.refused_full = c.refused_full.load();
   out.bad_messages = c.bad_messages.load();
+  out.rate_limited = c.rate_limited.load();
   return out;
 }
 

@@ -4,11 +4,18 @@
 // hands it JSON text to broadcast and gets the clients' messages back through a callback.
 //
 // Security (docs/operating.md, "The panel"):
-// - it listens on 127.0.0.1 unless told otherwise;
+// - it listens on 127.0.0.1 unless told otherwise; with a certificate and key (tls) it serves
+//   HTTPS and WSS (TLS 1.2 or later) only, and without them it refuses an address that is not
+//   the loopback's;
 // - a WebSocket whose Origin is not the server's own (or one configured) is refused with 403;
 //   a client that sends no Origin (not a browser) may connect;
-// - "auth" messages are answered here: the token is compared in constant time and a session
-//   that gave it is marked authorised; every other message is passed on with that mark;
+// - "auth" messages are answered here: the token is compared in constant time with every
+//   operator's (rig/web/operators.hpp) and a session that gave one is marked with that operator's
+//   name; every other message is passed on with that name (empty: a viewer);
+// - each session may send messages_per_s messages a second (a token bucket of message_burst):
+//   one beyond is refused with a reason and counted, and the session is not read again until
+//   the bucket holds a message, so a client that floods is paced and cannot starve the others;
+//   an operator's emergency stop is never refused for the rate;
 // - requests are bounded (8 KiB of HTTP header, 4 KiB per WebSocket message, max_clients);
 // - slots: sessions without the token (viewers) hold at most max_clients -
 //   reserved_operator_slots; a connection beyond them is on probation and must give the token
@@ -36,14 +43,19 @@
 #include <string>
 #include <vector>
 
+#include "rig/web/operators.hpp"
+#include "rig/web/tls.hpp"
+
 namespace hil::web {
 
 /// Where and how the server listens, and how it guards its slots against idle or hostile clients.
 struct PanelServerConfig {
-  std::string address = "127.0.0.1";         ///< listen address (IPv4 or IPv6 literal)
-  std::uint16_t port = 8080;                 ///< 0: any free port (see PanelServer::port())
-  std::filesystem::path web_root;            ///< the panel's files (index.html, app.js, vendor/, ...)
-  std::string token;                         ///< the operator token that authorises commands
+  std::string address = "127.0.0.1";  ///< listen address (IPv4 or IPv6 literal)
+  std::uint16_t port = 8080;          ///< 0: any free port (see PanelServer::port())
+  std::filesystem::path web_root;     ///< the panel's files (index.html, app.js, vendor/, ...)
+  TlsFiles tls;                       ///< given: https and wss only; none: plain http, on a loopback address only
+  std::string token;                  ///< one more operator's token, named kDefaultOperatorName ("": none)
+  std::vector<Operator> operators;    ///< who may command, each with a token of their own
   std::vector<std::string> allowed_origins;  ///< Origins accepted besides http://{127.0.0.1,localhost,address}:port
   std::string hello_json = "{}";             ///< sent to every new client, with "client_id" added
   std::size_t max_clients = 64;  ///< WebSocket sessions at once; more are refused (503) only when all are authorised
@@ -62,6 +74,10 @@ struct PanelServerConfig {
   /// After a wrong token, a session without the token is not read for this long (its next
   /// message, right or wrong, waits), so a connection tries at most one token per delay.
   std::chrono::milliseconds auth_failure_delay_ms{1'000};
+  /// Messages a second each session may send (the token bucket's refill); 0: no limit.
+  double messages_per_s = 10.0;
+  /// Messages a session may send at once (the bucket's size; at least 1).
+  std::size_t message_burst = 20;
 };
 
 /// What the server refused or closed, since it started (each counter only grows).
@@ -73,12 +89,14 @@ struct PanelServerCounters {
   std::uint64_t evicted = 0;               ///< unauthorised sessions closed to let a new connection in
   std::uint64_t refused_full = 0;          ///< upgrades refused with 503 (every slot held by an authorised session)
   std::uint64_t bad_messages = 0;          ///< messages that raised an error in the server or the callback
+  std::uint64_t rate_limited = 0;          ///< messages refused for their session's rate (messages_per_s)
 };
 
 /// Why a PanelServer could not start, and which setting was at fault.
 class PanelServerError : public std::runtime_error {
  public:
-  enum class Setting : std::uint8_t { kAddress, kPort, kWebRoot };
+  /// kInsecureAddress: an address that is not the loopback's, without TLS.
+  enum class Setting : std::uint8_t { kAddress, kPort, kWebRoot, kTlsCert, kTlsKey, kInsecureAddress };
   PanelServerError(Setting s, const std::string& what) : std::runtime_error(what), setting_(s) {}
   Setting setting() const { return setting_; }
 
@@ -86,13 +104,16 @@ class PanelServerError : public std::runtime_error {
   Setting setting_;
 };
 
-/// A message from a client: its id ("c1", ...), whether it gave the token, the text.
-using PanelMessageHandler = std::function<void(const std::string& client, bool authorised, std::string text)>;
+/// A message from a client: its id ("c1", ...), the operator whose token its session gave
+/// ("" for a viewer), the text.
+using PanelMessageHandler =
+    std::function<void(const std::string& client, const std::string& operator_name, std::string text)>;
 
 class PanelServer {
  public:
   /// Binds and starts serving on its own thread; throws PanelServerError naming the address and
-  /// port if it cannot listen, or the web root if it has no index.html.
+  /// port if it cannot listen (or may not: not the loopback's, without TLS), the web root if it
+  /// has no index.html, or the certificate or key file that cannot be used.
   PanelServer(PanelServerConfig config, PanelMessageHandler on_message);
   /// Closes every connection and joins the thread.
   ~PanelServer();
@@ -101,7 +122,7 @@ class PanelServer {
 
   /// The port listened on (the chosen one when configured with 0).
   std::uint16_t port() const;
-  /// "http://address:port/".
+  /// "http://address:port/" ("https://" with TLS).
   std::string url() const;
 
   /// Sends `json` to every client now.
@@ -116,7 +137,7 @@ class PanelServer {
   std::size_t clients() const;
   /// Messages not sent because a client's queue was full (a client too slow to keep up).
   std::uint64_t dropped() const;
-  /// Authorised WebSocket sessions now.
+  /// Authorised WebSocket sessions (operators') now.
   std::size_t operators() const;
   /// What was refused or closed so far.
   PanelServerCounters counters() const;

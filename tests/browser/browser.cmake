@@ -36,3 +36,18 @@ hil_bad_input(panel_missing_web_root "--web-root;/nonexistent/www" $<TARGET_FILE
 hil_bad_input(panel_web_root_without_index "--web-root;has no index.html"
               $<TARGET_FILE:hil-monitor> --web-root ${CMAKE_CURRENT_SOURCE_DIR}/browser --http-port 0 --domain 189)
 hil_bad_input(panel_bad_update_rate "--panel-update-hz;500" $<TARGET_FILE:hil-monitor> --panel-update-hz 500 --domain 189)
+# Only the loopback without TLS; an operators file or a certificate that cannot be used.
+hil_bad_input(panel_insecure_address "--http-address;'0.0.0.0' is not a loopback address;--tls-cert FILE --tls-key FILE"
+              $<TARGET_FILE:hil-monitor> --http-address 0.0.0.0 --http-port 0 --domain 189)
+hil_bad_input(panel_foxglove_insecure_address "--foxglove-address;'0.0.0.0' is not a loopback address;has no TLS"
+              $<TARGET_FILE:hil-monitor> --foxglove-address 0.0.0.0 --http-port 0 --domain 189)
+hil_bad_input(panel_bad_operators
+              "--operators;operators_short_token.yaml: operators.bob.token: a token of 5 bytes;expected 16 to 128 bytes"
+              $<TARGET_FILE:hil-monitor> --operators ${CMAKE_CURRENT_SOURCE_DIR}/browser/bad/operators_short_token.yaml
+              --http-port 0 --domain 189)
+hil_bad_input(panel_tls_key_without_cert "--tls-cert;missing;no certificate for the key"
+              $<TARGET_FILE:hil-monitor> --tls-key ${CMAKE_CURRENT_SOURCE_DIR}/browser/bad/operators_short_token.yaml
+              --http-port 0 --domain 189)
+hil_bad_input(panel_tls_bad_cert "--tls-cert;operators_short_token.yaml' is not a PEM certificate"
+              $<TARGET_FILE:hil-monitor> --tls-cert ${CMAKE_CURRENT_SOURCE_DIR}/browser/bad/operators_short_token.yaml
+              --tls-key ${CMAKE_CURRENT_SOURCE_DIR}/browser/bad/operators_short_token.yaml --http-port 0 --domain 189)

@@ -42,7 +42,7 @@ class PanelBridgeTest : public ::testing::Test {
     bridge_.Serve(std::move(in), now, t);
   }
 
-  static hil_MissionAck Ack(std::uint64_t id, bool accepted, const char* issuer = "hil-monitor/panel/c1") {
+  static hil_MissionAck Ack(std::uint64_t id, bool accepted, const char* issuer = "hil-monitor/panel/alice") {
     hil_MissionAck a{};
     a.command_id = id;
     a.accepted = accepted;
@@ -63,23 +63,23 @@ TEST_F(PanelBridgeTest, StartShowsTheEmptyAlarmListAndCommandLog) {
 }
 
 TEST_F(PanelBridgeTest, AnAuthorisedCommandGoesToTheMasterStampedAndNumbered) {
-  Serve({{"c1", true, kStart}}, seconds(1), 12345);
+  Serve({{"c1", "alice", kStart}}, seconds(1), 12345);
   ASSERT_EQ(commands_.size(), 1u);
   EXPECT_EQ(commands_[0].command_id, 1u);
   EXPECT_EQ(commands_[0].sample_time_ns, 12345);
-  EXPECT_STREQ(commands_[0].issuer, "hil-monitor/panel/c1");
+  EXPECT_STREQ(commands_[0].issuer, "hil-monitor/panel/alice");
   EXPECT_EQ(commands_[0].kind, hil_COMMAND_START);
   EXPECT_DOUBLE_EQ(commands_[0].target_depth_m, 60.0);
   EXPECT_DOUBLE_EQ(commands_[0].speed_m_per_min, 2.0);
   EXPECT_EQ(bridge_.pending_commands(), 1u);
   EXPECT_TRUE(out_.sent.empty());  // the answer is hil-master's
-  Serve({{"c1", true, R"({"type":"command","kind":"hold"})"}}, seconds(1));
+  Serve({{"c1", "alice", R"({"type":"command","kind":"hold"})"}}, seconds(1));
   ASSERT_EQ(commands_.size(), 2u);
   EXPECT_EQ(commands_[1].command_id, 2u);
 }
 
 TEST_F(PanelBridgeTest, TheMastersAnswerGoesBackToTheBrowserThatAsked) {
-  Serve({{"c1", true, kStart}}, seconds(1));
+  Serve({{"c1", "alice", kStart}}, seconds(1));
   bridge_.TakeAck(Ack(1, true, "hil-master/other"));  // not the panel's
   EXPECT_TRUE(out_.sent.empty());
   bridge_.TakeAck(Ack(1, true));
@@ -95,7 +95,7 @@ TEST_F(PanelBridgeTest, TheMastersAnswerGoesBackToTheBrowserThatAsked) {
 }
 
 TEST_F(PanelBridgeTest, ACommandUnansweredForTheTimeoutIsRefused) {
-  Serve({{"c2", true, kStart}}, seconds(10));
+  Serve({{"c2", "alice", kStart}}, seconds(10));
   Serve({}, seconds(10) + PanelBridge::kAckTimeout - milliseconds(1));
   EXPECT_TRUE(out_.sent.empty());
   Serve({}, seconds(10) + PanelBridge::kAckTimeout);
@@ -104,20 +104,45 @@ TEST_F(PanelBridgeTest, ACommandUnansweredForTheTimeoutIsRefused) {
   EXPECT_EQ(out_.sent[0].second["accepted"], false);
   EXPECT_EQ(out_.sent[0].second["reason"], "no answer from hil-master within 5 s");
   EXPECT_EQ(bridge_.pending_commands(), 0u);
-  bridge_.TakeAck(Ack(1, true, "hil-monitor/panel/c2"));  // too late: nothing more
+  bridge_.TakeAck(Ack(1, true, "hil-monitor/panel/alice"));  // too late: nothing more
   EXPECT_EQ(out_.sent.size(), 1u);
 }
 
 TEST_F(PanelBridgeTest, AnUnauthorisedCommandIsRefusedAndNothingIsSent) {
-  Serve({{"c1", false, kStart}}, seconds(1));
+  Serve({{"c1", "", kStart}}, seconds(1));
   EXPECT_TRUE(commands_.empty());
   ASSERT_EQ(out_.sent.size(), 1u);
   EXPECT_EQ(out_.sent[0].second["stage"], "panel");
-  EXPECT_EQ(out_.sent[0].second["reason"], "not authorised: enter the operator token");
+  EXPECT_EQ(out_.sent[0].second["reason"], "not authorised: enter an operator's token (viewers watch only)");
+}
+
+// Each operator's commands carry their name: in the issuer hil-master and the run's summary
+// see, in the command log the panel shows, and the answer goes back to their own browser.
+TEST_F(PanelBridgeTest, EachCommandNamesItsOperator) {
+  Serve({{"c1", "alice", kStart}, {"c2", "bob", R"({"type":"command","request_id":"r2","kind":"emergency_stop"})"}},
+        seconds(1));
+  ASSERT_EQ(commands_.size(), 2u);
+  EXPECT_STREQ(commands_[0].issuer, "hil-monitor/panel/alice");
+  EXPECT_STREQ(commands_[1].issuer, "hil-monitor/panel/bob");
+  EXPECT_EQ(commands_[1].kind, hil_COMMAND_EMERGENCY_STOP);
+  const json log = out_.retained["commands"]["commands"];
+  ASSERT_EQ(log.size(), 2u);
+  EXPECT_EQ(log[0]["issuer"], "hil-monitor/panel/alice");
+  EXPECT_EQ(log[1]["issuer"], "hil-monitor/panel/bob");
+  bridge_.TakeAck(Ack(2, true, "hil-monitor/panel/bob"));
+  ASSERT_EQ(out_.sent.size(), 1u);
+  EXPECT_EQ(out_.sent[0].first, "c2");
+  EXPECT_EQ(out_.sent[0].second["request_id"], "r2");
+  // A viewer's command, well formed, is refused and reaches nobody.
+  Serve({{"c3", "", R"({"type":"command","request_id":"r3","kind":"emergency_stop"})"}}, seconds(1));
+  EXPECT_EQ(commands_.size(), 2u);
+  ASSERT_EQ(out_.sent.size(), 2u);
+  EXPECT_EQ(out_.sent[1].first, "c3");
+  EXPECT_EQ(out_.sent[1].second["accepted"], false);
 }
 
 TEST_F(PanelBridgeTest, ACommandOutOfTheLimitsIsRefusedByThePanelAndLogged) {
-  Serve({{"c1", true,
+  Serve({{"c1", "alice",
           R"({"type":"command","request_id":"r9","kind":"start","target_depth_m":60,"speed_m_per_min":3.0})"}},
         seconds(1));
   EXPECT_TRUE(commands_.empty());
@@ -129,10 +154,10 @@ TEST_F(PanelBridgeTest, ACommandOutOfTheLimitsIsRefusedByThePanelAndLogged) {
 }
 
 TEST_F(PanelBridgeTest, AMessageThatIsNotACommandIsAnsweredWithAnError) {
-  Serve({{"c1", true, "not json"}}, seconds(1));
+  Serve({{"c1", "alice", "not json"}}, seconds(1));
   ASSERT_EQ(out_.sent.size(), 1u);
   EXPECT_EQ(out_.sent[0].second["type"], "error");
-  Serve({{"c1", true, R"({"type":"auth","token":"x"})"}}, seconds(1));  // the server's to answer
+  Serve({{"c1", "alice", R"({"type":"auth","token":"x"})"}}, seconds(1));  // the server's to answer
   EXPECT_EQ(out_.sent.size(), 1u);
 }
 
@@ -146,13 +171,14 @@ TEST_F(PanelBridgeTest, AlarmsAreShownAndAcknowledgedOnceByAnOperator) {
   bridge_.SetTimeOrigin(1'000'000'000);
   bridge_.TakeAlarm(a);
   ASSERT_EQ(out_.retained["alarms"]["alarms"].size(), 1u);
-  Serve({{"c1", false, R"({"type":"ack_alarm","request_id":"a","id":1})"}}, seconds(1));
+  Serve({{"c1", "", R"({"type":"ack_alarm","request_id":"a","id":1})"}}, seconds(1));
   ASSERT_EQ(out_.sent.size(), 1u);
   EXPECT_EQ(out_.sent[0].second["ok"], false);
-  Serve({{"c1", true, R"({"type":"ack_alarm","request_id":"a","id":1})"}}, seconds(1));
+  Serve({{"c1", "alice", R"({"type":"ack_alarm","request_id":"a","id":1})"}}, seconds(1));
   ASSERT_EQ(out_.sent.size(), 2u);
   EXPECT_EQ(out_.sent[1].second["ok"], true);
-  Serve({{"c1", true, R"({"type":"ack_alarm","request_id":"a","id":1})"}}, seconds(1));
+  EXPECT_EQ(out_.retained["alarms"]["alarms"][0]["acknowledged_by"], "hil-monitor/panel/alice");
+  Serve({{"c1", "alice", R"({"type":"ack_alarm","request_id":"a","id":1})"}}, seconds(1));
   EXPECT_EQ(out_.sent[2].second["ok"], false);
 }
 
@@ -168,15 +194,15 @@ TEST_F(PanelBridgeTest, TheLiveViewIsDueOncePerUpdatePeriodOrAtOnceWhenAsked) {
 TEST(PanelInbox, HoldsAtMostItsCapacityAcrossThreadsAndEmptiesOnTake) {
   PanelInbox inbox;
   std::thread t([&] {
-    for (std::size_t i = 0; i < PanelInbox::kMax; ++i) EXPECT_TRUE(inbox.Post("c", true, std::to_string(i)));
+    for (std::size_t i = 0; i < PanelInbox::kMax; ++i) EXPECT_TRUE(inbox.Post("c", "alice", std::to_string(i)));
   });
   t.join();
-  EXPECT_FALSE(inbox.Post("c", true, "one too many"));
+  EXPECT_FALSE(inbox.Post("c", "alice", "one too many"));
   const auto all = inbox.TakeAll();
   ASSERT_EQ(all.size(), PanelInbox::kMax);
   EXPECT_EQ(all.front().text, "0");
   EXPECT_TRUE(inbox.TakeAll().empty());
-  EXPECT_TRUE(inbox.Post("c", false, "again"));
+  EXPECT_TRUE(inbox.Post("c", "", "again"));
 }
 
 TEST(PanelHello, CarriesTheLimitsAndTheAttitudeLimitsInDegrees) {

@@ -7,20 +7,32 @@
 #include "interfaces/time/deadline.hpp"
 
 #include <gtest/gtest.h>
+#include <openssl/evp.h>
+#include <openssl/pem.h>
+#include <openssl/x509.h>
 #include <boost/asio/connect.hpp>
 #include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/ssl.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
+#include <boost/beast/ssl.hpp>
 #include <boost/beast/websocket.hpp>
+#include <boost/beast/websocket/ssl.hpp>
 #include <nlohmann/json.hpp>
 
 #include <unistd.h>
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdio>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <mutex>
+#include <set>
 #include <stdexcept>
+#include <thread>
 
 namespace hil::web {
 namespace {
@@ -48,13 +60,48 @@ struct WebRoot {
   }
 };
 
+/// A self-signed certificate for 127.0.0.1 (EC P-256, valid for a day) and its key, and a second
+/// key that is not the certificate's, as PEM files in a temporary folder removed at the end.
+struct TestCertificate {
+  std::filesystem::path dir = std::filesystem::temp_directory_path() / ("panel_tls_test_" + std::to_string(::getpid()));
+  std::filesystem::path cert = dir / "cert.pem", key = dir / "key.pem", other_key = dir / "other_key.pem";
+  TestCertificate() {
+    std::filesystem::create_directories(dir);
+    EVP_PKEY* k = EVP_EC_gen("P-256");
+    EVP_PKEY* other = EVP_EC_gen("P-256");
+    X509* x = X509_new();
+    ASN1_INTEGER_set(X509_get_serialNumber(x), 1);
+    X509_gmtime_adj(X509_getm_notBefore(x), 0);
+    X509_gmtime_adj(X509_getm_notAfter(x), 24L * 3600L);
+    X509_set_pubkey(x, k);
+    X509_NAME* n = X509_get_subject_name(x);
+    X509_NAME_add_entry_by_txt(n, "CN", MBSTRING_ASC, reinterpret_cast<const unsigned char*>("127.0.0.1"), -1, -1, 0);
+    X509_set_issuer_name(x, n);
+    X509_sign(x, k, EVP_sha256());
+    Write(cert, [&](BIO* b) { return PEM_write_bio_X509(b, x); });
+    Write(key, [&](BIO* b) { return PEM_write_bio_PrivateKey(b, k, nullptr, nullptr, 0, nullptr, nullptr); });
+    Write(other_key, [&](BIO* b) { return PEM_write_bio_PrivateKey(b, other, nullptr, nullptr, 0, nullptr, nullptr); });
+    X509_free(x);
+    EVP_PKEY_free(k);
+    EVP_PKEY_free(other);
+  }
+  ~TestCertificate() { std::filesystem::remove_all(dir); }
+
+ private:
+  static void Write(const std::filesystem::path& f, const std::function<int(BIO*)>& write) {
+    BIO* b = BIO_new_file(f.c_str(), "w");
+    if (b == nullptr || write(b) != 1) throw std::runtime_error("cannot write " + f.string());
+    BIO_free(b);
+  }
+};
+
 /// What the server handed to the message callback, waited for with a deadline.
 struct Inbox {
   std::mutex mu;
   std::condition_variable cv;
-  std::vector<std::tuple<std::string, bool, std::string>> got;
+  std::vector<std::tuple<std::string, std::string, std::string>> got;  ///< client, operator, text
   PanelMessageHandler Handler() {
-    return [this](const std::string& c, bool a, std::string t) {
+    return [this](const std::string& c, const std::string& a, std::string t) {
       std::lock_guard<std::mutex> l(mu);
       got.emplace_back(c, a, std::move(t));
       cv.notify_all();
@@ -158,6 +205,7 @@ class PanelServerTest : public ::testing::Test {
     c.token = "s3cret-token";
     c.hello_json = R"({"scenario":"test"})";
     c.auth_failure_delay_ms = 20ms;  // the tests of the rate limit set their own
+    c.messages_per_s = 0.0;          // no message rate limit but in the tests of it
     return c;
   }
   http::response<http::string_body> Get(std::uint16_t port, const std::string& target,
@@ -286,8 +334,8 @@ TEST_F(PanelServerTest, HelloThenRetainedThenTokenMarksTheSession) {
   ASSERT_TRUE(in.WaitFor(2));
   std::lock_guard<std::mutex> l(in.mu);
   EXPECT_EQ(std::get<0>(in.got[0]), id);
-  EXPECT_FALSE(std::get<1>(in.got[0]));  // before the token
-  EXPECT_TRUE(std::get<1>(in.got[1]));   // after it
+  EXPECT_EQ(std::get<1>(in.got[0]), "");          // before the token: a viewer
+  EXPECT_EQ(std::get<1>(in.got[1]), "operator");  // after it: --token's operator
   EXPECT_EQ(std::get<2>(in.got[1]), R"({"type":"command","kind":"hold"})");
 }
 
@@ -414,9 +462,9 @@ TEST_F(PanelServerTest, HostileMessagesNeverEndTheSessionOrTheServer) {
   {
     std::lock_guard<std::mutex> l(in.mu);
     EXPECT_EQ(std::get<2>(in.got[0]), R"({"type":5})");
-    EXPECT_FALSE(std::get<1>(in.got[0]));
+    EXPECT_EQ(std::get<1>(in.got[0]), "");
     EXPECT_EQ(std::get<2>(in.got.back()), R"({"type":"command","kind":"hold"})");
-    EXPECT_TRUE(std::get<1>(in.got.back()));
+    EXPECT_EQ(std::get<1>(in.got.back()), "operator");
   }
   EXPECT_EQ(s.counters().auth_failures, std::size(auth_refused));
   // Ill-formed UTF-8 in a text frame closes that connection (RFC 6455), and only that one.
@@ -432,7 +480,7 @@ TEST_F(PanelServerTest, HostileMessagesNeverEndTheSessionOrTheServer) {
 // An exception from the message callback (hil-monitor's) is answered, not fatal.
 TEST_F(PanelServerTest, AnExceptionFromTheCallbackIsAnsweredAndTheSessionGoesOn) {
   Inbox in;
-  PanelServer s(Config(), [&in](const std::string& c, bool a, std::string t) {
+  PanelServer s(Config(), [&in](const std::string& c, const std::string& a, std::string t) {
     if (t == "throw") throw std::runtime_error("the callback failed");
     if (t == "throw int") throw 7;
     in.Handler()(c, a, std::move(t));
@@ -648,7 +696,260 @@ TEST_F(PanelServerTest, WrongTokensAreRateLimitedAndCounted) {
   EXPECT_FALSE(Authenticate(*op, "typo"));
   SendText(*op, R"({"type":"command","kind":"emergency_stop"})");
   ASSERT_TRUE(in.WaitFor(1));
-  EXPECT_TRUE(std::get<1>(in.got[0]));
+  EXPECT_EQ(std::get<1>(in.got[0]), "operator");
+}
+
+// Each operator has a token of their own (as the operators file gives it: the token, or only its
+// digest); the session that gave one is marked with the operator's name, and a session may
+// change who it is by giving another operator's token.
+TEST_F(PanelServerTest, EachOperatorIsKnownByTheirOwnToken) {
+  Inbox in;
+  PanelServerConfig c = Config();
+  c.operators = {OperatorWithToken("alice", "alice-token-0123456789"), Operator{"bob", Sha256("bob-token-0123456789")}};
+  PanelServer s(c, in.Handler());
+  auto a = Connect(s.port(), "");
+  auto b = Connect(s.port(), "");
+  Next(*a);
+  Next(*b);
+  SendText(*a, json{{"type", "auth"}, {"token", "alice-token-0123456789"}}.dump());
+  const json ra = NextOf(*a, "auth_result");
+  EXPECT_EQ(ra.value("ok", false), true);
+  EXPECT_EQ(ra.value("operator", ""), "alice");
+  EXPECT_FALSE(Authenticate(*b, "alice-token-012345678"));                    // one byte short
+  EXPECT_FALSE(Authenticate(*b, DigestHex(Sha256("bob-token-0123456789"))));  // the digest is no token
+  SendText(*b, R"({"type":"command","kind":"hold"})");                        // still a viewer
+  EXPECT_TRUE(Authenticate(*b, "bob-token-0123456789"));
+  SendText(*a, R"({"type":"command","kind":"hold"})");
+  SendText(*b, R"({"type":"command","kind":"resume"})");
+  ASSERT_TRUE(in.WaitFor(3));
+  EXPECT_EQ(s.operators(), 2u);
+  EXPECT_TRUE(Authenticate(*a, "s3cret-token"));  // --token's operator now
+  SendText(*a, R"({"type":"command","kind":"abort"})");
+  ASSERT_TRUE(in.WaitFor(4));
+  std::lock_guard<std::mutex> l(in.mu);
+  std::multiset<std::pair<std::string, std::string>> got;  // operator, text
+  for (const auto& [client, op, text] : in.got) got.emplace(op, text);
+  const std::multiset<std::pair<std::string, std::string>> want{{"", R"({"type":"command","kind":"hold"})"},
+                                                                {"alice", R"({"type":"command","kind":"hold"})"},
+                                                                {"bob", R"({"type":"command","kind":"resume"})"},
+                                                                {"operator", R"({"type":"command","kind":"abort"})"}};
+  EXPECT_EQ(got, want);
+  EXPECT_EQ(s.counters().auth_failures, 2u);
+}
+
+// Messages over a session's rate are refused with the reason (a command_result for a command,
+// with its request id) and counted; an operator's emergency stop passes even then.
+TEST_F(PanelServerTest, MessagesOverTheRateAreRefusedButNotAnEmergencyStop) {
+  Inbox in;
+  PanelServerConfig c = Config();
+  c.messages_per_s = 0.1;  // one message refilled per 10 s: none during the test
+  c.message_burst = 3;
+  PanelServer s(c, in.Handler());
+  auto ws = Connect(s.port(), "");
+  Next(*ws);
+  EXPECT_TRUE(Authenticate(*ws, "s3cret-token"));  // the 1st message of the bucket
+  SendText(*ws, R"({"type":"command","request_id":"r1","kind":"hold"})");
+  SendText(*ws, R"({"type":"command","request_id":"r2","kind":"resume"})");  // the bucket is empty now
+  SendText(*ws, R"({"type":"command","request_id":"r3","kind":"emergency_stop"})");
+  SendText(*ws, R"({"type":"command","request_id":"r4","kind":"hold"})");
+  const json refused = NextOf(*ws, "command_result");
+  EXPECT_EQ(refused.value("request_id", ""), "r4");
+  EXPECT_EQ(refused.value("accepted", true), false);
+  EXPECT_EQ(refused.value("stage", ""), "panel");
+  EXPECT_NE(refused.value("reason", "").find("too many messages: at most 0.1 a second"), std::string::npos)
+      << refused.dump();
+  ASSERT_TRUE(in.WaitFor(3));
+  EXPECT_EQ(s.counters().rate_limited, 1u);
+  std::lock_guard<std::mutex> l(in.mu);
+  ASSERT_EQ(in.got.size(), 3u);
+  EXPECT_EQ(std::get<2>(in.got[2]), R"({"type":"command","request_id":"r3","kind":"emergency_stop"})");
+}
+
+// One client floods the server with commands as fast as it can; an operator on another
+// connection still has each command answered within 500 ms, and the flooder is paced to its
+// rate: its messages beyond the burst and the rate are refused, not handed on.
+TEST_F(PanelServerTest, AFloodingClientIsPacedAndAnOperatorStaysAnswered) {
+  constexpr auto kAnswerLimit = 500ms;  // the operator's command to its answer, while the flood runs
+  constexpr int kCommands = 10;         // the operator's commands during the flood
+  std::atomic<PanelServer*> server{nullptr};
+  std::mutex mu;
+  std::map<std::string, std::uint64_t> handed_on;  // messages handed to the callback, by operator
+  PanelServerConfig c = Config();
+  c.operators = {OperatorWithToken("alice", "alice-token-0123456789"),
+                 OperatorWithToken("mallory", "mallory-token-0123456789")};
+  c.messages_per_s = 10.0;
+  c.message_burst = 20;
+  // As hil-monitor does (through hil-master), every command is answered to its sender.
+  PanelServer s(c, [&](const std::string& client, const std::string& op, std::string text) {
+    {
+      std::lock_guard<std::mutex> l(mu);
+      ++handed_on[op];
+    }
+    const json j = json::parse(text, nullptr, false);
+    if (PanelServer* p = server.load(); p && j.is_object())
+      p->SendTo(client,
+                json{{"type", "command_result"}, {"request_id", j.value("request_id", "")}, {"accepted", true}}.dump());
+  });
+  server = &s;
+  std::atomic<bool> stop{false};
+  std::atomic<std::uint64_t> flood_sent{0};
+  const hil::time::Stopwatch flood_time(hil::time::Monotonic());
+  std::thread flooder([&] {
+    net::io_context ioc;
+    Ws ws(ioc);
+    ws.next_layer().connect({net::ip::make_address("127.0.0.1"), s.port()});
+    ws.handshake("127.0.0.1:" + std::to_string(s.port()), "/ws");
+    ws.text(true);
+    ws.write(net::buffer(json{{"type", "auth"}, {"token", "mallory-token-0123456789"}}.dump()));
+    // One write after the other, as fast as the connection takes them; it never reads, so the
+    // server's answers pile up unread too. Asynchronous, so that it stops when told even while
+    // a write waits for the server to read.
+    const std::string command = R"({"type":"command","request_id":"f","kind":"hold"})";
+    std::function<void()> next = [&] {
+      ws.async_write(net::buffer(command), [&](beast::error_code ec, std::size_t) {
+        if (ec) return;
+        ++flood_sent;
+        next();
+      });
+    };
+    next();
+    while (!stop.load()) ioc.run_for(10ms);
+    beast::error_code ec;
+    beast::get_lowest_layer(ws).close(ec);
+    ioc.run_for(kCancelGrace);  // the cancelled write's handler
+  });
+  auto op = Connect(s.port(), "");
+  Next(*op);
+  EXPECT_TRUE(Authenticate(*op, "alice-token-0123456789"));
+  // The flood is under way: the flooder has sent more than its burst.
+  ASSERT_TRUE(WaitUntil(ioc_, [&] { return flood_sent.load() > 2 * c.message_burst; }));
+  std::vector<double> answers_ms;
+  for (int i = 0; i < kCommands; ++i) {
+    // Spread over the flood: each command once the server has refused two more of the flooder's
+    // messages (it reads one of them each 1 / messages_per_s), about 2 s for all.
+    ASSERT_TRUE(WaitUntil(ioc_, [&] { return s.counters().rate_limited >= 2u * (i + 1); }))
+        << "the flooder was not refused " << 2 * (i + 1) << " times within 5 s";
+    const std::string id = "op" + std::to_string(i);
+    const hil::time::Stopwatch t0(hil::time::Monotonic());
+    SendText(*op, json{{"type", "command"}, {"request_id", id}, {"kind", "hold"}}.dump());
+    const ReadOutcome r = ReadUntilClosed(ioc_, *op, 5000ms, [&](const json& j) {
+      return !(TypeOf(j) == "command_result" && j.value("request_id", "") == id);
+    });
+    ASSERT_FALSE(r.closed);
+    ASSERT_FALSE(r.messages.empty());
+    ASSERT_EQ(r.messages.back().value("request_id", ""), id) << "no answer to " << id << " within 5 s";
+    answers_ms.push_back(std::chrono::duration<double, std::milli>(t0.Elapsed()).count());
+    EXPECT_LT(t0.Elapsed(), kAnswerLimit) << id;
+  }
+  stop = true;
+  flooder.join();
+  const double flood_s = std::chrono::duration<double>(flood_time.Elapsed()).count();
+  std::lock_guard<std::mutex> l(mu);
+  const double allowed = static_cast<double>(c.message_burst) + c.messages_per_s * flood_s + 1;  // +1: the auth
+  EXPECT_LE(static_cast<double>(handed_on["mallory"]), allowed) << "in " << flood_s << " s";
+  EXPECT_EQ(handed_on["alice"], static_cast<std::uint64_t>(kCommands));
+  EXPECT_GT(s.counters().rate_limited, 0u);
+  EXPECT_GT(flood_sent.load(), handed_on["mallory"]);
+  std::printf(
+      "flood: %llu messages sent in %.2f s, %llu handed on, %llu refused; operator answered in %.1f-%.1f ms\n",
+      static_cast<unsigned long long>(flood_sent.load()), flood_s,
+      static_cast<unsigned long long>(handed_on["mallory"]), static_cast<unsigned long long>(s.counters().rate_limited),
+      *std::min_element(answers_ms.begin(), answers_ms.end()), *std::max_element(answers_ms.begin(), answers_ms.end()));
+}
+
+// Over TLS the panel is https and wss only: files and the WebSocket (Origin https://...) work
+// through TLS, a plain http request to the port gets no answer, and the tokens work as over TCP.
+TEST_F(PanelServerTest, ServesHttpsAndWssWithACertificate) {
+  const TestCertificate tc;
+  Inbox in;
+  PanelServerConfig c = Config();
+  c.tls = {tc.cert, tc.key};
+  PanelServer s(c, in.Handler());
+  EXPECT_EQ(s.url(), "https://127.0.0.1:" + std::to_string(s.port()) + "/");
+  net::ssl::context client(net::ssl::context::tls_client);
+  client.set_verify_mode(net::ssl::verify_none);  // self-signed: the test checks the transport, not trust
+  {
+    beast::ssl_stream<tcp::socket> tls(ioc_, client);
+    tls.next_layer().connect({net::ip::make_address("127.0.0.1"), s.port()});
+    tls.handshake(net::ssl::stream_base::client);
+    http::request<http::string_body> req{http::verb::get, "/", 11};
+    req.set(http::field::host, "127.0.0.1");
+    http::write(tls, req);
+    beast::flat_buffer b;
+    http::response<http::string_body> r;
+    http::read(tls, b, r);
+    EXPECT_EQ(r.result(), http::status::ok);
+    EXPECT_NE(r.body().find("<title>panel</title>"), std::string::npos);
+  }
+  websocket::stream<beast::ssl_stream<tcp::socket>> ws(ioc_, client);
+  ws.next_layer().next_layer().connect({net::ip::make_address("127.0.0.1"), s.port()});
+  ws.next_layer().handshake(net::ssl::stream_base::client);
+  const std::string origin = "https://127.0.0.1:" + std::to_string(s.port());
+  ws.set_option(
+      websocket::stream_base::decorator([&](websocket::request_type& r) { r.set(http::field::origin, origin); }));
+  ws.handshake("127.0.0.1:" + std::to_string(s.port()), "/ws");
+  beast::flat_buffer b;
+  ws.read(b);
+  EXPECT_EQ(json::parse(beast::buffers_to_string(b.data())).value("type", ""), "hello");
+  ws.text(true);
+  ws.write(net::buffer(json{{"type", "auth"}, {"token", "s3cret-token"}}.dump()));
+  ws.write(net::buffer(std::string(R"({"type":"command","kind":"hold"})")));
+  ASSERT_TRUE(in.WaitFor(1));
+  EXPECT_EQ(std::get<1>(in.got[0]), "operator");
+  // Plain http to the TLS port: the handshake fails and the connection is dropped, unanswered.
+  tcp::socket plain(ioc_);
+  plain.connect({net::ip::make_address("127.0.0.1"), s.port()});
+  net::write(plain, net::buffer(std::string("GET / HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n")));
+  std::string got(64, '\0');
+  beast::error_code ec;
+  const std::size_t n = plain.read_some(net::buffer(got), ec);
+  EXPECT_EQ(got.substr(0, std::min<std::size_t>(n, 4)).find("HTTP"), std::string::npos) << got.substr(0, n);
+}
+
+// Without TLS only a loopback address is served; with it, any; a certificate or key that cannot
+// be used is refused naming its file.
+TEST_F(PanelServerTest, ServesOtherAddressesOnlyOverTlsAndNamesABadCertificate) {
+  const TestCertificate tc;
+  Inbox in;
+  const auto error_of = [&](const PanelServerConfig& c) -> std::optional<PanelServerError> {
+    try {
+      PanelServer s(c, in.Handler());
+    } catch (const PanelServerError& e) {
+      return e;
+    }
+    return std::nullopt;
+  };
+  PanelServerConfig c = Config();
+  c.address = "0.0.0.0";
+  auto e = error_of(c);
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->setting(), PanelServerError::Setting::kInsecureAddress);
+  EXPECT_STREQ(e->what(), "'0.0.0.0' is not a loopback address: the panel is served to other machines over TLS only");
+  c.address = "::1";
+  EXPECT_FALSE(error_of(c)) << "the IPv6 loopback without TLS";
+  c.address = "0.0.0.0";
+  c.tls = {tc.cert, tc.key};
+  EXPECT_FALSE(error_of(c)) << "0.0.0.0 with TLS";
+  c.address = "127.0.0.1";
+  c.tls = {tc.cert, tc.other_key};
+  e = error_of(c);
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->setting(), PanelServerError::Setting::kTlsKey);
+  EXPECT_NE(std::string(e->what()).find("is not the key of the certificate"), std::string::npos) << e->what();
+  c.tls = {tc.key, tc.key};  // a key where the certificate belongs
+  e = error_of(c);
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->setting(), PanelServerError::Setting::kTlsCert);
+  EXPECT_NE(std::string(e->what()).find("'" + tc.key.string() + "' is not a PEM certificate"), std::string::npos)
+      << e->what();
+  c.tls = {tc.cert, tc.cert};  // a certificate where the key belongs
+  e = error_of(c);
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->setting(), PanelServerError::Setting::kTlsKey);
+  c.tls = {tc.cert, {}};
+  e = error_of(c);
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->setting(), PanelServerError::Setting::kTlsKey);
 }
 
 TEST(PanelToken, ComparesWholeTokens) {

@@ -36,16 +36,35 @@ int main(int argc, char** argv) {
   app.add_option("--http-port", o.http_port, "the panel's TCP port (0: any free port, see --panel-file)")
       ->check(CLI::Range(0, 65535))
       ->capture_default_str();
+  app.add_option("--tls-cert", o.tls_cert,
+                 "serve the panel over https and wss with this PEM certificate (chain); needed for an address that "
+                 "is not the loopback's")
+      ->check(CLI::ExistingFile);
+  app.add_option("--tls-key", o.tls_key, "the PEM private key of --tls-cert")->check(CLI::ExistingFile);
   app.add_option("--web-root", o.web_root, "the panel's files")->check(CLI::ExistingDirectory)->capture_default_str();
-  app.add_option("--token", o.token, "the operator token that authorises commands (default: a random one, printed)");
+  app.add_option("--token", o.token,
+                 "the token of the operator named 'operator' (default: a random one, printed, unless --operators)");
+  app.add_option("--operators", o.operators_file,
+                 "the operators and their tokens: YAML or JSON, operators: {NAME: {token: T} or {token_sha256: HEX}}")
+      ->check(CLI::ExistingFile);
+  app.add_option("--panel-rate", o.panel_messages_per_s,
+                 "messages a second one panel connection may send (more are refused; 0: no limit)")
+      ->check(node::NumberIn(0.0, 1000.0, "messages per second in [0, 1000]"))
+      ->capture_default_str();
+  app.add_option("--panel-burst", o.panel_message_burst, "messages one panel connection may send at once")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   app.add_option("--allow-origin", o.allowed_origins,
                  "another Origin the panel's WebSocket accepts (e.g. http://host:8080)");
   app.add_option("--panel-file", o.panel_file,
                  "write the panel's URL, port and token (and the Foxglove URL) here as JSON (mode 0600)");
   app.add_flag("!--no-foxglove", o.foxglove, "do not serve the Foxglove WebSocket");
   app.add_option("--foxglove-port", o.foxglove_port,
-                 "the Foxglove WebSocket's TCP port, on --http-address (0: any free port, see --panel-file)")
+                 "the Foxglove WebSocket's TCP port, on --foxglove-address (0: any free port, see --panel-file)")
       ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
+  app.add_option("--foxglove-address", o.foxglove_address,
+                 "the Foxglove WebSocket's listen address: a loopback one (it has no TLS)")
       ->capture_default_str();
   app.add_option(
          "--verdict-fd", o.verdict_fd,

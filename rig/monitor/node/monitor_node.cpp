@@ -263,9 +263,9 @@ void MonitorNode::Finish() {
     const web::PanelServerCounters pc = panel_->counters();
     spdlog::info(
         "panel: {} wrong tokens ({} connections closed for them), {} closed without a token in time, {} idle, "
-        "{} closed to make room, {} refused (503), {} messages that raised an error",
+        "{} closed to make room, {} refused (503), {} messages that raised an error, {} refused for the rate",
         pc.auth_failures, pc.closed_auth_failures, pc.closed_auth_deadline, pc.closed_idle, pc.evicted, pc.refused_full,
-        pc.bad_messages);
+        pc.bad_messages, pc.rate_limited);
   }
   panel_.reset();
   if (foxglove_ && foxglove_->dropped() > 0)
@@ -454,7 +454,7 @@ void MonitorNode::PollAll() {
 
 void MonitorNode::StartFoxglove() {
   web::FoxgloveServerConfig c;
-  c.address = o_.http_address;
+  c.address = o_.foxglove_address;
   c.port = static_cast<std::uint16_t>(o_.foxglove_port);
   c.name = o_.name;
   for (std::size_t i = 0; i < static_cast<std::size_t>(record::RecordedTopic::kCount); ++i) {
@@ -465,34 +465,63 @@ void MonitorNode::StartFoxglove() {
   try {
     foxglove_ = std::make_unique<web::FoxgloveServer>(std::move(c));
   } catch (const web::FoxgloveServerError& e) {
-    const char* flag =
-        e.setting() == web::FoxgloveServerError::Setting::kAddress ? "--http-address" : "--foxglove-port";
+    using S = web::FoxgloveServerError::Setting;
+    if (e.setting() == S::kInsecureAddress)
+      throw config::ConfigError(std::string("--foxglove-address: ") + e.what() +
+                                ": use 127.0.0.1 and an SSH tunnel (or --no-foxglove)");
+    const char* flag = e.setting() == S::kAddress ? "--foxglove-address" : "--foxglove-port";
     throw config::ConfigError(std::string(flag) + ": " + e.what() + " (or --no-foxglove)");
   }
   spdlog::info("foxglove: {} (Foxglove: Open connection, Foxglove WebSocket)", foxglove_->url());
 }
 
 void MonitorNode::StartPanel() {
-  if (o_.token.empty()) o_.token = RandomToken();
+  std::vector<web::Operator> operators;
+  if (!o_.operators_file.empty()) {
+    try {
+      operators = web::LoadOperators(o_.operators_file);
+    } catch (const web::OperatorsFileError& e) {
+      throw config::ConfigError(std::string("--operators: ") + e.what());
+    }
+    for (const web::Operator& op : operators)
+      if (!o_.token.empty() && op.name == web::kDefaultOperatorName)
+        throw config::ConfigError("--token: '" + o_.operators_file + "' already names an operator '" +
+                                  web::kDefaultOperatorName + "': expected --token or that operator, not both");
+  } else if (o_.token.empty()) {
+    o_.token = RandomToken();
+  }
   const web::PanelLimits limits{p_.panel.min_target_depth_m, p_.panel.max_target_depth_m, p_.panel.min_speed_m_per_min,
                                 p_.panel.max_speed_m_per_min};
   web::PanelServerConfig c;
   c.address = o_.http_address;
   c.port = static_cast<std::uint16_t>(o_.http_port);
   c.web_root = o_.web_root;
+  c.tls = {o_.tls_cert, o_.tls_key};
   c.token = o_.token;
+  c.operators = operators;
+  c.messages_per_s = o_.panel_messages_per_s;
+  c.message_burst = static_cast<std::size_t>(o_.panel_message_burst);
   c.allowed_origins = o_.allowed_origins;
   c.hello_json = PanelHelloJson(sc_.name, node::ModeName(o_.mode), o_.panel_update_hz, limits, p_.planner);
   try {
-    panel_ =
-        std::make_unique<web::PanelServer>(c, [this](const std::string& client, bool authorised, std::string text) {
-          inbox_.Post(client, authorised, std::move(text));
+    panel_ = std::make_unique<web::PanelServer>(
+        c, [this](const std::string& client, const std::string& op, std::string text) {
+          inbox_.Post(client, op, std::move(text));
           ws_.Wake();
         });
   } catch (const web::PanelServerError& e) {
     using S = web::PanelServerError::Setting;
+    if (e.setting() == S::kInsecureAddress)
+      throw config::ConfigError(std::string("--http-address: ") + e.what() +
+                                ": give --tls-cert FILE --tls-key FILE, or use 127.0.0.1");
+    if (e.setting() == S::kTlsKey && o_.tls_key.empty())
+      throw config::ConfigError(std::string("--tls-key: missing: ") + e.what());
+    if (e.setting() == S::kTlsCert && o_.tls_cert.empty())
+      throw config::ConfigError(std::string("--tls-cert: missing: ") + e.what());
     const char* flag = e.setting() == S::kWebRoot   ? "--web-root"
                        : e.setting() == S::kAddress ? "--http-address"
+                       : e.setting() == S::kTlsCert ? "--tls-cert"
+                       : e.setting() == S::kTlsKey  ? "--tls-key"
                                                     : "--http-port";
     throw config::ConfigError(std::string(flag) + ": " + e.what() + " (or --no-panel)");
   }
@@ -501,12 +530,21 @@ void MonitorNode::StartPanel() {
     w_cmd_->Publish(mc, Now());  // recorded when the monitor's own reader takes it
     ++counters_.messages_sent;
   });
-  spdlog::info("panel: {} (operator token: {})", panel_->url(), o_.token);
+  std::string names;
+  for (const web::Operator& op : operators) names += (names.empty() ? "" : ", ") + op.name;
+  if (!o_.token.empty()) spdlog::info("panel: {} (operator token: {})", panel_->url(), o_.token);
+  if (!names.empty()) spdlog::info("panel: {} (operators of {}: {})", panel_->url(), o_.operators_file, names);
   if (!o_.panel_file.empty()) {
     std::ofstream f(o_.panel_file, std::ios::trunc);
     if (!f) throw config::ConfigError("--panel-file: cannot open '" + o_.panel_file + "' for writing");
     ::chmod(o_.panel_file.c_str(), S_IRUSR | S_IWUSR);
-    nlohmann::json j{{"url", panel_->url()}, {"port", panel_->port()}, {"token", o_.token}};
+    nlohmann::json j{{"url", panel_->url()}, {"port", panel_->port()}};
+    if (!o_.token.empty()) j["token"] = o_.token;
+    if (!operators.empty()) {
+      j["operators_file"] = o_.operators_file;
+      j["operators"] = nlohmann::json::array();
+      for (const web::Operator& op : operators) j["operators"].push_back(op.name);
+    }
     if (foxglove_) j["foxglove_url"] = foxglove_->url();
     f << j.dump() << "\n";
   }

@@ -44,14 +44,21 @@ struct MonitorOptions : node::NodeOptions {
   std::string http_address = "127.0.0.1";
   int http_port = 8080;  ///< 0: any free port
   std::string web_root;
-  std::string token;  ///< "" : a random one, printed at start
+  std::string
+      token;  ///< operator kDefaultOperatorName's token; "" : a random one, printed at start, unless operators_file
+  std::string tls_cert;        ///< PEM certificate (chain): the panel is served over https and wss; "" : http
+  std::string tls_key;         ///< its PEM private key
+  std::string operators_file;  ///< the operators and their tokens (rig/web/operators.hpp); "" : only `token`
+  double panel_messages_per_s = web::PanelServerConfig{}.messages_per_s;               ///< per session; 0: no limit
+  int panel_message_burst = static_cast<int>(web::PanelServerConfig{}.message_burst);  ///< messages at once per session
   std::vector<std::string> allowed_origins;
   std::string panel_file;         ///< write {"url","port","token"} here (mode 0600)
   double panel_update_hz = 20.0;  ///< live-view snapshots per second (wall clock)
   // The Foxglove WebSocket (docs/operating.md, "Foxglove"), on the panel's address.
   bool foxglove = true;
-  int foxglove_port = 0;  ///< 0: any free port (see --panel-file); Foxglove's own default is 8765
-  int verdict_fd = -1;    ///< hil-rig's verdict channel (rig/monitor/verdict_channel.hpp); -1: none
+  int foxglove_port = 0;                       ///< 0: any free port (see --panel-file); Foxglove's own default is 8765
+  std::string foxglove_address = "127.0.0.1";  ///< a loopback address: the Foxglove WebSocket has no TLS
+  int verdict_fd = -1;  ///< hil-rig's verdict channel (rig/monitor/verdict_channel.hpp); -1: none
 };
 
 /// The monitoring center. Subscribes to every topic, shows a live status line, evaluates Section

@@ -488,14 +488,19 @@ function onCommandResult(r) {
 
 /** Handles the answer to auth. */
 function onAuthResult(r) {
-  state.authorised = r.ok === true;
-  if (state.authorised) {
+  // The operator the session commands as: a wrong token on an authorised session leaves it so.
+  const operator = typeof r.operator === 'string' ? r.operator : '';
+  state.authorised = r.ok === true || operator !== '';
+  if (r.ok === true) {
     state.acceptedToken = state.pendingToken;
     setText($('auth-status'), 'authorised');
+  } else if (state.authorised) {
+    setText($('auth-status'), `token refused: ${r.reason ?? ''}; still authorised`);
   } else {
     state.acceptedToken = null;
     setText($('auth-status'), `token refused: ${r.reason ?? ''}`);
   }
+  setText($('operator-name'), state.authorised ? `as ${operator}` : '');
   $('auth-status').className = state.authorised ? 'ok' : 'bad';
   state.pendingToken = null;
   updateControls();
@@ -571,6 +576,7 @@ function connect() {
     state.ws = null;
     state.connected = false;
     state.authorised = false;
+    setText($('operator-name'), '');
     for (const { entry, description } of state.requests.values()) {
       entry.textContent = `${description}: no answer, the connection closed (outcome unknown: see the command log)`;
       entry.className = 'lost';
