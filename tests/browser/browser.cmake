@@ -5,6 +5,12 @@
 #                            alarm; hil-master's log shows only the 4 commands the panel
 #                            accepted; the run's report.html draws
 #                            (tests/browser/panel_rig.sh, panel_test.mjs)
+#   browser_panel_tls        the dry run for 40 s with hil-monitor over TLS (a self-signed certificate
+#                            made with openssl) and an operators file: an operator and a viewer in
+#                            two browser contexts; the viewer's buttons are disabled and its
+#                            commands, sent bypassing the page, are refused; hil-master and
+#                            summary.json see only the operator's two commands, under their name
+#                            (tests/browser/panel_tls_rig.sh, panel_tls_test.mjs)
 #   browser_ws_20_clients    20 WebSocket clients watch a dive for 20 s: each gets >= 10 snapshots a
 #                            second, monitor.samples_dropped does not grow; hil-monitor's CPU with
 #                            and without them in ws_load.json (tests/browser/ws_load.sh, ws_clients.mjs)
@@ -20,10 +26,13 @@ set(HIL_BROWSER_OUT ${CMAKE_BINARY_DIR}/tests/browser-out)
 add_test(NAME browser_panel
          COMMAND ${HIL_LEASE} bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/panel_rig.sh $<TARGET_FILE:hil-rig>
                  ${HIL_BROWSER_OUT}/panel {domain} ${HIL_JS_DIR})
+add_test(NAME browser_panel_tls
+         COMMAND ${HIL_LEASE} bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/panel_tls_rig.sh $<TARGET_FILE:hil-rig>
+                 ${HIL_BROWSER_OUT}/panel_tls {domain} ${HIL_JS_DIR})
 add_test(NAME browser_ws_20_clients
          COMMAND ${HIL_LEASE} bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/ws_load.sh $<TARGET_FILE:hil-rig>
                  ${HIL_BROWSER_OUT}/ws {domain} ${HIL_JS_DIR})
-set_tests_properties(browser_panel browser_ws_20_clients PROPERTIES
+set_tests_properties(browser_panel browser_panel_tls browser_ws_20_clients PROPERTIES
                      LABELS browser TIMEOUT 300 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean
                      ENVIRONMENT "HIL_NODE_JS=${HIL_NODE_JS};HIL_CHROMIUM=${HIL_CHROMIUM}")
 

@@ -1,8 +1,10 @@
 # Sourced by panel_rig.sh and ws_load.sh: a dry run of the rig (rig/dry_run.yaml, real time, no
 # mission) under test, and how to stop it. The caller sets rig, out, domain, js and here first.
-#   start_dry_run DURATION   copies the scenario with duration_s DURATION into $out, starts
-#                            hil-rig run in the background (rig_pid), waits for its "panel:" line
-#                            and sets url and token from $out/run/panel.json
+#   start_dry_run DURATION [ARG...]
+#                            copies the scenario with duration_s DURATION into $out, starts
+#                            hil-rig run in the background (rig_pid) with the ARGs added, waits
+#                            for its "panel:" line and sets url and token from $out/run/panel.json
+#                            (token empty when the monitor has an operators file and no --token)
 #   stop_rig                 SIGINT, as Ctrl-C does; SIGKILL after 30 s (returns 1 then)
 #   fail MESSAGE             prints it and the end of hil-rig's output, stops the rig, exits 1
 #   require_tools PACKAGE    hil-rig, node and the npm PACKAGE in $js are there (sets node)
@@ -44,10 +46,11 @@ require_tools() {
 
 start_dry_run() {
   local duration=$1 scenario=$out/dry_run.yaml
+  shift
   sed "s/^duration_s:.*/duration_s: $duration/" "$here/../../rig/dry_run.yaml" >"$scenario" ||
     fail "cannot copy $here/../../rig/dry_run.yaml"
   [[ $(grep -c "^duration_s: $duration\$" "$scenario") == 1 ]] || fail "no 'duration_s: $duration' line in $scenario"
-  "$rig" run "$scenario" --out "$out/run" --domain "$domain" --no-progress >"$out/rig.out" 2>"$out/rig.err" &
+  "$rig" run "$scenario" --out "$out/run" --domain "$domain" --no-progress "$@" >"$out/rig.out" 2>"$out/rig.err" &
   rig_pid=$!
   local deadline=$((SECONDS + 90))
   until grep -q "^panel: http" "$out/rig.out" 2>/dev/null; do
@@ -58,8 +61,10 @@ start_dry_run() {
   grep "^panel: " "$out/rig.out"
   read -r url token < <("$node" -e '
     const d = JSON.parse(require("fs").readFileSync(process.argv[1], "utf8"));
-    if (typeof d.url !== "string" || typeof d.token !== "string" || !d.url || !d.token) process.exit(1);
-    console.log(d.url, d.token);' "$out/run/panel.json" 2>/dev/null) ||
-    fail "$out/run/panel.json does not hold a url and a token"
-  [[ -n "${url:-}" && -n "${token:-}" ]] || fail "$out/run/panel.json does not hold a url and a token"
+    const named = Array.isArray(d.operators) && d.operators.length > 0;
+    if (typeof d.url !== "string" || !d.url) process.exit(1);
+    if ((typeof d.token !== "string" || !d.token) && !named) process.exit(1);
+    console.log(d.url, d.token ?? "");' "$out/run/panel.json" 2>/dev/null) ||
+    fail "$out/run/panel.json does not hold a url and a token (or operators)"
+  [[ -n "${url:-}" ]] || fail "$out/run/panel.json does not hold a url"
 }

@@ -30,6 +30,7 @@ export HIL_CHROMIUM=$chromium HIL_JS_DIR=$js
 # The dry run, ending by itself after $duration s.
 start=$SECONDS
 start_dry_run "$duration"
+[[ -n "$token" ]] || fail "$out/run/panel.json holds no token"
 
 # Steps a-g and i in the browser (their own timeouts are a few seconds each; 180 s for the whole).
 echo "--- panel_test.mjs steps a-g, i against $url"

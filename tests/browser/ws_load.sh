@@ -22,6 +22,7 @@ require_tools ws
 export HIL_JS_DIR=$js
 
 start_dry_run "$duration"
+[[ -n "$token" ]] || fail "$out/run/panel.json holds no token"
 mon_pids=$(pgrep -f -- "hil-monitor.*--domain $domain( |\$)")
 (($(wc -w <<<"$mon_pids") == 1)) || fail "expected one hil-monitor of domain $domain, found: '${mon_pids}'"
 mon_pid=$mon_pids
