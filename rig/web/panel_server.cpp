@@ -197,9 +197,10 @@ struct PanelServer::Impl {
   }
   /// The slots sessions without the token may hold without a deadline.
   std::size_t ViewerSlots() const { return cfg.max_clients - std::min(cfg.reserved_operator_slots, cfg.max_clients); }
-  /// The slot of a new connection: a viewer's while there is one, else on probation; when every
-  /// slot is held, the oldest session without the token is closed first; none when all are operators.
-  std::optional<Slot> Admit();
+  /// The slot of a new connection: an operator's for one whose certificate named an operator,
+  /// else a viewer's while there is one, else on probation; when every slot is held, the oldest
+  /// session without the token is closed first; none when all are operators.
+  std::optional<Slot> Admit(bool is_operator);
   /// Counts a session into `to` and out of `from`; a viewer's slot that comes free goes to the
   /// oldest session on probation.
   void Move(Slot from, Slot to);
@@ -221,7 +222,9 @@ class WsSessionOn final : public WsSession, public std::enable_shared_from_this<
  public:
   using Clock = std::chrono::steady_clock;
 
-  WsSessionOn(Stream&& s, PanelServer::Impl& server, std::uint64_t serial, std::string peer, Slot slot)
+  /// `operator_name`: the operator the client's certificate named ("": none; the slot is then not kOperator).
+  WsSessionOn(Stream&& s, PanelServer::Impl& server, std::uint64_t serial, std::string peer, Slot slot,
+              std::string operator_name)
       : ws_(std::move(s)),
         deadline_(ws_.get_executor()),
         pause_(ws_.get_executor()),
@@ -231,6 +234,7 @@ class WsSessionOn final : public WsSession, public std::enable_shared_from_this<
         id_("c" + std::to_string(serial)),
         peer_(std::move(peer)),
         slot_(slot),
+        operator_(std::move(operator_name)),
         bucket_(static_cast<double>(std::max<std::size_t>(server.cfg.message_burst, 1))),
         bucket_time_(time::Monotonic().Now()) {}
 
@@ -329,6 +333,7 @@ class WsSessionOn final : public WsSession, public std::enable_shared_from_this<
     if (!hello.is_object()) hello = nlohmann::json::object();
     hello["type"] = "hello";
     hello["client_id"] = id_;
+    if (slot_ == Slot::kOperator) hello["operator"] = operator_;  // by its certificate
     Send(std::make_shared<const std::string>(Dump(hello)));
     for (const auto& [key, m] : server_.retained) Send(m);
     Read();
@@ -512,7 +517,7 @@ class WsSessionOn final : public WsSession, public std::enable_shared_from_this<
   beast::flat_buffer buffer_;
   std::deque<Message> queue_;
   std::size_t auth_failures_ = 0;   ///< wrong tokens while not authorised
-  std::string operator_;            ///< the operator whose token the session gave ("": none yet)
+  std::string operator_;            ///< the operator its certificate or token named ("": none yet)
   double bucket_;                   ///< messages the session may send now (the token bucket)
   time::Nanoseconds bucket_time_;   ///< when bucket_ was last refilled
   std::uint64_t rate_refused_ = 0;  ///< messages refused for the rate on this connection
@@ -530,7 +535,7 @@ std::shared_ptr<WsSession> PanelServer::Impl::Oldest(Slot slot) {
   return oldest;
 }
 
-std::optional<Slot> PanelServer::Impl::Admit() {
+std::optional<Slot> PanelServer::Impl::Admit(bool is_operator) {
   if (clients.load() >= cfg.max_clients) {
     std::shared_ptr<WsSession> victim = Oldest(Slot::kProbation);
     if (!victim) victim = Oldest(Slot::kViewer);
@@ -538,7 +543,7 @@ std::optional<Slot> PanelServer::Impl::Admit() {
     victim->Shut(counters.evicted,
                  "every panel slot is taken: this session without the token made room for a new connection");
   }
-  const Slot slot = viewers < ViewerSlots() ? Slot::kViewer : Slot::kProbation;
+  const Slot slot = is_operator ? Slot::kOperator : viewers < ViewerSlots() ? Slot::kViewer : Slot::kProbation;
   Move(Slot::kNone, slot);
   return slot;
 }
@@ -600,10 +605,27 @@ class HttpSessionOn final : public HttpSession, public std::enable_shared_from_t
           spdlog::debug("panel: TLS handshake with {} failed: {}", self->Peer(), ec.message());
           return;  // dropped
         }
+        self->TakeCertificate();
         self->Read();
       });
     } else {
       Read();
+    }
+  }
+
+  // The operator the client's verified certificate names by its common name, if any.
+  void TakeCertificate() {
+    if constexpr (kIsTls<Stream>) {
+      const std::string cn = VerifiedPeerCommonName(stream_.native_handle());
+      if (cn.empty()) return;
+      for (const Operator& o : server_.ops)
+        if (o.name == cn) {
+          cert_operator_ = cn;
+          spdlog::info("panel: {} presented the certificate of operator {}", Peer(), cn);
+          return;
+        }
+      spdlog::warn("panel: {} presented a certificate for '{}', who is no operator: it may watch only", Peer(),
+                   EchoText(cn));
     }
   }
 
@@ -661,7 +683,7 @@ class HttpSessionOn final : public HttpSession, public std::enable_shared_from_t
     }
     // The slot is taken here, before the handshake, so that clients arriving together cannot
     // all pass the check; the session gives it back when it ends.
-    const std::optional<Slot> slot = server_.Admit();
+    const std::optional<Slot> slot = server_.Admit(!cert_operator_.empty());
     if (!slot) {
       ++server_.counters.refused_full;
       spdlog::warn("panel: refused a WebSocket from {}: all {} slots are held by operators", peer,
@@ -670,7 +692,8 @@ class HttpSessionOn final : public HttpSession, public std::enable_shared_from_t
     }
     beast::get_lowest_layer(stream_).expires_never();
     upgraded_ = true;
-    std::make_shared<WsSessionOn<Stream>>(std::move(stream_), server_, server_.next_client++, peer, *slot)
+    std::make_shared<WsSessionOn<Stream>>(std::move(stream_), server_, server_.next_client++, peer, *slot,
+                                          *slot == Slot::kOperator ? cert_operator_ : std::string())
         ->Start(std::move(req));
   }
 
@@ -725,7 +748,8 @@ class HttpSessionOn final : public HttpSession, public std::enable_shared_from_t
   Stream stream_;
   PanelServer::Impl& server_;
   std::uint64_t key_;
-  bool upgraded_ = false;  ///< the stream went to a WebSocket session
+  bool upgraded_ = false;      ///< the stream went to a WebSocket session
+  std::string cert_operator_;  ///< the operator the client's certificate named ("": none)
   beast::flat_buffer buffer_;
   std::optional<http::request_parser<http::string_body>> parser_;
   std::optional<http::response<http::file_body>> file_res_;
@@ -749,8 +773,14 @@ PanelServer::PanelServer(PanelServerConfig config, PanelMessageHandler on_messag
                            "web root '" + m.cfg.web_root.string() + "' has no index.html");
   if (m.cfg.tls.enabled()) {
     if (const std::optional<TlsError> e = MakeServerTlsContext(m.cfg.tls, m.tls))
-      throw PanelServerError(e->key ? PanelServerError::Setting::kTlsKey : PanelServerError::Setting::kTlsCert,
+      throw PanelServerError(e->file == TlsError::File::kKey        ? PanelServerError::Setting::kTlsKey
+                             : e->file == TlsError::File::kClientCa ? PanelServerError::Setting::kTlsClientCa
+                                                                    : PanelServerError::Setting::kTlsCert,
                              e->message);
+  } else if (!m.cfg.tls.client_ca.empty()) {
+    throw PanelServerError(
+        PanelServerError::Setting::kTlsClientCa,
+        "'" + m.cfg.tls.client_ca.string() + "': clients' certificates need TLS: expected a certificate and key too");
   } else if (IsLoopback(m.cfg.address) == false) {
     throw PanelServerError(
         PanelServerError::Setting::kInsecureAddress,

@@ -6,7 +6,9 @@
 // Security (docs/operating.md, "The panel"):
 // - it listens on 127.0.0.1 unless told otherwise; with a certificate and key (tls) it serves
 //   HTTPS and WSS (TLS 1.2 or later) only, and without them it refuses an address that is not
-//   the loopback's;
+//   the loopback's; with tls.client_ca, a client may present a certificate signed by that CA
+//   whose common name is an operator's name: its sessions are that operator's from the start
+//   (no token needed), and one whose certificate does not verify fails the handshake;
 // - a WebSocket whose Origin is not the server's own (or one configured) is refused with 403;
 //   a client that sends no Origin (not a browser) may connect;
 // - "auth" messages are answered here: the token is compared in constant time with every
@@ -53,9 +55,11 @@ struct PanelServerConfig {
   std::string address = "127.0.0.1";  ///< listen address (IPv4 or IPv6 literal)
   std::uint16_t port = 8080;          ///< 0: any free port (see PanelServer::port())
   std::filesystem::path web_root;     ///< the panel's files (index.html, app.js, vendor/, ...)
-  TlsFiles tls;                       ///< given: https and wss only; none: plain http, on a loopback address only
-  std::string token;                  ///< one more operator's token, named kDefaultOperatorName ("": none)
-  std::vector<Operator> operators;    ///< who may command, each with a token of their own
+  /// Given: https and wss only (and clients' certificates with tls.client_ca); none: plain
+  /// http, on a loopback address only.
+  TlsFiles tls;
+  std::string token;                         ///< one more operator's token, named kDefaultOperatorName ("": none)
+  std::vector<Operator> operators;           ///< who may command, each with a token of their own
   std::vector<std::string> allowed_origins;  ///< Origins accepted besides http://{127.0.0.1,localhost,address}:port
   std::string hello_json = "{}";             ///< sent to every new client, with "client_id" added
   std::size_t max_clients = 64;  ///< WebSocket sessions at once; more are refused (503) only when all are authorised
@@ -96,7 +100,7 @@ struct PanelServerCounters {
 class PanelServerError : public std::runtime_error {
  public:
   /// kInsecureAddress: an address that is not the loopback's, without TLS.
-  enum class Setting : std::uint8_t { kAddress, kPort, kWebRoot, kTlsCert, kTlsKey, kInsecureAddress };
+  enum class Setting : std::uint8_t { kAddress, kPort, kWebRoot, kTlsCert, kTlsKey, kTlsClientCa, kInsecureAddress };
   PanelServerError(Setting s, const std::string& what) : std::runtime_error(what), setting_(s) {}
   Setting setting() const { return setting_; }
 

@@ -5,11 +5,12 @@
 #                            alarm; hil-master's log shows only the 4 commands the panel
 #                            accepted; the run's report.html draws
 #                            (tests/browser/panel_rig.sh, panel_test.mjs)
-#   browser_panel_tls        the dry run for 40 s with hil-monitor over TLS (a self-signed certificate
-#                            made with openssl) and an operators file: an operator and a viewer in
-#                            two browser contexts; the viewer's buttons are disabled and its
-#                            commands, sent bypassing the page, are refused; hil-master and
-#                            summary.json see only the operator's two commands, under their name
+#   browser_panel_tls        the dry run for 40 s with hil-monitor over TLS (a self-signed certificate,
+#                            a client CA and bob's certificate made with openssl) and an operators
+#                            file: alice (token), bob (client certificate) and a viewer in three
+#                            browser contexts; the viewer's buttons are disabled and its commands,
+#                            sent bypassing the page, are refused; hil-master and summary.json see
+#                            only alice's start and stop and bob's hold, under their names
 #                            (tests/browser/panel_tls_rig.sh, panel_tls_test.mjs)
 #   browser_ws_20_clients    20 WebSocket clients watch a dive for 20 s: each gets >= 10 snapshots a
 #                            second, monitor.samples_dropped does not grow; hil-monitor's CPU with
@@ -60,3 +61,6 @@ hil_bad_input(panel_tls_key_without_cert "--tls-cert;missing;no certificate for 
 hil_bad_input(panel_tls_bad_cert "--tls-cert;operators_short_token.yaml' is not a PEM certificate"
               $<TARGET_FILE:hil-monitor> --tls-cert ${CMAKE_CURRENT_SOURCE_DIR}/browser/bad/operators_short_token.yaml
               --tls-key ${CMAKE_CURRENT_SOURCE_DIR}/browser/bad/operators_short_token.yaml --http-port 0 --domain 189)
+hil_bad_input(panel_client_ca_without_tls "--tls-client-ca;clients' certificates need TLS"
+              $<TARGET_FILE:hil-monitor> --tls-client-ca ${CMAKE_CURRENT_SOURCE_DIR}/browser/bad/operators_short_token.yaml
+              --http-port 0 --domain 189)

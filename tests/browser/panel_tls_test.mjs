@@ -1,17 +1,20 @@
-// Browser test of the operator panel over TLS with an operator and a viewer, in headless
-// Chromium: two browser contexts on the https:// panel (the certificate is the test's own,
-// self-signed: ignoreHTTPSErrors).
+// Browser test of the operator panel over TLS with two operators and a viewer, in headless
+// Chromium: three browser contexts on the https:// panel (the server's certificate is the
+// test's own, self-signed: ignoreHTTPSErrors).
 //
 //   node tests/browser/panel_tls_test.mjs --url https://127.0.0.1:PORT/ --token TOKEN
-//        --operator NAME --out DIR [--chromium /usr/bin/chromium]
+//        --operator NAME --cert-operator NAME2 --cert CERT.pem --cert-key KEY.pem --out DIR
+//        [--chromium /usr/bin/chromium]
 //
-// Steps: a both load the page over https and its WebSocket over wss; b the operator unlocks
-// (authorised as NAME); c the viewer's command buttons, the emergency stop's too, are disabled,
-// and a wrong token leaves it a viewer; d the viewer's own WebSocket, bypassing the page, sends
-// an emergency stop and a start: both are refused by the panel, never sent; e the operator
-// starts a dive (confirmed) and stops it with the emergency stop, one click, no confirmation;
-// f the operator acknowledges the emergency stop's alarm, which then names them; g the command
-// log both pages show names the operator. The rig must be ready for a start. Prints "ok X: ..."
+// NAME commands with TOKEN; NAME2 with the client certificate CERT.pem (its CN) alone.
+// Steps: a the pages load over https and their WebSockets over wss; b NAME unlocks (authorised
+// as NAME); b2 NAME2's page is authorised by its certificate, no token; c the viewer's command
+// buttons, the emergency stop's too, are disabled, and a wrong token leaves it a viewer; d the
+// viewer's own WebSocket, bypassing the page, sends an emergency stop and a start: both are
+// refused by the panel, never sent; e NAME starts a dive (confirmed), NAME2 holds it, NAME
+// stops it with the emergency stop, one click, no confirmation; f NAME acknowledges the
+// emergency stop's alarm, which then names them; g the command log every page shows names the
+// operator of each command. The rig must be ready for a start. Prints "ok X: ..."
 // or "FAIL X: ..." per step, writes DIR/panel_tls_test.json and screenshots, exits 1 on any
 // failure (2 on bad arguments).
 import { createRequire } from 'node:module';
@@ -37,10 +40,10 @@ function parseArgs(argv) {
     }
     opts[name.slice(2)] = argv[i + 1];
   }
-  for (const required of ['url', 'token', 'operator', 'out']) {
+    for (const required of ['url', 'token', 'operator', 'cert-operator', 'cert', 'cert-key', 'out']) {
     if (!opts[required]) {
-      console.error(`panel_tls_test: --${required} is required (usage: --url URL --token TOKEN --operator NAME ` +
-        '--out DIR [--chromium PATH])');
+            console.error(`panel_tls_test: --${required} is required (usage: --url URL --token TOKEN --operator NAME ` +
+        '--cert-operator NAME2 --cert CERT.pem --cert-key KEY.pem --out DIR [--chromium PATH])');
       process.exit(2);
     }
   }
@@ -67,9 +70,13 @@ async function buttonsNot(page, disabled) {
   return wrong;
 }
 
-/** A page in a context of its own (its own storage: nothing shared with the other). */
-async function openPage(browser, url, name, pageErrors, sockets) {
-  const context = await browser.newContext({ ignoreHTTPSErrors: true, viewport: { width: 1400, height: 900 } });
+/**
+ * A page in a context of its own (its own storage: nothing shared with the others), presenting
+ * `clientCertificates` (Playwright's option) to the server if given.
+ */
+async function openPage(browser, url, name, pageErrors, sockets, clientCertificates = undefined) {
+  const context = await browser.newContext({ ignoreHTTPSErrors: true, viewport: { width: 1400, height: 900 },
+    clientCertificates });
   const page = await context.newPage();
   page.setDefaultTimeout(5000);
   page.on('pageerror', (e) => pageErrors.push(`${name}: ${e.message}`));
@@ -129,19 +136,23 @@ async function run(opts, results) {
   const browser = await chromium.launch({ executablePath: opts.chromium, headless: true,
     args: ['--no-sandbox'], timeout: 30000 });
   try {
-    let op = null;
+        let op = null;
+    let certOp = null;
     let viewer = null;
     const loaded = await step('a', async () => {
       if (!opts.url.startsWith('https://')) throw new Error(`the panel's URL ${opts.url} is not https://`);
       op = await openPage(browser, opts.url, 'operator', pageErrors, sockets);
-      viewer = await openPage(browser, opts.url, 'viewer', pageErrors, sockets);
+            viewer = await openPage(browser, opts.url, 'viewer', pageErrors, sockets);
+      const origin = new URL(opts.url).origin;
+      certOp = await openPage(browser, opts.url, opts['cert-operator'], pageErrors, sockets,
+        [{ origin, certPath: opts.cert, keyPath: opts['cert-key'] }]);
       const plain = sockets.filter((u) => !u.startsWith('wss://'));
-      if (sockets.length < 2 || plain.length) throw new Error(`WebSockets ${JSON.stringify(sockets)}: expected wss:// only`);
-      for (const page of [op, viewer]) {
+      if (sockets.length < 3 || plain.length) throw new Error(`WebSockets ${JSON.stringify(sockets)}: expected wss:// only`);
+      for (const page of [op, viewer, certOp]) {
         const protocol = await page.evaluate(() => location.protocol);
         if (protocol !== 'https:') throw new Error(`the page's protocol is ${protocol}`);
       }
-      return `both pages on https, WebSockets ${sockets.join(' ')}`;
+            return `the three pages on https, WebSockets ${sockets.join(' ')}`;
     });
     if (!loaded) return;
     const authorised = await step('b', async () => {
@@ -151,7 +162,16 @@ async function run(opts, results) {
       await waitText(op, '#operator-name', `as ${opts.operator}`, 1000);
       const disabled = await buttonsNot(op, false);
       if (disabled.length) throw new Error(`still disabled after unlocking: ${disabled.join(' ')}`);
-      return `authorised as ${opts.operator}, command buttons enabled`;
+            return `authorised as ${opts.operator}, command buttons enabled`;
+    });
+    const certAuthorised = await step('b2', async () => {
+      const name = opts['cert-operator'];
+      await waitText(certOp, '#auth-status', 'authorised by certificate', 3000);
+      await waitText(certOp, '#operator-name', `as ${name}`, 1000);
+      if (await certOp.inputValue('#token') !== '') throw new Error('a token was entered');
+      const disabled = await buttonsNot(certOp, false);
+      if (disabled.length) throw new Error(`disabled for ${name}: ${disabled.join(' ')}`);
+      return `authorised as ${name} by the client certificate alone, command buttons enabled`;
     });
     await step('c', async () => {
       const enabled = await buttonsNot(viewer, true);
@@ -179,21 +199,24 @@ async function run(opts, results) {
       }
       return `both refused: "${answers['viewer-estop'].reason}"`;
     });
-    if (!authorised) return;
+        if (!authorised || !certAuthorised) return;
     await step('e', async () => {
       await op.fill('#target-depth', '60');
       await op.fill('#speed', '2.0');
       await op.click('#start');
       await op.click('#confirm-ok', { timeout: 2000 });
-      await waitText(op, '#mission-state', 'diving', 3000);
+            await waitText(op, '#mission-state', 'diving', 3000);
+      await certOp.click('#hold');
+      await waitText(op, '#mission-state', 'holding', 3000);
       await op.click('#estop');
       const confirmShown = await op.locator('#confirm-text').isVisible();
       await waitText(op, '#mission-state', 'emergency_stop', 2000);
       if (confirmShown) throw new Error('a confirmation was shown for the emergency stop');
-      await waitText(viewer, '#mission-state', 'emergency_stop', 2000);
+            await waitText(viewer, '#mission-state', 'emergency_stop', 2000);
+      await waitText(certOp, '#mission-state', 'emergency_stop', 2000);
       await op.screenshot({ path: path.join(opts.out, 'panel_tls_operator.png'), fullPage: true, timeout: 10000 });
       await viewer.screenshot({ path: path.join(opts.out, 'panel_tls_viewer.png'), fullPage: true, timeout: 10000 });
-      return 'diving, then one click: emergency_stop on both pages, no confirmation';
+            return `diving, ${opts['cert-operator']} holds, then one click: emergency_stop on every page, no confirmation`;
     });
     await step('f', async () => {
       const alarm = op.locator('#alarms li', { hasText: 'emergency stop by' }).first();
@@ -205,20 +228,21 @@ async function run(opts, results) {
         .catch(() => { throw new Error(`no "${by}" on the alarm within 2 s`); });
       return by;
     });
-    await step('g', async () => {
-      const issuer = `hil-monitor/panel/${opts.operator}`;
-      for (const [name, page] of [['operator', op], ['viewer', viewer]]) {
+        await step('g', async () => {
+      // Newest first: the emergency stop, the hold, the start.
+      const want = [opts.operator, opts['cert-operator'], opts.operator].map((n) => `hil-monitor/panel/${n}`);
+      for (const [name, page] of [['operator', op], ['viewer', viewer], ['certificate operator', certOp]]) {
         const issuers = await page.evaluate(() => [...document.querySelectorAll('#command-log tbody tr')]
           .map((tr) => tr.children[1]?.textContent));
-        if (issuers.length !== 2 || issuers.some((i) => i !== issuer)) {
-          throw new Error(`the ${name}'s command log names ${JSON.stringify(issuers)}, expected ${issuer} twice`);
+        if (JSON.stringify(issuers) !== JSON.stringify(want)) {
+          throw new Error(`the ${name}'s command log names ${JSON.stringify(issuers)}, expected ${JSON.stringify(want)}`);
         }
       }
-      return `both command logs name ${issuer} for the 2 commands`;
+      return `every command log names ${want.join(', ')} (newest first)`;
     });
     await step('page', async () => {
       if (pageErrors.length) throw new Error(`uncaught errors in the panel: ${pageErrors.join(' | ')}`);
-      return 'no uncaught errors in either page';
+            return 'no uncaught errors in any page';
     });
   } finally {
     await browser.close();

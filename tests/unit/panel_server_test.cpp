@@ -60,30 +60,31 @@ struct WebRoot {
   }
 };
 
-/// A self-signed certificate for 127.0.0.1 (EC P-256, valid for a day) and its key, and a second
-/// key that is not the certificate's, as PEM files in a temporary folder removed at the end.
+/// PEM files in a temporary folder removed at the end (EC P-256 keys, certificates valid for a
+/// day): a self-signed server certificate for 127.0.0.1 and its key, a second key that is not
+/// the certificate's; a CA, and client certificates: "alice" and "nobody" signed by the CA,
+/// "alice" self-signed (a stranger's, not the CA's).
 struct TestCertificate {
   std::filesystem::path dir = std::filesystem::temp_directory_path() / ("panel_tls_test_" + std::to_string(::getpid()));
   std::filesystem::path cert = dir / "cert.pem", key = dir / "key.pem", other_key = dir / "other_key.pem";
+  std::filesystem::path ca = dir / "ca.pem";
+  std::filesystem::path alice = dir / "alice.pem", alice_key = dir / "alice_key.pem";
+  std::filesystem::path nobody = dir / "nobody.pem", nobody_key = dir / "nobody_key.pem";
+  std::filesystem::path stranger = dir / "stranger.pem", stranger_key = dir / "stranger_key.pem";
   TestCertificate() {
     std::filesystem::create_directories(dir);
-    EVP_PKEY* k = EVP_EC_gen("P-256");
     EVP_PKEY* other = EVP_EC_gen("P-256");
-    X509* x = X509_new();
-    ASN1_INTEGER_set(X509_get_serialNumber(x), 1);
-    X509_gmtime_adj(X509_getm_notBefore(x), 0);
-    X509_gmtime_adj(X509_getm_notAfter(x), 24L * 3600L);
-    X509_set_pubkey(x, k);
-    X509_NAME* n = X509_get_subject_name(x);
-    X509_NAME_add_entry_by_txt(n, "CN", MBSTRING_ASC, reinterpret_cast<const unsigned char*>("127.0.0.1"), -1, -1, 0);
-    X509_set_issuer_name(x, n);
-    X509_sign(x, k, EVP_sha256());
-    Write(cert, [&](BIO* b) { return PEM_write_bio_X509(b, x); });
-    Write(key, [&](BIO* b) { return PEM_write_bio_PrivateKey(b, k, nullptr, nullptr, 0, nullptr, nullptr); });
-    Write(other_key, [&](BIO* b) { return PEM_write_bio_PrivateKey(b, other, nullptr, nullptr, 0, nullptr, nullptr); });
-    X509_free(x);
-    EVP_PKEY_free(k);
+    WriteKey(other_key, other);
     EVP_PKEY_free(other);
+    EVP_PKEY* ca_key = EVP_EC_gen("P-256");
+    X509* ca_cert = Make("test CA", ca_key, nullptr, nullptr);
+    Write(ca, [&](BIO* b) { return PEM_write_bio_X509(b, ca_cert); });
+    Issue("127.0.0.1", nullptr, nullptr, cert, key);
+    Issue("alice", ca_cert, ca_key, alice, alice_key);
+    Issue("nobody", ca_cert, ca_key, nobody, nobody_key);
+    Issue("alice", nullptr, nullptr, stranger, stranger_key);
+    X509_free(ca_cert);
+    EVP_PKEY_free(ca_key);
   }
   ~TestCertificate() { std::filesystem::remove_all(dir); }
 
@@ -92,6 +93,32 @@ struct TestCertificate {
     BIO* b = BIO_new_file(f.c_str(), "w");
     if (b == nullptr || write(b) != 1) throw std::runtime_error("cannot write " + f.string());
     BIO_free(b);
+  }
+  static void WriteKey(const std::filesystem::path& f, EVP_PKEY* k) {
+    Write(f, [&](BIO* b) { return PEM_write_bio_PrivateKey(b, k, nullptr, nullptr, 0, nullptr, nullptr); });
+  }
+  /// A certificate for `cn` with `k`'s public key, signed by `issuer` (self-signed if null).
+  static X509* Make(const char* cn, EVP_PKEY* k, X509* issuer, EVP_PKEY* issuer_key) {
+    static long serial = 1;
+    X509* x = X509_new();
+    ASN1_INTEGER_set(X509_get_serialNumber(x), serial++);
+    X509_gmtime_adj(X509_getm_notBefore(x), 0);
+    X509_gmtime_adj(X509_getm_notAfter(x), 24L * 3600L);
+    X509_set_pubkey(x, k);
+    X509_NAME* n = X509_get_subject_name(x);
+    X509_NAME_add_entry_by_txt(n, "CN", MBSTRING_ASC, reinterpret_cast<const unsigned char*>(cn), -1, -1, 0);
+    X509_set_issuer_name(x, issuer ? X509_get_subject_name(issuer) : n);
+    X509_sign(x, issuer_key ? issuer_key : k, EVP_sha256());
+    return x;
+  }
+  static void Issue(const char* cn, X509* issuer, EVP_PKEY* issuer_key, const std::filesystem::path& cert_file,
+                    const std::filesystem::path& key_file) {
+    EVP_PKEY* k = EVP_EC_gen("P-256");
+    X509* x = Make(cn, k, issuer, issuer_key);
+    Write(cert_file, [&](BIO* b) { return PEM_write_bio_X509(b, x); });
+    WriteKey(key_file, k);
+    X509_free(x);
+    EVP_PKEY_free(k);
   }
 };
 
@@ -950,6 +977,104 @@ TEST_F(PanelServerTest, ServesOtherAddressesOnlyOverTlsAndNamesABadCertificate) 
   e = error_of(c);
   ASSERT_TRUE(e);
   EXPECT_EQ(e->setting(), PanelServerError::Setting::kTlsKey);
+}
+
+// With a client CA, a client certificate whose common name is an operator's makes its
+// sessions that operator's without a token; one for a name that is no operator's is a viewer;
+// one the CA did not sign fails the handshake; a client without one watches and may give a token.
+TEST_F(PanelServerTest, AnOperatorsClientCertificateCommandsWithoutAToken) {
+  const TestCertificate tc;
+  Inbox in;
+  PanelServerConfig c = Config();
+  c.operators = {OperatorWithToken("alice", "alice-token-0123456789")};
+  c.tls = {tc.cert, tc.key, tc.ca};
+  PanelServer s(c, in.Handler());
+  const std::string origin = "https://127.0.0.1:" + std::to_string(s.port());
+  using Wss = websocket::stream<beast::ssl_stream<tcp::socket>>;
+  // A wss client over `ctx` (with a client certificate or none); throws if refused.
+  const auto open = [&](net::ssl::context& ctx) {
+    auto ws = std::make_unique<Wss>(ioc_, ctx);
+    ws->next_layer().next_layer().connect({net::ip::make_address("127.0.0.1"), s.port()});
+    ws->next_layer().handshake(net::ssl::stream_base::client);
+    ws->set_option(
+        websocket::stream_base::decorator([&](websocket::request_type& r) { r.set(http::field::origin, origin); }));
+    ws->handshake("127.0.0.1:" + std::to_string(s.port()), "/ws");
+    return ws;
+  };
+  // A client context presenting `cert` and `key` (none if empty).
+  const auto context = [](const std::filesystem::path& cert, const std::filesystem::path& key) {
+    auto ctx = std::make_unique<net::ssl::context>(net::ssl::context::tls_client);
+    ctx->set_verify_mode(net::ssl::verify_none);
+    if (!cert.empty()) {
+      ctx->use_certificate_file(cert.string(), net::ssl::context::pem);
+      ctx->use_private_key_file(key.string(), net::ssl::context::pem);
+    }
+    return ctx;
+  };
+  const auto read = [](Wss& ws) {
+    beast::flat_buffer b;
+    ws.read(b);
+    return json::parse(beast::buffers_to_string(b.data()));
+  };
+  const auto send = [](Wss& ws, const std::string& text) {
+    ws.text(true);
+    ws.write(net::buffer(text));
+  };
+  auto alice_ctx = context(tc.alice, tc.alice_key);
+  auto alice = open(*alice_ctx);
+  const json hello = read(*alice);
+  EXPECT_EQ(hello.value("operator", ""), "alice");
+  EXPECT_EQ(s.operators(), 1u);
+  send(*alice, R"({"type":"command","kind":"hold"})");
+  ASSERT_TRUE(in.WaitFor(1));
+  EXPECT_EQ(std::get<1>(in.got[0]), "alice");
+
+  auto nobody_ctx = context(tc.nobody, tc.nobody_key);
+  auto nobody = open(*nobody_ctx);
+  EXPECT_FALSE(read(*nobody).contains("operator"));
+  send(*nobody, R"({"type":"command","kind":"resume"})");
+  ASSERT_TRUE(in.WaitFor(2));
+  EXPECT_EQ(std::get<1>(in.got[1]), "");
+
+  auto stranger_ctx = context(tc.stranger, tc.stranger_key);
+  EXPECT_THROW(open(*stranger_ctx), beast::system_error) << "a certificate the CA did not sign";
+
+  auto plain_ctx = context({}, {});
+  auto viewer = open(*plain_ctx);
+  EXPECT_FALSE(read(*viewer).contains("operator"));
+  send(*viewer, json{{"type", "auth"}, {"token", "alice-token-0123456789"}}.dump());
+  send(*viewer, R"({"type":"command","kind":"abort"})");
+  ASSERT_TRUE(in.WaitFor(3));
+  EXPECT_EQ(std::get<1>(in.got[2]), "alice");
+  EXPECT_EQ(s.operators(), 2u);
+  // A browser resumes its TLS session for its next connection (the WebSocket after the page):
+  // the server takes it, with clients' certificates asked too.
+  SSL_SESSION* session = SSL_get1_session(viewer->next_layer().native_handle());
+  ASSERT_NE(session, nullptr);
+  Wss resumed(ioc_, *plain_ctx);
+  SSL_set_session(resumed.next_layer().native_handle(), session);
+  SSL_SESSION_free(session);
+  resumed.next_layer().next_layer().connect({net::ip::make_address("127.0.0.1"), s.port()});
+  EXPECT_NO_THROW(resumed.next_layer().handshake(net::ssl::stream_base::client));
+  EXPECT_EQ(SSL_session_reused(resumed.next_layer().native_handle()), 1);
+
+  // A client CA needs TLS, and must be PEM.
+  PanelServerConfig bad = Config();
+  bad.tls = {{}, {}, tc.ca};
+  try {
+    PanelServer t(bad, in.Handler());
+    ADD_FAILURE() << "a client CA without TLS was taken";
+  } catch (const PanelServerError& e) {
+    EXPECT_EQ(e.setting(), PanelServerError::Setting::kTlsClientCa);
+  }
+  bad.tls = {tc.cert, tc.key, tc.key};
+  try {
+    PanelServer t(bad, in.Handler());
+    ADD_FAILURE() << "a key as the client CA was taken";
+  } catch (const PanelServerError& e) {
+    EXPECT_EQ(e.setting(), PanelServerError::Setting::kTlsClientCa);
+    EXPECT_NE(std::string(e.what()).find("is not a file of PEM CA certificates"), std::string::npos) << e.what();
+  }
 }
 
 TEST(PanelToken, ComparesWholeTokens) {

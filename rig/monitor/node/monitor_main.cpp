@@ -41,6 +41,10 @@ int main(int argc, char** argv) {
                  "is not the loopback's")
       ->check(CLI::ExistingFile);
   app.add_option("--tls-key", o.tls_key, "the PEM private key of --tls-cert")->check(CLI::ExistingFile);
+  app.add_option("--tls-client-ca", o.tls_client_ca,
+                 "PEM CA certificates of operators' client certificates: one whose CN is an operator's name "
+                 "commands without a token")
+      ->check(CLI::ExistingFile);
   app.add_option("--web-root", o.web_root, "the panel's files")->check(CLI::ExistingDirectory)->capture_default_str();
   app.add_option("--token", o.token,
                  "the token of the operator named 'operator' (default: a random one, printed, unless --operators)");

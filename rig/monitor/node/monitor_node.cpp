@@ -496,7 +496,7 @@ void MonitorNode::StartPanel() {
   c.address = o_.http_address;
   c.port = static_cast<std::uint16_t>(o_.http_port);
   c.web_root = o_.web_root;
-  c.tls = {o_.tls_cert, o_.tls_key};
+  c.tls = {o_.tls_cert, o_.tls_key, o_.tls_client_ca};
   c.token = o_.token;
   c.operators = operators;
   c.messages_per_s = o_.panel_messages_per_s;
@@ -518,11 +518,12 @@ void MonitorNode::StartPanel() {
       throw config::ConfigError(std::string("--tls-key: missing: ") + e.what());
     if (e.setting() == S::kTlsCert && o_.tls_cert.empty())
       throw config::ConfigError(std::string("--tls-cert: missing: ") + e.what());
-    const char* flag = e.setting() == S::kWebRoot   ? "--web-root"
-                       : e.setting() == S::kAddress ? "--http-address"
-                       : e.setting() == S::kTlsCert ? "--tls-cert"
-                       : e.setting() == S::kTlsKey  ? "--tls-key"
-                                                    : "--http-port";
+    const char* flag = e.setting() == S::kWebRoot       ? "--web-root"
+                       : e.setting() == S::kAddress     ? "--http-address"
+                       : e.setting() == S::kTlsCert     ? "--tls-cert"
+                       : e.setting() == S::kTlsKey      ? "--tls-key"
+                       : e.setting() == S::kTlsClientCa ? "--tls-client-ca"
+                                                        : "--http-port";
     throw config::ConfigError(std::string(flag) + ": " + e.what() + " (or --no-panel)");
   }
   panel_out_ = std::make_unique<ServerOutput>(*panel_);

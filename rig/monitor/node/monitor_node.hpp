@@ -48,6 +48,7 @@ struct MonitorOptions : node::NodeOptions {
       token;  ///< operator kDefaultOperatorName's token; "" : a random one, printed at start, unless operators_file
   std::string tls_cert;        ///< PEM certificate (chain): the panel is served over https and wss; "" : http
   std::string tls_key;         ///< its PEM private key
+  std::string tls_client_ca;   ///< PEM CA of operators' client certificates (CN: the operator's name); "" : none
   std::string operators_file;  ///< the operators and their tokens (rig/web/operators.hpp); "" : only `token`
   double panel_messages_per_s = web::PanelServerConfig{}.messages_per_s;               ///< per session; 0: no limit
   int panel_message_burst = static_cast<int>(web::PanelServerConfig{}.message_burst);  ///< messages at once per session

@@ -527,6 +527,14 @@ function onMessage(msg) {
       applyLimits(msg.panel_limits);
       setText($('hdr-scenario'), `${msg.scenario ?? '?'} (${msg.mode ?? '?'})`);
       for (const c of state.charts) if (c.def.limits) c.plot.redraw(false);
+      // A client certificate of an operator: the session commands from the start.
+      if (typeof msg.operator === 'string' && msg.operator !== '') {
+        state.authorised = true;
+        setText($('auth-status'), 'authorised by certificate');
+        setText($('operator-name'), `as ${msg.operator}`);
+        $('auth-status').className = 'ok';
+        updateControls();
+      }
       break;
     case 'snapshot': onSnapshot(msg); break;
     case 'alarms': renderAlarms(msg.alarms); break;
