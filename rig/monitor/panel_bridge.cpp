@@ -20,7 +20,7 @@ double Round3(double v) { return std::round(v * 1000.0) / 1000.0; }
 
 bool PanelInbox::Post(std::string client, std::string operator_name, std::string text) {
   const std::lock_guard<std::mutex> lock(mu_);
-  if (messages_.size() >= kMax) return false;
+  if (messages_.size() >= (operator_name.empty() ? kMaxViewerMessages : kMax)) return false;
   messages_.push_back({std::move(client), std::move(operator_name), std::move(text)});
   return true;
 }

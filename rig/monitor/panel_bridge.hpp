@@ -39,11 +39,14 @@ struct PanelInbound {
 };
 
 /// The messages the panel server's thread hands over to the node's loop; at most kMax wait,
-/// more are dropped.
+/// more are dropped. Viewers' messages fill at most kMaxViewerMessages of them: the rest is kept
+/// for operators', so that many viewers sending at once cannot push an operator's command out.
 class PanelInbox {
  public:
   static constexpr std::size_t kMax = 256;
-  /// From any thread. False: the inbox was full and the message dropped.
+  static constexpr std::size_t kMaxViewerMessages = 192;
+  /// From any thread. False: the inbox was full (for a viewer: held kMaxViewerMessages) and
+  /// the message dropped.
   bool Post(std::string client, std::string operator_name, std::string text);
   /// Every message waiting, oldest first; the inbox is then empty.
   std::vector<PanelInbound> TakeAll();

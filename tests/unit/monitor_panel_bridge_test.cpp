@@ -205,6 +205,19 @@ TEST(PanelInbox, HoldsAtMostItsCapacityAcrossThreadsAndEmptiesOnTake) {
   EXPECT_TRUE(inbox.Post("c", "", "again"));
 }
 
+// Viewers' messages cannot fill the inbox: the last places are an operator's.
+TEST(PanelInbox, KeepsRoomForOperatorsWhenViewersFillIt) {
+  PanelInbox inbox;
+  std::size_t viewers = 0;
+  while (inbox.Post("v", "", "hold")) ++viewers;
+  EXPECT_EQ(viewers, PanelInbox::kMaxViewerMessages);
+  EXPECT_TRUE(inbox.Post("c", "alice", "emergency_stop"));
+  const auto all = inbox.TakeAll();
+  ASSERT_EQ(all.size(), PanelInbox::kMaxViewerMessages + 1);
+  EXPECT_EQ(all.back().operator_name, "alice");
+  EXPECT_EQ(all.back().text, "emergency_stop");
+}
+
 TEST(PanelHello, CarriesTheLimitsAndTheAttitudeLimitsInDegrees) {
   config::DivePlannerParams planner;
   planner.safe_heel_rad = 1.5 * 3.14159265358979323846 / 180.0;

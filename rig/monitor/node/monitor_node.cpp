@@ -506,7 +506,9 @@ void MonitorNode::StartPanel() {
   try {
     panel_ = std::make_unique<web::PanelServer>(
         c, [this](const std::string& client, const std::string& op, std::string text) {
-          inbox_.Post(client, op, std::move(text));
+          // Dropped only when the loop is far behind (a command then gets no answer).
+          if (!inbox_.Post(client, op, std::move(text)))
+            spdlog::warn("panel client {}: a message dropped: hil-monitor's inbox is full", client);
           ws_.Wake();
         });
   } catch (const web::PanelServerError& e) {
