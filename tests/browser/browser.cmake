@@ -64,3 +64,6 @@ hil_bad_input(panel_tls_bad_cert "--tls-cert;operators_short_token.yaml' is not 
 hil_bad_input(panel_client_ca_without_tls "--tls-client-ca;clients' certificates need TLS"
               $<TARGET_FILE:hil-monitor> --tls-client-ca ${CMAKE_CURRENT_SOURCE_DIR}/browser/bad/operators_short_token.yaml
               --http-port 0 --domain 189)
+hil_bad_input(panel_token_too_long "--token;a token of 129 bytes;expected 1 to 128 bytes"
+              $<TARGET_FILE:hil-monitor> --token xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx
+              --http-port 0 --domain 189)

@@ -490,6 +490,10 @@ void MonitorNode::StartPanel() {
   } else if (o_.token.empty()) {
     o_.token = RandomToken();
   }
+  if (o_.token.size() > web::kMaxOperatorTokenBytes)
+    throw config::ConfigError("--token: a token of " + std::to_string(o_.token.size()) +
+                              " bytes (not shown): expected 1 to " + std::to_string(web::kMaxOperatorTokenBytes) +
+                              " bytes");
   const web::PanelLimits limits{p_.panel.min_target_depth_m, p_.panel.max_target_depth_m, p_.panel.min_speed_m_per_min,
                                 p_.panel.max_speed_m_per_min};
   web::PanelServerConfig c;
