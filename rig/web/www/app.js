@@ -488,14 +488,19 @@ function onCommandResult(r) {
 
 /** Handles the answer to auth. */
 function onAuthResult(r) {
-  state.authorised = r.ok === true;
-  if (state.authorised) {
+  // The operator the session commands as: a wrong token on an authorised session leaves it so.
+  const operator = typeof r.operator === 'string' ? r.operator : '';
+  state.authorised = r.ok === true || operator !== '';
+  if (r.ok === true) {
     state.acceptedToken = state.pendingToken;
     setText($('auth-status'), 'authorised');
+  } else if (state.authorised) {
+    setText($('auth-status'), `token refused: ${r.reason ?? ''}; still authorised`);
   } else {
     state.acceptedToken = null;
     setText($('auth-status'), `token refused: ${r.reason ?? ''}`);
   }
+  setText($('operator-name'), state.authorised ? `as ${operator}` : '');
   $('auth-status').className = state.authorised ? 'ok' : 'bad';
   state.pendingToken = null;
   updateControls();
@@ -522,6 +527,14 @@ function onMessage(msg) {
       applyLimits(msg.panel_limits);
       setText($('hdr-scenario'), `${msg.scenario ?? '?'} (${msg.mode ?? '?'})`);
       for (const c of state.charts) if (c.def.limits) c.plot.redraw(false);
+      // A client certificate of an operator: the session commands from the start.
+      if (typeof msg.operator === 'string' && msg.operator !== '') {
+        state.authorised = true;
+        setText($('auth-status'), 'authorised by certificate');
+        setText($('operator-name'), `as ${msg.operator}`);
+        $('auth-status').className = 'ok';
+        updateControls();
+      }
       break;
     case 'snapshot': onSnapshot(msg); break;
     case 'alarms': renderAlarms(msg.alarms); break;
@@ -571,6 +584,7 @@ function connect() {
     state.ws = null;
     state.connected = false;
     state.authorised = false;
+    setText($('operator-name'), '');
     for (const { entry, description } of state.requests.values()) {
       entry.textContent = `${description}: no answer, the connection closed (outcome unknown: see the command log)`;
       entry.className = 'lost';
