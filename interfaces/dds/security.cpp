@@ -89,7 +89,7 @@ std::string VerifiedContent(const std::filesystem::path& file, X509* ca, std::st
   return std::string(data, static_cast<std::size_t>(n));
 }
 
-// "2026-12-25T05:00:00" (UTC; a trailing "Z" or fraction is ignored) as a time point.
+// "YYYY-MM-DDTHH:MM:SS" (UTC; a trailing "Z" or fraction is ignored) as a time point.
 bool ParseXmlTime(std::string_view s, std::chrono::system_clock::time_point& out) {
   std::tm tm{};
   const std::string text(s);

@@ -51,3 +51,11 @@ add_test(NAME swap_faults
          COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/swap_faults.sh $<TARGET_FILE:hil-rig> ${HIL_SWAP_RIG}
                  ${PROJECT_SOURCE_DIR}/rig/scenarios/faults ${CMAKE_BINARY_DIR}/swap-faults)
 set_tests_properties(swap_faults PROPERTIES LABELS system TIMEOUT 900 RUN_SERIAL TRUE FIXTURES_REQUIRED swap_bin)
+
+# The swapped-in controller with DDS Security: its --dds-xml given the speed_controller identity's
+# secured profile, every other node secured too (swap_secured.sh).
+add_test(NAME swap_secured
+         COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/swap_secured.sh $<TARGET_FILE:hil-rig> ${HIL_SWAP_RIG}
+                 ${PROJECT_SOURCE_DIR}/tests/system/scenarios/short_lockstep.yaml ${CMAKE_BINARY_DIR}/swap-secured)
+set_tests_properties(swap_secured PROPERTIES LABELS "system;security" TIMEOUT 300 RUN_SERIAL TRUE
+                     FIXTURES_REQUIRED swap_bin)

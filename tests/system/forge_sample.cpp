@@ -4,7 +4,7 @@
 //
 //   forge_sample --domain D --topic verdict|sensor_readings|mission_command|winch_speed_instructions
 //                [--count N] [--period-ms P] [--time-ns T] [--time-step-ns S] [--wait-readers-s W]
-//                [--readers R] [--dds-profile P] [--expect-ack]
+//                [--readers R] [--dds-profile P] [--expect-ack] [--kind start|emergency_stop]
 //
 // It waits up to W seconds for R readers of the topic, then writes N samples P ms apart (wall
 // clock), the first stamped T ns, each next S ns later, and waits up to W seconds for the
@@ -23,6 +23,7 @@
 #include <thread>
 
 #include "interfaces/dds/dds.hpp"
+#include "interfaces/time/deadline.hpp"
 
 namespace {
 
@@ -39,6 +40,7 @@ struct Args {
   unsigned readers = 1;
   std::string profile = "loopback";
   bool expect_ack = false;
+  std::string kind = "start";
 };
 
 constexpr int kNoReader = 3, kRefused = 4, kNoAck = 5;
@@ -85,9 +87,9 @@ int Forge(const Args& a, Fill fill) {
     std::fprintf(stderr, "forge_sample: not every reader acknowledged within %.1f s\n", a.wait_readers_s);
   std::printf("forge_sample: wrote %d samples of %s on domain %d\n", a.count, t.name(), a.domain);
   if (a.expect_ack) {
-    const auto deadline = std::chrono::steady_clock::now() + wait;
+    const time::Deadline deadline(wait);
     hil_MissionAck ack{};
-    while (std::chrono::steady_clock::now() < deadline) {
+    while (!deadline.Expired()) {
       if (r_ack->WaitForData(std::chrono::milliseconds(100)) && r_ack->TakeOne(ack)) {
         std::printf("forge_sample: ack of command %llu: %s %s\n", static_cast<unsigned long long>(ack.command_id),
                     ack.accepted ? "accepted" : "refused", ack.reason);
@@ -111,6 +113,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"verdict", "sensor_readings", "mission_command", "winch_speed_instructions"}));
   app.add_option("--dds-profile", a.profile, "Cyclone configuration: loopback, multihost or an XML file");
   app.add_flag("--expect-ack", a.expect_ack, "mission_command: wait for hil-master's ack of the first command");
+  app.add_option("--kind", a.kind, "mission_command: start (to 100 m at 3.5 m/min) or emergency_stop")
+      ->check(CLI::IsMember({"start", "emergency_stop"}));
   app.add_option("--count", a.count, "samples to write")->check(CLI::Range(1, 1000000));
   app.add_option("--period-ms", a.period_ms, "wall-clock ms between samples")->check(CLI::Range(0, 60000));
   app.add_option("--time-ns", a.time_ns, "sample_time_ns of the first sample");
@@ -134,10 +138,11 @@ int main(int argc, char** argv) {
       return Forge<hil_WinchSpeedInstructions>(a, [](hil_WinchSpeedInstructions& s, int) {
         for (double& v : s.speed_m_per_min) v = 3.5;  // every winch at full speed
       });
-    return Forge<hil_MissionCommand>(a, [](hil_MissionCommand& c, int i) {
+    const bool stop = a.kind == "emergency_stop";
+    return Forge<hil_MissionCommand>(a, [stop](hil_MissionCommand& c, int i) {
       c.command_id = 1000 + static_cast<unsigned long long>(i);
       std::strncpy(c.issuer, "intruder", sizeof c.issuer - 1);
-      c.kind = hil_COMMAND_START;
+      c.kind = stop ? hil_COMMAND_EMERGENCY_STOP : hil_COMMAND_START;
       c.target_depth_m = 100.0;
       c.speed_m_per_min = 3.5;
     });

@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # DDS Security on the full rig (docs/operating.md, "DDS Security"):
 #  1. `hil-rig pki init` makes the PKI; with `dds.security` in the rig file the default scenario
-#     passes in lockstep, and SCENARIO_RT passes in real time;
+#     passes in lockstep, DDS_FAULT_SCENARIO (hil-faultbox between the domains) too, and
+#     SCENARIO_RT passes in real time;
 #  2. while the real-time run goes on, participants that do not belong try what a hostile tester
 #     did on an open rig, and fail:
-#     - without a certificate: its START to 100 m at 3.5 m/min finds no reader and gets no ack,
-#       its forged sensor readings find no reader;
+#     - without a certificate: its START to 100 m at 3.5 m/min and its EMERGENCY_STOP find no
+#       reader and get no ack (the run passes: neither took effect), its forged sensor readings
+#       find no reader;
 #     - with the monitor's certificate and permissions: it cannot publish winch instructions;
 #     - with the simulator's: it cannot publish mission commands;
 #     and, so that the test could fail, one with the monitor's identity does reach hil-master (its
@@ -13,9 +15,9 @@
 #     hil-rig replay with the `replay` identity reaches a secured hil-master, without it nothing;
 #  3. a tampered and an expired permissions document are refused at start: hil-rig exits 2 naming
 #     the file, and hil-master given a profile with them does not start.
-# Usage: rig_secured.sh HIL_RIG FORGE HIL_MASTER RIG_YAML SCENARIO_RT OUT DOMAIN
+# Usage: rig_secured.sh HIL_RIG FORGE HIL_MASTER RIG_YAML SCENARIO_RT DDS_FAULT_SCENARIO OUT DOMAIN
 set -u
-rig=$1 forge=$2 master=$3 rig_yaml=$4 scenario_rt=$5 out=$6 domain=$7
+rig=$1 forge=$2 master=$3 rig_yaml=$4 scenario_rt=$5 dds_fault=$6 out=$7 domain=$8
 rm -rf "$out" && mkdir -p "$out"
 fail() {
   echo "FAIL: $*"
@@ -36,6 +38,12 @@ secured_rig "$pki" "$out/rig.yaml"
 grep -q "PASSED" "$out/lockstep.out" || fail "no PASSED in lockstep"
 echo "lockstep: $(grep -E '^[a-z0-9-]+: PASSED' "$out/lockstep.out")"
 
+# 1b. The fault box secured: a scenario with DDS faults bridges the plant's domain to the cabinet's.
+"$rig" run "$dds_fault" --rig "$out/rig.yaml" --domain "$domain" --out "$out/faultbox" --no-progress \
+  >"$out/faultbox.out" 2>"$out/faultbox.err" || fail "the DDS-fault scenario did not pass secured (hil-faultbox)"
+grep -q "hil-faultbox" "$out/faultbox.out" || fail "hil-faultbox did not run"
+echo "faultbox: $(grep -E '^[a-z0-9_-]+: PASSED' "$out/faultbox.out")"
+
 # 2. Real time, with the intruders.
 "$rig" run "$scenario_rt" --rig "$out/rig.yaml" --domain "$domain" --out "$out/realtime" --no-progress \
   >"$out/realtime.out" 2>"$out/realtime.err" &
@@ -55,6 +63,10 @@ profile simulator
 rc=$?
 [[ $rc -eq 5 ]] || fail "an unauthenticated START: exit $rc, expected 5 (no ack)"
 grep -q "fewer than 1 readers" "$out/no_cert_command.out" || fail "an unauthenticated participant discovered hil-master"
+"$forge" --domain "$domain" --topic mission_command --kind emergency_stop --count 1 --wait-readers-s 3 --expect-ack \
+  >"$out/no_cert_stop.out" 2>&1
+rc=$?
+[[ $rc -eq 5 ]] || fail "an unauthenticated EMERGENCY_STOP: exit $rc, expected 5 (no ack)"
 "$forge" --domain "$domain" --topic sensor_readings --count 5 --wait-readers-s 3 >"$out/no_cert_sensors.out" 2>&1
 rc=$?
 [[ $rc -eq 3 ]] || fail "unauthenticated sensor readings: exit $rc, expected 3 (no reader matched)"

@@ -123,14 +123,15 @@ add_test(NAME node_stop_on_sigterm
                  ${HIL_RIG_RUNS}/sigterm {domain})
 set_tests_properties(node_stop_on_sigterm PROPERTIES LABELS system TIMEOUT 120 FIXTURES_REQUIRED rig_clean)
 
-# DDS Security (rig_secured.sh): the default scenario secured in lockstep, a short dive secured in
+# DDS Security (rig_secured.sh): the default scenario and dds_loss (hil-faultbox) secured in lockstep, a short dive secured in
 # real time while participants without a certificate or with another node's permissions try to
 # command the rig, publish its sensor readings or its winch instructions and fail; tampered and
 # expired permissions refused at start. Leased below 230: Cyclone's access control takes no
 # higher domain id.
 add_test(NAME rig_secured
-         COMMAND ${HIL_LEASE} --highest 230 bash ${CMAKE_CURRENT_LIST_DIR}/rig_secured.sh $<TARGET_FILE:hil-rig>
+         COMMAND ${HIL_LEASE} --count 2 --highest 229 bash ${CMAKE_CURRENT_LIST_DIR}/rig_secured.sh $<TARGET_FILE:hil-rig>
                  $<TARGET_FILE:forge_sample> $<TARGET_FILE:hil-master> ${PROJECT_SOURCE_DIR}/rig/rig.yaml
-                 ${CMAKE_CURRENT_LIST_DIR}/scenarios/short_dive.yaml ${HIL_RIG_RUNS}/secured {domain})
+                 ${CMAKE_CURRENT_LIST_DIR}/scenarios/short_dive.yaml ${PROJECT_SOURCE_DIR}/rig/scenarios/faults/dds_loss.yaml
+                 ${HIL_RIG_RUNS}/secured {domain})
 set_tests_properties(rig_secured PROPERTIES LABELS "system;security" TIMEOUT 400 RUN_SERIAL TRUE
                      FIXTURES_REQUIRED rig_clean)

@@ -15,6 +15,7 @@
 #include "interfaces/dds/config.hpp"
 #include "interfaces/dds/security.hpp"
 #include "interfaces/dds/topics.hpp"
+#include "interfaces/time/clock.hpp"
 #include "rig/security/pki.hpp"
 
 namespace {
@@ -38,6 +39,11 @@ std::string Read(const fs::path& p) {
 void Write(const fs::path& p, const std::string& text) {
   std::ofstream out(p, std::ios::trunc);
   out << text;
+}
+
+// The wall clock now, as the PKI's documents and certificates count time.
+Clock::time_point WallNow() {
+  return Clock::time_point(std::chrono::duration_cast<Clock::duration>(time::WallClock{}.Now()));
 }
 
 // `t` as the documents write it (UTC).
@@ -128,9 +134,9 @@ TEST(PkiDocuments, GovernanceProtectsEverythingAndPermissionsAllowExactlyTheTopi
   const Clock::time_point t0 = Clock::from_time_t(1800000000);
   const std::string p = rig::PermissionsXml(sc, "CN=x,O=y", 4, 5, t0, t0 + hours(24));
   EXPECT_NE(p.find("<subject_name>CN=x,O=y</subject_name>"), std::string::npos);
-  EXPECT_NE(p.find("<not_before>" + XmlTime(t0) + "</not_before><not_after>" + XmlTime(t0 + hours(24)) +
-                   "</not_after>"),
-            std::string::npos);
+  EXPECT_NE(
+      p.find("<not_before>" + XmlTime(t0) + "</not_before><not_after>" + XmlTime(t0 + hours(24)) + "</not_after>"),
+      std::string::npos);
   EXPECT_NE(p.find("<default>DENY</default>"), std::string::npos);
   const std::size_t pub = p.find("<publish>"), sub = p.find("<subscribe>");
   ASSERT_NE(pub, std::string::npos);
@@ -150,8 +156,8 @@ class Pki : public ::testing::Test {
     rig::PkiOptions o;
     o.dir = dir_;
     o.days = 30;
-    rig::PkiInit(o, Clock::now());
-    now_ = Clock::now() + std::chrono::seconds(1);  // openssl stamps whole seconds
+    rig::PkiInit(o, WallNow());
+    now_ = WallNow() + std::chrono::seconds(1);  // openssl stamps whole seconds
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
   // A copy of the PKI to spoil.
@@ -253,8 +259,8 @@ TEST_F(Pki, RefusesATamperedDocumentAForeignSignerAWrongKeyAndAnotherSubject) {
 
 TEST_F(Pki, IssuesACabinetWithARolesPermissionsAndRevokesIt) {
   const fs::path d = Copy("issue");
-  rig::PkiIssue(d, "cabinet-1", "master", 10, Clock::now());
-  const Clock::time_point later = Clock::now() + std::chrono::seconds(1);
+  rig::PkiIssue(d, "cabinet-1", "master", 10, WallNow());
+  const Clock::time_point later = WallNow() + std::chrono::seconds(1);
   const dds::SecurityFiles f = dds::FilesOf(d, "cabinet-1");
   EXPECT_EQ(CheckMessage(f, later), "");
   EXPECT_NE(Read(d / "cabinet-1/permissions.xml").find("<topic>hil/winch_speed_instructions</topic>"),
@@ -263,7 +269,7 @@ TEST_F(Pki, IssuesACabinetWithARolesPermissionsAndRevokesIt) {
   EXPECT_THROW(rig::PkiIssue(d, "cab/1", "master", 10, now_), std::invalid_argument);
   EXPECT_THROW(rig::PkiIssue(d, "cabinet-2", "intruder", 10, now_), std::invalid_argument);
   rig::PkiRevoke(d, "cabinet-1");
-  const Clock::time_point after = Clock::now() + std::chrono::seconds(1);
+  const Clock::time_point after = WallNow() + std::chrono::seconds(1);
   const std::string m = CheckMessage(dds::FilesOf(d, "revoked-cabinet-1"), after);
   EXPECT_NE(m.find("certificate revoked"), std::string::npos) << m;
   EXPECT_EQ(CheckMessage(dds::FilesOf(d, "master"), after), "");  // the others stay valid
@@ -273,13 +279,13 @@ TEST(PkiOptions, RefusesBadOptionsBeforeRunningOpenssl) {
   rig::PkiOptions o;
   o.dir = fs::temp_directory_path() / ("hil_pki_bad_" + std::to_string(::getpid()));
   o.domain_max = 231;
-  EXPECT_THROW(rig::PkiInit(o, Clock::now()), std::invalid_argument);
+  EXPECT_THROW(rig::PkiInit(o, WallNow()), std::invalid_argument);
   o.domain_max = 230;
   o.days = 0;
-  EXPECT_THROW(rig::PkiInit(o, Clock::now()), std::invalid_argument);
+  EXPECT_THROW(rig::PkiInit(o, WallNow()), std::invalid_argument);
   o.days = 365;
   o.openssl = "/nonexistent/openssl";
-  EXPECT_THROW(rig::PkiInit(o, Clock::now()), std::runtime_error);
+  EXPECT_THROW(rig::PkiInit(o, WallNow()), std::runtime_error);
   fs::remove_all(o.dir);
   EXPECT_THROW(rig::PkiDomains("/nonexistent"), std::invalid_argument);
 }
