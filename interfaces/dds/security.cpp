@@ -102,6 +102,21 @@ bool ParseXmlTime(std::string_view s, std::chrono::system_clock::time_point& out
   return true;
 }
 
+// True if the distinguished name `dn` ("CN=a,O=b") has the component `want` ("CN=a") exactly
+// (spaces around a component ignored): CN=hil-master is not CN=hil-master-2.
+bool HasComponent(std::string_view dn, std::string_view want) {
+  while (!dn.empty()) {
+    const std::size_t comma = dn.find(',');
+    std::string_view part = dn.substr(0, comma);
+    while (!part.empty() && part.front() == ' ') part.remove_prefix(1);
+    while (!part.empty() && part.back() == ' ') part.remove_suffix(1);
+    if (part == want) return true;
+    if (comma == std::string_view::npos) break;
+    dn.remove_prefix(comma + 1);
+  }
+  return false;
+}
+
 // The text inside the first <tag ...>...</tag> of `xml` (the rig's own documents: no nesting of
 // the same tag, no CDATA), or empty.
 std::string_view Element(std::string_view xml, std::string_view tag) {
@@ -170,7 +185,7 @@ void CheckSecurityFiles(const SecurityFiles& f, std::chrono::system_clock::time_
             " (UTC): issue a new one (hil-rig pki init --force, or pki revoke and pki issue; docs/operating.md, "
             "\"DDS Security\")");
   const std::string cn = CommonNameOf(cert.get());
-  if (Element(grant, "subject_name").find("CN=" + cn) == std::string_view::npos)
+  if (!HasComponent(Element(grant, "subject_name"), "CN=" + cn))
     Bad(f.permissions, "its grant is for " + std::string(Element(grant, "subject_name")) +
                            ", not for the certificate's CN=" + cn + " (" + f.certificate.string() + ")");
 }

@@ -105,22 +105,28 @@ kill "$master_pid"; wait "$master_pid" 2>/dev/null
 echo "replay: secured, it reached hil-master; unsecured, it found no reader"
 
 # 3. A tampered and an expired permissions document.
+# refused_at_start KIND MESSAGE: hil-rig with the PKI $out/pki_KIND exits 2 with MESSAGE, and
+# hil-master given the good profile with pki_KIND's master permissions does not start.
+refused_at_start() {
+  local kind=$1 message=$2
+  secured_rig "$out/pki_$kind" "$out/rig_$kind.yaml"
+  "$rig" run --rig "$out/rig_$kind.yaml" --domain "$domain" --out "$out/$kind" --no-progress \
+    >"$out/$kind.out" 2>"$out/$kind.err"
+  rc=$?
+  [[ $rc -eq 2 ]] || fail "a $kind permissions document: hil-rig exit $rc, expected 2"
+  grep -q "pki_$kind/master/permissions.p7s: $message" "$out/$kind.err" ||
+    fail "hil-rig's message does not name the $kind document"
+  "$rig" pki profile "$pki" master --out "$out/master_$kind.xml" >/dev/null || fail "pki profile master"
+  sed -i "s|$pki/master/permissions.p7s|$out/pki_$kind/master/permissions.p7s|" "$out/master_$kind.xml"
+  timeout 20 "$master" --domain "$domain" --dds-profile "$out/master_$kind.xml" >"$out/master_$kind.out" 2>&1
+  rc=$?
+  [[ $rc -ne 0 && $rc -ne 124 ]] || fail "hil-master started with a $kind permissions document (exit $rc)"
+  grep -q "DDS Security refused the participant" "$out/master_$kind.out" || fail "hil-master's message ($kind)"
+}
 cp -a "$pki" "$out/pki_tampered"
 sed -i 's|<topic>hil/winch_speed_instructions</topic>|<topic>hil/sensor_readings</topic>|' \
   "$out/pki_tampered/master/permissions.p7s"
-secured_rig "$out/pki_tampered" "$out/rig_tampered.yaml"
-"$rig" run --rig "$out/rig_tampered.yaml" --domain "$domain" --out "$out/tampered" --no-progress \
-  >"$out/tampered.out" 2>"$out/tampered.err"
-rc=$?
-[[ $rc -eq 2 ]] || fail "a tampered permissions document: hil-rig exit $rc, expected 2"
-grep -q "pki_tampered/master/permissions.p7s: its signature does not verify" "$out/tampered.err" ||
-  fail "hil-rig's message does not name the tampered document"
-"$rig" pki profile "$pki" master --out "$out/master_tampered.xml" >/dev/null || fail "pki profile master"
-sed -i "s|$pki/master/permissions.p7s|$out/pki_tampered/master/permissions.p7s|" "$out/master_tampered.xml"
-timeout 20 "$master" --domain "$domain" --dds-profile "$out/master_tampered.xml" >"$out/master_tampered.out" 2>&1
-rc=$?
-[[ $rc -ne 0 && $rc -ne 124 ]] || fail "hil-master started with a tampered permissions document (exit $rc)"
-grep -q "DDS Security refused the participant" "$out/master_tampered.out" || fail "hil-master's message"
+refused_at_start tampered "its signature does not verify"
 
 cp -a "$pki" "$out/pki_expired"
 from=$(date -u -d '800 days ago' +%Y-%m-%dT%H:%M:%S) to=$(date -u -d '400 days ago' +%Y-%m-%dT%H:%M:%S)
@@ -128,16 +134,5 @@ sed -i -e "s|<not_before>[^<]*</not_before>|<not_before>$from</not_before>|" \
   -e "s|<not_after>[^<]*</not_after>|<not_after>$to</not_after>|" "$out/pki_expired/master/permissions.xml"
 openssl smime -sign -text -in "$out/pki_expired/master/permissions.xml" -out "$out/pki_expired/master/permissions.p7s" \
   -signer "$pki/permissions_ca.pem" -inkey "$pki/permissions_ca.key" || fail "could not sign the expired document"
-secured_rig "$out/pki_expired" "$out/rig_expired.yaml"
-"$rig" run --rig "$out/rig_expired.yaml" --domain "$domain" --out "$out/expired" --no-progress \
-  >"$out/expired.out" 2>"$out/expired.err"
-rc=$?
-[[ $rc -eq 2 ]] || fail "an expired permissions document: hil-rig exit $rc, expected 2"
-grep -q "pki_expired/master/permissions.p7s: its grant expired at $to" "$out/expired.err" ||
-  fail "hil-rig's message does not name the expired document"
-"$rig" pki profile "$pki" master --out "$out/master_expired.xml" >/dev/null || fail "pki profile master"
-sed -i "s|$pki/master/permissions.p7s|$out/pki_expired/master/permissions.p7s|" "$out/master_expired.xml"
-timeout 20 "$master" --domain "$domain" --dds-profile "$out/master_expired.xml" >"$out/master_expired.out" 2>&1
-rc=$?
-[[ $rc -ne 0 && $rc -ne 124 ]] || fail "hil-master started with an expired permissions document (exit $rc)"
+refused_at_start expired "its grant expired at $to"
 echo "PASS: tampered and expired permissions refused at start: $(head -1 "$out/expired.err")"

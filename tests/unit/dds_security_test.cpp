@@ -250,6 +250,19 @@ TEST_F(Pki, RefusesATamperedDocumentAForeignSignerAWrongKeyAndAnotherSubject) {
     EXPECT_NE(CheckMessage(dds::FilesOf(d, "master"), now_).find("not for the certificate's CN=hil-master"),
               std::string::npos);
   }
+  {  // a grant for a subject whose CN only begins with the certificate's
+    const fs::path d = Copy("prefix");
+    const Clock::time_point t = WallNow();
+    Write(d / "master/permissions.xml", rig::PermissionsXml(*dds::FindIdentity("master"), "CN=hil-master-2,O=HIL rig",
+                                                            0, 230, t - hours(1), t + hours(24)));
+    ASSERT_EQ(std::system(("openssl smime -sign -text -in " + (d / "master/permissions.xml").string() + " -out " +
+                           (d / "master/permissions.p7s").string() + " -signer " + (d / "permissions_ca.pem").string() +
+                           " -inkey " + (d / "permissions_ca.key").string())
+                              .c_str()),
+              0);
+    EXPECT_NE(CheckMessage(dds::FilesOf(d, "master"), now_).find("not for the certificate's CN=hil-master"),
+              std::string::npos);
+  }
   {  // a missing file
     const fs::path d = Copy("missing");
     fs::remove(d / "governance.p7s");
