@@ -197,6 +197,8 @@ struct SpeedLoopParams {
   double supervise_error_rad_s = 3.0;  ///< a winch off its reference x1d by more than this ...
   double supervise_time_s = 1.0;       ///< ... for this long is faulted: runaway or stalled
   double stall_speed_rad_s = 0.5;      ///< ... stalled if it moves slower than this, else runaway
+  double feedback_timeout_s = 0.1;     ///< a drive's TPDO1 older than this is lost (law reset, drive
+                                       ///< disabled); a later one within it holds the last command
 };
 
 /// PID speed controller, the paper's baseline (docs/controller.md: tuning).

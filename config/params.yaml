@@ -185,6 +185,7 @@ speed_loop:
   supervise_error_rad_s: 3.0            # a winch off its reference x1d by more than this (0.26 m/min of cable) ..., rad/s (see docs/controller.md)
   supervise_time_s: 1.0                 # ... for this long is faulted, its drive disabled and braked, s (see docs/controller.md)
   stall_speed_rad_s: 0.5                # ... as stalled if it turns slower than this, else as running away, rad/s (see docs/controller.md)
+  feedback_timeout_s: 0.1               # a drive's TPDO1 older than this is lost: law reset, drive disabled; a late one within it holds the last command, s (see docs/controller.md)
 
 # Loop periods: the plant integrates at plant_step_s (at most 1 ms); every layer period must be
 # an integer multiple of it.

@@ -284,6 +284,7 @@ constexpr Field<SpeedLoopParams> kSpeedLoop[] = {
     HIL_FIELD(SpeedLoopParams, supervise_error_rad_s, kPos),
     HIL_FIELD(SpeedLoopParams, supervise_time_s, kPos),
     HIL_FIELD(SpeedLoopParams, stall_speed_rad_s, kPos),
+    HIL_FIELD(SpeedLoopParams, feedback_timeout_s, kPos),  // and 2..50 layer-3 periods: cross-check
 };
 
 constexpr Field<RateParams> kRates[] = {
@@ -402,6 +403,14 @@ void CheckCrossKeys(const Params& p, std::string_view source) {
             " (the filter is stable only for 2 pi f T < 2 (sqrt 2 - 1) = 0.828)",
         "a frequency in [0, " +
             FormatNumber(std::floor(10.0 * w_dt_max / (2.0 * std::numbers::pi * r.speed_period_s)) / 10.0) + "] Hz");
+  // A drive's feedback may be one period late on a healthy link; it is lost well before the
+  // drive's heartbeat timeout (0.25 s) would say so.
+  const double fb = p.speed_loop.feedback_timeout_s, fb_max = std::min(0.25, 50.0 * r.speed_period_s);
+  if (!(fb >= 2.0 * r.speed_period_s - 1e-12 && fb <= fb_max + 1e-12))
+    throw ConfigError(std::string(source), "speed_loop.feedback_timeout_s", FormatNumber(fb),
+                      "is not 2..50 layer-3 periods (rates.speed_period_s = " + FormatNumber(r.speed_period_s) +
+                          ") below the drives' heartbeat timeout (0.25 s)",
+                      "a time in [" + FormatNumber(2.0 * r.speed_period_s) + ", " + FormatNumber(fb_max) + "] s");
   const PanelParams& pn = p.panel;
   if (!(pn.min_target_depth_m <= pn.max_target_depth_m))
     throw ConfigError(std::string(source), "panel.min_target_depth_m", FormatNumber(pn.min_target_depth_m),

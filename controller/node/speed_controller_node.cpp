@@ -35,6 +35,15 @@ enum Token : dds_attach_t { kInstructions = 1 };
 static_assert(hil_ALARM_DRIVE8_LOST == hil_ALARM_DRIVE1_LOST + 7 && can::kNumDrives == 8,
               "drive n's alarm is ALARM_DRIVE1_LOST + n - 1");
 
+/// The CANopen master's settings from the parameters: a TPDO1 is stale after
+/// speed_loop.feedback_timeout_s (in SYNC periods, at least 2).
+can::Master::Config MasterConfig(const config::Params& p) {
+  can::Master::Config c;
+  c.stale_cycles =
+      std::max<int>(2, static_cast<int>(std::lround(p.speed_loop.feedback_timeout_s / p.rates.speed_period_s)));
+  return c;
+}
+
 class SpeedControllerNode {
  public:
   SpeedControllerNode(const SpeedControllerOptions& o, const config::Params& p, std::unique_ptr<can::CanBus> bus,
@@ -47,7 +56,7 @@ class SpeedControllerNode {
         ws_(part_),
         loop_(p, o.law == "pid" ? control::SpeedLaw::kPid : control::SpeedLaw::kArbfnnBsmc),
         supervisor_(p.speed_loop),
-        master_(can::Master::Config{}),
+        master_(MasterConfig(p)),
         t_instr_(part_),
         t_states_(part_),
         r_instr_(part_, t_instr_, dds::WithHistory(dds::TopicKind::kInstruction, 4)),
@@ -150,6 +159,12 @@ class SpeedControllerNode {
       WatchDrive(i, faulted, is_lost || stale, instructions_ok, now);
       const bool held = (held_ & bit) != 0;
       const bool drive_ok = !stale && !is_lost && !faulted && !held;
+      // A drive whose TPDO1 has not come since the last cycle (a late frame, a stall of the host
+      // or the bus shorter than speed_loop.feedback_timeout_s): its last command is sent again
+      // and the law is not stepped on the old measurement. Past the timeout it is stale (above).
+      const std::int64_t tpdo_ns = master_.drive(static_cast<int>(i) + 1).tpdo_ns;
+      const bool late = drive_ok && tpdo_ns == used_tpdo_ns_[i];
+      used_tpdo_ns_[i] = tpdo_ns;
       st.speed_rad_per_s[i] = stale ? 0.0 : m.speed_rad_s;
       st.speed_m_per_min[i] = model::RadPerSecToMPerMin(st.speed_rad_per_s[i], p_.winch);
       st.load_pressure_pa[i] = stale ? 0.0 : m.pressure_pa;
@@ -177,6 +192,12 @@ class SpeedControllerNode {
       // the reference filter ramps it down and it brakes once at rest; before the first
       // instruction, and for a drive that is lost or faulted, the safe output at once.
       const bool ramp_down = !instructions_ok && instructions_seen_;
+      if (late && (last_enable_ & bit) && (instructions_ok || ramp_down)) {
+        ++feedback_late_;
+        valve[i] = last_valve_[i];
+        enable |= bit;
+        continue;
+      }
       control::WinchSpeedInput in{ramp_down ? 0.0 : instr_.speed_m_per_min[i],
                                   {m.speed_rad_s, m.pressure_pa},
                                   (instructions_ok || ramp_down) && drive_ok};
@@ -204,6 +225,8 @@ class SpeedControllerNode {
       if (u.saturated) st.fault_flags[i] |= hil_WINCH_FAULT_VALVE_SATURATED;
     }
     for (std::size_t i = 0; i < can::kNumDrives; ++i) st.valve_v[i] = valve[i];
+    last_valve_ = valve;
+    last_enable_ = enable;
     out_.Clear();
     master_.SendValveCommands(valve, enable, out_);
     states_out_ = st;
@@ -340,7 +363,7 @@ class SpeedControllerNode {
     reader_thread_.Stop();
     writer_thread_.Stop();
     health_.Leave();
-    spdlog::info("stopped");
+    spdlog::info("stopped; {} drive-cycles held their last command on late feedback", feedback_late_);
     return 0;
   }
 
@@ -403,7 +426,7 @@ class SpeedControllerNode {
       PublishStates();
     }
     health_.Leave();
-    spdlog::info("stopped");
+    spdlog::info("stopped; {} drive-cycles held their last command on late feedback", feedback_late_);
     return 0;
   }
 
@@ -498,8 +521,13 @@ class SpeedControllerNode {
   node::StepWindow<hil_WinchSpeedInstructions, 4> window_{period_.count(), 1};
   nanoseconds last_{0};  ///< lockstep: time of the step being processed
   std::uint8_t reported_lost_ = 0;
-  bool instructions_reported_ok_ = false;  ///< as last reported; none yet at the start
-  bool instructions_seen_ = false;         ///< an instruction has arrived since the start
+  /// Each drive's TPDO1 arrival time the last cycle used (a cycle without a newer one holds).
+  std::array<std::int64_t, can::kNumDrives> used_tpdo_ns_{};
+  std::array<double, can::kNumDrives> last_valve_{};  ///< the last cycle's valve commands, V
+  std::uint8_t last_enable_ = 0;                      ///< the last cycle's enabled drives
+  std::uint64_t feedback_late_ = 0;                   ///< drive-cycles held on late feedback
+  bool instructions_reported_ok_ = false;             ///< as last reported; none yet at the start
+  bool instructions_seen_ = false;                    ///< an instruction has arrived since the start
   std::uint64_t frames_sent_ = 0;
   // Lockstep: the frames of the step under way (up to the simulator's TIME), the last batch
   // sent (for a resend), and what was not of this step or not the drives'.

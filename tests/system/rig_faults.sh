@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The fault library (rig/scenarios/faults, docs/scenarios.md "Faults"): every scenario passes
-# in lockstep with its expected reactions, and a faulty scenario run twice gives byte-identical
+# in lockstep with its expected reactions (can_hold_brief: with T3's last command held while its
+# feedback is late), and a faulty scenario run twice gives byte-identical
 # outputs (series, CAN log, the summary apart from its wall-clock fields and the UDP ports), with
 # a sensor fault, with a CAN fault acted out by hil-faultbox and with a DDS fault on its bridge.
 # Usage: rig_faults.sh HIL_RIG FAULT_DIR OUT DOMAIN (the first of the two leased domains the
@@ -15,6 +16,10 @@ fail() { echo "FAIL: $*"; exit 1; }
 rc=$?
 cat "$out/test.out"
 [[ $rc -eq 0 ]] || fail "hil-rig test $dir exit code $rc: a fault scenario failed (above)"
+# T3's feedback 60 ms late: the speed controller held T3's last command (and passed, above).
+held=$(sed -n 's/.*stopped; \([0-9]*\) drive-cycles held.*/\1/p' "$out/library/can_hold_brief/logs/hil-speed-controller.log")
+echo "can_hold_brief: ${held:-no} drive-cycles held their last command"
+[[ "${held:-0}" -ge 5 ]] || fail "can_hold_brief: ${held:-no} drive-cycles held on late feedback, expected at least 5"
 
 # Seeded noise on a depth meter, excluded and used again, and seeded bit flips on the CAN wire
 # (through hil-faultbox), and every other sensor reading lost on the fault box's DDS bridge (the

@@ -169,7 +169,7 @@ TEST(ParamsLoader, MissingSection) {
   const ConfigError e = ExpectParseError(yaml, "speed_loop", "<missing>");
   EXPECT_EQ(e.expected(),
             "a mapping with keys reference_filter_hz, max_accel_rad_s2, brake_delay_s, brake_speed_rad_s, "
-            "supervise_error_rad_s, supervise_time_s, stall_speed_rad_s");
+            "supervise_error_rad_s, supervise_time_s, stall_speed_rad_s, feedback_timeout_s");
 }
 
 TEST(ParamsLoader, NanAndInfAreNotFinite) {
@@ -252,6 +252,20 @@ TEST(ParamsLoader, PeriodsThatAreMultiplesAreAccepted) {
 
 TEST(ParamsLoader, NominalLoadPressureMustBeBelowSupply) {
   ExpectParseError(WithValue("winch", "nominal_load_pressure_pa", "2e7"), "winch.nominal_load_pressure_pa", "20000000");
+}
+
+// A drive's feedback is lost after 2..50 layer-3 periods, and before its heartbeat's timeout.
+TEST(ParamsLoader, FeedbackTimeoutIsTwoToFiftyPeriodsBelowTheHeartbeatTimeout) {
+  EXPECT_EQ(DefaultParams().speed_loop.feedback_timeout_s, 0.1);
+  EXPECT_EQ(ParseParams(WithValue("speed_loop", "feedback_timeout_s", "0.01"), "p.yaml").speed_loop.feedback_timeout_s,
+            0.01);
+  EXPECT_EQ(ParseParams(WithValue("speed_loop", "feedback_timeout_s", "0.25"), "p.yaml").speed_loop.feedback_timeout_s,
+            0.25);
+  const ConfigError e = ExpectParseError(WithValue("speed_loop", "feedback_timeout_s", "0.009"),
+                                         "speed_loop.feedback_timeout_s", "0.009");
+  EXPECT_EQ(e.expected(), "a time in [0.01, 0.25] s");
+  ExpectParseError(WithValue("speed_loop", "feedback_timeout_s", "0.26"), "speed_loop.feedback_timeout_s", "0.26");
+  ExpectParseError(WithValue("speed_loop", "feedback_timeout_s", "-1"), "speed_loop.feedback_timeout_s", "-1");
 }
 
 // The panel's limits are Section II.E's, inside what hil-master accepts, and ordered.
