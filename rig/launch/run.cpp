@@ -708,7 +708,9 @@ class Run {
   }
 
   // --- the mission ---------------------------------------------------------------------------
-  void Command(const config::MissionStep& m, nanoseconds sample_time) {
+  /// Sends a mission command stamped `sample_time` and waits for its answer; `shown_s` is its
+  /// time as the console line shows it (the scenario's time: real time counts from the start).
+  void Command(const config::MissionStep& m, nanoseconds sample_time, double shown_s) {
     hil_MissionCommand c{};
     c.sample_time_ns = sample_time.count();
     c.command_id = ++command_id_;
@@ -720,7 +722,7 @@ class Run {
     const std::uint64_t id = c.command_id;
     WaitFor([&] { return acks_.count(id) > 0; }, "hil-master's answer to command " + std::to_string(id), 30.0);
     const hil_MissionAck& a = acks_[id];
-    std::string line = std::string(config::MissionStepName(m.kind)) + " at t = " + FormatG(sample_time.count() * 1e-9) +
+    std::string line = std::string(config::MissionStepName(m.kind)) + " at t = " + FormatG(shown_s) +
                        " s: " + (a.accepted ? "accepted" : std::string("REFUSED (") + a.reason + ")");
     if (progress_tty_) std::printf("\r\033[K");
     std::printf("%s\n", line.c_str());
@@ -768,7 +770,7 @@ class Run {
           },
           "hil/ground_truth of step " + std::to_string(want) + " (t = " + FormatG(t.count() * 1e-9) + " s)", 60.0);
       while (next_event < scenario_.mission.size() && EventStep(scenario_.mission[next_event]) <= want) {
-        Command(scenario_.mission[next_event], t);
+        Command(scenario_.mission[next_event], t, t.count() * 1e-9);
         ++next_event;
       }
       if (want >= final_step) break;
@@ -856,7 +858,14 @@ class Run {
       sim_time_s_ = (now - t0).count() * 1e-9;
       while (next_event < scenario_.mission.size() &&
              now - t0 >= time::FromSeconds(scenario_.mission[next_event].at_s)) {
-        Command(scenario_.mission[next_event], now);
+        // A command due before hil-master has seen the plant's first sensor sample (t = 0 comes
+        // when every node reported its health, discovery may take longer) waits until it has:
+        // hil-master would refuse it ("plant not seen yet").
+        WaitFor([&] { return status_.state != hil_MISSION_IDLE; },
+                "hil-master to see the plant (its mission state leaving idle) before the first command",
+                rig_.ready_timeout_s);
+        const nanoseconds sent = mono_.Now();
+        Command(scenario_.mission[next_event], sent, time::ToSeconds(sent - t0));
         ++next_event;
       }
       ActOnNodes(time::ToSeconds(now - t0));
