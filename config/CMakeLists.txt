@@ -47,5 +47,5 @@ target_link_libraries(hil_world PUBLIC hil_params)
 # Scenario files (docs/scenarios.md); the default scenario is compiled in.
 set(HIL_SCENARIO_YAML_CPP ${CMAKE_CURRENT_BINARY_DIR}/scenario_yaml_embedded.cpp)
 hil_embed_yaml(${PROJECT_SOURCE_DIR}/rig/scenarios/default.yaml DefaultScenarioYaml ${HIL_SCENARIO_YAML_CPP})
-add_library(hil_scenario STATIC scenario.cpp fault_plan.cpp ${HIL_SCENARIO_YAML_CPP})
+add_library(hil_scenario STATIC scenario.cpp fault_plan.cpp expectation.cpp ${HIL_SCENARIO_YAML_CPP})
 target_link_libraries(hil_scenario PUBLIC hil_params_loader hil_world PRIVATE hil_alarm_names)

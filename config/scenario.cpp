@@ -546,86 +546,189 @@ void ParseFaults(const YAML::Node& list, Scenario& s, const std::string& file) {
 
 // --- reactions ------------------------------------------------------------------------------
 
-constexpr const char* kStateNames[] = {"idle", "ready", "diving", "holding", "surfacing", "aborted", "emergency_stop"};
+// One expected reaction (of `reactions`, or of `expect` with a reaction's key), `key` naming it.
+ReactionSpec ParseReaction(const YAML::Node& node, const std::string& key, const Scenario& s, const std::string& file) {
+  Map m(node, key, file);
+  ReactionSpec r;
+  const char* kinds[] = {"alarm", "no_alarm", "mission_state", "no_critical_before", "winches_held"};
+  int given = 0;
+  for (const char* k : kinds) given += m.Has(k) ? 1 : 0;
+  if (given != 1)
+    throw ConfigError(file, key, Map::Text(node), given ? "names more than one reaction" : "names no reaction",
+                      "exactly one of alarm, no_alarm, mission_state, no_critical_before, winches_held");
+  const auto alarm_code = [&](const std::string& k) {
+    const std::string name = m.String(k);
+    for (const AlarmName& a : kAlarmNames)
+      if (name == a.name) {
+        r.alarm_name = name;
+        return a.code;
+      }
+    throw ConfigError(file, key + "." + k, name, "is not an alarm",
+                      "an alarm of idl/hil.idl without ALARM_, in lower case (depth_meter_disagree, ...; docs/icd.md)");
+  };
+  if (m.Has("alarm")) {
+    r.kind = ReactionKind::kAlarm;
+    r.alarm = alarm_code("alarm");
+  } else if (m.Has("no_alarm")) {
+    r.kind = ReactionKind::kNoAlarm;
+    r.alarm = alarm_code("no_alarm");
+  } else if (m.Has("mission_state")) {
+    r.kind = ReactionKind::kMissionState;
+    r.state_name = m.String("mission_state");
+    bool found = false;
+    for (std::size_t k = 0; k < StateNames().size(); ++k)
+      if (r.state_name == StateNames()[k]) {
+        r.state = static_cast<std::uint8_t>(k);
+        found = true;
+      }
+    if (!found)
+      throw ConfigError(file, key + ".mission_state", r.state_name, "is not a mission state",
+                        "idle, ready, diving, holding, surfacing, aborted or emergency_stop");
+  } else if (m.Has("winches_held")) {
+    r.kind = ReactionKind::kWinchesHeld;
+    if (!m.Bool("winches_held", false))
+      throw ConfigError(file, key + ".winches_held", "false", "asks for nothing", "true");
+    r.below_m_per_min = m.Number("below_m_per_min", 0.001, 1.0, "a speed in [0.001, 1] m/min", 0.05);
+  } else {
+    r.kind = ReactionKind::kNoCriticalBefore;
+    if (!m.Bool("no_critical_before", false))
+      throw ConfigError(file, key + ".no_critical_before", "false", "asks for nothing", "true");
+  }
+  const bool timed =
+      r.kind == ReactionKind::kAlarm || r.kind == ReactionKind::kMissionState || r.kind == ReactionKind::kWinchesHeld;
+  if (timed) r.within_s = m.Number("within_s", 0.0, 86400.0, "a time in [0, 86400] s");
+  const bool needs_fault = r.kind != ReactionKind::kNoAlarm;
+  if (needs_fault) {
+    if (s.faults.empty())
+      throw ConfigError(file, key, Map::Text(node), "refers to a fault, but the plan has none",
+                        "a faults list before the reactions");
+    const double n = m.Number("fault", 0.0, static_cast<double>(s.faults.size() - 1),
+                              "a fault index in [0, " + std::to_string(s.faults.size() - 1) + "]", 0.0);
+    if (n != std::floor(n))
+      throw ConfigError(file, key + ".fault", FormatNumber(n), "is not an integer",
+                        "a fault index in [0, " + std::to_string(s.faults.size() - 1) + "]");
+    r.fault = static_cast<int>(n);
+  }
+  m.Finish();
+  return r;
+}
 
 void ParseReactions(const YAML::Node& list, Scenario& s, const std::string& file) {
   if (!list || list.IsNull()) return;
   if (!list.IsSequence())
     throw ConfigError(file, "reactions", Map::Text(list), "is not a list",
                       "a list of expected reactions (docs/scenarios.md)");
-  // The verdict carries 24 criteria: Section II.E's five and at most 19 reactions.
-  constexpr std::size_t kMaxReactions = 19;
-  if (list.size() > kMaxReactions)
-    throw ConfigError(
-        file, "reactions", std::to_string(list.size()) + " reactions", "are too many",
-        "at most " + std::to_string(kMaxReactions) + " reactions (the verdict's 24 criteria less Section II.E's 5)");
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string key = "reactions[" + std::to_string(i) + "]";
-    Map m(list[i], key, file);
-    ReactionSpec r;
-    const char* kinds[] = {"alarm", "no_alarm", "mission_state", "no_critical_before", "winches_held"};
-    int given = 0;
-    for (const char* k : kinds) given += m.Has(k) ? 1 : 0;
-    if (given != 1)
-      throw ConfigError(file, key, Map::Text(list[i]), given ? "names more than one reaction" : "names no reaction",
-                        "exactly one of alarm, no_alarm, mission_state, no_critical_before, winches_held");
-    const auto alarm_code = [&](const std::string& k) {
-      const std::string name = m.String(k);
-      for (const AlarmName& a : kAlarmNames)
-        if (name == a.name) {
-          r.alarm_name = name;
-          return a.code;
-        }
-      throw ConfigError(
-          file, key + "." + k, name, "is not an alarm",
-          "an alarm of idl/hil.idl without ALARM_, in lower case (depth_meter_disagree, ...; docs/icd.md)");
-    };
-    if (m.Has("alarm")) {
-      r.kind = ReactionKind::kAlarm;
-      r.alarm = alarm_code("alarm");
-    } else if (m.Has("no_alarm")) {
-      r.kind = ReactionKind::kNoAlarm;
-      r.alarm = alarm_code("no_alarm");
-    } else if (m.Has("mission_state")) {
-      r.kind = ReactionKind::kMissionState;
-      r.state_name = m.String("mission_state");
-      bool found = false;
-      for (std::size_t k = 0; k < std::size(kStateNames); ++k)
-        if (r.state_name == kStateNames[k]) {
-          r.state = static_cast<std::uint8_t>(k);
-          found = true;
-        }
-      if (!found)
-        throw ConfigError(file, key + ".mission_state", r.state_name, "is not a mission state",
-                          "idle, ready, diving, holding, surfacing, aborted or emergency_stop");
-    } else if (m.Has("winches_held")) {
-      r.kind = ReactionKind::kWinchesHeld;
-      if (!m.Bool("winches_held", false))
-        throw ConfigError(file, key + ".winches_held", "false", "asks for nothing", "true");
-      r.below_m_per_min = m.Number("below_m_per_min", 0.001, 1.0, "a speed in [0.001, 1] m/min", 0.05);
-    } else {
-      r.kind = ReactionKind::kNoCriticalBefore;
-      if (!m.Bool("no_critical_before", false))
-        throw ConfigError(file, key + ".no_critical_before", "false", "asks for nothing", "true");
+  for (std::size_t i = 0; i < list.size(); ++i)
+    s.reactions.push_back(ParseReaction(list[i], "reactions[" + std::to_string(i) + "]", s, file));
+}
+
+// --- expectations ---------------------------------------------------------------------------
+
+bool IsReaction(const YAML::Node& n) {
+  if (!n.IsMap()) return false;
+  for (const char* k : {"alarm", "no_alarm", "mission_state", "no_critical_before", "winches_held"})
+    if (n[k]) return true;
+  return false;
+}
+
+int NameIndex(const std::vector<std::string>& names, const std::string& v, const std::string& key,
+              const std::string& file, const std::string& what) {
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if (names[k] == v) return static_cast<int>(k);
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  throw ConfigError(file, key, v, "is not " + what, "one of " + list);
+}
+
+ExpectSpec ParseExpectation(const YAML::Node& node, const std::string& key, double duration_s,
+                            const std::string& file) {
+  Map m(node, key, file);
+  ExpectSpec e;
+  const std::string signal = m.String("signal");
+  const std::optional<int> slot = config::ParseSignal(signal);
+  if (!slot)
+    throw ConfigError(file, key + ".signal", signal, "is not a signal",
+                      "a signal of docs/scenarios.md, \"Expectations\" (heel_deg, depth_error_m, valve_v.T3, ...)");
+  e.slot = *slot;
+  int given = 0;
+  for (const char* k : {"below", "above", "within"}) given += m.Has(k) ? 1 : 0;
+  if (given != 1)
+    throw ConfigError(file, key, Map::Text(node), given ? "has more than one bound" : "has no bound",
+                      "exactly one of below: X (|value| < X), above: X (value > X), within: [low, high]");
+  constexpr double kBig = 1e12;
+  if (m.Has("below")) {
+    e.condition = ExpectSpec::Condition::kBelow;
+    e.hi = m.Number("below", 0.0, kBig, "a magnitude in [0, 1e12]");
+  } else if (m.Has("above")) {
+    e.condition = ExpectSpec::Condition::kAbove;
+    e.lo = m.Number("above", -kBig, kBig, "a number in [-1e12, 1e12]");
+  } else {
+    e.condition = ExpectSpec::Condition::kWithin;
+    const YAML::Node w = m.Child("within");
+    constexpr const char* kPair = "[low, high] with low <= high, numbers in [-1e12, 1e12]";
+    if (!w.IsSequence() || w.size() != 2)
+      throw ConfigError(file, key + ".within", Map::Text(w), "is not a pair", kPair);
+    for (std::size_t k = 0; k < 2; ++k) {
+      double v;
+      if (!w[k].IsScalar() || !YAML::convert<double>::decode(w[k], v) || !std::isfinite(v) || std::abs(v) > kBig)
+        throw ConfigError(file, key + ".within", Map::Text(w), "is not a pair of numbers", kPair);
+      (k == 0 ? e.lo : e.hi) = v;
     }
-    const bool timed =
-        r.kind == ReactionKind::kAlarm || r.kind == ReactionKind::kMissionState || r.kind == ReactionKind::kWinchesHeld;
-    if (timed) r.within_s = m.Number("within_s", 0.0, 86400.0, "a time in [0, 86400] s");
-    const bool needs_fault = r.kind != ReactionKind::kNoAlarm;
-    if (needs_fault) {
-      if (s.faults.empty())
-        throw ConfigError(file, key, Map::Text(list[i]), "refers to a fault, but the plan has none",
-                          "a faults list before the reactions");
-      const double n = m.Number("fault", 0.0, static_cast<double>(s.faults.size() - 1),
-                                "a fault index in [0, " + std::to_string(s.faults.size() - 1) + "]", 0.0);
-      if (n != std::floor(n))
-        throw ConfigError(file, key + ".fault", FormatNumber(n), "is not an integer",
-                          "a fault index in [0, " + std::to_string(s.faults.size() - 1) + "]");
-      r.fault = static_cast<int>(n);
-    }
-    m.Finish();
-    s.reactions.push_back(r);
+    if (e.lo > e.hi) throw ConfigError(file, key + ".within", Map::Text(w), "has low above high", kPair);
   }
+  const bool never = m.Bool("never", false);
+  const bool eventually = m.Has("eventually_within_s");
+  if (never && eventually)
+    throw ConfigError(file, key, Map::Text(node), "is both never and eventually",
+                      "at most one of never: true, eventually_within_s: T");
+  if (never) e.temporal = ExpectSpec::Temporal::kNever;
+  if (eventually) {
+    e.temporal = ExpectSpec::Temporal::kEventually;
+    e.within_s = m.Number("eventually_within_s", 0.0, duration_s, "a time in [0, duration_s] s");
+  }
+  std::string text;
+  const auto add = [&](const std::string& t) { text += (text.empty() ? "" : ", ") + t; };
+  if (m.Has("during")) {
+    const std::string v = m.String("during");
+    e.window.phase = NameIndex(PhaseNames(), v, key + ".during", file, "a phase of the dive profile");
+    add("during " + v);
+  }
+  if (m.Has("while")) {
+    const std::string v = m.String("while");
+    e.window.state = NameIndex(StateNames(), v, key + ".while", file, "a mission state");
+    add("while " + v);
+  }
+  e.window.from_s = m.Number("from_s", 0.0, duration_s, "a time in [0, duration_s] s", 0.0);
+  e.window.to_s = m.Number("to_s", 0.0, duration_s, "a time in [0, duration_s] s", 1e30);
+  if (e.window.to_s <= e.window.from_s)
+    throw ConfigError(file, key + ".to_s", FormatNumber(e.window.to_s), "is not after from_s",
+                      "a time after from_s = " + FormatNumber(e.window.from_s) + " s");
+  if (m.Has("from_s")) add("from " + FormatNumber(e.window.from_s) + " s");
+  if (m.Has("to_s")) add("to " + FormatNumber(e.window.to_s) + " s");
+  e.window_text = text;
+  m.Finish();
+  return e;
+}
+
+// `expect`: signal assertions, and reactions in the same list (each with a reaction's key).
+void ParseExpect(const YAML::Node& list, Scenario& s, const std::string& file) {
+  if (list && !list.IsNull()) {
+    if (!list.IsSequence())
+      throw ConfigError(file, "expect", Map::Text(list), "is not a list",
+                        "a list of expectations (docs/scenarios.md, \"Expectations\")");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string key = "expect[" + std::to_string(i) + "]";
+      if (IsReaction(list[i])) s.reactions.push_back(ParseReaction(list[i], key, s, file));
+      else s.expectations.push_back(ParseExpectation(list[i], key, s.duration_s, file));
+    }
+  }
+  // The verdict carries kMaxCriteria: Section II.E's five, then the reactions and expectations.
+  const std::size_t checks = s.reactions.size() + s.expectations.size();
+  if (checks > kMaxChecks)
+    throw ConfigError(file, s.expectations.empty() ? "reactions" : "expect",
+                      std::to_string(checks) + " reactions and expectations", "are too many",
+                      "at most " + std::to_string(kMaxChecks) + " (the verdict's " + std::to_string(kMaxChecks + 5) +
+                          " criteria less Section II.E's 5)");
 }
 
 }  // namespace
@@ -674,6 +777,44 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file, co
       laid_out.begin(), laid_out.end(), [](char ch) { return ch == '\n' || ch == '\t'; }, ' ');
   if (!IsPrintableText(laid_out))
     throw ConfigError(file, "description", s.description, "is not printable text", kPrintable);
+  {
+    const YAML::Node tags = top.Child("tags");
+    constexpr const char* kTag = "a list of at most 16 distinct tags, each 1..32 of a-z, 0-9, _ and -";
+    if (tags && !tags.IsNull()) {
+      if (!tags.IsSequence() || tags.size() > kMaxScenarioTags)
+        throw ConfigError(file, "tags", Map::Text(tags), tags.IsSequence() ? "has too many tags" : "is not a list",
+                          kTag);
+      for (std::size_t i = 0; i < tags.size(); ++i) {
+        const std::string key = "tags[" + std::to_string(i) + "]";
+        const YAML::Node t = tags[i];
+        const std::string v = t.IsScalar() ? t.Scalar() : Map::Text(t);
+        const bool ok = t.IsScalar() && !v.empty() && v.size() <= 32 && std::all_of(v.begin(), v.end(), [](char ch) {
+                          return (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '_' || ch == '-';
+                        });
+        if (!ok) throw ConfigError(file, key, v, "is not a tag", kTag);
+        if (std::find(s.tags.begin(), s.tags.end(), v) != s.tags.end())
+          throw ConfigError(file, key, v, "is given twice", kTag);
+        s.tags.push_back(v);
+      }
+    }
+    const std::string expected = top.String("expected", std::string("pass"));
+    if (expected == "fail") s.expected_fail = true;
+    else if (expected != "pass")
+      throw ConfigError(file, "expected", expected, "is not an expectation",
+                        "pass (the default) or fail (with expected_reason)");
+    s.expected_reason = top.String("expected_reason", std::string());
+    if (s.expected_fail && (s.expected_reason.empty() || s.expected_reason.size() > 200))
+      throw ConfigError(file, "expected_reason",
+                        s.expected_reason.empty() ? std::string(kMissingValue) : s.expected_reason,
+                        s.expected_reason.empty() ? "is missing" : "is too long",
+                        "why the scenario is expected to fail, 1..200 characters (expected: fail)");
+    if (!s.expected_fail && top.Has("expected_reason"))
+      throw ConfigError(file, "expected_reason", s.expected_reason, "is given without expected: fail",
+                        "expected_reason only with expected: fail");
+    if (!IsPrintableText(s.expected_reason))
+      throw ConfigError(file, "expected_reason", s.expected_reason, "is not printable text", kPrintable);
+    s.timeout_s = top.Number("timeout_s", 1.0, 86400.0, "a wall time in [1, 86400] s", 0.0);
+  }
   const std::string mode = top.String("mode", std::string("lockstep"));
   if (mode == "lockstep") s.mode = ScenarioMode::kLockstep;
   else if (mode == "realtime") s.mode = ScenarioMode::kRealTime;
@@ -812,6 +953,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file, co
   }
   ParseFaults(top.Child("faults"), s, file);
   ParseReactions(top.Child("reactions"), s, file);
+  ParseExpect(top.Child("expect"), s, file);
   top.Finish();
   return s;
 }

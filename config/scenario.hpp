@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "config/expectation.hpp"
 #include "config/fault_plan.hpp"
 #include "config/params.hpp"
 #include "config/world.hpp"
@@ -78,12 +79,24 @@ struct Scenario {
   std::vector<MissionStep> mission;
   std::vector<WinchUncertainty> uncertainties;
   Criteria criteria;
-  PlantDeviation plant;                 ///< the plant against the controllers' model of it
-  WorldSpec world;                      ///< the world the plant lives in (lake unless the file says otherwise)
-  std::vector<FaultSpec> faults;        ///< the fault plan, in the file's order
-  std::vector<ReactionSpec> reactions;  ///< what the controllers must do about the faults
-  std::string source;                   ///< the file it came from
+  PlantDeviation plant;                  ///< the plant against the controllers' model of it
+  WorldSpec world;                       ///< the world the plant lives in (lake unless the file says otherwise)
+  std::vector<FaultSpec> faults;         ///< the fault plan, in the file's order
+  std::vector<ReactionSpec> reactions;   ///< what the controllers must do about the faults
+  std::vector<ExpectSpec> expectations;  ///< bounds on the run's signals (`expect`)
+  std::vector<std::string> tags;         ///< names `hil-rig test --tag` selects by, in the file's order
+  bool expected_fail = false;            ///< `expected: fail`: a known failure (reported as expected)
+  std::string expected_reason;           ///< why it is expected to fail (required with expected: fail)
+  double timeout_s = 0.0;                ///< `hil-rig test`'s wall-time limit for this run, s; 0: its --timeout
+  std::string source;                    ///< the file it came from
 };
+
+/// The most reactions and expectations a scenario may have together: the verdict's criteria
+/// (idl/hil.idl, Verdict) less Section II.E's five.
+inline constexpr std::size_t kMaxChecks = 43;
+
+/// The most tags a scenario may have.
+inline constexpr std::size_t kMaxScenarioTags = 16;
 
 /// Section II.E's criteria from the parameters (planner.limit_*).
 Criteria DefaultCriteria(const Params& p);

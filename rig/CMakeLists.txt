@@ -34,9 +34,14 @@ target_link_libraries(hil_verdict_channel PUBLIC hil_idl hil_dds_json nlohmann_j
 add_library(hil_sequence_gaps monitor/sequence_gaps.cpp)
 target_include_directories(hil_sequence_gaps PUBLIC ${PROJECT_SOURCE_DIR})
 
+# A scenario's expectations, judged on the series' rows.
+add_library(hil_expectations monitor/expectations.cpp)
+target_include_directories(hil_expectations PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hil_expectations PUBLIC hil_scenario)
+
 add_library(hil_series_writer monitor/series_writer.cpp)
 target_include_directories(hil_series_writer PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hil_series_writer PUBLIC hil_idl PRIVATE hil_panel_protocol)
+target_link_libraries(hil_series_writer PUBLIC hil_idl hil_expectations PRIVATE hil_panel_protocol)
 
 # The controllers' reactions to a scenario's faults, judged as the run goes.
 add_library(hil_reactions monitor/reactions.cpp)
@@ -44,7 +49,7 @@ target_include_directories(hil_reactions PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hil_reactions PUBLIC hil_requirements hil_scenario)
 
 add_library(hil_verdict monitor/verdict.cpp)
-target_link_libraries(hil_verdict PUBLIC hil_requirements hil_reactions hil_idl)
+target_link_libraries(hil_verdict PUBLIC hil_requirements hil_reactions hil_expectations hil_idl)
 
 add_library(hil_lockstep_inputs monitor/lockstep_inputs.cpp)
 target_link_libraries(hil_lockstep_inputs PUBLIC hil_node hil_idl)
@@ -68,12 +73,19 @@ target_compile_definitions(hil-monitor PRIVATE HIL_WEB_ROOT="${HIL_WEB_ROOT}")
 # hil-rig run / test: the launcher (rig/rig.yaml compiled in).
 set(HIL_RIG_YAML_CPP ${CMAKE_CURRENT_BINARY_DIR}/rig_yaml_embedded.cpp)
 hil_embed_yaml(${CMAKE_CURRENT_SOURCE_DIR}/rig.yaml DefaultRigYaml ${HIL_RIG_YAML_CPP})
-add_library(hil_launch launch/rig_config.cpp launch/process.cpp launch/junit.cpp launch/output.cpp launch/run.cpp
+# JUnit XML, and what became of a run (its outcome, its JUnit suite, selection and fault coverage).
+add_library(hil_junit launch/junit.cpp)
+target_include_directories(hil_junit PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hil_junit PRIVATE hil_file)
+add_library(hil_outcome launch/outcome.cpp)
+target_link_libraries(hil_outcome PUBLIC hil_junit nlohmann_json::nlohmann_json PRIVATE hil_scenario)
+
+add_library(hil_launch launch/rig_config.cpp launch/process.cpp launch/output.cpp launch/run.cpp
             launch/test_folder.cpp launch/replay.cpp ${HIL_RIG_YAML_CPP})
 target_include_directories(hil_launch PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hil_launch PUBLIC hil_node hil_file hil_verdict_channel hil_scenario hil_idl hil_run_report nlohmann_json::nlohmann_json
                       hil_record hil_topic_recorder hil_can_channel hil_dds_cdr hil_dds_json hil_domain_lease
-                      hil_can_frames_idl hil_pki hil_dds_security)
+                      hil_can_frames_idl hil_pki hil_dds_security hil_outcome hil_digest)
 target_link_libraries(hil-rig PRIVATE hil_launch)
 
 # Every node next to the others, where hil-rig looks for them (build/bin).

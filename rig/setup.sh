@@ -20,6 +20,8 @@ packages=(build-essential cmake libeigen3-dev libyaml-cpp-dev libcli11-dev libsp
 [[ "$mode" == test ]] && packages+=(clang-14 libclang-rt-14-dev llvm-14)
 # The format check (test format_check): every tracked C++ file as .clang-format has it.
 [[ "$mode" == test ]] && packages+=(clang-format-14)
+# The JUnit checks (rig_test_select): xmllint against the schema, junitparser reading the reports.
+[[ "$mode" == test ]] && packages+=(libxml2-utils python3-junitparser)
 missing=()
 for p in "${packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 # npm: Debian's package, unless a Node.js that brings its own npm (e.g. NodeSource's) is there.

@@ -69,6 +69,7 @@ void SetCriterion(json& j, const hil_Criterion& k) {
   Set(j, "upper_bound", k.upper_bound);
   Set(j, "evaluated", k.evaluated);
   Set(j, "passed", k.passed);
+  Set(j, "at_s", k.at_s);
 }
 }  // namespace
 
@@ -575,6 +576,7 @@ void from_json(const json& j, hil_Verdict& s) {
     ci.Bool("upper_bound", k.upper_bound);
     ci.Bool("evaluated", k.evaluated);
     ci.Bool("passed", k.passed);
+    ci.Double("at_s", k.at_s);
   });
 }
 

@@ -270,12 +270,13 @@ Validation Validate(const hil_Verdict& s) noexcept {
   Checker c;
   c.Stamp(s.sample_time_ns, s.publish_time_ns)
       .Text("scenario", s.scenario, false)
-      .Int("criteria_count", static_cast<double>(s.criteria_count), s.criteria_count <= std::size(s.criteria), "0..24");
+      .Int("criteria_count", static_cast<double>(s.criteria_count), s.criteria_count <= std::size(s.criteria), "0..48");
   for (unsigned i = 0; i < s.criteria_count && i < std::size(s.criteria); ++i) {
     c.Text("criteria.name", s.criteria[i].name, true);
     if (s.criteria[i].evaluated)
       c.Range("criteria.value", s.criteria[i].value, -1e12, 1e12, "finite", static_cast<int>(i));
     c.Range("criteria.limit", s.criteria[i].limit, -1e12, 1e12, "finite", static_cast<int>(i));
+    c.Range("criteria.at_s", s.criteria[i].at_s, -1.0, 1e12, "-1 (none) or a time >= 0", static_cast<int>(i));
   }
   return c.result();
 }

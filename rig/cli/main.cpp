@@ -177,6 +177,37 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 232));
   ts->add_option("--mode", test.mode, "override every scenario's mode")
       ->check(hil::node::OneOf({"lockstep", "realtime"}));
+  ts->add_option("--filter", test.selection.filters,
+                 "run only the scenarios whose file name (without .yaml) matches this glob, e.g. 'attitude_*'; "
+                 "may be given again (any matches)");
+  ts->add_option("--tag", test.selection.tags, "run only the scenarios with this tag; may be given again (any)");
+  ts->add_option("--exclude-tag", test.selection.exclude_tags,
+                 "leave out the scenarios with this tag; may be given again");
+  ts->add_option("--timeout", test.timeout_s,
+                 "each run's wall-time limit, s (a scenario's timeout_s overrides it); a run past it is stopped "
+                 "and reported as an error (default: none)")
+      ->check(Between(1.0, 86400.0, "a time in [1, 86400] s"));
+  ts->add_flag("--fail-fast", test.fail_fast,
+               "after the first scenario that is not green, start no other (the rest are reported skipped)");
+  std::string shard;
+  ts->add_option("--shard", shard,
+                 "run only shard I of N (e.g. 2/4): the selected scenarios sorted by file name, every N-th from "
+                 "the I-th; each in exactly one shard. Join the shards' outputs with hil-rig merge")
+      ->check(CLI::Validator(
+          [](const std::string& v) {
+            return hil::rig::ParseShard(v) ? std::string()
+                                           : "--shard: " + v + ": expected I/N with 1 <= I <= N <= 1000";
+          },
+          "I/N"));
+
+  hil::rig::MergeArgs merge;
+  auto* mg = app.add_subcommand("merge",
+                                "Join the outputs of a test's shards (hil-rig test --shard I/N) into one report: "
+                                "JUnit, summary.json, index and fault coverage; exit 0 when every scenario is green");
+  mg->add_option("shards", merge.shard_dirs, "every shard's output folder (hil-rig test --out)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  mg->add_option("--out", merge.out_dir, "output folder")->check(OutputFolder())->capture_default_str();
 
   hil::rig::ReplayArgs replay;
   bool replay_no_progress = false;
@@ -271,6 +302,7 @@ int main(int argc, char** argv) {
                           : r->parsed()          ? r
                           : rn->parsed()         ? rn
                           : ts->parsed()         ? ts
+                          : mg->parsed()         ? mg
                           : rp->parsed()         ? rp
                           : pk_init->parsed()    ? pk_init
                           : pk_issue->parsed()   ? pk_issue
@@ -296,7 +328,14 @@ int main(int argc, char** argv) {
       run.progress = !no_progress;
       return hil::rig::RunScenarioCommand(run);
     }
-    if (ts->parsed()) return hil::rig::RunTestCommand(test);
+    if (ts->parsed()) {
+      if (const auto sh = hil::rig::ParseShard(shard)) {
+        test.selection.shard_index = sh->first;
+        test.selection.shard_count = sh->second;
+      }
+      return hil::rig::RunTestCommand(test);
+    }
+    if (mg->parsed()) return hil::rig::RunMergeCommand(merge);
     if (pk->parsed()) {
       hil::rig::PkiCommand c;
       c.init = pki;

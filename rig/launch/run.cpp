@@ -26,6 +26,7 @@
 #include "interfaces/dds/dds.hpp"
 #include "interfaces/dds/domain_lease.hpp"
 #include "interfaces/dds/security.hpp"
+#include "interfaces/file/digest.hpp"
 #include "interfaces/file/write_file.hpp"
 #include "interfaces/node/build_info.hpp"
 #include "interfaces/node/lockstep.hpp"
@@ -34,6 +35,7 @@
 #include "interfaces/time/deadline.hpp"
 #include "interfaces/time/step_clock.hpp"
 #include "rig/launch/junit.hpp"
+#include "rig/launch/outcome.hpp"
 #include "rig/launch/output.hpp"
 #include "rig/launch/process.hpp"
 #include "rig/launch/rig_config.hpp"
@@ -154,6 +156,8 @@ class Run {
   void Prepare() {
     // Everything given is checked before anything is written to the output folder.
     params_ = a_.params_file.empty() ? config::DefaultParams() : config::LoadParams(a_.params_file);
+    params_sha256_ = file::Sha256Hex(a_.params_file.empty() ? std::string(config::DefaultParamsYaml())
+                                                            : file::ReadWholeFile(a_.params_file));
     CheckRigParams();
     const config::Criteria crit = config::DefaultCriteria(params_);
     if (a_.scenario_file.empty()) {
@@ -994,7 +998,8 @@ class Run {
                             {"value", c.value},
                             {"limit", c.limit},
                             {"evaluated", static_cast<bool>(c.evaluated)},
-                            {"passed", static_cast<bool>(c.passed)}});
+                            {"passed", static_cast<bool>(c.passed)},
+                            {"at_s", c.at_s}});
       }
     } else {
       Fail(verdict_channel_ ? "no verdict from hil-monitor (on its verdict channel)" : "no verdict from hil-monitor");
@@ -1005,6 +1010,7 @@ class Run {
       Fail(why);
     bool passed = have && verdict_.passed && failures_.empty();
     const std::vector<std::string> failing = Failing(criteria, have);
+    const bool criteria_passed = have && verdict_.passed;
 
     double target = scenario_.initial_depth_m, speed = 0.0;
     for (const config::MissionStep& m : scenario_.mission)
@@ -1014,9 +1020,20 @@ class Run {
       }
     Json j;
     j["scenario"] = scenario_.name;
+    j["scenario_file"] = a_.scenario_file.empty() ? std::string("built-in default.yaml") : a_.scenario_file;
     j["mode"] = lockstep_mode_ ? "lockstep" : "realtime";
+    j["outcome"] = OutcomeName(DecideOutcome(criteria_passed, !failures_.empty(), scenario_.expected_fail));
     j["passed"] = passed;
     j["failing"] = failing;
+    j["errors"] = failures_;
+    j["tags"] = scenario_.tags;
+    j["expected"] = {{"fail", scenario_.expected_fail}, {"reason", scenario_.expected_reason}};
+    j["seed"] = scenario_.seed;
+    j["version"] = build::Version();
+    j["commit"] = build::Commit();
+    j["params_sha256"] = params_sha256_;
+    j["scenario_sha256"] = file::Sha256Hex(scenario_text_);
+    j["hostname"] = Hostname();
     j["from_m"] = scenario_.initial_depth_m;
     j["to_m"] = target;
     j["speed_m_per_min"] = speed;
@@ -1054,40 +1071,37 @@ class Run {
                            {"peak_rss_bytes", n.peak_rss}};
     j["wall"] = {{"real_time_factor", wall_s_ > 0 ? sim_time_s_ / wall_s_ : 0.0},
                  {"start_unix_ns", start_wall_ns_},
+                 {"started_at", JUnitTimestamp(start_wall_ns_)},
                  {"time0_wall_ns", Time0WallNs()},
                  {"nodes", nodes}};
 
-    JUnitSuite suite;
-    suite.name = scenario_.name;
-    suite.time_s = wall_s_;
-    for (const Json& c : criteria) {
-      JUnitCase tc{c["name"].get<std::string>(), "", 0.0};
-      if (!c["evaluated"].get<bool>()) tc.failure = "not evaluated (not enough data)";
-      else if (!c["passed"].get<bool>())
-        tc.failure =
-            "value " + FormatG(c["value"].get<double>()) + " against limit " + FormatG(c["limit"].get<double>());
-      suite.cases.push_back(tc);
-    }
-    JUnitCase run_case{"run", "", wall_s_};
-    for (const std::string& f : failures_) run_case.failure += (run_case.failure.empty() ? "" : "; ") + f;
-    suite.cases.push_back(run_case);
     // The verdict files, each whole or not at all; one that cannot be written fails the run,
     // and takes the report with it (so that no file in the folder claims a pass).
     bool written = true;
     try {
       file::WriteFileAtomically(fs::path(out_) / "summary.json",
                                 j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n");
-      WriteJUnit(fs::path(out_) / "junit.xml", {suite});
+      const std::string stem =
+          a_.scenario_file.empty() ? std::string("default") : fs::path(a_.scenario_file).stem().string();
+      WriteJUnit(fs::path(out_) / "junit.xml", {ScenarioSuite(stem, j, out_, out_)});
     } catch (const file::WriteError& e) {
       Fail(e.what());
       passed = written = false;
       std::error_code ec;
       for (const char* f : {"summary.json", "junit.xml", "report.html"}) fs::remove(fs::path(out_) / f, ec);
     }
+    const Outcome outcome =
+        written ? DecideOutcome(criteria_passed, !failures_.empty(), scenario_.expected_fail) : Outcome::kError;
     PrintVerdict(have, passed, written);
+    if (scenario_.expected_fail && written)
+      std::printf("expected to fail (%s): %s\n", scenario_.expected_reason.c_str(),
+                  outcome == Outcome::kExpectedFailure ? "it failed, as expected (exit 0)"
+                  : outcome == Outcome::kUnexpectedPass
+                      ? "but it passed: a known failure is gone, remove expected: fail"
+                      : "the run had errors, which no expectation covers");
     if (config_error_) return 2;
     if (g_signal.load()) return 128 + g_signal.load();
-    return passed ? 0 : 1;
+    return OutcomeIsGreen(outcome) ? 0 : 1;
   }
 
   // What every node's ports received and did not use (their last health), and hil-rig's own.
@@ -1122,17 +1136,21 @@ class Run {
 
   void PrintVerdict(bool have, bool passed, bool written) const {
     if (have) {
+      // Rig time: simulated in lockstep, since the first ground truth in real time.
+      const std::int64_t origin = lockstep_mode_ || !have_truth_ ? 0 : first_truth_ns_;
       std::printf("\nverdict of '%s' at t = %.1f s (hil-monitor, %llu samples):\n", scenario_.name.c_str(),
-                  verdict_.sample_time_ns * 1e-9, static_cast<unsigned long long>(verdict_.samples));
+                  (verdict_.sample_time_ns - origin) * 1e-9, static_cast<unsigned long long>(verdict_.samples));
       const std::uint32_t n = std::min<std::uint32_t>(verdict_.criteria_count, std::size(verdict_.criteria));
       int width = 22;  // the widest name (a reaction's is longer than Section II.E's)
       for (std::uint32_t i = 0; i < n; ++i)
         width = std::max(width, static_cast<int>(std::strlen(verdict_.criteria[i].name)));
-      std::printf("  %-*s %14s %12s  %s\n", width, "criterion", "value", "limit", "result");
+      std::printf("  %-*s %14s %12s %9s  %s\n", width, "criterion", "value", "limit", "at (s)", "result");
       for (std::uint32_t i = 0; i < n; ++i) {
         const hil_Criterion& c = verdict_.criteria[i];
         const char* res = !c.evaluated ? "not evaluated" : c.passed ? "pass" : "FAIL";
-        std::printf("  %-*s %14.6g %12.6g  %s\n", width, c.name, c.value, c.limit, res);
+        char at[32] = "";
+        if (c.at_s >= 0.0) std::snprintf(at, sizeof at, "%.1f", c.at_s);
+        std::printf("  %-*s %14.6g %12.6g %9s  %s\n", width, c.name, c.value, c.limit, at, res);
       }
     }
     std::printf("%s: %s\n", scenario_.name.c_str(), passed ? "PASSED" : "FAILED");
@@ -1150,8 +1168,7 @@ class Run {
     in.rig_version = build::Version();
     in.rig_commit = build::Commit();
     in.date = UtcDate(start_wall_ns_);
-    char host[256] = {};
-    in.host = ::gethostname(host, sizeof(host) - 1) == 0 ? host : "unknown";
+    in.host = Hostname();
     in.seed = scenario_.seed;
     in.mode = lockstep_mode_ ? "lockstep" : "realtime";
     const config::Criteria& crit = scenario_.criteria;
@@ -1241,6 +1258,7 @@ class Run {
   int plant_domain_ = 0;  ///< hil-simulator's: domain_, or the next one with hil-faultbox's bridge between
   std::optional<dds::DomainLease> domain_lease_;  ///< held while the run lasts when no --domain was given
   std::string out_, scenario_path_, scenario_text_, can_sim_, can_ctrl_;
+  std::string params_sha256_;            ///< of the parameter file's bytes (summary.json, JUnit)
   std::string can_plant_, can_cabinet_;  ///< hil-faultbox's links (a scenario with CAN faults)
   std::vector<Node> nodes_;
   time::MonotonicClock mono_;

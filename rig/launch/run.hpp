@@ -4,6 +4,9 @@
 #pragma once
 
 #include <string>
+#include <vector>
+
+#include "rig/launch/outcome.hpp"
 
 namespace hil::rig {
 
@@ -33,10 +36,24 @@ struct TestArgs {
   unsigned jobs = 0;     ///< 0: one run per two cores
   int domain_base = -1;  ///< DDS domain of the first scenario, the others following; -1: each leases one
   std::string mode;
+  Selection selection;     ///< which scenarios run (filters, tags, the shard)
+  double timeout_s = 0.0;  ///< each run's wall-time limit (a scenario's timeout_s overrides it); 0: none
+  bool fail_fast = false;  ///< after the first run that is not green, start no other
 };
 
-/// Runs every scenario of a folder (several at once), writes one aggregate JUnit report and an
-/// index; returns 0 when every scenario passed.
+/// Runs the selected scenarios of a folder (several at once), writes one aggregate JUnit report,
+/// summary.json and an index; returns 0 when every scenario is green (passed, failed as
+/// expected, or skipped), 1 if not, 2 on bad arguments.
 int RunTestCommand(const TestArgs& a);
+
+struct MergeArgs {
+  std::vector<std::string> shard_dirs;  ///< the output folders of one test's shards
+  std::string out_dir = "out/merged";
+};
+
+/// Joins the outputs of a test's shards (`hil-rig test --shard I/N`) into one report: JUnit,
+/// summary.json, index and fault coverage. Returns as RunTestCommand; 2 when the folders are
+/// not one test's shards (a shard missing or given twice, a scenario in two).
+int RunMergeCommand(const MergeArgs& a);
 
 }  // namespace hil::rig

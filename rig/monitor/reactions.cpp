@@ -20,6 +20,7 @@ ReactionMonitor::ReactionMonitor(const std::vector<config::ReactionSpec>& reacti
       fault_start_s_(faults, -1.0),
       met_at_s_(reactions.size(), -1.0),
       count_(reactions.size(), 0),
+      first_count_s_(reactions.size(), -1.0),
       held_since_s_(reactions.size(), -1.0) {
   alarms_.reserve(kMaxAlarms);
   for (std::size_t i = 0; i < spec_.size(); ++i) {
@@ -60,10 +61,10 @@ void ReactionMonitor::TakeAlarm(std::uint32_t code, int severity, double t_s) {
         if (code == r.alarm && start >= 0.0 && t_s >= start && met_at_s_[i] < 0.0) met_at_s_[i] = t_s;
         break;
       case config::ReactionKind::kNoAlarm:
-        if (code == r.alarm) ++count_[i];
+        if (code == r.alarm && count_[i]++ == 0) first_count_s_[i] = t_s;
         break;
       case config::ReactionKind::kNoCriticalBefore:
-        if (severity == kCritical && (start < 0.0 || t_s < start)) ++count_[i];
+        if (severity == kCritical && (start < 0.0 || t_s < start) && count_[i]++ == 0) first_count_s_[i] = t_s;
         break;
       case config::ReactionKind::kMissionState:
         break;
@@ -118,6 +119,7 @@ void ReactionMonitor::Judge(std::size_t i) {
         out.value = 0.0;
       } else if (met >= 0.0) {
         out.value = std::max(0.0, met - start);
+        out.at_s = met;
         out.evaluated = true;
         out.passed = out.value <= r.within_s + 1e-9;
       } else {
@@ -129,11 +131,13 @@ void ReactionMonitor::Judge(std::size_t i) {
     }
     case config::ReactionKind::kNoAlarm:
       out.value = count_[i];
+      out.at_s = first_count_s_[i];
       out.evaluated = true;
       out.passed = count_[i] == 0;
       break;
     case config::ReactionKind::kNoCriticalBefore:
       out.value = count_[i];
+      out.at_s = first_count_s_[i];
       out.evaluated = start >= 0.0;
       out.passed = count_[i] == 0;
       break;

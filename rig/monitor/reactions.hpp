@@ -20,7 +20,9 @@ struct ReactionResult {
   std::string name;  ///< config::ReactionSpec::Name
   double value =
       0.0;  ///< s from the fault's start to the reaction (alarm, state); a count (no_alarm, no_critical_before)
-  double limit = 0.0;      ///< within_s; 0 for the counts
+  double limit = 0.0;  ///< within_s; 0 for the counts
+  double at_s =
+      -1.0;  ///< when it was met (the alarm, the state, the winches held; no_alarm: the first such alarm); -1: not
   bool evaluated = false;  ///< false: the fault has not begun, or the time is not over yet
   bool passed = false;
 };
@@ -56,6 +58,7 @@ class ReactionMonitor {
   std::vector<double> fault_start_s_;  ///< < 0: not begun
   std::vector<double> met_at_s_;       ///< when the reaction was seen (< 0: not yet)
   std::vector<std::uint32_t> count_;   ///< no_alarm, no_critical_before: how many
+  std::vector<double> first_count_s_;  ///< no_alarm, no_critical_before: the first counted alarm's time
   std::vector<double> held_since_s_;   ///< winches_held: since when every winch is below (< 0: not now)
   /// The alarms seen so far (code, time), for a fault event that arrives after the alarms it
   /// caused (two writers' samples are not ordered); the first kMaxAlarms are kept.

@@ -40,6 +40,7 @@ struct CriterionResult {
   const char* name = "";
   double value = 0.0, limit = 0.0;
   bool upper_bound = true, evaluated = false, passed = false;
+  double at_s = -1.0;  ///< the sample time of `value` (the largest heel, the latest sample); -1: none (a mean, a count)
 };
 
 class RequirementsMonitor {
@@ -73,6 +74,7 @@ class RequirementsMonitor {
   config::Criteria c_;
   AbsStatistics depth_error_, speed_error_, speed_pct_, heel_, trim_;
   double final_error_ = 0.0, start_depth_ = 0.0, target_ = 0.0, speed_ = 0.0;
+  double heel_max_t_ = -1.0, trim_max_t_ = -1.0, final_t_ = -1.0;  ///< when those were sampled, s
   std::uint64_t samples_ = 0;
   std::uint32_t critical_alarms_ = 0;
   bool mission_seen_ = false;

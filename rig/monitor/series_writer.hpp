@@ -1,6 +1,7 @@
 // The run report's time series (docs/operating.md, "Run report"): one CSV row per ground-truth
 // sample, with the mission status of its instant and the winch speed instructions and winch
-// states of its time.
+// states of its time. Each row completed is also handed to a sink: the expectations of the
+// scenario are judged on the same rows (rig/monitor/expectations.hpp).
 #pragma once
 
 #include <array>
@@ -13,6 +14,7 @@
 #include <string>
 
 #include "hil.h"
+#include "rig/monitor/expectations.hpp"
 
 namespace hil::rig {
 
@@ -21,6 +23,26 @@ class SeriesOpenError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+/// One completed row of the series.
+struct SeriesRow {
+  const hil_GroundTruth& truth;
+  const hil_MissionStatus& status;                 ///< of the ground truth's instant
+  const hil_WinchSpeedInstructions& instructions;  ///< of its time (lockstep), the latest (real time)
+  const hil_WinchStates& states;                   ///< the same
+  double t_s;                                      ///< its time for people (series.csv's t_s)
+};
+
+/// Takes each row as it is completed, in time order.
+class SeriesRowSink {
+ public:
+  virtual ~SeriesRowSink() = default;
+  virtual void TakeRow(const SeriesRow& row) = 0;
+};
+
+/// The signals of a row (config::Signal), with the drive network's load `can_bus_load_pct`
+/// (NaN: none measured yet).
+SignalRow SignalsOf(const SeriesRow& row, double can_bus_load_pct);
 
 /// Writes the series. In lockstep a row takes the instructions and winch states stamped with
 /// its ground truth's own time, which may arrive after it: rows wait until both are there, so
@@ -32,9 +54,10 @@ class SeriesWriter {
   /// Rows matched by time within this many steps of the newest sample.
   static constexpr std::size_t kRing = 64;
 
-  /// Opens `path` for writing and writes the header. `step_period_ns`: the speed loop's step
-  /// (the instructions' and winch states' period); `lockstep`: match rows by time.
-  SeriesWriter(const std::string& path, std::int64_t step_period_ns, bool lockstep);
+  /// Opens `path` for writing and writes the header (an empty path: no file, the rows go to
+  /// `sink` alone). `step_period_ns`: the speed loop's step (the instructions' and winch states'
+  /// period); `lockstep`: match rows by time; `sink`: takes every row completed (may be null).
+  SeriesWriter(const std::string& path, std::int64_t step_period_ns, bool lockstep, SeriesRowSink* sink = nullptr);
 
   /// hil/winch_speed_instructions, as taken.
   void TakeInstructions(const hil_WinchSpeedInstructions& i);
@@ -55,6 +78,8 @@ class SeriesWriter {
 
   /// The file is open (not failed, not closed).
   bool is_open() const { return file_ != nullptr; }
+  /// Rows are still taken: the file is open, or a sink takes them (until Close).
+  bool taking() const { return !closed_ && (file_ != nullptr || sink_ != nullptr); }
   /// Lockstep: rows written without their own instant's instructions or winch states.
   std::uint64_t rows_incomplete() const { return rows_incomplete_; }
 
@@ -74,6 +99,8 @@ class SeriesWriter {
   std::int64_t step_period_ns_;
   bool lockstep_;
   std::unique_ptr<std::FILE, FileCloser> file_;
+  SeriesRowSink* sink_ = nullptr;
+  bool closed_ = false;
   std::deque<Row> pending_;
   std::array<hil_WinchSpeedInstructions, kRing> instr_ring_{};
   std::array<hil_WinchStates, kRing> states_ring_{};

@@ -16,9 +16,10 @@ void Fill(hil_AbsStats& o, const AbsStatistics& s) {
 
 }  // namespace
 
-void PackVerdict(const RequirementsMonitor& req, std::int64_t t_ns, hil_Verdict& v, const ReactionMonitor* reactions) {
+void PackVerdict(const RequirementsMonitor& req, std::int64_t t_ns, hil_Verdict& v, const ReactionMonitor* reactions,
+                 const ExpectationMonitor* expectations, double origin_s) {
   v.sample_time_ns = t_ns;
-  v.passed = req.Passed() && (!reactions || reactions->Passed());
+  v.passed = req.Passed() && (!reactions || reactions->Passed()) && (!expectations || expectations->Passed());
   v.samples = req.samples();
   v.start_depth_m = req.start_depth_m();
   v.target_depth_m = req.target_depth_m();
@@ -30,33 +31,32 @@ void PackVerdict(const RequirementsMonitor& req, std::int64_t t_ns, hil_Verdict&
   Fill(v.trim_rad, req.trim_rad());
   v.final_depth_error_m = req.final_depth_error_m();
   v.critical_alarms = req.critical_alarms();
-  const auto crit = req.Criteria();
-  v.criteria_count = static_cast<std::uint32_t>(crit.size());
-  for (std::size_t i = 0; i < crit.size(); ++i) {
-    hil_Criterion& c = v.criteria[i];
-    std::memset(c.name, 0, sizeof c.name);
-    std::strncpy(c.name, crit[i].name, sizeof(c.name) - 1);
-    c.value = std::isfinite(crit[i].value) ? crit[i].value : 0.0;
-    c.limit = crit[i].limit;
-    c.upper_bound = crit[i].upper_bound;
-    c.evaluated = crit[i].evaluated;
-    c.passed = crit[i].passed;
-  }
-  if (!reactions) return;
-  for (const ReactionResult& r : reactions->Results()) {
+  v.criteria_count = 0;
+  const auto add = [&](const std::string& name, double value, double limit, bool upper, bool evaluated, bool passed,
+                       double at_s) {
     if (v.criteria_count >= std::size(v.criteria)) {
-      v.passed = false;  // more reactions than the verdict carries: the loader refuses them
-      break;
+      v.passed = false;  // more than the verdict carries: the scenario loader refuses them
+      return;
     }
     hil_Criterion& c = v.criteria[v.criteria_count++];
     std::memset(c.name, 0, sizeof c.name);
-    std::strncpy(c.name, r.name.c_str(), sizeof(c.name) - 1);
-    c.value = std::isfinite(r.value) ? r.value : 0.0;
-    c.limit = r.limit;
-    c.upper_bound = true;
-    c.evaluated = r.evaluated;
-    c.passed = r.passed;
-  }
+    std::strncpy(c.name, name.c_str(), sizeof(c.name) - 1);
+    c.value = std::isfinite(value) ? value : 0.0;
+    c.limit = limit;
+    c.upper_bound = upper;
+    c.evaluated = evaluated;
+    c.passed = passed;
+    c.at_s = std::isfinite(at_s) && at_s >= 0.0 ? at_s : -1.0;
+  };
+  const auto rig_time = [&](double t) { return t >= 0.0 ? t - origin_s : -1.0; };
+  for (const CriterionResult& c : req.Criteria())
+    add(c.name, c.value, c.limit, c.upper_bound, c.evaluated, c.passed, rig_time(c.at_s));
+  if (reactions)
+    for (const ReactionResult& r : reactions->Results())
+      add(r.name, r.value, r.limit, true, r.evaluated, r.passed, rig_time(r.at_s));
+  if (expectations)
+    for (const ExpectationResult& e : expectations->Results())
+      add(e.name, e.value, e.limit, e.upper_bound, e.evaluated, e.passed, e.at_s);
 }
 
 }  // namespace hil::rig

@@ -744,7 +744,8 @@ fs::path WriteIndex(const std::vector<IndexEntry>& runs, const fs::path& index_h
                    "<tr class=\"{}\"><td><a href=\"{}\">{}</a></td><td class=\"{}\">{}</td>"
                    "<td>{}</td></tr>\n",
                    r.passed ? "run" : "run bad", Esc(UrlPath(link.generic_string())), Esc(r.name),
-                   r.passed ? "ok" : "bad", r.passed ? "PASS" : "FAIL", Esc(r.failing));
+                   r.passed ? "ok" : "bad", Esc(r.result.empty() ? (r.passed ? "PASS" : "FAIL") : r.result),
+                   Esc(r.failing));
   }
   h += "</table>\n</body>\n</html>\n";
   WriteText(index_html, h, who);

@@ -162,6 +162,7 @@ struct IndexEntry {
   /// relative to it).
   std::filesystem::path report_html;
   std::string failing;  ///< the failing criteria, e.g. "max heel, sync error"; may be empty
+  std::string result;   ///< the result column's word; empty: PASS or FAIL by `passed`
 };
 
 /// Writes `index_html` (its directory is created if needed): the title, "N of M runs passed",

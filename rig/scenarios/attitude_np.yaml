@@ -3,6 +3,7 @@
 # range (1.5 deg, 1 deg) while the dive goes on. The start is at the hard limits of Section II.E,
 # so their criteria get a small margin for the first transient.
 name: attitude-np
+tags: [paper, attitude]
 description: Section IV.D - 10 m to 100 m at 2 m/min from heel -3.0 deg, trim 2.0 deg
 mode: lockstep
 seed: 1

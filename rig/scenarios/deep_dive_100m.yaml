@@ -1,6 +1,7 @@
 # A 100 m dive at 2.5 m/min (the rated range of Section II.E: depth up to 100 m, speed up to
 # 2.5 m/min), from 10 m at zero attitude.
 name: deep-dive-100m
+tags: [dive]
 description: 10 m to 100 m at 2.5 m/min
 mode: lockstep
 seed: 1

@@ -1,6 +1,7 @@
 # The rig's default run: the first lake dive of Table 6 (10 m to 40 m at 1.5 m/min) on the full
 # rig, every node its own process, in deterministic lockstep. docs/scenarios.md explains each key.
 name: default
+tags: [paper, lake_dive]
 description: 10 m to 40 m at 1.5 m/min from rest at zero attitude, then 120 s of holding
 mode: lockstep
 seed: 1

@@ -1,6 +1,7 @@
 # A mission with a hold: dive from 10 m towards 40 m at 1.5 m/min, hold at 400 s (at about 19 m)
 # for two minutes, resume, arrive and hold at the target.
 name: hold-and-resume
+tags: [mission]
 description: 10 m to 40 m at 1.5 m/min, held from 400 s to 520 s
 mode: lockstep
 seed: 1

@@ -2,6 +2,7 @@
 # (noise, current, asymmetry, winch spread: docs/model.md), starting level: the heel and trim the
 # dive shows are the rig's results, not inputs. Judged by Section II.E.
 name: lake-dive-1
+tags: [paper, lake_dive]
 description: Table 6 - 10 m to 40 m at 1.5 m/min in the lake, from level
 mode: lockstep
 seed: 1

@@ -16,6 +16,7 @@
 # speed loop rejects its own (c / k1 = 0.0011 m/min on T4) and layer 2 changes the attitude by
 # less than 0.01 deg.
 name: long-term-uncertainties
+tags: [paper, uncertainty]
 description: Section IV.C offsets scaled to the motors, -0.1, -0.2, -0.3, -0.4 rad/s^2 on T1..T4 from 7.5 s, during 10 m to 40 m at 1.5 m/min in the lake
 mode: lockstep
 seed: 1

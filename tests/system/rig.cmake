@@ -5,6 +5,8 @@
 #   rig_kill_speed_controller[_lockstep]    a node dies mid-run (rig_kill.sh)
 #   rig_interrupt                           SIGINT and SIGKILL of hil-rig leave no process
 #   rig_test_folder                         hil-rig test: two scenarios at once, aggregate JUnit (rig_test_folder.sh)
+#   rig_test_select                         hil-rig test's filters, tags, expected failures, fail-fast,
+#                                           timeouts and shards, hil-rig merge, the JUnit schema (rig_test_select.sh)
 #   rt_commands_follow_feedback             real time: the valve commands answer their own SYNC's
 #                                           feedback (rt_commands_follow_feedback.sh)
 #   rig_bad_*, node_*                       bad input: exit code 2, one line naming what is wrong
@@ -71,6 +73,11 @@ add_test(NAME rig_test_folder
          COMMAND ${HIL_LEASE} --count 4 bash ${CMAKE_CURRENT_SOURCE_DIR}/system/rig_test_folder.sh $<TARGET_FILE:hil-rig>
                  ${HIL_RIG_RUNS}/test-folder {domain})
 set_tests_properties(rig_test_folder PROPERTIES LABELS system TIMEOUT 180 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean)
+# hil-rig test's selection and expectations, shards merged, every JUnit file against the schema.
+add_test(NAME rig_test_select
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/rig_test_select.sh $<TARGET_FILE:hil-rig>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/system/junit.xsd ${HIL_RIG_RUNS}/test-select)
+set_tests_properties(rig_test_select PROPERTIES LABELS system TIMEOUT 400 RUN_SERIAL TRUE FIXTURES_REQUIRED rig_clean)
 # The fault library in lockstep, every scenario with its expected reactions, and two runs of a
 # faulty scenario byte-identical (two leased domains: a DDS fault's plant takes the second).
 add_test(NAME rig_faults

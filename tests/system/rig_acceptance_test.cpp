@@ -50,10 +50,38 @@ TEST(RigDefaultScenario, PassesInLockstepWithEveryNodeAProcess) {
 
 TEST(RigDefaultScenario, SummaryHasTheDiveKeysAndSectionIIEVerdict) {
   const Json j = Load("default-1");
-  for (const char* k : {"from_m", "to_m", "speed_m_per_min", "depth_error_m", "velocity_error_m_per_min",
-                        "velocity_error_pct", "alpha_deg", "beta_deg", "final_depth_error_m", "requirements",
-                        "sim_time_s", "wall_time_s", "scenario", "mode", "passed", "failing"})
+  for (const char* k : {"from_m",
+                        "to_m",
+                        "speed_m_per_min",
+                        "depth_error_m",
+                        "velocity_error_m_per_min",
+                        "velocity_error_pct",
+                        "alpha_deg",
+                        "beta_deg",
+                        "final_depth_error_m",
+                        "requirements",
+                        "sim_time_s",
+                        "wall_time_s",
+                        "scenario",
+                        "mode",
+                        "passed",
+                        "failing",
+                        "outcome",
+                        "errors",
+                        "tags",
+                        "expected",
+                        "seed",
+                        "version",
+                        "commit",
+                        "params_sha256",
+                        "scenario_sha256",
+                        "hostname"})
     EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["outcome"], "passed");
+  EXPECT_TRUE(j["errors"].empty()) << j["errors"].dump();
+  EXPECT_EQ(j["seed"], 1);
+  EXPECT_EQ(j["params_sha256"].get<std::string>().size(), 64u);
+  EXPECT_EQ(j["wall"]["started_at"].get<std::string>().size(), 19u) << j["wall"].dump();
   EXPECT_DOUBLE_EQ(j["from_m"].get<double>(), 10.0);
   EXPECT_DOUBLE_EQ(j["to_m"].get<double>(), 40.0);
   EXPECT_LT(j["final_depth_error_m"].get<double>(), 0.5);

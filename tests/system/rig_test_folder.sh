@@ -35,7 +35,7 @@ grep -A3 -E "FAILED +b_misses" "$out/test.out" | grep -Eq "^ +failing: .*depth" 
   fail "the FAILED line of b_misses is not followed by its failing depth criterion"
 grep -q "started a_reaches .*(domain $base)" "$out/test.out" || fail "a_reaches did not run in domain $base"
 grep -q "started b_misses .*(domain $((base + 2)))" "$out/test.out" || fail "b_misses did not run in domain $((base + 2))"
-grep -q "1 of 2 scenarios passed" "$out/test.out" || fail "no '1 of 2 scenarios passed' line"
+grep -q "1 of 2 scenarios green (1 passed, 1 failed)" "$out/test.out" || fail "no '1 of 2 scenarios green' line"
 python3 - "$out/runs" <<'PY' || fail "the reports do not say what ran (above)"
 import json, sys, xml.etree.ElementTree as ET
 runs = sys.argv[1]
@@ -45,10 +45,12 @@ def failures(name):
     return [c.get("name") for c in suites[name].iter("testcase") if c.find("failure") is not None]
 assert failures("a_reaches") == [], f"a_reaches failures {failures('a_reaches')}"
 bad = failures("b_misses")
-assert any("depth" in n for n in bad) and "run" in bad, f"b_misses failures {bad}"
+# The criterion is the failure; the run itself had no error.
+assert any("depth" in n for n in bad) and "run" not in bad, f"b_misses failures {bad}"
 agg = json.load(open(f"{runs}/summary.json"))
 assert agg["passed"] is False, agg
-assert [(s["scenario"], s["passed"]) for s in agg["scenarios"]] == [("a_reaches", True), ("b_misses", False)], agg
+assert [(s["scenario"], s["passed"], s["outcome"]) for s in agg["scenarios"]] == [
+    ("a_reaches", True, "passed"), ("b_misses", False, "failed")], agg
 for name, passed in (("a_reaches", True), ("b_misses", False)):
     s = json.load(open(f"{runs}/{name}/summary.json"))
     assert s["passed"] is passed and s["mode"] == "lockstep", (name, s["passed"], s["mode"])

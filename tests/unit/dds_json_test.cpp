@@ -64,9 +64,9 @@ TEST(DdsJson, VerdictListsOnlyItsValidCriteria) {
   ASSERT_EQ(j.at("criteria").size(), 2u);
   EXPECT_EQ(j.at("criteria")[1].at("name"), "critical_alarms");
   EXPECT_TRUE(j.at("criteria")[1].at("passed").get<bool>());
-  v.criteria_count = 1000;  // out of range: at most the array's 24
+  v.criteria_count = 1000;  // out of range: at most the array's 48
   EXPECT_EQ(json(v).at("criteria").size(), std::size(v.criteria));
-  EXPECT_EQ(std::size(v.criteria), 24u);
+  EXPECT_EQ(std::size(v.criteria), 48u);
 }
 
 TEST(DdsJson, SchemaDescribesTheSampleTypes) {
@@ -281,6 +281,7 @@ void Fill(hil_Verdict& s) {
     s.criteria[i].value = D(i + 50);
     s.criteria[i].limit = D(i + 60);
     s.criteria[i].upper_bound = s.criteria[i].evaluated = s.criteria[i].passed = true;
+    s.criteria[i].at_s = D(i + 70);
   }
 }
 
@@ -466,8 +467,8 @@ TEST(DdsJson, FromJsonRejectsAnArrayOfTheWrongLength) {
   EXPECT_NE(FromJsonError<hil_NodeHealth>(h).find("hil::NodeHealth.jitter_histogram: expected an array of 24"),
             std::string::npos);
   json v = hil_Verdict{};
-  for (int i = 0; i < 24; ++i) v["criteria"].push_back(v["criteria"][0]);  // 25 criteria
-  EXPECT_NE(FromJsonError<hil_Verdict>(v).find("hil::Verdict.criteria: expected an array of 0..24"), std::string::npos);
+  for (int i = 0; i < 48; ++i) v["criteria"].push_back(v["criteria"][0]);  // 49 criteria
+  EXPECT_NE(FromJsonError<hil_Verdict>(v).find("hil::Verdict.criteria: expected an array of 0..48"), std::string::npos);
 }
 
 TEST(DdsJson, FromJsonRejectsAnEnumOutOfTheIdlRange) {

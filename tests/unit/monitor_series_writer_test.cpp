@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -185,6 +186,67 @@ TEST(SeriesWriter, AFileThatCannotBeWrittenIsNamedOnceAndTakesNoMoreRows) {
   EXPECT_FALSE(w.is_open());
   EXPECT_FALSE(w.AddRow(Truth(0, 10.0), Status(10.0), 0.0));
   EXPECT_FALSE(w.Close());
+}
+
+// The rows the sink takes: the file's, with or without a file, and on after the file failed.
+struct RowLog : SeriesRowSink {
+  std::vector<SignalRow> rows;
+  void TakeRow(const SeriesRow& r) override { rows.push_back(SignalsOf(r, 12.5)); }
+};
+
+TEST(SeriesWriter, EachRowGoesToTheSinkWithItsSignals) {
+  RowLog log;
+  SeriesWriter w("", kStep, true, &log);  // no file: the rows for the sink alone
+  EXPECT_FALSE(w.is_open());
+  EXPECT_TRUE(w.taking());
+  w.TakeInstructions(Instr(0, 1.5));
+  w.TakeStates(States(0, 1.4));
+  hil_MissionStatus st = Status(10.0);
+  st.state = hil_MISSION_DIVING;
+  st.phase = hil_DIVE_PHASE_CRUISING;
+  ASSERT_FALSE(w.AddRow(Truth(0, 10.2), st, 0.0));
+  ASSERT_FALSE(w.AddRow(Truth(kStep, 10.3), st, 0.005));  // its samples do not come: written at the close
+  EXPECT_EQ(log.rows.size(), 1u);
+  ASSERT_FALSE(w.Close());
+  ASSERT_EQ(log.rows.size(), 2u);
+  EXPECT_FALSE(w.taking());
+  const SignalRow& r = log.rows[0];
+  using config::Signal;
+  using config::SignalSlot;
+  const auto v = [&](Signal k, int winch = 0) { return r.values[static_cast<std::size_t>(SignalSlot(k, winch))]; };
+  EXPECT_EQ(r.t_s, 0.0);
+  EXPECT_EQ(r.phase, 2);
+  EXPECT_EQ(r.state, 2);
+  EXPECT_DOUBLE_EQ(v(Signal::kDepth), 10.0);
+  EXPECT_DOUBLE_EQ(v(Signal::kPlannedDepth), 10.5);
+  EXPECT_DOUBLE_EQ(v(Signal::kDepthError), -0.5);
+  EXPECT_DOUBLE_EQ(v(Signal::kTrueDepth), 10.2);
+  EXPECT_NEAR(v(Signal::kHeel), 1.0, 1e-12);
+  EXPECT_DOUBLE_EQ(v(Signal::kCanBusLoad), 12.5);
+  EXPECT_DOUBLE_EQ(v(Signal::kWinchSpeed, 2), 1.42);
+  EXPECT_DOUBLE_EQ(v(Signal::kWinchInstruction, 2), 1.5);
+  EXPECT_NEAR(v(Signal::kWinchSpeedError, 2), -0.08, 1e-12);
+  EXPECT_NEAR(v(Signal::kWinchSpeedErrorPct, 2), -0.08 / 1.5 * 100.0, 1e-9);
+  // Idle: no depth error; an instruction below 0.1 m/min: no error in percent.
+  hil_MissionStatus idle = Status(10.0);
+  hil_WinchSpeedInstructions rest = Instr(0, 0.05);
+  hil_WinchStates states = States(0, 0.0);
+  hil_GroundTruth g = Truth(0, 10.0);
+  const SignalRow i = SignalsOf({g, idle, rest, states, 0.0}, std::nan(""));
+  EXPECT_TRUE(std::isnan(i.values[static_cast<std::size_t>(SignalSlot(Signal::kDepthError))]));
+  EXPECT_TRUE(std::isnan(i.values[static_cast<std::size_t>(SignalSlot(Signal::kWinchSpeedErrorPct, 0))]));
+  EXPECT_TRUE(std::isnan(i.values[static_cast<std::size_t>(SignalSlot(Signal::kCanBusLoad))]));
+}
+
+TEST(SeriesWriter, TheSinkTakesTheRowsAfterTheFileFailed) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  RowLog log;
+  SeriesWriter w("/dev/full", kStep, false, &log);
+  int errors = 0;
+  for (int i = 0; i < 2000; ++i) errors += w.AddRow(Truth(i * kStep, 10.0), Status(10.0), i * 0.005) ? 1 : 0;
+  errors += w.Close() ? 1 : 0;
+  EXPECT_EQ(errors, 1);  // named once
+  EXPECT_EQ(log.rows.size(), 2000u);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #   rig_mission_test       controller/mission (hil_mission)
 #   rig_requirements_test  rig/monitor/requirements (hil_requirements)
 #   rig_launch_test        rig/launch: rig_config, junit, process (hil_launch)
+#   rig_outcome_test       rig/launch/outcome: outcomes, JUnit suites, selection, shards, fault coverage
 #   rig_lockstep_test      interfaces/node/lockstep over DDS on loopback, each test on a leased domain
 #   rig_node_options_test  interfaces/node/node: the common options' number checks
 #   rig_step_window_test   interfaces/node/step_window (samples by step) and the input ledger
@@ -35,6 +36,10 @@ if(TARGET hil_launch)
   target_compile_definitions(rig_launch_test PRIVATE HIL_RIG_UNIT_TMP="${HIL_RIG_UNIT_TMP}"
                              HIL_OPERATING_MD_PATH="${PROJECT_SOURCE_DIR}/docs/operating.md")
   gtest_discover_tests(rig_launch_test TEST_PREFIX rig_launch. PROPERTIES LABELS unit TIMEOUT 60)
+  add_executable(rig_outcome_test ${CMAKE_CURRENT_LIST_DIR}/rig_outcome_test.cpp)
+  target_link_libraries(rig_outcome_test PRIVATE hil_outcome GTest::gtest_main)
+  target_compile_definitions(rig_outcome_test PRIVATE HIL_RIG_UNIT_TMP="${HIL_RIG_UNIT_TMP}")
+  gtest_discover_tests(rig_outcome_test TEST_PREFIX rig_outcome. PROPERTIES LABELS unit)
 endif()
 
 hil_unit_test(rig_write_file write_file_test.cpp hil_file)

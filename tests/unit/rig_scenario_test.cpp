@@ -299,6 +299,22 @@ TEST(ScenarioErrors, AFaultThatIsNotAMappingIsRefused) {
                "t.yaml: key 'faults[0]': value 'drive_loss' is not a mapping; expected a mapping of keys to values");
 }
 
+TEST(ScenarioParse, TagsExpectationAndTimeout) {
+  const Scenario plain = Parse(Minimal());
+  EXPECT_TRUE(plain.tags.empty());
+  EXPECT_FALSE(plain.expected_fail);
+  EXPECT_EQ(plain.timeout_s, 0.0);
+  const Scenario s =
+      Parse(Minimal("tags: [lake, fault-2, slow_run]\nexpected: fail\n"
+                    "expected_reason: T4 goes slack (docs/scenarios.md)\ntimeout_s: 600\n"));
+  EXPECT_EQ(s.tags, (std::vector<std::string>{"lake", "fault-2", "slow_run"}));
+  EXPECT_TRUE(s.expected_fail);
+  EXPECT_EQ(s.expected_reason, "T4 goes slack (docs/scenarios.md)");
+  EXPECT_EQ(s.timeout_s, 600.0);
+  EXPECT_FALSE(Parse(Minimal("expected: pass\n")).expected_fail);
+  EXPECT_TRUE(Parse(Minimal("tags: []\n")).tags.empty());
+}
+
 // ---- bad input: key, value and problem ------------------------------------------------------
 
 struct BadCase {
@@ -330,6 +346,25 @@ const std::string kHead = "name: m\nduration_s: 100\ninitial: {depth_m: 10}\n";
 INSTANTIATE_TEST_SUITE_P(
     All, ScenarioBadInput,
     ::testing::Values(
+        BadCase{"tags_not_a_list", Minimal("tags: dive\n"), "tags", "dive", "is not a list"},
+        BadCase{"tag_upper_case", Minimal("tags: [Dive]\n"), "tags[0]", "Dive", "is not a tag"},
+        BadCase{"tag_with_space", Minimal("tags: [a, 'b c']\n"), "tags[1]", "b c", "is not a tag"},
+        BadCase{"tag_empty", Minimal("tags: ['']\n"), "tags[0]", "", "is not a tag"},
+        BadCase{"tag_too_long", Minimal("tags: [" + std::string(33, 'a') + "]\n"), "tags[0]", std::string(33, 'a'),
+                "is not a tag"},
+        BadCase{"tag_a_mapping", Minimal("tags: [{a: 1}]\n"), "tags[0]", "{a: 1}", "is not a tag"},
+        BadCase{"tag_twice", Minimal("tags: [a, b, a]\n"), "tags[2]", "a", "is given twice"},
+        BadCase{"tags_too_many", Minimal("tags: [a,b,c,d,e,f,g,h,i,j,k,l,m,n,o,p,q]\n"), "tags",
+                "[a, b, c, d, e, f, g, h, i, j, k, l, m, n, o, p, q]", "has too many tags"},
+        BadCase{"expected_other", Minimal("expected: flaky\n"), "expected", "flaky", "is not an expectation"},
+        BadCase{"expected_fail_without_reason", Minimal("expected: fail\n"), "expected_reason", "<missing>",
+                "is missing"},
+        BadCase{"reason_without_fail", Minimal("expected_reason: why\n"), "expected_reason", "why",
+                "is given without expected: fail"},
+        BadCase{"reason_too_long", Minimal("expected: fail\nexpected_reason: " + std::string(201, 'x') + "\n"),
+                "expected_reason", std::string(201, 'x'), "is too long"},
+        BadCase{"timeout_zero", Minimal("timeout_s: 0\n"), "timeout_s", "0", "is out of range"},
+        BadCase{"timeout_text", Minimal("timeout_s: soon\n"), "timeout_s", "soon", "is not a number"},
         BadCase{"unknown_nested_initial", "name: m\nduration_s: 100\ninitial: {depth_m: 10, roll_deg: 1}\n" + kStep,
                 "initial.roll_deg", "1", "is an unknown key"},
         BadCase{"unknown_nested_criteria", Minimal("criteria: {heel_max: 3}\n"), "criteria.heel_max", "3",

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <stdexcept>
 
@@ -71,6 +72,7 @@ MonitorNode::MonitorNode(const MonitorOptions& o, const config::Params& p, const
       sc_(sc),
       req_(sc.criteria),
       reactions_(sc.reactions, sc.faults.size()),
+      expect_(sc.expectations),
       mono_(wall),
       part_(o.dds),
       ws_(part_),
@@ -136,9 +138,9 @@ MonitorNode::MonitorNode(const MonitorOptions& o, const config::Params& p, const
     if (const record::Status st = rec_.Open(o.record_path); !st) throw config::ConfigError("--record: " + st.message());
     WriteRunMetadata(o, sc);
   }
-  if (!o.series_path.empty()) {
+  if (!o.series_path.empty() || !sc.expectations.empty()) {
     try {
-      series_.emplace(o.series_path, step_period_.count(), Lockstep());
+      series_.emplace(o.series_path, step_period_.count(), Lockstep(), &expect_feed_);
     } catch (const SeriesOpenError& e) {
       throw config::ConfigError(std::string("--series: ") + e.what());
     }
@@ -242,6 +244,10 @@ void MonitorNode::Finish() {
   if (series_) {
     if (const auto e = series_->Close()) OutputFailed("series", *e);
   }
+  // Every row is in: the expectations whose window is still open are judged, and the last
+  // report carries them.
+  expect_.Finish();
+  PackVerdict(req_, verdict_.sample_time_ns, verdict_, &reactions_, &expect_, TimeOrigin());
   if (rec_.IsOpen()) {
     // The samples taken per topic, beside the recording, for checking it (tests/js).
     nlohmann::json counts = rec_.Counts();
@@ -279,6 +285,12 @@ void MonitorNode::Finish() {
 double MonitorNode::RigSeconds(std::int64_t t_ns) const {
   return t0_ns_ < 0 ? t_ns * 1e-9 : std::max<std::int64_t>(0, t_ns - t0_ns_) * 1e-9;
 }
+
+void MonitorNode::ExpectationFeed::TakeRow(const SeriesRow& row) {
+  node.expect_.Take(SignalsOf(row, node.bus_load_pct_.value_or(std::numeric_limits<double>::quiet_NaN())));
+}
+
+double MonitorNode::TimeOrigin() const { return t0_ns_ < 0 ? 0.0 : t0_ns_ * 1e-9; }
 
 void MonitorNode::AddRow(const hil_GroundTruth& g) {
   if (!series_) return;
@@ -659,7 +671,7 @@ void MonitorNode::OfferVerdict() {
 }
 
 void MonitorNode::PublishVerdict(std::int64_t t) {
-  PackVerdict(req_, t, verdict_, &reactions_);
+  PackVerdict(req_, t, verdict_, &reactions_, &expect_, TimeOrigin());
   w_verdict_.Publish(verdict_, Now());
   ++counters_.messages_sent;
   Record(verdict_);

@@ -82,10 +82,14 @@ class MonitorNode {
 
   bool Lockstep() const { return o_.mode == node::Mode::kLockstep; }
   void WriteRunMetadata(const MonitorOptions& o, const config::Scenario& sc);
-  bool Recording() const { return !o_.record_path.empty() || !o_.series_path.empty(); }
+  /// Every sample of the 200 Hz topics is needed: for the recording, the series, or the
+  /// scenario's expectations (judged on the series' rows).
+  bool Recording() const { return !o_.record_path.empty() || !o_.series_path.empty() || !sc_.expectations.empty(); }
   dds::TopicKind StreamKind() const;
   std::chrono::nanoseconds Now() const { return mono_.Now(); }
   double RigSeconds(std::int64_t t_ns) const;
+  /// RigSeconds' origin, s: 0 in lockstep (and before the first ground truth).
+  double TimeOrigin() const;
 
   void StartPanel();
   void ServePanel(std::chrono::nanoseconds now);
@@ -114,7 +118,15 @@ class MonitorNode {
   config::Scenario sc_;
   RequirementsMonitor req_;
   ReactionMonitor reactions_;  ///< the scenario's reactions to its faults
-  time::Clock& mono_;          ///< wall time, handed in
+  ExpectationMonitor expect_;  ///< the scenario's expectations, on the series' rows
+  /// Hands each series row, with the latest CAN bus load, to expect_.
+  struct ExpectationFeed : SeriesRowSink {
+    explicit ExpectationFeed(MonitorNode& n) : node(n) {}
+    void TakeRow(const SeriesRow& row) override;
+    MonitorNode& node;
+  };
+  ExpectationFeed expect_feed_{*this};
+  time::Clock& mono_;  ///< wall time, handed in
   dds::Participant part_;
   dds::WaitSet ws_;
   dds::Topic<hil_GroundTruth> t_truth_;
@@ -171,7 +183,7 @@ class MonitorNode {
   std::vector<std::string> output_errors_;           ///< files that could not be written ("recording: ...")
   std::uint64_t foreign_verdicts_ = 0;               ///< hil/verdict samples of other participants
   std::optional<VerdictChannelWriter> verdict_out_;  ///< hil-rig's verdict channel
-  std::optional<SeriesWriter> series_;
+  std::optional<SeriesWriter> series_;               ///< with the series file, or for the expectations alone
   /// Rig time's origin for people (series, panel, status lines), ns: 0 in lockstep, the first
   /// ground truth in real time; -1 before.
   std::int64_t t0_ns_ = -1;

@@ -2,6 +2,7 @@
 # longer at the end): M2's tension falls, the platform heels and trims towards M2's corner until
 # layer 1's attitude correction and layer 2 take it back.
 name: fault-anchor-drag
+tags: [fault, plant]
 description: M2's anchor drags 0.5 m over 60 s during a 20 m to 25 m dive
 duration_s: 360
 initial: {depth_m: 20.0}

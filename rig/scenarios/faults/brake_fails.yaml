@@ -3,6 +3,7 @@
 # on: hil-speed-controller finds the brake failed after 1 s (brake_failed) and holds T3 at rest
 # on its valve from then on; the platform stays within 0.1 m of its depth.
 name: fault-brake-fails
+tags: [fault, winch]
 description: T3's brake does not engage in the hold after a 20 m to 22 m dive; found, T3 held on its valve
 duration_s: 420
 initial: {depth_m: 20.0}

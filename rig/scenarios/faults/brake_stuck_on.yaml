@@ -2,6 +2,7 @@
 # stays held. Once M1's reference passes 3 rad/s layer 3 faults it as stalled and hil-master
 # stops the mission before the other winches tilt the platform.
 name: fault-brake-stuck-on
+tags: [fault, winch]
 description: "M1's brake does not release, so M1 cannot pay out; layer 3 finds it stalled, the mission stops"
 duration_s: 60
 initial: {depth_m: 20.0}

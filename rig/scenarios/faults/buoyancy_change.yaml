@@ -4,6 +4,7 @@
 # cruise speed stays within Section II.E's 5 % on average although the step itself swings the
 # heave rate by 0.7 m/min.
 name: fault-buoyancy-change
+tags: [fault, plant]
 description: the net buoyancy falls by 5 % at 60 s (a flooded compartment); the dive goes on
 duration_s: 360
 initial: {depth_m: 20.0}

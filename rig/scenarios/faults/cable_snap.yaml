@@ -5,6 +5,7 @@
 # disturbed until the stop, so neither the depth nor the cruise speed is judged. (A braked winch's pressure does not show a snap: its brake, not its
 # motor, holds the drum; docs/controller.md, "Fault reactions".)
 name: fault-cable-snap
+tags: [fault, plant]
 description: mooring cable M2 snaps at 100 s during 20 m to 25 m; found slack, the mission stops
 duration_s: 130
 initial: {depth_m: 20.0}

@@ -3,6 +3,7 @@
 # flood of the highest priority would also starve the others of bus time, which the UDP link
 # does not model.)
 name: fault-can_babble
+tags: [fault, can]
 description: a babbling node floods id 0x001 at 5 kHz for 60 s
 duration_s: 240
 initial: {depth_m: 20.0}

@@ -2,6 +2,7 @@
 # (hil-faultbox): the simulator's hil/bus_load shows it, the controllers drop the frames as
 # foreign, the dive goes on.
 name: fault-can_bus_load
+tags: [fault, can]
 description: filler frames raise the bus load by 60 % for 60 s
 duration_s: 240
 initial: {depth_m: 20.0}

@@ -4,6 +4,7 @@
 # (drive_fault) and stops the mission. The dive does not reach its target, so the depth
 # criterion is left out.
 name: fault-can_bus_off
+tags: [fault, can]
 description: the speed controller bus-off for 0.5 s
 duration_s: 90
 initial: {depth_m: 20.0}

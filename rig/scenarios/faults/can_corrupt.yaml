@@ -4,6 +4,7 @@
 # stops the mission (drive_fault, winch_fault_stop). The dive does not reach its target, so the
 # depth criterion is left out.
 name: fault-can_corrupt
+tags: [fault, can]
 description: 0.1 % of the cabinet's frames with a bit flipped from 70 s
 duration_s: 120
 initial: {depth_m: 20.0}

@@ -2,6 +2,7 @@
 # delay is rounded up to whole 5 ms steps): within the 15 ms after which a TPDO1 is stale, so
 # layer 3 runs on one- or two-cycle-old feedback and the dive goes on.
 name: fault-can_delay
+tags: [fault, can]
 description: the drives' frames 5-10 ms late for 60 s
 duration_s: 240
 initial: {depth_m: 20.0}

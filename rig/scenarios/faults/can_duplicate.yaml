@@ -1,6 +1,7 @@
 # A tenth of the cabinet's frames arrive twice for 60 s (hil-faultbox): a repeated RPDO1 or
 # heartbeat changes nothing, the dive goes on.
 name: fault-can_duplicate
+tags: [fault, can]
 description: 10 % of the cabinet's frames twice for 60 s
 duration_s: 240
 initial: {depth_m: 20.0}

@@ -3,6 +3,7 @@
 # faults"). The nodes count them (the transport's errors, hil/can_bus_load's errors) and go on:
 # an error frame carries no data and takes nothing a node needs, so the dive ends on its target.
 name: fault-can-error-frames
+tags: [fault, can]
 description: 100 error frames a second to both sides for 30 s
 duration_s: 240
 initial: {depth_m: 20.0}

@@ -2,6 +2,7 @@
 # 70 s, then sent in order: after 250 ms without its heartbeat the drive is lost and the mission
 # stops. The dive does not reach its target, so the depth criterion is left out.
 name: fault-can_hold
+tags: [fault, can]
 description: T3's frames held back for 1 s
 duration_s: 90
 initial: {depth_m: 20.0}

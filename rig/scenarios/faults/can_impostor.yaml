@@ -3,6 +3,7 @@
 # 50 Hz for 10 s from 60 s. The frames carry ids only the speed controller sends: it ignores
 # them and raises ALARM_CAN_IMPOSTOR; the drives never see them and the dive goes on.
 name: fault-can_impostor
+tags: [fault, can]
 description: RPDO1s of another sender reach the speed controller at 50 Hz for 10 s
 duration_s: 90
 initial: {depth_m: 20.0}

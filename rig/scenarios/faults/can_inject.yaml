@@ -3,6 +3,7 @@
 # turn, is found stalled and the mission stops. The dive does not reach its target, so the depth
 # criterion is left out.
 name: fault-can_inject
+tags: [fault, can]
 description: a forged RPDO1 of 0 V, disabled, to T1's drive at 50 Hz for 10 s
 duration_s: 90
 initial: {depth_m: 20.0}

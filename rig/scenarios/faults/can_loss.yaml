@@ -4,6 +4,7 @@
 # random 1 % loss does lose two heartbeats of a drive in a row within a minute or so: 250 ms
 # without one and the drive is lost, the mission stopped.)
 name: fault-can_loss
+tags: [fault, can]
 description: every 20th frame of the drives lost for 60 s
 duration_s: 240
 initial: {depth_m: 20.0}

@@ -2,6 +2,7 @@
 # (hil-faultbox): within a step the order of the RPDO1s and TPDO1s does not matter, the dive
 # goes on.
 name: fault-can_reorder
+tags: [fault, can]
 description: 10 % of the frames behind the next for 60 s
 duration_s: 240
 initial: {depth_m: 20.0}

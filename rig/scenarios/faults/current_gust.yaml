@@ -1,6 +1,7 @@
 # A gust of 1 m/s from starboard (90 deg) for 60 s from 60 s on, about four times the lake's
 # current: drag and lift on the hull heel the platform; layer 1 keeps it inside the safety range.
 name: fault-current-gust
+tags: [fault, plant]
 description: a 1 m/s gust from starboard for 60 s from 60 s; the platform stays level
 duration_s: 360
 initial: {depth_m: 20.0}

@@ -4,6 +4,7 @@
 # dive ends on its target. (In lockstep the bridge tells the tick of a lost sample's step that it
 # has none, so hil-master goes on without it, as in real time.)
 name: fault-dds-loss
+tags: [fault, dds]
 description: every 2nd hil/sensor_readings sample lost for 60 s on the DDS bridge
 duration_s: 240
 initial: {depth_m: 20.0}

@@ -3,6 +3,7 @@
 # rejects the three samples (validation), raises sensor_implausible, and layer 1 goes on with the
 # last good readings; 0.3 s is less than the 0.5 s that makes sensors_missing.
 name: fault-dds-out-of-range
+tags: [fault, dds]
 description: depth meter 2 at 150 m (out of range) on the DDS bridge for 0.3 s
 duration_s: 240
 initial: {depth_m: 20.0}

@@ -3,6 +3,7 @@
 # (emergency stop: every instruction 0, the drives brake). The run passes when it did so in
 # time; the dive does not reach its target, so the depth criterion is left out.
 name: fault-depth-lost
+tags: [fault, sensor]
 description: three depth meters fail at 70 s during 20 m to 25 m; depth lost, emergency stop
 duration_s: 240
 initial: {depth_m: 20.0}

@@ -2,6 +2,7 @@
 # lake. hil-master must see that meter 2 disagrees with the other three and the attitude,
 # exclude it, and go on diving on the others: the dive ends on its target, level.
 name: fault-depth-meter-bias
+tags: [fault, sensor]
 description: depth meter 2 biased by +0.2 m from 60 s during 20 m to 25 m at 1.5 m/min; excluded within 2 s
 duration_s: 360
 initial: {depth_m: 20.0}

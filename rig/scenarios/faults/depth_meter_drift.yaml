@@ -1,6 +1,7 @@
 # Depth meter 3 drifts 0.01 m/s from 60 s on. It is excluded once it is 0.05 m off the others
 # for 0.5 s (about 5.5 s after the onset); the dive goes on on the other three.
 name: fault-depth-meter-drift
+tags: [fault, sensor]
 description: depth meter 3 drifts 0.01 m/s from 60 s during 20 m to 25 m at 1.5 m/min; excluded when 0.05 m off
 duration_s: 360
 initial: {depth_m: 20.0}

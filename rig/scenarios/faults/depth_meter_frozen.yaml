@@ -1,6 +1,7 @@
 # Depth meter 1 repeats its reading from 60 s on while the platform dives at 1.5 m/min. The
 # voter sees it unchanged for 3 s while the others moved 0.03 m and excludes it as frozen.
 name: fault-depth-meter-frozen
+tags: [fault, sensor]
 description: depth meter 1 freezes at 60 s during 20 m to 25 m at 1.5 m/min; excluded as frozen
 duration_s: 360
 initial: {depth_m: 20.0}

@@ -1,6 +1,7 @@
 # Depth meter 2 gets 0.2 m (sigma) of noise from 60 s to 180 s, a burst of interference. The
 # voter excludes it within a few samples and uses it again 5 s after the burst ends.
 name: fault-depth-meter-noise
+tags: [fault, sensor]
 description: depth meter 2 gets 0.2 m of noise from 60 s for 120 s; excluded, then used again
 duration_s: 360
 initial: {depth_m: 20.0}

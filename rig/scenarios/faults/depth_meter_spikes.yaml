@@ -2,6 +2,7 @@
 # spike lasts one sample, shorter than the voter's 0.5 s of disagreement: it is not excluded,
 # and the dive ends on its target within Section II.E.
 name: fault-depth-meter-spikes
+tags: [fault, sensor]
 description: depth meter 1 spikes by 1 m, 0.5 times a second on average, from 60 s; the dive rides through
 duration_s: 360
 initial: {depth_m: 20.0}

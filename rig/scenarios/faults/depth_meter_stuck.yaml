@@ -1,6 +1,7 @@
 # Depth meter 4 reads 0 m from 60 s on, as a dead 4-20 mA transmitter would. Excluded at once
 # it has disagreed for 0.5 s; the dive ends on its target.
 name: fault-depth-meter-stuck
+tags: [fault, sensor]
 description: depth meter 4 reads 0 m from 60 s (a dead transmitter) during 20 m to 25 m; excluded
 duration_s: 360
 initial: {depth_m: 20.0}

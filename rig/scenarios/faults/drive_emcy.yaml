@@ -4,6 +4,7 @@
 # (winch_fault_stop, emergency stop: every instruction 0, the other drives brake at rest). The
 # dive does not reach its target, so the depth criterion is left out.
 name: fault-drive-emcy
+tags: [fault, drive]
 description: T2's drive sends EMCY 0x5000 and goes to fault at 70 s; the mission stops with the brakes on
 duration_s: 90
 initial: {depth_m: 20.0}

@@ -3,6 +3,7 @@
 # disabled, braked; hil-master stops the mission (winch_fault_stop, emergency stop). The dive
 # does not reach its target, so the depth criterion is left out.
 name: fault-drive-heartbeat-stop
+tags: [fault, drive]
 description: M1's drive stops its heartbeat at 70 s; lost after 250 ms, the mission stops with the brakes on
 duration_s: 90
 initial: {depth_m: 20.0}

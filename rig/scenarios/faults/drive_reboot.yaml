@@ -5,6 +5,7 @@
 # (winch_fault_stop, emergency stop), after which the drive is released at rest. The dive does
 # not reach its target, so the depth criterion is left out.
 name: fault-drive-reboot
+tags: [fault, drive]
 description: T4's drive is off for 0.1 s at 70 s and boots again; held braked, the mission stops
 duration_s: 90
 initial: {depth_m: 20.0}

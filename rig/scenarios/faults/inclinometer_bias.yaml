@@ -1,6 +1,7 @@
 # The inclinometer's heel reads 1 deg high from 60 s on. The four depth meters say the
 # platform is level: the inclinometer is excluded and layer 1 takes the meters' attitude.
 name: fault-inclinometer-bias
+tags: [fault, sensor]
 description: the inclinometer reads 1 deg more heel from 60 s during 20 m to 25 m; excluded, the depth meters give the attitude
 duration_s: 360
 initial: {depth_m: 20.0}

@@ -1,6 +1,7 @@
 # The inclinometer's trim drifts 0.1 deg/s from 60 s on; it is excluded once 0.29 deg off the
 # depth meters' attitude for 1 s (about 4 s after the onset).
 name: fault-inclinometer-drift
+tags: [fault, sensor]
 description: the inclinometer's trim drifts 0.1 deg/s from 60 s; excluded once 0.29 deg off
 duration_s: 360
 initial: {depth_m: 20.0}

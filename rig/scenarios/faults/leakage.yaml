@@ -1,6 +1,7 @@
 # M2's hydraulic motor leaks five times its internal leakage from 60 s on (a worn motor). The
 # valve must make up 4 C_lm p_L more flow; the dive ends on its target within Section II.E.
 name: fault-leakage
+tags: [fault, winch]
 description: M2's motor leaks five times as much from 60 s (a worn motor); layer 3 makes it up
 duration_s: 360
 initial: {depth_m: 20.0}

@@ -2,6 +2,7 @@
 # ARBFNN-BSMC's torque state x2 is then wrong for T2; its sliding surface and adaptation carry
 # the dive to its target within Section II.E.
 name: fault-pressure-signal-stuck
+tags: [fault, sensor]
 description: T2's load pressure signal sticks at 5 MPa from 60 s; the dive goes on
 duration_s: 360
 initial: {depth_m: 20.0}

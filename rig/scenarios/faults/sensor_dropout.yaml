@@ -4,6 +4,7 @@
 # the simulator's tick says that the step has no sample, so hil-master goes on without one, as
 # in real time.)
 name: fault-sensor-dropout
+tags: [fault, sensor]
 description: no hil/sensor_readings for 2 s from 60 s during 20 m to 25 m at 1.5 m/min
 duration_s: 360
 initial: {depth_m: 20.0}

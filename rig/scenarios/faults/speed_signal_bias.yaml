@@ -2,6 +2,7 @@
 # T1 run that much slower than instructed; the depth meters see the corner lag and layer 1
 # corrects it: the dive ends on its target within Section II.E.
 name: fault-speed-signal-bias
+tags: [fault, sensor]
 description: T1's motor speed signal reads 1 rad/s high from 60 s; layers 1 and 2 hold the platform level
 duration_s: 360
 initial: {depth_m: 20.0}

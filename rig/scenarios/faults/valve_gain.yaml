@@ -2,6 +2,7 @@
 # the voltage for the same speed and finds it; the step it takes to find it rings the heave mode,
 # which layer 1's heave damping takes out; the dive ends on its target within Section II.E.
 name: fault-valve-gain
+tags: [fault, winch]
 description: T3's valve gives half its flow from 60 s (a clogged spool); layer 3 adapts
 duration_s: 360
 initial: {depth_m: 20.0}

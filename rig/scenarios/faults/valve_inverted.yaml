@@ -4,6 +4,7 @@
 # whichever it finds first (T2's tension falls as it pays out against its instruction). The run passes when both happened in time; the dive does not
 # reach its target, so the depth criterion is left out.
 name: fault-valve-inverted
+tags: [fault, winch]
 description: T2's valve acts the wrong way from 70 s (a swapped coil); layer 3 finds it running away, the mission stops
 duration_s: 120
 initial: {depth_m: 20.0}

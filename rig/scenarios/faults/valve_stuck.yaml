@@ -6,6 +6,7 @@
 # for and the supervisor does not fault (docs/controller.md, "Winch supervision"). A valve that
 # sticks at its cruise opening is found only when the reference changes (the deceleration).
 name: fault-valve-stuck
+tags: [fault, winch]
 description: T1's valve jams open at 0.05 V at 60 s, as the ramp ends; found running away, the mission stops
 duration_s: 300
 initial: {depth_m: 20.0}

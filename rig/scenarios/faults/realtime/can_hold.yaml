@@ -1,6 +1,7 @@
 # Real time: the lockstep library's can_hold (T3's frames held back by hil-faultbox for 1 s), at
 # 10 s.
 name: fault-rt-can-hold
+tags: [fault, can, realtime]
 description: T3's frames held back for 1 s at 10 s (real time, hil-faultbox); lost, the mission stops
 mode: realtime
 duration_s: 20

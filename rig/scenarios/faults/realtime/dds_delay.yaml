@@ -4,6 +4,7 @@
 # (sensors_stale), has no fresh reading for 0.5 s (sensors_missing, layer 1 holds its last plan)
 # and uses them again once they come on time (sensors_back).
 name: fault-rt-dds-delay
+tags: [fault, dds, realtime]
 description: hil/sensor_readings 0.5 s late for 3 s (real time)
 mode: realtime
 duration_s: 20

@@ -4,6 +4,7 @@
 # (sensors_stale); after 0.5 s without a fresh one sensors_missing, layer 1 holds its last plan,
 # and sensors_back once fresh samples come again.
 name: fault-rt-dds-stale
+tags: [fault, dds, realtime]
 description: hil/sensor_readings replayed from 2 s before for 3 s (real time)
 mode: realtime
 duration_s: 20

@@ -1,5 +1,6 @@
 # Real time: the lockstep library's depth_lost (three depth meters fail at once), at 10 s.
 name: fault-rt-depth-lost
+tags: [fault, sensor, realtime]
 description: depth1..3 fail at 10 s (real time); no depth to control on, the mission stops
 mode: realtime
 duration_s: 20

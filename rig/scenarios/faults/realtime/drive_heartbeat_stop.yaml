@@ -1,5 +1,6 @@
 # Real time: the lockstep library's drive_heartbeat_stop (M1's drive silent), at 10 s.
 name: fault-rt-drive-heartbeat-stop
+tags: [fault, drive, realtime]
 description: M1's drive stops its heartbeat at 10 s (real time); lost after 250 ms, the mission stops
 mode: realtime
 duration_s: 20

@@ -3,6 +3,7 @@
 # are. hil-master hears no winch states for 250 ms (speed_controller_lost) and stops the mission.
 # The dive does not reach its target: depth and cruise are not judged.
 name: fault-node-kill
+tags: [fault, node, realtime]
 description: hil-speed-controller killed at 10 s; the drives brake on their own, the mission stops
 mode: realtime
 duration_s: 20

@@ -4,6 +4,7 @@
 # and the drives clear their fault on its heartbeat, but with every instruction 0 they stay
 # disabled and braked: the winches stay held to the end, no jerk when it comes back.
 name: fault-node-restart
+tags: [fault, node, realtime]
 description: hil-speed-controller down for 2 s at 10 s and started again; the winches stay held
 mode: realtime
 duration_s: 20

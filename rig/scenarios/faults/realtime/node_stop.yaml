@@ -3,6 +3,7 @@
 # to rest: ramped down, braked once at rest) and picks them up again when they come back; the
 # dive goes on.
 name: fault-node-stop
+tags: [fault, node, realtime]
 description: hil-master stopped for 1 s at 10 s; the winches ramp down, then the dive goes on
 mode: realtime
 duration_s: 25
