@@ -1,7 +1,8 @@
 #include "config/expectation.hpp"
 
 #include <array>
-#include <cstdio>
+
+#include "config/params_loader.hpp"
 
 namespace hil::config {
 namespace {
@@ -24,12 +25,6 @@ constexpr std::array<const char*, kWinchFamilies> kFamilyNames = {"winch_speed_m
                                                                   "load_pressure_pa",
                                                                   "cable_tension_n"};
 constexpr std::array<const char*, 8> kWinchNames = {"T1", "T2", "T3", "T4", "M1", "M2", "M3", "M4"};
-
-std::string Number(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
-}
 
 }  // namespace
 
@@ -83,17 +78,17 @@ std::string ExpectSpec::Name(std::size_t i) const {
   std::string n = "expect[" + std::to_string(i) + "] " + SignalName(slot);
   switch (condition) {
     case Condition::kBelow:
-      n += " below " + Number(hi);
+      n += " below " + FormatNumber(hi);
       break;
     case Condition::kAbove:
-      n += " above " + Number(lo);
+      n += " above " + FormatNumber(lo);
       break;
     case Condition::kWithin:
-      n += " within [" + Number(lo) + ", " + Number(hi) + "]";
+      n += " within [" + FormatNumber(lo) + ", " + FormatNumber(hi) + "]";
       break;
   }
   if (temporal == Temporal::kNever) n = "expect[" + std::to_string(i) + "] never " + n.substr(n.find(' ') + 1);
-  if (temporal == Temporal::kEventually) n += " within " + Number(within_s) + " s";
+  if (temporal == Temporal::kEventually) n += " within " + FormatNumber(within_s) + " s";
   if (!window_text.empty()) n += " " + window_text;
   return n;
 }

@@ -11,6 +11,7 @@
 #include <map>
 
 #include "config/fault_plan.hpp"
+#include "rig/launch/format.hpp"
 
 namespace hil::rig {
 namespace fs = std::filesystem;
@@ -20,12 +21,7 @@ namespace {
 
 constexpr std::size_t kLogTailLines = 20;  ///< lines of each log a failed suite's output quotes
 
-std::string Number(const Json& v) {
-  if (!v.is_number()) return v.dump();
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v.get<double>());
-  return b;
-}
+std::string Number(const Json& v) { return v.is_number() ? FormatG(v.get<double>()) : v.dump(); }
 
 std::string String(const Json& j, const char* key) {
   return j.is_object() && j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : std::string();
